@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(tridem VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release unless told otherwise: the DEM is the hot path.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(TRIDEM_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+option(TRIDEM_BUILD_TESTS "Build the Catch2 test suite" ON)
+
+add_compile_options(-Wall -Wextra)
+if(TRIDEM_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+# Dependencies: all Debian 12 packages, installed by scripts/install-deps.sh.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres 2.1 REQUIRED)
+find_package(NLopt 2.7 REQUIRED)
+find_package(HDF5 1.10 REQUIRED COMPONENTS C)
+find_package(CLI11 2.1 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+add_subdirectory(trishear)
+add_subdirectory(dem)
+add_subdirectory(fit)
+add_subdirectory(apps)
+
+if(TRIDEM_BUILD_TESTS)
+  find_package(Catch2 2.13 REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,14 @@
+configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.hpp @ONLY)
+
+# Everything but main(): the CLI, config, HDF5/CSV I/O and cairo figures. Kept as a library so
+# tests can call the I/O code directly.
+add_library(tridem_app STATIC
+  common/atomic_file.cpp
+)
+target_include_directories(tridem_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(tridem_app PUBLIC
+  tridem_trishear tridem_dem tridem_fit
+  CLI11::CLI11 nlohmann_json::nlohmann_json hdf5::hdf5 PkgConfig::CAIRO OpenMP::OpenMP_CXX)
+
+add_executable(tridem main.cpp)
+target_link_libraries(tridem PRIVATE tridem_app)

@@ -1,0 +1,10 @@
+#pragma once
+// Every subcommand registers itself on the root CLI11 app; the callbacks throw
+// std::invalid_argument (or app::InputError) for bad input, which main() maps to exit 2.
+#include <CLI/CLI.hpp>
+
+namespace tridem::app {
+
+// void add_<name>_command(CLI::App& root); one line per subcommand, defined in <name>_cmd.cpp
+
+}  // namespace tridem::app

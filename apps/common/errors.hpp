@@ -1,0 +1,26 @@
+#pragma once
+// Bad-input convention shared by every subcommand: the libraries (dem, trishear, fit) throw
+// std::invalid_argument whose message names the field, the value and the rule; apps add
+// InputError for files and flags. main() turns both into one message and exit status 2.
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace tridem::app {
+
+constexpr int kExitBadInput = 2;
+
+struct InputError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+// "<field> = <value>: <rule>", e.g. "--apex = 200: must lie in (0, 180) degrees".
+template <class Value>
+[[nodiscard]] InputError input_error(const std::string& field, const Value& value,
+                                     const std::string& rule) {
+  std::ostringstream msg;
+  msg << field << " = " << value << ": " << rule;
+  return InputError(msg.str());
+}
+
+}  // namespace tridem::app

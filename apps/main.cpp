@@ -1,0 +1,29 @@
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.hpp"
+#include "common/errors.hpp"
+#include "version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App root{"tridem: DEM fault-propagation folds, trishear kinematics and their inversion"};
+  root.set_version_flag("--version", std::string(tridem::kVersion));
+  root.require_subcommand(1);
+
+  try {
+    root.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return root.exit(e);
+  } catch (const CLI::ParseError& e) {
+    root.exit(e);
+    return tridem::app::kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "tridem: error: " << e.what() << '\n';
+    return tridem::app::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "tridem: failed: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}
