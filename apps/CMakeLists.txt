@@ -4,6 +4,8 @@ configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.hpp @ONLY)
 # tests can call the I/O code directly.
 add_library(tridem_app STATIC
   common/atomic_file.cpp
+  dem_config.cpp
+  io/run_file.cpp
 )
 target_include_directories(tridem_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(tridem_app PUBLIC

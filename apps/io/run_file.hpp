@@ -1,0 +1,100 @@
+#pragma once
+// The DEM run file: one HDF5 file per `tridem simulate` run, in the layout of docs/run-file.md
+// (binding for readers such as `tridem fit`). RunData is the plain in-memory image of that file:
+// the simulate sink fills it as the run goes, checkpoints carry it, the writer stores it, the
+// reader gives it back bit for bit. A checkpoint is a run file (complete = 0) with one more
+// group, /checkpoint, holding the DEM state bytes and the config hash.
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace tridem::app {
+
+inline constexpr const char* kRunFileVersion = "tridem-run 1";
+inline constexpr const char* kRunUnits = "1 length unit = 250 m (Finch et al. 2003)";
+inline constexpr const char* kCheckpointMagic = "tridem-checkpoint 1";
+
+struct RunFrame {                       // /frames/<step>
+  long step = 0;
+  double slip = 0, time = 0;            // attributes
+  long broken_bonds = 0;                // attribute
+  Eigen::Matrix2Xd position, velocity;  // N x 2 on disk (Matrix2Xd's memory is row-major N x 2)
+  Eigen::Matrix2Xd hanging_wall_outline, footwall_outline;  // basement polygons, P x 2
+  std::vector<std::uint8_t> bond_intact;  // M, 1 while the bond is intact at this step
+};
+
+struct TipTrack {                       // /tip
+  std::vector<std::int64_t> step;
+  std::vector<double> slip, x, y;
+};
+
+struct SurfaceSample {                  // /surface/<step>, K x 2 (x, y)
+  std::vector<double> x, y;
+  double forelimb_dip_deg = 0;          // attribute
+};
+
+struct RunData {
+  // root attributes
+  std::string version = kRunFileVersion;
+  std::string config;                   // resolved config, TOML text
+  std::string units = kRunUnits;
+  std::uint64_t seed = 0;
+  double fault_dip_deg = 0, breaking_strain = 0, slip_per_step = 0;
+  double tip_x = 0, tip_y = 0, basement_top_y = 0, width = 0;  // basement geometry [length]
+  std::int64_t particles = 0, steps = 0;
+  double mean_bonds_per_particle = 0;   // of the intact network at step 0
+  bool complete = false;
+  // /particles
+  Eigen::VectorXd radius, mass;
+  std::vector<std::int8_t> kind;        // 0 free, 1 welded footwall, 2 welded hanging wall
+  std::vector<std::int32_t> bed;
+  Eigen::Matrix2Xd initial_position;
+  // /bonds (original particle ids, i < j)
+  std::vector<std::int32_t> bond_i, bond_j;
+  std::vector<double> rest_length;
+  std::vector<std::int64_t> break_step;  // -1 while intact
+  // observers
+  std::map<long, RunFrame> frames;
+  std::map<std::pair<long, long>, Eigen::Matrix2Xd> displacement;  // /displacement/<a>_<b>
+  TipTrack tip;
+  std::map<long, SurfaceSample> surface;
+};
+
+// Writes `data` to `path`, creating or truncating it. Callers write to an AtomicOutput's
+// temporary path and commit.
+void write_run_file(const std::filesystem::path& path, const RunData& data);
+
+// Reads a run file. Throws InputError ("<field> = <path>: <rule>") if the file is missing, not
+// HDF5, truncated, or lacks a path of the layout. `field` names the flag the path came from.
+RunData read_run_file(const std::filesystem::path& path, const std::string& field = "run file");
+
+// True if `path` is an HDF5 file with the DEM run-file layout (root attribute version
+// "tridem-run ..." and /particles); never throws. Lets `tridem plot` dispatch on the input.
+bool is_run_file(const std::filesystem::path& path);
+
+// ---- checkpoints -----------------------------------------------------------------------
+struct Checkpoint {
+  RunData data;                         // what the sink had gathered (complete = false)
+  std::uint64_t config_hash = 0;        // fnv1a64 of the physics-only resolved config
+  long step = 0;
+  std::string state;                    // dem::Simulation::save_checkpoint bytes
+};
+
+void write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint);
+
+// Throws InputError naming `field` (e.g. "--resume") if the file is missing, truncated, not a
+// tridem checkpoint, or was written for another configuration (hash != expected_config_hash).
+Checkpoint read_checkpoint(const std::filesystem::path& path, std::uint64_t expected_config_hash,
+                           const std::string& field);
+
+// XDMF 3 sidecar text that lets ParaView open every frame of the run file (a temporal
+// collection of polyvertex grids with radius, mass, bed, kind and velocity). `h5_name` is the
+// HDF5 file's name as the sidecar refers to it (same directory).
+std::string xdmf_text(const RunData& data, const std::string& h5_name);
+
+}  // namespace tridem::app
