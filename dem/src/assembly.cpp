@@ -1,0 +1,165 @@
+// Deposition of the cover (Finch et al. 2003, section 2.1: "positioned at random in an enclosed
+// rectangular box and allowed to settle under gravity until the void space is minimised").
+#include "dem/assembly.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include "dem/simulation.hpp"
+
+namespace tridem::dem {
+namespace {
+
+// std::mt19937_64's output sequence is fixed by the standard; the distributions are not, so
+// uniform variates are made here to keep assemblies identical across standard libraries.
+struct Rng {
+  std::mt19937_64 engine;
+  explicit Rng(std::uint64_t seed) : engine(seed) {}
+  double uniform() { return static_cast<double>(engine() >> 11) * 0x1.0p-53; }   // [0, 1)
+  std::uint64_t below(std::uint64_t n) { return static_cast<std::uint64_t>(uniform() * n); }
+};
+
+double mean_disc_area() {
+  double s = 0;
+  for (double r : kRadii) s += r * r;
+  return 3.14159265358979323846 * s / 4.0;
+}
+
+Params deposition_params(const Params& p, double gravity, double viscosity) {
+  Params q = p;
+  q.gravity = gravity;
+  q.viscosity = viscosity;
+  q.slip_per_step = 0;
+  q.frame_steps.clear();
+  q.displacement_windows.clear();
+  return q;
+}
+
+// Advances until the fastest disc is slower than v_tol (checked every `chunk` steps).
+long settle_until_rest(Simulation& sim, double v_tol, long max_steps) {
+  const long chunk = 500;
+  long done = 0;
+  while (done < max_steps) {
+    sim.advance(chunk);
+    done += chunk;
+    if (sim.max_free_speed() < v_tol) break;
+  }
+  return done;
+}
+
+}  // namespace
+
+Assembly random_placement(const Params& p, double width, double height, int count) {
+  if (count <= 0) throw std::invalid_argument("count = " + std::to_string(count) + ": must be > 0");
+  if (!(width > 2 * kMaxRadius) || !(height > 2 * kMaxRadius))
+    throw std::invalid_argument("placement box = " + std::to_string(width) + " x " +
+                                std::to_string(height) + ": must exceed one disc diameter");
+  Rng rng(p.seed);
+  // Equal numbers of the four sizes, in random order (Fisher-Yates).
+  std::vector<double> radius(count);
+  for (int i = 0; i < count; ++i) radius[i] = kRadii[i % 4];
+  for (int i = count - 1; i > 0; --i) std::swap(radius[i], radius[rng.below(i + 1)]);
+
+  const double cell = 2.0 * kMaxRadius;
+  const int nx = static_cast<int>(width / cell) + 1;
+  std::vector<std::vector<int>> grid;
+  int ny = static_cast<int>(height / cell) + 1;
+  grid.resize(static_cast<std::size_t>(nx) * ny);
+  Eigen::Matrix2Xd pos(2, count);
+  double h = height;
+  for (int i = 0; i < count; ++i) {
+    const double r = radius[i];
+    for (int attempt = 0;; ++attempt) {
+      if (attempt > 0 && attempt % 2000 == 0) {   // box full: extend it upward
+        h *= 1.05;
+        ny = static_cast<int>(h / cell) + 1;
+        grid.resize(static_cast<std::size_t>(nx) * ny);
+      }
+      const double x = r + rng.uniform() * (width - 2 * r);
+      const double y = r + rng.uniform() * (h - 2 * r);
+      const int cx = static_cast<int>(x / cell), cy = static_cast<int>(y / cell);
+      bool overlap = false;
+      for (int yy = std::max(0, cy - 1); yy <= std::min(ny - 1, cy + 1) && !overlap; ++yy)
+        for (int xx = std::max(0, cx - 1); xx <= std::min(nx - 1, cx + 1) && !overlap; ++xx)
+          for (int j : grid[static_cast<std::size_t>(yy) * nx + xx]) {
+            const double dx = pos(0, j) - x, dy = pos(1, j) - y, s = radius[j] + r;
+            if (dx * dx + dy * dy < s * s) { overlap = true; break; }
+          }
+      if (overlap) continue;
+      pos(0, i) = x;
+      pos(1, i) = y;
+      grid[static_cast<std::size_t>(cy) * nx + cx].push_back(i);
+      break;
+    }
+  }
+  Assembly a;
+  a.position = pos;
+  a.radius = Eigen::Map<Eigen::VectorXd>(radius.data(), count);
+  a.width = width;
+  a.thickness = h;
+  a.seed = p.seed;
+  return a;
+}
+
+Assembly build_assembly(const Params& p) { return build_assembly(p, nullptr); }
+
+Assembly build_assembly(const Params& p, AssemblyStats* stats) {
+  p.validate();
+  const int n = p.particles;
+  // Width from the count: n discs of mean area A fill width * thickness at packing fraction phi.
+  const double width = std::max(8.0 * kMaxRadius,
+                                n * mean_disc_area() / (p.packing_fraction_estimate * p.cover_thickness));
+  const int extra = n + std::max(8, n / 15);            // deposit a little more, then trim
+  const double loose_height = extra * mean_disc_area() / (0.45 * width);
+  Assembly loose = random_placement(p, width, loose_height, extra);
+
+  const SetupOptions bare{false, false, true};
+  // 1. Deposit under a stronger gravity with light damping (fast), until at rest.
+  Simulation settle(deposition_params(p, p.settle_gravity, p.settle_viscosity), loose, bare);
+  const double v_settle = 1e-3 * std::sqrt(std::max(p.settle_gravity, 1e-12) * kMaxRadius);
+  const long settle_steps = settle_until_rest(settle, v_settle, 400000);
+
+  // 2. Trim: keep the n lowest disc centres (ties by id), in their original order.
+  const Eigen::Matrix2Xd x = settle.positions();
+  std::vector<int> order(extra);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return x(1, a) < x(1, b); });
+  order.resize(n);
+  std::sort(order.begin(), order.end());
+  Assembly trimmed;
+  trimmed.position.resize(2, n);
+  trimmed.radius.resize(n);
+  for (int k = 0; k < n; ++k) {
+    trimmed.position.col(k) = x.col(order[k]);
+    trimmed.radius[k] = loose.radius[order[k]];
+  }
+  trimmed.width = width;
+  trimmed.seed = p.seed;
+  trimmed.thickness = (trimmed.position.row(1).transpose() + trimmed.radius).maxCoeff();
+
+  // 3. Relax under the run's gravity and damping (the contacts unload to their final overlap).
+  Simulation relax(deposition_params(p, p.gravity, std::max(p.viscosity, p.settle_viscosity)),
+                   trimmed, bare);
+  const double v_relax = 1e-3 * std::sqrt(std::max(p.gravity, p.settle_gravity * 1e-2) * kMaxRadius);
+  const long relax_steps = settle_until_rest(relax, v_relax, 50000);
+
+  Assembly out;
+  out.position = relax.positions();
+  out.radius = trimmed.radius;
+  out.width = width;
+  out.seed = p.seed;
+  out.thickness = (out.position.row(1).transpose() + out.radius).maxCoeff();
+  if (stats) {
+    stats->settle_steps = settle_steps;
+    stats->relax_steps = relax_steps;
+    stats->max_speed = relax.max_free_speed();
+    stats->packing_fraction = 3.14159265358979323846 * out.radius.squaredNorm() / (width * out.thickness);
+  }
+  return out;
+}
+
+}  // namespace tridem::dem

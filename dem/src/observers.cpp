@@ -1,0 +1,115 @@
+#include "dem/observers.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace tridem::dem {
+
+FaultTipTracker::FaultTipTracker(const Simulation& sim)
+    : band_(sim.params().tip_band), link_(sim.params().tip_link) {}
+
+TipSample FaultTipTracker::sample(const Simulation& sim) {
+  const Geometry& g = sim.geometry();
+  const double c = std::cos(g.fault_dip_rad), sn = std::sin(g.fault_dip_rad), s = sim.slip();
+  // Root: the hanging-wall basement tip, moved up-dip by the slip.
+  const double tx = g.tip_x + s * c, ty = g.tip_y + s * sn;
+  const Bonds b = sim.bonds();
+  const Eigen::Matrix2Xd x = sim.positions();
+  std::vector<double> along;   // fault-parallel coordinate of broken-bond midpoints in the band
+  for (std::size_t k = 0; k < b.i.size(); ++k) {
+    if (b.break_step[k] < 0) continue;
+    const double mx = 0.5 * (x(0, b.i[k]) + x(0, b.j[k])) - tx;
+    const double my = 0.5 * (x(1, b.i[k]) + x(1, b.j[k])) - ty;
+    const double fx = mx * c + my * sn, fy = -mx * sn + my * c;
+    if (std::abs(fy) < band_ && fx > -link_) along.push_back(fx);
+  }
+  std::sort(along.begin(), along.end());
+  double reach = 0;   // the chain grows upward from the root while gaps stay <= link
+  for (double fx : along) {
+    if (fx > reach + link_) break;
+    reach = std::max(reach, fx);
+  }
+  return TipSample{sim.step(), s, tx + reach * c, ty + reach * sn};
+}
+
+SurfaceProfile surface_profile(const Eigen::Matrix2Xd& pos, const Eigen::VectorXd& radius,
+                               double width, double dx) {
+  if (!(dx > 0)) throw std::invalid_argument("dx = " + std::to_string(dx) + ": must be > 0");
+  const int nb = std::max(1, static_cast<int>(std::ceil(width / dx)));
+  std::vector<double> top(nb, -std::numeric_limits<double>::infinity());
+  for (Eigen::Index i = 0; i < pos.cols(); ++i) {
+    const int b = std::clamp(static_cast<int>(std::floor(pos(0, i) / dx)), 0, nb - 1);
+    top[b] = std::max(top[b], pos(1, i) + radius[i]);
+  }
+  SurfaceProfile out;
+  for (int b = 0; b < nb; ++b)
+    if (std::isfinite(top[b])) {
+      out.x.push_back((b + 0.5) * dx);
+      out.y.push_back(top[b]);
+    }
+  return out;
+}
+
+SurfaceProfile surface_profile(const Simulation& sim, double dx) {
+  return surface_profile(sim.positions(), sim.radii(), sim.geometry().width, dx);
+}
+
+double forelimb_dip_deg(const SurfaceProfile& p) {
+  const int n = static_cast<int>(p.x.size());
+  if (n < 3) return 0.0;
+  std::vector<double> smooth(n);
+  for (int k = 0; k < n; ++k) {   // 5-bin moving average, truncated at the ends
+    double s = 0;
+    int c = 0;
+    for (int q = std::max(0, k - 2); q <= std::min(n - 1, k + 2); ++q, ++c) s += p.y[q];
+    smooth[k] = s / c;
+  }
+  double steepest = 0;
+  for (int k = 1; k + 1 < n; ++k) {
+    const double slope = (smooth[k + 1] - smooth[k - 1]) / (p.x[k + 1] - p.x[k - 1]);
+    steepest = std::max(steepest, std::abs(slope));
+  }
+  return std::atan(steepest) * 180.0 / 3.14159265358979323846;
+}
+
+Eigen::Matrix2Xd displacement(const Eigen::Matrix2Xd& a, const Eigen::Matrix2Xd& b) {
+  if (a.cols() != b.cols())
+    throw std::invalid_argument("displacement = " + std::to_string(a.cols()) + " vs " +
+                                std::to_string(b.cols()) + " columns: must match");
+  return b - a;
+}
+
+GriddedField grid_displacement(const Eigen::Matrix2Xd& pos, const Eigen::Matrix2Xd& disp, double dx) {
+  if (!(dx > 0)) throw std::invalid_argument("dx = " + std::to_string(dx) + ": must be > 0");
+  if (pos.cols() != disp.cols() || pos.cols() == 0)
+    throw std::invalid_argument("grid_displacement = " + std::to_string(pos.cols()) + " positions / " +
+                                std::to_string(disp.cols()) + " displacements: need equal, > 0");
+  GriddedField f;
+  f.dx = dx;
+  f.x0 = std::floor(pos.row(0).minCoeff() / dx) * dx;
+  f.y0 = std::floor(pos.row(1).minCoeff() / dx) * dx;
+  f.nx = static_cast<int>(std::floor((pos.row(0).maxCoeff() - f.x0) / dx)) + 1;
+  f.ny = static_cast<int>(std::floor((pos.row(1).maxCoeff() - f.y0) / dx)) + 1;
+  f.ux = Eigen::MatrixXd::Zero(f.ny, f.nx);
+  f.uy = Eigen::MatrixXd::Zero(f.ny, f.nx);
+  f.count = Eigen::MatrixXi::Zero(f.ny, f.nx);
+  for (Eigen::Index i = 0; i < pos.cols(); ++i) {
+    const int c = std::clamp(static_cast<int>((pos(0, i) - f.x0) / dx), 0, f.nx - 1);
+    const int r = std::clamp(static_cast<int>((pos(1, i) - f.y0) / dx), 0, f.ny - 1);
+    f.ux(r, c) += disp(0, i);
+    f.uy(r, c) += disp(1, i);
+    ++f.count(r, c);
+  }
+  for (int r = 0; r < f.ny; ++r)
+    for (int c = 0; c < f.nx; ++c)
+      if (f.count(r, c) > 0) {
+        f.ux(r, c) /= f.count(r, c);
+        f.uy(r, c) /= f.count(r, c);
+      }
+  return f;
+}
+
+}  // namespace tridem::dem

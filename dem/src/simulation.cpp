@@ -1,0 +1,907 @@
+// Bonded-disc DEM engine. Physics: Finch, Hardy & Gawthorpe (2003) section 2, eqs. 1-4.
+// Speed (DESIGN section 6): struct of arrays, spatial renumbering at every neighbour-list build,
+// a per-particle (gather) list with a skin so that each disc sums its own forces in a fixed
+// order: results are bitwise independent of the thread count, with no atomics.
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <istream>
+#include <limits>
+#include <numeric>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "dem/simulation.hpp"
+#include "state.hpp"
+
+namespace tridem::dem {
+namespace {
+
+using Vec2 = Eigen::Vector2d;
+
+struct Segment { Vec2 a, b; bool include_end = true; };
+
+// Rigid basement surfaces at slip s (DESIGN section 3: hanging wall left of the tip, moving
+// up-dip by s (cos d, sin d)). Returns footwall top, hanging-wall top, exposed fault face,
+// left side wall (moves with the hanging wall), right side wall (fixed).
+int wall_segments(const Geometry& g, double s, double wall_height, Segment out[5]) {
+  const double c = std::cos(g.fault_dip_rad), sn = std::sin(g.fault_dip_rad);
+  const Vec2 tip(g.tip_x, g.tip_y);
+  const Vec2 moved = tip + s * Vec2(c, sn);
+  const Vec2 hw_left = Vec2(0.0, g.basement_top_y) + s * Vec2(c, sn);
+  int k = 0;
+  out[k++] = {tip, Vec2(g.width, g.basement_top_y), true};
+  out[k++] = {hw_left, moved, true};
+  // The moved tip is a convex corner shared with the hanging-wall top: count it once.
+  if (s > 0) out[k++] = {tip, moved, false};
+  out[k++] = {hw_left, hw_left + Vec2(0.0, wall_height), true};
+  out[k++] = {Vec2(g.width, g.basement_top_y), Vec2(g.width, g.basement_top_y + wall_height), true};
+  return k;
+}
+
+// Closest point of segment to p; returns false when the closest point is an excluded end.
+inline bool closest_on_segment(const Segment& sg, double px, double py, double& qx, double& qy) {
+  const double ex = sg.b.x() - sg.a.x(), ey = sg.b.y() - sg.a.y();
+  const double len2 = ex * ex + ey * ey;
+  double t = len2 > 0 ? ((px - sg.a.x()) * ex + (py - sg.a.y()) * ey) / len2 : 0.0;
+  if (t >= 1.0) {
+    if (!sg.include_end) return false;
+    t = 1.0;
+  }
+  if (t < 0.0) t = 0.0;
+  qx = sg.a.x() + t * ex;
+  qy = sg.a.y() + t * ey;
+  return true;
+}
+
+double wall_height(const Simulation::State& s) { return 10.0 * s.thickness + 100.0; }
+
+Vec2 block_offset(const Simulation::State& s, std::int8_t kind) {
+  if (kind != static_cast<std::int8_t>(Kind::welded_hanging_wall)) return Vec2::Zero();
+  const double slip = s.step * s.p.slip_per_step;
+  return slip * Vec2(std::cos(s.geo.fault_dip_rad), std::sin(s.geo.fault_dip_rad));
+}
+Vec2 block_velocity(const Simulation::State& s, std::int8_t kind) {
+  if (kind != static_cast<std::int8_t>(Kind::welded_hanging_wall)) return Vec2::Zero();
+  const double speed = s.p.slip_per_step / s.p.dt;
+  return speed * Vec2(std::cos(s.geo.fault_dip_rad), std::sin(s.geo.fault_dip_rad));
+}
+
+// ---- spatial renumbering and neighbour list -------------------------------------------------
+
+struct CellGrid {
+  double x0 = 0, y0 = 0, size = 1;
+  int nx = 1, ny = 1;
+  std::vector<int> start;   // CSR over cells of particle indices (already cell-sorted)
+  int cell_of(double x, double y) const {
+    int cx = static_cast<int>((x - x0) / size), cy = static_cast<int>((y - y0) / size);
+    cx = std::clamp(cx, 0, nx - 1);
+    cy = std::clamp(cy, 0, ny - 1);
+    return cy * nx + cx;
+  }
+};
+
+CellGrid make_grid(const Eigen::Matrix2Xd& x, double size) {
+  CellGrid g;
+  g.size = size;
+  const Eigen::Vector2d lo = x.rowwise().minCoeff(), hi = x.rowwise().maxCoeff();
+  g.x0 = lo.x();
+  g.y0 = lo.y();
+  g.nx = std::max(1, static_cast<int>((hi.x() - lo.x()) / size) + 1);
+  g.ny = std::max(1, static_cast<int>((hi.y() - lo.y()) / size) + 1);
+  return g;
+}
+
+template <class T>
+void permute(std::vector<T>& v, const std::vector<int>& new_to_old) {
+  std::vector<T> out(v.size());
+  for (std::size_t k = 0; k < new_to_old.size(); ++k) out[k] = v[new_to_old[k]];
+  v.swap(out);
+}
+void permute(Eigen::Matrix2Xd& m, const std::vector<int>& new_to_old) {
+  Eigen::Matrix2Xd out(2, m.cols());
+  for (std::size_t k = 0; k < new_to_old.size(); ++k) out.col(k) = m.col(new_to_old[k]);
+  m.swap(out);
+}
+void permute(Eigen::VectorXd& m, const std::vector<int>& new_to_old) {
+  Eigen::VectorXd out(m.size());
+  for (std::size_t k = 0; k < new_to_old.size(); ++k) out[k] = m[new_to_old[k]];
+  m.swap(out);
+}
+
+// Sort discs by cell (row-major) so that neighbours are near in memory.
+void renumber(Simulation::State& s) {
+  const CellGrid g = make_grid(s.x, 2.0 * kMaxRadius + s.p.skin);
+  std::vector<int> count(g.nx * g.ny + 1, 0), cell(s.n);
+  for (int i = 0; i < s.n; ++i) {
+    cell[i] = g.cell_of(s.x(0, i), s.x(1, i));
+    ++count[cell[i] + 1];
+  }
+  std::partial_sum(count.begin(), count.end(), count.begin());
+  std::vector<int> new_to_old(s.n);
+  for (int i = 0; i < s.n; ++i) new_to_old[count[cell[i]]++] = i;
+  permute(s.x, new_to_old);
+  permute(s.v, new_to_old);
+  permute(s.a, new_to_old);
+  permute(s.x0, new_to_old);
+  permute(s.r, new_to_old);
+  permute(s.m, new_to_old);
+  permute(s.inv_m, new_to_old);
+  permute(s.damp_explicit, new_to_old);
+  permute(s.damp_implicit, new_to_old);
+  permute(s.kind, new_to_old);
+  permute(s.bed, new_to_old);
+  permute(s.orig, new_to_old);
+  for (int k = 0; k < s.n; ++k) s.cur[s.orig[k]] = k;
+  s.free_idx.clear();
+  s.welded_idx.clear();
+  for (int k = 0; k < s.n; ++k)
+    (s.kind[k] == static_cast<std::int8_t>(Kind::free) ? s.free_idx : s.welded_idx).push_back(k);
+}
+
+// Builds the list from xref / slip_ref only, so that a loaded checkpoint rebuilds it exactly.
+void build_list(Simulation::State& s) {
+  const int n = s.n;
+  const double skin = s.p.skin;
+  // bond adjacency in current ids
+  std::vector<int> bstart(n + 1, 0);
+  const int nb = static_cast<int>(s.bi.size());
+  for (int b = 0; b < nb; ++b) {
+    ++bstart[s.cur[s.bi[b]] + 1];
+    ++bstart[s.cur[s.bj[b]] + 1];
+  }
+  std::partial_sum(bstart.begin(), bstart.end(), bstart.begin());
+  std::vector<int> bpartner(bstart[n]), bid(bstart[n]);
+  {
+    std::vector<int> fill(bstart.begin(), bstart.end() - 1);
+    for (int b = 0; b < nb; ++b) {  // bond order: stable, independent of renumbering
+      const int ci = s.cur[s.bi[b]], cj = s.cur[s.bj[b]];
+      bpartner[fill[ci]] = cj; bid[fill[ci]++] = b;
+      bpartner[fill[cj]] = ci; bid[fill[cj]++] = b;
+    }
+  }
+  CellGrid g = make_grid(s.xref, 2.0 * kMaxRadius + skin);
+  std::vector<int> cell(n), cstart(g.nx * g.ny + 1, 0);
+  for (int i = 0; i < n; ++i) { cell[i] = g.cell_of(s.xref(0, i), s.xref(1, i)); ++cstart[cell[i] + 1]; }
+  std::partial_sum(cstart.begin(), cstart.end(), cstart.begin());
+  std::vector<int> cmembers(n);
+  {
+    std::vector<int> fill(cstart.begin(), cstart.end() - 1);
+    for (int i = 0; i < n; ++i) cmembers[fill[cell[i]]++] = i;
+  }
+  const double* xr = s.xref.data();
+  const double* rad = s.r.data();
+  auto for_candidates = [&](int i, auto&& emit) {
+    const int ci = cell[i], cx = ci % g.nx, cy = ci / g.nx;
+    const double xi = xr[2 * i], yi = xr[2 * i + 1];
+    for (int dy = -1; dy <= 1; ++dy) {
+      const int yy = cy + dy;
+      if (yy < 0 || yy >= g.ny) continue;
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int xx = cx + dx;
+        if (xx < 0 || xx >= g.nx) continue;
+        const int c = yy * g.nx + xx;
+        for (int q = cstart[c]; q < cstart[c + 1]; ++q) {
+          const int j = cmembers[q];
+          if (j == i) continue;
+          const double ddx = xr[2 * j] - xi, ddy = xr[2 * j + 1] - yi, cut = rad[i] + rad[j] + skin;
+          if (ddx * ddx + ddy * ddy >= cut * cut) continue;
+          bool bonded = false;
+          for (int k = bstart[i]; k < bstart[i + 1]; ++k) bonded |= (bpartner[k] == j);
+          if (!bonded) emit(j);
+        }
+      }
+    }
+  };
+  std::vector<int> count(n + 1, 0);
+  const int nt = s.p.threads;
+#pragma omp parallel for schedule(static) num_threads(nt) if (nt > 1)
+  for (int i = 0; i < n; ++i) {
+    if (s.kind[i] != static_cast<std::int8_t>(Kind::free)) continue;
+    int c = bstart[i + 1] - bstart[i];
+    for_candidates(i, [&](int) { ++c; });
+    count[i + 1] = c;
+  }
+  std::partial_sum(count.begin(), count.end(), count.begin());
+  s.nstart.assign(count.begin(), count.end());
+  const int total = count[n];
+  s.nj.resize(total);
+  s.nbond.resize(total);
+  s.nR.resize(total);
+  s.nepsR.resize(total);
+  s.ntension.resize(total);
+  const double eps = s.p.breaking_strain;
+#pragma omp parallel for schedule(static) num_threads(nt) if (nt > 1)
+  for (int i = 0; i < n; ++i) {
+    if (s.kind[i] != static_cast<std::int8_t>(Kind::free)) continue;
+    int k = s.nstart[i];
+    for (int q = bstart[i]; q < bstart[i + 1]; ++q, ++k) {
+      const int b = bid[q];
+      s.nj[k] = bpartner[q];
+      s.nbond[k] = b;
+      s.nR[k] = s.brest[b];
+      s.nepsR[k] = eps * s.brest[b];
+      s.ntension[k] = s.bbreak[b] < 0 ? 1 : 0;
+    }
+    for_candidates(i, [&](int j) {
+      s.nj[k] = j;
+      s.nbond[k] = -1;
+      s.nR[k] = rad[i] + rad[j];
+      s.nepsR[k] = 0;
+      s.ntension[k] = 0;
+      ++k;
+    });
+  }
+  // wall candidates
+  s.wall_candidates.clear();
+  if (s.opt.walls) {
+    Segment seg[5];
+    const int ns = wall_segments(s.geo, s.slip_ref * 1.0, wall_height(s), seg);
+    for (int i : s.free_idx) {
+      const double px = xr[2 * i], py = xr[2 * i + 1];
+      double best = std::numeric_limits<double>::infinity();
+      for (int w = 0; w < ns; ++w) {
+        Segment sw = seg[w];
+        sw.include_end = true;
+        double qx, qy;
+        closest_on_segment(sw, px, py, qx, qy);
+        best = std::min(best, std::hypot(px - qx, py - qy));
+      }
+      if (best < rad[i] + skin) s.wall_candidates.push_back(i);
+    }
+  }
+  s.near_wall.assign(n, 0);
+  for (int i : s.wall_candidates) s.near_wall[i] = 1;
+  ++s.rebuilds;
+}
+
+void rebuild(Simulation::State& s) {
+  renumber(s);
+  s.xref = s.x;
+  s.slip_ref = s.step * s.p.slip_per_step;
+  build_list(s);
+}
+
+// Pair forces (paper eq. 1) summed per disc in list order, plus walls; a = F/m + g. Bonds break
+// here, so breaking is checked every step. Called for the free discs q in [0, nf) of free_idx.
+struct ForceKernel {
+  double K, g;
+  const double* x;
+  double* acc;
+  const int* nstart;
+  const int* nj;
+  const int* nbond;
+  const double* nR;
+  const double* nepsR;
+  std::uint8_t* tension;
+  const double* inv_m;
+  const double* radius;
+  const std::uint8_t* near_wall;
+  long* bbreak;
+  const Segment* seg;
+  int nseg;
+  long step;
+
+  // returns the number of bonds this disc broke that it records (i < j)
+  inline long operator()(int i) const {
+    const double xi = x[2 * i], yi = x[2 * i + 1];
+    double fx = 0, fy = 0;
+    long broke = 0;
+    for (int k = nstart[i]; k < nstart[i + 1]; ++k) {
+      const int j = nj[k];
+      const double dx = x[2 * j] - xi, dy = x[2 * j + 1] - yi;
+      const double r = std::sqrt(dx * dx + dy * dy);
+      const double ext = r - nR[k];
+      if (tension[k] & (ext > nepsR[k])) [[unlikely]] {
+        // Paper eq. 1: the bond breaks irreversibly the first time r - R > eps_b R. Both discs
+        // see the same r (bitwise), so both ends break in the same step; the lower index records.
+        tension[k] = 0;
+        if (i < j) {
+          bbreak[nbond[k]] = step;
+          ++broke;
+        }
+      }
+      double f = K * ext;                       // eq. 1: F = K (r - R), > 0 attracts
+      f = tension[k] ? f : std::min(f, 0.0);    // broken bond / contact: repulsion only
+      const double over_r = f / r;
+      fx += over_r * dx;
+      fy += over_r * dy;
+    }
+    if (near_wall[i]) [[unlikely]] {
+      for (int w = 0; w < nseg; ++w) {
+        double qx, qy;
+        if (!closest_on_segment(seg[w], xi, yi, qx, qy)) continue;
+        const double dx = xi - qx, dy = yi - qy, d = std::sqrt(dx * dx + dy * dy);
+        if (d < radius[i] && d > 0) {
+          const double f = K * (radius[i] - d) / d;   // wall repulsion K (r_i - d) along the normal
+          fx += f * dx;
+          fy += f * dy;
+        }
+      }
+    }
+    acc[2 * i] = fx * inv_m[i];
+    acc[2 * i + 1] = fy * inv_m[i] - g;   // eq. 3: gravity along -y
+    return broke;
+  }
+};
+
+ForceKernel make_kernel(Simulation::State& s, Segment* seg) {
+  const int nseg = s.opt.walls ? wall_segments(s.geo, s.step * s.p.slip_per_step, wall_height(s), seg) : 0;
+  return ForceKernel{s.p.spring_constant, s.p.gravity, s.x.data(), s.a.data(), s.nstart.data(),
+                     s.nj.data(), s.nbond.data(), s.nR.data(), s.nepsR.data(), s.ntension.data(),
+                     s.inv_m.data(), s.r.data(), s.near_wall.data(), s.bbreak.data(), seg, nseg, s.step};
+}
+
+// a at the current positions, for every free disc (construction and tests).
+void compute_forces(Simulation::State& s) {
+  Segment seg[5];
+  const ForceKernel kernel = make_kernel(s, seg);
+  for (int i : s.free_idx) s.nbroken += kernel(i);
+}
+
+void place_welded(Simulation::State& s) {
+  for (int i : s.welded_idx) {
+    s.x.col(i) = s.x0.col(i) + block_offset(s, s.kind[i]);
+    s.v.col(i) = block_velocity(s, s.kind[i]);
+    s.a.col(i).setZero();
+  }
+}
+
+// n velocity-Verlet steps (paper eq. 4) as named half steps: half kick, drift, move rigid
+// boundaries, forces, half kick. Damping -nu v is explicit in the first half kick and
+// semi-implicit in the second: v(t+dt) = (v' + dt/2 a) / (1 + dt nu / 2m). One parallel region
+// for all n steps; each loop gives threads fixed slabs of discs and every disc sums its own
+// forces, so the result does not depend on the thread count.
+void advance_steps(Simulation::State& s, long n) {
+  const double dt = s.p.dt, h = 0.5 * dt, half_skin2 = 0.25 * s.p.skin * s.p.skin;
+  double max_disp2 = 0;
+  long broke = 0;
+  Segment seg[5];
+  ForceKernel kernel{};
+#pragma omp parallel num_threads(s.p.threads)
+  for (long step = 0; step < n; ++step) {
+    {
+      const int nf = static_cast<int>(s.free_idx.size());
+      const int* free_idx = s.free_idx.data();
+      double* x = s.x.data();
+      double* v = s.v.data();
+      const double* xr = s.xref.data();
+      const double* a = s.a.data();
+      const double* de = s.damp_explicit.data();
+#pragma omp for schedule(static) reduction(max : max_disp2)
+      for (int q = 0; q < nf; ++q) {   // half kick + drift
+        const int i = free_idx[q];
+        double d2 = 0;
+        for (int c = 0; c < 2; ++c) {
+          v[2 * i + c] += h * (a[2 * i + c] - de[i] * v[2 * i + c]);
+          x[2 * i + c] += dt * v[2 * i + c];
+          const double d = x[2 * i + c] - xr[2 * i + c];
+          d2 += d * d;
+        }
+        max_disp2 = std::max(max_disp2, d2);
+      }
+    }
+#pragma omp single
+    {
+      ++s.step;
+      place_welded(s);   // move rigid boundaries
+      const double wall_move = s.step * s.p.slip_per_step - s.slip_ref;
+      for (int i : s.welded_idx) max_disp2 = std::max(max_disp2, (s.x.col(i) - s.xref.col(i)).squaredNorm());
+      if (max_disp2 > half_skin2 || wall_move * wall_move > half_skin2) rebuild(s);
+      max_disp2 = 0;
+      kernel = make_kernel(s, seg);
+    }
+    {
+      const int nf = static_cast<int>(s.free_idx.size());
+      const int* free_idx = s.free_idx.data();
+      double* v = s.v.data();
+      const double* a = s.a.data();
+      const double* di = s.damp_implicit.data();
+#pragma omp for schedule(static) reduction(+ : broke)
+      for (int q = 0; q < nf; ++q) {   // forces + final half kick
+        const int i = free_idx[q];
+        broke += kernel(i);
+        for (int c = 0; c < 2; ++c) v[2 * i + c] = (v[2 * i + c] + h * a[2 * i + c]) * di[i];
+      }
+    }
+#pragma omp single
+    {
+      s.nbroken += broke;
+      broke = 0;
+    }
+  }
+}
+
+template <class F>
+Eigen::Matrix2Xd to_original(const Simulation::State& s, const Eigen::Matrix2Xd& m, F&&) {
+  Eigen::Matrix2Xd out(2, s.n);
+  for (int k = 0; k < s.n; ++k) out.col(s.orig[k]) = m.col(k);
+  return out;
+}
+Eigen::Matrix2Xd to_original(const Simulation::State& s, const Eigen::Matrix2Xd& m) {
+  return to_original(s, m, 0);
+}
+
+void check_dt(const Simulation::State& s) {
+  const double limit = s.p.dt_safety * 2.0 /
+                       std::sqrt((s.max_bonds + 1) * s.p.spring_constant / s.m.minCoeff());
+  if (s.p.dt > limit) {
+    std::ostringstream msg;
+    msg.precision(6);
+    msg << "dt = " << s.p.dt << ": unstable for this assembly: must be <= dt_safety * "
+        << "2/sqrt(z K/m_min) = " << limit << " (z = " << s.max_bonds + 1
+        << " = most bonds on one disc + 1, m_min = " << s.m.minCoeff() << ")";
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+}  // namespace
+
+// ---- construction ------------------------------------------------------------------------------
+
+Simulation::Simulation() : s_(std::make_unique<State>()) {}
+Simulation::Simulation(const Params& p, const Assembly& a) : Simulation(p, a, SetupOptions{}) {}
+
+Simulation::Simulation(const Params& p, const Assembly& asmb, const SetupOptions& opt)
+    : s_(std::make_unique<State>()) {
+  p.validate();
+  const int n = static_cast<int>(asmb.radius.size());
+  if (n <= 0 || asmb.position.cols() != n)
+    throw std::invalid_argument("assembly = " + std::to_string(asmb.position.cols()) +
+                                " positions / " + std::to_string(n) +
+                                " radii: needs the same number (> 0) of each");
+  if (!(asmb.width > 0)) throw std::invalid_argument("assembly.width = " + std::to_string(asmb.width) + ": must be > 0");
+  State& s = *s_;
+  s.p = p;
+  s.opt = opt;
+  s.n = n;
+  s.geo.width = asmb.width;
+  s.geo.basement_top_y = 0.0;
+  s.geo.tip_x = 0.5 * asmb.width;
+  s.geo.tip_y = 0.0;
+  s.geo.fault_dip_rad = p.fault_dip_deg * 3.14159265358979323846 / 180.0;
+  s.thickness = asmb.thickness > 0 ? asmb.thickness
+                                   : (asmb.position.row(1).transpose() + asmb.radius).maxCoeff();
+  s.x = asmb.position;
+  s.x0 = asmb.position;
+  s.v = Eigen::Matrix2Xd::Zero(2, n);
+  s.a = Eigen::Matrix2Xd::Zero(2, n);
+  s.r = asmb.radius;
+  s.m.resize(n);
+  for (int i = 0; i < n; ++i)
+    s.m[i] = p.unit_mass ? 1.0 : p.density * 3.14159265358979323846 * s.r[i] * s.r[i];
+  s.inv_m = s.m.cwiseInverse();
+  s.damp_explicit = p.viscosity * s.inv_m;
+  s.damp_implicit = (1.0 + 0.5 * p.dt * s.damp_explicit.array()).inverse().matrix();
+  s.kind.assign(n, static_cast<std::int8_t>(Kind::free));
+  s.bed.assign(n, 0);
+  s.orig.resize(n);
+  s.cur.resize(n);
+  std::iota(s.orig.begin(), s.orig.end(), 0);
+  std::iota(s.cur.begin(), s.cur.end(), 0);
+
+  const double c = std::cos(s.geo.fault_dip_rad), sn = std::sin(s.geo.fault_dip_rad);
+  for (int i = 0; i < n; ++i) {
+    const double xi = s.x(0, i), yi = s.x(1, i);
+    const double layer = s.thickness / p.beds;
+    s.bed[i] = std::clamp(static_cast<int>(std::floor(yi / layer)), 0, p.beds - 1);
+    if (!opt.weld) continue;
+    // Welded: centre within weld_distance of the basement top or of a side wall.
+    const bool near_base = yi - s.geo.basement_top_y < p.weld_distance;
+    const bool near_left = xi < p.weld_distance, near_right = xi > asmb.width - p.weld_distance;
+    if (near_left) s.kind[i] = static_cast<std::int8_t>(Kind::welded_hanging_wall);
+    else if (near_right) s.kind[i] = static_cast<std::int8_t>(Kind::welded_footwall);
+    else if (near_base) {
+      // hanging wall = left of / above the fault line through the tip (fault-normal FY > 0)
+      const double fy = -(xi - s.geo.tip_x) * sn + (yi - s.geo.tip_y) * c;
+      s.kind[i] = static_cast<std::int8_t>(fy > 0 ? Kind::welded_hanging_wall : Kind::welded_footwall);
+    }
+  }
+
+  // Bonds between settled neighbours with gap < bond_gap (r_i + r_j); pairs of two welded
+  // discs are left unbonded (both are prescribed, such a bond would never be evaluated).
+  if (opt.bond) {
+    const double reach = 2.0 * kMaxRadius * (1.0 + p.bond_gap);
+    CellGrid g = make_grid(s.x, reach);
+    std::vector<int> cell(n), cstart(g.nx * g.ny + 1, 0);
+    for (int i = 0; i < n; ++i) { cell[i] = g.cell_of(s.x(0, i), s.x(1, i)); ++cstart[cell[i] + 1]; }
+    std::partial_sum(cstart.begin(), cstart.end(), cstart.begin());
+    std::vector<int> members(n);
+    std::vector<int> fill(cstart.begin(), cstart.end() - 1);
+    for (int i = 0; i < n; ++i) members[fill[cell[i]]++] = i;
+    std::vector<int> nbonds(n, 0);
+    for (int i = 0; i < n; ++i) {
+      const int cx = cell[i] % g.nx, cy = cell[i] / g.nx;
+      std::vector<int> partners;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int xx = cx + dx, yy = cy + dy;
+          if (xx < 0 || yy < 0 || xx >= g.nx || yy >= g.ny) continue;
+          const int cc = yy * g.nx + xx;
+          for (int q = cstart[cc]; q < cstart[cc + 1]; ++q) {
+            const int j = members[q];
+            if (j <= i) continue;
+            if (s.kind[i] != 0 && s.kind[j] != 0) continue;
+            const double d = (s.x.col(j) - s.x.col(i)).norm(), sum = s.r[i] + s.r[j];
+            if (d - sum < p.bond_gap * sum) partners.push_back(j);
+          }
+        }
+      std::sort(partners.begin(), partners.end());
+      for (int j : partners) {
+        const double d = (s.x.col(j) - s.x.col(i)).norm();
+        s.bi.push_back(i);
+        s.bj.push_back(j);
+        s.brest.push_back(p.equilibrium == Equilibrium::settled ? d : s.r[i] + s.r[j]);
+        s.bbreak.push_back(-1);
+        ++nbonds[i];
+        ++nbonds[j];
+      }
+    }
+    s.max_bonds = n ? *std::max_element(nbonds.begin(), nbonds.end()) : 0;
+  }
+  check_dt(s);
+  rebuild(s);
+  place_welded(s);
+  compute_forces(s);
+}
+
+Simulation::Simulation(const Simulation& o) : s_(std::make_unique<State>(*o.s_)) {}
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(const Simulation& o) {
+  if (this != &o) s_ = std::make_unique<State>(*o.s_);
+  return *this;
+}
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+Simulation::~Simulation() = default;
+
+// ---- accessors ---------------------------------------------------------------------------------
+
+const Params& Simulation::params() const { return s_->p; }
+const Geometry& Simulation::geometry() const { return s_->geo; }
+long Simulation::step() const { return s_->step; }
+double Simulation::slip() const { return s_->step * s_->p.slip_per_step; }
+double Simulation::time() const { return s_->step * s_->p.dt; }
+int Simulation::particle_count() const { return s_->n; }
+Eigen::Matrix2Xd Simulation::positions() const { return to_original(*s_, s_->x); }
+Eigen::Matrix2Xd Simulation::velocities() const { return to_original(*s_, s_->v); }
+Eigen::Matrix2Xd Simulation::initial_positions() const { return to_original(*s_, s_->x0); }
+Eigen::Matrix2Xd Simulation::forces() const {
+  Eigen::Matrix2Xd f(2, s_->n);
+  for (int k = 0; k < s_->n; ++k) f.col(s_->orig[k]) = s_->a.col(k) * s_->m[k];
+  return f;
+}
+Eigen::VectorXd Simulation::radii() const {
+  Eigen::VectorXd out(s_->n);
+  for (int k = 0; k < s_->n; ++k) out[s_->orig[k]] = s_->r[k];
+  return out;
+}
+Eigen::VectorXd Simulation::masses() const {
+  Eigen::VectorXd out(s_->n);
+  for (int k = 0; k < s_->n; ++k) out[s_->orig[k]] = s_->m[k];
+  return out;
+}
+std::vector<Kind> Simulation::kinds() const {
+  std::vector<Kind> out(s_->n);
+  for (int k = 0; k < s_->n; ++k) out[s_->orig[k]] = static_cast<Kind>(s_->kind[k]);
+  return out;
+}
+std::vector<int> Simulation::beds() const {
+  std::vector<int> out(s_->n);
+  for (int k = 0; k < s_->n; ++k) out[s_->orig[k]] = s_->bed[k];
+  return out;
+}
+Bonds Simulation::bonds() const { return Bonds{s_->bi, s_->bj, s_->brest, s_->bbreak}; }
+std::size_t Simulation::broken_bond_count() const { return static_cast<std::size_t>(s_->nbroken); }
+std::size_t Simulation::bond_count() const { return s_->bi.size(); }
+double Simulation::mean_bonds_per_particle() const { return 2.0 * s_->bi.size() / s_->n; }
+int Simulation::max_coordination() const { return s_->max_bonds; }
+double Simulation::critical_dt() const {
+  return 2.0 / std::sqrt((s_->max_bonds + 1) * s_->p.spring_constant / s_->m.minCoeff());
+}
+long Simulation::neighbour_rebuilds() const { return s_->rebuilds; }
+void Simulation::set_threads(int threads) {
+  if (threads < 1) throw std::invalid_argument("threads = " + std::to_string(threads) + ": must be >= 1");
+  s_->p.threads = threads;
+}
+
+double Simulation::kinetic_energy() const {
+  double e = 0;
+  for (int i : s_->free_idx) e += 0.5 * s_->m[i] * s_->v.col(i).squaredNorm();
+  return e;
+}
+double Simulation::max_free_speed() const {
+  double v2 = 0;
+  for (int i : s_->free_idx) v2 = std::max(v2, s_->v.col(i).squaredNorm());
+  return std::sqrt(v2);
+}
+
+double Simulation::potential_energy() const {
+  const State& s = *s_;
+  const double K = s.p.spring_constant;
+  double e = 0;
+  for (std::size_t b = 0; b < s.bi.size(); ++b) {
+    const int i = s.cur[s.bi[b]], j = s.cur[s.bj[b]];
+    const double ext = (s.x.col(j) - s.x.col(i)).norm() - s.brest[b];
+    if (s.bbreak[b] < 0 || ext < 0) e += 0.5 * K * ext * ext;
+  }
+  for (int i : s.free_idx) {
+    e += s.m[i] * s.p.gravity * s.x(1, i);
+    for (int k = s.nstart[i]; k < s.nstart[i + 1]; ++k) {
+      if (s.nbond[k] >= 0) continue;
+      const int j = s.nj[k];
+      const bool j_free = s.kind[j] == 0;
+      if (j_free && j < i) continue;   // count free-free contacts once
+      const double ext = (s.x.col(j) - s.x.col(i)).norm() - s.nR[k];
+      if (ext < 0) e += 0.5 * K * ext * ext;
+    }
+  }
+  if (s.opt.walls) {
+    Segment seg[5];
+    const int ns = wall_segments(s.geo, slip(), wall_height(s), seg);
+    for (int i : s.free_idx)
+      for (int w = 0; w < ns; ++w) {
+        double qx, qy;
+        if (!closest_on_segment(seg[w], s.x(0, i), s.x(1, i), qx, qy)) continue;
+        const double d = std::hypot(s.x(0, i) - qx, s.x(1, i) - qy);
+        if (d < s.r[i]) e += 0.5 * K * (s.r[i] - d) * (s.r[i] - d);
+      }
+  }
+  return e;
+}
+
+void Simulation::set_velocities(const Eigen::Matrix2Xd& vel) {
+  if (vel.cols() != s_->n)
+    throw std::invalid_argument("velocities = " + std::to_string(vel.cols()) +
+                                " columns: must equal the particle count " + std::to_string(s_->n));
+  for (int k = 0; k < s_->n; ++k)
+    if (s_->kind[k] == 0) s_->v.col(k) = vel.col(s_->orig[k]);
+}
+
+void Simulation::advance(long n) {
+  if (n < 0) throw std::invalid_argument("advance n = " + std::to_string(n) + ": must be >= 0");
+  advance_steps(*s_, n);
+}
+
+// ---- basement geometry -------------------------------------------------------------------------
+
+double Simulation::basement_depth() const { return std::max(10.0, 0.25 * s_->thickness); }
+
+std::vector<Eigen::Vector2d> Simulation::footwall_outline() const {
+  const Geometry& g = s_->geo;
+  const double depth = basement_depth();
+  const double run = (g.tip_y - (g.basement_top_y - depth)) / std::tan(g.fault_dip_rad);
+  return {Vec2(g.tip_x - run, g.basement_top_y - depth), Vec2(g.width, g.basement_top_y - depth),
+          Vec2(g.width, g.basement_top_y), Vec2(g.tip_x, g.tip_y)};
+}
+
+std::vector<Eigen::Vector2d> Simulation::hanging_wall_outline() const {
+  const Geometry& g = s_->geo;
+  const double depth = basement_depth();
+  const double c = std::cos(g.fault_dip_rad), sn = std::sin(g.fault_dip_rad), s = slip();
+  const double run = (g.tip_y - (g.basement_top_y - depth)) / std::tan(g.fault_dip_rad);
+  // The block left of the fault, translated up-dip by the slip; below, it is drawn down to
+  // y = -depth along the fault line (which passes through (tip_x - run, -depth) for any slip).
+  const Vec2 off = s * Vec2(c, sn);
+  (void)c;
+  std::vector<Vec2> out{Vec2(off.x(), g.basement_top_y - depth), Vec2(g.tip_x - run, g.basement_top_y - depth),
+                        Vec2(g.tip_x, g.tip_y) + off, Vec2(0.0, g.basement_top_y) + off};
+  return out;
+}
+
+double Simulation::height_above_basement(const Eigen::Vector2d& p) const {
+  const Geometry& g = s_->geo;
+  const double c = std::cos(g.fault_dip_rad), sn = std::sin(g.fault_dip_rad), s = slip();
+  // Fault-normal coordinate: > 0 on the hanging-wall side of the (fixed) fault line.
+  const double fy = -(p.x() - g.tip_x) * sn + (p.y() - g.tip_y) * c;
+  const double fx = (p.x() - g.tip_x) * c + (p.y() - g.tip_y) * sn;
+  if (fy > 0) {
+    // hanging-wall side: the block's top is at y = s sin(dip) up to the moved tip (fx <= s)
+    if (fx <= s) return p.y() - (g.basement_top_y + s * sn);
+    return std::hypot(fx - s, fy);   // above/beyond the moved tip, outside the block
+  }
+  // footwall side: footwall top at y = 0, exposed hanging-wall fault face for 0 < fx < s
+  const double above_fw = p.y() - g.basement_top_y;
+  if (fx > 0 && fx < s) return std::min(above_fw, -fy);
+  return above_fw;
+}
+
+// ---- observer state ----------------------------------------------------------------------------
+
+void Simulation::record_window_start(long start_step) { s_->window_starts[start_step] = positions(); }
+const Eigen::Matrix2Xd* Simulation::window_start(long start_step) const {
+  auto it = s_->window_starts.find(start_step);
+  return it == s_->window_starts.end() ? nullptr : &it->second;
+}
+void Simulation::forget_window_start(long start_step) { s_->window_starts.erase(start_step); }
+
+// ---- contacts for tests ------------------------------------------------------------------------
+
+std::vector<std::pair<int, int>> Simulation::overlapping_contacts_all_pairs() const {
+  const State& s = *s_;
+  std::vector<std::vector<int>> bonded(s.n);
+  for (std::size_t b = 0; b < s.bi.size(); ++b) {
+    bonded[s.bi[b]].push_back(s.bj[b]);
+    bonded[s.bj[b]].push_back(s.bi[b]);
+  }
+  const Eigen::Matrix2Xd x = positions();
+  const Eigen::VectorXd r = radii();
+  const std::vector<Kind> kind = kinds();
+  std::vector<std::pair<int, int>> out;
+  for (int i = 0; i < s.n; ++i)
+    for (int j = i + 1; j < s.n; ++j) {
+      if (kind[i] != Kind::free && kind[j] != Kind::free) continue;
+      if (std::find(bonded[i].begin(), bonded[i].end(), j) != bonded[i].end()) continue;
+      if ((x.col(j) - x.col(i)).norm() < r[i] + r[j]) out.emplace_back(i, j);
+    }
+  return out;
+}
+
+std::vector<std::pair<int, int>> Simulation::overlapping_contacts_verlet() const {
+  const State& s = *s_;
+  std::vector<std::pair<int, int>> out;
+  for (int i : s.free_idx)
+    for (int k = s.nstart[i]; k < s.nstart[i + 1]; ++k) {
+      if (s.nbond[k] >= 0) continue;
+      const int j = s.nj[k];
+      if ((s.x.col(j) - s.x.col(i)).norm() < s.nR[k]) {
+        const int a = s.orig[i], b = s.orig[j];
+        out.emplace_back(std::min(a, b), std::max(a, b));
+      }
+    }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+// ---- checkpoint --------------------------------------------------------------------------------
+
+namespace {
+
+constexpr char kMagic[16] = "TRIDEM-DEM-CK01";
+
+// Fields that change the trajectory; observers, steps and threads may differ on resume.
+std::vector<double> fingerprint(const Params& p, const SetupOptions& o) {
+  return {double(p.particles), double(p.seed), p.cover_thickness, p.density, double(p.unit_mass),
+          p.settle_gravity, p.settle_viscosity, p.packing_fraction_estimate, p.spring_constant,
+          p.breaking_strain, p.viscosity, p.gravity, double(static_cast<int>(p.equilibrium)),
+          p.bond_gap, p.fault_dip_deg, p.weld_distance, p.slip_per_step, p.dt, p.dt_safety,
+          p.skin, double(p.beds), double(o.bond), double(o.weld), double(o.walls)};
+}
+
+struct Writer {
+  std::ostream& os;
+  template <class T> void pod(const T& v) { os.write(reinterpret_cast<const char*>(&v), sizeof(T)); }
+  template <class T> void vec(const std::vector<T>& v) {
+    pod<std::uint64_t>(v.size());
+    if (!v.empty()) os.write(reinterpret_cast<const char*>(v.data()), sizeof(T) * v.size());
+  }
+  void mat(const Eigen::Matrix2Xd& m) {
+    pod<std::uint64_t>(m.cols());
+    os.write(reinterpret_cast<const char*>(m.data()), sizeof(double) * m.size());
+  }
+  void vecd(const Eigen::VectorXd& m) {
+    pod<std::uint64_t>(m.size());
+    os.write(reinterpret_cast<const char*>(m.data()), sizeof(double) * m.size());
+  }
+};
+
+[[noreturn]] void bad_checkpoint(const std::string& why) {
+  throw std::invalid_argument("checkpoint = <stream>: " + why);
+}
+
+struct Reader {
+  std::istream& is;
+  std::uint64_t limit;
+  template <class T> T pod() {
+    T v{};
+    is.read(reinterpret_cast<char*>(&v), sizeof(T));
+    if (!is) bad_checkpoint("truncated");
+    return v;
+  }
+  std::uint64_t size() {
+    const auto n = pod<std::uint64_t>();
+    if (n > limit) bad_checkpoint("corrupt (array size " + std::to_string(n) + ")");
+    return n;
+  }
+  template <class T> std::vector<T> vec() {
+    std::vector<T> v(size());
+    if (!v.empty()) is.read(reinterpret_cast<char*>(v.data()), sizeof(T) * v.size());
+    if (!is) bad_checkpoint("truncated");
+    return v;
+  }
+  Eigen::Matrix2Xd mat() {
+    Eigen::Matrix2Xd m(2, size());
+    is.read(reinterpret_cast<char*>(m.data()), sizeof(double) * m.size());
+    if (!is) bad_checkpoint("truncated");
+    return m;
+  }
+  Eigen::VectorXd vecd() {
+    Eigen::VectorXd m(size());
+    is.read(reinterpret_cast<char*>(m.data()), sizeof(double) * m.size());
+    if (!is) bad_checkpoint("truncated");
+    return m;
+  }
+};
+
+}  // namespace
+
+void Simulation::save_checkpoint(std::ostream& os) const {
+  const State& s = *s_;
+  Writer w{os};
+  os.write(kMagic, sizeof kMagic);
+  w.vec(fingerprint(s.p, s.opt));
+  w.pod(s.n);
+  w.pod(s.step);
+  w.pod(s.thickness);
+  w.pod(s.geo);
+  w.mat(s.x); w.mat(s.v); w.mat(s.a); w.mat(s.x0); w.mat(s.xref);
+  w.vecd(s.r); w.vecd(s.m);
+  w.vec(s.kind); w.vec(s.bed); w.vec(s.orig);
+  w.vec(s.bi); w.vec(s.bj); w.vec(s.brest); w.vec(s.bbreak);
+  w.pod(s.nbroken); w.pod(s.max_bonds); w.pod(s.slip_ref); w.pod(s.rebuilds);
+  w.pod<std::uint64_t>(s.window_starts.size());
+  for (const auto& [step, pos] : s.window_starts) { w.pod(step); w.mat(pos); }
+  os.write(kMagic, sizeof kMagic);   // trailer: detects truncation at the very end
+  if (!os) throw std::runtime_error("checkpoint: write failed");
+}
+
+Simulation Simulation::load_checkpoint(std::istream& is, const Params& p) {
+  p.validate();
+  char magic[sizeof kMagic];
+  is.read(magic, sizeof magic);
+  if (!is || std::memcmp(magic, kMagic, sizeof magic) != 0) bad_checkpoint("not a tridem DEM checkpoint");
+  Reader rd{is, 1ull << 32};
+  const std::vector<double> fp = rd.vec<double>();
+  // SetupOptions are the last three entries of the fingerprint.
+  if (fp.size() < 3) bad_checkpoint("corrupt header");
+  SetupOptions opt{fp[fp.size() - 3] != 0, fp[fp.size() - 2] != 0, fp[fp.size() - 1] != 0};
+  if (fp != fingerprint(p, opt)) bad_checkpoint("written with other parameters than the ones given");
+  Simulation sim;
+  State& s = *sim.s_;
+  s.p = p;
+  s.opt = opt;
+  s.n = rd.pod<int>();
+  s.step = rd.pod<long>();
+  s.thickness = rd.pod<double>();
+  s.geo = rd.pod<Geometry>();
+  s.x = rd.mat(); s.v = rd.mat(); s.a = rd.mat(); s.x0 = rd.mat(); s.xref = rd.mat();
+  s.r = rd.vecd(); s.m = rd.vecd();
+  s.kind = rd.vec<std::int8_t>(); s.bed = rd.vec<int>(); s.orig = rd.vec<int>();
+  s.bi = rd.vec<int>(); s.bj = rd.vec<int>(); s.brest = rd.vec<double>(); s.bbreak = rd.vec<long>();
+  s.nbroken = rd.pod<long>(); s.max_bonds = rd.pod<int>(); s.slip_ref = rd.pod<double>();
+  s.rebuilds = rd.pod<long>();
+  const auto nw = rd.pod<std::uint64_t>();
+  if (nw > 100000) bad_checkpoint("corrupt window count");
+  for (std::uint64_t k = 0; k < nw; ++k) {
+    const long step = rd.pod<long>();
+    s.window_starts[step] = rd.mat();
+  }
+  is.read(magic, sizeof magic);
+  if (!is || std::memcmp(magic, kMagic, sizeof magic) != 0) bad_checkpoint("truncated");
+  const auto n = static_cast<long>(s.n);
+  if (n <= 0 || s.x.cols() != n || s.v.cols() != n || s.a.cols() != n || s.x0.cols() != n ||
+      s.xref.cols() != n || s.r.size() != n || s.m.size() != n || long(s.kind.size()) != n ||
+      long(s.bed.size()) != n || long(s.orig.size()) != n || s.bi.size() != s.bj.size() ||
+      s.bi.size() != s.brest.size() || s.bi.size() != s.bbreak.size())
+    bad_checkpoint("inconsistent array sizes");
+  s.cur.assign(n, -1);
+  for (int k = 0; k < s.n; ++k) {
+    if (s.orig[k] < 0 || s.orig[k] >= s.n || s.cur[s.orig[k]] != -1) bad_checkpoint("corrupt permutation");
+    s.cur[s.orig[k]] = k;
+  }
+  for (std::size_t b = 0; b < s.bi.size(); ++b)
+    if (s.bi[b] < 0 || s.bj[b] < 0 || s.bi[b] >= s.n || s.bj[b] >= s.n) bad_checkpoint("corrupt bond");
+  s.inv_m = s.m.cwiseInverse();
+  s.damp_explicit = p.viscosity * s.inv_m;
+  s.damp_implicit = (1.0 + 0.5 * p.dt * s.damp_explicit.array()).inverse().matrix();
+  s.free_idx.clear();
+  s.welded_idx.clear();
+  for (int k = 0; k < s.n; ++k) (s.kind[k] == 0 ? s.free_idx : s.welded_idx).push_back(k);
+  build_list(s);
+  --s.rebuilds;   // restoring the list is not a rebuild of the run
+  return sim;
+}
+
+}  // namespace tridem::dem

@@ -1,0 +1,84 @@
+// Measurement tool for docs/dem.md: builds an assembly, reports its statistics, measures the
+// gravitational compaction strain of the bonded cover and the stepping speed. Prints to stdout
+// (this is a tool, not library code).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "dem/assembly.hpp"
+#include "dem/bench.hpp"
+#include "dem/simulation.hpp"
+
+using namespace tridem::dem;
+
+int main(int argc, char** argv) {
+  Params p;
+  long bench_steps = 2000;
+  int repeats = 3;
+  long relax = 20000;
+  for (int k = 1; k + 1 < argc; k += 2) {
+    const std::string key = argv[k];
+    const double v = std::atof(argv[k + 1]);
+    if (key == "--particles") p.particles = int(v);
+    else if (key == "--seed") p.seed = std::uint64_t(v);
+    else if (key == "--gravity") p.gravity = v;
+    else if (key == "--dt") p.dt = v;
+    else if (key == "--skin") p.skin = v;
+    else if (key == "--bond-gap") p.bond_gap = v;
+    else if (key == "--bench-steps") bench_steps = long(v);
+    else if (key == "--repeats") repeats = int(v);
+    else if (key == "--relax") relax = long(v);
+    else if (key == "--dip") p.fault_dip_deg = v;
+    else { std::fprintf(stderr, "unknown %s\n", key.c_str()); return 2; }
+  }
+  AssemblyStats st;
+  const auto t0 = std::chrono::steady_clock::now();
+  const Assembly a = build_assembly(p, &st);
+  const double t_asm = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("assembly: %d discs, width %.3f, thickness %.3f, packing %.4f, settle %ld + relax %ld steps, %.2f s\n",
+              int(a.radius.size()), a.width, a.thickness, st.packing_fraction, st.settle_steps,
+              st.relax_steps, t_asm);
+  Simulation sim(p, a);
+  int welded = 0;
+  for (Kind k : sim.kinds()) welded += k != Kind::free;
+  std::printf("bonds: %zu, mean per disc %.3f, max %d, welded discs %d, critical dt %.4f (dt %.4f)\n",
+              sim.bond_count(), sim.mean_bonds_per_particle(), sim.max_coordination(), welded,
+              sim.critical_dt(), p.dt);
+  // Gravitational compaction of the bonded cover (R_ij = settled distance carries no load at
+  // first, so the cover compacts until the bonds hold its weight).
+  {
+    Simulation g(sim);
+    Params q = p;
+    g.advance(relax);
+    const Bonds b = g.bonds();
+    const Eigen::Matrix2Xd x = g.positions();
+    double sum = 0, vsum = 0; int cnt = 0, vcnt = 0;
+    for (std::size_t k = 0; k < b.i.size(); ++k) {
+      const Eigen::Vector2d m = 0.5 * (x.col(b.i[k]) + x.col(b.j[k]));
+      if (m.y() < 2.0 || m.y() > 6.0) continue;
+      const Eigen::Vector2d d = x.col(b.j[k]) - x.col(b.i[k]);
+      const double strain = (d.norm() - b.rest_length[k]) / b.rest_length[k];
+      sum += strain; ++cnt;
+      if (std::abs(d.y()) > 0.7 * d.norm()) { vsum += strain; ++vcnt; }
+    }
+    const Eigen::Matrix2Xd x0 = sim.positions();
+    double top0 = 0, top1 = 0; int nt = 0;
+    for (int i = 0; i < x.cols(); ++i)
+      if (x0(1, i) > a.thickness - 5) { top0 += x0(1, i); top1 += x(1, i); ++nt; }
+    std::printf("compaction after %ld steps: base bond strain mean %.5f (near-vertical %.5f), top "
+                "settles %.5f units = column strain %.5f; broken %zu; max speed %.3g\n",
+                relax, sum / cnt, vsum / vcnt, (top0 - top1) / nt, (top0 - top1) / nt / (top0 / nt),
+                g.broken_bond_count(), g.max_free_speed());
+  }
+  if (bench_steps > 0) {
+    for (int threads : {1, 2}) {
+      const BenchResult r = benchmark(sim, threads, bench_steps, repeats);
+      std::printf("bench: %d thread(s), %ld steps x %d: best %.3f s, median %.3f s, %.3e particle-steps/s\n",
+                  threads, bench_steps, repeats, r.best_seconds, r.median_seconds,
+                  r.particle_steps_per_second);
+    }
+  }
+  return 0;
+}
