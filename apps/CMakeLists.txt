@@ -6,7 +6,12 @@ add_library(tridem_app STATIC
   common/atomic_file.cpp
   dem_config.cpp
   io/run_file.cpp
+  io/assembly_cache.cpp
+  simulate_cmd.cpp
+  bench_cmd.cpp
 )
+# Shipped data (cached assemblies, scenarios) in the source tree.
+target_compile_definitions(tridem_app PRIVATE TRIDEM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_include_directories(tridem_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(tridem_app PUBLIC
   tridem_trishear tridem_dem tridem_fit

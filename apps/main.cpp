@@ -10,6 +10,8 @@ int main(int argc, char** argv) {
   CLI::App root{"tridem: DEM fault-propagation folds, trishear kinematics and their inversion"};
   root.set_version_flag("--version", std::string(tridem::kVersion));
   root.require_subcommand(1);
+  tridem::app::add_simulate_command(root);
+  tridem::app::add_bench_command(root);
 
   try {
     root.parse(argc, argv);

@@ -540,6 +540,37 @@ Checkpoint read_checkpoint(const std::filesystem::path& path, std::uint64_t expe
   return c;
 }
 
+void write_assembly_file(const std::filesystem::path& path, const AssemblyFile& a) {
+  Hid file = create_file(path);
+  write_attr_string(file.get(), "version", "tridem-assembly 1");
+  write_attr_string(file.get(), "key", a.key);
+  write_attr_string(file.get(), "units", kRunUnits);
+  write_attr<std::int64_t>(file.get(), "seed", static_cast<std::int64_t>(a.seed));
+  write_attr(file.get(), "width", a.width);
+  write_attr(file.get(), "thickness", a.thickness);
+  write_points(file.get(), "position", a.position);
+  write_vector(file.get(), "radius", a.radius);
+  write_check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "flush " + path.string());
+}
+
+AssemblyFile read_assembly_file(const std::filesystem::path& path, const std::string& field) {
+  Hid file = open_file_for_reading(path, field);
+  AssemblyFile a;
+  try {
+    const std::string version = read_attr_string(file.get(), "version");
+    if (version != "tridem-assembly 1") throw ReadFailure("version = \"" + version + "\"");
+    a.key = read_attr_string(file.get(), "key");
+    a.seed = static_cast<std::uint64_t>(read_attr<std::int64_t>(file.get(), "seed"));
+    a.width = read_attr<double>(file.get(), "width");
+    a.thickness = read_attr<double>(file.get(), "thickness");
+    a.position = read_points(file.get(), "position", -1);
+    a.radius = read_eigen_vector(file.get(), "radius", a.position.cols());
+  } catch (const ReadFailure& e) {
+    throw input_error(field, path.string(), std::string("not a tridem assembly file: ") + e.what());
+  }
+  return a;
+}
+
 std::string xdmf_text(const RunData& d, const std::string& h5_name) {
   const long n = static_cast<long>(d.particles);
   std::ostringstream x;

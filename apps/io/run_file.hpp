@@ -92,6 +92,19 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& check
 Checkpoint read_checkpoint(const std::filesystem::path& path, std::uint64_t expected_config_hash,
                            const std::string& field);
 
+// ---- cached assemblies -------------------------------------------------------------------
+// A settled assembly (dem::Assembly's arrays) keyed by the text of the Params it depends on.
+struct AssemblyFile {
+  std::string key;                      // dem_config's assembly_key_text
+  Eigen::Matrix2Xd position;            // N x 2 on disk
+  Eigen::VectorXd radius;
+  double width = 0, thickness = 0;
+  std::uint64_t seed = 0;
+};
+void write_assembly_file(const std::filesystem::path& path, const AssemblyFile& assembly);
+// Throws InputError naming `field` if the file is unreadable or not an assembly file.
+AssemblyFile read_assembly_file(const std::filesystem::path& path, const std::string& field);
+
 // XDMF 3 sidecar text that lets ParaView open every frame of the run file (a temporal
 // collection of polyvertex grids with radius, mass, bed, kind and velocity). `h5_name` is the
 // HDF5 file's name as the sidecar refers to it (same directory).
