@@ -164,6 +164,9 @@ void apply_config_file(CLI::App& cmd, const std::filesystem::path& config_file) 
       op = cmd.get_option_no_throw("--" + item.name);
       if (op == nullptr && item.name.size() == 1) op = cmd.get_option_no_throw("-" + item.name);
     }
+    if (!item.parents.empty() && item.name == "++")
+      throw input_error("config section", "[" + item.fullname().substr(0, item.fullname().size() - 3) + "]",
+                        "sections are not used in " + config_file.string() + "; put every key at top level");
     if (op == nullptr || !op->get_configurable())
       throw input_error("config key", item.fullname(),
                         "unknown key in " + config_file.string() +
@@ -233,7 +236,7 @@ void resolve_simulate_options(SimulateOptions& o) {
     std::string msg = e.what();
     for (const auto& [field, flag] : kFieldToFlag) {
       if (msg.rfind(field + " ", 0) == 0 || msg.rfind(field + "=", 0) == 0)
-        throw InputError(flag + " (" + msg + ")");
+        throw InputError(flag + msg.substr(field.size()) + " [dem::Params::" + field + "]");
     }
     throw;
   }

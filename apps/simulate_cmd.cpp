@@ -74,13 +74,45 @@ class ProgressLine {
   bool shown_ = false;
 };
 
+// Everything the file holds that is not an observer: root attributes, particles, bonds.
+void fill_static(RunData& d, const dem::Simulation& sim, const std::string& config) {
+  const dem::Params& p = sim.params();
+  const dem::Geometry& g = sim.geometry();
+  d.version = kRunFileVersion;
+  d.config = config;
+  d.units = kRunUnits;
+  d.seed = p.seed;
+  d.fault_dip_deg = p.fault_dip_deg;
+  d.breaking_strain = p.breaking_strain;
+  d.slip_per_step = p.slip_per_step;
+  d.tip_x = g.tip_x;
+  d.tip_y = g.tip_y;
+  d.basement_top_y = g.basement_top_y;
+  d.width = g.width;
+  d.particles = sim.particle_count();
+  d.steps = p.steps;
+  d.mean_bonds_per_particle = sim.mean_bonds_per_particle();
+  d.radius = sim.radii();
+  d.mass = sim.masses();
+  d.initial_position = sim.initial_positions();
+  d.kind.clear();
+  for (dem::Kind k : sim.kinds()) d.kind.push_back(static_cast<std::int8_t>(k));
+  d.bed.clear();
+  for (int b : sim.beds()) d.bed.push_back(b);
+  const dem::Bonds bonds = sim.bonds();
+  d.bond_i.assign(bonds.i.begin(), bonds.i.end());
+  d.bond_j.assign(bonds.j.begin(), bonds.j.end());
+  d.rest_length = bonds.rest_length;
+  d.break_step.assign(bonds.break_step.begin(), bonds.break_step.end());
+}
+
 // Gathers every observer into `data` (which a checkpoint carries, so a resumed run writes the
 // same file) and writes checkpoints.
 class SimulateSink final : public dem::RunSink {
  public:
-  SimulateSink(RunData& data, ProgressLine& progress, fs::path checkpoint_path, std::uint64_t config_hash,
-               long stop_after)
-      : data_(data), progress_(progress), checkpoint_path_(std::move(checkpoint_path)),
+  SimulateSink(RunData& data, ProgressLine& progress, fs::path checkpoint_path, std::string config,
+               std::uint64_t config_hash, long stop_after)
+      : data_(data), progress_(progress), checkpoint_path_(std::move(checkpoint_path)), config_(std::move(config)),
         config_hash_(config_hash), stop_after_(stop_after) {}
 
   void on_frame(const dem::Simulation& sim) override {
@@ -114,6 +146,7 @@ class SimulateSink final : public dem::RunSink {
   void on_checkpoint(const dem::Simulation& sim) override {
     Checkpoint c;
     c.data = data_;
+    fill_static(c.data, sim, config_);  // a checkpoint is a readable partial run file
     c.data.complete = false;
     c.config_hash = config_hash_;
     c.step = sim.step();
@@ -136,41 +169,10 @@ class SimulateSink final : public dem::RunSink {
   RunData& data_;
   ProgressLine& progress_;
   fs::path checkpoint_path_;
+  std::string config_;
   std::uint64_t config_hash_;
   long stop_after_;
 };
-
-// Everything the file holds that is not an observer: root attributes, particles, bonds.
-void fill_static(RunData& d, const dem::Simulation& sim, const std::string& config) {
-  const dem::Params& p = sim.params();
-  const dem::Geometry& g = sim.geometry();
-  d.version = kRunFileVersion;
-  d.config = config;
-  d.units = kRunUnits;
-  d.seed = p.seed;
-  d.fault_dip_deg = p.fault_dip_deg;
-  d.breaking_strain = p.breaking_strain;
-  d.slip_per_step = p.slip_per_step;
-  d.tip_x = g.tip_x;
-  d.tip_y = g.tip_y;
-  d.basement_top_y = g.basement_top_y;
-  d.width = g.width;
-  d.particles = sim.particle_count();
-  d.steps = p.steps;
-  d.mean_bonds_per_particle = sim.mean_bonds_per_particle();
-  d.radius = sim.radii();
-  d.mass = sim.masses();
-  d.initial_position = sim.initial_positions();
-  d.kind.clear();
-  for (dem::Kind k : sim.kinds()) d.kind.push_back(static_cast<std::int8_t>(k));
-  d.bed.clear();
-  for (int b : sim.beds()) d.bed.push_back(b);
-  const dem::Bonds bonds = sim.bonds();
-  d.bond_i.assign(bonds.i.begin(), bonds.i.end());
-  d.bond_j.assign(bonds.j.begin(), bonds.j.end());
-  d.rest_length = bonds.rest_length;
-  d.break_step.assign(bonds.break_step.begin(), bonds.break_step.end());
-}
 
 fs::path xdmf_path_for(const fs::path& output) {
   fs::path x = output;
@@ -216,7 +218,7 @@ void run_simulate(CLI::App& cmd, SimulateOptions& o) {
 
   const bool show_progress = !o.quiet && ::isatty(STDERR_FILENO) == 1;
   ProgressLine progress(show_progress, sim->step(), p.steps);
-  SimulateSink sink(data, progress, checkpoint_path, config_hash, o.stop_after);
+  SimulateSink sink(data, progress, checkpoint_path, config_text, config_hash, o.stop_after);
   dem::RunSchedule schedule;
   schedule.checkpoint_every = o.checkpoint_every;
   schedule.progress_every = o.progress_every;
