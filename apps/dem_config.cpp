@@ -137,7 +137,7 @@ void add_simulate_options(CLI::App& cmd, SimulateOptions& o) {
                  "the last step is always stored)")
       ->delimiter(',');
   cmd.add_option("--windows", o.windows,
-                 "displacement windows a_b, comma list (default: 132000_165000,660000_693000 up to --steps)")
+                 "displacement windows a_b, comma list, or none (default: 132000_165000,660000_693000 up to --steps)")
       ->delimiter(',');
   cmd.add_option("-o,--output", o.output, "run file (HDF5) to write");
   cmd.add_option("--checkpoint-every", o.checkpoint_every, "steps between checkpoints (0: none)")
@@ -215,14 +215,15 @@ void resolve_simulate_options(SimulateOptions& o) {
   p.frame_steps = frames;
 
   std::vector<std::pair<long, long>> windows;
-  if (o.windows_given) {
+  const bool no_windows = o.windows.size() == 1 && o.windows[0] == "none";
+  if (o.windows_given && !no_windows) {
     for (const std::string& w : o.windows) {
       auto [a, b] = parse_window(w);
       if (a < 0 || b <= a || b > p.steps)
         throw input_error("--windows", w, "need 0 <= start < end <= --steps = " + std::to_string(p.steps));
       windows.emplace_back(a, b);
     }
-  } else {
+  } else if (!o.windows_given) {
     for (const auto& w : kPaperWindows)
       if (w.second <= p.steps) windows.push_back(w);
   }
@@ -269,7 +270,8 @@ std::string resolved_config_toml(const SimulateOptions& o, bool physics_only) {
   t << "frames = " << list(p.frame_steps) << '\n';
   std::vector<std::string> windows;
   for (const auto& [a, b] : p.displacement_windows) windows.push_back(quoted(std::to_string(a) + "_" + std::to_string(b)));
-  t << "windows = " << list(windows) << '\n';
+  // CLI11 cannot read an empty TOML array back: "none" stands for no windows.
+  t << "windows = " << (windows.empty() ? std::string("\"none\"") : list(windows)) << '\n';
   if (physics_only) return t.str();
   t << "threads = " << p.threads << '\n';
   t << "checkpoint-every = " << o.checkpoint_every << '\n';

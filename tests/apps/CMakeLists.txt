@@ -1,0 +1,2 @@
+# apps: run files, checkpoints, the simulate CLI (helper dem-app). Other apps tests: add a line.
+tridem_add_test(test_apps_simulate SOURCES test_simulate.cpp LIBS tridem_app)
