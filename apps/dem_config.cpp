@@ -150,6 +150,8 @@ void add_simulate_options(CLI::App& cmd, SimulateOptions& o) {
                  "~/.cache/tridem/assemblies; the shipped data/assemblies is also read); none: off");
   cmd.add_option("--progress-every", o.progress_every, "steps between progress updates")->capture_default_str();
   cmd.add_flag("-q,--quiet", o.quiet, "no progress line");
+  cmd.add_flag("--print-config", o.print_config, "print the resolved config (TOML) and exit without running")
+      ->configurable(false);
   // Hidden, for tests: stop (exit 0, no run file) after the first checkpoint at or past this step.
   cmd.add_option("--stop-after", o.stop_after)->group("");
 }

@@ -30,6 +30,7 @@ struct SimulateOptions {
   bool resume = false;
   bool quiet = false;
   bool keep_checkpoint = false;
+  bool print_config = false;              // print the resolved config and exit
 };
 
 // Registers the physics flags shared by `simulate` and `bench` (bound into `params`).

@@ -185,8 +185,12 @@ void run_simulate(CLI::App& cmd, SimulateOptions& o) {
   apply_config_file(cmd, o.config_file);
   o.frames_given = cmd.count("--frames") > 0;
   o.windows_given = cmd.count("--windows") > 0;
-  if (o.output.empty()) throw input_error("-o", "\"\"", "an output run file (HDF5) is required");
+  if (o.output.empty() && !o.print_config) throw input_error("-o", "\"\"", "an output run file (HDF5) is required");
   resolve_simulate_options(o);
+  if (o.print_config) {
+    std::cout << resolved_config_toml(o);
+    return;
+  }
   const dem::Params& p = o.params;
 
   const std::string config_text = resolved_config_toml(o);

@@ -15,6 +15,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <tuple>
 
 #include "dem_config.hpp"
 #include "io/run_file.hpp"
@@ -410,4 +411,31 @@ TEST_CASE("run-file HDF5 round trip is exact", "[apps][run_file]") {
   CHECK_THROWS_WITH(tridem::app::read_run_file(dir.path / "foreign.h5", "--input"),
                     Catch::Contains("--input") && Catch::Contains("foreign.h5"));
   CHECK_THROWS_AS(tridem::app::read_run_file(dir.path / "missing.h5"), std::invalid_argument);
+}
+
+TEST_CASE("every shipped scenario is a valid config of its paper run", "[apps][simulate][config]") {
+  TempDir dir("scenarios");
+  const std::vector<std::tuple<std::string, std::string, std::string>> scenarios = {
+      {"standard-30", "dip = 30\n", "breaking-strain = 0.05\n"},
+      {"standard-45", "dip = 45\n", "breaking-strain = 0.05\n"},
+      {"standard-60", "dip = 60\n", "breaking-strain = 0.05\n"},
+      {"standard-80", "dip = 80\n", "breaking-strain = 0.05\n"},
+      {"strength-0.01", "dip = 45\n", "breaking-strain = 0.01\n"},
+      {"strength-0.025", "dip = 45\n", "breaking-strain = 0.025\n"},
+      {"strength-0.10", "dip = 45\n", "breaking-strain = 0.1\n"},
+  };
+  for (const auto& [name, dip, strain] : scenarios) {
+    INFO(name);
+    const Result r = run_tridem(dir.path, "simulate --print-config --config '" TRIDEM_SOURCE_DIR "/data/scenarios/" +
+                                              name + ".toml'");
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    CHECK(r.out.find(dip) != std::string::npos);
+    CHECK(r.out.find(strain) != std::string::npos);
+    CHECK(r.out.find("steps = 1056000\n") != std::string::npos);
+    CHECK(r.out.find("particles = 5925\n") != std::string::npos);
+    CHECK(r.out.find("frames = [330000, 660000, 858000, 1056000]\n") != std::string::npos);
+    CHECK(r.out.find("windows = [\"132000_165000\", \"660000_693000\"]\n") != std::string::npos);
+  }
+  CHECK(listing(dir.path).empty());
 }
