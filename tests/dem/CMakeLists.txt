@@ -1,0 +1,3 @@
+tridem_add_test(test_dem
+  SOURCES test_force_law.cpp test_integrator.cpp test_model.cpp test_observers.cpp test_params.cpp
+  LIBS tridem_dem)

@@ -1,0 +1,202 @@
+// The fault model: welding, basement walls, neighbour lists, determinism, checkpoints.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <sstream>
+
+#include "dem/assembly.hpp"
+#include "dem/simulation.hpp"
+#include "fixtures.hpp"
+
+using namespace tridem::dem;
+using namespace tridem::dem::testing;
+
+namespace {
+// Small fault model, loaded fast (slip 100x the paper's rate, still well below wave speed).
+Params fast_fault_params(double dip) {
+  Params p = small_model_params();
+  p.fault_dip_deg = dip;
+  p.slip_per_step = 2.5e-3;
+  return p;
+}
+}  // namespace
+
+TEST_CASE("assembly: same seed gives the same packing, another seed another", "[dem][assembly]") {
+  Params p = small_model_params();
+  const Assembly a = build_assembly(p);
+  const Assembly& b = small_assembly();
+  CHECK(a.position == b.position);
+  CHECK(a.radius == b.radius);
+  CHECK(a.width == b.width);
+  p.seed = 8;
+  const Assembly c = build_assembly(p);
+  CHECK(c.position != a.position);
+  // count, radii in equal numbers, no big overlaps, inside the box, ~ target thickness
+  CHECK(a.radius.size() == p.particles);
+  for (double r : kRadii) CHECK((a.radius.array() == r).count() == p.particles / 4);
+  CHECK(a.thickness == Approx(p.cover_thickness).epsilon(0.15));
+  CHECK(a.position.row(0).minCoeff() > 0.0);
+  CHECK(a.position.row(0).maxCoeff() < a.width);
+  CHECK((a.position.row(1).transpose() - a.radius).minCoeff() > -0.05);
+}
+
+TEST_CASE("settled bonded assembly: mean bonds per disc of a 2D random packing", "[dem][assembly]") {
+  Simulation sim(small_model_params(), small_assembly());
+  INFO("mean bonds per disc " << sim.mean_bonds_per_particle());
+  CHECK(sim.mean_bonds_per_particle() > 3.0);
+  CHECK(sim.mean_bonds_per_particle() < 6.0);
+  const Bonds b = sim.bonds();
+  for (std::size_t k = 0; k < b.i.size(); ++k) {
+    REQUIRE(b.i[k] < b.j[k]);
+    REQUIRE(b.break_step[k] == -1);
+  }
+}
+
+TEST_CASE("static equilibrium: bonds across a cut carry the weight above it", "[dem][assembly]") {
+  // Side walls frictionless (no welding): only pair forces can hold the discs above y = h.
+  Params p = small_model_params();
+  p.slip_per_step = 0;
+  Simulation sim(p, small_assembly(), SetupOptions{true, false, true});
+  sim.advance(12000);
+  REQUIRE(sim.kinetic_energy() < 1e-6);   // (a few unbonded surface discs may still creep)
+  const Eigen::Matrix2Xd x = sim.positions();
+  const Eigen::VectorXd m = sim.masses();
+  const Bonds b = sim.bonds();
+  for (double h : {4.0, 7.0}) {
+    double weight = 0, carried = 0;
+    for (int i = 0; i < x.cols(); ++i) weight += x(1, i) > h ? m[i] * p.gravity : 0.0;
+    for (std::size_t k = 0; k < b.i.size(); ++k) {
+      int lo = b.i[k], hi = b.j[k];
+      if (x(1, lo) > x(1, hi)) std::swap(lo, hi);
+      if (!(x(1, lo) <= h && x(1, hi) > h)) continue;
+      const Eigen::Vector2d d = x.col(hi) - x.col(lo);
+      const double r = d.norm();
+      // force on the upper disc from the lower one: -F d/r with F = K (r - R) (> 0 attracts)
+      carried += -p.spring_constant * (r - b.rest_length[k]) * d.y() / r;
+    }
+    const Eigen::VectorXd rad = sim.radii();
+    for (auto [i, j] : sim.overlapping_contacts_all_pairs()) {
+      if (x(1, i) > x(1, j)) std::swap(i, j);
+      if (!(x(1, i) <= h && x(1, j) > h)) continue;
+      const Eigen::Vector2d d = x.col(j) - x.col(i);
+      const double r = d.norm();
+      carried += -p.spring_constant * (r - rad[i] - rad[j]) * d.y() / r;
+    }
+    INFO("cut at y = " << h);
+    CHECK(carried == Approx(weight).epsilon(1e-3));
+  }
+}
+
+TEST_CASE("cell/Verlet list finds exactly the all-pairs contacts", "[dem][neighbours]") {
+  Params p = bare_params();
+  p.gravity = 0.05;
+  // An unbonded, agitated granular pile: contacts come and go, lists are rebuilt many times.
+  Simulation sim(p, small_assembly(), SetupOptions{false, false, true});
+  sim.set_velocities(random_velocities(sim.particle_count(), 0.2, 3));
+  long checked = 0;
+  for (int round = 0; round < 20; ++round) {
+    sim.advance(97);
+    const auto brute = sim.overlapping_contacts_all_pairs();
+    CHECK(sim.overlapping_contacts_verlet() == brute);
+    checked += static_cast<long>(brute.size());
+  }
+  CHECK(checked > 100);
+  CHECK(sim.neighbour_rebuilds() > 5);
+}
+
+TEST_CASE("welded discs follow their block exactly; no disc enters the basement", "[dem][boundaries]") {
+  for (double dip : {30.0, 45.0, 60.0, 80.0}) {
+    INFO("dip " << dip);
+    const Params p = fast_fault_params(dip);
+    Simulation sim(p, small_assembly());
+    const Eigen::Matrix2Xd x0 = sim.positions();
+    const std::vector<Kind> kind = sim.kinds();
+    int hw = 0, fw = 0;
+    for (Kind k : kind) { hw += k == Kind::welded_hanging_wall; fw += k == Kind::welded_footwall; }
+    CHECK(hw > 10);
+    CHECK(fw > 10);
+    double min_height = 1e9;
+    for (int chunk = 0; chunk < 4; ++chunk) {
+      sim.advance(500);
+      const Eigen::Matrix2Xd x = sim.positions();
+      const Eigen::Vector2d slip_vec = sim.slip() * Eigen::Vector2d(std::cos(dip * M_PI / 180), std::sin(dip * M_PI / 180));
+      const Eigen::VectorXd r = sim.radii();
+      for (int i = 0; i < x.cols(); ++i) {
+        if (kind[i] == Kind::welded_footwall) REQUIRE(x.col(i) == x0.col(i));
+        else if (kind[i] == Kind::welded_hanging_wall) REQUIRE((x.col(i) - x0.col(i) - slip_vec).norm() < 1e-12);
+        else min_height = std::min(min_height, sim.height_above_basement(x.col(i)) / r[i]);
+      }
+    }
+    CHECK(sim.slip() == Approx(5.0));
+    CHECK(sim.broken_bond_count() > 0);
+    // every free disc centre stays above the basement surface (overlap < half a radius)
+    CHECK(min_height > 0.5);
+  }
+}
+
+TEST_CASE("1 and 2 threads give bitwise identical states", "[dem][determinism]") {
+  Params p = fast_fault_params(60);
+  Simulation one(p, small_assembly());
+  Simulation two(one);
+  two.set_threads(2);
+  one.advance(800);
+  two.advance(800);
+  CHECK(one.broken_bond_count() > 0);
+  CHECK(one.positions() == two.positions());
+  CHECK(one.velocities() == two.velocities());
+  CHECK(one.bonds().break_step == two.bonds().break_step);
+}
+
+TEST_CASE("resume from a checkpoint equals an uninterrupted run (bitwise)", "[dem][checkpoint]") {
+  Params p = fast_fault_params(45);
+  Simulation straight(p, small_assembly());
+  Simulation first(straight);
+  straight.advance(1200);
+  first.advance(700);
+  first.record_window_start(700);
+  std::stringstream buf;
+  first.save_checkpoint(buf);
+  Simulation resumed = Simulation::load_checkpoint(buf, p);
+  CHECK(resumed.step() == 700);
+  REQUIRE(resumed.window_start(700) != nullptr);
+  CHECK(*resumed.window_start(700) == first.positions());
+  resumed.advance(500);
+  CHECK(straight.broken_bond_count() > 0);
+  CHECK(resumed.positions() == straight.positions());
+  CHECK(resumed.velocities() == straight.velocities());
+  CHECK(resumed.bonds().break_step == straight.bonds().break_step);
+  CHECK(resumed.broken_bond_count() == straight.broken_bond_count());
+}
+
+TEST_CASE("checkpoint: truncated, foreign or other-parameter files are refused", "[dem][checkpoint]") {
+  Params p = fast_fault_params(45);
+  Simulation sim(p, small_assembly());
+  sim.advance(10);
+  std::stringstream buf;
+  sim.save_checkpoint(buf);
+  const std::string bytes = buf.str();
+  {
+    std::stringstream cut(bytes.substr(0, bytes.size() / 2));
+    CHECK_THROWS_WITH(Simulation::load_checkpoint(cut, p), Catch::Contains("truncated"));
+  }
+  {
+    std::stringstream cut(bytes.substr(0, bytes.size() - 3));
+    CHECK_THROWS_WITH(Simulation::load_checkpoint(cut, p), Catch::Contains("truncated"));
+  }
+  {
+    std::stringstream foreign("hello, this is not a checkpoint at all");
+    CHECK_THROWS_WITH(Simulation::load_checkpoint(foreign, p), Catch::Contains("not a tridem DEM checkpoint"));
+  }
+  {
+    Params other = p;
+    other.breaking_strain = 0.025;
+    std::stringstream in(bytes);
+    CHECK_THROWS_WITH(Simulation::load_checkpoint(in, other), Catch::Contains("other parameters"));
+  }
+  {
+    Params more = p;   // more steps or threads is a legitimate resume
+    more.steps = 2 * p.steps;
+    more.threads = 2;
+    std::stringstream in(bytes);
+    CHECK(Simulation::load_checkpoint(in, more).step() == 10);
+  }
+}
