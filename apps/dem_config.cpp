@@ -106,7 +106,8 @@ void add_dem_param_options(CLI::App& cmd, dem::Params& p) {
   cmd.add_option("--gravity", p.gravity, "gravitational acceleration g [length/time^2]")->capture_default_str();
   cmd.add_option("--equilibrium", p.equilibrium,
                  "bond rest length: settled (pair distance after settling, paper) | radii (r_i + r_j)")
-      ->transform(CLI::CheckedTransformer(kEquilibriumNames))
+      ->transform(CLI::CheckedTransformer(kEquilibriumNames).description(""))
+      ->type_name("settled|radii")
       ->default_str(equilibrium_name(p.equilibrium));
   cmd.add_option("--bond-gap", p.bond_gap, "bond neighbours with gap < bond-gap*(r_i + r_j)")
       ->capture_default_str();
