@@ -4,11 +4,14 @@ configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.hpp @ONLY)
 # tests can call the I/O code directly.
 add_library(tridem_app STATIC
   common/atomic_file.cpp
+  io/hdf5.cpp
   dem_config.cpp
   io/run_file.cpp
   io/assembly_cache.cpp
   simulate_cmd.cpp
   bench_cmd.cpp
+  plot_cmd.cpp
+  plot/dem_frame.cpp
 )
 # Shipped data (cached assemblies, scenarios) in the source tree.
 target_compile_definitions(tridem_app PRIVATE TRIDEM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
@@ -19,3 +22,7 @@ target_link_libraries(tridem_app PUBLIC
 
 add_executable(tridem main.cpp)
 target_link_libraries(tridem PRIVATE tridem_app)
+
+# Fit benchmark (helper "fit"): bench_fit [pairs|traces|model|all] [points]
+add_executable(bench_fit bench/bench_fit.cpp)
+target_link_libraries(bench_fit PRIVATE tridem_fit)
