@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   root.require_subcommand(1);
   tridem::app::add_simulate_command(root);
   tridem::app::add_bench_command(root);
+  tridem::app::add_plot_command(root);
 
   try {
     root.parse(argc, argv);

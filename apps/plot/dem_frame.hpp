@@ -1,0 +1,24 @@
+#pragma once
+// One DEM frame of a run file drawn in the paper's idiom (Finch et al. 2003, figs 4-11): discs
+// coloured by marker bed in two alternating colours, basement blocks grey, broken bonds marked,
+// equal scales (no vertical exaggeration), axes in length units and a km scale bar.
+#include <filesystem>
+#include <string>
+
+#include "io/run_file.hpp"
+
+namespace tridem::app {
+
+struct DemFramePlot {
+  std::string frame = "last";          // a stored step or "last"
+  int width_px = 2400;                 // PNG width; SVG/PDF use width_px / 2 points
+};
+
+// The stored step `frame` names; InputError naming --frame (listing the stored steps) otherwise.
+long resolve_frame(const RunData& run, const std::string& frame);
+
+// Draws into `output` (format from its extension: .png, .svg, .pdf; InputError otherwise),
+// written atomically.
+void plot_dem_frame(const RunData& run, const DemFramePlot& options, const std::filesystem::path& output);
+
+}  // namespace tridem::app
