@@ -5,6 +5,7 @@ configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.hpp @ONLY)
 add_library(tridem_app STATIC
   common/atomic_file.cpp
   io/hdf5.cpp
+  plot/canvas.cpp
   dem_config.cpp
   io/run_file.cpp
   io/assembly_cache.cpp
