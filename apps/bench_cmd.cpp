@@ -75,7 +75,7 @@ void run_bench(const BenchOptions& o) {
   const double rate = static_cast<double>(sim.particle_count()) * static_cast<double>(o.steps) / seconds;
 
   if (o.json) {
-    nlohmann::json j;
+    nlohmann::ordered_json j;  // keys in the documented order
     j["particles"] = sim.particle_count();
     j["steps"] = o.steps;
     j["threads"] = o.threads;
