@@ -6,6 +6,9 @@ add_library(tridem_app STATIC
   common/atomic_file.cpp
   io/hdf5.cpp
   plot/canvas.cpp
+  io/csv.cpp
+  plot/trishear_figure.cpp
+  trishear_cmd.cpp
   dem_config.cpp
   io/run_file.cpp
   io/assembly_cache.cpp

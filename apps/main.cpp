@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   root.set_version_flag("--version", std::string(tridem::kVersion));
   root.require_subcommand(1);
   tridem::app::add_simulate_command(root);
+  tridem::app::add_trishear_command(root);
   tridem::app::add_bench_command(root);
   tridem::app::add_plot_command(root);
 

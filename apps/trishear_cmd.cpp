@@ -1,0 +1,219 @@
+// `tridem trishear`: forward-model (or restore) marker points through a trishear fold and write
+// CSV (bed,x0,y0,x,y) or HDF5, optionally with a figure. Angles in degrees at this interface.
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <memory>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "common/atomic_file.hpp"
+#include "common/errors.hpp"
+#include "io/csv.hpp"
+#include "io/hdf5.hpp"
+#include "plot/canvas.hpp"
+#include "plot/trishear_figure.hpp"
+#include "trishear/trishear.hpp"
+#include "version.hpp"
+
+namespace tridem::app {
+
+namespace {
+
+constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+
+struct TrishearOptions {
+  double dip_deg = 0, ps = 0, apex_deg = 0, slip = 0, s = 1;
+  std::vector<double> tip = {0.0, 0.0};
+  int increments = trishear::Integration{}.increments;
+  std::string points;
+  std::vector<double> beds;
+  std::vector<double> x_range = {-50.0, 50.0};
+  double dx = 1.0;
+  bool backward = false;
+  std::string output;
+  std::string plot;
+};
+
+std::string join(const std::vector<double>& v) {
+  std::string s;
+  for (double x : v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", x);
+    s += (s.empty() ? "" : ",") + std::string(buf);
+  }
+  return s;
+}
+
+void require_finite(const std::string& flag, double v) {
+  if (!std::isfinite(v)) throw input_error(flag, v, "must be a finite number");
+}
+
+// Flags first, with the CLI's names and units, so messages quote what the user typed.
+trishear::Params<double> validated_params(const TrishearOptions& o) {
+  require_finite("--dip", o.dip_deg);
+  require_finite("--apex", o.apex_deg);
+  require_finite("--ps", o.ps);
+  require_finite("--s", o.s);
+  require_finite("--slip", o.slip);
+  if (!(o.dip_deg > 0 && o.dip_deg <= 90)) throw input_error("--dip", o.dip_deg, "must lie in (0, 90] degrees");
+  if (!(o.apex_deg > 0 && o.apex_deg < 180)) throw input_error("--apex", o.apex_deg, "must lie in (0, 180) degrees");
+  if (!(o.ps >= 0)) throw input_error("--ps", o.ps, "the propagation-to-slip ratio must be >= 0");
+  if (!(o.s > 0)) throw input_error("--s", o.s, "the concentration factor must be > 0");
+  if (o.tip.size() != 2) throw input_error("--tip", join(o.tip), "must be two numbers x,y");
+  for (double v : o.tip)
+    if (!std::isfinite(v)) throw input_error("--tip", join(o.tip), "must be finite numbers");
+  if (o.increments < 1) throw input_error("--increments", o.increments, "must be at least 1");
+  trishear::Params<double> p{o.dip_deg * kRadPerDeg, o.apex_deg * kRadPerDeg, o.ps, o.s, o.tip[0], o.tip[1]};
+  trishear::validate(p);  // the library's own check, a backstop
+  return p;
+}
+
+trishear::PointSet input_points(const TrishearOptions& o) {
+  if (!o.points.empty()) {
+    const CsvTable t = read_csv(o.points, {"x", "y"}, "--points");
+    if (t.rows() == 0) throw input_error("--points", o.points, "holds a header but no points");
+    trishear::PointSet ps;
+    ps.xy.resize(2, static_cast<Eigen::Index>(t.rows()));
+    const auto& x = t.column("x");
+    const auto& y = t.column("y");
+    for (std::size_t i = 0; i < t.rows(); ++i) ps.xy.col(static_cast<Eigen::Index>(i)) << x[i], y[i];
+    ps.bed.assign(t.rows(), 0);
+    if (t.has("bed")) {
+      const auto& b = t.column("bed");
+      for (std::size_t i = 0; i < t.rows(); ++i) {
+        if (b[i] != std::round(b[i]) || std::abs(b[i]) > 1e9)
+          throw input_error("--points", o.points, "line " + std::to_string(t.line_of_row[i]) +
+                                                      ", column bed: must be an integer");
+        ps.bed[i] = static_cast<int>(b[i]);
+      }
+    }
+    return ps;
+  }
+  if (o.beds.empty()) throw input_error("--points/--beds", "(none)", "give --points FILE or --beds LIST");
+  for (double b : o.beds) require_finite("--beds", b);
+  if (o.x_range.size() != 2) throw input_error("--x-range", join(o.x_range), "must be two numbers min,max");
+  for (double v : o.x_range)
+    if (!std::isfinite(v)) throw input_error("--x-range", join(o.x_range), "must be finite numbers");
+  if (!(o.x_range[1] > o.x_range[0])) throw input_error("--x-range", join(o.x_range), "needs min < max");
+  require_finite("--dx", o.dx);
+  if (!(o.dx > 0)) throw input_error("--dx", o.dx, "must be > 0");
+  if ((o.x_range[1] - o.x_range[0]) / o.dx > 1e7)
+    throw input_error("--dx", o.dx, "gives more than 1e7 points per bed");
+  return trishear::flat_beds(o.beds, o.x_range[0], o.x_range[1], o.dx);
+}
+
+enum class OutKind { csv, hdf5 };
+
+OutKind output_kind(const std::string& out) {
+  std::string ext = std::filesystem::path(out).extension().string();
+  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".csv") return OutKind::csv;
+  if (ext == ".h5" || ext == ".hdf5") return OutKind::hdf5;
+  throw input_error("-o", out, "the output must end in .csv, .h5 or .hdf5");
+}
+
+// Shortest text that reads back to the same double (so CSV round trips are exact).
+std::string number(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+void write_csv(const std::filesystem::path& file, const trishear::PointSet& in,
+               const Eigen::Matrix2Xd& out) {
+  std::ofstream f(file);
+  f << "bed,x0,y0,x,y\n";
+  for (Eigen::Index i = 0; i < in.xy.cols(); ++i)
+    f << in.bed[static_cast<std::size_t>(i)] << ',' << number(in.xy(0, i)) << ',' << number(in.xy(1, i))
+      << ',' << number(out(0, i)) << ',' << number(out(1, i)) << '\n';
+  f.flush();
+  if (!f) throw std::runtime_error("cannot write " + file.string());
+}
+
+void write_hdf5(const std::filesystem::path& file, const TrishearOptions& o,
+                const trishear::Params<double>& p, const trishear::PointSet& in,
+                const Eigen::Matrix2Xd& out) {
+  h5::File h(file.string(), h5::File::Mode::truncate);
+  auto row = [](const Eigen::Matrix2Xd& m, int r) {
+    std::vector<double> v(static_cast<std::size_t>(m.cols()));
+    for (Eigen::Index i = 0; i < m.cols(); ++i) v[static_cast<std::size_t>(i)] = m(r, i);
+    return v;
+  };
+  h.write("bed", std::vector<std::int32_t>(in.bed.begin(), in.bed.end()));
+  h.write("x0", row(in.xy, 0));
+  h.write("y0", row(in.xy, 1));
+  h.write("x", row(out, 0));
+  h.write("y", row(out, 1));
+  h.set_attr("tridem_version", std::string(kVersion));
+  h.set_attr("command", "trishear");
+  h.set_attr("direction", o.backward ? "backward" : "forward");
+  h.set_attr("dip_deg", o.dip_deg);
+  h.set_attr("apex_deg", o.apex_deg);
+  h.set_attr("ps", o.ps);
+  h.set_attr("s", o.s);
+  h.set_attr("slip", o.slip);
+  h.set_attr("tip_x", o.tip[0]);
+  h.set_attr("tip_y", o.tip[1]);
+  const Eigen::Vector2d tip1 = trishear::tip_position(p, o.slip);
+  h.set_attr("final_tip_x", tip1.x());
+  h.set_attr("final_tip_y", tip1.y());
+  h.set_attr("increments", static_cast<std::int64_t>(o.increments));
+  h.set_attr("length_unit", "model length unit (the DEM's lattice unit; 1 unit = 250 m in Finch et al. 2003)");
+  h.set_attr("points_source", o.points.empty() ? std::string("--beds ") + join(o.beds) : o.points);
+}
+
+void run_trishear(const TrishearOptions& o) {
+  // Everything that can be wrong with the input is checked before any output is opened.
+  const trishear::Params<double> params = validated_params(o);
+  if (o.output.empty()) throw input_error("-o", "\"\"", "an output file is required");
+  const OutKind kind = output_kind(o.output);
+  std::unique_ptr<AtomicOutput> figure;
+  if (!o.plot.empty()) {
+    plot::Canvas::format_for(o.plot, "--plot");
+    figure = std::make_unique<AtomicOutput>(o.plot, "--plot");
+  }
+  AtomicOutput data(o.output, "-o");
+  const trishear::PointSet in = input_points(o);
+
+  const trishear::Integration integration{o.increments};
+  const Eigen::Matrix2Xd out = o.backward ? trishear::backward(params, o.slip, in.xy, integration)
+                                          : trishear::forward(params, o.slip, in.xy, integration);
+
+  if (kind == OutKind::csv) write_csv(data.temp_path(), in, out);
+  else write_hdf5(data.temp_path(), o, params, in, out);
+  if (figure) {
+    TrishearFigure fig{params, o.slip, o.backward, in.xy, out, in.bed};
+    draw_trishear_figure(fig, figure->temp_path(), o.plot);
+  }
+  data.commit();
+  if (figure) figure->commit();
+}
+
+}  // namespace
+
+void add_trishear_command(CLI::App& root) {
+  auto o = std::make_shared<TrishearOptions>();
+  CLI::App* cmd = root.add_subcommand(
+      "trishear", "Forward-model or restore points through a trishear fault-propagation fold");
+  cmd->add_option("--dip", o->dip_deg, "Fault (ramp) dip [deg], in (0, 90]; the fault rises to the right")->required();
+  cmd->add_option("--ps", o->ps, "Propagation-to-slip ratio p/s, >= 0")->required();
+  cmd->add_option("--apex", o->apex_deg, "Full apical angle of the trishear zone [deg], in (0, 180)")->required();
+  cmd->add_option("--slip", o->slip, "Fault slip [length]; > 0 reverse, < 0 normal")->required();
+  cmd->add_option("--tip", o->tip, "Initial fault tip x,y [length]")->delimiter(',')->expected(2)->capture_default_str();
+  cmd->add_option("--s", o->s, "Concentration factor s (> 0; 1 = linear field)")->capture_default_str();
+  cmd->add_option("--increments", o->increments, "Slip increments (RK4 steps in the zone), >= 1")->capture_default_str();
+  auto* points = cmd->add_option("--points", o->points, "Input points: CSV with columns x,y and optionally bed");
+  auto* beds = cmd->add_option("--beds", o->beds, "Flat beds at these elevations, e.g. 2,4,6")->delimiter(',');
+  cmd->add_option("--x-range", o->x_range, "x extent of the flat beds: min,max")->delimiter(',')->expected(2)->capture_default_str();
+  cmd->add_option("--dx", o->dx, "Point spacing along the flat beds [length]")->capture_default_str();
+  points->excludes(beds);
+  cmd->add_flag("--backward", o->backward, "Restore: the input points are deformed positions");
+  cmd->add_option("-o,--output", o->output, "Output: .csv (bed,x0,y0,x,y) or .h5/.hdf5")->required();
+  cmd->add_option("--plot", o->plot, "Figure: .png, .svg or .pdf");
+  cmd->callback([o] { run_trishear(*o); });
+}
+
+}  // namespace tridem::app
