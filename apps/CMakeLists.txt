@@ -16,6 +16,7 @@ add_library(tridem_app STATIC
   bench_cmd.cpp
   plot_cmd.cpp
   plot/dem_frame.cpp
+  sweep_cmd.cpp study/cases.cpp study/measure.cpp study/tables.cpp study/runner.cpp study/folder.cpp study/mpi.cpp
 )
 # Shipped data (cached assemblies, scenarios) in the source tree.
 target_compile_definitions(tridem_app PRIVATE TRIDEM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
@@ -23,6 +24,13 @@ target_include_directories(tridem_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE
 target_link_libraries(tridem_app PUBLIC
   tridem_trishear tridem_dem tridem_fit
   CLI11::CLI11 nlohmann_json::nlohmann_json hdf5::hdf5 PkgConfig::CAIRO OpenMP::OpenMP_CXX)
+
+# `tridem sweep` over MPI ranks is optional (helper "sweep"): without MPI the sweep runs locally.
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  target_link_libraries(tridem_app PUBLIC MPI::MPI_CXX)
+  set_source_files_properties(study/mpi.cpp PROPERTIES COMPILE_DEFINITIONS TRIDEM_HAVE_MPI=1)
+endif()
 
 add_executable(tridem main.cpp)
 target_link_libraries(tridem PRIVATE tridem_app)

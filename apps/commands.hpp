@@ -10,5 +10,6 @@ void add_simulate_command(CLI::App& root);
 void add_trishear_command(CLI::App& root);
 void add_bench_command(CLI::App& root);
 void add_plot_command(CLI::App& root);
+void add_sweep_command(CLI::App& root);
 
 }  // namespace tridem::app

@@ -1,0 +1,208 @@
+#include "study/cases.hpp"
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+
+#include "common/errors.hpp"
+
+namespace tridem::app::study {
+
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto first = s.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos) return {};
+  const auto last = s.find_last_not_of(" \t\r\n");
+  return s.substr(first, last - first + 1);
+}
+
+std::string quoted(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+// The value as it appears in a directory name: strings unquoted, anything outside a portable
+// file-name alphabet replaced by '_'.
+std::string name_text(const std::string& value) {
+  std::string v = value;
+  if (v.size() >= 2 && v.front() == '"' && v.back() == '"') v = v.substr(1, v.size() - 2);
+  for (char& c : v) {
+    const bool ok = std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+' || c == '_';
+    if (!ok) c = '_';
+  }
+  return v;
+}
+
+std::string case_name(const std::map<std::string, std::string>& axes) {
+  std::string name;
+  for (const auto& [key, value] : axes) {
+    std::string k = key;
+    std::replace(k.begin(), k.end(), '-', '_');
+    name += (name.empty() ? "" : ",") + k + "=" + name_text(value);
+  }
+  return name.empty() ? "default" : name;
+}
+
+void check_key(const std::string& key, const std::string& field) {
+  if (key.empty()) throw input_error(field, "\"\"", "a config key is required (e.g. breaking-strain)");
+  for (char c : key) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_'))
+      throw input_error(field, key, "config keys are letters, digits, '-' and '_' (the simulate flag without --)");
+  }
+}
+
+}  // namespace
+
+std::string canonical_value(const std::string& raw, const std::string& field) {
+  const std::string text = trim(raw);
+  if (text.empty()) throw input_error(field, "\"\"", "a value is required");
+  if (text == "true" || text == "false") return text;
+  if (text.front() == '[' || (text.size() >= 2 && text.front() == '"' && text.back() == '"')) return text;
+  double v = 0;
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  if (*first == '+') ++first;
+  const auto [ptr, ec] = std::from_chars(first, last, v);
+  if (ec == std::errc{} && ptr == last && std::isfinite(v)) {
+    if (v == std::floor(v) && std::fabs(v) < 1e15) return std::to_string(static_cast<long long>(v));
+    std::array<char, 64> buf{};
+    const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+    return std::string(buf.data(), res.ptr);
+  }
+  return quoted(text);
+}
+
+std::pair<std::string, std::string> parse_assignment(const std::string& text, const std::string& field) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos) throw input_error(field, text, "expected key=value (a simulate config key)");
+  const std::string key = trim(text.substr(0, eq));
+  check_key(key, field);
+  return {key, canonical_value(text.substr(eq + 1), field + " " + key)};
+}
+
+std::vector<std::string> split_values(const std::string& text) {
+  std::vector<std::string> out;
+  std::string current;
+  int depth = 0;
+  bool in_string = false;
+  for (char c : text) {
+    if (c == '"') in_string = !in_string;
+    if (!in_string) {
+      if (c == '[') ++depth;
+      if (c == ']') --depth;
+      if (c == ',' && depth == 0) {
+        out.push_back(trim(current));
+        current.clear();
+        continue;
+      }
+    }
+    current += c;
+  }
+  out.push_back(trim(current));
+  return out;
+}
+
+std::vector<Case> expand(const StudySpec& spec) {
+  if (spec.products.empty()) throw input_error("sweep", "no swept key", "give at least one list (e.g. --dip 30,45) or a study file");
+  std::vector<Case> cases;
+  std::set<std::map<std::string, std::string>> seen;
+  std::map<std::string, std::map<std::string, std::string>> by_name;
+  for (const Product& product : spec.products) {
+    const std::string where = product.name.empty() ? std::string("sweep") : "[" + product.name + "]";
+    std::set<std::string> keys;
+    for (const Axis& axis : product.axes) {
+      if (axis.values.empty()) throw input_error(where + " " + axis.key, "[]", "an axis needs at least one value");
+      if (!keys.insert(axis.key).second) throw input_error(where + " " + axis.key, "twice", "a key may be swept once per product");
+      if (spec.fixed.count(axis.key) != 0)
+        throw input_error(where + " " + axis.key, "swept and fixed", "a key is either swept or set (--set), not both");
+    }
+    // Odometer over the axes: the last axis varies fastest.
+    std::vector<std::size_t> index(product.axes.size(), 0);
+    while (true) {
+      Case c;
+      for (std::size_t a = 0; a < product.axes.size(); ++a) c.axes[product.axes[a].key] = product.axes[a].values[index[a]];
+      c.settings = spec.fixed;
+      for (const auto& [k, v] : c.axes) c.settings[k] = v;
+      c.name = case_name(c.axes);
+      if (seen.insert(c.settings).second) {
+        const auto [it, fresh] = by_name.emplace(c.name, c.settings);
+        if (!fresh && it->second != c.settings)
+          throw input_error("case", c.name, "two different cases would share this directory name");
+        cases.push_back(std::move(c));
+      }
+      // Advance the odometer; done when the first axis wraps (or there is no axis).
+      std::size_t a = product.axes.size();
+      bool wrapped = true;
+      while (a > 0) {
+        --a;
+        if (++index[a] < product.axes[a].values.size()) {
+          wrapped = false;
+          break;
+        }
+        index[a] = 0;
+      }
+      if (wrapped) break;
+    }
+  }
+  return cases;
+}
+
+std::string case_config_toml(const Case& c) {
+  std::ostringstream out;
+  out << "# tridem sweep case " << c.name << "\n";
+  for (const auto& [key, value] : c.settings) out << key << " = " << value << "\n";
+  return out.str();
+}
+
+StudySpec read_study_file(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw input_error("--study", path.string(), "cannot read the study file");
+  std::vector<CLI::ConfigItem> items;
+  try {
+    items = CLI::ConfigTOML().from_config(in);
+  } catch (const CLI::ParseError& e) {
+    throw input_error("--study", path.string(), std::string("not a TOML study file: ") + e.what());
+  }
+  StudySpec spec;
+  std::map<std::string, std::size_t> product_index;
+  for (const CLI::ConfigItem& item : items) {
+    if (item.name == "++" || item.name == "--") continue;  // CLI11's section markers
+    const std::string field = path.filename().string() + ": " + item.fullname();
+    check_key(item.name, field);
+    if (item.parents.size() > 1) throw input_error(field, "nested section", "a study file has one level of [sections]");
+    if (item.inputs.empty()) throw input_error(field, "empty", "a value is required");
+    // CLI11 strips the quotes of TOML strings; re-quote what is not a number or a boolean.
+    std::vector<std::string> values;
+    for (const std::string& v : item.inputs) values.push_back(canonical_value(v, field));
+    if (item.parents.empty() || item.parents.front() == "default") {
+      // Top-level keys are fixed settings; an array is one array value (e.g. frames = [...]).
+      if (values.size() == 1) {
+        spec.fixed[item.name] = values.front();
+      } else {
+        std::string joined = "[";
+        for (std::size_t k = 0; k < values.size(); ++k) joined += (k ? ", " : "") + values[k];
+        spec.fixed[item.name] = joined + "]";
+      }
+      continue;
+    }
+    const std::string& section = item.parents.front();
+    auto [it, fresh] = product_index.emplace(section, spec.products.size());
+    if (fresh) spec.products.push_back(Product{section, {}});
+    spec.products[it->second].axes.push_back(Axis{item.name, values});
+  }
+  if (spec.products.empty()) throw input_error("--study", path.string(), "no [section] (product of swept keys) in the study file");
+  return spec;
+}
+
+}  // namespace tridem::app::study

@@ -1,0 +1,59 @@
+#pragma once
+// A study is a list of products of config-key values ("axes") plus settings shared by every
+// case; expanding it gives the distinct cases, each a set of `tridem simulate` config keys
+// (docs/sweep.md). Values are kept as TOML value text so any simulate key can be swept.
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace tridem::app::study {
+
+struct Axis {
+  std::string key;                  // a `tridem simulate` config key, e.g. "breaking-strain"
+  std::vector<std::string> values;  // canonical TOML value text, e.g. "0.05", "\"radii\""
+};
+
+struct Product {
+  std::string name;                 // study-file section name ("" for the command line)
+  std::vector<Axis> axes;
+};
+
+struct StudySpec {
+  std::vector<Product> products;
+  std::map<std::string, std::string> fixed;  // key -> TOML value text, shared by every case
+};
+
+struct Case {
+  std::string name;                             // directory name, e.g. "breaking_strain=0.05,dip=45"
+  std::map<std::string, std::string> axes;      // the swept keys of this case -> value text
+  std::map<std::string, std::string> settings;  // every key set for the case (axes + fixed)
+};
+
+// Canonical TOML value text of a value typed by a user: numbers in shortest round-trip form
+// (integral values without a decimal point, so `1e6` stays usable as an integer key), true/false,
+// [arrays] and "quoted strings" as given, anything else quoted as a string. Throws InputError
+// naming `field` for an empty value.
+std::string canonical_value(const std::string& text, const std::string& field);
+
+// "key=value" -> (key, canonical value); InputError naming `field` if malformed.
+std::pair<std::string, std::string> parse_assignment(const std::string& text, const std::string& field);
+
+// Splits a comma list of values (brackets keep their commas: "[1,2],[3]" is two values).
+std::vector<std::string> split_values(const std::string& text);
+
+// The product of each Product's axes, in order, with duplicates (identical settings) removed;
+// the first occurrence keeps its place. Throws InputError if there is no case, an axis is empty,
+// a key is set twice in one product, or a key is both swept and fixed.
+std::vector<Case> expand(const StudySpec& spec);
+
+// TOML text of the case's settings (one `key = value` line each, sorted by key), i.e. the
+// `--config` file for `tridem simulate`.
+std::string case_config_toml(const Case& c);
+
+// Reads a study file (TOML, docs/sweep.md): top-level keys are fixed settings; every [section]
+// is one product whose keys are axes (a scalar or an array of values). Throws InputError naming
+// the file and key.
+StudySpec read_study_file(const std::filesystem::path& path);
+
+}  // namespace tridem::app::study

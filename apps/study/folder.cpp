@@ -1,0 +1,86 @@
+#include "study/folder.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include "common/atomic_file.hpp"
+#include "common/errors.hpp"
+#include "study/runner.hpp"
+#include "study/tables.hpp"
+
+namespace tridem::app::study {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void write_text(const fs::path& path, const std::string& text) {
+  AtomicOutput out(path, "-o");
+  {
+    std::ofstream f(out.temp_path());
+    f << text;
+    if (!f) throw std::runtime_error("cannot write " + out.temp_path().string());
+  }
+  out.commit();
+}
+
+}  // namespace
+
+std::vector<std::string> folder_cases(const fs::path& dir, const std::string& field) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw input_error(field, dir.string(), "not a sweep folder (no such directory)");
+  std::vector<std::string> names;
+  std::ifstream list(dir / "cases.csv");
+  if (list) {
+    std::string line;
+    std::getline(list, line);  // header
+    while (std::getline(list, line)) {
+      // case names hold commas, so the name is quoted in the file
+      if (line.empty()) continue;
+      if (line.front() == '"') {
+        const auto end = line.find('"', 1);
+        names.push_back(line.substr(1, end - 1));
+      } else {
+        names.push_back(line.substr(0, line.find(',')));
+      }
+    }
+    return names;
+  }
+  for (const fs::directory_entry& e : fs::directory_iterator(dir))
+    if (e.is_directory() && fs::exists(e.path() / "case.toml")) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string case_status(const fs::path& case_dir) {
+  if (!run_file_complete(case_dir / "run.h5")) return "pending";
+  for (const fs::path& f : required_fit_files(case_dir))
+    if (!fs::exists(f)) return "fits missing";
+  return "finished";
+}
+
+std::vector<CaseMeasures> measure_folder(const fs::path& dir, std::vector<std::string> names, const MeasureOptions& o) {
+  if (names.empty()) names = folder_cases(dir);
+  std::vector<CaseMeasures> rows;
+  for (const std::string& name : names)
+    if (run_file_complete(dir / name / "run.h5")) rows.push_back(measure_case(dir / name, name, o));
+  return rows;
+}
+
+FolderSummary write_folder_tables(const fs::path& dir, std::vector<std::string> names, const MeasureOptions& o) {
+  if (names.empty()) names = folder_cases(dir);
+  std::ostringstream list;
+  list << "case,status\n";
+  for (const std::string& name : names) list << '"' << name << "\"," << case_status(dir / name) << '\n';
+  write_text(dir / "cases.csv", list.str());
+
+  const std::vector<CaseMeasures> rows = measure_folder(dir, names, o);
+  write_text(dir / "table.csv", table_csv(rows));
+  write_text(dir / "table.md", table_markdown(rows));
+  write_text(dir / "velocity.csv", velocity_csv(rows));
+  write_text(dir / "statements.md", statements_markdown(rows));
+  return FolderSummary{names.size(), rows.size()};
+}
+
+}  // namespace tridem::app::study

@@ -1,0 +1,243 @@
+#include "study/measure.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <numbers>
+
+#include <Eigen/Eigenvalues>
+#include <nlohmann/json.hpp>
+
+#include "common/errors.hpp"
+#include "dem/observers.hpp"
+
+namespace tridem::app::study {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+// Linear interpolation of a profile (x ascending) at x; the end values outside.
+double profile_at(const std::vector<double>& px, const std::vector<double>& py, double x) {
+  if (px.empty()) return NAN;
+  if (x <= px.front()) return py.front();
+  if (x >= px.back()) return py.back();
+  const auto it = std::upper_bound(px.begin(), px.end(), x);
+  const std::size_t k = static_cast<std::size_t>(it - px.begin());
+  const double t = (x - px[k - 1]) / (px[k] - px[k - 1]);
+  return py[k - 1] + t * (py[k] - py[k - 1]);
+}
+
+// 5-bin moving average (the smoothing dem::forelimb_dip_deg uses), truncated at the ends.
+std::vector<double> smoothed(const std::vector<double>& y) {
+  const int n = static_cast<int>(y.size());
+  std::vector<double> out(y.size());
+  for (int k = 0; k < n; ++k) {
+    double s = 0;
+    int c = 0;
+    for (int q = std::max(0, k - 2); q <= std::min(n - 1, k + 2); ++q, ++c) s += y[q];
+    out[k] = s / c;
+  }
+  return out;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  const std::size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
+  return v[mid];
+}
+
+double number(const nlohmann::json& j, std::initializer_list<const char*> names) {
+  for (const char* n : names) {
+    const auto it = j.find(n);
+    if (it != j.end() && it->is_number()) return it->get<double>();
+  }
+  return NAN;
+}
+
+// Tip propagation against slip (see CaseMeasures::measured_ps): ordinary least squares slope.
+void measure_tip(const RunData& run, const SurfaceSample& initial_surface, const SurfaceSample& final_surface,
+                 const MeasureOptions& o, CaseMeasures& m) {
+  const double d = run.fault_dip_deg / kDeg;
+  const Eigen::Vector2d up_dip(std::cos(d), std::sin(d));
+  const Eigen::Vector2d tip0(run.tip_x, run.tip_y);
+  std::vector<double> s, dist;
+  for (std::size_t k = 0; k < run.tip.step.size(); ++k) {
+    if (!(run.tip.slip[k] > 0)) continue;
+    const double x = run.tip.x[k], y = run.tip.y[k];
+    // "In the cover": below both the initial and the final surface by the margin.
+    const double top = std::min(profile_at(initial_surface.x, initial_surface.y, x),
+                                profile_at(final_surface.x, final_surface.y, x));
+    if (!(y < top - o.breach_margin)) continue;
+    s.push_back(run.tip.slip[k]);
+    dist.push_back((Eigen::Vector2d(x, y) - tip0).dot(up_dip));
+  }
+  m.ps_samples = static_cast<int>(s.size());
+  if (s.size() >= 3) {
+    const double n = static_cast<double>(s.size());
+    double ms = 0, md = 0;
+    for (std::size_t k = 0; k < s.size(); ++k) ms += s[k], md += dist[k];
+    ms /= n, md /= n;
+    double sxx = 0, sxy = 0;
+    for (std::size_t k = 0; k < s.size(); ++k) sxx += (s[k] - ms) * (s[k] - ms), sxy += (s[k] - ms) * (dist[k] - md);
+    if (sxx > 0) m.measured_ps = sxy / sxx;
+  }
+  if (run.tip.step.empty()) return;
+  m.final_tip_x = run.tip.x.back();
+  m.final_tip_y = run.tip.y.back();
+  const Eigen::Vector2d corner = tip0 + run.tip.slip.back() * up_dip;
+  const double surface_above = profile_at(final_surface.x, final_surface.y, m.final_tip_x);
+  if (surface_above - corner.y() > 0)
+    m.tip_height_fraction = (m.final_tip_y - corner.y()) / (surface_above - corner.y());
+  m.tip_breached = m.final_tip_y >= surface_above - o.breach_margin;
+
+  // Angle of the localised fault in the cover: principal direction (through the hanging-wall
+  // corner) of the final positions of broken-bond midpoints within the tip's reach of the corner
+  // and within 40 deg of the basement dip. The tracker itself follows the basement dip by
+  // construction, so this is the independent measure of the paper's "approximately 45 deg".
+  const double reach = (Eigen::Vector2d(m.final_tip_x, m.final_tip_y) - corner).norm();
+  if (reach < 1.0 || run.frames.empty()) return;
+  const RunFrame& last = run.frames.rbegin()->second;
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  int used = 0;
+  for (std::size_t k = 0; k < run.break_step.size(); ++k) {
+    if (run.break_step[k] < 0) continue;
+    const Eigen::Vector2d mid = 0.5 * (last.position.col(run.bond_i[k]) + last.position.col(run.bond_j[k]));
+    const Eigen::Vector2d r = mid - corner;
+    const double len = r.norm();
+    if (len < 0.5 || len > reach + 1.0 || r.y() <= 0) continue;
+    const double angle = std::atan2(r.y(), r.x());
+    if (std::abs(angle - d) > 40.0 / kDeg) continue;
+    scatter += r * r.transpose();
+    ++used;
+  }
+  if (used < 5) return;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(scatter);
+  Eigen::Vector2d axis = eig.eigenvectors().col(1);
+  if (axis.y() < 0) axis = -axis;
+  m.fault_angle_in_cover_deg = std::atan2(axis.y(), axis.x()) * kDeg;
+}
+
+// Width of the deformed zone at the surface (see MeasureOptions::zone_threshold). The hanging
+// wall is on the left (DESIGN section 3).
+void measure_zone(const RunData& run, const SurfaceSample& surface, const MeasureOptions& o, CaseMeasures& m) {
+  const std::vector<double>& x = surface.x;
+  if (x.size() < 10) return;
+  const std::vector<double> y = smoothed(surface.y);
+  const double band = o.reference_fraction * run.width;
+  std::vector<double> left, right;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    if (x[k] <= band) left.push_back(y[k]);
+    if (x[k] >= run.width - band) right.push_back(y[k]);
+  }
+  m.hanging_wall_level = median(left);
+  m.footwall_level = median(right);
+  if (!std::isfinite(m.hanging_wall_level) || !std::isfinite(m.footwall_level)) return;
+  // Scan inward from the inner edge of each reference band to the first departure.
+  double zone_left = NAN, zone_right = NAN;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    if (x[k] <= band) continue;
+    if (std::abs(y[k] - m.hanging_wall_level) > o.zone_threshold) {
+      zone_left = x[k];
+      break;
+    }
+  }
+  for (std::size_t k = x.size(); k-- > 0;) {
+    if (x[k] >= run.width - band) continue;
+    if (std::abs(y[k] - m.footwall_level) > o.zone_threshold) {
+      zone_right = x[k];
+      break;
+    }
+  }
+  if (std::isfinite(zone_left) && std::isfinite(zone_right)) m.zone_width = std::max(0.0, zone_right - zone_left);
+  else m.zone_width = 0.0;  // the surface never departs from both levels
+}
+
+}  // namespace
+
+std::string window_key(long a, long b) { return std::to_string(a) + "_" + std::to_string(b); }
+
+fs::path fit_path(const fs::path& case_dir) { return case_dir / "fit.json"; }
+
+fs::path velocity_fit_path(const fs::path& case_dir, const std::string& window) {
+  return case_dir / ("fit-velocity-" + window + ".json");
+}
+
+FitSummary read_fit_summary(const fs::path& path) {
+  FitSummary f;
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return f;
+  std::ifstream in(path);
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::exception& e) {
+    throw input_error("fit file", path.string(), std::string("not JSON: ") + e.what());
+  }
+  f.present = true;
+  f.ps = number(j, {"ps"});
+  f.apex_deg = number(j, {"apex_deg", "apex"});
+  f.tip_x = number(j, {"tip_x"});
+  f.tip_y = number(j, {"tip_y"});
+  f.slip = number(j, {"slip"});
+  f.fault_deg = number(j, {"fault_deg", "fault"});
+  f.rms = number(j, {"rms"});
+  f.n_obs = static_cast<long>(number(j, {"n_obs"}));
+  if (const auto s = j.find("sigma"); s != j.end() && s->is_object()) {
+    f.ps_sigma = number(*s, {"ps"});
+    f.apex_sigma = number(*s, {"apex_deg", "apex"});
+    f.tip_x_sigma = number(*s, {"tip_x"});
+    f.tip_y_sigma = number(*s, {"tip_y"});
+    f.slip_sigma = number(*s, {"slip"});
+  }
+  return f;
+}
+
+CaseMeasures measure_run(const RunData& run, const MeasureOptions& o) {
+  CaseMeasures m;
+  m.breaking_strain = run.breaking_strain;
+  m.dip_deg = run.fault_dip_deg;
+  m.particles = run.particles;
+  m.steps = run.steps;
+  m.final_slip = run.frames.empty() ? static_cast<double>(run.steps) * run.slip_per_step : run.frames.rbegin()->second.slip;
+  m.bonds = static_cast<long>(run.break_step.size());
+  m.broken_bonds = static_cast<long>(std::count_if(run.break_step.begin(), run.break_step.end(), [](std::int64_t s) { return s >= 0; }));
+  SurfaceSample initial;
+  {
+    const dem::SurfaceProfile p = dem::surface_profile(run.initial_position, run.radius, run.width);
+    initial.x = p.x;
+    initial.y = p.y;
+  }
+  if (!run.surface.empty()) {
+    const SurfaceSample& last = run.surface.rbegin()->second;
+    m.forelimb_dip_deg = last.forelimb_dip_deg;
+    measure_zone(run, last, o, m);
+    measure_tip(run, initial, last, o, m);
+  }
+  return m;
+}
+
+CaseMeasures measure_case(const fs::path& case_dir, const std::string& name, const MeasureOptions& o) {
+  const RunData run = read_run_file(case_dir / "run.h5", "case " + name);
+  CaseMeasures m = measure_run(run, o);
+  m.name = name;
+  m.fit = read_fit_summary(fit_path(case_dir));
+  for (const auto& [window, field] : run.displacement) {
+    (void)field;
+    VelocityWindowFit v;
+    v.window = window_key(window.first, window.second);
+    v.fit = read_fit_summary(velocity_fit_path(case_dir, v.window));
+    if (std::isfinite(v.fit.apex_deg)) {
+      const double fault = std::isfinite(v.fit.fault_deg) ? v.fit.fault_deg : run.fault_dip_deg;
+      const double boundary = fault + 0.5 * v.fit.apex_deg;  // direction from +x [deg]
+      v.hw_boundary_antithetic = boundary > 90.0;
+      v.hw_boundary_dip_deg = v.hw_boundary_antithetic ? 180.0 - boundary : boundary;
+    }
+    m.velocity.push_back(std::move(v));
+  }
+  return m;
+}
+
+}  // namespace tridem::app::study

@@ -1,0 +1,86 @@
+#pragma once
+// What the study tables report for one finished case, measured from its run file (tracked fault
+// tip, final surface, bonds) and read from its fit outputs. Every quantity that cannot be
+// measured is NaN ("n/a" in the tables), never a guess. Definitions in docs/sweep.md.
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "io/run_file.hpp"
+
+namespace tridem::app::study {
+
+struct MeasureOptions {
+  // Deformed-zone width: the surface departs from both undeformed levels by more than this
+  // [length units; 1 = 250 m]. One disc diameter is ~1.5, so 1.0 is above the bed roughness
+  // after smoothing but well below the uplift (slip * sin(dip), 18.7 in the standard run).
+  double zone_threshold = 1.0;
+  // Fraction of the model width at each end whose median surface height is the undeformed level.
+  double reference_fraction = 0.15;
+  // The tip counts as "in the cover" while it lies this far below the surface [length].
+  double breach_margin = 1.5;
+};
+
+// One fit output of `tridem fit --json` (docs/fit.md); present = false when the file is missing.
+struct FitSummary {
+  bool present = false;
+  double ps = NAN, ps_sigma = NAN;
+  double apex_deg = NAN, apex_sigma = NAN;
+  double tip_x = NAN, tip_x_sigma = NAN, tip_y = NAN, tip_y_sigma = NAN;
+  double slip = NAN, slip_sigma = NAN;
+  double fault_deg = NAN, rms = NAN;
+  long n_obs = 0;
+};
+
+struct VelocityWindowFit {
+  std::string window;            // "a_b"
+  FitSummary fit;
+  // Hanging-wall boundary of the trishear zone, the line at fault + apex/2 from the +x axis
+  // through the tip (DESIGN section 3: the hanging wall lies on the left, above the fault).
+  // Above 90 deg it dips away from the fault's dip direction: antithetic.
+  double hw_boundary_dip_deg = NAN;
+  bool hw_boundary_antithetic = false;
+};
+
+struct CaseMeasures {
+  std::string name;
+  double breaking_strain = NAN, dip_deg = NAN;
+  long particles = 0, steps = 0;
+  double final_slip = NAN;
+  // Tip propagation: slope of the tracked tip's distance from the initial basement tip, along the
+  // fault (up-dip unit vector (cos d, sin d)), against slip, least squares over the samples with
+  // the tip inside the cover (below the surface by breach_margin). NaN with < 3 such samples.
+  double measured_ps = NAN;
+  int ps_samples = 0;
+  // Final tracked tip relative to the moved basement tip (the hanging-wall corner).
+  double fault_angle_in_cover_deg = NAN;  // angle of the corner->tip line; NaN if < 1 unit long
+  double tip_height_fraction = NAN;       // (tip y - corner y) / (surface y above the tip - corner y)
+  bool tip_breached = false;              // the tip reached the surface (within breach_margin)
+  double final_tip_x = NAN, final_tip_y = NAN;
+  double forelimb_dip_deg = NAN;          // /surface/<last> attribute (dem::forelimb_dip_deg)
+  double zone_width = NAN;                // [length]
+  double footwall_level = NAN, hanging_wall_level = NAN;  // undeformed surface heights [length]
+  long bonds = 0, broken_bonds = 0;
+  FitSummary fit;                          // run-file mode, last frame
+  std::vector<VelocityWindowFit> velocity; // one per stored displacement window, in step order
+};
+
+// Fit output file of a case: <dir>/fit.json, <dir>/fit-velocity-<a>_<b>.json.
+std::filesystem::path fit_path(const std::filesystem::path& case_dir);
+std::filesystem::path velocity_fit_path(const std::filesystem::path& case_dir, const std::string& window);
+
+// Reads a `tridem fit --json` file; present = false if it does not exist. Throws InputError if
+// it exists but is not JSON.
+FitSummary read_fit_summary(const std::filesystem::path& path);
+
+// Measures a completed run. Pure: no file access.
+CaseMeasures measure_run(const RunData& run, const MeasureOptions& options);
+
+// measure_run on <dir>/run.h5 plus the fit files beside it.
+CaseMeasures measure_case(const std::filesystem::path& case_dir, const std::string& name, const MeasureOptions& options);
+
+// Window key "a_b" of a displacement window.
+std::string window_key(long a, long b);
+
+}  // namespace tridem::app::study

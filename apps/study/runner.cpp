@@ -1,0 +1,236 @@
+#include "study/runner.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include "io/hdf5.hpp"
+
+extern char** environ;
+
+namespace tridem::app::study {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// HDF5 (Debian's serial build) is not thread-safe: every HDF5 call of the runner's worker
+// threads goes through one mutex owned by the run.
+struct Shared {
+  std::mutex hdf5;
+  std::mutex log;
+};
+
+// Exit status of a child: its exit code, or 128 + signal number if it was killed.
+int wait_child(pid_t pid) {
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return 127;
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return 127;
+}
+
+// Runs `argv` with stdin from /dev/null and stdout + stderr appended to `log`. `lock_fd` is
+// passed down as fd 3 so the case's lock stays held as long as the child lives (a sweep killed
+// hard leaves its children running; a new sweep must not start the same case beside them).
+int run_child(const std::vector<std::string>& argv, const fs::path& log, int lock_fd) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  if (lock_fd >= 0) posix_spawn_file_actions_adddup2(&actions, lock_fd, 3);
+  pid_t pid = 0;
+  const int rc = ::posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) return 127;
+  return wait_child(pid);
+}
+
+void append_log(const fs::path& log, const std::string& line) {
+  if (std::FILE* f = std::fopen(log.c_str(), "a")) {
+    std::fprintf(f, "tridem sweep: %s\n", line.c_str());
+    std::fclose(f);
+  }
+}
+
+std::string join(const std::vector<std::string>& argv) {
+  std::string s;
+  for (const std::string& a : argv) s += (s.empty() ? "" : " ") + a;
+  return s;
+}
+
+std::vector<std::string> stored_windows(const fs::path& run_file) {
+  std::vector<std::string> windows;
+  h5::File f(run_file.string(), h5::File::Mode::read);
+  if (f.exists("displacement")) windows = f.open_group("displacement").children();
+  return windows;
+}
+
+class Runner {
+ public:
+  Runner(const std::vector<Case>& cases, const RunnerOptions& o) : cases_(cases), o_(o) {}
+
+  CaseOutcome process(std::size_t index, std::size_t position, std::size_t total) {
+    const Case& c = cases_[index];
+    const fs::path dir = o_.output / c.name;
+    const fs::path log = dir / "log.txt";
+    const fs::path run = dir / "run.h5";
+    CaseOutcome out;
+    out.name = c.name;
+    const auto start = std::chrono::steady_clock::now();
+
+    // Kept above fd 9 so that handing it to a child as fd 3 is always a real dup2.
+    const int raw_fd = ::open((dir / ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    const int lock_fd = raw_fd < 0 ? -1 : ::fcntl(raw_fd, F_DUPFD_CLOEXEC, 10);
+    if (raw_fd >= 0) ::close(raw_fd);
+    if (lock_fd < 0 || ::flock(lock_fd, LOCK_EX | LOCK_NB) != 0) {
+      if (lock_fd >= 0) ::close(lock_fd);
+      out.note = "busy: another sweep (or its child) holds " + (dir / ".lock").string();
+      say(position, total, c.name, out.note);
+      return out;
+    }
+
+    bool ok = true;
+    if (!complete(run)) {
+      say(position, total, c.name, "simulate");
+      const fs::path checkpoint = fs::path(run.string() + ".ckpt");
+      std::vector<std::string> argv = {o_.executable.string(), "simulate", "--config", (dir / "case.toml").string(),
+                                       "-o", run.string(), "--quiet", "--threads", std::to_string(o_.threads),
+                                       "--checkpoint-every", std::to_string(o_.checkpoint_every)};
+      std::error_code ec;
+      int status = 0;
+      if (o_.checkpoint_every > 0 && fs::exists(checkpoint, ec)) {
+        std::vector<std::string> resume = argv;
+        resume.push_back("--resume");
+        append_log(log, "resuming: " + join(resume));
+        status = run_child(resume, log, lock_fd);
+        if (status == 2) {  // unusable checkpoint (truncated, other config): start afresh
+          append_log(log, "checkpoint refused (exit 2); starting the case afresh");
+          fs::remove(checkpoint, ec);
+          status = -1;
+        }
+      } else {
+        status = -1;
+      }
+      if (status == -1) {
+        append_log(log, join(argv));
+        status = run_child(argv, log, lock_fd);
+      }
+      out.ran_simulate = true;
+      if (status != 0 || !complete(run)) {
+        ok = false;
+        out.note = "simulate failed (exit " + std::to_string(status) + "; see " + log.string() + ")";
+      }
+    }
+
+    if (ok && o_.fit) {
+      std::vector<std::string> windows;
+      {
+        std::lock_guard<std::mutex> guard(shared_.hdf5);
+        windows = stored_windows(run);
+      }
+      std::vector<std::pair<fs::path, std::vector<std::string>>> fits;
+      fits.push_back({dir / "fit.json", {"--frame", "last"}});
+      for (const std::string& w : windows) fits.push_back({dir / ("fit-velocity-" + w + ".json"), {"--velocity", w}});
+      for (const auto& [target, mode] : fits) {
+        std::error_code ec;
+        if (fs::exists(target, ec)) continue;
+        say(position, total, c.name, "fit " + target.filename().string());
+        std::vector<std::string> argv = {o_.executable.string(), "fit", run.string()};
+        argv.insert(argv.end(), mode.begin(), mode.end());
+        argv.insert(argv.end(), {"--json", "-o", target.string()});
+        argv.insert(argv.end(), o_.fit_args.begin(), o_.fit_args.end());
+        append_log(log, join(argv));
+        const int status = run_child(argv, log, lock_fd);
+        ++out.ran_fits;
+        if (status != 0 || !fs::exists(target, ec)) {
+          ok = false;
+          out.note += std::string(out.note.empty() ? "" : "; ") + target.filename().string() + " failed (exit " +
+                      std::to_string(status) + "; see " + log.string() + ")";
+        }
+      }
+    }
+    ::close(lock_fd);
+    out.finished = ok;
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (out.ran_simulate || out.ran_fits > 0 || !ok) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, " (%.0f s)", out.seconds);
+      say(position, total, c.name, (ok ? std::string("done") : "FAILED: " + out.note) + buf);
+    }
+    return out;
+  }
+
+ private:
+  bool complete(const fs::path& run) {
+    std::lock_guard<std::mutex> guard(shared_.hdf5);
+    return run_file_complete(run);
+  }
+
+  void say(std::size_t position, std::size_t total, const std::string& name, const std::string& what) {
+    if (o_.quiet) return;
+    std::lock_guard<std::mutex> guard(shared_.log);
+    std::cerr << "sweep [" << position + 1 << "/" << total << "] " << name << ": " << what << std::endl;
+  }
+
+  const std::vector<Case>& cases_;
+  const RunnerOptions& o_;
+  Shared shared_;
+};
+
+}  // namespace
+
+bool run_file_complete(const fs::path& run_file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(run_file, ec)) return false;
+  try {
+    h5::File f(run_file.string(), h5::File::Mode::read);
+    return f.has_attr("complete") && f.attr_int64("complete") == 1 && f.exists("particles");
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+std::vector<fs::path> required_fit_files(const fs::path& case_dir) {
+  std::vector<fs::path> files = {case_dir / "fit.json"};
+  for (const std::string& w : stored_windows(case_dir / "run.h5")) files.push_back(case_dir / ("fit-velocity-" + w + ".json"));
+  return files;
+}
+
+bool fit_available(const fs::path& executable) {
+  const std::vector<std::string> argv = {executable.string(), "fit", "--help"};
+  return run_child(argv, "/dev/null", -1) == 0;
+}
+
+std::vector<CaseOutcome> run_cases(const std::vector<Case>& cases, const std::vector<std::size_t>& mine,
+                                   const RunnerOptions& options) {
+  Runner runner(cases, options);
+  std::vector<CaseOutcome> outcomes(mine.size());
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t k = next++; k < mine.size(); k = next++) outcomes[k] = runner.process(mine[k], k, mine.size());
+  };
+  const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(mine.size())));
+  std::vector<std::thread> pool;
+  for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  return outcomes;
+}
+
+}  // namespace tridem::app::study

@@ -1,0 +1,239 @@
+#include "study/tables.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <optional>
+#include <sstream>
+
+namespace tridem::app::study {
+
+namespace {
+
+constexpr double kKmPerUnit = 0.25;  // 1 length unit = 250 m (Finch et al. 2003)
+
+// CSV numbers: 6 significant digits, "n/a" for NaN (never an invented value).
+std::string num(double v, int digits = 6) {
+  if (!std::isfinite(v)) return "n/a";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+// Markdown numbers: fixed decimals.
+std::string fixed(double v, int decimals) {
+  if (!std::isfinite(v)) return "n/a";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+std::string pm(double v, double sigma, int decimals) {
+  if (!std::isfinite(v)) return "n/a";
+  if (!std::isfinite(sigma)) return fixed(v, decimals);
+  return fixed(v, decimals) + " ± " + fixed(sigma, decimals);
+}
+
+const VelocityWindowFit* first_window(const CaseMeasures& m) {
+  return m.velocity.empty() ? nullptr : &m.velocity.front();
+}
+
+std::string sense(const VelocityWindowFit& v) {
+  if (!std::isfinite(v.hw_boundary_dip_deg)) return "n/a";
+  return v.hw_boundary_antithetic ? "antithetic" : "synthetic";
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += (c == '"') ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+bool near(double a, double b) { return std::abs(a - b) < 1e-9 * std::max(1.0, std::abs(b)); }
+
+}  // namespace
+
+std::string table_csv(const std::vector<CaseMeasures>& rows) {
+  std::ostringstream out;
+  out << "case,breaking_strain,dip_deg,particles,steps,slip,"
+         "fit_ps,fit_ps_sigma,fit_apex_deg,fit_apex_sigma,fit_tip_x,fit_tip_x_sigma,fit_tip_y,fit_tip_y_sigma,"
+         "fit_slip,fit_slip_sigma,fit_rms,"
+         "measured_ps,ps_samples,fault_angle_in_cover_deg,tip_height_fraction,tip_breached,"
+         "forelimb_dip_deg,zone_width,zone_width_km,footwall_level,hanging_wall_level,"
+         "bonds,broken_bonds,broken_fraction,"
+         "vel_window,vel_tip_x,vel_tip_y,vel_apex_deg,vel_rms,vel_hw_boundary_dip_deg,vel_hw_boundary_sense\n";
+  for (const CaseMeasures& m : rows) {
+    const FitSummary& f = m.fit;
+    out << csv_field(m.name) << ',' << num(m.breaking_strain) << ',' << num(m.dip_deg) << ',' << m.particles << ','
+        << m.steps << ',' << num(m.final_slip) << ',' << num(f.ps) << ',' << num(f.ps_sigma) << ','
+        << num(f.apex_deg) << ',' << num(f.apex_sigma) << ',' << num(f.tip_x) << ',' << num(f.tip_x_sigma) << ','
+        << num(f.tip_y) << ',' << num(f.tip_y_sigma) << ',' << num(f.slip) << ',' << num(f.slip_sigma) << ','
+        << num(f.rms) << ',' << num(m.measured_ps) << ',' << m.ps_samples << ',' << num(m.fault_angle_in_cover_deg)
+        << ',' << num(m.tip_height_fraction) << ',' << (m.tip_breached ? 1 : 0) << ',' << num(m.forelimb_dip_deg)
+        << ',' << num(m.zone_width) << ',' << num(m.zone_width * kKmPerUnit) << ',' << num(m.footwall_level) << ','
+        << num(m.hanging_wall_level) << ',' << m.bonds << ',' << m.broken_bonds << ','
+        << num(m.bonds > 0 ? static_cast<double>(m.broken_bonds) / static_cast<double>(m.bonds) : NAN) << ',';
+    if (const VelocityWindowFit* v = first_window(m)) {
+      out << v->window << ',' << num(v->fit.tip_x) << ',' << num(v->fit.tip_y) << ',' << num(v->fit.apex_deg) << ','
+          << num(v->fit.rms) << ',' << num(v->hw_boundary_dip_deg) << ',' << sense(*v) << '\n';
+    } else {
+      out << "none,n/a,n/a,n/a,n/a,n/a,n/a\n";
+    }
+  }
+  return out.str();
+}
+
+std::string table_markdown(const std::vector<CaseMeasures>& rows) {
+  std::ostringstream out;
+  out << "| case | eps_b | dip [deg] | fit p/s | fit apex [deg] | fit tip x, y | fit slip | rms | "
+         "tip p/s | forelimb dip [deg] | zone width [km] | broken bonds | velocity window | vel tip x, y | "
+         "vel apex [deg] | HW boundary dip [deg] |\n";
+  out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const CaseMeasures& m : rows) {
+    const FitSummary& f = m.fit;
+    const std::string tip = std::isfinite(f.tip_x) ? pm(f.tip_x, f.tip_x_sigma, 2) + ", " + pm(f.tip_y, f.tip_y_sigma, 2) : "n/a";
+    out << "| " << m.name << " | " << num(m.breaking_strain) << " | " << num(m.dip_deg) << " | " << pm(f.ps, f.ps_sigma, 2)
+        << " | " << pm(f.apex_deg, f.apex_sigma, 1) << " | " << tip << " | " << pm(f.slip, f.slip_sigma, 2) << " | "
+        << fixed(f.rms, 3) << " | " << fixed(m.measured_ps, 2) << " | " << fixed(m.forelimb_dip_deg, 1) << " | "
+        << fixed(m.zone_width * kKmPerUnit, 2) << " | " << m.broken_bonds << " of " << m.bonds << " | ";
+    if (const VelocityWindowFit* v = first_window(m)) {
+      const std::string vtip = std::isfinite(v->fit.tip_x) ? fixed(v->fit.tip_x, 2) + ", " + fixed(v->fit.tip_y, 2) : "n/a";
+      out << v->window << " | " << vtip << " | " << fixed(v->fit.apex_deg, 1) << " | "
+          << (std::isfinite(v->hw_boundary_dip_deg) ? fixed(v->hw_boundary_dip_deg, 1) + " " + sense(*v) : "n/a") << " |\n";
+    } else {
+      out << "none | n/a | n/a | n/a |\n";
+    }
+  }
+  out << "\nLengths in model units (1 unit = 250 m); zone width in km. Fit columns from `tridem fit` (run-file "
+         "mode, last frame; ± one sigma); `tip p/s` from the DEM's tracked fault tip; n/a: not measured "
+         "(see docs/sweep.md).\n";
+  return out.str();
+}
+
+std::string velocity_csv(const std::vector<CaseMeasures>& rows) {
+  std::ostringstream out;
+  out << "case,breaking_strain,dip_deg,window,tip_x,tip_x_sigma,tip_y,tip_y_sigma,apex_deg,apex_sigma,fault_deg,"
+         "slip_increment,rms,hw_boundary_dip_deg,hw_boundary_sense\n";
+  for (const CaseMeasures& m : rows) {
+    for (const VelocityWindowFit& v : m.velocity) {
+      const FitSummary& f = v.fit;
+      out << csv_field(m.name) << ',' << num(m.breaking_strain) << ',' << num(m.dip_deg) << ',' << v.window << ','
+          << num(f.tip_x) << ',' << num(f.tip_x_sigma) << ',' << num(f.tip_y) << ',' << num(f.tip_y_sigma) << ','
+          << num(f.apex_deg) << ',' << num(f.apex_sigma) << ',' << num(f.fault_deg) << ',' << num(f.slip) << ','
+          << num(f.rms) << ',' << num(v.hw_boundary_dip_deg) << ',' << sense(v) << '\n';
+    }
+  }
+  return out.str();
+}
+
+std::string statements_markdown(const std::vector<CaseMeasures>& rows) {
+  auto find = [&](const std::function<bool(const CaseMeasures&)>& pred) -> const CaseMeasures* {
+    for (const CaseMeasures& m : rows)
+      if (pred(m)) return &m;
+    return nullptr;
+  };
+  const CaseMeasures* standard = find([](const CaseMeasures& m) { return near(m.dip_deg, 45) && near(m.breaking_strain, 0.05); });
+  // The strength series: every case at 45 deg, by breaking strain.
+  std::vector<const CaseMeasures*> series;
+  for (const CaseMeasures& m : rows)
+    if (near(m.dip_deg, 45)) series.push_back(&m);
+  std::sort(series.begin(), series.end(), [](auto* a, auto* b) { return a->breaking_strain < b->breaking_strain; });
+  const CaseMeasures* weak = series.size() >= 2 ? series.front() : nullptr;
+  const CaseMeasures* strong = series.size() >= 2 ? series.back() : nullptr;
+
+  std::ostringstream out;
+  out << "# The paper's statements against this study\n\n"
+         "Finch, Hardy & Gawthorpe (2003). Standard model: dip 45 deg, breaking strain 0.05; strength series at "
+         "45 deg (weakest and strongest cover in this study: "
+      << (weak ? num(weak->breaking_strain) : "n/a") << " and " << (strong ? num(strong->breaking_strain) : "n/a")
+      << "). Verdicts use the tolerance given in each row.\n\n";
+  out << "| # | statement (paper) | case(s) | measured | tolerance | verdict |\n|---|---|---|---|---|---|\n";
+  int index = 0;
+  auto row = [&](const std::string& statement, const std::string& cases, const std::string& measured,
+                 const std::string& tolerance, std::optional<bool> agrees) {
+    out << "| " << ++index << " | " << statement << " | " << cases << " | " << measured << " | " << tolerance << " | "
+        << (agrees ? (*agrees ? "agrees" : "differs") : "n/a") << " |\n";
+  };
+  const std::string missing = "case not in this study";
+  auto ps_of = [](const CaseMeasures& m) {
+    // The fitted p/s when the fit ran, else the tracked-tip p/s; the text says which.
+    if (std::isfinite(m.fit.ps)) return std::make_pair(m.fit.ps, std::string("fit"));
+    return std::make_pair(m.measured_ps, std::string("tracked tip"));
+  };
+
+  // 1. Final surface dip of the standard model.
+  if (standard) {
+    const double v = standard->forelimb_dip_deg;
+    row("final surface dip reaches approximately 25 deg (standard model, Fig. 4d)", standard->name,
+        "forelimb dip " + fixed(v, 1) + " deg", "25 ± 5 deg", std::isfinite(v) ? std::optional<bool>(std::abs(v - 25) <= 5) : std::nullopt);
+  } else {
+    row("final surface dip approximately 25 deg (standard)", missing, "n/a", "25 ± 5 deg", std::nullopt);
+  }
+  // 2. Fault angle in the cover.
+  if (standard) {
+    const double v = standard->fault_angle_in_cover_deg;
+    row("the fault propagates into the cover at approximately the basement dip (45 deg)", standard->name,
+        "broken-bond line " + fixed(v, 1) + " deg", "45 ± 10 deg",
+        std::isfinite(v) ? std::optional<bool>(std::abs(v - standard->dip_deg) <= 10) : std::nullopt);
+  } else {
+    row("fault propagates at about the basement dip (standard)", missing, "n/a", "45 ± 10 deg", std::nullopt);
+  }
+  // 3. Not through the whole cover.
+  if (standard) {
+    const double h = standard->tip_height_fraction;
+    row("the fault does not propagate through the entire cover (standard)", standard->name,
+        "final tip at " + fixed(100 * h, 0) + " % of the cover above the basement corner" +
+            (standard->tip_breached ? ", breached" : ", not breached"),
+        "tip below the surface", std::isfinite(h) ? std::optional<bool>(!standard->tip_breached) : std::nullopt);
+  } else {
+    row("fault does not cut the whole cover (standard)", missing, "n/a", "tip below the surface", std::nullopt);
+  }
+  // 4. Zone width against strength.
+  if (weak && strong) {
+    std::string measured;
+    for (const CaseMeasures* m : series) measured += (measured.empty() ? "" : "; ") + num(m->breaking_strain) + ": " + fixed(m->zone_width * kKmPerUnit, 2) + " km";
+    const bool ok = std::isfinite(weak->zone_width) && std::isfinite(strong->zone_width);
+    row("weaker cover gives a wider zone of deformation, stronger a narrower one", "dip 45 series",
+        "surface zone width by breaking strain: " + measured, "weakest wider than strongest",
+        ok ? std::optional<bool>(weak->zone_width > strong->zone_width) : std::nullopt);
+  } else {
+    row("weak cover wider zone, strong narrower", missing, "n/a", "weakest wider than strongest", std::nullopt);
+  }
+  // 5, 6. p/s of the weakest and strongest cover.
+  if (weak && strong) {
+    const auto [pw, sw] = ps_of(*weak);
+    const auto [ps, ss] = ps_of(*strong);
+    row("weak cover: trishear-like with low p/s (~1)", weak->name,
+        "p/s " + fixed(pw, 2) + " (" + sw + "); tracked tip " + fixed(weak->measured_ps, 2), "0.5 to 1.5",
+        std::isfinite(pw) ? std::optional<bool>(pw >= 0.5 && pw <= 1.5) : std::nullopt);
+    row("strong cover: more rapid propagation, p/s ~2-3", strong->name,
+        "p/s " + fixed(ps, 2) + " (" + ss + "); tracked tip " + fixed(strong->measured_ps, 2), "1.5 to 3.5",
+        std::isfinite(ps) ? std::optional<bool>(ps >= 1.5 && ps <= 3.5) : std::nullopt);
+  } else {
+    row("weak cover p/s ~1", missing, "n/a", "0.5 to 1.5", std::nullopt);
+    row("strong cover p/s ~2-3", missing, "n/a", "1.5 to 3.5", std::nullopt);
+  }
+  // 7. Velocity transition of the strong model (Fig. 11b: window 132000-165000).
+  const VelocityWindowFit* v = strong ? first_window(*strong) : nullptr;
+  if (v && std::isfinite(v->hw_boundary_dip_deg)) {
+    const bool ok = v->hw_boundary_antithetic && std::abs(v->hw_boundary_dip_deg - 25) <= 10;
+    row("the velocity transition zone's hanging-wall boundary dips antithetically at ~25 deg (strong model, Fig. 11b)",
+        strong->name + ", window " + v->window,
+        "fitted trishear zone: fault + apex/2 boundary dips " + fixed(v->hw_boundary_dip_deg, 1) + " deg " + sense(*v) +
+            " (apex " + fixed(v->fit.apex_deg, 1) + " deg)",
+        "antithetic, 25 ± 10 deg", ok);
+  } else {
+    row("velocity transition hanging-wall boundary antithetic ~25 deg (strong model)",
+        strong ? strong->name + (v ? ", window " + v->window : ", no displacement window") : missing,
+        "n/a (no velocity fit)", "antithetic, 25 ± 10 deg", std::nullopt);
+  }
+  out << "\nMeasures are defined in docs/sweep.md. A symmetric trishear zone around a fault at angle f has its "
+         "hanging-wall boundary at f + apex/2 from the horizontal, so with f = 45 deg an antithetic dip below "
+         "45 deg needs apex > 180 deg: statement 7 cannot be met by a symmetric zone with the fault fixed at the "
+         "basement dip.\n";
+  return out.str();
+}
+
+}  // namespace tridem::app::study
