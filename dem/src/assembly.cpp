@@ -39,14 +39,16 @@ Params deposition_params(const Params& p, double gravity, double viscosity) {
   return q;
 }
 
-// Advances until the fastest disc is slower than v_tol (checked every `chunk` steps).
+// Advances until the rms disc speed is below v_tol (checked every `chunk` steps).
 long settle_until_rest(Simulation& sim, double v_tol, long max_steps) {
   const long chunk = 500;
   long done = 0;
   while (done < max_steps) {
     sim.advance(chunk);
     done += chunk;
-    if (sim.max_free_speed() < v_tol) break;
+    // rms speed: a few unbonded surface discs may creep along the frictionless surface for long
+    const double mass = sim.masses().sum();
+    if (std::sqrt(2.0 * sim.kinetic_energy() / mass) < v_tol) break;
   }
   return done;
 }
@@ -151,8 +153,8 @@ Assembly build_assembly(const Params& p, AssemblyStats* stats) {
   // 3. Relax under the run's gravity and damping (the contacts unload to their final overlap).
   Simulation relax(deposition_params(p, p.gravity, std::max(p.viscosity, p.settle_viscosity)),
                    trimmed, bare);
-  const double v_relax = 1e-3 * std::sqrt(std::max(p.gravity, p.settle_gravity * 1e-2) * kMaxRadius);
-  const long relax_steps = settle_until_rest(relax, v_relax, 50000);
+  const double v_relax = 1e-2 * std::sqrt(std::max(p.gravity, p.settle_gravity * 1e-2) * kMaxRadius);
+  const long relax_steps = settle_until_rest(relax, v_relax, 30000);
 
   Assembly out;
   out.position = relax.positions();

@@ -13,6 +13,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <omp.h>
+
 #include "dem/simulation.hpp"
 #include "state.hpp"
 
@@ -141,11 +143,15 @@ void renumber(Simulation::State& s) {
     (s.kind[k] == static_cast<std::int8_t>(Kind::free) ? s.free_idx : s.welded_idx).push_back(k);
 }
 
-// Builds the list from xref / slip_ref only, so that a loaded checkpoint rebuilds it exactly.
+// Builds the pair list from xref / slip_ref only, so that a loaded checkpoint rebuilds it
+// exactly. Pairs (each once): every bond (fixed for the run), then, per free disc in index order,
+// the unbonded discs within r_i + r_j + skin (free j > i, or any welded j). Welded-welded pairs
+// are skipped (both prescribed). Each free disc then gets its entries (pair, sign) in pair order.
 void build_list(Simulation::State& s) {
   const int n = s.n;
-  const double skin = s.p.skin;
-  // bond adjacency in current ids
+  const double skin = s.p.skin, eps = s.p.breaking_strain;
+  const auto is_free = [&](int i) { return s.kind[i] == static_cast<std::int8_t>(Kind::free); };
+  // bond adjacency in current ids (to exclude bonded pairs from the contacts)
   std::vector<int> bstart(n + 1, 0);
   const int nb = static_cast<int>(s.bi.size());
   for (int b = 0; b < nb; ++b) {
@@ -153,15 +159,24 @@ void build_list(Simulation::State& s) {
     ++bstart[s.cur[s.bj[b]] + 1];
   }
   std::partial_sum(bstart.begin(), bstart.end(), bstart.begin());
-  std::vector<int> bpartner(bstart[n]), bid(bstart[n]);
+  std::vector<int> bpartner(bstart[n]);
   {
     std::vector<int> fill(bstart.begin(), bstart.end() - 1);
-    for (int b = 0; b < nb; ++b) {  // bond order: stable, independent of renumbering
+    for (int b = 0; b < nb; ++b) {
       const int ci = s.cur[s.bi[b]], cj = s.cur[s.bj[b]];
-      bpartner[fill[ci]] = cj; bid[fill[ci]++] = b;
-      bpartner[fill[cj]] = ci; bid[fill[cj]++] = b;
+      bpartner[fill[ci]++] = cj;
+      bpartner[fill[cj]++] = ci;
     }
   }
+  s.pi.clear(); s.pj.clear(); s.pR.clear(); s.pepsR.clear(); s.ptension.clear(); s.pbond.clear();
+  auto add_pair = [&](int i, int j, double R, double epsR, double tension, int bond) {
+    s.pi.push_back(i); s.pj.push_back(j); s.pR.push_back(R); s.pepsR.push_back(epsR);
+    s.ptension.push_back(tension); s.pbond.push_back(bond);
+  };
+  for (int b = 0; b < nb; ++b)
+    add_pair(s.cur[s.bi[b]], s.cur[s.bj[b]], s.brest[b], eps * s.brest[b], s.bbreak[b] < 0 ? 1.0 : 0.0, b);
+  s.nbonds_in_list = nb;
+
   CellGrid g = make_grid(s.xref, 2.0 * kMaxRadius + skin);
   std::vector<int> cell(n), cstart(g.nx * g.ny + 1, 0);
   for (int i = 0; i < n; ++i) { cell[i] = g.cell_of(s.xref(0, i), s.xref(1, i)); ++cstart[cell[i] + 1]; }
@@ -173,7 +188,8 @@ void build_list(Simulation::State& s) {
   }
   const double* xr = s.xref.data();
   const double* rad = s.r.data();
-  auto for_candidates = [&](int i, auto&& emit) {
+  for (int i = 0; i < n; ++i) {
+    if (!is_free(i)) continue;
     const int ci = cell[i], cx = ci % g.nx, cy = ci / g.nx;
     const double xi = xr[2 * i], yi = xr[2 * i + 1];
     for (int dy = -1; dy <= 1; ++dy) {
@@ -185,60 +201,40 @@ void build_list(Simulation::State& s) {
         const int c = yy * g.nx + xx;
         for (int q = cstart[c]; q < cstart[c + 1]; ++q) {
           const int j = cmembers[q];
-          if (j == i) continue;
+          if (j == i || (is_free(j) && j < i)) continue;
           const double ddx = xr[2 * j] - xi, ddy = xr[2 * j + 1] - yi, cut = rad[i] + rad[j] + skin;
           if (ddx * ddx + ddy * ddy >= cut * cut) continue;
           bool bonded = false;
           for (int k = bstart[i]; k < bstart[i + 1]; ++k) bonded |= (bpartner[k] == j);
-          if (!bonded) emit(j);
+          if (!bonded) add_pair(i, j, rad[i] + rad[j], 0.0, 0.0, -1);
         }
       }
     }
-  };
-  std::vector<int> count(n + 1, 0);
-  const int nt = s.p.threads;
-#pragma omp parallel for schedule(static) num_threads(nt) if (nt > 1)
-  for (int i = 0; i < n; ++i) {
-    if (s.kind[i] != static_cast<std::int8_t>(Kind::free)) continue;
-    int c = bstart[i + 1] - bstart[i];
-    for_candidates(i, [&](int) { ++c; });
-    count[i + 1] = c;
   }
-  std::partial_sum(count.begin(), count.end(), count.begin());
-  s.nstart.assign(count.begin(), count.end());
-  const int total = count[n];
-  s.nj.resize(total);
-  s.nbond.resize(total);
-  s.nR.resize(total);
-  s.nepsR.resize(total);
-  s.ntension.resize(total);
-  const double eps = s.p.breaking_strain;
-#pragma omp parallel for schedule(static) num_threads(nt) if (nt > 1)
-  for (int i = 0; i < n; ++i) {
-    if (s.kind[i] != static_cast<std::int8_t>(Kind::free)) continue;
-    int k = s.nstart[i];
-    for (int q = bstart[i]; q < bstart[i + 1]; ++q, ++k) {
-      const int b = bid[q];
-      s.nj[k] = bpartner[q];
-      s.nbond[k] = b;
-      s.nR[k] = s.brest[b];
-      s.nepsR[k] = eps * s.brest[b];
-      s.ntension[k] = s.bbreak[b] < 0 ? 1 : 0;
+  const int np = static_cast<int>(s.pi.size());
+  s.pfx.assign(np, 0.0);
+  s.pfy.assign(np, 0.0);
+  // entries per free disc, in pair order
+  s.estart.assign(n + 1, 0);
+  for (int q = 0; q < np; ++q) {
+    if (is_free(s.pi[q])) ++s.estart[s.pi[q] + 1];
+    if (is_free(s.pj[q])) ++s.estart[s.pj[q] + 1];
+  }
+  std::partial_sum(s.estart.begin(), s.estart.end(), s.estart.begin());
+  s.epair.resize(s.estart[n]);
+  s.esign.resize(s.estart[n]);
+  {
+    std::vector<int> fill(s.estart.begin(), s.estart.end() - 1);
+    for (int q = 0; q < np; ++q) {
+      if (is_free(s.pi[q])) { s.epair[fill[s.pi[q]]] = q; s.esign[fill[s.pi[q]]++] = 1.0; }
+      if (is_free(s.pj[q])) { s.epair[fill[s.pj[q]]] = q; s.esign[fill[s.pj[q]]++] = -1.0; }
     }
-    for_candidates(i, [&](int j) {
-      s.nj[k] = j;
-      s.nbond[k] = -1;
-      s.nR[k] = rad[i] + rad[j];
-      s.nepsR[k] = 0;
-      s.ntension[k] = 0;
-      ++k;
-    });
   }
   // wall candidates
   s.wall_candidates.clear();
   if (s.opt.walls) {
     Segment seg[5];
-    const int ns = wall_segments(s.geo, s.slip_ref * 1.0, wall_height(s), seg);
+    const int ns = wall_segments(s.geo, s.slip_ref, wall_height(s), seg);
     for (int i : s.free_idx) {
       const double px = xr[2 * i], py = xr[2 * i + 1];
       double best = std::numeric_limits<double>::infinity();
@@ -264,81 +260,90 @@ void rebuild(Simulation::State& s) {
   build_list(s);
 }
 
-// Pair forces (paper eq. 1) summed per disc in list order, plus walls; a = F/m + g. Bonds break
-// here, so breaking is checked every step. Called for the free discs q in [0, nf) of free_idx.
-struct ForceKernel {
-  double K, g;
-  const double* x;
-  double* acc;
-  const int* nstart;
-  const int* nj;
-  const int* nbond;
-  const double* nR;
-  const double* nepsR;
-  std::uint8_t* tension;
-  const double* inv_m;
-  const double* radius;
-  const std::uint8_t* near_wall;
-  long* bbreak;
-  const Segment* seg;
-  int nseg;
-  long step;
-
-  // returns the number of bonds this disc broke that it records (i < j)
-  inline long operator()(int i) const {
-    const double xi = x[2 * i], yi = x[2 * i + 1];
-    double fx = 0, fy = 0;
-    long broke = 0;
-    for (int k = nstart[i]; k < nstart[i + 1]; ++k) {
-      const int j = nj[k];
-      const double dx = x[2 * j] - xi, dy = x[2 * j + 1] - yi;
-      const double r = std::sqrt(dx * dx + dy * dy);
-      const double ext = r - nR[k];
-      if (tension[k] & (ext > nepsR[k])) [[unlikely]] {
-        // Paper eq. 1: the bond breaks irreversibly the first time r - R > eps_b R. Both discs
-        // see the same r (bitwise), so both ends break in the same step; the lower index records.
-        tension[k] = 0;
-        if (i < j) {
-          bbreak[nbond[k]] = step;
-          ++broke;
-        }
-      }
-      double f = K * ext;                       // eq. 1: F = K (r - R), > 0 attracts
-      f = tension[k] ? f : std::min(f, 0.0);    // broken bond / contact: repulsion only
-      const double over_r = f / r;
-      fx += over_r * dx;
-      fy += over_r * dy;
-    }
-    if (near_wall[i]) [[unlikely]] {
-      for (int w = 0; w < nseg; ++w) {
-        double qx, qy;
-        if (!closest_on_segment(seg[w], xi, yi, qx, qy)) continue;
-        const double dx = xi - qx, dy = yi - qy, d = std::sqrt(dx * dx + dy * dy);
-        if (d < radius[i] && d > 0) {
-          const double f = K * (radius[i] - d) / d;   // wall repulsion K (r_i - d) along the normal
-          fx += f * dx;
-          fy += f * dy;
-        }
-      }
-    }
-    acc[2 * i] = fx * inv_m[i];
-    acc[2 * i + 1] = fy * inv_m[i] - g;   // eq. 3: gravity along -y
-    return broke;
+// Pair forces, paper eq. 1: F = K (r - R) along the line of centres (> 0 attracts) for an intact
+// bond; repulsion only (r < R) for a broken bond or a contact. The bond breaks, irreversibly, the
+// first time r - R > eps_b R: checked here, every step. Branch-free so that it vectorises;
+// returns nonzero if a bond broke in [q0, q1) (the caller records the step).
+inline int pair_forces(Simulation::State& s, int q0, int q1) {
+  const double K = s.p.spring_constant;
+  const double* __restrict x = s.x.data();
+  const int* __restrict pi = s.pi.data();
+  const int* __restrict pj = s.pj.data();
+  const double* __restrict pR = s.pR.data();
+  const double* __restrict pe = s.pepsR.data();
+  double* __restrict pt = s.ptension.data();
+  double* __restrict pfx = s.pfx.data();
+  double* __restrict pfy = s.pfy.data();
+  double any = 0;
+#pragma omp simd reduction(+ : any)
+  for (int q = q0; q < q1; ++q) {
+    const int i = pi[q], j = pj[q];
+    const double dx = x[2 * j] - x[2 * i], dy = x[2 * j + 1] - x[2 * i + 1];
+    const double r = std::sqrt(dx * dx + dy * dy);
+    const double ext = r - pR[q];
+    const double t = pt[q];                        // 1 intact bond, 0 broken bond or contact
+    const double broke = ext > pe[q] ? t : 0.0;
+    const double t2 = t - broke;
+    pt[q] = t2;
+    any += broke;
+    const double f = K * ext;
+    const double fa = f < 0.0 ? f : t2 * f;         // tension only while intact
+    const double over_r = fa / r;
+    pfx[q] = over_r * dx;
+    pfy[q] = over_r * dy;
   }
-};
-
-ForceKernel make_kernel(Simulation::State& s, Segment* seg) {
-  const int nseg = s.opt.walls ? wall_segments(s.geo, s.step * s.p.slip_per_step, wall_height(s), seg) : 0;
-  return ForceKernel{s.p.spring_constant, s.p.gravity, s.x.data(), s.a.data(), s.nstart.data(),
-                     s.nj.data(), s.nbond.data(), s.nR.data(), s.nepsR.data(), s.ntension.data(),
-                     s.inv_m.data(), s.r.data(), s.near_wall.data(), s.bbreak.data(), seg, nseg, s.step};
+  return any > 0 ? 1 : 0;
 }
 
-// a at the current positions, for every free disc (construction and tests).
+// Records the step of bonds that broke this step (tension flag cleared, break step unset).
+void record_breaks(Simulation::State& s) {
+  for (int q = 0; q < s.nbonds_in_list; ++q) {
+    const int b = s.pbond[q];
+    if (s.ptension[q] == 0.0 && s.bbreak[b] < 0) {
+      s.bbreak[b] = s.step;
+      ++s.nbroken;
+    }
+  }
+}
+
+// Sum of a free disc's pair forces (in entry order: fixed, whatever the thread count) and wall
+// forces; returns a = F/m + g (eq. 3, gravity along -y).
+inline Eigen::Vector2d disc_acceleration(const Simulation::State& s, int i, const Segment* seg, int nseg) {
+  const int* __restrict ep = s.epair.data();
+  const double* __restrict es = s.esign.data();
+  const double* __restrict pfx = s.pfx.data();
+  const double* __restrict pfy = s.pfy.data();
+  double fx = 0, fy = 0;
+  for (int e = s.estart[i]; e < s.estart[i + 1]; ++e) {
+    fx += es[e] * pfx[ep[e]];
+    fy += es[e] * pfy[ep[e]];
+  }
+  if (s.near_wall[i]) [[unlikely]] {
+    const double xi = s.x(0, i), yi = s.x(1, i), ri = s.r[i];
+    for (int w = 0; w < nseg; ++w) {
+      double qx, qy;
+      if (!closest_on_segment(seg[w], xi, yi, qx, qy)) continue;
+      const double dx = xi - qx, dy = yi - qy, d = std::sqrt(dx * dx + dy * dy);
+      if (d < ri && d > 0) {
+        const double f = s.p.spring_constant * (ri - d) / d;   // wall repulsion K (r_i - d)
+        fx += f * dx;
+        fy += f * dy;
+      }
+    }
+  }
+  return Eigen::Vector2d(fx * s.inv_m[i], fy * s.inv_m[i] - s.p.gravity);
+}
+
+int segments_now(const Simulation::State& s, Segment* seg) {
+  return s.opt.walls ? wall_segments(s.geo, s.step * s.p.slip_per_step, wall_height(s), seg) : 0;
+}
+
+// a at the current positions, for every free disc (construction).
 void compute_forces(Simulation::State& s) {
   Segment seg[5];
-  const ForceKernel kernel = make_kernel(s, seg);
-  for (int i : s.free_idx) s.nbroken += kernel(i);
+  const int nseg = segments_now(s, seg);
+  if (pair_forces(s, 0, static_cast<int>(s.pi.size()))) record_breaks(s);
+  for (int i : s.free_idx) s.a.col(i) = disc_acceleration(s, i, seg, nseg);
 }
 
 void place_welded(Simulation::State& s) {
@@ -351,65 +356,86 @@ void place_welded(Simulation::State& s) {
 
 // n velocity-Verlet steps (paper eq. 4) as named half steps: half kick, drift, move rigid
 // boundaries, forces, half kick. Damping -nu v is explicit in the first half kick and
-// semi-implicit in the second: v(t+dt) = (v' + dt/2 a) / (1 + dt nu / 2m). One parallel region
-// for all n steps; each loop gives threads fixed slabs of discs and every disc sums its own
-// forces, so the result does not depend on the thread count.
+// semi-implicit in the second: v(t+dt) = (v' + dt/2 a) / (1 + dt nu / 2m). The final half kick
+// of one step and the half kick + drift of the next are fused per disc (positions are no longer
+// read once the pair forces are done). One parallel region for all n steps; every loop gives the
+// threads fixed slabs and every disc sums its own forces in a fixed order, so the result does
+// not depend on the thread count.
 void advance_steps(Simulation::State& s, long n) {
+  if (n <= 0) return;
   const double dt = s.p.dt, h = 0.5 * dt, half_skin2 = 0.25 * s.p.skin * s.p.skin;
   double max_disp2 = 0;
-  long broke = 0;
+  int any_broke = 0;
   Segment seg[5];
-  ForceKernel kernel{};
+  int nseg = 0;
+  auto kick_drift = [&](int i, double& d2) {
+    double* v = s.v.data();
+    double* x = s.x.data();
+    const double* a = s.a.data();
+    const double* xr = s.xref.data();
+    const double de = s.damp_explicit[i];
+    for (int c = 0; c < 2; ++c) {
+      v[2 * i + c] += h * (a[2 * i + c] - de * v[2 * i + c]);
+      x[2 * i + c] += dt * v[2 * i + c];
+      const double d = x[2 * i + c] - xr[2 * i + c];
+      d2 += d * d;
+    }
+  };
 #pragma omp parallel num_threads(s.p.threads)
-  for (long step = 0; step < n; ++step) {
+  {
     {
       const int nf = static_cast<int>(s.free_idx.size());
-      const int* free_idx = s.free_idx.data();
-      double* x = s.x.data();
-      double* v = s.v.data();
-      const double* xr = s.xref.data();
-      const double* a = s.a.data();
-      const double* de = s.damp_explicit.data();
 #pragma omp for schedule(static) reduction(max : max_disp2)
-      for (int q = 0; q < nf; ++q) {   // half kick + drift
-        const int i = free_idx[q];
+      for (int q = 0; q < nf; ++q) {   // first half kick + drift
         double d2 = 0;
-        for (int c = 0; c < 2; ++c) {
-          v[2 * i + c] += h * (a[2 * i + c] - de[i] * v[2 * i + c]);
-          x[2 * i + c] += dt * v[2 * i + c];
-          const double d = x[2 * i + c] - xr[2 * i + c];
-          d2 += d * d;
-        }
+        kick_drift(s.free_idx[q], d2);
         max_disp2 = std::max(max_disp2, d2);
       }
     }
+    for (long step = 0; step < n; ++step) {
 #pragma omp single
-    {
-      ++s.step;
-      place_welded(s);   // move rigid boundaries
-      const double wall_move = s.step * s.p.slip_per_step - s.slip_ref;
-      for (int i : s.welded_idx) max_disp2 = std::max(max_disp2, (s.x.col(i) - s.xref.col(i)).squaredNorm());
-      if (max_disp2 > half_skin2 || wall_move * wall_move > half_skin2) rebuild(s);
-      max_disp2 = 0;
-      kernel = make_kernel(s, seg);
-    }
-    {
-      const int nf = static_cast<int>(s.free_idx.size());
-      const int* free_idx = s.free_idx.data();
-      double* v = s.v.data();
-      const double* a = s.a.data();
-      const double* di = s.damp_implicit.data();
-#pragma omp for schedule(static) reduction(+ : broke)
-      for (int q = 0; q < nf; ++q) {   // forces + final half kick
-        const int i = free_idx[q];
-        broke += kernel(i);
-        for (int c = 0; c < 2; ++c) v[2 * i + c] = (v[2 * i + c] + h * a[2 * i + c]) * di[i];
+      {
+        ++s.step;
+        place_welded(s);   // move rigid boundaries
+        const double wall_move = s.step * s.p.slip_per_step - s.slip_ref;
+        for (int i : s.welded_idx) max_disp2 = std::max(max_disp2, (s.x.col(i) - s.xref.col(i)).squaredNorm());
+        if (max_disp2 > half_skin2 || wall_move * wall_move > half_skin2) rebuild(s);
+        max_disp2 = 0;
+        any_broke = 0;
+        nseg = segments_now(s, seg);
       }
-    }
-#pragma omp single
-    {
-      s.nbroken += broke;
-      broke = 0;
+      {
+        const int np = static_cast<int>(s.pi.size());
+        const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+        // fixed slab per thread (the pair results do not depend on the slab boundaries)
+        const int q0 = static_cast<int>(static_cast<long>(np) * t / nt);
+        const int q1 = static_cast<int>(static_cast<long>(np) * (t + 1) / nt);
+        const int broke = pair_forces(s, q0, q1);
+#pragma omp atomic
+        any_broke |= broke;
+      }
+#pragma omp barrier
+      if (any_broke) {
+#pragma omp single nowait
+        record_breaks(s);
+      }
+      {
+        const bool last = step + 1 == n;
+        const int nf = static_cast<int>(s.free_idx.size());
+        const double* di = s.damp_implicit.data();
+#pragma omp for schedule(static) reduction(max : max_disp2)
+        for (int q = 0; q < nf; ++q) {   // forces, final half kick (+ next half kick and drift)
+          const int i = s.free_idx[q];
+          const Eigen::Vector2d acc = disc_acceleration(s, i, seg, nseg);
+          s.a.col(i) = acc;
+          for (int c = 0; c < 2; ++c) s.v(c, i) = (s.v(c, i) + h * acc[c]) * di[i];
+          if (!last) {
+            double d2 = 0;
+            kick_drift(i, d2);
+            max_disp2 = std::max(max_disp2, d2);
+          }
+        }
+      }
     }
   }
 }
@@ -626,16 +652,10 @@ double Simulation::potential_energy() const {
     const double ext = (s.x.col(j) - s.x.col(i)).norm() - s.brest[b];
     if (s.bbreak[b] < 0 || ext < 0) e += 0.5 * K * ext * ext;
   }
-  for (int i : s.free_idx) {
-    e += s.m[i] * s.p.gravity * s.x(1, i);
-    for (int k = s.nstart[i]; k < s.nstart[i + 1]; ++k) {
-      if (s.nbond[k] >= 0) continue;
-      const int j = s.nj[k];
-      const bool j_free = s.kind[j] == 0;
-      if (j_free && j < i) continue;   // count free-free contacts once
-      const double ext = (s.x.col(j) - s.x.col(i)).norm() - s.nR[k];
-      if (ext < 0) e += 0.5 * K * ext * ext;
-    }
+  for (int i : s.free_idx) e += s.m[i] * s.p.gravity * s.x(1, i);
+  for (std::size_t q = s.nbonds_in_list; q < s.pi.size(); ++q) {   // contacts
+    const double ext = (s.x.col(s.pj[q]) - s.x.col(s.pi[q])).norm() - s.pR[q];
+    if (ext < 0) e += 0.5 * K * ext * ext;
   }
   if (s.opt.walls) {
     Segment seg[5];
@@ -741,17 +761,12 @@ std::vector<std::pair<int, int>> Simulation::overlapping_contacts_all_pairs() co
 std::vector<std::pair<int, int>> Simulation::overlapping_contacts_verlet() const {
   const State& s = *s_;
   std::vector<std::pair<int, int>> out;
-  for (int i : s.free_idx)
-    for (int k = s.nstart[i]; k < s.nstart[i + 1]; ++k) {
-      if (s.nbond[k] >= 0) continue;
-      const int j = s.nj[k];
-      if ((s.x.col(j) - s.x.col(i)).norm() < s.nR[k]) {
-        const int a = s.orig[i], b = s.orig[j];
-        out.emplace_back(std::min(a, b), std::max(a, b));
-      }
+  for (std::size_t q = s.nbonds_in_list; q < s.pi.size(); ++q)
+    if ((s.x.col(s.pj[q]) - s.x.col(s.pi[q])).norm() < s.pR[q]) {
+      const int a = s.orig[s.pi[q]], b = s.orig[s.pj[q]];
+      out.emplace_back(std::min(a, b), std::max(a, b));
     }
   std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
 }
 

@@ -37,11 +37,16 @@ struct Simulation::State {
   long nbroken = 0;
   int max_bonds = 0;
 
-  // neighbour list (CSR over current index; empty rows for welded discs): bonds first, then
-  // unbonded discs within r_i + r_j + skin at the last build
-  std::vector<int> nstart, nj, nbond;  // nbond = bond id, -1 for a contact
-  std::vector<double> nR, nepsR;
-  std::vector<std::uint8_t> ntension;  // 1 = intact bond (tension allowed)
+  // pair list (each pair once): all bonds first (nbonds_in_list, in bond order), then unbonded
+  // pairs within r_i + r_j + skin at the last build
+  std::vector<int> pi, pj, pbond;      // current ids; pbond = bond id, -1 for a contact
+  std::vector<double> pR, pepsR;       // R (R_ij or r_i + r_j), eps_b R
+  std::vector<double> ptension;        // 1 = intact bond (tension allowed), 0 otherwise
+  std::vector<double> pfx, pfy;        // pair force on pi (pj gets minus), this step
+  int nbonds_in_list = 0;
+  // per free disc: its pairs (CSR over current index, empty rows for welded discs)
+  std::vector<int> estart, epair;
+  std::vector<double> esign;           // +1 if the disc is pi, -1 if pj
   std::vector<int> wall_candidates;    // free discs within r + skin of a wall at the last build
   std::vector<std::uint8_t> near_wall; // per disc: in wall_candidates
   double slip_ref = 0;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <string>
 
 #include "dem/assembly.hpp"
@@ -18,8 +19,12 @@ int main(int argc, char** argv) {
   long bench_steps = 2000;
   int repeats = 3;
   long relax = 20000;
+  std::string cache;
+  int only_threads = 0;
   for (int k = 1; k + 1 < argc; k += 2) {
     const std::string key = argv[k];
+    if (key == "--cache") { cache = argv[k + 1]; continue; }
+    if (key == "--threads") { only_threads = std::atoi(argv[k + 1]); continue; }
     const double v = std::atof(argv[k + 1]);
     if (key == "--particles") p.particles = int(v);
     else if (key == "--seed") p.seed = std::uint64_t(v);
@@ -35,7 +40,30 @@ int main(int argc, char** argv) {
   }
   AssemblyStats st;
   const auto t0 = std::chrono::steady_clock::now();
-  const Assembly a = build_assembly(p, &st);
+  Assembly a;
+  std::ifstream in(cache, std::ios::binary);
+  if (!cache.empty() && in) {   // raw dump: n, width, thickness, positions, radii
+    int n = 0;
+    in.read(reinterpret_cast<char*>(&n), sizeof n);
+    a.position.resize(2, n);
+    a.radius.resize(n);
+    in.read(reinterpret_cast<char*>(&a.width), sizeof(double));
+    in.read(reinterpret_cast<char*>(&a.thickness), sizeof(double));
+    in.read(reinterpret_cast<char*>(a.position.data()), sizeof(double) * 2 * n);
+    in.read(reinterpret_cast<char*>(a.radius.data()), sizeof(double) * n);
+    a.seed = p.seed;
+  } else {
+    a = build_assembly(p, &st);
+    if (!cache.empty()) {
+      std::ofstream out(cache, std::ios::binary);
+      const int n = int(a.radius.size());
+      out.write(reinterpret_cast<const char*>(&n), sizeof n);
+      out.write(reinterpret_cast<const char*>(&a.width), sizeof(double));
+      out.write(reinterpret_cast<const char*>(&a.thickness), sizeof(double));
+      out.write(reinterpret_cast<const char*>(a.position.data()), sizeof(double) * 2 * n);
+      out.write(reinterpret_cast<const char*>(a.radius.data()), sizeof(double) * n);
+    }
+  }
   const double t_asm = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("assembly: %d discs, width %.3f, thickness %.3f, packing %.4f, settle %ld + relax %ld steps, %.2f s\n",
               int(a.radius.size()), a.width, a.thickness, st.packing_fraction, st.settle_steps,
@@ -46,11 +74,13 @@ int main(int argc, char** argv) {
   std::printf("bonds: %zu, mean per disc %.3f, max %d, welded discs %d, critical dt %.4f (dt %.4f)\n",
               sim.bond_count(), sim.mean_bonds_per_particle(), sim.max_coordination(), welded,
               sim.critical_dt(), p.dt);
+  if (relax > 0) {
   // Gravitational compaction of the bonded cover (R_ij = settled distance carries no load at
   // first, so the cover compacts until the bonds hold its weight).
   {
-    Simulation g(sim);
     Params q = p;
+    q.slip_per_step = 0;   // basement at rest: pure compaction
+    Simulation g(q, a);
     g.advance(relax);
     const Bonds b = g.bonds();
     const Eigen::Matrix2Xd x = g.positions();
@@ -71,9 +101,22 @@ int main(int argc, char** argv) {
                 "settles %.5f units = column strain %.5f; broken %zu; max speed %.3g\n",
                 relax, sum / cnt, vsum / vcnt, (top0 - top1) / nt, (top0 - top1) / nt / (top0 / nt),
                 g.broken_bond_count(), g.max_free_speed());
+    // vertical strain of near-vertical bonds per 5-unit layer
+    for (double y0 = 0; y0 < a.thickness; y0 += 5) {
+      double e = 0; int c = 0;
+      for (std::size_t k = 0; k < b.i.size(); ++k) {
+        const Eigen::Vector2d m = 0.5 * (x.col(b.i[k]) + x.col(b.j[k]));
+        const Eigen::Vector2d d = x.col(b.j[k]) - x.col(b.i[k]);
+        if (m.y() < y0 || m.y() >= y0 + 5 || std::abs(d.y()) < 0.7 * d.norm()) continue;
+        e += (d.norm() - b.rest_length[k]) / b.rest_length[k]; ++c;
+      }
+      std::printf("  layer %4.0f-%4.0f: near-vertical bond strain %.5f (%d bonds)\n", y0, y0 + 5, c ? e / c : 0.0, c);
+    }
+  }
   }
   if (bench_steps > 0) {
     for (int threads : {1, 2}) {
+      if (only_threads && threads != only_threads) continue;
       const BenchResult r = benchmark(sim, threads, bench_steps, repeats);
       std::printf("bench: %d thread(s), %ld steps x %d: best %.3f s, median %.3f s, %.3e particle-steps/s\n",
                   threads, bench_steps, repeats, r.best_seconds, r.median_seconds,

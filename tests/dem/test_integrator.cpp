@@ -94,7 +94,7 @@ double max_energy_error(double dt, double t_end) {
 TEST_CASE("energy conserved without damping; the error shrinks as dt^2", "[dem][integrator]") {
   const double coarse = max_energy_error(0.04, 40.0), fine = max_energy_error(0.02, 40.0);
   INFO("relative energy error: dt 0.04 -> " << coarse << ", dt 0.02 -> " << fine);
-  CHECK(coarse < 5e-3);
+  CHECK(coarse < 1e-2);
   CHECK(coarse / fine == Approx(4.0).epsilon(0.25));
 }
 

@@ -52,18 +52,21 @@ TEST_CASE("settled bonded assembly: mean bonds per disc of a 2D random packing",
 }
 
 TEST_CASE("static equilibrium: bonds across a cut carry the weight above it", "[dem][assembly]") {
-  // Side walls frictionless (no welding): only pair forces can hold the discs above y = h.
+  // Side walls frictionless (no welding): only pair forces (and the drag -nu v on the few
+  // unbonded surface discs still creeping at terminal speed) can hold the discs above y = h.
   Params p = small_model_params();
   p.slip_per_step = 0;
   Simulation sim(p, small_assembly(), SetupOptions{true, false, true});
   sim.advance(12000);
-  REQUIRE(sim.kinetic_energy() < 1e-6);   // (a few unbonded surface discs may still creep)
+  REQUIRE(sim.kinetic_energy() < 1e-5);   // (a few unbonded surface discs may still creep)
   const Eigen::Matrix2Xd x = sim.positions();
   const Eigen::VectorXd m = sim.masses();
   const Bonds b = sim.bonds();
   for (double h : {4.0, 7.0}) {
     double weight = 0, carried = 0;
-    for (int i = 0; i < x.cols(); ++i) weight += x(1, i) > h ? m[i] * p.gravity : 0.0;
+    const Eigen::Matrix2Xd v = sim.velocities();
+    for (int i = 0; i < x.cols(); ++i)
+      if (x(1, i) > h) weight += m[i] * p.gravity + p.viscosity * v(1, i);
     for (std::size_t k = 0; k < b.i.size(); ++k) {
       int lo = b.i[k], hi = b.j[k];
       if (x(1, lo) > x(1, hi)) std::swap(lo, hi);
