@@ -1,0 +1,114 @@
+#pragma once
+// What a fit is given: observations as plain Eigen arrays (never files; apps/ reads CSV and
+// HDF5), the parameter set, and the solver options.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "fit/parameters.hpp"
+
+namespace tridem::fit {
+
+enum class Mode {
+  pairs,     // correspondences: initial -> observed positions (DEM discs or any point set)
+  traces,    // deformed horizons only; restored beds should be straight (Allmendinger 1998)
+  velocity,  // an incremental displacement field against the instantaneous trishear field
+};
+[[nodiscard]] std::string_view mode_name(Mode m);
+
+struct Pairs {
+  Eigen::Matrix2Xd initial;   // [length] undeformed positions
+  Eigen::Matrix2Xd observed;  // [length] deformed positions, same columns
+};
+
+struct Traces {
+  Eigen::Matrix2Xd xy;                   // [length] deformed points of every bed
+  std::vector<int> bed;                  // bed id of each column
+  std::map<int, double> elevation;       // optional: known restored elevation per bed [length];
+                                         // beds without one must restore to a straight line
+};
+
+struct VelocityField {
+  Eigen::Matrix2Xd position;      // [length] positions at the window start
+  Eigen::Matrix2Xd displacement;  // [length] displacement over the window; the model is
+                                  // slip_increment * v(position) with v the unit-rate field
+};
+
+struct FitProblem {
+  Mode mode = Mode::pairs;
+  Pairs pairs;
+  Traces traces;
+  VelocityField velocity;
+  ParameterSet parameters;
+
+  // Number of observations of the active mode (points, displacement vectors).
+  [[nodiscard]] int observation_count() const;
+  // Throws std::invalid_argument naming the field: empty data, mismatched sizes, non-finite
+  // values, a trace bed with fewer than 3 points (2 with a known elevation), invalid parameters.
+  void validate() const;
+};
+
+// A robust loss rho(r^2) (Ceres' loss functions), scale in length units.
+struct RobustLoss {
+  enum class Kind { none, huber, soft_l1, cauchy, arctan, tukey } kind = Kind::none;
+  double scale = 1.0;  // residual size where the loss starts to down-weight [length]
+};
+// Parses "none" or "<kind>:<scale>" (kinds: huber, soft_l1, cauchy, arctan, tukey); throws
+// std::invalid_argument naming `field`.
+[[nodiscard]] RobustLoss parse_robust_loss(const std::string& text, const std::string& field);
+[[nodiscard]] std::string to_string(const RobustLoss& loss);
+
+struct FitOptions {
+  RobustLoss loss;
+  // Global stage (NLopt, controlled random search CRS2 with local mutation) over the scaled box.
+  int global_evaluations = 800;   // objective evaluations; 0 skips the global stage
+  int global_points = 300;        // observations used by the global stage (evenly strided)
+  int global_increments = 24;     // trishear slip increments in the global stage
+  int starts = 3;                 // distinct best global points polished by Ceres
+  std::uint64_t seed = 1;         // NLopt's random seed (results are reproducible)
+  // Polish (Ceres Levenberg-Marquardt, automatic differentiation).
+  int increments = 48;            // trishear slip increments in the polish and the report
+  int polish_iterations = 60;
+  bool covariance = true;         // one-sigma from Ceres' covariance
+  // Misfit map over (ps, apex), other parameters at the best fit; 0 x 0 skips it.
+  int map_ps = 21;
+  int map_apex = 21;
+  int map_points = 1000;          // observations used per map node (evenly strided)
+
+  void validate() const;          // throws std::invalid_argument naming the field
+};
+
+// rms misfit on a grid; rms(i, j) at (ps[i], apex[j]).
+struct MisfitMap {
+  std::vector<double> ps;         // [-]
+  std::vector<double> apex;       // [rad]
+  Eigen::MatrixXd rms;            // [length]
+  int points = 0;                 // observations used per node
+};
+
+struct FitResult {
+  Vector values{};                // best-fit physical values (fixed ones as given)
+  Vector sigma{};                 // one-sigma of free parameters; NaN for fixed or unavailable
+  bool covariance_ok = false;
+  double rms = 0;                 // sqrt(sum of squared residual components / n_obs) [length]
+  double robust_cost = 0;         // Ceres cost (0.5 sum rho) at the best fit
+  int n_obs = 0;
+  int n_free = 0;
+  long evaluations = 0;           // global objective evaluations + Ceres residual evaluations
+  double seconds = 0;
+  double global_seconds = 0;
+  double global_best_rms = 0;     // rms of the best global point on its subsample
+  int starts_polished = 0;
+  std::string termination;        // Ceres' message for the winning start
+  MisfitMap map;
+};
+
+[[nodiscard]] FitResult fit(const FitProblem& problem, const FitOptions& options);
+
+// rms misfit of the full data at given physical parameters (the same measure as FitResult::rms).
+[[nodiscard]] double rms_misfit(const FitProblem& problem, const Vector& values, int increments);
+
+}  // namespace tridem::fit

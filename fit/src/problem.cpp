@@ -1,0 +1,145 @@
+#include <cmath>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "fit/fit.hpp"
+
+namespace tridem::fit {
+namespace {
+
+[[noreturn]] void fail(const std::string& field, const std::string& value, const std::string& rule) {
+  throw std::invalid_argument(field + " = " + value + ": " + rule);
+}
+
+std::string str(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+void check_finite(const Eigen::Matrix2Xd& m, const std::string& field) {
+  for (Eigen::Index k = 0; k < m.cols(); ++k)
+    if (!m.col(k).allFinite()) fail(field + " column " + std::to_string(k), str(m(0, k)) + "," + str(m(1, k)), "coordinates must be finite");
+}
+
+}  // namespace
+
+std::string_view mode_name(Mode m) {
+  switch (m) {
+    case Mode::pairs: return "pairs";
+    case Mode::traces: return "traces";
+    case Mode::velocity: return "velocity";
+  }
+  return "?";
+}
+
+int FitProblem::observation_count() const {
+  switch (mode) {
+    case Mode::pairs: return static_cast<int>(pairs.initial.cols());
+    case Mode::traces: return static_cast<int>(traces.xy.cols());
+    case Mode::velocity: return static_cast<int>(velocity.position.cols());
+  }
+  return 0;
+}
+
+void FitProblem::validate() const {
+  switch (mode) {
+    case Mode::pairs:
+      if (pairs.initial.cols() == 0) fail("pairs", "0 points", "need at least one correspondence");
+      if (pairs.observed.cols() != pairs.initial.cols())
+        fail("pairs observed", std::to_string(pairs.observed.cols()) + " points",
+             "must match the " + std::to_string(pairs.initial.cols()) + " initial points");
+      check_finite(pairs.initial, "pairs initial");
+      check_finite(pairs.observed, "pairs observed");
+      break;
+    case Mode::velocity:
+      if (velocity.position.cols() == 0) fail("velocity", "0 points", "need at least one displacement vector");
+      if (velocity.displacement.cols() != velocity.position.cols())
+        fail("velocity displacement", std::to_string(velocity.displacement.cols()) + " vectors",
+             "must match the " + std::to_string(velocity.position.cols()) + " positions");
+      check_finite(velocity.position, "velocity position");
+      check_finite(velocity.displacement, "velocity displacement");
+      break;
+    case Mode::traces: {
+      if (traces.xy.cols() == 0) fail("traces", "0 points", "need at least one bed trace");
+      if (static_cast<Eigen::Index>(traces.bed.size()) != traces.xy.cols())
+        fail("traces bed", std::to_string(traces.bed.size()) + " ids",
+             "must match the " + std::to_string(traces.xy.cols()) + " points");
+      check_finite(traces.xy, "traces");
+      std::map<int, int> count;
+      for (int b : traces.bed) ++count[b];
+      for (const auto& [bed, n] : count) {
+        const bool known = traces.elevation.count(bed) > 0;
+        const int need = known ? 1 : 3;
+        if (n < need)
+          fail("traces bed " + std::to_string(bed), std::to_string(n) + " points",
+               known ? "a bed needs at least 1 point" : "a bed of unknown elevation needs at least 3 points");
+      }
+      for (const auto& [bed, e] : traces.elevation)
+        if (!std::isfinite(e)) fail("bed elevation " + std::to_string(bed), str(e), "must be finite");
+      break;
+    }
+  }
+  parameters.validate();
+}
+
+RobustLoss parse_robust_loss(const std::string& text, const std::string& field) {
+  RobustLoss loss;
+  if (text.empty() || text == "none") return loss;
+  const auto colon = text.find(':');
+  const std::string kind = text.substr(0, colon);
+  if (kind == "huber") loss.kind = RobustLoss::Kind::huber;
+  else if (kind == "soft_l1") loss.kind = RobustLoss::Kind::soft_l1;
+  else if (kind == "cauchy") loss.kind = RobustLoss::Kind::cauchy;
+  else if (kind == "arctan") loss.kind = RobustLoss::Kind::arctan;
+  else if (kind == "tukey") loss.kind = RobustLoss::Kind::tukey;
+  else fail(field, text, "expected none or <huber|soft_l1|cauchy|arctan|tukey>:<scale>");
+  if (colon == std::string::npos) fail(field, text, "a robust loss needs a scale, e.g. cauchy:0.5");
+  const std::string scale = text.substr(colon + 1);
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(scale, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != scale.size()) fail(field, text, "the scale after ':' must be a number");
+  if (!(value > 0) || !std::isfinite(value)) fail(field, text, "the scale must be a finite number > 0");
+  loss.scale = value;
+  return loss;
+}
+
+std::string to_string(const RobustLoss& loss) {
+  std::string kind;
+  switch (loss.kind) {
+    case RobustLoss::Kind::none: return "none";
+    case RobustLoss::Kind::huber: kind = "huber"; break;
+    case RobustLoss::Kind::soft_l1: kind = "soft_l1"; break;
+    case RobustLoss::Kind::cauchy: kind = "cauchy"; break;
+    case RobustLoss::Kind::arctan: kind = "arctan"; break;
+    case RobustLoss::Kind::tukey: kind = "tukey"; break;
+  }
+  return kind + ":" + str(loss.scale);
+}
+
+void FitOptions::validate() const {
+  auto positive = [](const char* field, long v) {
+    if (v < 1) fail(field, std::to_string(v), "must be >= 1");
+  };
+  auto non_negative = [](const char* field, long v) {
+    if (v < 0) fail(field, std::to_string(v), "must be >= 0");
+  };
+  non_negative("global_evaluations", global_evaluations);
+  positive("global_points", global_points);
+  positive("global_increments", global_increments);
+  positive("starts", starts);
+  positive("increments", increments);
+  positive("polish_iterations", polish_iterations);
+  non_negative("map_ps", map_ps);
+  non_negative("map_apex", map_apex);
+  positive("map_points", map_points);
+  if (!(loss.scale > 0) || !std::isfinite(loss.scale)) fail("robust loss scale", str(loss.scale), "must be a finite number > 0");
+}
+
+}  // namespace tridem::fit
