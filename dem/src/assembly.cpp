@@ -125,19 +125,13 @@ Assembly build_assembly(const Params& p, AssemblyStats* stats) {
   const double v_settle = 1e-3 * std::sqrt(std::max(p.settle_gravity, 1e-12) * kMaxRadius);
   const long settle_steps = settle_until_rest(settle, v_settle, 400000);
 
-  // 2. Trim: per disc size, keep the lowest centres (ties by id) so that the sizes stay in equal
-  // numbers (n/4 each, the remainder to the smaller sizes); keep the original order.
+  // 2. Trim: keep the n lowest disc centres (ties by id), in their original order. One common
+  // cut keeps the top flat; the sizes, drawn in equal numbers, stay equal to within a few %.
   const Eigen::Matrix2Xd x = settle.positions();
-  std::vector<int> order;
-  for (int size = 0; size < 4; ++size) {
-    std::vector<int> members;
-    for (int i = 0; i < extra; ++i)
-      if (loose.radius[i] == kRadii[size]) members.push_back(i);
-    std::stable_sort(members.begin(), members.end(), [&](int a, int b) { return x(1, a) < x(1, b); });
-    const int keep = n / 4 + (size < n % 4 ? 1 : 0);
-    members.resize(std::min<std::size_t>(keep, members.size()));
-    order.insert(order.end(), members.begin(), members.end());
-  }
+  std::vector<int> order(extra);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return x(1, a) < x(1, b); });
+  order.resize(n);
   std::sort(order.begin(), order.end());
   Assembly trimmed;
   trimmed.position.resize(2, n);

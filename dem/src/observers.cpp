@@ -27,9 +27,13 @@ TipSample FaultTipTracker::sample(const Simulation& sim) {
     if (std::abs(fy) < band_ && fx > -link_) along.push_back(fx);
   }
   std::sort(along.begin(), along.end());
-  double reach = 0;   // the chain grows upward from the root while gaps stay <= link
+  // The chain grows upward from the root while gaps stay <= link. The welded layer (no bonds
+  // between welded discs) spans the first weld_distance / sin(dip) of the fault line above the
+  // tip, so the first link may start from its top.
+  const double root = sim.params().weld_distance / std::max(sn, 1e-6);
+  double reach = 0;
   for (double fx : along) {
-    if (fx > reach + link_) break;
+    if (fx > std::max(reach, root) + link_) break;
     reach = std::max(reach, fx);
   }
   return TipSample{sim.step(), s, tx + reach * c, ty + reach * sn};
@@ -40,9 +44,16 @@ SurfaceProfile surface_profile(const Eigen::Matrix2Xd& pos, const Eigen::VectorX
   if (!(dx > 0)) throw std::invalid_argument("dx = " + std::to_string(dx) + ": must be > 0");
   const int nb = std::max(1, static_cast<int>(std::ceil(width / dx)));
   std::vector<double> top(nb, -std::numeric_limits<double>::infinity());
+  // Height of the disc envelope above each bin centre xc: y + sqrt(r^2 - (xc - x)^2) over the
+  // discs that span xc (a disc whose centre lies in a neighbouring bin may still form the top).
   for (Eigen::Index i = 0; i < pos.cols(); ++i) {
-    const int b = std::clamp(static_cast<int>(std::floor(pos(0, i) / dx)), 0, nb - 1);
-    top[b] = std::max(top[b], pos(1, i) + radius[i]);
+    const double xi = pos(0, i), yi = pos(1, i), ri = radius[i];
+    const int lo = std::max(0, static_cast<int>(std::ceil((xi - ri) / dx - 0.5)));
+    const int hi = std::min(nb - 1, static_cast<int>(std::floor((xi + ri) / dx - 0.5)));
+    for (int b = lo; b <= hi; ++b) {
+      const double u = (b + 0.5) * dx - xi;
+      top[b] = std::max(top[b], yi + std::sqrt(std::max(0.0, ri * ri - u * u)));
+    }
   }
   SurfaceProfile out;
   for (int b = 0; b < nb; ++b)
@@ -59,17 +70,19 @@ SurfaceProfile surface_profile(const Simulation& sim, double dx) {
 
 double forelimb_dip_deg(const SurfaceProfile& p) {
   const int n = static_cast<int>(p.x.size());
-  if (n < 3) return 0.0;
+  constexpr int kHalfWindow = 4;   // 9-bin moving average: wider than the disc-scale roughness
+  constexpr int kHalfBase = 2;     // slope over +-2 bins of the smoothed profile
+  if (n < 2 * kHalfBase + 1) return 0.0;
   std::vector<double> smooth(n);
-  for (int k = 0; k < n; ++k) {   // 5-bin moving average, truncated at the ends
+  for (int k = 0; k < n; ++k) {   // truncated at the ends
     double s = 0;
     int c = 0;
-    for (int q = std::max(0, k - 2); q <= std::min(n - 1, k + 2); ++q, ++c) s += p.y[q];
+    for (int q = std::max(0, k - kHalfWindow); q <= std::min(n - 1, k + kHalfWindow); ++q, ++c) s += p.y[q];
     smooth[k] = s / c;
   }
   double steepest = 0;
-  for (int k = 1; k + 1 < n; ++k) {
-    const double slope = (smooth[k + 1] - smooth[k - 1]) / (p.x[k + 1] - p.x[k - 1]);
+  for (int k = kHalfBase; k + kHalfBase < n; ++k) {
+    const double slope = (smooth[k + kHalfBase] - smooth[k - kHalfBase]) / (p.x[k + kHalfBase] - p.x[k - kHalfBase]);
     steepest = std::max(steepest, std::abs(slope));
   }
   return std::atan(steepest) * 180.0 / 3.14159265358979323846;

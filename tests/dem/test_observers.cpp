@@ -11,19 +11,21 @@
 using namespace tridem::dem;
 using namespace tridem::dem::testing;
 
-TEST_CASE("surface profile: highest disc top per bin; forelimb dip of a ramp", "[dem][observers]") {
-  Eigen::Matrix2Xd x(2, 4);
-  x << 0.5, 0.6, 1.5, 3.2, 1.0, 2.0, 1.0, 5.0;
-  Eigen::VectorXd r(4);
-  r << 0.5, 0.7, 0.9, 1.0;
-  const SurfaceProfile s = surface_profile(x, r, 4.0, 1.0);
-  REQUIRE(s.x.size() == 3);   // bin [2,3) is empty and skipped
+TEST_CASE("surface profile: envelope of the disc tops at bin centres; forelimb dip of a ramp", "[dem][observers]") {
+  Eigen::Matrix2Xd x(2, 3);
+  x << 0.5, 1.2, 3.5, 1.0, 2.0, 5.0;
+  Eigen::VectorXd r(3);
+  r << 0.5, 0.6, 1.0;
+  const SurfaceProfile s = surface_profile(x, r, 5.0, 1.0);
+  // bin centres 0.5 .. 4.5; disc 0 spans [0, 1], disc 1 [0.6, 1.8] (covers 1.5 only), disc 2 [2.5, 4.5]
+  REQUIRE(s.x.size() == 5);
   CHECK(s.x[0] == 0.5);
-  CHECK(s.y[0] == Approx(2.7));
-  CHECK(s.y[1] == Approx(1.9));
-  CHECK(s.x[2] == 3.5);
-  CHECK(s.y[2] == Approx(6.0));
-
+  CHECK(s.y[0] == Approx(1.5));                                  // disc 0 top
+  CHECK(s.y[1] == Approx(2.0 + std::sqrt(0.36 - 0.09)));         // disc 1 at u = 0.3
+  CHECK(s.x[2] == 2.5);                                          // 2.5 touched by disc 2's rim
+  CHECK(s.y[2] == Approx(5.0));
+  CHECK(s.y[3] == Approx(6.0));
+  CHECK(s.y[4] == Approx(5.0));
   // A flat - ramp - flat profile: the smoothed steepest dip is the ramp's, atan(0.5) = 26.565 deg.
   SurfaceProfile ramp;
   for (int k = 0; k < 60; ++k) {

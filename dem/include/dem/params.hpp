@@ -25,7 +25,8 @@ struct Params {
   double density = 1.0;               // areal density: mass = density * pi * r^2 [mass/length^2]
   bool unit_mass = false;             // option: every disc has mass 1
   // Radii are drawn from {0.5, 0.7, 0.9, 1.0} [length] (paper) in equal numbers (the paper
-  // gives no fractions; documented in docs/dem.md).
+  // gives no fractions; documented in docs/dem.md); trimming the deposit to `particles` discs
+  // with one flat cut leaves the four counts equal to within a few per cent.
   double settle_gravity = 0.05;       // gravity while the assembly is deposited [length/time^2]
   double settle_viscosity = 0.5;      // mass-proportional damping while depositing [1/time]
   double packing_fraction_estimate = 0.835; // used to choose the width from the particle count
