@@ -236,7 +236,8 @@ void run_sweep(SweepOptions& o) {
     const FolderSummary s = write_folder_tables(o.output, names, o.measure);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!o.quiet)
-      std::cout << "sweep: " << s.cases << " cases, " << s.finished << " finished, " << failed << " not finished; "
+      std::cout << "sweep: " << s.cases << " cases, " << s.finished << " with a complete run file, " << failed
+                << " not finished; "
                 << "tables in " << o.output.string() << " (" << static_cast<long>(wall + 0.5) << " s wall"
                 << (world.active() ? ", " + std::to_string(world.size()) + " MPI ranks" : "") << ")\n";
   }

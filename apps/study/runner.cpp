@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <mutex>
 #include <thread>
@@ -213,8 +214,17 @@ std::vector<fs::path> required_fit_files(const fs::path& case_dir) {
 }
 
 bool fit_available(const fs::path& executable) {
+  // Without the subcommand, `tridem fit --help` prints the root's help (and exits 0), so look at
+  // the usage line: "Usage: tridem fit ..." only when fit exists.
+  const fs::path help = fs::temp_directory_path() / ("tridem-sweep-" + std::to_string(::getpid()) + "-fit-help.txt");
   const std::vector<std::string> argv = {executable.string(), "fit", "--help"};
-  return run_child(argv, "/dev/null", -1) == 0;
+  const int status = run_child(argv, help, -1);
+  std::ifstream in(help);
+  std::string usage;
+  std::getline(in, usage);
+  std::error_code ec;
+  fs::remove(help, ec);
+  return status == 0 && usage.find(" fit") != std::string::npos;
 }
 
 std::vector<CaseOutcome> run_cases(const std::vector<Case>& cases, const std::vector<std::size_t>& mine,
