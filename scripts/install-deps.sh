@@ -14,6 +14,7 @@ packages=(
   catch2               # Catch2 2.13
   libcairo2-dev        # cairo (PNG/SVG/PDF figures)
   nlohmann-json3-dev   # nlohmann-json 3.11
+  libopenmpi-dev openmpi-bin  # optional: `tridem sweep` over MPI ranks (Open MPI)
 )
 
 missing=()
