@@ -60,16 +60,8 @@ inline bool closest_on_segment(const Segment& sg, double px, double py, double& 
 
 double wall_height(const Simulation::State& s) { return 10.0 * s.thickness + 100.0; }
 
-Vec2 block_offset(const Simulation::State& s, std::int8_t kind) {
-  if (kind != static_cast<std::int8_t>(Kind::welded_hanging_wall)) return Vec2::Zero();
-  const double slip = s.step * s.p.slip_per_step;
-  return slip * Vec2(std::cos(s.geo.fault_dip_rad), std::sin(s.geo.fault_dip_rad));
-}
-Vec2 block_velocity(const Simulation::State& s, std::int8_t kind) {
-  if (kind != static_cast<std::int8_t>(Kind::welded_hanging_wall)) return Vec2::Zero();
-  const double speed = s.p.slip_per_step / s.p.dt;
-  return speed * Vec2(std::cos(s.geo.fault_dip_rad), std::sin(s.geo.fault_dip_rad));
-}
+// Hanging-wall motion: up-dip, (cos dip, sin dip) per unit slip.
+Vec2 up_dip(const Simulation::State& s) { return Vec2(std::cos(s.geo.fault_dip_rad), std::sin(s.geo.fault_dip_rad)); }
 
 // ---- spatial renumbering and neighbour list -------------------------------------------------
 
@@ -306,6 +298,24 @@ void record_breaks(Simulation::State& s) {
   }
 }
 
+// Repulsion K (r_i - d) of the basement surfaces and side walls on disc i (d = distance to a
+// segment), along the normal.
+Eigen::Vector2d wall_force(const Simulation::State& s, int i, const Segment* seg, int nseg) {
+  const double xi = s.x(0, i), yi = s.x(1, i), ri = s.r[i];
+  double fx = 0, fy = 0;
+  for (int w = 0; w < nseg; ++w) {
+    double qx, qy;
+    if (!closest_on_segment(seg[w], xi, yi, qx, qy)) continue;
+    const double dx = xi - qx, dy = yi - qy, d = std::sqrt(dx * dx + dy * dy);
+    if (d < ri && d > 0) {
+      const double f = s.p.spring_constant * (ri - d) / d;
+      fx += f * dx;
+      fy += f * dy;
+    }
+  }
+  return Eigen::Vector2d(fx, fy);
+}
+
 // Sum of a free disc's pair forces (in entry order: fixed, whatever the thread count) and wall
 // forces; returns a = F/m + g (eq. 3, gravity along -y).
 inline Eigen::Vector2d disc_acceleration(const Simulation::State& s, int i, const Segment* seg, int nseg) {
@@ -319,17 +329,9 @@ inline Eigen::Vector2d disc_acceleration(const Simulation::State& s, int i, cons
     fy += es[e] * pfy[ep[e]];
   }
   if (s.near_wall[i]) [[unlikely]] {
-    const double xi = s.x(0, i), yi = s.x(1, i), ri = s.r[i];
-    for (int w = 0; w < nseg; ++w) {
-      double qx, qy;
-      if (!closest_on_segment(seg[w], xi, yi, qx, qy)) continue;
-      const double dx = xi - qx, dy = yi - qy, d = std::sqrt(dx * dx + dy * dy);
-      if (d < ri && d > 0) {
-        const double f = s.p.spring_constant * (ri - d) / d;   // wall repulsion K (r_i - d)
-        fx += f * dx;
-        fy += f * dy;
-      }
-    }
+    const Eigen::Vector2d w = wall_force(s, i, seg, nseg);
+    fx += w.x();
+    fy += w.y();
   }
   return Eigen::Vector2d(fx * s.inv_m[i], fy * s.inv_m[i] - s.p.gravity);
 }
@@ -347,11 +349,21 @@ void compute_forces(Simulation::State& s) {
 }
 
 void place_welded(Simulation::State& s) {
+  const Vec2 dir = up_dip(s);
+  const Vec2 hw_offset = s.step * s.p.slip_per_step * dir, hw_velocity = s.p.slip_per_step / s.p.dt * dir;
   for (int i : s.welded_idx) {
-    s.x.col(i) = s.x0.col(i) + block_offset(s, s.kind[i]);
-    s.v.col(i) = block_velocity(s, s.kind[i]);
+    const bool hw = s.kind[i] == static_cast<std::int8_t>(Kind::welded_hanging_wall);
+    s.x.col(i) = hw ? Vec2(s.x0.col(i) + hw_offset) : Vec2(s.x0.col(i));
+    s.v.col(i) = hw ? hw_velocity : Vec2::Zero();
     s.a.col(i).setZero();
   }
+}
+
+// First half kick (explicit damping) and drift of one coordinate; the one code path for both
+// the first step of advance() and the fused steps, so chunked and straight runs agree bitwise.
+inline void half_kick_drift(double& v, double& x, double a, double damp, double h, double dt) {
+  v += h * (a - damp * v);
+  x += dt * v;
 }
 
 // n velocity-Verlet steps (paper eq. 4) as named half steps: half kick, drift, move rigid
@@ -375,8 +387,7 @@ void advance_steps(Simulation::State& s, long n) {
     const double* xr = s.xref.data();
     const double de = s.damp_explicit[i];
     for (int c = 0; c < 2; ++c) {
-      v[2 * i + c] += h * (a[2 * i + c] - de * v[2 * i + c]);
-      x[2 * i + c] += dt * v[2 * i + c];
+      half_kick_drift(v[2 * i + c], x[2 * i + c], a[2 * i + c], de, h, dt);
       const double d = x[2 * i + c] - xr[2 * i + c];
       d2 += d * d;
     }
@@ -422,18 +433,46 @@ void advance_steps(Simulation::State& s, long n) {
       {
         const bool last = step + 1 == n;
         const int nf = static_cast<int>(s.free_idx.size());
-        const double* di = s.damp_implicit.data();
+        const int* __restrict free_idx = s.free_idx.data();
+        const int* __restrict estart = s.estart.data();
+        const int* __restrict ep = s.epair.data();
+        const double* __restrict es = s.esign.data();
+        const double* __restrict pfx = s.pfx.data();
+        const double* __restrict pfy = s.pfy.data();
+        const double* __restrict inv_m = s.inv_m.data();
+        const double* __restrict di = s.damp_implicit.data();
+        const double* __restrict de = s.damp_explicit.data();
+        const double* __restrict xr = s.xref.data();
+        const std::uint8_t* __restrict near_wall = s.near_wall.data();
+        double* __restrict x = s.x.data();
+        double* __restrict v = s.v.data();
+        double* __restrict a = s.a.data();
+        const double g = s.p.gravity;
 #pragma omp for schedule(static) reduction(max : max_disp2)
         for (int q = 0; q < nf; ++q) {   // forces, final half kick (+ next half kick and drift)
-          const int i = s.free_idx[q];
-          const Eigen::Vector2d acc = disc_acceleration(s, i, seg, nseg);
-          s.a.col(i) = acc;
-          for (int c = 0; c < 2; ++c) s.v(c, i) = (s.v(c, i) + h * acc[c]) * di[i];
-          if (!last) {
-            double d2 = 0;
-            kick_drift(i, d2);
-            max_disp2 = std::max(max_disp2, d2);
+          const int i = free_idx[q];
+          double fx = 0, fy = 0;
+          for (int e = estart[i]; e < estart[i + 1]; ++e) {   // fixed order: deterministic
+            fx += es[e] * pfx[ep[e]];
+            fy += es[e] * pfy[ep[e]];
           }
+          if (near_wall[i]) [[unlikely]] {
+            const Eigen::Vector2d w = wall_force(s, i, seg, nseg);
+            fx += w.x();
+            fy += w.y();
+          }
+          const double ax = fx * inv_m[i], ay = fy * inv_m[i] - g;   // eq. 3: gravity along -y
+          a[2 * i] = ax;
+          a[2 * i + 1] = ay;
+          double vx = (v[2 * i] + h * ax) * di[i], vy = (v[2 * i + 1] + h * ay) * di[i];
+          if (!last) {
+            half_kick_drift(vx, x[2 * i], ax, de[i], h, dt);
+            half_kick_drift(vy, x[2 * i + 1], ay, de[i], h, dt);
+            const double dx = x[2 * i] - xr[2 * i], dy = x[2 * i + 1] - xr[2 * i + 1];
+            max_disp2 = std::max(max_disp2, dx * dx + dy * dy);
+          }
+          v[2 * i] = vx;
+          v[2 * i + 1] = vy;
         }
       }
     }
