@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The README's main job: installs what is missing, builds, then
+#   1. a trishear forward model of flat beds (out/trishear-fold.h5 + .png),
+#   2. the paper's standard DEM model (45 deg fault, breaking strain 0.05): out/standard-45.h5,
+#   3. its trishear fit (out/standard-45-fit.json) and figures (out/standard-45*.png).
+# Set TRIDEM_MAIN_STEPS to shorten the DEM run (default: the paper's 1,056,000 steps).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+scripts/build.sh
+tridem="${TRIDEM_BUILD_DIR:-build}/apps/tridem"
+out="${TRIDEM_OUT:-out}"
+mkdir -p "$out"
+threads=$(nproc)
+
+echo "== trishear forward model: dip 45, p/s 2, apex 60, slip 26.4"
+"$tridem" trishear --dip 45 --ps 2 --apex 60 --slip 26.4 --tip 0,0 \
+  --beds 4,8,12,16,20,24,28,32,36,40 --x-range -60,60 --dx 0.5 \
+  -o "$out/trishear-fold.h5" --plot "$out/trishear-fold.png"
+
+steps_flag=()
+if [ -n "${TRIDEM_MAIN_STEPS:-}" ]; then steps_flag=(--steps "$TRIDEM_MAIN_STEPS"); fi
+echo "== DEM standard model (data/scenarios/standard-45.toml) on $threads threads"
+"$tridem" simulate --config data/scenarios/standard-45.toml "${steps_flag[@]}" \
+  --threads "$threads" -o "$out/standard-45.h5"
+"$tridem" plot "$out/standard-45.h5" --frame last -o "$out/standard-45.png"
+
+echo "== trishear fit of the last frame"
+"$tridem" fit "$out/standard-45.h5" --frame last --json -o "$out/standard-45-fit.json"
+echo "outputs in $out/"
