@@ -1,9 +1,6 @@
 // `tridem simulate` end to end through the built executable, and the run-file API: every path of
 // the binding layout exists, a resumed run equals an uninterrupted one bit for bit, the HDF5
 // round trip is exact, and bad input gives exit 2, a message naming field and value, and no file.
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <catch2/catch.hpp>
 #include <hdf5.h>
 
@@ -17,55 +14,25 @@
 #include <string>
 #include <tuple>
 
+#include "dem/assembly.hpp"
 #include "dem_config.hpp"
+#include "io/assembly_cache.hpp"
 #include "io/run_file.hpp"
+#include "simulate_test_util.hpp"
 
 namespace fs = std::filesystem;
 using tridem::app::RunData;
+using tridem_test::Result;
+using tridem_test::run_tridem;
+using tridem_test::slurp;
+using tridem_test::TempDir;
 
 namespace {
-
-struct Result {
-  int status;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// A fresh directory per test; removed afterwards.
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name) {
-    path = fs::temp_directory_path() / ("tridem-test-simulate-" + std::to_string(::getpid()) + "-" + name);
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
 
 // Shared assembly cache for the whole test binary (small assemblies settle in well under 1 s).
 const fs::path& cache_dir() {
   static const TempDir dir("assembly-cache");
   return dir.path;
-}
-
-Result run_tridem(const fs::path& dir, const std::string& args) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = "cd '" + dir.string() + "' && '" TRIDEM_EXE "' " + args + " > '" + out.string() +
-                          "' 2> '" + err.string() + "' < /dev/null";
-  const int raw = std::system(cmd.c_str());
-  Result r{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
-  fs::remove(out);
-  fs::remove(err);
-  return r;
 }
 
 // A small model that breaks bonds within a few thousand steps (large slip per step).
@@ -438,4 +405,19 @@ TEST_CASE("every shipped scenario is a valid config of its paper run", "[apps][s
     CHECK(r.out.find("windows = [\"132000_165000\", \"660000_693000\"]\n") != std::string::npos);
   }
   CHECK(listing(dir.path).empty());
+}
+
+TEST_CASE("the shipped standard assembly equals a fresh deposition", "[.slow][apps][cache]") {
+  // Guards data/assemblies against changes of dem/src/assembly.cpp (regenerate: docs/run-file.md).
+  const tridem::dem::Params standard;
+  const fs::path shipped = tridem::app::shipped_assembly_dir() / tridem::app::assembly_file_name(standard);
+  INFO(shipped.string());
+  REQUIRE(fs::exists(shipped));
+  const tridem::app::AssemblyFile stored = tridem::app::read_assembly_file(shipped, "shipped assembly");
+  const tridem::dem::Assembly fresh = tridem::dem::build_assembly(standard);
+  CHECK(stored.key == tridem::app::assembly_key_text(standard));
+  CHECK(same_bits(stored.position, fresh.position));
+  CHECK(same_bits(stored.radius, fresh.radius));
+  CHECK(stored.width == fresh.width);
+  CHECK(stored.thickness == fresh.thickness);
 }

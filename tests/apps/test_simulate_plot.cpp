@@ -1,8 +1,5 @@
 // `tridem plot` on DEM run files: formats by extension, the paper's colours where they belong,
 // frame selection, and bad input (exit 2, no figure left behind).
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <catch2/catch.hpp>
 #include <cairo.h>
 
@@ -13,31 +10,14 @@
 #include <sstream>
 #include <string>
 
+#include "simulate_test_util.hpp"
+
 namespace fs = std::filesystem;
+using tridem_test::Result;
+using tridem_test::run_tridem;
+using tridem_test::slurp;
 
 namespace {
-
-struct Result {
-  int status;
-  std::string err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-Result run_tridem(const fs::path& dir, const std::string& args) {
-  const fs::path err = dir / "stderr.txt";
-  const std::string cmd =
-      "cd '" + dir.string() + "' && '" TRIDEM_EXE "' " + args + " > /dev/null 2> '" + err.string() + "' < /dev/null";
-  const int raw = std::system(cmd.c_str());
-  Result r{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(err)};
-  fs::remove(err);
-  return r;
-}
 
 // One small run shared by the test cases (bonds break: large slip per step).
 const fs::path& run_dir() {
