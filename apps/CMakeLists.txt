@@ -14,6 +14,7 @@ add_library(tridem_app STATIC
   io/assembly_cache.cpp
   simulate_cmd.cpp
   bench_cmd.cpp
+  fit_cmd.cpp
   plot_cmd.cpp
   plot/dem_frame.cpp
   sweep_cmd.cpp study/cases.cpp study/measure.cpp study/tables.cpp study/runner.cpp study/folder.cpp study/mpi.cpp
@@ -38,3 +39,7 @@ target_link_libraries(tridem PRIVATE tridem_app)
 # Fit benchmark (helper "fit"): bench_fit [pairs|traces|model|all] [points]
 add_executable(bench_fit bench/bench_fit.cpp)
 target_link_libraries(bench_fit PRIVATE tridem_fit)
+
+# Trishear benchmark (helper "trishear"): bench_trishear [repeats] [accuracy] [increments]
+add_executable(bench_trishear bench/bench_trishear.cpp)
+target_link_libraries(bench_trishear PRIVATE tridem_trishear)

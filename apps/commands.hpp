@@ -11,5 +11,6 @@ void add_trishear_command(CLI::App& root);
 void add_bench_command(CLI::App& root);
 void add_plot_command(CLI::App& root);
 void add_sweep_command(CLI::App& root);
+void add_fit_command(CLI::App& root);
 
 }  // namespace tridem::app

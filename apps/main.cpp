@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   tridem::app::add_bench_command(root);
   tridem::app::add_plot_command(root);
   tridem::app::add_sweep_command(root);
+  tridem::app::add_fit_command(root);
 
   try {
     root.parse(argc, argv);

@@ -148,7 +148,11 @@ class Evaluator {
     const trishear::Params<double> p = trishear_params(v);
     switch (problem_.mode) {
       case Mode::pairs:
-        r = trishear::forward(p, v[kSlip], initial_, integration_) - observed_;
+        r.resize(2, initial_.cols());
+        for (Eigen::Index k = 0; k < initial_.cols(); ++k) {
+          const Eigen::Vector2d x0 = initial_.col(k);
+          r.col(k) = trishear::forward(p, v[kSlip], x0, integration_) - observed_.col(k);
+        }
         break;
       case Mode::velocity: {
         r.resize(2, initial_.cols());
@@ -159,7 +163,7 @@ class Evaluator {
         break;
       }
       case Mode::traces: {
-        const Eigen::Matrix2Xd restored = trishear::backward(p, v[kSlip], observed_, integration_);
+        const Eigen::Matrix2Xd restored = restore(p, v[kSlip]);
         r.setZero(2, restored.cols());
         for (const auto& g : beds_) {
           if (g.known) {
@@ -177,13 +181,24 @@ class Evaluator {
 
   // Lines of the unknown-elevation beds after restoring with v (the polish's start values).
   std::vector<Line> lines(const Vector& v) const {
-    const Eigen::Matrix2Xd restored = trishear::backward(trishear_params(v), v[kSlip], observed_, integration_);
+    const Eigen::Matrix2Xd restored = restore(trishear_params(v), v[kSlip]);
     std::vector<Line> out;
     for (const auto& g : beds_) out.push_back(g.known ? Line{} : fit_line(restored, g.cols, g.x_ref));
     return out;
   }
 
   [[nodiscard]] const Eigen::Matrix2Xd& observed() const { return observed_; }
+
+  // Point by point on the calling thread (the fit is single-threaded by design; the library's
+  // OpenMP batch version would fork a team on every objective evaluation).
+  [[nodiscard]] Eigen::Matrix2Xd restore(const trishear::Params<double>& p, double slip) const {
+    Eigen::Matrix2Xd out(2, observed_.cols());
+    for (Eigen::Index k = 0; k < observed_.cols(); ++k) {
+      const Eigen::Vector2d x = observed_.col(k);
+      out.col(k) = trishear::backward(p, slip, x, integration_);
+    }
+    return out;
+  }
   [[nodiscard]] const Eigen::Matrix2Xd& initial() const { return initial_; }
 
  private:
