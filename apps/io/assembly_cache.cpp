@@ -25,15 +25,39 @@ fs::path default_assembly_cache_dir() {
 
 fs::path shipped_assembly_dir() { return fs::path(TRIDEM_DATA_DIR) / "assemblies"; }
 
+std::string deposition_fingerprint() {
+  // The deposition code itself can change (dem/src/assembly.cpp) while the Params stay the same;
+  // a cache keyed by Params alone would then serve stale packings. A tiny deposition, run once
+  // per process (milliseconds), fingerprints the algorithm: any change of its numbers changes
+  // every cache key.
+  static const std::string fingerprint = [] {
+    dem::Params tiny;
+    tiny.particles = 24;
+    tiny.cover_thickness = 3.0;
+    tiny.seed = 20030101;
+    const dem::Assembly a = dem::build_assembly(tiny);
+    std::string bytes(reinterpret_cast<const char*>(a.position.data()), sizeof(double) * a.position.size());
+    bytes.append(reinterpret_cast<const char*>(a.radius.data()), sizeof(double) * a.radius.size());
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a64(bytes)));
+    return std::string(hex);
+  }();
+  return fingerprint;
+}
+
+std::string assembly_cache_key(const dem::Params& p) {
+  return assembly_key_text(p) + " deposition=" + deposition_fingerprint();
+}
+
 std::string assembly_file_name(const dem::Params& p) {
   char hash[17];
-  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a64(assembly_key_text(p))));
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a64(assembly_cache_key(p))));
   return "assembly-n" + std::to_string(p.particles) + "-seed" + std::to_string(p.seed) + "-" + hash + ".h5";
 }
 
 void store_assembly(const fs::path& path, const dem::Params& p, const dem::Assembly& a) {
   AtomicOutput out(path, "--assembly-cache");
-  write_assembly_file(out.temp_path(), AssemblyFile{assembly_key_text(p), a.position, a.radius, a.width,
+  write_assembly_file(out.temp_path(), AssemblyFile{assembly_cache_key(p), a.position, a.radius, a.width,
                                                     a.thickness, a.seed});
   out.commit();
 }
@@ -47,7 +71,7 @@ bool try_load(const fs::path& path, const dem::Params& p, dem::Assembly& out) {
   if (!fs::is_regular_file(path, ec)) return false;
   try {
     AssemblyFile f = read_assembly_file(path, "--assembly-cache");
-    if (f.key != assembly_key_text(p) || f.position.cols() != p.particles) return false;
+    if (f.key != assembly_cache_key(p) || f.position.cols() != p.particles) return false;
     out.position = std::move(f.position);
     out.radius = std::move(f.radius);
     out.width = f.width;

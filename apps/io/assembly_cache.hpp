@@ -21,6 +21,10 @@ struct AssemblyCacheOptions {
 std::filesystem::path default_assembly_cache_dir();
 // The shipped read-only assemblies (source tree's data/assemblies).
 std::filesystem::path shipped_assembly_dir();
+// Fingerprint of the deposition algorithm (hash of a tiny deterministic deposition).
+std::string deposition_fingerprint();
+// The cache key: assembly_key_text(params) plus the deposition fingerprint.
+std::string assembly_cache_key(const dem::Params& params);
 // File name for these Params: assembly-n<particles>-seed<seed>-<16 hex digits of the key hash>.h5
 std::string assembly_file_name(const dem::Params& params);
 

@@ -415,7 +415,7 @@ TEST_CASE("the shipped standard assembly equals a fresh deposition", "[.slow][ap
   REQUIRE(fs::exists(shipped));
   const tridem::app::AssemblyFile stored = tridem::app::read_assembly_file(shipped, "shipped assembly");
   const tridem::dem::Assembly fresh = tridem::dem::build_assembly(standard);
-  CHECK(stored.key == tridem::app::assembly_key_text(standard));
+  CHECK(stored.key == tridem::app::assembly_cache_key(standard));
   CHECK(same_bits(stored.position, fresh.position));
   CHECK(same_bits(stored.radius, fresh.radius));
   CHECK(stored.width == fresh.width);
