@@ -421,3 +421,28 @@ TEST_CASE("the shipped standard assembly equals a fresh deposition", "[.slow][ap
   CHECK(stored.width == fresh.width);
   CHECK(stored.thickness == fresh.thickness);
 }
+
+TEST_CASE("progress line on a terminal only", "[apps][simulate][progress]") {
+  TempDir dir("progress");
+  const std::string args = small_run() + " --progress-every 500 -o run.h5";
+  REQUIRE(run_tridem(dir.path, args).status == 0);  // settles (and caches) the assembly if needed
+  fs::remove(dir.path / "run.h5");
+  const Result piped = run_tridem(dir.path, args);   // stderr is a file here: no progress line
+  REQUIRE(piped.status == 0);
+  CHECK(piped.err.empty());
+  CHECK(piped.out.find("wrote run.h5") != std::string::npos);
+  fs::remove(dir.path / "run.h5");
+
+  if (std::system("command -v script > /dev/null 2>&1") != 0) return;  // util-linux script fakes a terminal
+  const std::string inner = "'" TRIDEM_EXE "' " + args;
+  const Result tty = run_tridem(dir.path, "--version > /dev/null; script -qec \"" + inner + "\" /dev/null");
+  // run_tridem prefixes the executable; the command after ';' runs under script's pseudo-terminal.
+  INFO(tty.out);
+  CHECK(tty.status == 0);
+  CHECK(tty.out.find("steps/s") != std::string::npos);
+  CHECK(tty.out.find("ETA") != std::string::npos);
+  CHECK(tty.out.find("broken bonds") != std::string::npos);
+  fs::remove(dir.path / "run.h5");
+  const Result quiet = run_tridem(dir.path, "--version > /dev/null; script -qec \"" + inner + " -q\" /dev/null");
+  CHECK(quiet.out.find("steps/s") == std::string::npos);
+}
