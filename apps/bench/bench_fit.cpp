@@ -45,9 +45,9 @@ fit::ParameterSet parameters(bool traces) {
 }
 
 void report(const char* name, const fit::FitResult& r) {
-  std::printf("%s: n_obs %d  seconds %.3f (global %.3f)  evaluations %ld  rms %.2e  ps %.4f  apex %.3f deg  "
+  std::printf("%s: n_obs %d  seconds %.3f (global %.3f, polish+covariance %.3f, map %.3f)  evaluations %ld  rms %.2e  ps %.4f  apex %.3f deg  "
               "tip %.3f,%.3f  slip %.3f\n",
-              name, r.n_obs, r.seconds, r.global_seconds, r.evaluations, r.rms, r.values[fit::kPs],
+              name, r.n_obs, r.seconds, r.global_seconds, r.polish_seconds, r.map_seconds, r.evaluations, r.rms, r.values[fit::kPs],
               r.values[fit::kApex] * 180 / std::numbers::pi, r.values[fit::kTipX], r.values[fit::kTipY],
               r.values[fit::kSlip]);
   std::printf("  polished %d starts; %s\n", r.starts_polished, r.termination.c_str());

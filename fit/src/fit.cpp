@@ -489,28 +489,41 @@ FitResult fit(const FitProblem& problem, const FitOptions& options) {
   if (starts.empty()) starts.push_back({0.0, reference_u});
   result.global_seconds = seconds_since(t0);
 
-  // Polish every start on the full data; keep the lowest cost.
+  // Polish every start (on a strided subset when the data are large); keep the lowest cost,
+  // then finish that one on the full data.
+  const auto t_polish = Clock::now();
   const Evaluator full(problem, strided(result.n_obs, 0), options.increments);
+  const bool staged = options.polish_points < result.n_obs;
+  const Evaluator subset(problem, strided(result.n_obs, staged ? options.polish_points : 0), options.increments);
   Polished best;
   best.cost = std::numeric_limits<double>::infinity();
   for (const auto& s : starts) {
-    Polished p = polish(problem, full, scaling, options, loss.get(), s.u);
+    Polished p = polish(problem, staged ? subset : full, scaling, options, loss.get(), s.u);
     result.evaluations += p.evaluations;
     ++result.starts_polished;
     if (p.cost < best.cost) best = std::move(p);
   }
   if (!std::isfinite(best.cost)) throw std::runtime_error("fit: the polish failed from every start: " + best.message);
+  if (staged) {
+    Polished p = polish(problem, full, scaling, options, loss.get(), best.u);
+    result.evaluations += p.evaluations;
+    if (!std::isfinite(p.cost)) throw std::runtime_error("fit: the final polish failed: " + p.message);
+    best = std::move(p);
+  }
 
   result.values = scaling.to_physical(best.u);
   result.robust_cost = best.cost;
   result.termination = best.message;
   result.sigma.fill(std::numeric_limits<double>::quiet_NaN());
   if (options.covariance) result.covariance_ok = covariance_sigma(problem, full, scaling, options, loss.get(), best, result.sigma);
+  result.polish_seconds = seconds_since(t_polish);
   {
     Eigen::Matrix2Xd r;
     result.rms = full.residuals(result.values, r) ? rms_of(r) : std::numeric_limits<double>::quiet_NaN();
   }
+  const auto t_map = Clock::now();
   result.map = misfit_map(problem, options, result.values);
+  result.map_seconds = seconds_since(t_map);
   result.seconds = seconds_since(t0);
   return result;
 }

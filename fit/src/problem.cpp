@@ -136,6 +136,7 @@ void FitOptions::validate() const {
   positive("starts", starts);
   positive("increments", increments);
   positive("polish_iterations", polish_iterations);
+  positive("polish_points", polish_points);
   non_negative("map_ps", map_ps);
   non_negative("map_apex", map_apex);
   positive("map_points", map_points);

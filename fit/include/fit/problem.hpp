@@ -72,6 +72,8 @@ struct FitOptions {
   // Polish (Ceres Levenberg-Marquardt, automatic differentiation).
   int increments = 48;            // trishear slip increments in the polish and the report
   int polish_iterations = 60;
+  int polish_points = 1000;       // starts are polished on this many observations (strided),
+                                  // the best one is then finished on all of them
   bool covariance = true;         // one-sigma from Ceres' covariance
   // Misfit map over (ps, apex), other parameters at the best fit; 0 x 0 skips it.
   int map_ps = 21;
@@ -100,6 +102,8 @@ struct FitResult {
   long evaluations = 0;           // global objective evaluations + Ceres residual evaluations
   double seconds = 0;
   double global_seconds = 0;
+  double polish_seconds = 0;      // polish and covariance
+  double map_seconds = 0;
   double global_best_rms = 0;     // rms of the best global point on its subsample
   int starts_polished = 0;
   std::string termination;        // Ceres' message for the winning start
