@@ -108,8 +108,8 @@ std::string tidy(std::string message, const fs::path& tmp) {
 }
 
 // `tridem simulate`'s own resolution of the case's config (defaults, validation), in-process.
-// Returns the physics-only resolved config text; throws InputError naming the case.
-std::string resolve_case(const Case& c) {
+// Throws InputError naming the case.
+SimulateOptions resolve_case(const Case& c) {
   const fs::path tmp = fs::temp_directory_path() / ("tridem-sweep-" + std::to_string(::getpid()) + "-case.toml");
   {
     std::ofstream out(tmp);
@@ -125,7 +125,7 @@ std::string resolve_case(const Case& c) {
     o.windows_given = app.count("--windows") > 0;
     resolve_simulate_options(o);
     fs::remove(tmp);
-    return resolved_config_toml(o, true);
+    return o;
   } catch (const CLI::ParseError& e) {
     fs::remove(tmp);
     throw InputError("case " + c.name + ": " + tidy(e.what(), tmp));
@@ -133,6 +133,26 @@ std::string resolve_case(const Case& c) {
     fs::remove(tmp);
     throw InputError("case " + c.name + ": " + tidy(e.what(), tmp));
   }
+}
+
+// Unless the frames are set, every displacement window's start step is stored as a frame too:
+// the velocity figure (Fig. 11) and the transition-zone measure need the positions at the
+// window start. Returns the physics-only resolved config (the case's identity).
+std::string complete_case(Case& c) {
+  SimulateOptions o = resolve_case(c);
+  if (c.settings.count("frames") == 0) {
+    std::set<long> frames(o.params.frame_steps.begin(), o.params.frame_steps.end());
+    const std::size_t before = frames.size();
+    for (const auto& [a, b] : o.params.displacement_windows)
+      if (a > 0) frames.insert(a);
+    if (frames.size() != before) {
+      std::string list = "[";
+      for (long f : frames) list += (list.size() > 1 ? ", " : "") + std::to_string(f);
+      c.settings["frames"] = list + "]";
+      o = resolve_case(c);
+    }
+  }
+  return resolved_config_toml(o, true);
 }
 
 void write_text(const fs::path& path, const std::string& text) {
@@ -195,7 +215,7 @@ void run_sweep(SweepOptions& o) {
   std::vector<Case> cases;
   std::set<std::string> resolved;
   for (Case& c : expanded)
-    if (resolved.insert(resolve_case(c)).second) cases.push_back(std::move(c));
+    if (resolved.insert(complete_case(c)).second) cases.push_back(std::move(c));
 
   if (o.list) {
     for (const Case& c : cases) std::cout << c.name << "\n";

@@ -155,6 +155,63 @@ void measure_zone(const RunData& run, const SurfaceSample& surface, const Measur
   else m.zone_width = 0.0;  // the surface never departs from both levels
 }
 
+// See VelocityWindowFit::dem_hw_boundary_dip_deg.
+void measure_transition(const RunData& run, long a, long b, const Eigen::Matrix2Xd& disp, const MeasureOptions& o,
+                        VelocityWindowFit& v) {
+  const auto frame = run.frames.find(a);
+  if (frame == run.frames.end() || disp.cols() != frame->second.position.cols()) return;
+  const double d = run.fault_dip_deg / kDeg;
+  const Eigen::Vector2d up_dip(std::cos(d), std::sin(d));
+  const double increment = static_cast<double>(b - a) * run.slip_per_step;
+  if (!(increment > 0)) return;
+  const Eigen::Vector2d corner = Eigen::Vector2d(run.tip_x, run.tip_y) + frame->second.slip * up_dip;
+  std::vector<Eigen::Index> free;
+  for (Eigen::Index i = 0; i < disp.cols(); ++i)
+    if (static_cast<std::size_t>(i) < run.kind.size() && run.kind[static_cast<std::size_t>(i)] == 0) free.push_back(i);
+  if (free.size() < 10) return;
+  Eigen::Matrix2Xd pos(2, static_cast<Eigen::Index>(free.size())), frac(2, static_cast<Eigen::Index>(free.size()));
+  for (std::size_t k = 0; k < free.size(); ++k) {
+    pos.col(static_cast<Eigen::Index>(k)) = frame->second.position.col(free[k]);
+    frac.col(static_cast<Eigen::Index>(k)) << disp.col(free[k]).dot(up_dip) / increment, 0.0;
+  }
+  const dem::GriddedField g = dem::grid_displacement(pos, frac, o.transition_cell);
+  std::vector<double> xs, ys;
+  for (int r = 0; r < g.ny; ++r) {
+    const double y = g.y0 + (r + 0.5) * g.dx;
+    if (y < corner.y() + g.dx) continue;
+    int boundary = -1;
+    bool seen_hanging_wall = false, footwall_beyond = false;
+    for (int c = 0; c < g.nx; ++c) {
+      if (g.count(r, c) == 0) continue;
+      const double f = g.ux(r, c);
+      if (boundary < 0) {
+        if (f >= o.transition_fraction) seen_hanging_wall = true;
+        else if (seen_hanging_wall) boundary = c;
+      } else if (f < 1.0 - o.transition_fraction) {
+        footwall_beyond = true;
+        break;
+      }
+    }
+    if (boundary >= 0 && footwall_beyond) {
+      xs.push_back(g.x0 + boundary * g.dx);  // left edge of the first transition cell
+      ys.push_back(y);
+    }
+  }
+  v.dem_boundary_rows = static_cast<int>(xs.size());
+  if (xs.size() < 3) return;
+  const double n = static_cast<double>(xs.size());
+  double my = 0, mx = 0;
+  for (std::size_t k = 0; k < xs.size(); ++k) my += ys[k], mx += xs[k];
+  my /= n, mx /= n;
+  double syy = 0, sxy = 0;
+  for (std::size_t k = 0; k < xs.size(); ++k) syy += (ys[k] - my) * (ys[k] - my), sxy += (ys[k] - my) * (xs[k] - mx);
+  if (!(syy > 0)) return;
+  const double dxdy = sxy / syy;  // the boundary moves dxdy to the right per unit of height
+  v.dem_hw_boundary_dip_deg = std::atan2(1.0, std::abs(dxdy)) * kDeg;
+  // Rising to the left means dipping to the right: against the fault, which dips left.
+  v.dem_hw_boundary_antithetic = dxdy < 0;
+}
+
 }  // namespace
 
 std::string window_key(long a, long b) { return std::to_string(a) + "_" + std::to_string(b); }
@@ -225,8 +282,8 @@ CaseMeasures measure_case(const fs::path& case_dir, const std::string& name, con
   m.name = name;
   m.fit = read_fit_summary(fit_path(case_dir));
   for (const auto& [window, field] : run.displacement) {
-    (void)field;
     VelocityWindowFit v;
+    measure_transition(run, window.first, window.second, field, o, v);
     v.window = window_key(window.first, window.second);
     v.fit = read_fit_summary(velocity_fit_path(case_dir, v.window));
     if (std::isfinite(v.fit.apex_deg)) {

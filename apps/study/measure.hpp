@@ -20,6 +20,10 @@ struct MeasureOptions {
   double reference_fraction = 0.15;
   // The tip counts as "in the cover" while it lies this far below the surface [length].
   double breach_margin = 1.5;
+  // Velocity transition: a cell belongs to the rigid hanging wall while its mean displacement
+  // along the fault is at least this fraction of the window's slip increment.
+  double transition_fraction = 0.85;
+  double transition_cell = 2.0;  // [length]
 };
 
 // One fit output of `tridem fit --json` (docs/fit.md); present = false when the file is missing.
@@ -41,6 +45,14 @@ struct VelocityWindowFit {
   // Above 90 deg it dips away from the fault's dip direction: antithetic.
   double hw_boundary_dip_deg = NAN;
   bool hw_boundary_antithetic = false;
+  // The same boundary measured on the DEM field itself (needs a frame at the window start):
+  // in each 2-unit row of the cover above the basement corner, the first cell (from the hanging
+  // wall, left) whose mean fault-parallel displacement drops below transition_fraction of the
+  // slip increment, with footwall-like cells (< 1 - transition_fraction) further right; a least
+  // squares line x(y) through those points gives the dip and its sense.
+  double dem_hw_boundary_dip_deg = NAN;
+  bool dem_hw_boundary_antithetic = false;
+  int dem_boundary_rows = 0;
 };
 
 struct CaseMeasures {

@@ -44,6 +44,11 @@ std::string sense(const VelocityWindowFit& v) {
   return v.hw_boundary_antithetic ? "antithetic" : "synthetic";
 }
 
+std::string dem_sense(const VelocityWindowFit& v) {
+  if (!std::isfinite(v.dem_hw_boundary_dip_deg)) return "n/a";
+  return v.dem_hw_boundary_antithetic ? "antithetic" : "synthetic";
+}
+
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
   std::string out = "\"";
@@ -63,7 +68,8 @@ std::string table_csv(const std::vector<CaseMeasures>& rows) {
          "measured_ps,ps_samples,fault_angle_in_cover_deg,tip_height_fraction,tip_breached,"
          "forelimb_dip_deg,zone_width,zone_width_km,footwall_level,hanging_wall_level,"
          "bonds,broken_bonds,broken_fraction,"
-         "vel_window,vel_tip_x,vel_tip_y,vel_apex_deg,vel_rms,vel_hw_boundary_dip_deg,vel_hw_boundary_sense\n";
+         "vel_window,vel_tip_x,vel_tip_y,vel_apex_deg,vel_rms,vel_hw_boundary_dip_deg,vel_hw_boundary_sense,"
+         "dem_hw_boundary_dip_deg,dem_hw_boundary_sense,dem_boundary_rows\n";
   for (const CaseMeasures& m : rows) {
     const FitSummary& f = m.fit;
     out << csv_field(m.name) << ',' << num(m.breaking_strain) << ',' << num(m.dip_deg) << ',' << m.particles << ','
@@ -77,9 +83,10 @@ std::string table_csv(const std::vector<CaseMeasures>& rows) {
         << num(m.bonds > 0 ? static_cast<double>(m.broken_bonds) / static_cast<double>(m.bonds) : NAN) << ',';
     if (const VelocityWindowFit* v = first_window(m)) {
       out << v->window << ',' << num(v->fit.tip_x) << ',' << num(v->fit.tip_y) << ',' << num(v->fit.apex_deg) << ','
-          << num(v->fit.rms) << ',' << num(v->hw_boundary_dip_deg) << ',' << sense(*v) << '\n';
+          << num(v->fit.rms) << ',' << num(v->hw_boundary_dip_deg) << ',' << sense(*v) << ','
+          << num(v->dem_hw_boundary_dip_deg) << ',' << dem_sense(*v) << ',' << v->dem_boundary_rows << '\n';
     } else {
-      out << "none,n/a,n/a,n/a,n/a,n/a,n/a\n";
+      out << "none,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,0\n";
     }
   }
   return out.str();
@@ -89,8 +96,8 @@ std::string table_markdown(const std::vector<CaseMeasures>& rows) {
   std::ostringstream out;
   out << "| case | eps_b | dip [deg] | fit p/s | fit apex [deg] | fit tip x, y | fit slip | rms | "
          "tip p/s | forelimb dip [deg] | zone width [km] | broken bonds | velocity window | vel tip x, y | "
-         "vel apex [deg] | HW boundary dip [deg] |\n";
-  out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+         "vel apex [deg] | HW boundary dip, fit [deg] | HW boundary dip, DEM [deg] |\n";
+  out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const CaseMeasures& m : rows) {
     const FitSummary& f = m.fit;
     const std::string tip = std::isfinite(f.tip_x) ? pm(f.tip_x, f.tip_x_sigma, 2) + ", " + pm(f.tip_y, f.tip_y_sigma, 2) : "n/a";
@@ -101,9 +108,11 @@ std::string table_markdown(const std::vector<CaseMeasures>& rows) {
     if (const VelocityWindowFit* v = first_window(m)) {
       const std::string vtip = std::isfinite(v->fit.tip_x) ? fixed(v->fit.tip_x, 2) + ", " + fixed(v->fit.tip_y, 2) : "n/a";
       out << v->window << " | " << vtip << " | " << fixed(v->fit.apex_deg, 1) << " | "
-          << (std::isfinite(v->hw_boundary_dip_deg) ? fixed(v->hw_boundary_dip_deg, 1) + " " + sense(*v) : "n/a") << " |\n";
+          << (std::isfinite(v->hw_boundary_dip_deg) ? fixed(v->hw_boundary_dip_deg, 1) + " " + sense(*v) : "n/a") << " | "
+          << (std::isfinite(v->dem_hw_boundary_dip_deg) ? fixed(v->dem_hw_boundary_dip_deg, 1) + " " + dem_sense(*v) : "n/a")
+          << " |\n";
     } else {
-      out << "none | n/a | n/a | n/a |\n";
+      out << "none | n/a | n/a | n/a | n/a |\n";
     }
   }
   out << "\nLengths in model units (1 unit = 250 m); zone width in km. Fit columns from `tridem fit` (run-file "
@@ -115,14 +124,16 @@ std::string table_markdown(const std::vector<CaseMeasures>& rows) {
 std::string velocity_csv(const std::vector<CaseMeasures>& rows) {
   std::ostringstream out;
   out << "case,breaking_strain,dip_deg,window,tip_x,tip_x_sigma,tip_y,tip_y_sigma,apex_deg,apex_sigma,fault_deg,"
-         "slip_increment,rms,hw_boundary_dip_deg,hw_boundary_sense\n";
+         "slip_increment,rms,hw_boundary_dip_deg,hw_boundary_sense,dem_hw_boundary_dip_deg,dem_hw_boundary_sense,"
+         "dem_boundary_rows\n";
   for (const CaseMeasures& m : rows) {
     for (const VelocityWindowFit& v : m.velocity) {
       const FitSummary& f = v.fit;
       out << csv_field(m.name) << ',' << num(m.breaking_strain) << ',' << num(m.dip_deg) << ',' << v.window << ','
           << num(f.tip_x) << ',' << num(f.tip_x_sigma) << ',' << num(f.tip_y) << ',' << num(f.tip_y_sigma) << ','
           << num(f.apex_deg) << ',' << num(f.apex_sigma) << ',' << num(f.fault_deg) << ',' << num(f.slip) << ','
-          << num(f.rms) << ',' << num(v.hw_boundary_dip_deg) << ',' << sense(v) << '\n';
+          << num(f.rms) << ',' << num(v.hw_boundary_dip_deg) << ',' << sense(v) << ','
+          << num(v.dem_hw_boundary_dip_deg) << ',' << dem_sense(v) << ',' << v.dem_boundary_rows << '\n';
     }
   }
   return out.str();
@@ -215,19 +226,27 @@ std::string statements_markdown(const std::vector<CaseMeasures>& rows) {
     row("weak cover p/s ~1", missing, "n/a", "0.5 to 1.5", std::nullopt);
     row("strong cover p/s ~2-3", missing, "n/a", "1.5 to 3.5", std::nullopt);
   }
-  // 7. Velocity transition of the strong model (Fig. 11b: window 132000-165000).
+  // 7. Velocity transition of the strong model (Fig. 11b: window 132000-165000), measured on the
+  // DEM field; the fitted trishear zone's boundary beside it.
   const VelocityWindowFit* v = strong ? first_window(*strong) : nullptr;
-  if (v && std::isfinite(v->hw_boundary_dip_deg)) {
-    const bool ok = v->hw_boundary_antithetic && std::abs(v->hw_boundary_dip_deg - 25) <= 10;
+  if (v && (std::isfinite(v->dem_hw_boundary_dip_deg) || std::isfinite(v->hw_boundary_dip_deg))) {
+    std::string measured = "DEM field: " + (std::isfinite(v->dem_hw_boundary_dip_deg)
+                                                ? fixed(v->dem_hw_boundary_dip_deg, 1) + " deg " + dem_sense(*v) + " (" +
+                                                      std::to_string(v->dem_boundary_rows) + " rows)"
+                                                : std::string("n/a"));
+    measured += "; fitted trishear zone: " + (std::isfinite(v->hw_boundary_dip_deg)
+                                                  ? fixed(v->hw_boundary_dip_deg, 1) + " deg " + sense(*v) + " (apex " +
+                                                        fixed(v->fit.apex_deg, 1) + " deg)"
+                                                  : std::string("n/a"));
+    std::optional<bool> ok;
+    if (std::isfinite(v->dem_hw_boundary_dip_deg))
+      ok = v->dem_hw_boundary_antithetic && std::abs(v->dem_hw_boundary_dip_deg - 25) <= 10;
     row("the velocity transition zone's hanging-wall boundary dips antithetically at ~25 deg (strong model, Fig. 11b)",
-        strong->name + ", window " + v->window,
-        "fitted trishear zone: fault + apex/2 boundary dips " + fixed(v->hw_boundary_dip_deg, 1) + " deg " + sense(*v) +
-            " (apex " + fixed(v->fit.apex_deg, 1) + " deg)",
-        "antithetic, 25 ± 10 deg", ok);
+        strong->name + ", window " + v->window, measured, "DEM field antithetic, 25 ± 10 deg", ok);
   } else {
     row("velocity transition hanging-wall boundary antithetic ~25 deg (strong model)",
         strong ? strong->name + (v ? ", window " + v->window : ", no displacement window") : missing,
-        "n/a (no velocity fit)", "antithetic, 25 ± 10 deg", std::nullopt);
+        "n/a (no frame at the window start, no velocity fit)", "DEM field antithetic, 25 ± 10 deg", std::nullopt);
   }
   out << "\nMeasures are defined in docs/sweep.md. A symmetric trishear zone around a fault at angle f has its "
          "hanging-wall boundary at f + apex/2 from the horizontal, so with f = 45 deg an antithetic dip below "

@@ -209,6 +209,65 @@ TEST_CASE("deformed-zone width of a ramp surface", "[sweep]") {
   CHECK(measure_run(run, wide).zone_width == Approx(19).margin(1.0));
 }
 
+TEST_CASE("velocity transition boundary measured on a synthetic DEM field", "[sweep]") {
+  // Rigid hanging wall left of a boundary rising to the left from the corner at 25 deg (an
+  // antithetic dip of 25 deg), half speed in the zone, footwall at rest right of a 70 deg line.
+  tridem::app::RunData run;
+  run.fault_dip_deg = 45;
+  run.tip_x = 100;
+  run.tip_y = 0;
+  run.width = 200;
+  run.slip_per_step = 1e-4;
+  const long a = 1000, b = 2000;
+  const double slip_a = 0.1, increment = (b - a) * run.slip_per_step;
+  const double d = 45.0 * M_PI / 180.0;
+  const Eigen::Vector2d up(std::cos(d), std::sin(d));
+  const Eigen::Vector2d corner = Eigen::Vector2d(run.tip_x, run.tip_y) + slip_a * up;
+  std::vector<Eigen::Vector2d> points;
+  for (double y = 0.25; y < 40; y += 0.5)
+    for (double x = 0.25; x < 200; x += 0.5) points.emplace_back(x, y);
+  const auto n = static_cast<Eigen::Index>(points.size());
+  tridem::app::RunFrame frame;
+  frame.step = a;
+  frame.slip = slip_a;
+  frame.position.resize(2, n);
+  Eigen::Matrix2Xd disp(2, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Vector2d p = points[static_cast<std::size_t>(i)];
+    frame.position.col(i) = p;
+    const double h = p.y() - corner.y();
+    const double hw_edge = corner.x() - h / std::tan(25.0 * M_PI / 180.0);
+    const double fw_edge = corner.x() + h / std::tan(70.0 * M_PI / 180.0);
+    const double f = h <= 0 ? (p.x() < corner.x() ? 1.0 : 0.0) : p.x() < hw_edge ? 1.0 : p.x() < fw_edge ? 0.5 : 0.0;
+    disp.col(i) = f * increment * up;
+  }
+  run.kind.assign(static_cast<std::size_t>(n), 0);
+  run.particles = n;
+  run.steps = b;
+  run.complete = true;
+  run.mass = Eigen::VectorXd::Ones(n);
+  run.bed.assign(static_cast<std::size_t>(n), 0);
+  frame.velocity = Eigen::Matrix2Xd::Zero(2, n);
+  run.frames[a] = frame;
+  run.displacement[{a, b}] = disp;
+  run.initial_position = frame.position;
+  run.radius = Eigen::VectorXd::Constant(n, 0.25);
+  tridem::app::SurfaceSample top;
+  for (int k = 0; k < 200; ++k) top.x.push_back(k + 0.5), top.y.push_back(40.0);
+  run.surface[b] = top;
+  const TempDir dir("sweep-transition");
+  tridem::app::write_run_file(dir.path / "run.h5", run);
+  const CaseMeasures m = measure_case(dir.path, "synthetic", MeasureOptions{});
+  REQUIRE(m.velocity.size() == 1);
+  const VelocityWindowFit& v = m.velocity.front();
+  CHECK(v.window == "1000_2000");
+  CHECK(v.dem_boundary_rows > 10);
+  CHECK(v.dem_hw_boundary_antithetic);
+  CHECK(v.dem_hw_boundary_dip_deg == Approx(25).margin(1.5));
+  CHECK_FALSE(v.fit.present);
+  CHECK(std::isnan(v.hw_boundary_dip_deg));  // no fit: n/a, never a guess
+}
+
 TEST_CASE("sweep end to end: tables, resume, checkpoints", "[sweep]") {
   TempDir dir("sweep-e2e");
   const fs::path out = dir.path / "study";
