@@ -10,6 +10,8 @@
 
 #include "dem/assembly.hpp"
 #include "dem/bench.hpp"
+#include "dem/observers.hpp"
+#include "dem/run.hpp"
 #include "dem/simulation.hpp"
 
 using namespace tridem::dem;
@@ -21,10 +23,12 @@ int main(int argc, char** argv) {
   long relax = 20000;
   std::string cache;
   int only_threads = 0;
+  long full = 0;   // > 0: run that many steps of the fault model with run() and report
   for (int k = 1; k + 1 < argc; k += 2) {
     const std::string key = argv[k];
     if (key == "--cache") { cache = argv[k + 1]; continue; }
     if (key == "--threads") { only_threads = std::atoi(argv[k + 1]); continue; }
+    if (key == "--full") { full = std::atol(argv[k + 1]); continue; }
     const double v = std::atof(argv[k + 1]);
     if (key == "--particles") p.particles = int(v);
     else if (key == "--seed") p.seed = std::uint64_t(v);
@@ -36,6 +40,8 @@ int main(int argc, char** argv) {
     else if (key == "--repeats") repeats = int(v);
     else if (key == "--relax") relax = long(v);
     else if (key == "--dip") p.fault_dip_deg = v;
+    else if (key == "--slip-per-step") p.slip_per_step = v;
+    else if (key == "--breaking-strain") p.breaking_strain = v;
     else { std::fprintf(stderr, "unknown %s\n", key.c_str()); return 2; }
   }
   AssemblyStats st;
@@ -121,6 +127,33 @@ int main(int argc, char** argv) {
       std::printf("bench: %d thread(s), %ld steps x %d: best %.3f s, median %.3f s, %.3e particle-steps/s\n",
                   threads, bench_steps, repeats, r.best_seconds, r.median_seconds,
                   r.particle_steps_per_second);
+    }
+  }
+  if (full > 0) {
+    Params q = p;
+    q.steps = full;
+    q.threads = only_threads ? only_threads : 1;
+    q.frame_steps.clear();
+    q.displacement_windows.clear();
+    q.tip_every = std::max(1L, full / 8);
+    Simulation run_sim(q, a);
+    struct Sink : RunSink {
+      void on_tip(const TipSample& t) override {
+        std::printf("  tip step %ld slip %.3f at (%.2f, %.2f)\n", t.step, t.slip, t.x, t.y);
+      }
+    } sink;
+    const auto r0 = std::chrono::steady_clock::now();
+    run(run_sim, RunSchedule{0, 0}, sink);
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+    std::printf("full run: %ld steps, %d thread(s), %.1f s = %.3e particle-steps/s; broken %zu of %zu; "
+                "forelimb dip %.1f deg; rebuilds %ld\n", full, q.threads, secs,
+                double(a.radius.size()) * full / secs, run_sim.broken_bond_count(), run_sim.bond_count(),
+                forelimb_dip_deg(surface_profile(run_sim)), run_sim.neighbour_rebuilds());
+    if (const char* out = std::getenv("DEM_PROBE_PROFILE")) {   // final surface profile, x y
+      std::FILE* f = std::fopen(out, "w");
+      const SurfaceProfile sp = surface_profile(run_sim);
+      for (std::size_t k = 0; k < sp.x.size(); ++k) std::fprintf(f, "%g %g\n", sp.x[k], sp.y[k]);
+      std::fclose(f);
     }
   }
   return 0;
