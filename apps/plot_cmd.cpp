@@ -9,6 +9,7 @@
 #include "common/errors.hpp"
 #include "io/run_file.hpp"
 #include "plot/dem_frame.hpp"
+#include "plot_study.hpp"
 
 namespace tridem::app {
 
@@ -20,6 +21,7 @@ struct PlotOptions {
   fs::path input;
   fs::path output;
   DemFramePlot dem;  // --frame, --width-px
+  StudyPlotOptions study;  // sweep folders, --figure frames|vectors (plot_study.hpp)
 };
 
 void plot_run_file(const PlotOptions& o) {
@@ -39,6 +41,7 @@ const Plotter kPlotters[] = {
 };
 
 void run_plot(const PlotOptions& o) {
+  if (plot_study(o.study, o.input, o.output)) return;
   if (o.output.empty()) throw input_error("-o", "\"\"", "an output figure (.png, .svg or .pdf) is required");
   std::error_code ec;
   if (!fs::is_regular_file(o.input, ec)) throw input_error("input", o.input.string(), "file does not exist");
@@ -61,8 +64,9 @@ void add_plot_command(CLI::App& root) {
   cmd->add_option("input", options->input, "file to plot (a DEM run file)")->required();
   cmd->add_option("-o,--output", options->output, "figure: .png, .svg or .pdf");
   cmd->add_option("--frame", options->dem.frame, "DEM run file: stored frame step, or last")->capture_default_str();
-  cmd->add_option("--width-px", options->dem.width_px, "figure width in pixels (SVG/PDF: points = width-px / 2)")
+  cmd->add_option("--width-px", options->dem.width_px, "figure width in pixels at 300 dpi (SVG/PDF: width-px * 72 / 300 points)")
       ->capture_default_str();
+  add_study_plot_options(*cmd, options->study);
   cmd->callback([options] { run_plot(*options); });
 }
 

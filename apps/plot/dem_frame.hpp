@@ -11,7 +11,7 @@ namespace tridem::app {
 
 struct DemFramePlot {
   std::string frame = "last";          // a stored step or "last"
-  int width_px = 2400;                 // PNG width; SVG/PDF use width_px / 2 points
+  int width_px = 2400;                 // figure width at 300 dpi [pixels]
 };
 
 // The stored step `frame` names; InputError naming --frame (listing the stored steps) otherwise.
