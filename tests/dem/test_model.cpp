@@ -203,3 +203,43 @@ TEST_CASE("checkpoint: truncated, foreign or other-parameter files are refused",
     CHECK(Simulation::load_checkpoint(in, more).step() == 10);
   }
 }
+
+TEST_CASE("basement outlines and heights follow the slipped hanging wall", "[dem][boundaries]") {
+  Params p = small_model_params();
+  p.fault_dip_deg = 30;
+  p.slip_per_step = 1e-3;
+  Simulation sim(p, small_assembly());
+  sim.advance(2000);   // slip 2
+  const Geometry& g = sim.geometry();
+  const double s = sim.slip(), c = std::cos(g.fault_dip_rad), sn = std::sin(g.fault_dip_rad);
+  const Eigen::Vector2d tip(g.tip_x, g.tip_y), moved = tip + s * Eigen::Vector2d(c, sn);
+  auto signed_area = [](const std::vector<Eigen::Vector2d>& poly) {
+    double a = 0;
+    for (std::size_t k = 0; k < poly.size(); ++k) {
+      const auto& u = poly[k];
+      const auto& v = poly[(k + 1) % poly.size()];
+      a += u.x() * v.y() - v.x() * u.y();
+    }
+    return 0.5 * a;
+  };
+  const auto hw = sim.hanging_wall_outline(), fw = sim.footwall_outline();
+  CHECK(signed_area(hw) > 0);   // counter-clockwise
+  CHECK(signed_area(fw) > 0);
+  auto has = [](const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& q) {
+    for (const auto& v : poly) if ((v - q).norm() < 1e-12) return true;
+    return false;
+  };
+  CHECK(has(hw, moved));
+  CHECK(has(fw, tip));
+  CHECK(has(fw, Eigen::Vector2d(g.width, 0.0)));
+  // heights: above the raised hanging-wall top, above the footwall top, off the exposed face
+  CHECK(sim.height_above_basement(Eigen::Vector2d(10.0, 5.0)) == Approx(5.0 - s * sn));
+  CHECK(sim.height_above_basement(Eigen::Vector2d(g.width - 5, 3.0)) == Approx(3.0));
+  // near the top of the exposed face (lower down, the footwall top is nearer)
+  const Eigen::Vector2d face_mid = tip + 0.9 * s * Eigen::Vector2d(c, sn) + 0.3 * Eigen::Vector2d(sn, -c);
+  CHECK(sim.height_above_basement(face_mid) == Approx(0.3));
+  // the constructor refuses inconsistent assemblies
+  Assembly bad = small_assembly();
+  bad.radius.conservativeResize(bad.radius.size() - 1);
+  CHECK_THROWS_AS(Simulation(p, bad), std::invalid_argument);
+}
