@@ -6,12 +6,14 @@
 // Scheme (docs/trishear.md): work in the tip frame, where the tip is fixed and the field is
 // v(P) - (p/s, 0) per unit slip magnitude t. Rigid blocks move exactly (a straight line at a
 // constant speed), and a rigid point's entry into the zone is the root of a linear equation in
-// t. Inside the zone the slip is cut into `increments` equal parts and each part is one RK4
-// step of the zone formula (smoothly continued past |u| = 1, so a step never straddles a kink).
-// When a step ends outside the zone, the exit time within the step is found by a fixed, small
-// number of Newton iterations on the boundary function of the RK4 step, and the rest of the
-// step is rigid. Every branch decision compares values only, so Jets carry exact derivatives
-// of the discrete scheme.
+// t. Inside the zone the slip is cut into `increments` equal parts, each one RK4 step of the
+// zone formula (smoothly continued past |u| = 1, so no step straddles a kink), subdivided so
+// that no substep exceeds 0.02 x: the field is homogeneous of degree 0 about the tip, so x is
+// its length scale, and points passing near the tip (the separatrix for p/s > v0) stay
+// accurate. For s != 1 steps are also graded toward and away from the cusp of |u|^(1/s) on
+// y = 0 and stop on it. Exits through a zone boundary (and the y = 0 crossing) are located
+// within the step by a few Newton iterations on the RK4 step; the rest of the step is rigid.
+// Branches compare values only, so Jets carry the derivatives of the discrete scheme.
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -67,15 +69,38 @@ T rigid_drift(Region r, const Motion<T>& k) {
   return r == Region::hanging_wall ? T(k.dir * (k.v0 - k.ps)) : T(-k.dir * k.ps);
 }
 
-// Signed distance-like function of the zone boundary that a point left through:
-// y - m x (hanging-wall side) or y + m x (footwall side).
-template <class T>
-T boundary_value(Region exit_to, const Vec2<T>& P, const T& m) {
-  return exit_to == Region::hanging_wall ? T(P(1) - m * P(0)) : T(P(1) + m * P(0));
-}
-
-constexpr int kExitNewtonIterations = 8;
+constexpr int kEventNewtonIterations = 8;
 constexpr int kMaxRegionChanges = 16;
+constexpr double kRelativeStep = 0.02;  // substep <= 0.02 x (x = distance from the tip)
+constexpr int kMaxSubsteps = 4096;      // per increment; then the rest in one step
+constexpr double kCuspRelativeStep = 0.2;  // step <= 0.2 * (time to reach y = 0), for s != 1
+constexpr double kCuspFloor = 1e-7;                      // ... but >= 1e-7 x (its own scale)
+
+// Time theta in [0, dt] at which the RK4 step from P reaches the line b(Q) = grad_x Q.x + Q.y
+// - (its value at the line) = 0, i.e. y - m x = 0, y + m x = 0 or y = 0 (grad_x = -m, m, 0).
+// Newton on b(RK4(P, theta)) with slope grad(b) . drift, from linear interpolation of b.
+template <class T>
+T locate_event(const Vec2<T>& P, const Vec2<T>& P_end, const T& dt, const T& grad_x,
+               const Motion<T>& k) {
+  using std::abs;
+  const T b0 = grad_x * P(0) + P(1);
+  const T b1 = grad_x * P_end(0) + P_end(1);
+  T theta = (b0 - b1) != T(0) ? T(dt * b0 / (b0 - b1)) : dt;
+  for (int it = 0; it < kEventNewtonIterations; ++it) {
+    const Vec2<T> Q = rk4_zone_step(P, theta, k);
+    const T b = grad_x * Q(0) + Q(1);
+    const Vec2<T> w = zone_drift(Q, k);
+    const T slope = grad_x * w(0) + w(1);
+    if (!(abs(slope) > T(1e-300))) break;
+    T next_theta = theta - b / slope;
+    if (next_theta < T(0)) next_theta = T(0);
+    if (next_theta > dt) next_theta = dt;
+    const double change = std::abs(value_of(next_theta) - value_of(theta));
+    theta = next_theta;
+    if (change <= 1e-15 * value_of(dt)) break;
+  }
+  return theta;
+}
 
 // Advect a tip-frame point through slip magnitude `total` with `n` increments.
 template <class T>
@@ -106,40 +131,51 @@ Vec2<T> advect_tip_frame(Vec2<T> P, const T& total, const Motion<T>& k, int n) {
     }
     // First grid point strictly after t (the grid is t_j = j h, j = 1..n).
     int next = static_cast<int>(std::floor(value_of(t) / value_of(h))) + 1;
-    while (t < total) {
-      const T step = next >= n ? T(total - t) : T(T(next) * h - t);
+    bool left_zone = false;
+    while (t < total && !left_zone) {
+      const T t_stop = next >= n ? total : T(T(next) * h);
       ++next;
-      if (!(step > T(0))) continue;  // t already at (or, by rounding, past) this grid point
-      const Vec2<T> P_end = rk4_zone_step(P, step, k);
-      const Region r_end = region(P_end, k.m);
-      if (r_end == Region::zone) {
+      // Substeps: the field is homogeneous of degree 0 about the tip, so its length scale at a
+      // point is the point's distance x from the tip; steps are capped at kRelativeStep * x so
+      // that points passing close to the tip (along the separatrix when p/s > v0) stay
+      // accurate. Far from the tip one substep per increment is the rule.
+      for (int sub = 0; t < t_stop && !left_zone; ++sub) {
+        T dt = t_stop - t;
+        T limit = T(kRelativeStep) * P(0);
+        if (k.s != T(1)) {
+          // |u|^(1/s) has a cusp on the fault line y = 0: near it, steps are graded with the
+          // time to reach it, |y| / |dy/dt|, down to a floor of kCuspFloor x (then the event
+          // below lands on y = 0 exactly), and graded up again on the far side.
+          const T wy = abs(zone_drift(P, k)(1));
+          T cusp = T(kCuspRelativeStep) * abs(P(1));
+          if (cusp < T(kCuspFloor) * P(0) * wy) cusp = T(kCuspFloor) * P(0) * wy;
+          if (cusp < limit * wy) limit = cusp / wy;
+        }
+        if (sub < kMaxSubsteps && limit > T(0) && dt > limit) dt = limit;
+        const Vec2<T> P_end = rk4_zone_step(P, dt, k);
+        const Region r_end = region(P_end, k.m);
+        if (r_end != Region::zone) {
+          const T grad_x = r_end == Region::hanging_wall ? T(-k.m) : k.m;
+          const T theta = locate_event(P, P_end, dt, grad_x, k);
+          P = rk4_zone_step(P, theta, k);
+          t += theta;
+          reg = r_end;
+          left_zone = true;
+          break;
+        }
+        // For s != 1 the field has a cusp on the fault line y = 0 (|u|^(1/s)); stop on it.
+        const bool crosses_fault_line = k.s != T(1) && ((P(1) > T(0) && P_end(1) < T(0)) ||
+                                                         (P(1) < T(0) && P_end(1) > T(0)));
+        if (crosses_fault_line) {
+          const T theta = locate_event(P, P_end, dt, T(0), k);
+          P = rk4_zone_step(P, theta, k);
+          P(1) = T(0);  // on the event y(theta(params)) == 0 identically: value and derivative 0
+          t += theta;
+          continue;
+        }
         P = P_end;
-        t += step;
-        continue;
+        t += dt;
       }
-      // Left the zone within this step: Newton on b(theta) = boundary(RK4(P, theta)), whose
-      // slope is grad(b) . drift at the iterate; start from linear interpolation of b.
-      const T b0 = boundary_value(r_end, P, k.m);
-      const T b1 = boundary_value(r_end, P_end, k.m);
-      T theta = (b0 - b1) != T(0) ? T(step * b0 / (b0 - b1)) : step;
-      const T grad_x = r_end == Region::hanging_wall ? T(-k.m) : k.m;
-      for (int it = 0; it < kExitNewtonIterations; ++it) {
-        const Vec2<T> Q = rk4_zone_step(P, theta, k);
-        const T b = boundary_value(r_end, Q, k.m);
-        const Vec2<T> w = zone_drift(Q, k);
-        const T slope = grad_x * w(0) + w(1);
-        if (!(abs(slope) > T(1e-300))) break;
-        T next_theta = theta - b / slope;
-        if (next_theta < T(0)) next_theta = T(0);
-        if (next_theta > step) next_theta = step;
-        const double change_size = std::abs(value_of(next_theta) - value_of(theta));
-        theta = next_theta;
-        if (change_size <= 1e-15 * value_of(step)) break;
-      }
-      P = rk4_zone_step(P, theta, k);
-      t += theta;
-      reg = r_end;
-      break;
     }
   }
   // Only reached if a point kept bouncing on a boundary (grazing, ill-conditioned cases):
@@ -172,8 +208,12 @@ Vec2<T> forward(const Params<T>& p, const T& slip, const Vec2<T>& X0,
   using std::abs;
   detail::check_increments(in);
   const T total = abs(slip);
+  if (!(total > T(0))) return X0;
   const Vec2<T> P0 = to_tip_frame(p, T(0), X0);
-  const Vec2<T> P = detail::advect_tip_frame(P0, total, detail::motion(p, slip, 1.0), in.increments);
+  const detail::Motion<T> k = detail::motion(p, slip, 1.0);
+  // The footwall never moves, and forward in slip a footwall point never meets the zone.
+  if (region(P0, k.m) == Region::footwall) return X0;
+  const Vec2<T> P = detail::advect_tip_frame(P0, total, k, in.increments);
   return from_tip_frame(p, total, P);
 }
 
@@ -184,6 +224,7 @@ Vec2<T> backward(const Params<T>& p, const T& slip, const Vec2<T>& X,
   using std::abs;
   detail::check_increments(in);
   const T total = abs(slip);
+  if (!(total > T(0))) return X;
   const Vec2<T> P0 = to_tip_frame(p, total, X);
   const Vec2<T> P = detail::advect_tip_frame(P0, total, detail::motion(p, slip, -1.0), in.increments);
   return from_tip_frame(p, T(0), P);

@@ -17,11 +17,13 @@ struct Params {
   T tip_x, tip_y;  // initial fault tip [length]
 };
 
-// Forward and backward advection cut the slip into `increments` equal parts and take one RK4
-// step per part inside the trishear zone (rigid blocks are moved exactly). 1000 increments keep
-// the error below 1e-6 length units for |slip| <= 30 on the analytic case (docs/trishear.md).
+// Forward and backward advection cut the slip into `increments` equal parts; inside the
+// trishear zone each part is one RK4 step, subdivided where the point is within 50 step
+// lengths of the tip (rigid blocks move exactly). With the default 100 increments the error is
+// below 1e-8 on the analytic case and below 1e-7 on 10,000 bed points for |slip| <= 30
+// (measured, docs/trishear.md), and 10,000 points take a few hundredths of a second.
 struct Integration {
-  int increments = 1000;
+  int increments = 100;
 };
 
 // Throw std::invalid_argument "<field> = <value>: <rule>" (angles quoted in degrees).

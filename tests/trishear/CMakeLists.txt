@@ -1,0 +1,3 @@
+# trishear module: the velocity field's analytic properties and the kinematics' exact cases.
+tridem_add_test(test_trishear_field SOURCES test_field.cpp LIBS tridem_trishear Ceres::ceres)
+tridem_add_test(test_trishear_kinematics SOURCES test_kinematics.cpp LIBS tridem_trishear Ceres::ceres)
