@@ -201,6 +201,8 @@ void resolve_simulate_options(SimulateOptions& o) {
   if (o.checkpoint_every < 0) throw input_error("--checkpoint-every", o.checkpoint_every, "must be >= 0");
   if (o.progress_every <= 0) throw input_error("--progress-every", o.progress_every, "must be > 0");
   if (o.stop_after < 0) throw input_error("--stop-after", o.stop_after, "must be >= 0");
+  if (o.stop_after > 0 && o.checkpoint_every == 0)
+    throw input_error("--stop-after", o.stop_after, "stops at a checkpoint: needs --checkpoint-every > 0");
 
   std::vector<long> frames;
   if (o.frames_given) {
