@@ -17,7 +17,7 @@ add_library(tridem_app STATIC
   fit_cmd.cpp
   plot_cmd.cpp
   plot/dem_frame.cpp
-  sweep_cmd.cpp study/cases.cpp study/measure.cpp study/tables.cpp study/runner.cpp study/folder.cpp study/mpi.cpp
+  sweep_cmd.cpp study/cases.cpp study/measure.cpp study/tables.cpp study/runner.cpp study/folder.cpp study/mpi.cpp plot_study.cpp
 )
 # Shipped data (cached assemblies, scenarios) in the source tree.
 target_compile_definitions(tridem_app PRIVATE TRIDEM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -36,7 +36,7 @@ const fs::path& cache_dir() {
 // Tiny cases that break bonds within a few thousand steps: ~0.2 s of DEM each.
 std::string tiny_settings() {
   return "--set particles=300 --set cover-thickness=10 --set steps=4000 --set slip-per-step=1e-3 "
-         "--set 'frames=[2000,4000]' --set 'windows=[\"1000_2000\"]' --set tip-every=250 "
+         "--set 'frames=[1000,2000,4000]' --set 'windows=[\"1000_2000\"]' --set tip-every=250 "
          "--set 'assembly-cache=\"" + cache_dir().string() + "\"'";
 }
 
@@ -343,6 +343,22 @@ TEST_CASE("sweep end to end: tables, resume, checkpoints", "[sweep]") {
   CHECK(slurp(out / b / "log.txt").find("resuming:") != std::string::npos);
   CHECK(run_file_complete(out / b / "run.h5"));
   CHECK(slurp(out / "table.csv") == table_before);
+
+  // Study figures from the folder and its run files, in every format; bad requests exit 2.
+  for (const char* ext : {".png", ".svg", ".pdf"}) {
+    const std::string e = ext;
+    CHECK(run_tridem(dir.path, "plot '" + out.string() + "' -o ps" + e).status == 0);
+    CHECK(run_tridem(dir.path, "plot '" + (out / a / "run.h5").string() + "' --figure frames -o frames" + e).status == 0);
+    CHECK(run_tridem(dir.path, "plot '" + (out / a / "run.h5").string() + "' --figure vectors -o vec" + e).status == 0);
+    CHECK(fs::file_size(dir.path / ("ps" + e)) > 1000);
+    CHECK(fs::file_size(dir.path / ("frames" + e)) > 1000);
+    CHECK(fs::file_size(dir.path / ("vec" + e)) > 1000);
+  }
+  const auto window = run_tridem(dir.path, "plot '" + (out / a / "run.h5").string() + "' --figure vectors --window 1_2 -o v.png");
+  CHECK(window.status == 2);
+  CHECK(window.err.find("--window = 1_2") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir.path / "v.png"));
+  CHECK(run_tridem(dir.path, "plot '" + out.string() + "' -o ps.gif").status == 2);
 
   // --tables-only on the folder alone rebuilds the same tables.
   fs::remove(out / "table.csv");
