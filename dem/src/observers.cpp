@@ -65,7 +65,19 @@ SurfaceProfile surface_profile(const Eigen::Matrix2Xd& pos, const Eigen::VectorX
 }
 
 SurfaceProfile surface_profile(const Simulation& sim, double dx) {
-  return surface_profile(sim.positions(), sim.radii(), sim.geometry().width, dx);
+  SurfaceProfile full = surface_profile(sim.positions(), sim.radii(), sim.geometry().width, dx);
+  // Next to a side wall the top is ill-defined (the left wall moves right with the hanging wall
+  // and uncovers bins spanned only by deeper discs): drop bins within one disc diameter.
+  const Geometry& g = sim.geometry();
+  const double left = sim.slip() * std::cos(g.fault_dip_rad) + 2 * kMaxRadius;
+  const double right = g.width - 2 * kMaxRadius;
+  SurfaceProfile out;
+  for (std::size_t k = 0; k < full.x.size(); ++k)
+    if (full.x[k] >= left && full.x[k] <= right) {
+      out.x.push_back(full.x[k]);
+      out.y.push_back(full.y[k]);
+    }
+  return out;
 }
 
 double forelimb_dip_deg(const SurfaceProfile& p) {

@@ -74,6 +74,12 @@ TEST_CASE("fault tip: at the moved basement tip while no bond broke, then rises"
   CHECK(std::abs(-(t.x - g.tip_x) * s + (t.y - g.tip_y) * c) < 1e-9);
   CHECK(t.y >= sim.slip() * s - 1e-12);
   CHECK(sim.broken_bond_count() > 0);
+  // the surface profile leaves out one disc diameter next to each (moved) side wall
+  const SurfaceProfile prof = surface_profile(sim);
+  REQUIRE(!prof.x.empty());
+  CHECK(prof.x.front() >= sim.slip() * c + 2.0);
+  CHECK(prof.x.front() < sim.slip() * c + 3.0);
+  CHECK(prof.x.back() <= g.width - 2.0);
 }
 
 namespace {

@@ -26,6 +26,8 @@ class FaultTipTracker {
 // Top of the cover: at each bin centre x_c (bins of width dx from x = 0), the highest point of
 // the discs spanning x_c, y + sqrt(r^2 - (x_c - x)^2); bins no disc spans are left out.
 struct SurfaceProfile { std::vector<double> x, y; };
+// From a simulation: bins within one disc diameter (2) of a side wall (the left one at its
+// current, slipped position) are left out, their top being an edge artefact.
 SurfaceProfile surface_profile(const Simulation&, double dx = 1.0);
 SurfaceProfile surface_profile(const Eigen::Matrix2Xd& pos, const Eigen::VectorXd& radius,
                                double width, double dx = 1.0);
