@@ -154,7 +154,8 @@ class Runner {
         say(position, total, c.name, "fit " + target.filename().string());
         std::vector<std::string> argv = {o_.executable.string(), "fit", run.string()};
         argv.insert(argv.end(), mode.begin(), mode.end());
-        argv.insert(argv.end(), {"--json", "-o", target.string()});
+        // --no-store: the run file stays exactly as simulate wrote it; results live in the JSON.
+        argv.insert(argv.end(), {"--json", "--no-store", "-o", target.string()});
         argv.insert(argv.end(), o_.fit_args.begin(), o_.fit_args.end());
         append_log(log, join(argv));
         const int status = run_child(argv, log, lock_fd);
