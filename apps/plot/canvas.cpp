@@ -308,9 +308,20 @@ void Canvas::scale_bar(double length_world, const std::string& label) {
   cairo_show_text(cr_, label.c_str());
 }
 
-void Canvas::legend(const std::vector<LegendEntry>& entries) {
+namespace {
+constexpr double kLegendSwatch = 14, kLegendPad = 4, kLegendColumnPt = 120;
+}  // namespace
+
+double Canvas::legend_height_below(std::size_t entries, double plot_width_pt, const Layout& layout) {
+  const auto per_row = std::max<std::size_t>(1, static_cast<std::size_t>(plot_width_pt / kLegendColumnPt));
+  const std::size_t rows = (entries + per_row - 1) / per_row;
+  return static_cast<double>(rows) * layout.font_pt * 1.35 + 2 * kLegendPad;
+}
+
+void Canvas::legend(const std::vector<LegendEntry>& entries, Place place) {
   if (entries.empty()) return;
-  const double font = layout_.font_pt, row = font * 1.35, swatch = 14, pad = 4;
+  const double font = layout_.font_pt, row = font * 1.35, swatch = kLegendSwatch, pad = kLegendPad;
+  const double plot_w = (world_.x_max - world_.x_min) * scale_;
   cairo_set_font_size(cr_, font);
   double widest = 0;
   cairo_text_extents_t ext;
@@ -318,28 +329,44 @@ void Canvas::legend(const std::vector<LegendEntry>& entries) {
     cairo_text_extents(cr_, e.label.c_str(), &ext);
     widest = std::max(widest, ext.x_advance);
   }
-  const double x = layout_.margin_left_pt + 6, y = layout_.margin_top_pt + 6;
-  const double bw = pad * 3 + swatch + widest, bh = pad * 2 + row * entries.size();
-  cairo_rectangle(cr_, x, y, bw, bh);
-  cairo_set_source_rgba(cr_, 1, 1, 1, 0.85);
-  cairo_fill_preserve(cr_);
-  set_stroke(Stroke{colors::grey, 0.4, {}});
-  cairo_stroke(cr_);
+  // Entry i sits at column i % per_row, row i / per_row.
+  std::size_t per_row = 1;
+  double column_w = pad * 2 + swatch + widest;
+  double x = 0, y = 0, bw = 0, bh = 0;
+  if (place == Place::below) {
+    column_w = std::max(column_w, kLegendColumnPt);
+    per_row = std::max<std::size_t>(1, static_cast<std::size_t>(plot_w / kLegendColumnPt));
+    x = layout_.margin_left_pt;
+    y = layout_.margin_top_pt + plot_h_ + layout_.font_pt * 3 + 10;
+  } else {
+    bw = pad * 3 + swatch + widest;
+    bh = pad * 2 + row * static_cast<double>(entries.size());
+    const bool left = place == Place::top_left || place == Place::bottom_left;
+    const bool top = place == Place::top_left || place == Place::top_right;
+    x = left ? layout_.margin_left_pt + 6 : layout_.margin_left_pt + plot_w - 6 - bw;
+    y = top ? layout_.margin_top_pt + 6 : layout_.margin_top_pt + plot_h_ - 6 - bh;
+    cairo_rectangle(cr_, x, y, bw, bh);
+    cairo_set_source_rgba(cr_, 1, 1, 1, 0.85);
+    cairo_fill_preserve(cr_);
+    set_stroke(Stroke{colors::grey, 0.4, {}});
+    cairo_stroke(cr_);
+  }
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const auto& e = entries[i];
-    const double cy = y + pad + row * (i + 0.5);
+    const double ex = x + pad + column_w * static_cast<double>(i % per_row);
+    const double cy = y + pad + row * (static_cast<double>(i / per_row) + 0.5);
     if (e.filled) {
-      cairo_rectangle(cr_, x + pad, cy - font * 0.35, swatch, font * 0.7);
+      cairo_rectangle(cr_, ex, cy - font * 0.35, swatch, font * 0.7);
       set_color(cr_, e.fill);
       cairo_fill(cr_);
     } else {
       set_stroke(e.line);
-      cairo_move_to(cr_, x + pad, cy);
-      cairo_line_to(cr_, x + pad + swatch, cy);
+      cairo_move_to(cr_, ex, cy);
+      cairo_line_to(cr_, ex + swatch, cy);
       cairo_stroke(cr_);
     }
     set_color(cr_, colors::black);
-    cairo_move_to(cr_, x + 2 * pad + swatch, cy + font * 0.35);
+    cairo_move_to(cr_, ex + pad + swatch, cy + font * 0.35);
     cairo_show_text(cr_, e.label.c_str());
   }
 }

@@ -94,7 +94,13 @@ class Canvas {
     bool filled = false;   // ... or as a filled swatch of `fill`
     Color fill = colors::black;
   };
-  void legend(const std::vector<LegendEntry>& entries);  // top left, inside, boxed
+  enum class Place { top_left, top_right, bottom_left, bottom_right, below };
+  // Boxed, inside the plot area at a corner, or `below` the x-axis label in rows that wrap at
+  // the page width (reserve room with Layout::margin_bottom_pt; legend_height_below() says how
+  // much a list of entries needs).
+  void legend(const std::vector<LegendEntry>& entries, Place place = Place::top_left);
+  [[nodiscard]] static double legend_height_below(std::size_t entries, double plot_width_pt,
+                                                  const Layout& layout = {});
 
   // World -> figure points (for tests and custom drawing).
   [[nodiscard]] Eigen::Vector2d to_page(const Eigen::Vector2d& world) const;

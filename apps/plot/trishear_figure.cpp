@@ -49,7 +49,9 @@ void draw_trishear_figure(const TrishearFigure& fig, const std::filesystem::path
   const Box box{x0 - pad, x1 + pad, y0 - pad, y1 + pad};
   const double diag = std::hypot(box.x_max - box.x_min, box.y_max - box.y_min);
 
-  Canvas c(file, Canvas::format_for(target, "--plot"), box);
+  Layout layout;
+  layout.margin_bottom_pt += Canvas::legend_height_below(4, layout.plot_width_pt, layout) + 4;
+  Canvas c(file, Canvas::format_for(target, "--plot"), box, layout);
 
   // Final trishear zone: the triangle between y = +-m x of the tip frame at the deformed tip.
   const double half = p.apex_angle / 2;
@@ -101,7 +103,8 @@ void draw_trishear_figure(const TrishearFigure& fig, const std::filesystem::path
   c.legend({{"deformed beds", Stroke{colors::blue, 1.0, {}}, false, {}},
             {"undeformed beds", Stroke{colors::grey, 0.5, {1.5, 1.5}}, false, {}},
             {"fault", Stroke{colors::black, 1.5, {}}, false, {}},
-            {"final trishear zone", {}, true, Color{0.95, 0.85, 0.55, 0.8}}});
+            {"final trishear zone", {}, true, Color{0.95, 0.85, 0.55, 0.8}}},
+           Canvas::Place::below);
   c.finish();
 }
 

@@ -38,6 +38,9 @@ void draw_everything(Canvas& c) {
   c.title("canvas test");
   c.scale_bar(10, "10 units");
   c.legend({{"bed", Stroke{colors::blue, 1.0, {}}, false, {}}, {"zone", {}, true, colors::sand}});
+  c.legend({{"fault", Stroke{colors::black, 1.5, {}}, false, {}}}, Canvas::Place::bottom_right);
+  c.legend({{"a", {}, true, colors::red}, {"b", {}, true, colors::green}, {"c", {}, true, colors::blue}},
+           Canvas::Place::below);
 }
 }  // namespace
 
