@@ -312,6 +312,10 @@ void write_layout(hid_t file, const RunData& d) {
     write_vector(g.get(), "kind", d.kind);
     write_vector(g.get(), "bed", d.bed);
     write_points(g.get(), "initial_position", d.initial_position);
+    // 0..N-1: the XDMF sidecar's Polyvertex connectivity (one point cell per disc).
+    std::vector<std::int32_t> id(static_cast<std::size_t>(d.particles));
+    for (std::size_t k = 0; k < id.size(); ++k) id[k] = static_cast<std::int32_t>(k);
+    write_vector(g.get(), "id", id);
   }
   {
     Hid g = create_group(file, "bonds");
@@ -592,7 +596,9 @@ std::string xdmf_text(const RunData& d, const std::string& h5_name) {
     const std::string base = "/frames/" + std::to_string(step);
     x << "    <Grid Name=\"step_" << step << "\" GridType=\"Uniform\">\n";
     x << "      <Time Value=\"" << f.time << "\"/>\n";
-    x << "      <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\"/>\n";
+    x << "      <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\">\n";
+    item("/particles/id", "Int", 4, 0);
+    x << "      </Topology>\n";
     x << "      <Geometry GeometryType=\"XY\">\n";
     item(base + "/position", "Float", 8, 2);
     x << "      </Geometry>\n";

@@ -117,7 +117,7 @@ TEST_CASE("simulate writes every path of the run-file layout", "[apps][simulate]
                            "tip_x", "tip_y", "basement_top_y", "width", "particles", "steps", "complete"})
     CHECK(h5_has_attr(file, attr));
   for (const char* path : {"/particles/radius", "/particles/mass", "/particles/kind", "/particles/bed",
-                           "/particles/initial_position", "/bonds/pairs", "/bonds/rest_length", "/bonds/break_step",
+                           "/particles/initial_position", "/particles/id", "/bonds/pairs", "/bonds/rest_length", "/bonds/break_step",
                            "/frames/1000/position", "/frames/1000/velocity", "/frames/3000/position",
                            "/frames/4000/position", "/frames/4000/velocity", "/displacement/500_2500",
                            "/displacement/3000_4000", "/tip/step", "/tip/x", "/tip/y", "/tip/slip", "/surface/1000",
@@ -152,6 +152,7 @@ TEST_CASE("simulate writes every path of the run-file layout", "[apps][simulate]
   // The sidecar points ParaView at the frames of this file.
   const std::string xdmf = slurp(dir.path / "run.xdmf");
   CHECK(xdmf.find("run.h5:/frames/3000/position") != std::string::npos);
+  CHECK(xdmf.find("run.h5:/particles/id") != std::string::npos);
   CHECK(xdmf.find("CollectionType=\"Temporal\"") != std::string::npos);
 }
 
