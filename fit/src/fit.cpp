@@ -487,6 +487,7 @@ FitResult fit(const FitProblem& problem, const FitOptions& options) {
     }
   }
   if (starts.empty()) starts.push_back({0.0, reference_u});
+  result.global_best = scaling.to_physical(starts.front().u);
   result.global_seconds = seconds_since(t0);
 
   // Polish every start (on a strided subset when the data are large); keep the lowest cost,

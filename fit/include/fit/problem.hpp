@@ -105,6 +105,8 @@ struct FitResult {
   double polish_seconds = 0;      // polish and covariance
   double map_seconds = 0;
   double global_best_rms = 0;     // rms of the best global point on its subsample
+  Vector global_best{};           // that point's physical values (the reference values when
+                                  // the global stage is skipped)
   int starts_polished = 0;
   std::string termination;        // Ceres' message for the winning start
   MisfitMap map;
