@@ -157,3 +157,32 @@ TEST_CASE("flat beds: points per bed, spacing and bed index", "[trishear][beds]"
   CHECK_THROWS_AS(flat_beds({}, 0, 10, 1), std::invalid_argument);
   CHECK_THROWS_AS(flat_beds({std::nan("")}, 0, 10, 1), std::invalid_argument);
 }
+
+TEST_CASE("field: global velocity Jets agree with finite differences", "[trishear][field]") {
+  using J = ceres::Jet<double, 8>;  // fault, apex, ps, s, tip_x, tip_y, X, Y
+  const auto p = params(35, 70, 1.3, 1.6, 0.5, -1.0);
+  const double slip_done = 3.0;
+  // A point inside the zone, off the fault line (the field is smooth there).
+  const Vec2<double> X = from_tip_frame(p, slip_done, Vec2<double>(6.0, 1.1));
+  const double v[8] = {p.fault_angle, p.apex_angle, p.ps, p.s, p.tip_x, p.tip_y, X(0), X(1)};
+  auto eval = [&](const double* w) {
+    return velocity(Params<double>{w[0], w[1], w[2], w[3], w[4], w[5]}, slip_done, Vec2<double>(w[6], w[7]), 1.0);
+  };
+  J jv[8];
+  for (int k = 0; k < 8; ++k) jv[k] = J(v[k], k);
+  const Vec2<J> vj = velocity(Params<J>{jv[0], jv[1], jv[2], jv[3], jv[4], jv[5]}, J(slip_done),
+                              Vec2<J>(jv[6], jv[7]), J(1.0));
+  for (int k = 0; k < 8; ++k) {
+    double up[8], down[8];
+    std::copy(v, v + 8, up);
+    std::copy(v, v + 8, down);
+    const double h = 1e-6;
+    up[k] += h;
+    down[k] -= h;
+    const Vec2<double> fd = (eval(up) - eval(down)) / (2 * h);
+    for (int c = 0; c < 2; ++c) {
+      INFO("parameter " << k << " component " << c);
+      CHECK(vj(c).v[k] == Approx(fd(c)).epsilon(1e-6).margin(1e-8));
+    }
+  }
+}

@@ -217,6 +217,33 @@ TEST_CASE("kinematics: apex -> 0 tends to rigid slip on the extended fault", "[t
   CHECK(departure(0.1, 0.2) < 1e-9);
 }
 
+TEST_CASE("kinematics: s -> infinity tends to rigid slip on the extended fault", "[trishear][kinematics]") {
+  // As s grows the zone's velocity jumps from 0 to v0 across y = 0 ever more sharply: points
+  // above the fault line move with the hanging wall, points below stay.
+  const double slip = 8;
+  const Eigen::Matrix2Xd X0 = grid(-20.3, 30.1, -15.2, 15.1, 26, 31);
+  auto departure = [&](double s) {
+    const auto p = params(40, 60, 1.5, s);
+    const Eigen::Matrix2Xd X = forward(p, slip, X0);
+    const Vec2<double> d = slip * Vec2<double>(std::cos(p.fault_angle), std::sin(p.fault_angle));
+    double sum = 0;
+    for (Eigen::Index i = 0; i < X0.cols(); ++i) {
+      const double fy = to_tip_frame(p, 0.0, Vec2<double>(X0.col(i)))(1);
+      const Vec2<double> rigid = Vec2<double>(X0.col(i)) + (fy > 0 ? d : Vec2<double>::Zero());
+      sum += (Vec2<double>(X.col(i)) - rigid).norm();
+    }
+    return sum / static_cast<double>(X0.cols());
+  };
+  double previous = std::numeric_limits<double>::infinity();
+  for (double s : {1.0, 10.0, 100.0, 1000.0}) {
+    const double w = departure(s);
+    INFO("s " << s << " mean departure " << w);
+    CHECK(w < previous);
+    previous = w;
+  }
+  CHECK(previous < 0.05 * departure(1.0));
+}
+
 TEST_CASE("kinematics: Jet derivatives agree with central finite differences",
           "[trishear][kinematics]") {
   constexpr int N = 9;  // fault, apex, ps, s, tip_x, tip_y, slip, x0, y0
