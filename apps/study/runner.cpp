@@ -221,11 +221,12 @@ bool fit_available(const fs::path& executable) {
   const std::vector<std::string> argv = {executable.string(), "fit", "--help"};
   const int status = run_child(argv, help, -1);
   std::ifstream in(help);
-  std::string usage;
-  std::getline(in, usage);
+  bool found = false;
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("Usage:", 0) == 0) found = line.find(" fit") != std::string::npos;
   std::error_code ec;
   fs::remove(help, ec);
-  return status == 0 && usage.find(" fit") != std::string::npos;
+  return status == 0 && found;
 }
 
 std::vector<CaseOutcome> run_cases(const std::vector<Case>& cases, const std::vector<std::size_t>& mine,
