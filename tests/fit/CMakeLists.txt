@@ -1,3 +1,7 @@
 tridem_add_test(test_fit
   SOURCES test_parameters.cpp test_residuals.cpp test_recovery.cpp
   LIBS tridem_fit)
+# `tridem fit` end to end (writes run files through apps/io, runs the built binary).
+tridem_add_test(test_fit_cli
+  SOURCES test_fit_cli.cpp
+  LIBS tridem_app)
