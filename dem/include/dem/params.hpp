@@ -35,7 +35,7 @@ struct Params {
   double spring_constant = 20.0;      // K [mass/time^2]
   double breaking_strain = 0.05;      // eps_b: bond breaks when r - R_ij > eps_b R_ij
   double viscosity = 3.0;             // nu: damping force -nu v [mass/time]
-  double gravity = 0.004;             // g [length/time^2], -y; ~0.5 % compaction at the cover base
+  double gravity = 0.008;             // g [length/time^2], -y; ~1 % compaction at the cover base
   Equilibrium equilibrium = Equilibrium::settled;
   double bond_gap = 0.05;             // neighbours with gap < bond_gap*(r_i+r_j) are bonded [-]
 
