@@ -457,6 +457,8 @@ nlohmann::json result_json(const Input& in, const fit::FitOptions& opt, const fi
   j["robust_cost"] = r.robust_cost;
   j["covariance_ok"] = r.covariance_ok;
   j["global_seconds"] = r.global_seconds;
+  j["polish_seconds"] = r.polish_seconds;
+  j["map_seconds"] = r.map_seconds;
   j["starts_polished"] = r.starts_polished;
   j["termination"] = r.termination;
   j["version"] = std::string(kVersion);

@@ -347,7 +347,7 @@ ceres::Solver::Options solver_options(const FitOptions& options) {
 }
 
 Polished polish(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling, const FitOptions& options,
-                ceres::LossFunction* loss, const Vector& start) {
+                ceres::LossFunction* loss, const Vector& start, int iterations) {
   Polished out;
   out.u = start;
   const Vector start_physical = scaling.to_physical(start);
@@ -363,7 +363,9 @@ Polished polish(const FitProblem& fp, const Evaluator& ev, const Scaling& scalin
   constrain_block(problem, fp.parameters, out.u.data());
 
   ceres::Solver::Summary summary;
-  ceres::Solve(solver_options(options), &problem, &summary);
+  ceres::Solver::Options so = solver_options(options);
+  so.max_num_iterations = iterations;
+  ceres::Solve(so, &problem, &summary);
   out.cost = summary.final_cost;
   out.evaluations = std::max(0, summary.num_residual_evaluations) + std::max(0, summary.num_jacobian_evaluations);
   out.message = summary.message;
@@ -499,14 +501,14 @@ FitResult fit(const FitProblem& problem, const FitOptions& options) {
   Polished best;
   best.cost = std::numeric_limits<double>::infinity();
   for (const auto& s : starts) {
-    Polished p = polish(problem, staged ? subset : full, scaling, options, loss.get(), s.u);
+    Polished p = polish(problem, staged ? subset : full, scaling, options, loss.get(), s.u, options.polish_iterations);
     result.evaluations += p.evaluations;
     ++result.starts_polished;
     if (p.cost < best.cost) best = std::move(p);
   }
   if (!std::isfinite(best.cost)) throw std::runtime_error("fit: the polish failed from every start: " + best.message);
   if (staged) {
-    Polished p = polish(problem, full, scaling, options, loss.get(), best.u);
+    Polished p = polish(problem, full, scaling, options, loss.get(), best.u, options.final_iterations);
     result.evaluations += p.evaluations;
     if (!std::isfinite(p.cost)) throw std::runtime_error("fit: the final polish failed: " + p.message);
     best = std::move(p);

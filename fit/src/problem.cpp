@@ -137,6 +137,7 @@ void FitOptions::validate() const {
   positive("increments", increments);
   positive("polish_iterations", polish_iterations);
   positive("polish_points", polish_points);
+  positive("final_iterations", final_iterations);
   non_negative("map_ps", map_ps);
   non_negative("map_apex", map_apex);
   positive("map_points", map_points);

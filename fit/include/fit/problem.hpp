@@ -66,14 +66,16 @@ struct FitOptions {
   // Global stage (NLopt, controlled random search CRS2 with local mutation) over the scaled box.
   int global_evaluations = 800;   // objective evaluations; 0 skips the global stage
   int global_points = 300;        // observations used by the global stage (evenly strided)
-  int global_increments = 24;     // trishear slip increments in the global stage
+  int global_increments = 12;     // trishear slip increments in the global stage
   int starts = 3;                 // distinct best global points polished by Ceres
   std::uint64_t seed = 1;         // NLopt's random seed (results are reproducible)
   // Polish (Ceres Levenberg-Marquardt, automatic differentiation).
-  int increments = 48;            // trishear slip increments in the polish and the report
-  int polish_iterations = 60;
-  int polish_points = 1000;       // starts are polished on this many observations (strided),
+  int increments = 24;            // trishear slip increments in the polish and the report
+  int polish_iterations = 40;
+  int polish_points = 600;        // starts are polished on this many observations (strided),
                                   // the best one is then finished on all of them
+  int final_iterations = 15;      // iteration cap of that finishing polish (it starts near the
+                                  // optimum; a full-data Jacobian is the costliest step)
   bool covariance = true;         // one-sigma from Ceres' covariance
   // Misfit map over (ps, apex), other parameters at the best fit; 0 x 0 skips it.
   int map_ps = 21;
