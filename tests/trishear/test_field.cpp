@@ -69,7 +69,7 @@ TEST_CASE("field: regions, the tip is hanging wall, no NaN anywhere", "[trishear
   CHECK(region(Vec2<double>(1, -m), m) == Region::footwall);
   // On the fault line ahead of the tip, at the tip, at x -> 0+ and at denormal offsets.
   for (double s : {0.3, 1.0, 2.0, 5.0}) {
-    for (const Vec2<double> P : {Vec2<double>(3, 0), Vec2<double>(0, 0), Vec2<double>(1e-300, 0),
+    for (const Vec2<double>& P : {Vec2<double>(3, 0), Vec2<double>(0, 0), Vec2<double>(1e-300, 0),
                                  Vec2<double>(1e-300, 1e-301), Vec2<double>(5e-324, -0.0),
                                  Vec2<double>(-0.0, 0.0)}) {
       const auto v = tip_frame_velocity(P, m, s, 1.0);

@@ -104,7 +104,7 @@ TEST_CASE("kinematics: the hanging wall translates rigidly by the slip vector",
   for (const auto& [p, slip] : {std::pair{params(30, 60, 1.5), 10.0}, std::pair{params(60, 90, 1.0), 7.0},
                                 std::pair{params(45, 60, 0.3), -9.0}}) {
     const Vec2<double> d = slip * Vec2<double>(std::cos(p.fault_angle), std::sin(p.fault_angle));
-    for (const Vec2<double> P0 : {Vec2<double>(-5, 3), Vec2<double>(-20, 0.01), Vec2<double>(2, 5),
+    for (const Vec2<double>& P0 : {Vec2<double>(-5, 3), Vec2<double>(-20, 0.01), Vec2<double>(2, 5),
                                   Vec2<double>(1e-9, 1e-9), Vec2<double>(-1, 1e-9)}) {
       const Vec2<double> X0 = from_tip_frame(p, 0.0, P0);
       const Vec2<double> X = forward(p, slip, X0);
@@ -115,7 +115,7 @@ TEST_CASE("kinematics: the hanging wall translates rigidly by the slip vector",
 
 TEST_CASE("kinematics: footwall points never move", "[trishear][kinematics]") {
   for (const auto& c : cases()) {
-    for (const Vec2<double> P0 : {Vec2<double>(-5, -0.001), Vec2<double>(-30, -8), Vec2<double>(3, -20),
+    for (const Vec2<double>& P0 : {Vec2<double>(-5, -0.001), Vec2<double>(-30, -8), Vec2<double>(3, -20),
                                   Vec2<double>(10, -10)}) {
       const Vec2<double> X0 = from_tip_frame(c.p, 0.0, P0);
       INFO(c.name);
