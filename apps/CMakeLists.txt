@@ -15,6 +15,7 @@ add_library(tridem_app STATIC
   simulate_cmd.cpp
   bench_cmd.cpp
   fit_cmd.cpp
+  plot_fit.cpp
   plot_cmd.cpp
   plot/dem_frame.cpp
   sweep_cmd.cpp study/cases.cpp study/measure.cpp study/tables.cpp study/runner.cpp study/folder.cpp study/mpi.cpp plot_study.cpp

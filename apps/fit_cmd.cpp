@@ -27,6 +27,8 @@
 #include "io/csv.hpp"
 #include "io/hdf5.hpp"
 #include "io/run_file.hpp"
+#include "plot/canvas.hpp"
+#include "plot_fit.hpp"
 #include "version.hpp"
 
 namespace tridem::app {
@@ -52,6 +54,7 @@ struct FitCliOptions {
   int increments = fit::FitOptions{}.increments;
   long seed = 1;
   std::string map = "21x21";
+  std::string plot, plot_map;      // figures: data with the best-fit model; the misfit map
 };
 
 // Physical value as reported at this interface (degrees for angles).
@@ -87,6 +90,7 @@ struct Input {
   fit::FitProblem problem;
   std::string description;                 // for the summary
   std::string store_name;                  // run-file modes: /fit/<store_name>
+  std::vector<int> bed;                    // bed of each observation, for the figure (may be empty)
   // Mode defaults: reference values and bounds before the user's --fix/--bounds/--free.
   fit::ParameterSet defaults;
   std::set<fit::Param> default_free;
@@ -190,6 +194,7 @@ Input read_traces_csv(const FitCliOptions& o) {
     in.problem.traces.xy.col(k) << t.column("x")[r], t.column("y")[r];
   }
   in.problem.traces.elevation = read_bed_elevations(o.bed_elevations);
+  in.bed = in.problem.traces.bed;
   for (const auto& [bed, e] : in.problem.traces.elevation)
     if (std::find(in.problem.traces.bed.begin(), in.problem.traces.bed.end(), bed) == in.problem.traces.bed.end())
       throw input_error("--bed-elevations", bed, "no trace in " + o.traces + " has this bed id");
@@ -258,6 +263,7 @@ Input read_run_frame(const FitCliOptions& o, const RunData& run) {
   for (std::size_t k = 0; k < ids.size(); ++k) {
     in.problem.pairs.initial.col(static_cast<Eigen::Index>(k)) = run.initial_position.col(ids[k]);
     in.problem.pairs.observed.col(static_cast<Eigen::Index>(k)) = frame.position.col(ids[k]);
+    if (run.bed.size() == run.kind.size()) in.bed.push_back(run.bed[static_cast<std::size_t>(ids[k])]);
   }
   in.description = o.run + " frame " + std::to_string(step) + " (slip " + std::to_string(frame.slip) + ")";
   in.store_name = std::to_string(step);
@@ -605,6 +611,9 @@ void run_fit(const FitCliOptions& o) {
     if (ext != ".json" && ext != ".h5" && ext != ".hdf5")
       throw input_error("-o", o.output, "must end in .json, .h5 or .hdf5");
   }
+  if (!o.plot.empty()) (void)plot::Canvas::format_for(o.plot, "--plot");
+  if (!o.plot_map.empty()) (void)plot::Canvas::format_for(o.plot_map, "--plot-map");
+  if (!o.plot.empty() && !o.velocity.empty()) throw input_error("--plot", o.plot, "has no figure in velocity mode");
   if (o.dip_deg && !(*o.dip_deg > 0 && *o.dip_deg <= 90)) throw input_error("--dip", *o.dip_deg, "must lie in (0, 90] degrees");
   if (!(o.s > 0) || !std::isfinite(o.s)) throw input_error("--s", o.s, "concentration factor must be > 0");
   const fit::FitOptions opt = solver_options(o);
@@ -624,6 +633,17 @@ void run_fit(const FitCliOptions& o) {
   const fit::FitResult r = fit::fit(in.problem, opt);
 
   if (!o.output.empty()) write_output(o.output, in, opt, r);
+  if (!o.plot.empty()) {
+    const bool traces = in.problem.mode == fit::Mode::traces;
+    plot_fit_overlay(in.problem.pairs.initial, traces ? in.problem.traces.xy : in.problem.pairs.observed, in.bed,
+                     r.values, traces, o.plot);
+  }
+  if (!o.plot_map.empty()) {
+    if (r.map.ps.empty())
+      std::cerr << "tridem fit: no misfit map to draw (needs ps and apex free, --map not 0, not velocity mode)\n";
+    else
+      plot_misfit_map(r.map, r.values, o.plot_map);
+  }
   if (!o.run.empty() && o.store) store_in_run_file(o.run, in, opt, r);
   if (o.json)
     std::cout << result_json(in, opt, r).dump(2) << '\n';
@@ -665,6 +685,8 @@ void add_fit_command(CLI::App& root) {
       ->capture_default_str();
   cmd->add_option("--seed", o->seed, "global-stage random seed")->capture_default_str();
   cmd->add_option("--map", o->map, "misfit map grid over (ps, apex): NPSxNAPEX, or 0 for none")->capture_default_str();
+  cmd->add_option("--plot", o->plot, "figure (.png/.svg/.pdf): the data with the best-fit trishear model overlaid");
+  cmd->add_option("--plot-map", o->plot_map, "figure (.png/.svg/.pdf) of the (ps, apex) misfit map");
   cmd->callback([o] { run_fit(*o); });
 }
 

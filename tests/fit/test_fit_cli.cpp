@@ -138,6 +138,13 @@ TEST_CASE("tridem fit --pairs recovers the parameters and writes JSON", "[fit][c
   const auto g = f.open_group("fit");
   CHECK(g.attr_double("ps") == Approx(2.0).epsilon(0.02));
   CHECK(g.shape("misfit_rms") == std::vector<std::size_t>{4, 3});
+  // Figures: data with the best-fit model, and the misfit map.
+  const Run p = run_fit("--pairs " + s.path("pairs.csv") + " --map 4x4 --plot " + s.path("fit.png") +
+                        " --plot-map " + s.path("map.svg"), s);
+  INFO(p.err);
+  REQUIRE(p.status == 0);
+  CHECK(fs::file_size(s.path("fit.png")) > 1000);
+  CHECK(fs::file_size(s.path("map.svg")) > 1000);
 }
 
 TEST_CASE("tridem fit RUN.h5: free discs of the last frame, /fit/<frame> added safely", "[fit][cli][run]") {
@@ -206,6 +213,7 @@ TEST_CASE("tridem fit: bad input gives one message, exit 2, nothing written", "[
   expect_error("--pairs " + s.path("pairs.csv") + " --robust gauss:1", "--robust");
   expect_error("--pairs " + s.path("pairs.csv") + " --fix ps=1 --free ps,apex", "also given to --fix");
   expect_error("", "give exactly one of");
+  expect_error("--pairs " + s.path("pairs.csv") + " --plot fig.bmp", "--plot");
   { std::ofstream(s.path("traces.csv")) << "bed,x,y\n0.5,1,2\n"; }
   expect_error("--traces " + s.path("traces.csv"), "integers");
 
