@@ -346,6 +346,19 @@ ceres::Solver::Options solver_options(const FitOptions& options) {
   return so;
 }
 
+// The full Ceres problem on `state`'s blocks (which must outlive it), bounds and manifold set.
+std::unique_ptr<ceres::Problem> make_problem(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling,
+                                             const FitOptions& options, ceres::LossFunction* loss, Polished& state) {
+  ceres::Problem::Options po;
+  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  auto problem = std::make_unique<ceres::Problem>(po);
+  trishear::Integration integration;
+  integration.increments = options.increments;
+  add_residual_blocks(*problem, fp, ev, scaling, integration, loss, state.u.data(), state.lines);
+  constrain_block(*problem, fp.parameters, state.u.data());
+  return problem;
+}
+
 Polished polish(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling, const FitOptions& options,
                 ceres::LossFunction* loss, const Vector& start, int iterations) {
   Polished out;
@@ -354,18 +367,12 @@ Polished polish(const FitProblem& fp, const Evaluator& ev, const Scaling& scalin
   for (const Line& l : ev.lines(start_physical)) out.lines.push_back({l.a, l.b});
   if (fp.mode != Mode::traces) out.lines.clear();
 
-  ceres::Problem::Options po;
-  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
-  trishear::Integration integration;
-  integration.increments = options.increments;
-  add_residual_blocks(problem, fp, ev, scaling, integration, loss, out.u.data(), out.lines);
-  constrain_block(problem, fp.parameters, out.u.data());
+  const std::unique_ptr<ceres::Problem> problem = make_problem(fp, ev, scaling, options, loss, out);
 
   ceres::Solver::Summary summary;
   ceres::Solver::Options so = solver_options(options);
   so.max_num_iterations = iterations;
-  ceres::Solve(so, &problem, &summary);
+  ceres::Solve(so, problem.get(), &summary);
   out.cost = summary.final_cost;
   out.evaluations = std::max(0, summary.num_residual_evaluations) + std::max(0, summary.num_jacobian_evaluations);
   out.message = summary.message;
@@ -378,24 +385,18 @@ Polished polish(const FitProblem& fp, const Evaluator& ev, const Scaling& scalin
 // classical estimate when no robust loss is used).
 bool covariance_sigma(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling, const FitOptions& options,
                       ceres::LossFunction* loss, Polished best, Vector& sigma) {
-  ceres::Problem::Options po;
-  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
-  trishear::Integration integration;
-  integration.increments = options.increments;
-  add_residual_blocks(problem, fp, ev, scaling, integration, loss, best.u.data(), best.lines);
-  constrain_block(problem, fp.parameters, best.u.data());
+  const std::unique_ptr<ceres::Problem> problem = make_problem(fp, ev, scaling, options, loss, best);
 
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;
   co.num_threads = 1;
   ceres::Covariance covariance(co);
   std::vector<std::pair<const double*, const double*>> blocks = {{best.u.data(), best.u.data()}};
-  if (!covariance.Compute(blocks, &problem)) return false;
+  if (!covariance.Compute(blocks, problem.get())) return false;
   double c[kParamCount * kParamCount];
   if (!covariance.GetCovarianceBlock(best.u.data(), best.u.data(), c)) return false;
 
-  const int m = problem.NumResiduals();
+  const int m = problem->NumResiduals();
   int n = fp.parameters.free_count() + 2 * static_cast<int>(best.lines.size());
   if (m <= n) return false;
   const double variance = 2.0 * best.cost / static_cast<double>(m - n);
