@@ -155,16 +155,6 @@ std::string complete_case(Case& c) {
   return resolved_config_toml(o, true);
 }
 
-void write_text(const fs::path& path, const std::string& text) {
-  AtomicOutput out(path, "-o");
-  {
-    std::ofstream f(out.temp_path());
-    f << text;
-    if (!f) throw std::runtime_error("cannot write " + out.temp_path().string());
-  }
-  out.commit();
-}
-
 std::string read_text(const fs::path& path) {
   std::ifstream in(path);
   std::stringstream s;
@@ -190,7 +180,7 @@ void prepare_folder(const SweepOptions& o, const std::vector<Case>& cases) {
       continue;
     }
     fs::create_directories(dir, ec);
-    write_text(toml, text);
+    write_text_file(toml, text);
   }
 }
 

@@ -13,9 +13,7 @@ namespace tridem::app::study {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-void write_text(const fs::path& path, const std::string& text) {
+void write_text_file(const fs::path& path, const std::string& text) {
   AtomicOutput out(path, "-o");
   {
     std::ofstream f(out.temp_path());
@@ -24,8 +22,6 @@ void write_text(const fs::path& path, const std::string& text) {
   }
   out.commit();
 }
-
-}  // namespace
 
 std::vector<std::string> folder_cases(const fs::path& dir, const std::string& field) {
   std::error_code ec;
@@ -73,13 +69,13 @@ FolderSummary write_folder_tables(const fs::path& dir, std::vector<std::string> 
   std::ostringstream list;
   list << "case,status\n";
   for (const std::string& name : names) list << '"' << name << "\"," << case_status(dir / name) << '\n';
-  write_text(dir / "cases.csv", list.str());
+  write_text_file(dir / "cases.csv", list.str());
 
   const std::vector<CaseMeasures> rows = measure_folder(dir, names, o);
-  write_text(dir / "table.csv", table_csv(rows));
-  write_text(dir / "table.md", table_markdown(rows));
-  write_text(dir / "velocity.csv", velocity_csv(rows));
-  write_text(dir / "statements.md", statements_markdown(rows));
+  write_text_file(dir / "table.csv", table_csv(rows));
+  write_text_file(dir / "table.md", table_markdown(rows));
+  write_text_file(dir / "velocity.csv", velocity_csv(rows));
+  write_text_file(dir / "statements.md", statements_markdown(rows));
   return FolderSummary{names.size(), rows.size()};
 }
 

@@ -10,6 +10,10 @@
 
 namespace tridem::app::study {
 
+// Writes `text` to `path` atomically (temporary name, then rename). InputError naming -o if the
+// directory is missing or not writable.
+void write_text_file(const std::filesystem::path& path, const std::string& text);
+
 // The folder's cases in sweep order: cases.csv if present, else the subdirectories holding a
 // case.toml, sorted by name. Throws InputError naming `field` if `dir` is not a directory.
 std::vector<std::string> folder_cases(const std::filesystem::path& dir, const std::string& field = "-o");

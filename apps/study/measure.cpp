@@ -49,6 +49,17 @@ double median(std::vector<double> v) {
   return v[mid];
 }
 
+// Ordinary least-squares slope of y against x; NaN if x has no spread.
+double ls_slope(const std::vector<double>& x, const std::vector<double>& y) {
+  const double n = static_cast<double>(x.size());
+  double mx = 0, my = 0;
+  for (std::size_t k = 0; k < x.size(); ++k) mx += x[k], my += y[k];
+  mx /= n, my /= n;
+  double sxx = 0, sxy = 0;
+  for (std::size_t k = 0; k < x.size(); ++k) sxx += (x[k] - mx) * (x[k] - mx), sxy += (x[k] - mx) * (y[k] - my);
+  return sxx > 0 ? sxy / sxx : NAN;
+}
+
 double number(const nlohmann::json& j, std::initializer_list<const char*> names) {
   for (const char* n : names) {
     const auto it = j.find(n);
@@ -75,15 +86,7 @@ void measure_tip(const RunData& run, const SurfaceSample& initial_surface, const
     dist.push_back((Eigen::Vector2d(x, y) - tip0).dot(up_dip));
   }
   m.ps_samples = static_cast<int>(s.size());
-  if (s.size() >= 3) {
-    const double n = static_cast<double>(s.size());
-    double ms = 0, md = 0;
-    for (std::size_t k = 0; k < s.size(); ++k) ms += s[k], md += dist[k];
-    ms /= n, md /= n;
-    double sxx = 0, sxy = 0;
-    for (std::size_t k = 0; k < s.size(); ++k) sxx += (s[k] - ms) * (s[k] - ms), sxy += (s[k] - ms) * (dist[k] - md);
-    if (sxx > 0) m.measured_ps = sxy / sxx;
-  }
+  if (s.size() >= 3) m.measured_ps = ls_slope(s, dist);
   if (run.tip.step.empty()) return;
   m.final_tip_x = run.tip.x.back();
   m.final_tip_y = run.tip.y.back();
@@ -199,14 +202,8 @@ void measure_transition(const RunData& run, long a, long b, const Eigen::Matrix2
   }
   v.dem_boundary_rows = static_cast<int>(xs.size());
   if (xs.size() < 3) return;
-  const double n = static_cast<double>(xs.size());
-  double my = 0, mx = 0;
-  for (std::size_t k = 0; k < xs.size(); ++k) my += ys[k], mx += xs[k];
-  my /= n, mx /= n;
-  double syy = 0, sxy = 0;
-  for (std::size_t k = 0; k < xs.size(); ++k) syy += (ys[k] - my) * (ys[k] - my), sxy += (ys[k] - my) * (xs[k] - mx);
-  if (!(syy > 0)) return;
-  const double dxdy = sxy / syy;  // the boundary moves dxdy to the right per unit of height
+  const double dxdy = ls_slope(ys, xs);  // the boundary moves dxdy to the right per unit of height
+  if (!std::isfinite(dxdy)) return;
   v.dem_hw_boundary_dip_deg = std::atan2(1.0, std::abs(dxdy)) * kDeg;
   // Rising to the left means dipping to the right: against the fault, which dips left.
   v.dem_hw_boundary_antithetic = dxdy < 0;
