@@ -18,6 +18,11 @@ add_compile_options(-Wall -Wextra)
 if(TRIDEM_NATIVE)
   add_compile_options(-march=native)
 endif()
+# Debian's Ceres is built for baseline x86-64, where Eigen aligns heap blocks to 16 bytes (plain
+# malloc). With -march=native (AVX-512) Eigen would pick 64 and its own aligned allocator, so an
+# Eigen object allocated on one side of the Ceres ABI and freed on the other corrupts the heap.
+# Pin the bound for every target; vector code still uses AVX, with unaligned loads.
+add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=16)
 
 # Dependencies: all Debian 12 packages, installed by scripts/install-deps.sh.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
