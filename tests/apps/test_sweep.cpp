@@ -41,7 +41,9 @@ std::string tiny_settings() {
 }
 
 std::string tiny_sweep(const fs::path& out) {
-  return "sweep --breaking-strain 0.02,0.1 --dip 45 " + tiny_settings() + " --jobs 2 --quiet -o '" + out.string() + "'";
+  // Fits cut down to what a test needs (the fit library's own tests check its accuracy).
+  return "sweep --breaking-strain 0.02,0.1 --dip 45 " + tiny_settings() +
+         " --fit-arg=--evaluations=200 --fit-arg=--starts=1 --fit-arg=--map=0 --jobs 2 --quiet -o '" + out.string() + "'";
 }
 
 std::vector<std::string> lines(const std::string& text) {
