@@ -243,7 +243,11 @@ void draw_panel(cairo_t* cr, const Panel& p, double left, double top, double w, 
   cairo_rotate(cr, -std::numbers::pi / 2);
   cairo_show_text(cr, "p/s");
   cairo_restore(cr);
-  // Data: fitted p/s as filled circles with one-sigma bars, tracked-tip p/s as open squares.
+  // Data: fitted p/s as filled circles with one-sigma bars, tracked-tip p/s as open squares,
+  // clipped to the panel (a bar may reach below p/s = 0).
+  cairo_save(cr);
+  cairo_rectangle(cr, left, top, w, h);
+  cairo_clip(cr);
   for (std::size_t k = 0; k < p.fitted.x.size(); ++k) {
     const double x = X(p.fitted.x[k]), y = Y(p.fitted.y[k]);
     if (std::isfinite(p.fitted.sigma[k])) {
@@ -260,6 +264,7 @@ void draw_panel(cairo_t* cr, const Panel& p, double left, double top, double w, 
     cairo_rectangle(cr, X(p.tracked.x[k]) - 2.5, Y(p.tracked.y[k]) - 2.5, 5, 5);
     cairo_stroke(cr);
   }
+  cairo_restore(cr);
 }
 
 // p/s against breaking strain (cases at 45 deg) and against dip (cases at 0.05), for a sweep

@@ -8,6 +8,7 @@
 
 namespace tridem::app::study {
 
+#ifdef TRIDEM_HAVE_MPI
 namespace {
 
 // Launched by mpirun / mpiexec (Open MPI, or a PMI-based launcher)?
@@ -18,6 +19,7 @@ bool launched_by_mpi() {
 }
 
 }  // namespace
+#endif
 
 bool mpi_built() {
 #ifdef TRIDEM_HAVE_MPI
