@@ -136,7 +136,7 @@ void renumber(Simulation::State& s) {
 }
 
 // Builds the pair list from xref / slip_ref only, so that a loaded checkpoint rebuilds it
-// exactly. Pairs (each once): every bond (fixed for the run), then, per free disc in index order,
+// exactly. Pairs (each once): every bond (fixed for the run) and, per free disc in index order,
 // the unbonded discs within r_i + r_j + skin (free j > i, or any welded j). Welded-welded pairs
 // are skipped (both prescribed). Each free disc then gets its entries (pair, sign) in pair order.
 void build_list(Simulation::State& s) {
@@ -167,7 +167,6 @@ void build_list(Simulation::State& s) {
   };
   for (int b = 0; b < nb; ++b)
     add_pair(s.cur[s.bi[b]], s.cur[s.bj[b]], s.brest[b], eps * s.brest[b], s.bbreak[b] < 0 ? 1.0 : 0.0, b);
-  s.nbonds_in_list = nb;
 
   CellGrid g = make_grid(s.xref, 2.0 * kMaxRadius + skin);
   std::vector<int> cell(n), cstart(g.nx * g.ny + 1, 0);
@@ -203,7 +202,25 @@ void build_list(Simulation::State& s) {
       }
     }
   }
+  // Pair order = order of the lower disc index (stable: bonds before contacts of the same disc).
+  // Threads take contiguous pair slabs and disc slabs, so with this order a thread's pair forces
+  // are mostly gathered by the same thread (bond order would scatter them over every disc and
+  // make the two cores trade cache lines every step).
   const int np = static_cast<int>(s.pi.size());
+  {
+    std::vector<int> order(np);
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      return std::min(s.pi[a], s.pj[a]) < std::min(s.pi[b], s.pj[b]);
+    });
+    const auto reorder = [&](auto& v) {
+      auto w = v;
+      for (int q = 0; q < np; ++q) w[q] = v[order[q]];
+      v.swap(w);
+    };
+    reorder(s.pi); reorder(s.pj); reorder(s.pR); reorder(s.pepsR); reorder(s.ptension);
+    reorder(s.pbond);
+  }
   s.pfx.assign(np, 0.0);
   s.pfy.assign(np, 0.0);
   // entries per free disc, in pair order
@@ -289,9 +306,9 @@ inline int pair_forces(Simulation::State& s, int q0, int q1) {
 
 // Records the step of bonds that broke this step (tension flag cleared, break step unset).
 void record_breaks(Simulation::State& s) {
-  for (int q = 0; q < s.nbonds_in_list; ++q) {
+  for (std::size_t q = 0; q < s.pbond.size(); ++q) {
     const int b = s.pbond[q];
-    if (s.ptension[q] == 0.0 && s.bbreak[b] < 0) {
+    if (b >= 0 && s.ptension[q] == 0.0 && s.bbreak[b] < 0) {
       s.bbreak[b] = s.step;
       ++s.nbroken;
     }
@@ -692,7 +709,8 @@ double Simulation::potential_energy() const {
     if (s.bbreak[b] < 0 || ext < 0) e += 0.5 * K * ext * ext;
   }
   for (int i : s.free_idx) e += s.m[i] * s.p.gravity * s.x(1, i);
-  for (std::size_t q = s.nbonds_in_list; q < s.pi.size(); ++q) {   // contacts
+  for (std::size_t q = 0; q < s.pi.size(); ++q) {   // contacts
+    if (s.pbond[q] >= 0) continue;
     const double ext = (s.x.col(s.pj[q]) - s.x.col(s.pi[q])).norm() - s.pR[q];
     if (ext < 0) e += 0.5 * K * ext * ext;
   }
@@ -800,8 +818,8 @@ std::vector<std::pair<int, int>> Simulation::overlapping_contacts_all_pairs() co
 std::vector<std::pair<int, int>> Simulation::overlapping_contacts_verlet() const {
   const State& s = *s_;
   std::vector<std::pair<int, int>> out;
-  for (std::size_t q = s.nbonds_in_list; q < s.pi.size(); ++q)
-    if ((s.x.col(s.pj[q]) - s.x.col(s.pi[q])).norm() < s.pR[q]) {
+  for (std::size_t q = 0; q < s.pi.size(); ++q)
+    if (s.pbond[q] < 0 && (s.x.col(s.pj[q]) - s.x.col(s.pi[q])).norm() < s.pR[q]) {
       const int a = s.orig[s.pi[q]], b = s.orig[s.pj[q]];
       out.emplace_back(std::min(a, b), std::max(a, b));
     }

@@ -37,13 +37,12 @@ struct Simulation::State {
   long nbroken = 0;
   int max_bonds = 0;
 
-  // pair list (each pair once): all bonds first (nbonds_in_list, in bond order), then unbonded
-  // pairs within r_i + r_j + skin at the last build
+  // pair list (each pair once): every bond and every unbonded pair within r_i + r_j + skin at
+  // the last build, ordered by the lower disc index (see build_list)
   std::vector<int> pi, pj, pbond;      // current ids; pbond = bond id, -1 for a contact
   std::vector<double> pR, pepsR;       // R (R_ij or r_i + r_j), eps_b R
   std::vector<double> ptension;        // 1 = intact bond (tension allowed), 0 otherwise
   std::vector<double> pfx, pfy;        // pair force on pi (pj gets minus), this step
-  int nbonds_in_list = 0;
   // per free disc: its pairs (CSR over current index, empty rows for welded discs)
   std::vector<int> estart, epair;
   std::vector<double> esign;           // +1 if the disc is pi, -1 if pj
