@@ -11,9 +11,8 @@ scripts/build.sh
 tridem="${TRIDEM_BUILD_DIR:-build}/apps/tridem"
 out="${TRIDEM_OUT:-out}"
 mkdir -p "$out"
-# One thread: measured 7.0e7 particle-steps/s on 1 thread vs 3.7e7 on 2 (2-core EPYC VM, quiet);
-# the 2-thread scaling of the DEM loop is an open problem (docs/dem.md).
-threads=${TRIDEM_MAIN_THREADS:-1}
+# All cores (measured on the 2-core build machine: 7.2e7 particle-steps/s on 1 thread, 1.19e8 on 2).
+threads=${TRIDEM_MAIN_THREADS:-$(nproc)}
 
 echo "== trishear forward model: dip 45, p/s 2, apex 60, slip 26.4"
 "$tridem" trishear --dip 45 --ps 2 --apex 60 --slip 26.4 --tip 0,0 \
