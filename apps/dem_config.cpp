@@ -43,15 +43,6 @@ std::string list(const std::vector<T>& values) {
   return s.str();
 }
 
-std::string quoted(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
 // dem::Params::validate names struct fields; users typed flags. Both go into the message.
 const std::map<std::string, std::string> kFieldToFlag = {
     {"particles", "--particles"},       {"seed", "--seed"},
@@ -82,6 +73,16 @@ std::pair<long, long> parse_window(const std::string& text) {
 }
 
 }  // namespace
+
+std::string toml_quoted(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
 
 std::uint64_t fnv1a64(const std::string& text) {
   std::uint64_t h = 14695981039346656037ull;
@@ -261,7 +262,7 @@ std::string resolved_config_toml(const SimulateOptions& o, bool physics_only) {
   t << "breaking-strain = " << exact(p.breaking_strain) << '\n';
   t << "viscosity = " << exact(p.viscosity) << '\n';
   t << "gravity = " << exact(p.gravity) << '\n';
-  t << "equilibrium = " << quoted(equilibrium_name(p.equilibrium)) << '\n';
+  t << "equilibrium = " << toml_quoted(equilibrium_name(p.equilibrium)) << '\n';
   t << "bond-gap = " << exact(p.bond_gap) << '\n';
   t << "dip = " << exact(p.fault_dip_deg) << '\n';
   t << "steps = " << p.steps << '\n';
@@ -274,15 +275,15 @@ std::string resolved_config_toml(const SimulateOptions& o, bool physics_only) {
   t << "weld-distance = " << exact(p.weld_distance) << '\n';
   t << "frames = " << list(p.frame_steps) << '\n';
   std::vector<std::string> windows;
-  for (const auto& [a, b] : p.displacement_windows) windows.push_back(quoted(std::to_string(a) + "_" + std::to_string(b)));
+  for (const auto& [a, b] : p.displacement_windows) windows.push_back(toml_quoted(std::to_string(a) + "_" + std::to_string(b)));
   // CLI11 cannot read an empty TOML array back: "none" stands for no windows.
   t << "windows = " << (windows.empty() ? std::string("\"none\"") : list(windows)) << '\n';
   if (physics_only) return t.str();
   t << "threads = " << p.threads << '\n';
   t << "checkpoint-every = " << o.checkpoint_every << '\n';
   t << "progress-every = " << o.progress_every << '\n';
-  if (!o.assembly_cache.empty()) t << "assembly-cache = " << quoted(o.assembly_cache) << '\n';
-  t << "output = " << quoted(o.output.string()) << '\n';
+  if (!o.assembly_cache.empty()) t << "assembly-cache = " << toml_quoted(o.assembly_cache) << '\n';
+  t << "output = " << toml_quoted(o.output.string()) << '\n';
   return t.str();
 }
 

@@ -59,4 +59,7 @@ std::string assembly_key_text(const dem::Params& params);
 // 64-bit FNV-1a of a text (config hashes, cache keys): stable across runs and machines.
 std::uint64_t fnv1a64(const std::string& text);
 
+// A TOML basic string: text in double quotes, with " and backslash escaped.
+std::string toml_quoted(const std::string& text);
+
 }  // namespace tridem::app

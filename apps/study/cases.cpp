@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common/errors.hpp"
+#include "dem_config.hpp"
 
 namespace tridem::app::study {
 
@@ -21,15 +22,6 @@ std::string trim(const std::string& s) {
   if (first == std::string::npos) return {};
   const auto last = s.find_last_not_of(" \t\r\n");
   return s.substr(first, last - first + 1);
-}
-
-std::string quoted(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
 }
 
 // The value as it appears in a directory name: strings unquoted, anything outside a portable
@@ -80,7 +72,7 @@ std::string canonical_value(const std::string& raw, const std::string& field) {
     const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
     return std::string(buf.data(), res.ptr);
   }
-  return quoted(text);
+  return toml_quoted(text);
 }
 
 std::pair<std::string, std::string> parse_assignment(const std::string& text, const std::string& field) {
