@@ -68,7 +68,6 @@ Vec2 up_dip(const Simulation::State& s) { return Vec2(std::cos(s.geo.fault_dip_r
 struct CellGrid {
   double x0 = 0, y0 = 0, size = 1;
   int nx = 1, ny = 1;
-  std::vector<int> start;   // CSR over cells of particle indices (already cell-sorted)
   int cell_of(double x, double y) const {
     int cx = static_cast<int>((x - x0) / size), cy = static_cast<int>((y - y0) / size);
     cx = std::clamp(cx, 0, nx - 1);
@@ -86,6 +85,27 @@ CellGrid make_grid(const Eigen::Matrix2Xd& x, double size) {
   g.nx = std::max(1, static_cast<int>((hi.x() - lo.x()) / size) + 1);
   g.ny = std::max(1, static_cast<int>((hi.y() - lo.y()) / size) + 1);
   return g;
+}
+
+// Counting sort of discs into the cells of g: members[start[c] .. start[c+1]) are the discs of
+// cell c, in index order; cell[i] is disc i's cell.
+struct CellBins {
+  std::vector<int> cell, start, members;
+};
+CellBins bin_discs(const CellGrid& g, const Eigen::Matrix2Xd& x) {
+  const int n = static_cast<int>(x.cols());
+  CellBins b;
+  b.cell.resize(n);
+  b.start.assign(g.nx * g.ny + 1, 0);
+  for (int i = 0; i < n; ++i) {
+    b.cell[i] = g.cell_of(x(0, i), x(1, i));
+    ++b.start[b.cell[i] + 1];
+  }
+  std::partial_sum(b.start.begin(), b.start.end(), b.start.begin());
+  b.members.resize(n);
+  std::vector<int> fill(b.start.begin(), b.start.end() - 1);
+  for (int i = 0; i < n; ++i) b.members[fill[b.cell[i]]++] = i;
+  return b;
 }
 
 template <class T>
@@ -108,14 +128,7 @@ void permute(Eigen::VectorXd& m, const std::vector<int>& new_to_old) {
 // Sort discs by cell (row-major) so that neighbours are near in memory.
 void renumber(Simulation::State& s) {
   const CellGrid g = make_grid(s.x, 2.0 * kMaxRadius + s.p.skin);
-  std::vector<int> count(g.nx * g.ny + 1, 0), cell(s.n);
-  for (int i = 0; i < s.n; ++i) {
-    cell[i] = g.cell_of(s.x(0, i), s.x(1, i));
-    ++count[cell[i] + 1];
-  }
-  std::partial_sum(count.begin(), count.end(), count.begin());
-  std::vector<int> new_to_old(s.n);
-  for (int i = 0; i < s.n; ++i) new_to_old[count[cell[i]]++] = i;
+  const std::vector<int> new_to_old = bin_discs(g, s.x).members;
   permute(s.x, new_to_old);
   permute(s.v, new_to_old);
   permute(s.a, new_to_old);
@@ -168,15 +181,11 @@ void build_list(Simulation::State& s) {
   for (int b = 0; b < nb; ++b)
     add_pair(s.cur[s.bi[b]], s.cur[s.bj[b]], s.brest[b], eps * s.brest[b], s.bbreak[b] < 0 ? 1.0 : 0.0, b);
 
-  CellGrid g = make_grid(s.xref, 2.0 * kMaxRadius + skin);
-  std::vector<int> cell(n), cstart(g.nx * g.ny + 1, 0);
-  for (int i = 0; i < n; ++i) { cell[i] = g.cell_of(s.xref(0, i), s.xref(1, i)); ++cstart[cell[i] + 1]; }
-  std::partial_sum(cstart.begin(), cstart.end(), cstart.begin());
-  std::vector<int> cmembers(n);
-  {
-    std::vector<int> fill(cstart.begin(), cstart.end() - 1);
-    for (int i = 0; i < n; ++i) cmembers[fill[cell[i]]++] = i;
-  }
+  const CellGrid g = make_grid(s.xref, 2.0 * kMaxRadius + skin);
+  const CellBins bins = bin_discs(g, s.xref);
+  const std::vector<int>& cell = bins.cell;
+  const std::vector<int>& cstart = bins.start;
+  const std::vector<int>& cmembers = bins.members;
   const double* xr = s.xref.data();
   const double* rad = s.r.data();
   for (int i = 0; i < n; ++i) {
@@ -586,13 +595,11 @@ Simulation::Simulation(const Params& p, const Assembly& asmb, const SetupOptions
   // discs are left unbonded (both are prescribed, such a bond would never be evaluated).
   if (opt.bond) {
     const double reach = 2.0 * kMaxRadius * (1.0 + p.bond_gap);
-    CellGrid g = make_grid(s.x, reach);
-    std::vector<int> cell(n), cstart(g.nx * g.ny + 1, 0);
-    for (int i = 0; i < n; ++i) { cell[i] = g.cell_of(s.x(0, i), s.x(1, i)); ++cstart[cell[i] + 1]; }
-    std::partial_sum(cstart.begin(), cstart.end(), cstart.begin());
-    std::vector<int> members(n);
-    std::vector<int> fill(cstart.begin(), cstart.end() - 1);
-    for (int i = 0; i < n; ++i) members[fill[cell[i]]++] = i;
+    const CellGrid g = make_grid(s.x, reach);
+    const CellBins bins = bin_discs(g, s.x);
+    const std::vector<int>& cell = bins.cell;
+    const std::vector<int>& cstart = bins.start;
+    const std::vector<int>& members = bins.members;
     std::vector<int> nbonds(n, 0);
     for (int i = 0; i < n; ++i) {
       const int cx = cell[i] % g.nx, cy = cell[i] / g.nx;
