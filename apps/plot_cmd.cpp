@@ -1,14 +1,19 @@
 // `tridem plot INPUT -o fig.png|svg|pdf`: looks at what INPUT is and hands it to the matching
 // plotter. DEM run files are drawn as one frame (apps/plot/dem_frame); other kinds of input
 // (trishear output, fit results) add a row to kPlotters with their own predicate and drawer.
+// `--figure fit|misfit` draws a run file's trishear fit (apps/plot_fit, docs/fit.md "Figures").
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
+#include <utility>
 
 #include "commands.hpp"
 #include "common/errors.hpp"
 #include "io/run_file.hpp"
+#include "plot/canvas.hpp"
 #include "plot/dem_frame.hpp"
+#include "plot_fit.hpp"
 #include "plot_study.hpp"
 
 namespace tridem::app {
@@ -22,7 +27,74 @@ struct PlotOptions {
   fs::path output;
   DemFramePlot dem;  // --frame, --width-px
   StudyPlotOptions study;  // sweep folders, --figure frames|vectors (plot_study.hpp)
+  bool frame_given = false;  // --frame on the command line (wins over the fit's own frame)
+  bool full = false;         // --figure fit: the whole model width instead of the fold
+  bool width_given = false;
 };
+
+// The fit to draw and the frame it belongs to. Looked for in this order: --fit FILE (JSON, or
+// the /fit group of `tridem fit -o fit.h5`), the run file's /fit/<step>, fit.json beside the run
+// file. The fit's own `frame` is drawn unless --frame is given.
+std::pair<FitRecord, long> find_fit(const PlotOptions& o, const RunData& run) {
+  std::optional<FitRecord> fit;
+  std::string looked;
+  const std::string& file = o.study.fit_file;
+  if (!file.empty()) {
+    const std::string ext = fs::path(file).extension().string();
+    if (ext == ".h5" || ext == ".hdf5") {
+      std::error_code ec;
+      if (!fs::is_regular_file(file, ec)) throw input_error("--fit", file, "file does not exist");
+      fit = read_fit_group(file, "fit");
+      if (!fit) throw input_error("--fit", file, "has no /fit group (write one with tridem fit -o fit.h5)");
+    } else {
+      fit = read_fit_json(file, "--fit");
+    }
+  }
+  auto frame_of = [&](const std::optional<FitRecord>& f) {
+    if (o.frame_given || !f || !f->frame) return resolve_frame(run, o.dem.frame);
+    if (run.frames.count(*f->frame) == 0)
+      throw input_error("--fit", f->source, "fitted frame " + std::to_string(*f->frame) +
+                                                " is not stored in " + o.input.string() + " (choose one with --frame)");
+    return *f->frame;
+  };
+  long step = frame_of(fit);
+  if (!fit) {
+    fit = read_fit_group(o.input, "fit/" + std::to_string(step));
+    looked = "/fit/" + std::to_string(step) + " in the run file";
+  }
+  if (!fit) {
+    const fs::path beside = o.input.parent_path() / "fit.json";
+    looked += ", " + beside.string();
+    std::error_code ec;
+    if (fs::is_regular_file(beside, ec)) {
+      fit = read_fit_json(beside, "fit.json");
+      step = frame_of(fit);
+    }
+  }
+  if (!fit)
+    throw input_error("--fit", "(none)", "no fit found (looked for " + looked +
+                                             "); run tridem fit on the run file or give --fit FILE");
+  return {*fit, step};
+}
+
+void plot_fit_figure(const PlotOptions& o) {
+  if (o.output.empty()) throw input_error("-o", "\"\"", "an output figure (.png, .svg or .pdf) is required");
+  (void)plot::Canvas::format_for(o.output, "-o");
+  if (!is_run_file(o.input)) throw input_error("input", o.input.string(), "--figure " + o.study.figure + " needs a DEM run file");
+  const RunData run = read_run_file(o.input, "input");
+  const auto [fit, step] = find_fit(o, run);
+  FitFigureOptions figure;
+  figure.full = o.full;
+  if (o.width_given) figure.width_px = o.dem.width_px;
+  if (o.study.figure == "fit") {
+    plot_run_fit_overlay(run, step, fit, figure, o.output);
+  } else {
+    if (fit.map.ps.empty())
+      throw input_error("--figure", "misfit", fit.source + " has no misfit map (tridem fit makes one unless --map 0, "
+                                                           "with ps and apex free, not in velocity mode)");
+    plot_misfit_map(fit.map, fit.values, o.output, figure, "-o");
+  }
+}
 
 void plot_run_file(const PlotOptions& o) {
   const RunData run = read_run_file(o.input, "input");
@@ -41,6 +113,12 @@ const Plotter kPlotters[] = {
 };
 
 void run_plot(const PlotOptions& o) {
+  if (o.study.figure == "fit" || o.study.figure == "misfit") {
+    std::error_code ec;
+    if (!fs::is_regular_file(o.input, ec)) throw input_error("input", o.input.string(), "file does not exist");
+    plot_fit_figure(o);
+    return;
+  }
   if (plot_study(o.study, o.input, o.output)) return;
   if (o.output.empty()) throw input_error("-o", "\"\"", "an output figure (.png, .svg or .pdf) is required");
   std::error_code ec;
@@ -67,7 +145,21 @@ void add_plot_command(CLI::App& root) {
   cmd->add_option("--width-px", options->dem.width_px, "figure width in pixels at 300 dpi (SVG/PDF: width-px * 72 / 300 points)")
       ->capture_default_str();
   add_study_plot_options(*cmd, options->study);
-  cmd->callback([options] { run_plot(*options); });
+  // The fit figures join the study's --figure choices (plot_study owns the option).
+  CLI::Option* figure = cmd->get_option("--figure");
+  if (CLI::Validator* v = figure->get_validator(); v != nullptr)
+    *v = CLI::IsMember({"auto", "frames", "vectors", "fit", "misfit"});
+  figure->description("run file: frames (four frames stacked), vectors (a displacement window), fit (DEM beds with the "
+                      "best-fit trishear beds), misfit (the fit's (ps, apex) misfit map); a sweep folder: p/s charts");
+  cmd->get_option("--fit")->description(
+      "fit/misfit: fit JSON (tridem fit --json) or fit.h5 (default: /fit/<frame> in the run file, else fit.json "
+      "beside it); vectors: velocity fit JSON (default: fit-velocity-<a_b>.json beside the run)");
+  cmd->add_flag("--full", options->full, "fit: draw the whole model width (default: zoomed on the fold)");
+  cmd->callback([options, cmd] {
+    options->frame_given = cmd->count("--frame") > 0;
+    options->width_given = cmd->count("--width-px") > 0;
+    run_plot(*options);
+  });
 }
 
 }  // namespace tridem::app

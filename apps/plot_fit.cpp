@@ -1,21 +1,46 @@
+// Fit figures (plot_fit.hpp, docs/fit.md "Figures"). Both are drawn on plot::Canvas: the overlay
+// in world (length) units with equal scales, the misfit map in a world box whose x is the apex
+// angle [deg] and whose y is p/s stretched to a 4:3 plot, with tick labels through AxisScale.
 #include "plot_fit.hpp"
 
+#include <hdf5.h>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <numbers>
-#include <numeric>
+
+#include <nlohmann/json.hpp>
 
 #include "common/atomic_file.hpp"
+#include "common/errors.hpp"
+#include "io/hdf5.hpp"
 #include "plot/canvas.hpp"
+#include "plot/dem_frame.hpp"
 #include "trishear/trishear.hpp"
 
 namespace tridem::app {
 
 namespace {
 
+namespace fs = std::filesystem;
+using plot::Canvas;
+using plot::Color;
+using plot::Stroke;
+
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+constexpr double kMetresPerUnit = 250.0;  // Finch et al. (2003)
+constexpr double kPngDpi = 300.0;
+constexpr double kBedSpacing = 0.5;       // model-bed polyline point spacing [length]
+constexpr double kZoomCovers = 2.5;       // zoomed overlay: tips -/+ this many cover thicknesses
+
+constexpr Color kModelBed{0.05, 0.05, 0.05, 1};
+constexpr Color kHalo{1, 1, 1, 0.9};
+constexpr Color kFault{0.80, 0.08, 0.08, 1};
+constexpr Color kWhite{1, 1, 1, 1};
 
 trishear::Params<double> params_of(const fit::Vector& v) {
   return {v[fit::kFaultAngle], v[fit::kApex], v[fit::kPs], v[fit::kConcentration], v[fit::kTipX], v[fit::kTipY]};
@@ -27,101 +52,568 @@ std::string fmt(const char* f, double v) {
   return b;
 }
 
-}  // namespace
+// Text sizes and margins scaled from the figure width (as apps/plot/dem_frame does).
+plot::Layout layout_for(int width_px, double right_margin_fonts = 1.5) {
+  if (width_px < 200 || width_px > 20000) throw input_error("--width-px", width_px, "must lie in [200, 20000]");
+  plot::Layout layout;
+  layout.png_dpi = kPngDpi;
+  const double page_pt = width_px * 72.0 / kPngDpi;
+  layout.font_pt = std::clamp(page_pt / 45.0, 6.0, 14.0);
+  layout.margin_left_pt = 4.6 * layout.font_pt;
+  layout.margin_right_pt = right_margin_fonts * layout.font_pt;
+  layout.margin_top_pt = 2.4 * layout.font_pt;
+  layout.margin_bottom_pt = 4.4 * layout.font_pt;
+  layout.plot_width_pt = page_pt - layout.margin_left_pt - layout.margin_right_pt;
+  return layout;
+}
 
-void plot_fit_overlay(const Eigen::Matrix2Xd& initial, const Eigen::Matrix2Xd& observed, const std::vector<int>& bed,
-                      const fit::Vector& best, bool traces, const std::filesystem::path& output) {
-  const plot::Format format = plot::Canvas::format_for(output, "--plot");
-  const trishear::Params<double> p = params_of(best);
-  // Forward model of the initial points, or (traces) the restored beds.
-  const Eigen::Matrix2Xd model = traces ? trishear::backward(p, best[fit::kSlip], observed, trishear::Integration{48})
-                                        : trishear::forward(p, best[fit::kSlip], initial, trishear::Integration{48});
-  Eigen::Matrix2Xd all(2, observed.cols() + model.cols());
-  all << observed, model;
-  const double pad = 2.0;
-  const plot::Box box{all.row(0).minCoeff() - pad, all.row(0).maxCoeff() + pad,
-                      std::min(all.row(1).minCoeff(), best[fit::kTipY]) - pad, all.row(1).maxCoeff() + pad};
-  AtomicOutput out(output, "--plot");
-  {
-    plot::Canvas canvas(out.temp_path(), format, box);
-    std::vector<int> colour(bed.size());
-    for (std::size_t k = 0; k < bed.size(); ++k) colour[k] = bed[k] % 2 == 0 ? 0 : 1;
-    if (bed.size() != static_cast<std::size_t>(observed.cols())) colour.assign(static_cast<std::size_t>(observed.cols()), 0);
-    canvas.circles(observed, std::vector<double>(static_cast<std::size_t>(observed.cols()), 0.5), colour,
-                   {plot::colors::sand, plot::colors::green});
-    // Model beds: one line per bed through its points ordered by initial (or restored) x.
-    std::map<int, std::vector<Eigen::Index>> by_bed;
-    for (Eigen::Index k = 0; k < model.cols(); ++k)
-      by_bed[colour.size() == bed.size() && !bed.empty() ? bed[static_cast<std::size_t>(k)] : 0].push_back(k);
-    const Eigen::Matrix2Xd& order = traces ? model : initial;
-    // A DEM bed is several discs thick, so a line through it would zig-zag: markers instead.
-    if (!traces) canvas.markers(model, 0.3, plot::colors::red);
-    for (auto& [b, ids] : by_bed) {
-      if (!traces) break;
-      std::sort(ids.begin(), ids.end(), [&](Eigen::Index a, Eigen::Index c) { return order(0, a) < order(0, c); });
-      Eigen::Matrix2Xd line(2, static_cast<Eigen::Index>(ids.size()));
-      for (std::size_t k = 0; k < ids.size(); ++k) line.col(static_cast<Eigen::Index>(k)) = model.col(ids[k]);
-      canvas.polyline(line, plot::Stroke{plot::colors::red, 0.6});
+double json_number(const nlohmann::json& j, const char* key, const fs::path& path, const std::string& field,
+                   std::optional<double> fallback = std::nullopt) {
+  const auto it = j.find(key);
+  if (it == j.end() || it->is_null()) {
+    if (fallback) return *fallback;
+    throw input_error(field, path.string(), std::string("fit JSON has no number \"") + key + "\"");
+  }
+  if (!it->is_number()) throw input_error(field, path.string(), std::string("fit JSON \"") + key + "\" is not a number");
+  return it->get<double>();
+}
+
+// The map from JSON {ps, apex_deg, rms (rows = ps), points}; InputError on a ragged table.
+fit::MisfitMap map_from_json(const nlohmann::json& m, const fs::path& path, const std::string& field) {
+  fit::MisfitMap map;
+  try {
+    map.ps = m.at("ps").get<std::vector<double>>();
+    for (double a : m.at("apex_deg").get<std::vector<double>>()) map.apex.push_back(a / kDegPerRad);
+    const auto rows = m.at("rms").get<std::vector<std::vector<double>>>();
+    if (rows.size() != map.ps.size()) throw std::invalid_argument("rms rows");
+    map.rms.resize(static_cast<Eigen::Index>(map.ps.size()), static_cast<Eigen::Index>(map.apex.size()));
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      if (rows[i].size() != map.apex.size()) throw std::invalid_argument("rms columns");
+      for (std::size_t k = 0; k < rows[i].size(); ++k)
+        map.rms(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = rows[i][k];
     }
-    // Fault from the initial tip down to the bottom of the box, and up to the final tip.
-    const Eigen::Vector2d tip0(best[fit::kTipX], best[fit::kTipY]);
-    const Eigen::Vector2d dir(std::cos(best[fit::kFaultAngle]), std::sin(best[fit::kFaultAngle]));
-    const Eigen::Vector2d tip1 = trishear::tip_position(p, best[fit::kSlip]);
-    const double down = (tip0.y() - box.y_min) / std::max(1e-9, dir.y());
+    map.points = m.value("points", 0);
+  } catch (const std::exception&) {
+    throw input_error(field, path.string(),
+                      "fit JSON \"misfit_map\" must hold ps (P), apex_deg (A) and rms (P rows of A numbers)");
+  }
+  return map;
+}
+
+// P x A double dataset `name` of an open group (the fit writer's misfit_rms).
+Eigen::MatrixXd read_matrix(const h5::Group& g, const std::string& name, std::size_t rows, std::size_t cols) {
+  const std::vector<std::size_t> shape = g.shape(name);
+  const std::string where = g.file_name() + ":" + g.path() + "/" + name;
+  if (shape.size() != 2 || shape[0] != rows || shape[1] != cols)
+    throw input_error("run file", where, "misfit_rms must be a " + std::to_string(rows) + " x " + std::to_string(cols) +
+                                             " dataset (misfit_ps x misfit_apex_deg)");
+  std::vector<double> flat(rows * cols);
+  const hid_t set = H5Dopen2(static_cast<hid_t>(g.id()), name.c_str(), H5P_DEFAULT);
+  const herr_t status = set < 0 ? -1 : H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, flat.data());
+  if (set >= 0) H5Dclose(set);
+  if (status < 0) throw input_error("run file", where, "cannot read the dataset");
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
+  for (std::size_t i = 0; i < rows; ++i)
+    for (std::size_t k = 0; k < cols; ++k) m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = flat[i * cols + k];
+  return m;
+}
+
+// Eight stops of matplotlib's viridis (perceptually uniform, colour-blind safe), dark = low.
+constexpr std::array<Color, 8> kViridis = {{{0.267, 0.005, 0.329, 1},
+                                             {0.275, 0.194, 0.497, 1},
+                                             {0.213, 0.359, 0.552, 1},
+                                             {0.153, 0.498, 0.558, 1},
+                                             {0.122, 0.632, 0.530, 1},
+                                             {0.290, 0.762, 0.429, 1},
+                                             {0.626, 0.854, 0.224, 1},
+                                             {0.993, 0.906, 0.144, 1}}};
+
+Color viridis(double t) {
+  t = std::clamp(t, 0.0, 1.0) * static_cast<double>(kViridis.size() - 1);
+  const auto k = std::min(static_cast<std::size_t>(t), kViridis.size() - 2);
+  const double f = t - static_cast<double>(k);
+  const Color& a = kViridis[k];
+  const Color& b = kViridis[k + 1];
+  return {a.r + f * (b.r - a.r), a.g + f * (b.g - a.g), a.b + f * (b.b - a.b), 1};
+}
+
+// A line drawn dark over a pale halo, so it reads over both bed colours.
+void haloed(Canvas& c, const Eigen::Matrix2Xd& line, const Stroke& stroke) {
+  Stroke halo = stroke;
+  halo.color = kHalo;
+  halo.width_pt = stroke.width_pt + 1.1;
+  c.polyline(line, halo);
+  c.polyline(line, stroke);
+}
+
+void ringed_marker(Canvas& c, const Eigen::Vector2d& at, double radius_pt, const Color& fill) {
+  const Eigen::Matrix2Xd p = at;
+  c.markers(p, radius_pt + 0.8, kWhite);
+  c.markers(p, radius_pt, fill);
+}
+
+// What the overlay draws under the model: a DEM frame or a bare point set.
+struct OverlayData {
+  const RunData* run = nullptr;     // DEM: discs, basement, welded discs from the run file
+  const RunFrame* frame = nullptr;
+  Eigen::Matrix2Xd points;          // otherwise: observed points drawn as discs of radius 0.5
+  std::vector<int> bed;
+  double x_min = 0, x_max = 0;      // initial extent of the beds [length]
+  double base = 0;                  // initial base of the cover (basement top) [length]
+  double top = 0;                   // highest observed point [length]
+  std::vector<double> elevations;   // initial bed interfaces and cover top [length]
+  std::string note;                 // drawn in the top-left corner (frame, DEM slip)
+};
+
+void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms, const FitFigureOptions& o,
+                  const fs::path& output, const std::string& field) {
+  const plot::Format format = Canvas::format_for(output, field);
+  const trishear::Params<double> p = params_of(best);
+  trishear::validate(p);
+  const double slip = best[fit::kSlip];
+  const Eigen::Vector2d tip0(best[fit::kTipX], best[fit::kTipY]);
+  const Eigen::Vector2d tip1 = trishear::tip_position(p, slip);
+  const Eigen::Vector2d up_dip(std::cos(p.fault_angle), std::sin(p.fault_angle));
+  const double cover = std::max(1.0, (d.elevations.empty() ? d.top : d.elevations.back()) - d.base);
+
+  const std::vector<Eigen::Matrix2Xd> beds = model_beds(best, d.elevations, d.x_min, d.x_max, kBedSpacing);
+
+  // Window: zoomed on the fold (tips -/+ kZoomCovers cover thicknesses, the hanging wall's shift
+  // included), or the whole model; from a little below the cover base to above the highest line.
+  double x0 = d.x_min, x1 = d.x_max;
+  if (!o.full) {
+    const double shift = std::max(0.0, slip * up_dip.x());
+    x0 = std::max(d.x_min, std::min(tip0.x(), tip1.x()) - kZoomCovers * cover);
+    x1 = std::min(d.x_max + shift, std::max({tip0.x(), tip1.x(), tip0.x() + shift}) + kZoomCovers * cover);
+    if (!(x1 - x0 > 1.0)) x0 = d.x_min, x1 = d.x_max;
+  }
+  double top = d.top;
+  for (const Eigen::Matrix2Xd& b : beds)
+    for (Eigen::Index k = 0; k < b.cols(); ++k)
+      if (b(0, k) >= x0 && b(0, k) <= x1 && std::isfinite(b(1, k))) top = std::max(top, b(1, k));
+  plot::Layout layout = layout_for(o.width_px);
+  const double depth = std::max(3.0, 0.1 * cover);
+  // Headroom for the note line above the highest bed (text height in world units).
+  const double headroom = d.note.empty() ? 1.5 : 1.0 + 1.6 * layout.font_pt * (x1 - x0) / layout.plot_width_pt;
+  const plot::Box box{x0, x1, std::min(d.base, tip0.y()) - depth, top + headroom};
+
+  const std::size_t legend_entries = 4;
+  layout.margin_bottom_pt += Canvas::legend_height_below(legend_entries, layout.plot_width_pt, layout);
+  layout.max_plot_height_pt = 3 * layout.plot_width_pt;
+
+  AtomicOutput out(output, field);
+  {
+    Canvas c(out.temp_path(), format, box, layout);
+    if (d.run != nullptr) {
+      draw_dem_discs(c, *d.run, *d.frame);
+    } else {
+      std::vector<int> colour(static_cast<std::size_t>(d.points.cols()), 0);
+      for (std::size_t k = 0; k < colour.size() && k < d.bed.size(); ++k) colour[k] = d.bed[k] % 2 == 0 ? 0 : 1;
+      c.circles(d.points, {0.5}, colour, {bed_color(0), bed_color(1)});
+    }
+    // Model beds, then the fault (from below the window to the final tip) and the zone.
+    const Stroke bed_stroke{kModelBed, 0.9, {}};
+    for (const Eigen::Matrix2Xd& b : beds) haloed(c, b, bed_stroke);
+    const Stroke fault_stroke{kFault, 1.1, {}};
+    const Stroke zone_stroke{kFault, 0.9, {3.0, 2.0}};
+    const double below = (tip0.y() - box.y_min) / std::max(1e-6, up_dip.y());
     Eigen::Matrix2Xd fault(2, 2);
-    fault << tip0.x() - down * dir.x(), tip1.x(), tip0.y() - down * dir.y(), tip1.y();
-    canvas.polyline(fault, plot::Stroke{plot::colors::black, 1.0});
-    Eigen::Matrix2Xd tips(2, 2);
-    tips << tip0, tip1;
-    canvas.markers(tips, 2.0, plot::colors::black);
-    canvas.axes("x [length]", "y [length]");
-    canvas.title(std::string(traces ? "restored beds (red)" : "best-fit trishear (red)") + ": p/s " + fmt("%.2f", best[fit::kPs]) + ", apex " + fmt("%.1f", best[fit::kApex] * kDegPerRad) +
-                 " deg, slip " + fmt("%.2f", best[fit::kSlip]));
-    canvas.legend({{"data", {}, true, plot::colors::sand},
-                   {traces ? "restored (trishear backward)" : "trishear forward", plot::Stroke{plot::colors::red, 0.6}},
-                   {"fault, initial and final tip", plot::Stroke{plot::colors::black, 1.0}}},
-                  plot::Canvas::Place::below);
-    canvas.finish();
+    fault.col(0) = tip0 - below * up_dip;
+    fault.col(1) = tip1;
+    haloed(c, fault, fault_stroke);
+    const double reach = 2.0 * (box.y_max - box.y_min) + (box.x_max - box.x_min);
+    for (double side : {-1.0, 1.0}) {
+      const double a = p.fault_angle + side * 0.5 * p.apex_angle;
+      Eigen::Matrix2Xd ray(2, 2);
+      ray.col(0) = tip1;
+      ray.col(1) = tip1 + reach * Eigen::Vector2d(std::cos(a), std::sin(a));
+      haloed(c, ray, zone_stroke);
+    }
+    ringed_marker(c, tip0, 1.8, plot::colors::black);
+    ringed_marker(c, tip1, 2.2, kFault);
+    if (!d.note.empty()) {
+      const double pad = 3.0 / ((layout.plot_width_pt) / (box.x_max - box.x_min));  // 3 pt in world units
+      c.text({box.x_min + pad, box.y_max - pad}, d.note, layout.font_pt * 0.9, 0, 1);
+    }
+
+    c.axes("x [length units; 1 unit = 250 m]", "y [length units]");
+    c.scale_bar(1000.0 / kMetresPerUnit, "1 km");
+    std::string title = "best fit: p/s " + fmt("%.2f", best[fit::kPs]) + ", apex " + fmt("%.1f", best[fit::kApex] * kDegPerRad) +
+                        "\u00b0, slip " + fmt("%.1f", slip) + " (" + fmt("%.2f", slip * kMetresPerUnit / 1000) + " km)";
+    if (std::isfinite(rms)) title += ", rms " + fmt("%.2f", rms);
+    c.title(title);
+    c.legend({{"DEM beds (discs)", {}, true, bed_color(1)},
+              {"best-fit trishear beds", bed_stroke},
+              {"fitted fault; tip: initial \u2022 black, final \u2022 red", fault_stroke},
+              {"trishear zone at final tip", zone_stroke}},
+             Canvas::Place::below);
+    c.finish();
   }
   out.commit();
 }
 
-void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const std::filesystem::path& output) {
-  if (map.ps.size() < 2 || map.apex.size() < 2) return;
-  const plot::Format format = plot::Canvas::format_for(output, "--plot-map");
-  // World box: apex across [0, 1.4], ps up [0, 1] (normalised; ticks are drawn as text).
-  const double w = 1.4, a0 = map.apex.front(), a1 = map.apex.back(), p0 = map.ps.front(), p1 = map.ps.back();
-  auto to_world = [&](double apex, double ps) { return Eigen::Vector2d(w * (apex - a0) / (a1 - a0), (ps - p0) / (p1 - p0)); };
-  const double lo = std::log10(std::max(1e-12, map.rms.minCoeff())), hi = std::log10(std::max(1e-12, map.rms.maxCoeff()));
-  AtomicOutput out(output, "--plot-map");
+}  // namespace
+
+// ---- records ---------------------------------------------------------------------------------
+
+FitRecord fit_record(const fit::FitResult& result, const std::string& mode) {
+  FitRecord r;
+  r.values = result.values;
+  r.rms = result.rms;
+  r.mode = mode;
+  r.map = result.map;
+  r.source = "tridem fit";
+  return r;
+}
+
+FitRecord read_fit_json(const fs::path& path, const std::string& field) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw input_error(field, path.string(), "fit JSON file does not exist");
+  std::ifstream in(path);
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::exception& e) {
+    throw input_error(field, path.string(), std::string("not JSON: ") + e.what());
+  }
+  if (!j.is_object()) throw input_error(field, path.string(), "fit JSON must be an object (tridem fit --json)");
+  FitRecord r;
+  r.source = path.string();
+  r.values[fit::kPs] = json_number(j, "ps", path, field);
+  r.values[fit::kApex] = json_number(j, "apex_deg", path, field) / kDegPerRad;
+  r.values[fit::kTipX] = json_number(j, "tip_x", path, field);
+  r.values[fit::kTipY] = json_number(j, "tip_y", path, field);
+  r.values[fit::kSlip] = json_number(j, "slip", path, field);
+  r.values[fit::kFaultAngle] = json_number(j, "fault_deg", path, field) / kDegPerRad;
+  r.values[fit::kConcentration] = json_number(j, "s", path, field, 1.0);
+  r.rms = json_number(j, "rms", path, field, NAN);
+  if (const auto m = j.find("mode"); m != j.end() && m->is_string()) r.mode = m->get<std::string>();
+  if (const auto f = j.find("frame"); f != j.end() && f->is_number_integer()) r.frame = f->get<long>();
+  if (const auto f = j.find("frames"); f != j.end() && f->is_array())
+    for (const auto& s : *f)
+      if (s.is_number_integer()) r.frames.push_back(s.get<long>());
+  if (const auto m = j.find("misfit_map"); m != j.end() && m->is_object()) r.map = map_from_json(*m, path, field);
+  return r;
+}
+
+std::optional<FitRecord> read_fit_group(const fs::path& file, const std::string& group) {
+  h5::File f(file.string(), h5::File::Mode::read);
+  if (!f.exists(group)) return std::nullopt;
+  const h5::Group g = f.open_group(group);
+  const std::string where = file.string() + ":/" + group;
+  auto number = [&](const char* key, std::optional<double> fallback = std::nullopt) {
+    if (!g.has_attr(key)) {
+      if (fallback) return *fallback;
+      throw input_error("run file", where, std::string("fit group has no attribute ") + key);
+    }
+    return g.attr_double(key);
+  };
+  FitRecord r;
+  r.source = where;
+  r.values[fit::kPs] = number("ps");
+  r.values[fit::kApex] = number("apex_deg") / kDegPerRad;
+  r.values[fit::kTipX] = number("tip_x");
+  r.values[fit::kTipY] = number("tip_y");
+  r.values[fit::kSlip] = number("slip");
+  r.values[fit::kFaultAngle] = number("fault_deg") / kDegPerRad;
+  r.values[fit::kConcentration] = number("s", 1.0);
+  r.rms = number("rms", NAN);
+  if (g.has_attr("mode")) r.mode = g.attr_string("mode");
+  if (g.exists("misfit_ps") && g.exists("misfit_apex_deg") && g.exists("misfit_rms")) {
+    r.map.ps = g.read_doubles("misfit_ps");
+    for (double a : g.read_doubles("misfit_apex_deg")) r.map.apex.push_back(a / kDegPerRad);
+    r.map.rms = read_matrix(g, "misfit_rms", r.map.ps.size(), r.map.apex.size());
+    if (g.has_attr("misfit_points")) r.map.points = static_cast<int>(g.attr_int64("misfit_points"));
+  }
+  return r;
+}
+
+// ---- geometry ------------------------------------------------------------------------------
+
+std::vector<double> bed_interfaces(const Eigen::Matrix2Xd& initial, const std::vector<int>& bed, double cover_top) {
+  std::map<int, std::pair<double, double>> range;  // bed -> (lowest, highest) y
+  for (std::size_t k = 0; k < bed.size() && k < static_cast<std::size_t>(initial.cols()); ++k) {
+    const double y = initial(1, static_cast<Eigen::Index>(k));
+    auto [it, fresh] = range.try_emplace(bed[k], y, y);
+    if (!fresh) it->second = {std::min(it->second.first, y), std::max(it->second.second, y)};
+  }
+  std::vector<double> out;
+  for (auto it = range.begin(); it != range.end(); ++it) {
+    const auto next = std::next(it);
+    if (next == range.end()) break;
+    out.push_back(0.5 * (it->second.second + next->second.first));
+  }
+  if (std::isfinite(cover_top)) out.push_back(cover_top);
+  return out;
+}
+
+double cover_top_height(const Eigen::Matrix2Xd& initial, const Eigen::VectorXd& radius) {
+  if (initial.cols() == 0) return NAN;
+  constexpr double kColumn = 2.0;  // [length], about one disc diameter
+  const double x_min = initial.row(0).minCoeff();
+  std::map<long, double> highest;
+  for (Eigen::Index k = 0; k < initial.cols(); ++k) {
+    const long col = std::lround(std::floor((initial(0, k) - x_min) / kColumn));
+    const double t = initial(1, k) + (k < radius.size() ? radius(k) : 0.0);
+    auto [it, fresh] = highest.try_emplace(col, t);
+    if (!fresh) it->second = std::max(it->second, t);
+  }
+  std::vector<double> tops;
+  for (const auto& [col, t] : highest) tops.push_back(t);
+  std::nth_element(tops.begin(), tops.begin() + static_cast<long>(tops.size() / 2), tops.end());
+  return tops[tops.size() / 2];
+}
+
+std::vector<Eigen::Matrix2Xd> model_beds(const fit::Vector& best, const std::vector<double>& elevations, double x_min,
+                                         double x_max, double spacing) {
+  if (!(spacing > 0) || !(x_max > x_min)) throw input_error("bed line", fmt("%g", spacing), "needs spacing > 0 and x_max > x_min");
+  const auto n = static_cast<Eigen::Index>(std::ceil((x_max - x_min) / spacing)) + 1;
+  Eigen::Matrix2Xd flat(2, n * static_cast<Eigen::Index>(elevations.size()));
+  for (std::size_t b = 0; b < elevations.size(); ++b)
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const double x = k + 1 == n ? x_max : x_min + spacing * static_cast<double>(k);
+      flat.col(static_cast<Eigen::Index>(b) * n + k) = Eigen::Vector2d(x, elevations[b]);
+    }
+  const Eigen::Matrix2Xd moved = trishear::forward(params_of(best), best[fit::kSlip], flat);
+  std::vector<Eigen::Matrix2Xd> out;
+  for (std::size_t b = 0; b < elevations.size(); ++b) out.emplace_back(moved.middleCols(static_cast<Eigen::Index>(b) * n, n));
+  return out;
+}
+
+std::vector<Eigen::Matrix2d> contour_segments(const std::vector<double>& x, const std::vector<double>& y,
+                                              const Eigen::MatrixXd& z, double level) {
+  std::vector<Eigen::Matrix2d> out;
+  const auto ny = static_cast<Eigen::Index>(y.size()), nx = static_cast<Eigen::Index>(x.size());
+  if (z.rows() != ny || z.cols() != nx || nx < 2 || ny < 2) return out;
+  for (Eigen::Index i = 0; i + 1 < ny; ++i)
+    for (Eigen::Index j = 0; j + 1 < nx; ++j) {
+      // Corners counter-clockwise from (j, i); edge e joins corner e and e + 1.
+      const std::array<Eigen::Vector2d, 4> p = {Eigen::Vector2d(x[j], y[i]), Eigen::Vector2d(x[j + 1], y[i]),
+                                                Eigen::Vector2d(x[j + 1], y[i + 1]), Eigen::Vector2d(x[j], y[i + 1])};
+      const std::array<double, 4> v = {z(i, j), z(i, j + 1), z(i + 1, j + 1), z(i + 1, j)};
+      if (!std::all_of(v.begin(), v.end(), [](double q) { return std::isfinite(q); })) continue;
+      std::array<Eigen::Vector2d, 4> cross;
+      std::array<bool, 4> cut{};
+      int cuts = 0;
+      for (int e = 0; e < 4; ++e) {
+        const double a = v[e] - level, b = v[(e + 1) % 4] - level;
+        if ((a < 0) != (b < 0)) {
+          cut[e] = true;
+          ++cuts;
+          cross[e] = p[e] + (a / (a - b)) * (p[(e + 1) % 4] - p[e]);
+        }
+      }
+      auto segment = [&](int e, int f) {
+        Eigen::Matrix2d s;
+        s << cross[e], cross[f];
+        out.push_back(s);
+      };
+      if (cuts == 2) {
+        int e = 0;
+        while (!cut[e]) ++e;
+        int f = e + 1;
+        while (!cut[f]) ++f;
+        segment(e, f);
+      } else if (cuts == 4) {  // saddle: decide by the cell-centre mean
+        const bool centre_low = (v[0] + v[1] + v[2] + v[3]) / 4 < level;
+        const bool corner0_low = v[0] < level;
+        if (centre_low == corner0_low) {
+          segment(0, 1);
+          segment(2, 3);
+        } else {
+          segment(3, 0);
+          segment(1, 2);
+        }
+      }
+    }
+  return out;
+}
+
+std::vector<Eigen::Matrix2Xd> join_segments(const std::vector<Eigen::Matrix2d>& segments, double tolerance) {
+  std::vector<bool> used(segments.size(), false);
+  auto near = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return (a - b).norm() <= tolerance; };
+  std::vector<Eigen::Matrix2Xd> out;
+  for (std::size_t first = 0; first < segments.size(); ++first) {
+    if (used[first]) continue;
+    used[first] = true;
+    std::vector<Eigen::Vector2d> line = {segments[first].col(0), segments[first].col(1)};
+    // Grow at the tail, then at the head, until no unused segment touches either end.
+    for (bool at_tail : {true, false}) {
+      for (bool grown = true; grown;) {
+        grown = false;
+        const Eigen::Vector2d end = at_tail ? line.back() : line.front();
+        for (std::size_t k = 0; k < segments.size() && !grown; ++k) {
+          if (used[k]) continue;
+          for (int c = 0; c < 2 && !grown; ++c)
+            if (near(segments[k].col(c), end)) {
+              const Eigen::Vector2d other = segments[k].col(1 - c);
+              if (at_tail) line.push_back(other);
+              else line.insert(line.begin(), other);
+              used[k] = grown = true;
+            }
+        }
+      }
+    }
+    Eigen::Matrix2Xd m(2, static_cast<Eigen::Index>(line.size()));
+    for (std::size_t k = 0; k < line.size(); ++k) m.col(static_cast<Eigen::Index>(k)) = line[k];
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
+// ---- figures ---------------------------------------------------------------------------------
+
+void plot_run_fit_overlay(const RunData& run, long step, const FitRecord& fit, const FitFigureOptions& options,
+                          const fs::path& output, const std::string& field) {
+  const auto frame = run.frames.find(step);
+  if (frame == run.frames.end()) throw input_error("--frame", step, "not a stored frame of the run file");
+  if (fit.mode == "velocity")
+    throw input_error("--fit", fit.source, "is a velocity-mode fit (no bed model to draw; try --figure vectors)");
+  OverlayData d;
+  d.run = &run;
+  d.frame = &frame->second;
+  const Eigen::Matrix2Xd& initial = run.initial_position;
+  d.x_min = initial.cols() > 0 ? initial.row(0).minCoeff() : 0.0;
+  d.x_max = initial.cols() > 0 ? initial.row(0).maxCoeff() : run.width;
+  d.x_min = std::min(d.x_min, 0.0);
+  d.x_max = std::max(d.x_max, run.width);
+  d.base = run.basement_top_y;
+  d.top = d.base;
+  const Eigen::Matrix2Xd& pos = frame->second.position;
+  for (Eigen::Index i = 0; i < pos.cols(); ++i) d.top = std::max(d.top, pos(1, i) + run.radius(i));
+  // Interfaces from the free discs only: welded discs hug the basement and the side walls.
+  std::vector<int> bed;
+  Eigen::Matrix2Xd free_initial(2, initial.cols());
+  Eigen::Index n = 0;
+  for (Eigen::Index i = 0; i < initial.cols(); ++i) {
+    if (static_cast<std::size_t>(i) < run.kind.size() && run.kind[static_cast<std::size_t>(i)] != 0) continue;
+    if (static_cast<std::size_t>(i) >= run.bed.size()) continue;
+    free_initial.col(n++) = initial.col(i);
+    bed.push_back(run.bed[static_cast<std::size_t>(i)]);
+  }
+  free_initial.conservativeResize(2, n);
+  d.elevations = bed_interfaces(free_initial, bed, cover_top_height(initial, run.radius));
+  char note[160];
+  std::snprintf(note, sizeof note, "DEM step %ld, slip %.1f; fault dip %.0f\u00b0, breaking strain %.3g", step,
+                frame->second.slip, run.fault_dip_deg, run.breaking_strain);
+  d.note = note;
+  draw_overlay(d, fit.values, fit.rms, options, output, field);
+}
+
+void plot_fit_overlay(const Eigen::Matrix2Xd& initial, const Eigen::Matrix2Xd& observed, const std::vector<int>& bed,
+                      const fit::Vector& best, bool traces, const fs::path& output, double rms) {
+  if (observed.cols() == 0) throw input_error("--plot", output.string(), "no observed points to draw");
+  OverlayData d;
+  d.points = observed;
+  d.bed = bed.size() == static_cast<std::size_t>(observed.cols()) ? bed : std::vector<int>(observed.cols(), 0);
+  Eigen::Matrix2Xd start = initial;
+  if (traces) {
+    // The restored beds: each bed's mean restored height is its initial elevation.
+    start = trishear::backward(params_of(best), best[fit::kSlip], observed);
+    std::map<int, std::pair<double, int>> sum;
+    for (std::size_t k = 0; k < d.bed.size(); ++k) {
+      auto& [s, c] = sum[d.bed[k]];
+      s += start(1, static_cast<Eigen::Index>(k));
+      ++c;
+    }
+    for (const auto& [b, sc] : sum) d.elevations.push_back(sc.first / sc.second);
+  } else {
+    if (start.cols() != observed.cols()) throw input_error("--plot", output.string(), "initial and observed points differ in number");
+    d.elevations = bed_interfaces(start, d.bed, start.row(1).maxCoeff());
+  }
+  d.x_min = start.row(0).minCoeff();
+  d.x_max = start.row(0).maxCoeff();
+  if (!(d.x_max > d.x_min)) d.x_max = d.x_min + 1;
+  d.base = std::min(start.row(1).minCoeff(), observed.row(1).minCoeff());
+  d.top = observed.row(1).maxCoeff() + 0.5;
+  d.note = traces ? "observed traces (discs); lines: their restored beds forward-modelled" : "";
+  draw_overlay(d, best, rms, FitFigureOptions{}, output, "--plot");
+}
+
+void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const fs::path& output,
+                     const FitFigureOptions& options, const std::string& field) {
+  const plot::Format format = Canvas::format_for(output, field);
+  const auto np = static_cast<Eigen::Index>(map.ps.size()), na = static_cast<Eigen::Index>(map.apex.size());
+  if (np < 2 || na < 2 || map.rms.rows() != np || map.rms.cols() != na)
+    throw input_error(field, output.string(),
+                      "the misfit map must be at least 2 x 2 (ps x apex), got " + std::to_string(np) + " x " + std::to_string(na));
+  std::vector<double> apex_deg;
+  for (double a : map.apex) apex_deg.push_back(a * kDegPerRad);
+  const double a0 = apex_deg.front(), a1 = apex_deg.back(), p0 = map.ps.front(), p1 = map.ps.back();
+  if (!(a1 > a0) || !(p1 > p0)) throw input_error(field, output.string(), "misfit map axes must increase");
+  // World: x = apex [deg]; y = (ps - p0) * stretch, so the plot is 4 wide by 3 high.
+  const double stretch = 0.75 * (a1 - a0) / (p1 - p0);
+  auto world = [&](double apex, double ps) { return Eigen::Vector2d(apex, (ps - p0) * stretch); };
+  double lo = INFINITY, hi = -INFINITY;
+  for (Eigen::Index i = 0; i < np; ++i)
+    for (Eigen::Index j = 0; j < na; ++j)
+      if (std::isfinite(map.rms(i, j)) && map.rms(i, j) > 0) {
+        lo = std::min(lo, std::log10(map.rms(i, j)));
+        hi = std::max(hi, std::log10(map.rms(i, j)));
+      }
+  if (!std::isfinite(lo)) throw input_error(field, output.string(), "the misfit map holds no finite positive rms");
+  if (!(hi > lo)) hi = lo + 1e-3;
+  auto shade = [&](double rms) { return viridis((std::log10(rms) - lo) / (hi - lo)); };
+
+  plot::Layout layout = layout_for(options.width_px);
+  layout.margin_right_pt = Canvas::color_bar_margin_pt(layout);
+  layout.plot_width_pt = options.width_px * 72.0 / kPngDpi - layout.margin_left_pt - layout.margin_right_pt;
+  layout.margin_bottom_pt += Canvas::legend_height_below(4, layout.plot_width_pt, layout);
+  AtomicOutput out(output, field);
   {
-    plot::Canvas canvas(out.temp_path(), format, plot::Box{-0.12, w + 0.02, -0.1, 1.02});
-    const Eigen::Index np = map.rms.rows(), na = map.rms.cols();
-    const double da = (a1 - a0) / static_cast<double>(na - 1), dp = (p1 - p0) / static_cast<double>(np - 1);
+    Canvas c(out.temp_path(), format, plot::Box{a0, a1, 0, (p1 - p0) * stretch}, layout);
+    // Cells centred on the nodes (half cells at the edges).
     for (Eigen::Index i = 0; i < np; ++i)
       for (Eigen::Index j = 0; j < na; ++j) {
-        const double v = std::log10(std::max(1e-12, map.rms(i, j)));
-        const double g = hi > lo ? 0.1 + 0.85 * (v - lo) / (hi - lo) : 0.5;  // dark = low misfit
-        const double a = map.apex[static_cast<std::size_t>(j)], ps = map.ps[static_cast<std::size_t>(i)];
+        const double v = map.rms(i, j);
+        const Color fill = std::isfinite(v) && v > 0 ? shade(v) : plot::colors::light_grey;
+        const double ax0 = j == 0 ? a0 : 0.5 * (apex_deg[j - 1] + apex_deg[j]);
+        const double ax1 = j + 1 == na ? a1 : 0.5 * (apex_deg[j] + apex_deg[j + 1]);
+        const double py0 = i == 0 ? p0 : 0.5 * (map.ps[i - 1] + map.ps[i]);
+        const double py1 = i + 1 == np ? p1 : 0.5 * (map.ps[i] + map.ps[i + 1]);
         Eigen::Matrix2Xd cell(2, 4);
-        const double ax0 = std::max(a0, a - da / 2), ax1 = std::min(a1, a + da / 2);
-        const double py0 = std::max(p0, ps - dp / 2), py1 = std::min(p1, ps + dp / 2);
-        cell << to_world(ax0, py0), to_world(ax1, py0), to_world(ax1, py1), to_world(ax0, py1);
-        canvas.polygon(cell, plot::Color{g, g, g, 1});
+        cell << world(ax0, py0), world(ax1, py0), world(ax1, py1), world(ax0, py1);
+        const Stroke seam{fill, 0.3, {}};  // hides hairline seams between cells in PNG
+        c.polygon(cell, fill, &seam);
       }
-    Eigen::Matrix2Xd mark(2, 1);
-    mark.col(0) = to_world(best[fit::kApex], best[fit::kPs]);
-    canvas.markers(mark, 3.0, plot::colors::red);
-    for (int t = 0; t <= 4; ++t) {
-      const double f = t / 4.0;
-      canvas.text(Eigen::Vector2d(w * f, -0.02), fmt("%.0f", (a0 + f * (a1 - a0)) * kDegPerRad), 0, 0.5, 1);
-      canvas.text(Eigen::Vector2d(-0.01, f), fmt("%.2f", p0 + f * (p1 - p0)), 0, 1, 0.5);
-    }
-    canvas.text(Eigen::Vector2d(w / 2, -0.08), "apex angle [deg]", 0, 0.5, 1);
-    canvas.text(Eigen::Vector2d(-0.11, 0.5), "p/s", 0, 0, 0.5);
-    canvas.title("rms misfit " + fmt("%.3g", map.rms.minCoeff()) + " (dark) to " + fmt("%.3g", map.rms.maxCoeff()) +
-                 ", log scale; best fit red");
-    canvas.finish();
+    // Contours at fixed multiples of the map's own minimum (its nodes use a subsample, so the
+    // minimum is not the fit's rms).
+    const double best_rms = std::pow(10.0, lo);
+    std::vector<double> stretched_ps;
+    for (double ps : map.ps) stretched_ps.push_back((ps - p0) * stretch);
+    const std::array<std::pair<double, Stroke>, 3> levels = {{{1.01, Stroke{plot::colors::black, 0.8, {}}},
+                                                             {1.05, Stroke{plot::colors::black, 0.8, {4.0, 2.0}}},
+                                                             {1.2, Stroke{plot::colors::black, 0.8, {0.8, 1.8}}}}};
+    const double tolerance = 1e-9 * (a1 - a0);
+    std::vector<std::pair<Eigen::Matrix2Xd, Stroke>> contours;
+    for (const auto& [factor, stroke] : levels)
+      for (Eigen::Matrix2Xd& line : join_segments(contour_segments(apex_deg, stretched_ps, map.rms, factor * best_rms), tolerance))
+        contours.emplace_back(std::move(line), stroke);
+    for (const auto& [line, stroke] : contours) c.polyline(line, Stroke{Color{1, 1, 1, 0.8}, stroke.width_pt + 0.8, {}});
+    for (const auto& [line, stroke] : contours) c.polyline(line, stroke);
+    ringed_marker(c, world(best[fit::kApex] * kDegPerRad, best[fit::kPs]), 2.4, kFault);
+
+    c.axes("apex angle [deg]", "p/s", plot::AxisScale{}, plot::AxisScale{p0, 1.0 / stretch});
+    plot::ColorBar bar;
+    for (int k = 0; k < 48; ++k) bar.ramp.push_back(viridis((k + 0.5) / 48.0));
+    // Ticks at 1, 2, 5 x 10^n inside the range; the ends when fewer than two fall inside.
+    for (int e = static_cast<int>(std::floor(lo)) - 1; e <= static_cast<int>(std::ceil(hi)); ++e)
+      for (double m : {1.0, 2.0, 5.0}) {
+        const double t = std::log10(m) + e;
+        if (t >= lo - 1e-9 && t <= hi + 1e-9) bar.ticks.emplace_back((t - lo) / (hi - lo), fmt("%g", m * std::pow(10.0, e)));
+      }
+    if (bar.ticks.size() < 2) bar.ticks = {{0.0, fmt("%.3g", std::pow(10.0, lo))}, {1.0, fmt("%.3g", std::pow(10.0, hi))}};
+    bar.label = "rms misfit [length units], log scale";
+    c.color_bar(bar);
+    c.title("rms misfit; other parameters at the best fit" +
+            (map.points > 0 ? " (" + std::to_string(map.points) + " points)" : std::string()));
+    c.legend({{"best fit (p/s " + fmt("%.2f", best[fit::kPs]) + ", apex " + fmt("%.1f", best[fit::kApex] * kDegPerRad) + "\u00b0)",
+               {}, true, kFault},
+              {"rms = 1.01 x map minimum " + fmt("%.3g", best_rms), levels[0].second},
+              {"rms = 1.05 x minimum", levels[1].second},
+              {"rms = 1.2 x minimum", levels[2].second}},
+             Canvas::Place::below);
+    c.finish();
   }
   out.commit();
 }

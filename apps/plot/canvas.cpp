@@ -237,7 +237,8 @@ void Canvas::text(const Eigen::Vector2d& at, const std::string& label, double si
   cairo_show_text(cr_, label.c_str());
 }
 
-void Canvas::axes(const std::string& x_label, const std::string& y_label) {
+void Canvas::axes(const std::string& x_label, const std::string& y_label, const AxisScale& x_scale,
+                  const AxisScale& y_scale) {
   const double x0 = layout_.margin_left_pt, y0 = layout_.margin_top_pt;
   const double w = (world_.x_max - world_.x_min) * scale_, h = plot_h_;
   const double tick = 3, font = layout_.font_pt;
@@ -247,9 +248,15 @@ void Canvas::axes(const std::string& x_label, const std::string& y_label) {
   cairo_set_font_size(cr_, font);
   cairo_text_extents_t ext;
 
-  const double xs = nice_step(world_.x_max - world_.x_min, 6);
-  for (double v = std::ceil(world_.x_min / xs - 1e-9) * xs; v <= world_.x_max + 1e-9 * xs; v += xs) {
-    const double px = to_page({v, world_.y_min}).x();
+  // Ticks at nice values of the labelled quantity (offset + factor * world).
+  auto span = [](const AxisScale& a, double w0, double w1) {
+    const double v0 = a.offset + a.factor * w0, v1 = a.offset + a.factor * w1;
+    return std::pair<double, double>{std::min(v0, v1), std::max(v0, v1)};
+  };
+  const auto [xv0, xv1] = span(x_scale, world_.x_min, world_.x_max);
+  const double xs = nice_step(xv1 - xv0, 6);
+  for (double v = std::ceil(xv0 / xs - 1e-9) * xs; v <= xv1 + 1e-9 * xs; v += xs) {
+    const double px = to_page({(v - x_scale.offset) / x_scale.factor, world_.y_min}).x();
     cairo_move_to(cr_, px, y0 + h);
     cairo_line_to(cr_, px, y0 + h + tick);
     cairo_stroke(cr_);
@@ -258,10 +265,11 @@ void Canvas::axes(const std::string& x_label, const std::string& y_label) {
     cairo_move_to(cr_, px - ext.width / 2 - ext.x_bearing, y0 + h + tick + 2 + font);
     cairo_show_text(cr_, s.c_str());
   }
-  const double ys = nice_step(world_.y_max - world_.y_min, std::max(2, static_cast<int>(h / 40)));
+  const auto [yv0, yv1] = span(y_scale, world_.y_min, world_.y_max);
+  const double ys = nice_step(yv1 - yv0, std::max(2, static_cast<int>(h / 40)));
   double widest = 0;
-  for (double v = std::ceil(world_.y_min / ys - 1e-9) * ys; v <= world_.y_max + 1e-9 * ys; v += ys) {
-    const double py = to_page({world_.x_min, v}).y();
+  for (double v = std::ceil(yv0 / ys - 1e-9) * ys; v <= yv1 + 1e-9 * ys; v += ys) {
+    const double py = to_page({world_.x_min, (v - y_scale.offset) / y_scale.factor}).y();
     cairo_move_to(cr_, x0, py);
     cairo_line_to(cr_, x0 - tick, py);
     cairo_stroke(cr_);
@@ -306,6 +314,50 @@ void Canvas::scale_bar(double length_world, const std::string& label) {
   cairo_text_extents(cr_, label.c_str(), &ext);
   cairo_move_to(cr_, x1 - len / 2 - ext.width / 2 - ext.x_bearing, y - 3);
   cairo_show_text(cr_, label.c_str());
+}
+
+namespace {
+constexpr double kColorBarGap = 8, kColorBarWidth = 9;
+}  // namespace
+
+double Canvas::color_bar_margin_pt(const Layout& layout) {
+  return kColorBarGap + kColorBarWidth + 3 + 4.5 * layout.font_pt + 1.6 * layout.font_pt;
+}
+
+void Canvas::color_bar(const ColorBar& bar) {
+  if (bar.ramp.empty()) return;
+  const double x0 = layout_.margin_left_pt + (world_.x_max - world_.x_min) * scale_ + kColorBarGap;
+  const double top = layout_.margin_top_pt, h = plot_h_, font = layout_.font_pt;
+  const double band = h / static_cast<double>(bar.ramp.size());
+  for (std::size_t k = 0; k < bar.ramp.size(); ++k) {  // overlap a hair so no seams show
+    cairo_rectangle(cr_, x0, top + h - band * static_cast<double>(k + 1), kColorBarWidth, band + 0.3);
+    set_color(cr_, bar.ramp[k]);
+    cairo_fill(cr_);
+  }
+  set_stroke(Stroke{colors::black, 0.5, {}});
+  cairo_rectangle(cr_, x0, top, kColorBarWidth, h);
+  cairo_stroke(cr_);
+  cairo_set_font_size(cr_, font);
+  cairo_text_extents_t ext;
+  double widest = 0;
+  for (const auto& [f, label] : bar.ticks) {
+    const double y = top + h * (1 - std::clamp(f, 0.0, 1.0));
+    cairo_move_to(cr_, x0 + kColorBarWidth, y);
+    cairo_line_to(cr_, x0 + kColorBarWidth + 2.5, y);
+    cairo_stroke(cr_);
+    cairo_text_extents(cr_, label.c_str(), &ext);
+    widest = std::max(widest, ext.x_advance);
+    cairo_move_to(cr_, x0 + kColorBarWidth + 3.5, y + font * 0.35);
+    cairo_show_text(cr_, label.c_str());
+  }
+  if (!bar.label.empty()) {
+    cairo_save(cr_);
+    cairo_text_extents(cr_, bar.label.c_str(), &ext);
+    cairo_move_to(cr_, x0 + kColorBarWidth + 5 + widest + font, top + h / 2 + ext.width / 2);
+    cairo_rotate(cr_, -M_PI / 2);
+    cairo_show_text(cr_, bar.label.c_str());
+    cairo_restore(cr_);
+  }
 }
 
 namespace {

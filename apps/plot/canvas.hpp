@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -41,6 +42,19 @@ struct Stroke {
 
 struct Box {
   double x_min, x_max, y_min, y_max;
+};
+
+// Tick labels of an axis whose world coordinate is not the quantity shown (charts drawn on the
+// equal-aspect canvas, e.g. a misfit map): label value = offset + factor * world.
+struct AxisScale {
+  double offset = 0, factor = 1;
+};
+
+// A vertical colour bar in the right margin, beside the plot area over its full height.
+struct ColorBar {
+  std::vector<Color> ramp;  // bottom to top, drawn as equal bands
+  std::vector<std::pair<double, std::string>> ticks;  // (fraction of the height in [0, 1], label)
+  std::string label;        // drawn rotated, right of the tick labels
 };
 
 struct Layout {
@@ -85,9 +99,13 @@ class Canvas {
             double anchor_x = 0, double anchor_y = 0, const Color& color = colors::black);
 
   // Furniture (not clipped).
-  void axes(const std::string& x_label, const std::string& y_label);  // frame, ticks, labels
+  void axes(const std::string& x_label, const std::string& y_label,  // frame, ticks, labels
+            const AxisScale& x_scale = {}, const AxisScale& y_scale = {});
   void title(const std::string& label);
   void scale_bar(double length_world, const std::string& label);  // bottom right, inside
+  // Needs Layout::margin_right_pt >= color_bar_margin_pt(layout) (room for bar, ticks, label).
+  void color_bar(const ColorBar& bar);
+  [[nodiscard]] static double color_bar_margin_pt(const Layout& layout = {});
   struct LegendEntry {
     std::string label;
     Stroke line;           // drawn as a short line ...

@@ -41,6 +41,25 @@ std::string number(double v) {
 
 }  // namespace
 
+plot::Color bed_color(int bed) { return bed % 2 == 0 ? kBedLight : kBedDark; }
+
+void draw_dem_discs(plot::Canvas& canvas, const RunData& run, const RunFrame& f) {
+  // Basement blocks, from the outlines stored with the frame.
+  const plot::Stroke edge{plot::colors::black, 0.5, {}};
+  if (f.footwall_outline.cols() >= 3) canvas.polygon(f.footwall_outline, kFootwall, &edge);
+  if (f.hanging_wall_outline.cols() >= 3) canvas.polygon(f.hanging_wall_outline, kHangingWall, &edge);
+
+  // Discs by bed in two alternating colours; welded discs grey.
+  const auto n = static_cast<std::size_t>(f.position.cols());
+  std::vector<double> radius(run.radius.data(), run.radius.data() + run.radius.size());
+  std::vector<int> colour(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool welded = i < run.kind.size() && run.kind[i] != 0;
+    colour[i] = welded ? 2 : (i >= run.bed.size() || run.bed[i] % 2 == 0 ? 0 : 1);
+  }
+  canvas.circles(f.position, radius, colour, {kBedLight, kBedDark, kWelded});
+}
+
 long resolve_frame(const RunData& run, const std::string& frame) {
   if (run.frames.empty()) throw input_error("--frame", frame, "the run file holds no frames");
   if (frame == "last") return run.frames.rbegin()->first;
@@ -80,19 +99,7 @@ void plot_dem_frame(const RunData& run, const DemFramePlot& options, const std::
   AtomicOutput out(output, "-o");
   plot::Canvas canvas(out.temp_path(), format, box, layout);
 
-  // Basement blocks, from the outlines stored with the frame.
-  const plot::Stroke edge{plot::colors::black, 0.5, {}};
-  if (f.footwall_outline.cols() >= 3) canvas.polygon(f.footwall_outline, kFootwall, &edge);
-  if (f.hanging_wall_outline.cols() >= 3) canvas.polygon(f.hanging_wall_outline, kHangingWall, &edge);
-
-  // Discs by bed in two alternating colours; welded discs grey.
-  std::vector<double> radius(run.radius.data(), run.radius.data() + run.radius.size());
-  std::vector<int> colour(static_cast<std::size_t>(n));
-  for (long i = 0; i < n; ++i) {
-    const bool welded = !run.kind.empty() && run.kind[i] != 0;
-    colour[i] = welded ? 2 : (run.bed.empty() || run.bed[i] % 2 == 0 ? 0 : 1);
-  }
-  canvas.circles(pos, radius, colour, {kBedLight, kBedDark, kWelded});
+  draw_dem_discs(canvas, run, f);
 
   // Broken bonds as cracks: a short segment across the line of centres at the contact point,
   // so the broken bonds of a fault zone draw as the fault trace.

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "io/run_file.hpp"
+#include "plot/canvas.hpp"
 
 namespace tridem::app {
 
@@ -16,6 +17,12 @@ struct DemFramePlot {
 
 // The stored step `frame` names; InputError naming --frame (listing the stored steps) otherwise.
 long resolve_frame(const RunData& run, const std::string& frame);
+
+// The frame's basement blocks (grey, from the stored outlines) and discs filled by marker bed in
+// the two alternating bed colours, welded discs dark grey: the base of every DEM figure.
+void draw_dem_discs(plot::Canvas& canvas, const RunData& run, const RunFrame& frame);
+// The two alternating bed colours (for legends of figures drawn over draw_dem_discs).
+plot::Color bed_color(int bed);
 
 // Draws into `output` (format from its extension: .png, .svg, .pdf; InputError otherwise),
 // written atomically.
