@@ -52,6 +52,7 @@ struct FitCliOptions {
   int starts = fit::FitOptions{}.starts;
   int global_points = fit::FitOptions{}.global_points;
   int increments = fit::FitOptions{}.increments;
+  int profile_ps = 0;
   long seed = 1;
   std::string map = "21x21";
   std::string plot, plot_map;      // figures: data with the best-fit model; the misfit map
@@ -90,7 +91,11 @@ struct Input {
   fit::FitProblem problem;
   std::string description;                 // for the summary
   std::string store_name;                  // run-file modes: /fit/<store_name>
-  std::vector<int> bed;                    // bed of each observation, for the figure (may be empty)
+  std::vector<int> bed;                    // bed of each observation, for the figure (may be empty;
+                                           // multi-frame: of each disc of one frame)
+  std::vector<long> frames;                // run-file mode: the frames fitted (ascending)
+  Eigen::Index last_frame_columns = 0;     // multi-frame: the last frame's observations are the
+                                           // last this many columns
   // Mode defaults: reference values and bounds before the user's --fix/--bounds/--free.
   fit::ParameterSet defaults;
   std::set<fit::Param> default_free;
@@ -243,37 +248,86 @@ std::vector<Eigen::Index> free_discs(const RunData& run) {
   return ids;
 }
 
+// --frame: "last", "all", a step, or a comma list of steps and "last"; sorted, unique.
+std::vector<long> selected_frames(const FitCliOptions& o, const RunData& run) {
+  std::set<long> steps;
+  std::stringstream ss(o.frame);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) continue;
+    if (item == "last") {
+      steps.insert(run.frames.rbegin()->first);
+    } else if (item == "all") {
+      for (const auto& [step, f] : run.frames)
+        if (f.slip > 0) steps.insert(step);
+    } else {
+      const long step = parse_step(item, "--frame");
+      if (!run.frames.count(step))
+        throw input_error("--frame", item, "no such frame in " + o.run + " (frames: " + available_frames(run) + ")");
+      steps.insert(step);
+    }
+  }
+  if (steps.empty()) throw input_error("--frame", o.frame, "expected last, all, a frame step or a comma list of them");
+  return {steps.begin(), steps.end()};
+}
+
+// Run-file mode: every free cover disc, initial position -> its position at each selected frame.
+// Several frames are fitted together (one p/s, apex and tip for the whole history): each frame's
+// observations carry slip fraction frame slip / last frame slip, and the fitted slip is the last
+// frame's. A single frame's p/s trades off against the tip along the fault almost exactly; the
+// history separates them (docs/fit.md).
 Input read_run_frame(const FitCliOptions& o, const RunData& run) {
   if (run.frames.empty()) throw input_error("RUN", o.run, "the run file has no frames (/frames is empty)");
-  long step = 0;
-  if (o.frame == "last") {
-    step = run.frames.rbegin()->first;
-  } else {
-    step = parse_step(o.frame, "--frame");
-    if (!run.frames.count(step))
-      throw input_error("--frame", o.frame, "no such frame in " + o.run + " (frames: " + available_frames(run) + ")");
-  }
-  const RunFrame& frame = run.frames.at(step);
+  const std::vector<long> steps = selected_frames(o, run);
+  const RunFrame& last = run.frames.at(steps.back());
+  if (steps.size() > 1 && !(last.slip > 0))
+    throw input_error("--frame", o.frame, "a multi-frame fit needs the last selected frame to have slip > 0");
+  for (long step : steps)
+    if (steps.size() > 1 && !(run.frames.at(step).slip > 0))
+      throw input_error("--frame", std::to_string(step), "a frame with zero slip cannot join a multi-frame fit");
   const std::vector<Eigen::Index> ids = free_discs(run);
   if (ids.empty()) throw input_error("RUN", o.run, "the run file has no free cover discs (/particles/kind all welded)");
   Input in;
   in.problem.mode = fit::Mode::pairs;
-  in.problem.pairs.initial.resize(2, static_cast<Eigen::Index>(ids.size()));
-  in.problem.pairs.observed.resize(2, static_cast<Eigen::Index>(ids.size()));
-  for (std::size_t k = 0; k < ids.size(); ++k) {
-    in.problem.pairs.initial.col(static_cast<Eigen::Index>(k)) = run.initial_position.col(ids[k]);
-    in.problem.pairs.observed.col(static_cast<Eigen::Index>(k)) = frame.position.col(ids[k]);
-    if (run.bed.size() == run.kind.size()) in.bed.push_back(run.bed[static_cast<std::size_t>(ids[k])]);
+  const auto per_frame = static_cast<Eigen::Index>(ids.size());
+  const auto n = per_frame * static_cast<Eigen::Index>(steps.size());
+  in.problem.pairs.initial.resize(2, n);
+  in.problem.pairs.observed.resize(2, n);
+  if (steps.size() > 1) in.problem.pairs.slip_fraction.resize(n);
+  Eigen::Index col = 0;
+  for (long step : steps) {
+    const RunFrame& frame = run.frames.at(step);
+    for (std::size_t k = 0; k < ids.size(); ++k, ++col) {
+      in.problem.pairs.initial.col(col) = run.initial_position.col(ids[k]);
+      in.problem.pairs.observed.col(col) = frame.position.col(ids[k]);
+      if (steps.size() > 1) in.problem.pairs.slip_fraction(col) = frame.slip / last.slip;
+    }
   }
-  in.description = o.run + " frame " + std::to_string(step) + " (slip " + std::to_string(frame.slip) + ")";
-  in.store_name = std::to_string(step);
+  if (run.bed.size() == run.kind.size())
+    for (std::size_t k = 0; k < ids.size(); ++k) in.bed.push_back(run.bed[static_cast<std::size_t>(ids[k])]);
+  in.frames = steps;
+  in.last_frame_columns = per_frame;
+  if (steps.size() == 1) {
+    in.description = o.run + " frame " + std::to_string(steps.back()) + " (slip " + std::to_string(last.slip) + ")";
+    in.store_name = std::to_string(steps.back());
+  } else {
+    in.description = o.run + " frames";
+    in.store_name = "frames";
+    for (long step : steps) {
+      in.description += " " + std::to_string(step);
+      in.store_name += "_" + std::to_string(step);
+    }
+    in.description += " (slip " + std::to_string(last.slip) + " at the last)";
+  }
   // The run's own dip, tip and slip are the reference values (and the fixed values unless freed).
   const double dip = o.dip_deg.value_or(run.fault_dip_deg);
   in.defaults = common_defaults(dip, o.s);
   const double t = cover_thickness(run);
   set_spec(in.defaults, fit::kTipX, run.tip_x, run.tip_x - t, run.tip_x + t);
-  set_spec(in.defaults, fit::kTipY, run.tip_y, run.tip_y - 0.5 * t, run.tip_y + 0.5 * t);
-  const double slip = frame.slip;
+  // The effective trishear tip of a DEM fold can lie well below the cover base (a zone already
+  // wide there): down to one cover thickness.
+  set_spec(in.defaults, fit::kTipY, run.tip_y, run.tip_y - t, run.tip_y + 0.5 * t);
+  const double slip = last.slip;
   set_spec(in.defaults, fit::kSlip, slip, std::min(0.5 * slip, 1.5 * slip), std::max(0.5 * slip, 1.5 * slip));
   in.default_free = {fit::kPs, fit::kApex, fit::kTipX, fit::kTipY, fit::kSlip};
   return in;
@@ -416,6 +470,9 @@ fit::FitOptions solver_options(const FitCliOptions& o) {
   opt.increments = o.increments;
   opt.global_increments = std::max(1, o.increments / 2);
   opt.seed = static_cast<std::uint64_t>(o.seed);
+  if (o.profile_ps < 0 || o.profile_ps == 1 || o.profile_ps > 1000)
+    throw input_error("--profile-ps", o.profile_ps, "must be 0 (none) or a node count in [2, 1000]");
+  opt.profile_ps = o.profile_ps;
   if (o.map == "0" || o.map == "none") {
     opt.map_ps = opt.map_apex = 0;
   } else {
@@ -479,6 +536,23 @@ nlohmann::json result_json(const Input& in, const fit::FitOptions& opt, const fi
     for (double a : r.map.apex) apex.push_back(a / kRadPerDeg);
     j["misfit_map"] = {{"ps", r.map.ps}, {"apex_deg", apex}, {"rms", rows}, {"points", r.map.points}};
   }
+  if (!in.frames.empty()) {
+    j["frame"] = in.frames.back();
+    j["frames"] = in.frames;
+  }
+  if (!r.profile.ps.empty()) {
+    json nodes = json::array();
+    for (const auto& v : r.profile.values) {
+      json node = json::object();
+      for (int i = 0; i < fit::kParamCount; ++i) {
+        const auto p = static_cast<fit::Param>(i);
+        if (set.spec[p].free && p != fit::kPs) node[reported_name(p)] = shown(p, v[p]);
+      }
+      nodes.push_back(node);
+    }
+    j["ps_profile"] = {{"ps", r.profile.ps}, {"rms", r.profile.rms}, {"cost", r.profile.cost}, {"points", r.profile.points}, {"refitted", nodes}};
+    j["profile_seconds"] = r.profile_seconds;
+  }
   return j;
 }
 
@@ -509,6 +583,22 @@ void print_summary(std::ostream& out, const Input& in, const fit::FitResult& r) 
                 r.rms, r.evaluations, r.seconds, r.global_seconds);
   out << line;
   if (!r.covariance_ok) out << "  one-sigma unavailable (the Jacobian is rank-deficient at the best fit)\n";
+  for (int i = 0; i < fit::kParamCount; ++i) {
+    const auto p = static_cast<fit::Param>(i);
+    const auto& spec = set.spec[p];
+    if (!spec.free) continue;
+    const double tol = 1e-6 * (spec.upper - spec.lower);
+    if (r.values[p] <= spec.lower + tol || r.values[p] >= spec.upper - tol)
+      out << "  " << reported_name(p) << " sits on its bound: its sigma is not a confidence interval\n";
+  }
+  if (!r.profile.ps.empty()) {
+    out << "  p/s profile (others re-fitted on " << r.profile.points << " observations): p/s -> rms\n   ";
+    for (std::size_t k = 0; k < r.profile.ps.size(); ++k) {
+      std::snprintf(line, sizeof line, " %.3g:%.4g", r.profile.ps[k], r.profile.rms[k]);
+      out << line;
+    }
+    out << '\n';
+  }
 }
 
 h5::Hid h5id(const h5::Group& g) { return g.id(); }
@@ -553,6 +643,18 @@ void write_fit_group(h5::Group& g, const Input& in, const fit::FitOptions& opt, 
   g.set_attr("seconds", r.seconds);
   g.set_attr("covariance_ok", static_cast<std::int64_t>(r.covariance_ok ? 1 : 0));
   g.set_attr("version", std::string(kVersion));
+  if (!in.frames.empty()) {
+    g.set_attr("frame", static_cast<std::int64_t>(in.frames.back()));
+    std::string frames;
+    for (long f : in.frames) frames += (frames.empty() ? "" : ",") + std::to_string(f);
+    g.set_attr("frames", frames);
+  }
+  if (!r.profile.ps.empty()) {
+    g.write("profile_ps", r.profile.ps);
+    g.write("profile_rms", r.profile.rms);
+    g.write("profile_cost", r.profile.cost);
+    g.set_attr("profile_points", static_cast<std::int64_t>(r.profile.points));
+  }
   if (!r.map.ps.empty()) {
     g.write("misfit_ps", r.map.ps);
     std::vector<double> apex;
@@ -635,8 +737,15 @@ void run_fit(const FitCliOptions& o) {
   if (!o.output.empty()) write_output(o.output, in, opt, r);
   if (!o.plot.empty()) {
     const bool traces = in.problem.mode == fit::Mode::traces;
-    plot_fit_overlay(in.problem.pairs.initial, traces ? in.problem.traces.xy : in.problem.pairs.observed, in.bed,
-                     r.values, traces, o.plot);
+    if (traces) {
+      plot_fit_overlay(in.problem.pairs.initial, in.problem.traces.xy, in.bed, r.values, true, o.plot);
+    } else {
+      // A multi-frame fit is drawn at its last frame (the last columns).
+      const Eigen::Index n = in.last_frame_columns > 0 ? in.last_frame_columns : in.problem.pairs.initial.cols();
+      const Eigen::Index first = in.problem.pairs.initial.cols() - n;
+      plot_fit_overlay(in.problem.pairs.initial.middleCols(first, n), in.problem.pairs.observed.middleCols(first, n),
+                       in.bed, r.values, false, o.plot);
+    }
   }
   if (!o.plot_map.empty()) {
     if (r.map.ps.empty())
@@ -658,7 +767,10 @@ void add_fit_command(CLI::App& root) {
   CLI::App* cmd = root.add_subcommand(
       "fit", "Invert trishear parameters (p/s, apex, tip, slip, ...) from a DEM run, correspondences or traces");
   cmd->add_option("run", o->run, "DEM run file from `tridem simulate` (free cover discs, initial -> frame)");
-  cmd->add_option("--frame", o->frame, "run-file mode: frame step to fit, or last")->capture_default_str();
+  cmd->add_option("--frame", o->frame,
+                  "run-file mode: frame step to fit, last, all (every frame with slip > 0, fitted together) or a "
+                  "comma list")
+      ->capture_default_str();
   cmd->add_option("--pairs", o->pairs, "correspondences CSV, columns x0,y0,x,y");
   cmd->add_option("--traces", o->traces, "deformed horizons CSV, columns bed,x,y");
   cmd->add_option("--bed-elevations", o->bed_elevations,
@@ -684,6 +796,9 @@ void add_fit_command(CLI::App& root) {
   cmd->add_option("--increments", o->increments, "trishear slip increments of the forward model")
       ->capture_default_str();
   cmd->add_option("--seed", o->seed, "global-stage random seed")->capture_default_str();
+  cmd->add_option("--profile-ps", o->profile_ps,
+                  "p/s profile: nodes over the p/s bounds, others re-fitted at each (0: none)")
+      ->capture_default_str();
   cmd->add_option("--map", o->map, "misfit map grid over (ps, apex): NPSxNAPEX, or 0 for none")->capture_default_str();
   cmd->add_option("--plot", o->plot, "figure (.png/.svg/.pdf): the data with the best-fit trishear model overlaid");
   cmd->add_option("--plot-map", o->plot_map, "figure (.png/.svg/.pdf) of the (ps, apex) misfit map");

@@ -95,9 +95,12 @@ class Evaluator {
     if (problem.mode == Mode::pairs) {
       initial_.resize(2, static_cast<Eigen::Index>(subset_.size()));
       observed_.resize(2, initial_.cols());
+      slip_fraction_.setOnes(initial_.cols());
+      const bool fractions = problem.pairs.slip_fraction.size() != 0;
       for (std::size_t k = 0; k < subset_.size(); ++k) {
         initial_.col(static_cast<Eigen::Index>(k)) = problem.pairs.initial.col(subset_[k]);
         observed_.col(static_cast<Eigen::Index>(k)) = problem.pairs.observed.col(subset_[k]);
+        if (fractions) slip_fraction_(static_cast<Eigen::Index>(k)) = problem.pairs.slip_fraction(subset_[k]);
       }
     } else if (problem.mode == Mode::velocity) {
       initial_.resize(2, static_cast<Eigen::Index>(subset_.size()));
@@ -151,7 +154,7 @@ class Evaluator {
         r.resize(2, initial_.cols());
         for (Eigen::Index k = 0; k < initial_.cols(); ++k) {
           const Eigen::Vector2d x0 = initial_.col(k);
-          r.col(k) = trishear::forward(p, v[kSlip], x0, integration_) - observed_.col(k);
+          r.col(k) = trishear::forward(p, slip_fraction_(k) * v[kSlip], x0, integration_) - observed_.col(k);
         }
         break;
       case Mode::velocity: {
@@ -200,12 +203,14 @@ class Evaluator {
     return out;
   }
   [[nodiscard]] const Eigen::Matrix2Xd& initial() const { return initial_; }
+  [[nodiscard]] double slip_fraction(Eigen::Index k) const { return slip_fraction_(k); }
 
  private:
   const FitProblem& problem_;
   std::vector<int> subset_;
   trishear::Integration integration_;
   Eigen::Matrix2Xd initial_, observed_;
+  Eigen::VectorXd slip_fraction_;  // pairs mode: fraction of the slip parameter per column
   std::vector<BedGroup> beds_;
 };
 
@@ -295,7 +300,8 @@ void add_residual_blocks(ceres::Problem& problem, const FitProblem& fp, const Ev
   switch (fp.mode) {
     case Mode::pairs:
       for (Eigen::Index k = 0; k < obs.cols(); ++k)
-        problem.AddResidualBlock(PairResidual::Create(ev.initial().col(k), obs.col(k), scaling, integration), loss, u);
+        problem.AddResidualBlock(
+            PairResidual::Create(ev.initial().col(k), obs.col(k), scaling, integration, ev.slip_fraction(k)), loss, u);
       break;
     case Mode::velocity:
       for (Eigen::Index k = 0; k < obs.cols(); ++k)
@@ -436,6 +442,46 @@ MisfitMap misfit_map(const FitProblem& fp, const FitOptions& options, const Vect
   return map;
 }
 
+// p/s profile: nodes over the p/s bounds, marched outward from the node nearest the best fit so
+// that each polish starts from its neighbour's solution (the valley is followed, not re-found).
+PsProfile ps_profile(const FitProblem& fp, const FitOptions& options, ceres::LossFunction* loss, const Vector& best) {
+  PsProfile out;
+  const ParamSpec& ps = fp.parameters.spec[kPs];
+  if (options.profile_ps < 2 || !ps.free || fp.mode == Mode::velocity || fp.parameters.free_count() < 2) return out;
+  FitProblem held = fp;
+  held.parameters.spec[kPs].free = false;
+  const Evaluator ev(held, strided(fp.observation_count(), options.profile_points), options.increments);
+  out.points = ev.size();
+  const int n = options.profile_ps;
+  out.ps.resize(static_cast<std::size_t>(n));
+  out.rms.assign(static_cast<std::size_t>(n), std::numeric_limits<double>::quiet_NaN());
+  out.cost.assign(static_cast<std::size_t>(n), std::numeric_limits<double>::quiet_NaN());
+  out.values.assign(static_cast<std::size_t>(n), best);
+  for (int i = 0; i < n; ++i) out.ps[static_cast<std::size_t>(i)] = ps.lower + (ps.upper - ps.lower) * i / (n - 1);
+  int centre = 0;
+  for (int i = 1; i < n; ++i)
+    if (std::abs(out.ps[static_cast<std::size_t>(i)] - best[kPs]) < std::abs(out.ps[static_cast<std::size_t>(centre)] - best[kPs])) centre = i;
+  auto solve_node = [&](int i, const Vector& start_physical) {
+    held.parameters.spec[kPs].value = out.ps[static_cast<std::size_t>(i)];
+    const Scaling scaling(held.parameters);
+    Vector start = start_physical;
+    start[kPs] = out.ps[static_cast<std::size_t>(i)];
+    Vector u = scaling.to_scaled(start);
+    for (int k = 0; k < kParamCount; ++k)
+      if (held.parameters.spec[static_cast<std::size_t>(k)].free) u[static_cast<std::size_t>(k)] = std::clamp(u[static_cast<std::size_t>(k)], -1.0, 1.0);
+    const Polished p = polish(held, ev, scaling, options, loss, u, options.polish_iterations);
+    const Vector v = scaling.to_physical(p.u);
+    Eigen::Matrix2Xd r;
+    out.values[static_cast<std::size_t>(i)] = v;
+    out.cost[static_cast<std::size_t>(i)] = p.cost / static_cast<double>(out.points);
+    out.rms[static_cast<std::size_t>(i)] = std::isfinite(p.cost) && ev.residuals(v, r) ? rms_of(r) : std::numeric_limits<double>::quiet_NaN();
+  };
+  solve_node(centre, best);
+  for (int i = centre + 1; i < n; ++i) solve_node(i, out.values[static_cast<std::size_t>(i - 1)]);
+  for (int i = centre - 1; i >= 0; --i) solve_node(i, out.values[static_cast<std::size_t>(i + 1)]);
+  return out;
+}
+
 }  // namespace
 
 double rms_misfit(const FitProblem& problem, const Vector& values, int increments) {
@@ -528,6 +574,9 @@ FitResult fit(const FitProblem& problem, const FitOptions& options) {
   const auto t_map = Clock::now();
   result.map = misfit_map(problem, options, result.values);
   result.map_seconds = seconds_since(t_map);
+  const auto t_profile = Clock::now();
+  result.profile = ps_profile(problem, options, loss.get(), result.values);
+  result.profile_seconds = seconds_since(t_profile);
   result.seconds = seconds_since(t0);
   return result;
 }

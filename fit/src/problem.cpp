@@ -52,6 +52,14 @@ void FitProblem::validate() const {
              "must match the " + std::to_string(pairs.initial.cols()) + " initial points");
       check_finite(pairs.initial, "pairs initial");
       check_finite(pairs.observed, "pairs observed");
+      if (pairs.slip_fraction.size() != 0) {
+        if (pairs.slip_fraction.size() != pairs.initial.cols())
+          fail("pairs slip_fraction", std::to_string(pairs.slip_fraction.size()) + " values",
+               "must be empty or match the " + std::to_string(pairs.initial.cols()) + " points");
+        for (Eigen::Index k = 0; k < pairs.slip_fraction.size(); ++k)
+          if (!(pairs.slip_fraction(k) > 0) || !std::isfinite(pairs.slip_fraction(k)))
+            fail("pairs slip_fraction[" + std::to_string(k) + "]", str(pairs.slip_fraction(k)), "must be a finite number > 0");
+      }
       break;
     case Mode::velocity:
       if (velocity.position.cols() == 0) fail("velocity", "0 points", "need at least one displacement vector");
@@ -141,6 +149,9 @@ void FitOptions::validate() const {
   non_negative("map_ps", map_ps);
   non_negative("map_apex", map_apex);
   positive("map_points", map_points);
+  non_negative("profile_ps", profile_ps);
+  positive("profile_points", profile_points);
+  if (profile_ps == 1) fail("profile_ps", "1", "a profile needs at least 2 nodes (or 0 for none)");
   if (!(loss.scale > 0) || !std::isfinite(loss.scale)) fail("robust loss scale", str(loss.scale), "must be a finite number > 0");
 }
 

@@ -3,12 +3,14 @@
 // data), and bad input: one clear message, exit status 2, nothing written.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 #include <trishear/trishear.hpp>
@@ -169,6 +171,38 @@ TEST_CASE("tridem fit RUN.h5: free discs of the last frame, /fit/<frame> added s
   REQUIRE(run_fit(run + " --frame 800 --map 0 --fix slip=20", s).status == 0);
 }
 
+TEST_CASE("tridem fit RUN.h5 --frame all: the frames fitted together, with a p/s profile", "[fit][cli][run][frames]") {
+  Scratch s;
+  const std::string run = s.path("run.h5");
+  tridem::app::write_run_file(run, synthetic_run(true));
+  const Run r = run_fit(run + " --frame all --profile-ps 6 --json --map 0", s);
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  const int discs = static_cast<int>(synthetic_run(false).initial_position.cols()) - 2;
+  CHECK(j["n_obs"].get<int>() == 2 * discs);
+  CHECK(j["frames"] == nlohmann::json({400, 800}));
+  CHECK(j["frame"].get<long>() == 800);
+  CHECK(j["ps"].get<double>() == Approx(2.0).epsilon(0.02));
+  CHECK(j["apex_deg"].get<double>() == Approx(60.0).epsilon(0.02));
+  CHECK(j["slip"].get<double>() == Approx(20.0).epsilon(0.01));  // the last frame's slip
+  const auto& prof = j["ps_profile"];
+  REQUIRE(prof["ps"].size() == 6);  // 0, 1, ..., 5
+  const std::vector<double> rms = prof["rms"].get<std::vector<double>>();
+  CHECK(std::min_element(rms.begin(), rms.end()) - rms.begin() == 2);
+  CHECK(rms[2] < 0.01);
+  CHECK(prof["refitted"][2]["tip_x"].get<double>() == Approx(0.0).margin(0.1));
+  tridem::app::h5::File f(run, tridem::app::h5::File::Mode::read);
+  REQUIRE(f.exists("fit/frames_400_800"));
+  const auto g = f.open_group("fit/frames_400_800");
+  CHECK(g.attr_double("ps") == Approx(2.0).epsilon(0.02));
+  CHECK(g.shape("profile_rms") == std::vector<std::size_t>{6});
+  // A comma list selects the same frames.
+  const Run list = run_fit(run + " --frame 400,last --json --map 0 --no-store", s);
+  REQUIRE(list.status == 0);
+  CHECK(nlohmann::json::parse(list.out)["n_obs"].get<int>() == 2 * discs);
+}
+
 TEST_CASE("tridem fit RUN.h5 --velocity a_b: tip and apex of the instantaneous field", "[fit][cli][run]") {
   Scratch s;
   const std::string run = s.path("run.h5");
@@ -222,6 +256,9 @@ TEST_CASE("tridem fit: bad input gives one message, exit 2, nothing written", "[
   tridem::app::write_run_file(s.path("run.h5"), synthetic_run(true));
   const auto before = fs::file_size(s.path("run.h5"));
   expect_error(s.path("run.h5") + " --frame 123", "no such frame");
+  expect_error(s.path("run.h5") + " --frame 400,123", "no such frame");
+  expect_error(s.path("run.h5") + " --frame ,", "expected last, all");
+  expect_error(s.path("run.h5") + " --profile-ps 1", "--profile-ps");
   expect_error(s.path("run.h5") + " --velocity 1_2", "no such displacement window");
   CHECK(fs::file_size(s.path("run.h5")) == before);
   tridem::app::h5::File f(s.path("run.h5"), tridem::app::h5::File::Mode::read);

@@ -1,6 +1,9 @@
 // The fit recovers known parameters from synthetic folds made by the trishear module.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <vector>
+
 #include "synthetic.hpp"
 
 using namespace tridem::fit;
@@ -189,4 +192,69 @@ TEST_CASE("misfit map: its minimum lies at the grid node nearest the best fit", 
   CHECK(r.map.apex[static_cast<std::size_t>(j)] / deg(1) == Approx(70.0));
   CHECK(r.map.rms(i, j) == Approx(r.rms).margin(1e-6));
   CHECK(r.map.rms.maxCoeff() > 100 * r.map.rms(i, j));
+}
+
+namespace {
+
+// Frames of one synthetic history: the same beds after each slip in `slips`, stacked, with the
+// slip fraction of each column (slip / last slip).
+FitProblem history_problem(const Truth& t, const std::vector<double>& slips, double noise, unsigned seed) {
+  FitProblem fp;
+  fp.mode = Mode::pairs;
+  const Eigen::Matrix2Xd initial = beds(6, 2.0).xy;
+  const Eigen::Index n = initial.cols();
+  const auto frames = static_cast<Eigen::Index>(slips.size());
+  fp.pairs.initial.resize(2, n * frames);
+  fp.pairs.observed.resize(2, n * frames);
+  fp.pairs.slip_fraction.resize(n * frames);
+  for (Eigen::Index f = 0; f < frames; ++f) {
+    const double slip = slips[static_cast<std::size_t>(f)];
+    fp.pairs.initial.middleCols(f * n, n) = initial;
+    fp.pairs.observed.middleCols(f * n, n) = tridem::trishear::forward(t.params(), slip, initial, tridem::trishear::Integration{400});
+    fp.pairs.slip_fraction.segment(f * n, n).setConstant(slip / slips.back());
+  }
+  add_noise(fp.pairs.observed, noise, seed);
+  fp.parameters = default_set(t);
+  return fp;
+}
+
+}  // namespace
+
+TEST_CASE("pairs: several frames of one history are fitted together; the p/s profile bottoms at the truth", "[fit][pairs][frames]") {
+  Truth t;
+  t.ps = 2.0; t.apex_deg = 50; t.slip = 20;
+  FitOptions opt;
+  opt.map_ps = opt.map_apex = 0;
+  opt.profile_ps = 6;  // p/s 0, 1, ..., 5
+  const FitProblem history = history_problem(t, {5, 10, 20}, 0.1, 5);
+  const FitResult r = fit(history, opt);
+  INFO("ps " << r.values[kPs] << " apex " << r.values[kApex] / deg(1) << " tip " << r.values[kTipX] << ","
+             << r.values[kTipY] << " slip " << r.values[kSlip] << " rms " << r.rms);
+  CHECK(rel(r.values[kPs], t.ps) < 0.03);
+  CHECK(rel(r.values[kApex], deg(t.apex_deg)) < 0.03);
+  CHECK(rel(r.values[kSlip], t.slip) < 0.01);
+  CHECK(r.n_obs == history.observation_count());
+  REQUIRE(r.profile.ps.size() == 6);
+  const auto lowest = static_cast<std::size_t>(std::min_element(r.profile.rms.begin(), r.profile.rms.end()) - r.profile.rms.begin());
+  CHECK(r.profile.ps[lowest] == Approx(2.0));
+  // At the true p/s the re-fitted parameters are the truth; the noise (0.1 per component) sets
+  // the rms there, and every other node fits worse.
+  CHECK(std::abs(r.profile.values[lowest][kTipX] - t.tip_x) < 0.2);
+  CHECK(std::abs(r.profile.values[lowest][kTipY] - t.tip_y) < 0.2);
+  CHECK(r.profile.rms[lowest] == Approx(0.1 * std::sqrt(2.0)).epsilon(0.15));
+  for (std::size_t k = 0; k < r.profile.rms.size(); ++k)
+    if (k != lowest) CHECK(r.profile.rms[k] > 1.1 * r.profile.rms[lowest]);
+}
+
+TEST_CASE("pairs: slip fractions are validated", "[fit][pairs][frames]") {
+  Truth t;
+  FitProblem fp = pairs_problem(t);
+  fp.pairs.slip_fraction = Eigen::VectorXd::Ones(3);
+  CHECK_THROWS_WITH(fp.validate(), Catch::Contains("pairs slip_fraction") && Catch::Contains("must be empty or match"));
+  fp.pairs.slip_fraction = Eigen::VectorXd::Ones(fp.pairs.initial.cols());
+  fp.pairs.slip_fraction(4) = 0;
+  CHECK_THROWS_WITH(fp.validate(), Catch::Contains("pairs slip_fraction[4] = 0"));
+  FitOptions opt;
+  opt.profile_ps = 1;
+  CHECK_THROWS_WITH(opt.validate(), Catch::Contains("profile_ps"));
 }

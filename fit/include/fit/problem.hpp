@@ -22,6 +22,10 @@ enum class Mode {
 struct Pairs {
   Eigen::Matrix2Xd initial;   // [length] undeformed positions
   Eigen::Matrix2Xd observed;  // [length] deformed positions, same columns
+  // Optional, one per column: the observation was made after slip_fraction x the slip parameter
+  // (several frames of one run fitted together share p/s, apex and tip; each frame's slip is the
+  // fitted slip times its known fraction). Empty: every observation at the full slip.
+  Eigen::VectorXd slip_fraction;
 };
 
 struct Traces {
@@ -81,6 +85,12 @@ struct FitOptions {
   int map_ps = 21;
   int map_apex = 21;
   int map_points = 1000;          // observations used per map node (evenly strided)
+  // Profile of the misfit over p/s: at each of profile_ps evenly spaced p/s values over its
+  // bounds, p/s is held and every other free parameter re-fitted (Ceres, warm-started from the
+  // neighbouring node) on profile_points observations; 0 skips it. Shows trade-offs (p/s against
+  // the tip) that the covariance at one point cannot.
+  int profile_ps = 0;
+  int profile_points = 3000;
 
   void validate() const;          // throws std::invalid_argument naming the field
 };
@@ -91,6 +101,17 @@ struct MisfitMap {
   std::vector<double> apex;       // [rad]
   Eigen::MatrixXd rms;            // [length]
   int points = 0;                 // observations used per node
+};
+
+// rms(i) is the best rms misfit with p/s held at ps[i] and the other free parameters re-fitted.
+struct PsProfile {
+  std::vector<double> ps;         // [-]
+  std::vector<double> rms;        // [length], on `points` observations
+  std::vector<double> cost;       // the minimised objective (Ceres cost 0.5 sum rho) per
+                                  // observation: with a robust loss this, not rms, is what the
+                                  // profile minimises
+  std::vector<Vector> values;     // the re-fitted physical parameters at each node
+  int points = 0;
 };
 
 struct FitResult {
@@ -112,6 +133,8 @@ struct FitResult {
   int starts_polished = 0;
   std::string termination;        // Ceres' message for the winning start
   MisfitMap map;
+  PsProfile profile;
+  double profile_seconds = 0;
 };
 
 [[nodiscard]] FitResult fit(const FitProblem& problem, const FitOptions& options);

@@ -29,24 +29,27 @@ template <class T>
 class PairResidual {
  public:
   PairResidual(const Eigen::Vector2d& initial, const Eigen::Vector2d& observed,
-               const Scaling& scaling, const trishear::Integration& integration)
-      : initial_(initial), observed_(observed), scaling_(scaling), integration_(integration) {}
+               const Scaling& scaling, const trishear::Integration& integration, double slip_fraction)
+      : initial_(initial), observed_(observed), scaling_(scaling), integration_(integration),
+        slip_fraction_(slip_fraction) {}
 
   template <class T>
   bool operator()(const T* u, T* residual) const {
     const trishear::Params<T> p = trishear_params(scaling_, u);
     const Eigen::Matrix<T, 2, 1> x0(T(initial_.x()), T(initial_.y()));
     const Eigen::Matrix<T, 2, 1> x =
-        trishear::forward(p, scaling_.physical(kSlip, u), x0, integration_);
+        trishear::forward(p, T(slip_fraction_) * scaling_.physical(kSlip, u), x0, integration_);
     residual[0] = x.x() - T(observed_.x());
     residual[1] = x.y() - T(observed_.y());
     return true;
   }
 
+  // slip_fraction: the observation saw this fraction of the slip parameter (multi-frame fits).
   static ceres::CostFunction* Create(const Eigen::Vector2d& initial, const Eigen::Vector2d& observed,
-                                     const Scaling& scaling, const trishear::Integration& integration) {
+                                     const Scaling& scaling, const trishear::Integration& integration,
+                                     double slip_fraction = 1.0) {
     return new ceres::AutoDiffCostFunction<PairResidual, 2, kParamCount>(
-        new PairResidual(initial, observed, scaling, integration));
+        new PairResidual(initial, observed, scaling, integration, slip_fraction));
   }
 
  private:
@@ -54,6 +57,7 @@ class PairResidual {
   const Eigen::Vector2d observed_;
   const Scaling scaling_;
   const trishear::Integration integration_;
+  const double slip_fraction_;
 };
 
 // Trace mode, bed of unknown elevation (Allmendinger 1998): restore the deformed point with the
