@@ -80,24 +80,78 @@ SurfaceProfile surface_profile(const Simulation& sim, double dx) {
   return out;
 }
 
-double forelimb_dip_deg(const SurfaceProfile& p) {
-  const int n = static_cast<int>(p.x.size());
-  constexpr int kHalfWindow = 4;   // 9-bin moving average: wider than the disc-scale roughness
-  constexpr int kHalfBase = 2;     // slope over +-2 bins of the smoothed profile
-  if (n < 2 * kHalfBase + 1) return 0.0;
-  std::vector<double> smooth(n);
-  for (int k = 0; k < n; ++k) {   // truncated at the ends
+std::vector<double> moving_average(const std::vector<double>& y, int half_window) {
+  if (half_window < 0)
+    throw std::invalid_argument("half_window = " + std::to_string(half_window) + ": must be >= 0");
+  const int n = static_cast<int>(y.size());
+  std::vector<double> out(y.size());
+  for (int k = 0; k < n; ++k) {
     double s = 0;
     int c = 0;
-    for (int q = std::max(0, k - kHalfWindow); q <= std::min(n - 1, k + kHalfWindow); ++q, ++c) s += p.y[q];
-    smooth[k] = s / c;
+    for (int q = std::max(0, k - half_window); q <= std::min(n - 1, k + half_window); ++q, ++c) s += y[q];
+    out[k] = s / c;
   }
+  return out;
+}
+
+namespace {
+constexpr int kSurfaceHalfWindow = 4;  // 9-bin moving average: wider than the disc-scale roughness
+constexpr int kSlopeHalfBase = 2;      // local slope over +-2 bins of the smoothed profile
+constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
+
+double local_slope(const SurfaceProfile& p, const std::vector<double>& smooth, int k) {
+  return (smooth[k + kSlopeHalfBase] - smooth[k - kSlopeHalfBase]) / (p.x[k + kSlopeHalfBase] - p.x[k - kSlopeHalfBase]);
+}
+}  // namespace
+
+double forelimb_dip_deg(const SurfaceProfile& p) {
+  const int n = static_cast<int>(p.x.size());
+  if (n < 2 * kSlopeHalfBase + 1) return 0.0;
+  const std::vector<double> smooth = moving_average(p.y, kSurfaceHalfWindow);
   double steepest = 0;
-  for (int k = kHalfBase; k + kHalfBase < n; ++k) {
-    const double slope = (smooth[k + kHalfBase] - smooth[k - kHalfBase]) / (p.x[k + kHalfBase] - p.x[k - kHalfBase]);
-    steepest = std::max(steepest, std::abs(slope));
+  for (int k = kSlopeHalfBase; k + kSlopeHalfBase < n; ++k) steepest = std::max(steepest, std::abs(local_slope(p, smooth, k)));
+  return std::atan(steepest) * kDegPerRad;
+}
+
+double forelimb_mean_dip_deg(const SurfaceProfile& p, double footwall_level, double hanging_wall_level) {
+  if (!std::isfinite(footwall_level))
+    throw std::invalid_argument("footwall_level = " + std::to_string(footwall_level) + ": must be finite");
+  if (!std::isfinite(hanging_wall_level))
+    throw std::invalid_argument("hanging_wall_level = " + std::to_string(hanging_wall_level) + ": must be finite");
+  const double relief = hanging_wall_level - footwall_level;
+  if (relief == 0)
+    throw std::invalid_argument("hanging_wall_level - footwall_level = 0: the structural relief must be non-zero");
+  if (p.x.size() != p.y.size())
+    throw std::invalid_argument("surface profile = " + std::to_string(p.x.size()) + " x vs " +
+                                std::to_string(p.y.size()) + " y values: must match");
+  const int n = static_cast<int>(p.x.size());
+  if (n < 2 * kSlopeHalfBase + 1) return NAN;
+  const std::vector<double> smooth = moving_average(p.y, kSurfaceHalfWindow);
+  // The middle half of the relief; R < 0 (a hanging wall below the footwall) flips the band.
+  const double a = footwall_level + 0.25 * relief, b = footwall_level + 0.75 * relief;
+  const double lo = std::min(a, b), hi = std::max(a, b);
+  auto in_band = [&](int k) { return smooth[k] >= lo && smooth[k] <= hi; };
+  int anchor = -1;
+  double steepest = -1;
+  for (int k = kSlopeHalfBase; k + kSlopeHalfBase < n; ++k) {
+    if (!in_band(k)) continue;
+    const double s = std::abs(local_slope(p, smooth, k));
+    if (s > steepest) steepest = s, anchor = k;
   }
-  return std::atan(steepest) * 180.0 / 3.14159265358979323846;
+  if (anchor < 0) return NAN;
+  int first = anchor, last = anchor;
+  while (first > 0 && in_band(first - 1)) --first;
+  while (last + 1 < n && in_band(last + 1)) ++last;
+  if (last - first + 1 < 3) return NAN;
+  // Ordinary least squares of y on x over the limb's bins.
+  double mx = 0, my = 0;
+  for (int k = first; k <= last; ++k) mx += p.x[k], my += p.y[k];
+  const double m = last - first + 1;
+  mx /= m, my /= m;
+  double sxx = 0, sxy = 0;
+  for (int k = first; k <= last; ++k) sxx += (p.x[k] - mx) * (p.x[k] - mx), sxy += (p.x[k] - mx) * (p.y[k] - my);
+  if (!(sxx > 0)) return NAN;
+  return std::atan(std::abs(sxy / sxx)) * kDegPerRad;
 }
 
 Eigen::Matrix2Xd displacement(const Eigen::Matrix2Xd& a, const Eigen::Matrix2Xd& b) {

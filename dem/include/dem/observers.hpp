@@ -31,8 +31,22 @@ struct SurfaceProfile { std::vector<double> x, y; };
 SurfaceProfile surface_profile(const Simulation&, double dx = 1.0);
 SurfaceProfile surface_profile(const Eigen::Matrix2Xd& pos, const Eigen::VectorXd& radius,
                                double width, double dx = 1.0);
-// Steepest dip [deg] of the profile after a 9-bin moving average (slopes over +-2 bins).
+// Steepest dip [deg] of the profile after a 9-bin moving average (slopes over +-2 bins). A
+// maximum over a rough profile: it catches disc-scale scarps, so it reads high as a limb dip.
 double forelimb_dip_deg(const SurfaceProfile&);
+
+// Mean dip [deg] of the forelimb between its hinges, as a geologist measures a limb: the
+// least-squares line y = a + b x through the profile bins of the limb, dip = atan|b|. The limb
+// is the contiguous run of bins, around the steepest point of the 9-bin-smoothed profile inside
+// the band, whose smoothed elevation lies between 25 % and 75 % of the structural relief
+// R = hanging_wall_level - footwall_level above the footwall level: the middle half of the
+// relief, which leaves out the hinge zones (the curvature at the top and foot of the limb).
+// The line is fitted to the unsmoothed heights (smoothing only selects the bins). NaN if fewer
+// than 3 bins qualify. Throws std::invalid_argument unless both levels are finite and R != 0.
+double forelimb_mean_dip_deg(const SurfaceProfile&, double footwall_level, double hanging_wall_level);
+
+// Moving average of y over 2 half_window + 1 entries, truncated at the ends (half_window >= 0).
+std::vector<double> moving_average(const std::vector<double>& y, int half_window);
 
 Eigen::Matrix2Xd displacement(const Eigen::Matrix2Xd& a, const Eigen::Matrix2Xd& b);  // b - a
 
