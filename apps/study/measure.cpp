@@ -29,19 +29,6 @@ double profile_at(const std::vector<double>& px, const std::vector<double>& py, 
   return py[k - 1] + t * (py[k] - py[k - 1]);
 }
 
-// 5-bin moving average (the smoothing dem::forelimb_dip_deg uses), truncated at the ends.
-std::vector<double> smoothed(const std::vector<double>& y) {
-  const int n = static_cast<int>(y.size());
-  std::vector<double> out(y.size());
-  for (int k = 0; k < n; ++k) {
-    double s = 0;
-    int c = 0;
-    for (int q = std::max(0, k - 2); q <= std::min(n - 1, k + 2); ++q, ++c) s += y[q];
-    out[k] = s / c;
-  }
-  return out;
-}
-
 double median(std::vector<double> v) {
   if (v.empty()) return NAN;
   const std::size_t mid = v.size() / 2;
@@ -123,12 +110,37 @@ void measure_tip(const RunData& run, const SurfaceSample& initial_surface, const
   m.fault_angle_in_cover_deg = std::atan2(axis.y(), axis.x()) * kDeg;
 }
 
-// Width of the deformed zone at the surface (see MeasureOptions::zone_threshold). The hanging
-// wall is on the left (DESIGN section 3).
-void measure_zone(const RunData& run, const SurfaceSample& surface, const MeasureOptions& o, CaseMeasures& m) {
+// Width of the deformed zone at the surface: scanning inward from the inner edge of each
+// reference band, the first bin of the smoothed surface y that departs from its side's level by
+// more than `threshold`; 0 if the surface never departs on both sides. The hanging wall is on
+// the left (DESIGN section 3).
+double zone_width_between(const std::vector<double>& x, const std::vector<double>& y, double band, double width,
+                          double hanging_wall_level, double footwall_level, double threshold) {
+  double zone_left = NAN, zone_right = NAN;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    if (x[k] <= band) continue;
+    if (std::abs(y[k] - hanging_wall_level) > threshold) {
+      zone_left = x[k];
+      break;
+    }
+  }
+  for (std::size_t k = x.size(); k-- > 0;) {
+    if (x[k] >= width - band) continue;
+    if (std::abs(y[k] - footwall_level) > threshold) {
+      zone_right = x[k];
+      break;
+    }
+  }
+  if (std::isfinite(zone_left) && std::isfinite(zone_right)) return std::max(0.0, zone_right - zone_left);
+  return 0.0;
+}
+
+// Undeformed levels, the zone widths and the forelimb mean dip of the final surface.
+void measure_surface(const RunData& run, const SurfaceSample& surface, const MeasureOptions& o, CaseMeasures& m) {
+  m.forelimb_max_dip_deg = surface.forelimb_dip_deg;
   const std::vector<double>& x = surface.x;
   if (x.size() < 10) return;
-  const std::vector<double> y = smoothed(surface.y);
+  const std::vector<double> y = dem::moving_average(surface.y, 2);  // 5 bins
   const double band = o.reference_fraction * run.width;
   std::vector<double> left, right;
   for (std::size_t k = 0; k < x.size(); ++k) {
@@ -138,24 +150,14 @@ void measure_zone(const RunData& run, const SurfaceSample& surface, const Measur
   m.hanging_wall_level = median(left);
   m.footwall_level = median(right);
   if (!std::isfinite(m.hanging_wall_level) || !std::isfinite(m.footwall_level)) return;
-  // Scan inward from the inner edge of each reference band to the first departure.
-  double zone_left = NAN, zone_right = NAN;
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    if (x[k] <= band) continue;
-    if (std::abs(y[k] - m.hanging_wall_level) > o.zone_threshold) {
-      zone_left = x[k];
-      break;
-    }
-  }
-  for (std::size_t k = x.size(); k-- > 0;) {
-    if (x[k] >= run.width - band) continue;
-    if (std::abs(y[k] - m.footwall_level) > o.zone_threshold) {
-      zone_right = x[k];
-      break;
-    }
-  }
-  if (std::isfinite(zone_left) && std::isfinite(zone_right)) m.zone_width = std::max(0.0, zone_right - zone_left);
-  else m.zone_width = 0.0;  // the surface never departs from both levels
+  m.zone_width_threshold = zone_width_between(x, y, band, run.width, m.hanging_wall_level, m.footwall_level, o.zone_threshold);
+  // Relief-relative measures need a relief above the roughness of the smoothed surface.
+  const double relief = std::abs(m.hanging_wall_level - m.footwall_level);
+  if (!(relief > o.zone_threshold)) return;
+  m.zone_width = zone_width_between(x, y, band, run.width, m.hanging_wall_level, m.footwall_level,
+                                    o.zone_relief_fraction * relief);
+  m.forelimb_dip_deg = dem::forelimb_mean_dip_deg(dem::SurfaceProfile{surface.x, surface.y}, m.footwall_level,
+                                                  m.hanging_wall_level);
 }
 
 // See VelocityWindowFit::dem_hw_boundary_dip_deg.
@@ -266,8 +268,7 @@ CaseMeasures measure_run(const RunData& run, const MeasureOptions& o) {
   }
   if (!run.surface.empty()) {
     const SurfaceSample& last = run.surface.rbegin()->second;
-    m.forelimb_dip_deg = last.forelimb_dip_deg;
-    measure_zone(run, last, o, m);
+    measure_surface(run, last, o, m);
     measure_tip(run, initial, last, o, m);
   }
   return m;

@@ -16,6 +16,12 @@ struct MeasureOptions {
   // [length units; 1 = 250 m]. One disc diameter is ~1.5, so 1.0 is above the bed roughness
   // after smoothing but well below the uplift (slip * sin(dip), 18.7 in the standard run).
   double zone_threshold = 1.0;
+  // Deformed-zone width between the fold's hinges: the surface departs from its side's level by
+  // more than this fraction of the structural relief |hanging_wall_level - footwall_level| (the
+  // edges of the 10-90 % relief band). Relative to the relief, so it stays well above the gentle
+  // sag and roughness of the hanging-wall flat (~0.7 length units) that the 1-unit threshold sits
+  // on; docs/sweep.md.
+  double zone_relief_fraction = 0.10;
   // Fraction of the model width at each end whose median surface height is the undeformed level.
   double reference_fraction = 0.15;
   // The tip counts as "in the cover" while it lies this far below the surface [length].
@@ -70,8 +76,12 @@ struct CaseMeasures {
   double tip_height_fraction = NAN;       // (tip y - corner y) / (surface y above the tip - corner y)
   bool tip_breached = false;              // the tip reached the surface (within breach_margin)
   double final_tip_x = NAN, final_tip_y = NAN;
-  double forelimb_dip_deg = NAN;          // /surface/<last> attribute (dem::forelimb_dip_deg)
-  double zone_width = NAN;                // [length]
+  // Forelimb mean dip between the hinges (dem::forelimb_mean_dip_deg on the final surface with
+  // the undeformed levels below); NaN when the relief is below zone_threshold.
+  double forelimb_dip_deg = NAN;
+  double forelimb_max_dip_deg = NAN;      // steepest smoothed slope: /surface/<last> attribute (dem::forelimb_dip_deg)
+  double zone_width = NAN;                // [length] between the hinges (zone_relief_fraction); NaN without relief
+  double zone_width_threshold = NAN;      // [length] departure by more than zone_threshold (the first definition)
   double footwall_level = NAN, hanging_wall_level = NAN;  // undeformed surface heights [length]
   long bonds = 0, broken_bonds = 0;
   FitSummary fit;                          // run-file mode, last frame

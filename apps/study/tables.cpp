@@ -66,7 +66,8 @@ std::string table_csv(const std::vector<CaseMeasures>& rows) {
          "fit_ps,fit_ps_sigma,fit_apex_deg,fit_apex_sigma,fit_tip_x,fit_tip_x_sigma,fit_tip_y,fit_tip_y_sigma,"
          "fit_slip,fit_slip_sigma,fit_rms,"
          "measured_ps,ps_samples,fault_angle_in_cover_deg,tip_height_fraction,tip_breached,"
-         "forelimb_dip_deg,zone_width,zone_width_km,footwall_level,hanging_wall_level,"
+         "forelimb_dip_deg,forelimb_max_dip_deg,zone_width,zone_width_km,zone_width_threshold,zone_width_threshold_km,"
+         "footwall_level,hanging_wall_level,"
          "bonds,broken_bonds,broken_fraction,"
          "vel_window,vel_tip_x,vel_tip_y,vel_apex_deg,vel_rms,vel_hw_boundary_dip_deg,vel_hw_boundary_sense,"
          "dem_hw_boundary_dip_deg,dem_hw_boundary_sense,dem_boundary_rows\n";
@@ -78,7 +79,8 @@ std::string table_csv(const std::vector<CaseMeasures>& rows) {
         << num(f.tip_y) << ',' << num(f.tip_y_sigma) << ',' << num(f.slip) << ',' << num(f.slip_sigma) << ','
         << num(f.rms) << ',' << num(m.measured_ps) << ',' << m.ps_samples << ',' << num(m.fault_angle_in_cover_deg)
         << ',' << num(m.tip_height_fraction) << ',' << (m.tip_breached ? 1 : 0) << ',' << num(m.forelimb_dip_deg)
-        << ',' << num(m.zone_width) << ',' << num(m.zone_width * kKmPerUnit) << ',' << num(m.footwall_level) << ','
+        << ',' << num(m.forelimb_max_dip_deg) << ',' << num(m.zone_width) << ',' << num(m.zone_width * kKmPerUnit) << ','
+        << num(m.zone_width_threshold) << ',' << num(m.zone_width_threshold * kKmPerUnit) << ',' << num(m.footwall_level) << ','
         << num(m.hanging_wall_level) << ',' << m.bonds << ',' << m.broken_bonds << ','
         << num(m.bonds > 0 ? static_cast<double>(m.broken_bonds) / static_cast<double>(m.bonds) : NAN) << ',';
     if (const VelocityWindowFit* v = first_window(m)) {
@@ -95,7 +97,7 @@ std::string table_csv(const std::vector<CaseMeasures>& rows) {
 std::string table_markdown(const std::vector<CaseMeasures>& rows) {
   std::ostringstream out;
   out << "| case | eps_b | dip [deg] | fit p/s | fit apex [deg] | fit tip x, y | fit slip | rms | "
-         "tip p/s | forelimb dip [deg] | zone width [km] | broken bonds | velocity window | vel tip x, y | "
+         "tip p/s | forelimb dip, mean (steepest) [deg] | zone width, hinges (1-unit threshold) [km] | broken bonds | velocity window | vel tip x, y | "
          "vel apex [deg] | HW boundary dip, fit [deg] | HW boundary dip, DEM [deg] |\n";
   out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const CaseMeasures& m : rows) {
@@ -103,8 +105,9 @@ std::string table_markdown(const std::vector<CaseMeasures>& rows) {
     const std::string tip = std::isfinite(f.tip_x) ? pm(f.tip_x, f.tip_x_sigma, 2) + ", " + pm(f.tip_y, f.tip_y_sigma, 2) : "n/a";
     out << "| " << m.name << " | " << num(m.breaking_strain) << " | " << num(m.dip_deg) << " | " << pm(f.ps, f.ps_sigma, 2)
         << " | " << pm(f.apex_deg, f.apex_sigma, 1) << " | " << tip << " | " << pm(f.slip, f.slip_sigma, 2) << " | "
-        << fixed(f.rms, 3) << " | " << fixed(m.measured_ps, 2) << " | " << fixed(m.forelimb_dip_deg, 1) << " | "
-        << fixed(m.zone_width * kKmPerUnit, 2) << " | " << m.broken_bonds << " of " << m.bonds << " | ";
+        << fixed(f.rms, 3) << " | " << fixed(m.measured_ps, 2) << " | " << fixed(m.forelimb_dip_deg, 1) << " ("
+        << fixed(m.forelimb_max_dip_deg, 1) << ") | " << fixed(m.zone_width * kKmPerUnit, 2) << " ("
+        << fixed(m.zone_width_threshold * kKmPerUnit, 2) << ") | " << m.broken_bonds << " of " << m.bonds << " | ";
     if (const VelocityWindowFit* v = first_window(m)) {
       const std::string vtip = std::isfinite(v->fit.tip_x) ? fixed(v->fit.tip_x, 2) + ", " + fixed(v->fit.tip_y, 2) : "n/a";
       out << v->window << " | " << vtip << " | " << fixed(v->fit.apex_deg, 1) << " | "
@@ -178,7 +181,9 @@ std::string statements_markdown(const std::vector<CaseMeasures>& rows) {
   if (standard) {
     const double v = standard->forelimb_dip_deg;
     row("final surface dip reaches approximately 25 deg (standard model, Fig. 4d)", standard->name,
-        "forelimb dip " + fixed(v, 1) + " deg", "25 ± 5 deg", std::isfinite(v) ? std::optional<bool>(std::abs(v - 25) <= 5) : std::nullopt);
+        "forelimb mean dip " + fixed(v, 1) + " deg (steepest smoothed slope " + fixed(standard->forelimb_max_dip_deg, 1) +
+            " deg)",
+        "25 ± 5 deg", std::isfinite(v) ? std::optional<bool>(std::abs(v - 25) <= 5) : std::nullopt);
   } else {
     row("final surface dip approximately 25 deg (standard)", missing, "n/a", "25 ± 5 deg", std::nullopt);
   }
@@ -204,10 +209,12 @@ std::string statements_markdown(const std::vector<CaseMeasures>& rows) {
   // 4. Zone width against strength.
   if (weak && strong) {
     std::string measured;
-    for (const CaseMeasures* m : series) measured += (measured.empty() ? "" : "; ") + num(m->breaking_strain) + ": " + fixed(m->zone_width * kKmPerUnit, 2) + " km";
+    for (const CaseMeasures* m : series)
+      measured += (measured.empty() ? "" : "; ") + num(m->breaking_strain) + ": " + fixed(m->zone_width * kKmPerUnit, 2) +
+                  " km (1-unit threshold " + fixed(m->zone_width_threshold * kKmPerUnit, 2) + ")";
     const bool ok = std::isfinite(weak->zone_width) && std::isfinite(strong->zone_width);
     row("weaker cover gives a wider zone of deformation, stronger a narrower one", "dip 45 series",
-        "surface zone width by breaking strain: " + measured, "weakest wider than strongest",
+        "surface zone width between the hinges by breaking strain: " + measured, "weakest wider than strongest",
         ok ? std::optional<bool>(weak->zone_width > strong->zone_width) : std::nullopt);
   } else {
     row("weak cover wider zone, strong narrower", missing, "n/a", "weakest wider than strongest", std::nullopt);

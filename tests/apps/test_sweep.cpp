@@ -300,7 +300,12 @@ TEST_CASE("sweep end to end: tables, resume, checkpoints", "[sweep]") {
     CHECK(broken > 0);
     CHECK(std::stod(row[column(header, "dip_deg")]) == 45);
     CHECK(std::stod(row[column(header, "slip")]) == Approx(4.0));
-    CHECK(std::stod(row[column(header, "forelimb_dip_deg")]) == Approx(run.surface.rbegin()->second.forelimb_dip_deg).epsilon(1e-5));
+    CHECK(std::stod(row[column(header, "forelimb_max_dip_deg")]) == Approx(run.surface.rbegin()->second.forelimb_dip_deg).epsilon(1e-5));
+    // The limb's mean dip (n/a when the relief is below the zone threshold) is an angle.
+    if (const std::string dip = row[column(header, "forelimb_dip_deg")]; dip != "n/a") {
+      CHECK(std::stod(dip) >= 0);
+      CHECK(std::stod(dip) <= 90);
+    }
     // p/s from the tracked tip: the tip starts at the moving hanging-wall corner, so >= 1 - noise.
     const std::string ps = row[column(header, "measured_ps")];
     if (ps != "n/a") CHECK(std::stod(ps) > 0.9);
