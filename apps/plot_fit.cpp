@@ -35,6 +35,7 @@ constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 constexpr double kMetresPerUnit = 250.0;  // Finch et al. (2003)
 constexpr double kPngDpi = 300.0;
 constexpr double kBedSpacing = 0.5;       // model-bed polyline point spacing [length]
+constexpr double kBedGap = 10 * kBedSpacing;  // wider jumps along a model bed are fault cutoffs
 constexpr double kZoomCovers = 2.5;       // zoomed overlay: tips -/+ this many cover thicknesses
 
 constexpr Color kModelBed{0.05, 0.05, 0.05, 1};
@@ -163,6 +164,7 @@ struct OverlayData {
   double top = 0;                   // highest observed point [length]
   std::vector<double> elevations;   // initial bed interfaces and cover top [length]
   std::string note;                 // drawn in the top-left corner (frame, DEM slip)
+  std::string data_label = "DEM beds (discs)";
 };
 
 void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms, const FitFigureOptions& o,
@@ -179,12 +181,13 @@ void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms, con
   const std::vector<Eigen::Matrix2Xd> beds = model_beds(best, d.elevations, d.x_min, d.x_max, kBedSpacing);
 
   // Window: zoomed on the fold (tips -/+ kZoomCovers cover thicknesses, the hanging wall's shift
-  // included), or the whole model; from a little below the cover base to above the highest line.
+  // included) within the initial extent (the footwall does not move), or the whole model; from a
+  // little below the cover base to above the highest line.
   double x0 = d.x_min, x1 = d.x_max;
   if (!o.full) {
     const double shift = std::max(0.0, slip * up_dip.x());
     x0 = std::max(d.x_min, std::min(tip0.x(), tip1.x()) - kZoomCovers * cover);
-    x1 = std::min(d.x_max + shift, std::max({tip0.x(), tip1.x(), tip0.x() + shift}) + kZoomCovers * cover);
+    x1 = std::min(d.x_max, std::max({tip0.x(), tip1.x(), tip0.x() + shift}) + kZoomCovers * cover);
     if (!(x1 - x0 > 1.0)) x0 = d.x_min, x1 = d.x_max;
   }
   double top = d.top;
@@ -213,7 +216,16 @@ void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms, con
     }
     // Model beds, then the fault (from below the window to the final tip) and the zone.
     const Stroke bed_stroke{kModelBed, 0.9, {}};
-    for (const Eigen::Matrix2Xd& b : beds) haloed(c, b, bed_stroke);
+    // A bed cut by the fault below the tip has its two cutoffs `slip` apart along the fault:
+    // break the line there rather than draw a segment along the fault.
+    for (const Eigen::Matrix2Xd& b : beds) {
+      Eigen::Index start = 0;
+      for (Eigen::Index k = 1; k <= b.cols(); ++k)
+        if (k == b.cols() || (b.col(k) - b.col(k - 1)).norm() > kBedGap) {
+          haloed(c, b.middleCols(start, k - start), bed_stroke);
+          start = k;
+        }
+    }
     const Stroke fault_stroke{kFault, 1.1, {}};
     const Stroke zone_stroke{kFault, 0.9, {3.0, 2.0}};
     const double below = (tip0.y() - box.y_min) / std::max(1e-6, up_dip.y());
@@ -242,7 +254,7 @@ void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms, con
                         "\u00b0, slip " + fmt("%.1f", slip) + " (" + fmt("%.2f", slip * kMetresPerUnit / 1000) + " km)";
     if (std::isfinite(rms)) title += ", rms " + fmt("%.2f", rms);
     c.title(title);
-    c.legend({{"DEM beds (discs)", {}, true, bed_color(1)},
+    c.legend({{d.data_label, {}, true, bed_color(1)},
               {"best-fit trishear beds", bed_stroke},
               {"fitted fault; tip: initial \u2022 black, final \u2022 red", fault_stroke},
               {"trishear zone at final tip", zone_stroke}},
@@ -403,7 +415,10 @@ std::vector<Eigen::Matrix2d> contour_segments(const std::vector<double>& x, cons
           cross[e] = p[e] + (a / (a - b)) * (p[(e + 1) % 4] - p[e]);
         }
       }
+      // A corner exactly at the level cuts both of its edges there: no zero-length segments.
+      const double tiny = 1e-12 * (p[2] - p[0]).norm();
       auto segment = [&](int e, int f) {
+        if ((cross[e] - cross[f]).norm() <= tiny) return;
         Eigen::Matrix2d s;
         s << cross[e], cross[f];
         out.push_back(s);
@@ -526,7 +541,8 @@ void plot_fit_overlay(const Eigen::Matrix2Xd& initial, const Eigen::Matrix2Xd& o
   if (!(d.x_max > d.x_min)) d.x_max = d.x_min + 1;
   d.base = std::min(start.row(1).minCoeff(), observed.row(1).minCoeff());
   d.top = observed.row(1).maxCoeff() + 0.5;
-  d.note = traces ? "observed traces (discs); lines: their restored beds forward-modelled" : "";
+  d.note = traces ? "lines: the traces' restored beds (mean restored height) forward-modelled" : "";
+  d.data_label = traces ? "observed traces, by bed" : "observed points, by bed";
   draw_overlay(d, best, rms, FitFigureOptions{}, output, "--plot");
 }
 

@@ -303,6 +303,14 @@ void Canvas::scale_bar(double length_world, const std::string& label) {
   const double len = length_world * scale_;
   const double x1 = layout_.margin_left_pt + (world_.x_max - world_.x_min) * scale_ - 8;
   const double y = layout_.margin_top_pt + plot_h_ - 8;
+  // A pale backing keeps bar and label legible over discs or basement.
+  cairo_set_font_size(cr_, layout_.font_pt);
+  cairo_text_extents_t label_ext;
+  cairo_text_extents(cr_, label.c_str(), &label_ext);
+  const double back_w = std::max(len, label_ext.width) + 6;
+  cairo_rectangle(cr_, x1 - len / 2 - back_w / 2, y - 5 - layout_.font_pt, back_w, layout_.font_pt + 8);
+  cairo_set_source_rgba(cr_, 1, 1, 1, 0.75);
+  cairo_fill(cr_);
   set_stroke(Stroke{colors::black, 1.5, {}});
   cairo_set_line_cap(cr_, CAIRO_LINE_CAP_BUTT);
   cairo_move_to(cr_, x1 - len, y);
