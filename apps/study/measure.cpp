@@ -217,6 +217,8 @@ std::string window_key(long a, long b) { return std::to_string(a) + "_" + std::t
 
 fs::path fit_path(const fs::path& case_dir) { return case_dir / "fit.json"; }
 
+fs::path history_fit_path(const fs::path& case_dir) { return case_dir / "fit-history.json"; }
+
 fs::path velocity_fit_path(const fs::path& case_dir, const std::string& window) {
   return case_dir / ("fit-velocity-" + window + ".json");
 }
@@ -247,6 +249,18 @@ FitSummary read_fit_summary(const fs::path& path) {
     f.tip_x_sigma = number(*s, {"tip_x"});
     f.tip_y_sigma = number(*s, {"tip_y"});
     f.slip_sigma = number(*s, {"slip"});
+  }
+  if (const auto fr = j.find("frames"); fr != j.end() && fr->is_array()) f.frames = static_cast<int>(fr->size());
+  if (const auto pr = j.find("ps_profile"); pr != j.end() && pr->is_object()) {
+    const auto ps = pr->find("ps"), rms = pr->find("rms");
+    if (ps != pr->end() && rms != pr->end() && ps->is_array() && rms->is_array() && ps->size() == rms->size()) {
+      for (std::size_t k = 0; k < ps->size(); ++k) {
+        const auto& a = (*ps)[k];
+        const auto& b = (*rms)[k];
+        f.profile_ps.push_back(a.is_number() ? a.get<double>() : NAN);
+        f.profile_rms.push_back(b.is_number() ? b.get<double>() : NAN);
+      }
+    }
   }
   return f;
 }
@@ -279,6 +293,7 @@ CaseMeasures measure_case(const fs::path& case_dir, const std::string& name, con
   CaseMeasures m = measure_run(run, o);
   m.name = name;
   m.fit = read_fit_summary(fit_path(case_dir));
+  m.history = read_fit_summary(history_fit_path(case_dir));
   for (const auto& [window, field] : run.displacement) {
     VelocityWindowFit v;
     measure_transition(run, window.first, window.second, field, o, v);

@@ -41,6 +41,8 @@ struct FitSummary {
   double slip = NAN, slip_sigma = NAN;
   double fault_deg = NAN, rms = NAN;
   long n_obs = 0;
+  int frames = 0;                       // frames fitted together (JSON `frames`; 0 if absent)
+  std::vector<double> profile_ps, profile_rms;  // JSON `ps_profile` (empty if absent)
 };
 
 struct VelocityWindowFit {
@@ -85,11 +87,14 @@ struct CaseMeasures {
   double footwall_level = NAN, hanging_wall_level = NAN;  // undeformed surface heights [length]
   long bonds = 0, broken_bonds = 0;
   FitSummary fit;                          // run-file mode, last frame
+  FitSummary history;                      // run-file mode, every frame fitted together
   std::vector<VelocityWindowFit> velocity; // one per stored displacement window, in step order
 };
 
-// Fit output file of a case: <dir>/fit.json, <dir>/fit-velocity-<a>_<b>.json.
+// Fit output file of a case: <dir>/fit.json, <dir>/fit-history.json (`--frame all`),
+// <dir>/fit-velocity-<a>_<b>.json.
 std::filesystem::path fit_path(const std::filesystem::path& case_dir);
+std::filesystem::path history_fit_path(const std::filesystem::path& case_dir);
 std::filesystem::path velocity_fit_path(const std::filesystem::path& case_dir, const std::string& window);
 
 // Reads a `tridem fit --json` file; present = false if it does not exist. Throws InputError if

@@ -147,6 +147,8 @@ class Runner {
       }
       std::vector<std::pair<fs::path, std::vector<std::string>>> fits;
       fits.push_back({dir / "fit.json", {"--frame", "last"}});
+      // Every frame together: one frame's p/s trades off against the tip (docs/fit.md).
+      fits.push_back({dir / "fit-history.json", {"--frame", "all", "--profile-ps", "11"}});
       for (const std::string& w : windows) fits.push_back({dir / ("fit-velocity-" + w + ".json"), {"--velocity", w}});
       for (const auto& [target, mode] : fits) {
         std::error_code ec;
@@ -209,7 +211,7 @@ bool run_file_complete(const fs::path& run_file) {
 }
 
 std::vector<fs::path> required_fit_files(const fs::path& case_dir) {
-  std::vector<fs::path> files = {case_dir / "fit.json"};
+  std::vector<fs::path> files = {case_dir / "fit.json", case_dir / "fit-history.json"};
   for (const std::string& w : stored_windows(case_dir / "run.h5")) files.push_back(case_dir / ("fit-velocity-" + w + ".json"));
   return files;
 }

@@ -6,6 +6,7 @@
 #include <functional>
 #include <optional>
 #include <sstream>
+#include <utility>
 
 namespace tridem::app::study {
 
@@ -49,6 +50,30 @@ std::string dem_sense(const VelocityWindowFit& v) {
   return v.dem_hw_boundary_antithetic ? "antithetic" : "synthetic";
 }
 
+// The p/s nodes of a fit's profile whose re-fitted rms lies within kProfileTolerance of the
+// lowest node's: how flat the misfit is in p/s (an indication, not a confidence interval; the
+// DEM residuals are spatially correlated).
+constexpr double kProfileTolerance = 0.01;
+std::pair<double, double> profile_range(const FitSummary& f) {
+  double best = INFINITY;
+  for (double r : f.profile_rms)
+    if (std::isfinite(r)) best = std::min(best, r);
+  double lo = NAN, hi = NAN;
+  if (!std::isfinite(best)) return {lo, hi};
+  for (std::size_t k = 0; k < f.profile_ps.size(); ++k) {
+    if (!(f.profile_rms[k] <= (1 + kProfileTolerance) * best)) continue;
+    lo = std::isfinite(lo) ? std::min(lo, f.profile_ps[k]) : f.profile_ps[k];
+    hi = std::isfinite(hi) ? std::max(hi, f.profile_ps[k]) : f.profile_ps[k];
+  }
+  return {lo, hi};
+}
+
+std::string range_text(const FitSummary& f) {
+  const auto [lo, hi] = profile_range(f);
+  if (!std::isfinite(lo)) return "n/a";
+  return fixed(lo, 1) + "-" + fixed(hi, 1);
+}
+
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
   std::string out = "\"";
@@ -65,6 +90,8 @@ std::string table_csv(const std::vector<CaseMeasures>& rows) {
   out << "case,breaking_strain,dip_deg,particles,steps,slip,"
          "fit_ps,fit_ps_sigma,fit_apex_deg,fit_apex_sigma,fit_tip_x,fit_tip_x_sigma,fit_tip_y,fit_tip_y_sigma,"
          "fit_slip,fit_slip_sigma,fit_rms,"
+         "hist_ps,hist_ps_sigma,hist_apex_deg,hist_apex_sigma,hist_tip_x,hist_tip_y,hist_slip,hist_rms,hist_frames,"
+         "hist_ps_profile_lo,hist_ps_profile_hi,"
          "measured_ps,ps_samples,fault_angle_in_cover_deg,tip_height_fraction,tip_breached,"
          "forelimb_dip_deg,forelimb_max_dip_deg,zone_width,zone_width_km,zone_width_threshold,zone_width_threshold_km,"
          "footwall_level,hanging_wall_level,"
@@ -77,7 +104,15 @@ std::string table_csv(const std::vector<CaseMeasures>& rows) {
         << m.steps << ',' << num(m.final_slip) << ',' << num(f.ps) << ',' << num(f.ps_sigma) << ','
         << num(f.apex_deg) << ',' << num(f.apex_sigma) << ',' << num(f.tip_x) << ',' << num(f.tip_x_sigma) << ','
         << num(f.tip_y) << ',' << num(f.tip_y_sigma) << ',' << num(f.slip) << ',' << num(f.slip_sigma) << ','
-        << num(f.rms) << ',' << num(m.measured_ps) << ',' << m.ps_samples << ',' << num(m.fault_angle_in_cover_deg)
+        << num(f.rms) << ',';
+    {
+      const FitSummary& h = m.history;
+      const auto [lo, hi] = profile_range(h);
+      out << num(h.ps) << ',' << num(h.ps_sigma) << ',' << num(h.apex_deg) << ',' << num(h.apex_sigma) << ','
+          << num(h.tip_x) << ',' << num(h.tip_y) << ',' << num(h.slip) << ',' << num(h.rms) << ',' << h.frames << ','
+          << num(lo) << ',' << num(hi) << ',';
+    }
+    out << num(m.measured_ps) << ',' << m.ps_samples << ',' << num(m.fault_angle_in_cover_deg)
         << ',' << num(m.tip_height_fraction) << ',' << (m.tip_breached ? 1 : 0) << ',' << num(m.forelimb_dip_deg)
         << ',' << num(m.forelimb_max_dip_deg) << ',' << num(m.zone_width) << ',' << num(m.zone_width * kKmPerUnit) << ','
         << num(m.zone_width_threshold) << ',' << num(m.zone_width_threshold * kKmPerUnit) << ',' << num(m.footwall_level) << ','
@@ -97,15 +132,19 @@ std::string table_csv(const std::vector<CaseMeasures>& rows) {
 std::string table_markdown(const std::vector<CaseMeasures>& rows) {
   std::ostringstream out;
   out << "| case | eps_b | dip [deg] | fit p/s | fit apex [deg] | fit tip x, y | fit slip | rms | "
+         "history p/s | history apex [deg] | history tip x, y | history rms | p/s profile within 1 % | "
          "tip p/s | forelimb dip, mean (steepest) [deg] | zone width, hinges (1-unit threshold) [km] | broken bonds | velocity window | vel tip x, y | "
          "vel apex [deg] | HW boundary dip, fit [deg] | HW boundary dip, DEM [deg] |\n";
-  out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const CaseMeasures& m : rows) {
     const FitSummary& f = m.fit;
     const std::string tip = std::isfinite(f.tip_x) ? pm(f.tip_x, f.tip_x_sigma, 2) + ", " + pm(f.tip_y, f.tip_y_sigma, 2) : "n/a";
     out << "| " << m.name << " | " << num(m.breaking_strain) << " | " << num(m.dip_deg) << " | " << pm(f.ps, f.ps_sigma, 2)
         << " | " << pm(f.apex_deg, f.apex_sigma, 1) << " | " << tip << " | " << pm(f.slip, f.slip_sigma, 2) << " | "
-        << fixed(f.rms, 3) << " | " << fixed(m.measured_ps, 2) << " | " << fixed(m.forelimb_dip_deg, 1) << " ("
+        << fixed(f.rms, 3) << " | " << pm(m.history.ps, m.history.ps_sigma, 2) << " | "
+        << pm(m.history.apex_deg, m.history.apex_sigma, 1) << " | "
+        << (std::isfinite(m.history.tip_x) ? fixed(m.history.tip_x, 2) + ", " + fixed(m.history.tip_y, 2) : std::string("n/a"))
+        << " | " << fixed(m.history.rms, 3) << " | " << range_text(m.history) << " | " << fixed(m.measured_ps, 2) << " | " << fixed(m.forelimb_dip_deg, 1) << " ("
         << fixed(m.forelimb_max_dip_deg, 1) << ") | " << fixed(m.zone_width * kKmPerUnit, 2) << " ("
         << fixed(m.zone_width_threshold * kKmPerUnit, 2) << ") | " << m.broken_bonds << " of " << m.bonds << " | ";
     if (const VelocityWindowFit* v = first_window(m)) {
@@ -119,7 +158,8 @@ std::string table_markdown(const std::vector<CaseMeasures>& rows) {
     }
   }
   out << "\nLengths in model units (1 unit = 250 m); zone width in km. Fit columns from `tridem fit` (run-file "
-         "mode, last frame; ± one sigma); `tip p/s` from the DEM's tracked fault tip; n/a: not measured "
+         "mode, last frame; ± one sigma); history columns from `tridem fit --frame all` (every stored frame fitted "
+         "together) with its p/s profile: the p/s nodes whose re-fitted rms is within 1 % of the lowest; `tip p/s` from the DEM's tracked fault tip; n/a: not measured "
          "(see docs/sweep.md).\n";
   return out.str();
 }
@@ -172,8 +212,12 @@ std::string statements_markdown(const std::vector<CaseMeasures>& rows) {
   };
   const std::string missing = "case not in this study";
   auto ps_of = [](const CaseMeasures& m) {
-    // The fitted p/s when the fit ran, else the tracked-tip p/s; the text says which.
-    if (std::isfinite(m.fit.ps)) return std::make_pair(m.fit.ps, std::string("fit"));
+    // The history fit (every frame together) when it ran, else the last-frame fit, else the
+    // tracked-tip p/s; the text says which. One frame alone trades p/s against the tip.
+    if (std::isfinite(m.history.ps))
+      return std::make_pair(m.history.ps, "history fit, profile within 1 %: " + range_text(m.history) +
+                                              "; last frame " + fixed(m.fit.ps, 2));
+    if (std::isfinite(m.fit.ps)) return std::make_pair(m.fit.ps, std::string("last-frame fit"));
     return std::make_pair(m.measured_ps, std::string("tracked tip"));
   };
 
