@@ -156,8 +156,10 @@ void measure_surface(const RunData& run, const SurfaceSample& surface, const Mea
   if (!(relief > o.zone_threshold)) return;
   m.zone_width = zone_width_between(x, y, band, run.width, m.hanging_wall_level, m.footwall_level,
                                     o.zone_relief_fraction * relief);
-  m.forelimb_dip_deg = dem::forelimb_mean_dip_deg(dem::SurfaceProfile{surface.x, surface.y}, m.footwall_level,
-                                                  m.hanging_wall_level);
+  const dem::LimbDip limb = dem::forelimb_limb(dem::SurfaceProfile{surface.x, surface.y}, m.footwall_level,
+                                               m.hanging_wall_level);
+  m.forelimb_dip_deg = limb.dip_deg;
+  if (limb.bins > 0) m.forelimb_limb_width = limb.x_last - limb.x_first;
 }
 
 // See VelocityWindowFit::dem_hw_boundary_dip_deg.

@@ -82,6 +82,7 @@ struct CaseMeasures {
   // the undeformed levels below); NaN when the relief is below zone_threshold.
   double forelimb_dip_deg = NAN;
   double forelimb_max_dip_deg = NAN;      // steepest smoothed slope: /surface/<last> attribute (dem::forelimb_dip_deg)
+  double forelimb_limb_width = NAN;       // [length] first to last bin centre of the limb the mean dip rests on
   double zone_width = NAN;                // [length] between the hinges (zone_relief_fraction); NaN without relief
   double zone_width_threshold = NAN;      // [length] departure by more than zone_threshold (the first definition)
   double footwall_level = NAN, hanging_wall_level = NAN;  // undeformed surface heights [length]

@@ -93,7 +93,7 @@ std::string table_csv(const std::vector<CaseMeasures>& rows) {
          "hist_ps,hist_ps_sigma,hist_apex_deg,hist_apex_sigma,hist_tip_x,hist_tip_y,hist_slip,hist_rms,hist_frames,"
          "hist_ps_profile_lo,hist_ps_profile_hi,"
          "measured_ps,ps_samples,fault_angle_in_cover_deg,tip_height_fraction,tip_breached,"
-         "forelimb_dip_deg,forelimb_max_dip_deg,zone_width,zone_width_km,zone_width_threshold,zone_width_threshold_km,"
+         "forelimb_dip_deg,forelimb_max_dip_deg,forelimb_limb_width,zone_width,zone_width_km,zone_width_threshold,zone_width_threshold_km,"
          "footwall_level,hanging_wall_level,"
          "bonds,broken_bonds,broken_fraction,"
          "vel_window,vel_tip_x,vel_tip_y,vel_apex_deg,vel_rms,vel_hw_boundary_dip_deg,vel_hw_boundary_sense,"
@@ -114,7 +114,7 @@ std::string table_csv(const std::vector<CaseMeasures>& rows) {
     }
     out << num(m.measured_ps) << ',' << m.ps_samples << ',' << num(m.fault_angle_in_cover_deg)
         << ',' << num(m.tip_height_fraction) << ',' << (m.tip_breached ? 1 : 0) << ',' << num(m.forelimb_dip_deg)
-        << ',' << num(m.forelimb_max_dip_deg) << ',' << num(m.zone_width) << ',' << num(m.zone_width * kKmPerUnit) << ','
+        << ',' << num(m.forelimb_max_dip_deg) << ',' << num(m.forelimb_limb_width) << ',' << num(m.zone_width) << ',' << num(m.zone_width * kKmPerUnit) << ','
         << num(m.zone_width_threshold) << ',' << num(m.zone_width_threshold * kKmPerUnit) << ',' << num(m.footwall_level) << ','
         << num(m.hanging_wall_level) << ',' << m.bonds << ',' << m.broken_bonds << ','
         << num(m.bonds > 0 ? static_cast<double>(m.broken_bonds) / static_cast<double>(m.bonds) : NAN) << ',';
@@ -225,8 +225,8 @@ std::string statements_markdown(const std::vector<CaseMeasures>& rows) {
   if (standard) {
     const double v = standard->forelimb_dip_deg;
     row("final surface dip reaches approximately 25 deg (standard model, Fig. 4d)", standard->name,
-        "forelimb mean dip " + fixed(v, 1) + " deg (steepest smoothed slope " + fixed(standard->forelimb_max_dip_deg, 1) +
-            " deg)",
+        "forelimb mean dip " + fixed(v, 1) + " deg over a " + fixed(standard->forelimb_limb_width * kKmPerUnit, 2) +
+            " km limb (steepest smoothed slope " + fixed(standard->forelimb_max_dip_deg, 1) + " deg)",
         "25 ± 5 deg", std::isfinite(v) ? std::optional<bool>(std::abs(v - 25) <= 5) : std::nullopt);
   } else {
     row("final surface dip approximately 25 deg (standard)", missing, "n/a", "25 ± 5 deg", std::nullopt);

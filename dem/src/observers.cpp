@@ -114,6 +114,10 @@ double forelimb_dip_deg(const SurfaceProfile& p) {
 }
 
 double forelimb_mean_dip_deg(const SurfaceProfile& p, double footwall_level, double hanging_wall_level) {
+  return forelimb_limb(p, footwall_level, hanging_wall_level).dip_deg;
+}
+
+LimbDip forelimb_limb(const SurfaceProfile& p, double footwall_level, double hanging_wall_level) {
   if (!std::isfinite(footwall_level))
     throw std::invalid_argument("footwall_level = " + std::to_string(footwall_level) + ": must be finite");
   if (!std::isfinite(hanging_wall_level))
@@ -125,7 +129,7 @@ double forelimb_mean_dip_deg(const SurfaceProfile& p, double footwall_level, dou
     throw std::invalid_argument("surface profile = " + std::to_string(p.x.size()) + " x vs " +
                                 std::to_string(p.y.size()) + " y values: must match");
   const int n = static_cast<int>(p.x.size());
-  if (n < 2 * kSlopeHalfBase + 1) return NAN;
+  if (n < 2 * kSlopeHalfBase + 1) return {};
   const std::vector<double> smooth = moving_average(p.y, kSurfaceHalfWindow);
   // The middle half of the relief; R < 0 (a hanging wall below the footwall) flips the band.
   const double a = footwall_level + 0.25 * relief, b = footwall_level + 0.75 * relief;
@@ -138,11 +142,11 @@ double forelimb_mean_dip_deg(const SurfaceProfile& p, double footwall_level, dou
     const double s = std::abs(local_slope(p, smooth, k));
     if (s > steepest) steepest = s, anchor = k;
   }
-  if (anchor < 0) return NAN;
+  if (anchor < 0) return {};
   int first = anchor, last = anchor;
   while (first > 0 && in_band(first - 1)) --first;
   while (last + 1 < n && in_band(last + 1)) ++last;
-  if (last - first + 1 < 3) return NAN;
+  if (last - first + 1 < 3) return {};
   // Ordinary least squares of y on x over the limb's bins.
   double mx = 0, my = 0;
   for (int k = first; k <= last; ++k) mx += p.x[k], my += p.y[k];
@@ -150,8 +154,8 @@ double forelimb_mean_dip_deg(const SurfaceProfile& p, double footwall_level, dou
   mx /= m, my /= m;
   double sxx = 0, sxy = 0;
   for (int k = first; k <= last; ++k) sxx += (p.x[k] - mx) * (p.x[k] - mx), sxy += (p.x[k] - mx) * (p.y[k] - my);
-  if (!(sxx > 0)) return NAN;
-  return std::atan(std::abs(sxy / sxx)) * kDegPerRad;
+  if (!(sxx > 0)) return {};
+  return LimbDip{std::atan(std::abs(sxy / sxx)) * kDegPerRad, p.x[first], p.x[last], last - first + 1};
 }
 
 Eigen::Matrix2Xd displacement(const Eigen::Matrix2Xd& a, const Eigen::Matrix2Xd& b) {

@@ -35,6 +35,12 @@ TEST_CASE("forelimb mean dip: a planar 30 deg limb between two flats", "[dem][ob
   CHECK(forelimb_dip_deg(p) == Approx(30.0).margin(0.01));  // no roughness: the two agree
   // A footwall-up geometry (relief < 0) is the mirror case.
   CHECK(forelimb_mean_dip_deg(p, 60.0, 40.0) == Approx(30.0).margin(0.01));
+  // The limb: smoothed heights within 45-55, i.e. x within 10 / tan 30 = 17.3 of the limb's middle
+  // (x = 57.3) plus the few bins the 9-bin average of the plane leaves unchanged: all on the plane.
+  const LimbDip limb = forelimb_limb(p, 40.0, 60.0);
+  CHECK(limb.bins == Approx(17.3).margin(1.0));
+  CHECK(0.5 * (limb.x_first + limb.x_last) == Approx(40.0 + 10.0 / std::tan(30.0 / kDeg)).margin(1.0));
+  CHECK(limb.x_last - limb.x_first == limb.bins - 1);
 }
 
 TEST_CASE("forelimb mean dip: +-0.5 noise on a 30 deg limb stays within 2 deg; the steepest slope reads high",

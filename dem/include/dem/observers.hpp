@@ -1,6 +1,7 @@
 #pragma once
 // Observers read the simulation state and never change it.
 #include <Eigen/Core>
+#include <cmath>
 #include <vector>
 
 #include "dem/simulation.hpp"
@@ -44,6 +45,10 @@ double forelimb_dip_deg(const SurfaceProfile&);
 // The line is fitted to the unsmoothed heights (smoothing only selects the bins). NaN if fewer
 // than 3 bins qualify. Throws std::invalid_argument unless both levels are finite and R != 0.
 double forelimb_mean_dip_deg(const SurfaceProfile&, double footwall_level, double hanging_wall_level);
+// The same fit with the limb it rests on: the first and last bin centres of the run and the
+// number of bins (a run of a few bins is a scarp, not a limb). dip_deg NaN, bins 0 if unmeasured.
+struct LimbDip { double dip_deg = NAN, x_first = NAN, x_last = NAN; int bins = 0; };
+LimbDip forelimb_limb(const SurfaceProfile&, double footwall_level, double hanging_wall_level);
 
 // Moving average of y over 2 half_window + 1 entries, truncated at the ends (half_window >= 0).
 std::vector<double> moving_average(const std::vector<double>& y, int half_window);
