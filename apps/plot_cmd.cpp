@@ -33,8 +33,9 @@ struct PlotOptions {
 };
 
 // The fit to draw and the frame it belongs to. Looked for in this order: --fit FILE (JSON, or
-// the /fit group of `tridem fit -o fit.h5`), the run file's /fit/<step>, fit.json beside the run
-// file. The fit's own `frame` is drawn unless --frame is given.
+// the /fit group of `tridem fit -o fit.h5`), the run file's /fit/<step> (or a multi-frame fit
+// ending at that step), fit.json beside the run file. The fit's own `frame` is drawn unless
+// --frame is given.
 std::pair<FitRecord, long> find_fit(const PlotOptions& o, const RunData& run) {
   std::optional<FitRecord> fit;
   std::string looked;
@@ -59,8 +60,8 @@ std::pair<FitRecord, long> find_fit(const PlotOptions& o, const RunData& run) {
   };
   long step = frame_of(fit);
   if (!fit) {
-    fit = read_fit_group(o.input, "fit/" + std::to_string(step));
-    looked = "/fit/" + std::to_string(step) + " in the run file";
+    fit = read_frame_fit(o.input, step);
+    looked = "/fit/" + std::to_string(step) + " or /fit/frames_..._" + std::to_string(step) + " in the run file";
   }
   if (!fit) {
     const fs::path beside = o.input.parent_path() / "fit.json";
@@ -82,7 +83,12 @@ void plot_fit_figure(const PlotOptions& o) {
   (void)plot::Canvas::format_for(o.output, "-o");
   if (!is_run_file(o.input)) throw input_error("input", o.input.string(), "--figure " + o.study.figure + " needs a DEM run file");
   const RunData run = read_run_file(o.input, "input");
-  const auto [fit, step] = find_fit(o, run);
+  auto [fit, step] = find_fit(o, run);
+  // A fit drawn at another frame than its own (--frame; or a frame of a multi-frame fit) gets the
+  // slip of that frame: slip x (DEM slip of the frame / DEM slip of the fitted frame), as the
+  // multi-frame fit itself models earlier frames (docs/fit.md).
+  if (fit.frame && *fit.frame != step && run.frames.count(*fit.frame) != 0 && run.frames.at(*fit.frame).slip > 0)
+    fit.values[fit::kSlip] *= run.frames.at(step).slip / run.frames.at(*fit.frame).slip;
   FitFigureOptions figure;
   figure.full = o.full;
   if (o.width_given) figure.width_px = o.dem.width_px;

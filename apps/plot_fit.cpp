@@ -331,6 +331,19 @@ std::optional<FitRecord> read_fit_group(const fs::path& file, const std::string&
   r.values[fit::kConcentration] = number("s", 1.0);
   r.rms = number("rms", NAN);
   if (g.has_attr("mode")) r.mode = g.attr_string("mode");
+  if (g.has_attr("frame")) r.frame = static_cast<long>(g.attr_int64("frame"));
+  if (g.has_attr("frames")) {  // comma list of steps
+    std::string list = g.attr_string("frames");
+    for (std::size_t at = 0; at < list.size();) {
+      const std::size_t end = std::min(list.find(',', at), list.size());
+      try {
+        r.frames.push_back(std::stol(list.substr(at, end - at)));
+      } catch (const std::exception&) {
+        throw input_error("run file", where, "attribute frames must be a comma list of steps, got " + list);
+      }
+      at = end + 1;
+    }
+  }
   if (g.exists("misfit_ps") && g.exists("misfit_apex_deg") && g.exists("misfit_rms")) {
     r.map.ps = g.read_doubles("misfit_ps");
     for (double a : g.read_doubles("misfit_apex_deg")) r.map.apex.push_back(a / kDegPerRad);
@@ -338,6 +351,23 @@ std::optional<FitRecord> read_fit_group(const fs::path& file, const std::string&
     if (g.has_attr("misfit_points")) r.map.points = static_cast<int>(g.attr_int64("misfit_points"));
   }
   return r;
+}
+
+std::optional<FitRecord> read_frame_fit(const fs::path& run_file, long step) {
+  if (auto single = read_fit_group(run_file, "fit/" + std::to_string(step))) return single;
+  std::vector<std::string> names;
+  {
+    h5::File f(run_file.string(), h5::File::Mode::read);
+    if (!f.exists("fit")) return std::nullopt;
+    names = f.open_group("fit").children();
+  }
+  for (const std::string& name : names) {
+    if (name.rfind("frames_", 0) != 0) continue;
+    std::optional<FitRecord> multi = read_fit_group(run_file, "fit/" + name);
+    if (multi && (multi->frame == step || std::find(multi->frames.begin(), multi->frames.end(), step) != multi->frames.end()))
+      return multi;
+  }
+  return std::nullopt;
 }
 
 // ---- geometry ------------------------------------------------------------------------------

@@ -33,7 +33,11 @@ FitRecord fit_record(const fit::FitResult& result, const std::string& mode);
 // ps, apex_deg, tip_x, tip_y, slip, fault_deg (s defaults to 1, rms to NaN).
 FitRecord read_fit_json(const std::filesystem::path& path, const std::string& field);
 // The run file's /fit/<group> (e.g. "1056000"); nullopt when the run file has no such group.
+// Reads attributes frame (int) and frames (comma list) when present.
 std::optional<FitRecord> read_fit_group(const std::filesystem::path& run_file, const std::string& group);
+// The run file's fit of frame `step`: /fit/<step>, else a multi-frame /fit/frames_<a>_..._<b>
+// that includes `step`; nullopt when there is neither.
+std::optional<FitRecord> read_frame_fit(const std::filesystem::path& run_file, long step);
 
 // Initial bed interfaces of a layered point set [length]: for consecutive beds k, k+1 (in bed
 // order, by the beds present) the height midway between the highest point of bed k and the

@@ -10,6 +10,7 @@
 #include <set>
 #include <string>
 
+#include "io/hdf5.hpp"
 #include "io/run_file.hpp"
 #include "plot_fit.hpp"
 #include "simulate_test_util.hpp"
@@ -177,6 +178,34 @@ TEST_CASE("plot --figure fit draws the DEM beds with one model line per bed inte
   fs::copy_file(dir / "fit.json", dir / "beside" / "fit.json", fs::copy_options::overwrite_existing);
   CHECK(run_tridem(dir / "beside", "plot run.h5 --figure fit -o beside.png").status == 0);
   CHECK(is_png(dir / "beside" / "beside.png"));
+}
+
+TEST_CASE("plot --figure fit finds a multi-frame fit group for any of its frames", "[apps][plot][fit]") {
+  const fs::path& dir = run_dir();
+  fs::create_directories(dir / "multi");
+  const fs::path run = dir / "multi" / "run.h5";
+  fs::copy_file(dir / "bare" / "bare.h5", run, fs::copy_options::overwrite_existing);
+  {
+    tridem::app::h5::File f(run.string(), tridem::app::h5::File::Mode::read_write);
+    tridem::app::h5::Group g = f.create_group("fit/frames_1000_4000");
+    for (const auto& [key, value] : std::vector<std::pair<const char*, double>>{
+             {"ps", 1.0}, {"apex_deg", 50.0}, {"tip_x", 40.0}, {"tip_y", 0.0}, {"slip", 3.2}, {"fault_deg", 45.0}, {"rms", 0.3}})
+      g.set_attr(key, value);
+    g.set_attr("frame", std::int64_t{4000});
+    g.set_attr("frames", "1000,4000");
+  }
+  const auto found = tridem::app::read_frame_fit(run, 1000);
+  REQUIRE(found.has_value());
+  CHECK(found->frame == 4000);
+  CHECK(found->frames == std::vector<long>{1000, 4000});
+  CHECK(found->values[tridem::fit::kApex] == Approx(50 * kRad));
+  CHECK_FALSE(tridem::app::read_frame_fit(run, 2500).has_value());
+  CHECK(run_tridem(dir / "multi", "plot run.h5 --figure fit -o last.png").status == 0);
+  CHECK(run_tridem(dir / "multi", "plot run.h5 --figure fit --frame 1000 -o early.png").status == 0);
+  CHECK(is_png(dir / "multi" / "early.png"));
+  const Result map = run_tridem(dir / "multi", "plot run.h5 --figure misfit -o nomap.png");
+  CHECK(map.status == 2);  // this group holds no map
+  CHECK_FALSE(fs::exists(dir / "multi" / "nomap.png"));
 }
 
 TEST_CASE("plot --figure misfit draws the map from the JSON or the /fit group", "[apps][plot][fit]") {
