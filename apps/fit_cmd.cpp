@@ -58,6 +58,20 @@ struct FitCliOptions {
   std::string plot, plot_map;      // figures: data with the best-fit model; the misfit map
 };
 
+// Free parameters whose best-fit value sits on a bound (within 1e-6 of the range): their sigma
+// is not a confidence interval and the fit is not determined by the data inside the box.
+std::vector<std::string> at_bound(const fit::ParameterSet& set, const fit::Vector& values) {
+  std::vector<std::string> names;
+  for (int i = 0; i < fit::kParamCount; ++i) {
+    const auto p = static_cast<fit::Param>(i);
+    const auto& spec = set.spec[p];
+    const double tol = 1e-6 * (spec.upper - spec.lower);
+    if (spec.free && (values[p] <= spec.lower + tol || values[p] >= spec.upper - tol))
+      names.emplace_back(fit::param_name(p));
+  }
+  return names;
+}
+
 // Physical value as reported at this interface (degrees for angles).
 double shown(fit::Param p, double v) { return fit::is_angle(p) ? v / kRadPerDeg : v; }
 double internal(fit::Param p, double v) { return fit::is_angle(p) ? v * kRadPerDeg : v; }
@@ -508,6 +522,7 @@ nlohmann::json result_json(const Input& in, const fit::FitOptions& opt, const fi
     sigma[reported_name(p)] = std::isfinite(r.sigma[p]) ? json(shown(p, r.sigma[p])) : json(nullptr);
   }
   j["sigma"] = sigma;
+  j["at_bound"] = at_bound(set, r.values);
   j["rms"] = r.rms;
   j["n_obs"] = r.n_obs;
   j["evaluations"] = r.evaluations;
@@ -583,14 +598,8 @@ void print_summary(std::ostream& out, const Input& in, const fit::FitResult& r) 
                 r.rms, r.evaluations, r.seconds, r.global_seconds);
   out << line;
   if (!r.covariance_ok) out << "  one-sigma unavailable (the Jacobian is rank-deficient at the best fit)\n";
-  for (int i = 0; i < fit::kParamCount; ++i) {
-    const auto p = static_cast<fit::Param>(i);
-    const auto& spec = set.spec[p];
-    if (!spec.free) continue;
-    const double tol = 1e-6 * (spec.upper - spec.lower);
-    if (r.values[p] <= spec.lower + tol || r.values[p] >= spec.upper - tol)
-      out << "  " << reported_name(p) << " sits on its bound: its sigma is not a confidence interval\n";
-  }
+  for (const std::string& name : at_bound(set, r.values))
+    out << "  " << name << " sits on its bound: its sigma is not a confidence interval\n";
   if (!r.profile.ps.empty()) {
     out << "  p/s profile (others re-fitted on " << r.profile.points << " observations): p/s -> rms\n   ";
     for (std::size_t k = 0; k < r.profile.ps.size(); ++k) {
@@ -634,6 +643,11 @@ void write_fit_group(h5::Group& g, const Input& in, const fit::FitOptions& opt, 
     }
   }
   g.set_attr("free", free);
+  {
+    std::string bound;
+    for (const std::string& name : at_bound(set, r.values)) bound += (bound.empty() ? "" : ",") + name;
+    g.set_attr("at_bound", bound);
+  }
   g.set_attr("mode", std::string(fit::mode_name(in.problem.mode)));
   g.set_attr("input", in.description);
   g.set_attr("robust", fit::to_string(opt.loss));

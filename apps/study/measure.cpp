@@ -252,6 +252,9 @@ FitSummary read_fit_summary(const fs::path& path) {
     f.tip_y_sigma = number(*s, {"tip_y"});
     f.slip_sigma = number(*s, {"slip"});
   }
+  if (const auto b = j.find("at_bound"); b != j.end() && b->is_array())
+    for (const auto& name : *b)
+      if (name.is_string()) f.at_bound.push_back(name.get<std::string>());
   if (const auto fr = j.find("frames"); fr != j.end() && fr->is_array()) f.frames = static_cast<int>(fr->size());
   if (const auto pr = j.find("ps_profile"); pr != j.end() && pr->is_object()) {
     const auto ps = pr->find("ps"), rms = pr->find("rms");

@@ -42,6 +42,7 @@ struct FitSummary {
   double fault_deg = NAN, rms = NAN;
   long n_obs = 0;
   int frames = 0;                       // frames fitted together (JSON `frames`; 0 if absent)
+  std::vector<std::string> at_bound;    // free parameters on a bound (JSON `at_bound`)
   std::vector<double> profile_ps, profile_rms;  // JSON `ps_profile` (empty if absent)
 };
 

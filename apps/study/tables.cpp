@@ -74,6 +74,13 @@ std::string range_text(const FitSummary& f) {
   return fixed(lo, 1) + "-" + fixed(hi, 1);
 }
 
+std::string bound_text(const FitSummary& f) {
+  if (!f.present) return "n/a";
+  std::string s;
+  for (const std::string& n : f.at_bound) s += (s.empty() ? "" : ";") + n;
+  return s.empty() ? "none" : s;
+}
+
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
   std::string out = "\"";
@@ -91,7 +98,7 @@ std::string table_csv(const std::vector<CaseMeasures>& rows) {
          "fit_ps,fit_ps_sigma,fit_apex_deg,fit_apex_sigma,fit_tip_x,fit_tip_x_sigma,fit_tip_y,fit_tip_y_sigma,"
          "fit_slip,fit_slip_sigma,fit_rms,"
          "hist_ps,hist_ps_sigma,hist_apex_deg,hist_apex_sigma,hist_tip_x,hist_tip_y,hist_slip,hist_rms,hist_frames,"
-         "hist_ps_profile_lo,hist_ps_profile_hi,"
+         "hist_ps_profile_lo,hist_ps_profile_hi,hist_at_bound,"
          "measured_ps,ps_samples,fault_angle_in_cover_deg,tip_height_fraction,tip_breached,"
          "forelimb_dip_deg,forelimb_max_dip_deg,forelimb_limb_width,zone_width,zone_width_km,zone_width_threshold,zone_width_threshold_km,"
          "footwall_level,hanging_wall_level,"
@@ -110,7 +117,7 @@ std::string table_csv(const std::vector<CaseMeasures>& rows) {
       const auto [lo, hi] = profile_range(h);
       out << num(h.ps) << ',' << num(h.ps_sigma) << ',' << num(h.apex_deg) << ',' << num(h.apex_sigma) << ','
           << num(h.tip_x) << ',' << num(h.tip_y) << ',' << num(h.slip) << ',' << num(h.rms) << ',' << h.frames << ','
-          << num(lo) << ',' << num(hi) << ',';
+          << num(lo) << ',' << num(hi) << ',' << bound_text(h) << ',';
     }
     out << num(m.measured_ps) << ',' << m.ps_samples << ',' << num(m.fault_angle_in_cover_deg)
         << ',' << num(m.tip_height_fraction) << ',' << (m.tip_breached ? 1 : 0) << ',' << num(m.forelimb_dip_deg)
@@ -132,10 +139,10 @@ std::string table_csv(const std::vector<CaseMeasures>& rows) {
 std::string table_markdown(const std::vector<CaseMeasures>& rows) {
   std::ostringstream out;
   out << "| case | eps_b | dip [deg] | fit p/s | fit apex [deg] | fit tip x, y | fit slip | rms | "
-         "history p/s | history apex [deg] | history tip x, y | history rms | p/s profile within 1 % | "
+         "history p/s | history apex [deg] | history tip x, y | history rms | p/s profile within 1 % | history on bound | "
          "tip p/s | forelimb dip, mean (steepest) [deg] | zone width, hinges (1-unit threshold) [km] | broken bonds | velocity window | vel tip x, y | "
          "vel apex [deg] | HW boundary dip, fit [deg] | HW boundary dip, DEM [deg] |\n";
-  out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const CaseMeasures& m : rows) {
     const FitSummary& f = m.fit;
     const std::string tip = std::isfinite(f.tip_x) ? pm(f.tip_x, f.tip_x_sigma, 2) + ", " + pm(f.tip_y, f.tip_y_sigma, 2) : "n/a";
@@ -144,7 +151,7 @@ std::string table_markdown(const std::vector<CaseMeasures>& rows) {
         << fixed(f.rms, 3) << " | " << pm(m.history.ps, m.history.ps_sigma, 2) << " | "
         << pm(m.history.apex_deg, m.history.apex_sigma, 1) << " | "
         << (std::isfinite(m.history.tip_x) ? fixed(m.history.tip_x, 2) + ", " + fixed(m.history.tip_y, 2) : std::string("n/a"))
-        << " | " << fixed(m.history.rms, 3) << " | " << range_text(m.history) << " | " << fixed(m.measured_ps, 2) << " | " << fixed(m.forelimb_dip_deg, 1) << " ("
+        << " | " << fixed(m.history.rms, 3) << " | " << range_text(m.history) << " | " << bound_text(m.history) << " | " << fixed(m.measured_ps, 2) << " | " << fixed(m.forelimb_dip_deg, 1) << " ("
         << fixed(m.forelimb_max_dip_deg, 1) << ") | " << fixed(m.zone_width * kKmPerUnit, 2) << " ("
         << fixed(m.zone_width_threshold * kKmPerUnit, 2) << ") | " << m.broken_bonds << " of " << m.bonds << " | ";
     if (const VelocityWindowFit* v = first_window(m)) {
@@ -216,7 +223,7 @@ std::string statements_markdown(const std::vector<CaseMeasures>& rows) {
     // tracked-tip p/s; the text says which. One frame alone trades p/s against the tip.
     if (std::isfinite(m.history.ps))
       return std::make_pair(m.history.ps, "history fit, profile within 1 %: " + range_text(m.history) +
-                                              "; last frame " + fixed(m.fit.ps, 2));
+                                              ", on bound: " + bound_text(m.history) + "; last frame " + fixed(m.fit.ps, 2));
     if (std::isfinite(m.fit.ps)) return std::make_pair(m.fit.ps, std::string("last-frame fit"));
     return std::make_pair(m.measured_ps, std::string("tracked tip"));
   };
@@ -263,16 +270,20 @@ std::string statements_markdown(const std::vector<CaseMeasures>& rows) {
   } else {
     row("weak cover wider zone, strong narrower", missing, "n/a", "weakest wider than strongest", std::nullopt);
   }
-  // 5, 6. p/s of the weakest and strongest cover.
+  // 5, 6. p/s of the weakest and strongest cover. A fit with a parameter on its bound is not a
+  // determined result: no verdict.
+  auto determined = [](const CaseMeasures& m, double v) {
+    return std::isfinite(v) && !(std::isfinite(m.history.ps) && !m.history.at_bound.empty());
+  };
   if (weak && strong) {
     const auto [pw, sw] = ps_of(*weak);
     const auto [ps, ss] = ps_of(*strong);
     row("weak cover: trishear-like with low p/s (~1)", weak->name,
         "p/s " + fixed(pw, 2) + " (" + sw + "); tracked tip " + fixed(weak->measured_ps, 2), "0.5 to 1.5",
-        std::isfinite(pw) ? std::optional<bool>(pw >= 0.5 && pw <= 1.5) : std::nullopt);
+        determined(*weak, pw) ? std::optional<bool>(pw >= 0.5 && pw <= 1.5) : std::nullopt);
     row("strong cover: more rapid propagation, p/s ~2-3", strong->name,
         "p/s " + fixed(ps, 2) + " (" + ss + "); tracked tip " + fixed(strong->measured_ps, 2), "1.5 to 3.5",
-        std::isfinite(ps) ? std::optional<bool>(ps >= 1.5 && ps <= 3.5) : std::nullopt);
+        determined(*strong, ps) ? std::optional<bool>(ps >= 1.5 && ps <= 3.5) : std::nullopt);
   } else {
     row("weak cover p/s ~1", missing, "n/a", "0.5 to 1.5", std::nullopt);
     row("strong cover p/s ~2-3", missing, "n/a", "1.5 to 3.5", std::nullopt);

@@ -132,6 +132,15 @@ TEST_CASE("tridem fit --pairs recovers the parameters and writes JSON", "[fit][c
   CHECK(j["misfit_map"]["rms"].size() == 5);
   const auto file = nlohmann::json::parse(std::ifstream(s.path("fit.json")));
   CHECK(file["ps"] == j["ps"]);
+  CHECK(j["at_bound"].empty());
+  // A box that excludes the truth (p/s 2) leaves p/s on its bound, and the output says so.
+  const Run b = run_fit("--pairs " + s.path("pairs.csv") + " --map 0 --json --bounds ps=0:1,tip_x=-0.5:0.5,tip_y=-0.5:0.5", s);
+  REQUIRE(b.status == 0);
+  INFO(b.out);
+  const auto bj = nlohmann::json::parse(b.out)["at_bound"];
+  CHECK(std::find(bj.begin(), bj.end(), "ps") != bj.end());
+  const Run bt = run_fit("--pairs " + s.path("pairs.csv") + " --map 0 --bounds ps=0:1,tip_x=-0.5:0.5,tip_y=-0.5:0.5", s);
+  CHECK(bt.out.find("ps sits on its bound") != std::string::npos);
   // HDF5 output: group /fit with the same scalars and the misfit map.
   const Run h = run_fit("--pairs " + s.path("pairs.csv") + " --map 4x3 -o " + s.path("fit.h5"), s);
   REQUIRE(h.status == 0);
