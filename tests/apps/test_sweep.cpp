@@ -205,10 +205,17 @@ TEST_CASE("deformed-zone width of a ramp surface", "[sweep]") {
   const CaseMeasures m = measure_run(run, MeasureOptions{});
   CHECK(m.hanging_wall_level == Approx(10));
   CHECK(m.footwall_level == Approx(0));
-  CHECK(m.zone_width == Approx(16).margin(1.0));
+  CHECK(m.zone_width == Approx(16).margin(1.0));            // 10 % of the relief 10: threshold 1
+  CHECK(m.zone_width_threshold == Approx(16).margin(1.0));  // the absolute 1-unit threshold
   MeasureOptions wide;
   wide.zone_threshold = 0.25;  // 40.5 < x < 59.5
-  CHECK(measure_run(run, wide).zone_width == Approx(19).margin(1.0));
+  CHECK(measure_run(run, wide).zone_width_threshold == Approx(19).margin(1.0));
+  CHECK(measure_run(run, wide).zone_width == Approx(16).margin(1.0));  // relative: unchanged
+  MeasureOptions relative;
+  relative.zone_relief_fraction = 0.025;  // 0.25 of the relief 10
+  CHECK(measure_run(run, relative).zone_width == Approx(19).margin(1.0));
+  // The limb is the ramp: slope 0.5 between the hinges.
+  CHECK(m.forelimb_dip_deg == Approx(std::atan(0.5) * 180 / M_PI).margin(0.01));
 }
 
 TEST_CASE("velocity transition boundary measured on a synthetic DEM field", "[sweep]") {
