@@ -6,6 +6,7 @@ tridem_add_test(test_apps_canvas SOURCES test_canvas.cpp LIBS tridem_app)
 tridem_add_test(test_apps_plot_fit SOURCES test_plot_fit.cpp LIBS tridem_app)
 # tridem sweep (helper "sweep"); the 2-rank test needs MPI at configure time, else it is skipped.
 tridem_add_test(test_apps_sweep SOURCES test_sweep.cpp LIBS tridem_app)
+tridem_add_test(test_apps_measures SOURCES test_measures.cpp LIBS tridem_app)  # helper "measures"
 find_package(MPI COMPONENTS CXX QUIET)
 if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
   target_compile_definitions(test_apps_sweep PRIVATE TRIDEM_HAVE_MPI=1 TRIDEM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
