@@ -148,7 +148,8 @@ void add_plot_command(CLI::App& root) {
   cmd->add_option("input", options->input, "file to plot (a DEM run file)")->required();
   cmd->add_option("-o,--output", options->output, "figure: .png, .svg or .pdf");
   cmd->add_option("--frame", options->dem.frame, "DEM run file: stored frame step, or last")->capture_default_str();
-  cmd->add_option("--width-px", options->dem.width_px, "figure width in pixels at 300 dpi (SVG/PDF: width-px * 72 / 300 points)")
+  cmd->add_option("--width-px", options->dem.width_px, "figure width in pixels at 300 dpi (SVG/PDF: width-px * 72 / 300 points); "
+                  "--figure fit|misfit default 1500 (a journal column)")
       ->capture_default_str();
   add_study_plot_options(*cmd, options->study);
   // The fit figures join the study's --figure choices (plot_study owns the option).

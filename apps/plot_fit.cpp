@@ -655,7 +655,7 @@ void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const f
             (map.points > 0 ? " (" + std::to_string(map.points) + " points)" : std::string()));
     c.legend({{"best fit (p/s " + fmt("%.2f", best[fit::kPs]) + ", apex " + fmt("%.1f", best[fit::kApex] * kDegPerRad) + "\u00b0)",
                {}, true, kFault},
-              {"rms = 1.01 x map minimum " + fmt("%.3g", best_rms), levels[0].second},
+              {"rms = 1.01 x minimum (" + fmt("%.3g", best_rms) + ")", levels[0].second},
               {"rms = 1.05 x minimum", levels[1].second},
               {"rms = 1.2 x minimum", levels[2].second}},
              Canvas::Place::below);
