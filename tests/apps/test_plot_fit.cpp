@@ -14,6 +14,7 @@
 #include "io/run_file.hpp"
 #include "plot_fit.hpp"
 #include "simulate_test_util.hpp"
+#include "trishear/trishear.hpp"
 
 namespace fs = std::filesystem;
 using tridem_test::Result;
@@ -225,6 +226,26 @@ TEST_CASE("tridem fit --plot and --plot-map use the same renderers", "[apps][plo
   REQUIRE(r.status == 0);
   CHECK(is_png(dir / "fitmap.png"));
   CHECK(count(slurp(dir / "fitplot.svg"), "stroke:rgb(5%,5%,5%)") >= 2);  // model beds + legend
+}
+
+TEST_CASE("tridem fit --traces --plot draws one model line per trace bed", "[apps][plot][fit]") {
+  const fs::path& dir = run_dir();
+  // Five flat beds folded by a known trishear model, written as traces (bed,x,y).
+  const tridem::trishear::Params<double> truth{40 * kRad, 50 * kRad, 1.5, 1.0, 0.0, 0.0};
+  const tridem::trishear::PointSet beds = tridem::trishear::flat_beds({2, 4, 6, 8, 10}, -40, 40, 1.0);
+  const Eigen::Matrix2Xd folded = tridem::trishear::forward(truth, 8.0, beds.xy);
+  {
+    std::ofstream csv(dir / "traces.csv");
+    csv << "bed,x,y\n";
+    csv.precision(17);
+    for (Eigen::Index k = 0; k < folded.cols(); ++k) csv << beds.bed[k] << ',' << folded(0, k) << ',' << folded(1, k) << '\n';
+  }
+  const Result r = run_tridem(dir, "fit --traces traces.csv --dip 40 --evaluations 150 --map 0 --plot traces.svg");
+  REQUIRE(r.status == 0);
+  // Each bed is one line, or two where the fault below the tip cuts it by more than 5 units.
+  const std::size_t lines = count(slurp(dir / "traces.svg"), "stroke:rgb(5%,5%,5%)") - 1;  // minus the legend
+  CHECK(lines >= 5);
+  CHECK(lines <= 10);
 }
 
 TEST_CASE("plot --figure fit|misfit: bad input is exit 2 with a message and nothing written", "[apps][plot][fit]") {
