@@ -106,7 +106,7 @@ TEST_CASE("model beds: slip 0 gives the initial horizontal lines, rigid blocks m
   CHECK_THROWS_AS(tridem::app::model_beds(params(1, 60, 1), {1.0}, 10.0, 10.0, 0.5), std::invalid_argument);
 }
 
-TEST_CASE("bed interfaces lie midway between consecutive beds; the cover top ignores a proud disc", "[apps][plot][fit]") {
+TEST_CASE("bed interfaces lie midway between consecutive beds, and the cover top ignores a proud disc", "[apps][plot][fit]") {
   // Beds k = 0..3 fill y in [3k + 0.2, 3k + 2.8]: interfaces at 3, 6, 9.
   Eigen::Matrix2Xd xy(2, 40);
   std::vector<int> bed;
