@@ -34,7 +34,7 @@ struct PlotOptions {
 
 // The fit to draw and the frame it belongs to. Looked for in this order: --fit FILE (JSON, or
 // the /fit group of `tridem fit -o fit.h5`), the run file's /fit/<step> (or a multi-frame fit
-// ending at that step), fit.json beside the run file. The fit's own `frame` is drawn unless
+// including that step), fit.json beside the run file. The fit's own `frame` is drawn unless
 // --frame is given.
 std::pair<FitRecord, long> find_fit(const PlotOptions& o, const RunData& run) {
   std::optional<FitRecord> fit;
@@ -121,6 +121,8 @@ const Plotter kPlotters[] = {
 void run_plot(const PlotOptions& o) {
   if (o.study.figure == "fit" || o.study.figure == "misfit") {
     std::error_code ec;
+    if (fs::is_directory(o.input, ec))
+      throw input_error("input", o.input.string(), "--figure " + o.study.figure + " needs a DEM run file, not a folder");
     if (!fs::is_regular_file(o.input, ec)) throw input_error("input", o.input.string(), "file does not exist");
     plot_fit_figure(o);
     return;
