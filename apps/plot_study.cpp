@@ -185,7 +185,8 @@ void plot_vectors(const RunData& run, const fs::path& input, const StudyPlotOpti
 // ---- x-y charts (cairo) -------------------------------------------------------------------
 
 struct Series {
-  std::vector<double> x, y, sigma;  // sigma NaN: no bar
+  std::vector<double> x, y, lo, hi;  // bar from lo to hi (NaN: no bar)
+  std::vector<bool> open;            // drawn open: the fit has a parameter on a bound
 };
 
 struct Panel {
@@ -243,21 +244,33 @@ void draw_panel(cairo_t* cr, const Panel& p, double left, double top, double w, 
   cairo_rotate(cr, -std::numbers::pi / 2);
   cairo_show_text(cr, "p/s");
   cairo_restore(cr);
-  // Data: fitted p/s as filled circles with one-sigma bars, tracked-tip p/s as open squares,
-  // clipped to the panel (a bar may reach below p/s = 0).
+  // Data: fitted p/s as circles with bars (filled; open when the fit sits on a bound), tracked-tip
+  // p/s as open squares, clipped to the panel (a bar may reach below p/s = 0).
   cairo_save(cr);
   cairo_rectangle(cr, left, top, w, h);
   cairo_clip(cr);
   for (std::size_t k = 0; k < p.fitted.x.size(); ++k) {
     const double x = X(p.fitted.x[k]), y = Y(p.fitted.y[k]);
-    if (std::isfinite(p.fitted.sigma[k])) {
-      cairo_set_line_width(cr, 0.75);
-      cairo_move_to(cr, x, Y(p.fitted.y[k] - p.fitted.sigma[k]));
-      cairo_line_to(cr, x, Y(p.fitted.y[k] + p.fitted.sigma[k]));
+    cairo_set_line_width(cr, 0.75);
+    if (std::isfinite(p.fitted.lo[k]) && std::isfinite(p.fitted.hi[k])) {
+      cairo_move_to(cr, x, Y(p.fitted.lo[k]));
+      cairo_line_to(cr, x, Y(p.fitted.hi[k]));
+      for (double end : {p.fitted.lo[k], p.fitted.hi[k]}) {
+        cairo_move_to(cr, x - 2, Y(end));
+        cairo_line_to(cr, x + 2, Y(end));
+      }
       cairo_stroke(cr);
     }
+    cairo_new_sub_path(cr);
     cairo_arc(cr, x, y, 2.5, 0, 2 * std::numbers::pi);
-    cairo_fill(cr);
+    if (p.fitted.open[k]) {
+      cairo_set_source_rgb(cr, 1, 1, 1);
+      cairo_fill_preserve(cr);
+      cairo_set_source_rgb(cr, 0, 0, 0);
+      cairo_stroke(cr);
+    } else {
+      cairo_fill(cr);
+    }
   }
   cairo_set_source_rgb(cr, 0.12, 0.30, 0.70);
   for (std::size_t k = 0; k < p.tracked.x.size(); ++k) {
@@ -279,11 +292,22 @@ void plot_sweep_folder(const fs::path& dir, const fs::path& output) {
     for (auto [panel, x, on] : {std::tuple{&strength, m.breaking_strain, std::abs(m.dip_deg - 45) < 1e-9},
                                 std::tuple{&dip, m.dip_deg, std::abs(m.breaking_strain - 0.05) < 1e-9}}) {
       if (!on) continue;
-      if (std::isfinite(m.fit.ps)) {
+      // The history fit (every frame) with its p/s-profile range; else the last-frame fit with
+      // one sigma. One frame alone trades p/s against the tip (docs/fit.md).
+      const bool history = std::isfinite(m.history.ps);
+      const study::FitSummary& f = history ? m.history : m.fit;
+      if (std::isfinite(f.ps)) {
+        auto [lo, hi] = history ? study::ps_profile_range(f) : std::pair<double, double>{f.ps - f.ps_sigma, f.ps + f.ps_sigma};
+        if (history && std::isfinite(lo)) {  // the bar always spans the best fit itself
+          lo = std::min(lo, f.ps);
+          hi = std::max(hi, f.ps);
+        }
         panel->fitted.x.push_back(x);
-        panel->fitted.y.push_back(m.fit.ps);
-        panel->fitted.sigma.push_back(m.fit.ps_sigma);
-        y_max = std::max(y_max, 1.1 * (m.fit.ps + (std::isfinite(m.fit.ps_sigma) ? m.fit.ps_sigma : 0)));
+        panel->fitted.y.push_back(f.ps);
+        panel->fitted.lo.push_back(lo);
+        panel->fitted.hi.push_back(hi);
+        panel->fitted.open.push_back(!f.at_bound.empty());
+        y_max = std::max(y_max, 1.1 * std::max(f.ps, std::isfinite(hi) ? hi : 0.0));
       }
       if (std::isfinite(m.measured_ps)) {
         panel->tracked.x.push_back(x);
@@ -293,7 +317,7 @@ void plot_sweep_folder(const fs::path& dir, const fs::path& output) {
     }
   }
   y_max = std::min(y_max, 20.0);
-  const double pw = 200, ph = 150, ml = 40, mt = 22, gap = 40, mb = 58;
+  const double pw = 200, ph = 150, ml = 40, mt = 22, gap = 40, mb = 70;
   const double width = ml + pw + gap + pw + 12, height = mt + ph + mb;
   const plot::Format format = Canvas::format_for(output, "-o");
   AtomicOutput out(output, "-o");
@@ -319,7 +343,13 @@ void plot_sweep_folder(const fs::path& dir, const fs::path& output) {
   cairo_arc(cr.get(), ml + 4, ly - 3, 2.5, 0, 2 * std::numbers::pi);
   cairo_fill(cr.get());
   cairo_move_to(cr.get(), ml + 12, ly);
-  cairo_show_text(cr.get(), "trishear fit (last frame), one-sigma bars");
+  cairo_show_text(cr.get(), "trishear fit, all frames; bar: p/s profile within 1 %");
+  cairo_new_sub_path(cr.get());
+  cairo_arc(cr.get(), ml + 4, ly + 9, 2.5, 0, 2 * std::numbers::pi);
+  cairo_set_line_width(cr.get(), 0.75);
+  cairo_stroke(cr.get());
+  cairo_move_to(cr.get(), ml + 12, ly + 12);
+  cairo_show_text(cr.get(), "open: a fitted parameter on its bound");
   cairo_set_source_rgb(cr.get(), 0.12, 0.30, 0.70);
   cairo_rectangle(cr.get(), ml + pw + gap + 1.5, ly - 5.5, 5, 5);
   cairo_stroke(cr.get());

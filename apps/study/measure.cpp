@@ -270,6 +270,20 @@ FitSummary read_fit_summary(const fs::path& path) {
   return f;
 }
 
+std::pair<double, double> ps_profile_range(const FitSummary& f, double tolerance) {
+  double best = INFINITY;
+  for (double r : f.profile_rms)
+    if (std::isfinite(r)) best = std::min(best, r);
+  double lo = NAN, hi = NAN;
+  if (!std::isfinite(best)) return {lo, hi};
+  for (std::size_t k = 0; k < f.profile_ps.size() && k < f.profile_rms.size(); ++k) {
+    if (!(f.profile_rms[k] <= (1 + tolerance) * best)) continue;
+    lo = std::isfinite(lo) ? std::min(lo, f.profile_ps[k]) : f.profile_ps[k];
+    hi = std::isfinite(hi) ? std::max(hi, f.profile_ps[k]) : f.profile_ps[k];
+  }
+  return {lo, hi};
+}
+
 CaseMeasures measure_run(const RunData& run, const MeasureOptions& o) {
   CaseMeasures m;
   m.breaking_strain = run.breaking_strain;

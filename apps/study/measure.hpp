@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "io/run_file.hpp"
@@ -102,6 +103,12 @@ std::filesystem::path velocity_fit_path(const std::filesystem::path& case_dir, c
 // Reads a `tridem fit --json` file; present = false if it does not exist. Throws InputError if
 // it exists but is not JSON.
 FitSummary read_fit_summary(const std::filesystem::path& path);
+
+// The p/s nodes of a fit's profile whose re-fitted rms lies within `tolerance` (relative) of the
+// lowest node's: [lowest, highest] such node, NaN without a profile. How flat the misfit is in
+// p/s: an indication, not a confidence interval (DEM residuals are spatially correlated).
+constexpr double kPsProfileTolerance = 0.01;
+std::pair<double, double> ps_profile_range(const FitSummary& f, double tolerance = kPsProfileTolerance);
 
 // Measures a completed run. Pure: no file access.
 CaseMeasures measure_run(const RunData& run, const MeasureOptions& options);

@@ -50,26 +50,8 @@ std::string dem_sense(const VelocityWindowFit& v) {
   return v.dem_hw_boundary_antithetic ? "antithetic" : "synthetic";
 }
 
-// The p/s nodes of a fit's profile whose re-fitted rms lies within kProfileTolerance of the
-// lowest node's: how flat the misfit is in p/s (an indication, not a confidence interval; the
-// DEM residuals are spatially correlated).
-constexpr double kProfileTolerance = 0.01;
-std::pair<double, double> profile_range(const FitSummary& f) {
-  double best = INFINITY;
-  for (double r : f.profile_rms)
-    if (std::isfinite(r)) best = std::min(best, r);
-  double lo = NAN, hi = NAN;
-  if (!std::isfinite(best)) return {lo, hi};
-  for (std::size_t k = 0; k < f.profile_ps.size(); ++k) {
-    if (!(f.profile_rms[k] <= (1 + kProfileTolerance) * best)) continue;
-    lo = std::isfinite(lo) ? std::min(lo, f.profile_ps[k]) : f.profile_ps[k];
-    hi = std::isfinite(hi) ? std::max(hi, f.profile_ps[k]) : f.profile_ps[k];
-  }
-  return {lo, hi};
-}
-
 std::string range_text(const FitSummary& f) {
-  const auto [lo, hi] = profile_range(f);
+  const auto [lo, hi] = ps_profile_range(f);
   if (!std::isfinite(lo)) return "n/a";
   return fixed(lo, 1) + "-" + fixed(hi, 1);
 }
@@ -114,7 +96,7 @@ std::string table_csv(const std::vector<CaseMeasures>& rows) {
         << num(f.rms) << ',';
     {
       const FitSummary& h = m.history;
-      const auto [lo, hi] = profile_range(h);
+      const auto [lo, hi] = ps_profile_range(h);
       out << num(h.ps) << ',' << num(h.ps_sigma) << ',' << num(h.apex_deg) << ',' << num(h.apex_sigma) << ','
           << num(h.tip_x) << ',' << num(h.tip_y) << ',' << num(h.slip) << ',' << num(h.rms) << ',' << h.frames << ','
           << num(lo) << ',' << num(hi) << ',' << bound_text(h) << ',';
