@@ -108,8 +108,6 @@ struct Input {
   std::vector<int> bed;                    // bed of each observation, for the figure (may be empty;
                                            // multi-frame: of each disc of one frame)
   std::vector<long> frames;                // run-file mode: the frames fitted (ascending)
-  Eigen::Index last_frame_columns = 0;     // multi-frame: the last frame's observations are the
-                                           // last this many columns
   // Mode defaults: reference values and bounds before the user's --fix/--bounds/--free.
   fit::ParameterSet defaults;
   std::set<fit::Param> default_free;
@@ -320,7 +318,6 @@ Input read_run_frame(const FitCliOptions& o, const RunData& run) {
   if (run.bed.size() == run.kind.size())
     for (std::size_t k = 0; k < ids.size(); ++k) in.bed.push_back(run.bed[static_cast<std::size_t>(ids[k])]);
   in.frames = steps;
-  in.last_frame_columns = per_frame;
   if (steps.size() == 1) {
     in.description = o.run + " frame " + std::to_string(steps.back()) + " (slip " + std::to_string(last.slip) + ")";
     in.store_name = std::to_string(steps.back());
@@ -735,13 +732,14 @@ void run_fit(const FitCliOptions& o) {
   const fit::FitOptions opt = solver_options(o);
 
   Input in;
+  std::optional<RunData> run;  // run-file modes: kept for the figure
   if (!o.pairs.empty()) {
     in = read_pairs_csv(o);
   } else if (!o.traces.empty()) {
     in = read_traces_csv(o);
   } else {
-    const RunData run = read_run_file(o.run, "RUN");
-    in = o.velocity.empty() ? read_run_frame(o, run) : read_run_velocity(o, run);
+    run = read_run_file(o.run, "RUN");
+    in = o.velocity.empty() ? read_run_frame(o, *run) : read_run_velocity(o, *run);
   }
   in.problem.parameters = resolve_parameters(in, o);
   in.problem.validate();
@@ -751,14 +749,17 @@ void run_fit(const FitCliOptions& o) {
   if (!o.output.empty()) write_output(o.output, in, opt, r);
   if (!o.plot.empty()) {
     const bool traces = in.problem.mode == fit::Mode::traces;
-    if (traces) {
-      plot_fit_overlay(in.problem.pairs.initial, in.problem.traces.xy, in.bed, r.values, true, o.plot);
+    if (run && !in.frames.empty()) {
+      // Run-file mode: the DEM frame as `tridem plot --figure fit` draws it (basement, welded
+      // discs, radii), at the fitted (last) frame.
+      FitRecord rec = fit_record(r, "pairs");
+      rec.frame = in.frames.back();
+      rec.frames = in.frames;
+      plot_run_fit_overlay(*run, in.frames.back(), rec, {}, o.plot, "--plot");
+    } else if (traces) {
+      plot_fit_overlay(in.problem.pairs.initial, in.problem.traces.xy, in.bed, r.values, true, o.plot, r.rms);
     } else {
-      // A multi-frame fit is drawn at its last frame (the last columns).
-      const Eigen::Index n = in.last_frame_columns > 0 ? in.last_frame_columns : in.problem.pairs.initial.cols();
-      const Eigen::Index first = in.problem.pairs.initial.cols() - n;
-      plot_fit_overlay(in.problem.pairs.initial.middleCols(first, n), in.problem.pairs.observed.middleCols(first, n),
-                       in.bed, r.values, false, o.plot);
+      plot_fit_overlay(in.problem.pairs.initial, in.problem.pairs.observed, in.bed, r.values, false, o.plot, r.rms);
     }
   }
   if (!o.plot_map.empty()) {
