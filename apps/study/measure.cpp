@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <fstream>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
@@ -110,6 +112,63 @@ void measure_tip(const RunData& run, const SurfaceSample& initial_surface, const
   m.fault_angle_in_cover_deg = std::atan2(axis.y(), axis.x()) * kDeg;
 }
 
+// Post-hoc fault front at every stored frame (see CaseMeasures::front_ps). The tracker
+// (dem::FaultTipTracker) only admits broken bonds within tip_band of the straight basement-dip
+// line and chains them one-dimensionally along it, so it stops where the zone bends out of the
+// band and jumps when one late break closes a gap to a zone that formed higher up; the front
+// instead follows the broken bonds wherever they connect in two dimensions.
+void measure_front(const RunData& run, const SurfaceSample& initial_surface, const SurfaceSample& final_surface,
+                   const MeasureOptions& o, CaseMeasures& m) {
+  if (run.frames.empty()) return;
+  double rest_sum = 0;
+  for (double r : run.rest_length) rest_sum += r;
+  if (run.rest_length.empty() || !(rest_sum > 0)) return;
+  m.front_link = o.front_link_factor * rest_sum / static_cast<double>(run.rest_length.size());
+  const double d = run.fault_dip_deg / kDeg;
+  const Eigen::Vector2d up_dip(std::cos(d), std::sin(d));
+  const Eigen::Vector2d tip0(run.tip_x, run.tip_y);
+  std::vector<double> s, dist;
+  for (const auto& [step, frame] : run.frames) {
+    if (!(frame.slip > 0)) continue;
+    const Eigen::Vector2d corner = tip0 + frame.slip * up_dip;
+    const FaultFront f = fault_front(broken_bond_midpoints(run, frame), corner, up_dip, m.front_link);
+    FrontSample sample;
+    sample.step = step;
+    sample.slip = frame.slip;
+    sample.x = f.point.x();
+    sample.y = f.point.y();
+    sample.up_dip_distance = (f.point - tip0).dot(up_dip);
+    sample.bonds = f.bonds;
+    // In the cover at that frame: below its own surface (stored at the frame's step) by the
+    // margin; without one, below both the initial and the final surface, as the tracker's rule.
+    const auto own = run.surface.find(step);
+    const double top = own != run.surface.end()
+                           ? profile_at(own->second.x, own->second.y, sample.x)
+                           : std::min(profile_at(initial_surface.x, initial_surface.y, sample.x),
+                                      profile_at(final_surface.x, final_surface.y, sample.x));
+    sample.in_cover = sample.y < top - o.breach_margin;
+    // A front that is only the corner says nothing about propagation (its distance grows as the
+    // slip by construction), so such frames stay out of the slope.
+    if (sample.bonds > 0 && sample.in_cover) {
+      s.push_back(sample.slip);
+      dist.push_back(sample.up_dip_distance);
+    }
+    m.fronts.push_back(sample);
+  }
+  m.front_ps_samples = static_cast<int>(s.size());
+  if (s.size() >= 3) m.front_ps = ls_slope(s, dist);
+  if (m.fronts.empty()) return;
+  const FrontSample& last = m.fronts.back();
+  m.final_front_x = last.x;
+  m.final_front_y = last.y;
+  m.final_front_bonds = last.bonds;
+  const double corner_y = tip0.y() + last.slip * up_dip.y();
+  const double surface_above = profile_at(final_surface.x, final_surface.y, last.x);
+  if (surface_above - corner_y > 0) m.front_height_fraction = (last.y - corner_y) / (surface_above - corner_y);
+  m.front_breached = last.y >= surface_above - o.breach_margin;
+  m.front_depth = surface_above - last.y;
+}
+
 // Width of the deformed zone at the surface: scanning inward from the inner edge of each
 // reference band, the first bin of the smoothed surface y that departs from its side's level by
 // more than `threshold`; 0 if the surface never departs on both sides. The hanging wall is on
@@ -215,6 +274,53 @@ void measure_transition(const RunData& run, long a, long b, const Eigen::Matrix2
 
 }  // namespace
 
+FaultFront fault_front(const Eigen::Matrix2Xd& midpoints, const Eigen::Vector2d& corner, const Eigen::Vector2d& up_dip,
+                       double link) {
+  if (!(link > 0)) throw std::invalid_argument("front link = " + std::to_string(link) + ": must be > 0");
+  const Eigen::Index n = midpoints.cols();
+  const double link2 = link * link;
+  std::vector<char> member(static_cast<std::size_t>(n), 0);
+  std::vector<Eigen::Index> queue;
+  for (Eigen::Index k = 0; k < n; ++k)
+    if ((midpoints.col(k) - corner).squaredNorm() <= link2) member[static_cast<std::size_t>(k)] = 1, queue.push_back(k);
+  // Breadth-first single linkage: every midpoint within the link of a member joins.
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const Eigen::Vector2d p = midpoints.col(queue[head]);
+    for (Eigen::Index k = 0; k < n; ++k)
+      if (!member[static_cast<std::size_t>(k)] && (midpoints.col(k) - p).squaredNorm() <= link2)
+        member[static_cast<std::size_t>(k)] = 1, queue.push_back(k);
+  }
+  FaultFront front;
+  front.point = corner;
+  front.bonds = static_cast<int>(queue.size());
+  double best = -INFINITY;
+  for (Eigen::Index k : queue) {
+    const double along = (midpoints.col(k) - corner).dot(up_dip);
+    if (along > best) best = along, front.point = midpoints.col(k);
+  }
+  return front;
+}
+
+Eigen::Matrix2Xd broken_bond_midpoints(const RunData& run, const RunFrame& frame) {
+  const Eigen::Index n = frame.position.cols();
+  std::vector<std::size_t> broken;
+  for (std::size_t k = 0; k < run.break_step.size(); ++k)
+    if (run.break_step[k] >= 0 && run.break_step[k] <= frame.step) broken.push_back(k);
+  Eigen::Matrix2Xd mid(2, static_cast<Eigen::Index>(broken.size()));
+  for (std::size_t c = 0; c < broken.size(); ++c) {
+    const std::size_t k = broken[c];
+    if (k >= run.bond_i.size() || k >= run.bond_j.size())
+      throw std::invalid_argument("bonds = " + std::to_string(run.bond_i.size()) + " pairs: fewer than the " +
+                                  std::to_string(run.break_step.size()) + " break steps");
+    const std::int32_t i = run.bond_i[k], j = run.bond_j[k];
+    if (i < 0 || j < 0 || i >= n || j >= n)
+      throw std::invalid_argument("bond " + std::to_string(k) + " = (" + std::to_string(i) + ", " + std::to_string(j) +
+                                  "): particle index outside the frame's " + std::to_string(n) + " positions");
+    mid.col(static_cast<Eigen::Index>(c)) = 0.5 * (frame.position.col(i) + frame.position.col(j));
+  }
+  return mid;
+}
+
 std::string window_key(long a, long b) { return std::to_string(a) + "_" + std::to_string(b); }
 
 fs::path fit_path(const fs::path& case_dir) { return case_dir / "fit.json"; }
@@ -303,6 +409,7 @@ CaseMeasures measure_run(const RunData& run, const MeasureOptions& o) {
     const SurfaceSample& last = run.surface.rbegin()->second;
     measure_surface(run, last, o, m);
     measure_tip(run, initial, last, o, m);
+    measure_front(run, initial, last, o, m);
   }
   return m;
 }

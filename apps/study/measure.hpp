@@ -31,6 +31,39 @@ struct MeasureOptions {
   // along the fault is at least this fraction of the window's slip increment.
   double transition_fraction = 0.85;
   double transition_cell = 2.0;  // [length]
+  // Fault front (CaseMeasures::front_ps): two broken-bond midpoints belong to one zone when they
+  // lie within front_link_factor mean bond rest lengths of each other (the mean rest length is
+  // the mean radii-sum of bonded neighbours, 1.63 in the paper's assembly, so the link is 4.1).
+  // Neighbouring broken bonds along a localised slip surface sit 0.5-1 rest length apart; 2.5
+  // bridges one intact disc in the zone (strong cover breaks sparsely) but not two.
+  double front_link_factor = 2.5;
+};
+
+// The fault front of one frame: the broken-bond midpoint farthest up-dip in the single-linkage
+// cluster rooted at the moved hanging-wall basement corner; the corner itself (bonds = 0) when no
+// midpoint lies within the link distance of it.
+struct FaultFront {
+  Eigen::Vector2d point = Eigen::Vector2d::Constant(NAN);
+  int bonds = 0;  // broken bonds in the cluster
+};
+// Pure geometry: `midpoints` (2 x n), linked when |a - b| <= link; the cluster is seeded by the
+// midpoints within `link` of `corner`; "farthest up-dip" maximises (p - corner) . up_dip
+// (up_dip a unit vector). O(n^2) in the cluster search: n is the number of broken bonds
+// (hundreds in the paper's runs). Throws std::invalid_argument if link <= 0.
+FaultFront fault_front(const Eigen::Matrix2Xd& midpoints, const Eigen::Vector2d& corner, const Eigen::Vector2d& up_dip,
+                       double link);
+
+// Midpoints, in the frame's positions, of the bonds broken by the frame's step
+// (0 <= break_step <= frame.step). Throws std::invalid_argument on a bond index outside the frame.
+Eigen::Matrix2Xd broken_bond_midpoints(const RunData& run, const RunFrame& frame);
+
+// The front at one stored frame (CaseMeasures::fronts).
+struct FrontSample {
+  long step = 0;
+  double slip = NAN, x = NAN, y = NAN;
+  double up_dip_distance = NAN;   // (front - initial basement tip) . (cos d, sin d)
+  int bonds = 0;                  // broken bonds in the cluster
+  bool in_cover = false;          // below that frame's surface by breach_margin
 };
 
 // One fit output of `tridem fit --json` (docs/fit.md); present = false when the file is missing.
@@ -80,6 +113,21 @@ struct CaseMeasures {
   double tip_height_fraction = NAN;       // (tip y - corner y) / (surface y above the tip - corner y)
   bool tip_breached = false;              // the tip reached the surface (within breach_margin)
   double final_tip_x = NAN, final_tip_y = NAN;
+  // Post-hoc fault front from the stored frames (docs/sweep.md): at each frame the broken bonds
+  // at their midpoints in that frame, single-linkage clustered from the moved basement corner
+  // (link MeasureOptions::front_link_factor x mean rest length, front_link); the front is the
+  // cluster's farthest point up-dip. front_ps: least-squares slope of the front's up-dip
+  // distance from the initial tip against slip over the frames whose cluster is not empty and
+  // whose front lies in the cover (below that frame's surface by breach_margin); NaN with < 3.
+  std::vector<FrontSample> fronts;
+  double front_link = NAN;
+  double front_ps = NAN;
+  int front_ps_samples = 0;
+  double front_height_fraction = NAN;     // last frame, as tip_height_fraction
+  bool front_breached = false;            // last frame's front within breach_margin of the surface
+  double front_depth = NAN;               // last frame: surface y above the front - front y [length]
+  double final_front_x = NAN, final_front_y = NAN;
+  int final_front_bonds = 0;
   // Forelimb mean dip between the hinges (dem::forelimb_mean_dip_deg on the final surface with
   // the undeformed levels below); NaN when the relief is below zone_threshold.
   double forelimb_dip_deg = NAN;

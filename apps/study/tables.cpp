@@ -86,7 +86,17 @@ std::string table_csv(const std::vector<CaseMeasures>& rows) {
          "footwall_level,hanging_wall_level,"
          "bonds,broken_bonds,broken_fraction,"
          "vel_window,vel_tip_x,vel_tip_y,vel_apex_deg,vel_rms,vel_hw_boundary_dip_deg,vel_hw_boundary_sense,"
-         "dem_hw_boundary_dip_deg,dem_hw_boundary_sense,dem_boundary_rows\n";
+         "dem_hw_boundary_dip_deg,dem_hw_boundary_sense,dem_boundary_rows,"
+         "front_ps,front_ps_samples,front_height_fraction,front_breached,final_front_x,final_front_y,"
+         "final_front_bonds,front_link,front_depth\n";
+  // Fault-front columns close every row (after the velocity window's).
+  auto front_fields = [](const CaseMeasures& m) {
+    std::ostringstream f;
+    f << ',' << num(m.front_ps) << ',' << m.front_ps_samples << ',' << num(m.front_height_fraction) << ','
+      << (m.front_breached ? 1 : 0) << ',' << num(m.final_front_x) << ',' << num(m.final_front_y) << ','
+      << m.final_front_bonds << ',' << num(m.front_link) << ',' << num(m.front_depth) << '\n';
+    return f.str();
+  };
   for (const CaseMeasures& m : rows) {
     const FitSummary& f = m.fit;
     out << csv_field(m.name) << ',' << num(m.breaking_strain) << ',' << num(m.dip_deg) << ',' << m.particles << ','
@@ -110,9 +120,9 @@ std::string table_csv(const std::vector<CaseMeasures>& rows) {
     if (const VelocityWindowFit* v = first_window(m)) {
       out << v->window << ',' << num(v->fit.tip_x) << ',' << num(v->fit.tip_y) << ',' << num(v->fit.apex_deg) << ','
           << num(v->fit.rms) << ',' << num(v->hw_boundary_dip_deg) << ',' << sense(*v) << ','
-          << num(v->dem_hw_boundary_dip_deg) << ',' << dem_sense(*v) << ',' << v->dem_boundary_rows << '\n';
+          << num(v->dem_hw_boundary_dip_deg) << ',' << dem_sense(*v) << ',' << v->dem_boundary_rows << front_fields(m);
     } else {
-      out << "none,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,0\n";
+      out << "none,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,0" << front_fields(m);
     }
   }
   return out.str();
@@ -122,9 +132,9 @@ std::string table_markdown(const std::vector<CaseMeasures>& rows) {
   std::ostringstream out;
   out << "| case | eps_b | dip [deg] | fit p/s | fit apex [deg] | fit tip x, y | fit slip | rms | "
          "history p/s | history apex [deg] | history tip x, y | history rms | p/s profile within 1 % | history on bound | "
-         "tip p/s | forelimb dip, mean (steepest) [deg] | zone width, hinges (1-unit threshold) [km] | broken bonds | velocity window | vel tip x, y | "
+         "tip p/s | front p/s | forelimb dip, mean (steepest) [deg] | zone width, hinges (1-unit threshold) [km] | broken bonds | velocity window | vel tip x, y | "
          "vel apex [deg] | HW boundary dip, fit [deg] | HW boundary dip, DEM [deg] |\n";
-  out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const CaseMeasures& m : rows) {
     const FitSummary& f = m.fit;
     const std::string tip = std::isfinite(f.tip_x) ? pm(f.tip_x, f.tip_x_sigma, 2) + ", " + pm(f.tip_y, f.tip_y_sigma, 2) : "n/a";
@@ -133,7 +143,7 @@ std::string table_markdown(const std::vector<CaseMeasures>& rows) {
         << fixed(f.rms, 3) << " | " << pm(m.history.ps, m.history.ps_sigma, 2) << " | "
         << pm(m.history.apex_deg, m.history.apex_sigma, 1) << " | "
         << (std::isfinite(m.history.tip_x) ? fixed(m.history.tip_x, 2) + ", " + fixed(m.history.tip_y, 2) : std::string("n/a"))
-        << " | " << fixed(m.history.rms, 3) << " | " << range_text(m.history) << " | " << bound_text(m.history) << " | " << fixed(m.measured_ps, 2) << " | " << fixed(m.forelimb_dip_deg, 1) << " ("
+        << " | " << fixed(m.history.rms, 3) << " | " << range_text(m.history) << " | " << bound_text(m.history) << " | " << fixed(m.measured_ps, 2) << " | " << fixed(m.front_ps, 2) << " | " << fixed(m.forelimb_dip_deg, 1) << " ("
         << fixed(m.forelimb_max_dip_deg, 1) << ") | " << fixed(m.zone_width * kKmPerUnit, 2) << " ("
         << fixed(m.zone_width_threshold * kKmPerUnit, 2) << ") | " << m.broken_bonds << " of " << m.bonds << " | ";
     if (const VelocityWindowFit* v = first_window(m)) {
@@ -148,7 +158,7 @@ std::string table_markdown(const std::vector<CaseMeasures>& rows) {
   }
   out << "\nLengths in model units (1 unit = 250 m); zone width in km. Fit columns from `tridem fit` (run-file "
          "mode, last frame; ± one sigma); history columns from `tridem fit --frame all` (every stored frame fitted "
-         "together) with its p/s profile: the p/s nodes whose re-fitted rms is within 1 % of the lowest; `tip p/s` from the DEM's tracked fault tip; n/a: not measured "
+         "together) with its p/s profile: the p/s nodes whose re-fitted rms is within 1 % of the lowest; `tip p/s` from the DEM's tracked fault tip; `front p/s` from the post-hoc broken-bond front of the stored frames; n/a: not measured "
          "(see docs/sweep.md).\n";
   return out.str();
 }
@@ -229,13 +239,21 @@ std::string statements_markdown(const std::vector<CaseMeasures>& rows) {
   } else {
     row("fault propagates at about the basement dip (standard)", missing, "n/a", "45 ± 10 deg", std::nullopt);
   }
-  // 3. Not through the whole cover.
+  // 3. Not through the whole cover. Both measures are reported; the verdict rests on the
+  // broken-bond front when it was measured (it follows the zone in two dimensions where the
+  // tracker's straight band loses it; docs/sweep.md), else on the tracked tip.
   if (standard) {
-    const double h = standard->tip_height_fraction;
+    const double h = standard->tip_height_fraction, fh = standard->front_height_fraction;
+    const bool use_front = std::isfinite(fh);
+    const bool breached = use_front ? standard->front_breached : standard->tip_breached;
     row("the fault does not propagate through the entire cover (standard)", standard->name,
-        "final tip at " + fixed(100 * h, 0) + " % of the cover above the basement corner" +
-            (standard->tip_breached ? ", breached" : ", not breached"),
-        "tip below the surface", std::isfinite(h) ? std::optional<bool>(!standard->tip_breached) : std::nullopt);
+        "broken-bond front at " + fixed(100 * fh, 0) + " % of the cover above the basement corner, " +
+            fixed(standard->front_depth, 1) + " below the surface" +
+            (standard->front_breached ? ", breached" : ", not breached") + "; tracked tip at " + fixed(100 * h, 0) +
+            " %" + (standard->tip_breached ? ", breached" : ", not breached") + "; verdict on the " +
+            (use_front ? "front" : "tracked tip"),
+        "below the surface by more than breach_margin (" + fixed(MeasureOptions{}.breach_margin, 1) + ")",
+        use_front || std::isfinite(h) ? std::optional<bool>(!breached) : std::nullopt);
   } else {
     row("fault does not cut the whole cover (standard)", missing, "n/a", "tip below the surface", std::nullopt);
   }
@@ -261,10 +279,10 @@ std::string statements_markdown(const std::vector<CaseMeasures>& rows) {
     const auto [pw, sw] = ps_of(*weak);
     const auto [ps, ss] = ps_of(*strong);
     row("weak cover: trishear-like with low p/s (~1)", weak->name,
-        "p/s " + fixed(pw, 2) + " (" + sw + "); tracked tip " + fixed(weak->measured_ps, 2), "0.5 to 1.5",
+        "p/s " + fixed(pw, 2) + " (" + sw + "); tracked tip " + fixed(weak->measured_ps, 2) + "; front " + fixed(weak->front_ps, 2), "0.5 to 1.5",
         determined(*weak, pw) ? std::optional<bool>(pw >= 0.5 && pw <= 1.5) : std::nullopt);
     row("strong cover: more rapid propagation, p/s ~2-3", strong->name,
-        "p/s " + fixed(ps, 2) + " (" + ss + "); tracked tip " + fixed(strong->measured_ps, 2), "1.5 to 3.5",
+        "p/s " + fixed(ps, 2) + " (" + ss + "); tracked tip " + fixed(strong->measured_ps, 2) + "; front " + fixed(strong->front_ps, 2), "1.5 to 3.5",
         determined(*strong, ps) ? std::optional<bool>(ps >= 1.5 && ps <= 3.5) : std::nullopt);
   } else {
     row("weak cover p/s ~1", missing, "n/a", "0.5 to 1.5", std::nullopt);

@@ -74,3 +74,172 @@ TEST_CASE("relief-relative surface measures are n/a without relief", "[sweep][me
   CHECK(m.zone_width_threshold == 0);  // the surface never departs by more than 1
   CHECK(m.forelimb_max_dip_deg == 12.5);
 }
+
+// ---- post-hoc fault front (CaseMeasures::front_*) ---------------------------------------------
+
+namespace {
+
+using tridem::app::study::fault_front;
+using tridem::app::study::FaultFront;
+
+// A run with fault dip 45 deg, initial tip (100, 0), slip_per_step 0.001 and frames at slip 2,
+// 4, 6 and 8 (steps 2000 ... 8000), each with a flat surface at y = 60. Bonds are added with
+// add_bond: two discs per bond, placed in every frame at +-0.3 normal to `dir` about the
+// midpoint `mid(slip)`, so a bond's midpoint in a frame is exactly mid(slip). Rest length 1,
+// so the front's link is 2.5.
+struct FrontRun {
+  tridem::app::RunData run;
+  std::vector<double> slips{2, 4, 6, 8};
+  FrontRun() {
+    run.width = 300;
+    run.fault_dip_deg = 45;
+    run.tip_x = 100;
+    run.tip_y = 0;
+    run.slip_per_step = 0.001;
+    for (double s : slips) {
+      const long step = static_cast<long>(std::lround(s / run.slip_per_step));
+      tridem::app::RunFrame f;
+      f.step = step;
+      f.slip = s;
+      f.position.resize(2, 0);
+      run.frames[step] = f;
+      tridem::app::SurfaceSample surface;
+      for (int k = 0; k < 300; ++k) surface.x.push_back(k + 0.5), surface.y.push_back(60);
+      run.surface[step] = surface;
+    }
+    run.initial_position.resize(2, 0);
+  }
+  Eigen::Vector2d corner(double slip) const {
+    const double d = run.fault_dip_deg / kDeg;
+    return Eigen::Vector2d(run.tip_x, run.tip_y) + slip * Eigen::Vector2d(std::cos(d), std::sin(d));
+  }
+  // mid(slip): the bond's midpoint in the frame at that slip; breaks at `break_step` (-1 intact).
+  template <class Mid>
+  void add_bond(long break_step, Mid mid) {
+    const Eigen::Index n = run.initial_position.cols();
+    auto place = [&](Eigen::Matrix2Xd& pos, const Eigen::Vector2d& m) {
+      pos.conservativeResize(2, n + 2);
+      pos.col(n) = m + Eigen::Vector2d(0.3, -0.3);
+      pos.col(n + 1) = m - Eigen::Vector2d(0.3, -0.3);
+    };
+    for (auto& [step, frame] : run.frames) place(frame.position, mid(frame.slip));
+    place(run.initial_position, mid(0.0));
+    run.radius.conservativeResize(n + 2);
+    run.radius.tail(2).setConstant(0.5);
+    run.kind.push_back(0), run.kind.push_back(0);
+    run.bond_i.push_back(static_cast<std::int32_t>(n));
+    run.bond_j.push_back(static_cast<std::int32_t>(n + 1));
+    run.rest_length.push_back(1.0);
+    run.break_step.push_back(break_step);
+  }
+  // A straight chain from the corner at `angle_deg` from +x: bond k (k = 1 ... 2 * 8) sits k
+  // units from the corner and breaks at slip k / 2, so at slip S the chain is 2 S long.
+  void add_chain(double angle_deg) {
+    const Eigen::Vector2d dir(std::cos(angle_deg / kDeg), std::sin(angle_deg / kDeg));
+    for (int k = 1; k <= 16; ++k)
+      add_bond(k * 500, [this, dir, k](double s) { return Eigen::Vector2d(corner(s) + k * dir); });
+  }
+};
+
+}  // namespace
+
+TEST_CASE("fault front: a straight broken-bond chain at 30 deg gives its end and p/s 1 + 2 cos 15 deg", "[sweep][measures][front]") {
+  FrontRun r;
+  r.add_chain(30);
+  const CaseMeasures m = measure_run(r.run, MeasureOptions{});
+  CHECK(m.front_link == Approx(2.5));
+  REQUIRE(m.fronts.size() == 4);
+  const Eigen::Vector2d dir(std::cos(30 / kDeg), std::sin(30 / kDeg));
+  for (const auto& f : m.fronts) {
+    const Eigen::Vector2d expected = r.corner(f.slip) + 2 * f.slip * dir;
+    CHECK(f.x == Approx(expected.x()).margin(1e-9));
+    CHECK(f.y == Approx(expected.y()).margin(1e-9));
+    CHECK(f.bonds == static_cast<int>(std::lround(2 * f.slip)));
+    CHECK(f.in_cover);
+  }
+  // Up-dip distance from the initial tip: S (the corner) + 2 S cos(45 - 30 deg).
+  CHECK(m.front_ps == Approx(1 + 2 * std::cos(15 / kDeg)).epsilon(1e-9));
+  CHECK(m.front_ps_samples == 4);
+  // Last frame: front 16 sin 30 = 8 above the corner, whose y is 8 sin 45; surface at 60.
+  const double corner_y = 8 * std::sin(45 / kDeg);
+  CHECK(m.front_height_fraction == Approx(8 / (60 - corner_y)).epsilon(1e-9));
+  CHECK(m.front_depth == Approx(60 - corner_y - 8).epsilon(1e-9));
+  CHECK_FALSE(m.front_breached);
+  CHECK(m.final_front_bonds == 16);
+}
+
+TEST_CASE("fault front: a disconnected cluster up-dip and a higher back-thrust branch do not move the front", "[sweep][measures][front]") {
+  FrontRun r;
+  r.add_chain(45);
+  // A cluster that broke before the first frame, 30 to 34 units up-dip of the corner: its
+  // nearest point is 14 units beyond the chain's top at slip 8, far more than the link 2.5.
+  const Eigen::Vector2d up(std::cos(45 / kDeg), std::sin(45 / kDeg));
+  for (int k = 0; k < 5; ++k)
+    r.add_bond(100, [&r, up, k](double s) { return Eigen::Vector2d(r.corner(s) + (30.0 + k) * up); });
+  // A back-thrust branch from the chain's 3rd bond, rising at 135 deg (normal to the fault) to
+  // 10 units: 3 sin 45 + 10 sin 45 = 9.2 above the corner, higher than the chain's top
+  // (2 S sin 45) up to slip 6, but never farther up-dip (3 against 2 S >= 4).
+  const Eigen::Vector2d back(std::cos(135 / kDeg), std::sin(135 / kDeg));
+  for (int k = 1; k <= 10; ++k)
+    r.add_bond(1000, [&r, up, back, k](double s) { return Eigen::Vector2d(r.corner(s) + 3.0 * up + k * back); });
+  const CaseMeasures m = measure_run(r.run, MeasureOptions{});
+  REQUIRE(m.fronts.size() == 4);
+  for (const auto& f : m.fronts) {
+    const Eigen::Vector2d expected = r.corner(f.slip) + 2 * f.slip * up;
+    CHECK(f.x == Approx(expected.x()).margin(1e-9));
+    CHECK(f.y == Approx(expected.y()).margin(1e-9));
+    CHECK(f.bonds == static_cast<int>(std::lround(2 * f.slip)) + 10);  // chain + branch, not the cluster
+  }
+  CHECK(m.front_ps == Approx(3.0).epsilon(1e-9));  // S + 2 S
+  // Bridge the gap with bonds 17-29 units along the line that break at slip 7: from the frame at
+  // slip 8 the cluster belongs to the zone and its top (34 units) becomes the front, as the
+  // tracker's jump does.
+  for (int k = 17; k <= 29; ++k)
+    r.add_bond(7000, [&r, up, k](double s) { return Eigen::Vector2d(r.corner(s) + k * up); });
+  const CaseMeasures bridged = measure_run(r.run, MeasureOptions{});
+  REQUIRE(bridged.fronts.size() == 4);
+  const Eigen::Vector2d top = r.corner(8) + 34.0 * up;
+  CHECK(bridged.final_front_x == Approx(top.x()).margin(1e-9));
+  CHECK(bridged.final_front_y == Approx(top.y()).margin(1e-9));
+  CHECK(bridged.fronts[2].bonds == 12 + 10);  // slip 6: gap still open
+}
+
+TEST_CASE("fault front: no broken bonds leaves the front at the moved corner and p/s n/a", "[sweep][measures][front]") {
+  FrontRun r;
+  const Eigen::Vector2d up(std::cos(45 / kDeg), std::sin(45 / kDeg));
+  for (int k = 1; k <= 5; ++k)  // intact bonds along the fault count for nothing
+    r.add_bond(-1, [&r, up, k](double s) { return Eigen::Vector2d(r.corner(s) + k * up); });
+  const CaseMeasures m = measure_run(r.run, MeasureOptions{});
+  REQUIRE(m.fronts.size() == 4);
+  for (const auto& f : m.fronts) {
+    CHECK(f.bonds == 0);
+    CHECK(f.x == Approx(r.corner(f.slip).x()));
+    CHECK(f.y == Approx(r.corner(f.slip).y()));
+  }
+  CHECK(std::isnan(m.front_ps));
+  CHECK(m.front_ps_samples == 0);
+  CHECK(m.final_front_bonds == 0);
+  CHECK(m.front_height_fraction == Approx(0).margin(1e-12));
+  CHECK_FALSE(m.front_breached);
+}
+
+TEST_CASE("fault front: the cluster is seeded within the link of the corner; bad link and bond indices are refused", "[sweep][measures][front]") {
+  const Eigen::Vector2d corner(0, 0), up(std::cos(45 / kDeg), std::sin(45 / kDeg));
+  Eigen::Matrix2Xd mid(2, 3);
+  mid.col(0) = 3.0 * up;   // beyond a link of 2.5 from the corner
+  mid.col(1) = 5.0 * up;
+  mid.col(2) = 7.0 * up;
+  FaultFront f = fault_front(mid, corner, up, 2.5);
+  CHECK(f.bonds == 0);
+  CHECK(f.point.norm() == Approx(0).margin(1e-12));
+  f = fault_front(mid, corner, up, 3.0);
+  CHECK(f.bonds == 3);
+  CHECK((f.point - 7.0 * up).norm() == Approx(0).margin(1e-12));
+  CHECK_THROWS_AS(fault_front(mid, corner, up, 0.0), std::invalid_argument);
+  CHECK_THROWS_AS(fault_front(mid, corner, up, NAN), std::invalid_argument);
+
+  FrontRun r;
+  r.add_chain(45);
+  r.run.bond_j[3] = 999;  // outside the frames' 32 discs
+  CHECK_THROWS_AS(measure_run(r.run, MeasureOptions{}), std::invalid_argument);
+}
