@@ -243,3 +243,22 @@ TEST_CASE("fault front: the cluster is seeded within the link of the corner; bad
   r.run.bond_j[3] = 999;  // outside the frames' 32 discs
   CHECK_THROWS_AS(measure_run(r.run, MeasureOptions{}), std::invalid_argument);
 }
+
+TEST_CASE("fault front: a front at the surface is breached and its frame leaves the slope", "[sweep][measures][front]") {
+  FrontRun r;
+  r.add_chain(45);
+  // Last frame (slip 8): the chain's top is at corner y + 16 sin 45 = 24 sin 45; a surface 1.0 above
+  // it puts the front within breach_margin (1.5). The frame at slip 6 keeps its flat 60.
+  const double top_y = 24 * std::sin(45 / kDeg);
+  for (double& y : r.run.surface.rbegin()->second.y) y = top_y + 1.0;
+  const CaseMeasures m = measure_run(r.run, MeasureOptions{});
+  REQUIRE(m.fronts.size() == 4);
+  CHECK_FALSE(m.fronts.back().in_cover);
+  CHECK(m.fronts[2].in_cover);
+  CHECK(m.front_ps_samples == 3);
+  CHECK(m.front_ps == Approx(3.0).epsilon(1e-9));  // the three frames below the surface
+  CHECK(m.front_breached);
+  CHECK(m.front_depth == Approx(1.0).epsilon(1e-9));
+  const double corner_y = 8 * std::sin(45 / kDeg);
+  CHECK(m.front_height_fraction == Approx((top_y - corner_y) / (top_y + 1.0 - corner_y)).epsilon(1e-9));
+}
