@@ -564,6 +564,8 @@ nlohmann::json result_json(const Input& in, const fit::FitOptions& opt, const fi
     }
     j["ps_profile"] = {{"ps", r.profile.ps}, {"rms", r.profile.rms}, {"cost", r.profile.cost}, {"points", r.profile.points}, {"refitted", nodes}};
     j["profile_seconds"] = r.profile_seconds;
+    j["profile_restarted"] = r.profile_restarted;
+    j["profile_improved"] = r.profile_improved;
   }
   return j;
 }
@@ -604,6 +606,7 @@ void print_summary(std::ostream& out, const Input& in, const fit::FitResult& r) 
       out << line;
     }
     out << '\n';
+    if (r.profile_improved) out << "  the profile found a lower misfit than the first best fit: the fit was restarted there\n";
   }
 }
 

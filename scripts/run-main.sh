@@ -2,7 +2,8 @@
 # The README's main job: installs what is missing, builds, then
 #   1. a trishear forward model of flat beds (out/trishear-fold.h5 + .png),
 #   2. the paper's standard DEM model (45 deg fault, breaking strain 0.05): out/standard-45.h5,
-#   3. its trishear fit (out/standard-45-fit.json) and figures (out/standard-45*.png).
+#   3. its trishear fits: the last frame (out/standard-45-fit.json) and every frame together with
+#      a p/s profile (out/standard-45-history.json), with the overlay and misfit-map figures.
 # Set TRIDEM_MAIN_STEPS to shorten the DEM run (default: the paper's 1,056,000 steps).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -27,5 +28,8 @@ echo "== DEM standard model (data/scenarios/standard-45.toml) on $threads thread
 "$tridem" plot "$out/standard-45.h5" --frame last -o "$out/standard-45.png"
 
 echo "== trishear fit of the last frame"
-"$tridem" fit "$out/standard-45.h5" --frame last --json -o "$out/standard-45-fit.json"
+"$tridem" fit "$out/standard-45.h5" --frame last -o "$out/standard-45-fit.json"
+echo "== trishear fit of every frame together, with a p/s profile"
+"$tridem" fit "$out/standard-45.h5" --frame all --profile-ps 11 -o "$out/standard-45-history.json" \
+  --plot "$out/standard-45-fit-overlay.png" --plot-map "$out/standard-45-fit-map.png"
 echo "outputs in $out/"

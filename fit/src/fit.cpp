@@ -561,12 +561,41 @@ FitResult fit(const FitProblem& problem, const FitOptions& options) {
     best = std::move(p);
   }
 
+  // The p/s profile doubles as a structured multi-start along p/s: when a node, re-fitted on the
+  // profile's subset, beats the best fit evaluated on the same subset, the fit is finished again
+  // on all the data from that node (p/s free) and the lower full-data cost wins.
+  const auto t_profile = Clock::now();
+  result.profile = ps_profile(problem, options, loss.get(), scaling.to_physical(best.u));
+  if (!result.profile.ps.empty()) {
+    const Evaluator profile_subset(problem, strided(result.n_obs, options.profile_points), options.increments);
+    Eigen::Matrix2Xd r;
+    const double best_on_subset = profile_subset.residuals(scaling.to_physical(best.u), r)
+                                      ? robust_cost(r, loss.get()) / static_cast<double>(profile_subset.size())
+                                      : std::numeric_limits<double>::infinity();
+    std::size_t lowest = 0;
+    for (std::size_t k = 1; k < result.profile.cost.size(); ++k)
+      if (result.profile.cost[k] < result.profile.cost[lowest]) lowest = k;
+    if (result.profile.cost[lowest] < (1 - 1e-6) * best_on_subset) {
+      Vector u = scaling.to_scaled(result.profile.values[lowest]);
+      for (int k = 0; k < kParamCount; ++k)
+        if (set.spec[static_cast<std::size_t>(k)].free) u[static_cast<std::size_t>(k)] = std::clamp(u[static_cast<std::size_t>(k)], -1.0, 1.0);
+      Polished p = polish(problem, full, scaling, options, loss.get(), u, options.polish_iterations);
+      result.evaluations += p.evaluations;
+      result.profile_restarted = true;
+      if (p.cost < best.cost) {
+        best = std::move(p);
+        result.profile_improved = true;
+      }
+    }
+  }
+  result.profile_seconds = seconds_since(t_profile);
+
   result.values = scaling.to_physical(best.u);
   result.robust_cost = best.cost;
   result.termination = best.message;
   result.sigma.fill(std::numeric_limits<double>::quiet_NaN());
   if (options.covariance) result.covariance_ok = covariance_sigma(problem, full, scaling, options, loss.get(), best, result.sigma);
-  result.polish_seconds = seconds_since(t_polish);
+  result.polish_seconds = seconds_since(t_polish) - result.profile_seconds;
   {
     Eigen::Matrix2Xd r;
     result.rms = full.residuals(result.values, r) ? rms_of(r) : std::numeric_limits<double>::quiet_NaN();
@@ -574,9 +603,6 @@ FitResult fit(const FitProblem& problem, const FitOptions& options) {
   const auto t_map = Clock::now();
   result.map = misfit_map(problem, options, result.values);
   result.map_seconds = seconds_since(t_map);
-  const auto t_profile = Clock::now();
-  result.profile = ps_profile(problem, options, loss.get(), result.values);
-  result.profile_seconds = seconds_since(t_profile);
   result.seconds = seconds_since(t0);
   return result;
 }

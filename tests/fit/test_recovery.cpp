@@ -258,3 +258,4 @@ TEST_CASE("pairs: slip fractions are validated", "[fit][pairs][frames]") {
   opt.profile_ps = 1;
   CHECK_THROWS_WITH(opt.validate(), Catch::Contains("profile_ps"));
 }
+

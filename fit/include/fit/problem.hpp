@@ -133,8 +133,11 @@ struct FitResult {
   int starts_polished = 0;
   std::string termination;        // Ceres' message for the winning start
   MisfitMap map;
-  PsProfile profile;
+  PsProfile profile;               // computed around the first best fit
   double profile_seconds = 0;
+  bool profile_restarted = false;  // a profile node beat the best fit on the profile's subset, so
+                                   // the fit was polished again on all data from that node
+  bool profile_improved = false;   // ... and that restart gave the lower cost (values are its)
 };
 
 [[nodiscard]] FitResult fit(const FitProblem& problem, const FitOptions& options);
