@@ -192,7 +192,7 @@ struct Series {
 struct Panel {
   std::string title, x_label;
   double x_min, x_max;
-  Series fitted, tracked;
+  Series fitted, tracked, front;
 };
 
 double nice_step(double span, int target) {
@@ -200,6 +200,15 @@ double nice_step(double span, int target) {
   for (double m : {1.0, 2.0, 2.5, 5.0, 10.0})
     if (raw <= m * mag) return m * mag;
   return 10 * mag;
+}
+
+// Open upward triangle marker centred at (x, y) [points].
+void triangle(cairo_t* cr, double x, double y) {
+  cairo_move_to(cr, x, y - 3.2);
+  cairo_line_to(cr, x + 3, y + 2.2);
+  cairo_line_to(cr, x - 3, y + 2.2);
+  cairo_close_path(cr);
+  cairo_stroke(cr);
 }
 
 void draw_panel(cairo_t* cr, const Panel& p, double left, double top, double w, double h, double y_max) {
@@ -277,6 +286,8 @@ void draw_panel(cairo_t* cr, const Panel& p, double left, double top, double w, 
     cairo_rectangle(cr, X(p.tracked.x[k]) - 2.5, Y(p.tracked.y[k]) - 2.5, 5, 5);
     cairo_stroke(cr);
   }
+  cairo_set_source_rgb(cr, 0.80, 0.20, 0.10);
+  for (std::size_t k = 0; k < p.front.x.size(); ++k) triangle(cr, X(p.front.x[k]), Y(p.front.y[k]));
   cairo_restore(cr);
 }
 
@@ -313,6 +324,11 @@ void plot_sweep_folder(const fs::path& dir, const fs::path& output) {
         panel->tracked.x.push_back(x);
         panel->tracked.y.push_back(m.measured_ps);
         y_max = std::max(y_max, 1.1 * m.measured_ps);
+      }
+      if (std::isfinite(m.front_ps)) {
+        panel->front.x.push_back(x);
+        panel->front.y.push_back(m.front_ps);
+        y_max = std::max(y_max, 1.1 * m.front_ps);
       }
     }
   }
@@ -356,6 +372,12 @@ void plot_sweep_folder(const fs::path& dir, const fs::path& output) {
   cairo_set_source_rgb(cr.get(), 0, 0, 0);
   cairo_move_to(cr.get(), ml + pw + gap + 12, ly);
   cairo_show_text(cr.get(), "tracked DEM fault tip");
+  cairo_set_source_rgb(cr.get(), 0.80, 0.20, 0.10);
+  cairo_set_line_width(cr.get(), 0.75);
+  triangle(cr.get(), ml + pw + gap + 4, ly + 9);
+  cairo_set_source_rgb(cr.get(), 0, 0, 0);
+  cairo_move_to(cr.get(), ml + pw + gap + 12, ly + 12);
+  cairo_show_text(cr.get(), "broken-bond fault front");
   cr.reset();
   cairo_status_t status = cairo_surface_status(surface);
   if (status == CAIRO_STATUS_SUCCESS) {
