@@ -51,6 +51,8 @@ struct FitCliOptions {
   int evaluations = fit::FitOptions{}.global_evaluations;
   int starts = fit::FitOptions{}.starts;
   int global_points = fit::FitOptions{}.global_points;
+  int map_points = fit::FitOptions{}.map_points;
+  int profile_points = fit::FitOptions{}.profile_points;
   int increments = fit::FitOptions{}.increments;
   int profile_ps = 0;
   long seed = 1;
@@ -473,11 +475,15 @@ fit::FitOptions solver_options(const FitCliOptions& o) {
   if (o.evaluations < 0) throw input_error("--evaluations", o.evaluations, "must be >= 0");
   if (o.starts < 1) throw input_error("--starts", o.starts, "must be >= 1");
   if (o.global_points < 1) throw input_error("--global-points", o.global_points, "must be >= 1");
+  if (o.map_points < 1) throw input_error("--map-points", o.map_points, "must be >= 1");
+  if (o.profile_points < 1) throw input_error("--profile-points", o.profile_points, "must be >= 1");
   if (o.increments < 1) throw input_error("--increments", o.increments, "must be >= 1");
   if (o.seed < 0) throw input_error("--seed", o.seed, "must be >= 0");
   opt.global_evaluations = o.evaluations;
   opt.starts = o.starts;
   opt.global_points = o.global_points;
+  opt.map_points = o.map_points;
+  opt.profile_points = o.profile_points;
   opt.increments = o.increments;
   opt.global_increments = std::max(1, o.increments / 2);
   opt.seed = static_cast<std::uint64_t>(o.seed);
@@ -811,6 +817,10 @@ void add_fit_command(CLI::App& root) {
       ->capture_default_str();
   cmd->add_option("--starts", o->starts, "distinct global points polished by Ceres")->capture_default_str();
   cmd->add_option("--global-points", o->global_points, "observations used by the global stage")->capture_default_str();
+  cmd->add_option("--map-points", o->map_points, "observations used per misfit-map node (evenly strided)")
+      ->capture_default_str();
+  cmd->add_option("--profile-points", o->profile_points, "observations used by the p/s profile (evenly strided)")
+      ->capture_default_str();
   cmd->add_option("--increments", o->increments, "trishear slip increments of the forward model")
       ->capture_default_str();
   cmd->add_option("--seed", o->seed, "global-stage random seed")->capture_default_str();
