@@ -605,6 +605,9 @@ void print_summary(std::ostream& out, const Input& in, const fit::FitResult& r) 
   if (!r.covariance_ok) out << "  one-sigma unavailable (the Jacobian is rank-deficient at the best fit)\n";
   for (const std::string& name : at_bound(set, r.values))
     out << "  " << name << " sits on its bound: its sigma is not a confidence interval\n";
+  if (in.frames.size() == 1 && set.spec[fit::kPs].free && (set.spec[fit::kTipX].free || set.spec[fit::kTipY].free))
+    out << "  one frame: p/s trades against the initial tip along the fault; --frame all fits the whole history"
+           " (docs/fit.md)\n";
   if (!r.profile.ps.empty()) {
     out << "  p/s profile (others re-fitted on " << r.profile.points << " observations): p/s -> rms\n   ";
     for (std::size_t k = 0; k < r.profile.ps.size(); ++k) {
