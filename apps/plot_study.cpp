@@ -16,6 +16,7 @@
 #include "dem/observers.hpp"
 #include "io/run_file.hpp"
 #include "plot/canvas.hpp"
+#include "plot/dem_frame.hpp"
 #include "study/folder.hpp"
 #include "study/measure.hpp"
 
@@ -29,12 +30,6 @@ using plot::Color;
 using plot::Stroke;
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
-constexpr Color kBedLight{0.95, 0.80, 0.45, 1};  // the paper's two alternating bed colours
-constexpr Color kBedDark{0.30, 0.50, 0.75, 1};
-constexpr Color kWelded{0.45, 0.45, 0.45, 1};
-constexpr Color kHangingWall{0.66, 0.66, 0.66, 1};
-constexpr Color kFootwall{0.76, 0.76, 0.76, 1};
-constexpr Color kCrack{0.75, 0.05, 0.05, 1};
 
 Eigen::Matrix2Xd shifted(const Eigen::Matrix2Xd& points, double dy) {
   Eigen::Matrix2Xd out = points;
@@ -65,7 +60,7 @@ void plot_frames(const RunData& run, const fs::path& output) {
   layout.plot_width_pt = 330;
   layout.max_plot_height_pt = 2000;
   Canvas c(out.temp_path(), Canvas::format_for(output, "-o"), box, layout);
-  const std::vector<Color> palette = {kBedLight, kBedDark, kWelded};
+  const std::vector<Color> palette = {dem_palette::bed_light, dem_palette::bed_dark, dem_palette::welded};
   std::vector<int> colour(run.bed.size());
   for (std::size_t i = 0; i < run.bed.size(); ++i)
     colour[i] = run.kind[i] != 0 ? 2 : (run.bed[i] % 2 == 0 ? 0 : 1);
@@ -79,8 +74,8 @@ void plot_frames(const RunData& run, const fs::path& output) {
       for (Eigen::Index q = 0; q < o.cols(); ++q) o(1, q) = std::max(o(1, q), -depth);
       return shifted(o, dy);
     };
-    if (f.footwall_outline.cols() > 2) c.polygon(clip(f.footwall_outline), kFootwall);
-    if (f.hanging_wall_outline.cols() > 2) c.polygon(clip(f.hanging_wall_outline), kHangingWall);
+    if (f.footwall_outline.cols() > 2) c.polygon(clip(f.footwall_outline), dem_palette::footwall);
+    if (f.hanging_wall_outline.cols() > 2) c.polygon(clip(f.hanging_wall_outline), dem_palette::hanging_wall);
     c.circles(shifted(f.position, dy), radius, colour, palette);
     // Broken bonds at this frame, as short dark-red segments between the two discs.
     for (std::size_t b = 0; b < f.bond_intact.size(); ++b) {
@@ -88,7 +83,7 @@ void plot_frames(const RunData& run, const fs::path& output) {
       Eigen::Matrix2Xd seg(2, 2);
       seg.col(0) = f.position.col(run.bond_i[b]);
       seg.col(1) = f.position.col(run.bond_j[b]);
-      c.polyline(shifted(seg, dy), Stroke{kCrack, 0.5, {}});
+      c.polyline(shifted(seg, dy), Stroke{dem_palette::crack, 0.5, {}});
     }
     char label[160];
     std::snprintf(label, sizeof label, "(%c) step %ld, slip %.1f (%.2f km), %ld bonds broken", static_cast<char>('a' + k),
@@ -139,8 +134,8 @@ void plot_vectors(const RunData& run, const fs::path& input, const StudyPlotOpti
   layout.plot_width_pt = 330;
   Canvas c(out.temp_path(), Canvas::format_for(output, "-o"), box, layout);
   const RunFrame& f = start->second;
-  if (f.footwall_outline.cols() > 2) c.polygon(f.footwall_outline, kFootwall);
-  if (f.hanging_wall_outline.cols() > 2) c.polygon(f.hanging_wall_outline, kHangingWall);
+  if (f.footwall_outline.cols() > 2) c.polygon(f.footwall_outline, dem_palette::footwall);
+  if (f.hanging_wall_outline.cols() > 2) c.polygon(f.hanging_wall_outline, dem_palette::hanging_wall);
   for (int r = 0; r < g.ny; ++r)
     for (int col = 0; col < g.nx; ++col) {
       if (g.count(r, col) == 0) continue;

@@ -16,13 +16,6 @@ namespace {
 constexpr double kMetresPerUnit = 250.0;  // Finch et al. (2003)
 constexpr double kPngDpi = 300.0;
 
-// Two alternating bed colours (the paper's idiom); welded discs and the basement in greys.
-constexpr plot::Color kBedLight{0.95, 0.80, 0.45, 1};
-constexpr plot::Color kBedDark{0.30, 0.50, 0.75, 1};
-constexpr plot::Color kWelded{0.45, 0.45, 0.45, 1};
-constexpr plot::Color kHangingWall{0.66, 0.66, 0.66, 1};
-constexpr plot::Color kFootwall{0.76, 0.76, 0.76, 1};
-constexpr plot::Color kCrack{0.75, 0.05, 0.05, 1};
 
 // Largest 1, 2 or 5 times a power of ten not above `v` (scale-bar lengths).
 double nice_floor(double v) {
@@ -41,13 +34,13 @@ std::string number(double v) {
 
 }  // namespace
 
-plot::Color bed_color(int bed) { return bed % 2 == 0 ? kBedLight : kBedDark; }
+plot::Color bed_color(int bed) { return bed % 2 == 0 ? dem_palette::bed_light : dem_palette::bed_dark; }
 
 void draw_dem_discs(plot::Canvas& canvas, const RunData& run, const RunFrame& f) {
   // Basement blocks, from the outlines stored with the frame.
   const plot::Stroke edge{plot::colors::black, 0.5, {}};
-  if (f.footwall_outline.cols() >= 3) canvas.polygon(f.footwall_outline, kFootwall, &edge);
-  if (f.hanging_wall_outline.cols() >= 3) canvas.polygon(f.hanging_wall_outline, kHangingWall, &edge);
+  if (f.footwall_outline.cols() >= 3) canvas.polygon(f.footwall_outline, dem_palette::footwall, &edge);
+  if (f.hanging_wall_outline.cols() >= 3) canvas.polygon(f.hanging_wall_outline, dem_palette::hanging_wall, &edge);
 
   // Discs by bed in two alternating colours; welded discs grey.
   const auto n = static_cast<std::size_t>(f.position.cols());
@@ -57,7 +50,7 @@ void draw_dem_discs(plot::Canvas& canvas, const RunData& run, const RunFrame& f)
     const bool welded = i < run.kind.size() && run.kind[i] != 0;
     colour[i] = welded ? 2 : (i >= run.bed.size() || run.bed[i] % 2 == 0 ? 0 : 1);
   }
-  canvas.circles(f.position, radius, colour, {kBedLight, kBedDark, kWelded});
+  canvas.circles(f.position, radius, colour, {dem_palette::bed_light, dem_palette::bed_dark, dem_palette::welded});
 }
 
 long resolve_frame(const RunData& run, const std::string& frame) {
@@ -103,7 +96,7 @@ void plot_dem_frame(const RunData& run, const DemFramePlot& options, const std::
 
   // Broken bonds as cracks: a short segment across the line of centres at the contact point,
   // so the broken bonds of a fault zone draw as the fault trace.
-  const plot::Stroke crack{kCrack, std::max(0.4, 0.15 * layout.plot_width_pt / run.width), {}};
+  const plot::Stroke crack{dem_palette::crack, std::max(0.4, 0.15 * layout.plot_width_pt / run.width), {}};
   Eigen::Matrix2Xd segment(2, 2);
   for (std::size_t k = 0; k < run.break_step.size(); ++k) {
     if (run.break_step[k] < 0 || run.break_step[k] > step) continue;

@@ -10,6 +10,17 @@
 
 namespace tridem::app {
 
+// The paper's palette for DEM figures: two alternating bed colours, welded discs and the two
+// basement blocks in greys, broken bonds dark red.
+namespace dem_palette {
+inline constexpr plot::Color bed_light{0.95, 0.80, 0.45, 1};
+inline constexpr plot::Color bed_dark{0.30, 0.50, 0.75, 1};
+inline constexpr plot::Color welded{0.45, 0.45, 0.45, 1};
+inline constexpr plot::Color hanging_wall{0.66, 0.66, 0.66, 1};
+inline constexpr plot::Color footwall{0.76, 0.76, 0.76, 1};
+inline constexpr plot::Color crack{0.75, 0.05, 0.05, 1};
+}  // namespace dem_palette
+
 struct DemFramePlot {
   std::string frame = "last";          // a stored step or "last"
   int width_px = 2400;                 // figure width at 300 dpi [pixels]

@@ -442,16 +442,33 @@ MisfitMap misfit_map(const FitProblem& fp, const FitOptions& options, const Vect
   return map;
 }
 
+// Scaled coordinates of physical values `v`, free ones clamped into the box [-1, 1] (a start
+// taken from another parameter set may lie just outside it).
+Vector scaled_start(const Scaling& scaling, const ParameterSet& set, const Vector& v) {
+  Vector u = scaling.to_scaled(v);
+  for (std::size_t k = 0; k < kParamCount; ++k)
+    if (set.spec[k].free) u[k] = std::clamp(u[k], -1.0, 1.0);
+  return u;
+}
+
 // p/s profile: nodes over the p/s bounds, marched outward from the node nearest the best fit so
 // that each polish starts from its neighbour's solution (the valley is followed, not re-found).
-PsProfile ps_profile(const FitProblem& fp, const FitOptions& options, ceres::LossFunction* loss, const Vector& best) {
+// `best_cost` receives the cost per observation of `best` itself on the profile's subset (the
+// yardstick for the nodes; infinity when there is no profile).
+PsProfile ps_profile(const FitProblem& fp, const FitOptions& options, ceres::LossFunction* loss, const Vector& best,
+                     double& best_cost) {
   PsProfile out;
+  best_cost = std::numeric_limits<double>::infinity();
   const ParamSpec& ps = fp.parameters.spec[kPs];
   if (options.profile_ps < 2 || !ps.free || fp.mode == Mode::velocity || fp.parameters.free_count() < 2) return out;
   FitProblem held = fp;
   held.parameters.spec[kPs].free = false;
   const Evaluator ev(held, strided(fp.observation_count(), options.profile_points), options.increments);
   out.points = ev.size();
+  {
+    Eigen::Matrix2Xd r;
+    if (ev.residuals(best, r)) best_cost = robust_cost(r, loss) / static_cast<double>(out.points);
+  }
   const int n = options.profile_ps;
   out.ps.resize(static_cast<std::size_t>(n));
   out.rms.assign(static_cast<std::size_t>(n), std::numeric_limits<double>::quiet_NaN());
@@ -466,10 +483,8 @@ PsProfile ps_profile(const FitProblem& fp, const FitOptions& options, ceres::Los
     const Scaling scaling(held.parameters);
     Vector start = start_physical;
     start[kPs] = out.ps[static_cast<std::size_t>(i)];
-    Vector u = scaling.to_scaled(start);
-    for (int k = 0; k < kParamCount; ++k)
-      if (held.parameters.spec[static_cast<std::size_t>(k)].free) u[static_cast<std::size_t>(k)] = std::clamp(u[static_cast<std::size_t>(k)], -1.0, 1.0);
-    const Polished p = polish(held, ev, scaling, options, loss, u, options.polish_iterations);
+    const Polished p = polish(held, ev, scaling, options, loss, scaled_start(scaling, held.parameters, start),
+                              options.polish_iterations);
     const Vector v = scaling.to_physical(p.u);
     Eigen::Matrix2Xd r;
     out.values[static_cast<std::size_t>(i)] = v;
@@ -565,21 +580,15 @@ FitResult fit(const FitProblem& problem, const FitOptions& options) {
   // profile's subset, beats the best fit evaluated on the same subset, the fit is finished again
   // on all the data from that node (p/s free) and the lower full-data cost wins.
   const auto t_profile = Clock::now();
-  result.profile = ps_profile(problem, options, loss.get(), scaling.to_physical(best.u));
+  double best_on_subset = 0;
+  result.profile = ps_profile(problem, options, loss.get(), scaling.to_physical(best.u), best_on_subset);
   if (!result.profile.ps.empty()) {
-    const Evaluator profile_subset(problem, strided(result.n_obs, options.profile_points), options.increments);
-    Eigen::Matrix2Xd r;
-    const double best_on_subset = profile_subset.residuals(scaling.to_physical(best.u), r)
-                                      ? robust_cost(r, loss.get()) / static_cast<double>(profile_subset.size())
-                                      : std::numeric_limits<double>::infinity();
     std::size_t lowest = 0;
     for (std::size_t k = 1; k < result.profile.cost.size(); ++k)
       if (result.profile.cost[k] < result.profile.cost[lowest]) lowest = k;
     if (result.profile.cost[lowest] < (1 - 1e-6) * best_on_subset) {
-      Vector u = scaling.to_scaled(result.profile.values[lowest]);
-      for (int k = 0; k < kParamCount; ++k)
-        if (set.spec[static_cast<std::size_t>(k)].free) u[static_cast<std::size_t>(k)] = std::clamp(u[static_cast<std::size_t>(k)], -1.0, 1.0);
-      Polished p = polish(problem, full, scaling, options, loss.get(), u, options.polish_iterations);
+      Polished p = polish(problem, full, scaling, options, loss.get(),
+                          scaled_start(scaling, set, result.profile.values[lowest]), options.polish_iterations);
       result.evaluations += p.evaluations;
       result.profile_restarted = true;
       if (p.cost < best.cost) {
