@@ -14,6 +14,8 @@ add_library(tridem_app STATIC
   io/assembly_cache.cpp
   simulate_cmd.cpp
   bench_cmd.cpp
+  io/fit_record.cpp
+  fit_input.cpp
   fit_cmd.cpp
   plot_fit.cpp
   plot_cmd.cpp

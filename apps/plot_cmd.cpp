@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "common/errors.hpp"
+#include "io/fit_record.hpp"
 #include "io/run_file.hpp"
 #include "plot/canvas.hpp"
 #include "plot/dem_frame.hpp"
@@ -83,22 +84,25 @@ void plot_fit_figure(const PlotOptions& o) {
   (void)plot::Canvas::format_for(o.output, "-o");
   if (!is_run_file(o.input)) throw input_error("input", o.input.string(), "--figure " + o.study.figure + " needs a DEM run file");
   const RunData run = read_run_file(o.input, "input");
-  auto [fit, step] = find_fit(o, run);
+  const auto [record, step] = find_fit(o, run);
+  fit::Vector best = model_values(record);
   // A fit drawn at another frame than its own (--frame; or a frame of a multi-frame fit) gets the
   // slip of that frame: slip x (DEM slip of the frame / DEM slip of the fitted frame), as the
   // multi-frame fit itself models earlier frames (docs/fit.md).
-  if (fit.frame && *fit.frame != step && run.frames.count(*fit.frame) != 0 && run.frames.at(*fit.frame).slip > 0)
-    fit.values[fit::kSlip] *= run.frames.at(step).slip / run.frames.at(*fit.frame).slip;
+  if (record.frame && *record.frame != step && run.frames.count(*record.frame) != 0 && run.frames.at(*record.frame).slip > 0)
+    best[fit::kSlip] *= run.frames.at(step).slip / run.frames.at(*record.frame).slip;
   FitFigureOptions figure;
   figure.full = o.full;
   if (o.width_given) figure.width_px = o.dem.width_px;
   if (o.study.figure == "fit") {
-    plot_run_fit_overlay(run, step, fit, figure, o.output);
+    if (record.mode == "velocity")
+      throw input_error("--fit", record.source, "is a velocity-mode fit (no bed model to draw; try --figure vectors)");
+    plot_run_fit_overlay(run, step, best, record.rms, figure, o.output);
   } else {
-    if (fit.map.ps.empty())
-      throw input_error("--figure", "misfit", fit.source + " has no misfit map (tridem fit makes one unless --map 0, "
-                                                           "with ps and apex free, not in velocity mode)");
-    plot_misfit_map(fit.map, fit.values, o.output, figure, "-o");
+    if (record.map.ps.empty())
+      throw input_error("--figure", "misfit", record.source + " has no misfit map (tridem fit makes one unless --map 0, "
+                                                              "with ps and apex free, not in velocity mode)");
+    plot_misfit_map(model_map(record), best, o.output, figure, "-o");
   }
 }
 

@@ -3,21 +3,16 @@
 // angle [deg] and whose y is p/s stretched to a 4:3 plot, with tick labels through AxisScale.
 #include "plot_fit.hpp"
 
-#include <hdf5.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <numbers>
 
-#include <nlohmann/json.hpp>
-
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
-#include "io/hdf5.hpp"
+#include "fit_input.hpp"
 #include "plot/canvas.hpp"
 #include "plot/dem_frame.hpp"
 #include "trishear/trishear.hpp"
@@ -66,57 +61,6 @@ plot::Layout layout_for(int width_px, double right_margin_fonts = 1.5) {
   layout.margin_bottom_pt = 4.4 * layout.font_pt;
   layout.plot_width_pt = page_pt - layout.margin_left_pt - layout.margin_right_pt;
   return layout;
-}
-
-double json_number(const nlohmann::json& j, const char* key, const fs::path& path, const std::string& field,
-                   std::optional<double> fallback = std::nullopt) {
-  const auto it = j.find(key);
-  if (it == j.end() || it->is_null()) {
-    if (fallback) return *fallback;
-    throw input_error(field, path.string(), std::string("fit JSON has no number \"") + key + "\"");
-  }
-  if (!it->is_number()) throw input_error(field, path.string(), std::string("fit JSON \"") + key + "\" is not a number");
-  return it->get<double>();
-}
-
-// The map from JSON {ps, apex_deg, rms (rows = ps), points}; InputError on a ragged table.
-fit::MisfitMap map_from_json(const nlohmann::json& m, const fs::path& path, const std::string& field) {
-  fit::MisfitMap map;
-  try {
-    map.ps = m.at("ps").get<std::vector<double>>();
-    for (double a : m.at("apex_deg").get<std::vector<double>>()) map.apex.push_back(a / kDegPerRad);
-    const auto rows = m.at("rms").get<std::vector<std::vector<double>>>();
-    if (rows.size() != map.ps.size()) throw std::invalid_argument("rms rows");
-    map.rms.resize(static_cast<Eigen::Index>(map.ps.size()), static_cast<Eigen::Index>(map.apex.size()));
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      if (rows[i].size() != map.apex.size()) throw std::invalid_argument("rms columns");
-      for (std::size_t k = 0; k < rows[i].size(); ++k)
-        map.rms(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = rows[i][k];
-    }
-    map.points = m.value("points", 0);
-  } catch (const std::exception&) {
-    throw input_error(field, path.string(),
-                      "fit JSON \"misfit_map\" must hold ps (P), apex_deg (A) and rms (P rows of A numbers)");
-  }
-  return map;
-}
-
-// P x A double dataset `name` of an open group (the fit writer's misfit_rms).
-Eigen::MatrixXd read_matrix(const h5::Group& g, const std::string& name, std::size_t rows, std::size_t cols) {
-  const std::vector<std::size_t> shape = g.shape(name);
-  const std::string where = g.file_name() + ":" + g.path() + "/" + name;
-  if (shape.size() != 2 || shape[0] != rows || shape[1] != cols)
-    throw input_error("run file", where, "misfit_rms must be a " + std::to_string(rows) + " x " + std::to_string(cols) +
-                                             " dataset (misfit_ps x misfit_apex_deg)");
-  std::vector<double> flat(rows * cols);
-  const hid_t set = H5Dopen2(static_cast<hid_t>(g.id()), name.c_str(), H5P_DEFAULT);
-  const herr_t status = set < 0 ? -1 : H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, flat.data());
-  if (set >= 0) H5Dclose(set);
-  if (status < 0) throw input_error("run file", where, "cannot read the dataset");
-  Eigen::MatrixXd m(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
-  for (std::size_t i = 0; i < rows; ++i)
-    for (std::size_t k = 0; k < cols; ++k) m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = flat[i * cols + k];
-  return m;
 }
 
 // Eight stops of matplotlib's viridis (perceptually uniform, colour-blind safe), dark = low.
@@ -178,7 +122,7 @@ void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms, con
   const Eigen::Vector2d up_dip(std::cos(p.fault_angle), std::sin(p.fault_angle));
   const double cover = std::max(1.0, (d.elevations.empty() ? d.top : d.elevations.back()) - d.base);
 
-  const std::vector<Eigen::Matrix2Xd> beds = model_beds(best, d.elevations, d.x_min, d.x_max, kBedSpacing);
+  const std::vector<Eigen::Matrix2Xd> beds = trishear::model_beds(p, slip, d.elevations, d.x_min, d.x_max, kBedSpacing);
 
   // Window: zoomed on the fold (tips -/+ kZoomCovers cover thicknesses, the hanging wall's shift
   // included) within the initial extent (the footwall does not move), or the whole model; from a
@@ -266,128 +210,7 @@ void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms, con
 
 }  // namespace
 
-// ---- records ---------------------------------------------------------------------------------
-
-FitRecord fit_record(const fit::FitResult& result, const std::string& mode) {
-  FitRecord r;
-  r.values = result.values;
-  r.rms = result.rms;
-  r.mode = mode;
-  r.map = result.map;
-  r.source = "tridem fit";
-  return r;
-}
-
-FitRecord read_fit_json(const fs::path& path, const std::string& field) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw input_error(field, path.string(), "fit JSON file does not exist");
-  std::ifstream in(path);
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const nlohmann::json::exception& e) {
-    throw input_error(field, path.string(), std::string("not JSON: ") + e.what());
-  }
-  if (!j.is_object()) throw input_error(field, path.string(), "fit JSON must be an object (tridem fit --json)");
-  FitRecord r;
-  r.source = path.string();
-  r.values[fit::kPs] = json_number(j, "ps", path, field);
-  r.values[fit::kApex] = json_number(j, "apex_deg", path, field) / kDegPerRad;
-  r.values[fit::kTipX] = json_number(j, "tip_x", path, field);
-  r.values[fit::kTipY] = json_number(j, "tip_y", path, field);
-  r.values[fit::kSlip] = json_number(j, "slip", path, field);
-  r.values[fit::kFaultAngle] = json_number(j, "fault_deg", path, field) / kDegPerRad;
-  r.values[fit::kConcentration] = json_number(j, "s", path, field, 1.0);
-  r.rms = json_number(j, "rms", path, field, NAN);
-  if (const auto m = j.find("mode"); m != j.end() && m->is_string()) r.mode = m->get<std::string>();
-  if (const auto f = j.find("frame"); f != j.end() && f->is_number_integer()) r.frame = f->get<long>();
-  if (const auto f = j.find("frames"); f != j.end() && f->is_array())
-    for (const auto& s : *f)
-      if (s.is_number_integer()) r.frames.push_back(s.get<long>());
-  if (const auto m = j.find("misfit_map"); m != j.end() && m->is_object()) r.map = map_from_json(*m, path, field);
-  return r;
-}
-
-std::optional<FitRecord> read_fit_group(const fs::path& file, const std::string& group) {
-  h5::File f(file.string(), h5::File::Mode::read);
-  if (!f.exists(group)) return std::nullopt;
-  const h5::Group g = f.open_group(group);
-  const std::string where = file.string() + ":/" + group;
-  auto number = [&](const char* key, std::optional<double> fallback = std::nullopt) {
-    if (!g.has_attr(key)) {
-      if (fallback) return *fallback;
-      throw input_error("run file", where, std::string("fit group has no attribute ") + key);
-    }
-    return g.attr_double(key);
-  };
-  FitRecord r;
-  r.source = where;
-  r.values[fit::kPs] = number("ps");
-  r.values[fit::kApex] = number("apex_deg") / kDegPerRad;
-  r.values[fit::kTipX] = number("tip_x");
-  r.values[fit::kTipY] = number("tip_y");
-  r.values[fit::kSlip] = number("slip");
-  r.values[fit::kFaultAngle] = number("fault_deg") / kDegPerRad;
-  r.values[fit::kConcentration] = number("s", 1.0);
-  r.rms = number("rms", NAN);
-  if (g.has_attr("mode")) r.mode = g.attr_string("mode");
-  if (g.has_attr("frame")) r.frame = static_cast<long>(g.attr_int64("frame"));
-  if (g.has_attr("frames")) {  // comma list of steps
-    std::string list = g.attr_string("frames");
-    for (std::size_t at = 0; at < list.size();) {
-      const std::size_t end = std::min(list.find(',', at), list.size());
-      try {
-        r.frames.push_back(std::stol(list.substr(at, end - at)));
-      } catch (const std::exception&) {
-        throw input_error("run file", where, "attribute frames must be a comma list of steps, got " + list);
-      }
-      at = end + 1;
-    }
-  }
-  if (g.exists("misfit_ps") && g.exists("misfit_apex_deg") && g.exists("misfit_rms")) {
-    r.map.ps = g.read_doubles("misfit_ps");
-    for (double a : g.read_doubles("misfit_apex_deg")) r.map.apex.push_back(a / kDegPerRad);
-    r.map.rms = read_matrix(g, "misfit_rms", r.map.ps.size(), r.map.apex.size());
-    if (g.has_attr("misfit_points")) r.map.points = static_cast<int>(g.attr_int64("misfit_points"));
-  }
-  return r;
-}
-
-std::optional<FitRecord> read_frame_fit(const fs::path& run_file, long step) {
-  if (auto single = read_fit_group(run_file, "fit/" + std::to_string(step))) return single;
-  std::vector<std::string> names;
-  {
-    h5::File f(run_file.string(), h5::File::Mode::read);
-    if (!f.exists("fit")) return std::nullopt;
-    names = f.open_group("fit").children();
-  }
-  for (const std::string& name : names) {
-    if (name.rfind("frames_", 0) != 0) continue;
-    std::optional<FitRecord> multi = read_fit_group(run_file, "fit/" + name);
-    if (multi && (multi->frame == step || std::find(multi->frames.begin(), multi->frames.end(), step) != multi->frames.end()))
-      return multi;
-  }
-  return std::nullopt;
-}
-
 // ---- geometry ------------------------------------------------------------------------------
-
-std::vector<double> bed_interfaces(const Eigen::Matrix2Xd& initial, const std::vector<int>& bed, double cover_top) {
-  std::map<int, std::pair<double, double>> range;  // bed -> (lowest, highest) y
-  for (std::size_t k = 0; k < bed.size() && k < static_cast<std::size_t>(initial.cols()); ++k) {
-    const double y = initial(1, static_cast<Eigen::Index>(k));
-    auto [it, fresh] = range.try_emplace(bed[k], y, y);
-    if (!fresh) it->second = {std::min(it->second.first, y), std::max(it->second.second, y)};
-  }
-  std::vector<double> out;
-  for (auto it = range.begin(); it != range.end(); ++it) {
-    const auto next = std::next(it);
-    if (next == range.end()) break;
-    out.push_back(0.5 * (it->second.second + next->second.first));
-  }
-  if (std::isfinite(cover_top)) out.push_back(cover_top);
-  return out;
-}
 
 double cover_top_height(const Eigen::Matrix2Xd& initial, const Eigen::VectorXd& radius) {
   if (initial.cols() == 0) return NAN;
@@ -404,22 +227,6 @@ double cover_top_height(const Eigen::Matrix2Xd& initial, const Eigen::VectorXd& 
   for (const auto& [col, t] : highest) tops.push_back(t);
   std::nth_element(tops.begin(), tops.begin() + static_cast<long>(tops.size() / 2), tops.end());
   return tops[tops.size() / 2];
-}
-
-std::vector<Eigen::Matrix2Xd> model_beds(const fit::Vector& best, const std::vector<double>& elevations, double x_min,
-                                         double x_max, double spacing) {
-  if (!(spacing > 0) || !(x_max > x_min)) throw input_error("bed line", fmt("%g", spacing), "needs spacing > 0 and x_max > x_min");
-  const auto n = static_cast<Eigen::Index>(std::ceil((x_max - x_min) / spacing)) + 1;
-  Eigen::Matrix2Xd flat(2, n * static_cast<Eigen::Index>(elevations.size()));
-  for (std::size_t b = 0; b < elevations.size(); ++b)
-    for (Eigen::Index k = 0; k < n; ++k) {
-      const double x = k + 1 == n ? x_max : x_min + spacing * static_cast<double>(k);
-      flat.col(static_cast<Eigen::Index>(b) * n + k) = Eigen::Vector2d(x, elevations[b]);
-    }
-  const Eigen::Matrix2Xd moved = trishear::forward(params_of(best), best[fit::kSlip], flat);
-  std::vector<Eigen::Matrix2Xd> out;
-  for (std::size_t b = 0; b < elevations.size(); ++b) out.emplace_back(moved.middleCols(static_cast<Eigen::Index>(b) * n, n));
-  return out;
 }
 
 std::vector<Eigen::Matrix2d> contour_segments(const std::vector<double>& x, const std::vector<double>& y,
@@ -508,12 +315,10 @@ std::vector<Eigen::Matrix2Xd> join_segments(const std::vector<Eigen::Matrix2d>& 
 
 // ---- figures ---------------------------------------------------------------------------------
 
-void plot_run_fit_overlay(const RunData& run, long step, const FitRecord& fit, const FitFigureOptions& options,
-                          const fs::path& output, const std::string& field) {
+void plot_run_fit_overlay(const RunData& run, long step, const fit::Vector& best, double rms,
+                          const FitFigureOptions& options, const fs::path& output, const std::string& field) {
   const auto frame = run.frames.find(step);
   if (frame == run.frames.end()) throw input_error("--frame", step, "not a stored frame of the run file");
-  if (fit.mode == "velocity")
-    throw input_error("--fit", fit.source, "is a velocity-mode fit (no bed model to draw; try --figure vectors)");
   OverlayData d;
   d.run = &run;
   d.frame = &frame->second;
@@ -527,22 +332,19 @@ void plot_run_fit_overlay(const RunData& run, long step, const FitRecord& fit, c
   const Eigen::Matrix2Xd& pos = frame->second.position;
   for (Eigen::Index i = 0; i < pos.cols(); ++i) d.top = std::max(d.top, pos(1, i) + run.radius(i));
   // Interfaces from the free discs only: welded discs hug the basement and the side walls.
+  const std::vector<Eigen::Index> ids = free_discs(run);
+  Eigen::Matrix2Xd free_initial(2, static_cast<Eigen::Index>(ids.size()));
   std::vector<int> bed;
-  Eigen::Matrix2Xd free_initial(2, initial.cols());
-  Eigen::Index n = 0;
-  for (Eigen::Index i = 0; i < initial.cols(); ++i) {
-    if (static_cast<std::size_t>(i) < run.kind.size() && run.kind[static_cast<std::size_t>(i)] != 0) continue;
-    if (static_cast<std::size_t>(i) >= run.bed.size()) continue;
-    free_initial.col(n++) = initial.col(i);
-    bed.push_back(run.bed[static_cast<std::size_t>(i)]);
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    free_initial.col(static_cast<Eigen::Index>(k)) = initial.col(ids[k]);
+    bed.push_back(run.bed[static_cast<std::size_t>(ids[k])]);
   }
-  free_initial.conservativeResize(2, n);
-  d.elevations = bed_interfaces(free_initial, bed, cover_top_height(initial, run.radius));
+  d.elevations = trishear::bed_interfaces(free_initial, bed, cover_top_height(initial, run.radius));
   char note[160];
   std::snprintf(note, sizeof note, "DEM step %ld, slip %.1f; fault dip %.0f\u00b0, breaking strain %.3g", step,
                 frame->second.slip, run.fault_dip_deg, run.breaking_strain);
   d.note = note;
-  draw_overlay(d, fit.values, fit.rms, options, output, field);
+  draw_overlay(d, best, rms, options, output, field);
 }
 
 void plot_fit_overlay(const Eigen::Matrix2Xd& initial, const Eigen::Matrix2Xd& observed, const std::vector<int>& bed,
@@ -564,7 +366,7 @@ void plot_fit_overlay(const Eigen::Matrix2Xd& initial, const Eigen::Matrix2Xd& o
     for (const auto& [b, sc] : sum) d.elevations.push_back(sc.first / sc.second);
   } else {
     if (start.cols() != observed.cols()) throw input_error("--plot", output.string(), "initial and observed points differ in number");
-    d.elevations = bed_interfaces(start, d.bed, start.row(1).maxCoeff());
+    d.elevations = trishear::bed_interfaces(start, d.bed, start.row(1).maxCoeff());
   }
   d.x_min = start.row(0).minCoeff();
   d.x_max = start.row(0).maxCoeff();

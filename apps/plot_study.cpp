@@ -147,12 +147,13 @@ void plot_vectors(const RunData& run, const fs::path& input, const StudyPlotOpti
   // Best-fit zone: tip, fault line and the two boundaries at fault -/+ apex/2 (DESIGN section 3).
   const fs::path fit_file =
       o.fit_file.empty() ? study::velocity_fit_path(input.parent_path(), study::window_key(a, b)) : fs::path(o.fit_file);
-  const study::FitSummary fit = study::read_fit_summary(fit_file);
+  const FitRecord velocity_fit = study::read_case_fit(fit_file);
+  const double apex_deg = velocity_fit.value(fit::kApex), fault_deg = velocity_fit.value(fit::kFaultAngle);
   std::vector<Canvas::LegendEntry> legend = {{"displacement x " + std::to_string(static_cast<int>(o.exaggeration)), Stroke{}, false, {}}};
-  if (fit.present && std::isfinite(fit.tip_x) && std::isfinite(fit.apex_deg)) {
-    const double fault = (std::isfinite(fit.fault_deg) ? fit.fault_deg : run.fault_dip_deg) / kDeg;
-    const double half = 0.5 * fit.apex_deg / kDeg, reach = 2.0 * top;
-    const Eigen::Vector2d tip(fit.tip_x, fit.tip_y);
+  if (velocity_fit.present && std::isfinite(velocity_fit.value(fit::kTipX)) && std::isfinite(apex_deg)) {
+    const double fault = (std::isfinite(fault_deg) ? fault_deg : run.fault_dip_deg) / kDeg;
+    const double half = 0.5 * apex_deg / kDeg, reach = 2.0 * top;
+    const Eigen::Vector2d tip(velocity_fit.value(fit::kTipX), velocity_fit.value(fit::kTipY));
     auto ray = [&](double angle, const Stroke& s) {
       Eigen::Matrix2Xd line(2, 2);
       line.col(0) = tip;
@@ -164,7 +165,7 @@ void plot_vectors(const RunData& run, const fs::path& input, const StudyPlotOpti
     ray(fault + half, zone);
     ray(fault, Stroke{plot::colors::red, 0.75, {3, 2}});
     c.markers(tip.replicate(1, 1), 2.5, plot::colors::red);
-    legend.push_back({"best-fit trishear zone (apex " + std::to_string(static_cast<int>(std::lround(fit.apex_deg))) + " deg)", zone, false, {}});
+    legend.push_back({"best-fit trishear zone (apex " + std::to_string(static_cast<int>(std::lround(apex_deg))) + " deg)", zone, false, {}});
   }
   char title[200];
   std::snprintf(title, sizeof title, "displacement %ld-%ld, dip %.0f deg, breaking strain %.3g", a, b, run.fault_dip_deg,
@@ -300,20 +301,21 @@ void plot_sweep_folder(const fs::path& dir, const fs::path& output) {
       if (!on) continue;
       // The history fit (every frame) with its p/s-profile range; else the last-frame fit with
       // one sigma. One frame alone trades p/s against the tip (docs/fit.md).
-      const bool history = std::isfinite(m.history.ps);
-      const study::FitSummary& f = history ? m.history : m.fit;
-      if (std::isfinite(f.ps)) {
-        auto [lo, hi] = history ? study::ps_profile_range(f) : std::pair<double, double>{f.ps - f.ps_sigma, f.ps + f.ps_sigma};
+      const bool history = std::isfinite(m.history.value(fit::kPs));
+      const FitRecord& f = history ? m.history : m.fit;
+      const double ps = f.value(fit::kPs);
+      if (std::isfinite(ps)) {
+        auto [lo, hi] = history ? study::ps_profile_range(f) : std::pair<double, double>{ps - f.sigma(fit::kPs), ps + f.sigma(fit::kPs)};
         if (history && std::isfinite(lo)) {  // the bar always spans the best fit itself
-          lo = std::min(lo, f.ps);
-          hi = std::max(hi, f.ps);
+          lo = std::min(lo, ps);
+          hi = std::max(hi, ps);
         }
         panel->fitted.x.push_back(x);
-        panel->fitted.y.push_back(f.ps);
+        panel->fitted.y.push_back(ps);
         panel->fitted.lo.push_back(lo);
         panel->fitted.hi.push_back(hi);
         panel->fitted.open.push_back(!f.at_bound.empty());
-        y_max = std::max(y_max, 1.1 * std::max(f.ps, std::isfinite(hi) ? hi : 0.0));
+        y_max = std::max(y_max, 1.1 * std::max(ps, std::isfinite(hi) ? hi : 0.0));
       }
       if (std::isfinite(m.measured_ps)) {
         panel->tracked.x.push_back(x);

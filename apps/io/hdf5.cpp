@@ -2,7 +2,6 @@
 
 #include <hdf5.h>
 
-#include <stdexcept>
 #include <type_traits>
 
 namespace tridem::app::h5 {
@@ -10,7 +9,7 @@ namespace tridem::app::h5 {
 namespace {
 
 [[noreturn]] void fail(const std::string& what, const std::string& where) {
-  throw std::runtime_error("HDF5: " + what + " (" + where + ")");
+  throw Error("HDF5: " + what + " (" + where + ")");
 }
 
 hid_t check_id(hid_t id, const std::string& what, const std::string& where) {
@@ -41,6 +40,12 @@ struct TypeOf<std::int64_t> {
   static constexpr H5T_class_t kClass = H5T_INTEGER;
 };
 template <>
+struct TypeOf<std::uint64_t> {
+  static hid_t memory() { return H5T_NATIVE_UINT64; }
+  static hid_t file() { return H5T_STD_U64LE; }
+  static constexpr H5T_class_t kClass = H5T_INTEGER;
+};
+template <>
 struct TypeOf<std::int32_t> {
   static hid_t memory() { return H5T_NATIVE_INT32; }
   static hid_t file() { return H5T_STD_I32LE; }
@@ -50,6 +55,12 @@ template <>
 struct TypeOf<std::int8_t> {
   static hid_t memory() { return H5T_NATIVE_INT8; }
   static hid_t file() { return H5T_STD_I8LE; }
+  static constexpr H5T_class_t kClass = H5T_INTEGER;
+};
+template <>
+struct TypeOf<std::uint8_t> {
+  static hid_t memory() { return H5T_NATIVE_UINT8; }
+  static hid_t file() { return H5T_STD_U8LE; }
   static constexpr H5T_class_t kClass = H5T_INTEGER;
 };
 
@@ -82,44 +93,29 @@ std::vector<std::string> split_path(const std::string& path) {
   return parts;
 }
 
-template <class T>
-void write_dataset(hid_t loc, const std::string& name, const T* data, const hsize_t* dims,
-                   int rank, const std::string& where) {
-  Handle space(check_id(H5Screate_simple(rank, dims, nullptr), "cannot create dataspace", where));
-  Handle lcpl(check_id(H5Pcreate(H5P_LINK_CREATE), "cannot create property list", where));
-  H5Pset_create_intermediate_group(lcpl.get(), 1);
-  Handle ds(check_id(H5Dcreate2(loc, name.c_str(), TypeOf<T>::file(), space.get(), lcpl.get(),
-                                H5P_DEFAULT, H5P_DEFAULT),
-                     "cannot create dataset (does it already exist?)", where));
-  hsize_t total = 1;
-  for (int i = 0; i < rank; ++i) total *= dims[i];
-  if (total > 0)
-    check(H5Dwrite(ds.get(), TypeOf<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
-          "cannot write dataset", where);
+// Object creation properties: H5P_DEFAULT records modification times; without them the same
+// content gives the same bytes.
+Handle creation_props(hid_t kind, Times times, const std::string& where) {
+  if (times == Times::recorded) return Handle();
+  Handle p(check_id(H5Pcreate(kind), "cannot create property list", where));
+  check(H5Pset_obj_track_times(p.get(), 0), "cannot switch off modification times", where);
+  return p;
 }
+hid_t or_default(const Handle& props) { return props.valid() ? props.get() : H5P_DEFAULT; }
 
-// Reads a dataset of rank 1 (or N x 2 when `columns` == 2) into a flat vector.
-template <class T>
-std::vector<T> read_dataset(hid_t loc, const std::string& name, int columns,
-                            const std::string& where) {
-  Handle ds(check_id(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), "no such dataset", where));
-  Handle space(check_id(H5Dget_space(ds.get()), "cannot read dataspace", where));
-  const int rank = H5Sget_simple_extent_ndims(space.get());
-  hsize_t dims[2] = {0, 0};
-  if (rank < 1 || rank > 2) fail("expected a 1-D or 2-D dataset", where);
-  H5Sget_simple_extent_dims(space.get(), dims, nullptr);
-  if (columns == 1 && rank != 1) fail("expected a 1-D dataset", where);
-  if (columns == 2 && (rank != 2 || dims[1] != 2)) fail("expected an N x 2 dataset", where);
-  Handle type(check_id(H5Dget_type(ds.get()), "cannot read datatype", where));
-  if (H5Tget_class(type.get()) != TypeOf<T>::kClass)
-    fail(std::is_floating_point_v<T> ? "expected a floating-point dataset"
-                                     : "expected an integer dataset",
-         where);
-  std::vector<T> out(static_cast<std::size_t>(dims[0] * (rank == 2 ? dims[1] : 1)));
-  if (!out.empty())
-    check(H5Dread(ds.get(), TypeOf<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()),
-          "cannot read dataset", where);
-  return out;
+// Creates the missing groups above `path` (relative to loc), with the File's time setting.
+void create_parents(hid_t loc, const std::string& path, Times times, const std::string& where) {
+  const auto parts = split_path(path);
+  std::string prefix = path.starts_with("/") ? "/" : "";
+  for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
+    prefix += parts[k];
+    if (H5Lexists(loc, prefix.c_str(), H5P_DEFAULT) <= 0) {
+      Handle gcpl = creation_props(H5P_GROUP_CREATE, times, where);
+      Handle g(check_id(H5Gcreate2(loc, prefix.c_str(), H5P_DEFAULT, or_default(gcpl), H5P_DEFAULT),
+                        "cannot create group", where));
+    }
+    prefix += '/';
+  }
 }
 
 // Opens `object` below loc ("" = loc itself) for attribute access.
@@ -131,8 +127,8 @@ Handle open_object(hid_t loc, const std::string& object, const std::string& wher
   return Handle(check_id(H5Oopen(loc, object.c_str(), H5P_DEFAULT), "no such object", where));
 }
 
-void write_attr(hid_t loc, const std::string& object, const std::string& key, hid_t file_type,
-                hid_t mem_type, const void* data, const std::string& where) {
+void create_attr(hid_t loc, const std::string& object, const std::string& key, hid_t file_type,
+                 hid_t mem_type, const void* data, const std::string& where) {
   Handle obj = open_object(loc, object, where);
   if (H5Aexists(obj.get(), key.c_str()) > 0)
     check(H5Adelete(obj.get(), key.c_str()), "cannot replace attribute", where);
@@ -143,10 +139,22 @@ void write_attr(hid_t loc, const std::string& object, const std::string& key, hi
   check(H5Awrite(attr.get(), mem_type, data), "cannot write attribute", where);
 }
 
+// A single-element attribute, opened for reading.
 Handle open_attr(hid_t loc, const std::string& object, const std::string& key,
                  const std::string& where) {
   Handle obj = open_object(loc, object, where);
-  return Handle(check_id(H5Aopen(obj.get(), key.c_str(), H5P_DEFAULT), "no such attribute", where));
+  Handle attr(check_id(H5Aopen(obj.get(), key.c_str(), H5P_DEFAULT), "no such attribute", where));
+  Handle space(check_id(H5Aget_space(attr.get()), "cannot read attribute dataspace", where));
+  if (H5Sget_simple_extent_npoints(space.get()) != 1) fail("expected a scalar attribute", where);
+  return attr;
+}
+
+// Variable-length UTF-8, which h5py returns as a Python str.
+Handle string_type(const std::string& where) {
+  Handle type(check_id(H5Tcopy(H5T_C_S1), "cannot create string type", where));
+  check(H5Tset_size(type.get(), H5T_VARIABLE), "cannot size string type", where);
+  check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "cannot set string charset", where);
+  return type;
 }
 
 herr_t collect_name(hid_t, const char* name, const H5L_info_t*, void* out) {
@@ -191,11 +199,11 @@ bool Group::exists(const std::string& path) const {
 
 Group Group::create_group(const std::string& path) {
   const std::string w = where(path);
-  Handle lcpl(check_id(H5Pcreate(H5P_LINK_CREATE), "cannot create property list", w));
-  H5Pset_create_intermediate_group(lcpl.get(), 1);
-  Handle g(check_id(H5Gcreate2(id(), path.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT),
+  create_parents(id(), path, times_, w);
+  Handle gcpl = creation_props(H5P_GROUP_CREATE, times_, w);
+  Handle g(check_id(H5Gcreate2(id(), path.c_str(), H5P_DEFAULT, or_default(gcpl), H5P_DEFAULT),
                     "cannot create group (does it already exist?)", w));
-  return Group(std::move(g), file_name(), where(path).substr(file_name().size() + 1));
+  return Group(std::move(g), file_name(), w.substr(file_name().size() + 1), times_);
 }
 
 Group Group::require_group(const std::string& path) {
@@ -205,7 +213,7 @@ Group Group::require_group(const std::string& path) {
 Group Group::open_group(const std::string& path) const {
   const std::string w = where(path);
   Handle g(check_id(H5Gopen2(id(), path.c_str(), H5P_DEFAULT), "no such group", w));
-  return Group(std::move(g), file_name(), w.substr(file_name().size() + 1));
+  return Group(std::move(g), file_name(), w.substr(file_name().size() + 1), times_);
 }
 
 std::vector<std::string> Group::children() const {
@@ -216,45 +224,102 @@ std::vector<std::string> Group::children() const {
   return names;
 }
 
-void Group::write(const std::string& name, const std::vector<double>& v) {
-  const hsize_t dims[1] = {v.size()};
-  write_dataset(id(), name, v.data(), dims, 1, where(name));
-}
-void Group::write(const std::string& name, const std::vector<std::int64_t>& v) {
-  const hsize_t dims[1] = {v.size()};
-  write_dataset(id(), name, v.data(), dims, 1, where(name));
-}
-void Group::write(const std::string& name, const std::vector<std::int32_t>& v) {
-  const hsize_t dims[1] = {v.size()};
-  write_dataset(id(), name, v.data(), dims, 1, where(name));
-}
-void Group::write(const std::string& name, const std::vector<std::int8_t>& v) {
-  const hsize_t dims[1] = {v.size()};
-  write_dataset(id(), name, v.data(), dims, 1, where(name));
-}
-void Group::write(const std::string& name, const Eigen::Matrix2Xd& points) {
-  // Column-major 2 x N storage is exactly row-major N x 2: (x0, y0, x1, y1, ...).
-  const hsize_t dims[2] = {static_cast<hsize_t>(points.cols()), 2};
-  write_dataset(id(), name, points.data(), dims, 2, where(name));
+void Group::remove(const std::string& name) {
+  check(H5Ldelete(id(), name.c_str(), H5P_DEFAULT), "cannot delete link", where(name));
 }
 
-std::vector<double> Group::read_doubles(const std::string& name) const {
-  return read_dataset<double>(id(), name, 1, where(name));
+// ---- datasets --------------------------------------------------------------------------------
+
+template <class T>
+void Group::write_array(const std::string& name, const T* data, const std::vector<std::size_t>& dims) {
+  const std::string w = where(name);
+  const std::vector<hsize_t> extent(dims.begin(), dims.end());
+  create_parents(id(), name, times_, w);
+  Handle space(check_id(H5Screate_simple(static_cast<int>(extent.size()), extent.data(), nullptr),
+                        "cannot create dataspace", w));
+  Handle dcpl = creation_props(H5P_DATASET_CREATE, times_, w);
+  Handle ds(check_id(H5Dcreate2(id(), name.c_str(), TypeOf<T>::file(), space.get(), H5P_DEFAULT,
+                                or_default(dcpl), H5P_DEFAULT),
+                     "cannot create dataset (does it already exist?)", w));
+  hsize_t total = 1;
+  for (hsize_t d : extent) total *= d;
+  if (total > 0)
+    check(H5Dwrite(ds.get(), TypeOf<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
+          "cannot write dataset", w);
 }
-std::vector<std::int64_t> Group::read_int64(const std::string& name) const {
-  return read_dataset<std::int64_t>(id(), name, 1, where(name));
+
+// A dataset of rank `rank` (rank 2: `columns` columns, any number if 0) as a flat row-major
+// vector; its dimensions into *dims.
+template <class T>
+std::vector<T> Group::read_array(const std::string& name, int rank, std::size_t columns,
+                                 std::vector<std::size_t>* dims) const {
+  const std::string w = where(name);
+  Handle ds(check_id(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), "no such dataset", w));
+  Handle space(check_id(H5Dget_space(ds.get()), "cannot read dataspace", w));
+  hsize_t extent[2] = {0, 0};
+  const std::string wanted = rank == 1       ? "expected a 1-D dataset"
+                             : columns == 0 ? "expected a 2-D dataset"
+                                            : "expected an N x " + std::to_string(columns) + " dataset";
+  if (H5Sget_simple_extent_ndims(space.get()) != rank) fail(wanted, w);
+  H5Sget_simple_extent_dims(space.get(), extent, nullptr);
+  if (columns != 0 && extent[1] != columns) fail(wanted, w);
+  Handle type(check_id(H5Dget_type(ds.get()), "cannot read datatype", w));
+  if (H5Tget_class(type.get()) != TypeOf<T>::kClass)
+    fail(std::is_floating_point_v<T> ? "expected a floating-point dataset" : "expected an integer dataset", w);
+  std::vector<T> out(static_cast<std::size_t>(extent[0] * (rank == 2 ? extent[1] : 1)));
+  if (!out.empty())
+    check(H5Dread(ds.get(), TypeOf<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()),
+          "cannot read dataset", w);
+  if (dims) dims->assign(extent, extent + rank);
+  return out;
 }
-std::vector<std::int32_t> Group::read_int32(const std::string& name) const {
-  return read_dataset<std::int32_t>(id(), name, 1, where(name));
+
+void Group::write(const std::string& name, const std::vector<double>& v) { write_array(name, v.data(), {v.size()}); }
+void Group::write(const std::string& name, const std::vector<std::int64_t>& v) { write_array(name, v.data(), {v.size()}); }
+void Group::write(const std::string& name, const std::vector<std::int32_t>& v) { write_array(name, v.data(), {v.size()}); }
+void Group::write(const std::string& name, const std::vector<std::int8_t>& v) { write_array(name, v.data(), {v.size()}); }
+void Group::write(const std::string& name, const std::vector<std::uint8_t>& v) { write_array(name, v.data(), {v.size()}); }
+void Group::write(const std::string& name, const Eigen::VectorXd& v) {
+  write_array(name, v.data(), {static_cast<std::size_t>(v.size())});
 }
-std::vector<std::int8_t> Group::read_int8(const std::string& name) const {
-  return read_dataset<std::int8_t>(id(), name, 1, where(name));
+// Column-major 2 x N storage is exactly row-major N x 2: (x0, y0, x1, y1, ...).
+void Group::write(const std::string& name, const Eigen::Matrix2Xd& points) {
+  write_array(name, points.data(), {static_cast<std::size_t>(points.cols()), 2});
 }
+void Group::write(const std::string& name, const Eigen::Matrix2Xi& pairs) {
+  static_assert(std::is_same_v<Eigen::Matrix2Xi::Scalar, std::int32_t>);
+  write_array(name, pairs.data(), {static_cast<std::size_t>(pairs.cols()), 2});
+}
+void Group::write(const std::string& name, const Eigen::MatrixXd& m) {
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> row_major = m;
+  write_array(name, row_major.data(), {static_cast<std::size_t>(m.rows()), static_cast<std::size_t>(m.cols())});
+}
+
+std::vector<double> Group::read_doubles(const std::string& name) const { return read_array<double>(name, 1, 0); }
+std::vector<std::int64_t> Group::read_int64(const std::string& name) const { return read_array<std::int64_t>(name, 1, 0); }
+std::vector<std::int32_t> Group::read_int32(const std::string& name) const { return read_array<std::int32_t>(name, 1, 0); }
+std::vector<std::int8_t> Group::read_int8(const std::string& name) const { return read_array<std::int8_t>(name, 1, 0); }
+std::vector<std::uint8_t> Group::read_uint8(const std::string& name) const { return read_array<std::uint8_t>(name, 1, 0); }
+
 Eigen::Matrix2Xd Group::read_points(const std::string& name) const {
-  const auto flat = read_dataset<double>(id(), name, 2, where(name));
+  const auto flat = read_array<double>(name, 2, 2);
   Eigen::Matrix2Xd out(2, static_cast<Eigen::Index>(flat.size() / 2));
   std::copy(flat.begin(), flat.end(), out.data());
   return out;
+}
+
+Eigen::Matrix2Xi Group::read_pairs(const std::string& name) const {
+  const auto flat = read_array<std::int32_t>(name, 2, 2);
+  Eigen::Matrix2Xi out(2, static_cast<Eigen::Index>(flat.size() / 2));
+  std::copy(flat.begin(), flat.end(), out.data());
+  return out;
+}
+
+Eigen::MatrixXd Group::read_matrix(const std::string& name) const {
+  std::vector<std::size_t> dims;
+  const auto flat = read_array<double>(name, 2, 0, &dims);
+  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      flat.data(), static_cast<Eigen::Index>(dims[0]), static_cast<Eigen::Index>(dims[1]));
 }
 
 std::vector<std::size_t> Group::shape(const std::string& name) const {
@@ -268,20 +333,36 @@ std::vector<std::size_t> Group::shape(const std::string& name) const {
   return {dims.begin(), dims.end()};
 }
 
-void Group::set_attr(const std::string& key, double value, const std::string& object) {
-  write_attr(id(), object, key, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value, where(object) + "@" + key);
+// ---- attributes ------------------------------------------------------------------------------
+
+template <class T>
+void Group::write_attr(const std::string& key, T value, const std::string& object) {
+  create_attr(id(), object, key, TypeOf<T>::file(), TypeOf<T>::memory(), &value, where(object) + "@" + key);
 }
-void Group::set_attr(const std::string& key, std::int64_t value, const std::string& object) {
-  write_attr(id(), object, key, H5T_STD_I64LE, H5T_NATIVE_INT64, &value, where(object) + "@" + key);
-}
-void Group::set_attr(const std::string& key, const std::string& value, const std::string& object) {
-  // Variable-length UTF-8, which h5py returns as a Python str.
+
+template <class T>
+T Group::read_attr(const std::string& key, const std::string& object) const {
   const std::string w = where(object) + "@" + key;
-  Handle type(check_id(H5Tcopy(H5T_C_S1), "cannot create string type", w));
-  check(H5Tset_size(type.get(), H5T_VARIABLE), "cannot size string type", w);
-  check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "cannot set string charset", w);
+  Handle attr = open_attr(id(), object, key, w);
+  if constexpr (std::is_integral_v<T>) {
+    Handle type(check_id(H5Aget_type(attr.get()), "cannot read attribute type", w));
+    if (H5Tget_class(type.get()) != H5T_INTEGER) fail("expected an integer attribute", w);
+  }
+  T value{};
+  check(H5Aread(attr.get(), TypeOf<T>::memory(), &value),
+        std::is_integral_v<T> ? "cannot read attribute" : "cannot read attribute as a number", w);
+  return value;
+}
+
+void Group::set_attr(const std::string& key, double value, const std::string& object) { write_attr(key, value, object); }
+void Group::set_attr(const std::string& key, std::int64_t value, const std::string& object) { write_attr(key, value, object); }
+void Group::set_attr(const std::string& key, std::int32_t value, const std::string& object) { write_attr(key, value, object); }
+void Group::set_attr(const std::string& key, std::uint64_t value, const std::string& object) { write_attr(key, value, object); }
+void Group::set_attr(const std::string& key, const std::string& value, const std::string& object) {
+  const std::string w = where(object) + "@" + key;
+  const Handle type = string_type(w);
   const char* ptr = value.c_str();
-  write_attr(id(), object, key, type.get(), type.get(), &ptr, w);
+  create_attr(id(), object, key, type.get(), type.get(), &ptr, w);
 }
 
 bool Group::has_attr(const std::string& key, const std::string& object) const {
@@ -289,22 +370,30 @@ bool Group::has_attr(const std::string& key, const std::string& object) const {
   return H5Aexists(obj.get(), key.c_str()) > 0;
 }
 
-double Group::attr_double(const std::string& key, const std::string& object) const {
+AttrInfo Group::attr_info(const std::string& key, const std::string& object) const {
   const std::string w = where(object) + "@" + key;
-  Handle attr = open_attr(id(), object, key, w);
-  double value = 0.0;
-  check(H5Aread(attr.get(), H5T_NATIVE_DOUBLE, &value), "cannot read attribute as a number", w);
-  return value;
+  AttrInfo info;
+  Handle obj = open_object(id(), object, w);
+  if (H5Aexists(obj.get(), key.c_str()) <= 0) return info;
+  info.exists = true;
+  Handle attr(check_id(H5Aopen(obj.get(), key.c_str(), H5P_DEFAULT), "cannot open attribute", w));
+  Handle type(H5Aget_type(attr.get()));
+  info.is_string = type.valid() && H5Tget_class(type.get()) == H5T_STRING;
+  Handle space(H5Aget_space(attr.get()));
+  const hssize_t n = space.valid() ? H5Sget_simple_extent_npoints(space.get()) : -1;
+  info.elements = n > 0 ? static_cast<std::size_t>(n) : 0;
+  return info;
 }
 
+double Group::attr_double(const std::string& key, const std::string& object) const { return read_attr<double>(key, object); }
 std::int64_t Group::attr_int64(const std::string& key, const std::string& object) const {
-  const std::string w = where(object) + "@" + key;
-  Handle attr = open_attr(id(), object, key, w);
-  Handle type(check_id(H5Aget_type(attr.get()), "cannot read attribute type", w));
-  if (H5Tget_class(type.get()) != H5T_INTEGER) fail("expected an integer attribute", w);
-  std::int64_t value = 0;
-  check(H5Aread(attr.get(), H5T_NATIVE_INT64, &value), "cannot read attribute", w);
-  return value;
+  return read_attr<std::int64_t>(key, object);
+}
+std::int32_t Group::attr_int32(const std::string& key, const std::string& object) const {
+  return read_attr<std::int32_t>(key, object);
+}
+std::uint64_t Group::attr_uint64(const std::string& key, const std::string& object) const {
+  return read_attr<std::uint64_t>(key, object);
 }
 
 std::string Group::attr_string(const std::string& key, const std::string& object) const {
@@ -313,9 +402,8 @@ std::string Group::attr_string(const std::string& key, const std::string& object
   Handle type(check_id(H5Aget_type(attr.get()), "cannot read attribute type", w));
   if (H5Tget_class(type.get()) != H5T_STRING) fail("expected a string attribute", w);
   if (H5Tis_variable_str(type.get()) > 0) {
-    Handle mem(check_id(H5Tcopy(H5T_C_S1), "cannot create string type", w));
-    H5Tset_size(mem.get(), H5T_VARIABLE);
-    H5Tset_cset(mem.get(), H5Tget_cset(type.get()));
+    Handle mem = string_type(w);
+    check(H5Tset_cset(mem.get(), H5Tget_cset(type.get())), "cannot set string charset", w);
     char* ptr = nullptr;
     check(H5Aread(attr.get(), mem.get(), &ptr), "cannot read attribute", w);
     std::string out = ptr != nullptr ? std::string(ptr) : std::string();
@@ -328,6 +416,8 @@ std::string Group::attr_string(const std::string& key, const std::string& object
   out.resize(out.find('\0') == std::string::npos ? size : out.find('\0'));
   return out;
 }
+
+// ---- files -----------------------------------------------------------------------------------
 
 namespace {
 
@@ -346,14 +436,14 @@ Handle open_file(const std::string& name, File::Mode mode) {
       break;
   }
   if (id < 0)
-    fail(mode == File::Mode::truncate ? "cannot create file" : "cannot open file (missing or not HDF5?)",
-         name);
+    fail(mode == File::Mode::truncate ? "cannot create file" : "cannot open file (missing or not HDF5?)", name);
   return Handle(id);
 }
 
 }  // namespace
 
-File::File(const std::string& file_name, Mode mode) : Group(open_file(file_name, mode), file_name, "/") {}
+File::File(const std::string& file_name, Mode mode, Times times)
+    : Group(open_file(file_name, mode), file_name, "/", times) {}
 
 void File::flush() { check(H5Fflush(id(), H5F_SCOPE_LOCAL), "cannot flush file", where("")); }
 

@@ -1,9 +1,13 @@
 #pragma once
-// A small RAII wrapper over the HDF5 C API. Every failure becomes a std::runtime_error naming
-// the file and the object path (HDF5's own error stack printing is switched off). Data layout:
-// vectors are 1-D datasets; Eigen::Matrix2Xd (one column per point) is stored as an N x 2
-// dataset, one row per point, in row-major file order, so h5py reads it as an (N, 2) array.
+// The one HDF5 layer of tridem: a small RAII wrapper over the HDF5 C API, used by run files,
+// checkpoints, assembly files, fit records and trishear output (no other code includes hdf5.h).
+// Every failure becomes an h5::Error naming the file and the object path (HDF5's own error stack
+// printing is switched off). Data layout: vectors are 1-D datasets; Eigen::Matrix2Xd (one column
+// per point) is stored as an N x 2 dataset, one row per point, in row-major file order, so h5py
+// reads it as an (N, 2) array; an Eigen::MatrixXd is stored row-major, rows x cols. File types
+// are the standard little-endian ones, so a file reads the same on any machine.
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -12,6 +16,15 @@
 namespace tridem::app::h5 {
 
 using Hid = std::int64_t;  // hid_t without including hdf5.h here
+
+// what() = "HDF5: <problem> (<file>:<object path>)".
+struct Error : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Whether objects created through a File carry HDF5's modification times. Without them the same
+// content gives the same bytes (run files, checkpoints and assembly files are written so).
+enum class Times { recorded, omitted };
 
 // Owns one HDF5 identifier and closes it with the matching H5*close.
 class Handle {
@@ -30,14 +43,20 @@ class Handle {
   Hid id_ = -1;
 };
 
+// What a reader checks about an attribute before reading it.
+struct AttrInfo {
+  bool exists = false;
+  bool is_string = false;
+  std::size_t elements = 0;  // 1 for a scalar
+};
+
 // A file or a group: anything that holds children. Paths are relative to this object and may
 // be nested ("frames/000001/position"); "/" separates levels.
 class Group {
  public:
-  Group(Handle h, std::string file, std::string path)
-      : h_(std::move(h)), file_(std::move(file)), path_(std::move(path)) {}
+  Group(Handle h, std::string file, std::string path, Times times)
+      : h_(std::move(h)), file_(std::move(file)), path_(std::move(path)), times_(times) {}
 
-  [[nodiscard]] Hid id() const { return h_.get(); }
   [[nodiscard]] const std::string& path() const { return path_; }
   [[nodiscard]] const std::string& file_name() const { return file_; }
 
@@ -46,50 +65,74 @@ class Group {
   Group require_group(const std::string& path);  // opens, or creates if missing
   [[nodiscard]] Group open_group(const std::string& path) const;
   [[nodiscard]] std::vector<std::string> children() const;  // names, in name order
+  void remove(const std::string& name);  // unlinks a child (group or dataset)
 
   // Datasets (error if `name` already exists).
   void write(const std::string& name, const std::vector<double>& v);
   void write(const std::string& name, const std::vector<std::int64_t>& v);
   void write(const std::string& name, const std::vector<std::int32_t>& v);
   void write(const std::string& name, const std::vector<std::int8_t>& v);
+  void write(const std::string& name, const std::vector<std::uint8_t>& v);
+  void write(const std::string& name, const Eigen::VectorXd& v);
   void write(const std::string& name, const Eigen::Matrix2Xd& points);  // N x 2
+  void write(const std::string& name, const Eigen::Matrix2Xi& pairs);   // N x 2, 32-bit integers
+  void write(const std::string& name, const Eigen::MatrixXd& m);        // rows x cols
 
-  [[nodiscard]] std::vector<double> read_doubles(const std::string& name) const;
+  [[nodiscard]] std::vector<double> read_doubles(const std::string& name) const;  // 1-D
   [[nodiscard]] std::vector<std::int64_t> read_int64(const std::string& name) const;
   [[nodiscard]] std::vector<std::int32_t> read_int32(const std::string& name) const;
   [[nodiscard]] std::vector<std::int8_t> read_int8(const std::string& name) const;
+  [[nodiscard]] std::vector<std::uint8_t> read_uint8(const std::string& name) const;
   [[nodiscard]] Eigen::Matrix2Xd read_points(const std::string& name) const;  // N x 2 -> 2 x N
+  [[nodiscard]] Eigen::Matrix2Xi read_pairs(const std::string& name) const;   // N x 2 -> 2 x N
+  [[nodiscard]] Eigen::MatrixXd read_matrix(const std::string& name) const;   // any 2-D
   [[nodiscard]] std::vector<std::size_t> shape(const std::string& name) const;
 
-  // Scalar attributes on this group (object == "") or on a child object (dataset or group).
+  // Scalar attributes on this group (object == "") or on a child object (dataset or group),
+  // stored with exactly the type given; an existing attribute is replaced.
   void set_attr(const std::string& key, double value, const std::string& object = "");
   void set_attr(const std::string& key, std::int64_t value, const std::string& object = "");
-  void set_attr(const std::string& key, int value, const std::string& object = "") {
-    set_attr(key, static_cast<std::int64_t>(value), object);
-  }
+  void set_attr(const std::string& key, std::int32_t value, const std::string& object = "");
+  void set_attr(const std::string& key, std::uint64_t value, const std::string& object = "");
   void set_attr(const std::string& key, const std::string& value, const std::string& object = "");
   void set_attr(const std::string& key, const char* value, const std::string& object = "") {
     set_attr(key, std::string(value), object);
   }
   [[nodiscard]] bool has_attr(const std::string& key, const std::string& object = "") const;
+  [[nodiscard]] AttrInfo attr_info(const std::string& key, const std::string& object = "") const;
   [[nodiscard]] double attr_double(const std::string& key, const std::string& object = "") const;
   [[nodiscard]] std::int64_t attr_int64(const std::string& key, const std::string& object = "") const;
+  [[nodiscard]] std::int32_t attr_int32(const std::string& key, const std::string& object = "") const;
+  [[nodiscard]] std::uint64_t attr_uint64(const std::string& key, const std::string& object = "") const;
   [[nodiscard]] std::string attr_string(const std::string& key, const std::string& object = "") const;
 
  protected:
+  [[nodiscard]] Hid id() const { return h_.get(); }
   [[nodiscard]] std::string where(const std::string& child) const;  // "file:/path/child"
 
  private:
+  template <class T>
+  void write_array(const std::string& name, const T* data, const std::vector<std::size_t>& dims);
+  template <class T>
+  [[nodiscard]] std::vector<T> read_array(const std::string& name, int rank, std::size_t columns,
+                                          std::vector<std::size_t>* dims = nullptr) const;
+  template <class T>
+  void write_attr(const std::string& key, T value, const std::string& object);
+  template <class T>
+  [[nodiscard]] T read_attr(const std::string& key, const std::string& object) const;
+
   Handle h_;
   std::string file_;
   std::string path_;
+  Times times_;
 };
 
 class File : public Group {
  public:
   enum class Mode { read, read_write, truncate };
-  // truncate creates (or overwrites) the file; read/read_write open an existing one.
-  File(const std::string& file_name, Mode mode);
+  // truncate creates (or overwrites) the file; read/read_write open an existing one. `times`
+  // applies to the objects this File creates.
+  File(const std::string& file_name, Mode mode, Times times = Times::recorded);
   void flush();
 };
 

@@ -1,13 +1,11 @@
 #include "study/measure.hpp"
 
 #include <algorithm>
-#include <fstream>
 #include <numbers>
 #include <stdexcept>
 #include <string>
 
 #include <Eigen/Eigenvalues>
-#include <nlohmann/json.hpp>
 
 #include "common/errors.hpp"
 #include "dem/observers.hpp"
@@ -47,14 +45,6 @@ double ls_slope(const std::vector<double>& x, const std::vector<double>& y) {
   double sxx = 0, sxy = 0;
   for (std::size_t k = 0; k < x.size(); ++k) sxx += (x[k] - mx) * (x[k] - mx), sxy += (x[k] - mx) * (y[k] - my);
   return sxx > 0 ? sxy / sxx : NAN;
-}
-
-double number(const nlohmann::json& j, std::initializer_list<const char*> names) {
-  for (const char* n : names) {
-    const auto it = j.find(n);
-    if (it != j.end() && it->is_number()) return it->get<double>();
-  }
-  return NAN;
 }
 
 // Tip propagation against slip (see CaseMeasures::measured_ps): ordinary least squares slope.
@@ -331,61 +321,22 @@ fs::path velocity_fit_path(const fs::path& case_dir, const std::string& window) 
   return case_dir / ("fit-velocity-" + window + ".json");
 }
 
-FitSummary read_fit_summary(const fs::path& path) {
-  FitSummary f;
+FitRecord read_case_fit(const fs::path& path) {
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) return f;
-  std::ifstream in(path);
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const nlohmann::json::exception& e) {
-    throw input_error("fit file", path.string(), std::string("not JSON: ") + e.what());
-  }
-  f.present = true;
-  f.ps = number(j, {"ps"});
-  f.apex_deg = number(j, {"apex_deg", "apex"});
-  f.tip_x = number(j, {"tip_x"});
-  f.tip_y = number(j, {"tip_y"});
-  f.slip = number(j, {"slip"});
-  f.fault_deg = number(j, {"fault_deg", "fault"});
-  f.rms = number(j, {"rms"});
-  f.n_obs = static_cast<long>(number(j, {"n_obs"}));
-  if (const auto s = j.find("sigma"); s != j.end() && s->is_object()) {
-    f.ps_sigma = number(*s, {"ps"});
-    f.apex_sigma = number(*s, {"apex_deg", "apex"});
-    f.tip_x_sigma = number(*s, {"tip_x"});
-    f.tip_y_sigma = number(*s, {"tip_y"});
-    f.slip_sigma = number(*s, {"slip"});
-  }
-  if (const auto b = j.find("at_bound"); b != j.end() && b->is_array())
-    for (const auto& name : *b)
-      if (name.is_string()) f.at_bound.push_back(name.get<std::string>());
-  if (const auto fr = j.find("frames"); fr != j.end() && fr->is_array()) f.frames = static_cast<int>(fr->size());
-  if (const auto pr = j.find("ps_profile"); pr != j.end() && pr->is_object()) {
-    const auto ps = pr->find("ps"), rms = pr->find("rms");
-    if (ps != pr->end() && rms != pr->end() && ps->is_array() && rms->is_array() && ps->size() == rms->size()) {
-      for (std::size_t k = 0; k < ps->size(); ++k) {
-        const auto& a = (*ps)[k];
-        const auto& b = (*rms)[k];
-        f.profile_ps.push_back(a.is_number() ? a.get<double>() : NAN);
-        f.profile_rms.push_back(b.is_number() ? b.get<double>() : NAN);
-      }
-    }
-  }
-  return f;
+  if (!fs::is_regular_file(path, ec)) return {};
+  return read_fit_json(path, "fit file");
 }
 
-std::pair<double, double> ps_profile_range(const FitSummary& f, double tolerance) {
+std::pair<double, double> ps_profile_range(const FitRecord& f, double tolerance) {
   double best = INFINITY;
-  for (double r : f.profile_rms)
+  for (double r : f.profile.rms)
     if (std::isfinite(r)) best = std::min(best, r);
   double lo = NAN, hi = NAN;
   if (!std::isfinite(best)) return {lo, hi};
-  for (std::size_t k = 0; k < f.profile_ps.size() && k < f.profile_rms.size(); ++k) {
-    if (!(f.profile_rms[k] <= (1 + tolerance) * best)) continue;
-    lo = std::isfinite(lo) ? std::min(lo, f.profile_ps[k]) : f.profile_ps[k];
-    hi = std::isfinite(hi) ? std::max(hi, f.profile_ps[k]) : f.profile_ps[k];
+  for (std::size_t k = 0; k < f.profile.ps.size() && k < f.profile.rms.size(); ++k) {
+    if (!(f.profile.rms[k] <= (1 + tolerance) * best)) continue;
+    lo = std::isfinite(lo) ? std::min(lo, f.profile.ps[k]) : f.profile.ps[k];
+    hi = std::isfinite(hi) ? std::max(hi, f.profile.ps[k]) : f.profile.ps[k];
   }
   return {lo, hi};
 }
@@ -418,16 +369,17 @@ CaseMeasures measure_case(const fs::path& case_dir, const std::string& name, con
   const RunData run = read_run_file(case_dir / "run.h5", "case " + name);
   CaseMeasures m = measure_run(run, o);
   m.name = name;
-  m.fit = read_fit_summary(fit_path(case_dir));
-  m.history = read_fit_summary(history_fit_path(case_dir));
+  m.fit = read_case_fit(fit_path(case_dir));
+  m.history = read_case_fit(history_fit_path(case_dir));
   for (const auto& [window, field] : run.displacement) {
     VelocityWindowFit v;
     measure_transition(run, window.first, window.second, field, o, v);
     v.window = window_key(window.first, window.second);
-    v.fit = read_fit_summary(velocity_fit_path(case_dir, v.window));
-    if (std::isfinite(v.fit.apex_deg)) {
-      const double fault = std::isfinite(v.fit.fault_deg) ? v.fit.fault_deg : run.fault_dip_deg;
-      const double boundary = fault + 0.5 * v.fit.apex_deg;  // direction from +x [deg]
+    v.fit = read_case_fit(velocity_fit_path(case_dir, v.window));
+    const double apex_deg = v.fit.value(fit::kApex), fault_deg = v.fit.value(fit::kFaultAngle);
+    if (std::isfinite(apex_deg)) {
+      const double fault = std::isfinite(fault_deg) ? fault_deg : run.fault_dip_deg;
+      const double boundary = fault + 0.5 * apex_deg;  // direction from +x [deg]
       v.hw_boundary_antithetic = boundary > 90.0;
       v.hw_boundary_dip_deg = v.hw_boundary_antithetic ? 180.0 - boundary : boundary;
     }

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "io/fit_record.hpp"
 #include "io/run_file.hpp"
 
 namespace tridem::app::study {
@@ -66,23 +67,9 @@ struct FrontSample {
   bool in_cover = false;          // below that frame's surface by breach_margin
 };
 
-// One fit output of `tridem fit --json` (docs/fit.md); present = false when the file is missing.
-struct FitSummary {
-  bool present = false;
-  double ps = NAN, ps_sigma = NAN;
-  double apex_deg = NAN, apex_sigma = NAN;
-  double tip_x = NAN, tip_x_sigma = NAN, tip_y = NAN, tip_y_sigma = NAN;
-  double slip = NAN, slip_sigma = NAN;
-  double fault_deg = NAN, rms = NAN;
-  long n_obs = 0;
-  int frames = 0;                       // frames fitted together (JSON `frames`; 0 if absent)
-  std::vector<std::string> at_bound;    // free parameters on a bound (JSON `at_bound`)
-  std::vector<double> profile_ps, profile_rms;  // JSON `ps_profile` (empty if absent)
-};
-
 struct VelocityWindowFit {
   std::string window;            // "a_b"
-  FitSummary fit;
+  FitRecord fit;
   // Hanging-wall boundary of the trishear zone, the line at fault + apex/2 from the +x axis
   // through the tip (DESIGN section 3: the hanging wall lies on the left, above the fault).
   // Above 90 deg it dips away from the fault's dip direction: antithetic.
@@ -137,8 +124,8 @@ struct CaseMeasures {
   double zone_width_threshold = NAN;      // [length] departure by more than zone_threshold (the first definition)
   double footwall_level = NAN, hanging_wall_level = NAN;  // undeformed surface heights [length]
   long bonds = 0, broken_bonds = 0;
-  FitSummary fit;                          // run-file mode, last frame
-  FitSummary history;                      // run-file mode, every frame fitted together
+  FitRecord fit;                           // run-file mode, last frame
+  FitRecord history;                       // run-file mode, every frame fitted together
   std::vector<VelocityWindowFit> velocity; // one per stored displacement window, in step order
 };
 
@@ -148,15 +135,15 @@ std::filesystem::path fit_path(const std::filesystem::path& case_dir);
 std::filesystem::path history_fit_path(const std::filesystem::path& case_dir);
 std::filesystem::path velocity_fit_path(const std::filesystem::path& case_dir, const std::string& window);
 
-// Reads a `tridem fit --json` file; present = false if it does not exist. Throws InputError if
-// it exists but is not JSON.
-FitSummary read_fit_summary(const std::filesystem::path& path);
+// A case's fit file (read_fit_json), or an absent record (present = false, values NaN) when the
+// file does not exist.
+FitRecord read_case_fit(const std::filesystem::path& path);
 
 // The p/s nodes of a fit's profile whose re-fitted rms lies within `tolerance` (relative) of the
 // lowest node's: [lowest, highest] such node, NaN without a profile. How flat the misfit is in
 // p/s: an indication, not a confidence interval (DEM residuals are spatially correlated).
 constexpr double kPsProfileTolerance = 0.01;
-std::pair<double, double> ps_profile_range(const FitSummary& f, double tolerance = kPsProfileTolerance);
+std::pair<double, double> ps_profile_range(const FitRecord& f, double tolerance = kPsProfileTolerance);
 
 // Measures a completed run. Pure: no file access.
 CaseMeasures measure_run(const RunData& run, const MeasureOptions& options);

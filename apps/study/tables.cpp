@@ -50,13 +50,13 @@ std::string dem_sense(const VelocityWindowFit& v) {
   return v.dem_hw_boundary_antithetic ? "antithetic" : "synthetic";
 }
 
-std::string range_text(const FitSummary& f) {
+std::string range_text(const FitRecord& f) {
   const auto [lo, hi] = ps_profile_range(f);
   if (!std::isfinite(lo)) return "n/a";
   return fixed(lo, 1) + "-" + fixed(hi, 1);
 }
 
-std::string bound_text(const FitSummary& f) {
+std::string bound_text(const FitRecord& f) {
   if (!f.present) return "n/a";
   std::string s;
   for (const std::string& n : f.at_bound) s += (s.empty() ? "" : ";") + n;
@@ -98,17 +98,17 @@ std::string table_csv(const std::vector<CaseMeasures>& rows) {
     return f.str();
   };
   for (const CaseMeasures& m : rows) {
-    const FitSummary& f = m.fit;
+    const FitRecord& f = m.fit;
     out << csv_field(m.name) << ',' << num(m.breaking_strain) << ',' << num(m.dip_deg) << ',' << m.particles << ','
-        << m.steps << ',' << num(m.final_slip) << ',' << num(f.ps) << ',' << num(f.ps_sigma) << ','
-        << num(f.apex_deg) << ',' << num(f.apex_sigma) << ',' << num(f.tip_x) << ',' << num(f.tip_x_sigma) << ','
-        << num(f.tip_y) << ',' << num(f.tip_y_sigma) << ',' << num(f.slip) << ',' << num(f.slip_sigma) << ','
+        << m.steps << ',' << num(m.final_slip) << ',' << num(f.value(fit::kPs)) << ',' << num(f.sigma(fit::kPs)) << ','
+        << num(f.value(fit::kApex)) << ',' << num(f.sigma(fit::kApex)) << ',' << num(f.value(fit::kTipX)) << ',' << num(f.sigma(fit::kTipX)) << ','
+        << num(f.value(fit::kTipY)) << ',' << num(f.sigma(fit::kTipY)) << ',' << num(f.value(fit::kSlip)) << ',' << num(f.sigma(fit::kSlip)) << ','
         << num(f.rms) << ',';
     {
-      const FitSummary& h = m.history;
+      const FitRecord& h = m.history;
       const auto [lo, hi] = ps_profile_range(h);
-      out << num(h.ps) << ',' << num(h.ps_sigma) << ',' << num(h.apex_deg) << ',' << num(h.apex_sigma) << ','
-          << num(h.tip_x) << ',' << num(h.tip_y) << ',' << num(h.slip) << ',' << num(h.rms) << ',' << h.frames << ','
+      out << num(h.value(fit::kPs)) << ',' << num(h.sigma(fit::kPs)) << ',' << num(h.value(fit::kApex)) << ',' << num(h.sigma(fit::kApex)) << ','
+          << num(h.value(fit::kTipX)) << ',' << num(h.value(fit::kTipY)) << ',' << num(h.value(fit::kSlip)) << ',' << num(h.rms) << ',' << h.frames.size() << ','
           << num(lo) << ',' << num(hi) << ',' << bound_text(h) << ',';
     }
     out << num(m.measured_ps) << ',' << m.ps_samples << ',' << num(m.fault_angle_in_cover_deg)
@@ -118,7 +118,7 @@ std::string table_csv(const std::vector<CaseMeasures>& rows) {
         << num(m.hanging_wall_level) << ',' << m.bonds << ',' << m.broken_bonds << ','
         << num(m.bonds > 0 ? static_cast<double>(m.broken_bonds) / static_cast<double>(m.bonds) : NAN) << ',';
     if (const VelocityWindowFit* v = first_window(m)) {
-      out << v->window << ',' << num(v->fit.tip_x) << ',' << num(v->fit.tip_y) << ',' << num(v->fit.apex_deg) << ','
+      out << v->window << ',' << num(v->fit.value(fit::kTipX)) << ',' << num(v->fit.value(fit::kTipY)) << ',' << num(v->fit.value(fit::kApex)) << ','
           << num(v->fit.rms) << ',' << num(v->hw_boundary_dip_deg) << ',' << sense(*v) << ','
           << num(v->dem_hw_boundary_dip_deg) << ',' << dem_sense(*v) << ',' << v->dem_boundary_rows << front_fields(m);
     } else {
@@ -136,19 +136,19 @@ std::string table_markdown(const std::vector<CaseMeasures>& rows) {
          "vel apex [deg] | HW boundary dip, fit [deg] | HW boundary dip, DEM [deg] |\n";
   out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const CaseMeasures& m : rows) {
-    const FitSummary& f = m.fit;
-    const std::string tip = std::isfinite(f.tip_x) ? pm(f.tip_x, f.tip_x_sigma, 2) + ", " + pm(f.tip_y, f.tip_y_sigma, 2) : "n/a";
-    out << "| " << m.name << " | " << num(m.breaking_strain) << " | " << num(m.dip_deg) << " | " << pm(f.ps, f.ps_sigma, 2)
-        << " | " << pm(f.apex_deg, f.apex_sigma, 1) << " | " << tip << " | " << pm(f.slip, f.slip_sigma, 2) << " | "
-        << fixed(f.rms, 3) << " | " << pm(m.history.ps, m.history.ps_sigma, 2) << " | "
-        << pm(m.history.apex_deg, m.history.apex_sigma, 1) << " | "
-        << (std::isfinite(m.history.tip_x) ? fixed(m.history.tip_x, 2) + ", " + fixed(m.history.tip_y, 2) : std::string("n/a"))
+    const FitRecord& f = m.fit;
+    const std::string tip = std::isfinite(f.value(fit::kTipX)) ? pm(f.value(fit::kTipX), f.sigma(fit::kTipX), 2) + ", " + pm(f.value(fit::kTipY), f.sigma(fit::kTipY), 2) : "n/a";
+    out << "| " << m.name << " | " << num(m.breaking_strain) << " | " << num(m.dip_deg) << " | " << pm(f.value(fit::kPs), f.sigma(fit::kPs), 2)
+        << " | " << pm(f.value(fit::kApex), f.sigma(fit::kApex), 1) << " | " << tip << " | " << pm(f.value(fit::kSlip), f.sigma(fit::kSlip), 2) << " | "
+        << fixed(f.rms, 3) << " | " << pm(m.history.value(fit::kPs), m.history.sigma(fit::kPs), 2) << " | "
+        << pm(m.history.value(fit::kApex), m.history.sigma(fit::kApex), 1) << " | "
+        << (std::isfinite(m.history.value(fit::kTipX)) ? fixed(m.history.value(fit::kTipX), 2) + ", " + fixed(m.history.value(fit::kTipY), 2) : std::string("n/a"))
         << " | " << fixed(m.history.rms, 3) << " | " << range_text(m.history) << " | " << bound_text(m.history) << " | " << fixed(m.measured_ps, 2) << " | " << fixed(m.front_ps, 2) << " | " << fixed(m.forelimb_dip_deg, 1) << " ("
         << fixed(m.forelimb_max_dip_deg, 1) << ") | " << fixed(m.zone_width * kKmPerUnit, 2) << " ("
         << fixed(m.zone_width_threshold * kKmPerUnit, 2) << ") | " << m.broken_bonds << " of " << m.bonds << " | ";
     if (const VelocityWindowFit* v = first_window(m)) {
-      const std::string vtip = std::isfinite(v->fit.tip_x) ? fixed(v->fit.tip_x, 2) + ", " + fixed(v->fit.tip_y, 2) : "n/a";
-      out << v->window << " | " << vtip << " | " << fixed(v->fit.apex_deg, 1) << " | "
+      const std::string vtip = std::isfinite(v->fit.value(fit::kTipX)) ? fixed(v->fit.value(fit::kTipX), 2) + ", " + fixed(v->fit.value(fit::kTipY), 2) : "n/a";
+      out << v->window << " | " << vtip << " | " << fixed(v->fit.value(fit::kApex), 1) << " | "
           << (std::isfinite(v->hw_boundary_dip_deg) ? fixed(v->hw_boundary_dip_deg, 1) + " " + sense(*v) : "n/a") << " | "
           << (std::isfinite(v->dem_hw_boundary_dip_deg) ? fixed(v->dem_hw_boundary_dip_deg, 1) + " " + dem_sense(*v) : "n/a")
           << " |\n";
@@ -170,10 +170,10 @@ std::string velocity_csv(const std::vector<CaseMeasures>& rows) {
          "dem_boundary_rows\n";
   for (const CaseMeasures& m : rows) {
     for (const VelocityWindowFit& v : m.velocity) {
-      const FitSummary& f = v.fit;
+      const FitRecord& f = v.fit;
       out << csv_field(m.name) << ',' << num(m.breaking_strain) << ',' << num(m.dip_deg) << ',' << v.window << ','
-          << num(f.tip_x) << ',' << num(f.tip_x_sigma) << ',' << num(f.tip_y) << ',' << num(f.tip_y_sigma) << ','
-          << num(f.apex_deg) << ',' << num(f.apex_sigma) << ',' << num(f.fault_deg) << ',' << num(f.slip) << ','
+          << num(f.value(fit::kTipX)) << ',' << num(f.sigma(fit::kTipX)) << ',' << num(f.value(fit::kTipY)) << ',' << num(f.sigma(fit::kTipY)) << ','
+          << num(f.value(fit::kApex)) << ',' << num(f.sigma(fit::kApex)) << ',' << num(f.value(fit::kFaultAngle)) << ',' << num(f.value(fit::kSlip)) << ','
           << num(f.rms) << ',' << num(v.hw_boundary_dip_deg) << ',' << sense(v) << ','
           << num(v.dem_hw_boundary_dip_deg) << ',' << dem_sense(v) << ',' << v.dem_boundary_rows << '\n';
     }
@@ -213,10 +213,10 @@ std::string statements_markdown(const std::vector<CaseMeasures>& rows) {
   auto ps_of = [](const CaseMeasures& m) {
     // The history fit (every frame together) when it ran, else the last-frame fit, else the
     // tracked-tip p/s; the text says which. One frame alone trades p/s against the tip.
-    if (std::isfinite(m.history.ps))
-      return std::make_pair(m.history.ps, "history fit, profile within 1 %: " + range_text(m.history) +
-                                              ", on bound: " + bound_text(m.history) + "; last frame " + fixed(m.fit.ps, 2));
-    if (std::isfinite(m.fit.ps)) return std::make_pair(m.fit.ps, std::string("last-frame fit"));
+    if (std::isfinite(m.history.value(fit::kPs)))
+      return std::make_pair(m.history.value(fit::kPs), "history fit, profile within 1 %: " + range_text(m.history) +
+                                              ", on bound: " + bound_text(m.history) + "; last frame " + fixed(m.fit.value(fit::kPs), 2));
+    if (std::isfinite(m.fit.value(fit::kPs))) return std::make_pair(m.fit.value(fit::kPs), std::string("last-frame fit"));
     return std::make_pair(m.measured_ps, std::string("tracked tip"));
   };
 
@@ -273,7 +273,7 @@ std::string statements_markdown(const std::vector<CaseMeasures>& rows) {
   // 5, 6. p/s of the weakest and strongest cover. A fit with a parameter on its bound is not a
   // determined result: no verdict.
   auto determined = [](const CaseMeasures& m, double v) {
-    return std::isfinite(v) && !(std::isfinite(m.history.ps) && !m.history.at_bound.empty());
+    return std::isfinite(v) && !(std::isfinite(m.history.value(fit::kPs)) && !m.history.at_bound.empty());
   };
   if (weak && strong) {
     const auto [pw, sw] = ps_of(*weak);
@@ -298,7 +298,7 @@ std::string statements_markdown(const std::vector<CaseMeasures>& rows) {
                                                 : std::string("n/a"));
     measured += "; fitted trishear zone: " + (std::isfinite(v->hw_boundary_dip_deg)
                                                   ? fixed(v->hw_boundary_dip_deg, 1) + " deg " + sense(*v) + " (apex " +
-                                                        fixed(v->fit.apex_deg, 1) + " deg)"
+                                                        fixed(v->fit.value(fit::kApex), 1) + " deg)"
                                                   : std::string("n/a"));
     std::optional<bool> ok;
     if (std::isfinite(v->dem_hw_boundary_dip_deg))

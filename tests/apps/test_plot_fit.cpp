@@ -1,6 +1,6 @@
-// Fit figures (apps/plot_fit): the model-bed builder against trishear's exact cases, the bed
-// interfaces, marching squares, and `tridem plot --figure fit|misfit` / `tridem fit --plot`
-// end to end on a small run, with bad input (exit 2, nothing written).
+// Fit figures (apps/plot_fit): the cover top, marching squares, and `tridem plot --figure
+// fit|misfit` / `tridem fit --plot` end to end on a small run, with bad input (exit 2, nothing
+// written). The model beds and bed interfaces are tested in tests/trishear/test_beds.cpp.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -10,6 +10,7 @@
 #include <set>
 #include <string>
 
+#include "io/fit_record.hpp"
 #include "io/hdf5.hpp"
 #include "io/run_file.hpp"
 #include "plot_fit.hpp"
@@ -24,18 +25,6 @@ using tridem_test::slurp;
 namespace {
 
 constexpr double kRad = std::numbers::pi / 180.0;
-
-tridem::fit::Vector params(double ps, double apex_deg, double slip) {
-  tridem::fit::Vector v{};
-  v[tridem::fit::kPs] = ps;
-  v[tridem::fit::kApex] = apex_deg * kRad;
-  v[tridem::fit::kTipX] = 50;
-  v[tridem::fit::kTipY] = 0;
-  v[tridem::fit::kSlip] = slip;
-  v[tridem::fit::kFaultAngle] = 45 * kRad;
-  v[tridem::fit::kConcentration] = 1;
-  return v;
-}
 
 // A small run shared by the CLI cases: fitted once (the fit is stored as /fit/4000 in run.h5 and
 // written to fit.json); bare.h5 is the same run before the fit, in a folder without fit.json.
@@ -81,48 +70,7 @@ void check_nothing_named(const fs::path& dir, const std::string& prefix) {
 
 }  // namespace
 
-TEST_CASE("model beds: slip 0 gives the initial horizontal lines, rigid blocks move exactly", "[apps][plot][fit]") {
-  const std::vector<double> elevations = {2.0, 7.5, 12.0};
-  const auto flat = tridem::app::model_beds(params(1.5, 60, 0.0), elevations, 0.0, 100.0, 0.5);
-  REQUIRE(flat.size() == 3);
-  for (std::size_t b = 0; b < flat.size(); ++b) {
-    REQUIRE(flat[b].cols() == 201);  // 0, 0.5, ..., 100
-    CHECK(flat[b](0, 0) == 0.0);
-    CHECK(flat[b](0, 200) == 100.0);
-    for (Eigen::Index k = 0; k < flat[b].cols(); ++k) {
-      CHECK(flat[b](1, k) == Approx(elevations[b]).margin(1e-12));
-      CHECK(flat[b](0, k) == Approx(0.5 * static_cast<double>(k)).margin(1e-12));
-    }
-  }
-  // After slip 4 (p/s 1.5, apex 60 deg, tip (50, 0), fault 45 deg): far behind the tip in the
-  // hanging wall a bed moves by exactly the slip vector; far ahead in the footwall it stays.
-  const double slip = 4.0;
-  const auto moved = tridem::app::model_beds(params(1.5, 60, slip), {2.0}, 0.0, 100.0, 0.5);
-  const Eigen::Vector2d shift = slip * Eigen::Vector2d(std::cos(45 * kRad), std::sin(45 * kRad));
-  CHECK(moved[0](0, 20) == Approx(10.0 + shift.x()).margin(1e-9));  // initial (10, 2)
-  CHECK(moved[0](1, 20) == Approx(2.0 + shift.y()).margin(1e-9));
-  CHECK(moved[0](0, 190) == Approx(95.0).margin(1e-9));  // initial (95, 2): footwall
-  CHECK(moved[0](1, 190) == Approx(2.0).margin(1e-9));
-  CHECK_THROWS_AS(tridem::app::model_beds(params(1, 60, 1), {1.0}, 10.0, 10.0, 0.5), std::invalid_argument);
-}
-
-TEST_CASE("bed interfaces lie midway between consecutive beds, and the cover top ignores a proud disc", "[apps][plot][fit]") {
-  // Beds k = 0..3 fill y in [3k + 0.2, 3k + 2.8]: interfaces at 3, 6, 9.
-  Eigen::Matrix2Xd xy(2, 40);
-  std::vector<int> bed;
-  for (int k = 0; k < 4; ++k)
-    for (int q = 0; q < 10; ++q) {
-      xy.col(k * 10 + q) = Eigen::Vector2d(q, 3.0 * k + 0.2 + 2.6 * q / 9.0);
-      bed.push_back(k);
-    }
-  const std::vector<double> lines = tridem::app::bed_interfaces(xy, bed, 12.5);
-  REQUIRE(lines.size() == 4);
-  CHECK(lines[0] == Approx(3.0));
-  CHECK(lines[1] == Approx(6.0));
-  CHECK(lines[2] == Approx(9.0));
-  CHECK(lines[3] == 12.5);
-  CHECK(tridem::app::bed_interfaces(xy, bed, NAN).size() == 3);
-
+TEST_CASE("the cover top ignores a proud disc", "[apps][plot][fit]") {
   // A flat top layer of discs (centres at y = 10, radius 0.5) with one disc standing at y = 14.
   Eigen::Matrix2Xd top(2, 41);
   Eigen::VectorXd r = Eigen::VectorXd::Constant(41, 0.5);
@@ -199,7 +147,7 @@ TEST_CASE("plot --figure fit finds a multi-frame fit group for any of its frames
   REQUIRE(found.has_value());
   CHECK(found->frame == 4000);
   CHECK(found->frames == std::vector<long>{1000, 4000});
-  CHECK(found->values[tridem::fit::kApex] == Approx(50 * kRad));
+  CHECK(tridem::app::model_values(*found)[tridem::fit::kApex] == Approx(50 * kRad));
   CHECK_FALSE(tridem::app::read_frame_fit(run, 2500).has_value());
   CHECK(run_tridem(dir / "multi", "plot run.h5 --figure fit -o last.png").status == 0);
   CHECK(run_tridem(dir / "multi", "plot run.h5 --figure fit --frame 1000 -o early.png").status == 0);

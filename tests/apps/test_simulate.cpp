@@ -2,13 +2,13 @@
 // the binding layout exists, a resumed run equals an uninterrupted one bit for bit, the HDF5
 // round trip is exact, and bad input gives exit 2, a message naming field and value, and no file.
 #include <catch2/catch.hpp>
-#include <hdf5.h>
 
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -17,6 +17,7 @@
 #include "dem/assembly.hpp"
 #include "dem_config.hpp"
 #include "io/assembly_cache.hpp"
+#include "io/hdf5.hpp"
 #include "io/run_file.hpp"
 #include "simulate_test_util.hpp"
 
@@ -89,9 +90,6 @@ void require_same_run(const RunData& a, const RunData& b) {
   }
 }
 
-bool h5_has(hid_t file, const std::string& path) { return H5Lexists(file, path.c_str(), H5P_DEFAULT) > 0; }
-bool h5_has_attr(hid_t loc, const std::string& name) { return H5Aexists(loc, name.c_str()) > 0; }
-
 // The files left in `dir` (temporaries included).
 std::vector<std::string> listing(const fs::path& dir) {
   std::vector<std::string> names;
@@ -111,22 +109,21 @@ TEST_CASE("simulate writes every path of the run-file layout", "[apps][simulate]
   REQUIRE(fs::exists(dir.path / "run.xdmf"));
   REQUIRE(listing(dir.path) == std::vector<std::string>{"run.h5", "run.xdmf"});  // no temporaries, no checkpoint
 
-  const hid_t file = H5Fopen((dir.path / "run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  REQUIRE(file >= 0);
+  std::optional<tridem::app::h5::File> opened;
+  REQUIRE_NOTHROW(opened.emplace((dir.path / "run.h5").string(), tridem::app::h5::File::Mode::read));
+  const tridem::app::h5::File& file = *opened;
   for (const char* attr : {"version", "config", "seed", "units", "fault_dip_deg", "breaking_strain", "slip_per_step",
                            "tip_x", "tip_y", "basement_top_y", "width", "particles", "steps", "complete"})
-    CHECK(h5_has_attr(file, attr));
+    CHECK(file.has_attr(attr));
   for (const char* path : {"/particles/radius", "/particles/mass", "/particles/kind", "/particles/bed",
                            "/particles/initial_position", "/particles/id", "/bonds/pairs", "/bonds/rest_length", "/bonds/break_step",
                            "/frames/1000/position", "/frames/1000/velocity", "/frames/3000/position",
                            "/frames/4000/position", "/frames/4000/velocity", "/displacement/500_2500",
                            "/displacement/3000_4000", "/tip/step", "/tip/x", "/tip/y", "/tip/slip", "/surface/1000",
                            "/surface/4000"})
-    CHECK(h5_has(file, path));
-  const hid_t frame = H5Gopen2(file, "/frames/3000", H5P_DEFAULT);
-  for (const char* attr : {"step", "slip", "time"}) CHECK(h5_has_attr(frame, attr));
-  H5Gclose(frame);
-  H5Fclose(file);
+    CHECK(file.exists(path));
+  const tridem::app::h5::Group frame = file.open_group("/frames/3000");
+  for (const char* attr : {"step", "slip", "time"}) CHECK(frame.has_attr(attr));
 
   const RunData d = tridem::app::read_run_file(dir.path / "run.h5");
   CHECK(d.complete);
@@ -206,11 +203,8 @@ TEST_CASE("resume without a usable checkpoint is an error, never a fresh start",
   resume_fails("truncated");
   std::ofstream(ckpt, std::ios::binary | std::ios::trunc) << "not an HDF5 file\n";
   resume_fails("foreign bytes");
-  {  // a foreign HDF5 file: valid HDF5, no checkpoint in it
-    const hid_t f = H5Fcreate(ckpt.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    REQUIRE(f >= 0);
-    H5Fclose(f);
-  }
+  // a foreign HDF5 file: valid HDF5, no checkpoint in it
+  REQUIRE_NOTHROW(tridem::app::h5::File(ckpt.string(), tridem::app::h5::File::Mode::truncate));
   resume_fails("foreign HDF5");
   std::ofstream(ckpt, std::ios::binary | std::ios::trunc) << good;
   const Result other = run_tridem(dir.path, args + " --dip 50 --resume");

@@ -1,0 +1,418 @@
+#include "fit_input.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include "common/errors.hpp"
+#include "io/csv.hpp"
+
+namespace tridem::app {
+
+namespace {
+
+constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+
+// A flag's value in the library's units (radians for angles).
+double internal(fit::Param p, double v) { return fit::is_angle(p) ? v * kRadPerDeg : v; }
+
+// "tip" stands for tip_x and tip_y.
+std::vector<fit::Param> params_named(const std::string& name, const std::string& field) {
+  if (name == "tip") return {fit::kTipX, fit::kTipY};
+  return {fit::param_from_name(name, field)};
+}
+
+// A FitInput while it is read: with the mode's reference values and bounds, before the user's
+// --fix/--bounds/--free.
+struct Input : FitInput {
+  fit::ParameterSet defaults;
+  std::set<fit::Param> default_free;
+};
+
+struct Extent {
+  double x_min = 0, x_max = 0, y_min = 0, y_max = 0;
+};
+Extent extent_of(const Eigen::Matrix2Xd& xy) {
+  return {xy.row(0).minCoeff(), xy.row(0).maxCoeff(), xy.row(1).minCoeff(), xy.row(1).maxCoeff()};
+}
+
+void set_spec(fit::ParameterSet& set, fit::Param p, double value, double lower, double upper) {
+  set.spec[p] = {value, lower, upper, false};
+}
+
+// Common defaults: p/s 0:5, apex 10:150 deg, s and the fault angle held at --s / the dip.
+fit::ParameterSet common_defaults(double dip_deg, double s) {
+  fit::ParameterSet set;
+  set_spec(set, fit::kPs, 1.0, 0.0, 5.0);
+  set_spec(set, fit::kApex, 60 * kRadPerDeg, 10 * kRadPerDeg, 150 * kRadPerDeg);
+  const double lo = std::max(5.0, dip_deg - 30.0), hi = std::min(90.0, dip_deg + 30.0);
+  set_spec(set, fit::kFaultAngle, dip_deg * kRadPerDeg, lo * kRadPerDeg, hi * kRadPerDeg);
+  set_spec(set, fit::kConcentration, s, std::min(0.3, s), std::max(5.0, s));
+  return set;
+}
+
+// Correspondences: tip within the points' x range and from half their height below to their top;
+// slip up to 1.5 x the largest displacement, signed by the mean horizontal motion.
+void pairs_defaults(Input& in, double dip_deg, double s) {
+  in.defaults = common_defaults(dip_deg, s);
+  const Extent e = extent_of(in.problem.pairs.initial);
+  const double h = std::max(1.0, e.y_max - e.y_min);
+  set_spec(in.defaults, fit::kTipX, 0.5 * (e.x_min + e.x_max), e.x_min, e.x_max);
+  set_spec(in.defaults, fit::kTipY, e.y_min, e.y_min - 0.5 * h, e.y_max);
+  const Eigen::Matrix2Xd d = in.problem.pairs.observed - in.problem.pairs.initial;
+  const double reach = std::max(1e-6, 1.5 * d.colwise().norm().maxCoeff());
+  const bool normal = d.row(0).mean() < 0;
+  set_spec(in.defaults, fit::kSlip, normal ? -reach / 3 : reach / 3, normal ? -reach : 0.0, normal ? 0.0 : reach);
+  in.default_free = {fit::kPs, fit::kApex, fit::kTipX, fit::kTipY, fit::kSlip};
+}
+
+Input read_pairs_csv(const FitInputOptions& o) {
+  const CsvTable t = read_csv(o.pairs, {"x0", "y0", "x", "y"}, "--pairs");
+  if (t.rows() == 0) throw input_error("--pairs", o.pairs, "the file has no data rows (need columns x0,y0,x,y)");
+  Input in;
+  in.problem.mode = fit::Mode::pairs;
+  const auto n = static_cast<Eigen::Index>(t.rows());
+  in.problem.pairs.initial.resize(2, n);
+  in.problem.pairs.observed.resize(2, n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const auto r = static_cast<std::size_t>(k);
+    in.problem.pairs.initial.col(k) << t.column("x0")[r], t.column("y0")[r];
+    in.problem.pairs.observed.col(k) << t.column("x")[r], t.column("y")[r];
+  }
+  in.description = "pairs " + o.pairs;
+  pairs_defaults(in, o.dip_deg.value_or(45.0), o.s);
+  return in;
+}
+
+// --bed-elevations: a CSV file with columns bed,elevation or a list "0=2,1=6".
+std::map<int, double> read_bed_elevations(const std::string& text) {
+  std::map<int, double> out;
+  if (text.empty()) return out;
+  auto bed_id = [&](double v, const std::string& where) {
+    if (v != std::floor(v) || std::abs(v) > 1e9) throw input_error("--bed-elevations", where, "bed ids must be integers");
+    return static_cast<int>(v);
+  };
+  if (std::filesystem::exists(text)) {
+    const CsvTable t = read_csv(text, {"bed", "elevation"}, "--bed-elevations");
+    if (t.rows() == 0) throw input_error("--bed-elevations", text, "the file has no data rows (need columns bed,elevation)");
+    for (std::size_t r = 0; r < t.rows(); ++r)
+      out[bed_id(t.column("bed")[r], text + ": line " + std::to_string(t.line_of_row[r]))] = t.column("elevation")[r];
+    return out;
+  }
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos)
+      throw input_error("--bed-elevations", item, "expected bed=elevation (or an existing CSV file with columns bed,elevation)");
+    out[bed_id(parse_number(item.substr(0, eq), "--bed-elevations bed"), item)] =
+        parse_number(item.substr(eq + 1), "--bed-elevations " + item.substr(0, eq));
+  }
+  return out;
+}
+
+Input read_traces_csv(const FitInputOptions& o) {
+  const CsvTable t = read_csv(o.traces, {"bed", "x", "y"}, "--traces");
+  if (t.rows() == 0) throw input_error("--traces", o.traces, "the file has no data rows (need columns bed,x,y)");
+  Input in;
+  in.problem.mode = fit::Mode::traces;
+  const auto n = static_cast<Eigen::Index>(t.rows());
+  in.problem.traces.xy.resize(2, n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const auto r = static_cast<std::size_t>(k);
+    const double bed = t.column("bed")[r];
+    if (bed != std::floor(bed) || std::abs(bed) > 1e9)
+      throw input_error("--traces", o.traces + ": line " + std::to_string(t.line_of_row[r]), "column bed must hold integers");
+    in.problem.traces.bed.push_back(static_cast<int>(bed));
+    in.problem.traces.xy.col(k) << t.column("x")[r], t.column("y")[r];
+  }
+  in.problem.traces.elevation = read_bed_elevations(o.bed_elevations);
+  in.bed = in.problem.traces.bed;
+  for (const auto& [bed, e] : in.problem.traces.elevation)
+    if (std::find(in.problem.traces.bed.begin(), in.problem.traces.bed.end(), bed) == in.problem.traces.bed.end())
+      throw input_error("--bed-elevations", bed, "no trace in " + o.traces + " has this bed id");
+  in.description = "traces " + o.traces;
+  const double dip = o.dip_deg.value_or(45.0);
+  in.defaults = common_defaults(dip, o.s);
+  const Extent e = extent_of(in.problem.traces.xy);
+  const double h = std::max(1.0, e.y_max - e.y_min);
+  set_spec(in.defaults, fit::kTipX, 0.5 * (e.x_min + e.x_max), e.x_min, e.x_max);
+  set_spec(in.defaults, fit::kTipY, e.y_min, e.y_min - 0.5 * h, e.y_max);
+  set_spec(in.defaults, fit::kSlip, 0.5 * h, 0.0, h);
+  in.default_free = {fit::kPs, fit::kApex, fit::kTipX, fit::kTipY, fit::kSlip};
+  return in;
+}
+
+long parse_step(const std::string& text, const std::string& field) {
+  std::size_t used = 0;
+  long v = -1;
+  try {
+    v = std::stol(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || v < 0) throw input_error(field, text, "must be a step number >= 0");
+  return v;
+}
+
+std::string available_frames(const RunData& run) {
+  std::string s;
+  for (const auto& [step, f] : run.frames) s += (s.empty() ? "" : ", ") + std::to_string(step);
+  return s;
+}
+
+// Cover thickness of the run: top of the free discs above the basement top.
+double cover_thickness(const RunData& run) {
+  double top = run.basement_top_y;
+  for (Eigen::Index k = 0; k < run.initial_position.cols(); ++k)
+    if (run.kind[static_cast<std::size_t>(k)] == 0) top = std::max(top, run.initial_position(1, k));
+  return std::max(1.0, top - run.basement_top_y);
+}
+
+// --frame: "last", "all", a step, or a comma list of steps and "last"; sorted, unique.
+std::vector<long> selected_frames(const FitInputOptions& o, const RunData& run) {
+  std::set<long> steps;
+  std::stringstream ss(o.frame);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) continue;
+    if (item == "last") {
+      steps.insert(run.frames.rbegin()->first);
+    } else if (item == "all") {
+      for (const auto& [step, f] : run.frames)
+        if (f.slip > 0) steps.insert(step);
+    } else {
+      const long step = parse_step(item, "--frame");
+      if (!run.frames.count(step))
+        throw input_error("--frame", item, "no such frame in " + o.run + " (frames: " + available_frames(run) + ")");
+      steps.insert(step);
+    }
+  }
+  if (steps.empty()) throw input_error("--frame", o.frame, "expected last, all, a frame step or a comma list of them");
+  return {steps.begin(), steps.end()};
+}
+
+// Run-file mode: every free cover disc, initial position -> its position at each selected frame.
+// Several frames are fitted together (one p/s, apex and tip for the whole history): each frame's
+// observations carry slip fraction frame slip / last frame slip, and the fitted slip is the last
+// frame's. A single frame's p/s trades off against the tip along the fault almost exactly; the
+// history separates them (docs/fit.md).
+Input read_run_frame(const FitInputOptions& o, const RunData& run) {
+  if (run.frames.empty()) throw input_error("RUN", o.run, "the run file has no frames (/frames is empty)");
+  const std::vector<long> steps = selected_frames(o, run);
+  const RunFrame& last = run.frames.at(steps.back());
+  if (steps.size() > 1 && !(last.slip > 0))
+    throw input_error("--frame", o.frame, "a multi-frame fit needs the last selected frame to have slip > 0");
+  for (long step : steps)
+    if (steps.size() > 1 && !(run.frames.at(step).slip > 0))
+      throw input_error("--frame", std::to_string(step), "a frame with zero slip cannot join a multi-frame fit");
+  const std::vector<Eigen::Index> ids = free_discs(run);
+  if (ids.empty()) throw input_error("RUN", o.run, "the run file has no free cover discs (/particles/kind all welded)");
+  Input in;
+  in.problem.mode = fit::Mode::pairs;
+  const auto per_frame = static_cast<Eigen::Index>(ids.size());
+  const auto n = per_frame * static_cast<Eigen::Index>(steps.size());
+  in.problem.pairs.initial.resize(2, n);
+  in.problem.pairs.observed.resize(2, n);
+  if (steps.size() > 1) in.problem.pairs.slip_fraction.resize(n);
+  Eigen::Index col = 0;
+  for (long step : steps) {
+    const RunFrame& frame = run.frames.at(step);
+    for (std::size_t k = 0; k < ids.size(); ++k, ++col) {
+      in.problem.pairs.initial.col(col) = run.initial_position.col(ids[k]);
+      in.problem.pairs.observed.col(col) = frame.position.col(ids[k]);
+      if (steps.size() > 1) in.problem.pairs.slip_fraction(col) = frame.slip / last.slip;
+    }
+  }
+  if (run.bed.size() == run.kind.size())
+    for (std::size_t k = 0; k < ids.size(); ++k) in.bed.push_back(run.bed[static_cast<std::size_t>(ids[k])]);
+  in.frames = steps;
+  if (steps.size() == 1) {
+    in.description = o.run + " frame " + std::to_string(steps.back()) + " (slip " + std::to_string(last.slip) + ")";
+    in.store_name = std::to_string(steps.back());
+  } else {
+    in.description = o.run + " frames";
+    in.store_name = "frames";
+    for (long step : steps) {
+      in.description += " " + std::to_string(step);
+      in.store_name += "_" + std::to_string(step);
+    }
+    in.description += " (slip " + std::to_string(last.slip) + " at the last)";
+  }
+  // The run's own dip, tip and slip are the reference values (and the fixed values unless freed).
+  const double dip = o.dip_deg.value_or(run.fault_dip_deg);
+  in.defaults = common_defaults(dip, o.s);
+  const double t = cover_thickness(run);
+  set_spec(in.defaults, fit::kTipX, run.tip_x, run.tip_x - t, run.tip_x + t);
+  // The effective trishear tip of a DEM fold can lie well below the cover base (a zone already
+  // wide there): down to one cover thickness.
+  set_spec(in.defaults, fit::kTipY, run.tip_y, run.tip_y - t, run.tip_y + 0.5 * t);
+  const double slip = last.slip;
+  set_spec(in.defaults, fit::kSlip, slip, std::min(0.5 * slip, 1.5 * slip), std::max(0.5 * slip, 1.5 * slip));
+  in.default_free = {fit::kPs, fit::kApex, fit::kTipX, fit::kTipY, fit::kSlip};
+  return in;
+}
+
+// Positions at `step`: a stored frame, else frame b minus the window's displacement, else a
+// linear interpolation in step between the bracketing stored states (step 0 = initial).
+Eigen::Matrix2Xd positions_at(const RunData& run, long a, long b, const Eigen::Matrix2Xd& d) {
+  if (auto it = run.frames.find(a); it != run.frames.end()) return it->second.position;
+  if (auto it = run.frames.find(b); it != run.frames.end()) return it->second.position - d;
+  long lo_step = 0;
+  const Eigen::Matrix2Xd* lo = &run.initial_position;
+  for (const auto& [s, f] : run.frames) {
+    if (s < a) {
+      lo_step = s;
+      lo = &f.position;
+    } else {
+      const double w = static_cast<double>(a - lo_step) / static_cast<double>(s - lo_step);
+      return (1 - w) * *lo + w * f.position;
+    }
+  }
+  return *lo;  // after the last frame: the closest state there is
+}
+
+Input read_run_velocity(const FitInputOptions& o, const RunData& run) {
+  const auto us = o.velocity.find('_');
+  if (us == std::string::npos) throw input_error("--velocity", o.velocity, "expected a window a_b, e.g. 132000_165000");
+  const long a = parse_step(o.velocity.substr(0, us), "--velocity");
+  const long b = parse_step(o.velocity.substr(us + 1), "--velocity");
+  const auto it = run.displacement.find({a, b});
+  if (it == run.displacement.end()) {
+    std::string have;
+    for (const auto& [w, d] : run.displacement) have += (have.empty() ? "" : ", ") + std::to_string(w.first) + "_" + std::to_string(w.second);
+    throw input_error("--velocity", o.velocity, "no such displacement window in " + o.run + " (windows: " + (have.empty() ? "none" : have) + ")");
+  }
+  const Eigen::Matrix2Xd& d = it->second;
+  const Eigen::Matrix2Xd start = positions_at(run, a, b, d);
+  const std::vector<Eigen::Index> ids = free_discs(run);
+  if (ids.empty()) throw input_error("RUN", o.run, "the run file has no free cover discs (/particles/kind all welded)");
+  Input in;
+  in.problem.mode = fit::Mode::velocity;
+  in.problem.velocity.position.resize(2, static_cast<Eigen::Index>(ids.size()));
+  in.problem.velocity.displacement.resize(2, static_cast<Eigen::Index>(ids.size()));
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    in.problem.velocity.position.col(static_cast<Eigen::Index>(k)) = start.col(ids[k]);
+    in.problem.velocity.displacement.col(static_cast<Eigen::Index>(k)) = d.col(ids[k]);
+  }
+  in.description = o.run + " displacement " + o.velocity;
+  in.store_name = "velocity_" + o.velocity;
+  const double dip = o.dip_deg.value_or(run.fault_dip_deg);
+  in.defaults = common_defaults(dip, o.s);
+  // Reference tip: the tracked tip nearest the window's middle, else the basement tip.
+  double tx = run.tip_x, ty = run.tip_y;
+  const double mid = 0.5 * static_cast<double>(a + b);
+  double best = 1e300;
+  for (std::size_t k = 0; k < run.tip.step.size(); ++k) {
+    const double dist = std::abs(static_cast<double>(run.tip.step[k]) - mid);
+    if (dist < best) { best = dist; tx = run.tip.x[k]; ty = run.tip.y[k]; }
+  }
+  const Extent e = extent_of(in.problem.velocity.position);
+  set_spec(in.defaults, fit::kTipX, std::clamp(tx, e.x_min, e.x_max), e.x_min, e.x_max);
+  set_spec(in.defaults, fit::kTipY, std::clamp(ty, run.basement_top_y, e.y_max), run.basement_top_y, e.y_max);
+  const double increment = static_cast<double>(b - a) * run.slip_per_step;
+  set_spec(in.defaults, fit::kSlip, increment, 0.5 * std::min(increment, 2 * increment), 1.5 * std::max(increment, 0.5 * increment));
+  if (increment == 0) set_spec(in.defaults, fit::kSlip, 0, 0, 1);
+  in.default_free = {fit::kTipX, fit::kTipY, fit::kApex};
+  return in;
+}
+
+// ---- parameters from --free / --fix / --bounds -------------------------------------------
+
+fit::ParameterSet resolve_parameters(const Input& in, const FitInputOptions& o) {
+  fit::ParameterSet set = in.defaults;
+  std::set<fit::Param> free = in.default_free;
+  if (!o.free.empty()) {
+    free.clear();
+    for (const auto& name : o.free)
+      for (fit::Param p : params_named(name, "--free")) free.insert(p);
+  }
+  if (o.dip_deg && !std::isfinite(*o.dip_deg)) throw input_error("--dip", *o.dip_deg, "must be a finite number");
+  std::set<fit::Param> explicit_bounds;
+  for (const auto& item : o.bounds) {
+    const auto eq = item.find('='), colon = item.find(':');
+    if (eq == std::string::npos || colon == std::string::npos || colon < eq)
+      throw input_error("--bounds", item, "expected name=lower:upper, e.g. ps=0:5 (angles in degrees)");
+    const std::string name = item.substr(0, eq);
+    if (name == "tip") throw input_error("--bounds", item, "give tip_x and tip_y bounds separately");
+    const fit::Param p = fit::param_from_name(name, "--bounds");
+    const double lo = parse_number(item.substr(eq + 1, colon - eq - 1), "--bounds " + name + " lower");
+    const double hi = parse_number(item.substr(colon + 1), "--bounds " + name + " upper");
+    if (!(lo < hi)) throw input_error("--bounds", item, "lower bound must be below the upper bound");
+    set.spec[p].lower = internal(p, lo);
+    set.spec[p].upper = internal(p, hi);
+    explicit_bounds.insert(p);
+  }
+  std::set<fit::Param> fixed;
+  for (const auto& item : o.fix) {
+    const auto eq = item.find('=');
+    const std::string name = item.substr(0, eq);
+    for (fit::Param p : params_named(name, "--fix")) {
+      if (eq != std::string::npos) {
+        if (name == "tip") throw input_error("--fix", item, "fix tip_x and tip_y separately (or --fix tip to hold the default tip)");
+        set.spec[p].value = internal(p, parse_number(item.substr(eq + 1), "--fix " + name));
+      }
+      if (explicit_bounds.count(p) && (set.spec[p].value < set.spec[p].lower || set.spec[p].value > set.spec[p].upper))
+        throw input_error("--fix", item, "the fixed value lies outside the --bounds given for " + name);
+      fixed.insert(p);
+      free.erase(p);
+    }
+  }
+  if (!o.free.empty())
+    for (fit::Param p : fixed)
+      for (const auto& name : o.free)
+        for (fit::Param q : params_named(name, "--free"))
+          if (p == q) throw input_error("--free", name, "is also given to --fix");
+  for (int i = 0; i < fit::kParamCount; ++i) {
+    const auto p = static_cast<fit::Param>(i);
+    set.spec[p].free = free.count(p) > 0;
+    // A reference value outside user bounds moves to their middle.
+    if (set.spec[p].free && (set.spec[p].value < set.spec[p].lower || set.spec[p].value > set.spec[p].upper))
+      set.spec[p].value = 0.5 * (set.spec[p].lower + set.spec[p].upper);
+  }
+  if (set.free_count() == 0) throw input_error("--free", "(none)", "at least one parameter must be free");
+  // Library rules (domains, bounds), quoted with the CLI's degrees.
+  set.validate();
+  return set;
+}
+
+}  // namespace
+
+double parse_number(const std::string& text, const std::string& field) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v)) throw input_error(field, text, "must be a finite number");
+  return v;
+}
+
+std::vector<Eigen::Index> free_discs(const RunData& run) {
+  std::vector<Eigen::Index> ids;
+  for (Eigen::Index k = 0; k < run.initial_position.cols(); ++k)
+    if (run.kind[static_cast<std::size_t>(k)] == 0) ids.push_back(k);
+  return ids;
+}
+
+FitInput read_fit_input(const FitInputOptions& o, const std::optional<RunData>& run) {
+  Input in;
+  if (!o.pairs.empty()) {
+    in = read_pairs_csv(o);
+  } else if (!o.traces.empty()) {
+    in = read_traces_csv(o);
+  } else {
+    in = o.velocity.empty() ? read_run_frame(o, run.value()) : read_run_velocity(o, run.value());
+  }
+  in.problem.parameters = resolve_parameters(in, o);
+  in.problem.validate();
+  return FitInput(std::move(in));
+}
+
+}  // namespace tridem::app

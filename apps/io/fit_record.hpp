@@ -1,0 +1,108 @@
+#pragma once
+// One trishear fit as `tridem fit` stores it (docs/fit.md "Output"): the JSON of --json and
+// -o fit.json, and the HDF5 group of -o fit.h5 (/fit) and of a run file (/fit/<name>). The one
+// JSON writer and reader and the one HDF5 writer and reader below are the only code that knows
+// the keys: `tridem fit` writes records, `tridem plot --figure fit|misfit` and the sweep read
+// them. Values are in interface units: angles in degrees, lengths in model units. A new field is
+// one line in FitRecord plus one in each writer and reader.
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "fit/fit.hpp"
+
+namespace tridem::app {
+
+// One parameter (fit::Param order). Bounds and sigma belong to free parameters only.
+struct FitParameter {
+  double value = NAN;               // best fit (fixed: as given)
+  bool free = false;
+  double lower = NAN, upper = NAN;  // bounds
+  double sigma = NAN;               // one-sigma; NaN when unavailable (JSON null)
+};
+
+// rms misfit over (ps, apex), the other parameters at the best fit: rms(i, j) at
+// (ps[i], apex_deg[j]); empty when the fit made none.
+struct FitMapRecord {
+  std::vector<double> ps, apex_deg;
+  Eigen::MatrixXd rms;              // [length]
+  int points = 0;                   // observations per node
+};
+
+// The p/s profile: p/s held at each node, the other free parameters re-fitted.
+struct FitProfileRecord {
+  std::vector<double> ps, rms, cost;
+  std::vector<fit::Vector> refitted;  // per node: the re-fitted values (free ones other than ps)
+  int points = 0;
+  double seconds = NAN;
+  bool restarted = false, improved = false;
+};
+
+struct FitRecord {
+  bool present = false;               // not stored: false for no fit (e.g. a case's missing fit file)
+  std::array<FitParameter, fit::kParamCount> param{};
+  std::vector<std::string> at_bound;  // fit::param_name of the free parameters on a bound
+  std::string mode = "pairs";         // pairs | traces | velocity
+  std::string input;                  // what was fitted (file, frames)
+  std::string robust;                 // the robust loss (fit::to_string)
+  double rms = NAN, robust_cost = NAN;
+  int n_obs = 0;
+  long evaluations = 0;
+  bool covariance_ok = false;
+  int starts_polished = 0;
+  std::string termination;
+  double seconds = NAN, global_seconds = NAN, polish_seconds = NAN, map_seconds = NAN;
+  std::optional<long> frame;          // run-file mode: the fitted frame (multi-frame: the last)
+  std::vector<long> frames;           // run-file mode: every fitted frame, ascending
+  FitMapRecord map;
+  FitProfileRecord profile;
+  std::string version;
+  std::string source;                 // not stored: the file (and group) it was read from
+
+  [[nodiscard]] double value(fit::Param p) const { return param[p].value; }
+  [[nodiscard]] double sigma(fit::Param p) const { return param[p].sigma; }
+};
+
+// The record of a finished fit of `problem`: `input` describes the data, `frames` the run-file
+// frames fitted together (empty otherwise; `frame` becomes the last).
+FitRecord make_fit_record(const fit::FitProblem& problem, const fit::FitOptions& options,
+                          const fit::FitResult& result, const std::string& input, const std::vector<long>& frames);
+
+// Physical values as the library takes them (angles in radians), for drawing a stored fit.
+fit::Vector model_values(const FitRecord& record);
+// The record's misfit map with the apex in radians (fit::MisfitMap's unit).
+fit::MisfitMap model_map(const FitRecord& record);
+
+// JSON text (indent 2), as printed by --json.
+std::string fit_json(const FitRecord& record);
+// Reads a fit JSON; InputError naming `field` when the file is missing, not JSON, not an object,
+// or lacks one of ps, apex_deg, tip_x, tip_y, slip, fault_deg (s defaults to 1, rms to NaN,
+// everything else to empty).
+FitRecord read_fit_json(const std::filesystem::path& path, const std::string& field);
+
+// The file's fit group `group` (e.g. "fit/1056000", or "fit" of -o fit.h5: the groups that
+// write_fit_file and store_fit_in_run_file write); nullopt when there is no such group.
+// InputError (field "run file") when it lacks a parameter or holds a malformed frames list or
+// misfit map.
+std::optional<FitRecord> read_fit_group(const std::filesystem::path& file, const std::string& group);
+// The run file's fit of frame `step`: /fit/<step>, else a multi-frame /fit/frames_<a>_..._<b>
+// that includes `step`; nullopt when there is neither.
+std::optional<FitRecord> read_frame_fit(const std::filesystem::path& run_file, long step);
+
+// -o fit.json | fit.h5 (group /fit), written through AtomicOutput.
+void write_fit_file(const std::filesystem::path& path, const FitRecord& record);
+// /fit/<name> in the run file (replaced if present). The run file is copied, the copy gets the
+// group and replaces the original by rename, so an interrupted write never touches the run's data.
+void store_fit_in_run_file(const std::filesystem::path& run_file, const std::string& name, const FitRecord& record);
+
+// The terminal summary of `tridem fit`: one line per parameter, rms, evaluations, timings, the
+// warnings (parameters on a bound, one frame's p/s-tip trade-off) and the p/s profile.
+void print_fit_summary(std::ostream& out, const FitRecord& record);
+
+}  // namespace tridem::app
