@@ -9,7 +9,7 @@ add_library(tridem_app STATIC
   io/csv.cpp
   plot/trishear_figure.cpp
   trishear_cmd.cpp
-  dem_config.cpp
+  config/dem_params.cpp config/config_file.cpp config/simulate_config.cpp
   io/run_file.cpp
   io/assembly_cache.cpp
   simulate_cmd.cpp

@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "common/errors.hpp"
+#include "config/dem_params.hpp"
 #include "dem/observers.hpp"
 #include "dem/run.hpp"
 #include "dem/simulation.hpp"
@@ -19,10 +20,15 @@ namespace tridem::app {
 
 namespace {
 
+// The standard model (paper values), timed over 20,000 steps unless told otherwise.
+dem::Params bench_defaults() {
+  dem::Params p;
+  p.steps = 20000;
+  return p;
+}
+
 struct BenchOptions {
-  long steps = 20000;
-  int threads = 1;
-  int particles = 5925;
+  ParamInput input{bench_defaults()};
   bool json = false;
   std::string assembly_cache;
 };
@@ -49,41 +55,38 @@ class BenchSink final : public dem::RunSink {
   long tips_ = 0;
 };
 
-void run_bench(const BenchOptions& o) {
-  if (o.steps <= 0) throw input_error("--steps", o.steps, "must be > 0");
-  if (o.threads <= 0) throw input_error("--threads", o.threads, "must be > 0");
-  if (o.particles <= 0) throw input_error("--particles", o.particles, "must be > 0");
-  dem::Params p;  // the standard model (paper values)
-  p.particles = o.particles;
-  p.steps = o.steps;
-  p.threads = o.threads;
-  p.frame_steps = {std::max(1L, o.steps / 2), o.steps};
-  p.displacement_windows = {{o.steps / 4, std::max(o.steps / 4 + 1, o.steps / 2)}};
-  p.validate();
+void run_bench(BenchOptions& o) {
+  if (o.input.params.threads <= 0) throw input_error("--threads", o.input.params.threads, "must be > 0");
+  check_param_input(o.input);
+  dem::Params p = o.input.params;
+  const long steps = p.steps;
+  p.frame_steps = {std::max(1L, steps / 2), steps};
+  p.displacement_windows = {{steps / 4, std::max(steps / 4 + 1, steps / 2)}};
+  validate_params(p);
 
   const dem::Assembly assembly = load_or_build_assembly(p, {o.assembly_cache, o.json});
   dem::Simulation sim(p, assembly);
-  sim.set_threads(o.threads);
+  sim.set_threads(p.threads);
   BenchSink sink;
   dem::RunSchedule schedule;
   schedule.checkpoint_every = 0;
-  schedule.progress_every = o.steps + 1;
+  schedule.progress_every = steps + 1;
 
   const auto start = std::chrono::steady_clock::now();
   dem::run(sim, schedule, sink);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const double rate = static_cast<double>(sim.particle_count()) * static_cast<double>(o.steps) / seconds;
+  const double rate = static_cast<double>(sim.particle_count()) * static_cast<double>(steps) / seconds;
 
   if (o.json) {
     nlohmann::ordered_json j;  // keys in the documented order
     j["particles"] = sim.particle_count();
-    j["steps"] = o.steps;
-    j["threads"] = o.threads;
+    j["steps"] = steps;
+    j["threads"] = p.threads;
     j["seconds"] = seconds;
     j["particle_steps_per_s"] = rate;
     std::cout << j.dump() << '\n';
   } else {
-    std::cout << sim.particle_count() << " particles x " << o.steps << " steps on " << o.threads
+    std::cout << sim.particle_count() << " particles x " << steps << " steps on " << p.threads
               << " thread(s): " << seconds << " s, " << rate
               << " particle-steps/s (bond breaking and observers on; wall clock, one run; "
               << sim.broken_bond_count() << " bonds broke)\n";
@@ -95,9 +98,7 @@ void run_bench(const BenchOptions& o) {
 void add_bench_command(CLI::App& root) {
   auto options = std::make_shared<BenchOptions>();
   CLI::App* cmd = root.add_subcommand("bench", "Time the standard DEM model's loop (particle-steps per second)");
-  cmd->add_option("--steps", options->steps, "steps to time")->capture_default_str();
-  cmd->add_option("--threads", options->threads, "OpenMP threads")->capture_default_str();
-  cmd->add_option("--particles", options->particles, "discs in the cover")->capture_default_str();
+  add_param_options(*cmd, options->input, false);
   cmd->add_option("--assembly-cache", options->assembly_cache, "assembly cache directory (none: off)");
   cmd->add_flag("--json", options->json,
                 "print {particles, steps, threads, seconds, particle_steps_per_s} as JSON");

@@ -1,6 +1,7 @@
-// `tridem simulate`: flags/TOML -> dem::Params, assembly (cached), dem::run with a sink that
-// gathers the observers into a RunData, checkpoints, progress line; the run file and its XDMF
-// sidecar are written under temporary names and renamed only when the run is complete.
+// `tridem simulate`: options resolved (config/simulate_config), assembly (cached) or checkpoint,
+// dem::run with a sink that gathers the observers into a RunData, checkpoints, progress line; the
+// run file and its XDMF sidecar are written under temporary names and renamed only when the run
+// is complete.
 #include <unistd.h>
 
 #include <chrono>
@@ -14,10 +15,10 @@
 #include "commands.hpp"
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
+#include "config/simulate_config.hpp"
 #include "dem/observers.hpp"
 #include "dem/run.hpp"
 #include "dem/simulation.hpp"
-#include "dem_config.hpp"
 #include "io/assembly_cache.hpp"
 #include "io/run_file.hpp"
 #include "version.hpp"
@@ -74,15 +75,22 @@ class ProgressLine {
   bool shown_ = false;
 };
 
+// What the run file says about the run in the user's terms: the resolved config and the dip as
+// given [deg] (dem::Params holds it in radians).
+struct RunLabel {
+  std::string config;
+  double fault_dip_deg;
+};
+
 // Everything the file holds that is not an observer: root attributes, particles, bonds.
-void fill_static(RunData& d, const dem::Simulation& sim, const std::string& config) {
+void fill_static(RunData& d, const dem::Simulation& sim, const RunLabel& label) {
   const dem::Params& p = sim.params();
   const dem::Geometry& g = sim.geometry();
   d.version = kRunFileVersion;
-  d.config = config;
+  d.config = label.config;
   d.units = kRunUnits;
   d.seed = p.seed;
-  d.fault_dip_deg = p.fault_dip_deg;
+  d.fault_dip_deg = label.fault_dip_deg;
   d.breaking_strain = p.breaking_strain;
   d.slip_per_step = p.slip_per_step;
   d.tip_x = g.tip_x;
@@ -110,9 +118,9 @@ void fill_static(RunData& d, const dem::Simulation& sim, const std::string& conf
 // same file) and writes checkpoints.
 class SimulateSink final : public dem::RunSink {
  public:
-  SimulateSink(RunData& data, ProgressLine& progress, fs::path checkpoint_path, std::string config,
+  SimulateSink(RunData& data, ProgressLine& progress, fs::path checkpoint_path, RunLabel label,
                std::uint64_t config_hash, long stop_after)
-      : data_(data), progress_(progress), checkpoint_path_(std::move(checkpoint_path)), config_(std::move(config)),
+      : data_(data), progress_(progress), checkpoint_path_(std::move(checkpoint_path)), label_(std::move(label)),
         config_hash_(config_hash), stop_after_(stop_after) {}
 
   void on_frame(const dem::Simulation& sim) override {
@@ -146,7 +154,7 @@ class SimulateSink final : public dem::RunSink {
   void on_checkpoint(const dem::Simulation& sim) override {
     Checkpoint c;
     c.data = data_;
-    fill_static(c.data, sim, config_);  // a checkpoint is a readable partial run file
+    fill_static(c.data, sim, label_);  // a checkpoint is a readable partial run file
     c.data.complete = false;
     c.config_hash = config_hash_;
     c.step = sim.step();
@@ -169,7 +177,7 @@ class SimulateSink final : public dem::RunSink {
   RunData& data_;
   ProgressLine& progress_;
   fs::path checkpoint_path_;
-  std::string config_;
+  RunLabel label_;
   std::uint64_t config_hash_;
   long stop_after_;
 };
@@ -181,19 +189,41 @@ fs::path xdmf_path_for(const fs::path& output) {
   return x;
 }
 
+// The state to run on: settled fresh (assembly cache), or the checkpoint's with --resume.
+// `data` gets what the checkpoint had gathered.
+dem::Simulation start_simulation(const SimulateOptions& o, const fs::path& checkpoint_path,
+                                 std::uint64_t config_hash, RunData& data) {
+  const dem::Params& p = o.input.params;
+  if (!o.resume) return dem::Simulation(p, load_or_build_assembly(p, {o.assembly_cache, o.quiet}));
+  Checkpoint c = read_checkpoint(checkpoint_path, config_hash, "--resume");
+  std::istringstream state(c.state);
+  std::optional<dem::Simulation> sim;
+  try {
+    sim.emplace(dem::Simulation::load_checkpoint(state, p));
+  } catch (const std::invalid_argument& e) {
+    throw input_error("--resume", checkpoint_path.string(), std::string("unusable checkpoint: ") + e.what());
+  }
+  if (sim->step() != c.step) throw input_error("--resume", checkpoint_path.string(), "checkpoint step and DEM state disagree");
+  data = std::move(c.data);
+  return std::move(*sim);
+}
+
+void write_xdmf(const fs::path& path, const RunData& data, const fs::path& output) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) throw std::runtime_error("cannot write " + path.string());
+  const std::string text = xdmf_text(data, output.filename().string());
+  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  if (std::fclose(f) != 0 || !ok) throw std::runtime_error("cannot write " + path.string());
+}
+
 void run_simulate(CLI::App& cmd, SimulateOptions& o) {
-  apply_config_file(cmd, o.config_file);
-  o.frames_given = cmd.count("--frames") > 0;
-  o.windows_given = cmd.count("--windows") > 0;
-  if (o.output.empty() && !o.print_config) throw input_error("-o", "\"\"", "an output run file (HDF5) is required");
-  resolve_simulate_options(o);
+  resolve_simulate_options(cmd, o);
   if (o.print_config) {
     std::cout << resolved_config_toml(o);
     return;
   }
-  const dem::Params& p = o.params;
-
-  const std::string config_text = resolved_config_toml(o);
+  const dem::Params& p = o.input.params;
+  const RunLabel label{resolved_config_toml(o), o.input.degrees.at("dip")};
   const std::uint64_t config_hash = fnv1a64(resolved_config_toml(o, true));
   const fs::path checkpoint_path = o.checkpoint_file.empty() ? fs::path(o.output.string() + ".ckpt") : o.checkpoint_file;
 
@@ -202,51 +232,28 @@ void run_simulate(CLI::App& cmd, SimulateOptions& o) {
   if (o.checkpoint_every > 0) AtomicOutput probe(checkpoint_path, "--checkpoint");
 
   RunData data;
-  std::optional<dem::Simulation> sim;
-  if (o.resume) {
-    Checkpoint c = read_checkpoint(checkpoint_path, config_hash, "--resume");
-    std::istringstream state(c.state);
-    try {
-      sim.emplace(dem::Simulation::load_checkpoint(state, p));
-    } catch (const std::invalid_argument& e) {
-      throw input_error("--resume", checkpoint_path.string(), std::string("unusable checkpoint: ") + e.what());
-    }
-    if (sim->step() != c.step)
-      throw input_error("--resume", checkpoint_path.string(), "checkpoint step and DEM state disagree");
-    data = std::move(c.data);
-  } else {
-    const dem::Assembly assembly = load_or_build_assembly(p, {o.assembly_cache, o.quiet});
-    sim.emplace(p, assembly);
-  }
-  sim->set_threads(p.threads);
-
-  const bool show_progress = !o.quiet && ::isatty(STDERR_FILENO) == 1;
-  ProgressLine progress(show_progress, sim->step(), p.steps);
-  SimulateSink sink(data, progress, checkpoint_path, config_text, config_hash, o.stop_after);
+  dem::Simulation sim = start_simulation(o, checkpoint_path, config_hash, data);
+  sim.set_threads(p.threads);
+  ProgressLine progress(!o.quiet && ::isatty(STDERR_FILENO) == 1, sim.step(), p.steps);
+  SimulateSink sink(data, progress, checkpoint_path, label, config_hash, o.stop_after);
   dem::RunSchedule schedule;
   schedule.checkpoint_every = o.checkpoint_every;
   schedule.progress_every = o.progress_every;
   try {
-    dem::run(*sim, schedule, sink);
+    dem::run(sim, schedule, sink);
   } catch (const StopRequested&) {
     progress.finish();
     if (!o.quiet)
-      std::cerr << "tridem: stopped at step " << sim->step() << " (--stop-after); resume from "
+      std::cerr << "tridem: stopped at step " << sim.step() << " (--stop-after); resume from "
                 << checkpoint_path.string() << " with --resume\n";
     return;  // no run file: the temporaries are removed
   }
   progress.finish();
 
-  fill_static(data, *sim, config_text);
+  fill_static(data, sim, label);
   data.complete = true;
   write_run_file(out.temp_path(), data);
-  {
-    std::FILE* f = std::fopen(xdmf_out.temp_path().c_str(), "w");
-    if (f == nullptr) throw std::runtime_error("cannot write " + xdmf_out.temp_path().string());
-    const std::string text = xdmf_text(data, o.output.filename().string());
-    const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-    if (std::fclose(f) != 0 || !ok) throw std::runtime_error("cannot write " + xdmf_out.temp_path().string());
-  }
+  write_xdmf(xdmf_out.temp_path(), data, o.output);
   out.commit();
   xdmf_out.commit();
   if (!o.keep_checkpoint) {
@@ -255,7 +262,7 @@ void run_simulate(CLI::App& cmd, SimulateOptions& o) {
   }
   if (!o.quiet) {
     std::cout << "wrote " << o.output.string() << ": " << data.particles << " discs, " << p.steps << " steps, slip "
-              << sim->slip() << ", " << sim->broken_bond_count() << " of " << sim->bond_count()
+              << sim.slip() << ", " << sim.broken_bond_count() << " of " << sim.bond_count()
               << " bonds broken, " << data.frames.size() << " frames\n";
   }
 }

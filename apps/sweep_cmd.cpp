@@ -1,21 +1,15 @@
 // `tridem sweep`: the product of listed config values (command line or a study file), each case
 // simulated and fitted by child processes of this executable, resumable, optionally spread over
 // MPI ranks; then the study tables from whatever is finished. Reference: docs/sweep.md.
-#include <unistd.h>
-
+#include <algorithm>
 #include <chrono>
-#include <fstream>
 #include <iostream>
-#include <map>
 #include <memory>
-#include <set>
-#include <sstream>
 #include <thread>
 
 #include "commands.hpp"
-#include "common/atomic_file.hpp"
 #include "common/errors.hpp"
-#include "dem_config.hpp"
+#include "config/dem_params.hpp"
 #include "study/cases.hpp"
 #include "study/folder.hpp"
 #include "study/measure.hpp"
@@ -29,9 +23,12 @@ namespace {
 namespace fs = std::filesystem;
 using namespace study;
 
+// Keys with their own sweep flag (a comma list each), in the order their axes are added; any
+// other key through --vary key=a,b,c.
+const char* const kAxisKeys[] = {"breaking-strain", "dip", "steps", "particles", "seed"};
+
 struct SweepOptions {
-  // Axes with their own flags (comma lists); any other key through --vary key=a,b,c.
-  std::string breaking_strain, dip, steps, particles, seed;
+  std::vector<std::pair<std::string, std::string>> lists;  // kAxisKeys -> comma list
   std::vector<std::string> vary;
   std::vector<std::string> set;
   fs::path study_file;
@@ -50,138 +47,9 @@ struct SweepOptions {
 
 fs::path paper_study_file() { return fs::path(TRIDEM_DATA_DIR) / "studies" / "paper.toml"; }
 
-StudySpec build_spec(const SweepOptions& o) {
-  StudySpec spec;
+StudyRequest study_request(const SweepOptions& o) {
   if (o.paper && !o.study_file.empty()) throw input_error("--paper", "with --study", "give one study: --paper or --study FILE");
-  if (o.paper) spec = read_study_file(paper_study_file());
-  if (!o.study_file.empty()) spec = read_study_file(o.study_file);
-
-  Product cli;
-  auto add_axis = [&](const std::string& key, const std::string& list, const std::string& field) {
-    if (list.empty()) return;
-    Axis axis{key, {}};
-    for (const std::string& v : split_values(list)) axis.values.push_back(canonical_value(v, field));
-    cli.axes.push_back(std::move(axis));
-  };
-  add_axis("breaking-strain", o.breaking_strain, "--breaking-strain");
-  add_axis("dip", o.dip, "--dip");
-  add_axis("steps", o.steps, "--steps");
-  add_axis("particles", o.particles, "--particles");
-  add_axis("seed", o.seed, "--seed");
-  for (const std::string& v : o.vary) {
-    const auto eq = v.find('=');
-    if (eq == std::string::npos) throw input_error("--vary", v, "expected key=v1,v2,... (a simulate config key)");
-    const auto [key, first] = parse_assignment(v.substr(0, eq) + "=x", "--vary");
-    (void)first;
-    add_axis(key, v.substr(eq + 1), "--vary " + key);
-  }
-  if (!cli.axes.empty()) {
-    // A key swept on the command line replaces the same key in the study file's products.
-    for (Product& p : spec.products)
-      for (const Axis& a : cli.axes)
-        std::erase_if(p.axes, [&](const Axis& b) { return b.key == a.key; });
-    if (spec.products.empty()) spec.products.push_back(std::move(cli));
-    else
-      for (Product& p : spec.products) p.axes.insert(p.axes.end(), cli.axes.begin(), cli.axes.end());
-  }
-  for (const Product& p : spec.products)
-    for (const Axis& a : p.axes) spec.fixed.erase(a.key);  // a swept key is not also fixed
-  // --set wins over a study file: over its top-level keys, and over a swept key (which becomes a
-  // one-value axis, so the case names keep their shape).
-  for (const std::string& s : o.set) {
-    const auto [key, value] = parse_assignment(s, "--set");
-    bool swept = false;
-    for (Product& p : spec.products)
-      for (Axis& a : p.axes)
-        if (a.key == key) a.values = {value}, swept = true;
-    if (!swept) spec.fixed[key] = value;
-  }
-  return spec;
-}
-
-// simulate's messages name the temporary config file; the user wrote --set / --vary / a study.
-std::string tidy(std::string message, const fs::path& tmp) {
-  const std::string name = tmp.string();
-  for (auto at = message.find(name); at != std::string::npos; at = message.find(name))
-    message.replace(at, name.size(), "the case's settings");
-  return message;
-}
-
-// `tridem simulate`'s own resolution of the case's config (defaults, validation), in-process.
-// Throws InputError naming the case.
-SimulateOptions resolve_case(const Case& c) {
-  const fs::path tmp = fs::temp_directory_path() / ("tridem-sweep-" + std::to_string(::getpid()) + "-case.toml");
-  {
-    std::ofstream out(tmp);
-    out << case_config_toml(c);
-  }
-  try {
-    CLI::App app;
-    SimulateOptions o;
-    add_simulate_options(app, o);
-    app.parse("--config " + tmp.string() + " -o case.h5", false);
-    apply_config_file(app, o.config_file);
-    o.frames_given = app.count("--frames") > 0;
-    o.windows_given = app.count("--windows") > 0;
-    resolve_simulate_options(o);
-    fs::remove(tmp);
-    return o;
-  } catch (const CLI::ParseError& e) {
-    fs::remove(tmp);
-    throw InputError("case " + c.name + ": " + tidy(e.what(), tmp));
-  } catch (const std::invalid_argument& e) {
-    fs::remove(tmp);
-    throw InputError("case " + c.name + ": " + tidy(e.what(), tmp));
-  }
-}
-
-// Unless the frames are set, every displacement window's start step is stored as a frame too:
-// the velocity figure (Fig. 11) and the transition-zone measure need the positions at the
-// window start. Returns the physics-only resolved config (the case's identity).
-std::string complete_case(Case& c) {
-  SimulateOptions o = resolve_case(c);
-  if (c.settings.count("frames") == 0) {
-    std::set<long> frames(o.params.frame_steps.begin(), o.params.frame_steps.end());
-    const std::size_t before = frames.size();
-    for (const auto& [a, b] : o.params.displacement_windows)
-      if (a > 0) frames.insert(a);
-    if (frames.size() != before) {
-      std::string list = "[";
-      for (long f : frames) list += (list.size() > 1 ? ", " : "") + std::to_string(f);
-      c.settings["frames"] = list + "]";
-      o = resolve_case(c);
-    }
-  }
-  return resolved_config_toml(o, true);
-}
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// Creates the folder and every case directory with its case.toml; refuses (exit 2, before any
-// run) a directory whose case.toml says other settings than this sweep's.
-void prepare_folder(const SweepOptions& o, const std::vector<Case>& cases) {
-  std::error_code ec;
-  fs::create_directories(o.output, ec);
-  if (!fs::is_directory(o.output)) throw input_error("-o", o.output.string(), "cannot create the sweep folder");
-  for (const Case& c : cases) {
-    const fs::path dir = o.output / c.name;
-    const fs::path toml = dir / "case.toml";
-    const std::string text = case_config_toml(c);
-    if (fs::exists(toml)) {
-      if (read_text(toml) != text)
-        throw input_error("-o", dir.string(),
-                          "this case directory was made with other settings (" + toml.string() +
-                              "); use a new output folder or remove the case");
-      continue;
-    }
-    fs::create_directories(dir, ec);
-    write_text_file(toml, text);
-  }
+  return StudyRequest{o.paper ? paper_study_file() : o.study_file, o.lists, o.vary, o.set};
 }
 
 void run_sweep(SweepOptions& o) {
@@ -192,20 +60,15 @@ void run_sweep(SweepOptions& o) {
   if (!(o.measure.zone_threshold > 0)) throw input_error("--zone-threshold", o.measure.zone_threshold, "must be > 0");
   const auto start = std::chrono::steady_clock::now();
 
-  const bool have_spec = o.paper || !o.study_file.empty() || !o.breaking_strain.empty() || !o.dip.empty() ||
-                         !o.steps.empty() || !o.particles.empty() || !o.seed.empty() || !o.vary.empty();
+  const bool have_spec = o.paper || !o.study_file.empty() || !o.vary.empty() ||
+                         std::any_of(o.lists.begin(), o.lists.end(), [](const auto& l) { return !l.second.empty(); });
   if (o.tables_only && !have_spec) {
     const FolderSummary s = write_folder_tables(o.output, {}, o.measure);
     if (!o.quiet) std::cout << "sweep: tables of " << s.finished << " finished of " << s.cases << " cases in " << o.output.string() << "\n";
     return;
   }
 
-  std::vector<Case> expanded = expand(build_spec(o));
-  // Identical physics under different names (e.g. a default value spelled out) run once.
-  std::vector<Case> cases;
-  std::set<std::string> resolved;
-  for (Case& c : expanded)
-    if (resolved.insert(complete_case(c)).second) cases.push_back(std::move(c));
+  const std::vector<Case> cases = distinct_cases(expand(build_study(study_request(o))));
 
   if (o.list) {
     for (const Case& c : cases) std::cout << c.name << "\n";
@@ -213,7 +76,7 @@ void run_sweep(SweepOptions& o) {
   }
 
   MpiWorld world;
-  if (world.rank() == 0) prepare_folder(o, cases);
+  if (world.rank() == 0) prepare_folder(o.output, cases);
   world.barrier();
 
   long failed = 0;
@@ -259,11 +122,9 @@ void run_sweep(SweepOptions& o) {
 void add_sweep_command(CLI::App& root) {
   auto o = std::make_shared<SweepOptions>();
   CLI::App* cmd = root.add_subcommand("sweep", "Simulate and fit every case of a parameter study; write its tables");
-  cmd->add_option("--breaking-strain", o->breaking_strain, "breaking strains to sweep (comma list)");
-  cmd->add_option("--dip", o->dip, "basement fault dips to sweep [deg] (comma list)");
-  cmd->add_option("--steps", o->steps, "run lengths to sweep (comma list)");
-  cmd->add_option("--particles", o->particles, "disc counts to sweep (comma list)");
-  cmd->add_option("--seed", o->seed, "assembly seeds to sweep (comma list)");
+  for (const char* key : kAxisKeys) o->lists.emplace_back(key, "");
+  for (auto& [key, list] : o->lists)
+    cmd->add_option("--" + key, list, "values to sweep, comma list: " + param_help(key));
   cmd->add_option("--vary", o->vary, "any simulate key to sweep: key=v1,v2,... (repeatable)");
   cmd->add_option("--set", o->set, "a simulate key fixed for every case: key=value (repeatable)");
   cmd->add_option("--study", o->study_file, "study file (TOML, see docs/sweep.md)");

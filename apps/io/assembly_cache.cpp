@@ -5,7 +5,7 @@
 #include <iostream>
 
 #include "common/atomic_file.hpp"
-#include "dem_config.hpp"
+#include "config/dem_params.hpp"
 #include "io/run_file.hpp"
 
 #ifndef TRIDEM_DATA_DIR

@@ -11,7 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common/errors.hpp"
-#include "dem_config.hpp"
+#include "config/simulate_config.hpp"
 
 namespace tridem::app::study {
 
@@ -195,6 +195,90 @@ StudySpec read_study_file(const std::filesystem::path& path) {
   }
   if (spec.products.empty()) throw input_error("--study", path.string(), "no [section] (product of swept keys) in the study file");
   return spec;
+}
+
+StudySpec build_study(const StudyRequest& request) {
+  StudySpec spec;
+  if (!request.study_file.empty()) spec = read_study_file(request.study_file);
+
+  Product cli;
+  auto add_axis = [&](const std::string& key, const std::string& list, const std::string& field) {
+    if (list.empty()) return;
+    Axis axis{key, {}};
+    for (const std::string& v : split_values(list)) axis.values.push_back(canonical_value(v, field));
+    cli.axes.push_back(std::move(axis));
+  };
+  for (const auto& [key, list] : request.lists) add_axis(key, list, "--" + key);
+  for (const std::string& v : request.vary) {
+    const auto eq = v.find('=');
+    if (eq == std::string::npos) throw input_error("--vary", v, "expected key=v1,v2,... (a simulate config key)");
+    const auto [key, first] = parse_assignment(v.substr(0, eq) + "=x", "--vary");
+    (void)first;
+    add_axis(key, v.substr(eq + 1), "--vary " + key);
+  }
+  if (!cli.axes.empty()) {
+    // A key swept on the command line replaces the same key in the study file's products.
+    for (Product& p : spec.products)
+      for (const Axis& a : cli.axes)
+        std::erase_if(p.axes, [&](const Axis& b) { return b.key == a.key; });
+    if (spec.products.empty()) spec.products.push_back(std::move(cli));
+    else
+      for (Product& p : spec.products) p.axes.insert(p.axes.end(), cli.axes.begin(), cli.axes.end());
+  }
+  for (const Product& p : spec.products)
+    for (const Axis& a : p.axes) spec.fixed.erase(a.key);  // a swept key is not also fixed
+  // --set wins over a study file: over its top-level keys, and over a swept key (which becomes a
+  // one-value axis, so the case names keep their shape).
+  for (const std::string& s : request.set) {
+    const auto [key, value] = parse_assignment(s, "--set");
+    bool swept = false;
+    for (Product& p : spec.products)
+      for (Axis& a : p.axes)
+        if (a.key == key) a.values = {value}, swept = true;
+    if (!swept) spec.fixed[key] = value;
+  }
+  return spec;
+}
+
+namespace {
+
+// `tridem simulate`'s own resolution of the case's settings (defaults, validation).
+SimulateOptions resolve_case(const Case& c) {
+  try {
+    return resolve_simulate_config(case_config_toml(c), "the case's settings");
+  } catch (const std::invalid_argument& e) {
+    throw InputError("case " + c.name + ": " + e.what());
+  }
+}
+
+// Adds the window starts to the frames unless they are set; returns the physics-only resolved
+// config (the case's identity).
+std::string complete_case(Case& c) {
+  SimulateOptions o = resolve_case(c);
+  if (c.settings.count("frames") == 0) {
+    const dem::Params& p = o.input.params;
+    std::set<long> frames(p.frame_steps.begin(), p.frame_steps.end());
+    const std::size_t before = frames.size();
+    for (const auto& [a, b] : p.displacement_windows)
+      if (a > 0) frames.insert(a);
+    if (frames.size() != before) {
+      std::string list = "[";
+      for (long f : frames) list += (list.size() > 1 ? ", " : "") + std::to_string(f);
+      c.settings["frames"] = list + "]";
+      o = resolve_case(c);
+    }
+  }
+  return resolved_config_toml(o, true);
+}
+
+}  // namespace
+
+std::vector<Case> distinct_cases(std::vector<Case> expanded) {
+  std::vector<Case> cases;
+  std::set<std::string> resolved;
+  for (Case& c : expanded)
+    if (resolved.insert(complete_case(c)).second) cases.push_back(std::move(c));
+  return cases;
 }
 
 }  // namespace tridem::app::study

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace tridem::app::study {
@@ -55,5 +56,21 @@ std::string case_config_toml(const Case& c);
 // is one product whose keys are axes (a scalar or an array of values). Throws InputError naming
 // the file and key.
 StudySpec read_study_file(const std::filesystem::path& path);
+
+// What a sweep's command line asks for. Keys swept on the command line replace the same keys in
+// the study file's products; --set wins over both (a swept key becomes a one-value axis).
+struct StudyRequest {
+  std::filesystem::path study_file;                        // "" if none
+  std::vector<std::pair<std::string, std::string>> lists;  // key -> comma list of values ("" = none)
+  std::vector<std::string> vary;                           // key=v1,v2,...
+  std::vector<std::string> set;                            // key=value
+};
+StudySpec build_study(const StudyRequest& request);
+
+// The cases whose physics differ (a default value spelled out runs once), in order, each
+// completed as `tridem simulate` resolves it: unless its frames are set, every displacement
+// window's start step is stored as a frame too (the velocity figure and the transition-zone
+// measure need the positions there). Throws InputError "case <name>: ..." for a bad setting.
+std::vector<Case> distinct_cases(std::vector<Case> cases);
 
 }  // namespace tridem::app::study

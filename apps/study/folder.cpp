@@ -23,6 +23,37 @@ void write_text_file(const fs::path& path, const std::string& text) {
   out.commit();
 }
 
+namespace {
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+void prepare_folder(const fs::path& output, const std::vector<Case>& cases) {
+  std::error_code ec;
+  fs::create_directories(output, ec);
+  if (!fs::is_directory(output)) throw input_error("-o", output.string(), "cannot create the sweep folder");
+  for (const Case& c : cases) {
+    const fs::path dir = output / c.name;
+    const fs::path toml = dir / "case.toml";
+    const std::string text = case_config_toml(c);
+    if (fs::exists(toml)) {
+      if (read_text(toml) != text)
+        throw input_error("-o", dir.string(),
+                          "this case directory was made with other settings (" + toml.string() +
+                              "); use a new output folder or remove the case");
+      continue;
+    }
+    fs::create_directories(dir, ec);
+    write_text_file(toml, text);
+  }
+}
+
 std::vector<std::string> folder_cases(const fs::path& dir, const std::string& field) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw input_error(field, dir.string(), "not a sweep folder (no such directory)");

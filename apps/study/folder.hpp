@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "study/cases.hpp"
 #include "study/measure.hpp"
 
 namespace tridem::app::study {
@@ -13,6 +14,10 @@ namespace tridem::app::study {
 // Writes `text` to `path` atomically (temporary name, then rename). InputError naming -o if the
 // directory is missing or not writable.
 void write_text_file(const std::filesystem::path& path, const std::string& text);
+
+// Creates the folder and every case directory with its case.toml. InputError naming -o (before
+// any run) if a case directory's case.toml says other settings than `cases`.
+void prepare_folder(const std::filesystem::path& dir, const std::vector<Case>& cases);
 
 // The folder's cases in sweep order: cases.csv if present, else the subdirectories holding a
 // case.toml, sorted by name. Throws InputError naming `field` if `dir` is not a directory.

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace tridem::dem {
 namespace {
@@ -17,14 +18,42 @@ template <class V>
   throw std::invalid_argument(msg.str());
 }
 
-void positive(const char* field, double v) {
-  if (!(std::isfinite(v) && v > 0)) fail(field, v, "must be a finite number > 0");
-}
-void non_negative(const char* field, double v) {
-  if (!(std::isfinite(v) && v >= 0)) fail(field, v, "must be a finite number >= 0");
+std::string number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
 }
 
 }  // namespace
+
+bool Rule::holds(double v) const {
+  switch (test) {
+    case Test::none: return true;
+    case Test::greater: return v > lo;
+    case Test::at_least: return v >= lo;
+    case Test::positive: return std::isfinite(v) && v > 0 && v <= hi;
+    case Test::non_negative: return std::isfinite(v) && v >= 0;
+    case Test::interval:
+      return (open == '[' ? v >= lo : v > lo) && (close == ']' ? v <= hi : v < hi);
+  }
+  return false;
+}
+
+std::string Rule::text(double v) const {
+  const std::string why = note.empty() ? std::string() : " " + std::string(note);
+  switch (test) {
+    case Test::none: return {};
+    case Test::greater: return "must be > " + number(lo);
+    case Test::at_least: return "must be >= " + number(lo);
+    case Test::positive:
+      if (std::isfinite(v) && v > 0) return "must be <= " + number(hi) + why;
+      return "must be a finite number > 0";
+    case Test::non_negative: return "must be a finite number >= 0";
+    case Test::interval:
+      return "must lie in " + std::string(1, open) + number(lo) + ", " + number(hi) + std::string(1, close) + why;
+  }
+  return {};
+}
 
 double Params::min_mass() const {
   return unit_mass ? 1.0 : density * std::numbers::pi * kRadii[0] * kRadii[0];
@@ -36,51 +65,53 @@ double Params::critical_dt(int max_coordination) const {
   return 2.0 / std::sqrt(max_coordination * spring_constant / min_mass());
 }
 
-void Params::validate() const {
-  if (particles <= 0) fail("particles", particles, "must be > 0");
-  positive("cover_thickness", cover_thickness);
-  positive("density", density);
-  non_negative("settle_gravity", settle_gravity);
-  positive("settle_viscosity", settle_viscosity);
-  if (!(packing_fraction_estimate > 0.3 && packing_fraction_estimate < 0.95))
-    fail("packing_fraction_estimate", packing_fraction_estimate, "must lie in (0.3, 0.95)");
-  positive("spring_constant", spring_constant);
-  positive("breaking_strain", breaking_strain);
-  non_negative("viscosity", viscosity);
-  non_negative("gravity", gravity);
-  if (!(std::isfinite(bond_gap) && bond_gap >= 0 && bond_gap < 0.5))
-    fail("bond_gap", bond_gap, "must lie in [0, 0.5) (fraction of r_i + r_j)");
-  if (!(fault_dip_deg > 0 && fault_dip_deg < 90))
-    fail("fault_dip_deg", fault_dip_deg, "must lie in (0, 90) degrees");
-  non_negative("weld_distance", weld_distance);
-  if (steps <= 0) fail("steps", steps, "must be > 0");
-  non_negative("slip_per_step", slip_per_step);
-  if (!(dt_safety > 0 && dt_safety <= 1)) fail("dt_safety", dt_safety, "must lie in (0, 1]");
-  positive("dt", dt);
-  {
-    const double limit = dt_safety * critical_dt(kAssumedMaxCoordination);
-    if (dt > limit) {
-      std::ostringstream rule;
-      rule.precision(4);
-      rule << "unstable: must be <= dt_safety * 2/sqrt(z K/m_min) = " << limit << " (z = "
-           << kAssumedMaxCoordination << ", K = " << spring_constant << ", m_min = " << min_mass()
-           << ")";
-      fail("dt", dt, rule.str());
-    }
+void check_stable_dt(const Params& p) {
+  const double limit = p.dt_safety * p.critical_dt(kAssumedMaxCoordination);
+  if (p.dt > limit) {
+    std::ostringstream rule;
+    rule.precision(4);
+    rule << "unstable: must be <= dt_safety * 2/sqrt(z K/m_min) = " << limit << " (z = " << kAssumedMaxCoordination
+         << ", K = " << p.spring_constant << ", m_min = " << p.min_mass() << ")";
+    fail("dt", p.dt, rule.str());
   }
-  positive("skin", skin);
-  if (skin > 2.0) fail("skin", skin, "must be <= 2 (one disc diameter)");
-  for (long s : frame_steps)
-    if (s < 0 || s > steps) fail("frame_steps", s, "every frame step must lie in [0, steps]");
-  for (const auto& [a, b] : displacement_windows)
-    if (!(a >= 0 && a < b && b <= steps))
+}
+
+void check_frame_steps(const Params& p) {
+  for (long s : p.frame_steps)
+    if (s < 0 || s > p.steps) fail("frame_steps", s, "every frame step must lie in [0, steps]");
+}
+
+void check_displacement_windows(const Params& p) {
+  for (const auto& [a, b] : p.displacement_windows)
+    if (!(a >= 0 && a < b && b <= p.steps))
       fail("displacement_windows", std::to_string(a) + "_" + std::to_string(b),
            "each window a_b needs 0 <= a < b <= steps");
-  if (beds < 1) fail("beds", beds, "must be >= 1");
-  if (tip_every <= 0) fail("tip_every", tip_every, "must be > 0");
-  positive("tip_band", tip_band);
-  positive("tip_link", tip_link);
-  if (threads < 1) fail("threads", threads, "must be >= 1");
+}
+
+void Params::validate() const {
+  for_each_param([this](const auto& spec) {
+    using T = std::remove_cvref_t<decltype(this->*spec.member)>;
+    if constexpr (std::is_arithmetic_v<T>) {
+      const T value = this->*spec.member;
+      const std::string broken = spec.broken_by(static_cast<double>(value));
+      if (!broken.empty()) {
+        if (spec.in_degrees()) fail(spec.message_name(), degrees_from_radians(value), broken);
+        fail(spec.message_name(), value, broken);
+      }
+    }
+    if (spec.rule.also != nullptr) spec.rule.also(*this);
+  });
+}
+
+std::vector<double> trajectory_values(const Params& p) {
+  std::vector<double> values;
+  for_each_param([&](const auto& spec) {
+    using T = std::remove_cvref_t<decltype(p.*spec.member)>;
+    if constexpr (std::is_arithmetic_v<T> || std::is_enum_v<T>) {
+      if (spec.effect == Effect::trajectory) values.push_back(static_cast<double>(p.*spec.member));
+    }
+  });
+  return values;
 }
 
 }  // namespace tridem::dem

@@ -552,7 +552,7 @@ Simulation::Simulation(const Params& p, const Assembly& asmb, const SetupOptions
   s.geo.basement_top_y = 0.0;
   s.geo.tip_x = 0.5 * asmb.width;
   s.geo.tip_y = 0.0;
-  s.geo.fault_dip_rad = p.fault_dip_deg * 3.14159265358979323846 / 180.0;
+  s.geo.fault_dip_rad = p.fault_dip;
   s.thickness = asmb.thickness > 0 ? asmb.thickness
                                    : (asmb.position.row(1).transpose() + asmb.radius).maxCoeff();
   s.x = asmb.position;
@@ -840,13 +840,12 @@ namespace {
 
 constexpr char kMagic[16] = "TRIDEM-DEM-CK01";
 
-// Fields that change the trajectory; observers, steps and threads may differ on resume.
+// The Effect::trajectory parameters (dem/params.hpp) and the set-up; observers, steps and threads
+// may differ on resume.
 std::vector<double> fingerprint(const Params& p, const SetupOptions& o) {
-  return {double(p.particles), double(p.seed), p.cover_thickness, p.density, double(p.unit_mass),
-          p.settle_gravity, p.settle_viscosity, p.packing_fraction_estimate, p.spring_constant,
-          p.breaking_strain, p.viscosity, p.gravity, double(static_cast<int>(p.equilibrium)),
-          p.bond_gap, p.fault_dip_deg, p.weld_distance, p.slip_per_step, p.dt, p.dt_safety,
-          p.skin, double(p.beds), double(o.bond), double(o.weld), double(o.walls)};
+  std::vector<double> fp = trajectory_values(p);
+  fp.insert(fp.end(), {double(o.bond), double(o.weld), double(o.walls)});
+  return fp;
 }
 
 struct Writer {

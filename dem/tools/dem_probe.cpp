@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
     else if (key == "--bench-steps") bench_steps = long(v);
     else if (key == "--repeats") repeats = int(v);
     else if (key == "--relax") relax = long(v);
-    else if (key == "--dip") p.fault_dip_deg = v;
+    else if (key == "--dip") p.fault_dip = radians_from_degrees(v);
     else if (key == "--slip-per-step") p.slip_per_step = v;
     else if (key == "--breaking-strain") p.breaking_strain = v;
     else { std::fprintf(stderr, "unknown %s\n", key.c_str()); return 2; }

@@ -15,7 +15,7 @@
 #include <tuple>
 
 #include "dem/assembly.hpp"
-#include "dem_config.hpp"
+#include "config/simulate_config.hpp"
 #include "io/assembly_cache.hpp"
 #include "io/run_file.hpp"
 #include "simulate_test_util.hpp"
@@ -406,6 +406,29 @@ TEST_CASE("every shipped scenario is a valid config of its paper run", "[apps][s
     CHECK(r.out.find("windows = [\"132000_165000\", \"660000_693000\"]\n") != std::string::npos);
   }
   CHECK(listing(dir.path).empty());
+}
+
+TEST_CASE("docs/run-file.md lists every parameter of the table", "[apps][simulate][config]") {
+  // One row per keyed dem::kParamTable row: flag, default as the resolved config writes it, help.
+  const std::string doc = slurp(fs::path(TRIDEM_SOURCE_DIR) / "docs/run-file.md");
+  std::istringstream defaults(tridem::app::params_toml(tridem::app::ParamInput{}, false));
+  int rows = 0;
+  for (std::string line; std::getline(defaults, line); ++rows) {
+    const std::size_t eq = line.find(" = ");
+    REQUIRE(eq != std::string::npos);
+    const std::string key = line.substr(0, eq);
+    std::string help = tridem::app::param_help(key);
+    for (std::size_t at = help.find('|'); at != std::string::npos; at = help.find('|', at + 2)) help.insert(at, "\\");
+    const std::string row = "| `--" + key + "` | `" + line.substr(eq + 3) + "` | " + help + " |\n";
+    INFO(row);
+    CHECK(doc.find(row) != std::string::npos);
+  }
+  CHECK(rows > 0);
+}
+
+TEST_CASE("the standard assembly keeps its cache file name", "[apps][cache]") {
+  // data/assemblies ships this file; the key text (hence the name) must not change.
+  CHECK(tridem::app::assembly_file_name(tridem::dem::Params{}) == "assembly-n5925-seed1-244f7c9199a222fc.h5");
 }
 
 TEST_CASE("the shipped standard assembly equals a fresh deposition", "[.slow][apps][cache]") {

@@ -13,7 +13,7 @@ TEST_CASE("reduced fault model: rigid hanging-wall uplift, fold and fault rooted
   p.particles = 1600;
   p.cover_thickness = 20.0;
   p.seed = 3;
-  p.fault_dip_deg = 60;
+  p.fault_dip = radians_from_degrees(60);
   p.slip_per_step = 2.5e-4;   // 10x the paper's rate (still ~1e-3 of the wave speed)
   p.steps = 40000;            // 10 units of slip
   p.frame_steps = {0, 40000};

@@ -14,7 +14,7 @@ namespace {
 // Small fault model, loaded fast (slip 100x the paper's rate, still well below wave speed).
 Params fast_fault_params(double dip) {
   Params p = small_model_params();
-  p.fault_dip_deg = dip;
+  p.fault_dip = radians_from_degrees(dip);
   p.slip_per_step = 2.5e-3;
   return p;
 }
@@ -206,7 +206,7 @@ TEST_CASE("checkpoint: truncated, foreign or other-parameter files are refused",
 
 TEST_CASE("basement outlines and heights follow the slipped hanging wall", "[dem][boundaries]") {
   Params p = small_model_params();
-  p.fault_dip_deg = 30;
+  p.fault_dip = radians_from_degrees(30);
   p.slip_per_step = 1e-3;
   Simulation sim(p, small_assembly());
   sim.advance(2000);   // slip 2

@@ -27,9 +27,9 @@ TEST_CASE("bad parameters name field, value and rule", "[dem][params]") {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   CHECK(message_for([](Params& p) { p.breaking_strain = 0; }) == "breaking_strain = 0: must be a finite number > 0");
   CHECK(message_for([](Params& p) { p.breaking_strain = -0.1; }) == "breaking_strain = -0.1: must be a finite number > 0");
-  CHECK(message_for([](Params& p) { p.fault_dip_deg = 90; }) == "fault_dip_deg = 90: must lie in (0, 90) degrees");
-  CHECK(message_for([](Params& p) { p.fault_dip_deg = 0; }) == "fault_dip_deg = 0: must lie in (0, 90) degrees");
-  CHECK(message_for([&](Params& p) { p.fault_dip_deg = nan; }) == "fault_dip_deg = nan: must lie in (0, 90) degrees");
+  CHECK(message_for([](Params& p) { p.fault_dip = radians_from_degrees(90); }) == "fault_dip_deg = 90: must lie in (0, 90) degrees");
+  CHECK(message_for([](Params& p) { p.fault_dip = radians_from_degrees(0); }) == "fault_dip_deg = 0: must lie in (0, 90) degrees");
+  CHECK(message_for([&](Params& p) { p.fault_dip = nan; }) == "fault_dip_deg = nan: must lie in (0, 90) degrees");
   CHECK(message_for([](Params& p) { p.spring_constant = -20; }) == "spring_constant = -20: must be a finite number > 0");
   CHECK(message_for([](Params& p) { p.viscosity = -3; }) == "viscosity = -3: must be a finite number >= 0");
   CHECK(message_for([&](Params& p) { p.viscosity = nan; }) == "viscosity = nan: must be a finite number >= 0");

@@ -1,8 +1,18 @@
 #pragma once
 // Parameters of the 2D bonded-disc DEM of Finch, Hardy & Gawthorpe (2003), section 2.
 // Model ("lattice") units throughout: 1 length unit = 250 m (paper); time and mass units are the
-// model's own (mass = density * pi * r^2, density 1). Every field is validated once by validate().
+// model's own (mass = density * pi * r^2, density 1). Angles are radians here; every interface
+// outside the library (CLI, files, messages) uses degrees.
+//
+// kParamTable below declares every field once: its key (CLI flag and TOML key of `tridem
+// simulate`), unit, rule (validate()), what it changes (checkpoint fingerprint, config hash,
+// assembly cache key) and help text. apps/config generates flags, config keys, the resolved
+// config and the cache key from it.
 #include <cstdint>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -13,9 +23,16 @@ enum class Equilibrium {
   settled,  // R_ij = distance in the settled assembly (paper, section 2.1)
   radii     // R_ij = r_i + r_j (lattice-solid / ESyS-Particle convention)
 };
+inline constexpr std::pair<std::string_view, Equilibrium> kEquilibriumNames[] = {
+    {"settled", Equilibrium::settled}, {"radii", Equilibrium::radii}};
 
 // How a disc moves: integrated, or prescribed with one of the rigid basement blocks.
 enum class Kind : std::int8_t { free = 0, welded_footwall = 1, welded_hanging_wall = 2 };
+
+// The one degree <-> radian conversion (degrees at the interfaces, radians inside), so a run's
+// numbers do not depend on where an angle was converted.
+constexpr double radians_from_degrees(double deg) { return deg * 3.14159265358979323846 / 180.0; }
+constexpr double degrees_from_radians(double rad) { return rad * 180.0 / 3.14159265358979323846; }
 
 struct Params {
   // ---- assembly --------------------------------------------------------------------------
@@ -40,7 +57,7 @@ struct Params {
   double bond_gap = 0.05;             // neighbours with gap < bond_gap*(r_i+r_j) are bonded [-]
 
   // ---- basement, welding, loading and time ------------------------------------------------
-  double fault_dip_deg = 45.0;        // basement fault dip [deg], in (0, 90)
+  double fault_dip = radians_from_degrees(45.0);  // basement fault dip [rad], in (0, pi/2)
   double weld_distance = 1.5;         // discs whose centre lies within this distance of the
                                       // basement top or a side wall are welded [length]
   long steps = 1056000;               // total steps (paper: 1,056,000)
@@ -59,7 +76,8 @@ struct Params {
 
   int threads = 1;                    // OpenMP threads; results are bitwise identical for any count
 
-  // Throws std::invalid_argument("<field> = <value>: <rule>") on the first bad field.
+  // Throws std::invalid_argument("<field> = <value>: <rule>") on the first bad field, in table
+  // order (angles quoted in degrees as "<field>_deg").
   void validate() const;
 
   // Mass of the lightest possible disc (r = 0.5) [mass].
@@ -73,5 +91,149 @@ inline constexpr double kRadii[4] = {0.5, 0.7, 0.9, 1.0};
 inline constexpr double kMaxRadius = 1.0;
 // Coordination assumed by Params::validate() before an assembly exists (dense 2D packing).
 inline constexpr int kAssumedMaxCoordination = 7;
+
+// ---- the parameter table ---------------------------------------------------------------------
+
+// A field's rule. Numbers must also be finite where the text says so; NaN fails every rule.
+struct Rule {
+  enum class Test : std::uint8_t { none, greater, at_least, positive, non_negative, interval };
+  Test test = Test::none;
+  double lo = 0, hi = std::numeric_limits<double>::infinity();  // interval, or the upper bound
+  char open = '(', close = ')';     // interval ends: '(' / ')' open, '[' / ']' closed
+  std::string_view note = {};       // after the rule: unit of the bounds, or why
+  void (*also)(const Params&) = nullptr;  // a rule on several fields, checked after this one
+
+  // Whether `value` (in the unit of the bounds) obeys the rule, and if not, what it breaks:
+  // "must be > 0", "must be a finite number >= 0", "must lie in (0, 90) degrees", ...
+  bool holds(double value) const;
+  std::string text(double value) const;
+  constexpr Rule and_also(void (*rule)(const Params&)) const {
+    Rule r = *this;
+    r.also = rule;
+    return r;
+  }
+};
+constexpr Rule greater_than(double n) { return {.test = Rule::Test::greater, .lo = n}; }
+constexpr Rule at_least(double n) { return {.test = Rule::Test::at_least, .lo = n}; }
+constexpr Rule positive(double at_most = std::numeric_limits<double>::infinity(), std::string_view why = {}) {
+  return {.test = Rule::Test::positive, .hi = at_most, .note = why};
+}
+constexpr Rule non_negative() { return {.test = Rule::Test::non_negative}; }
+constexpr Rule within(char open, double lo, double hi, char close, std::string_view note = {}) {
+  return {.test = Rule::Test::interval, .lo = lo, .hi = hi, .open = open, .close = close, .note = note};
+}
+constexpr Rule checked_by(void (*rule)(const Params&)) { return Rule{}.and_also(rule); }
+
+// Rules on several fields (defined in params.cpp).
+void check_stable_dt(const Params&);
+void check_frame_steps(const Params&);
+void check_displacement_windows(const Params&);
+
+// What a parameter changes.
+enum class Effect : std::uint8_t {
+  none,        // nothing in the results (threads): not hashed
+  output,      // what a run records, not its trajectory: in the config hash only
+  trajectory,  // the numbers: in the checkpoint fingerprint and the config hash
+};
+
+template <class T>
+struct ParamSpec {
+  T Params::*member;
+  std::string_view field;  // struct field (validate()'s messages; angles add "_deg")
+  std::string_view key;    // `tridem simulate` flag (--key) and config key; "" = library only
+  std::string_view unit;   // at the interface; "deg": a radian field given in degrees
+  Rule rule;
+  Effect effect;
+  int assembly_key;        // position in the assembly cache key (1, 2, ...); 0: not in it
+  std::string_view help;
+
+  constexpr bool in_degrees() const { return unit == "deg"; }
+  // "" if `value` (in the field's unit) obeys the rule, else what it breaks. An angle's bounds
+  // are written in degrees and compared in radians: radians_from_degrees(90) itself is refused.
+  std::string broken_by(double value) const {
+    if (!in_degrees()) return rule.holds(value) ? std::string() : rule.text(value);
+    Rule radians = rule;
+    radians.lo = radians_from_degrees(rule.lo);
+    radians.hi = radians_from_degrees(rule.hi);
+    return radians.holds(value) ? std::string() : rule.text(degrees_from_radians(value));
+  }
+  // The field as messages name it: angles are quoted in degrees as "<field>_deg".
+  std::string message_name() const { return std::string(field) + (in_degrees() ? "_deg" : ""); }
+};
+
+template <class T>
+constexpr ParamSpec<T> param(T Params::*member, std::string_view field, std::string_view key, std::string_view unit,
+                             Rule rule, Effect effect, int assembly_key, std::string_view help) {
+  return {member, field, key, unit, rule, effect, assembly_key, help};
+}
+
+// In this order: validate() checks, the resolved config lists, the fingerprint holds.
+inline constexpr std::tuple kParamTable{
+    //    member, field, key, unit, rule, effect, assembly key position, help
+    param(&Params::particles, "particles", "particles", "", greater_than(0), Effect::trajectory, 1,
+          "discs in the cover (paper: 5925)"),
+    param(&Params::seed, "seed", "seed", "", Rule{}, Effect::trajectory, 2, "assembly random seed"),
+    param(&Params::cover_thickness, "cover_thickness", "cover-thickness", "length", positive(), Effect::trajectory, 3,
+          "cover thickness (1 length unit = 250 m)"),
+    param(&Params::density, "density", "density", "mass/length^2", positive(), Effect::trajectory, 5,
+          "disc mass = density*pi*r^2"),
+    param(&Params::unit_mass, "unit_mass", "unit-mass", "", Rule{}, Effect::trajectory, 6, "every disc has mass 1"),
+    param(&Params::spring_constant, "spring_constant", "K", "mass/time^2", positive(), Effect::trajectory, 7,
+          "spring constant K (paper eq. 1)"),
+    param(&Params::settle_gravity, "settle_gravity", "", "length/time^2", non_negative(), Effect::trajectory, 8,
+          "gravity while the assembly is deposited"),
+    param(&Params::settle_viscosity, "settle_viscosity", "", "1/time", positive(), Effect::trajectory, 9,
+          "mass-proportional damping while depositing"),
+    param(&Params::packing_fraction_estimate, "packing_fraction_estimate", "", "", within('(', 0.3, 0.95, ')'),
+          Effect::trajectory, 10, "packing fraction that chooses the width from the particle count"),
+    param(&Params::breaking_strain, "breaking_strain", "breaking-strain", "", positive(), Effect::trajectory, 0,
+          "bond breaking strain eps_b (paper eq. 1)"),
+    param(&Params::viscosity, "viscosity", "viscosity", "mass/time", non_negative(), Effect::trajectory, 0,
+          "damping nu (paper eq. 3)"),
+    param(&Params::gravity, "gravity", "gravity", "length/time^2", non_negative(), Effect::trajectory, 4,
+          "gravitational acceleration g"),
+    param(&Params::equilibrium, "equilibrium", "equilibrium", "", Rule{}, Effect::trajectory, 0,
+          "bond rest length: settled (pair distance after settling, paper) | radii (r_i + r_j)"),
+    param(&Params::bond_gap, "bond_gap", "bond-gap", "", within('[', 0, 0.5, ')', "(fraction of r_i + r_j)"),
+          Effect::trajectory, 0, "bond neighbours with gap < bond-gap*(r_i + r_j)"),
+    param(&Params::fault_dip, "fault_dip", "dip", "deg", within('(', 0, 90, ')', "degrees"), Effect::trajectory, 0,
+          "basement fault dip, in (0, 90)"),
+    param(&Params::steps, "steps", "steps", "", greater_than(0), Effect::output, 0, "time steps to run"),
+    param(&Params::slip_per_step, "slip_per_step", "slip-per-step", "length", non_negative(), Effect::trajectory, 0,
+          "hanging-wall slip per step"),
+    param(&Params::dt_safety, "dt_safety", "", "", within('(', 0, 1, ']'), Effect::trajectory, 0,
+          "accepted fraction of the critical step 2/omega_max"),
+    param(&Params::dt, "dt", "dt", "time", positive().and_also(check_stable_dt), Effect::trajectory, 11,
+          "time step"),
+    param(&Params::skin, "skin", "", "length", positive(2.0, "(one disc diameter)"), Effect::trajectory, 0,
+          "Verlet-list skin"),
+    param(&Params::beds, "beds", "beds", "", at_least(1), Effect::trajectory, 0, "marker beds (visual only)"),
+    param(&Params::tip_every, "tip_every", "tip-every", "steps", greater_than(0), Effect::output, 0,
+          "fault-tip sample interval"),
+    param(&Params::tip_band, "tip_band", "tip-band", "length", positive(), Effect::output, 0,
+          "fault-tip tracker: half-width of the band around the fault"),
+    param(&Params::tip_link, "tip_link", "tip-link", "length", positive(), Effect::output, 0,
+          "fault-tip tracker: max gap between broken bonds of one zone"),
+    param(&Params::weld_distance, "weld_distance", "weld-distance", "length", non_negative(), Effect::trajectory, 0,
+          "discs within this distance of the basement top or a side wall are welded"),
+    param(&Params::frame_steps, "frame_steps", "frames", "", checked_by(check_frame_steps), Effect::output, 0,
+          "steps to store as frames, comma list (default: paper frames up to --steps; the last step is always "
+          "stored)"),
+    param(&Params::displacement_windows, "displacement_windows", "windows", "",
+          checked_by(check_displacement_windows), Effect::output, 0,
+          "displacement windows a_b, comma list, or none (default: 132000_165000,660000_693000 up to --steps)"),
+    param(&Params::threads, "threads", "threads", "", at_least(1), Effect::none, 0,
+          "OpenMP threads (results do not depend on it)"),
+};
+
+// Calls f(spec) for every row of kParamTable, in order.
+template <class F>
+constexpr void for_each_param(F&& f) {
+  std::apply([&](const auto&... spec) { (f(spec), ...); }, kParamTable);
+}
+
+// The values of every Effect::trajectory parameter, in table order, as doubles (the checkpoint
+// fingerprint: a resumed run must have the same).
+std::vector<double> trajectory_values(const Params&);
 
 }  // namespace tridem::dem

@@ -1,0 +1,63 @@
+#pragma once
+// dem::kParamTable -> command-line flags, config keys, resolved config text, assembly cache key
+// and flag-named messages. Every keyed row of the table is a flag `--<key>` and a TOML key
+// `<key>`; angles are degrees here and radians in dem::Params; displacement windows are text
+// ("a_b" or "none") until resolved.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "dem/params.hpp"
+
+namespace tridem::app {
+
+// The DEM parameters as a user gives them. Angles are set through `degrees` (check_param_input
+// converts them); their defaults are the radian defaults of `params`, in degrees.
+struct ParamInput {
+  explicit ParamInput(const dem::Params& defaults = {});
+
+  dem::Params params;
+  std::map<std::string, double> degrees;  // angle key -> degrees, as typed (or the default)
+  std::vector<std::string> windows;       // --windows text
+  bool frames_given = false;              // false: paper frames clipped to --steps
+  bool windows_given = false;             // false: paper windows clipped to --steps
+};
+
+// One flag per keyed table row, its default the value in `input` (call before parsing). With
+// `schedule` false (bench), --frames and --windows are left out.
+void add_param_options(CLI::App& cmd, ParamInput& input, bool schedule = true);
+
+// The help text of a keyed row, with its unit ("" for no such key).
+std::string param_help(std::string_view key);
+
+// Interface rules, before anything reads the numbers: every real finite, and the run length and
+// disc count valid (the schedule is clipped to --steps). Then angles converted to radians.
+// Throws InputError naming the flag.
+void check_param_input(ParamInput& input);
+
+// Frames and windows: given ones checked against --steps, defaults clipped to it, the last step
+// always a frame; then dem::Params::validate. Throws InputError naming flag and field.
+void resolve_schedule(ParamInput& input);
+
+// dem::Params::validate with the message's field turned into the flag:
+// "--dip = 95: must lie in (0, 90) degrees [dem::Params::fault_dip_deg]".
+void validate_params(const dem::Params& params);
+
+// `key = value` lines of every keyed row in table order (doubles in shortest round-trip form,
+// angles in degrees as given); with `physics_only`, the rows that change results only.
+std::string params_toml(const ParamInput& input, bool physics_only);
+
+// The Params a settled assembly depends on (dem::ParamSpec::assembly_key), in key order.
+std::string assembly_key_text(const dem::Params& params);
+
+// 64-bit FNV-1a of a text (config hashes, cache keys): stable across runs and machines.
+std::uint64_t fnv1a64(const std::string& text);
+
+// A TOML basic string: text in double quotes, with " and backslash escaped.
+std::string toml_quoted(const std::string& text);
+
+}  // namespace tridem::app

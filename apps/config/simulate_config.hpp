@@ -1,0 +1,49 @@
+#pragma once
+// `tridem simulate`'s options: the DEM parameters (config/dem_params) plus files, checkpoints,
+// progress and the terminal. Every flag is also a config key with the flag's long name
+// (`--breaking-strain 0.05` <-> `breaking-strain = 0.05`); the command line wins over the config
+// file. The resolved config (every key's final value) is TOML text that reads back to the same
+// run (see docs/run-file.md).
+#include <filesystem>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "config/dem_params.hpp"
+
+namespace tridem::app {
+
+struct SimulateOptions {
+  ParamInput input;                       // physics and schedule
+  std::filesystem::path output;           // -o
+  std::filesystem::path config_file;      // --config
+  std::filesystem::path checkpoint_file;  // default: <output>.ckpt
+  std::string assembly_cache;             // directory; "none" disables the cache
+  long checkpoint_every = 0;              // [steps]; 0: no checkpoints
+  long progress_every = 10000;            // [steps] between progress callbacks
+  long stop_after = 0;                    // hidden: stop at the first checkpoint >= this step
+  bool resume = false;
+  bool quiet = false;
+  bool keep_checkpoint = false;
+  bool print_config = false;              // print the resolved config and exit
+};
+
+// Registers every `tridem simulate` flag, including --config.
+void add_simulate_options(CLI::App& cmd, SimulateOptions& options);
+
+// After parsing: the config file read into the options the command line left unset, then every
+// value checked (finite, in range; dem::Params::validate), windows parsed, defaults clipped to
+// the run length. Throws std::invalid_argument naming the flag.
+void resolve_simulate_options(CLI::App& cmd, SimulateOptions& options);
+
+// `tridem simulate --config <file>` resolved in-process for a config text (a sweep case);
+// messages name `source` where they would name the file. Throws std::invalid_argument.
+SimulateOptions resolve_simulate_config(const std::string& toml_text, const std::string& source);
+
+// TOML text of every physics and schedule key with its final value (doubles in shortest
+// round-trip form, so it reads back bit for bit). With `physics_only`, only the keys that change
+// the run's numbers: that text is what a checkpoint's config hash covers (threads, quiet, paths
+// and the like may differ between a run and its resume).
+std::string resolved_config_toml(const SimulateOptions& options, bool physics_only = false);
+
+}  // namespace tridem::app
