@@ -1,6 +1,6 @@
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.hpp @ONLY)
 
-# Everything but main(): the CLI, config, HDF5/CSV I/O and cairo figures. Kept as a library so
+# Everything but main(): the CLI, config (toml++), HDF5/CSV I/O and cairo figures. Kept as a library so
 # tests can call the I/O code directly.
 add_library(tridem_app STATIC
   common/atomic_file.cpp
@@ -9,7 +9,7 @@ add_library(tridem_app STATIC
   io/csv.cpp
   plot/trishear_figure.cpp
   trishear_cmd.cpp
-  config/dem_params.cpp config/config_file.cpp config/simulate_config.cpp
+  config/dem_params.cpp config/toml_file.cpp config/config_file.cpp config/simulate_config.cpp
   io/run_file.cpp
   io/assembly_cache.cpp
   simulate_cmd.cpp
@@ -25,7 +25,7 @@ target_compile_definitions(tridem_app PRIVATE TRIDEM_DATA_DIR="${PROJECT_SOURCE_
 target_include_directories(tridem_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(tridem_app PUBLIC
   tridem_trishear tridem_dem tridem_fit
-  CLI11::CLI11 nlohmann_json::nlohmann_json hdf5::hdf5 PkgConfig::CAIRO OpenMP::OpenMP_CXX)
+  CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json hdf5::hdf5 PkgConfig::CAIRO OpenMP::OpenMP_CXX)
 
 # `tridem sweep` over MPI ranks is optional (helper "sweep"): without MPI the sweep runs locally.
 find_package(MPI COMPONENTS CXX QUIET)

@@ -11,6 +11,7 @@ packages=(
   libnlopt-cxx-dev     # NLopt 2.7 (C++ API)
   libhdf5-dev          # HDF5 1.10 (C API)
   libcli11-dev         # CLI11 2.1
+  libtomlplusplus-dev  # toml++ 3.3 (config and study files)
   catch2               # Catch2 2.13
   libcairo2-dev        # cairo (PNG/SVG/PDF figures)
   nlohmann-json3-dev   # nlohmann-json 3.11

@@ -1,10 +1,8 @@
 #include "config/simulate_config.hpp"
 
-#include <fstream>
-#include <unistd.h>
-
 #include "common/errors.hpp"
 #include "config/config_file.hpp"
+#include "config/toml_file.hpp"
 
 namespace tridem::app {
 
@@ -44,39 +42,22 @@ void resolve_simulate_options(CLI::App& cmd, SimulateOptions& o) {
   resolve_schedule(o.input);
 }
 
-namespace {
-
-// Messages name the temporary file; the user wrote `source`.
-std::string renamed(std::string message, const std::string& tmp, const std::string& source) {
-  for (auto at = message.find(tmp); at != std::string::npos; at = message.find(tmp))
-    message.replace(at, tmp.size(), source);
-  return message;
+SimulateOptions resolve_simulate_config(const std::string& toml_text, const std::string& source) {
+  const toml::table config = parse_toml_text(toml_text, source);
+  CLI::App app;
+  SimulateOptions o;
+  add_simulate_options(app, o);
+  app.parse("-o case.h5", false);
+  apply_config(app, config);
+  resolve_simulate_options(app, o);
+  return o;
 }
 
-}  // namespace
-
-SimulateOptions resolve_simulate_config(const std::string& toml_text, const std::string& source) {
-  const std::filesystem::path tmp =
-      std::filesystem::temp_directory_path() / ("tridem-config-" + std::to_string(::getpid()) + ".toml");
-  {
-    std::ofstream out(tmp);
-    out << toml_text;
-  }
-  try {
-    CLI::App app;
-    SimulateOptions o;
-    add_simulate_options(app, o);
-    app.parse("--config " + tmp.string() + " -o case.h5", false);
-    resolve_simulate_options(app, o);
-    std::filesystem::remove(tmp);
-    return o;
-  } catch (const CLI::ParseError& e) {
-    std::filesystem::remove(tmp);
-    throw InputError(renamed(e.what(), tmp.string(), source));
-  } catch (const std::invalid_argument& e) {
-    std::filesystem::remove(tmp);
-    throw InputError(renamed(e.what(), tmp.string(), source));
-  }
+void check_simulate_setting(const toml::key& key, const toml::node& value) {
+  CLI::App app;
+  SimulateOptions o;
+  add_simulate_options(app, o);
+  apply_config_entry(app, key, value);
 }
 
 std::string resolved_config_toml(const SimulateOptions& o, bool physics_only) {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <toml++/toml.h>
 
 #include "config/dem_params.hpp"
 
@@ -37,8 +38,13 @@ void add_simulate_options(CLI::App& cmd, SimulateOptions& options);
 void resolve_simulate_options(CLI::App& cmd, SimulateOptions& options);
 
 // `tridem simulate --config <file>` resolved in-process for a config text (a sweep case);
-// messages name `source` where they would name the file. Throws std::invalid_argument.
+// messages name `source` as the file. Throws std::invalid_argument.
 SimulateOptions resolve_simulate_config(const std::string& toml_text, const std::string& source);
+
+// Throws InputError at `value` (file, line, column) unless `key = value` is a setting `tridem
+// simulate` takes: a known key, a value of its type that the option accepts. Ranges are checked
+// later, when a whole config is resolved.
+void check_simulate_setting(const toml::key& key, const toml::node& value);
 
 // TOML text of every physics and schedule key with its final value (doubles in shortest
 // round-trip form, so it reads back bit for bit). With `physics_only`, only the keys that change

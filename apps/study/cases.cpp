@@ -8,10 +8,9 @@
 #include <set>
 #include <sstream>
 
-#include <CLI/CLI.hpp>
-
 #include "common/errors.hpp"
 #include "config/simulate_config.hpp"
+#include "config/toml_file.hpp"
 
 namespace tridem::app::study {
 
@@ -157,41 +156,65 @@ std::string case_config_toml(const Case& c) {
   return out.str();
 }
 
-StudySpec read_study_file(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw input_error("--study", path.string(), "cannot read the study file");
-  std::vector<CLI::ConfigItem> items;
-  try {
-    items = CLI::ConfigTOML().from_config(in);
-  } catch (const CLI::ParseError& e) {
-    throw input_error("--study", path.string(), std::string("not a TOML study file: ") + e.what());
+namespace {
+
+// The canonical value text of a study-file value (numbers as canonical_value writes them).
+std::string study_value(const toml::node& value, const std::string& field) {
+  if (value.is_integer() || value.is_floating_point()) return canonical_value(toml_text(value), field);
+  if (const toml::array* list = value.as_array()) {
+    std::string text = "[";
+    for (const toml::node& element : *list) text += (text.size() > 1 ? ", " : "") + study_value(element, field);
+    return text + "]";
   }
+  return toml_text(value);
+}
+
+void check_study_key(const toml::key& key, const std::string& field) {
+  try {
+    check_key(std::string(key.str()), field);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(where(key.source()) + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+StudySpec read_study_file(const std::filesystem::path& path) {
+  if (!std::ifstream(path)) throw input_error("--study", path.string(), "cannot read the study file");
+  const toml::table document = read_toml_file(path);
   StudySpec spec;
-  std::map<std::string, std::size_t> product_index;
-  for (const CLI::ConfigItem& item : items) {
-    if (item.name == "++" || item.name == "--") continue;  // CLI11's section markers
-    const std::string field = path.filename().string() + ": " + item.fullname();
-    check_key(item.name, field);
-    if (item.parents.size() > 1) throw input_error(field, "nested section", "a study file has one level of [sections]");
-    if (item.inputs.empty()) throw input_error(field, "empty", "a value is required");
-    // CLI11 strips the quotes of TOML strings; re-quote what is not a number or a boolean.
-    std::vector<std::string> values;
-    for (const std::string& v : item.inputs) values.push_back(canonical_value(v, field));
-    if (item.parents.empty() || item.parents.front() == "default") {
+  for (const auto& [key, value] : entries_in_file_order(document)) {
+    const std::string name(key->str());
+    check_study_key(*key, "study key");
+    if (value->is_array_of_tables())
+      throw toml_error(key->source(), "[[" + name + "]]", "array of tables", "a product is one [section]");
+    const toml::table* section = value->as_table();
+    if (section == nullptr) {
       // Top-level keys are fixed settings; an array is one array value (e.g. frames = [...]).
-      if (values.size() == 1) {
-        spec.fixed[item.name] = values.front();
-      } else {
-        std::string joined = "[";
-        for (std::size_t k = 0; k < values.size(); ++k) joined += (k ? ", " : "") + values[k];
-        spec.fixed[item.name] = joined + "]";
-      }
+      check_simulate_setting(*key, *value);
+      spec.fixed[name] = study_value(*value, name);
       continue;
     }
-    const std::string& section = item.parents.front();
-    auto [it, fresh] = product_index.emplace(section, spec.products.size());
-    if (fresh) spec.products.push_back(Product{section, {}});
-    spec.products[it->second].axes.push_back(Axis{item.name, values});
+    Product product{name, {}};
+    for (const auto& [axis_key, axis_value] : entries_in_file_order(*section)) {
+      const std::string field = "[" + name + "] " + std::string(axis_key->str());
+      check_study_key(*axis_key, "[" + name + "] key");
+      if (axis_value->is_table() || axis_value->is_array_of_tables())
+        throw toml_error(axis_key->source(), field, "a table", "a study file has one level of [sections]");
+      Axis axis{std::string(axis_key->str()), {}};
+      if (const toml::array* list = axis_value->as_array()) {
+        if (list->empty()) throw toml_error(axis_value->source(), field, "[]", "an axis needs at least one value");
+        for (const toml::node& v : *list) {
+          check_simulate_setting(*axis_key, v);
+          axis.values.push_back(study_value(v, field));
+        }
+      } else {
+        check_simulate_setting(*axis_key, *axis_value);
+        axis.values.push_back(study_value(*axis_value, field));
+      }
+      product.axes.push_back(std::move(axis));
+    }
+    spec.products.push_back(std::move(product));
   }
   if (spec.products.empty()) throw input_error("--study", path.string(), "no [section] (product of swept keys) in the study file");
   return spec;
@@ -245,7 +268,7 @@ namespace {
 // `tridem simulate`'s own resolution of the case's settings (defaults, validation).
 SimulateOptions resolve_case(const Case& c) {
   try {
-    return resolve_simulate_config(case_config_toml(c), "the case's settings");
+    return resolve_simulate_config(case_config_toml(c), c.name + "/case.toml");
   } catch (const std::invalid_argument& e) {
     throw InputError("case " + c.name + ": " + e.what());
   }

@@ -53,8 +53,8 @@ std::vector<Case> expand(const StudySpec& spec);
 std::string case_config_toml(const Case& c);
 
 // Reads a study file (TOML, docs/sweep.md): top-level keys are fixed settings; every [section]
-// is one product whose keys are axes (a scalar or an array of values). Throws InputError naming
-// the file and key.
+// is one product whose keys are axes (a scalar or an array of values), in file order. Throws
+// InputError naming file, line and column (syntax, duplicate key, nested table, bad key).
 StudySpec read_study_file(const std::filesystem::path& path);
 
 // What a sweep's command line asks for. Keys swept on the command line replace the same keys in

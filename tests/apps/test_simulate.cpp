@@ -278,6 +278,36 @@ TEST_CASE("bad input: exit 2, one message naming field and value, no file left",
   CHECK(no_output.err.find("-o") != std::string::npos);
 }
 
+TEST_CASE("config file errors name file, line and column, exit 2 and leave no file", "[apps][simulate][config]") {
+  TempDir dir("config-errors");
+  const std::string base = "simulate --cover-thickness 10 -q --assembly-cache '" + cache_dir().string() + "'";
+  struct Case {
+    std::string kind, text, where, needle;
+  };
+  const std::vector<Case> cases = {
+      {"syntax error", "particles = 300\nsteps = [100\n", ":2:", "not valid TOML"},
+      {"wrong type", "particles = 300\nsteps = 1.5\n", ":2:9: steps = 1.5: must be an integer", "steps"},
+      {"wrong type (string for a number)", "dip = \"steep\"\n", ":1:7: dip = \"steep\": must be a number", "steep"},
+      {"wrong type (number for a flag)", "quiet = 1\n", ":1:9: quiet = 1: must be true or false", "quiet"},
+      {"unknown key", "particles = 300\n\nfrequency = 3\n", ":3:1: config key = frequency: unknown key", "frequency"},
+      {"duplicate key", "particles = 300\ndip = 30\ndip = 40\n", ":3:", "cannot redefine"},
+      {"section", "particles = 300\n[simulate]\ndip = 30\n", ":2:2: config section = [simulate]", "[simulate]"},
+      {"refused value", "equilibrium = \"tight\"\n", ":1:15: equilibrium = \"tight\"", "tight"},
+  };
+  const fs::path conf = dir.path.parent_path() / ("tridem-test-errors-" + std::to_string(::getpid()) + ".toml");
+  for (const Case& c : cases) {
+    INFO(c.kind);
+    std::ofstream(conf) << c.text;
+    const Result r = run_tridem(dir.path, base + " --steps 100 --config '" + conf.string() + "' -o run.h5");
+    INFO(r.err);
+    CHECK(r.status == 2);
+    CHECK(r.err.find(conf.string() + c.where) != std::string::npos);
+    CHECK(r.err.find(c.needle) != std::string::npos);
+    CHECK(listing(dir.path).empty());
+  }
+  fs::remove(conf);
+}
+
 TEST_CASE("config file: keys are flags, the command line wins, the resolved config reads back",
           "[apps][simulate][config]") {
   TempDir a("config-a"), b("config-b");

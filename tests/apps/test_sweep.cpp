@@ -158,6 +158,32 @@ TEST_CASE("study files: sections are products, top-level keys fixed, errors name
   CHECK_THROWS_AS(read_study_file(dir.path / "none.toml"), std::invalid_argument);
 }
 
+TEST_CASE("study file errors name file, line and column, exit 2 and write nothing", "[sweep]") {
+  TempDir dir("sweep-study-errors");
+  struct Case {
+    std::string kind, text, where;
+  };
+  const std::vector<Case> cases = {
+      {"syntax error", "[a]\ndip = [30, 45\n", "s.toml:2:"},
+      {"duplicate key", "[a]\ndip = [30]\ndip = 45\n", "s.toml:3:"},
+      {"duplicate section", "[a]\ndip = [30]\n[a]\nseed = 2\n", "s.toml:3:"},
+      {"nested section", "[a]\ndip = [30]\n[a.b]\nseed = 2\n", "s.toml:3:"},
+      {"empty axis", "[a]\ndip = []\n", "s.toml:2:7"},
+      {"wrong type", "[a]\ndip = [30, \"x\"]\n", "s.toml:2:12: dip = \"x\": must be a number"},
+      {"wrong type (fixed)", "steps = 1.5\n[a]\ndip = [30]\n", "s.toml:1:9: steps = 1.5: must be an integer"},
+      {"unknown key", "frequency = 3\n[a]\ndip = [30]\n", "s.toml:1:1: config key = frequency: unknown key"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.kind);
+    std::ofstream(dir.path / "s.toml") << c.text;
+    const auto r = run_tridem(dir.path, "sweep --study s.toml -o out");
+    INFO(r.err);
+    CHECK(r.status == 2);
+    CHECK(r.err.find(c.where) != std::string::npos);
+    CHECK_FALSE(fs::exists(dir.path / "out"));
+  }
+}
+
 TEST_CASE("measured p/s is the slope of tip propagation against slip", "[sweep]") {
   // Analytic track: the tip leaves the basement tip along the fault at 2.5 x the slip.
   tridem::app::RunData run;
