@@ -1,70 +1,22 @@
 #pragma once
 // What the study tables report for one finished case, measured from its run file (tracked fault
-// tip, final surface, bonds) and read from its fit outputs. Every quantity that cannot be
-// measured is NaN ("n/a" in the tables), never a guess. Definitions in docs/sweep.md.
+// tip, final surface, bonds) by the DEM measures (dem/measures.hpp) and read from its fit
+// outputs. Every quantity that cannot be measured is NaN ("n/a" in the tables), never a guess.
+// Definitions in docs/sweep.md.
 #include <cmath>
 #include <filesystem>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "dem/measures.hpp"
 #include "io/run_file.hpp"
 
 namespace tridem::app::study {
 
-struct MeasureOptions {
-  // Deformed-zone width: the surface departs from both undeformed levels by more than this
-  // [length units; 1 = 250 m]. One disc diameter is ~1.5, so 1.0 is above the bed roughness
-  // after smoothing but well below the uplift (slip * sin(dip), 18.7 in the standard run).
-  double zone_threshold = 1.0;
-  // Deformed-zone width between the fold's hinges: the surface departs from its side's level by
-  // more than this fraction of the structural relief |hanging_wall_level - footwall_level| (the
-  // edges of the 10-90 % relief band). Relative to the relief, so it stays well above the gentle
-  // sag and roughness of the hanging-wall flat (~0.7 length units) that the 1-unit threshold sits
-  // on; docs/sweep.md.
-  double zone_relief_fraction = 0.10;
-  // Fraction of the model width at each end whose median surface height is the undeformed level.
-  double reference_fraction = 0.15;
-  // The tip counts as "in the cover" while it lies this far below the surface [length].
-  double breach_margin = 1.5;
-  // Velocity transition: a cell belongs to the rigid hanging wall while its mean displacement
-  // along the fault is at least this fraction of the window's slip increment.
-  double transition_fraction = 0.85;
-  double transition_cell = 2.0;  // [length]
-  // Fault front (CaseMeasures::front_ps): two broken-bond midpoints belong to one zone when they
-  // lie within front_link_factor mean bond rest lengths of each other (the mean rest length is
-  // the mean radii-sum of bonded neighbours, 1.63 in the paper's assembly, so the link is 4.1).
-  // Neighbouring broken bonds along a localised slip surface sit 0.5-1 rest length apart; 2.5
-  // bridges one intact disc in the zone (strong cover breaks sparsely) but not two.
-  double front_link_factor = 2.5;
-};
-
-// The fault front of one frame: the broken-bond midpoint farthest up-dip in the single-linkage
-// cluster rooted at the moved hanging-wall basement corner; the corner itself (bonds = 0) when no
-// midpoint lies within the link distance of it.
-struct FaultFront {
-  Eigen::Vector2d point = Eigen::Vector2d::Constant(NAN);
-  int bonds = 0;  // broken bonds in the cluster
-};
-// Pure geometry: `midpoints` (2 x n), linked when |a - b| <= link; the cluster is seeded by the
-// midpoints within `link` of `corner`; "farthest up-dip" maximises (p - corner) . up_dip
-// (up_dip a unit vector). O(n^2) in the cluster search: n is the number of broken bonds
-// (hundreds in the paper's runs). Throws std::invalid_argument if link <= 0.
-FaultFront fault_front(const Eigen::Matrix2Xd& midpoints, const Eigen::Vector2d& corner, const Eigen::Vector2d& up_dip,
-                       double link);
-
-// Midpoints, in the frame's positions, of the bonds broken by the frame's step
-// (0 <= break_step <= frame.step). Throws std::invalid_argument on a bond index outside the frame.
-Eigen::Matrix2Xd broken_bond_midpoints(const RunData& run, const RunFrame& frame);
-
-// The front at one stored frame (CaseMeasures::fronts).
-struct FrontSample {
-  long step = 0;
-  double slip = NAN, x = NAN, y = NAN;
-  double up_dip_distance = NAN;   // (front - initial basement tip) . (cos d, sin d)
-  int bonds = 0;                  // broken bonds in the cluster
-  bool in_cover = false;          // below that frame's surface by breach_margin
-};
+// Settings and per-frame fault-front samples of the measures, which live in dem/measures.hpp.
+using MeasureOptions = dem::MeasureOptions;
+using FrontSample = dem::FrontSample;
 
 // One fit output of `tridem fit --json` (docs/fit.md); present = false when the file is missing.
 struct FitSummary {
@@ -158,7 +110,7 @@ FitSummary read_fit_summary(const std::filesystem::path& path);
 constexpr double kPsProfileTolerance = 0.01;
 std::pair<double, double> ps_profile_range(const FitSummary& f, double tolerance = kPsProfileTolerance);
 
-// Measures a completed run. Pure: no file access.
+// Measures a completed run (the dem measures on the run's arrays). Pure: no file access.
 CaseMeasures measure_run(const RunData& run, const MeasureOptions& options);
 
 // measure_run on <dir>/run.h5 plus the fit files beside it.

@@ -1,5 +1,6 @@
-// Study measures of the final surface (apps/study/measure.cpp): the undeformed levels feed the
-// zone width between the hinges and the forelimb mean dip.
+// Study measures of a run file (apps/study/measure.cpp, the adapter of dem/measures.hpp): the
+// undeformed levels feed the zone width between the hinges and the forelimb mean dip; the
+// post-hoc fault front.
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cmath>
@@ -78,9 +79,6 @@ TEST_CASE("relief-relative surface measures are n/a without relief", "[sweep][me
 // ---- post-hoc fault front (CaseMeasures::front_*) ---------------------------------------------
 
 namespace {
-
-using tridem::app::study::fault_front;
-using tridem::app::study::FaultFront;
 
 // A run with fault dip 45 deg, initial tip (100, 0), slip_per_step 0.001 and frames at slip 2,
 // 4, 6 and 8 (steps 2000 ... 8000), each with a flat surface at y = 60. Bonds are added with
@@ -223,21 +221,7 @@ TEST_CASE("fault front: no broken bonds leaves the front at the moved corner and
   CHECK_FALSE(m.front_breached);
 }
 
-TEST_CASE("fault front: the cluster is seeded within the link of the corner; bad link and bond indices are refused", "[sweep][measures][front]") {
-  const Eigen::Vector2d corner(0, 0), up(std::cos(45 / kDeg), std::sin(45 / kDeg));
-  Eigen::Matrix2Xd mid(2, 3);
-  mid.col(0) = 3.0 * up;   // beyond a link of 2.5 from the corner
-  mid.col(1) = 5.0 * up;
-  mid.col(2) = 7.0 * up;
-  FaultFront f = fault_front(mid, corner, up, 2.5);
-  CHECK(f.bonds == 0);
-  CHECK(f.point.norm() == Approx(0).margin(1e-12));
-  f = fault_front(mid, corner, up, 3.0);
-  CHECK(f.bonds == 3);
-  CHECK((f.point - 7.0 * up).norm() == Approx(0).margin(1e-12));
-  CHECK_THROWS_AS(fault_front(mid, corner, up, 0.0), std::invalid_argument);
-  CHECK_THROWS_AS(fault_front(mid, corner, up, NAN), std::invalid_argument);
-
+TEST_CASE("fault front: a bond index outside the frame is refused", "[sweep][measures][front]") {
   FrontRun r;
   r.add_chain(45);
   r.run.bond_j[3] = 999;  // outside the frames' 32 discs

@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "dem/force_law.hpp"
 #include "dem/simulation.hpp"
 #include "fixtures.hpp"
 

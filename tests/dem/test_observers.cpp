@@ -11,33 +11,6 @@
 using namespace tridem::dem;
 using namespace tridem::dem::testing;
 
-TEST_CASE("surface profile: envelope of the disc tops at bin centres; forelimb dip of a ramp", "[dem][observers]") {
-  Eigen::Matrix2Xd x(2, 3);
-  x << 0.5, 1.2, 3.5, 1.0, 2.0, 5.0;
-  Eigen::VectorXd r(3);
-  r << 0.5, 0.6, 1.0;
-  const SurfaceProfile s = surface_profile(x, r, 5.0, 1.0);
-  // bin centres 0.5 .. 4.5; disc 0 spans [0, 1], disc 1 [0.6, 1.8] (covers 1.5 only), disc 2 [2.5, 4.5]
-  REQUIRE(s.x.size() == 5);
-  CHECK(s.x[0] == 0.5);
-  CHECK(s.y[0] == Approx(1.5));                                  // disc 0 top
-  CHECK(s.y[1] == Approx(2.0 + std::sqrt(0.36 - 0.09)));         // disc 1 at u = 0.3
-  CHECK(s.x[2] == 2.5);                                          // 2.5 touched by disc 2's rim
-  CHECK(s.y[2] == Approx(5.0));
-  CHECK(s.y[3] == Approx(6.0));
-  CHECK(s.y[4] == Approx(5.0));
-  // A flat - ramp - flat profile: the smoothed steepest dip is the ramp's, atan(0.5) = 26.565 deg.
-  SurfaceProfile ramp;
-  for (int k = 0; k < 60; ++k) {
-    const double xx = k + 0.5;
-    ramp.x.push_back(xx);
-    ramp.y.push_back(xx < 20 ? 40.0 : xx < 40 ? 40.0 + 0.5 * (xx - 20) : 50.0);
-  }
-  CHECK(forelimb_dip_deg(ramp) == Approx(std::atan(0.5) * 180 / M_PI).epsilon(1e-9));
-  SurfaceProfile flat{{0.5, 1.5, 2.5, 3.5}, {40, 40, 40, 40}};
-  CHECK(forelimb_dip_deg(flat) == 0.0);
-}
-
 TEST_CASE("displacement and gridded field: uniform shift averages exactly", "[dem][observers]") {
   Eigen::Matrix2Xd a(2, 5), b(2, 5);
   a << 0.1, 0.2, 1.5, 1.6, 2.9, 0.1, 0.3, 0.2, 1.4, 0.5;

@@ -1,8 +1,9 @@
 #pragma once
-// The bonded-disc DEM (Finch, Hardy & Gawthorpe 2003, section 2): pair force law eq. 1, total
-// force eq. 3 with damping -nu v and gravity, velocity Verlet eq. 4, rigid basement blocks with a
-// fault of dip delta through the tip at the basement top (DESIGN section 3 conventions: X right,
-// Y up, fault rising to the right, hanging wall on the left moving up-dip).
+// The bonded-disc DEM (Finch, Hardy & Gawthorpe 2003, section 2): pair force law eq. 1
+// (dem/force_law.hpp), total force eq. 3 with damping -nu v and gravity, velocity Verlet eq. 4,
+// rigid basement blocks with a fault of dip delta through the tip at the basement top (DESIGN
+// section 3 conventions: X right, Y up, fault rising to the right, hanging wall on the left
+// moving up-dip).
 #include <Eigen/Core>
 #include <cstddef>
 #include <iosfwd>
@@ -34,16 +35,6 @@ struct SetupOptions {
   bool weld = true;                   // weld discs near the basement top and the side walls
   bool walls = true;                  // basement surfaces and side walls repel discs
 };
-
-// Pair force law, paper eq. 1: F = K (r - R) along the line of centres, positive = attraction
-// (pulls the pair together), negative = repulsion [mass length/time^2].
-// Intact bond: K (r - R) both ways; broken bond or plain contact: K (r - R) only while r < R.
-inline double pair_force(double r, double R, double K, bool tension_allowed) {
-  const double f = K * (r - R);
-  return tension_allowed ? f : (f < 0.0 ? f : 0.0);
-}
-// Bond break criterion (paper section 2.1): r - R > eps_b R, tension only.
-inline bool bond_breaks(double r, double R, double eps_b) { return r - R > eps_b * R; }
 
 class Simulation {
  public:

@@ -1,10 +1,11 @@
-// Forelimb mean dip (dem::forelimb_mean_dip_deg) against analytic profiles, beside the steepest
-// local slope (dem::forelimb_dip_deg) it replaces as the study's limb dip.
+// Measures of DEM runs (dem/measures.hpp): the surface profile; the forelimb mean dip
+// (dem::forelimb_mean_dip_deg) against analytic profiles, beside the steepest local slope
+// (dem::forelimb_dip_deg) it replaces as the study's limb dip; the fault front's cluster.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 
-#include "dem/observers.hpp"
+#include "dem/measures.hpp"
 
 using namespace tridem::dem;
 
@@ -27,6 +28,33 @@ SurfaceProfile ramp_profile(double hw, double fw, double dip_deg, double limb_to
 }
 
 }  // namespace
+
+TEST_CASE("surface profile: envelope of the disc tops at bin centres; forelimb dip of a ramp", "[dem][observers]") {
+  Eigen::Matrix2Xd x(2, 3);
+  x << 0.5, 1.2, 3.5, 1.0, 2.0, 5.0;
+  Eigen::VectorXd r(3);
+  r << 0.5, 0.6, 1.0;
+  const SurfaceProfile s = surface_profile(x, r, 5.0, 1.0);
+  // bin centres 0.5 .. 4.5; disc 0 spans [0, 1], disc 1 [0.6, 1.8] (covers 1.5 only), disc 2 [2.5, 4.5]
+  REQUIRE(s.x.size() == 5);
+  CHECK(s.x[0] == 0.5);
+  CHECK(s.y[0] == Approx(1.5));                                  // disc 0 top
+  CHECK(s.y[1] == Approx(2.0 + std::sqrt(0.36 - 0.09)));         // disc 1 at u = 0.3
+  CHECK(s.x[2] == 2.5);                                          // 2.5 touched by disc 2's rim
+  CHECK(s.y[2] == Approx(5.0));
+  CHECK(s.y[3] == Approx(6.0));
+  CHECK(s.y[4] == Approx(5.0));
+  // A flat - ramp - flat profile: the smoothed steepest dip is the ramp's, atan(0.5) = 26.565 deg.
+  SurfaceProfile ramp;
+  for (int k = 0; k < 60; ++k) {
+    const double xx = k + 0.5;
+    ramp.x.push_back(xx);
+    ramp.y.push_back(xx < 20 ? 40.0 : xx < 40 ? 40.0 + 0.5 * (xx - 20) : 50.0);
+  }
+  CHECK(forelimb_dip_deg(ramp) == Approx(std::atan(0.5) * 180 / M_PI).epsilon(1e-9));
+  SurfaceProfile flat{{0.5, 1.5, 2.5, 3.5}, {40, 40, 40, 40}};
+  CHECK(forelimb_dip_deg(flat) == 0.0);
+}
 
 TEST_CASE("forelimb mean dip: a planar 30 deg limb between two flats", "[dem][observers][limb]") {
   const SurfaceProfile p = ramp_profile(60.0, 40.0, 30.0, 40.0, 120);
@@ -143,4 +171,20 @@ TEST_CASE("moving average: truncated window at the ends", "[dem][observers][limb
   CHECK(s[4] == Approx(10.5));
   CHECK(moving_average(y, 0) == y);
   CHECK_THROWS_AS(moving_average(y, -1), std::invalid_argument);
+}
+
+TEST_CASE("fault front: the cluster is seeded within the link of the corner; a bad link is refused", "[dem][measures][front]") {
+  const Eigen::Vector2d corner(0, 0), up(std::cos(45 / kDeg), std::sin(45 / kDeg));
+  Eigen::Matrix2Xd mid(2, 3);
+  mid.col(0) = 3.0 * up;   // beyond a link of 2.5 from the corner
+  mid.col(1) = 5.0 * up;
+  mid.col(2) = 7.0 * up;
+  FaultFront f = fault_front(mid, corner, up, 2.5);
+  CHECK(f.bonds == 0);
+  CHECK(f.point.norm() == Approx(0).margin(1e-12));
+  f = fault_front(mid, corner, up, 3.0);
+  CHECK(f.bonds == 3);
+  CHECK((f.point - 7.0 * up).norm() == Approx(0).margin(1e-12));
+  CHECK_THROWS_AS(fault_front(mid, corner, up, 0.0), std::invalid_argument);
+  CHECK_THROWS_AS(fault_front(mid, corner, up, NAN), std::invalid_argument);
 }

@@ -1,0 +1,212 @@
+#pragma once
+// Measures of DEM runs: plain arrays in, numbers out, no I/O (definitions in docs/sweep.md and
+// docs/dem.md). They read what a run stores (positions, bonds, surface profiles, the tracked
+// tip), so they apply to a live Simulation and to a run file alike. Angles in: radians
+// (Geometry::fault_dip_rad); angles out: degrees, as the names say. Every quantity that cannot
+// be measured is NaN, never a guess. Sources: dem/src/measures/.
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "dem/simulation.hpp"
+
+namespace tridem::dem {
+
+// ---- profile helpers (profile.cpp) -------------------------------------------------------------
+
+// Moving average of y over 2 half_window + 1 entries, truncated at the ends (half_window >= 0).
+std::vector<double> moving_average(const std::vector<double>& y, int half_window);
+// Linear interpolation of the profile (x ascending) at `at`; the end values outside; NaN if empty.
+double profile_at(const std::vector<double>& x, const std::vector<double>& y, double at);
+// Median (the upper one of an even count); NaN if empty.
+double median(std::vector<double> v);
+// Ordinary least-squares slope of y against x; NaN if x has no spread.
+double least_squares_slope(std::span<const double> x, std::span<const double> y);
+
+// ---- surface, forelimb and deformed zone (surface.cpp) -----------------------------------------
+
+// Top of the cover: at each bin centre x_c (bins of width dx from x = 0), the highest point of
+// the discs spanning x_c, y + sqrt(r^2 - (x_c - x)^2); bins no disc spans are left out.
+struct SurfaceProfile { std::vector<double> x, y; };
+SurfaceProfile surface_profile(const Eigen::Matrix2Xd& pos, const Eigen::VectorXd& radius,
+                               double width, double dx = 1.0);
+// Steepest dip [deg] of the profile after a 9-bin moving average (slopes over +-2 bins). A
+// maximum over a rough profile: it catches disc-scale scarps, so it reads high as a limb dip.
+double forelimb_dip_deg(const SurfaceProfile&);
+
+// Mean dip [deg] of the forelimb between its hinges, as a geologist measures a limb: the
+// least-squares line y = a + b x through the profile bins of the limb, dip = atan|b|. The limb
+// is the contiguous run of bins, around the steepest point of the 9-bin-smoothed profile inside
+// the band, whose smoothed elevation lies between 25 % and 75 % of the structural relief
+// R = hanging_wall_level - footwall_level above the footwall level: the middle half of the
+// relief, which leaves out the hinge zones (the curvature at the top and foot of the limb).
+// The line is fitted to the unsmoothed heights (smoothing only selects the bins). NaN if fewer
+// than 3 bins qualify. Throws std::invalid_argument unless both levels are finite and R != 0.
+double forelimb_mean_dip_deg(const SurfaceProfile&, double footwall_level, double hanging_wall_level);
+// The same fit with the limb it rests on: the first and last bin centres of the run and the
+// number of bins (a run of a few bins is a scarp, not a limb). dip_deg NaN, bins 0 if unmeasured.
+struct LimbDip { double dip_deg = NAN, x_first = NAN, x_last = NAN; int bins = 0; };
+LimbDip forelimb_limb(const SurfaceProfile&, double footwall_level, double hanging_wall_level);
+
+// Settings of the measures of a finished run (the study's defaults; docs/sweep.md).
+struct MeasureOptions {
+  // Deformed-zone width: the surface departs from both undeformed levels by more than this
+  // [length units; 1 = 250 m]. One disc diameter is ~1.5, so 1.0 is above the bed roughness
+  // after smoothing but well below the uplift (slip * sin(dip), 18.7 in the standard run).
+  double zone_threshold = 1.0;
+  // Deformed-zone width between the fold's hinges: the surface departs from its side's level by
+  // more than this fraction of the structural relief |hanging_wall_level - footwall_level| (the
+  // edges of the 10-90 % relief band). Relative to the relief, so it stays well above the gentle
+  // sag and roughness of the hanging-wall flat (~0.7 length units) that the 1-unit threshold sits
+  // on; docs/sweep.md.
+  double zone_relief_fraction = 0.10;
+  // Fraction of the model width at each end whose median surface height is the undeformed level.
+  double reference_fraction = 0.15;
+  // The tip counts as "in the cover" while it lies this far below the surface [length].
+  double breach_margin = 1.5;
+  // Velocity transition: a cell belongs to the rigid hanging wall while its mean displacement
+  // along the fault is at least this fraction of the window's slip increment.
+  double transition_fraction = 0.85;
+  double transition_cell = 2.0;  // [length]
+  // Fault front: two broken-bond midpoints belong to one zone when they lie within
+  // front_link_factor mean bond rest lengths of each other (the mean rest length is the mean
+  // radii-sum of bonded neighbours, 1.63 in the paper's assembly, so the link is 4.1).
+  // Neighbouring broken bonds along a localised slip surface sit 0.5-1 rest length apart; 2.5
+  // bridges one intact disc in the zone (strong cover breaks sparsely) but not two.
+  double front_link_factor = 2.5;
+};
+
+// The final surface's undeformed levels (median of the 5-bin-smoothed heights over the
+// reference_fraction of the width at each end; the hanging wall on the left, DESIGN section 3),
+// the deformed-zone widths and the forelimb mean dip between the hinges. Zone width: scanning
+// inward from the inner edge of each reference band, the first bin of the smoothed surface that
+// departs from its side's level by more than the threshold, 0 if the surface never departs on
+// both sides; `zone_width` with the threshold zone_relief_fraction * relief, NaN (as `limb`)
+// unless the relief exceeds zone_threshold; `zone_width_threshold` with zone_threshold. All NaN
+// with fewer than 10 bins.
+struct SurfaceMeasures {
+  double footwall_level = NAN, hanging_wall_level = NAN;   // [length]
+  double zone_width = NAN, zone_width_threshold = NAN;     // [length]
+  LimbDip limb;
+};
+SurfaceMeasures measure_surface(const SurfaceProfile& final_surface, double width, const MeasureOptions&);
+
+// ---- fault tip and fault front (fault.cpp) -----------------------------------------------------
+
+// A run's tracked fault tip (FaultTipTracker samples), as parallel arrays, not owned.
+struct TipTrackView { std::span<const double> slip, x, y; };
+
+// Tip propagation. ps: least-squares slope, against slip, of the tracked tip's distance from the
+// initial basement tip along the fault (up-dip unit vector (cos d, sin d)), over the samples with
+// slip > 0 and the tip inside the cover (below both the initial and the final surface by
+// breach_margin); NaN with < 3 such samples. The final tip is taken relative to the moved
+// basement tip (the hanging-wall corner): height_fraction = (tip y - corner y) / (surface y
+// above the tip - corner y); breached: the tip reached the surface (within breach_margin).
+// fault_angle_deg: the angle of the localised fault in the cover, the principal direction
+// (through the corner) of the final positions of broken-bond midpoints within the tip's reach of
+// the corner and within 40 deg of the basement dip (the tracker follows the basement dip by
+// construction, so this is the independent measure of the paper's "approximately 45 deg"); NaN
+// if the reach is < 1 unit, without final positions (nullptr) or with fewer than 5 midpoints.
+struct TipPropagation {
+  double ps = NAN;
+  int samples = 0;
+  double final_x = NAN, final_y = NAN;
+  double height_fraction = NAN;
+  bool breached = false;
+  double fault_angle_deg = NAN;
+};
+TipPropagation tip_propagation(const TipTrackView&, const Geometry&, const SurfaceProfile& initial_surface,
+                               const SurfaceProfile& final_surface, const Eigen::Matrix2Xd* final_position,
+                               const Bonds&, const MeasureOptions&);
+
+// The fault front of one frame: the broken-bond midpoint farthest up-dip in the single-linkage
+// cluster rooted at the moved hanging-wall basement corner; the corner itself (bonds = 0) when no
+// midpoint lies within the link distance of it.
+struct FaultFront {
+  Eigen::Vector2d point = Eigen::Vector2d::Constant(NAN);
+  int bonds = 0;  // broken bonds in the cluster
+};
+// Pure geometry: `midpoints` (2 x n), linked when |a - b| <= link; the cluster is seeded by the
+// midpoints within `link` of `corner`; "farthest up-dip" maximises (p - corner) . up_dip
+// (up_dip a unit vector). O(n^2) in the cluster search: n is the number of broken bonds
+// (hundreds in the paper's runs). Throws std::invalid_argument if link <= 0.
+FaultFront fault_front(const Eigen::Matrix2Xd& midpoints, const Eigen::Vector2d& corner, const Eigen::Vector2d& up_dip,
+                       double link);
+
+// Midpoints, in `position` (a frame at `step`, original ids), of the bonds broken by that step
+// (0 <= break_step <= step). Throws std::invalid_argument on a bond index outside the frame.
+Eigen::Matrix2Xd broken_bond_midpoints(const Eigen::Matrix2Xd& position, long step, const Bonds&);
+
+// One stored frame of a run, not owned: its positions (original ids) and, if stored at the same
+// step, its top surface (else nullptr).
+struct FrameView {
+  long step = 0;
+  double slip = 0;
+  const Eigen::Matrix2Xd* position = nullptr;
+  const SurfaceProfile* surface = nullptr;
+};
+
+// The front at one frame.
+struct FrontSample {
+  long step = 0;
+  double slip = NAN, x = NAN, y = NAN;
+  double up_dip_distance = NAN;   // (front - initial basement tip) . (cos d, sin d)
+  int bonds = 0;                  // broken bonds in the cluster
+  bool in_cover = false;          // below that frame's surface by breach_margin
+};
+
+// Post-hoc fault front at every frame with slip > 0 (docs/sweep.md): the bonds broken by the
+// frame's step, at their midpoints in that frame, single-linkage clustered from the moved basement
+// corner (link = front_link_factor x mean rest length); the front is the cluster's farthest point
+// up-dip. A frame's front is in the cover while below its own surface by breach_margin (without
+// one, below both the initial and the final surface, as for the tip). ps: least-squares slope
+// of the front's up-dip distance from the initial tip against slip over the frames whose cluster
+// is not empty and whose front lies in the cover; NaN with < 3. The last frame's front gives
+// height_fraction (as TipPropagation's), breached and depth (surface y above the front - front y).
+// The tracker (FaultTipTracker) only admits broken bonds within tip_band of the straight
+// basement-dip line and chains them one-dimensionally along it, so it stops where the zone bends
+// out of the band and jumps when one late break closes a gap to a zone that formed higher up;
+// the front instead follows the broken bonds wherever they connect in two dimensions.
+// Empty (link NaN) without frames or without a positive mean rest length.
+struct FrontPropagation {
+  std::vector<FrontSample> fronts;
+  double link = NAN;
+  double ps = NAN;
+  int samples = 0;
+  double height_fraction = NAN;
+  bool breached = false;
+  double depth = NAN;   // [length]
+};
+FrontPropagation front_propagation(const std::vector<FrameView>& frames, const Bonds&, const Geometry&,
+                                   const SurfaceProfile& initial_surface, const SurfaceProfile& final_surface,
+                                   const MeasureOptions&);
+
+// ---- velocity field (velocity.cpp) -------------------------------------------------------------
+
+struct GriddedField { double x0, y0, dx; int nx, ny; Eigen::MatrixXd ux, uy; Eigen::MatrixXi count; };
+// Mean displacement of the particles whose position falls in each dx x dx cell (ny rows, nx
+// columns; cell (r, c) spans [x0 + c dx, x0 + (c+1) dx) x [y0 + r dx, ...)); empty cells 0.
+GriddedField grid_displacement(const Eigen::Matrix2Xd& pos, const Eigen::Matrix2Xd& disp, double dx);
+
+// The hanging-wall boundary of the deforming zone measured on the DEM's incremental
+// displacement field of a window: in each transition_cell row of the cover above the basement
+// corner at the window start, the first cell (from the hanging wall, left) whose mean
+// fault-parallel displacement of free discs drops below transition_fraction of the slip
+// increment, with footwall-like cells (< 1 - transition_fraction) further right; a least-squares
+// line x(y) through those points gives the dip [deg] and its sense (antithetic: dipping against
+// the fault). `start_position` and `start_slip`: the frame at the window start; `kind` per disc
+// (Kind values, 0 free). NaN dip with fewer than 3 rows, fewer than 10 free discs, a slip
+// increment <= 0 or arrays of different lengths.
+struct HangingWallBoundary {
+  double dip_deg = NAN;
+  bool antithetic = false;
+  int rows = 0;
+};
+HangingWallBoundary hanging_wall_boundary(const Eigen::Matrix2Xd& start_position, double start_slip,
+                                          const Eigen::Matrix2Xd& displacement, double slip_increment,
+                                          const std::vector<std::int8_t>& kind, const Geometry&,
+                                          const MeasureOptions&);
+
+}  // namespace tridem::dem

@@ -1,0 +1,148 @@
+// Set-up of a Simulation from an assembly (paper section 2.1): masses, marker beds, welding of
+// the discs next to the basement and the side walls, bonding of settled neighbours, the time-step
+// check, the first list and forces.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "dem/simulation.hpp"
+#include "forces.hpp"
+#include "integrator.hpp"
+#include "neighbours.hpp"
+#include "state.hpp"
+
+namespace tridem::dem {
+
+namespace {
+
+// Refuses a dt above dt_safety x the assembly's critical step (Simulation::critical_dt).
+void check_dt(const Simulation::State& s, double critical) {
+  const double limit = s.p.dt_safety * critical;
+  if (s.p.dt > limit) {
+    std::ostringstream msg;
+    msg.precision(6);
+    msg << "dt = " << s.p.dt << ": unstable for this assembly: must be <= dt_safety * "
+        << "2/sqrt(z K/m_min) = " << limit << " (z = " << s.max_bonds + 1
+        << " = most bonds on one disc + 1, m_min = " << s.m.minCoeff() << ")";
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+// Welded: centre within weld_distance of the basement top or of a side wall; base discs belong
+// to the block on their side of the fault line. Also sets the marker beds (by initial height).
+void weld_and_mark_beds(Simulation::State& s, double width) {
+  const Params& p = s.p;
+  const double c = std::cos(s.geo.fault_dip_rad), sn = std::sin(s.geo.fault_dip_rad);
+  for (int i = 0; i < s.n; ++i) {
+    const double xi = s.x(0, i), yi = s.x(1, i);
+    const double layer = s.thickness / p.beds;
+    s.bed[i] = std::clamp(static_cast<int>(std::floor(yi / layer)), 0, p.beds - 1);
+    if (!s.opt.weld) continue;
+    const bool near_base = yi - s.geo.basement_top_y < p.weld_distance;
+    const bool near_left = xi < p.weld_distance, near_right = xi > width - p.weld_distance;
+    if (near_left) s.kind[i] = static_cast<std::int8_t>(Kind::welded_hanging_wall);
+    else if (near_right) s.kind[i] = static_cast<std::int8_t>(Kind::welded_footwall);
+    else if (near_base) {
+      // hanging wall = left of / above the fault line through the tip (fault-normal FY > 0)
+      const double fy = -(xi - s.geo.tip_x) * sn + (yi - s.geo.tip_y) * c;
+      s.kind[i] = static_cast<std::int8_t>(fy > 0 ? Kind::welded_hanging_wall : Kind::welded_footwall);
+    }
+  }
+}
+
+// Bonds between settled neighbours with gap < bond_gap (r_i + r_j), R_ij = their distance
+// (paper) or r_i + r_j (Equilibrium::radii); pairs of two welded discs are left unbonded (both
+// are prescribed, such a bond would never be evaluated).
+void bond_neighbours(Simulation::State& s) {
+  const Params& p = s.p;
+  const int n = s.n;
+  const double reach = 2.0 * kMaxRadius * (1.0 + p.bond_gap);
+  const CellGrid g = make_grid(s.x, reach);
+  const CellBins bins = bin_discs(g, s.x);
+  const std::vector<int>& cell = bins.cell;
+  const std::vector<int>& cstart = bins.start;
+  const std::vector<int>& members = bins.members;
+  std::vector<int> nbonds(n, 0);
+  for (int i = 0; i < n; ++i) {
+    const int cx = cell[i] % g.nx, cy = cell[i] / g.nx;
+    std::vector<int> partners;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int xx = cx + dx, yy = cy + dy;
+        if (xx < 0 || yy < 0 || xx >= g.nx || yy >= g.ny) continue;
+        const int cc = yy * g.nx + xx;
+        for (int q = cstart[cc]; q < cstart[cc + 1]; ++q) {
+          const int j = members[q];
+          if (j <= i) continue;
+          if (s.kind[i] != 0 && s.kind[j] != 0) continue;
+          const double d = (s.x.col(j) - s.x.col(i)).norm(), sum = s.r[i] + s.r[j];
+          if (d - sum < p.bond_gap * sum) partners.push_back(j);
+        }
+      }
+    std::sort(partners.begin(), partners.end());
+    for (int j : partners) {
+      const double d = (s.x.col(j) - s.x.col(i)).norm();
+      s.bi.push_back(i);
+      s.bj.push_back(j);
+      s.brest.push_back(p.equilibrium == Equilibrium::settled ? d : s.r[i] + s.r[j]);
+      s.bbreak.push_back(-1);
+      ++nbonds[i];
+      ++nbonds[j];
+    }
+  }
+  s.max_bonds = n ? *std::max_element(nbonds.begin(), nbonds.end()) : 0;
+}
+
+}  // namespace
+
+Simulation::Simulation() : s_(std::make_unique<State>()) {}
+Simulation::Simulation(const Params& p, const Assembly& a) : Simulation(p, a, SetupOptions{}) {}
+
+Simulation::Simulation(const Params& p, const Assembly& asmb, const SetupOptions& opt)
+    : s_(std::make_unique<State>()) {
+  p.validate();
+  const int n = static_cast<int>(asmb.radius.size());
+  if (n <= 0 || asmb.position.cols() != n)
+    throw std::invalid_argument("assembly = " + std::to_string(asmb.position.cols()) +
+                                " positions / " + std::to_string(n) +
+                                " radii: needs the same number (> 0) of each");
+  if (!(asmb.width > 0)) throw std::invalid_argument("assembly.width = " + std::to_string(asmb.width) + ": must be > 0");
+  State& s = *s_;
+  s.p = p;
+  s.opt = opt;
+  s.n = n;
+  s.geo.width = asmb.width;
+  s.geo.basement_top_y = 0.0;
+  s.geo.tip_x = 0.5 * asmb.width;
+  s.geo.tip_y = 0.0;
+  s.geo.fault_dip_rad = p.fault_dip_deg * std::numbers::pi / 180.0;
+  s.thickness = asmb.thickness > 0 ? asmb.thickness
+                                   : (asmb.position.row(1).transpose() + asmb.radius).maxCoeff();
+  s.x = asmb.position;
+  s.x0 = asmb.position;
+  s.v = Eigen::Matrix2Xd::Zero(2, n);
+  s.a = Eigen::Matrix2Xd::Zero(2, n);
+  s.r = asmb.radius;
+  s.m.resize(n);
+  for (int i = 0; i < n; ++i) s.m[i] = p.unit_mass ? 1.0 : p.density * std::numbers::pi * s.r[i] * s.r[i];
+  s.inv_m = s.m.cwiseInverse();
+  set_damping(s);
+  s.kind.assign(n, static_cast<std::int8_t>(Kind::free));
+  s.bed.assign(n, 0);
+  s.orig.resize(n);
+  s.cur.resize(n);
+  std::iota(s.orig.begin(), s.orig.end(), 0);
+  std::iota(s.cur.begin(), s.cur.end(), 0);
+  weld_and_mark_beds(s, asmb.width);
+  if (opt.bond) bond_neighbours(s);
+  check_dt(s, critical_dt());
+  rebuild(s);
+  place_welded(s);
+  compute_forces(s);
+}
+
+}  // namespace tridem::dem
