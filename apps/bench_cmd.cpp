@@ -1,18 +1,27 @@
 // `tridem bench`: times the standard model's loop, dem::run with bond breaking and every
 // observer on (frames, a displacement window, fault-tip samples, surface profiles), and prints
 // particle-steps per second. The assembly comes from the cache (built once if absent); the
-// construction of the bonded model is not timed.
+// construction of the bonded model is not timed. On request it also reports the model
+// (--stats: deposition, bonds, welding, critical step) and the cover's gravitational compaction
+// (--compaction: dem::compaction after a run with the basement at rest), the measurements
+// docs/dem.md quotes.
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <iostream>
 #include <memory>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "common/errors.hpp"
+#include "dem/assembly.hpp"
+#include "dem/measures.hpp"
 #include "dem/observers.hpp"
 #include "dem/run.hpp"
 #include "dem/simulation.hpp"
+#include "dem_config.hpp"
 #include "io/assembly_cache.hpp"
 
 namespace tridem::app {
@@ -20,9 +29,14 @@ namespace tridem::app {
 namespace {
 
 struct BenchOptions {
-  long steps = 20000;
-  int threads = 1;
-  int particles = 5925;
+  dem::Params params = [] {
+    dem::Params p;  // the standard model (paper values), timed over 20000 steps
+    p.steps = 20000;
+    return p;
+  }();
+  int repeats = 1;
+  long compaction_steps = 0;
+  bool stats = false;
   bool json = false;
   std::string assembly_cache;
 };
@@ -49,44 +63,98 @@ class BenchSink final : public dem::RunSink {
   long tips_ = 0;
 };
 
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// --stats: the assembly is deposited afresh (not from the cache) so that its deposition can be
+// reported.
+dem::Assembly deposit_and_report(const dem::Params& p) {
+  dem::AssemblyStats st;
+  const auto start = std::chrono::steady_clock::now();
+  dem::Assembly a = dem::build_assembly(p, &st);
+  std::printf("assembly: %d discs, width %.3f, thickness %.3f, packing fraction %.4f; deposited in %ld settle + "
+              "%ld relax steps, %.2f s (not cached)\n",
+              static_cast<int>(a.radius.size()), a.width, a.thickness, st.packing_fraction, st.settle_steps,
+              st.relax_steps, seconds_since(start));
+  return a;
+}
+
+void report_model(const dem::Simulation& sim) {
+  const std::vector<dem::Kind> kinds = sim.kinds();
+  const long welded = std::count_if(kinds.begin(), kinds.end(), [](dem::Kind k) { return k != dem::Kind::free; });
+  const dem::Params& p = sim.params();
+  std::printf("bonds: %zu, mean %.3f per disc, at most %d on one disc; welded discs %ld; critical dt %.4f "
+              "(dt %.4f = %.2f of it; refused above dt_safety %.2f)\n",
+              sim.bond_count(), sim.mean_bonds_per_particle(), sim.max_coordination(), welded, sim.critical_dt(),
+              p.dt, p.dt / sim.critical_dt(), p.dt_safety);
+}
+
+// --compaction: the bonded model with the basement at rest (no slip) run for `steps` steps.
+void report_compaction(const dem::Params& params, const dem::Assembly& assembly, long steps) {
+  dem::Params p = params;
+  p.slip_per_step = 0;
+  dem::Simulation sim(p, assembly);
+  sim.advance(steps);
+  const dem::Compaction c =
+      dem::compaction(sim.initial_positions(), sim.positions(), sim.bonds(), assembly.thickness);
+  std::printf("compaction after %ld steps (basement at rest, g = %g): the top settles %.5f = column strain %.5f; "
+              "%zu bonds broke; max free speed %.3g\n",
+              steps, p.gravity, c.top_settlement, c.column_strain, sim.broken_bond_count(), sim.max_free_speed());
+  for (const dem::CompactionLayer& l : c.layers)
+    std::printf("  layer %4.0f-%4.0f: near-vertical bond strain %.5f (%d bonds)\n", l.y_bottom, l.y_top, l.strain,
+                l.bonds);
+}
+
 void run_bench(const BenchOptions& o) {
-  if (o.steps <= 0) throw input_error("--steps", o.steps, "must be > 0");
-  if (o.threads <= 0) throw input_error("--threads", o.threads, "must be > 0");
-  if (o.particles <= 0) throw input_error("--particles", o.particles, "must be > 0");
-  dem::Params p;  // the standard model (paper values)
-  p.particles = o.particles;
-  p.steps = o.steps;
-  p.threads = o.threads;
-  p.frame_steps = {std::max(1L, o.steps / 2), o.steps};
-  p.displacement_windows = {{o.steps / 4, std::max(o.steps / 4 + 1, o.steps / 2)}};
+  dem::Params p = o.params;
+  if (p.steps <= 0) throw input_error("--steps", p.steps, "must be > 0");
+  if (p.threads <= 0) throw input_error("--threads", p.threads, "must be > 0");
+  if (p.particles <= 0) throw input_error("--particles", p.particles, "must be > 0");
+  if (o.repeats <= 0) throw input_error("--repeats", o.repeats, "must be > 0");
+  if (o.compaction_steps < 0) throw input_error("--compaction", o.compaction_steps, "must be >= 0");
+  p.frame_steps = {std::max(1L, p.steps / 2), p.steps};
+  p.displacement_windows = {{p.steps / 4, std::max(p.steps / 4 + 1, p.steps / 2)}};
   p.validate();
 
-  const dem::Assembly assembly = load_or_build_assembly(p, {o.assembly_cache, o.json});
-  dem::Simulation sim(p, assembly);
-  sim.set_threads(o.threads);
-  BenchSink sink;
+  const dem::Assembly assembly =
+      o.stats ? deposit_and_report(p) : load_or_build_assembly(p, {o.assembly_cache, o.json});
+  const dem::Simulation model(p, assembly);
+  if (o.stats) report_model(model);
+  if (o.compaction_steps > 0) report_compaction(p, assembly, o.compaction_steps);
+
   dem::RunSchedule schedule;
   schedule.checkpoint_every = 0;
-  schedule.progress_every = o.steps + 1;
-
-  const auto start = std::chrono::steady_clock::now();
-  dem::run(sim, schedule, sink);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const double rate = static_cast<double>(sim.particle_count()) * static_cast<double>(o.steps) / seconds;
+  schedule.progress_every = p.steps + 1;
+  std::vector<double> seconds;
+  std::size_t broken = 0;
+  for (int r = 0; r < o.repeats; ++r) {
+    dem::Simulation sim(model);
+    BenchSink sink;
+    const auto start = std::chrono::steady_clock::now();
+    dem::run(sim, schedule, sink);
+    seconds.push_back(seconds_since(start));
+    broken = sim.broken_bond_count();
+  }
+  std::sort(seconds.begin(), seconds.end());
+  const double best = seconds.front();
+  const double rate = static_cast<double>(model.particle_count()) * static_cast<double>(p.steps) / best;
 
   if (o.json) {
     nlohmann::ordered_json j;  // keys in the documented order
-    j["particles"] = sim.particle_count();
-    j["steps"] = o.steps;
-    j["threads"] = o.threads;
-    j["seconds"] = seconds;
+    j["particles"] = model.particle_count();
+    j["steps"] = p.steps;
+    j["threads"] = p.threads;
+    j["seconds"] = best;
     j["particle_steps_per_s"] = rate;
     std::cout << j.dump() << '\n';
   } else {
-    std::cout << sim.particle_count() << " particles x " << o.steps << " steps on " << o.threads
-              << " thread(s): " << seconds << " s, " << rate
-              << " particle-steps/s (bond breaking and observers on; wall clock, one run; "
-              << sim.broken_bond_count() << " bonds broke)\n";
+    std::cout << model.particle_count() << " particles x " << p.steps << " steps on " << p.threads
+              << " thread(s): " << best << " s, " << rate << " particle-steps/s (bond breaking and observers on; "
+              << "wall clock, ";
+    if (o.repeats == 1) std::cout << "one run";
+    else std::cout << "best of " << o.repeats << " runs, median " << seconds[seconds.size() / 2] << " s";
+    std::cout << "; " << broken << " bonds broke)\n";
   }
 }
 
@@ -95,12 +163,22 @@ void run_bench(const BenchOptions& o) {
 void add_bench_command(CLI::App& root) {
   auto options = std::make_shared<BenchOptions>();
   CLI::App* cmd = root.add_subcommand("bench", "Time the standard DEM model's loop (particle-steps per second)");
-  cmd->add_option("--steps", options->steps, "steps to time")->capture_default_str();
-  cmd->add_option("--threads", options->threads, "OpenMP threads")->capture_default_str();
-  cmd->add_option("--particles", options->particles, "discs in the cover")->capture_default_str();
+  // The physics flags of `tridem simulate` (--steps: steps to time, --threads: OpenMP threads).
+  add_dem_param_options(*cmd, options->params);
   cmd->add_option("--assembly-cache", options->assembly_cache, "assembly cache directory (none: off)");
-  cmd->add_flag("--json", options->json,
-                "print {particles, steps, threads, seconds, particle_steps_per_s} as JSON");
+  cmd->add_option("--repeats", options->repeats, "timed runs from the same model; report the best and the median")
+      ->capture_default_str();
+  auto* stats = cmd->add_flag("--stats", options->stats,
+                              "also report the model: deposition (the assembly is built afresh, not cached), bonds, "
+                              "welded discs, critical time step");
+  auto* compaction =
+      cmd->add_option("--compaction", options->compaction_steps,
+                      "also run the bonded model this many steps with the basement at rest and report its "
+                      "gravitational compaction: near-vertical bond strain per 5-unit layer, column strain (0: off)")
+          ->capture_default_str();
+  cmd->add_flag("--json", options->json, "print {particles, steps, threads, seconds, particle_steps_per_s} as JSON")
+      ->excludes(stats)
+      ->excludes(compaction);
   cmd->callback([options] { run_bench(*options); });
 }
 

@@ -52,16 +52,8 @@ void permute(std::vector<T>& v, const std::vector<int>& new_to_old) {
   for (std::size_t k = 0; k < new_to_old.size(); ++k) out[k] = v[new_to_old[k]];
   v.swap(out);
 }
-void permute(Eigen::Matrix2Xd& m, const std::vector<int>& new_to_old) {
-  Eigen::Matrix2Xd out(2, m.cols());
-  for (std::size_t k = 0; k < new_to_old.size(); ++k) out.col(k) = m.col(new_to_old[k]);
-  m.swap(out);
-}
-void permute(Eigen::VectorXd& m, const std::vector<int>& new_to_old) {
-  Eigen::VectorXd out(m.size());
-  for (std::size_t k = 0; k < new_to_old.size(); ++k) out[k] = m[new_to_old[k]];
-  m.swap(out);
-}
+void permute(Eigen::Matrix2Xd& m, const std::vector<int>& new_to_old) { m = Eigen::Matrix2Xd(m(Eigen::all, new_to_old)); }
+void permute(Eigen::VectorXd& m, const std::vector<int>& new_to_old) { m = Eigen::VectorXd(m(new_to_old)); }
 
 // Sort discs by cell (row-major) so that neighbours are near in memory.
 void renumber(Simulation::State& s) {

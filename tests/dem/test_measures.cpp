@@ -188,3 +188,22 @@ TEST_CASE("fault front: the cluster is seeded within the link of the corner; a b
   CHECK_THROWS_AS(fault_front(mid, corner, up, 0.0), std::invalid_argument);
   CHECK_THROWS_AS(fault_front(mid, corner, up, NAN), std::invalid_argument);
 }
+
+TEST_CASE("compaction: near-vertical bond strain per layer and the top's settlement", "[dem][measures][compaction]") {
+  // Disc 0-1: a vertical bond shortened by 1 % (midpoint y = 1.495, first layer); disc 2-3: a
+  // horizontal bond stretched by 50 %, not near-vertical; disc 4 starts at y = 8 (within a layer
+  // of the top, 10) and settles by 0.1.
+  Eigen::Matrix2Xd initial(2, 5), now(2, 5);
+  initial << 0, 0, 5, 6, 9, 1, 2, 1, 1, 8;
+  now << 0, 0, 5, 6.5, 9, 1, 1.99, 1, 1, 7.9;
+  const Bonds bonds{{0, 2}, {1, 3}, {1.0, 1.0}, {-1, -1}};
+  const Compaction c = compaction(initial, now, bonds, 10.0, 5.0);
+  REQUIRE(c.layers.size() == 2);
+  CHECK(c.layers[0].bonds == 1);
+  CHECK(c.layers[0].strain == Approx(-0.01).epsilon(1e-9));
+  CHECK(c.layers[1].bonds == 0);
+  CHECK(std::isnan(c.layers[1].strain));
+  CHECK(c.top_settlement == Approx(0.1).epsilon(1e-9));
+  CHECK(c.column_strain == Approx(0.1 / 8).epsilon(1e-9));
+  CHECK_THROWS_AS(compaction(initial, now, bonds, 10.0, 0.0), std::invalid_argument);
+}

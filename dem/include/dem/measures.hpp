@@ -209,4 +209,25 @@ HangingWallBoundary hanging_wall_boundary(const Eigen::Matrix2Xd& start_position
                                           const std::vector<std::int8_t>& kind, const Geometry&,
                                           const MeasureOptions&);
 
+// ---- gravitational compaction (compaction.cpp) ------------------------------------------------
+
+// Compaction of a bonded cover under its weight (docs/dem.md, gravity): with R_ij the settled
+// distance the bonds carry no load at first, so the cover compacts until they hold its weight.
+// Per layer [k layer, (k+1) layer) from y = 0 up to `thickness`: the mean strain (r - R) / R of
+// the near-vertical bonds (|dy| >= 0.7 r) whose midpoint (in `position`) lies in it, NaN without
+// one. The top settles by the mean drop of the discs initially within `layer` of the top
+// (initial y > thickness - layer); column strain = that drop / their mean initial height.
+struct CompactionLayer {
+  double y_bottom = 0, y_top = 0;   // [length]
+  double strain = NAN;              // [-], negative = shortened
+  int bonds = 0;
+};
+struct Compaction {
+  std::vector<CompactionLayer> layers;
+  double top_settlement = NAN;      // [length]
+  double column_strain = NAN;       // [-], positive = shortened
+};
+Compaction compaction(const Eigen::Matrix2Xd& initial_position, const Eigen::Matrix2Xd& position, const Bonds&,
+                      double thickness, double layer = 5.0);
+
 }  // namespace tridem::dem
