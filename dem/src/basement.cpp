@@ -9,7 +9,7 @@ namespace tridem::dem {
 using Vec2 = Eigen::Vector2d;
 
 int wall_segments(const Geometry& g, double s, double wall_height, Segment out[kWallSegments]) {
-  const Vec2 moved_by = s * up_dip(g);
+  const Vec2 moved_by = s * g.up_dip();
   const Vec2 tip(g.tip_x, g.tip_y);
   const Vec2 moved = tip + moved_by;
   const Vec2 hw_left = Vec2(0.0, g.basement_top_y) + moved_by;
@@ -43,7 +43,7 @@ std::vector<Eigen::Vector2d> Simulation::hanging_wall_outline() const {
   const double run = (g.tip_y - (g.basement_top_y - depth)) / std::tan(g.fault_dip_rad);
   // The block left of the fault, translated up-dip by the slip; below, it is drawn down to
   // y = -depth along the fault line (which passes through (tip_x - run, -depth) for any slip).
-  const Vec2 off = slip() * up_dip(g);
+  const Vec2 off = slip() * g.up_dip();
   return {Vec2(off.x(), g.basement_top_y - depth), Vec2(g.tip_x - run, g.basement_top_y - depth),
           Vec2(g.tip_x, g.tip_y) + off, Vec2(0.0, g.basement_top_y) + off};
 }

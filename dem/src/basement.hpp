@@ -25,11 +25,6 @@ int segments_now(const Simulation::State& s, Segment out[kWallSegments]);
 // Height of the side walls: far above the cover [length].
 inline double wall_height(const Simulation::State& s) { return 10.0 * s.thickness + 100.0; }
 
-// Hanging-wall motion: up-dip, (cos dip, sin dip) per unit slip.
-inline Eigen::Vector2d up_dip(const Geometry& g) {
-  return Eigen::Vector2d(std::cos(g.fault_dip_rad), std::sin(g.fault_dip_rad));
-}
-
 // Closest point of segment to p; returns false when the closest point is an excluded end.
 inline bool closest_on_segment(const Segment& sg, double px, double py, double& qx, double& qy) {
   const double ex = sg.b.x() - sg.a.x(), ey = sg.b.y() - sg.a.y();

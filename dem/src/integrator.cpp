@@ -19,7 +19,7 @@ void set_damping(Simulation::State& s) {
 }
 
 void place_welded(Simulation::State& s) {
-  const Eigen::Vector2d dir = up_dip(s.geo);
+  const Eigen::Vector2d dir = s.geo.up_dip();
   const Eigen::Vector2d hw_offset = s.step * s.p.slip_per_step * dir, hw_velocity = s.p.slip_per_step / s.p.dt * dir;
   for (int i : s.welded_idx) {
     const bool hw = s.kind[i] == static_cast<std::int8_t>(Kind::welded_hanging_wall);

@@ -5,6 +5,7 @@
 // section 3 conventions: X right, Y up, fault rising to the right, hanging wall on the left
 // moving up-dip).
 #include <Eigen/Core>
+#include <cmath>
 #include <cstddef>
 #include <iosfwd>
 #include <map>
@@ -27,6 +28,8 @@ struct Geometry {
   double basement_top_y = 0;          // initial basement top (0)
   double tip_x = 0, tip_y = 0;        // initial fault tip, on the basement top mid-model
   double fault_dip_rad = 0;
+  // Hanging-wall motion per unit slip: up-dip, (cos dip, sin dip).
+  Eigen::Vector2d up_dip() const { return Eigen::Vector2d(std::cos(fault_dip_rad), std::sin(fault_dip_rad)); }
 };
 
 // What the constructor sets up (tests switch parts off; runs use the defaults).

@@ -12,8 +12,6 @@ namespace tridem::dem {
 
 namespace {
 
-Eigen::Vector2d up_dip(const Geometry& g) { return {std::cos(g.fault_dip_rad), std::sin(g.fault_dip_rad)}; }
-
 // Top of the cover above x when no surface of that step is stored: the lower of the initial and
 // the final surface.
 double lower_surface_at(const SurfaceProfile& initial, const SurfaceProfile& final, double x) {
@@ -49,7 +47,7 @@ TipPropagation tip_propagation(const TipTrackView& tip, const Geometry& g, const
                                const SurfaceProfile& final_surface, const Eigen::Matrix2Xd* final_position,
                                const Bonds& bonds, const MeasureOptions& o) {
   TipPropagation m;
-  const Eigen::Vector2d up = up_dip(g);
+  const Eigen::Vector2d up = g.up_dip();
   const Eigen::Vector2d tip0(g.tip_x, g.tip_y);
   std::vector<double> s, dist;
   for (std::size_t k = 0; k < tip.slip.size(); ++k) {
@@ -131,7 +129,7 @@ FrontPropagation front_propagation(const std::vector<FrameView>& frames, const B
   for (double r : bonds.rest_length) rest_sum += r;
   if (bonds.rest_length.empty() || !(rest_sum > 0)) return m;
   m.link = o.front_link_factor * rest_sum / static_cast<double>(bonds.rest_length.size());
-  const Eigen::Vector2d up = up_dip(g);
+  const Eigen::Vector2d up = g.up_dip();
   const Eigen::Vector2d tip0(g.tip_x, g.tip_y);
   std::vector<double> s, dist;
   for (const FrameView& frame : frames) {

@@ -45,7 +45,7 @@ HangingWallBoundary hanging_wall_boundary(const Eigen::Matrix2Xd& start_position
                                           const MeasureOptions& o) {
   HangingWallBoundary v;
   if (disp.cols() != start_position.cols() || !(increment > 0)) return v;
-  const Eigen::Vector2d up_dip(std::cos(geo.fault_dip_rad), std::sin(geo.fault_dip_rad));
+  const Eigen::Vector2d up_dip = geo.up_dip();
   const Eigen::Vector2d corner = Eigen::Vector2d(geo.tip_x, geo.tip_y) + start_slip * up_dip;
   std::vector<Eigen::Index> free;
   for (Eigen::Index i = 0; i < disp.cols(); ++i)
