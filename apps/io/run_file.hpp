@@ -95,7 +95,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& path, std::uint64_t expe
 // ---- cached assemblies -------------------------------------------------------------------
 // A settled assembly (dem::Assembly's arrays) keyed by the text of the Params it depends on.
 struct AssemblyFile {
-  std::string key;                      // dem_config's assembly_key_text
+  std::string key;                      // config/dem_params assembly_key_text
   Eigen::Matrix2Xd position;            // N x 2 on disk
   Eigen::VectorXd radius;
   double width = 0, thickness = 0;
