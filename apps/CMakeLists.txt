@@ -3,24 +3,14 @@ configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.hpp @ONLY)
 # Everything but main(): the CLI, config (toml++), HDF5/CSV I/O and cairo figures. Kept as a library so
 # tests can call the I/O code directly.
 add_library(tridem_app STATIC
-  common/atomic_file.cpp
-  io/hdf5.cpp
-  plot/canvas.cpp
-  io/csv.cpp
-  plot/trishear_figure.cpp
-  trishear_cmd.cpp
+  commands/trishear.cpp commands/simulate.cpp commands/bench.cpp commands/fit.cpp commands/plot.cpp
+  commands/sweep.cpp
+  common/atomic_file.cpp common/progress.cpp
   config/dem_params.cpp config/toml_file.cpp config/config_file.cpp config/simulate_config.cpp
-  io/run_file.cpp
-  io/assembly_cache.cpp
-  simulate_cmd.cpp
-  bench_cmd.cpp
-  io/fit_record.cpp
-  fit_input.cpp
-  fit_cmd.cpp
-  plot_fit.cpp
-  plot_cmd.cpp
-  plot/dem_frame.cpp
-  sweep_cmd.cpp study/cases.cpp study/measure.cpp study/tables.cpp study/runner.cpp study/folder.cpp study/mpi.cpp plot_study.cpp
+  io/hdf5.cpp io/csv.cpp io/run_file.cpp io/run_recorder.cpp io/assembly_cache.cpp io/fit_record.cpp
+  io/fit_input.cpp
+  plot/canvas.cpp plot/trishear_figure.cpp plot/dem_frame.cpp plot/fit_figures.cpp plot/study_figures.cpp
+  study/cases.cpp study/measure.cpp study/tables.cpp study/runner.cpp study/folder.cpp study/mpi.cpp
 )
 # Shipped data (cached assemblies, scenarios) in the source tree.
 target_compile_definitions(tridem_app PRIVATE TRIDEM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -1,4 +1,4 @@
-// Fit figures (apps/plot_fit): the cover top, marching squares, and `tridem plot --figure
+// Fit figures (apps/plot/fit_figures): the cover top, marching squares, and `tridem plot --figure
 // fit|misfit` / `tridem fit --plot` end to end on a small run, with bad input (exit 2, nothing
 // written). The model beds and bed interfaces are tested in tests/trishear/test_beds.cpp.
 #include <catch2/catch.hpp>
@@ -13,7 +13,7 @@
 #include "io/fit_record.hpp"
 #include "io/hdf5.hpp"
 #include "io/run_file.hpp"
-#include "plot_fit.hpp"
+#include "plot/fit_figures.hpp"
 #include "simulate_test_util.hpp"
 #include "trishear/trishear.hpp"
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "commands.hpp"
+#include "commands/commands.hpp"
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
 #include "io/csv.hpp"

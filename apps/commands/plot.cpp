@@ -1,21 +1,21 @@
 // `tridem plot INPUT -o fig.png|svg|pdf`: looks at what INPUT is and hands it to the matching
 // plotter. DEM run files are drawn as one frame (apps/plot/dem_frame); other kinds of input
 // (trishear output, fit results) add a row to kPlotters with their own predicate and drawer.
-// `--figure fit|misfit` draws a run file's trishear fit (apps/plot_fit, docs/fit.md "Figures").
+// `--figure fit|misfit` draws a run file's trishear fit (apps/plot/fit_figures, docs/fit.md "Figures").
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
 #include <utility>
 
-#include "commands.hpp"
+#include "commands/commands.hpp"
 #include "common/errors.hpp"
 #include "io/fit_record.hpp"
 #include "io/run_file.hpp"
 #include "plot/canvas.hpp"
 #include "plot/dem_frame.hpp"
-#include "plot_fit.hpp"
-#include "plot_study.hpp"
+#include "plot/fit_figures.hpp"
+#include "plot/study_figures.hpp"
 
 namespace tridem::app {
 
@@ -27,7 +27,7 @@ struct PlotOptions {
   fs::path input;
   fs::path output;
   DemFramePlot dem;  // --frame, --width-px
-  StudyPlotOptions study;  // sweep folders, --figure frames|vectors (plot_study.hpp)
+  StudyPlotOptions study;  // sweep folders, --figure frames|vectors (plot/study_figures.hpp)
   bool frame_given = false;  // --frame on the command line (wins over the fit's own frame)
   bool full = false;         // --figure fit: the whole model width instead of the fold
   bool width_given = false;
@@ -158,7 +158,7 @@ void add_plot_command(CLI::App& root) {
                   "--figure fit|misfit default 1500 (a journal column)")
       ->capture_default_str();
   add_study_plot_options(*cmd, options->study);
-  // The fit figures join the study's --figure choices (plot_study owns the option).
+  // The fit figures join the study's --figure choices (plot/study_figures owns the option).
   CLI::Option* figure = cmd->get_option("--figure");
   if (CLI::Validator* v = figure->get_validator(); v != nullptr)
     *v = CLI::IsMember({"auto", "frames", "vectors", "fit", "misfit"});

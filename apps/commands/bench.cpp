@@ -14,7 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "commands.hpp"
+#include "commands/commands.hpp"
 #include "common/errors.hpp"
 #include "config/dem_params.hpp"
 #include "dem/assembly.hpp"

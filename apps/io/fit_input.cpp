@@ -1,4 +1,4 @@
-#include "fit_input.hpp"
+#include "io/fit_input.hpp"
 
 #include <algorithm>
 #include <cmath>

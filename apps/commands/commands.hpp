@@ -5,7 +5,7 @@
 
 namespace tridem::app {
 
-// void add_<name>_command(CLI::App& root); one line per subcommand, defined in <name>_cmd.cpp
+// void add_<name>_command(CLI::App& root); one line per subcommand, defined in commands/<name>.cpp
 void add_simulate_command(CLI::App& root);
 void add_trishear_command(CLI::App& root);
 void add_bench_command(CLI::App& root);

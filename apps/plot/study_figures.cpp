@@ -1,6 +1,6 @@
-// Study figures (see plot_study.hpp). Frames and vectors are drawn on plot::Canvas (equal
+// Study figures (see study_figures.hpp). Frames and vectors are drawn on plot::Canvas (equal
 // scales, no vertical exaggeration); the p/s charts are x-y charts drawn with cairo directly.
-#include "plot_study.hpp"
+#include "plot/study_figures.hpp"
 
 #include <cairo-pdf.h>
 #include <cairo-svg.h>

@@ -1,7 +1,7 @@
 // `tridem fit`: invert trishear parameters from a DEM run file (correspondences of the free cover
 // discs, or a displacement window), a correspondences CSV or a traces CSV. Parse the flags, build
-// the problem (fit_input), fit (tridem::fit: plain data in, FitResult out), then write the record
-// (io/fit_record), the summary and the figures (plot_fit). Angles are degrees at this interface,
+// the problem (io/fit_input), fit (tridem::fit: plain data in, FitResult out), then write the record
+// (io/fit_record), the summary and the figures (plot/fit_figures). Angles are degrees at this interface,
 // radians in the library. Documented in docs/fit.md.
 #include <cmath>
 #include <filesystem>
@@ -10,21 +10,21 @@
 #include <string>
 #include <vector>
 
-#include "commands.hpp"
+#include "commands/commands.hpp"
 #include "common/errors.hpp"
 #include "fit/fit.hpp"
-#include "fit_input.hpp"
+#include "io/fit_input.hpp"
 #include "io/fit_record.hpp"
 #include "io/run_file.hpp"
 #include "plot/canvas.hpp"
-#include "plot_fit.hpp"
+#include "plot/fit_figures.hpp"
 
 namespace tridem::app {
 
 namespace {
 
 struct FitCliOptions {
-  FitInputOptions input;           // what to fit (fit_input.hpp)
+  FitInputOptions input;           // what to fit (io/fit_input.hpp)
   std::string robust = "none";
   bool json = false;
   std::string output;

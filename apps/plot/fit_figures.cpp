@@ -1,7 +1,7 @@
-// Fit figures (plot_fit.hpp, docs/fit.md "Figures"). Both are drawn on plot::Canvas: the overlay
+// Fit figures (fit_figures.hpp, docs/fit.md "Figures"). Both are drawn on plot::Canvas: the overlay
 // in world (length) units with equal scales, the misfit map in a world box whose x is the apex
 // angle [deg] and whose y is p/s stretched to a 4:3 plot, with tick labels through AxisScale.
-#include "plot_fit.hpp"
+#include "plot/fit_figures.hpp"
 
 #include <algorithm>
 #include <array>
@@ -12,7 +12,7 @@
 
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
-#include "fit_input.hpp"
+#include "io/fit_input.hpp"
 #include "plot/canvas.hpp"
 #include "plot/dem_frame.hpp"
 #include "trishear/trishear.hpp"

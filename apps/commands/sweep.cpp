@@ -7,7 +7,7 @@
 #include <memory>
 #include <thread>
 
-#include "commands.hpp"
+#include "commands/commands.hpp"
 #include "common/errors.hpp"
 #include "config/dem_params.hpp"
 #include "study/cases.hpp"

@@ -1,0 +1,125 @@
+// `tridem simulate`: options resolved (config/simulate_config), assembly (cached) or checkpoint,
+// dem::run with a sink that gathers the observers into a RunData, checkpoints, progress line; the
+// run file and its XDMF sidecar are written under temporary names and renamed only when the run
+// is complete.
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include "commands/commands.hpp"
+#include "common/atomic_file.hpp"
+#include "common/errors.hpp"
+#include "common/progress.hpp"
+#include "config/simulate_config.hpp"
+#include "dem/run.hpp"
+#include "dem/simulation.hpp"
+#include "io/assembly_cache.hpp"
+#include "io/run_file.hpp"
+#include "io/run_recorder.hpp"
+#include "version.hpp"
+
+namespace tridem::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path xdmf_path_for(const fs::path& output) {
+  fs::path x = output;
+  x.replace_extension(".xdmf");
+  if (x == output) x += ".xdmf";
+  return x;
+}
+
+// The state to run on: settled fresh (assembly cache), or the checkpoint's with --resume.
+// `data` gets what the checkpoint had gathered.
+dem::Simulation start_simulation(const SimulateOptions& o, const fs::path& checkpoint_path,
+                                 std::uint64_t config_hash, RunData& data) {
+  const dem::Params& p = o.input.params;
+  if (!o.resume) return dem::Simulation(p, load_or_build_assembly(p, {o.assembly_cache, o.quiet}));
+  Checkpoint c = read_checkpoint(checkpoint_path, config_hash, "--resume");
+  std::istringstream state(c.state);
+  std::optional<dem::Simulation> sim;
+  try {
+    sim.emplace(dem::Simulation::load_checkpoint(state, p));
+  } catch (const std::invalid_argument& e) {
+    throw input_error("--resume", checkpoint_path.string(), std::string("unusable checkpoint: ") + e.what());
+  }
+  if (sim->step() != c.step) throw input_error("--resume", checkpoint_path.string(), "checkpoint step and DEM state disagree");
+  data = std::move(c.data);
+  return std::move(*sim);
+}
+
+void write_xdmf(const fs::path& path, const RunData& data, const fs::path& output) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) throw std::runtime_error("cannot write " + path.string());
+  const std::string text = xdmf_text(data, output.filename().string());
+  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  if (std::fclose(f) != 0 || !ok) throw std::runtime_error("cannot write " + path.string());
+}
+
+void run_simulate(CLI::App& cmd, SimulateOptions& o) {
+  resolve_simulate_options(cmd, o);
+  if (o.print_config) {
+    std::cout << resolved_config_toml(o);
+    return;
+  }
+  const dem::Params& p = o.input.params;
+  const RunLabel label{resolved_config_toml(o), o.input.degrees.at("dip")};
+  const std::uint64_t config_hash = fnv1a64(resolved_config_toml(o, true));
+  const fs::path checkpoint_path = o.checkpoint_file.empty() ? fs::path(o.output.string() + ".ckpt") : o.checkpoint_file;
+
+  AtomicOutput out(o.output, "-o");  // checks the directory before hours of work
+  AtomicOutput xdmf_out(xdmf_path_for(o.output), "-o");
+  if (o.checkpoint_every > 0) AtomicOutput probe(checkpoint_path, "--checkpoint");
+
+  RunData data;
+  dem::Simulation sim = start_simulation(o, checkpoint_path, config_hash, data);
+  sim.set_threads(p.threads);
+  ProgressLine progress(!o.quiet && ::isatty(STDERR_FILENO) == 1, sim.step(), p.steps);
+  RunRecorder sink(data, progress, checkpoint_path, label, config_hash, o.stop_after);
+  dem::RunSchedule schedule;
+  schedule.checkpoint_every = o.checkpoint_every;
+  schedule.progress_every = o.progress_every;
+  try {
+    dem::run(sim, schedule, sink);
+  } catch (const StopRequested&) {
+    progress.finish();
+    if (!o.quiet)
+      std::cerr << "tridem: stopped at step " << sim.step() << " (--stop-after); resume from "
+                << checkpoint_path.string() << " with --resume\n";
+    return;  // no run file: the temporaries are removed
+  }
+  progress.finish();
+
+  fill_static(data, sim, label);
+  data.complete = true;
+  write_run_file(out.temp_path(), data);
+  write_xdmf(xdmf_out.temp_path(), data, o.output);
+  out.commit();
+  xdmf_out.commit();
+  if (!o.keep_checkpoint) {
+    std::error_code ignored;
+    fs::remove(checkpoint_path, ignored);
+  }
+  if (!o.quiet) {
+    std::cout << "wrote " << o.output.string() << ": " << data.particles << " discs, " << p.steps << " steps, slip "
+              << sim.slip() << ", " << sim.broken_bond_count() << " of " << sim.bond_count()
+              << " bonds broken, " << data.frames.size() << " frames\n";
+  }
+}
+
+}  // namespace
+
+void add_simulate_command(CLI::App& root) {
+  auto options = std::make_shared<SimulateOptions>();
+  CLI::App* cmd = root.add_subcommand("simulate", "Run the bonded-disc DEM of a blind basement fault (HDF5 run file)");
+  add_simulate_options(*cmd, *options);
+  cmd->callback([cmd, options] { run_simulate(*cmd, *options); });
+}
+
+}  // namespace tridem::app

@@ -1,0 +1,96 @@
+#include "io/run_recorder.hpp"
+
+#include <sstream>
+
+#include "common/atomic_file.hpp"
+#include "dem/observers.hpp"
+
+namespace tridem::app {
+
+namespace {
+
+Eigen::Matrix2Xd points(const std::vector<Eigen::Vector2d>& outline) {
+  Eigen::Matrix2Xd m(2, static_cast<Eigen::Index>(outline.size()));
+  for (std::size_t k = 0; k < outline.size(); ++k) m.col(static_cast<Eigen::Index>(k)) = outline[k];
+  return m;
+}
+
+}  // namespace
+
+// Everything the file holds that is not an observer: root attributes, particles, bonds.
+void fill_static(RunData& d, const dem::Simulation& sim, const RunLabel& label) {
+  const dem::Params& p = sim.params();
+  const dem::Geometry& g = sim.geometry();
+  d.version = kRunFileVersion;
+  d.config = label.config;
+  d.units = kRunUnits;
+  d.seed = p.seed;
+  d.fault_dip_deg = label.fault_dip_deg;
+  d.breaking_strain = p.breaking_strain;
+  d.slip_per_step = p.slip_per_step;
+  d.tip_x = g.tip_x;
+  d.tip_y = g.tip_y;
+  d.basement_top_y = g.basement_top_y;
+  d.width = g.width;
+  d.particles = sim.particle_count();
+  d.steps = p.steps;
+  d.mean_bonds_per_particle = sim.mean_bonds_per_particle();
+  d.radius = sim.radii();
+  d.mass = sim.masses();
+  d.initial_position = sim.initial_positions();
+  d.kind.clear();
+  for (dem::Kind k : sim.kinds()) d.kind.push_back(static_cast<std::int8_t>(k));
+  d.bed.clear();
+  for (int b : sim.beds()) d.bed.push_back(b);
+  const dem::Bonds bonds = sim.bonds();
+  d.bond_i.assign(bonds.i.begin(), bonds.i.end());
+  d.bond_j.assign(bonds.j.begin(), bonds.j.end());
+  d.rest_length = bonds.rest_length;
+  d.break_step.assign(bonds.break_step.begin(), bonds.break_step.end());
+}
+
+void RunRecorder::on_frame(const dem::Simulation& sim) {
+  RunFrame f;
+  f.step = sim.step();
+  f.slip = sim.slip();
+  f.time = sim.time();
+  f.position = sim.positions();
+  f.velocity = sim.velocities();
+  f.hanging_wall_outline = points(sim.hanging_wall_outline());
+  f.footwall_outline = points(sim.footwall_outline());
+  const dem::Bonds bonds = sim.bonds();
+  f.bond_intact.resize(bonds.break_step.size());
+  for (std::size_t k = 0; k < bonds.break_step.size(); ++k) f.bond_intact[k] = bonds.break_step[k] < 0 ? 1 : 0;
+  f.broken_bonds = static_cast<long>(sim.broken_bond_count());
+  data_.frames[f.step] = std::move(f);
+
+  // The surface profile and forelimb dip at every frame step (paper figs 4-7).
+  const dem::SurfaceProfile profile = dem::surface_profile(sim);
+  SurfaceSample s{profile.x, profile.y, dem::forelimb_dip_deg(profile)};
+  data_.surface[sim.step()] = std::move(s);
+}
+
+void RunRecorder::on_tip(const dem::TipSample& t) {
+  data_.tip.step.push_back(t.step);
+  data_.tip.slip.push_back(t.slip);
+  data_.tip.x.push_back(t.x);
+  data_.tip.y.push_back(t.y);
+}
+
+void RunRecorder::on_checkpoint(const dem::Simulation& sim) {
+  Checkpoint c;
+  c.data = data_;
+  fill_static(c.data, sim, label_);  // a checkpoint is a readable partial run file
+  c.data.complete = false;
+  c.config_hash = config_hash_;
+  c.step = sim.step();
+  std::ostringstream state;
+  sim.save_checkpoint(state);
+  c.state = std::move(state).str();
+  AtomicOutput out(checkpoint_path_, "--checkpoint");
+  write_checkpoint(out.temp_path(), c);
+  out.commit();
+  if (stop_after_ > 0 && sim.step() >= stop_after_) throw StopRequested{};
+}
+
+}  // namespace tridem::app
