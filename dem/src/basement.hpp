@@ -40,17 +40,17 @@ inline bool closest_on_segment(const Segment& sg, double px, double py, double& 
   return true;
 }
 
-// Force of the walls on disc i: a wall acts as a contact (pair_law, repulsion only) whose
-// equilibrium separation is the disc's radius, along the normal: K (r_i - d) at distance d < r_i.
-inline Eigen::Vector2d wall_force(const Simulation::State& s, int i, const Segment* seg, int nseg) {
-  const double xi = s.x(0, i), yi = s.x(1, i), ri = s.r[i];
+// Force of the walls on a disc of radius ri at (xi, yi): a wall acts as a contact (pair_law,
+// repulsion only) whose equilibrium separation is the disc's radius, along the normal:
+// K (r_i - d) at distance d < r_i.
+inline Eigen::Vector2d wall_force(double xi, double yi, double ri, double K, const Segment* seg, int nseg) {
   double fx = 0, fy = 0;
   for (int w = 0; w < nseg; ++w) {
     double qx, qy;
     if (!closest_on_segment(seg[w], xi, yi, qx, qy)) continue;
     const double dx = xi - qx, dy = yi - qy, d = std::sqrt(dx * dx + dy * dy);
     if (d < ri && d > 0) {
-      const double f = -pair_law(d, ri, std::numeric_limits<double>::infinity(), s.p.spring_constant, 0.0).force / d;
+      const double f = -pair_law(d, ri, std::numeric_limits<double>::infinity(), K, 0.0).force / d;
       fx += f * dx;
       fy += f * dy;
     }

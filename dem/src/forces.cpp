@@ -1,45 +1,22 @@
-// Forces and energies: the pair law lifted onto the pair list by one branch-free loop (it
-// vectorises: AVX-512 gathers; -fno-math-errno lets sqrt vectorise), the walls, gravity
-// (paper eqs. 1 and 3); the potential energy of the same terms.
+// Forces and energies: the pair law over the neighbour slots (forces.hpp: one branch-free vector
+// loop; -fno-math-errno lets sqrt vectorise), the walls, gravity (paper eqs. 1 and 3); the
+// potential energy of the same terms.
 #include "forces.hpp"
 
 #include <cmath>
 
 #include "dem/force_law.hpp"
+#include "neighbours.hpp"
 
 namespace tridem::dem {
 
-int pair_forces(Simulation::State& s, int q0, int q1) {
-  const double K = s.p.spring_constant;
-  const double* __restrict x = s.x.data();
-  const int* __restrict pi = s.pi.data();
-  const int* __restrict pj = s.pj.data();
-  const double* __restrict pR = s.pR.data();
-  const double* __restrict pe = s.pepsR.data();
-  double* __restrict pt = s.ptension.data();
-  double* __restrict pfx = s.pfx.data();
-  double* __restrict pfy = s.pfy.data();
-  double any = 0;
-#pragma omp simd reduction(+ : any)
-  for (int q = q0; q < q1; ++q) {
-    const int i = pi[q], j = pj[q];
-    const double dx = x[2 * j] - x[2 * i], dy = x[2 * j + 1] - x[2 * i + 1];
-    const double r = std::sqrt(dx * dx + dy * dy);
-    const PairForce f = pair_law(r, pR[q], pe[q], K, pt[q]);
-    any += pt[q] - f.intact;                   // 1 if the bond broke now
-    pt[q] = f.intact;
-    const double over_r = f.force / r;         // > 0 pulls i towards j
-    pfx[q] = over_r * dx;
-    pfy[q] = over_r * dy;
-  }
-  return any > 0 ? 1 : 0;
-}
-
-void record_breaks(Simulation::State& s) {
-  for (std::size_t q = 0; q < s.pbond.size(); ++q) {
-    const int b = s.pbond[q];
-    if (b >= 0 && s.ptension[q] == 0.0 && s.bbreak[b] < 0) {
-      s.bbreak[b] = s.step;
+void record_breaks(Simulation::State& s, int b, long step) {
+  const int base = b * kLanes;
+  for (int k = s.block_offset[b]; k < s.block_offset[b + 1]; ++k) {
+    const int bond = s.slot_bond[k], i = base + (k - s.block_offset[b]) % kLanes;
+    if (bond >= 0 && s.slot_R[k] < 0.0 && owns_pair(s, i, s.slot_j[k]) && s.bbreak[bond] < 0) {
+      s.bbreak[bond] = step;
+#pragma omp atomic
       ++s.nbroken;
     }
   }
@@ -48,10 +25,22 @@ void record_breaks(Simulation::State& s) {
 void compute_forces(Simulation::State& s) {
   Segment seg[kWallSegments];
   const int nseg = segments_now(s, seg);
-  if (pair_forces(s, 0, static_cast<int>(s.pi.size()))) record_breaks(s);
-  for (int i : s.free_idx) {
-    const Eigen::Vector2d f = disc_force(s, i, seg, nseg);
-    s.a.col(i) = Eigen::Vector2d(f.x() * s.inv_m[i], f.y() * s.inv_m[i] - s.p.gravity);
+  const int nblocks = static_cast<int>(s.block_offset.size()) - 1;
+  for (int b = 0; b < nblocks; ++b) {
+    bool broke = false;
+    for_lane_groups(s, b, [&](int i0, int slot0, Lanes::Mask valid) {
+      const LaneForces f = lane_forces(s, s.x.data(), i0, slot0, valid, seg, nseg);
+      broke |= f.broke;
+      double fx[Lanes::kWidth], fy[Lanes::kWidth];
+      Lanes::store(fx, f.fx, valid);
+      Lanes::store(fy, f.fy, valid);
+      for (int l = 0; l < Lanes::kWidth && i0 + l < s.n; ++l) {
+        const int i = i0 + l;
+        if (s.kind[i] == static_cast<std::int8_t>(Kind::free))
+          s.a.col(i) = Eigen::Vector2d(fx[l] * s.inv_m[i], fy[l] * s.inv_m[i] - s.p.gravity);
+      }
+    });
+    if (broke) record_breaks(s, b, s.step);
   }
 }
 
@@ -64,8 +53,11 @@ double Simulation::potential_energy() const {
     e += pair_energy((s.x.col(j) - s.x.col(i)).norm(), s.brest[b], K, s.bbreak[b] < 0);
   }
   for (int i : s.free_idx) e += s.m[i] * s.p.gravity * s.x(1, i);
-  for (std::size_t q = 0; q < s.pi.size(); ++q)   // contacts
-    if (s.pbond[q] < 0) e += pair_energy((s.x.col(s.pj[q]) - s.x.col(s.pi[q])).norm(), s.pR[q], K, false);
+  for (int b = 0; b + 1 < static_cast<int>(s.block_offset.size()); ++b)   // contacts
+    for (int k = s.block_offset[b]; k < s.block_offset[b + 1]; ++k) {
+      const int i = b * kLanes + (k - s.block_offset[b]) % kLanes, j = s.slot_j[k];
+      if (s.slot_bond[k] == -1 && owns_pair(s, i, j)) e += pair_energy((s.x.col(j) - s.x.col(i)).norm(), -s.slot_R[k], K, false);
+    }
   if (s.opt.walls) {   // a wall is a contact of R = r_i (wall_force)
     Segment seg[kWallSegments];
     const int ns = wall_segments(s.geo, slip(), wall_height(s), seg);

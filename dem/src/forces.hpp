@@ -1,39 +1,92 @@
 #pragma once
-// Forces on the discs, paper eq. 3: the pair law (dem/force_law.hpp) over the pair list, the
-// walls, gravity. Internal to dem/src.
+// Forces on the discs, paper eq. 3: the pair law (dem/force_law.hpp) over each disc's neighbour
+// slots, the walls, gravity. Internal to dem/src.
 #include <Eigen/Core>
+#include <algorithm>
+#include <cfloat>
 
 #include "basement.hpp"
+#include "dem/force_law.hpp"
+#include "lanes.hpp"
 #include "state.hpp"
 
 namespace tridem::dem {
 
-// Pair forces of pairs [q0, q1) at the current positions (pair_law, which also breaks bonds);
-// returns nonzero if a bond broke there (the caller then calls record_breaks).
-int pair_forces(Simulation::State& s, int q0, int q1);
+static_assert(Lanes::kWidth == 1 || Lanes::kWidth == kLanes, "a vector of lanes is one block");
 
-// Records the step of bonds that broke this step (tension flag cleared, break step unset).
-void record_breaks(Simulation::State& s);
+// Discs of block b (the last block may be partial).
+inline int block_lanes(const Simulation::State& s, int b) { return std::min(kLanes, s.n - b * kLanes); }
 
-// Sum of free disc i's pair forces, in its entry order (fixed, whatever the thread count), and
-// of the walls' forces on it [mass length/time^2].
-inline Eigen::Vector2d disc_force(const Simulation::State& s, int i, const Segment* seg, int nseg) {
-  const int* __restrict ep = s.epair.data();
-  const double* __restrict es = s.esign.data();
-  const double* __restrict pfx = s.pfx.data();
-  const double* __restrict pfy = s.pfy.data();
-  double fx = 0, fy = 0;
-  for (int e = s.estart[i]; e < s.estart[i + 1]; ++e) {
-    fx += es[e] * pfx[ep[e]];
-    fy += es[e] * pfy[ep[e]];
+// Calls body(i0, slot0, valid) for each group of Lanes::kWidth discs of block b: first disc i0,
+// its first slot, the mask of lanes that hold discs. Slot rows are kLanes apart.
+template <class Body>
+[[gnu::always_inline]] inline void for_lane_groups(const Simulation::State& s, int b, Body&& body) {
+  const int base = b * kLanes, lanes = block_lanes(s, b), slot0 = s.block_offset[b];
+  if constexpr (Lanes::kWidth == kLanes) {
+    body(base, slot0, Lanes::lanes(lanes));
+  } else {
+    for (int l = 0; l < lanes; ++l) body(base + l, slot0 + l, Lanes::lanes(1));
   }
-  if (s.near_wall[i]) [[unlikely]] {
-    const Eigen::Vector2d w = wall_force(s, i, seg, nseg);
-    fx += w.x();
-    fy += w.y();
-  }
-  return Eigen::Vector2d(fx, fy);
 }
+
+struct LaneForces {
+  Lanes::Real fx, fy;   // [mass length/time^2]
+  bool broke;           // a bond broke in this step
+};
+
+// Sum of the pair forces on the discs i0.. (a lane group, `valid` lanes) at positions x (current
+// order, x y interleaved), in slot order, then of the walls' forces. No branch per pair: padding
+// slots (j = the disc itself, R = 0) give exactly 0. A bond breaks here (pair_law) and its slot
+// becomes -R; its partner's slot breaks in the same step, as it sees the same distance.
+[[gnu::always_inline]] inline LaneForces lane_forces(Simulation::State& s, const double* __restrict x, int i0, int slot0,
+                                                     Lanes::Mask valid, const Segment* seg, int nseg) {
+  using L = Lanes;
+  const L::Real K = L::broadcast(s.p.spring_constant), eps = L::broadcast(s.p.breaking_strain);
+  const L::Real one = L::broadcast(1.0), tiny = L::broadcast(DBL_MIN);
+  const int nk = s.block_slots(i0 / kLanes);
+  const int* __restrict sj = s.slot_j.data() + slot0;
+  double* __restrict sR = s.slot_R.data() + slot0;
+  L::Real xi, yi;
+  L::load_xy(x + 2 * i0, valid, xi, yi);
+  L::Real fx = L::zero(), fy = L::zero();
+  bool broke = false;
+  for (int k = 0; k < nk; ++k, sj += kLanes, sR += kLanes) {
+    L::Real xj, yj;
+    L::gather_xy(x, sj, xj, yj);
+    const L::Real dx = xj - xi, dy = yj - yi;
+    const L::Real r = L::sqrt(L::max(dx * dx + dy * dy, tiny));
+    const L::Real stored = L::load(sR), R = L::abs(stored);
+    const L::Real intact = L::select(L::greater(stored, L::zero()), one, L::zero());
+    const PairForceOf<L::Real> f = pair_law<L>(r, R, eps * R, K, intact);
+    const L::Mask now_broken = L::not_equal(f.intact, intact);
+    if (L::any(now_broken)) [[unlikely]] {
+      L::store(sR, -R, now_broken);
+      broke = true;
+    }
+    const L::Real over_r = f.force / r;   // > 0 pulls i towards j
+    fx = fx + over_r * dx;
+    fy = fy + over_r * dy;
+  }
+  if (s.block_near_wall[i0 / kLanes]) [[unlikely]] {
+    double ax[L::kWidth], ay[L::kWidth];
+    L::store(ax, fx, valid);
+    L::store(ay, fy, valid);
+    for (int l = 0; l < L::kWidth; ++l) {
+      const int i = i0 + l;
+      if (i >= s.n || !s.near_wall[i]) continue;
+      const Eigen::Vector2d w = wall_force(x[2 * i], x[2 * i + 1], s.r[i], s.p.spring_constant, seg, nseg);
+      ax[l] += w.x();
+      ay[l] += w.y();
+    }
+    fx = L::load(ax, valid);
+    fy = L::load(ay, valid);
+  }
+  return {fx, fy, broke};
+}
+
+// Records the break step of the bonds of block b's slots that broke this step (on the slot that
+// owns the pair; the counter is shared by the threads).
+void record_breaks(Simulation::State& s, int b, long step);
 
 // a = F/m + g (eq. 3, gravity along -y, damping excluded) of every free disc at the current
 // positions (set-up; the integrator fuses this with its half kicks).

@@ -79,10 +79,11 @@ void renumber(Simulation::State& s) {
 
 // Pairs (each once): every bond and, per free disc in index order, the unbonded discs within
 // r_i + r_j + skin (free j > i, or any welded j). Welded-welded pairs are skipped (both
-// prescribed). Each free disc then gets its entries (pair, sign) in pair order.
+// prescribed). Each free disc then gets a slot per pair it is in, in pair order, so that its force
+// sum runs in a fixed order whatever the thread count.
 void build_list(Simulation::State& s) {
   const int n = s.n;
-  const double skin = s.p.skin, eps = s.p.breaking_strain;
+  const double skin = s.p.skin;
   const auto is_free = [&](int i) { return s.kind[i] == static_cast<std::int8_t>(Kind::free); };
   // bond adjacency in current ids (to exclude bonded pairs from the contacts)
   std::vector<int> bstart(n + 1, 0);
@@ -101,13 +102,13 @@ void build_list(Simulation::State& s) {
       bpartner[fill[cj]++] = ci;
     }
   }
-  s.pi.clear(); s.pj.clear(); s.pR.clear(); s.pepsR.clear(); s.ptension.clear(); s.pbond.clear();
-  auto add_pair = [&](int i, int j, double R, double epsR, double tension, int bond) {
-    s.pi.push_back(i); s.pj.push_back(j); s.pR.push_back(R); s.pepsR.push_back(epsR);
-    s.ptension.push_back(tension); s.pbond.push_back(bond);
+  // the pairs: i, j (current ids), signed R as in slot_R, bond id or -1
+  std::vector<int> pi, pj, pbond;
+  std::vector<double> pR;
+  auto add_pair = [&](int i, int j, double signed_R, int bond) {
+    pi.push_back(i); pj.push_back(j); pR.push_back(signed_R); pbond.push_back(bond);
   };
-  for (int b = 0; b < nb; ++b)
-    add_pair(s.cur[s.bi[b]], s.cur[s.bj[b]], s.brest[b], eps * s.brest[b], s.bbreak[b] < 0 ? 1.0 : 0.0, b);
+  for (int b = 0; b < nb; ++b) add_pair(s.cur[s.bi[b]], s.cur[s.bj[b]], s.bbreak[b] < 0 ? s.brest[b] : -s.brest[b], b);
 
   const CellGrid g = make_grid(s.xref, 2.0 * kMaxRadius + skin);
   const CellBins bins = bin_discs(g, s.xref);
@@ -134,50 +135,55 @@ void build_list(Simulation::State& s) {
           if (ddx * ddx + ddy * ddy >= cut * cut) continue;
           bool bonded = false;
           for (int k = bstart[i]; k < bstart[i + 1]; ++k) bonded |= (bpartner[k] == j);
-          if (!bonded) add_pair(i, j, rad[i] + rad[j], 0.0, 0.0, -1);
+          if (!bonded) add_pair(i, j, -(rad[i] + rad[j]), -1);
         }
       }
     }
   }
   // Pair order = order of the lower disc index (stable: bonds before contacts of the same disc).
-  // Threads take contiguous pair slabs and disc slabs, so with this order a thread's pair forces
-  // are mostly gathered by the same thread (bond order would scatter them over every disc and
-  // make the two cores trade cache lines every step).
-  const int np = static_cast<int>(s.pi.size());
-  {
-    std::vector<int> order(np);
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-      return std::min(s.pi[a], s.pj[a]) < std::min(s.pi[b], s.pj[b]);
-    });
-    const auto reorder = [&](auto& v) {
-      auto w = v;
-      for (int q = 0; q < np; ++q) w[q] = v[order[q]];
-      v.swap(w);
-    };
-    reorder(s.pi); reorder(s.pj); reorder(s.pR); reorder(s.pepsR); reorder(s.ptension);
-    reorder(s.pbond);
-  }
-  s.pfx.assign(np, 0.0);
-  s.pfy.assign(np, 0.0);
-  // entries per free disc, in pair order
-  s.estart.assign(n + 1, 0);
+  const int np = static_cast<int>(pi.size());
+  std::vector<int> order(np);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return std::min(pi[a], pj[a]) < std::min(pi[b], pj[b]); });
+
+  // slots: each free disc's pairs in pair order, lanes of a block padded to its longest list
+  const int nblocks = (n + kLanes - 1) / kLanes;
+  std::vector<int> count(static_cast<std::size_t>(nblocks) * kLanes, 0);
   for (int q = 0; q < np; ++q) {
-    if (is_free(s.pi[q])) ++s.estart[s.pi[q] + 1];
-    if (is_free(s.pj[q])) ++s.estart[s.pj[q] + 1];
+    if (is_free(pi[q])) ++count[pi[q]];
+    if (is_free(pj[q])) ++count[pj[q]];
   }
-  std::partial_sum(s.estart.begin(), s.estart.end(), s.estart.begin());
-  s.epair.resize(s.estart[n]);
-  s.esign.resize(s.estart[n]);
-  {
-    std::vector<int> fill(s.estart.begin(), s.estart.end() - 1);
-    for (int q = 0; q < np; ++q) {
-      if (is_free(s.pi[q])) { s.epair[fill[s.pi[q]]] = q; s.esign[fill[s.pi[q]]++] = 1.0; }
-      if (is_free(s.pj[q])) { s.epair[fill[s.pj[q]]] = q; s.esign[fill[s.pj[q]]++] = -1.0; }
-    }
+  s.block_offset.assign(nblocks + 1, 0);
+  s.block_work_end.assign(nblocks, 0);
+  long work = 0;
+  for (int b = 0; b < nblocks; ++b) {
+    const int longest = *std::max_element(count.begin() + b * kLanes, count.begin() + (b + 1) * kLanes);
+    s.block_offset[b + 1] = s.block_offset[b] + longest * kLanes;
+    work += longest + 1;   // slots, plus the lanes' own update
+    s.block_work_end[b] = work;
   }
+  const int nslots = s.block_offset[nblocks];
+  s.slot_j.resize(nslots);
+  s.slot_R.assign(nslots, 0.0);
+  s.slot_bond.assign(nslots, -2);
+  for (int b = 0; b < nblocks; ++b)
+    for (int k = s.block_offset[b]; k < s.block_offset[b + 1]; ++k) s.slot_j[k] = std::min(b * kLanes + (k - s.block_offset[b]) % kLanes, n - 1);
+  std::fill(count.begin(), count.end(), 0);
+  auto add_slot = [&](int i, int j, double signed_R, int bond) {
+    const int b = i / kLanes, k = s.block_offset[b] + count[i]++ * kLanes + i % kLanes;
+    s.slot_j[k] = j;
+    s.slot_R[k] = signed_R;
+    s.slot_bond[k] = bond;
+  };
+  for (int q : order) {
+    if (is_free(pi[q])) add_slot(pi[q], pj[q], pR[q], pbond[q]);
+    if (is_free(pj[q])) add_slot(pj[q], pi[q], pR[q], pbond[q]);
+  }
+  s.x_next.resize(2, n);
   // wall candidates: free discs within r + skin of a wall at the build
-  s.wall_candidates.clear();
+  s.near_wall.assign(n, 0);
+  s.block_near_wall.assign(nblocks, 0);
   if (s.opt.walls) {
     Segment seg[kWallSegments];
     const int ns = wall_segments(s.geo, s.slip_ref, wall_height(s), seg);
@@ -191,11 +197,9 @@ void build_list(Simulation::State& s) {
         closest_on_segment(sw, px, py, qx, qy);
         best = std::min(best, std::hypot(px - qx, py - qy));
       }
-      if (best < rad[i] + skin) s.wall_candidates.push_back(i);
+      if (best < rad[i] + skin) s.near_wall[i] = s.block_near_wall[i / kLanes] = 1;
     }
   }
-  s.near_wall.assign(n, 0);
-  for (int i : s.wall_candidates) s.near_wall[i] = 1;
   ++s.rebuilds;
 }
 
@@ -231,10 +235,13 @@ std::vector<std::pair<int, int>> Simulation::overlapping_contacts_all_pairs() co
 std::vector<std::pair<int, int>> Simulation::overlapping_contacts_verlet() const {
   const State& s = *s_;
   std::vector<std::pair<int, int>> out;
-  for (std::size_t q = 0; q < s.pi.size(); ++q)
-    if (s.pbond[q] < 0 && (s.x.col(s.pj[q]) - s.x.col(s.pi[q])).norm() < s.pR[q]) {
-      const int a = s.orig[s.pi[q]], b = s.orig[s.pj[q]];
-      out.emplace_back(std::min(a, b), std::max(a, b));
+  for (int b = 0; b + 1 < static_cast<int>(s.block_offset.size()); ++b)
+    for (int k = s.block_offset[b]; k < s.block_offset[b + 1]; ++k) {
+      const int i = b * kLanes + (k - s.block_offset[b]) % kLanes, j = s.slot_j[k];
+      if (s.slot_bond[k] == -1 && owns_pair(s, i, j) && (s.x.col(j) - s.x.col(i)).norm() < -s.slot_R[k]) {
+        const int a = s.orig[i], c = s.orig[j];
+        out.emplace_back(std::min(a, c), std::max(a, c));
+      }
     }
   std::sort(out.begin(), out.end());
   return out;

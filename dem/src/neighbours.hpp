@@ -34,9 +34,15 @@ CellBins bin_discs(const CellGrid& g, const Eigen::Matrix2Xd& x);
 void index_kinds(Simulation::State& s);
 
 // The pair list from xref / slip_ref only (so that a loaded checkpoint rebuilds it exactly):
-// every bond (fixed for the run) and every unbonded pair within r_i + r_j + skin, each once,
-// ordered by the lower disc index; each free disc's entries (pair, sign); the wall candidates.
+// every bond (fixed for the run) and every unbonded pair within r_i + r_j + skin, ordered by the
+// lower disc index, as each free disc's slots (state.hpp); the wall candidates.
 void build_list(Simulation::State& s);
+
+// The slot of disc i for partner j that stands for the pair (breaks, energies): every pair has
+// exactly one, on its lower free disc.
+inline bool owns_pair(const Simulation::State& s, int i, int j) {
+  return i < j || s.kind[j] != static_cast<std::int8_t>(Kind::free);
+}
 
 // Renumbers the discs by cell, then builds the list at the current positions and slip.
 void rebuild(Simulation::State& s);

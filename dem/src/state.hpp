@@ -9,6 +9,9 @@
 
 namespace tridem::dem {
 
+// Discs per block of the neighbour slots: one AVX-512 vector of doubles.
+inline constexpr int kLanes = 8;
+
 struct Simulation::State {
   Params p;
   Geometry geo;
@@ -37,17 +40,21 @@ struct Simulation::State {
   long nbroken = 0;
   int max_bonds = 0;
 
-  // pair list (each pair once): every bond and every unbonded pair within r_i + r_j + skin at
-  // the last build, ordered by the lower disc index (see build_list)
-  std::vector<int> pi, pj, pbond;      // current ids; pbond = bond id, -1 for a contact
-  std::vector<double> pR, pepsR;       // R (R_ij or r_i + r_j), eps_b R
-  std::vector<double> ptension;        // 1 = intact bond (tension allowed), 0 otherwise
-  std::vector<double> pfx, pfy;        // pair force on pi (pj gets minus), this step
-  // per free disc: its pairs (CSR over current index, empty rows for welded discs)
-  std::vector<int> estart, epair;
-  std::vector<double> esign;           // +1 if the disc is pi, -1 if pj
-  std::vector<int> wall_candidates;    // free discs within r + skin of a wall at the last build
-  std::vector<std::uint8_t> near_wall; // per disc: in wall_candidates
+  // Neighbour slots (DESIGN section 6; built by build_list): every free disc lists all its
+  // partners, each bond and each unbonded pair within r_i + r_j + skin at the last build, so that
+  // it sums its own forces with no scatter and no pair-force array. Discs go in blocks of
+  // kLanes consecutive (current) indices; block b gives each lane block_slots(b) slots, slot k of
+  // lane l at block_offset[b] + k * kLanes + l (lanes with fewer partners are padded).
+  std::vector<int> block_offset;       // per block, and one past the last
+  std::vector<int> slot_j;             // partner, current id (padding: the disc itself)
+  std::vector<double> slot_R;          // +R intact bond (tension allowed), -R broken bond or
+                                       // contact (R = r_i + r_j), 0 padding [length]
+  std::vector<int> slot_bond;          // bond id; -1 contact, -2 padding (cold: breaks, energy)
+  std::vector<std::uint8_t> block_near_wall;  // some lane is a wall candidate
+  std::vector<long> block_work_end;    // running sum of the blocks' work (thread slabs)
+  std::vector<std::uint8_t> near_wall; // per disc: free and within r + skin of a wall at the build
+  Eigen::Matrix2Xd x_next;             // integrator scratch: positions of the next step
+  int block_slots(int b) const { return (block_offset[b + 1] - block_offset[b]) / kLanes; }
   double slip_ref = 0;
   long rebuilds = 0;
 

@@ -2,30 +2,45 @@
 // The pair force law of the bonded-disc DEM, Finch, Hardy & Gawthorpe (2003) eq. 1, as one pure
 // function of the pair's geometry: the vectorised pair loop (dem/src/forces.cpp), the potential
 // energy and the tests all call it (DESIGN section 7: HOOMD-blue's evaluator, JAX-MD's
-// soft_sphere). Branch-free, so that the pair loop vectorises.
+// soft_sphere). Branch-free and generic in its number type, so that the pair loop runs it on a
+// vector of pairs at once.
 #include <cmath>
 #include <limits>
 
 namespace tridem::dem {
 
+// Comparisons and selection on doubles, as pair_law needs them; the integrator passes its own for
+// a vector of pairs (dem/src/lanes.hpp).
+struct ScalarMath {
+  using Real = double;
+  using Mask = bool;
+  static Real zero() { return 0.0; }
+  static Mask greater(Real a, Real b) { return a > b; }
+  static Mask less(Real a, Real b) { return a < b; }
+  static Real select(Mask m, Real a, Real b) { return m ? a : b; }
+};
+
 // Force along the line of centres, F = K (r - R), positive = attraction (pulls the pair
 // together), negative = repulsion [mass length/time^2]; and the bond's state after this step.
-struct PairForce {
-  double force;
-  double intact;   // 1 intact bond, 0 broken bond or plain contact
+template <class Real = double>
+struct PairForceOf {
+  Real force;
+  Real intact;   // 1 intact bond, 0 broken bond or plain contact
 };
+using PairForce = PairForceOf<double>;
 
 // Paper eq. 1 and section 2.1. r: distance of the centres, R: equilibrium separation (R_ij of a
 // bond, r_i + r_j of a contact) [length]; break_extension = eps_b R [length]; K [mass/time^2];
 // intact: 1 for an intact bond, 0 for a broken bond or a contact. An intact bond acts both ways
 // and breaks, irreversibly, the first time r - R > eps_b R (tension only); a broken bond or a
-// contact only repels, while r < R.
-inline PairForce pair_law(double r, double R, double break_extension, double K, double intact) {
-  const double extension = r - R;
-  const double broke = extension > break_extension ? intact : 0.0;
-  const double still_intact = intact - broke;
-  const double f = K * extension;
-  return {f < 0.0 ? f : still_intact * f, still_intact};
+// contact only repels, while r < R. Math::Real is a double or a vector of them (one pair a lane).
+template <class Math = ScalarMath, class Real = typename Math::Real>
+inline PairForceOf<Real> pair_law(Real r, Real R, Real break_extension, Real K, Real intact) {
+  const Real extension = r - R;
+  const Real broke = Math::select(Math::greater(extension, break_extension), intact, Math::zero());
+  const Real still_intact = intact - broke;
+  const Real f = K * extension;
+  return {Math::select(Math::less(f, Math::zero()), f, still_intact * f), still_intact};
 }
 
 // Energy of the pair_law spring, K (r - R)^2 / 2 while it acts (intact, or r < R) [mass length^2/time^2].
