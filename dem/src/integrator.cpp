@@ -84,15 +84,14 @@ StepArrays step_arrays(Simulation::State& s, const double* xc, double* xn) {
 
 // One step of block b (eq. 4): forces at xc, final half kick (implicit damping) to v(t); with
 // kDrift also the next step's half kick and drift into xn (welded discs: their block's position
-// at the next step). Returns the largest squared displacement of the block's discs since the
-// last list build (at the next step's positions).
+// at the next step), and raises max_d2 to the largest squared displacement of the block's discs
+// since the last list build (at the next step's positions).
 template <bool kDrift>
-double step_block(Simulation::State& s, const StepArrays& q, int b, long step, const WeldedMotion& next,
-                  const Segment* seg, int nseg) {
+void step_block(Simulation::State& s, const StepArrays& q, int b, long step, const WeldedMotion& next,
+                const Segment* seg, int nseg, Lanes::Real& max_d2) {
   using L = Lanes;
   const L::Real dt = L::broadcast(s.p.dt), h = L::broadcast(0.5 * s.p.dt), g = L::broadcast(s.p.gravity);
   const L::Real offx = L::broadcast(next.offx), offy = L::broadcast(next.offy);
-  L::Real max_d2 = L::zero();
   bool broke = false;
   for_lane_groups(s, b, [&](int i0, int slot0, L::Mask valid) {
     const LaneForces f = lane_forces(s, q.xc, i0, slot0, valid, seg, nseg);
@@ -125,7 +124,6 @@ double step_block(Simulation::State& s, const StepArrays& q, int b, long step, c
     L::store_xy(q.v + 2 * i0, vx, vy, free);
   });
   if (broke) [[unlikely]] record_breaks(s, b, step);
-  return L::max_of(max_d2);
 }
 
 // The first half kick and drift of advance() (in place), and the welded discs at the next step.
@@ -213,13 +211,13 @@ void advance_steps(Simulation::State& s, long n) {
       const StepArrays q = step_arrays(s, xc, xn);
       const bool last = it + 1 == n;
       const WeldedMotion next(s, step + 1);
-      double d2 = 0;
+      Lanes::Real d2 = Lanes::zero();
       for (int b = b0; b < b1; ++b) {
-        if (last) step_block<false>(s, q, b, step, next, seg, nseg);
-        else d2 = std::max(d2, step_block<true>(s, q, b, step, next, seg, nseg));
+        if (last) step_block<false>(s, q, b, step, next, seg, nseg, d2);
+        else step_block<true>(s, q, b, step, next, seg, nseg, d2);
       }
       parity ^= 1;
-      max_disp[kPad * (2 * t + parity)] = d2;
+      max_disp[kPad * (2 * t + parity)] = Lanes::max_of(d2);
 #pragma omp barrier
       if (!last) {
         std::swap(xc, xn);

@@ -55,7 +55,7 @@ void permute(std::vector<T>& v, const std::vector<int>& new_to_old) {
 void permute(Eigen::Matrix2Xd& m, const std::vector<int>& new_to_old) { m = Eigen::Matrix2Xd(m(Eigen::all, new_to_old)); }
 void permute(Eigen::VectorXd& m, const std::vector<int>& new_to_old) { m = Eigen::VectorXd(m(new_to_old)); }
 
-// Sort discs by cell (row-major) so that neighbours are near in memory.
+// Sort discs by cell (column by column) so that neighbours are near in memory.
 void renumber(Simulation::State& s) {
   const CellGrid g = make_grid(s.x, 2.0 * kMaxRadius + s.p.skin);
   const std::vector<int> new_to_old = bin_discs(g, s.x).members;
@@ -77,7 +77,7 @@ void renumber(Simulation::State& s) {
 
 }  // namespace
 
-// Pairs (each once): every bond and, per free disc in index order, the unbonded discs within
+// Pairs (each once): every bond, then, per free disc in index order, the unbonded discs within
 // r_i + r_j + skin (free j > i, or any welded j). Welded-welded pairs are skipped (both
 // prescribed). Each free disc then gets a slot per pair it is in, in pair order, so that its force
 // sum runs in a fixed order whatever the thread count.
@@ -112,40 +112,21 @@ void build_list(Simulation::State& s) {
 
   const CellGrid g = make_grid(s.xref, 2.0 * kMaxRadius + skin);
   const CellBins bins = bin_discs(g, s.xref);
-  const std::vector<int>& cell = bins.cell;
-  const std::vector<int>& cstart = bins.start;
-  const std::vector<int>& cmembers = bins.members;
   const double* xr = s.xref.data();
   const double* rad = s.r.data();
   for (int i = 0; i < n; ++i) {
     if (!is_free(i)) continue;
-    const int ci = cell[i], cx = ci % g.nx, cy = ci / g.nx;
     const double xi = xr[2 * i], yi = xr[2 * i + 1];
-    for (int dy = -1; dy <= 1; ++dy) {
-      const int yy = cy + dy;
-      if (yy < 0 || yy >= g.ny) continue;
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int xx = cx + dx;
-        if (xx < 0 || xx >= g.nx) continue;
-        const int c = yy * g.nx + xx;
-        for (int q = cstart[c]; q < cstart[c + 1]; ++q) {
-          const int j = cmembers[q];
-          if (j == i || (is_free(j) && j < i)) continue;
-          const double ddx = xr[2 * j] - xi, ddy = xr[2 * j + 1] - yi, cut = rad[i] + rad[j] + skin;
-          if (ddx * ddx + ddy * ddy >= cut * cut) continue;
-          bool bonded = false;
-          for (int k = bstart[i]; k < bstart[i + 1]; ++k) bonded |= (bpartner[k] == j);
-          if (!bonded) add_pair(i, j, -(rad[i] + rad[j]), -1);
-        }
-      }
-    }
+    for_each_near(g, bins, bins.cell[i], [&](int j) {
+      if (j == i || (is_free(j) && j < i)) return;
+      const double ddx = xr[2 * j] - xi, ddy = xr[2 * j + 1] - yi, cut = rad[i] + rad[j] + skin;
+      if (ddx * ddx + ddy * ddy >= cut * cut) return;
+      bool bonded = false;
+      for (int k = bstart[i]; k < bstart[i + 1]; ++k) bonded |= (bpartner[k] == j);
+      if (!bonded) add_pair(i, j, -(rad[i] + rad[j]), -1);
+    });
   }
-  // Pair order = order of the lower disc index (stable: bonds before contacts of the same disc).
   const int np = static_cast<int>(pi.size());
-  std::vector<int> order(np);
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return std::min(pi[a], pj[a]) < std::min(pi[b], pj[b]); });
 
   // slots: each free disc's pairs in pair order, lanes of a block padded to its longest list
   const int nblocks = (n + kLanes - 1) / kLanes;
@@ -176,7 +157,7 @@ void build_list(Simulation::State& s) {
     s.slot_R[k] = signed_R;
     s.slot_bond[k] = bond;
   };
-  for (int q : order) {
+  for (int q = 0; q < np; ++q) {
     if (is_free(pi[q])) add_slot(pi[q], pj[q], pR[q], pbond[q]);
     if (is_free(pj[q])) add_slot(pj[q], pi[q], pR[q], pbond[q]);
   }

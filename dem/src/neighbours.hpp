@@ -9,14 +9,18 @@
 
 namespace tridem::dem {
 
+// Square cells numbered column by column (x slowest): the cover is wide and thin, so the discs of
+// three neighbouring columns, renumbered in this order, lie within a few hundred indices of each
+// other whatever the width.
 struct CellGrid {
   double x0 = 0, y0 = 0, size = 1;
   int nx = 1, ny = 1;
+  int index(int cx, int cy) const { return cx * ny + cy; }
   int cell_of(double x, double y) const {
     int cx = static_cast<int>((x - x0) / size), cy = static_cast<int>((y - y0) / size);
     cx = std::clamp(cx, 0, nx - 1);
     cy = std::clamp(cy, 0, ny - 1);
-    return cy * nx + cx;
+    return index(cx, cy);
   }
 };
 
@@ -29,6 +33,15 @@ struct CellBins {
   std::vector<int> cell, start, members;
 };
 CellBins bin_discs(const CellGrid& g, const Eigen::Matrix2Xd& x);
+
+// Calls f(j) for every disc j of the 3 x 3 cells around cell c (the disc itself included).
+template <class F>
+void for_each_near(const CellGrid& g, const CellBins& bins, int c, F&& f) {
+  const int cx = c / g.ny, cy = c % g.ny;
+  const int y_lo = std::max(0, cy - 1), y_hi = std::min(g.ny - 1, cy + 1);
+  for (int xx = std::max(0, cx - 1); xx <= std::min(g.nx - 1, cx + 1); ++xx)
+    for (int q = bins.start[g.index(xx, y_lo)]; q < bins.start[g.index(xx, y_hi) + 1]; ++q) f(bins.members[q]);
+}
 
 // free_idx and welded_idx from kind, in index order.
 void index_kinds(Simulation::State& s);

@@ -63,26 +63,14 @@ void bond_neighbours(Simulation::State& s) {
   const double reach = 2.0 * kMaxRadius * (1.0 + p.bond_gap);
   const CellGrid g = make_grid(s.x, reach);
   const CellBins bins = bin_discs(g, s.x);
-  const std::vector<int>& cell = bins.cell;
-  const std::vector<int>& cstart = bins.start;
-  const std::vector<int>& members = bins.members;
   std::vector<int> nbonds(n, 0);
   for (int i = 0; i < n; ++i) {
-    const int cx = cell[i] % g.nx, cy = cell[i] / g.nx;
     std::vector<int> partners;
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int xx = cx + dx, yy = cy + dy;
-        if (xx < 0 || yy < 0 || xx >= g.nx || yy >= g.ny) continue;
-        const int cc = yy * g.nx + xx;
-        for (int q = cstart[cc]; q < cstart[cc + 1]; ++q) {
-          const int j = members[q];
-          if (j <= i) continue;
-          if (s.kind[i] != 0 && s.kind[j] != 0) continue;
-          const double d = (s.x.col(j) - s.x.col(i)).norm(), sum = s.r[i] + s.r[j];
-          if (d - sum < p.bond_gap * sum) partners.push_back(j);
-        }
-      }
+    for_each_near(g, bins, bins.cell[i], [&](int j) {
+      if (j <= i || (s.kind[i] != 0 && s.kind[j] != 0)) return;
+      const double d = (s.x.col(j) - s.x.col(i)).norm(), sum = s.r[i] + s.r[j];
+      if (d - sum < p.bond_gap * sum) partners.push_back(j);
+    });
     std::sort(partners.begin(), partners.end());
     for (int j : partners) {
       const double d = (s.x.col(j) - s.x.col(i)).norm();
