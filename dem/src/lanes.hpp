@@ -79,11 +79,7 @@ struct VectorLanes {
                           _mm512_permutex2var_pd(x, _mm512_setr_epi64(4, 12, 5, 13, 6, 14, 7, 15), y));
   }
   static void gather_xy(const double* xy, const int* j, Real& x, Real& y) {
-#ifdef TRIDEM_GATHER
-    const __m256i twice = _mm256_slli_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(j)), 1);
-    x = _mm512_i32gather_pd(twice, xy, 8);
-    y = _mm512_i32gather_pd(twice, xy + 1, 8);
-#else
+    // eight 16-byte loads: faster here than two vgatherdpd (docs/dem.md, Speed)
     auto pair = [&](int l) { return _mm_loadu_pd(xy + 2 * j[l]); };
     __m512d lo = _mm512_castpd128_pd512(pair(0)), hi = _mm512_castpd128_pd512(pair(4));
     lo = _mm512_insertf64x2(lo, pair(1), 1);
@@ -94,7 +90,6 @@ struct VectorLanes {
     hi = _mm512_insertf64x2(hi, pair(7), 3);
     x = _mm512_permutex2var_pd(lo, _mm512_setr_epi64(0, 2, 4, 6, 8, 10, 12, 14), hi);
     y = _mm512_permutex2var_pd(lo, _mm512_setr_epi64(1, 3, 5, 7, 9, 11, 13, 15), hi);
-#endif
   }
   static Mask kind_is(const std::int8_t* kind, std::int8_t k, Mask m) {
     const __m128i v = _mm_maskz_loadu_epi8(m, kind);

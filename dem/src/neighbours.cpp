@@ -55,10 +55,19 @@ void permute(std::vector<T>& v, const std::vector<int>& new_to_old) {
 void permute(Eigen::Matrix2Xd& m, const std::vector<int>& new_to_old) { m = Eigen::Matrix2Xd(m(Eigen::all, new_to_old)); }
 void permute(Eigen::VectorXd& m, const std::vector<int>& new_to_old) { m = Eigen::VectorXd(m(new_to_old)); }
 
-// Sort discs by cell (column by column) so that neighbours are near in memory.
+// Renumbers the discs column of cells by column of cells, so that neighbours are near in memory;
+// within a column, by their partner count at the last build (most first), so that the eight
+// discs of a block have about as many slots and little padding. Any order gives the same physics;
+// this one is a function of the state only (the counts come from the last build, which a
+// checkpoint's list restores), so a resumed run renumbers as the uninterrupted one.
 void renumber(Simulation::State& s) {
   const CellGrid g = make_grid(s.x, 2.0 * kMaxRadius + s.p.skin);
-  const std::vector<int> new_to_old = bin_discs(g, s.x).members;
+  std::vector<int> new_to_old = bin_discs(g, s.x).members;
+  std::vector<int> column(s.n);
+  for (int i = 0; i < s.n; ++i) column[i] = g.cell_of(s.x(0, i), s.x(1, i)) / g.ny;
+  std::stable_sort(new_to_old.begin(), new_to_old.end(), [&](int a, int b) {
+    return column[a] != column[b] ? column[a] < column[b] : s.partners[a] > s.partners[b];
+  });
   permute(s.x, new_to_old);
   permute(s.v, new_to_old);
   permute(s.a, new_to_old);
@@ -71,6 +80,7 @@ void renumber(Simulation::State& s) {
   permute(s.kind, new_to_old);
   permute(s.bed, new_to_old);
   permute(s.orig, new_to_old);
+  permute(s.partners, new_to_old);
   for (int k = 0; k < s.n; ++k) s.cur[s.orig[k]] = k;
   index_kinds(s);
 }
@@ -161,6 +171,7 @@ void build_list(Simulation::State& s) {
     if (is_free(pi[q])) add_slot(pi[q], pj[q], pR[q], pbond[q]);
     if (is_free(pj[q])) add_slot(pj[q], pi[q], pR[q], pbond[q]);
   }
+  s.partners.assign(count.begin(), count.begin() + n);
   s.x_next.resize(2, n);
   // wall candidates: free discs within r + skin of a wall at the build
   s.near_wall.assign(n, 0);

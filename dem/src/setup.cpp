@@ -121,6 +121,7 @@ Simulation::Simulation(const Params& p, const Assembly& asmb, const SetupOptions
   set_damping(s);
   s.kind.assign(n, static_cast<std::int8_t>(Kind::free));
   s.bed.assign(n, 0);
+  s.partners.assign(n, 0);
   s.orig.resize(n);
   s.cur.resize(n);
   std::iota(s.orig.begin(), s.orig.end(), 0);
@@ -129,6 +130,8 @@ Simulation::Simulation(const Params& p, const Assembly& asmb, const SetupOptions
   if (opt.bond) bond_neighbours(s);
   check_dt(s, critical_dt());
   rebuild(s);
+  rebuild(s);        // the second numbering sorts each column by the partner counts the first found
+  s.rebuilds = 1;
   place_welded(s);
   compute_forces(s);
 }

@@ -53,6 +53,7 @@ struct Simulation::State {
   std::vector<std::uint8_t> block_near_wall;  // some lane is a wall candidate
   std::vector<long> block_work_end;    // running sum of the blocks' work (thread slabs)
   std::vector<std::uint8_t> near_wall; // per disc: free and within r + skin of a wall at the build
+  std::vector<int> partners;           // per disc: its slots at the last build (0: welded)
   Eigen::Matrix2Xd x_next;             // integrator scratch: positions of the next step
   int block_slots(int b) const { return (block_offset[b + 1] - block_offset[b]) / kLanes; }
   double slip_ref = 0;
