@@ -54,7 +54,8 @@ struct LaneForces {
     L::Real xj, yj;
     L::gather_xy(x, sj, xj, yj);
     const L::Real dx = xj - xi, dy = yj - yi;
-    const L::Real r = L::sqrt(L::max(dx * dx + dy * dy, tiny));
+    const L::Real r2 = L::max(dx * dx + dy * dy, tiny);
+    const L::Real r = L::sqrt(r2), inv_r = r * (one / r2);   // the divide runs beside the sqrt
     const L::Real stored = L::load(sR), R = L::abs(stored);
     const L::Real intact = L::select(L::greater(stored, L::zero()), one, L::zero());
     const PairForceOf<L::Real> f = pair_law<L>(r, R, eps * R, K, intact);
@@ -63,7 +64,7 @@ struct LaneForces {
       L::store(sR, -R, now_broken);
       broke = true;
     }
-    const L::Real over_r = f.force / r;   // > 0 pulls i towards j
+    const L::Real over_r = f.force * inv_r;   // > 0 pulls i towards j
     fx = fx + over_r * dx;
     fy = fy + over_r * dy;
   }
