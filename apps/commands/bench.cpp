@@ -1,6 +1,6 @@
 // `tridem bench`: times the standard model's loop, dem::run with bond breaking and every
-// observer on (frames, a displacement window, fault-tip samples, surface profiles), and prints
-// particle-steps per second. The assembly comes from the cache (built once if absent); the
+// observer on (the sink of `tridem simulate`: frames, a displacement window, fault-tip samples,
+// surface profiles), and prints particle-steps per second. The assembly comes from the cache (built once if absent); the
 // construction of the bonded model is not timed. On request it also reports the model
 // (--stats: deposition, bonds, welding, critical step) and the cover's gravitational compaction
 // (--compaction: dem::compaction after a run with the basement at rest), the measurements
@@ -16,13 +16,14 @@
 
 #include "commands/commands.hpp"
 #include "common/errors.hpp"
+#include "common/progress.hpp"
 #include "config/dem_params.hpp"
 #include "dem/assembly.hpp"
 #include "dem/measures.hpp"
-#include "dem/observers.hpp"
 #include "dem/run.hpp"
 #include "dem/simulation.hpp"
 #include "io/assembly_cache.hpp"
+#include "io/run_recorder.hpp"
 
 namespace tridem::app {
 
@@ -42,28 +43,6 @@ struct BenchOptions {
   bool stats = false;
   bool json = false;
   std::string assembly_cache;
-};
-
-// Does the work the simulate sink does at each event, so the observers' cost is measured.
-class BenchSink final : public dem::RunSink {
- public:
-  void on_frame(const dem::Simulation& sim) override {
-    positions_ = sim.positions();
-    velocities_ = sim.velocities();
-    profile_ = dem::surface_profile(sim);
-    dip_ = dem::forelimb_dip_deg(profile_);
-    bonds_ = sim.bonds();
-  }
-  void on_displacement(long, long, const Eigen::Matrix2Xd& d) override { displacement_ = d; }
-  void on_tip(const dem::TipSample& t) override { last_tip_ = t; ++tips_; }
-
- private:
-  Eigen::Matrix2Xd positions_, velocities_, displacement_;
-  dem::SurfaceProfile profile_;
-  double dip_ = 0;
-  dem::Bonds bonds_;
-  dem::TipSample last_tip_{};
-  long tips_ = 0;
 };
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -125,14 +104,19 @@ void run_bench(BenchOptions& o) {
   if (o.stats) report_model(model);
   if (o.compaction_steps > 0) report_compaction(p, assembly, o.compaction_steps);
 
+  // The sink and schedule of `tridem simulate` (its default progress interval; the progress line
+  // off, as when stderr is not a terminal; no checkpoints), so the observers cost what they cost
+  // in a real run; only the writing of the run file at the end is left out.
   dem::RunSchedule schedule;
   schedule.checkpoint_every = 0;
-  schedule.progress_every = p.steps + 1;
+  schedule.progress_every = 10000;
   std::vector<double> seconds;
   std::size_t broken = 0;
   for (int r = 0; r < o.repeats; ++r) {
     dem::Simulation sim(model);
-    BenchSink sink;
+    RunData data;
+    ProgressLine progress(false, 0, p.steps);
+    RunRecorder sink(data, progress, {}, RunLabel{}, 0, 0);
     const auto start = std::chrono::steady_clock::now();
     dem::run(sim, schedule, sink);
     seconds.push_back(seconds_since(start));
