@@ -15,13 +15,12 @@ TipSample FaultTipTracker::sample(const Simulation& sim) {
   const double c = std::cos(g.fault_dip_rad), sn = std::sin(g.fault_dip_rad), s = sim.slip();
   // Root: the hanging-wall basement tip, moved up-dip by the slip.
   const double tx = g.tip_x + s * c, ty = g.tip_y + s * sn;
-  const Bonds b = sim.bonds();
-  const Eigen::Matrix2Xd x = sim.positions();
   std::vector<double> along;   // fault-parallel coordinate of broken-bond midpoints in the band
-  for (std::size_t k = 0; k < b.i.size(); ++k) {
-    if (b.break_step[k] < 0) continue;
-    const double mx = 0.5 * (x(0, b.i[k]) + x(0, b.j[k])) - tx;
-    const double my = 0.5 * (x(1, b.i[k]) + x(1, b.j[k])) - ty;
+  for (int k : sim.broken_bonds()) {   // every tip_every steps: no copy of all positions and bonds
+    const auto [i, j] = sim.bond(k);
+    const Eigen::Vector2d xi = sim.position(i), xj = sim.position(j);
+    const double mx = 0.5 * (xi.x() + xj.x()) - tx;
+    const double my = 0.5 * (xi.y() + xj.y()) - ty;
     const double fx = mx * c + my * sn, fy = -mx * sn + my * c;
     if (std::abs(fy) < band_ && fx > -link_) along.push_back(fx);
   }

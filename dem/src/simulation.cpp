@@ -70,6 +70,14 @@ std::vector<int> Simulation::beds() const {
   return out;
 }
 Bonds Simulation::bonds() const { return Bonds{s_->bi, s_->bj, s_->brest, s_->bbreak}; }
+Eigen::Vector2d Simulation::position(int id) const { return s_->x.col(s_->cur.at(id)); }
+std::vector<int> Simulation::broken_bonds() const {
+  std::vector<int> out;
+  for (std::size_t b = 0; b < s_->bbreak.size(); ++b)
+    if (s_->bbreak[b] >= 0) out.push_back(static_cast<int>(b));
+  return out;
+}
+std::pair<int, int> Simulation::bond(int b) const { return {s_->bi.at(b), s_->bj.at(b)}; }
 std::size_t Simulation::broken_bond_count() const { return static_cast<std::size_t>(s_->nbroken); }
 std::size_t Simulation::bond_count() const { return s_->bi.size(); }
 double Simulation::mean_bonds_per_particle() const { return 2.0 * s_->bi.size() / s_->n; }

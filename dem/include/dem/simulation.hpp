@@ -10,6 +10,7 @@
 #include <iosfwd>
 #include <map>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "dem/assembly.hpp"
@@ -66,6 +67,9 @@ class Simulation {
   std::vector<Kind> kinds() const;
   std::vector<int> beds() const;
   Bonds bonds() const;                 // with current break steps
+  Eigen::Vector2d position(int id) const;   // of one disc (ORIGINAL id), no copy of the rest
+  std::vector<int> broken_bonds() const;    // ids of the broken bonds, in id order
+  std::pair<int, int> bond(int b) const;    // ORIGINAL ids of bond b's discs, i < j
   std::size_t broken_bond_count() const;
   std::size_t bond_count() const;
   double mean_bonds_per_particle() const;   // 2 * bonds / particles
