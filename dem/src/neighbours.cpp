@@ -62,12 +62,11 @@ void permute(Eigen::VectorXd& m, const std::vector<int>& new_to_old) { m = Eigen
 // checkpoint's list restores), so a resumed run renumbers as the uninterrupted one.
 void renumber(Simulation::State& s) {
   const CellGrid g = make_grid(s.x, 2.0 * kMaxRadius + s.p.skin);
-  std::vector<int> new_to_old = bin_discs(g, s.x).members;
-  std::vector<int> column(s.n);
-  for (int i = 0; i < s.n; ++i) column[i] = g.cell_of(s.x(0, i), s.x(1, i)) / g.ny;
-  std::stable_sort(new_to_old.begin(), new_to_old.end(), [&](int a, int b) {
-    return column[a] != column[b] ? column[a] < column[b] : s.partners[a] > s.partners[b];
-  });
+  const CellBins bins = bin_discs(g, s.x);
+  std::vector<int> new_to_old = bins.members;
+  for (int cx = 0; cx < g.nx; ++cx)   // a column's discs are one run of the cell order
+    std::stable_sort(new_to_old.begin() + bins.start[g.index(cx, 0)], new_to_old.begin() + bins.start[g.index(cx + 1, 0)],
+                     [&](int a, int b) { return s.partners[a] > s.partners[b]; });
   permute(s.x, new_to_old);
   permute(s.v, new_to_old);
   permute(s.a, new_to_old);
@@ -115,6 +114,8 @@ void build_list(Simulation::State& s) {
   // the pairs: i, j (current ids), signed R as in slot_R, bond id or -1
   std::vector<int> pi, pj, pbond;
   std::vector<double> pR;
+  for (auto* v : {&pi, &pj, &pbond}) v->reserve(nb + n);
+  pR.reserve(nb + n);
   auto add_pair = [&](int i, int j, double signed_R, int bond) {
     pi.push_back(i); pj.push_back(j); pR.push_back(signed_R); pbond.push_back(bond);
   };
@@ -180,16 +181,17 @@ void build_list(Simulation::State& s) {
     Segment seg[kWallSegments];
     const int ns = wall_segments(s.geo, s.slip_ref, wall_height(s), seg);
     for (int i : s.free_idx) {
-      const double px = xr[2 * i], py = xr[2 * i + 1];
-      double best = std::numeric_limits<double>::infinity();
+      const double px = xr[2 * i], py = xr[2 * i + 1], reach = rad[i] + skin;
       for (int w = 0; w < ns; ++w) {
         Segment sw = seg[w];
         sw.include_end = true;
         double qx, qy;
         closest_on_segment(sw, px, py, qx, qy);
-        best = std::min(best, std::hypot(px - qx, py - qy));
+        if ((px - qx) * (px - qx) + (py - qy) * (py - qy) < reach * reach) {
+          s.near_wall[i] = s.block_near_wall[i / kLanes] = 1;
+          break;
+        }
       }
-      if (best < rad[i] + skin) s.near_wall[i] = s.block_near_wall[i / kLanes] = 1;
     }
   }
   ++s.rebuilds;
