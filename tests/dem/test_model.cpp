@@ -149,6 +149,23 @@ TEST_CASE("1 and 2 threads give bitwise identical states", "[dem][determinism]")
   CHECK(one.bonds().break_step == two.bonds().break_step);
 }
 
+TEST_CASE("3 threads (uneven slabs, a partial last block) and advance in chunks give the 1-thread state bitwise",
+          "[dem][determinism]") {
+  Params p = fast_fault_params(45);
+  Simulation one(p, small_assembly());
+  REQUIRE(one.particle_count() % 8 != 0);
+  Simulation three(one);
+  three.set_threads(3);
+  one.advance(900);
+  for (long chunk : {1L, 2L, 97L, 300L, 500L}) three.advance(chunk);
+  CHECK(one.broken_bond_count() > 0);
+  CHECK(one.neighbour_rebuilds() > 2);
+  CHECK(one.positions() == three.positions());
+  CHECK(one.velocities() == three.velocities());
+  CHECK(one.forces() == three.forces());
+  CHECK(one.bonds().break_step == three.bonds().break_step);
+}
+
 TEST_CASE("resume from a checkpoint equals an uninterrupted run (bitwise)", "[dem][checkpoint]") {
   Params p = fast_fault_params(45);
   Simulation straight(p, small_assembly());
