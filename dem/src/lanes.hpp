@@ -100,8 +100,9 @@ struct VectorLanes {
   static Mask not_equal(Real a, Real b) { return _mm512_cmp_pd_mask(a, b, _CMP_NEQ_UQ); }
   static Real select(Mask m, Real a, Real b) { return _mm512_mask_blend_pd(m, b, a); }
   static bool any(Mask m) { return m != 0; }
-  static Real sqrt(Real a) { return _mm512_sqrt_pd(a); }
-  static Real max(Real a, Real b) { return _mm512_max_pd(a, b); }
+  // maskz forms: the plain ones pass _mm512_undefined_pd(), which GCC 12 -Wmaybe-uninitialized flags
+  static Real sqrt(Real a) { return _mm512_maskz_sqrt_pd(0xFF, a); }
+  static Real max(Real a, Real b) { return _mm512_maskz_max_pd(0xFF, a, b); }
   static Real abs(Real a) { return _mm512_abs_pd(a); }
   static double max_of(Real a) {
     double v[kWidth];
