@@ -32,11 +32,12 @@ void place_welded(Simulation::State& s) {
 
 namespace {
 
-// First half kick (explicit damping) and drift of one coordinate; the one code path for both
-// the first step of advance() and the fused steps, so chunked and straight runs agree bitwise.
-inline void half_kick_drift(double& v, double& x, double a, double damp, double h, double dt) {
-  v += h * (a - damp * v);
-  x += dt * v;
+// First half kick (explicit damping) and drift, v += dt/2 (a - nu v / m), x += dt v, of one
+// coordinate of a disc or of a vector of lanes.
+template <class Real>
+[[gnu::always_inline]] inline void half_kick_drift(Real& v, Real& x, Real a, Real damp, Real h, Real dt) {
+  v = v + h * (a - damp * v);
+  x = x + dt * v;
 }
 
 // Blocks [b0, b1) of thread t of nt: equal shares of the blocks' work (whatever the shares, the
@@ -82,74 +83,79 @@ StepArrays step_arrays(Simulation::State& s, const double* xc, double* xn) {
           s.damp_explicit.data(), s.kind.data()};
 }
 
-// One step of block b (eq. 4): forces at xc, final half kick (implicit damping) to v(t); with
-// kDrift also the next step's half kick and drift into xn (welded discs: their block's position
-// at the next step), and raises max_d2 to the largest squared displacement of the block's discs
-// since the last list build (at the next step's positions).
+// The numbers of one step, broadcast to the lanes: dt, dt/2, g, and the hanging wall's offset at
+// the next step (WeldedMotion).
+struct StepConstants {
+  Lanes::Real dt, h, g, offx, offy;
+  StepConstants(const Simulation::State& s, const WeldedMotion& next)
+      : dt(Lanes::broadcast(s.p.dt)), h(Lanes::broadcast(0.5 * s.p.dt)), g(Lanes::broadcast(s.p.gravity)),
+        offx(Lanes::broadcast(next.offx)), offy(Lanes::broadcast(next.offy)) {}
+};
+
+// The next step's half kick and drift of the lane group's free discs (from q.xc to q.xn, which
+// may be the same array), the welded discs at their block's position at the next step; raises
+// max_d2 to the largest squared displacement since the last list build. The one code path of
+// both the first step of advance() and the fused steps, so chunked and straight runs agree
+// bitwise.
+[[gnu::always_inline]] inline void kick_drift(const StepArrays& q, const StepConstants& c, int i0, Lanes::Mask valid,
+                                              Lanes::Mask free, Lanes::Real ax, Lanes::Real ay, Lanes::Real& vx,
+                                              Lanes::Real& vy, Lanes::Real& max_d2) {
+  using L = Lanes;
+  const L::Real de = L::load(q.damp_explicit + i0, valid);
+  L::Real px, py, wx, wy, rx, ry;
+  L::load_xy(q.xc + 2 * i0, valid, px, py);
+  half_kick_drift(vx, px, ax, de, c.h, c.dt);
+  half_kick_drift(vy, py, ay, de, c.h, c.dt);
+  const L::Mask hanging = L::kind_is(q.kind + i0, static_cast<std::int8_t>(Kind::welded_hanging_wall), valid);
+  L::load_xy(q.x0 + 2 * i0, valid, wx, wy);
+  px = L::select(free, px, L::select(hanging, wx + c.offx, wx));
+  py = L::select(free, py, L::select(hanging, wy + c.offy, wy));
+  L::store_xy(q.xn + 2 * i0, px, py, valid);
+  L::load_xy(q.xref + 2 * i0, valid, rx, ry);
+  const L::Real dx = px - rx, dy = py - ry;
+  max_d2 = L::max(max_d2, L::select(valid, dx * dx + dy * dy, L::zero()));
+}
+
+// One step of block b (eq. 4): forces at q.xc, the final half kick (implicit damping) to v(t);
+// with kDrift also the next step's half kick and drift into q.xn (kick_drift).
 template <bool kDrift>
-void step_block(Simulation::State& s, const StepArrays& q, int b, long step, const WeldedMotion& next,
+void step_block(Simulation::State& s, const StepArrays& q, const StepConstants& c, int b, long step,
                 const Segment* seg, int nseg, Lanes::Real& max_d2) {
   using L = Lanes;
-  const L::Real dt = L::broadcast(s.p.dt), h = L::broadcast(0.5 * s.p.dt), g = L::broadcast(s.p.gravity);
-  const L::Real offx = L::broadcast(next.offx), offy = L::broadcast(next.offy);
   bool broke = false;
   for_lane_groups(s, b, [&](int i0, int slot0, L::Mask valid) {
     const LaneForces f = lane_forces(s, q.xc, i0, slot0, valid, seg, nseg);
     broke |= f.broke;
     const L::Mask free = L::kind_is(q.kind + i0, static_cast<std::int8_t>(Kind::free), valid);
     const L::Real inv_m = L::load(q.inv_m + i0, valid), di = L::load(q.damp_implicit + i0, valid);
-    const L::Real ax = f.fx * inv_m, ay = f.fy * inv_m - g;   // eq. 3: gravity along -y
+    const L::Real ax = f.fx * inv_m, ay = f.fy * inv_m - c.g;   // eq. 3: gravity along -y
     L::store_xy(q.a + 2 * i0, ax, ay, free);
-    L::Real vx, vy, px, py;
+    L::Real vx, vy;
     L::load_xy(q.v + 2 * i0, valid, vx, vy);
-    L::load_xy(q.xc + 2 * i0, valid, px, py);
-    vx = (vx + h * ax) * di;
-    vy = (vy + h * ay) * di;
-    if constexpr (kDrift) {
-      const L::Real de = L::load(q.damp_explicit + i0, valid);
-      vx = vx + h * (ax - de * vx);   // half_kick_drift
-      vy = vy + h * (ay - de * vy);
-      px = px + dt * vx;
-      py = py + dt * vy;
-      const L::Mask hanging = L::kind_is(q.kind + i0, static_cast<std::int8_t>(Kind::welded_hanging_wall), valid);
-      L::Real wx, wy, rx, ry;
-      L::load_xy(q.x0 + 2 * i0, valid, wx, wy);
-      px = L::select(free, px, L::select(hanging, wx + offx, wx));
-      py = L::select(free, py, L::select(hanging, wy + offy, wy));
-      L::store_xy(q.xn + 2 * i0, px, py, valid);
-      L::load_xy(q.xref + 2 * i0, valid, rx, ry);
-      const L::Real dx = px - rx, dy = py - ry;
-      max_d2 = L::max(max_d2, L::select(valid, dx * dx + dy * dy, L::zero()));
-    }
+    vx = (vx + c.h * ax) * di;
+    vy = (vy + c.h * ay) * di;
+    if constexpr (kDrift) kick_drift(q, c, i0, valid, free, ax, ay, vx, vy, max_d2);
     L::store_xy(q.v + 2 * i0, vx, vy, free);
   });
   if (broke) [[unlikely]] record_breaks(s, b, step);
 }
 
-// The first half kick and drift of advance() (in place), and the welded discs at the next step.
-double kick_drift_blocks(Simulation::State& s, int b0, int b1, const WeldedMotion& next) {
-  const double dt = s.p.dt, h = 0.5 * dt;
-  double* x = s.x.data();
-  double* v = s.v.data();
-  const double* a = s.a.data();
-  const double* xr = s.xref.data();
-  double max_d2 = 0;
-  for (int i = b0 * kLanes; i < std::min(s.n, b1 * kLanes); ++i) {
-    if (s.kind[i] == static_cast<std::int8_t>(Kind::free)) {
-      for (int c = 0; c < 2; ++c) half_kick_drift(v[2 * i + c], x[2 * i + c], a[2 * i + c], s.damp_explicit[i], h, dt);
-    } else {
-      const bool hanging = s.kind[i] == static_cast<std::int8_t>(Kind::welded_hanging_wall);
-      x[2 * i] = hanging ? s.x0(0, i) + next.offx : s.x0(0, i);
-      x[2 * i + 1] = hanging ? s.x0(1, i) + next.offy : s.x0(1, i);
-    }
-    double d2 = 0;
-    for (int c = 0; c < 2; ++c) {
-      const double d = x[2 * i + c] - xr[2 * i + c];
-      d2 += d * d;
-    }
-    max_d2 = std::max(max_d2, d2);
-  }
-  return max_d2;
+// The first half kick and drift of advance(), in place, over blocks [b0, b1); returns the largest
+// squared displacement since the last list build.
+double first_kick_drift(Simulation::State& s, int b0, int b1, const StepConstants& c) {
+  using L = Lanes;
+  const StepArrays q = step_arrays(s, s.x.data(), s.x.data());
+  L::Real max_d2 = L::zero();
+  for (int b = b0; b < b1; ++b)
+    for_lane_groups(s, b, [&](int i0, int, L::Mask valid) {
+      const L::Mask free = L::kind_is(q.kind + i0, static_cast<std::int8_t>(Kind::free), valid);
+      L::Real ax, ay, vx, vy;
+      L::load_xy(q.a + 2 * i0, valid, ax, ay);
+      L::load_xy(q.v + 2 * i0, valid, vx, vy);
+      kick_drift(q, c, i0, valid, free, ax, ay, vx, vy, max_d2);
+      L::store_xy(q.v + 2 * i0, vx, vy, free);
+    });
+  return L::max_of(max_d2);
 }
 
 int segments_at(const Simulation::State& s, long step, Segment seg[kWallSegments]) {
@@ -184,7 +190,7 @@ void advance_steps(Simulation::State& s, long n) {
     double* xn = s.x_next.data();
     double slip_ref = s.slip_ref;
     long step = first;
-    max_disp[kPad * 2 * t] = kick_drift_blocks(s, b0, b1, WeldedMotion(s, step + 1));
+    max_disp[kPad * 2 * t] = first_kick_drift(s, b0, b1, StepConstants(s, WeldedMotion(s, step + 1)));
     int parity = 0;
     bool swapped = false;
 #pragma omp barrier
@@ -209,12 +215,12 @@ void advance_steps(Simulation::State& s, long n) {
       Segment seg[kWallSegments];
       const int nseg = segments_at(s, step, seg);
       const StepArrays q = step_arrays(s, xc, xn);
+      const StepConstants c(s, WeldedMotion(s, step + 1));
       const bool last = it + 1 == n;
-      const WeldedMotion next(s, step + 1);
       Lanes::Real d2 = Lanes::zero();
       for (int b = b0; b < b1; ++b) {
-        if (last) step_block<false>(s, q, b, step, next, seg, nseg, d2);
-        else step_block<true>(s, q, b, step, next, seg, nseg, d2);
+        if (last) step_block<false>(s, q, c, b, step, seg, nseg, d2);
+        else step_block<true>(s, q, c, b, step, seg, nseg, d2);
       }
       parity ^= 1;
       max_disp[kPad * (2 * t + parity)] = Lanes::max_of(d2);

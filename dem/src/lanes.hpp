@@ -2,10 +2,11 @@
 // The discs of one block of neighbour slots (state.hpp: kLanes discs) taken together. With
 // AVX-512 one register holds a quantity of all eight (VectorLanes); elsewhere the block's discs
 // run one after another (ScalarLanes). The force and step kernels (forces.hpp, integrator.cpp)
-// are written once over either: loads and stores of Width consecutive discs' values (x y
+// are written once over either: loads and stores of kWidth consecutive discs' values (x y
 // interleaved for vectors of the plane), the partners' positions gathered through the slots'
 // indices, arithmetic by the usual operators, comparisons to masks, selection, sqrt.
-// Both give the same numbers (IEEE operations, the same order); `Lanes` is the one in use.
+// Both run the same IEEE operations in the same order (whether a*b + c becomes one FMA is the
+// compiler's choice, per build); `Lanes` is the one in use.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
