@@ -76,10 +76,11 @@ dem::Assembly deposit_and_report(const dem::Params& p) {
   dem::AssemblyStats st;
   const auto start = std::chrono::steady_clock::now();
   dem::Assembly a = dem::build_assembly(p, &st);
-  std::printf("assembly: %d discs, width %.3f, thickness %.3f, packing fraction %.4f; deposited in %ld settle + "
-              "%ld relax steps, %.2f s (not cached)\n",
-              static_cast<int>(a.radius.size()), a.width, a.thickness, st.packing_fraction, st.settle_steps,
-              st.relax_steps, seconds_since(start));
+  std::printf("assembly: %d discs, width %.3f, cover level %.3f (first deposition: width %.3f, level %.3f), "
+              "highest disc top %.3f, packing fraction %.4f; deposited in %ld settle + %ld relax steps, %.2f s "
+              "(not cached)\n",
+              static_cast<int>(a.radius.size()), a.width, st.level, st.first_width, st.first_level, a.thickness,
+              st.packing_fraction, st.settle_steps, st.relax_steps, seconds_since(start));
   return a;
 }
 
@@ -88,9 +89,9 @@ void report_model(const dem::Simulation& sim) {
   const long welded = std::count_if(kinds.begin(), kinds.end(), [](dem::Kind k) { return k != dem::Kind::free; });
   const dem::Params& p = sim.params();
   std::printf("bonds: %zu, mean %.3f per disc, at most %d on one disc; welded discs %ld; critical dt %.4f "
-              "(dt %.4f = %.2f of it; refused above dt_safety %.2f)\n",
+              "(dt %.4f = %.2f of it; refused above dt_safety %.2f); gravity number %.3f\n",
               sim.bond_count(), sim.mean_bonds_per_particle(), sim.max_coordination(), welded, sim.critical_dt(),
-              p.dt, p.dt / sim.critical_dt(), p.dt_safety);
+              p.dt, p.dt / sim.critical_dt(), p.dt_safety, sim.gravity_number());
 }
 
 // --compaction: the bonded model with the basement at rest (no slip) run for `steps` steps.

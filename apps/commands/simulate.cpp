@@ -109,7 +109,7 @@ void run_simulate(CLI::App& cmd, SimulateOptions& o) {
   if (!o.quiet) {
     std::cout << "wrote " << o.output.string() << ": " << data.particles << " discs, " << p.steps << " steps, slip "
               << sim.slip() << ", " << sim.broken_bond_count() << " of " << sim.bond_count()
-              << " bonds broken, " << data.frames.size() << " frames\n";
+              << " bonds broken, " << data.frames.size() << " frames, gravity number " << sim.gravity_number() << "\n";
   }
 }
 

@@ -152,6 +152,7 @@ void write_layout(h5::Group& file, const RunData& d) {
   file.set_attr("particles", d.particles);
   file.set_attr("steps", d.steps);
   file.set_attr("mean_bonds_per_particle", d.mean_bonds_per_particle);
+  file.set_attr("gravity_number", d.gravity_number);
   file.set_attr("complete", std::int32_t{d.complete ? 1 : 0});
 
   {
@@ -232,6 +233,8 @@ RunData read_layout(const h5::Group& file) {
   d.particles = attribute<std::int64_t>(file, "particles");
   d.steps = attribute<std::int64_t>(file, "steps");
   d.mean_bonds_per_particle = attribute<double>(file, "mean_bonds_per_particle");
+  // Optional: run files written before the attribute existed read as NaN.
+  d.gravity_number = file.has_attr("gravity_number") ? attribute<double>(file, "gravity_number") : NAN;
   d.complete = attribute<std::int32_t>(file, "complete") == 1;
   const long n = static_cast<long>(d.particles);
 

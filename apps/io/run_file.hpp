@@ -4,6 +4,7 @@
 // the simulate sink fills it as the run goes, checkpoints carry it, the writer stores it, the
 // reader gives it back bit for bit. A checkpoint is a run file (complete = 0) with one more
 // group, /checkpoint, holding the DEM state bytes and the config hash.
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -48,6 +49,7 @@ struct RunData {
   double tip_x = 0, tip_y = 0, basement_top_y = 0, width = 0;  // basement geometry [length]
   std::int64_t particles = 0, steps = 0;
   double mean_bonds_per_particle = 0;   // of the intact network at step 0
+  double gravity_number = NAN;          // dem::Simulation::gravity_number (NaN: written before it existed)
   bool complete = false;
   // /particles
   Eigen::VectorXd radius, mass;

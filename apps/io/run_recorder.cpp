@@ -35,6 +35,7 @@ void fill_static(RunData& d, const dem::Simulation& sim, const RunLabel& label) 
   d.particles = sim.particle_count();
   d.steps = p.steps;
   d.mean_bonds_per_particle = sim.mean_bonds_per_particle();
+  d.gravity_number = sim.gravity_number();
   d.radius = sim.radii();
   d.mass = sim.masses();
   d.initial_position = sim.initial_positions();

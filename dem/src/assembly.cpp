@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "dem/measures.hpp"
 #include "dem/simulation.hpp"
 
 namespace tridem::dem {
@@ -107,14 +108,12 @@ Assembly random_placement(const Params& p, double width, double height, int coun
   return a;
 }
 
-Assembly build_assembly(const Params& p) { return build_assembly(p, nullptr); }
+namespace {
 
-Assembly build_assembly(const Params& p, AssemblyStats* stats) {
-  p.validate();
+// One deposition at a given width: random placement of n + n/15 discs, settling under
+// settle_gravity, trim to the n lowest centres, relaxation under the run's gravity.
+Assembly deposit(const Params& p, double width, AssemblyStats* stats) {
   const int n = p.particles;
-  // Width from the count: n discs of mean area A fill width * thickness at packing fraction phi.
-  const double width = std::max(8.0 * kMaxRadius,
-                                n * mean_disc_area() / (p.packing_fraction_estimate * p.cover_thickness));
   const int extra = n + std::max(8, n / 15);            // deposit a little more, then trim
   const double loose_height = extra * mean_disc_area() / (0.45 * width);
   Assembly loose = random_placement(p, width, loose_height, extra);
@@ -157,10 +156,44 @@ Assembly build_assembly(const Params& p, AssemblyStats* stats) {
   out.seed = p.seed;
   out.thickness = (out.position.row(1).transpose() + out.radius).maxCoeff();
   if (stats) {
-    stats->settle_steps = settle_steps;
-    stats->relax_steps = relax_steps;
+    stats->settle_steps += settle_steps;
+    stats->relax_steps += relax_steps;
     stats->max_speed = relax.max_free_speed();
     stats->packing_fraction = 3.14159265358979323846 * out.radius.squaredNorm() / (width * out.thickness);
+  }
+  return out;
+}
+
+}  // namespace
+
+double cover_level(const Assembly& a) {
+  const SurfaceProfile top = surface_profile(a.position, a.radius, a.width, 1.0);
+  std::vector<double> inner;
+  for (std::size_t k = 0; k < top.x.size(); ++k)
+    if (top.x[k] > 0.1 * a.width && top.x[k] < 0.9 * a.width) inner.push_back(top.y[k]);
+  return median(inner);
+}
+
+Assembly build_assembly(const Params& p) { return build_assembly(p, nullptr); }
+
+Assembly build_assembly(const Params& p, AssemblyStats* stats) {
+  p.validate();
+  // Width from the count: n discs of mean area A fill width * thickness at packing fraction phi.
+  const double min_width = 8.0 * kMaxRadius;
+  const double first_width =
+      std::max(min_width, p.particles * mean_disc_area() / (p.packing_fraction_estimate * p.cover_thickness));
+  if (stats) *stats = AssemblyStats{};
+  const Assembly first = deposit(p, first_width, stats);
+  // The packing fraction depends on the run's gravity (the contacts' overlap under the
+  // overburden) and on the packing: one correction of the width, at the same count, brings the
+  // relaxed cover's level to cover_thickness (paper: 5,925 discs, "ca. 40 units thick").
+  const double first_level = cover_level(first);
+  const double width = std::max(min_width, first_width * first_level / p.cover_thickness);
+  Assembly out = deposit(p, width, stats);
+  if (stats) {
+    stats->first_width = first_width;
+    stats->first_level = first_level;
+    stats->level = cover_level(out);
   }
   return out;
 }

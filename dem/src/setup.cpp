@@ -54,8 +54,10 @@ void weld_and_mark_beds(Simulation::State& s, double width) {
   }
 }
 
-// Bonds between settled neighbours with gap < bond_gap (r_i + r_j), R_ij = their distance
-// (paper) or r_i + r_j (Equilibrium::radii); pairs of two welded discs are left unbonded (both
+// Bonds between settled neighbours with gap < bond_gap (r_i + r_j), R_ij = their distance d
+// (paper), r_i + r_j (Equilibrium::radii) or max(d, r_i + r_j) (Equilibrium::contact: an
+// overlapping pair's bond pushes with the contact force K (d - r_i - r_j) it replaces, a gapped
+// pair's bond starts unloaded); pairs of two welded discs are left unbonded (both
 // are prescribed, such a bond would never be evaluated).
 void bond_neighbours(Simulation::State& s) {
   const Params& p = s.p;
@@ -85,10 +87,12 @@ void bond_neighbours(Simulation::State& s) {
       }
     std::sort(partners.begin(), partners.end());
     for (int j : partners) {
-      const double d = (s.x.col(j) - s.x.col(i)).norm();
+      const double d = (s.x.col(j) - s.x.col(i)).norm(), sum = s.r[i] + s.r[j];
       s.bi.push_back(i);
       s.bj.push_back(j);
-      s.brest.push_back(p.equilibrium == Equilibrium::settled ? d : s.r[i] + s.r[j]);
+      s.brest.push_back(p.equilibrium == Equilibrium::settled ? d
+                        : p.equilibrium == Equilibrium::radii ? sum
+                                                              : std::max(d, sum));
       s.bbreak.push_back(-1);
       ++nbonds[i];
       ++nbonds[j];

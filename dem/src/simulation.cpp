@@ -73,6 +73,10 @@ Bonds Simulation::bonds() const { return Bonds{s_->bi, s_->bj, s_->brest, s_->bb
 std::size_t Simulation::broken_bond_count() const { return static_cast<std::size_t>(s_->nbroken); }
 std::size_t Simulation::bond_count() const { return s_->bi.size(); }
 double Simulation::mean_bonds_per_particle() const { return 2.0 * s_->bi.size() / s_->n; }
+double Simulation::gravity_number() const {
+  const Params& p = s_->p;
+  return s_->m.sum() * p.gravity / s_->geo.width / (p.spring_constant * p.breaking_strain);
+}
 int Simulation::max_coordination() const { return s_->max_bonds; }
 // The stiffest disc: the lightest one with the most bonds, plus one wall or contact.
 double Simulation::critical_dt() const {

@@ -18,14 +18,24 @@ struct Assembly {                     // a settled, trimmed, not-yet-bonded pack
 };
 
 struct AssemblyStats {                // measured while building (for reports and docs)
-  long settle_steps = 0;              // steps under settle_gravity
-  long relax_steps = 0;               // steps under the run's gravity
+  long settle_steps = 0;              // steps under settle_gravity (both depositions)
+  long relax_steps = 0;               // steps under the run's gravity (both depositions)
+  double first_width = 0;             // width of the first deposition (packing_fraction_estimate)
+  double first_level = 0;             // its cover level [length]
+  double level = 0;                   // the final cover level (cover_level) [length]
   double max_speed = 0;               // at the end [length/time]
   double packing_fraction = 0;        // disc area / (width * thickness)
 };
 
+// Two depositions: the first at the width packing_fraction_estimate gives, the second at that
+// width scaled by (first cover level / cover_thickness), so the relaxed cover is cover_thickness
+// thick whatever the gravity.
 Assembly build_assembly(const Params&);
 Assembly build_assembly(const Params&, AssemblyStats* stats);
+
+// The cover's level: the median top-surface height (1-unit bins) over the middle 80 % of the
+// width [length].
+double cover_level(const Assembly&);
 
 // Uniform random placement without overlap in [0,width] x [0,height] (no settling); for tests.
 Assembly random_placement(const Params&, double width, double height, int count);

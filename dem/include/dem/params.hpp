@@ -21,10 +21,12 @@ namespace tridem::dem {
 // Equilibrium separation R_ij of a bond.
 enum class Equilibrium {
   settled,  // R_ij = distance in the settled assembly (paper, section 2.1)
-  radii     // R_ij = r_i + r_j (lattice-solid / ESyS-Particle convention)
+  radii,    // R_ij = r_i + r_j (lattice-solid / ESyS-Particle convention)
+  contact   // R_ij = max(d, r_i + r_j): each bond takes over the force its contact carried, so the
+            // bonded cover starts in the settled force balance and does not compact a second time
 };
 inline constexpr std::pair<std::string_view, Equilibrium> kEquilibriumNames[] = {
-    {"settled", Equilibrium::settled}, {"radii", Equilibrium::radii}};
+    {"settled", Equilibrium::settled}, {"radii", Equilibrium::radii}, {"contact", Equilibrium::contact}};
 
 // How a disc moves: integrated, or prescribed with one of the rigid basement blocks.
 enum class Kind : std::int8_t { free = 0, welded_footwall = 1, welded_hanging_wall = 2 };
@@ -193,7 +195,8 @@ inline constexpr std::tuple kParamTable{
     param(&Params::gravity, "gravity", "gravity", "length/time^2", non_negative(), Effect::trajectory, 4,
           "gravitational acceleration g"),
     param(&Params::equilibrium, "equilibrium", "equilibrium", "", Rule{}, Effect::trajectory, 0,
-          "bond rest length: settled (pair distance after settling, paper) | radii (r_i + r_j)"),
+          "bond rest length: settled (pair distance after settling, paper) | radii (r_i + r_j) | contact "
+          "(max of the two: the bond carries its contact's load)"),
     param(&Params::bond_gap, "bond_gap", "bond-gap", "", within('[', 0, 0.5, ')', "(fraction of r_i + r_j)"),
           Effect::trajectory, 0, "bond neighbours with gap < bond-gap*(r_i + r_j)"),
     param(&Params::fault_dip, "fault_dip", "dip", "deg", within('(', 0, 90, ')', "degrees"), Effect::trajectory, 0,

@@ -69,6 +69,12 @@ class Simulation {
   std::size_t broken_bond_count() const;
   std::size_t bond_count() const;
   double mean_bonds_per_particle() const;   // 2 * bonds / particles
+  // Overburden against bond strength, G = (M g / W) / (K eps_b): the cover's weight per unit
+  // width at its base (M the total disc mass, W the width; force per unit length in 2D) over the
+  // tensile force per unit length at which bonds break, K eps_b (eq. 1: a bond of rest length R
+  // breaks at K eps_b R; about one bond per R crosses a unit length). G << 1: cohesion holds
+  // cliffs against gravity; G >> 1: gravity dominates. [-]
+  double gravity_number() const;
   int max_coordination() const;             // most bonds on one disc
   double critical_dt() const;               // 2 / sqrt(z_max K / m_min) for this assembly [time]
   double kinetic_energy() const;            // sum m v^2 / 2 (free discs)
