@@ -54,8 +54,12 @@ struct Params {
   double spring_constant = 20.0;      // K [mass/time^2]
   double breaking_strain = 0.05;      // eps_b: bond breaks when r - R_ij > eps_b R_ij
   double viscosity = 3.0;             // nu: damping force -nu v [mass/time]
-  double gravity = 0.008;             // g [length/time^2], -y; ~1 % compaction at the cover base
-  Equilibrium equilibrium = Equilibrium::settled;
+  // g [length/time^2], -y. Not given by the paper; calibrated on the standard model (45 deg,
+  // eps_b 0.05, 3 packings per value, docs/calibration.md): 0.048, gravity number G = 1.77.
+  double gravity = 0.048;
+  // Calibrated with gravity (docs/calibration.md): `settled` compacts the bonded cover a second
+  // time under g (40 -> 37.8 units at g 0.064), `contact` keeps it ca. 40 units thick.
+  Equilibrium equilibrium = Equilibrium::contact;
   double bond_gap = 0.05;             // neighbours with gap < bond_gap*(r_i+r_j) are bonded [-]
 
   // ---- basement, welding, loading and time ------------------------------------------------
