@@ -14,6 +14,7 @@ add_library(tridem_dem STATIC
   src/run.cpp
   src/measures/profile.cpp
   src/measures/surface.cpp
+  src/measures/beds.cpp
   src/measures/fault.cpp
   src/measures/velocity.cpp
   src/measures/compaction.cpp

@@ -76,22 +76,130 @@ struct MeasureOptions {
   // Neighbouring broken bonds along a localised slip surface sit 0.5-1 rest length apart; 2.5
   // bridges one intact disc in the zone (strong cover breaks sparsely) but not two.
   double front_link_factor = 2.5;
+  // Hinge windows (bed thickness, broken bonds): +- this many length units of x about a hinge.
+  double hinge_window = 5.0;
+  // Curvature beside the fault: a quadratic fitted over this many length units of a bed top on
+  // each side of the fault's crossing, leaving out fault_side_gap next to it (the fault zone).
+  double fault_side_window = 6.0;
+  double fault_side_gap = 1.0;
+  // Localisation index: broken bonds within this many mean rest lengths of the main fault.
+  double localisation_factor = 2.0;
+  // Velocity transition: a row's smoothed hanging-wall -> footwall decrease counts as monotonic
+  // while no step rises by more than this fraction of the slip increment (the cell-mean noise of
+  // 2 x 2 cells holding ~2 discs each).
+  double monotonic_tolerance = 0.1;
 };
 
 // The final surface's undeformed levels (median of the 5-bin-smoothed heights over the
-// reference_fraction of the width at each end; the hanging wall on the left, DESIGN section 3),
+// reference_fraction of the width at each end, each band reaching at least half that fraction
+// past the profile's first or last bin, so that a side wall that moved in leaves it bins; the
+// hanging wall on the left, DESIGN section 3),
 // the deformed-zone widths and the forelimb mean dip between the hinges. Zone width: scanning
 // inward from the inner edge of each reference band, the first bin of the smoothed surface that
 // departs from its side's level by more than the threshold, 0 if the surface never departs on
 // both sides; `zone_width` with the threshold zone_relief_fraction * relief, NaN (as `limb`)
 // unless the relief exceeds zone_threshold; `zone_width_threshold` with zone_threshold. All NaN
 // with fewer than 10 bins.
+// The hinges are the edges of zone_width: hinge_left the anticlinal hinge (hanging-wall side,
+// where the profile leaves the hanging-wall level by the threshold), hinge_right the synclinal
+// one; NaN unless both exist. chord_dip_deg: dip of the chord between the two hinge points of the
+// 5-bin-smoothed profile, atan(|dy| / dx) (the hinges lie at 90 % and 10 % of the relief above
+// the footwall level, so the chord spans the middle 80 %).
 struct SurfaceMeasures {
   double footwall_level = NAN, hanging_wall_level = NAN;   // [length]
   double zone_width = NAN, zone_width_threshold = NAN;     // [length]
+  double hinge_left = NAN, hinge_right = NAN;              // [length] x of the hinges
+  double chord_dip_deg = NAN;
   LimbDip limb;
 };
 SurfaceMeasures measure_surface(const SurfaceProfile& final_surface, double width, const MeasureOptions&);
+
+// Asymmetry of the fold about the fault (Finch et al. 2003, section 3.1: "more of the fold in the
+// future hanging wall"): the fraction of the zone [hinge_left, hinge_right] lying left of the
+// basement fault line continued up from `corner` (the moved hanging-wall corner) at `dip_rad`,
+// taken at `height` (the mid-relief level): x_f = corner x + (height - corner y) / tan(dip),
+// fraction = clamp((x_f - hinge_left) / (hinge_right - hinge_left), 0, 1). NaN unless
+// hinge_right > hinge_left and every input is finite.
+double hanging_wall_fraction(double hinge_left, double hinge_right, const Eigen::Vector2d& corner, double dip_rad,
+                             double height);
+
+// ---- marker beds (bed_tops: surface.cpp; the rest: beds.cpp) -----------------------------------
+
+// Top interface of each marker bed (`bed` per disc, 0 ... beds - 1 by initial height): the
+// surface_profile envelope restricted to that bed's discs. Where a fault doubles a bed the
+// envelope is its upper (hanging-wall) copy, as for the top surface. Throws
+// std::invalid_argument when `bed` and the positions differ in length or beds < 1; discs whose
+// bed lies outside [0, beds) are ignored.
+std::vector<SurfaceProfile> bed_tops(const Eigen::Matrix2Xd& pos, const Eigen::VectorXd& radius,
+                                     std::span<const std::int32_t> bed, int beds, double width, double dx = 1.0);
+
+// Orthogonal thickness of the layer between two interfaces (`base` below `top`), relative to
+// `reference` [length]: at each entry of `top`, its distance to the nearest point of the base
+// polyline (segments between neighbouring base entries, not across gaps; searched within 3
+// reference thicknesses in x), negative where the top lies below the base; / reference. For
+// parallel interfaces this is the thickness normal to the bedding at any dip, where a vertical
+// thickness x cos(dip) fails on the short, steep limbs of the DEM folds (the smoothed dip lags the
+// step). Both interfaces are bed-top envelopes carrying the same disc-radius offset, so their
+// distance is the bed's thickness, unbiased. Throws std::invalid_argument unless reference > 0.
+struct LayerThickness { std::vector<double> x, ratio; };
+LayerThickness layer_thickness_ratio(const SurfaceProfile& base, const SurfaceProfile& top, double reference);
+
+// Mean of `ratio` over the entries with lo <= x <= hi; NaN without one (or a NaN bound).
+double window_mean(const LayerThickness&, double lo, double hi);
+
+// Least-squares parabola y = a + b u + c u^2 (u = x - x0) through the profile entries with
+// lo <= x <= hi: y'' = 2c [1/length]; NaN with fewer than 5 entries.
+double profile_curvature(const SurfaceProfile&, double lo, double hi);
+
+// A straight fault segment from a (its lower end) to b (its upper end), e.g. the main fault of
+// the front cluster; NaN ends: no fault.
+struct FaultSegment {
+  Eigen::Vector2d a = Eigen::Vector2d::Constant(NAN), b = Eigen::Vector2d::Constant(NAN);
+  [[nodiscard]] bool valid() const { return a.allFinite() && b.allFinite() && (b - a).norm() > 0; }
+};
+
+// Where the fault segment's line crosses a bed top and the top's curvature on each side (paper
+// section 3.1: "a hanging wall anticline and footwall syncline on either side of the fault
+// plane"). The crossing: the median x of the sign changes of (5-bin-smoothed top - line) between
+// bins whose line height lies within the segment's height range, i.e. a bed the fault cuts below
+// its upper end; NaN (not cut) without one. Curvature (profile_curvature of the unsmoothed top)
+// over [x_c - gap - window, x_c - gap] on the hanging-wall side (left) and [x_c + gap, x_c + gap +
+// window] on the footwall side: an anticline is convex up (< 0), a syncline concave up (> 0).
+struct FaultSideCurvature { double crossing_x = NAN, hanging_wall = NAN, footwall = NAN; };
+FaultSideCurvature fault_side_curvature(const SurfaceProfile& bed_top, const FaultSegment&, double window, double gap);
+
+// What the study reads from the marker beds of one frame (docs/sweep.md): each bed top's
+// measure_surface (levels, zone width between its hinges, limb dip, chord dip) against its
+// initial height; the widening and dip trends with height; orthogonal thickness of each bed
+// (between the tops of beds k-1 and k, k >= 1, against its initial median thickness) at the
+// anticlinal and synclinal hinges of its top (window_mean over +-hinge_window about the hinge,
+// each window cut at the middle of the zone so that a narrow zone's two windows stay apart) and
+// along the limb between them; broken bonds per unit area inside the beds within the hinge
+// windows; and the curvature pair beside the fault.
+struct BedMeasures {
+  std::vector<double> height;             // initial median height of each bed top [length]
+  std::vector<SurfaceMeasures> top;       // each bed top at the frame
+  // Least squares over the tops with a zone width: d(width)/d(height) [-], the line's width at
+  // the cover base (height = cover_base) [length]; d(limb dip)/d(height) [deg/length] over the
+  // tops with a limb dip.
+  double width_height_slope = NAN, width_at_base = NAN, dip_height_slope = NAN;
+  // Beds with both hinges of their top: the mean over those beds of the hinge-window thickness
+  // ratio; broken bonds (midpoints) inside the bed and the window, per unit area of bed there.
+  int hinge_beds = 0;
+  double anticline_thickness_ratio = NAN, syncline_thickness_ratio = NAN;
+  double anticline_broken_density = NAN, syncline_broken_density = NAN;  // [1/length^2]
+  // Along the limb (between the bed top's hinges): the mean ratio and its coefficient of
+  // variation along each bed, averaged over the beds; the rms of log(ratio) over every limb bin
+  // of every bed (ratios <= 0, where the envelopes cross, are left out).
+  double limb_thickness_ratio = NAN, limb_thickness_cv = NAN, zone_thickness_log_rms = NAN;
+  // fault_side_curvature of every bed top the fault cuts: how many, the fraction with the pair
+  // (hanging-wall side < 0 and footwall side > 0), the mean of (footwall - hanging wall) / 2.
+  int fault_cut_beds = 0;
+  double fault_fold_pair_fraction = NAN, fault_fold_curvature = NAN;
+};
+BedMeasures measure_beds(const std::vector<SurfaceProfile>& initial_tops, const std::vector<SurfaceProfile>& tops,
+                         const Eigen::Matrix2Xd& broken_midpoints, const FaultSegment& fault, double width,
+                         double cover_base, const MeasureOptions&);
 
 // ---- fault tip and fault front (fault.cpp) -----------------------------------------------------
 
@@ -127,6 +235,7 @@ TipPropagation tip_propagation(const TipTrackView&, const Geometry&, const Surfa
 struct FaultFront {
   Eigen::Vector2d point = Eigen::Vector2d::Constant(NAN);
   int bonds = 0;  // broken bonds in the cluster
+  std::vector<Eigen::Index> members;  // the cluster's columns of `midpoints`
 };
 // Pure geometry: `midpoints` (2 x n), linked when |a - b| <= link; the cluster is seeded by the
 // midpoints within `link` of `corner`; "farthest up-dip" maximises (p - corner) . up_dip
@@ -134,6 +243,16 @@ struct FaultFront {
 // (hundreds in the paper's runs). Throws std::invalid_argument if link <= 0.
 FaultFront fault_front(const Eigen::Matrix2Xd& midpoints, const Eigen::Vector2d& corner, const Eigen::Vector2d& up_dip,
                        double link);
+
+// The main fault of a cluster of broken-bond midpoints: the principal axis through their
+// centroid, clipped to their extent along it (a from the lowest projection to b the highest, b
+// above a). Invalid with fewer than 3 points or no spread.
+FaultSegment principal_segment(const Eigen::Matrix2Xd& points, std::span<const Eigen::Index> members);
+// Angle [deg] from +x, in (0, 180), of the segment's upward direction; NaN if invalid.
+double segment_angle_deg(const FaultSegment&);
+// Localisation index: the fraction of the points within `distance` of the segment (of its
+// closest point, ends included); NaN without points or without a valid segment.
+double localisation_index(const Eigen::Matrix2Xd& points, const FaultSegment&, double distance);
 
 // Midpoints, in `position` (a frame at `step`, original ids), of the bonds broken by that step
 // (0 <= break_step <= step). Throws std::invalid_argument on a bond index outside the frame.
@@ -155,6 +274,9 @@ struct FrontSample {
   double up_dip_distance = NAN;   // (front - initial basement tip) . (cos d, sin d)
   int bonds = 0;                  // broken bonds in the cluster
   bool in_cover = false;          // below that frame's surface by breach_margin
+  int broken = 0;                 // bonds broken by the frame's step
+  FaultSegment main_fault;        // principal_segment of the cluster
+  double localisation = NAN;      // localisation_index of every broken bond about main_fault
 };
 
 // Post-hoc fault front at every frame with slip > 0 (docs/sweep.md): the bonds broken by the
@@ -169,6 +291,8 @@ struct FrontSample {
 // basement-dip line and chains them one-dimensionally along it, so it stops where the zone bends
 // out of the band and jumps when one late break closes a gap to a zone that formed higher up;
 // the front instead follows the broken bonds wherever they connect in two dimensions.
+// Each frame's main fault is the principal segment of its cluster and its localisation the
+// fraction of that frame's broken bonds within localisation_factor mean rest lengths of it.
 // Empty (link NaN) without frames or without a positive mean rest length.
 struct FrontPropagation {
   std::vector<FrontSample> fronts;
@@ -208,6 +332,34 @@ HangingWallBoundary hanging_wall_boundary(const Eigen::Matrix2Xd& start_position
                                           const Eigen::Matrix2Xd& displacement, double slip_increment,
                                           const std::vector<std::int8_t>& kind, const Geometry&,
                                           const MeasureOptions&);
+
+// The whole transition zone of the same field and rows (Finch et al. 2003, section 3.2, Fig. 11:
+// "an upward-widening, broadly triangular zone attached to the fault tip"; "a smooth decrease in
+// both the magnitude and orientation ... vectors sub-parallel to the fault in the hanging wall").
+// Per row with both edges: width = left edge of the first footwall-like cell - left edge of the
+// first transition cell (the hanging-wall boundary above), centre = their mean.
+// width_height_slope: least squares d(width)/dy over those rows (>= 3); the apex is where that
+// line reaches width 0, on the least-squares centre line x(y) (NaN unless the slope is > 0).
+// monotonic_fraction: the fraction of those rows whose fault-parallel fractions, from the last
+// hanging-wall cell to the first footwall-like cell (3-cell moving average), never rise by more
+// than monotonic_tolerance. The rigid hanging wall: in every row above the corner, the cells with
+// fraction >= transition_fraction at least 5 cells (10 units) and at least the row's transition
+// width left of the row's boundary (all of a row without one; nearer cells may hold discs of the
+// zone: the 0.85 contour lies inside it, and its edge crosses a row obliquely). hanging_wall_angle_deg: direction from +x of the mean displacement of its free
+// discs; NaN without any. hanging_wall_scatter: the rms over those discs of |displacement - their
+// mean| over the slip increment: the field's own noise in a block that moves rigidly (the floor
+// any model's misfit sits on).
+struct TransitionZone {
+  int rows = 0;
+  double width_height_slope = NAN;
+  double apex_x = NAN, apex_y = NAN;
+  double monotonic_fraction = NAN;
+  double hanging_wall_angle_deg = NAN;
+  double hanging_wall_scatter = NAN;
+};
+TransitionZone transition_zone(const Eigen::Matrix2Xd& start_position, double start_slip,
+                               const Eigen::Matrix2Xd& displacement, double slip_increment,
+                               const std::vector<std::int8_t>& kind, const Geometry&, const MeasureOptions&);
 
 // ---- gravitational compaction (compaction.cpp) ------------------------------------------------
 

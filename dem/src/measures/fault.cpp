@@ -1,5 +1,7 @@
 // The fault in the cover: propagation of the tracked tip and of the broken-bond front, the
-// fault's angle (dem/measures.hpp; docs/sweep.md).
+// fault's angle, the main fault of the front cluster and the localisation of the broken bonds
+// about it (dem/measures.hpp; docs/sweep.md).
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -92,12 +94,53 @@ FaultFront fault_front(const Eigen::Matrix2Xd& midpoints, const Eigen::Vector2d&
   FaultFront front;
   front.point = corner;
   front.bonds = static_cast<int>(queue.size());
+  front.members = queue;
   double best = -INFINITY;
   for (Eigen::Index k : queue) {
     const double along = (midpoints.col(k) - corner).dot(up_dip);
     if (along > best) best = along, front.point = midpoints.col(k);
   }
   return front;
+}
+
+FaultSegment principal_segment(const Eigen::Matrix2Xd& points, std::span<const Eigen::Index> members) {
+  FaultSegment seg;
+  if (members.size() < 3) return seg;
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  for (Eigen::Index k : members) centroid += points.col(k);
+  centroid /= static_cast<double>(members.size());
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  for (Eigen::Index k : members) scatter += (points.col(k) - centroid) * (points.col(k) - centroid).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(scatter);
+  if (!(eig.eigenvalues()[1] > 0)) return seg;
+  Eigen::Vector2d axis = eig.eigenvectors().col(1);
+  if (axis.y() < 0) axis = -axis;
+  double lo = INFINITY, hi = -INFINITY;
+  for (Eigen::Index k : members) {
+    const double t = (points.col(k) - centroid).dot(axis);
+    lo = std::min(lo, t), hi = std::max(hi, t);
+  }
+  seg.a = centroid + lo * axis;
+  seg.b = centroid + hi * axis;
+  return seg;
+}
+
+double segment_angle_deg(const FaultSegment& s) {
+  if (!s.valid()) return NAN;
+  const Eigen::Vector2d d = s.b - s.a;
+  return std::atan2(d.y(), d.x()) * kDegPerRad;
+}
+
+double localisation_index(const Eigen::Matrix2Xd& points, const FaultSegment& s, double distance) {
+  if (points.cols() == 0 || !s.valid()) return NAN;
+  const Eigen::Vector2d d = s.b - s.a;
+  const double len2 = d.squaredNorm();
+  Eigen::Index near = 0;
+  for (Eigen::Index k = 0; k < points.cols(); ++k) {
+    const double t = std::clamp((points.col(k) - s.a).dot(d) / len2, 0.0, 1.0);
+    near += (points.col(k) - (s.a + t * d)).norm() <= distance;
+  }
+  return static_cast<double>(near) / static_cast<double>(points.cols());
 }
 
 Eigen::Matrix2Xd broken_bond_midpoints(const Eigen::Matrix2Xd& position, long step, const Bonds& bonds) {
@@ -128,14 +171,16 @@ FrontPropagation front_propagation(const std::vector<FrameView>& frames, const B
   double rest_sum = 0;
   for (double r : bonds.rest_length) rest_sum += r;
   if (bonds.rest_length.empty() || !(rest_sum > 0)) return m;
-  m.link = o.front_link_factor * rest_sum / static_cast<double>(bonds.rest_length.size());
+  const double mean_rest = rest_sum / static_cast<double>(bonds.rest_length.size());
+  m.link = o.front_link_factor * mean_rest;
   const Eigen::Vector2d up = g.up_dip();
   const Eigen::Vector2d tip0(g.tip_x, g.tip_y);
   std::vector<double> s, dist;
   for (const FrameView& frame : frames) {
     if (!(frame.slip > 0)) continue;
     const Eigen::Vector2d corner = tip0 + frame.slip * up;
-    const FaultFront f = fault_front(broken_bond_midpoints(*frame.position, frame.step, bonds), corner, up, m.link);
+    const Eigen::Matrix2Xd midpoints = broken_bond_midpoints(*frame.position, frame.step, bonds);
+    const FaultFront f = fault_front(midpoints, corner, up, m.link);
     FrontSample sample;
     sample.step = frame.step;
     sample.slip = frame.slip;
@@ -143,6 +188,9 @@ FrontPropagation front_propagation(const std::vector<FrameView>& frames, const B
     sample.y = f.point.y();
     sample.up_dip_distance = (f.point - tip0).dot(up);
     sample.bonds = f.bonds;
+    sample.broken = static_cast<int>(midpoints.cols());
+    sample.main_fault = principal_segment(midpoints, f.members);
+    sample.localisation = localisation_index(midpoints, sample.main_fault, o.localisation_factor * mean_rest);
     const double top = frame.surface != nullptr ? profile_at(frame.surface->x, frame.surface->y, sample.x)
                                                 : lower_surface_at(initial_surface, final_surface, sample.x);
     sample.in_cover = sample.y < top - o.breach_margin;
