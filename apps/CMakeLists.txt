@@ -10,7 +10,8 @@ add_library(tridem_app STATIC
   io/hdf5.cpp io/csv.cpp io/run_file.cpp io/run_recorder.cpp io/assembly_cache.cpp io/fit_record.cpp
   io/fit_input.cpp
   plot/canvas.cpp plot/trishear_figure.cpp plot/dem_frame.cpp plot/fit_figures.cpp plot/study_figures.cpp
-  study/cases.cpp study/measure.cpp study/tables.cpp study/runner.cpp study/folder.cpp study/mpi.cpp
+  study/cases.cpp study/measure.cpp study/ensemble.cpp study/tables.cpp study/statements.cpp study/runner.cpp
+  study/folder.cpp study/mpi.cpp
 )
 # Shipped data (cached assemblies, scenarios) in the source tree.
 target_compile_definitions(tridem_app PRIVATE TRIDEM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

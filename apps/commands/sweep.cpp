@@ -33,6 +33,7 @@ struct SweepOptions {
   std::vector<std::string> set;
   fs::path study_file;
   bool paper = false;
+  int packings = 0;         // 0: the study file's, else 1
   fs::path output;
   int jobs = 0;             // 0: cores / MPI ranks on this node
   int threads = 0;          // 0: cores shared among the running cases
@@ -49,7 +50,8 @@ fs::path paper_study_file() { return fs::path(TRIDEM_DATA_DIR) / "studies" / "pa
 
 StudyRequest study_request(const SweepOptions& o) {
   if (o.paper && !o.study_file.empty()) throw input_error("--paper", "with --study", "give one study: --paper or --study FILE");
-  return StudyRequest{o.paper ? paper_study_file() : o.study_file, o.lists, o.vary, o.set};
+  if (o.packings < 0) throw input_error("--packings", o.packings, "must be >= 1");
+  return StudyRequest{o.paper ? paper_study_file() : o.study_file, o.lists, o.vary, o.set, o.packings};
 }
 
 void run_sweep(SweepOptions& o) {
@@ -64,26 +66,32 @@ void run_sweep(SweepOptions& o) {
                          std::any_of(o.lists.begin(), o.lists.end(), [](const auto& l) { return !l.second.empty(); });
   if (o.tables_only && !have_spec) {
     const FolderSummary s = write_folder_tables(o.output, {}, o.measure);
-    if (!o.quiet) std::cout << "sweep: tables of " << s.finished << " finished of " << s.cases << " cases in " << o.output.string() << "\n";
+    if (!o.quiet)
+      std::cout << "sweep: tables of " << s.finished << " finished of " << s.cases << " cases (" << s.finished_runs
+                << " of " << s.runs << " runs) in " << o.output.string() << "\n";
     return;
   }
 
-  const std::vector<Case> cases = distinct_cases(expand(build_study(study_request(o))));
+  const StudySpec spec = build_study(study_request(o));
+  const int packings = std::max(1, spec.packings);
+  const std::vector<Case> cases = distinct_cases(expand(spec));
 
   if (o.list) {
     for (const Case& c : cases) std::cout << c.name << "\n";
     return;
   }
+  // Every packing of every case is a run of its own (whole runs per MPI rank).
+  const std::vector<Case> runs = packing_runs(cases, packings);
 
   MpiWorld world;
-  if (world.rank() == 0) prepare_folder(o.output, cases);
+  if (world.rank() == 0) prepare_folder(o.output, runs);
   world.barrier();
 
   long failed = 0;
   if (!o.tables_only) {
     const int cores = std::max(1u, std::thread::hardware_concurrency());
     std::vector<std::size_t> mine;
-    for (std::size_t i = 0; i < cases.size(); ++i)
+    for (std::size_t i = 0; i < runs.size(); ++i)
       if (static_cast<int>(i % static_cast<std::size_t>(world.size())) == world.rank()) mine.push_back(i);
     RunnerOptions r;
     r.executable = fs::read_symlink("/proc/self/exe");
@@ -98,19 +106,17 @@ void run_sweep(SweepOptions& o) {
       std::cerr << "sweep: note: this tridem has no `fit` command; fit columns will say n/a\n";
     r.fit_args = o.fit_args;
     r.quiet = o.quiet;
-    for (const CaseOutcome& c : run_cases(cases, mine, r)) failed += c.finished ? 0 : 1;
+    for (const CaseOutcome& c : run_cases(runs, mine, r)) failed += c.finished ? 0 : 1;
   }
   failed = world.sum(failed);
   world.barrier();
 
   if (world.rank() == 0) {
-    std::vector<std::string> names;
-    for (const Case& c : cases) names.push_back(c.name);
-    const FolderSummary s = write_folder_tables(o.output, names, o.measure);
+    const FolderSummary s = write_folder_tables(o.output, case_runs(cases, packings), o.measure);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!o.quiet)
-      std::cout << "sweep: " << s.cases << " cases, " << s.finished << " with a complete run file, " << failed
-                << " not finished; "
+      std::cout << "sweep: " << s.cases << " cases x " << packings << " packing(s), " << s.finished_runs
+                << " runs with a complete run file, " << failed << " not finished; "
                 << "tables in " << o.output.string() << " (" << static_cast<long>(wall + 0.5) << " s wall"
                 << (world.active() ? ", " + std::to_string(world.size()) + " MPI ranks" : "") << ")\n";
   }
@@ -128,7 +134,10 @@ void add_sweep_command(CLI::App& root) {
   cmd->add_option("--vary", o->vary, "any simulate key to sweep: key=v1,v2,... (repeatable)");
   cmd->add_option("--set", o->set, "a simulate key fixed for every case: key=value (repeatable)");
   cmd->add_option("--study", o->study_file, "study file (TOML, see docs/sweep.md)");
-  cmd->add_flag("--paper", o->paper, "the paper's seven models (data/studies/paper.toml)");
+  cmd->add_flag("--paper", o->paper, "the paper's seven models, 5 packings each (data/studies/paper.toml)");
+  cmd->add_option("--packings", o->packings,
+                  "independent packings per case (assembly seeds: the case's seed + 0 ... N-1; default: the study "
+                  "file's `packings`, else 1)");
   cmd->add_option("-o,--output", o->output, "sweep folder (one directory per case, tables)");
   cmd->add_option("-j,--jobs", o->jobs, "cases run side by side (0: cores, shared among MPI ranks on a node)")
       ->capture_default_str();

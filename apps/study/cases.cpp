@@ -189,6 +189,13 @@ StudySpec read_study_file(const std::filesystem::path& path) {
     if (value->is_array_of_tables())
       throw toml_error(key->source(), "[[" + name + "]]", "array of tables", "a product is one [section]");
     const toml::table* section = value->as_table();
+    if (name == "packings") {
+      const auto n = value->value<std::int64_t>();
+      if (!value->is_integer() || !n || *n < 1)
+        throw toml_error(value->source(), "packings", toml_text(*value), "must be an integer >= 1");
+      spec.packings = static_cast<int>(*n);
+      continue;
+    }
     if (section == nullptr) {
       // Top-level keys are fixed settings; an array is one array value (e.g. frames = [...]).
       check_simulate_setting(*key, *value);
@@ -223,6 +230,8 @@ StudySpec read_study_file(const std::filesystem::path& path) {
 StudySpec build_study(const StudyRequest& request) {
   StudySpec spec;
   if (!request.study_file.empty()) spec = read_study_file(request.study_file);
+  if (request.packings < 0) throw input_error("--packings", request.packings, "must be >= 1");
+  if (request.packings > 0) spec.packings = request.packings;
 
   Product cli;
   auto add_axis = [&](const std::string& key, const std::string& list, const std::string& field) {
@@ -274,11 +283,40 @@ SimulateOptions resolve_case(const Case& c) {
   }
 }
 
-// Adds the window starts to the frames unless they are set; returns the physics-only resolved
-// config (the case's identity).
+// A run of another length than simulate's default keeps the paper's schedule relative to it:
+// unless set, the default frames and displacement windows are scaled by steps / default steps
+// (rounded to whole steps), so a short test run has its frames and windows at the paper's
+// fractions of the slip.
+void scale_schedule(Case& c, const dem::Params& p) {
+  const dem::Params d;
+  if (p.steps == d.steps) return;
+  const double ratio = static_cast<double>(p.steps) / static_cast<double>(d.steps);
+  const auto scaled = [ratio](long step) { return std::lround(static_cast<double>(step) * ratio); };
+  if (c.settings.count("windows") == 0) {
+    std::string list;
+    for (const auto& [a, b] : d.displacement_windows)
+      if (scaled(b) > scaled(a))
+        list += (list.empty() ? "\"" : ", \"") + std::to_string(scaled(a)) + "_" + std::to_string(scaled(b)) + "\"";
+    if (!list.empty()) c.settings["windows"] = "[" + list + "]";
+  }
+  if (c.settings.count("frames") == 0) {
+    std::set<long> frames;
+    for (long f : d.frame_steps)
+      if (scaled(f) > 0) frames.insert(scaled(f));
+    std::string list;
+    for (long f : frames) list += (list.empty() ? "" : ", ") + std::to_string(f);
+    if (!list.empty()) c.settings["frames"] = "[" + list + "]";
+  }
+}
+
+// Scales the schedule to the run's length (scale_schedule) and adds the window starts to the
+// frames unless they are set; returns the physics-only resolved config (the case's identity).
 std::string complete_case(Case& c) {
   SimulateOptions o = resolve_case(c);
-  if (c.settings.count("frames") == 0) {
+  const bool frames_set = c.settings.count("frames") != 0;
+  scale_schedule(c, o.input.params);
+  o = resolve_case(c);
+  if (!frames_set) {
     const dem::Params& p = o.input.params;
     std::set<long> frames(p.frame_steps.begin(), p.frame_steps.end());
     const std::size_t before = frames.size();
@@ -302,6 +340,25 @@ std::vector<Case> distinct_cases(std::vector<Case> expanded) {
   for (Case& c : expanded)
     if (resolved.insert(complete_case(c)).second) cases.push_back(std::move(c));
   return cases;
+}
+
+std::string packing_run_name(const std::string& case_name, int packing) {
+  return packing <= 1 ? case_name : case_name + "/packing-" + std::to_string(packing);
+}
+
+std::vector<Case> packing_runs(const std::vector<Case>& cases, int packings) {
+  if (packings < 1) throw input_error("--packings", packings, "must be >= 1");
+  std::vector<Case> runs;
+  for (const Case& c : cases) {
+    const std::uint64_t seed = resolve_case(c).input.params.seed;
+    for (int k = 1; k <= packings; ++k) {
+      Case run = c;
+      run.name = packing_run_name(c.name, k);
+      if (k > 1) run.settings["seed"] = std::to_string(seed + static_cast<std::uint64_t>(k - 1));
+      runs.push_back(std::move(run));
+    }
+  }
+  return runs;
 }
 
 }  // namespace tridem::app::study

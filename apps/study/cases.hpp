@@ -23,6 +23,7 @@ struct Product {
 struct StudySpec {
   std::vector<Product> products;
   std::map<std::string, std::string> fixed;  // key -> TOML value text, shared by every case
+  int packings = 0;                          // independent packings per case; 0: not given (1)
 };
 
 struct Case {
@@ -52,9 +53,10 @@ std::vector<Case> expand(const StudySpec& spec);
 // `--config` file for `tridem simulate`.
 std::string case_config_toml(const Case& c);
 
-// Reads a study file (TOML, docs/sweep.md): top-level keys are fixed settings; every [section]
-// is one product whose keys are axes (a scalar or an array of values), in file order. Throws
-// InputError naming file, line and column (syntax, duplicate key, nested table, bad key).
+// Reads a study file (TOML, docs/sweep.md): top-level keys are fixed settings, except
+// `packings` (the number of packings per case, an integer >= 1); every [section] is one product
+// whose keys are axes (a scalar or an array of values), in file order. Throws InputError naming
+// file, line and column (syntax, duplicate key, nested table, bad key).
 StudySpec read_study_file(const std::filesystem::path& path);
 
 // What a sweep's command line asks for. Keys swept on the command line replace the same keys in
@@ -64,6 +66,7 @@ struct StudyRequest {
   std::vector<std::pair<std::string, std::string>> lists;  // key -> comma list of values ("" = none)
   std::vector<std::string> vary;                           // key=v1,v2,...
   std::vector<std::string> set;                            // key=value
+  int packings = 0;                                        // --packings; 0: the study file's (else 1)
 };
 StudySpec build_study(const StudyRequest& request);
 
@@ -72,5 +75,15 @@ StudySpec build_study(const StudyRequest& request);
 // window's start step is stored as a frame too (the velocity figure and the transition-zone
 // measure need the positions there). Throws InputError "case <name>: ..." for a bad setting.
 std::vector<Case> distinct_cases(std::vector<Case> cases);
+
+// The runs of an ensemble over packings (docs/sweep.md "Packings"): packing 1 of a case is the
+// case itself (its directory, its settings); packing k >= 2 lives in <case>/packing-<k> with the
+// case's settings and seed = the case's seed (simulate's default 1 unless set) + k - 1, so every
+// packing is an independent assembly and a study grows by adding packings. Run names are the
+// directories relative to the sweep folder, cases in order, packings within each. Throws
+// InputError naming --packings if packings < 1.
+std::vector<Case> packing_runs(const std::vector<Case>& cases, int packings);
+// "<case>" for packing 1, "<case>/packing-<k>" for k >= 2.
+std::string packing_run_name(const std::string& case_name, int packing);
 
 }  // namespace tridem::app::study

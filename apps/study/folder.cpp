@@ -7,6 +7,7 @@
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
 #include "study/runner.hpp"
+#include "study/statements.hpp"
 #include "study/tables.hpp"
 
 namespace tridem::app::study {
@@ -95,19 +96,85 @@ std::vector<CaseMeasures> measure_folder(const fs::path& dir, std::vector<std::s
   return rows;
 }
 
-FolderSummary write_folder_tables(const fs::path& dir, std::vector<std::string> names, const MeasureOptions& o) {
-  if (names.empty()) names = folder_cases(dir);
+std::vector<CaseRuns> case_runs(const std::vector<Case>& cases, int packings) {
+  std::vector<CaseRuns> out;
+  for (const Case& c : cases) {
+    CaseRuns r{c.name, {}};
+    for (int k = 1; k <= packings; ++k) r.runs.push_back(packing_run_name(c.name, k));
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::vector<CaseRuns> folder_case_runs(const fs::path& dir) {
+  std::vector<CaseRuns> out;
+  for (const std::string& name : folder_cases(dir)) {
+    CaseRuns r{name, {name}};
+    std::vector<int> packings;
+    std::error_code ec;
+    if (fs::is_directory(dir / name, ec))
+      for (const fs::directory_entry& e : fs::directory_iterator(dir / name)) {
+        const std::string f = e.path().filename().string();
+        if (!e.is_directory() || f.rfind("packing-", 0) != 0 || !fs::exists(e.path() / "case.toml")) continue;
+        const std::string k = f.substr(8);
+        if (!k.empty() && k.find_first_not_of("0123456789") == std::string::npos) packings.push_back(std::stoi(k));
+      }
+    std::sort(packings.begin(), packings.end());
+    for (int k : packings)
+      if (k >= 2) r.runs.push_back(packing_run_name(name, k));
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::vector<CaseEnsemble> measure_ensembles(const fs::path& dir, const std::vector<CaseRuns>& cases, const MeasureOptions& o) {
+  std::vector<CaseEnsemble> out;
+  for (const CaseRuns& c : cases) {
+    CaseEnsemble e{c.name, static_cast<int>(c.runs.size()), {}};
+    for (std::size_t k = 0; k < c.runs.size(); ++k) {
+      if (!run_file_complete(dir / c.runs[k] / "run.h5")) continue;
+      CaseMeasures m = measure_case(dir / c.runs[k], c.name, o);
+      m.packing = static_cast<int>(k) + 1;
+      e.runs.push_back(std::move(m));
+    }
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+FolderSummary write_folder_tables(const fs::path& dir, std::vector<CaseRuns> cases, const MeasureOptions& o) {
+  if (cases.empty()) cases = folder_case_runs(dir);
+  FolderSummary summary;
   std::ostringstream list;
-  list << "case,status\n";
-  for (const std::string& name : names) list << '"' << name << "\"," << case_status(dir / name) << '\n';
+  list << "case,status,packings,packings_finished\n";
+  for (const CaseRuns& c : cases) {
+    int finished = 0, complete = 0;
+    for (const std::string& run : c.runs) {
+      const std::string status = case_status(dir / run);
+      finished += status == "finished";
+      complete += status != "pending";
+    }
+    const int n = static_cast<int>(c.runs.size());
+    const std::string status = finished == n ? "finished" : complete == n ? "fits missing" : "pending";
+    list << '"' << c.name << "\"," << status << ',' << n << ',' << finished << '\n';
+    summary.runs += c.runs.size();
+  }
   write_text_file(dir / "cases.csv", list.str());
 
-  const std::vector<CaseMeasures> rows = measure_folder(dir, names, o);
-  write_text_file(dir / "table.csv", table_csv(rows));
-  write_text_file(dir / "table.md", table_markdown(rows));
-  write_text_file(dir / "velocity.csv", velocity_csv(rows));
-  write_text_file(dir / "statements.md", statements_markdown(rows));
-  return FolderSummary{names.size(), rows.size()};
+  std::vector<CaseEnsemble> ensembles = measure_ensembles(dir, cases, o);
+  summary.cases = cases.size();
+  for (const CaseEnsemble& e : ensembles) {
+    summary.finished += !e.runs.empty();
+    summary.finished_runs += e.runs.size();
+  }
+  std::erase_if(ensembles, [](const CaseEnsemble& e) { return e.runs.empty(); });
+  write_text_file(dir / "table.csv", table_csv(ensembles));
+  write_text_file(dir / "table.md", table_markdown(ensembles));
+  write_text_file(dir / "packings.csv", packings_csv(ensembles));
+  write_text_file(dir / "velocity.csv", velocity_csv(ensembles));
+  write_text_file(dir / "frames.csv", frames_csv(ensembles));
+  write_text_file(dir / "statements.md", statements_markdown(ensembles));
+  return summary;
 }
 
 }  // namespace tridem::app::study

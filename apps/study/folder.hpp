@@ -1,12 +1,14 @@
 #pragma once
 // A sweep folder on disk: one directory per case (case.toml, run.h5, fit*.json, log.txt) and the
-// study files written from whatever is finished: cases.csv, table.csv, table.md, velocity.csv,
-// statements.md (docs/sweep.md).
+// study files written from whatever is finished: cases.csv, table.csv, table.md, packings.csv,
+// velocity.csv, frames.csv, statements.md (docs/sweep.md). A case's packing k >= 2 lives in
+// <case>/packing-<k>.
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "study/cases.hpp"
+#include "study/ensemble.hpp"
 #include "study/measure.hpp"
 
 namespace tridem::app::study {
@@ -26,17 +28,36 @@ std::vector<std::string> folder_cases(const std::filesystem::path& dir, const st
 // "finished" (run file complete, every fit file present), "fits missing" (run only), "pending".
 std::string case_status(const std::filesystem::path& case_dir);
 
-// Measures of every case whose run file is complete, in `names` order (empty: folder_cases).
+// Measures of every case whose run file (<case>/run.h5: its first packing) is complete, in
+// `names` order (empty: folder_cases).
 std::vector<CaseMeasures> measure_folder(const std::filesystem::path& dir, std::vector<std::string> names,
                                          const MeasureOptions& options);
 
+// A case and the directories of its packings (relative to the sweep folder, packing order:
+// packing_run_name).
+struct CaseRuns {
+  std::string name;
+  std::vector<std::string> runs;
+};
+// The cases of a sweep with `packings` packings each.
+std::vector<CaseRuns> case_runs(const std::vector<Case>& cases, int packings);
+// The cases of a folder (folder_cases), each with the packings found on disk: the case directory
+// and every <case>/packing-<k> holding a case.toml, by k.
+std::vector<CaseRuns> folder_case_runs(const std::filesystem::path& dir);
+
+// The ensemble of every case: its runs with a complete run file, measured (packing k, seed).
+std::vector<CaseEnsemble> measure_ensembles(const std::filesystem::path& dir, const std::vector<CaseRuns>& cases,
+                                            const MeasureOptions& options);
+
 struct FolderSummary {
   std::size_t cases = 0;
-  std::size_t finished = 0;  // rows in the tables (complete run files)
+  std::size_t finished = 0;  // rows in the tables (cases with a complete run file)
+  std::size_t runs = 0, finished_runs = 0;
 };
 
-// Writes cases.csv, table.csv, table.md, velocity.csv and statements.md (each atomically).
-FolderSummary write_folder_tables(const std::filesystem::path& dir, std::vector<std::string> names,
+// Writes cases.csv, table.csv, table.md, packings.csv, velocity.csv, frames.csv and
+// statements.md (each atomically). `cases` empty: folder_case_runs.
+FolderSummary write_folder_tables(const std::filesystem::path& dir, std::vector<CaseRuns> cases,
                                   const MeasureOptions& options);
 
 }  // namespace tridem::app::study

@@ -9,6 +9,8 @@
 
 #include "common/errors.hpp"
 #include "dem/measures.hpp"
+#include "fit/problem.hpp"
+#include "trishear/kinematics.hpp"
 
 namespace tridem::app::study {
 
@@ -30,17 +32,59 @@ dem::Geometry geometry(const RunData& run) {
 }
 dem::SurfaceProfile profile(const SurfaceSample& s) { return dem::SurfaceProfile{s.x, s.y}; }
 
-// See VelocityWindowFit::dem_hw_boundary_dip_deg.
+const FrontSample* front_at(const CaseMeasures& m, long step) {
+  for (const FrontSample& f : m.fronts)
+    if (f.step == step) return &f;
+  return nullptr;
+}
+
+// See VelocityWindowFit::dem_hw_boundary_dip_deg and VelocityWindowFit::zone.
 void measure_transition(const RunData& run, long a, long b, const Eigen::Matrix2Xd& disp, const MeasureOptions& o,
-                        VelocityWindowFit& v) {
+                        const CaseMeasures& m, VelocityWindowFit& v) {
+  v.slip_increment = static_cast<double>(b - a) * run.slip_per_step;
   const auto frame = run.frames.find(a);
   if (frame == run.frames.end()) return;
+  const dem::Geometry g = geometry(run);
   const dem::HangingWallBoundary h =
-      dem::hanging_wall_boundary(frame->second.position, frame->second.slip, disp,
-                                 static_cast<double>(b - a) * run.slip_per_step, run.kind, geometry(run), o);
+      dem::hanging_wall_boundary(frame->second.position, frame->second.slip, disp, v.slip_increment, run.kind, g, o);
   v.dem_hw_boundary_dip_deg = h.dip_deg;
   v.dem_hw_boundary_antithetic = h.antithetic;
   v.dem_boundary_rows = h.rows;
+  v.zone = dem::transition_zone(frame->second.position, frame->second.slip, disp, v.slip_increment, run.kind, g, o);
+  v.hw_vector_misalignment_deg = std::abs(v.zone.hanging_wall_angle_deg - run.fault_dip_deg);
+  const Eigen::Vector2d apex(v.zone.apex_x, v.zone.apex_y);
+  if (!apex.allFinite()) return;
+  const Eigen::Vector2d corner = Eigen::Vector2d(run.tip_x, run.tip_y) + frame->second.slip * g.up_dip();
+  v.apex_distance = (apex - corner).norm();
+  if (const FrontSample* f = front_at(m, a)) v.apex_distance = std::min(v.apex_distance, (apex - Eigen::Vector2d(f->x, f->y)).norm());
+}
+
+// The bed tops of the last frame and what the study reads from them (CaseMeasures::beds).
+void measure_bed_tops(const RunData& run, const dem::SurfaceProfile& initial_surface, const MeasureOptions& o,
+                      CaseMeasures& m) {
+  if (run.frames.empty() || static_cast<Eigen::Index>(run.bed.size()) != run.initial_position.cols()) return;
+  const int beds = run.bed.empty() ? 0 : *std::max_element(run.bed.begin(), run.bed.end()) + 1;
+  if (beds < 2) return;
+  const RunFrame& last = run.frames.rbegin()->second;
+  const dem::Bonds bonds{run.bond_i, run.bond_j, run.rest_length, run.break_step};
+  const dem::FaultSegment fault = m.fronts.empty() ? dem::FaultSegment{} : m.fronts.back().main_fault;
+  m.beds = dem::measure_beds(dem::bed_tops(run.initial_position, run.radius, run.bed, beds, run.width),
+                             dem::bed_tops(last.position, run.radius, run.bed, beds, run.width),
+                             dem::broken_bond_midpoints(last.position, last.step, bonds), fault, run.width,
+                             run.basement_top_y, o);
+  m.upper_bed = beds - 2;
+  const double half = 0.5 * (dem::median(initial_surface.y) + run.basement_top_y);
+  for (int k = 0; k < beds; ++k) {
+    const double h = m.beds.height[static_cast<std::size_t>(k)];
+    if (m.mid_bed < 0 || std::abs(h - half) < std::abs(m.beds.height[static_cast<std::size_t>(m.mid_bed)] - half)) m.mid_bed = k;
+    if (m.deep_bed < 0 && std::isfinite(m.beds.top[static_cast<std::size_t>(k)].zone_width)) m.deep_bed = k;
+  }
+  const dem::SurfaceMeasures& mid = m.beds.top[static_cast<std::size_t>(m.mid_bed)];
+  const Eigen::Vector2d corner = Eigen::Vector2d(run.tip_x, run.tip_y) + last.slip * geometry(run).up_dip();
+  m.mid_bed_hw_fraction = dem::hanging_wall_fraction(mid.hinge_left, mid.hinge_right, corner, run.fault_dip_deg / kDeg,
+                                                     0.5 * (mid.footwall_level + mid.hanging_wall_level));
+  if (m.deep_bed >= 0) m.zone_widening = m.zone_width - m.beds.top[static_cast<std::size_t>(m.deep_bed)].zone_width;
+  if (m.zone_width > 0) m.zone_width_base_fraction = m.beds.width_at_base / m.zone_width;
 }
 
 }  // namespace
@@ -81,6 +125,7 @@ CaseMeasures measure_run(const RunData& run, const MeasureOptions& o) {
   m.dip_deg = run.fault_dip_deg;
   m.particles = run.particles;
   m.steps = run.steps;
+  m.seed = run.seed;
   m.final_slip = run.frames.empty() ? static_cast<double>(run.steps) * run.slip_per_step : run.frames.rbegin()->second.slip;
   m.bonds = static_cast<long>(run.break_step.size());
   m.broken_bonds = static_cast<long>(std::count_if(run.break_step.begin(), run.break_step.end(), [](std::int64_t s) { return s >= 0; }));
@@ -99,6 +144,12 @@ CaseMeasures measure_run(const RunData& run, const MeasureOptions& o) {
   m.zone_width_threshold = surface.zone_width_threshold;
   m.forelimb_dip_deg = surface.limb.dip_deg;
   if (surface.limb.bins > 0) m.forelimb_limb_width = surface.limb.x_last - surface.limb.x_first;
+  m.zone_hinge_left = surface.hinge_left;
+  m.zone_hinge_right = surface.hinge_right;
+  m.surface_chord_dip_deg = surface.chord_dip_deg;
+  m.zone_hw_fraction = dem::hanging_wall_fraction(surface.hinge_left, surface.hinge_right,
+                                                  Eigen::Vector2d(g.tip_x, g.tip_y) + m.final_slip * g.up_dip(),
+                                                  g.fault_dip_rad, 0.5 * (surface.footwall_level + surface.hanging_wall_level));
 
   const dem::TipPropagation tip =
       dem::tip_propagation({run.tip.slip, run.tip.x, run.tip.y}, g, initial, final_surface,
@@ -123,14 +174,100 @@ CaseMeasures measure_run(const RunData& run, const MeasureOptions& o) {
   m.front_link = front.link;
   m.front_ps = front.ps;
   m.front_ps_samples = front.samples;
+  for (const FrontSample& f : m.fronts) {
+    FrameMeasures fm;
+    fm.step = f.step;
+    fm.slip = f.slip;
+    if (const auto own = run.surface.find(f.step); own != run.surface.end()) {
+      const dem::SurfaceMeasures s = dem::measure_surface(profile(own->second), run.width, o);
+      fm.limb_dip_deg = s.limb.dip_deg;
+      fm.zone_width = s.zone_width;
+      fm.chord_dip_deg = s.chord_dip_deg;
+    }
+    fm.front_up_dip_distance = f.up_dip_distance;
+    fm.front_bonds = f.bonds;
+    fm.broken_bonds = f.broken;
+    fm.localisation_index = f.localisation;
+    m.frame_measures.push_back(fm);
+  }
   if (m.fronts.empty()) return m;
   m.front_height_fraction = front.height_fraction;
   m.front_breached = front.breached;
   m.front_depth = front.depth;
-  m.final_front_x = m.fronts.back().x;
-  m.final_front_y = m.fronts.back().y;
-  m.final_front_bonds = m.fronts.back().bonds;
+  const FrontSample& last_front = m.fronts.back();
+  m.final_front_x = last_front.x;
+  m.final_front_y = last_front.y;
+  m.final_front_bonds = last_front.bonds;
+  m.front_cluster_angle_deg = dem::segment_angle_deg(last_front.main_fault);
+  m.localisation_index = last_front.localisation;
+  if (last_front.broken > 0) m.front_cluster_fraction = static_cast<double>(last_front.bonds) / last_front.broken;
+  if (last_front.bonds > 0) {
+    const Eigen::Vector2d r = Eigen::Vector2d(last_front.x, last_front.y) - (Eigen::Vector2d(g.tip_x, g.tip_y) + last_front.slip * g.up_dip());
+    m.front_line_angle_deg = std::atan2(r.y(), r.x()) * kDeg;
+  }
+  measure_bed_tops(run, initial, o, m);
   return m;
+}
+
+std::vector<double> rms_per_bed(const std::vector<double>& residual, const std::vector<std::int32_t>& bed, int beds) {
+  std::vector<double> sum(static_cast<std::size_t>(std::max(0, beds)), 0.0), count(sum.size(), 0.0);
+  for (std::size_t i = 0; i < residual.size() && i < bed.size(); ++i) {
+    if (bed[i] < 0 || bed[i] >= beds || !std::isfinite(residual[i])) continue;
+    sum[static_cast<std::size_t>(bed[i])] += residual[i] * residual[i];
+    count[static_cast<std::size_t>(bed[i])] += 1;
+  }
+  std::vector<double> rms(sum.size(), NAN);
+  for (std::size_t k = 0; k < sum.size(); ++k)
+    if (count[k] > 0) rms[k] = std::sqrt(sum[k] / count[k]);
+  return rms;
+}
+
+void measure_fits(const RunData& run, CaseMeasures& m) {
+  const Eigen::Vector2d up = geometry(run).up_dip();
+  if (m.velocity.size() >= 2) {
+    const VelocityWindowFit &early = m.velocity.front(), &late = m.velocity.back();
+    const Eigen::Vector2d a(early.fit.value(fit::kTipX), early.fit.value(fit::kTipY));
+    const Eigen::Vector2d b(late.fit.value(fit::kTipX), late.fit.value(fit::kTipY));
+    m.vel_tip_advance = (b - a).dot(up);
+    const auto start = [](const VelocityWindowFit& v) { return std::stol(v.window.substr(0, v.window.find('_'))); };
+    const FrontSample* fa = front_at(m, start(early));
+    const FrontSample* fb = front_at(m, start(late));
+    if (fa && fb) m.front_window_advance = fb->up_dip_distance - fa->up_dip_distance;
+  }
+  if (!m.history.present || run.frames.empty() || run.bed.size() != run.kind.size()) return;
+  // The history fit forward-models every free disc to the last frame (trishear, the fit's own
+  // integration; docs/fit.md): residual = |model - DEM| per disc, rms per bed.
+  const fit::Vector v = model_values(m.history);
+  const trishear::Params<double> p{v[fit::kFaultAngle], v[fit::kApex], v[fit::kPs], v[fit::kConcentration], v[fit::kTipX], v[fit::kTipY]};
+  const Eigen::Matrix2Xd& last = run.frames.rbegin()->second.position;
+  std::vector<Eigen::Index> free;
+  for (std::size_t i = 0; i < run.kind.size(); ++i)
+    if (run.kind[i] == 0) free.push_back(static_cast<Eigen::Index>(i));
+  if (free.empty() || !std::isfinite(v[fit::kSlip])) return;
+  Eigen::Matrix2Xd initial(2, static_cast<Eigen::Index>(free.size()));
+  for (std::size_t k = 0; k < free.size(); ++k) initial.col(static_cast<Eigen::Index>(k)) = run.initial_position.col(free[k]);
+  const Eigen::Matrix2Xd model = trishear::forward(p, v[fit::kSlip], initial, trishear::Integration{fit::FitOptions{}.increments});
+  const int beds = *std::max_element(run.bed.begin(), run.bed.end()) + 1;
+  std::vector<double> residual(free.size());
+  std::vector<std::int32_t> bed(free.size());
+  std::vector<double> height_sum(static_cast<std::size_t>(beds), 0.0), height_count(height_sum.size(), 0.0);
+  for (std::size_t k = 0; k < free.size(); ++k) {
+    residual[k] = (model.col(static_cast<Eigen::Index>(k)) - last.col(free[k])).norm();
+    bed[k] = run.bed[static_cast<std::size_t>(free[k])];
+    height_sum[static_cast<std::size_t>(bed[k])] += initial(1, static_cast<Eigen::Index>(k));
+    height_count[static_cast<std::size_t>(bed[k])] += 1;
+  }
+  m.hist_bed_rms = rms_per_bed(residual, bed, beds);
+  std::vector<double> h, r;
+  for (int k = 0; k < beds; ++k)
+    if (std::isfinite(m.hist_bed_rms[static_cast<std::size_t>(k)]))
+      h.push_back(height_sum[static_cast<std::size_t>(k)] / height_count[static_cast<std::size_t>(k)]),
+          r.push_back(m.hist_bed_rms[static_cast<std::size_t>(k)]);
+  if (h.size() >= 3) m.hist_bed_rms_slope = dem::least_squares_slope(h, r);
+}
+
+double determined_history_ps(const CaseMeasures& m) {
+  return m.history.at_bound.empty() ? m.history.value(fit::kPs) : NAN;
 }
 
 CaseMeasures measure_case(const fs::path& case_dir, const std::string& name, const MeasureOptions& o) {
@@ -141,7 +278,7 @@ CaseMeasures measure_case(const fs::path& case_dir, const std::string& name, con
   m.history = read_case_fit(history_fit_path(case_dir));
   for (const auto& [window, field] : run.displacement) {
     VelocityWindowFit v;
-    measure_transition(run, window.first, window.second, field, o, v);
+    measure_transition(run, window.first, window.second, field, o, m, v);
     v.window = window_key(window.first, window.second);
     v.fit = read_case_fit(velocity_fit_path(case_dir, v.window));
     const double apex_deg = v.fit.value(fit::kApex), fault_deg = v.fit.value(fit::kFaultAngle);
@@ -153,6 +290,7 @@ CaseMeasures measure_case(const fs::path& case_dir, const std::string& name, con
     }
     m.velocity.push_back(std::move(v));
   }
+  measure_fits(run, m);
   return m;
 }
 

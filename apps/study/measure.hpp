@@ -4,6 +4,7 @@
 // outputs. Every quantity that cannot be measured is NaN ("n/a" in the tables), never a guess.
 // Definitions in docs/sweep.md.
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -35,10 +36,36 @@ struct VelocityWindowFit {
   double dem_hw_boundary_dip_deg = NAN;
   bool dem_hw_boundary_antithetic = false;
   int dem_boundary_rows = 0;
+  // The DEM field's transition zone (dem::transition_zone) and its apex's distance to the nearer
+  // of the moved basement corner and the fault front at the window start [length].
+  dem::TransitionZone zone;
+  double apex_distance = NAN;
+  double slip_increment = NAN;     // (b - a) x slip_per_step [length]
+  double hw_vector_misalignment_deg = NAN;  // |zone.hanging_wall_angle_deg - fault dip|
+  // The boundary's dip counted against the fault: an antithetic dip d as d, a synthetic one as
+  // 180 - d (continuous through the vertical; the paper's Fig. 11b boundary: 25).
+  [[nodiscard]] double dem_hw_boundary_antithetic_deg() const {
+    return dem_hw_boundary_antithetic ? dem_hw_boundary_dip_deg : 180.0 - dem_hw_boundary_dip_deg;
+  }
+  // Velocity-fit rms over the slip increment (the field's scale).
+  [[nodiscard]] double rms_norm() const { return fit.rms / slip_increment; }
+};
+
+// Measures of one stored frame (slip > 0): its own top surface (/surface/<step>, measure_surface)
+// and its fault front (front_propagation).
+struct FrameMeasures {
+  long step = 0;
+  double slip = NAN;
+  double limb_dip_deg = NAN, zone_width = NAN, chord_dip_deg = NAN;
+  double front_up_dip_distance = NAN;
+  int front_bonds = 0, broken_bonds = 0;
+  double localisation_index = NAN;
 };
 
 struct CaseMeasures {
   std::string name;
+  int packing = 1;                // packing k of the case (assembly seed = the case's seed + k - 1)
+  std::uint64_t seed = 0;         // the run's assembly seed
   double breaking_strain = NAN, dip_deg = NAN;
   long particles = 0, steps = 0;
   double final_slip = NAN;
@@ -76,6 +103,31 @@ struct CaseMeasures {
   double zone_width_threshold = NAN;      // [length] departure by more than zone_threshold (the first definition)
   double footwall_level = NAN, hanging_wall_level = NAN;  // undeformed surface heights [length]
   long bonds = 0, broken_bonds = 0;
+  // Final surface: the hinges of zone_width, the chord dip between them, the fraction of the zone
+  // on the hanging-wall side of the basement fault line at mid-relief (dem::hanging_wall_fraction).
+  double zone_hinge_left = NAN, zone_hinge_right = NAN, surface_chord_dip_deg = NAN, zone_hw_fraction = NAN;
+  // The marker beds at the last frame (dem::measure_beds, the main fault of the last front
+  // cluster): every bed top, and three of them: the upper bed (top of bed B-2, the highest
+  // complete one: bed B-1's top is the surface), the mid-cover bed (the top nearest half the
+  // surface's initial height) and the deepest bed top with a measured zone width. -1: none.
+  dem::BedMeasures beds;
+  int upper_bed = -1, mid_bed = -1, deep_bed = -1;
+  double mid_bed_hw_fraction = NAN;
+  double zone_widening = NAN;             // surface zone_width - the deepest bed top's [length]
+  double zone_width_base_fraction = NAN;  // beds.width_at_base / zone_width
+  // The last frame's front cluster: its main fault (principal segment) angle, the corner->front
+  // line's angle [deg from +x], the localisation index about the main fault, the fraction of all
+  // broken bonds in the cluster.
+  double front_cluster_angle_deg = NAN, front_line_angle_deg = NAN;
+  double localisation_index = NAN, front_cluster_fraction = NAN;
+  std::vector<FrameMeasures> frame_measures;  // every stored frame with slip > 0, in step order
+  // Between the first and the last displacement window: the velocity-fit tip's advance along the
+  // fault, the front's advance between the windows' start frames, and their ratio.
+  double vel_tip_advance = NAN, front_window_advance = NAN;
+  // History fit per bed (last frame, free discs): rms of |trishear forward(initial) - position|
+  // per bed, and its least-squares slope against the bed's mean initial height.
+  std::vector<double> hist_bed_rms;
+  double hist_bed_rms_slope = NAN;
   FitRecord fit;                           // run-file mode, last frame
   FitRecord history;                       // run-file mode, every frame fitted together
   std::vector<VelocityWindowFit> velocity; // one per stored displacement window, in step order
@@ -100,8 +152,19 @@ std::pair<double, double> ps_profile_range(const FitRecord& f, double tolerance 
 // Measures a completed run (the dem measures on the run's arrays). Pure: no file access.
 CaseMeasures measure_run(const RunData& run, const MeasureOptions& options);
 
+// The fit measures of a run given its fits (m.fit, m.history, m.velocity's fits and DEM
+// transition measures): per-bed rms of the history fit, the velocity-fit tip's advance. Pure.
+void measure_fits(const RunData& run, CaseMeasures& m);
+
+// rms of `residual` (distance per disc) per bed id (0 ... beds - 1, NaN for an empty bed).
+std::vector<double> rms_per_bed(const std::vector<double>& residual, const std::vector<std::int32_t>& bed, int beds);
+
 // measure_run on <dir>/run.h5 plus the fit files beside it.
 CaseMeasures measure_case(const std::filesystem::path& case_dir, const std::string& name, const MeasureOptions& options);
+
+// The history p/s when the history fit has no parameter on a bound (else NaN: the data do not
+// determine it inside the box).
+double determined_history_ps(const CaseMeasures& m);
 
 // Window key "a_b" of a displacement window.
 std::string window_key(long a, long b);

@@ -1,26 +1,19 @@
 #include "study/tables.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
-#include <optional>
+#include <map>
 #include <sstream>
-#include <utility>
 
 namespace tridem::app::study {
 
 namespace {
 
 constexpr double kKmPerUnit = 0.25;  // 1 length unit = 250 m (Finch et al. 2003)
+constexpr const char* kFirstStatementColumn = "zone_hinge_left";  // the first column added for the statements
 
-// CSV numbers: 6 significant digits, "n/a" for NaN (never an invented value).
-std::string num(double v, int digits = 6) {
-  if (!std::isfinite(v)) return "n/a";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
+using Get = std::function<double(const CaseMeasures&)>;
 
 // Markdown numbers: fixed decimals.
 std::string fixed(double v, int decimals) {
@@ -36,18 +29,36 @@ std::string pm(double v, double sigma, int decimals) {
   return fixed(v, decimals) + " ± " + fixed(sigma, decimals);
 }
 
-const VelocityWindowFit* first_window(const CaseMeasures& m) {
-  return m.velocity.empty() ? nullptr : &m.velocity.front();
+Stats stats(const CaseEnsemble& e, const Get& get) {
+  std::vector<double> v;
+  for (const CaseMeasures& m : e.runs) v.push_back(get(m));
+  return stats_of(v);
 }
 
-std::string sense(const VelocityWindowFit& v) {
-  if (!std::isfinite(v.hw_boundary_dip_deg)) return "n/a";
-  return v.hw_boundary_antithetic ? "antithetic" : "synthetic";
+// One markdown cell: with one run the value (± the fit's sigma when `sigma` is given), as the
+// single-run tables always showed; with several, mean ± sd (n) over the runs that measured it.
+std::string ens(const CaseEnsemble& e, const Get& get, int decimals, const Get& sigma = {}) {
+  if (e.runs.size() == 1) return pm(get(e.runs.front()), sigma ? sigma(e.runs.front()) : NAN, decimals);
+  const Stats s = stats(e, get);
+  if (s.n == 0) return "n/a";
+  return pm(s.mean, s.sd, decimals) + " (" + std::to_string(s.n) + ")";
 }
 
-std::string dem_sense(const VelocityWindowFit& v) {
-  if (!std::isfinite(v.dem_hw_boundary_dip_deg)) return "n/a";
-  return v.dem_hw_boundary_antithetic ? "antithetic" : "synthetic";
+// A text cell: the runs' texts when they agree, else joined by '/'.
+std::string ens_text(const CaseEnsemble& e, const std::function<std::string(const CaseMeasures&)>& get) {
+  std::string first = get(e.runs.front()), joined;
+  bool same = true;
+  for (const CaseMeasures& m : e.runs) {
+    same = same && get(m) == first;
+    joined += (joined.empty() ? "" : "/") + get(m);
+  }
+  return same ? first : joined;
+}
+
+bool any_finite(const CaseEnsemble& e, const Get& get) {
+  for (const CaseMeasures& m : e.runs)
+    if (std::isfinite(get(m))) return true;
+  return false;
 }
 
 std::string range_text(const FitRecord& f) {
@@ -56,101 +67,107 @@ std::string range_text(const FitRecord& f) {
   return fixed(lo, 1) + "-" + fixed(hi, 1);
 }
 
-std::string bound_text(const FitRecord& f) {
-  if (!f.present) return "n/a";
-  std::string s;
-  for (const std::string& n : f.at_bound) s += (s.empty() ? "" : ";") + n;
-  return s.empty() ? "none" : s;
+Get fit_value(FitRecord CaseMeasures::*record, fit::Param p) {
+  return [record, p](const CaseMeasures& m) { return (m.*record).value(p); };
+}
+Get fit_sigma(FitRecord CaseMeasures::*record, fit::Param p) {
+  return [record, p](const CaseMeasures& m) { return (m.*record).sigma(p); };
+}
+Get window_value(std::function<double(const VelocityWindowFit&)> g) {
+  return [g](const CaseMeasures& m) { const VelocityWindowFit* v = first_window(m); return v ? g(*v) : NAN; };
 }
 
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += (c == '"') ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
+// A pair of fit values "x, y" (n/a when no run has x).
+std::string pair_cell(const CaseEnsemble& e, const Get& x, const Get& y, int decimals, const Get& sx = {}, const Get& sy = {}) {
+  if (!any_finite(e, x)) return "n/a";
+  return ens(e, x, decimals, sx) + ", " + ens(e, y, decimals, sy);
 }
 
-bool near(double a, double b) { return std::abs(a - b) < 1e-9 * std::max(1.0, std::abs(b)); }
+std::string significant(double v) {
+  if (!std::isfinite(v)) return "n/a";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
 
 }  // namespace
 
-std::string table_csv(const std::vector<CaseMeasures>& rows) {
-  std::ostringstream out;
-  out << "case,breaking_strain,dip_deg,particles,steps,slip,"
-         "fit_ps,fit_ps_sigma,fit_apex_deg,fit_apex_sigma,fit_tip_x,fit_tip_x_sigma,fit_tip_y,fit_tip_y_sigma,"
-         "fit_slip,fit_slip_sigma,fit_rms,"
-         "hist_ps,hist_ps_sigma,hist_apex_deg,hist_apex_sigma,hist_tip_x,hist_tip_y,hist_slip,hist_rms,hist_frames,"
-         "hist_ps_profile_lo,hist_ps_profile_hi,hist_at_bound,"
-         "measured_ps,ps_samples,fault_angle_in_cover_deg,tip_height_fraction,tip_breached,"
-         "forelimb_dip_deg,forelimb_max_dip_deg,forelimb_limb_width,zone_width,zone_width_km,zone_width_threshold,zone_width_threshold_km,"
-         "footwall_level,hanging_wall_level,"
-         "bonds,broken_bonds,broken_fraction,"
-         "vel_window,vel_tip_x,vel_tip_y,vel_apex_deg,vel_rms,vel_hw_boundary_dip_deg,vel_hw_boundary_sense,"
-         "dem_hw_boundary_dip_deg,dem_hw_boundary_sense,dem_boundary_rows,"
-         "front_ps,front_ps_samples,front_height_fraction,front_breached,final_front_x,final_front_y,"
-         "final_front_bonds,front_link,front_depth\n";
-  // Fault-front columns close every row (after the velocity window's).
-  auto front_fields = [](const CaseMeasures& m) {
-    std::ostringstream f;
-    f << ',' << num(m.front_ps) << ',' << m.front_ps_samples << ',' << num(m.front_height_fraction) << ','
-      << (m.front_breached ? 1 : 0) << ',' << num(m.final_front_x) << ',' << num(m.final_front_y) << ','
-      << m.final_front_bonds << ',' << num(m.front_link) << ',' << num(m.front_depth) << '\n';
-    return f.str();
-  };
-  for (const CaseMeasures& m : rows) {
-    const FitRecord& f = m.fit;
-    out << csv_field(m.name) << ',' << num(m.breaking_strain) << ',' << num(m.dip_deg) << ',' << m.particles << ','
-        << m.steps << ',' << num(m.final_slip) << ',' << num(f.value(fit::kPs)) << ',' << num(f.sigma(fit::kPs)) << ','
-        << num(f.value(fit::kApex)) << ',' << num(f.sigma(fit::kApex)) << ',' << num(f.value(fit::kTipX)) << ',' << num(f.sigma(fit::kTipX)) << ','
-        << num(f.value(fit::kTipY)) << ',' << num(f.sigma(fit::kTipY)) << ',' << num(f.value(fit::kSlip)) << ',' << num(f.sigma(fit::kSlip)) << ','
-        << num(f.rms) << ',';
-    {
-      const FitRecord& h = m.history;
-      const auto [lo, hi] = ps_profile_range(h);
-      out << num(h.value(fit::kPs)) << ',' << num(h.sigma(fit::kPs)) << ',' << num(h.value(fit::kApex)) << ',' << num(h.sigma(fit::kApex)) << ','
-          << num(h.value(fit::kTipX)) << ',' << num(h.value(fit::kTipY)) << ',' << num(h.value(fit::kSlip)) << ',' << num(h.rms) << ',' << h.frames.size() << ','
-          << num(lo) << ',' << num(hi) << ',' << bound_text(h) << ',';
-    }
-    out << num(m.measured_ps) << ',' << m.ps_samples << ',' << num(m.fault_angle_in_cover_deg)
-        << ',' << num(m.tip_height_fraction) << ',' << (m.tip_breached ? 1 : 0) << ',' << num(m.forelimb_dip_deg)
-        << ',' << num(m.forelimb_max_dip_deg) << ',' << num(m.forelimb_limb_width) << ',' << num(m.zone_width) << ',' << num(m.zone_width * kKmPerUnit) << ','
-        << num(m.zone_width_threshold) << ',' << num(m.zone_width_threshold * kKmPerUnit) << ',' << num(m.footwall_level) << ','
-        << num(m.hanging_wall_level) << ',' << m.bonds << ',' << m.broken_bonds << ','
-        << num(m.bonds > 0 ? static_cast<double>(m.broken_bonds) / static_cast<double>(m.bonds) : NAN) << ',';
-    if (const VelocityWindowFit* v = first_window(m)) {
-      out << v->window << ',' << num(v->fit.value(fit::kTipX)) << ',' << num(v->fit.value(fit::kTipY)) << ',' << num(v->fit.value(fit::kApex)) << ','
-          << num(v->fit.rms) << ',' << num(v->hw_boundary_dip_deg) << ',' << sense(*v) << ','
-          << num(v->dem_hw_boundary_dip_deg) << ',' << dem_sense(*v) << ',' << v->dem_boundary_rows << front_fields(m);
-    } else {
-      out << "none,n/a,n/a,n/a,n/a,n/a,n/a,n/a,n/a,0" << front_fields(m);
-    }
-  }
-  return out.str();
+std::string table_csv(const std::vector<CaseEnsemble>& cases) {
+  std::vector<std::vector<CaseMeasures>> groups;
+  for (const CaseEnsemble& e : cases) groups.push_back(e.runs);
+  return ensemble_csv(table_columns(), groups);
 }
 
-std::string table_markdown(const std::vector<CaseMeasures>& rows) {
+std::string velocity_csv(const std::vector<CaseEnsemble>& cases) {
+  std::vector<std::vector<WindowRow>> groups;
+  for (const CaseEnsemble& e : cases) {
+    std::map<std::string, std::vector<WindowRow>> by_window;  // "a_b" keys; step order below
+    std::vector<std::string> order;
+    for (const CaseMeasures& m : e.runs)
+      for (const VelocityWindowFit& v : m.velocity) {
+        if (by_window.count(v.window) == 0) order.push_back(v.window);
+        by_window[v.window].push_back(WindowRow{&m, &v});
+      }
+    for (const std::string& w : order) groups.push_back(by_window[w]);
+  }
+  return ensemble_csv(window_columns(), groups);
+}
+
+std::string frames_csv(const std::vector<CaseEnsemble>& cases) {
+  std::vector<std::vector<FrameRow>> groups;
+  for (const CaseEnsemble& e : cases) {
+    std::map<long, std::vector<FrameRow>> by_step;
+    for (const CaseMeasures& m : e.runs)
+      for (const FrameMeasures& f : m.frame_measures) by_step[f.step].push_back(FrameRow{&m, &f});
+    for (auto& [step, rows] : by_step) groups.push_back(std::move(rows));
+  }
+  return ensemble_csv(frame_columns(), groups);
+}
+
+std::string table_markdown(const std::vector<CaseEnsemble>& cases) {
+  using M = CaseMeasures;
   std::ostringstream out;
   out << "| case | eps_b | dip [deg] | fit p/s | fit apex [deg] | fit tip x, y | fit slip | rms | "
          "history p/s | history apex [deg] | history tip x, y | history rms | p/s profile within 1 % | history on bound | "
          "tip p/s | front p/s | forelimb dip, mean (steepest) [deg] | zone width, hinges (1-unit threshold) [km] | broken bonds | velocity window | vel tip x, y | "
          "vel apex [deg] | HW boundary dip, fit [deg] | HW boundary dip, DEM [deg] |\n";
   out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const CaseMeasures& m : rows) {
-    const FitRecord& f = m.fit;
-    const std::string tip = std::isfinite(f.value(fit::kTipX)) ? pm(f.value(fit::kTipX), f.sigma(fit::kTipX), 2) + ", " + pm(f.value(fit::kTipY), f.sigma(fit::kTipY), 2) : "n/a";
-    out << "| " << m.name << " | " << num(m.breaking_strain) << " | " << num(m.dip_deg) << " | " << pm(f.value(fit::kPs), f.sigma(fit::kPs), 2)
-        << " | " << pm(f.value(fit::kApex), f.sigma(fit::kApex), 1) << " | " << tip << " | " << pm(f.value(fit::kSlip), f.sigma(fit::kSlip), 2) << " | "
-        << fixed(f.rms, 3) << " | " << pm(m.history.value(fit::kPs), m.history.sigma(fit::kPs), 2) << " | "
-        << pm(m.history.value(fit::kApex), m.history.sigma(fit::kApex), 1) << " | "
-        << (std::isfinite(m.history.value(fit::kTipX)) ? fixed(m.history.value(fit::kTipX), 2) + ", " + fixed(m.history.value(fit::kTipY), 2) : std::string("n/a"))
-        << " | " << fixed(m.history.rms, 3) << " | " << range_text(m.history) << " | " << bound_text(m.history) << " | " << fixed(m.measured_ps, 2) << " | " << fixed(m.front_ps, 2) << " | " << fixed(m.forelimb_dip_deg, 1) << " ("
-        << fixed(m.forelimb_max_dip_deg, 1) << ") | " << fixed(m.zone_width * kKmPerUnit, 2) << " ("
-        << fixed(m.zone_width_threshold * kKmPerUnit, 2) << ") | " << m.broken_bonds << " of " << m.bonds << " | ";
-    if (const VelocityWindowFit* v = first_window(m)) {
-      const std::string vtip = std::isfinite(v->fit.value(fit::kTipX)) ? fixed(v->fit.value(fit::kTipX), 2) + ", " + fixed(v->fit.value(fit::kTipY), 2) : "n/a";
-      out << v->window << " | " << vtip << " | " << fixed(v->fit.value(fit::kApex), 1) << " | "
-          << (std::isfinite(v->hw_boundary_dip_deg) ? fixed(v->hw_boundary_dip_deg, 1) + " " + sense(*v) : "n/a") << " | "
-          << (std::isfinite(v->dem_hw_boundary_dip_deg) ? fixed(v->dem_hw_boundary_dip_deg, 1) + " " + dem_sense(*v) : "n/a")
+  for (const CaseEnsemble& e : cases) {
+    if (e.runs.empty()) continue;
+    const M& first = e.runs.front();
+    out << "| " << e.name << " | " << num(first.breaking_strain) << " | " << num(first.dip_deg) << " | "
+        << ens(e, fit_value(&M::fit, fit::kPs), 2, fit_sigma(&M::fit, fit::kPs)) << " | "
+        << ens(e, fit_value(&M::fit, fit::kApex), 1, fit_sigma(&M::fit, fit::kApex)) << " | "
+        << pair_cell(e, fit_value(&M::fit, fit::kTipX), fit_value(&M::fit, fit::kTipY), 2, fit_sigma(&M::fit, fit::kTipX),
+                     fit_sigma(&M::fit, fit::kTipY))
+        << " | " << ens(e, fit_value(&M::fit, fit::kSlip), 2, fit_sigma(&M::fit, fit::kSlip)) << " | "
+        << ens(e, [](const M& m) { return m.fit.rms; }, 3) << " | "
+        << ens(e, fit_value(&M::history, fit::kPs), 2, fit_sigma(&M::history, fit::kPs)) << " | "
+        << ens(e, fit_value(&M::history, fit::kApex), 1, fit_sigma(&M::history, fit::kApex)) << " | "
+        << pair_cell(e, fit_value(&M::history, fit::kTipX), fit_value(&M::history, fit::kTipY), 2) << " | "
+        << ens(e, [](const M& m) { return m.history.rms; }, 3) << " | "
+        << ens_text(e, [](const M& m) { return range_text(m.history); }) << " | "
+        << ens_text(e, [](const M& m) { return bound_text(m.history); }) << " | "
+        << ens(e, [](const M& m) { return m.measured_ps; }, 2) << " | " << ens(e, [](const M& m) { return m.front_ps; }, 2) << " | "
+        << ens(e, [](const M& m) { return m.forelimb_dip_deg; }, 1) << " ("
+        << ens(e, [](const M& m) { return m.forelimb_max_dip_deg; }, 1) << ") | "
+        << ens(e, [](const M& m) { return m.zone_width * kKmPerUnit; }, 2) << " ("
+        << ens(e, [](const M& m) { return m.zone_width_threshold * kKmPerUnit; }, 2) << ") | "
+        << ens(e, [](const M& m) { return static_cast<double>(m.broken_bonds); }, 0) << " of " << first.bonds << " | ";
+    if (first_window(first)) {
+      const Get dem_dip = window_value([](const VelocityWindowFit& v) { return v.dem_hw_boundary_dip_deg; });
+      const Get fit_dip = window_value([](const VelocityWindowFit& v) { return v.hw_boundary_dip_deg; });
+      out << ens_text(e, [](const M& m) { return first_window(m) ? first_window(m)->window : std::string("none"); }) << " | "
+          << pair_cell(e, window_value([](const VelocityWindowFit& v) { return v.fit.value(fit::kTipX); }),
+                       window_value([](const VelocityWindowFit& v) { return v.fit.value(fit::kTipY); }), 2)
+          << " | " << ens(e, window_value([](const VelocityWindowFit& v) { return v.fit.value(fit::kApex); }), 1) << " | "
+          << (any_finite(e, fit_dip)
+                  ? ens(e, fit_dip, 1) + " " + ens_text(e, [](const M& m) { return first_window(m) ? fit_sense(*first_window(m)) : "n/a"; })
+                  : std::string("n/a"))
+          << " | "
+          << (any_finite(e, dem_dip)
+                  ? ens(e, dem_dip, 1) + " " + ens_text(e, [](const M& m) { return first_window(m) ? dem_sense(*first_window(m)) : "n/a"; })
+                  : std::string("n/a"))
           << " |\n";
     } else {
       out << "none | n/a | n/a | n/a | n/a |\n";
@@ -160,160 +177,35 @@ std::string table_markdown(const std::vector<CaseMeasures>& rows) {
          "mode, last frame; ± one sigma); history columns from `tridem fit --frame all` (every stored frame fitted "
          "together) with its p/s profile: the p/s nodes whose re-fitted rms is within 1 % of the lowest; `tip p/s` from the DEM's tracked fault tip; `front p/s` from the post-hoc broken-bond front of the stored frames; n/a: not measured "
          "(see docs/sweep.md).\n";
-  return out.str();
-}
 
-std::string velocity_csv(const std::vector<CaseMeasures>& rows) {
-  std::ostringstream out;
-  out << "case,breaking_strain,dip_deg,window,tip_x,tip_x_sigma,tip_y,tip_y_sigma,apex_deg,apex_sigma,fault_deg,"
-         "slip_increment,rms,hw_boundary_dip_deg,hw_boundary_sense,dem_hw_boundary_dip_deg,dem_hw_boundary_sense,"
-         "dem_boundary_rows\n";
-  for (const CaseMeasures& m : rows) {
-    for (const VelocityWindowFit& v : m.velocity) {
-      const FitRecord& f = v.fit;
-      out << csv_field(m.name) << ',' << num(m.breaking_strain) << ',' << num(m.dip_deg) << ',' << v.window << ','
-          << num(f.value(fit::kTipX)) << ',' << num(f.sigma(fit::kTipX)) << ',' << num(f.value(fit::kTipY)) << ',' << num(f.sigma(fit::kTipY)) << ','
-          << num(f.value(fit::kApex)) << ',' << num(f.sigma(fit::kApex)) << ',' << num(f.value(fit::kFaultAngle)) << ',' << num(f.value(fit::kSlip)) << ','
-          << num(f.rms) << ',' << num(v.hw_boundary_dip_deg) << ',' << sense(v) << ','
-          << num(v.dem_hw_boundary_dip_deg) << ',' << dem_sense(v) << ',' << v.dem_boundary_rows << '\n';
+  // The measures of the paper's statements, one row per table.csv column, one column per case.
+  out << "\n## Measures of the paper's statements\n\n"
+         "One row per table.csv column (defined in docs/sweep.md \"Statement measures\"), one column per case. With "
+         "several packings a cell is mean ± sd (n) over the packings that measured it (above too: a cell with (n) is "
+         "an ensemble, without it a single run, ± the fit's one sigma).\n\n| measure |";
+  std::string rule = "|---|";
+  for (const CaseEnsemble& e : cases)
+    if (!e.runs.empty()) out << ' ' << e.name << " |", rule += "---|";
+  out << '\n' << rule << "\n| packings |";
+  for (const CaseEnsemble& e : cases)
+    if (!e.runs.empty()) out << ' ' << e.runs.size() << " of " << e.packings << " |";
+  out << '\n';
+  const auto& columns = table_columns();
+  std::size_t first = 0;
+  while (first < columns.size() && columns[first].name != kFirstStatementColumn) ++first;
+  for (std::size_t k = first; k < columns.size(); ++k) {
+    out << "| `" << columns[k].name << "` |";
+    for (const CaseEnsemble& e : cases) {
+      if (e.runs.empty()) continue;
+      const Stats s = stats(e, columns[k].number);
+      out << ' ' << (e.runs.size() == 1 ? significant(s.mean)
+                                          : s.n == 0 ? std::string("n/a")
+                                                     : significant(s.mean) + (s.n >= 2 ? " ± " + significant(s.sd) : "") +
+                                                           " (" + std::to_string(s.n) + ")")
+          << " |";
     }
+    out << '\n';
   }
-  return out.str();
-}
-
-std::string statements_markdown(const std::vector<CaseMeasures>& rows) {
-  auto find = [&](const std::function<bool(const CaseMeasures&)>& pred) -> const CaseMeasures* {
-    for (const CaseMeasures& m : rows)
-      if (pred(m)) return &m;
-    return nullptr;
-  };
-  const CaseMeasures* standard = find([](const CaseMeasures& m) { return near(m.dip_deg, 45) && near(m.breaking_strain, 0.05); });
-  // The strength series: every case at 45 deg, by breaking strain.
-  std::vector<const CaseMeasures*> series;
-  for (const CaseMeasures& m : rows)
-    if (near(m.dip_deg, 45)) series.push_back(&m);
-  std::sort(series.begin(), series.end(), [](auto* a, auto* b) { return a->breaking_strain < b->breaking_strain; });
-  const CaseMeasures* weak = series.size() >= 2 ? series.front() : nullptr;
-  const CaseMeasures* strong = series.size() >= 2 ? series.back() : nullptr;
-
-  std::ostringstream out;
-  out << "# The paper's statements against this study\n\n"
-         "Finch, Hardy & Gawthorpe (2003). Standard model: dip 45 deg, breaking strain 0.05; strength series at "
-         "45 deg (weakest and strongest cover in this study: "
-      << (weak ? num(weak->breaking_strain) : "n/a") << " and " << (strong ? num(strong->breaking_strain) : "n/a")
-      << "). Verdicts use the tolerance given in each row.\n\n";
-  out << "| # | statement (paper) | case(s) | measured | tolerance | verdict |\n|---|---|---|---|---|---|\n";
-  int index = 0;
-  auto row = [&](const std::string& statement, const std::string& cases, const std::string& measured,
-                 const std::string& tolerance, std::optional<bool> agrees) {
-    out << "| " << ++index << " | " << statement << " | " << cases << " | " << measured << " | " << tolerance << " | "
-        << (agrees ? (*agrees ? "agrees" : "differs") : "n/a") << " |\n";
-  };
-  const std::string missing = "case not in this study";
-  auto ps_of = [](const CaseMeasures& m) {
-    // The history fit (every frame together) when it ran, else the last-frame fit, else the
-    // tracked-tip p/s; the text says which. One frame alone trades p/s against the tip.
-    if (std::isfinite(m.history.value(fit::kPs)))
-      return std::make_pair(m.history.value(fit::kPs), "history fit, profile within 1 %: " + range_text(m.history) +
-                                              ", on bound: " + bound_text(m.history) + "; last frame " + fixed(m.fit.value(fit::kPs), 2));
-    if (std::isfinite(m.fit.value(fit::kPs))) return std::make_pair(m.fit.value(fit::kPs), std::string("last-frame fit"));
-    return std::make_pair(m.measured_ps, std::string("tracked tip"));
-  };
-
-  // 1. Final surface dip of the standard model.
-  if (standard) {
-    const double v = standard->forelimb_dip_deg;
-    row("final surface dip reaches approximately 25 deg (standard model, Fig. 4d)", standard->name,
-        "forelimb mean dip " + fixed(v, 1) + " deg over a " + fixed(standard->forelimb_limb_width * kKmPerUnit, 2) +
-            " km limb (steepest smoothed slope " + fixed(standard->forelimb_max_dip_deg, 1) + " deg)",
-        "25 ± 5 deg", std::isfinite(v) ? std::optional<bool>(std::abs(v - 25) <= 5) : std::nullopt);
-  } else {
-    row("final surface dip approximately 25 deg (standard)", missing, "n/a", "25 ± 5 deg", std::nullopt);
-  }
-  // 2. Fault angle in the cover.
-  if (standard) {
-    const double v = standard->fault_angle_in_cover_deg;
-    row("the fault propagates into the cover at approximately the basement dip (45 deg)", standard->name,
-        "broken-bond line " + fixed(v, 1) + " deg", "45 ± 10 deg",
-        std::isfinite(v) ? std::optional<bool>(std::abs(v - standard->dip_deg) <= 10) : std::nullopt);
-  } else {
-    row("fault propagates at about the basement dip (standard)", missing, "n/a", "45 ± 10 deg", std::nullopt);
-  }
-  // 3. Not through the whole cover. Both measures are reported; the verdict rests on the
-  // broken-bond front when it was measured (it follows the zone in two dimensions where the
-  // tracker's straight band loses it; docs/sweep.md), else on the tracked tip.
-  if (standard) {
-    const double h = standard->tip_height_fraction, fh = standard->front_height_fraction;
-    const bool use_front = std::isfinite(fh);
-    const bool breached = use_front ? standard->front_breached : standard->tip_breached;
-    row("the fault does not propagate through the entire cover (standard)", standard->name,
-        "broken-bond front at " + fixed(100 * fh, 0) + " % of the cover above the basement corner, " +
-            fixed(standard->front_depth, 1) + " below the surface" +
-            (standard->front_breached ? ", breached" : ", not breached") + "; tracked tip at " + fixed(100 * h, 0) +
-            " %" + (standard->tip_breached ? ", breached" : ", not breached") + "; verdict on the " +
-            (use_front ? "front" : "tracked tip"),
-        "below the surface by more than breach_margin (" + fixed(MeasureOptions{}.breach_margin, 1) + ")",
-        use_front || std::isfinite(h) ? std::optional<bool>(!breached) : std::nullopt);
-  } else {
-    row("fault does not cut the whole cover (standard)", missing, "n/a", "tip below the surface", std::nullopt);
-  }
-  // 4. Zone width against strength.
-  if (weak && strong) {
-    std::string measured;
-    for (const CaseMeasures* m : series)
-      measured += (measured.empty() ? "" : "; ") + num(m->breaking_strain) + ": " + fixed(m->zone_width * kKmPerUnit, 2) +
-                  " km (1-unit threshold " + fixed(m->zone_width_threshold * kKmPerUnit, 2) + ")";
-    const bool ok = std::isfinite(weak->zone_width) && std::isfinite(strong->zone_width);
-    row("weaker cover gives a wider zone of deformation, stronger a narrower one", "dip 45 series",
-        "surface zone width between the hinges by breaking strain: " + measured, "weakest wider than strongest",
-        ok ? std::optional<bool>(weak->zone_width > strong->zone_width) : std::nullopt);
-  } else {
-    row("weak cover wider zone, strong narrower", missing, "n/a", "weakest wider than strongest", std::nullopt);
-  }
-  // 5, 6. p/s of the weakest and strongest cover. A fit with a parameter on its bound is not a
-  // determined result: no verdict.
-  auto determined = [](const CaseMeasures& m, double v) {
-    return std::isfinite(v) && !(std::isfinite(m.history.value(fit::kPs)) && !m.history.at_bound.empty());
-  };
-  if (weak && strong) {
-    const auto [pw, sw] = ps_of(*weak);
-    const auto [ps, ss] = ps_of(*strong);
-    row("weak cover: trishear-like with low p/s (~1)", weak->name,
-        "p/s " + fixed(pw, 2) + " (" + sw + "); tracked tip " + fixed(weak->measured_ps, 2) + "; front " + fixed(weak->front_ps, 2), "0.5 to 1.5",
-        determined(*weak, pw) ? std::optional<bool>(pw >= 0.5 && pw <= 1.5) : std::nullopt);
-    row("strong cover: more rapid propagation, p/s ~2-3", strong->name,
-        "p/s " + fixed(ps, 2) + " (" + ss + "); tracked tip " + fixed(strong->measured_ps, 2) + "; front " + fixed(strong->front_ps, 2), "1.5 to 3.5",
-        determined(*strong, ps) ? std::optional<bool>(ps >= 1.5 && ps <= 3.5) : std::nullopt);
-  } else {
-    row("weak cover p/s ~1", missing, "n/a", "0.5 to 1.5", std::nullopt);
-    row("strong cover p/s ~2-3", missing, "n/a", "1.5 to 3.5", std::nullopt);
-  }
-  // 7. Velocity transition of the strong model (Fig. 11b: window 132000-165000), measured on the
-  // DEM field; the fitted trishear zone's boundary beside it.
-  const VelocityWindowFit* v = strong ? first_window(*strong) : nullptr;
-  if (v && (std::isfinite(v->dem_hw_boundary_dip_deg) || std::isfinite(v->hw_boundary_dip_deg))) {
-    std::string measured = "DEM field: " + (std::isfinite(v->dem_hw_boundary_dip_deg)
-                                                ? fixed(v->dem_hw_boundary_dip_deg, 1) + " deg " + dem_sense(*v) + " (" +
-                                                      std::to_string(v->dem_boundary_rows) + " rows)"
-                                                : std::string("n/a"));
-    measured += "; fitted trishear zone: " + (std::isfinite(v->hw_boundary_dip_deg)
-                                                  ? fixed(v->hw_boundary_dip_deg, 1) + " deg " + sense(*v) + " (apex " +
-                                                        fixed(v->fit.value(fit::kApex), 1) + " deg)"
-                                                  : std::string("n/a"));
-    std::optional<bool> ok;
-    if (std::isfinite(v->dem_hw_boundary_dip_deg))
-      ok = v->dem_hw_boundary_antithetic && std::abs(v->dem_hw_boundary_dip_deg - 25) <= 10;
-    row("the velocity transition zone's hanging-wall boundary dips antithetically at ~25 deg (strong model, Fig. 11b)",
-        strong->name + ", window " + v->window, measured, "DEM field antithetic, 25 ± 10 deg", ok);
-  } else {
-    row("velocity transition hanging-wall boundary antithetic ~25 deg (strong model)",
-        strong ? strong->name + (v ? ", window " + v->window : ", no displacement window") : missing,
-        "n/a (no frame at the window start, no velocity fit)", "DEM field antithetic, 25 ± 10 deg", std::nullopt);
-  }
-  out << "\nMeasures are defined in docs/sweep.md. A symmetric trishear zone around a fault at angle f has its "
-         "hanging-wall boundary at f + apex/2 from the horizontal, so with f = 45 deg an antithetic dip below "
-         "45 deg needs apex > 180 deg: statement 7 cannot be met by a symmetric zone with the fault fixed at the "
-         "basement dip.\n";
   return out.str();
 }
 

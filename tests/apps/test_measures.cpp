@@ -1,11 +1,16 @@
 // Study measures of a run file (apps/study/measure.cpp, the adapter of dem/measures.hpp): the
 // undeformed levels feed the zone width between the hinges and the forelimb mean dip; the
-// post-hoc fault front.
+// post-hoc fault front; the fit measures (per-bed rms of the history fit, velocity-tip advance);
+// the ensembles over packings and the statement rules (study/ensemble, study/statements).
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
+#include "study/ensemble.hpp"
 #include "study/measure.hpp"
+#include "study/statements.hpp"
+#include "trishear/kinematics.hpp"
 
 using tridem::app::study::CaseMeasures;
 using tridem::app::study::measure_run;
@@ -245,4 +250,213 @@ TEST_CASE("fault front: a front at the surface is breached and its frame leaves 
   CHECK(m.front_depth == Approx(1.0).epsilon(1e-9));
   const double corner_y = 8 * std::sin(45 / kDeg);
   CHECK(m.front_height_fraction == Approx((top_y - corner_y) / (top_y + 1.0 - corner_y)).epsilon(1e-9));
+}
+
+// ---- fit measures: per-bed rms of the history fit, velocity-tip advance (measure_fits) --------
+
+namespace {
+
+// A run whose last frame is exactly the trishear forward model of its initial positions
+// (fault 45 deg, apex 60, p/s 1.5, tip (50, -5), slip 10), with a history fit record holding
+// those parameters; three beds of free discs, one welded disc.
+struct ModelRun {
+  tridem::app::RunData run;
+  tridem::app::FitRecord fit;
+  ModelRun() {
+    run.width = 100;
+    run.fault_dip_deg = 45;
+    run.tip_x = 50;
+    run.slip_per_step = 0.01;
+    const int n = 90;
+    run.initial_position.resize(2, n + 1);
+    for (int i = 0; i < n; ++i) {
+      run.initial_position.col(i) << 30 + (i % 30) * 1.5, 2 + 4 * (i / 30) + 0.1 * (i % 6);
+      run.bed.push_back(i / 30);
+      run.kind.push_back(0);
+    }
+    run.initial_position.col(n) << 5, 0.5;
+    run.bed.push_back(0);
+    run.kind.push_back(1);
+    run.radius = Eigen::VectorXd::Constant(n + 1, 0.5);
+    const tridem::trishear::Params<double> p{45 / kDeg, 60 / kDeg, 1.5, 1.0, 50, -5};
+    tridem::app::RunFrame last;
+    last.step = 1000;
+    last.slip = 10;
+    last.position = tridem::trishear::forward(p, 10.0, run.initial_position, tridem::trishear::Integration{24});
+    last.position.col(n) = run.initial_position.col(n);
+    run.frames[1000] = last;
+    fit.present = true;
+    using namespace tridem::fit;
+    for (const auto& [param, value] : {std::pair{kPs, 1.5}, {kApex, 60.0}, {kTipX, 50.0}, {kTipY, -5.0}, {kSlip, 10.0},
+                                       {kFaultAngle, 45.0}, {kConcentration, 1.0}})
+      fit.param[param].value = value;  // interface units: degrees
+  }
+};
+
+}  // namespace
+
+TEST_CASE("history fit per bed: exact model gives zero rms; a misfit growing upward gives a positive slope", "[sweep][measures][fits]") {
+  ModelRun r;
+  CaseMeasures m;
+  m.history = r.fit;
+  tridem::app::study::measure_fits(r.run, m);
+  REQUIRE(m.hist_bed_rms.size() == 3);
+  for (double v : m.hist_bed_rms) CHECK(v == Approx(0).margin(1e-9));
+  // Bed k's discs displaced by 0.5 k: rms 0.5 k, against mean heights 4 apart: slope 0.125.
+  for (int i = 0; i < 90; ++i) r.run.frames[1000].position(0, i) += 0.5 * (i / 30);
+  CaseMeasures shifted;
+  shifted.history = r.fit;
+  tridem::app::study::measure_fits(r.run, shifted);
+  CHECK(shifted.hist_bed_rms[2] == Approx(1.0).epsilon(1e-6));
+  CHECK(shifted.hist_bed_rms_slope == Approx(0.125).epsilon(1e-3));
+  // No history fit: nothing measured.
+  CaseMeasures none;
+  tridem::app::study::measure_fits(r.run, none);
+  CHECK(none.hist_bed_rms.empty());
+  CHECK(std::isnan(none.hist_bed_rms_slope));
+  const std::vector<double> rms = tridem::app::study::rms_per_bed({3, 4, NAN, 1}, {0, 0, 1, 2}, 4);
+  CHECK(rms[0] == Approx(std::sqrt(12.5)));
+  CHECK(std::isnan(rms[1]));  // only a NaN residual
+  CHECK(rms[2] == Approx(1));
+  CHECK(std::isnan(rms[3]));  // empty bed
+}
+
+TEST_CASE("velocity-tip advance between the first and the last window, against the front's", "[sweep][measures][fits]") {
+  ModelRun r;
+  CaseMeasures m;
+  for (const char* w : {"100_200", "700_800"}) {
+    tridem::app::study::VelocityWindowFit v;
+    v.window = w;
+    v.fit.present = true;
+    const bool late = std::string(w) == "700_800";
+    v.fit.param[tridem::fit::kTipX].value = late ? 60 : 50;
+    v.fit.param[tridem::fit::kTipY].value = late ? 10 : 0;
+    m.velocity.push_back(v);
+  }
+  tridem::app::study::FrontSample early, late;
+  early.step = 100, early.up_dip_distance = 3;
+  late.step = 700, late.up_dip_distance = 13;
+  m.fronts = {early, late};
+  tridem::app::study::measure_fits(r.run, m);
+  CHECK(m.vel_tip_advance == Approx(20 / std::sqrt(2.0)).epsilon(1e-12));  // (10, 10) along (cos 45, sin 45)
+  CHECK(m.front_window_advance == Approx(10));
+}
+
+// ---- ensembles and the statement rules --------------------------------------------------------
+
+TEST_CASE("ensemble statistics and columns: mean, sample sd, n over finite values", "[sweep][ensemble]") {
+  using tridem::app::study::stats_of;
+  const double v[] = {1, 2, NAN, 3};
+  const auto s = stats_of(v);
+  CHECK(s.n == 3);
+  CHECK(s.mean == Approx(2));
+  CHECK(s.sd == Approx(1));
+  const double one[] = {5};
+  CHECK(std::isnan(stats_of(one).sd));
+  CHECK(stats_of(std::span<const double>{}).n == 0);
+  // table.csv: the ensemble of two runs; integer columns stay integers while the mean is whole,
+  // text columns join differing values.
+  CaseMeasures a, b;
+  a.name = b.name = "c";
+  a.breaking_strain = b.breaking_strain = 0.05;
+  a.bonds = b.bonds = 100;
+  a.broken_bonds = 10, b.broken_bonds = 13;
+  a.forelimb_dip_deg = 20, b.forelimb_dip_deg = 24;
+  b.history.present = true;
+  const std::string csv = tridem::app::study::ensemble_csv(tridem::app::study::table_columns(), {{a, b}});
+  const std::vector<std::string> rows = [&] {
+    std::vector<std::string> out;
+    std::istringstream in(csv);
+    for (std::string l; std::getline(in, l);) out.push_back(l);
+    return out;
+  }();
+  REQUIRE(rows.size() == 2);
+  auto field = [&](const std::string& name) {
+    std::vector<std::string> h, r;
+    std::stringstream hs(rows[0]), rs(rows[1]);
+    for (std::string x; std::getline(hs, x, ',');) h.push_back(x);
+    for (std::string x; std::getline(rs, x, ',');) r.push_back(x);
+    for (std::size_t k = 0; k < h.size(); ++k)
+      if (h[k] == name) return r[k];
+    FAIL("no column " << name);
+    return std::string();
+  };
+  CHECK(field("bonds") == "100");
+  CHECK(field("broken_bonds") == "11.5");
+  CHECK(field("broken_bonds_sd") == tridem::app::study::num(std::sqrt(4.5)));
+  CHECK(field("forelimb_dip_deg") == "22");
+  CHECK(field("forelimb_dip_deg_n") == "2");
+  CHECK(field("fit_ps_n") == "0");
+  CHECK(field("fit_ps") == "n/a");
+  CHECK(field("hist_at_bound") == "n/a/none");
+  CHECK(field("packings") == "2");
+}
+
+TEST_CASE("statement rules: thresholds by two standard errors, the trend rule, n = 1 undetermined", "[sweep][statements]") {
+  using namespace tridem::app::study;
+  const Stats tight{25.0, 1.0, 4};   // SE 0.5
+  CHECK(within(tight, 20, 30) == Verdict::agrees);
+  CHECK(within(tight, 25.5, 30) == Verdict::undetermined);  // 24 ... 26 straddles the band's edge
+  CHECK(within(tight, 27.5, 30) == Verdict::differs);
+  CHECK(above(tight, 23.9) == Verdict::agrees);
+  CHECK(above(tight, 24.5) == Verdict::undetermined);
+  CHECK(above(tight, 26.1) == Verdict::differs);
+  CHECK(below(tight, 26.1) == Verdict::agrees);
+  CHECK(below(tight, 23.9) == Verdict::differs);
+  CHECK(above(Stats{25.0, NAN, 1}, 0) == Verdict::undetermined);  // one packing: no scatter
+  CHECK(above(Stats{25.0, 0.0, 3}, 24.99) == Verdict::agrees);    // identical packings: no margin
+  // Trend: margin 2 sqrt(1/4 + 1/4) = 1.41 per pair.
+  const std::vector<Stats> rising = {{1, 1, 4}, {3, 1, 4}, {5, 1, 4}};
+  CHECK(trend(rising, true) == Verdict::agrees);
+  CHECK(trend(rising, false) == Verdict::differs);
+  std::vector<int> open;
+  const std::vector<Stats> mixed = {{1, 1, 4}, {2, 1, 4}, {5, 1, 4}};  // first pair not separated
+  CHECK(trend(mixed, true, &open) == Verdict::agrees);                // the extremes decide
+  CHECK(open == std::vector<int>{0});
+  const std::vector<Stats> flat = {{1, 1, 4}, {5, 1, 4}, {1.5, 1, 4}};
+  CHECK(trend(flat, true) == Verdict::undetermined);
+  CHECK(trend({{1, NAN, 1}, {9, NAN, 1}}, true) == Verdict::undetermined);
+  CHECK(trend({{1, 1, 4}}, true) == Verdict::undetermined);
+}
+
+TEST_CASE("statements.md: every statement S1-S35 is a row, its verdict following the ensembles", "[sweep][statements]") {
+  using namespace tridem::app::study;
+  // The paper's seven models, three packings each, every measure n/a but the surface dip and
+  // the zone width: the standard dips 24.5-25.5 (S4 agrees), the zone narrows with strength
+  // (S15 agrees), the p/s of the weakest sits at 3 (S20 differs).
+  const double zone[] = {40, 30, 20, 10};  // by breaking strain 0.01 ... 0.1
+  std::vector<CaseEnsemble> cases;
+  auto add = [&](double eps, double dip, double width) {
+    CaseEnsemble e{"breaking_strain=" + num(eps) + ",dip=" + num(dip), 3, {}};
+    for (int k = 0; k < 3; ++k) {
+      CaseMeasures m;
+      m.name = e.name;
+      m.packing = k + 1;
+      m.breaking_strain = eps;
+      m.dip_deg = dip;
+      m.forelimb_dip_deg = 24.5 + 0.5 * k;
+      m.zone_width = width + k;
+      m.history.present = true;
+      m.history.param[tridem::fit::kPs].value = 3 + 0.1 * k;
+      e.runs.push_back(m);
+    }
+    cases.push_back(e);
+  };
+  for (double dip : {30.0, 45.0, 60.0, 80.0}) add(0.05, dip, zone[2]);
+  add(0.01, 45, zone[0]);
+  add(0.025, 45, zone[1]);
+  add(0.1, 45, zone[3]);
+  const std::string md = statements_markdown(cases);
+  for (int s = 1; s <= 35; ++s) CHECK(md.find("\n| S" + std::to_string(s) + " | ") != std::string::npos);
+  auto verdict = [&](const std::string& id) {
+    const auto at = md.find("\n| " + id + " | ");
+    const std::string row = md.substr(at + 1, md.find('\n', at + 1) - at - 1);
+    return row.substr(row.rfind("| ", row.size() - 3) + 2, row.size() - row.rfind("| ", row.size() - 3) - 4);
+  };
+  CHECK(verdict("S4") == "agrees");
+  CHECK(verdict("S15") == "agrees");
+  CHECK(verdict("S16") == "undetermined");  // equal dips in every case
+  CHECK(verdict("S20") == "differs");
+  CHECK(verdict("S29") == "undetermined");  // no velocity window
+  CHECK(md.find("`forelimb_dip_deg`: standard: 25 ± 0.5 (3)") != std::string::npos);
 }

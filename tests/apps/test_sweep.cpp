@@ -184,6 +184,117 @@ TEST_CASE("study file errors name file, line and column, exit 2 and write nothin
   }
 }
 
+TEST_CASE("packings: every case runs on N seeds, packing k >= 2 in <case>/packing-<k>", "[sweep][packings]") {
+  StudySpec spec;
+  spec.products.push_back(Product{"", {Axis{"dip", {"30", "45"}}}});
+  spec.fixed["particles"] = "300";
+  const std::vector<Case> cases = expand(spec);
+  const std::vector<Case> runs = packing_runs(cases, 3);
+  REQUIRE(runs.size() == 6);
+  CHECK(runs[0].name == "dip=30");
+  CHECK(runs[0].settings == cases[0].settings);  // packing 1 is the case itself
+  CHECK(runs[1].name == "dip=30/packing-2");
+  CHECK(runs[1].settings.at("seed") == "2");      // simulate's default seed 1, + k - 1
+  CHECK(runs[2].settings.at("seed") == "3");
+  CHECK(runs[5].name == "dip=45/packing-3");
+  CHECK(packing_run_name("a", 1) == "a");
+  // A case with its own seed starts its packings there.
+  StudySpec seeded = spec;
+  seeded.fixed["seed"] = "11";
+  CHECK(packing_runs(expand(seeded), 2)[1].settings.at("seed") == "12");
+  CHECK_THROWS_WITH(packing_runs(cases, 0), Catch::Contains("--packings = 0"));
+
+  // The study file's `packings`; the flag wins; bad values name the file, line and column.
+  TempDir dir("sweep-packings");
+  std::ofstream(dir.path / "s.toml") << "packings = 4\n[a]\ndip = [30]\n";
+  CHECK(read_study_file(dir.path / "s.toml").packings == 4);
+  CHECK(build_study(StudyRequest{dir.path / "s.toml", {}, {}, {}, 2}).packings == 2);
+  CHECK(build_study(StudyRequest{dir.path / "s.toml", {}, {}, {}, 0}).packings == 4);
+  CHECK(read_study_file(fs::path(TRIDEM_SOURCE_DIR) / "data/studies/paper.toml").packings == 5);
+  for (const char* bad : {"packings = 0\n[a]\ndip = [30]\n", "packings = 1.5\n[a]\ndip = [30]\n"}) {
+    std::ofstream(dir.path / "bad.toml") << bad;
+    CHECK_THROWS_WITH(read_study_file(dir.path / "bad.toml"), Catch::Contains("bad.toml:1:12") && Catch::Contains("integer >= 1"));
+  }
+  const auto flag = run_tridem(dir.path, "sweep --dip 30 --packings -1 -o out");
+  CHECK(flag.status == 2);
+  CHECK(flag.err.find("--packings = -1") != std::string::npos);
+}
+
+TEST_CASE("a run of another length keeps the paper's frames and windows at the same fractions", "[sweep][packings]") {
+  StudySpec spec;
+  spec.products.push_back(Product{"", {Axis{"dip", {"45"}}}});
+  spec.fixed["steps"] = "60000";
+  const std::vector<Case> cases = distinct_cases(expand(spec));
+  REQUIRE(cases.size() == 1);
+  // 1,056,000 -> 60,000: frames 330000, 660000, 858000 -> 18750, 37500, 48750; windows
+  // 132000_165000 -> 7500_9375, 660000_693000 -> 37500_39375; the window starts become frames.
+  CHECK(cases[0].settings.at("frames") == "[7500, 18750, 37500, 48750, 60000]");
+  CHECK(cases[0].settings.at("windows") == "[\"7500_9375\", \"37500_39375\"]");
+  // Set frames or windows stay as given; the paper's length is left alone.
+  spec.fixed["windows"] = "[\"100_200\"]";
+  const std::vector<Case> own = distinct_cases(expand(spec));
+  CHECK(own[0].settings.at("windows") == "[\"100_200\"]");
+  CHECK(own[0].settings.at("frames") == "[100, 18750, 37500, 48750, 60000]");
+  StudySpec paper;
+  paper.products.push_back(Product{"", {Axis{"dip", {"45"}}}});
+  CHECK(distinct_cases(expand(paper))[0].settings.at("frames") == "[132000, 330000, 660000, 858000, 1056000]");
+  CHECK(distinct_cases(expand(paper))[0].settings.count("windows") == 0);
+}
+
+TEST_CASE("sweep over packings: runs per packing, ensemble tables, packings.csv, rebuilt from the folder", "[sweep][packings]") {
+  TempDir dir("sweep-packings-e2e");
+  const fs::path out = dir.path / "study";
+  const auto r = run_tridem(dir.path, "sweep --breaking-strain 0.1 --dip 45 " + tiny_settings() +
+                                          " --packings 2 --no-fit --jobs 2 --quiet -o '" + out.string() + "'");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const std::string name = "breaking_strain=0.1,dip=45";
+  CHECK(run_file_complete(out / name / "run.h5"));
+  CHECK(run_file_complete(out / name / "packing-2" / "run.h5"));
+  CHECK(slurp(out / name / "packing-2" / "case.toml").find("seed = 2\n") != std::string::npos);
+  CHECK(slurp(out / name / "case.toml").find("seed") == std::string::npos);
+  for (const char* f : {"packings.csv", "frames.csv", "table.csv", "statements.md"}) CHECK(fs::exists(out / f));
+  CHECK(lines(slurp(out / "cases.csv")) == std::vector<std::string>{"case,status,packings,packings_finished",
+                                                                      "\"" + name + "\",fits missing,2,0"});
+
+  // packings.csv: one row per run under table.csv's names; table.csv: their mean, sd and n.
+  const std::vector<std::string> runs = lines(slurp(out / "packings.csv"));
+  REQUIRE(runs.size() == 3);
+  const std::vector<std::string> run_header = split_csv_line(runs[0]);
+  std::vector<double> broken;
+  for (int k = 1; k <= 2; ++k) {
+    const std::vector<std::string> row = split_csv_line(runs[k]);
+    CHECK(row[column(run_header, "packing")] == std::to_string(k));
+    CHECK(row[column(run_header, "seed")] == std::to_string(k));
+    const tridem::app::RunData run = tridem::app::read_run_file(out / (k == 1 ? name : name + "/packing-2") / "run.h5");
+    long b = 0;
+    for (auto s : run.break_step) b += s >= 0;
+    CHECK(std::stol(row[column(run_header, "broken_bonds")]) == b);
+    broken.push_back(static_cast<double>(b));
+  }
+  const std::vector<std::string> table = lines(slurp(out / "table.csv"));
+  REQUIRE(table.size() == 2);
+  const std::vector<std::string> header = split_csv_line(table[0]), row = split_csv_line(table[1]);
+  REQUIRE(row.size() == header.size());
+  CHECK(row[column(header, "packings")] == "2");
+  CHECK(std::stod(row[column(header, "broken_bonds")]) == Approx(0.5 * (broken[0] + broken[1])));
+  CHECK(row[column(header, "broken_bonds_n")] == "2");
+  CHECK(std::stod(row[column(header, "broken_bonds_sd")]) == Approx(std::abs(broken[0] - broken[1]) / std::sqrt(2.0)).epsilon(1e-5));
+  CHECK(row[column(header, "fit_ps_n")] == "0");
+  CHECK(slurp(out / "table.md").find(" (2)") != std::string::npos);
+  const std::string statements = slurp(out / "statements.md");
+  CHECK(statements.find("| S35 |") != std::string::npos);
+  CHECK(statements.find("Packings per case: 2.") != std::string::npos);
+
+  // --tables-only on the folder alone finds the packings and writes the same tables.
+  const std::string before = slurp(out / "table.csv"), packings_before = slurp(out / "packings.csv");
+  fs::remove(out / "table.csv");
+  fs::remove(out / "cases.csv");
+  REQUIRE(run_tridem(dir.path, "sweep --tables-only --quiet -o '" + out.string() + "'").status == 0);
+  CHECK(slurp(out / "table.csv") == before);
+  CHECK(slurp(out / "packings.csv") == packings_before);
+}
+
 TEST_CASE("measured p/s is the slope of tip propagation against slip", "[sweep]") {
   // Analytic track: the tip leaves the basement tip along the fault at 2.5 x the slip.
   tridem::app::RunData run;
