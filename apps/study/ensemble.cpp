@@ -161,6 +161,10 @@ std::vector<C> make_table_columns() {
       real("hist_bed_rms_top", [](const M& m) { return first_finite(m.hist_bed_rms, true); }),
       real("hist_bed_rms_slope", [](const M& m) { return m.hist_bed_rms_slope; }),
       real("hist_ps_determined", [](const M& m) { return determined_history_ps(m); }),
+      // 1 / 0 per run (n/a: the fit file does not say); the ensemble mean is the fraction converged.
+      integer("fit_converged", [](const M& m) { return m.fit_converged; }),
+      integer("hist_converged", [](const M& m) { return m.hist_converged; }),
+      window_real("vel_converged", [](const VelocityWindowFit& v) { return v.fit_converged; }),
   };
   return c;
 }
@@ -201,6 +205,7 @@ std::vector<Column<WindowRow>> make_window_columns() {
       r("rms_norm", [](const VelocityWindowFit& v) { return v.rms_norm(); }),
       r("hw_scatter_norm", [](const VelocityWindowFit& v) { return v.zone.hanging_wall_scatter; }),
       r("rms_excess", [](const VelocityWindowFit& v) { return v.rms_norm() / v.zone.hanging_wall_scatter; }),
+      V{"fit_converged", Format::integer, [](const W& w) { return w.window->fit_converged; }, {}},
   };
 }
 

@@ -142,8 +142,55 @@ std::vector<CaseEnsemble> measure_ensembles(const fs::path& dir, const std::vect
   return out;
 }
 
+namespace {
+
+// A run's case.toml settings without its first line (the comment naming the case), and without
+// its `seed` line when `drop_seed`.
+std::string run_settings(const fs::path& run_dir, bool drop_seed) {
+  std::istringstream in(read_text(run_dir / "case.toml"));
+  std::string line, text;
+  std::getline(in, line);
+  while (std::getline(in, line))
+    if (!(drop_seed && line.rfind("seed = ", 0) == 0)) text += line + '\n';
+  return text;
+}
+
+// A case name without its `seed=<v>` component ("seeds" if nothing else is left).
+std::string name_without_seed(const std::string& name) {
+  std::string out, part;
+  std::istringstream in(name);
+  while (std::getline(in, part, ','))
+    if (part.rfind("seed=", 0) != 0) out += (out.empty() ? "" : ",") + part;
+  return out.empty() ? "seeds" : out;
+}
+
+}  // namespace
+
+std::vector<CaseRuns> group_seeds(const fs::path& dir, const std::vector<CaseRuns>& cases) {
+  std::vector<CaseRuns> out;
+  std::vector<std::string> keys;           // settings without the seed, per output case
+  std::vector<std::vector<std::string>> seen;  // settings with the seed of its runs
+  std::vector<int> members;
+  for (const CaseRuns& c : cases) {
+    const std::string key = run_settings(dir / c.name, true);
+    const auto at = std::find(keys.begin(), keys.end(), key);
+    const std::size_t g = static_cast<std::size_t>(at - keys.begin());
+    if (at == keys.end()) keys.push_back(key), out.push_back(CaseRuns{c.name, {}}), seen.emplace_back(), members.push_back(0);
+    ++members[g];
+    for (const std::string& run : c.runs) {
+      const std::string settings = run_settings(dir / run, false);
+      if (std::find(seen[g].begin(), seen[g].end(), settings) != seen[g].end()) continue;  // the same run twice
+      seen[g].push_back(settings);
+      out[g].runs.push_back(run);
+    }
+  }
+  for (std::size_t g = 0; g < out.size(); ++g)
+    if (members[g] > 1) out[g].name = name_without_seed(out[g].name);
+  return out;
+}
+
 FolderSummary write_folder_tables(const fs::path& dir, std::vector<CaseRuns> cases, const MeasureOptions& o) {
-  if (cases.empty()) cases = folder_case_runs(dir);
+  cases = group_seeds(dir, cases.empty() ? folder_case_runs(dir) : cases);
   FolderSummary summary;
   std::ostringstream list;
   list << "case,status,packings,packings_finished\n";
@@ -174,6 +221,7 @@ FolderSummary write_folder_tables(const fs::path& dir, std::vector<CaseRuns> cas
   write_text_file(dir / "velocity.csv", velocity_csv(ensembles));
   write_text_file(dir / "frames.csv", frames_csv(ensembles));
   write_text_file(dir / "statements.md", statements_markdown(ensembles));
+  write_text_file(dir / "statements.csv", statements_csv(ensembles));
   return summary;
 }
 

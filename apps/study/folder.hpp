@@ -1,8 +1,8 @@
 #pragma once
 // A sweep folder on disk: one directory per case (case.toml, run.h5, fit*.json, log.txt) and the
 // study files written from whatever is finished: cases.csv, table.csv, table.md, packings.csv,
-// velocity.csv, frames.csv, statements.md (docs/sweep.md). A case's packing k >= 2 lives in
-// <case>/packing-<k>.
+// velocity.csv, frames.csv, statements.md, statements.csv (docs/sweep.md). A case's packing
+// k >= 2 lives in <case>/packing-<k>.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -45,6 +45,12 @@ std::vector<CaseRuns> case_runs(const std::vector<Case>& cases, int packings);
 // and every <case>/packing-<k> holding a case.toml, by k.
 std::vector<CaseRuns> folder_case_runs(const std::filesystem::path& dir);
 
+// Cases whose runs differ only in their seed are packings of one case (a sweep over `seed`, e.g.
+// a calibration's --seed 1,2,3, is an ensemble): each group becomes one case, named by its first
+// member's name without the `seed=<v>` component, holding every member's runs (a run whose
+// settings, seed included, repeat an earlier run's is counted once). Reads each run's case.toml.
+std::vector<CaseRuns> group_seeds(const std::filesystem::path& dir, const std::vector<CaseRuns>& cases);
+
 // The ensemble of every case: its runs with a complete run file, measured (packing k, seed).
 std::vector<CaseEnsemble> measure_ensembles(const std::filesystem::path& dir, const std::vector<CaseRuns>& cases,
                                             const MeasureOptions& options);
@@ -55,8 +61,8 @@ struct FolderSummary {
   std::size_t runs = 0, finished_runs = 0;
 };
 
-// Writes cases.csv, table.csv, table.md, packings.csv, velocity.csv, frames.csv and
-// statements.md (each atomically). `cases` empty: folder_case_runs.
+// Writes cases.csv, table.csv, table.md, packings.csv, velocity.csv, frames.csv, statements.md
+// and statements.csv (each atomically), of `cases` (empty: folder_case_runs) after group_seeds.
 FolderSummary write_folder_tables(const std::filesystem::path& dir, std::vector<CaseRuns> cases,
                                   const MeasureOptions& options);
 

@@ -1,11 +1,14 @@
 #include "study/measure.hpp"
 
 #include <algorithm>
+#include <fstream>
 #include <map>
 #include <numbers>
 #include <stdexcept>
 #include <string>
 
+
+#include <nlohmann/json.hpp>
 
 #include "common/errors.hpp"
 #include "dem/measures.hpp"
@@ -103,6 +106,14 @@ FitRecord read_case_fit(const fs::path& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return {};
   return read_fit_json(path, "fit file");
+}
+
+double fit_converged(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) return NAN;
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (!j.is_object() || !j.contains("converged") || !j["converged"].is_boolean()) return NAN;
+  return j["converged"].get<bool>() ? 1.0 : 0.0;
 }
 
 std::pair<double, double> ps_profile_range(const FitRecord& f, double tolerance) {
@@ -267,7 +278,7 @@ void measure_fits(const RunData& run, CaseMeasures& m) {
 }
 
 double determined_history_ps(const CaseMeasures& m) {
-  return m.history.at_bound.empty() ? m.history.value(fit::kPs) : NAN;
+  return m.history.at_bound.empty() && m.hist_converged != 0.0 ? m.history.value(fit::kPs) : NAN;
 }
 
 CaseMeasures measure_case(const fs::path& case_dir, const std::string& name, const MeasureOptions& o) {
@@ -276,11 +287,14 @@ CaseMeasures measure_case(const fs::path& case_dir, const std::string& name, con
   m.name = name;
   m.fit = read_case_fit(fit_path(case_dir));
   m.history = read_case_fit(history_fit_path(case_dir));
+  m.fit_converged = fit_converged(fit_path(case_dir));
+  m.hist_converged = fit_converged(history_fit_path(case_dir));
   for (const auto& [window, field] : run.displacement) {
     VelocityWindowFit v;
     measure_transition(run, window.first, window.second, field, o, m, v);
     v.window = window_key(window.first, window.second);
     v.fit = read_case_fit(velocity_fit_path(case_dir, v.window));
+    v.fit_converged = fit_converged(velocity_fit_path(case_dir, v.window));
     const double apex_deg = v.fit.value(fit::kApex), fault_deg = v.fit.value(fit::kFaultAngle);
     if (std::isfinite(apex_deg)) {
       const double fault = std::isfinite(fault_deg) ? fault_deg : run.fault_dip_deg;

@@ -23,6 +23,7 @@ using FrontSample = dem::FrontSample;
 struct VelocityWindowFit {
   std::string window;            // "a_b"
   FitRecord fit;
+  double fit_converged = NAN;    // fit_converged() of its file: 1, 0, NaN unknown
   // Hanging-wall boundary of the trishear zone, the line at fault + apex/2 from the +x axis
   // through the tip (DESIGN section 3: the hanging wall lies on the left, above the fault).
   // Above 90 deg it dips away from the fault's dip direction: antithetic.
@@ -130,6 +131,7 @@ struct CaseMeasures {
   double hist_bed_rms_slope = NAN;
   FitRecord fit;                           // run-file mode, last frame
   FitRecord history;                       // run-file mode, every frame fitted together
+  double fit_converged = NAN, hist_converged = NAN;  // fit_converged() of each
   std::vector<VelocityWindowFit> velocity; // one per stored displacement window, in step order
 };
 
@@ -142,6 +144,11 @@ std::filesystem::path velocity_fit_path(const std::filesystem::path& case_dir, c
 // A case's fit file (read_fit_json), or an absent record (present = false, values NaN) when the
 // file does not exist.
 FitRecord read_case_fit(const std::filesystem::path& path);
+
+// Whether a case's fit file says its fit converged: its top-level JSON `converged` key, 1 (true)
+// or 0 (false); NaN (unknown) when the file or the key is absent (fits written before
+// `tridem fit` recorded convergence) or unreadable.
+double fit_converged(const std::filesystem::path& path);
 
 // The p/s nodes of a fit's profile whose re-fitted rms lies within `tolerance` (relative) of the
 // lowest node's: [lowest, highest] such node, NaN without a profile. How flat the misfit is in
@@ -162,8 +169,8 @@ std::vector<double> rms_per_bed(const std::vector<double>& residual, const std::
 // measure_run on <dir>/run.h5 plus the fit files beside it.
 CaseMeasures measure_case(const std::filesystem::path& case_dir, const std::string& name, const MeasureOptions& options);
 
-// The history p/s when the history fit has no parameter on a bound (else NaN: the data do not
-// determine it inside the box).
+// The history p/s when the history fit has no parameter on a bound and is not known to have
+// stopped short of convergence (else NaN: the data, or the fit, do not determine it).
 double determined_history_ps(const CaseMeasures& m);
 
 // Window key "a_b" of a displacement window.

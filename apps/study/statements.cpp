@@ -247,7 +247,7 @@ std::vector<Statement> statements() {
        {{"front_height_fraction", Cases::strengths, kIncreasing}, {"front_ps", Cases::strengths, kIncreasing}}, {}},
       {"S20", "ultra-weak cover: fold like trishear with low p/s (~1)",
        "history-fit p/s (n/a for a packing whose history fit sits on a bound)", {{"hist_ps_determined", Cases::weak, in(0.5, 1.5)}},
-       {"fit_ps", "measured_ps", "front_ps"}},
+       {"fit_ps", "measured_ps", "front_ps", "hist_converged"}},
       {"S21", "strong cover: a narrower zone with steeper surface dips", "surface zone width; forelimb mean dip",
        {{"zone_width", Cases::standard_strong, kDecreasing}, {"forelimb_dip_deg", Cases::standard_strong, kIncreasing}}, {}},
       {"S22", "strong cover: less marked thinning or thickening", "S17's rms of log thickness ratio",
@@ -257,7 +257,7 @@ std::vector<Statement> statements() {
        {{"localisation_index", Cases::strengths, kHighestLast}, {"front_cluster_fraction", Cases::strong, gt(0.5)}}, {}},
       {"S24", "strong cover: more rapid fault propagation, p/s ~2-3",
        "history-fit p/s (n/a for a packing whose history fit sits on a bound)", {{"hist_ps_determined", Cases::strong, in(1.5, 3.5)}},
-       {"fit_ps", "measured_ps", "front_ps"}},
+       {"fit_ps", "measured_ps", "front_ps", "hist_converged"}},
       {"S25", "strong cover: only minor footwall synclines and hanging-wall anticlines",
        "S8's curvature amplitude (footwall - hanging-wall side) / 2", {{"fault_fold_curvature", Cases::standard_strong, kDecreasing}}, {}},
       {"S26", "strong models: early folding, later localisation onto a single fault",
@@ -274,19 +274,19 @@ std::vector<Statement> statements() {
        {{"dem_hw_boundary_antithetic_deg", Cases::strong, in(15, 35)}}, {"dem_hw_boundary_dip_deg", "vel_hw_boundary_dip_deg"}},
       {"S30", "the strong field is very similar to a trishear field with a linear decrease (s = 1)",
        "first window: velocity-fit rms / slip increment over the hanging wall's own scatter (DEM noise floor)",
-       {{"vel_rms_excess", Cases::strong, lt(2)}}, {"vel_rms_norm", "hw_scatter_norm"}},
+       {{"vel_rms_excess", Cases::strong, lt(2)}}, {"vel_rms_norm", "hw_scatter_norm", "vel_converged"}},
       {"S31", "ultra-weak: the velocity field departs significantly from trishear", "first window: velocity-fit rms / slip increment",
-       {{"vel_rms_norm", Cases::strong_weak, kIncreasing}}, {"vel_rms_excess"}},
+       {{"vel_rms_norm", Cases::strong_weak, kIncreasing}}, {"vel_rms_excess", "vel_converged"}},
       {"S32", "strong, 660,000-693,000: the zone of active deformation migrates with the fault tip",
        "velocity-fit tip's up-dip advance from the first to the last window, and over the front's advance between the windows' starts",
-       {{"vel_tip_advance", Cases::strong, gt(0)}, {"vel_tip_advance_ratio", Cases::strong, in(0.5, 2)}}, {"front_window_advance"}},
+       {{"vel_tip_advance", Cases::strong, gt(0)}, {"vel_tip_advance_ratio", Cases::strong, in(0.5, 2)}}, {"front_window_advance", "vel_converged"}},
       {"S33", "p/s >= 1 by definition for a rigid basement", "history-fit p/s; front p/s, in every model",
-       {{"hist_ps_determined", Cases::every, gt(1)}, {"front_ps", Cases::every, gt(1)}}, {}},
+       {{"hist_ps_determined", Cases::every, gt(1)}, {"front_ps", Cases::every, gt(1)}}, {"hist_converged"}},
       {"S34", "p/s is a gross reflection of the strength of the cover", "history-fit p/s",
-       {{"hist_ps_determined", Cases::strengths, kIncreasing}}, {"front_ps"}},
+       {{"hist_ps_determined", Cases::strengths, kIncreasing}}, {"front_ps", "hist_converged"}},
       {"S35", "the kinematic model reproduces the deeper geometry",
        "history fit, last frame: rms of each bed's discs against the bed's initial height (least-squares slope)",
-       {{"hist_bed_rms_slope", Cases::every, gt(0)}}, {"hist_bed_rms_bottom", "hist_bed_rms_top"}},
+       {{"hist_bed_rms_slope", Cases::every, gt(0)}}, {"hist_bed_rms_bottom", "hist_bed_rms_top", "hist_converged"}},
   };
 }
 
@@ -406,6 +406,50 @@ std::string verdict_text(Verdict v) {
   return v == Verdict::agrees ? "agrees" : v == Verdict::differs ? "differs" : "undetermined";
 }
 
+namespace {
+
+// One check evaluated: its points (label, ensemble) and verdict.
+struct CheckResult {
+  Check check;
+  std::vector<std::pair<std::string, Stats>> points;
+  std::string note;  // pairs of a trend not separated
+  Verdict verdict;
+};
+struct StatementResult {
+  Statement statement;
+  std::vector<CheckResult> checks;
+  std::vector<std::pair<std::string, std::vector<std::pair<std::string, Stats>>>> also;
+  Verdict verdict;
+};
+
+std::vector<StatementResult> evaluate_all(const Study& s) {
+  std::vector<StatementResult> out;
+  for (Statement& st : statements()) {
+    StatementResult r{std::move(st), {}, {}, Verdict::undetermined};
+    std::vector<Verdict> verdicts;
+    for (const Check& c : r.statement.checks) {
+      CheckResult k{c, points_of(s, c.column, c.cases), {}, Verdict::undetermined};
+      k.verdict = evaluate(c.rule, k.points, k.note);
+      verdicts.push_back(k.verdict);
+      r.checks.push_back(std::move(k));
+    }
+    for (const std::string& a : r.statement.also) r.also.emplace_back(a, points_of(s, a, r.statement.checks.front().cases));
+    r.verdict = combine(verdicts);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+// Every check's cases, each once, in order.
+std::string cases_of(const Statement& st) {
+  std::string t;
+  for (const Check& c : st.checks)
+    if (t.find(cases_text(c.cases)) == std::string::npos) t += (t.empty() ? "" : "; ") + cases_text(c.cases);
+  return t;
+}
+
+}  // namespace
+
 std::string statements_markdown(const std::vector<CaseEnsemble>& cases) {
   const Study s(cases);
   std::size_t most = 0, fewest = 0;
@@ -425,31 +469,54 @@ std::string statements_markdown(const std::vector<CaseEnsemble>& cases) {
          "the opposite side (differs), else undetermined; a trend holds when every neighbouring pair differs in the "
          "stated direction by more than 2 sqrt(sd_a^2/n_a + sd_b^2/n_b), else the extremes decide with that margin. "
          "Every verdict needs n >= 2 (one packing has no scatter: undetermined). A statement with several checks "
-         "agrees when all agree and differs when one differs. Column names are those of table.csv / frames.csv.\n\n";
+         "agrees when all agree and differs when one differs. Column names are those of table.csv / frames.csv. "
+         "A statement resting on a fit reports `*_converged` beside it: the fraction of packings whose fit file "
+         "says the fit converged (n: the packings whose fit file says either; n/a: none does); a history fit known "
+         "not to have converged gives no `hist_ps_determined`.\n\n";
   out << "| id | statement (paper) | case(s) | measure | ensemble: mean ± sd (n) | rule | verdict |\n"
          "|---|---|---|---|---|---|---|\n";
-  for (const Statement& st : statements()) {
-    std::vector<Verdict> verdicts;
-    std::string case_text, numbers, rules;
-    for (const Check& c : st.checks) {
-      const auto points = points_of(s, c.column, c.cases);
-      std::string note;
-      const Verdict v = evaluate(c.rule, points, note);
-      verdicts.push_back(v);
-      if (case_text.find(cases_text(c.cases)) == std::string::npos)
-        case_text += (case_text.empty() ? "" : "; ") + cases_text(c.cases);
-      numbers += (numbers.empty() ? "" : "<br>") + std::string("`") + c.column + "`: " + points_text(points) +
-                 (note.empty() ? "" : " (" + note + ")") + (st.checks.size() > 1 ? " [" + verdict_text(v) + "]" : "");
+  int agree = 0, differ = 0;
+  for (const StatementResult& r : evaluate_all(s)) {
+    std::string numbers, rules;
+    for (const CheckResult& k : r.checks) {
+      const Check& c = k.check;
+      numbers += (numbers.empty() ? "" : "<br>") + std::string("`") + c.column + "`: " + points_text(k.points) +
+                 (k.note.empty() ? "" : " (" + k.note + ")") + (r.checks.size() > 1 ? " [" + verdict_text(k.verdict) + "]" : "");
       rules += (rules.empty() ? "" : "<br>") + std::string("`") + c.column + "` " + rule_text(c.rule, c.cases);
     }
-    for (const std::string& a : st.also)
-      numbers += "<br>also `" + a + "`: " + points_text(points_of(s, a, st.checks.front().cases));
-    out << "| " << st.id << " | " << st.words << " | " << case_text << " | " << st.definition << " | " << numbers << " | "
-        << rules << " | " << verdict_text(combine(verdicts)) << " |\n";
+    for (const auto& [column, points] : r.also) numbers += "<br>also `" + column + "`: " + points_text(points);
+    out << "| " << r.statement.id << " | " << r.statement.words << " | " << cases_of(r.statement) << " | "
+        << r.statement.definition << " | " << numbers << " | " << rules << " | " << verdict_text(r.verdict) << " |\n";
+    agree += r.verdict == Verdict::agrees;
+    differ += r.verdict == Verdict::differs;
   }
+  const int all = static_cast<int>(statements().size());
+  out << "\n" << agree << " agree, " << differ << " differ, " << all - agree - differ << " undetermined of " << all
+      << " statements.\n";
   out << "\nMeasures and their definitions: docs/sweep.md (\"Measures\", \"Statement measures\"). A symmetric trishear "
          "zone around a fault at angle f has its hanging-wall boundary at f + apex/2 from the horizontal, so with "
          "f = 45 deg an antithetic dip below 45 deg needs apex > 180 deg: S29 is judged on the DEM field.\n";
+  return out.str();
+}
+
+std::string statements_csv(const std::vector<CaseEnsemble>& cases) {
+  std::ostringstream out;
+  out << "id,verdict,check,column,cases,rule,check_verdict,point,mean,sd,n\n";
+  for (const StatementResult& r : evaluate_all(Study(cases))) {
+    auto rows = [&](const std::string& check, const std::string& column, const std::string& rule, const std::string& verdict,
+                    const std::vector<std::pair<std::string, Stats>>& points, Cases c) {
+      const std::string head = r.statement.id + "," + verdict_text(r.verdict) + "," + check + "," + column + "," +
+                               csv_field(cases_text(c)) + "," + csv_field(rule) + "," + verdict + ",";
+      if (points.empty()) out << head << "n/a,n/a,n/a,0\n";
+      for (const auto& [label, st] : points)
+        out << head << csv_field(label) << ',' << num(st.mean) << ',' << num(st.sd) << ',' << st.n << '\n';
+    };
+    for (std::size_t k = 0; k < r.checks.size(); ++k) {
+      const Check& c = r.checks[k].check;
+      rows(std::to_string(k + 1), c.column, rule_text(c.rule, c.cases), verdict_text(r.checks[k].verdict), r.checks[k].points, c.cases);
+    }
+    for (const auto& [column, points] : r.also) rows("also", column, "", "", points, r.statement.checks.front().cases);
+  }
   return out.str();
 }
 

@@ -28,7 +28,11 @@ Verdict trend(const std::vector<Stats>& points, bool increasing, std::vector<int
 
 std::string verdict_text(Verdict v);
 
-// statements.md: every statement S1-S35 as a row.
+// statements.md: every statement S1-S35 as a row, and a count of the verdicts.
 std::string statements_markdown(const std::vector<CaseEnsemble>& cases);
+// statements.csv: one row per point of each check (a case, or a stored frame) and of each
+// reported-beside column: id, the statement's verdict, check (1, 2, ... or `also`), column,
+// cases, rule, the check's verdict, point (its label), mean, sd, n.
+std::string statements_csv(const std::vector<CaseEnsemble>& cases);
 
 }  // namespace tridem::app::study

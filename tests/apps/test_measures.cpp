@@ -5,10 +5,12 @@
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <sstream>
 
 #include "study/ensemble.hpp"
 #include "study/measure.hpp"
+#include "simulate_test_util.hpp"
 #include "study/statements.hpp"
 #include "trishear/kinematics.hpp"
 
@@ -459,4 +461,36 @@ TEST_CASE("statements.md: every statement S1-S35 is a row, its verdict following
   CHECK(verdict("S20") == "differs");
   CHECK(verdict("S29") == "undetermined");  // no velocity window
   CHECK(md.find("`forelimb_dip_deg`: standard: 25 ± 0.5 (3)") != std::string::npos);
+  CHECK(md.find("agree, ") != std::string::npos);
+  // A history fit known not to have converged gives no determined p/s; unknown keeps it.
+  for (CaseMeasures& m : cases[4].runs) m.hist_converged = 0;
+  CHECK(std::isnan(determined_history_ps(cases[4].runs[0])));
+  CHECK(determined_history_ps(cases[5].runs[0]) == Approx(3));
+  const std::string md2 = statements_markdown(cases);
+  const auto s20 = md2.find("\n| S20 | ");
+  CHECK(md2.substr(s20, md2.find('\n', s20 + 1) - s20).find("also `hist_converged`: eps_b 0.01: 0 ± 0 (3)") != std::string::npos);
+  CHECK(md2.substr(s20, md2.find('\n', s20 + 1) - s20).find("| undetermined |") != std::string::npos);
+
+  // statements.csv: one row per point of each check; S4's single check on the standard case.
+  const std::string csv = statements_csv(cases);
+  CHECK(csv.rfind("id,verdict,check,column,cases,rule,check_verdict,point,mean,sd,n\n", 0) == 0);
+  CHECK(csv.find("\nS4,agrees,1,forelimb_dip_deg,standard,within 20 to 30 (2 SE),agrees,standard,25,0.5,3\n") != std::string::npos);
+  CHECK(csv.find("\nS15,agrees,1,zone_width,strength series (dip 45),decreasing with eps_b (trend rule),agrees,eps_b 0.01,41,1,3\n") !=
+        std::string::npos);
+  CHECK(csv.find("\nS29,undetermined,1,dem_hw_boundary_antithetic_deg,strongest at dip 45,within 15 to 35 (2 SE),undetermined,eps_b 0.1,n/a,n/a,0\n") !=
+        std::string::npos);
+}
+
+TEST_CASE("a fit file's converged key: 1, 0, or NaN when absent", "[sweep][statements]") {
+  tridem_test::TempDir dir("fit-converged");
+  std::ofstream(dir.path / "yes.json") << R"({"converged": true, "rms": 1})";
+  std::ofstream(dir.path / "no.json") << R"({"converged": false})";
+  std::ofstream(dir.path / "old.json") << R"({"rms": 1})";
+  std::ofstream(dir.path / "bad.json") << "{";
+  using tridem::app::study::fit_converged;
+  CHECK(fit_converged(dir.path / "yes.json") == 1.0);
+  CHECK(fit_converged(dir.path / "no.json") == 0.0);
+  CHECK(std::isnan(fit_converged(dir.path / "old.json")));
+  CHECK(std::isnan(fit_converged(dir.path / "bad.json")));
+  CHECK(std::isnan(fit_converged(dir.path / "missing.json")));
 }

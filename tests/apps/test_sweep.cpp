@@ -295,6 +295,29 @@ TEST_CASE("sweep over packings: runs per packing, ensemble tables, packings.csv,
   CHECK(slurp(out / "packings.csv") == packings_before);
 }
 
+TEST_CASE("cases differing only in seed are packings of one case, a run repeated counted once", "[sweep][packings]") {
+  TempDir dir("sweep-seed-groups");
+  auto make = [&](const std::string& run, const std::string& settings) {
+    fs::create_directories(dir.path / run);
+    std::ofstream(dir.path / run / "case.toml") << "# tridem sweep case " << run << "\n" << settings;
+  };
+  make("dip=45,seed=1", "dip = 45\nseed = 1\n");
+  make("dip=45,seed=1/packing-2", "dip = 45\nseed = 2\n");
+  make("dip=45,seed=2", "dip = 45\nseed = 2\n");  // the same run as seed=1's packing 2
+  make("dip=45,seed=3", "dip = 45\nseed = 3\n");
+  make("dip=60,seed=1", "dip = 60\nseed = 1\n");
+  make("dip=80", "dip = 80\n");
+  const std::vector<CaseRuns> groups = group_seeds(
+      dir.path, {{"dip=45,seed=1", {"dip=45,seed=1", "dip=45,seed=1/packing-2"}}, {"dip=45,seed=2", {"dip=45,seed=2"}},
+                 {"dip=60,seed=1", {"dip=60,seed=1"}}, {"dip=45,seed=3", {"dip=45,seed=3"}}, {"dip=80", {"dip=80"}}});
+  REQUIRE(groups.size() == 3);
+  CHECK(groups[0].name == "dip=45");
+  CHECK(groups[0].runs == std::vector<std::string>{"dip=45,seed=1", "dip=45,seed=1/packing-2", "dip=45,seed=3"});
+  CHECK(groups[1].name == "dip=60,seed=1");  // alone: keeps its name
+  CHECK(groups[1].runs == std::vector<std::string>{"dip=60,seed=1"});
+  CHECK(groups[2].name == "dip=80");
+}
+
 TEST_CASE("measured p/s is the slope of tip propagation against slip", "[sweep]") {
   // Analytic track: the tip leaves the basement tip along the fault at 2.5 x the slip.
   tridem::app::RunData run;
