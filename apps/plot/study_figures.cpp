@@ -14,6 +14,7 @@
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
 #include "dem/observers.hpp"
+#include "dem/params.hpp"
 #include "io/run_file.hpp"
 #include "plot/canvas.hpp"
 #include "plot/dem_frame.hpp"
@@ -45,22 +46,46 @@ double cover_top(const RunData& run) {
   return top;
 }
 
-// Paper figs 4-10: the last four stored frames, stacked top to bottom in step order.
-void plot_frames(const RunData& run, const fs::path& output) {
-  if (run.frames.empty()) throw input_error("input", "run file", "has no frames to draw");
+// The frames of paper figs 4-10: those at the paper's steps (330,000, 660,000, 858,000 and
+// 1,056,000 of 1,056,000; scaled to the run's length, as tridem sweep stores them) when the run
+// has them all, else its last four.
+std::vector<const RunFrame*> paper_frames(const RunData& run) {
+  const dem::Params paper;
   std::vector<const RunFrame*> frames;
+  for (long step : paper.frame_steps) {
+    const long scaled = std::lround(static_cast<double>(step) * static_cast<double>(run.steps) / static_cast<double>(paper.steps));
+    const auto f = run.frames.find(scaled);
+    if (f == run.frames.end()) break;
+    frames.push_back(&f->second);
+  }
+  if (frames.size() == paper.frame_steps.size()) return frames;
+  frames.clear();
   for (const auto& [step, f] : run.frames) frames.push_back(&f);
   if (frames.size() > 4) frames.erase(frames.begin(), frames.end() - 4);
+  return frames;
+}
+
+// Paper figs 4-10: four frames (paper_frames), stacked top to bottom in step order.
+void plot_frames(const RunData& run, const fs::path& output) {
+  if (run.frames.empty()) throw input_error("input", "run file", "has no frames to draw");
+  const std::vector<const RunFrame*> frames = paper_frames(run);
   const double depth = 6.0;  // basement shown below the cover [length]
   const double height = cover_top(run) + 4.0, gap = 4.0, pitch = height + depth + gap;
   const auto n = static_cast<double>(frames.size());
   const plot::Box box{0, run.width, -depth - (n - 1) * pitch, height};
+  const std::vector<Color> palette = {dem_palette::bed_light, dem_palette::bed_dark, dem_palette::welded};
+  // The key sits below the axes: inside, a boxed legend would hide part of the top panel's cover.
+  // Labels of at most ~20 characters: the legend's columns are 120 pt wide.
+  const std::vector<Canvas::LegendEntry> legend = {{"marker beds", Stroke{}, true, dem_palette::bed_light},
+                                                   {"(alternate beds)", Stroke{}, true, dem_palette::bed_dark},
+                                                   {"welded to basement", Stroke{}, true, dem_palette::welded},
+                                                   {"broken bond", Stroke{dem_palette::crack, 1.0, {}}, false, {}}};
   AtomicOutput out(output, "-o");
   plot::Layout layout;
   layout.plot_width_pt = 330;
   layout.max_plot_height_pt = 2000;
+  layout.margin_bottom_pt += Canvas::legend_height_below(legend.size(), layout.plot_width_pt, layout) + 4;
   Canvas c(out.temp_path(), Canvas::format_for(output, "-o"), box, layout);
-  const std::vector<Color> palette = {dem_palette::bed_light, dem_palette::bed_dark, dem_palette::welded};
   std::vector<int> colour(run.bed.size());
   for (std::size_t i = 0; i < run.bed.size(); ++i)
     colour[i] = run.kind[i] != 0 ? 2 : (run.bed[i] % 2 == 0 ? 0 : 1);
@@ -91,12 +116,12 @@ void plot_frames(const RunData& run, const fs::path& output) {
     c.text({1.0, dy + height - 0.5}, label, 0, 0, 1);
   }
   char title[160];
-  // The key is in the title: a boxed legend would hide part of the top panel's cover.
-  std::snprintf(title, sizeof title, "dip %.0f deg, breaking strain %.3g, %ld discs (red: broken bonds; dark grey: welded)",
-                run.fault_dip_deg, run.breaking_strain, static_cast<long>(run.particles));
+  std::snprintf(title, sizeof title, "dip %.0f deg, breaking strain %.3g, %ld discs", run.fault_dip_deg,
+                run.breaking_strain, static_cast<long>(run.particles));
   c.title(title);
   c.axes("x [length units; 1 = 250 m]", "y [length units], panels offset");
   c.scale_bar(4.0, "1 km");
+  c.legend(legend, Canvas::Place::below);
   c.finish();
   out.commit();
 }
@@ -128,14 +153,53 @@ void plot_vectors(const RunData& run, const fs::path& input, const StudyPlotOpti
   const dem::GriddedField g = dem::grid_displacement(pos, window->second, o.grid);
 
   const double top = cover_top(run) + 1.0;
-  const plot::Box box{0, run.width, -4.0, top};
-  AtomicOutput out(output, "-o");
+  // The central part, as the paper's Fig. 11: 1.5 cover thicknesses (at least 10 units) each
+  // side of the moved basement corner.
+  const dem::Geometry geometry = study::run_geometry(run);
+  const RunFrame& f = start->second;
+  const double corner_x = run.tip_x + f.slip * geometry.up_dip().x();
+  const double half = std::max(10.0, 1.5 * (top - run.basement_top_y));
+  const plot::Box box{std::max(0.0, corner_x - half), std::min(run.width, corner_x + half), -4.0, top};
+  // The transition zone shaded: cells of free discs whose mean displacement along the fault lies
+  // between 1 - transition_fraction and transition_fraction of the slip increment (neither the
+  // rigid hanging wall nor the fixed footwall; the cells dem::transition_zone measures).
+  const study::MeasureOptions measure;
+  const double increment = static_cast<double>(b - a) * run.slip_per_step;
+  std::vector<Eigen::Index> free;
+  for (std::size_t i = 0; i < run.kind.size(); ++i)
+    if (run.kind[i] == 0) free.push_back(static_cast<Eigen::Index>(i));
+  Eigen::Matrix2Xd free_pos(2, static_cast<Eigen::Index>(free.size())), free_disp(2, free_pos.cols());
+  for (std::size_t k = 0; k < free.size(); ++k) {
+    free_pos.col(static_cast<Eigen::Index>(k)) = pos.col(free[k]);
+    free_disp.col(static_cast<Eigen::Index>(k)) = window->second.col(free[k]);
+  }
+  const dem::GriddedField zone_cells = dem::grid_displacement(free_pos, free_disp, measure.transition_cell);
+  const Color shade{0.95, 0.60, 0.15, 0.35};
+  std::vector<Canvas::LegendEntry> legend = {{"displacement x " + std::to_string(static_cast<int>(o.exaggeration)), Stroke{}, false, {}}};
+  if (increment > 0) {
+    // Labels of at most ~20 characters: the legend's columns are 120 pt wide.
+    legend.push_back({"transition " + std::to_string(static_cast<int>(std::lround(100 * (1 - measure.transition_fraction)))) + "-" +
+                          std::to_string(static_cast<int>(std::lround(100 * measure.transition_fraction))) + " %",
+                      Stroke{}, true, shade});
+  }
   plot::Layout layout;
   layout.plot_width_pt = 330;
+  layout.margin_bottom_pt += Canvas::legend_height_below(legend.size() + 1, layout.plot_width_pt, layout) + 4;
+  AtomicOutput out(output, "-o");
   Canvas c(out.temp_path(), Canvas::format_for(output, "-o"), box, layout);
-  const RunFrame& f = start->second;
   if (f.footwall_outline.cols() > 2) c.polygon(f.footwall_outline, dem_palette::footwall);
   if (f.hanging_wall_outline.cols() > 2) c.polygon(f.hanging_wall_outline, dem_palette::hanging_wall);
+  if (increment > 0)
+    for (int r = 0; r < zone_cells.ny; ++r)
+      for (int col = 0; col < zone_cells.nx; ++col) {
+        if (zone_cells.count(r, col) == 0) continue;
+        const double along = (zone_cells.ux(r, col) * geometry.up_dip().x() + zone_cells.uy(r, col) * geometry.up_dip().y()) / increment;
+        if (along >= measure.transition_fraction || along <= 1 - measure.transition_fraction) continue;
+        const double x0 = zone_cells.x0 + col * zone_cells.dx, y0 = zone_cells.y0 + r * zone_cells.dx;
+        Eigen::Matrix2Xd cell(2, 4);
+        cell << x0, x0 + zone_cells.dx, x0 + zone_cells.dx, x0, y0, y0, y0 + zone_cells.dx, y0 + zone_cells.dx;
+        c.polygon(cell, shade);
+      }
   for (int r = 0; r < g.ny; ++r)
     for (int col = 0; col < g.nx; ++col) {
       if (g.count(r, col) == 0) continue;
@@ -149,7 +213,6 @@ void plot_vectors(const RunData& run, const fs::path& input, const StudyPlotOpti
       o.fit_file.empty() ? study::velocity_fit_path(input.parent_path(), study::window_key(a, b)) : fs::path(o.fit_file);
   const FitRecord velocity_fit = study::read_case_fit(fit_file);
   const double apex_deg = velocity_fit.value(fit::kApex), fault_deg = velocity_fit.value(fit::kFaultAngle);
-  std::vector<Canvas::LegendEntry> legend = {{"displacement x " + std::to_string(static_cast<int>(o.exaggeration)), Stroke{}, false, {}}};
   if (velocity_fit.present && std::isfinite(velocity_fit.value(fit::kTipX)) && std::isfinite(apex_deg)) {
     const double fault = (std::isfinite(fault_deg) ? fault_deg : run.fault_dip_deg) / kDeg;
     const double half = 0.5 * apex_deg / kDeg, reach = 2.0 * top;
@@ -165,15 +228,16 @@ void plot_vectors(const RunData& run, const fs::path& input, const StudyPlotOpti
     ray(fault + half, zone);
     ray(fault, Stroke{plot::colors::red, 0.75, {3, 2}});
     c.markers(tip.replicate(1, 1), 2.5, plot::colors::red);
-    legend.push_back({"best-fit trishear zone (apex " + std::to_string(static_cast<int>(std::lround(apex_deg))) + " deg)", zone, false, {}});
+    legend.push_back({"trishear, apex " + std::to_string(static_cast<int>(std::lround(apex_deg))) + " deg", zone, false, {}});
   }
   char title[200];
-  std::snprintf(title, sizeof title, "displacement %ld-%ld, dip %.0f deg, breaking strain %.3g", a, b, run.fault_dip_deg,
-                run.breaking_strain);
+  // The shaded cells: displacement along the fault between 15 and 85 % of the window's slip.
+  std::snprintf(title, sizeof title, "steps %ld-%ld, dip %.0f deg, eps_b %.3g; shaded: %.0f-%.0f %% of slip", a, b,
+                run.fault_dip_deg, run.breaking_strain, 100 * (1 - measure.transition_fraction), 100 * measure.transition_fraction);
   c.title(title);
   c.axes("x [length units; 1 = 250 m]", "y [length units]");
   c.scale_bar(4.0, "1 km");
-  c.legend(legend);
+  c.legend(legend, Canvas::Place::below);
   c.finish();
   out.commit();
 }
@@ -249,23 +313,29 @@ void draw_panel(cairo_t* cr, const Panel& p, double left, double top, double w, 
   cairo_rotate(cr, -std::numbers::pi / 2);
   cairo_show_text(cr, "p/s");
   cairo_restore(cr);
-  // Data: fitted p/s as circles with bars (filled; open when the fit sits on a bound), tracked-tip
-  // p/s as open squares, clipped to the panel (a bar may reach below p/s = 0).
+  // Data: fitted p/s as circles (filled; open when a packing's fit sits on a bound), tracked-tip p/s as
+  // open squares, front p/s as open triangles, each with its bar, clipped to the panel (a bar may
+  // reach below p/s = 0).
   cairo_save(cr);
   cairo_rectangle(cr, left, top, w, h);
   cairo_clip(cr);
+  // An error bar from lo to hi at page x (none where either end is NaN).
+  auto bar = [&](double x, double lo, double hi) {
+    if (!std::isfinite(lo) || !std::isfinite(hi)) return;
+    cairo_set_line_width(cr, 0.75);
+    cairo_move_to(cr, x, Y(lo));
+    cairo_line_to(cr, x, Y(hi));
+    for (double end : {lo, hi}) {
+      cairo_move_to(cr, x - 2, Y(end));
+      cairo_line_to(cr, x + 2, Y(end));
+    }
+    cairo_stroke(cr);
+  };
+  // The three estimates of a case side by side (page offsets), so their bars stay apart.
+  constexpr double kTrackedOffset = -5, kFrontOffset = 5;
   for (std::size_t k = 0; k < p.fitted.x.size(); ++k) {
     const double x = X(p.fitted.x[k]), y = Y(p.fitted.y[k]);
-    cairo_set_line_width(cr, 0.75);
-    if (std::isfinite(p.fitted.lo[k]) && std::isfinite(p.fitted.hi[k])) {
-      cairo_move_to(cr, x, Y(p.fitted.lo[k]));
-      cairo_line_to(cr, x, Y(p.fitted.hi[k]));
-      for (double end : {p.fitted.lo[k], p.fitted.hi[k]}) {
-        cairo_move_to(cr, x - 2, Y(end));
-        cairo_line_to(cr, x + 2, Y(end));
-      }
-      cairo_stroke(cr);
-    }
+    bar(x, p.fitted.lo[k], p.fitted.hi[k]);
     cairo_new_sub_path(cr);
     cairo_arc(cr, x, y, 2.5, 0, 2 * std::numbers::pi);
     if (p.fitted.open[k]) {
@@ -279,54 +349,66 @@ void draw_panel(cairo_t* cr, const Panel& p, double left, double top, double w, 
   }
   cairo_set_source_rgb(cr, 0.12, 0.30, 0.70);
   for (std::size_t k = 0; k < p.tracked.x.size(); ++k) {
-    cairo_rectangle(cr, X(p.tracked.x[k]) - 2.5, Y(p.tracked.y[k]) - 2.5, 5, 5);
+    const double x = X(p.tracked.x[k]) + kTrackedOffset;
+    bar(x, p.tracked.lo[k], p.tracked.hi[k]);
+    cairo_rectangle(cr, x - 2.5, Y(p.tracked.y[k]) - 2.5, 5, 5);
     cairo_stroke(cr);
   }
   cairo_set_source_rgb(cr, 0.80, 0.20, 0.10);
-  for (std::size_t k = 0; k < p.front.x.size(); ++k) triangle(cr, X(p.front.x[k]), Y(p.front.y[k]));
+  for (std::size_t k = 0; k < p.front.x.size(); ++k) {
+    const double x = X(p.front.x[k]) + kFrontOffset;
+    bar(x, p.front.lo[k], p.front.hi[k]);
+    triangle(cr, x, Y(p.front.y[k]));
+  }
   cairo_restore(cr);
 }
 
 // p/s against breaking strain (cases at 45 deg) and against dip (cases at 0.05), for a sweep
-// folder; a panel with fewer than one case is drawn empty with its axes.
+// folder; a panel with fewer than one case is drawn empty with its axes. Each case is the
+// ensemble of its packings (study::measure_ensembles, seeds grouped as packings): a point is the
+// mean over the packings, its bar +- one sd; with one packing the history fit's p/s-profile range
+// (the fitted p/s) and no bar (tracked tip, front).
 void plot_sweep_folder(const fs::path& dir, const fs::path& output) {
-  const std::vector<study::CaseMeasures> rows = study::measure_folder(dir, {}, study::MeasureOptions{});
-  if (rows.empty()) throw input_error("input", dir.string(), "no finished case in this sweep folder");
-  Panel strength{"dip 45 deg", "breaking strain", 0, 0.11, {}, {}};
-  Panel dip{"breaking strain 0.05", "basement fault dip [deg]", 20, 90, {}, {}};
+  const std::vector<study::CaseEnsemble> cases =
+      study::measure_ensembles(dir, study::group_seeds(dir, study::folder_case_runs(dir)), study::MeasureOptions{});
+  if (std::none_of(cases.begin(), cases.end(), [](const study::CaseEnsemble& e) { return !e.runs.empty(); }))
+    throw input_error("input", dir.string(), "no finished case in this sweep folder");
+  Panel strength{"dip 45 deg", "breaking strain", 0, 0.11, {}, {}, {}};
+  Panel dip{"breaking strain 0.05", "basement fault dip [deg]", 20, 90, {}, {}, {}};
   double y_max = 3.5;
-  for (const study::CaseMeasures& m : rows) {
-    for (auto [panel, x, on] : {std::tuple{&strength, m.breaking_strain, std::abs(m.dip_deg - 45) < 1e-9},
-                                std::tuple{&dip, m.dip_deg, std::abs(m.breaking_strain - 0.05) < 1e-9}}) {
+  // Appends the ensemble of `value` over the runs at x; false when no run measured it.
+  auto add = [&y_max](Series& series, double x, const study::CaseEnsemble& e, const std::function<double(const study::CaseMeasures&)>& value,
+                      std::pair<double, double> single_range) {
+    std::vector<double> v;
+    for (const study::CaseMeasures& m : e.runs) v.push_back(value(m));
+    const study::Stats st = study::stats_of(v);
+    if (st.n == 0) return false;
+    const bool spread = st.n >= 2;
+    series.x.push_back(x);
+    series.y.push_back(st.mean);
+    series.lo.push_back(spread ? st.mean - st.sd : std::min(single_range.first, st.mean));
+    series.hi.push_back(spread ? st.mean + st.sd : std::max(single_range.second, st.mean));
+    y_max = std::max(y_max, 1.1 * std::max(st.mean, std::isfinite(series.hi.back()) ? series.hi.back() : 0.0));
+    return true;
+  };
+  for (const study::CaseEnsemble& e : cases) {
+    if (e.runs.empty()) continue;
+    const study::CaseMeasures& first = e.runs.front();
+    for (auto [panel, x, on] : {std::tuple{&strength, first.breaking_strain, std::abs(first.dip_deg - 45) < 1e-9},
+                                std::tuple{&dip, first.dip_deg, std::abs(first.breaking_strain - 0.05) < 1e-9}}) {
       if (!on) continue;
-      // The history fit (every frame) with its p/s-profile range; else the last-frame fit with
-      // one sigma. One frame alone trades p/s against the tip (docs/fit.md).
-      const bool history = std::isfinite(m.history.value(fit::kPs));
-      const FitRecord& f = history ? m.history : m.fit;
-      const double ps = f.value(fit::kPs);
-      if (std::isfinite(ps)) {
-        auto [lo, hi] = history ? study::ps_profile_range(f) : std::pair<double, double>{ps - f.sigma(fit::kPs), ps + f.sigma(fit::kPs)};
-        if (history && std::isfinite(lo)) {  // the bar always spans the best fit itself
-          lo = std::min(lo, ps);
-          hi = std::max(hi, ps);
-        }
-        panel->fitted.x.push_back(x);
-        panel->fitted.y.push_back(ps);
-        panel->fitted.lo.push_back(lo);
-        panel->fitted.hi.push_back(hi);
-        panel->fitted.open.push_back(!f.at_bound.empty());
-        y_max = std::max(y_max, 1.1 * std::max(ps, std::isfinite(hi) ? hi : 0.0));
-      }
-      if (std::isfinite(m.measured_ps)) {
-        panel->tracked.x.push_back(x);
-        panel->tracked.y.push_back(m.measured_ps);
-        y_max = std::max(y_max, 1.1 * m.measured_ps);
-      }
-      if (std::isfinite(m.front_ps)) {
-        panel->front.x.push_back(x);
-        panel->front.y.push_back(m.front_ps);
-        y_max = std::max(y_max, 1.1 * m.front_ps);
-      }
+      // The history fit (every frame) where the case has one; else the last-frame fit. One frame
+      // alone trades p/s against the tip (docs/fit.md).
+      const bool history = std::any_of(e.runs.begin(), e.runs.end(), [](const study::CaseMeasures& m) { return std::isfinite(m.history.value(fit::kPs)); });
+      const auto record = [history](const study::CaseMeasures& m) -> const FitRecord& { return history ? m.history : m.fit; };
+      const FitRecord& one = record(first);
+      const std::pair<double, double> single =
+          history ? study::ps_profile_range(one)
+                  : std::pair<double, double>{one.value(fit::kPs) - one.sigma(fit::kPs), one.value(fit::kPs) + one.sigma(fit::kPs)};
+      if (add(panel->fitted, x, e, [&](const study::CaseMeasures& m) { return record(m).value(fit::kPs); }, single))
+        panel->fitted.open.push_back(std::any_of(e.runs.begin(), e.runs.end(), [&](const study::CaseMeasures& m) { return !record(m).at_bound.empty(); }));
+      add(panel->tracked, x, e, [](const study::CaseMeasures& m) { return m.measured_ps; }, {NAN, NAN});
+      add(panel->front, x, e, [](const study::CaseMeasures& m) { return m.front_ps; }, {NAN, NAN});
     }
   }
   y_max = std::min(y_max, 20.0);
@@ -356,13 +438,13 @@ void plot_sweep_folder(const fs::path& dir, const fs::path& output) {
   cairo_arc(cr.get(), ml + 4, ly - 3, 2.5, 0, 2 * std::numbers::pi);
   cairo_fill(cr.get());
   cairo_move_to(cr.get(), ml + 12, ly);
-  cairo_show_text(cr.get(), "trishear fit, all frames; bar: p/s profile within 1 %");
+  cairo_show_text(cr.get(), "trishear fit, all frames; bars: +-1 sd over packings");
   cairo_new_sub_path(cr.get());
   cairo_arc(cr.get(), ml + 4, ly + 9, 2.5, 0, 2 * std::numbers::pi);
   cairo_set_line_width(cr.get(), 0.75);
   cairo_stroke(cr.get());
   cairo_move_to(cr.get(), ml + 12, ly + 12);
-  cairo_show_text(cr.get(), "open: a fitted parameter on its bound");
+  cairo_show_text(cr.get(), "(1 packing: p/s profile within 1 %); open: on a bound");
   cairo_set_source_rgb(cr.get(), 0.12, 0.30, 0.70);
   cairo_rectangle(cr.get(), ml + pw + gap + 1.5, ly - 5.5, 5, 5);
   cairo_stroke(cr.get());

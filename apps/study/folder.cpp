@@ -88,14 +88,6 @@ std::string case_status(const fs::path& case_dir) {
   return "finished";
 }
 
-std::vector<CaseMeasures> measure_folder(const fs::path& dir, std::vector<std::string> names, const MeasureOptions& o) {
-  if (names.empty()) names = folder_cases(dir);
-  std::vector<CaseMeasures> rows;
-  for (const std::string& name : names)
-    if (run_file_complete(dir / name / "run.h5")) rows.push_back(measure_case(dir / name, name, o));
-  return rows;
-}
-
 std::vector<CaseRuns> case_runs(const std::vector<Case>& cases, int packings) {
   std::vector<CaseRuns> out;
   for (const Case& c : cases) {

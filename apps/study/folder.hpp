@@ -28,11 +28,6 @@ std::vector<std::string> folder_cases(const std::filesystem::path& dir, const st
 // "finished" (run file complete, every fit file present), "fits missing" (run only), "pending".
 std::string case_status(const std::filesystem::path& case_dir);
 
-// Measures of every case whose run file (<case>/run.h5: its first packing) is complete, in
-// `names` order (empty: folder_cases).
-std::vector<CaseMeasures> measure_folder(const std::filesystem::path& dir, std::vector<std::string> names,
-                                         const MeasureOptions& options);
-
 // A case and the directories of its packings (relative to the sweep folder, packing order:
 // packing_run_name).
 struct CaseRuns {

@@ -23,16 +23,6 @@ namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
-// The run's arrays as the dem measures take them.
-dem::Geometry geometry(const RunData& run) {
-  dem::Geometry g;
-  g.width = run.width;
-  g.basement_top_y = run.basement_top_y;
-  g.tip_x = run.tip_x;
-  g.tip_y = run.tip_y;
-  g.fault_dip_rad = run.fault_dip_deg / kDeg;
-  return g;
-}
 dem::SurfaceProfile profile(const SurfaceSample& s) { return dem::SurfaceProfile{s.x, s.y}; }
 
 const FrontSample* front_at(const CaseMeasures& m, long step) {
@@ -47,7 +37,7 @@ void measure_transition(const RunData& run, long a, long b, const Eigen::Matrix2
   v.slip_increment = static_cast<double>(b - a) * run.slip_per_step;
   const auto frame = run.frames.find(a);
   if (frame == run.frames.end()) return;
-  const dem::Geometry g = geometry(run);
+  const dem::Geometry g = run_geometry(run);
   const dem::HangingWallBoundary h =
       dem::hanging_wall_boundary(frame->second.position, frame->second.slip, disp, v.slip_increment, run.kind, g, o);
   v.dem_hw_boundary_dip_deg = h.dip_deg;
@@ -83,7 +73,7 @@ void measure_bed_tops(const RunData& run, const dem::SurfaceProfile& initial_sur
     if (m.deep_bed < 0 && std::isfinite(m.beds.top[static_cast<std::size_t>(k)].zone_width)) m.deep_bed = k;
   }
   const dem::SurfaceMeasures& mid = m.beds.top[static_cast<std::size_t>(m.mid_bed)];
-  const Eigen::Vector2d corner = Eigen::Vector2d(run.tip_x, run.tip_y) + last.slip * geometry(run).up_dip();
+  const Eigen::Vector2d corner = Eigen::Vector2d(run.tip_x, run.tip_y) + last.slip * run_geometry(run).up_dip();
   m.mid_bed_hw_fraction = dem::hanging_wall_fraction(mid.hinge_left, mid.hinge_right, corner, run.fault_dip_deg / kDeg,
                                                      0.5 * (mid.footwall_level + mid.hanging_wall_level));
   if (m.deep_bed >= 0) m.zone_widening = m.zone_width - m.beds.top[static_cast<std::size_t>(m.deep_bed)].zone_width;
@@ -91,6 +81,16 @@ void measure_bed_tops(const RunData& run, const dem::SurfaceProfile& initial_sur
 }
 
 }  // namespace
+
+dem::Geometry run_geometry(const RunData& run) {
+  dem::Geometry g;
+  g.width = run.width;
+  g.basement_top_y = run.basement_top_y;
+  g.tip_x = run.tip_x;
+  g.tip_y = run.tip_y;
+  g.fault_dip_rad = run.fault_dip_deg / kDeg;
+  return g;
+}
 
 std::string window_key(long a, long b) { return std::to_string(a) + "_" + std::to_string(b); }
 
@@ -141,7 +141,7 @@ CaseMeasures measure_run(const RunData& run, const MeasureOptions& o) {
   m.bonds = static_cast<long>(run.break_step.size());
   m.broken_bonds = static_cast<long>(std::count_if(run.break_step.begin(), run.break_step.end(), [](std::int64_t s) { return s >= 0; }));
   if (run.surface.empty()) return m;
-  const dem::Geometry g = geometry(run);
+  const dem::Geometry g = run_geometry(run);
   const dem::Bonds bonds{run.bond_i, run.bond_j, run.rest_length, run.break_step};
   const dem::SurfaceProfile initial = dem::surface_profile(run.initial_position, run.radius, run.width);
   const SurfaceSample& last = run.surface.rbegin()->second;
@@ -234,7 +234,7 @@ std::vector<double> rms_per_bed(const std::vector<double>& residual, const std::
 }
 
 void measure_fits(const RunData& run, CaseMeasures& m) {
-  const Eigen::Vector2d up = geometry(run).up_dip();
+  const Eigen::Vector2d up = run_geometry(run).up_dip();
   if (m.velocity.size() >= 2) {
     const VelocityWindowFit &early = m.velocity.front(), &late = m.velocity.back();
     const Eigen::Vector2d a(early.fit.value(fit::kTipX), early.fit.value(fit::kTipY));

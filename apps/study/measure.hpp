@@ -156,6 +156,9 @@ double fit_converged(const std::filesystem::path& path);
 constexpr double kPsProfileTolerance = 0.01;
 std::pair<double, double> ps_profile_range(const FitRecord& f, double tolerance = kPsProfileTolerance);
 
+// The run's geometry as the dem measures take it.
+dem::Geometry run_geometry(const RunData& run);
+
 // Measures a completed run (the dem measures on the run's arrays). Pure: no file access.
 CaseMeasures measure_run(const RunData& run, const MeasureOptions& options);
 
