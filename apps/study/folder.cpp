@@ -182,8 +182,8 @@ std::vector<CaseRuns> group_seeds(const fs::path& dir, const std::vector<CaseRun
 }
 
 FolderSummary write_folder_tables(const fs::path& dir, std::vector<CaseRuns> cases, const MeasureOptions& o) {
-  cases = group_seeds(dir, cases.empty() ? folder_case_runs(dir) : cases);
-  FolderSummary summary;
+  if (cases.empty()) cases = folder_case_runs(dir);
+  // cases.csv lists the case directories (what folder_cases reads back); the tables group them.
   std::ostringstream list;
   list << "case,status,packings,packings_finished\n";
   for (const CaseRuns& c : cases) {
@@ -196,12 +196,14 @@ FolderSummary write_folder_tables(const fs::path& dir, std::vector<CaseRuns> cas
     const int n = static_cast<int>(c.runs.size());
     const std::string status = finished == n ? "finished" : complete == n ? "fits missing" : "pending";
     list << '"' << c.name << "\"," << status << ',' << n << ',' << finished << '\n';
-    summary.runs += c.runs.size();
   }
   write_text_file(dir / "cases.csv", list.str());
 
-  std::vector<CaseEnsemble> ensembles = measure_ensembles(dir, cases, o);
-  summary.cases = cases.size();
+  const std::vector<CaseRuns> grouped = group_seeds(dir, cases);
+  FolderSummary summary;
+  summary.cases = grouped.size();
+  for (const CaseRuns& c : grouped) summary.runs += c.runs.size();
+  std::vector<CaseEnsemble> ensembles = measure_ensembles(dir, grouped, o);
   for (const CaseEnsemble& e : ensembles) {
     summary.finished += !e.runs.empty();
     summary.finished_runs += e.runs.size();

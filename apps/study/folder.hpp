@@ -51,13 +51,14 @@ std::vector<CaseEnsemble> measure_ensembles(const std::filesystem::path& dir, co
                                             const MeasureOptions& options);
 
 struct FolderSummary {
-  std::size_t cases = 0;
+  std::size_t cases = 0;     // after group_seeds
   std::size_t finished = 0;  // rows in the tables (cases with a complete run file)
   std::size_t runs = 0, finished_runs = 0;
 };
 
 // Writes cases.csv, table.csv, table.md, packings.csv, velocity.csv, frames.csv, statements.md
-// and statements.csv (each atomically), of `cases` (empty: folder_case_runs) after group_seeds.
+// and statements.csv (each atomically) of `cases` (empty: folder_case_runs): cases.csv lists
+// them as given (the case directories), the tables their group_seeds ensembles.
 FolderSummary write_folder_tables(const std::filesystem::path& dir, std::vector<CaseRuns> cases,
                                   const MeasureOptions& options);
 

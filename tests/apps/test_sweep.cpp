@@ -293,6 +293,25 @@ TEST_CASE("sweep over packings: runs per packing, ensemble tables, packings.csv,
   REQUIRE(run_tridem(dir.path, "sweep --tables-only --quiet -o '" + out.string() + "'").status == 0);
   CHECK(slurp(out / "table.csv") == before);
   CHECK(slurp(out / "packings.csv") == packings_before);
+
+  // A seed axis is an ensemble too: one row of two packings, and cases.csv keeps the case
+  // directories, so a second --tables-only finds them again.
+  const fs::path seeds = dir.path / "seeds";
+  const auto s = run_tridem(dir.path, "sweep --seed 1,2 --breaking-strain 0.1 --dip 45 " + tiny_settings() +
+                                          " --no-fit --jobs 2 --quiet -o '" + seeds.string() + "'");
+  INFO(s.err);
+  REQUIRE(s.status == 0);
+  CHECK(lines(slurp(seeds / "cases.csv")) ==
+        std::vector<std::string>{"case,status,packings,packings_finished", "\"breaking_strain=0.1,dip=45,seed=1\",fits missing,1,0",
+                                 "\"breaking_strain=0.1,dip=45,seed=2\",fits missing,1,0"});
+  const std::vector<std::string> grouped = lines(slurp(seeds / "table.csv"));
+  REQUIRE(grouped.size() == 2);
+  CHECK(split_csv_line(grouped[1])[0] == name);
+  CHECK(split_csv_line(grouped[1])[column(split_csv_line(grouped[0]), "packings")] == "2");
+  for (int k = 0; k < 2; ++k) {
+    REQUIRE(run_tridem(dir.path, "sweep --tables-only --quiet -o '" + seeds.string() + "'").status == 0);
+    CHECK(lines(slurp(seeds / "table.csv")) == grouped);
+  }
 }
 
 TEST_CASE("cases differing only in seed are packings of one case, a run repeated counted once", "[sweep][packings]") {
