@@ -14,10 +14,10 @@
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
 #include "dem/observers.hpp"
-#include "dem/params.hpp"
 #include "io/run_file.hpp"
 #include "plot/canvas.hpp"
 #include "plot/dem_frame.hpp"
+#include "study/cases.hpp"
 #include "study/folder.hpp"
 #include "study/measure.hpp"
 
@@ -50,15 +50,14 @@ double cover_top(const RunData& run) {
 // 1,056,000 of 1,056,000; scaled to the run's length, as tridem sweep stores them) when the run
 // has them all, else its last four.
 std::vector<const RunFrame*> paper_frames(const RunData& run) {
-  const dem::Params paper;
+  const std::vector<long> paper = study::paper_frame_steps(run.steps);
   std::vector<const RunFrame*> frames;
-  for (long step : paper.frame_steps) {
-    const long scaled = std::lround(static_cast<double>(step) * static_cast<double>(run.steps) / static_cast<double>(paper.steps));
-    const auto f = run.frames.find(scaled);
+  for (long step : paper) {
+    const auto f = run.frames.find(step);
     if (f == run.frames.end()) break;
     frames.push_back(&f->second);
   }
-  if (frames.size() == paper.frame_steps.size()) return frames;
+  if (frames.size() == paper.size()) return frames;
   frames.clear();
   for (const auto& [step, f] : run.frames) frames.push_back(&f);
   if (frames.size() > 4) frames.erase(frames.begin(), frames.end() - 4);

@@ -290,8 +290,7 @@ SimulateOptions resolve_case(const Case& c) {
 void scale_schedule(Case& c, const dem::Params& p) {
   const dem::Params d;
   if (p.steps == d.steps) return;
-  const double ratio = static_cast<double>(p.steps) / static_cast<double>(d.steps);
-  const auto scaled = [ratio](long step) { return std::lround(static_cast<double>(step) * ratio); };
+  const auto scaled = [&p](long step) { return paper_step(step, p.steps); };
   if (c.settings.count("windows") == 0) {
     std::string list;
     for (const auto& [a, b] : d.displacement_windows)
@@ -340,6 +339,16 @@ std::vector<Case> distinct_cases(std::vector<Case> expanded) {
   for (Case& c : expanded)
     if (resolved.insert(complete_case(c)).second) cases.push_back(std::move(c));
   return cases;
+}
+
+long paper_step(long step, long steps) {
+  return std::lround(static_cast<double>(step) * static_cast<double>(steps) / static_cast<double>(dem::Params{}.steps));
+}
+
+std::vector<long> paper_frame_steps(long steps) {
+  std::vector<long> out;
+  for (long f : dem::Params{}.frame_steps) out.push_back(paper_step(f, steps));
+  return out;
 }
 
 std::string packing_run_name(const std::string& case_name, int packing) {

@@ -76,6 +76,12 @@ StudySpec build_study(const StudyRequest& request);
 // measure need the positions there). Throws InputError "case <name>: ..." for a bad setting.
 std::vector<Case> distinct_cases(std::vector<Case> cases);
 
+// The paper's schedule at another run length (distinct_cases stores it so, docs/sweep.md
+// "Cases"): step s of the default 1,056,000-step run becomes round(s x steps / 1,056,000).
+long paper_step(long step, long steps);
+// The paper's frames (330,000, 660,000, 858,000, 1,056,000; figs 4-10) at a run of `steps` steps.
+std::vector<long> paper_frame_steps(long steps);
+
 // The runs of an ensemble over packings (docs/sweep.md "Packings"): packing 1 of a case is the
 // case itself (its directory, its settings); packing k >= 2 lives in <case>/packing-<k> with the
 // case's settings and seed = the case's seed (simulate's default 1 unless set) + k - 1, so every

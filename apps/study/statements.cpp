@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "study/cases.hpp"
+
 namespace tridem::app::study {
 
 namespace {
@@ -306,10 +308,18 @@ std::vector<std::pair<std::string, Stats>> frame_points(const std::string& colum
   for (const auto& c : frame_columns())
     if (c.name == column) col = &c;
   if (col == nullptr) throw std::logic_error("statement column " + column + " is not a frames column");
+  // The paper's frames (figs 4-10) when the runs stored them, not the extra frames at the
+  // displacement windows' starts.
+  const std::vector<long> paper = paper_frame_steps(e.runs.front().steps);
+  const bool have_paper = std::any_of(e.runs.begin(), e.runs.end(), [&](const CaseMeasures& m) {
+    return std::any_of(m.frame_measures.begin(), m.frame_measures.end(),
+                       [&](const FrameMeasures& f) { return std::find(paper.begin(), paper.end(), f.step) != paper.end(); });
+  });
   std::map<long, std::vector<double>> by_step;
   std::map<long, std::vector<double>> slips;
   for (const CaseMeasures& m : e.runs)
     for (const FrameMeasures& f : m.frame_measures) {
+      if (have_paper && std::find(paper.begin(), paper.end(), f.step) == paper.end()) continue;
       by_step[f.step].push_back(col->number(FrameRow{&m, &f}));
       slips[f.step].push_back(f.slip);
     }

@@ -462,6 +462,23 @@ TEST_CASE("statements.md: every statement S1-S35 is a row, its verdict following
   CHECK(verdict("S29") == "undetermined");  // no velocity window
   CHECK(md.find("`forelimb_dip_deg`: standard: 25 ± 0.5 (3)") != std::string::npos);
   CHECK(md.find("agree, ") != std::string::npos);
+  // S3 reads the paper's frames only: a frame at a window start (132,000, no relief yet: n/a)
+  // does not break the trend of the four.
+  for (CaseMeasures& m : cases[1].runs) {
+    m.steps = 1056000;
+    for (long step : {132000L, 330000L, 660000L, 858000L, 1056000L}) {
+      FrameMeasures f;
+      f.step = step;
+      f.slip = static_cast<double>(step) * 2.5e-5;
+      f.limb_dip_deg = step == 132000 ? NAN : static_cast<double>(step) / 40000.0 + 0.1 * m.packing;
+      m.frame_measures.push_back(f);
+    }
+  }
+  const std::string with_frames = statements_markdown(cases);
+  const auto s3 = with_frames.find("\n| S3 | ");
+  const std::string s3_row = with_frames.substr(s3, with_frames.find('\n', s3 + 1) - s3);
+  CHECK(s3_row.find("| agrees |") != std::string::npos);
+  CHECK(s3_row.find("slip 3.3") == std::string::npos);  // 132,000 x 2.5e-5
   // A history fit known not to have converged gives no determined p/s; unknown keeps it.
   for (CaseMeasures& m : cases[4].runs) m.hist_converged = 0;
   CHECK(std::isnan(determined_history_ps(cases[4].runs[0])));

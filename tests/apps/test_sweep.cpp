@@ -230,6 +230,8 @@ TEST_CASE("a run of another length keeps the paper's frames and windows at the s
   // 132000_165000 -> 7500_9375, 660000_693000 -> 37500_39375; the window starts become frames.
   CHECK(cases[0].settings.at("frames") == "[7500, 18750, 37500, 48750, 60000]");
   CHECK(cases[0].settings.at("windows") == "[\"7500_9375\", \"37500_39375\"]");
+  CHECK(paper_frame_steps(60000) == std::vector<long>{18750, 37500, 48750, 60000});
+  CHECK(paper_step(132000, 1056000) == 132000);
   // Set frames or windows stay as given; the paper's length is left alone.
   spec.fixed["windows"] = "[\"100_200\"]";
   const std::vector<Case> own = distinct_cases(expand(spec));
