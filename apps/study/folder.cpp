@@ -7,6 +7,7 @@
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
 #include "study/runner.hpp"
+#include "study/statements.hpp"
 #include "study/tables.hpp"
 
 namespace tridem::app::study {
@@ -87,27 +88,135 @@ std::string case_status(const fs::path& case_dir) {
   return "finished";
 }
 
-std::vector<CaseMeasures> measure_folder(const fs::path& dir, std::vector<std::string> names, const MeasureOptions& o) {
-  if (names.empty()) names = folder_cases(dir);
-  std::vector<CaseMeasures> rows;
-  for (const std::string& name : names)
-    if (run_file_complete(dir / name / "run.h5")) rows.push_back(measure_case(dir / name, name, o));
-  return rows;
+std::vector<CaseRuns> case_runs(const std::vector<Case>& cases, int packings) {
+  std::vector<CaseRuns> out;
+  for (const Case& c : cases) {
+    CaseRuns r{c.name, {}};
+    for (int k = 1; k <= packings; ++k) r.runs.push_back(packing_run_name(c.name, k));
+    out.push_back(std::move(r));
+  }
+  return out;
 }
 
-FolderSummary write_folder_tables(const fs::path& dir, std::vector<std::string> names, const MeasureOptions& o) {
-  if (names.empty()) names = folder_cases(dir);
+std::vector<CaseRuns> folder_case_runs(const fs::path& dir) {
+  std::vector<CaseRuns> out;
+  for (const std::string& name : folder_cases(dir)) {
+    CaseRuns r{name, {name}};
+    std::vector<int> packings;
+    std::error_code ec;
+    if (fs::is_directory(dir / name, ec))
+      for (const fs::directory_entry& e : fs::directory_iterator(dir / name)) {
+        const std::string f = e.path().filename().string();
+        if (!e.is_directory() || f.rfind("packing-", 0) != 0 || !fs::exists(e.path() / "case.toml")) continue;
+        const std::string k = f.substr(8);
+        if (!k.empty() && k.find_first_not_of("0123456789") == std::string::npos) packings.push_back(std::stoi(k));
+      }
+    std::sort(packings.begin(), packings.end());
+    for (int k : packings)
+      if (k >= 2) r.runs.push_back(packing_run_name(name, k));
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::vector<CaseEnsemble> measure_ensembles(const fs::path& dir, const std::vector<CaseRuns>& cases, const MeasureOptions& o) {
+  std::vector<CaseEnsemble> out;
+  for (const CaseRuns& c : cases) {
+    CaseEnsemble e{c.name, static_cast<int>(c.runs.size()), {}};
+    for (std::size_t k = 0; k < c.runs.size(); ++k) {
+      if (!run_file_complete(dir / c.runs[k] / "run.h5")) continue;
+      CaseMeasures m = measure_case(dir / c.runs[k], c.name, o);
+      m.packing = static_cast<int>(k) + 1;
+      e.runs.push_back(std::move(m));
+    }
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+namespace {
+
+// A run's case.toml settings without its first line (the comment naming the case), and without
+// its `seed` line when `drop_seed`.
+std::string run_settings(const fs::path& run_dir, bool drop_seed) {
+  std::istringstream in(read_text(run_dir / "case.toml"));
+  std::string line, text;
+  std::getline(in, line);
+  while (std::getline(in, line))
+    if (!(drop_seed && line.rfind("seed = ", 0) == 0)) text += line + '\n';
+  return text;
+}
+
+// A case name without its `seed=<v>` component ("seeds" if nothing else is left).
+std::string name_without_seed(const std::string& name) {
+  std::string out, part;
+  std::istringstream in(name);
+  while (std::getline(in, part, ','))
+    if (part.rfind("seed=", 0) != 0) out += (out.empty() ? "" : ",") + part;
+  return out.empty() ? "seeds" : out;
+}
+
+}  // namespace
+
+std::vector<CaseRuns> group_seeds(const fs::path& dir, const std::vector<CaseRuns>& cases) {
+  std::vector<CaseRuns> out;
+  std::vector<std::string> keys;           // settings without the seed, per output case
+  std::vector<std::vector<std::string>> seen;  // settings with the seed of its runs
+  std::vector<int> members;
+  for (const CaseRuns& c : cases) {
+    const std::string key = run_settings(dir / c.name, true);
+    const auto at = std::find(keys.begin(), keys.end(), key);
+    const std::size_t g = static_cast<std::size_t>(at - keys.begin());
+    if (at == keys.end()) keys.push_back(key), out.push_back(CaseRuns{c.name, {}}), seen.emplace_back(), members.push_back(0);
+    ++members[g];
+    for (const std::string& run : c.runs) {
+      const std::string settings = run_settings(dir / run, false);
+      if (std::find(seen[g].begin(), seen[g].end(), settings) != seen[g].end()) continue;  // the same run twice
+      seen[g].push_back(settings);
+      out[g].runs.push_back(run);
+    }
+  }
+  for (std::size_t g = 0; g < out.size(); ++g)
+    if (members[g] > 1) out[g].name = name_without_seed(out[g].name);
+  return out;
+}
+
+FolderSummary write_folder_tables(const fs::path& dir, std::vector<CaseRuns> cases, const MeasureOptions& o) {
+  if (cases.empty()) cases = folder_case_runs(dir);
+  // cases.csv lists the case directories (what folder_cases reads back); the tables group them.
   std::ostringstream list;
-  list << "case,status\n";
-  for (const std::string& name : names) list << '"' << name << "\"," << case_status(dir / name) << '\n';
+  list << "case,status,packings,packings_finished\n";
+  for (const CaseRuns& c : cases) {
+    int finished = 0, complete = 0;
+    for (const std::string& run : c.runs) {
+      const std::string status = case_status(dir / run);
+      finished += status == "finished";
+      complete += status != "pending";
+    }
+    const int n = static_cast<int>(c.runs.size());
+    const std::string status = finished == n ? "finished" : complete == n ? "fits missing" : "pending";
+    list << '"' << c.name << "\"," << status << ',' << n << ',' << finished << '\n';
+  }
   write_text_file(dir / "cases.csv", list.str());
 
-  const std::vector<CaseMeasures> rows = measure_folder(dir, names, o);
-  write_text_file(dir / "table.csv", table_csv(rows));
-  write_text_file(dir / "table.md", table_markdown(rows));
-  write_text_file(dir / "velocity.csv", velocity_csv(rows));
-  write_text_file(dir / "statements.md", statements_markdown(rows));
-  return FolderSummary{names.size(), rows.size()};
+  const std::vector<CaseRuns> grouped = group_seeds(dir, cases);
+  FolderSummary summary;
+  summary.cases = grouped.size();
+  for (const CaseRuns& c : grouped) summary.runs += c.runs.size();
+  std::vector<CaseEnsemble> ensembles = measure_ensembles(dir, grouped, o);
+  for (const CaseEnsemble& e : ensembles) {
+    summary.finished += !e.runs.empty();
+    summary.finished_runs += e.runs.size();
+  }
+  std::erase_if(ensembles, [](const CaseEnsemble& e) { return e.runs.empty(); });
+  write_text_file(dir / "table.csv", table_csv(ensembles));
+  write_text_file(dir / "table.md", table_markdown(ensembles));
+  write_text_file(dir / "packings.csv", packings_csv(ensembles));
+  write_text_file(dir / "velocity.csv", velocity_csv(ensembles));
+  write_text_file(dir / "frames.csv", frames_csv(ensembles));
+  write_text_file(dir / "statements.md", statements_markdown(ensembles));
+  write_text_file(dir / "statements.csv", statements_csv(ensembles));
+  return summary;
 }
 
 }  // namespace tridem::app::study
