@@ -3,6 +3,10 @@
 add_library(tridem_fit STATIC
   src/parameters.cpp
   src/problem.cpp
+  src/evaluator.cpp
+  src/global.cpp
+  src/polish.cpp
+  src/uncertainty.cpp
   src/fit.cpp
 )
 target_include_directories(tridem_fit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,6 +1,7 @@
 // Benchmark of the fit library (brief targets: one fit, global + polish, on 6,000
 // correspondences <= 5 s on one core; trace mode on 8 beds of 100 points <= 5 s).
-// Usage: bench_fit [pairs|traces|model|all] [points]; run with OMP_NUM_THREADS=1 for one core.
+// Usage: bench_fit [pairs|traces|model|all] [points]; run with OMP_NUM_THREADS=1 for one core
+// (the fit's threads default to OpenMP's).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -50,7 +51,8 @@ void report(const char* name, const fit::FitResult& r) {
               name, r.n_obs, r.seconds, r.global_seconds, r.polish_seconds, r.map_seconds, r.evaluations, r.rms, r.values[fit::kPs],
               r.values[fit::kApex] * 180 / std::numbers::pi, r.values[fit::kTipX], r.values[fit::kTipY],
               r.values[fit::kSlip]);
-  std::printf("  polished %d starts; %s\n", r.starts_polished, r.termination.c_str());
+  std::printf("  polished %d starts; final polish %s after %d iterations: %s\n", r.starts_polished,
+              r.converged ? "converged" : "NOT converged", r.iterations, r.termination.c_str());
 }
 
 void bench_model(int n) {

@@ -73,14 +73,25 @@ struct FitOptions {
   int global_increments = 12;     // trishear slip increments in the global stage
   int starts = 3;                 // distinct best global points polished by Ceres
   std::uint64_t seed = 1;         // NLopt's random seed (results are reproducible)
-  // Polish (Ceres Levenberg-Marquardt, automatic differentiation).
+  // Polish (Ceres Levenberg-Marquardt, automatic differentiation), run to convergence on
+  // Ceres' tolerances; the caps are safeguards (a fit that reaches one is not converged).
   int increments = 24;            // trishear slip increments in the polish and the report
-  int polish_iterations = 40;
-  int polish_points = 600;        // starts are polished on this many observations (strided),
-                                  // the best one is then finished on all of them
-  int final_iterations = 15;      // iteration cap of that finishing polish (it starts near the
-                                  // optimum; a full-data Jacobian is the costliest step)
-  bool covariance = true;         // one-sigma from Ceres' covariance
+  int polish_iterations = 40;     // iteration cap of the starts' polish on the subset (a
+                                  // descent into each start's basin, to rank them)
+  int polish_points = 600;        // starts are polished on this many observations (strided); the
+                                  // one with the lowest cost on all the data is then finished
+                                  // on all of them
+  int final_iterations = 200;     // iteration cap of that final polish, of each profile node and
+                                  // of the map's minimum (they run to convergence)
+  int threads = 0;                // threads of Ceres' residual evaluation and of the map; 0 =
+                                  // OpenMP's default (OMP_NUM_THREADS, else one per core).
+                                  // Results do not depend on it beyond rounding.
+  // Pairs mode: within fault_blend x |slip| of the modelled fault (behind the final tip), where
+  // the trishear map is discontinuous, an observation on the side of the fault that fits it
+  // worse is credited smoothly with the other side (fault_blended_misfit in residuals.hpp), so
+  // the misfit is continuous and the polish converges; 0 = plain least squares.
+  double fault_blend = 0.01;
+  bool covariance = true;         // one-sigma from Ceres' covariance (converged fits only)
   // Misfit map over (ps, apex), other parameters at the best fit; 0 x 0 skips it.
   int map_ps = 21;
   int map_apex = 21;
@@ -95,15 +106,30 @@ struct FitOptions {
   void validate() const;          // throws std::invalid_argument naming the field
 };
 
-// rms misfit on a grid; rms(i, j) at (ps[i], apex[j]).
+// Every stride-th observation (0, stride, 2 stride, ...) is in a subset of at most `limit` of n:
+// stride = ceil(n / limit), 1 when limit <= 0 or limit >= n.
+[[nodiscard]] int subset_stride(int n, int limit);
+
+// rms misfit on a grid; rms(i, j) at (ps[i], apex[j]), the other parameters at the best fit,
+// on the observations 0, stride, 2 stride, ... (`points` of them).
 struct MisfitMap {
   std::vector<double> ps;         // [-]
   std::vector<double> apex;       // [rad]
   Eigen::MatrixXd rms;            // [length]
   int points = 0;                 // observations used per node
+  int stride = 1;                 // ... every stride-th one, from the first
+  // The map's own minimum: p/s and apex re-fitted on the map's observations with the other
+  // parameters at the best fit (inside the map's lowest contour, unlike the full-data best fit,
+  // whose (ps, apex) minimise the misfit of all the observations).
+  double minimum_ps = 0;          // [-]
+  double minimum_apex = 0;        // [rad]
+  double minimum_rms = 0;         // [length], on the map's observations
+  bool minimum_converged = false;
+  double best_fit_rms = 0;        // the full-data best fit's rms on the map's observations
 };
 
-// rms(i) is the best rms misfit with p/s held at ps[i] and the other free parameters re-fitted.
+// rms(i) is the best rms misfit with p/s held at ps[i] and the other free parameters re-fitted
+// (to convergence: converged[i] says whether that polish stopped on Ceres' tolerances).
 struct PsProfile {
   std::vector<double> ps;         // [-]
   std::vector<double> rms;        // [length], on `points` observations
@@ -111,14 +137,21 @@ struct PsProfile {
                                   // observation: with a robust loss this, not rms, is what the
                                   // profile minimises
   std::vector<Vector> values;     // the re-fitted physical parameters at each node
+  std::vector<bool> converged;    // the node's re-fit converged (only converged nodes may
+                                  // restart the fit)
+  std::vector<int> iterations;    // Ceres iterations of each node's re-fit
   int points = 0;
+  int stride = 1;                 // observations 0, stride, 2 stride, ...
+  long evaluations = 0;           // Ceres residual and Jacobian evaluations of all nodes
 };
 
 struct FitResult {
   Vector values{};                // best-fit physical values (fixed ones as given)
   Vector sigma{};                 // one-sigma of free parameters; NaN for fixed or unavailable
   bool covariance_ok = false;
-  double rms = 0;                 // sqrt(sum of squared residual components / n_obs) [length]
+  double rms = 0;                 // sqrt(sum of squared residual components / n_obs) [length],
+                                  // the fault-blended misfit the fit minimised
+  double rms_plain = 0;           // the same without the fault blend (plain distances)
   double robust_cost = 0;         // Ceres cost (0.5 sum rho) at the best fit
   int n_obs = 0;
   int n_free = 0;
@@ -131,7 +164,12 @@ struct FitResult {
   Vector global_best{};           // that point's physical values (the reference values when
                                   // the global stage is skipped)
   int starts_polished = 0;
-  std::string termination;        // Ceres' message for the winning start
+  bool converged = false;         // the final full-data polish stopped on Ceres' tolerances
+                                  // (function, gradient or parameter) with its active set of
+                                  // bounds settled; false: it hit the iteration cap or failed,
+                                  // and no sigma is computed
+  std::string termination;        // Ceres' message for the final polish (+ bounds it holds)
+  int iterations = 0;             // Ceres iterations of the final full-data polish
   MisfitMap map;
   PsProfile profile;               // computed around the first best fit
   double profile_seconds = 0;
@@ -142,7 +180,9 @@ struct FitResult {
 
 [[nodiscard]] FitResult fit(const FitProblem& problem, const FitOptions& options);
 
-// rms misfit of the full data at given physical parameters (the same measure as FitResult::rms).
-[[nodiscard]] double rms_misfit(const FitProblem& problem, const Vector& values, int increments);
+// rms misfit of the full data at given physical parameters (the same measure as FitResult::rms
+// for a fit with these increments and fault_blend).
+[[nodiscard]] double rms_misfit(const FitProblem& problem, const Vector& values, int increments,
+                                double fault_blend = FitOptions{}.fault_blend);
 
 }  // namespace tridem::fit

@@ -1,0 +1,195 @@
+#include "evaluator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include <omp.h>
+
+#include "fit/residuals.hpp"
+
+namespace tridem::fit::detail {
+namespace {
+
+trishear::Params<double> trishear_params(const Vector& v) {
+  trishear::Params<double> p;
+  p.fault_angle = v[kFaultAngle];
+  p.apex_angle = v[kApex];
+  p.ps = v[kPs];
+  p.s = v[kConcentration];
+  p.tip_x = v[kTipX];
+  p.tip_y = v[kTipY];
+  return p;
+}
+
+Line fit_line(const Eigen::Matrix2Xd& restored, const std::vector<int>& cols, double x_ref) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double n = static_cast<double>(cols.size());
+  for (int c : cols) {
+    const double x = restored(0, c) - x_ref, y = restored(1, c);
+    sx += x; sy += y; sxx += x * x; sxy += x * y;
+  }
+  const double det = n * sxx - sx * sx;
+  Line line;
+  if (det > 1e-12 * std::max(1.0, n * sxx)) {
+    line.b = (n * sxy - sx * sy) / det;
+    line.a = (sy - line.b * sx) / n;
+  } else {
+    line.a = sy / n;
+  }
+  return line;
+}
+
+}  // namespace
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::vector<int> strided(int n, int limit) {
+  const int stride = subset_stride(n, limit);
+  std::vector<int> idx;
+  idx.reserve(static_cast<std::size_t>((n + stride - 1) / stride));
+  for (int k = 0; k < n; k += stride) idx.push_back(k);
+  return idx;
+}
+
+std::unique_ptr<ceres::LossFunction> make_loss(const RobustLoss& loss) {
+  switch (loss.kind) {
+    case RobustLoss::Kind::none: return nullptr;
+    case RobustLoss::Kind::huber: return std::make_unique<ceres::HuberLoss>(loss.scale);
+    case RobustLoss::Kind::soft_l1: return std::make_unique<ceres::SoftLOneLoss>(loss.scale);
+    case RobustLoss::Kind::cauchy: return std::make_unique<ceres::CauchyLoss>(loss.scale);
+    case RobustLoss::Kind::arctan: return std::make_unique<ceres::ArctanLoss>(loss.scale);
+    case RobustLoss::Kind::tukey: return std::make_unique<ceres::TukeyLoss>(loss.scale);
+  }
+  return nullptr;
+}
+
+int thread_count(const FitOptions& options) {
+  return options.threads > 0 ? options.threads : std::max(1, omp_get_max_threads());
+}
+
+Evaluator::Evaluator(const FitProblem& problem, std::vector<int> subset, int increments, double fault_blend)
+    : problem_(problem), subset_(std::move(subset)), fault_blend_(fault_blend) {
+  integration_.increments = increments;
+  if (problem.mode == Mode::pairs) {
+    initial_.resize(2, static_cast<Eigen::Index>(subset_.size()));
+    observed_.resize(2, initial_.cols());
+    slip_fraction_.setOnes(initial_.cols());
+    const bool fractions = problem.pairs.slip_fraction.size() != 0;
+    for (std::size_t k = 0; k < subset_.size(); ++k) {
+      initial_.col(static_cast<Eigen::Index>(k)) = problem.pairs.initial.col(subset_[k]);
+      observed_.col(static_cast<Eigen::Index>(k)) = problem.pairs.observed.col(subset_[k]);
+      if (fractions) slip_fraction_(static_cast<Eigen::Index>(k)) = problem.pairs.slip_fraction(subset_[k]);
+    }
+  } else if (problem.mode == Mode::velocity) {
+    initial_.resize(2, static_cast<Eigen::Index>(subset_.size()));
+    observed_.resize(2, initial_.cols());
+    for (std::size_t k = 0; k < subset_.size(); ++k) {
+      initial_.col(static_cast<Eigen::Index>(k)) = problem.velocity.position.col(subset_[k]);
+      observed_.col(static_cast<Eigen::Index>(k)) = problem.velocity.displacement.col(subset_[k]);
+    }
+  } else {
+    observed_.resize(2, static_cast<Eigen::Index>(subset_.size()));
+    std::map<int, int> bed_index;
+    for (std::size_t k = 0; k < subset_.size(); ++k) {
+      observed_.col(static_cast<Eigen::Index>(k)) = problem.traces.xy.col(subset_[k]);
+      const int bed = problem.traces.bed[static_cast<std::size_t>(subset_[k])];
+      auto [it, inserted] = bed_index.emplace(bed, static_cast<int>(beds_.size()));
+      if (inserted) {
+        BedGroup g;
+        g.bed = bed;
+        const auto e = problem.traces.elevation.find(bed);
+        g.known = e != problem.traces.elevation.end();
+        g.elevation = g.known ? e->second : 0.0;
+        beds_.push_back(g);
+      }
+      beds_[static_cast<std::size_t>(it->second)].cols.push_back(static_cast<int>(k));
+    }
+    for (auto& g : beds_) {
+      double sum = 0;
+      for (int c : g.cols) sum += observed_(0, c);
+      g.x_ref = sum / static_cast<double>(g.cols.size());
+    }
+  }
+}
+
+bool Evaluator::residuals(const Vector& v, Eigen::Matrix2Xd& r) const {
+  const trishear::Params<double> p = trishear_params(v);
+  switch (problem_.mode) {
+    case Mode::pairs:
+      r.resize(2, initial_.cols());
+      for (Eigen::Index k = 0; k < initial_.cols(); ++k) {
+        const Eigen::Vector2d x0 = initial_.col(k);
+        const double slip = slip_fraction_(k) * v[kSlip];
+        const Eigen::Vector2d x = trishear::forward(p, slip, x0, integration_);
+        r.col(k) = fault_blended_misfit(p, slip, x, observed_.col(k), fault_blend_);
+      }
+      break;
+    case Mode::velocity:
+      r.resize(2, initial_.cols());
+      for (Eigen::Index k = 0; k < initial_.cols(); ++k) {
+        const Eigen::Vector2d x = initial_.col(k);
+        r.col(k) = v[kSlip] * trishear::velocity(p, 0.0, x, 1.0) - observed_.col(k);
+      }
+      break;
+    case Mode::traces: {
+      const Eigen::Matrix2Xd restored = restore(p, v[kSlip]);
+      r.setZero(2, restored.cols());
+      for (const auto& g : beds_) {
+        if (g.known) {
+          for (int c : g.cols) r(0, c) = restored(1, c) - g.elevation;
+        } else {
+          const Line line = fit_line(restored, g.cols, g.x_ref);
+          for (int c : g.cols) r(0, c) = restored(1, c) - (line.a + line.b * (restored(0, c) - g.x_ref));
+        }
+      }
+      break;
+    }
+  }
+  return r.allFinite();
+}
+
+std::vector<Line> Evaluator::lines(const Vector& v) const {
+  const Eigen::Matrix2Xd restored = restore(trishear_params(v), v[kSlip]);
+  std::vector<Line> out;
+  for (const auto& g : beds_) out.push_back(g.known ? Line{} : fit_line(restored, g.cols, g.x_ref));
+  return out;
+}
+
+Eigen::Matrix2Xd Evaluator::restore(const trishear::Params<double>& p, double slip) const {
+  Eigen::Matrix2Xd out(2, observed_.cols());
+  for (Eigen::Index k = 0; k < observed_.cols(); ++k) {
+    const Eigen::Vector2d x = observed_.col(k);
+    out.col(k) = trishear::backward(p, slip, x, integration_);
+  }
+  return out;
+}
+
+double robust_cost(const Eigen::Matrix2Xd& r, const ceres::LossFunction* loss) {
+  double cost = 0;
+  for (Eigen::Index k = 0; k < r.cols(); ++k) {
+    const double s = r.col(k).squaredNorm();
+    if (loss) {
+      double rho[3];
+      loss->Evaluate(s, rho);
+      cost += rho[0];
+    } else {
+      cost += s;
+    }
+  }
+  return 0.5 * cost;
+}
+
+double rms_of(const Eigen::Matrix2Xd& r) {
+  return r.cols() == 0 ? 0.0 : std::sqrt(r.squaredNorm() / static_cast<double>(r.cols()));
+}
+
+double rms_at(const Evaluator& ev, const Vector& v) {
+  Eigen::Matrix2Xd r;
+  return ev.residuals(v, r) ? rms_of(r) : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace tridem::fit::detail
