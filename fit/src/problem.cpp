@@ -152,6 +152,7 @@ void FitOptions::validate() const {
   positive("map_points", map_points);
   non_negative("profile_ps", profile_ps);
   positive("profile_points", profile_points);
+  positive("profile_iterations", profile_iterations);
   if (profile_ps == 1) fail("profile_ps", "1", "a profile needs at least 2 nodes (or 0 for none)");
   if (!(fault_blend >= 0) || !std::isfinite(fault_blend)) fail("fault_blend", str(fault_blend), "must be a finite number >= 0");
   if (!(loss.scale > 0) || !std::isfinite(loss.scale)) fail("robust loss scale", str(loss.scale), "must be a finite number > 0");

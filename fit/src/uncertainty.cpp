@@ -40,7 +40,7 @@ PsProfile ps_profile(const FitProblem& fp, const FitOptions& options, ceres::Los
     Vector start = start_physical;
     start[kPs] = out.ps[i];
     const Solved p = polish(fp, ev, scaling, options, loss, scaled_start(scaling, fp.parameters, start), held,
-                            options.final_iterations);
+                            options.profile_iterations);
     const Vector v = scaling.to_physical(p.u);
     out.values[i] = v;
     out.cost[i] = p.cost / static_cast<double>(out.points);

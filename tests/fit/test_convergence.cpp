@@ -171,7 +171,7 @@ TEST_CASE("profile nodes and the map's own minimum report their convergence", "[
   for (std::size_t k = 0; k < r.profile.ps.size(); ++k) {
     INFO("node p/s " << r.profile.ps[k] << " rms " << r.profile.rms[k] << " iterations " << r.profile.iterations[k]);
     CHECK(r.profile.converged[k]);
-    CHECK(r.profile.iterations[k] < opt.final_iterations);
+    CHECK(r.profile.iterations[k] < opt.profile_iterations);
   }
   // The map: which observations it uses, and its own minimum (p/s and apex re-fitted on them
   // with the others at the best fit) at no more misfit than the best fit there, nor than any

@@ -81,8 +81,8 @@ struct FitOptions {
   int polish_points = 600;        // starts are polished on this many observations (strided); the
                                   // one with the lowest cost on all the data is then finished
                                   // on all of them
-  int final_iterations = 200;     // iteration cap of that final polish, of each profile node and
-                                  // of the map's minimum (they run to convergence)
+  int final_iterations = 200;     // iteration cap of that final polish and of the map's minimum
+                                  // (they run to convergence)
   int threads = 0;                // threads of Ceres' residual evaluation and of the map; 0 =
                                   // OpenMP's default (OMP_NUM_THREADS, else one per core).
                                   // Results do not depend on it beyond rounding.
@@ -102,6 +102,9 @@ struct FitOptions {
   // the tip) that the covariance at one point cannot.
   int profile_ps = 0;
   int profile_points = 3000;
+  int profile_iterations = 50;    // iteration cap of each node's re-fit (a node that reaches it
+                                  // is reported as not converged: on a subset the misfit's
+                                  // residual roughness can make a node creep for hundreds)
 
   void validate() const;          // throws std::invalid_argument naming the field
 };
