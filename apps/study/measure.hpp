@@ -1,88 +1,27 @@
 #pragma once
 // What the study tables report for one finished case, measured from its run file (tracked fault
-// tip, final surface, bonds) and read from its fit outputs. Every quantity that cannot be
-// measured is NaN ("n/a" in the tables), never a guess. Definitions in docs/sweep.md.
+// tip, final surface, bonds) by the DEM measures (dem/measures.hpp) and read from its fit
+// outputs. Every quantity that cannot be measured is NaN ("n/a" in the tables), never a guess.
+// Definitions in docs/sweep.md.
 #include <cmath>
 #include <filesystem>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "dem/measures.hpp"
+#include "io/fit_record.hpp"
 #include "io/run_file.hpp"
 
 namespace tridem::app::study {
 
-struct MeasureOptions {
-  // Deformed-zone width: the surface departs from both undeformed levels by more than this
-  // [length units; 1 = 250 m]. One disc diameter is ~1.5, so 1.0 is above the bed roughness
-  // after smoothing but well below the uplift (slip * sin(dip), 18.7 in the standard run).
-  double zone_threshold = 1.0;
-  // Deformed-zone width between the fold's hinges: the surface departs from its side's level by
-  // more than this fraction of the structural relief |hanging_wall_level - footwall_level| (the
-  // edges of the 10-90 % relief band). Relative to the relief, so it stays well above the gentle
-  // sag and roughness of the hanging-wall flat (~0.7 length units) that the 1-unit threshold sits
-  // on; docs/sweep.md.
-  double zone_relief_fraction = 0.10;
-  // Fraction of the model width at each end whose median surface height is the undeformed level.
-  double reference_fraction = 0.15;
-  // The tip counts as "in the cover" while it lies this far below the surface [length].
-  double breach_margin = 1.5;
-  // Velocity transition: a cell belongs to the rigid hanging wall while its mean displacement
-  // along the fault is at least this fraction of the window's slip increment.
-  double transition_fraction = 0.85;
-  double transition_cell = 2.0;  // [length]
-  // Fault front (CaseMeasures::front_ps): two broken-bond midpoints belong to one zone when they
-  // lie within front_link_factor mean bond rest lengths of each other (the mean rest length is
-  // the mean radii-sum of bonded neighbours, 1.63 in the paper's assembly, so the link is 4.1).
-  // Neighbouring broken bonds along a localised slip surface sit 0.5-1 rest length apart; 2.5
-  // bridges one intact disc in the zone (strong cover breaks sparsely) but not two.
-  double front_link_factor = 2.5;
-};
-
-// The fault front of one frame: the broken-bond midpoint farthest up-dip in the single-linkage
-// cluster rooted at the moved hanging-wall basement corner; the corner itself (bonds = 0) when no
-// midpoint lies within the link distance of it.
-struct FaultFront {
-  Eigen::Vector2d point = Eigen::Vector2d::Constant(NAN);
-  int bonds = 0;  // broken bonds in the cluster
-};
-// Pure geometry: `midpoints` (2 x n), linked when |a - b| <= link; the cluster is seeded by the
-// midpoints within `link` of `corner`; "farthest up-dip" maximises (p - corner) . up_dip
-// (up_dip a unit vector). O(n^2) in the cluster search: n is the number of broken bonds
-// (hundreds in the paper's runs). Throws std::invalid_argument if link <= 0.
-FaultFront fault_front(const Eigen::Matrix2Xd& midpoints, const Eigen::Vector2d& corner, const Eigen::Vector2d& up_dip,
-                       double link);
-
-// Midpoints, in the frame's positions, of the bonds broken by the frame's step
-// (0 <= break_step <= frame.step). Throws std::invalid_argument on a bond index outside the frame.
-Eigen::Matrix2Xd broken_bond_midpoints(const RunData& run, const RunFrame& frame);
-
-// The front at one stored frame (CaseMeasures::fronts).
-struct FrontSample {
-  long step = 0;
-  double slip = NAN, x = NAN, y = NAN;
-  double up_dip_distance = NAN;   // (front - initial basement tip) . (cos d, sin d)
-  int bonds = 0;                  // broken bonds in the cluster
-  bool in_cover = false;          // below that frame's surface by breach_margin
-};
-
-// One fit output of `tridem fit --json` (docs/fit.md); present = false when the file is missing.
-struct FitSummary {
-  bool present = false;
-  double ps = NAN, ps_sigma = NAN;
-  double apex_deg = NAN, apex_sigma = NAN;
-  double tip_x = NAN, tip_x_sigma = NAN, tip_y = NAN, tip_y_sigma = NAN;
-  double slip = NAN, slip_sigma = NAN;
-  double fault_deg = NAN, rms = NAN;
-  long n_obs = 0;
-  int frames = 0;                       // frames fitted together (JSON `frames`; 0 if absent)
-  std::vector<std::string> at_bound;    // free parameters on a bound (JSON `at_bound`)
-  std::vector<double> profile_ps, profile_rms;  // JSON `ps_profile` (empty if absent)
-};
+// Settings and per-frame fault-front samples of the measures, which live in dem/measures.hpp.
+using MeasureOptions = dem::MeasureOptions;
+using FrontSample = dem::FrontSample;
 
 struct VelocityWindowFit {
   std::string window;            // "a_b"
-  FitSummary fit;
+  FitRecord fit;
   // Hanging-wall boundary of the trishear zone, the line at fault + apex/2 from the +x axis
   // through the tip (DESIGN section 3: the hanging wall lies on the left, above the fault).
   // Above 90 deg it dips away from the fault's dip direction: antithetic.
@@ -137,8 +76,8 @@ struct CaseMeasures {
   double zone_width_threshold = NAN;      // [length] departure by more than zone_threshold (the first definition)
   double footwall_level = NAN, hanging_wall_level = NAN;  // undeformed surface heights [length]
   long bonds = 0, broken_bonds = 0;
-  FitSummary fit;                          // run-file mode, last frame
-  FitSummary history;                      // run-file mode, every frame fitted together
+  FitRecord fit;                           // run-file mode, last frame
+  FitRecord history;                       // run-file mode, every frame fitted together
   std::vector<VelocityWindowFit> velocity; // one per stored displacement window, in step order
 };
 
@@ -148,17 +87,17 @@ std::filesystem::path fit_path(const std::filesystem::path& case_dir);
 std::filesystem::path history_fit_path(const std::filesystem::path& case_dir);
 std::filesystem::path velocity_fit_path(const std::filesystem::path& case_dir, const std::string& window);
 
-// Reads a `tridem fit --json` file; present = false if it does not exist. Throws InputError if
-// it exists but is not JSON.
-FitSummary read_fit_summary(const std::filesystem::path& path);
+// A case's fit file (read_fit_json), or an absent record (present = false, values NaN) when the
+// file does not exist.
+FitRecord read_case_fit(const std::filesystem::path& path);
 
 // The p/s nodes of a fit's profile whose re-fitted rms lies within `tolerance` (relative) of the
 // lowest node's: [lowest, highest] such node, NaN without a profile. How flat the misfit is in
 // p/s: an indication, not a confidence interval (DEM residuals are spatially correlated).
 constexpr double kPsProfileTolerance = 0.01;
-std::pair<double, double> ps_profile_range(const FitSummary& f, double tolerance = kPsProfileTolerance);
+std::pair<double, double> ps_profile_range(const FitRecord& f, double tolerance = kPsProfileTolerance);
 
-// Measures a completed run. Pure: no file access.
+// Measures a completed run (the dem measures on the run's arrays). Pure: no file access.
 CaseMeasures measure_run(const RunData& run, const MeasureOptions& options);
 
 // measure_run on <dir>/run.h5 plus the fit files beside it.

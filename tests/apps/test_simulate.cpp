@@ -2,21 +2,22 @@
 // the binding layout exists, a resumed run equals an uninterrupted one bit for bit, the HDF5
 // round trip is exact, and bad input gives exit 2, a message naming field and value, and no file.
 #include <catch2/catch.hpp>
-#include <hdf5.h>
 
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
 #include <tuple>
 
 #include "dem/assembly.hpp"
-#include "dem_config.hpp"
+#include "config/simulate_config.hpp"
 #include "io/assembly_cache.hpp"
+#include "io/hdf5.hpp"
 #include "io/run_file.hpp"
 #include "simulate_test_util.hpp"
 
@@ -89,9 +90,6 @@ void require_same_run(const RunData& a, const RunData& b) {
   }
 }
 
-bool h5_has(hid_t file, const std::string& path) { return H5Lexists(file, path.c_str(), H5P_DEFAULT) > 0; }
-bool h5_has_attr(hid_t loc, const std::string& name) { return H5Aexists(loc, name.c_str()) > 0; }
-
 // The files left in `dir` (temporaries included).
 std::vector<std::string> listing(const fs::path& dir) {
   std::vector<std::string> names;
@@ -111,22 +109,21 @@ TEST_CASE("simulate writes every path of the run-file layout", "[apps][simulate]
   REQUIRE(fs::exists(dir.path / "run.xdmf"));
   REQUIRE(listing(dir.path) == std::vector<std::string>{"run.h5", "run.xdmf"});  // no temporaries, no checkpoint
 
-  const hid_t file = H5Fopen((dir.path / "run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  REQUIRE(file >= 0);
+  std::optional<tridem::app::h5::File> opened;
+  REQUIRE_NOTHROW(opened.emplace((dir.path / "run.h5").string(), tridem::app::h5::File::Mode::read));
+  const tridem::app::h5::File& file = *opened;
   for (const char* attr : {"version", "config", "seed", "units", "fault_dip_deg", "breaking_strain", "slip_per_step",
                            "tip_x", "tip_y", "basement_top_y", "width", "particles", "steps", "complete"})
-    CHECK(h5_has_attr(file, attr));
+    CHECK(file.has_attr(attr));
   for (const char* path : {"/particles/radius", "/particles/mass", "/particles/kind", "/particles/bed",
                            "/particles/initial_position", "/particles/id", "/bonds/pairs", "/bonds/rest_length", "/bonds/break_step",
                            "/frames/1000/position", "/frames/1000/velocity", "/frames/3000/position",
                            "/frames/4000/position", "/frames/4000/velocity", "/displacement/500_2500",
                            "/displacement/3000_4000", "/tip/step", "/tip/x", "/tip/y", "/tip/slip", "/surface/1000",
                            "/surface/4000"})
-    CHECK(h5_has(file, path));
-  const hid_t frame = H5Gopen2(file, "/frames/3000", H5P_DEFAULT);
-  for (const char* attr : {"step", "slip", "time"}) CHECK(h5_has_attr(frame, attr));
-  H5Gclose(frame);
-  H5Fclose(file);
+    CHECK(file.exists(path));
+  const tridem::app::h5::Group frame = file.open_group("/frames/3000");
+  for (const char* attr : {"step", "slip", "time"}) CHECK(frame.has_attr(attr));
 
   const RunData d = tridem::app::read_run_file(dir.path / "run.h5");
   CHECK(d.complete);
@@ -206,11 +203,8 @@ TEST_CASE("resume without a usable checkpoint is an error, never a fresh start",
   resume_fails("truncated");
   std::ofstream(ckpt, std::ios::binary | std::ios::trunc) << "not an HDF5 file\n";
   resume_fails("foreign bytes");
-  {  // a foreign HDF5 file: valid HDF5, no checkpoint in it
-    const hid_t f = H5Fcreate(ckpt.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    REQUIRE(f >= 0);
-    H5Fclose(f);
-  }
+  // a foreign HDF5 file: valid HDF5, no checkpoint in it
+  REQUIRE_NOTHROW(tridem::app::h5::File(ckpt.string(), tridem::app::h5::File::Mode::truncate));
   resume_fails("foreign HDF5");
   std::ofstream(ckpt, std::ios::binary | std::ios::trunc) << good;
   const Result other = run_tridem(dir.path, args + " --dip 50 --resume");
@@ -276,6 +270,36 @@ TEST_CASE("bad input: exit 2, one message naming field and value, no file left",
   const Result no_output = run_tridem(dir.path, base + " --steps 100 --particles 300");
   CHECK(no_output.status == 2);
   CHECK(no_output.err.find("-o") != std::string::npos);
+}
+
+TEST_CASE("config file errors name file, line and column, exit 2 and leave no file", "[apps][simulate][config]") {
+  TempDir dir("config-errors");
+  const std::string base = "simulate --cover-thickness 10 -q --assembly-cache '" + cache_dir().string() + "'";
+  struct Case {
+    std::string kind, text, where, needle;
+  };
+  const std::vector<Case> cases = {
+      {"syntax error", "particles = 300\nsteps = [100\n", ":2:", "not valid TOML"},
+      {"wrong type", "particles = 300\nsteps = 1.5\n", ":2:9: steps = 1.5: must be an integer", "steps"},
+      {"wrong type (string for a number)", "dip = \"steep\"\n", ":1:7: dip = \"steep\": must be a number", "steep"},
+      {"wrong type (number for a flag)", "quiet = 1\n", ":1:9: quiet = 1: must be true or false", "quiet"},
+      {"unknown key", "particles = 300\n\nfrequency = 3\n", ":3:1: config key = frequency: unknown key", "frequency"},
+      {"duplicate key", "particles = 300\ndip = 30\ndip = 40\n", ":3:", "cannot redefine"},
+      {"section", "particles = 300\n[simulate]\ndip = 30\n", ":2:2: config section = [simulate]", "[simulate]"},
+      {"refused value", "equilibrium = \"tight\"\n", ":1:15: equilibrium = \"tight\"", "tight"},
+  };
+  const fs::path conf = dir.path.parent_path() / ("tridem-test-errors-" + std::to_string(::getpid()) + ".toml");
+  for (const Case& c : cases) {
+    INFO(c.kind);
+    std::ofstream(conf) << c.text;
+    const Result r = run_tridem(dir.path, base + " --steps 100 --config '" + conf.string() + "' -o run.h5");
+    INFO(r.err);
+    CHECK(r.status == 2);
+    CHECK(r.err.find(conf.string() + c.where) != std::string::npos);
+    CHECK(r.err.find(c.needle) != std::string::npos);
+    CHECK(listing(dir.path).empty());
+  }
+  fs::remove(conf);
 }
 
 TEST_CASE("config file: keys are flags, the command line wins, the resolved config reads back",
@@ -406,6 +430,29 @@ TEST_CASE("every shipped scenario is a valid config of its paper run", "[apps][s
     CHECK(r.out.find("windows = [\"132000_165000\", \"660000_693000\"]\n") != std::string::npos);
   }
   CHECK(listing(dir.path).empty());
+}
+
+TEST_CASE("docs/run-file.md lists every parameter of the table", "[apps][simulate][config]") {
+  // One row per keyed dem::kParamTable row: flag, default as the resolved config writes it, help.
+  const std::string doc = slurp(fs::path(TRIDEM_SOURCE_DIR) / "docs/run-file.md");
+  std::istringstream defaults(tridem::app::params_toml(tridem::app::ParamInput{}, false));
+  int rows = 0;
+  for (std::string line; std::getline(defaults, line); ++rows) {
+    const std::size_t eq = line.find(" = ");
+    REQUIRE(eq != std::string::npos);
+    const std::string key = line.substr(0, eq);
+    std::string help = tridem::app::param_help(key);
+    for (std::size_t at = help.find('|'); at != std::string::npos; at = help.find('|', at + 2)) help.insert(at, "\\");
+    const std::string row = "| `--" + key + "` | `" + line.substr(eq + 3) + "` | " + help + " |\n";
+    INFO(row);
+    CHECK(doc.find(row) != std::string::npos);
+  }
+  CHECK(rows > 0);
+}
+
+TEST_CASE("the standard assembly keeps its cache file name", "[apps][cache]") {
+  // data/assemblies ships this file; the key text (hence the name) must not change.
+  CHECK(tridem::app::assembly_file_name(tridem::dem::Params{}) == "assembly-n5925-seed1-244f7c9199a222fc.h5");
 }
 
 TEST_CASE("the shipped standard assembly equals a fresh deposition", "[.slow][apps][cache]") {

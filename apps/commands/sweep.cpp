@@ -1,0 +1,149 @@
+// `tridem sweep`: the product of listed config values (command line or a study file), each case
+// simulated and fitted by child processes of this executable, resumable, optionally spread over
+// MPI ranks; then the study tables from whatever is finished. Reference: docs/sweep.md.
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include "commands/commands.hpp"
+#include "common/errors.hpp"
+#include "config/dem_params.hpp"
+#include "study/cases.hpp"
+#include "study/folder.hpp"
+#include "study/measure.hpp"
+#include "study/mpi.hpp"
+#include "study/runner.hpp"
+
+namespace tridem::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace study;
+
+// Keys with their own sweep flag (a comma list each), in the order their axes are added; any
+// other key through --vary key=a,b,c.
+const char* const kAxisKeys[] = {"breaking-strain", "dip", "steps", "particles", "seed"};
+
+struct SweepOptions {
+  std::vector<std::pair<std::string, std::string>> lists;  // kAxisKeys -> comma list
+  std::vector<std::string> vary;
+  std::vector<std::string> set;
+  fs::path study_file;
+  bool paper = false;
+  fs::path output;
+  int jobs = 0;             // 0: cores / MPI ranks on this node
+  int threads = 0;          // 0: cores shared among the running cases
+  long checkpoint_every = 100000;
+  bool no_fit = false;
+  std::vector<std::string> fit_args;
+  MeasureOptions measure;
+  bool list = false;
+  bool tables_only = false;
+  bool quiet = false;
+};
+
+fs::path paper_study_file() { return fs::path(TRIDEM_DATA_DIR) / "studies" / "paper.toml"; }
+
+StudyRequest study_request(const SweepOptions& o) {
+  if (o.paper && !o.study_file.empty()) throw input_error("--paper", "with --study", "give one study: --paper or --study FILE");
+  return StudyRequest{o.paper ? paper_study_file() : o.study_file, o.lists, o.vary, o.set};
+}
+
+void run_sweep(SweepOptions& o) {
+  if (o.output.empty()) throw input_error("-o", "\"\"", "the sweep folder is required");
+  if (o.jobs < 0) throw input_error("--jobs", o.jobs, "must be >= 1 (0: the number of cores)");
+  if (o.threads < 0) throw input_error("--threads", o.threads, "must be >= 1 (0: automatic)");
+  if (o.checkpoint_every < 0) throw input_error("--checkpoint-every", o.checkpoint_every, "must be >= 0");
+  if (!(o.measure.zone_threshold > 0)) throw input_error("--zone-threshold", o.measure.zone_threshold, "must be > 0");
+  const auto start = std::chrono::steady_clock::now();
+
+  const bool have_spec = o.paper || !o.study_file.empty() || !o.vary.empty() ||
+                         std::any_of(o.lists.begin(), o.lists.end(), [](const auto& l) { return !l.second.empty(); });
+  if (o.tables_only && !have_spec) {
+    const FolderSummary s = write_folder_tables(o.output, {}, o.measure);
+    if (!o.quiet) std::cout << "sweep: tables of " << s.finished << " finished of " << s.cases << " cases in " << o.output.string() << "\n";
+    return;
+  }
+
+  const std::vector<Case> cases = distinct_cases(expand(build_study(study_request(o))));
+
+  if (o.list) {
+    for (const Case& c : cases) std::cout << c.name << "\n";
+    return;
+  }
+
+  MpiWorld world;
+  if (world.rank() == 0) prepare_folder(o.output, cases);
+  world.barrier();
+
+  long failed = 0;
+  if (!o.tables_only) {
+    const int cores = std::max(1u, std::thread::hardware_concurrency());
+    std::vector<std::size_t> mine;
+    for (std::size_t i = 0; i < cases.size(); ++i)
+      if (static_cast<int>(i % static_cast<std::size_t>(world.size())) == world.rank()) mine.push_back(i);
+    RunnerOptions r;
+    r.executable = fs::read_symlink("/proc/self/exe");
+    r.output = o.output;
+    const int share = std::max(1, cores / world.local_size());
+    r.jobs = o.jobs > 0 ? o.jobs : share;
+    const int running = std::max(1, std::min<int>(r.jobs, static_cast<int>(mine.size())));
+    r.threads = o.threads > 0 ? o.threads : std::max(1, share / running);
+    r.checkpoint_every = o.checkpoint_every;
+    r.fit = !o.no_fit && fit_available(r.executable);
+    if (!o.no_fit && !r.fit && world.rank() == 0 && !o.quiet)
+      std::cerr << "sweep: note: this tridem has no `fit` command; fit columns will say n/a\n";
+    r.fit_args = o.fit_args;
+    r.quiet = o.quiet;
+    for (const CaseOutcome& c : run_cases(cases, mine, r)) failed += c.finished ? 0 : 1;
+  }
+  failed = world.sum(failed);
+  world.barrier();
+
+  if (world.rank() == 0) {
+    std::vector<std::string> names;
+    for (const Case& c : cases) names.push_back(c.name);
+    const FolderSummary s = write_folder_tables(o.output, names, o.measure);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!o.quiet)
+      std::cout << "sweep: " << s.cases << " cases, " << s.finished << " with a complete run file, " << failed
+                << " not finished; "
+                << "tables in " << o.output.string() << " (" << static_cast<long>(wall + 0.5) << " s wall"
+                << (world.active() ? ", " + std::to_string(world.size()) + " MPI ranks" : "") << ")\n";
+  }
+  if (failed > 0) throw std::runtime_error(std::to_string(failed) + " case(s) not finished; see their log.txt");
+}
+
+}  // namespace
+
+void add_sweep_command(CLI::App& root) {
+  auto o = std::make_shared<SweepOptions>();
+  CLI::App* cmd = root.add_subcommand("sweep", "Simulate and fit every case of a parameter study; write its tables");
+  for (const char* key : kAxisKeys) o->lists.emplace_back(key, "");
+  for (auto& [key, list] : o->lists)
+    cmd->add_option("--" + key, list, "values to sweep, comma list: " + param_help(key));
+  cmd->add_option("--vary", o->vary, "any simulate key to sweep: key=v1,v2,... (repeatable)");
+  cmd->add_option("--set", o->set, "a simulate key fixed for every case: key=value (repeatable)");
+  cmd->add_option("--study", o->study_file, "study file (TOML, see docs/sweep.md)");
+  cmd->add_flag("--paper", o->paper, "the paper's seven models (data/studies/paper.toml)");
+  cmd->add_option("-o,--output", o->output, "sweep folder (one directory per case, tables)");
+  cmd->add_option("-j,--jobs", o->jobs, "cases run side by side (0: cores, shared among MPI ranks on a node)")
+      ->capture_default_str();
+  cmd->add_option("--threads", o->threads, "threads of each simulation (0: cores / running cases)")->capture_default_str();
+  cmd->add_option("--checkpoint-every", o->checkpoint_every, "simulate checkpoint interval [steps] (0: none)")
+      ->capture_default_str();
+  cmd->add_flag("--no-fit", o->no_fit, "simulate only; fit columns say n/a");
+  cmd->add_option("--fit-arg", o->fit_args, "extra argument for every `tridem fit` (repeatable, e.g. --fit-arg=--robust=cauchy:0.5)")
+      ->allow_extra_args(false);
+  cmd->add_option("--zone-threshold", o->measure.zone_threshold, "deformed-zone width threshold [length]")
+      ->capture_default_str();
+  cmd->add_flag("--list", o->list, "print the case names and exit");
+  cmd->add_flag("--tables-only", o->tables_only, "run nothing; rebuild the tables from the finished cases");
+  cmd->add_flag("-q,--quiet", o->quiet, "no progress lines, no summary");
+  cmd->callback([o] { run_sweep(*o); });
+}
+
+}  // namespace tridem::app
