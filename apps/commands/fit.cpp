@@ -68,7 +68,7 @@ fit::FitOptions solver_options(const FitCliOptions& o) {
   if (o.evaluations < 0) throw input_error("--evaluations", o.evaluations, "must be >= 0");
   if (o.starts < 1) throw input_error("--starts", o.starts, "must be >= 1");
   if (o.global_points < 1) throw input_error("--global-points", o.global_points, "must be >= 1");
-  if (o.map_points < 1) throw input_error("--map-points", o.map_points, "must be >= 1");
+  if (o.map_points < 0) throw input_error("--map-points", o.map_points, "must be >= 0 (0: all the fit's observations)");
   if (o.profile_points < 1) throw input_error("--profile-points", o.profile_points, "must be >= 1");
   if (o.increments < 1) throw input_error("--increments", o.increments, "must be >= 1");
   if (o.seed < 0) throw input_error("--seed", o.seed, "must be >= 0");
@@ -101,8 +101,10 @@ fit::FitOptions solver_options(const FitCliOptions& o) {
 // --plot: a run file's frame as `tridem plot --figure fit` draws it (basement, welded discs,
 // radii) at the fitted (last) frame; otherwise the fitted points.
 void plot_fitted_data(const std::string& output, const FitInput& in, const std::optional<RunData>& run, const fit::FitResult& r) {
+  FitFigureOptions figure;
+  figure.rms_on = fitted_observations(r.n_obs, in.frames);
   if (run && !in.frames.empty())
-    plot_run_fit_overlay(*run, in.frames.back(), r.values, r.rms, {}, output, "--plot");
+    plot_run_fit_overlay(*run, in.frames.back(), r.values, r.rms, figure, output, "--plot");
   else if (in.problem.mode == fit::Mode::traces)
     plot_fit_overlay(in.problem.pairs.initial, in.problem.traces.xy, in.bed, r.values, true, output, r.rms);
   else
@@ -158,6 +160,8 @@ void add_fit_command(CLI::App& root) {
       ->delimiter(',');
   cmd->add_option("--bounds", o->input.bounds, "bounds name=lower:upper (angles in degrees), e.g. ps=0:5,apex=10:150")
       ->delimiter(',');
+  cmd->add_option("--ps-min", o->input.ps_min,
+                  "lower bound of p/s (e.g. 1, the paper's p/s >= 1); overrides the --bounds ps lower bound");
   cmd->add_option("--robust", o->robust, "robust loss none | huber|soft_l1|cauchy|arctan|tukey:<scale>")
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "print the result as JSON instead of the summary table");
@@ -167,7 +171,7 @@ void add_fit_command(CLI::App& root) {
       ->capture_default_str();
   cmd->add_option("--starts", o->starts, "distinct global points polished by Ceres")->capture_default_str();
   cmd->add_option("--global-points", o->global_points, "observations used by the global stage")->capture_default_str();
-  cmd->add_option("--map-points", o->map_points, "observations used per misfit-map node (evenly strided)")
+  cmd->add_option("--map-points", o->map_points, "observations used per misfit-map node (evenly strided; 0: all the fit's own)")
       ->capture_default_str();
   cmd->add_option("--profile-points", o->profile_points, "observations used by the p/s profile (evenly strided)")
       ->capture_default_str();

@@ -94,6 +94,7 @@ void plot_fit_figure(const PlotOptions& o) {
   FitFigureOptions figure;
   figure.full = o.full;
   if (o.width_given) figure.width_px = o.dem.width_px;
+  figure.rms_on = fitted_observations(record.n_obs, record.frames);
   if (o.study.figure == "fit") {
     if (record.mode == "velocity")
       throw input_error("--fit", record.source, "is a velocity-mode fit (no bed model to draw; try --figure vectors)");

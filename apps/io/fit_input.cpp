@@ -244,6 +244,9 @@ Input read_run_frame(const FitInputOptions& o, const RunData& run) {
     in.description += " (slip " + std::to_string(last.slip) + " at the last)";
   }
   // The run's own dip, tip and slip are the reference values (and the fixed values unless freed).
+  // The initial tip is held at the basement corner at the cover base, as in the paper (Finch et
+  // al. 2003, section 2): freed (--free ...,tip), a DEM fold's best fit can put it deep in the
+  // rigid basement, where p/s trades against it; the free tip is the sensitivity test.
   const double dip = o.dip_deg.value_or(run.fault_dip_deg);
   in.defaults = common_defaults(dip, o.s);
   const double t = cover_thickness(run);
@@ -253,7 +256,7 @@ Input read_run_frame(const FitInputOptions& o, const RunData& run) {
   set_spec(in.defaults, fit::kTipY, run.tip_y, run.tip_y - t, run.tip_y + 0.5 * t);
   const double slip = last.slip;
   set_spec(in.defaults, fit::kSlip, slip, std::min(0.5 * slip, 1.5 * slip), std::max(0.5 * slip, 1.5 * slip));
-  in.default_free = {fit::kPs, fit::kApex, fit::kTipX, fit::kTipY, fit::kSlip};
+  in.default_free = {fit::kPs, fit::kApex, fit::kSlip};
   return in;
 }
 
@@ -346,6 +349,12 @@ fit::ParameterSet resolve_parameters(const Input& in, const FitInputOptions& o) 
     set.spec[p].lower = internal(p, lo);
     set.spec[p].upper = internal(p, hi);
     explicit_bounds.insert(p);
+  }
+  if (o.ps_min) {  // the paper's bound p/s >= 1 (Finch et al. 2003: the tip outruns the slip)
+    if (!(*o.ps_min >= 0 && *o.ps_min < set.spec[fit::kPs].upper))
+      throw input_error("--ps-min", *o.ps_min, "must lie in [0, the upper p/s bound " + std::to_string(set.spec[fit::kPs].upper) + ")");
+    set.spec[fit::kPs].lower = *o.ps_min;
+    explicit_bounds.insert(fit::kPs);
   }
   std::set<fit::Param> fixed;
   for (const auto& item : o.fix) {

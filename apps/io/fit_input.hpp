@@ -23,6 +23,7 @@ struct FitInputOptions {
   std::optional<double> dip_deg;
   double s = 1.0;
   std::vector<std::string> free, fix, bounds;
+  std::optional<double> ps_min;        // --ps-min: lower p/s bound (after --bounds)
 };
 
 struct FitInput {

@@ -93,6 +93,7 @@ json to_json(const FitRecord& r) {
   j["sigma"] = sigma;
   j["at_bound"] = r.at_bound;
   j["rms"] = r.rms;
+  j["rms_plain"] = r.rms_plain;
   j["n_obs"] = r.n_obs;
   j["evaluations"] = r.evaluations;
   j["seconds"] = r.seconds;
@@ -107,7 +108,9 @@ json to_json(const FitRecord& r) {
   j["polish_seconds"] = r.polish_seconds;
   j["map_seconds"] = r.map_seconds;
   j["starts_polished"] = r.starts_polished;
+  j["converged"] = r.converged;
   j["termination"] = r.termination;
+  j["iterations"] = r.iterations;
   j["version"] = r.version;
   if (!r.map.ps.empty()) {
     json rows = json::array();
@@ -116,7 +119,17 @@ json to_json(const FitRecord& r) {
       for (Eigen::Index k = 0; k < r.map.rms.cols(); ++k) row.push_back(r.map.rms(i, k));
       rows.push_back(row);
     }
-    j["misfit_map"] = {{"ps", r.map.ps}, {"apex_deg", r.map.apex_deg}, {"rms", rows}, {"points", r.map.points}};
+    j["misfit_map"] = {{"ps", r.map.ps},
+                       {"apex_deg", r.map.apex_deg},
+                       {"rms", rows},
+                       {"points", r.map.points},
+                       {"stride", r.map.stride},
+                       {"minimum",
+                        {{"ps", r.map.minimum_ps},
+                         {"apex_deg", r.map.minimum_apex_deg},
+                         {"rms", r.map.minimum_rms},
+                         {"converged", r.map.minimum_converged}}},
+                       {"best_fit_rms", r.map.best_fit_rms}};
   }
   if (r.frame) j["frame"] = *r.frame;
   if (!r.frames.empty()) j["frames"] = r.frames;
@@ -125,11 +138,13 @@ json to_json(const FitRecord& r) {
     for (const fit::Vector& v : r.profile.refitted) {
       json node = json::object();
       for (int i = 0; i < fit::kParamCount; ++i)
-        if (r.param[i].free && i != fit::kPs) node[reported_name(static_cast<fit::Param>(i))] = v[i];
+        if (i != fit::kPs) node[reported_name(static_cast<fit::Param>(i))] = v[i];
       nodes.push_back(node);
     }
     const FitProfileRecord& p = r.profile;
-    j["ps_profile"] = {{"ps", p.ps}, {"rms", p.rms}, {"cost", p.cost}, {"points", p.points}, {"refitted", nodes}};
+    j["ps_profile"] = {{"ps", p.ps},         {"rms", p.rms},     {"cost", p.cost},
+                       {"points", p.points}, {"stride", p.stride}, {"refitted", nodes},
+                       {"converged", p.converged}, {"iterations", p.iterations}};
     j["profile_seconds"] = p.seconds;
     j["profile_restarted"] = p.restarted;
     j["profile_improved"] = p.improved;
@@ -186,6 +201,14 @@ FitMapRecord map_from_json(const json& m, const fs::path& path, const std::strin
         map.rms(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = rows[i][k];
     }
     map.points = m.value("points", 0);
+    map.stride = m.value("stride", 1);
+    if (const auto low = m.find("minimum"); low != m.end() && low->is_object()) {
+      read_if(*low, "ps", map.minimum_ps);
+      read_if(*low, "apex_deg", map.minimum_apex_deg);
+      read_if(*low, "rms", map.minimum_rms);
+      read_if(*low, "converged", map.minimum_converged);
+    }
+    read_if(m, "best_fit_rms", map.best_fit_rms);
   } catch (const std::exception&) {
     throw input_error(field, path.string(),
                       "fit JSON \"misfit_map\" must hold ps (P), apex_deg (A) and rms (P rows of A numbers)");
@@ -199,6 +222,11 @@ FitProfileRecord profile_from_json(const json& p) {
   profile.rms = numbers_or_nan(p, "rms");
   profile.cost = numbers_or_nan(p, "cost");
   read_if(p, "points", profile.points);
+  read_if(p, "stride", profile.stride);
+  if (const auto c = p.find("converged"); c != p.end() && c->is_array())
+    for (const auto& v : *c) profile.converged.push_back(v.is_boolean() && v.get<bool>());
+  if (const auto c = p.find("iterations"); c != p.end() && c->is_array())
+    for (const auto& v : *c) profile.iterations.push_back(v.is_number_integer() ? v.get<int>() : 0);
   if (const auto nodes = p.find("refitted"); nodes != p.end() && nodes->is_array())
     for (const auto& node : *nodes) {
       fit::Vector v;
@@ -232,6 +260,10 @@ void write_fit_group(h5::Group& g, const FitRecord& r) {
   g.set_attr("evaluations", static_cast<std::int64_t>(r.evaluations));
   g.set_attr("seconds", r.seconds);
   g.set_attr("covariance_ok", static_cast<std::int64_t>(r.covariance_ok ? 1 : 0));
+  g.set_attr("rms_plain", r.rms_plain);
+  g.set_attr("converged", static_cast<std::int64_t>(r.converged ? 1 : 0));
+  g.set_attr("termination", r.termination);
+  g.set_attr("iterations", static_cast<std::int64_t>(r.iterations));
   g.set_attr("version", r.version);
   if (r.frame) g.set_attr("frame", static_cast<std::int64_t>(*r.frame));
   if (!r.frames.empty()) {
@@ -244,12 +276,21 @@ void write_fit_group(h5::Group& g, const FitRecord& r) {
     g.write("profile_rms", r.profile.rms);
     g.write("profile_cost", r.profile.cost);
     g.set_attr("profile_points", static_cast<std::int64_t>(r.profile.points));
+    g.set_attr("profile_stride", static_cast<std::int64_t>(r.profile.stride));
+    g.write("profile_converged", std::vector<std::int8_t>(r.profile.converged.begin(), r.profile.converged.end()));
+    g.write("profile_iterations", std::vector<std::int32_t>(r.profile.iterations.begin(), r.profile.iterations.end()));
   }
   if (!r.map.ps.empty()) {
     g.write("misfit_ps", r.map.ps);
     g.write("misfit_apex_deg", r.map.apex_deg);
     g.write("misfit_rms", r.map.rms);
     g.set_attr("misfit_points", static_cast<std::int64_t>(r.map.points));
+    g.set_attr("misfit_stride", static_cast<std::int64_t>(r.map.stride));
+    g.set_attr("misfit_minimum_ps", r.map.minimum_ps);
+    g.set_attr("misfit_minimum_apex_deg", r.map.minimum_apex_deg);
+    g.set_attr("misfit_minimum_rms", r.map.minimum_rms);
+    g.set_attr("misfit_minimum_converged", static_cast<std::int64_t>(r.map.minimum_converged ? 1 : 0));
+    g.set_attr("misfit_best_fit_rms", r.map.best_fit_rms);
   }
 }
 
@@ -276,7 +317,9 @@ FitRecord read_group(const h5::Group& g, const std::string& where) {
     r.param[i].upper = number("upper_" + name, NAN);
   }
   r.rms = number("rms", NAN);
+  r.rms_plain = number("rms_plain", NAN);
   text("mode", r.mode);
+  text("termination", r.termination);
   text("input", r.input);
   text("robust", r.robust);
   text("version", r.version);
@@ -288,6 +331,8 @@ FitRecord read_group(const h5::Group& g, const std::string& where) {
   if (g.has_attr("evaluations")) r.evaluations = static_cast<long>(g.attr_int64("evaluations"));
   r.seconds = number("seconds", NAN);
   if (g.has_attr("covariance_ok")) r.covariance_ok = g.attr_int64("covariance_ok") == 1;
+  if (g.has_attr("converged")) r.converged = g.attr_int64("converged") == 1;
+  if (g.has_attr("iterations")) r.iterations = static_cast<int>(g.attr_int64("iterations"));
   if (g.has_attr("frame")) r.frame = static_cast<long>(g.attr_int64("frame"));
   if (g.has_attr("frames")) {  // comma list of steps
     const std::string list = g.attr_string("frames");
@@ -304,6 +349,11 @@ FitRecord read_group(const h5::Group& g, const std::string& where) {
     r.profile.rms = g.read_doubles("profile_rms");
     r.profile.cost = g.read_doubles("profile_cost");
     if (g.has_attr("profile_points")) r.profile.points = static_cast<int>(g.attr_int64("profile_points"));
+    if (g.has_attr("profile_stride")) r.profile.stride = static_cast<int>(g.attr_int64("profile_stride"));
+    if (g.exists("profile_converged"))
+      for (std::int8_t c : g.read_int8("profile_converged")) r.profile.converged.push_back(c == 1);
+    if (g.exists("profile_iterations"))
+      for (std::int32_t n : g.read_int32("profile_iterations")) r.profile.iterations.push_back(n);
   }
   if (g.exists("misfit_ps") && g.exists("misfit_apex_deg") && g.exists("misfit_rms")) {
     r.map.ps = g.read_doubles("misfit_ps");
@@ -320,6 +370,12 @@ FitRecord read_group(const h5::Group& g, const std::string& where) {
       throw input_error("run file", at, "cannot read the dataset");
     }
     if (g.has_attr("misfit_points")) r.map.points = static_cast<int>(g.attr_int64("misfit_points"));
+    if (g.has_attr("misfit_stride")) r.map.stride = static_cast<int>(g.attr_int64("misfit_stride"));
+    r.map.minimum_ps = number("misfit_minimum_ps", NAN);
+    r.map.minimum_apex_deg = number("misfit_minimum_apex_deg", NAN);
+    r.map.minimum_rms = number("misfit_minimum_rms", NAN);
+    r.map.best_fit_rms = number("misfit_best_fit_rms", NAN);
+    if (g.has_attr("misfit_minimum_converged")) r.map.minimum_converged = g.attr_int64("misfit_minimum_converged") == 1;
   }
   return r;
 }
@@ -346,12 +402,15 @@ FitRecord make_fit_record(const fit::FitProblem& problem, const fit::FitOptions&
   r.input = input;
   r.robust = fit::to_string(options.loss);
   r.rms = result.rms;
+  r.rms_plain = result.rms_plain;
   r.robust_cost = result.robust_cost;
   r.n_obs = result.n_obs;
   r.evaluations = result.evaluations;
   r.covariance_ok = result.covariance_ok;
   r.starts_polished = result.starts_polished;
+  r.converged = result.converged;
   r.termination = result.termination;
+  r.iterations = result.iterations;
   r.seconds = result.seconds;
   r.global_seconds = result.global_seconds;
   r.polish_seconds = result.polish_seconds;
@@ -362,10 +421,21 @@ FitRecord make_fit_record(const fit::FitProblem& problem, const fit::FitOptions&
   for (double a : result.map.apex) r.map.apex_deg.push_back(a / kRadPerDeg);
   r.map.rms = result.map.rms;
   r.map.points = result.map.points;
+  r.map.stride = result.map.stride;
+  if (!result.map.ps.empty()) {
+    r.map.minimum_ps = result.map.minimum_ps;
+    r.map.minimum_apex_deg = result.map.minimum_apex / kRadPerDeg;
+    r.map.minimum_rms = result.map.minimum_rms;
+    r.map.minimum_converged = result.map.minimum_converged;
+    r.map.best_fit_rms = result.map.best_fit_rms;
+  }
   r.profile.ps = result.profile.ps;
   r.profile.rms = result.profile.rms;
   r.profile.cost = result.profile.cost;
   r.profile.points = result.profile.points;
+  r.profile.stride = result.profile.stride;
+  r.profile.converged = result.profile.converged;
+  r.profile.iterations = result.profile.iterations;
   for (const fit::Vector& v : result.profile.values) {
     fit::Vector node;
     for (int i = 0; i < fit::kParamCount; ++i) node[i] = shown(static_cast<fit::Param>(i), v[i]);
@@ -391,6 +461,12 @@ fit::MisfitMap model_map(const FitRecord& record) {
   for (double a : record.map.apex_deg) map.apex.push_back(a / kDegPerRad);
   map.rms = record.map.rms;
   map.points = record.map.points;
+  map.stride = record.map.stride;
+  map.minimum_ps = record.map.minimum_ps;
+  map.minimum_apex = record.map.minimum_apex_deg / kDegPerRad;
+  map.minimum_rms = record.map.minimum_rms;
+  map.minimum_converged = record.map.minimum_converged;
+  map.best_fit_rms = record.map.best_fit_rms;
   return map;
 }
 
@@ -436,7 +512,10 @@ FitRecord read_fit_json(const fs::path& path, const std::string& field) {
   read_if(j, "evaluations", r.evaluations);
   read_if(j, "covariance_ok", r.covariance_ok);
   read_if(j, "starts_polished", r.starts_polished);
+  read_if(j, "converged", r.converged);
   read_if(j, "termination", r.termination);
+  read_if(j, "iterations", r.iterations);
+  read_if(j, "rms_plain", r.rms_plain);
   read_if(j, "seconds", r.seconds);
   read_if(j, "global_seconds", r.global_seconds);
   read_if(j, "polish_seconds", r.polish_seconds);
@@ -530,16 +609,24 @@ void print_fit_summary(std::ostream& out, const FitRecord& r) {
   std::snprintf(line, sizeof line, "  rms misfit %.4g (length units), %ld evaluations, %.2f s (global stage %.2f s)\n",
                 r.rms, r.evaluations, r.seconds, r.global_seconds);
   out << line;
-  if (!r.covariance_ok) out << "  one-sigma unavailable (the Jacobian is rank-deficient at the best fit)\n";
+  if (r.converged)
+    out << "  converged after " << r.iterations << " iterations: " << r.termination << '\n';
+  else
+    out << "  WARNING: not converged after " << r.iterations << " iterations (" << r.termination
+        << "): not a minimum; no sigma, no p/s profile\n";
+  if (r.converged && !r.covariance_ok)
+    out << "  one-sigma unavailable (the Jacobian is rank-deficient at the best fit)\n";
   for (const std::string& name : r.at_bound)
     out << "  " << name << " sits on its bound: its sigma is not a confidence interval\n";
   if (r.frames.size() == 1 && r.param[fit::kPs].free && (r.param[fit::kTipX].free || r.param[fit::kTipY].free))
     out << "  one frame: p/s trades against the initial tip along the fault; --frame all fits the whole history"
            " (docs/fit.md)\n";
   if (!r.profile.ps.empty()) {
-    out << "  p/s profile (others re-fitted on " << r.profile.points << " observations): p/s -> rms\n   ";
+    out << "  p/s profile (others re-fitted on " << r.profile.points << " observations): p/s -> rms"
+        << " (* node not converged)\n   ";
     for (std::size_t k = 0; k < r.profile.ps.size(); ++k) {
-      std::snprintf(line, sizeof line, " %.3g:%.4g", r.profile.ps[k], r.profile.rms[k]);
+      const bool unconverged = k < r.profile.converged.size() && !r.profile.converged[k];
+      std::snprintf(line, sizeof line, " %.3g:%.4g%s", r.profile.ps[k], r.profile.rms[k], unconverged ? "*" : "");
       out << line;
     }
     out << '\n';

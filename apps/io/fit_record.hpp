@@ -32,14 +32,22 @@ struct FitParameter {
 struct FitMapRecord {
   std::vector<double> ps, apex_deg;
   Eigen::MatrixXd rms;              // [length]
-  int points = 0;                   // observations per node
+  int points = 0;                   // observations per node ...
+  int stride = 1;                   // ... every stride-th one of the fit's, from the first
+  // The map's own minimum (fit::MisfitMap): p/s and apex re-fitted on the map's observations,
+  // the other parameters at the best fit; best_fit_rms: the full-data best fit's rms on them.
+  double minimum_ps = NAN, minimum_apex_deg = NAN, minimum_rms = NAN, best_fit_rms = NAN;
+  bool minimum_converged = false;
 };
 
 // The p/s profile: p/s held at each node, the other free parameters re-fitted.
 struct FitProfileRecord {
   std::vector<double> ps, rms, cost;
-  std::vector<fit::Vector> refitted;  // per node: the re-fitted values (free ones other than ps)
+  std::vector<fit::Vector> refitted;  // per node: the values other than ps (re-fitted or held)
+  std::vector<bool> converged;        // per node: its re-fit stopped on Ceres' tolerances
+  std::vector<int> iterations;        // per node: Ceres iterations of its re-fit
   int points = 0;
+  int stride = 1;                     // observations 0, stride, 2 stride, ... of the fit's
   double seconds = NAN;
   bool restarted = false, improved = false;
 };
@@ -52,11 +60,15 @@ struct FitRecord {
   std::string input;                  // what was fitted (file, frames)
   std::string robust;                 // the robust loss (fit::to_string)
   double rms = NAN, robust_cost = NAN;
+  double rms_plain = NAN;             // rms without the fault blend (fit::FitResult::rms_plain)
   int n_obs = 0;
   long evaluations = 0;
   bool covariance_ok = false;
   int starts_polished = 0;
-  std::string termination;
+  bool converged = false;             // the final polish stopped on Ceres' tolerances (no sigma,
+                                      // profile restart or statement rests on an unconverged fit)
+  std::string termination;            // Ceres' message for the final polish
+  int iterations = 0;                 // Ceres iterations of the final polish
   double seconds = NAN, global_seconds = NAN, polish_seconds = NAN, map_seconds = NAN;
   std::optional<long> frame;          // run-file mode: the fitted frame (multi-frame: the last)
   std::vector<long> frames;           // run-file mode: every fitted frame, ascending
@@ -102,7 +114,7 @@ void write_fit_file(const std::filesystem::path& path, const FitRecord& record);
 void store_fit_in_run_file(const std::filesystem::path& run_file, const std::string& name, const FitRecord& record);
 
 // The terminal summary of `tridem fit`: one line per parameter, rms, evaluations, timings, the
-// warnings (parameters on a bound, one frame's p/s-tip trade-off) and the p/s profile.
+// warnings (not converged, parameters on a bound, one frame's p/s-tip trade-off) and the p/s profile.
 void print_fit_summary(std::ostream& out, const FitRecord& record);
 
 }  // namespace tridem::app

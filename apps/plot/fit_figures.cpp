@@ -196,7 +196,7 @@ void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms, con
     c.scale_bar(1000.0 / kMetresPerUnit, "1 km");
     std::string title = "best fit: p/s " + fmt("%.2f", best[fit::kPs]) + ", apex " + fmt("%.1f", best[fit::kApex] * kDegPerRad) +
                         "\u00b0, slip " + fmt("%.1f", slip) + " (" + fmt("%.2f", slip * kMetresPerUnit / 1000) + " km)";
-    if (std::isfinite(rms)) title += ", rms " + fmt("%.2f", rms);
+    if (std::isfinite(rms)) title += ", rms " + fmt("%.3f", rms) + (o.rms_on.empty() ? "" : " over " + o.rms_on);
     c.title(title);
     c.legend({{d.data_label, {}, true, bed_color(1)},
               {"best-fit trishear beds", bed_stroke},
@@ -378,6 +378,19 @@ void plot_fit_overlay(const Eigen::Matrix2Xd& initial, const Eigen::Matrix2Xd& o
   draw_overlay(d, best, rms, FitFigureOptions{}, output, "--plot");
 }
 
+std::string fitted_observations(int n_obs, const std::vector<long>& frames) {
+  std::string text = "all " + std::to_string(n_obs) + " observations of the fit";
+  if (frames.size() > 1)
+    text += " (frames " + std::to_string(frames.front()) + " to " + std::to_string(frames.back()) + " together)";
+  return text;
+}
+
+std::string misfit_map_observations(const fit::MisfitMap& map) {
+  if (map.points <= 0) return {};
+  if (map.stride <= 1) return " on all " + std::to_string(map.points) + " observations of the fit";
+  return " on " + std::to_string(map.points) + " points (every " + std::to_string(map.stride) + "th observation)";
+}
+
 void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const fs::path& output,
                      const FitFigureOptions& options, const std::string& field) {
   const plot::Format format = Canvas::format_for(output, field);
@@ -406,7 +419,11 @@ void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const f
   plot::Layout layout = layout_for(options.width_px);
   layout.margin_right_pt = Canvas::color_bar_margin_pt(layout);
   layout.plot_width_pt = options.width_px * 72.0 / kPngDpi - layout.margin_left_pt - layout.margin_right_pt;
-  layout.margin_bottom_pt += Canvas::legend_height_below(4, layout.plot_width_pt, layout);
+  // The map's own minimum (re-fitted on the map's observations) when the fit recorded one: the
+  // marker that sits inside the lowest contour. The full-data best fit minimises another misfit
+  // (all the fit's observations), so it is drawn separately and may sit outside it.
+  const bool has_minimum = std::isfinite(map.minimum_ps) && std::isfinite(map.minimum_apex);
+  layout.margin_bottom_pt += Canvas::legend_height_below(has_minimum ? 5 : 4, layout.plot_width_pt, layout);
   AtomicOutput out(output, field);
   {
     Canvas c(out.temp_path(), format, plot::Box{a0, a1, 0, (p1 - p0) * stretch}, layout);
@@ -426,7 +443,8 @@ void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const f
       }
     // Contours at fixed multiples of the map's own minimum (its nodes use a subsample, so the
     // minimum is not the fit's rms).
-    const double best_rms = std::pow(10.0, lo);
+    const double best_rms =
+        has_minimum && map.minimum_rms > 0 ? std::min(std::pow(10.0, lo), map.minimum_rms) : std::pow(10.0, lo);
     std::vector<double> stretched_ps;
     for (double ps : map.ps) stretched_ps.push_back((ps - p0) * stretch);
     const std::array<std::pair<double, Stroke>, 3> levels = {{{1.01, Stroke{plot::colors::black, 0.8, {}}},
@@ -439,7 +457,9 @@ void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const f
         contours.emplace_back(std::move(line), stroke);
     for (const auto& [line, stroke] : contours) c.polyline(line, Stroke{Color{1, 1, 1, 0.8}, stroke.width_pt + 0.8, {}});
     for (const auto& [line, stroke] : contours) c.polyline(line, stroke);
-    ringed_marker(c, world(best[fit::kApex] * kDegPerRad, best[fit::kPs]), 2.4, kFault);
+    const Color best_fit_colour = has_minimum ? plot::colors::orange : kFault;
+    ringed_marker(c, world(best[fit::kApex] * kDegPerRad, best[fit::kPs]), 2.4, best_fit_colour);
+    if (has_minimum) ringed_marker(c, world(map.minimum_apex * kDegPerRad, map.minimum_ps), 2.4, kFault);
 
     c.axes("apex angle [deg]", "p/s", plot::AxisScale{}, plot::AxisScale{p0, 1.0 / stretch});
     plot::ColorBar bar;
@@ -453,14 +473,20 @@ void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const f
     if (bar.ticks.size() < 2) bar.ticks = {{0.0, fmt("%.3g", std::pow(10.0, lo))}, {1.0, fmt("%.3g", std::pow(10.0, hi))}};
     bar.label = "rms misfit [length units], log scale";
     c.color_bar(bar);
-    c.title("rms misfit; other parameters at the best fit" +
-            (map.points > 0 ? " (" + std::to_string(map.points) + " points)" : std::string()));
-    c.legend({{"best fit (p/s " + fmt("%.2f", best[fit::kPs]) + ", apex " + fmt("%.1f", best[fit::kApex] * kDegPerRad) + "\u00b0)",
-               {}, true, kFault},
-              {"rms = 1.01 x minimum (" + fmt("%.3g", best_rms) + ")", levels[0].second},
-              {"rms = 1.05 x minimum", levels[1].second},
-              {"rms = 1.2 x minimum", levels[2].second}},
-             Canvas::Place::below);
+    c.title("rms misfit" + misfit_map_observations(map) + ", others at the best fit");
+    std::vector<Canvas::LegendEntry> legend;
+    if (has_minimum)
+      legend.push_back({"map minimum (p/s " + fmt("%.2f", map.minimum_ps) + ", " + fmt("%.1f", map.minimum_apex * kDegPerRad) +
+                            "\u00b0" + (map.minimum_converged ? ")" : ", not converged)"),
+                        {}, true, kFault});
+    legend.push_back({std::string(has_minimum ? "best fit, all data" : "best fit") + " (p/s " + fmt("%.2f", best[fit::kPs]) +
+                          ", " + fmt("%.1f", best[fit::kApex] * kDegPerRad) + "\u00b0" +
+                          (has_minimum && std::isfinite(map.best_fit_rms) ? "; here " + fmt("%.4g", map.best_fit_rms) : std::string()) + ")",
+                      {}, true, best_fit_colour});
+    legend.push_back({"rms = 1.01 x minimum (" + fmt("%.4g", best_rms) + ")", levels[0].second});
+    legend.push_back({"rms = 1.05 x minimum", levels[1].second});
+    legend.push_back({"rms = 1.2 x minimum", levels[2].second});
+    c.legend(legend, Canvas::Place::below);
     c.finish();
   }
   out.commit();

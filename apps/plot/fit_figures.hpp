@@ -31,7 +31,13 @@ std::vector<Eigen::Matrix2Xd> join_segments(const std::vector<Eigen::Matrix2d>& 
 struct FitFigureOptions {
   bool full = false;     // overlay: the whole model width (default: zoomed on the fold)
   int width_px = 1500;   // figure width at 300 dpi [pixels] (1500 = 12.7 cm, a journal column)
+  std::string rms_on;    // overlay: the observations the fit's rms is over (fitted_observations),
+                         // stated in the title beside the rms
 };
+
+// "all N observations of the fit" with the frames when several were fitted together (the
+// overlay draws one of them), for FitFigureOptions::rms_on.
+std::string fitted_observations(int n_obs, const std::vector<long>& frames);
 
 // Overlay of one DEM frame: discs by bed, basement, welded discs (apps/plot/dem_frame), the model
 // beds (trishear::model_beds of the bed interfaces of the free discs and the cover top, 0.5
@@ -50,8 +56,13 @@ void plot_fit_overlay(const Eigen::Matrix2Xd& initial, const Eigen::Matrix2Xd& o
                       const std::vector<int>& bed, const fit::Vector& best, bool traces,
                       const std::filesystem::path& output, double rms = NAN);
 
+// Which observations a misfit map's nodes use, for a title: " (all N observations of the fit)"
+// or " (N points: every k-th observation of the fit)"; empty when unknown.
+std::string misfit_map_observations(const fit::MisfitMap& map);
+
 // rms misfit over (apex [deg] across, p/s up): log colour scale with a colour bar, contours at
-// 1.01, 1.05 and 1.2 x the map's minimum, the best fit marked. InputError naming `field` for a
+// 1.01, 1.05 and 1.2 x the map's minimum; the map's own minimum (re-fitted on the map's
+// observations, inside the lowest contour) and the full-data best fit marked and labelled apart. InputError naming `field` for a
 // map smaller than 2 x 2.
 void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const std::filesystem::path& output,
                      const FitFigureOptions& options = {}, const std::string& field = "--plot-map");

@@ -75,6 +75,15 @@ std::pair<double, double> ps_profile_range(const FitRecord& f, double tolerance)
   return {lo, hi};
 }
 
+std::optional<std::vector<long>> frames_before_breach(const CaseMeasures& m) {
+  std::vector<long> before;
+  for (const FrontSample& f : m.fronts) {
+    if (f.bonds > 0 && !f.in_cover) return before;
+    before.push_back(f.step);
+  }
+  return std::nullopt;
+}
+
 CaseMeasures measure_run(const RunData& run, const MeasureOptions& o) {
   CaseMeasures m;
   m.breaking_strain = run.breaking_strain;

@@ -5,6 +5,7 @@
 // Definitions in docs/sweep.md.
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -96,6 +97,12 @@ FitRecord read_case_fit(const std::filesystem::path& path);
 // p/s: an indication, not a confidence interval (DEM residuals are spatially correlated).
 constexpr double kPsProfileTolerance = 0.01;
 std::pair<double, double> ps_profile_range(const FitRecord& f, double tolerance = kPsProfileTolerance);
+
+// The frames of the history fit (docs/sweep.md "Fits"): where the broken-bond front breaches
+// the cover (a front frame with broken bonds not below its surface by breach_margin), the
+// frames with slip > 0 before the first such frame, ascending; nullopt where it never breaches
+// (every frame is fitted). Trishear models a blind tip; a breached fault is not one.
+std::optional<std::vector<long>> frames_before_breach(const CaseMeasures& m);
 
 // Measures a completed run (the dem measures on the run's arrays). Pure: no file access.
 CaseMeasures measure_run(const RunData& run, const MeasureOptions& options);

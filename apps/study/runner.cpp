@@ -15,6 +15,8 @@
 #include <thread>
 
 #include "io/hdf5.hpp"
+#include "io/run_file.hpp"
+#include "study/measure.hpp"
 
 extern char** environ;
 
@@ -145,10 +147,25 @@ class Runner {
         std::lock_guard<std::mutex> guard(shared_.hdf5);
         windows = stored_windows(run);
       }
+      std::string history_frames = "all";
+      std::error_code exists_ec;
+      if (!fs::exists(dir / "fit-history.json", exists_ec)) {
+        std::optional<std::vector<long>> before;
+        {
+          std::lock_guard<std::mutex> guard(shared_.hdf5);
+          before = frames_before_breach(measure_run(read_run_file(run, "case " + c.name), MeasureOptions{}));
+        }
+        if (before && !before->empty()) {
+          history_frames.clear();
+          for (long step : *before) history_frames += (history_frames.empty() ? "" : ",") + std::to_string(step);
+        }
+        if (before) append_log(log, "the fault front breaches the cover: history fit of the frames before it: " + history_frames);
+      }
       std::vector<std::pair<fs::path, std::vector<std::string>>> fits;
       fits.push_back({dir / "fit.json", {"--frame", "last"}});
-      // Every frame together: one frame's p/s trades off against the tip (docs/fit.md).
-      fits.push_back({dir / "fit-history.json", {"--frame", "all", "--profile-ps", "11"}});
+      // Every frame together: one frame's p/s trades off against the tip (docs/fit.md); where the
+      // fault breaches the cover, only the frames before the breach (frames_before_breach).
+      fits.push_back({dir / "fit-history.json", {"--frame", history_frames, "--profile-ps", "11"}});
       for (const std::string& w : windows) fits.push_back({dir / ("fit-velocity-" + w + ".json"), {"--velocity", w}});
       for (const auto& [target, mode] : fits) {
         std::error_code ec;

@@ -70,6 +70,9 @@ std::string csv_field(const std::string& s) {
   return out + "\"";
 }
 
+// A fit's convergence (FitRecord::converged): 1, 0, or n/a without a fit.
+std::string converged_text(const FitRecord& f) { return f.present ? (f.converged ? "1" : "0") : "n/a"; }
+
 bool near(double a, double b) { return std::abs(a - b) < 1e-9 * std::max(1.0, std::abs(b)); }
 
 }  // namespace
@@ -88,13 +91,14 @@ std::string table_csv(const std::vector<CaseMeasures>& rows) {
          "vel_window,vel_tip_x,vel_tip_y,vel_apex_deg,vel_rms,vel_hw_boundary_dip_deg,vel_hw_boundary_sense,"
          "dem_hw_boundary_dip_deg,dem_hw_boundary_sense,dem_boundary_rows,"
          "front_ps,front_ps_samples,front_height_fraction,front_breached,final_front_x,final_front_y,"
-         "final_front_bonds,front_link,front_depth\n";
+         "final_front_bonds,front_link,front_depth,fit_converged,hist_converged,hist_fault_deg\n";
   // Fault-front columns close every row (after the velocity window's).
   auto front_fields = [](const CaseMeasures& m) {
     std::ostringstream f;
     f << ',' << num(m.front_ps) << ',' << m.front_ps_samples << ',' << num(m.front_height_fraction) << ','
       << (m.front_breached ? 1 : 0) << ',' << num(m.final_front_x) << ',' << num(m.final_front_y) << ','
-      << m.final_front_bonds << ',' << num(m.front_link) << ',' << num(m.front_depth) << '\n';
+      << m.final_front_bonds << ',' << num(m.front_link) << ',' << num(m.front_depth) << ',' << converged_text(m.fit) << ','
+      << converged_text(m.history) << ',' << num(m.history.value(fit::kFaultAngle)) << '\n';
     return f.str();
   };
   for (const CaseMeasures& m : rows) {
@@ -133,8 +137,8 @@ std::string table_markdown(const std::vector<CaseMeasures>& rows) {
   out << "| case | eps_b | dip [deg] | fit p/s | fit apex [deg] | fit tip x, y | fit slip | rms | "
          "history p/s | history apex [deg] | history tip x, y | history rms | p/s profile within 1 % | history on bound | "
          "tip p/s | front p/s | forelimb dip, mean (steepest) [deg] | zone width, hinges (1-unit threshold) [km] | broken bonds | velocity window | vel tip x, y | "
-         "vel apex [deg] | HW boundary dip, fit [deg] | HW boundary dip, DEM [deg] |\n";
-  out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+         "vel apex [deg] | HW boundary dip, fit [deg] | HW boundary dip, DEM [deg] | converged (last frame, history) | history p/s vs front p/s |\n";
+  out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const CaseMeasures& m : rows) {
     const FitRecord& f = m.fit;
     const std::string tip = std::isfinite(f.value(fit::kTipX)) ? pm(f.value(fit::kTipX), f.sigma(fit::kTipX), 2) + ", " + pm(f.value(fit::kTipY), f.sigma(fit::kTipY), 2) : "n/a";
@@ -151,14 +155,16 @@ std::string table_markdown(const std::vector<CaseMeasures>& rows) {
       out << v->window << " | " << vtip << " | " << fixed(v->fit.value(fit::kApex), 1) << " | "
           << (std::isfinite(v->hw_boundary_dip_deg) ? fixed(v->hw_boundary_dip_deg, 1) + " " + sense(*v) : "n/a") << " | "
           << (std::isfinite(v->dem_hw_boundary_dip_deg) ? fixed(v->dem_hw_boundary_dip_deg, 1) + " " + dem_sense(*v) : "n/a")
-          << " |\n";
+          << " | ";
     } else {
-      out << "none | n/a | n/a | n/a | n/a |\n";
+      out << "none | n/a | n/a | n/a | n/a | ";
     }
+    out << converged_text(m.fit) << ", " << converged_text(m.history) << " | " << fixed(m.history.value(fit::kPs), 2)
+        << " vs " << fixed(m.front_ps, 2) << " |\n";
   }
   out << "\nLengths in model units (1 unit = 250 m); zone width in km. Fit columns from `tridem fit` (run-file "
          "mode, last frame; ± one sigma); history columns from `tridem fit --frame all` (every stored frame fitted "
-         "together) with its p/s profile: the p/s nodes whose re-fitted rms is within 1 % of the lowest; `tip p/s` from the DEM's tracked fault tip; `front p/s` from the post-hoc broken-bond front of the stored frames; n/a: not measured "
+         "together) with its p/s profile: the p/s nodes whose re-fitted rms is within 1 % of the lowest; `tip p/s` from the DEM's tracked fault tip; `front p/s` from the post-hoc broken-bond front of the stored frames; converged: 1 when the fit's polish stopped on Ceres' tolerances (0: its values are not a minimum); n/a: not measured "
          "(see docs/sweep.md).\n";
   return out.str();
 }

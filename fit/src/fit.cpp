@@ -98,9 +98,12 @@ FitResult fit(const FitProblem& problem, const FitOptions& options) {
   // data from that node (p/s free) and the lower full-data cost wins. (The second test keeps a
   // subset's own noise from restarting a converged fit: on the standard run's history a node
   // at p/s 3.5 beat the best fit on the subset and, polished on all the data, went back to it.)
+  // A profile is built around a converged fit only: around any other point its nodes' misfit is
+  // not the minimum's neighbourhood.
   const auto t_profile = Clock::now();
   double best_on_subset = 0;
-  result.profile = ps_profile(problem, options, loss.get(), scaling.to_physical(best.u), best_on_subset);
+  if (best.converged)
+    result.profile = ps_profile(problem, options, loss.get(), scaling.to_physical(best.u), best_on_subset);
   result.evaluations += result.profile.evaluations;
   const PsProfile& profile = result.profile;
   std::size_t lowest = profile.ps.size();

@@ -149,7 +149,7 @@ void FitOptions::validate() const {
   non_negative("threads", threads);
   non_negative("map_ps", map_ps);
   non_negative("map_apex", map_apex);
-  positive("map_points", map_points);
+  non_negative("map_points", map_points);
   non_negative("profile_ps", profile_ps);
   positive("profile_points", profile_points);
   positive("profile_iterations", profile_iterations);

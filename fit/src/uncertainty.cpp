@@ -86,12 +86,24 @@ MisfitMap misfit_map(const FitProblem& fp, const FitOptions& options, ceres::Los
   }
   map.best_fit_rms = rms_at(ev, best);
   // The map's own minimum: p/s and apex re-fitted on the map's observations with the other
-  // parameters held at the best fit (what the map shows), from the best fit.
+  // parameters held at the best fit (what the map shows), from the best fit and from the lowest
+  // node, the lower end kept (from the best fit alone the re-fit can stop in a shallow basin
+  // of the subset's misfit outside the map's lowest contour).
   const Scaling scaling(fp.parameters);
   Mask held = free_mask(fp.parameters);
   held[kPs] = held[kApex] = false;
-  const Solved m = polish(fp, ev, scaling, options, loss, scaled_start(scaling, fp.parameters, best), held,
-                          options.final_iterations);
+  Eigen::Index low_i = 0, low_j = 0;
+  map.rms.minCoeff(&low_i, &low_j);
+  Vector lowest_node = best;
+  lowest_node[kPs] = map.ps[static_cast<std::size_t>(low_i)];
+  lowest_node[kApex] = map.apex[static_cast<std::size_t>(low_j)];
+  Solved m;
+  m.cost = std::numeric_limits<double>::infinity();
+  for (const Vector& start : {best, lowest_node}) {
+    Solved s = polish(fp, ev, scaling, options, loss, scaled_start(scaling, fp.parameters, start), held,
+                      options.final_iterations);
+    if (std::isfinite(s.cost) && !(s.cost >= m.cost)) m = std::move(s);
+  }
   const Vector v = scaling.to_physical(m.u);
   map.minimum_ps = v[kPs];
   map.minimum_apex = v[kApex];

@@ -212,6 +212,40 @@ TEST_CASE("tridem fit RUN.h5 --frame all: the frames fitted together, with a p/s
   CHECK(nlohmann::json::parse(list.out)["n_obs"].get<int>() == 2 * discs);
 }
 
+TEST_CASE("tridem fit RUN.h5: tip held at the basement corner, convergence reported, --ps-min, fault free",
+          "[fit][cli][run]") {
+  Scratch s;
+  const std::string run = s.path("run.h5");
+  tridem::app::write_run_file(run, synthetic_run(true));
+  const Run r = run_fit(run + " --json --map 0 --no-store", s);
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["free"] == nlohmann::json({"ps", "apex", "slip"}));  // the tip is the run's corner
+  CHECK(j["tip_x"].get<double>() == 0.0);
+  CHECK(j["tip_y"].get<double>() == 0.0);
+  CHECK(j["converged"].get<bool>());
+  CHECK(j["iterations"].get<int>() > 0);
+  CHECK_FALSE(j["termination"].get<std::string>().empty());
+  CHECK(j["ps"].get<double>() == Approx(2.0).epsilon(0.02));
+  // The summary says so.
+  const Run summary = run_fit(run + " --map 0 --no-store", s);
+  REQUIRE(summary.status == 0);
+  CHECK(summary.out.find("converged after") != std::string::npos);
+  // The paper's bound p/s >= 1: the lower bound moves, the truth (2) stays inside.
+  const Run bounded = run_fit(run + " --json --map 0 --no-store --ps-min 1", s);
+  REQUIRE(bounded.status == 0);
+  const auto b = nlohmann::json::parse(bounded.out);
+  CHECK(b["bounds"]["ps"][0].get<double>() == 1.0);
+  CHECK(b["ps"].get<double>() == Approx(2.0).epsilon(0.02));
+  CHECK(run_fit(run + " --map 0 --no-store --ps-min 6", s).status == 2);
+  // The fault's dip in the cover free: the truth's 45 deg comes back.
+  const Run fault = run_fit(run + " --json --map 0 --no-store --free ps,apex,slip,fault", s);
+  INFO(fault.err);
+  REQUIRE(fault.status == 0);
+  CHECK(nlohmann::json::parse(fault.out)["fault_deg"].get<double>() == Approx(45.0).margin(0.5));
+}
+
 TEST_CASE("tridem fit RUN.h5 --velocity a_b: tip and apex of the instantaneous field", "[fit][cli][run]") {
   Scratch s;
   const std::string run = s.path("run.h5");

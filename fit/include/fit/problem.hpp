@@ -95,7 +95,10 @@ struct FitOptions {
   // Misfit map over (ps, apex), other parameters at the best fit; 0 x 0 skips it.
   int map_ps = 21;
   int map_apex = 21;
-  int map_points = 1000;          // observations used per map node (evenly strided)
+  int map_points = 0;             // observations used per map node (evenly strided); 0 = all,
+                                  // the fit's own: a strided subset's misfit can put its minimum
+                                  // far from the fit's (standard run's last frame: every 6th disc,
+                                  // minimum at p/s 1.3 against the fit's 1.9)
   // Profile of the misfit over p/s: at each of profile_ps evenly spaced p/s values over its
   // bounds, p/s is held and every other free parameter re-fitted (Ceres, warm-started from the
   // neighbouring node) on profile_points observations; 0 skips it. Shows trade-offs (p/s against
@@ -174,7 +177,7 @@ struct FitResult {
   std::string termination;        // Ceres' message for the final polish (+ bounds it holds)
   int iterations = 0;             // Ceres iterations of the final full-data polish
   MisfitMap map;
-  PsProfile profile;               // computed around the first best fit
+  PsProfile profile;               // computed around the first best fit, when it converged
   double profile_seconds = 0;
   bool profile_restarted = false;  // a profile node beat the best fit on the profile's subset, so
                                    // the fit was polished again on all data from that node
