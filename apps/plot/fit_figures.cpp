@@ -196,9 +196,9 @@ void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms, con
     c.scale_bar(1000.0 / kMetresPerUnit, "1 km");
     std::string title = "best fit: p/s " + fmt("%.2f", best[fit::kPs]) + ", apex " + fmt("%.1f", best[fit::kApex] * kDegPerRad) +
                         "\u00b0, slip " + fmt("%.1f", slip) + " (" + fmt("%.2f", slip * kMetresPerUnit / 1000) + " km)";
-    if (std::isfinite(rms)) title += ", rms " + fmt("%.3f", rms) + (o.rms_on.empty() ? "" : " over " + o.rms_on);
+    if (std::isfinite(rms)) title += ", rms " + fmt("%.3f", rms);
     c.title(title);
-    c.legend({{d.data_label, {}, true, bed_color(1)},
+    c.legend({{d.data_label + (o.rms_on.empty() ? "" : "; rms over " + o.rms_on), {}, true, bed_color(1)},
               {"best-fit trishear beds", bed_stroke},
               {"fitted fault; tip: initial \u2022 black, final \u2022 red", fault_stroke},
               {"trishear zone at final tip", zone_stroke}},
@@ -379,10 +379,9 @@ void plot_fit_overlay(const Eigen::Matrix2Xd& initial, const Eigen::Matrix2Xd& o
 }
 
 std::string fitted_observations(int n_obs, const std::vector<long>& frames) {
-  std::string text = "all " + std::to_string(n_obs) + " observations of the fit";
   if (frames.size() > 1)
-    text += " (frames " + std::to_string(frames.front()) + " to " + std::to_string(frames.back()) + " together)";
-  return text;
+    return std::to_string(n_obs) + " obs., frames " + std::to_string(frames.front()) + "-" + std::to_string(frames.back());
+  return "all " + std::to_string(n_obs) + " observations";
 }
 
 std::string misfit_map_observations(const fit::MisfitMap& map) {

@@ -32,10 +32,10 @@ struct FitFigureOptions {
   bool full = false;     // overlay: the whole model width (default: zoomed on the fold)
   int width_px = 1500;   // figure width at 300 dpi [pixels] (1500 = 12.7 cm, a journal column)
   std::string rms_on;    // overlay: the observations the fit's rms is over (fitted_observations),
-                         // stated in the title beside the rms
+                         // stated in the legend
 };
 
-// "all N observations of the fit" with the frames when several were fitted together (the
+// "all N observations", or "N obs., frames a-b" when several frames were fitted together (the
 // overlay draws one of them), for FitFigureOptions::rms_on.
 std::string fitted_observations(int n_obs, const std::vector<long>& frames);
 

@@ -95,10 +95,12 @@ struct FitOptions {
   // Misfit map over (ps, apex), other parameters at the best fit; 0 x 0 skips it.
   int map_ps = 21;
   int map_apex = 21;
-  int map_points = 0;             // observations used per map node (evenly strided); 0 = all,
-                                  // the fit's own: a strided subset's misfit can put its minimum
-                                  // far from the fit's (standard run's last frame: every 6th disc,
-                                  // minimum at p/s 1.3 against the fit's 1.9)
+  int map_points = 6000;          // observations used per map node (evenly strided); 0 = all.
+                                  // One DEM frame (~5,600 discs) is mapped on all of them, the
+                                  // fit's own: a strided subset's misfit can put its minimum far
+                                  // from the fit's (standard run's last frame: every 6th disc,
+                                  // minimum at p/s 1.3 against the fit's 1.9), which is why the
+                                  // map also reports its own minimum
   // Profile of the misfit over p/s: at each of profile_ps evenly spaced p/s values over its
   // bounds, p/s is held and every other free parameter re-fitted (Ceres, warm-started from the
   // neighbouring node) on profile_points observations; 0 skips it. Shows trade-offs (p/s against
