@@ -158,6 +158,9 @@ TEST_CASE("profile nodes and the map's own minimum report their convergence", "[
   FitOptions opt;
   opt.profile_ps = 6;
   opt.profile_points = 400;
+  // The end nodes (p/s 0 and 5, far from the minimum) need more than the default cap of 50
+  // on this scatter; at the final polish's cap every node converges.
+  opt.profile_iterations = opt.final_iterations;
   opt.map_ps = 11;
   opt.map_apex = 15;
   opt.map_points = 300;
