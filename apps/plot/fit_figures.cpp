@@ -418,10 +418,10 @@ void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const f
   plot::Layout layout = layout_for(options.width_px);
   layout.margin_right_pt = Canvas::color_bar_margin_pt(layout);
   layout.plot_width_pt = options.width_px * 72.0 / kPngDpi - layout.margin_left_pt - layout.margin_right_pt;
-  // The map's own minimum (re-fitted on the map's observations) when the fit recorded one: the
-  // marker that sits inside the lowest contour. The full-data best fit minimises another misfit
-  // (all the fit's observations), so it is drawn separately and may sit outside it.
-  const bool has_minimum = std::isfinite(map.minimum_ps) && std::isfinite(map.minimum_apex);
+  // A map on a strided subset: its own minimum (re-fitted on the map's observations), the marker
+  // inside the lowest contour, and the full-data best fit, which minimises another misfit (all
+  // the fit's observations) and may sit outside it, drawn apart. On all of them they coincide.
+  const bool has_minimum = map.stride > 1 && std::isfinite(map.minimum_ps) && std::isfinite(map.minimum_apex);
   layout.margin_bottom_pt += Canvas::legend_height_below(has_minimum ? 5 : 4, layout.plot_width_pt, layout);
   AtomicOutput out(output, field);
   {
@@ -440,10 +440,10 @@ void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const f
         const Stroke seam{fill, 0.3, {}};  // hides hairline seams between cells in PNG
         c.polygon(cell, fill, &seam);
       }
-    // Contours at fixed multiples of the map's own minimum (its nodes use a subsample, so the
-    // minimum is not the fit's rms).
+    // Contours at fixed multiples of the map's own minimum: the re-fitted one when recorded (at
+    // or below every node), else the lowest node.
     const double best_rms =
-        has_minimum && map.minimum_rms > 0 ? std::min(std::pow(10.0, lo), map.minimum_rms) : std::pow(10.0, lo);
+        map.minimum_rms > 0 ? std::min(std::pow(10.0, lo), map.minimum_rms) : std::pow(10.0, lo);
     std::vector<double> stretched_ps;
     for (double ps : map.ps) stretched_ps.push_back((ps - p0) * stretch);
     const std::array<std::pair<double, Stroke>, 3> levels = {{{1.01, Stroke{plot::colors::black, 0.8, {}}},
@@ -475,12 +475,12 @@ void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const f
     c.title("rms misfit" + misfit_map_observations(map) + ", others at the best fit");
     std::vector<Canvas::LegendEntry> legend;
     if (has_minimum)
-      legend.push_back({"map minimum (p/s " + fmt("%.2f", map.minimum_ps) + ", " + fmt("%.1f", map.minimum_apex * kDegPerRad) +
-                            "\u00b0" + (map.minimum_converged ? ")" : ", not converged)"),
+      legend.push_back({std::string(map.minimum_converged ? "map minimum" : "map min., unconverged") + " (p/s " +
+                            fmt("%.2f", map.minimum_ps) + ", " + fmt("%.1f", map.minimum_apex * kDegPerRad) + "\u00b0)",
                         {}, true, kFault});
-    legend.push_back({std::string(has_minimum ? "best fit, all data" : "best fit") + " (p/s " + fmt("%.2f", best[fit::kPs]) +
-                          ", " + fmt("%.1f", best[fit::kApex] * kDegPerRad) + "\u00b0" +
-                          (has_minimum && std::isfinite(map.best_fit_rms) ? "; here " + fmt("%.4g", map.best_fit_rms) : std::string()) + ")",
+    // Labels stay short: the legend's two columns are as wide as its widest label.
+    legend.push_back({std::string(has_minimum ? "fit, all data" : "best fit") + " (p/s " + fmt("%.2f", best[fit::kPs]) +
+                          (has_minimum ? ", " : ", apex ") + fmt("%.1f", best[fit::kApex] * kDegPerRad) + "\u00b0)",
                       {}, true, best_fit_colour});
     legend.push_back({"rms = 1.01 x minimum (" + fmt("%.4g", best_rms) + ")", levels[0].second});
     legend.push_back({"rms = 1.05 x minimum", levels[1].second});
