@@ -159,7 +159,9 @@ class Runner {
           history_frames.clear();
           for (long step : *before) history_frames += (history_frames.empty() ? "" : ",") + std::to_string(step);
         }
-        if (before) append_log(log, "the fault front breaches the cover: history fit of the frames before it: " + history_frames);
+        if (before)
+          append_log(log, before->empty() ? std::string("the fault front breaches the cover by the first stored frame: every frame is fitted")
+                                          : "the fault front breaches the cover: history fit of the frames before it: " + history_frames);
       }
       std::vector<std::pair<fs::path, std::vector<std::string>>> fits;
       fits.push_back({dir / "fit.json", {"--frame", "last"}});
