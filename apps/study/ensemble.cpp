@@ -165,6 +165,7 @@ std::vector<C> make_table_columns() {
       integer("fit_converged", [](const M& m) { return m.fit_converged; }),
       integer("hist_converged", [](const M& m) { return m.hist_converged; }),
       window_real("vel_converged", [](const VelocityWindowFit& v) { return v.fit_converged; }),
+      real("hist_fault_deg", [](const M& m) { return m.history.value(fit::kFaultAngle); }),
   };
   return c;
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -158,6 +159,12 @@ std::pair<double, double> ps_profile_range(const FitRecord& f, double tolerance 
 
 // The run's geometry as the dem measures take it.
 dem::Geometry run_geometry(const RunData& run);
+
+// The frames of the history fit (docs/sweep.md "Fits"): where the broken-bond front breaches
+// the cover (a front frame with broken bonds not below its surface by breach_margin), the
+// frames with slip > 0 before the first such frame, ascending; nullopt where it never breaches
+// (every frame is fitted). Trishear models a blind tip; a breached fault is not one.
+std::optional<std::vector<long>> frames_before_breach(const CaseMeasures& m);
 
 // Measures a completed run (the dem measures on the run's arrays). Pure: no file access.
 CaseMeasures measure_run(const RunData& run, const MeasureOptions& options);

@@ -130,8 +130,8 @@ std::string table_markdown(const std::vector<CaseEnsemble>& cases) {
   out << "| case | eps_b | dip [deg] | fit p/s | fit apex [deg] | fit tip x, y | fit slip | rms | "
          "history p/s | history apex [deg] | history tip x, y | history rms | p/s profile within 1 % | history on bound | "
          "tip p/s | front p/s | forelimb dip, mean (steepest) [deg] | zone width, hinges (1-unit threshold) [km] | broken bonds | velocity window | vel tip x, y | "
-         "vel apex [deg] | HW boundary dip, fit [deg] | HW boundary dip, DEM [deg] |\n";
-  out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+         "vel apex [deg] | HW boundary dip, fit [deg] | HW boundary dip, DEM [deg] | converged (last frame, history) |\n";
+  out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const CaseEnsemble& e : cases) {
     if (e.runs.empty()) continue;
     const M& first = e.runs.front();
@@ -168,14 +168,16 @@ std::string table_markdown(const std::vector<CaseEnsemble>& cases) {
           << (any_finite(e, dem_dip)
                   ? ens(e, dem_dip, 1) + " " + ens_text(e, [](const M& m) { return first_window(m) ? dem_sense(*first_window(m)) : "n/a"; })
                   : std::string("n/a"))
-          << " |\n";
+          << " | ";
     } else {
-      out << "none | n/a | n/a | n/a | n/a |\n";
+      out << "none | n/a | n/a | n/a | n/a | ";
     }
+    out << ens(e, [](const M& m) { return m.fit_converged; }, 2) << ", " << ens(e, [](const M& m) { return m.hist_converged; }, 2)
+        << " |\n";
   }
   out << "\nLengths in model units (1 unit = 250 m); zone width in km. Fit columns from `tridem fit` (run-file "
          "mode, last frame; ± one sigma); history columns from `tridem fit --frame all` (every stored frame fitted "
-         "together) with its p/s profile: the p/s nodes whose re-fitted rms is within 1 % of the lowest; `tip p/s` from the DEM's tracked fault tip; `front p/s` from the post-hoc broken-bond front of the stored frames; n/a: not measured "
+         "together) with its p/s profile: the p/s nodes whose re-fitted rms is within 1 % of the lowest; `tip p/s` from the DEM's tracked fault tip; `front p/s` from the post-hoc broken-bond front of the stored frames; converged: 1 when the fit's polish stopped on Ceres' tolerances, 0 when it did not (its values are not a minimum), over several packings the fraction converged; n/a: not measured "
          "(see docs/sweep.md).\n";
 
   // The measures of the paper's statements, one row per table.csv column, one column per case.
