@@ -55,8 +55,8 @@ struct Params {
   double breaking_strain = 0.05;      // eps_b: bond breaks when r - R_ij > eps_b R_ij
   double viscosity = 3.0;             // nu: damping force -nu v [mass/time]
   // g [length/time^2], -y. Not given by the paper; calibrated on the standard model (45 deg,
-  // eps_b 0.05, 3 packings per value, docs/calibration.md): 0.048, gravity number G = 1.77.
-  double gravity = 0.048;
+  // eps_b 0.05, 3 packings per value, docs/calibration.md): 0.032, gravity number G = 1.16.
+  double gravity = 0.032;
   // Calibrated with gravity (docs/calibration.md): `settled` compacts the bonded cover a second
   // time under g (40 -> 37.8 units at g 0.064), `contact` keeps it ca. 40 units thick.
   Equilibrium equilibrium = Equilibrium::contact;
