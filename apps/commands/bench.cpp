@@ -118,6 +118,7 @@ void run_bench(BenchOptions& o) {
   p.frame_steps = {std::max(1L, p.steps / 2), p.steps};
   p.displacement_windows = {{p.steps / 4, std::max(p.steps / 4 + 1, p.steps / 2)}};
   validate_params(p);
+  as_flag_error([&] { dem::check_gravity_load(p); });
 
   const dem::Assembly assembly =
       o.stats ? deposit_and_report(p) : load_or_build_assembly(p, {o.assembly_cache, o.json});

@@ -11,7 +11,9 @@
 #include <vector>
 
 #include "commands/commands.hpp"
+#include "common/atomic_file.hpp"
 #include "common/errors.hpp"
+#include "common/limits.hpp"
 #include "fit/fit.hpp"
 #include "io/fit_input.hpp"
 #include "io/fit_record.hpp"
@@ -60,17 +62,31 @@ void check_flags(const FitCliOptions& o) {
   if (!o.plot.empty() && !in.velocity.empty()) throw input_error("--plot", o.plot, "has no figure in velocity mode");
   if (in.dip_deg && !(*in.dip_deg > 0 && *in.dip_deg <= 90)) throw input_error("--dip", *in.dip_deg, "must lie in (0, 90] degrees");
   if (!(in.s > 0) || !std::isfinite(in.s)) throw input_error("--s", in.s, "concentration factor must be > 0");
+  // Every output is checked before the fit, so that a late failure leaves none half written.
+  if (!o.output.empty()) AtomicOutput::check_target(o.output, "-o");
+  if (!o.plot.empty()) AtomicOutput::check_target(o.plot, "--plot");
+  if (!o.plot_map.empty()) AtomicOutput::check_target(o.plot_map, "--plot-map");
+  if (!in.run.empty() && o.store) AtomicOutput::check_target(in.run, "RUN");
 }
+
+// Budgets beyond these only cost time (or memory): 400 increments already leave an rms of 2e-8
+// on exact synthetic data (docs/fit.md), the default global stage uses 800 evaluations.
+constexpr int kMaxEvaluations = 1'000'000;
+constexpr int kMaxIncrements = 10'000;
 
 fit::FitOptions solver_options(const FitCliOptions& o) {
   fit::FitOptions opt;
   opt.loss = fit::parse_robust_loss(o.robust, "--robust");
-  if (o.evaluations < 0) throw input_error("--evaluations", o.evaluations, "must be >= 0");
+  if (opt.loss.scale > kMaxCoordinate)
+    throw input_error("--robust", o.robust, "the scale must be <= 1e6 length units");
+  if (o.evaluations < 0 || o.evaluations > kMaxEvaluations)
+    throw input_error("--evaluations", o.evaluations, "must lie in [0, 1000000] (default 800)");
   if (o.starts < 1) throw input_error("--starts", o.starts, "must be >= 1");
   if (o.global_points < 1) throw input_error("--global-points", o.global_points, "must be >= 1");
   if (o.map_points < 1) throw input_error("--map-points", o.map_points, "must be >= 1");
   if (o.profile_points < 1) throw input_error("--profile-points", o.profile_points, "must be >= 1");
-  if (o.increments < 1) throw input_error("--increments", o.increments, "must be >= 1");
+  if (o.increments < 1 || o.increments > kMaxIncrements)
+    throw input_error("--increments", o.increments, "must lie in [1, 10000]");
   if (o.seed < 0) throw input_error("--seed", o.seed, "must be >= 0");
   opt.global_evaluations = o.evaluations;
   opt.starts = o.starts;

@@ -69,6 +69,7 @@ void run_simulate(CLI::App& cmd, SimulateOptions& o) {
     return;
   }
   const dem::Params& p = o.input.params;
+  as_flag_error([&] { dem::check_gravity_load(p); });
   const RunLabel label{resolved_config_toml(o), o.input.degrees.at("dip")};
   const std::uint64_t config_hash = fnv1a64(resolved_config_toml(o, true));
   const fs::path checkpoint_path = o.checkpoint_file.empty() ? fs::path(o.output.string() + ".ckpt") : o.checkpoint_file;

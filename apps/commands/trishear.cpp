@@ -5,12 +5,14 @@
 #include <fstream>
 #include <memory>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "commands/commands.hpp"
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
+#include "common/limits.hpp"
 #include "io/csv.hpp"
 #include "io/hdf5.hpp"
 #include "plot/canvas.hpp"
@@ -51,6 +53,16 @@ void require_finite(const std::string& flag, double v) {
   if (!std::isfinite(v)) throw input_error(flag, v, "must be a finite number");
 }
 
+// A coordinate or length flag: finite, and within +-kMaxCoordinate (common/limits.hpp).
+void require_coordinate(const std::string& flag, double v, const std::string& shown) {
+  if (!std::isfinite(v)) throw input_error(flag, shown, "must be finite numbers");
+  if (std::abs(v) > kMaxCoordinate) {
+    std::ostringstream rule;
+    rule << "must lie within +-" << kMaxCoordinate << " length units";
+    throw input_error(flag, shown, rule.str());
+  }
+}
+
 // Flags first, with the CLI's names and units, so messages quote what the user typed.
 trishear::Params<double> validated_params(const TrishearOptions& o) {
   require_finite("--dip", o.dip_deg);
@@ -58,14 +70,20 @@ trishear::Params<double> validated_params(const TrishearOptions& o) {
   require_finite("--ps", o.ps);
   require_finite("--s", o.s);
   require_finite("--slip", o.slip);
+  require_coordinate("--slip", o.slip, join({o.slip}));
   if (!(o.dip_deg > 0 && o.dip_deg <= 90)) throw input_error("--dip", o.dip_deg, "must lie in (0, 90] degrees");
   if (!(o.apex_deg > 0 && o.apex_deg < 180)) throw input_error("--apex", o.apex_deg, "must lie in (0, 180) degrees");
   if (!(o.ps >= 0)) throw input_error("--ps", o.ps, "the propagation-to-slip ratio must be >= 0");
   if (!(o.s > 0)) throw input_error("--s", o.s, "the concentration factor must be > 0");
   if (o.tip.size() != 2) throw input_error("--tip", join(o.tip), "must be two numbers x,y");
-  for (double v : o.tip)
-    if (!std::isfinite(v)) throw input_error("--tip", join(o.tip), "must be finite numbers");
+  for (double v : o.tip) require_coordinate("--tip", v, join(o.tip));
+  // More increments than this only cost time: 1000 already integrate to 1e-10 (docs/trishear.md).
   if (o.increments < 1) throw input_error("--increments", o.increments, "must be at least 1");
+  if (o.increments > 10'000) throw input_error("--increments", o.increments, "must be at most 10000");
+  // p/s x slip is the tip's propagation, a length; s beyond 1e6 is a step function already.
+  if (std::abs(o.ps * o.slip) > kMaxCoordinate)
+    throw input_error("--ps", o.ps, "p/s x |--slip| (the tip's propagation) must lie within 1e6 length units");
+  if (o.s > kMaxCoordinate) throw input_error("--s", o.s, "the concentration factor must be <= 1e6");
   trishear::Params<double> p{o.dip_deg * kRadPerDeg, o.apex_deg * kRadPerDeg, o.ps, o.s, o.tip[0], o.tip[1]};
   trishear::validate(p);  // the library's own check, a backstop
   return p;
@@ -75,6 +93,7 @@ trishear::PointSet input_points(const TrishearOptions& o) {
   if (!o.points.empty()) {
     const CsvTable t = read_csv(o.points, {"x", "y"}, "--points");
     if (t.rows() == 0) throw input_error("--points", o.points, "holds a header but no points");
+    check_coordinates(t, {"x", "y"}, o.points, "--points");
     trishear::PointSet ps;
     ps.xy.resize(2, static_cast<Eigen::Index>(t.rows()));
     const auto& x = t.column("x");
@@ -94,9 +113,9 @@ trishear::PointSet input_points(const TrishearOptions& o) {
   }
   if (o.beds.empty()) throw input_error("--points/--beds", "(none)", "give --points FILE or --beds LIST");
   for (double b : o.beds) require_finite("--beds", b);
+  for (double b : o.beds) require_coordinate("--beds", b, join(o.beds));
   if (o.x_range.size() != 2) throw input_error("--x-range", join(o.x_range), "must be two numbers min,max");
-  for (double v : o.x_range)
-    if (!std::isfinite(v)) throw input_error("--x-range", join(o.x_range), "must be finite numbers");
+  for (double v : o.x_range) require_coordinate("--x-range", v, join(o.x_range));
   if (!(o.x_range[1] > o.x_range[0])) throw input_error("--x-range", join(o.x_range), "needs min < max");
   require_finite("--dx", o.dx);
   if (!(o.dx > 0)) throw input_error("--dx", o.dx, "must be > 0");

@@ -10,17 +10,33 @@ namespace tridem::app {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+fs::path directory_of(const fs::path& target) {
+  const fs::path dir = target.parent_path();
+  return dir.empty() ? fs::path(".") : dir;
+}
+
+}  // namespace
+
+void AtomicOutput::check_target(const fs::path& target, const std::string& field) {
+  if (target.empty()) throw input_error(field, "\"\"", "an output path is required");
+  if (fs::is_directory(target)) throw input_error(field, target.string(), "is a directory");
+  const fs::path dir = directory_of(target);
+  if (!fs::is_directory(dir))
+    throw input_error(field, target.string(), "its directory does not exist");
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw input_error(field, target.string(), "its directory is not writable");
+}
+
 AtomicOutput::AtomicOutput(fs::path target, const std::string& field)
     : target_(std::move(target)) {
-  if (target_.empty()) throw input_error(field, "\"\"", "an output path is required");
-  if (fs::is_directory(target_)) throw input_error(field, target_.string(), "is a directory");
-  fs::path dir = target_.parent_path();
-  if (dir.empty()) dir = ".";
-  if (!fs::is_directory(dir))
-    throw input_error(field, target_.string(), "its directory does not exist");
-  if (::access(dir.c_str(), W_OK) != 0)
-    throw input_error(field, target_.string(), "its directory is not writable");
-  temp_ = dir / ("." + target_.filename().string() + ".tmp." + std::to_string(::getpid()));
+  check_target(target_, field);
+  std::string name = ".";
+  name += target_.filename().string();
+  name += ".tmp.";
+  name += std::to_string(::getpid());
+  temp_ = directory_of(target_) / name;
 }
 
 AtomicOutput::~AtomicOutput() {

@@ -11,6 +11,8 @@ class AtomicOutput {
   // Checks that the target's directory exists and is writable; throws InputError naming
   // `field` otherwise.
   AtomicOutput(std::filesystem::path target, const std::string& field);
+  // The same check alone, for commands that check every output before any work.
+  static void check_target(const std::filesystem::path& target, const std::string& field);
   ~AtomicOutput();  // removes the temporary file unless commit() succeeded
   AtomicOutput(const AtomicOutput&) = delete;
   AtomicOutput& operator=(const AtomicOutput&) = delete;

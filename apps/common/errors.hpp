@@ -23,4 +23,15 @@ template <class Value>
   return InputError(msg.str());
 }
 
+// Runs a library check whose messages name a Params field with the same name as its flag
+// ("gravity = 10: ...") and quotes the flag instead ("--gravity = 10: ...").
+template <class Check>
+void as_flag_error(Check check) {
+  try {
+    check();
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("--") + e.what());
+  }
+}
+
 }  // namespace tridem::app

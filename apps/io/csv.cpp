@@ -3,9 +3,11 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "common/errors.hpp"
+#include "common/limits.hpp"
 
 namespace tridem::app {
 
@@ -108,6 +110,20 @@ CsvTable read_csv(const std::filesystem::path& file, const std::vector<std::stri
                       "the file is empty (a header line naming the columns " + join(required) +
                           " is required)");
   return table;
+}
+
+void check_coordinates(const CsvTable& table, const std::vector<std::string>& columns,
+                       const std::filesystem::path& file, const std::string& field) {
+  for (const std::string& name : columns) {
+    const std::vector<double>& values = table.column(name);
+    for (std::size_t row = 0; row < values.size(); ++row)
+      if (!(std::abs(values[row]) <= kMaxCoordinate)) {
+        std::ostringstream rule;
+        rule << "line " << table.line_of_row[row] << ", column " << name << ": " << values[row]
+             << " must lie within +-" << kMaxCoordinate << " length units";
+        throw input_error(field, file.string(), rule.str());
+      }
+  }
 }
 
 }  // namespace tridem::app

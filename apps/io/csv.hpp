@@ -25,4 +25,9 @@ struct CsvTable {
 CsvTable read_csv(const std::filesystem::path& file, const std::vector<std::string>& required,
                   const std::string& field);
 
+// Every value of `columns` (coordinates, elevations) lies within +-kMaxCoordinate length units
+// (common/limits.hpp); InputError "<field> = <file>: line L, column C: <value> ..." otherwise.
+void check_coordinates(const CsvTable& table, const std::vector<std::string>& columns,
+                       const std::filesystem::path& file, const std::string& field);
+
 }  // namespace tridem::app

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "common/errors.hpp"
+#include "common/limits.hpp"
 #include "io/csv.hpp"
 
 namespace tridem::app {
@@ -19,6 +20,24 @@ constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
 // A flag's value in the library's units (radians for angles).
 double internal(fit::Param p, double v) { return fit::is_angle(p) ? v * kRadPerDeg : v; }
+
+// A length flag value (an elevation, a tip coordinate, a slip): a finite number within
+// +-kMaxCoordinate (common/limits.hpp).
+double parse_length(const std::string& text, const std::string& field) {
+  const double v = parse_number(text, field);
+  if (std::abs(v) > kMaxCoordinate) throw input_error(field, text, "must lie within +-1e6 length units");
+  return v;
+}
+
+// A --fix or --bounds value of `p`: angles are checked against their domains by the library
+// (fit::ParameterSet::validate); lengths, p/s and s must also lie within +-kMaxCoordinate (p/s
+// times the slip is the tip's propagation, a length).
+double parse_value(fit::Param p, const std::string& text, const std::string& field) {
+  if (fit::is_angle(p)) return parse_number(text, field);
+  const double v = parse_number(text, field);
+  if (std::abs(v) > kMaxCoordinate) throw input_error(field, text, "must lie within +-1e6");
+  return v;
+}
 
 // "tip" stands for tip_x and tip_y.
 std::vector<fit::Param> params_named(const std::string& name, const std::string& field) {
@@ -38,6 +57,15 @@ struct Extent {
 };
 Extent extent_of(const Eigen::Matrix2Xd& xy) {
   return {xy.row(0).minCoeff(), xy.row(0).maxCoeff(), xy.row(1).minCoeff(), xy.row(1).maxCoeff()};
+}
+
+// The default tip search spans the points' x range, which must not be empty.
+void require_width(const Eigen::Matrix2Xd& xy, const std::string& field, const std::string& file,
+                   const std::string& column) {
+  const Extent e = extent_of(xy);
+  if (!(e.x_max > e.x_min))
+    throw input_error(field, file, "every point has the same " + column + " (" + std::to_string(e.x_min) +
+                                       "): the points must span a width in x");
 }
 
 void set_spec(fit::ParameterSet& set, fit::Param p, double value, double lower, double upper) {
@@ -73,6 +101,7 @@ void pairs_defaults(Input& in, double dip_deg, double s) {
 Input read_pairs_csv(const FitInputOptions& o) {
   const CsvTable t = read_csv(o.pairs, {"x0", "y0", "x", "y"}, "--pairs");
   if (t.rows() == 0) throw input_error("--pairs", o.pairs, "the file has no data rows (need columns x0,y0,x,y)");
+  check_coordinates(t, {"x0", "y0", "x", "y"}, o.pairs, "--pairs");
   Input in;
   in.problem.mode = fit::Mode::pairs;
   const auto n = static_cast<Eigen::Index>(t.rows());
@@ -84,6 +113,7 @@ Input read_pairs_csv(const FitInputOptions& o) {
     in.problem.pairs.observed.col(k) << t.column("x")[r], t.column("y")[r];
   }
   in.description = "pairs " + o.pairs;
+  require_width(in.problem.pairs.initial, "--pairs", o.pairs, "x0");
   pairs_defaults(in, o.dip_deg.value_or(45.0), o.s);
   return in;
 }
@@ -99,6 +129,7 @@ std::map<int, double> read_bed_elevations(const std::string& text) {
   if (std::filesystem::exists(text)) {
     const CsvTable t = read_csv(text, {"bed", "elevation"}, "--bed-elevations");
     if (t.rows() == 0) throw input_error("--bed-elevations", text, "the file has no data rows (need columns bed,elevation)");
+    check_coordinates(t, {"elevation"}, text, "--bed-elevations");
     for (std::size_t r = 0; r < t.rows(); ++r)
       out[bed_id(t.column("bed")[r], text + ": line " + std::to_string(t.line_of_row[r]))] = t.column("elevation")[r];
     return out;
@@ -110,7 +141,7 @@ std::map<int, double> read_bed_elevations(const std::string& text) {
     if (eq == std::string::npos)
       throw input_error("--bed-elevations", item, "expected bed=elevation (or an existing CSV file with columns bed,elevation)");
     out[bed_id(parse_number(item.substr(0, eq), "--bed-elevations bed"), item)] =
-        parse_number(item.substr(eq + 1), "--bed-elevations " + item.substr(0, eq));
+        parse_length(item.substr(eq + 1), "--bed-elevations " + item.substr(0, eq));
   }
   return out;
 }
@@ -118,6 +149,7 @@ std::map<int, double> read_bed_elevations(const std::string& text) {
 Input read_traces_csv(const FitInputOptions& o) {
   const CsvTable t = read_csv(o.traces, {"bed", "x", "y"}, "--traces");
   if (t.rows() == 0) throw input_error("--traces", o.traces, "the file has no data rows (need columns bed,x,y)");
+  check_coordinates(t, {"x", "y"}, o.traces, "--traces");
   Input in;
   in.problem.mode = fit::Mode::traces;
   const auto n = static_cast<Eigen::Index>(t.rows());
@@ -136,6 +168,7 @@ Input read_traces_csv(const FitInputOptions& o) {
     if (std::find(in.problem.traces.bed.begin(), in.problem.traces.bed.end(), bed) == in.problem.traces.bed.end())
       throw input_error("--bed-elevations", bed, "no trace in " + o.traces + " has this bed id");
   in.description = "traces " + o.traces;
+  require_width(in.problem.traces.xy, "--traces", o.traces, "x");
   const double dip = o.dip_deg.value_or(45.0);
   in.defaults = common_defaults(dip, o.s);
   const Extent e = extent_of(in.problem.traces.xy);
@@ -340,8 +373,8 @@ fit::ParameterSet resolve_parameters(const Input& in, const FitInputOptions& o) 
     const std::string name = item.substr(0, eq);
     if (name == "tip") throw input_error("--bounds", item, "give tip_x and tip_y bounds separately");
     const fit::Param p = fit::param_from_name(name, "--bounds");
-    const double lo = parse_number(item.substr(eq + 1, colon - eq - 1), "--bounds " + name + " lower");
-    const double hi = parse_number(item.substr(colon + 1), "--bounds " + name + " upper");
+    const double lo = parse_value(p, item.substr(eq + 1, colon - eq - 1), "--bounds " + name + " lower");
+    const double hi = parse_value(p, item.substr(colon + 1), "--bounds " + name + " upper");
     if (!(lo < hi)) throw input_error("--bounds", item, "lower bound must be below the upper bound");
     set.spec[p].lower = internal(p, lo);
     set.spec[p].upper = internal(p, hi);
@@ -354,7 +387,7 @@ fit::ParameterSet resolve_parameters(const Input& in, const FitInputOptions& o) 
     for (fit::Param p : params_named(name, "--fix")) {
       if (eq != std::string::npos) {
         if (name == "tip") throw input_error("--fix", item, "fix tip_x and tip_y separately (or --fix tip to hold the default tip)");
-        set.spec[p].value = internal(p, parse_number(item.substr(eq + 1), "--fix " + name));
+        set.spec[p].value = internal(p, parse_value(p, item.substr(eq + 1), "--fix " + name));
       }
       if (explicit_bounds.count(p) && (set.spec[p].value < set.spec[p].lower || set.spec[p].value > set.spec[p].upper))
         throw input_error("--fix", item, "the fixed value lies outside the --bounds given for " + name);

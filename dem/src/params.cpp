@@ -29,7 +29,7 @@ std::string number(double v) {
 bool Rule::holds(double v) const {
   switch (test) {
     case Test::none: return true;
-    case Test::greater: return v > lo;
+    case Test::greater: return v > lo && v <= hi;
     case Test::at_least: return v >= lo;
     case Test::positive: return std::isfinite(v) && v > 0 && v <= hi;
     case Test::non_negative: return std::isfinite(v) && v >= 0;
@@ -43,7 +43,7 @@ std::string Rule::text(double v) const {
   const std::string why = note.empty() ? std::string() : " " + std::string(note);
   switch (test) {
     case Test::none: return {};
-    case Test::greater: return "must be > " + number(lo);
+    case Test::greater: return v > lo ? "must be <= " + number(hi) + why : "must be > " + number(lo);
     case Test::at_least: return "must be >= " + number(lo);
     case Test::positive:
       if (std::isfinite(v) && v > 0) return "must be <= " + number(hi) + why;
@@ -73,6 +73,26 @@ void check_stable_dt(const Params& p) {
     rule << "unstable: must be <= dt_safety * 2/sqrt(z K/m_min) = " << limit << " (z = " << kAssumedMaxCoordination
          << ", K = " << p.spring_constant << ", m_min = " << p.min_mass() << ")";
     fail("dt", p.dt, rule.str());
+  }
+}
+
+// The cover's compaction under its own weight at its base, strain = phi rho g H / C with the
+// affine modulus C = 0.85 K of the bonded packing (phi = 0.83; docs/dem.md "Gravity"; unit mass:
+// rho = 1 / mean disc area). The paper's values give 1.6 % (measured 0.95 %). Measured beyond
+// the 25 % allowed: 49 % (g = 1, H = 10) settles into a heap with discs thrown 1,000 units away,
+// 490 % (g = 10) does not settle in minutes.
+void check_gravity_load(const Params& p) {
+  double mean_area = 0;
+  for (double r : kRadii) mean_area += std::numbers::pi * r * r / 4;
+  const double rho = p.unit_mass ? 1.0 / mean_area : p.density;
+  const double strain = 0.83 * rho * p.gravity * p.cover_thickness / (0.85 * p.spring_constant);
+  if (!(strain <= 0.25)) {
+    std::ostringstream rule;
+    rule.precision(3);
+    rule << "the cover would compact by " << 100 * strain << " % under its own weight (0.83 rho g H / (0.85 K) with rho = "
+         << rho << ", H = " << p.cover_thickness << ", K = " << p.spring_constant
+         << "; docs/dem.md \"Gravity\"); must give at most 25 %";
+    fail("gravity", p.gravity, rule.str());
   }
 }
 

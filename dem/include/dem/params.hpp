@@ -113,7 +113,10 @@ struct Rule {
     return r;
   }
 };
-constexpr Rule greater_than(double n) { return {.test = Rule::Test::greater, .lo = n}; }
+constexpr Rule greater_than(double n, double at_most = std::numeric_limits<double>::infinity(),
+                            std::string_view why = {}) {
+  return {.test = Rule::Test::greater, .lo = n, .hi = at_most, .note = why};
+}
 constexpr Rule at_least(double n) { return {.test = Rule::Test::at_least, .lo = n}; }
 constexpr Rule positive(double at_most = std::numeric_limits<double>::infinity(), std::string_view why = {}) {
   return {.test = Rule::Test::positive, .hi = at_most, .note = why};
@@ -126,6 +129,9 @@ constexpr Rule checked_by(void (*rule)(const Params&)) { return Rule{}.and_also(
 
 // Rules on several fields (defined in params.cpp).
 void check_stable_dt(const Params&);
+// Not a rule of validate() (unit tests load tiny models hard on purpose): what a deposition
+// needs to settle, checked by the commands that deposit a cover (simulate, bench).
+void check_gravity_load(const Params&);
 void check_frame_steps(const Params&);
 void check_displacement_windows(const Params&);
 
@@ -170,7 +176,9 @@ constexpr ParamSpec<T> param(T Params::*member, std::string_view field, std::str
 // In this order: validate() checks, the resolved config lists, the fingerprint holds.
 inline constexpr std::tuple kParamTable{
     //    member, field, key, unit, rule, effect, assembly key position, help
-    param(&Params::particles, "particles", "particles", "", greater_than(0), Effect::trajectory, 1,
+    param(&Params::particles, "particles", "particles", "",
+          greater_than(0, 1e7, "(1e7 discs x the paper's 1e6 steps take a day at 1e8 particle-steps/s)"),
+          Effect::trajectory, 1,
           "discs in the cover (paper: 5925)"),
     param(&Params::seed, "seed", "seed", "", Rule{}, Effect::trajectory, 2, "assembly random seed"),
     param(&Params::cover_thickness, "cover_thickness", "cover-thickness", "length", positive(), Effect::trajectory, 3,
@@ -199,7 +207,8 @@ inline constexpr std::tuple kParamTable{
     param(&Params::fault_dip, "fault_dip", "dip", "deg", within('(', 0, 90, ')', "degrees"), Effect::trajectory, 0,
           "basement fault dip, in (0, 90)"),
     param(&Params::steps, "steps", "steps", "", greater_than(0), Effect::output, 0, "time steps to run"),
-    param(&Params::slip_per_step, "slip_per_step", "slip-per-step", "length", non_negative(), Effect::trajectory, 0,
+    param(&Params::slip_per_step, "slip_per_step", "slip-per-step", "length",
+          within('[', 0, 0.05, ']', "(a tenth of the smallest disc radius per step)"), Effect::trajectory, 0,
           "hanging-wall slip per step"),
     param(&Params::dt_safety, "dt_safety", "", "", within('(', 0, 1, ']'), Effect::trajectory, 0,
           "accepted fraction of the critical step 2/omega_max"),
