@@ -44,9 +44,7 @@ std::pair<FitRecord, long> find_fit(const PlotOptions& o, const RunData& run) {
   if (!file.empty()) {
     const std::string ext = fs::path(file).extension().string();
     if (ext == ".h5" || ext == ".hdf5") {
-      std::error_code ec;
-      if (!fs::is_regular_file(file, ec)) throw input_error("--fit", file, "file does not exist");
-      fit = read_fit_group(file, "fit");
+      fit = read_fit_group(file, "fit", "--fit");
       if (!fit) throw input_error("--fit", file, "has no /fit group (write one with tridem fit -o fit.h5)");
     } else {
       fit = read_fit_json(file, "--fit");
@@ -61,7 +59,7 @@ std::pair<FitRecord, long> find_fit(const PlotOptions& o, const RunData& run) {
   };
   long step = frame_of(fit);
   if (!fit) {
-    fit = read_frame_fit(o.input, step);
+    fit = read_frame_fit(o.input, step, "input");
     looked = "/fit/" + std::to_string(step) + " or /fit/frames_..._" + std::to_string(step) + " in the run file";
   }
   if (!fit) {
@@ -143,7 +141,16 @@ void run_plot(const PlotOptions& o) {
     }
     kinds += (kinds.empty() ? "" : "; ") + std::string(p.what);
   }
-  throw input_error("input", o.input.string(), "not a file tridem can plot (expected " + kinds + ")");
+  // Say why it is not a run file (damaged, truncated, not HDF5, a path of the layout missing).
+  std::string why;
+  try {
+    (void)read_run_file(o.input, "input");
+  } catch (const InputError& e) {
+    const std::string prefix = "input = " + o.input.string() + ": ";
+    why = std::string(e.what()).substr(std::string(e.what()).rfind(prefix, 0) == 0 ? prefix.size() : 0);
+  }
+  throw input_error("input", o.input.string(),
+                    "not a file tridem can plot (expected " + kinds + ")" + (why.empty() ? "" : ": " + why));
 }
 
 }  // namespace

@@ -253,11 +253,11 @@ void write_fit_group(h5::Group& g, const FitRecord& r) {
   }
 }
 
-FitRecord read_group(const h5::Group& g, const std::string& where) {
+FitRecord read_group(const h5::Group& g, const std::string& where, const std::string& field) {
   auto number = [&](const std::string& key, std::optional<double> fallback = std::nullopt) {
     if (!g.has_attr(key)) {
       if (fallback) return *fallback;
-      throw input_error("run file", where, "fit group has no attribute " + key);
+      throw input_error(field, where, "fit group has no attribute " + key);
     }
     return g.attr_double(key);
   };
@@ -295,7 +295,7 @@ FitRecord read_group(const h5::Group& g, const std::string& where) {
       try {
         r.frames.push_back(std::stol(step));
       } catch (const std::exception&) {
-        throw input_error("run file", where, "attribute frames must be a comma list of steps, got " + list);
+        throw input_error(field, where, "attribute frames must be a comma list of steps, got " + list);
       }
     }
   }
@@ -311,13 +311,13 @@ FitRecord read_group(const h5::Group& g, const std::string& where) {
     const std::string at = g.file_name() + ":" + g.path() + "/misfit_rms";
     const std::vector<std::size_t> shape = g.shape("misfit_rms");
     if (shape.size() != 2 || shape[0] != r.map.ps.size() || shape[1] != r.map.apex_deg.size())
-      throw input_error("run file", at, "misfit_rms must be a " + std::to_string(r.map.ps.size()) + " x " +
+      throw input_error(field, at, "misfit_rms must be a " + std::to_string(r.map.ps.size()) + " x " +
                                             std::to_string(r.map.apex_deg.size()) +
                                             " dataset (misfit_ps x misfit_apex_deg)");
     try {
       r.map.rms = g.read_matrix("misfit_rms");
     } catch (const h5::Error&) {
-      throw input_error("run file", at, "cannot read the dataset");
+      throw input_error(field, at, "cannot read the dataset");
     }
     if (g.has_attr("misfit_points")) r.map.points = static_cast<int>(g.attr_int64("misfit_points"));
   }
@@ -456,23 +456,40 @@ FitRecord read_fit_json(const fs::path& path, const std::string& field) {
   return r;
 }
 
-std::optional<FitRecord> read_fit_group(const fs::path& file, const std::string& group) {
-  const h5::File f(file.string(), h5::File::Mode::read);
-  if (!f.exists(group)) return std::nullopt;
-  return read_group(f.open_group(group), file.string() + ":/" + group);
+namespace {
+
+// Runs `read` on `file` opened for reading; HDF5 errors (not HDF5, damaged, a group or attribute
+// of the wrong kind) become an InputError naming `field` and the file.
+template <class Read>
+auto read_fit_hdf5(const fs::path& file, const std::string& field, Read read) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) throw input_error(field, file.string(), "file does not exist");
+  try {
+    const h5::File f(file.string(), h5::File::Mode::read);
+    return read(f);
+  } catch (const h5::Error& e) {
+    if (e.damaged()) throw input_error(field, file.string(), h5::damage_text(e, file.string()));
+    throw input_error(field, file.string(), std::string("cannot read its fit records: ") + e.what());
+  }
 }
 
-std::optional<FitRecord> read_frame_fit(const fs::path& run_file, long step) {
-  if (auto single = read_fit_group(run_file, "fit/" + std::to_string(step))) return single;
-  std::vector<std::string> names;
-  {
-    const h5::File f(run_file.string(), h5::File::Mode::read);
-    if (!f.exists("fit")) return std::nullopt;
-    names = f.open_group("fit").children();
-  }
+}  // namespace
+
+std::optional<FitRecord> read_fit_group(const fs::path& file, const std::string& group, const std::string& field) {
+  return read_fit_hdf5(file, field, [&](const h5::File& f) -> std::optional<FitRecord> {
+    if (!f.exists(group)) return std::nullopt;
+    return read_group(f.open_group(group), file.string() + ":/" + group, field);
+  });
+}
+
+std::optional<FitRecord> read_frame_fit(const fs::path& run_file, long step, const std::string& field) {
+  if (auto single = read_fit_group(run_file, "fit/" + std::to_string(step), field)) return single;
+  const std::vector<std::string> names = read_fit_hdf5(run_file, field, [](const h5::File& f) {
+    return f.exists("fit") ? f.open_group("fit").children() : std::vector<std::string>{};
+  });
   for (const std::string& name : names) {
     if (name.rfind("frames_", 0) != 0) continue;
-    std::optional<FitRecord> multi = read_fit_group(run_file, "fit/" + name);
+    std::optional<FitRecord> multi = read_fit_group(run_file, "fit/" + name, field);
     if (multi && (multi->frame == step || std::find(multi->frames.begin(), multi->frames.end(), step) != multi->frames.end()))
       return multi;
   }

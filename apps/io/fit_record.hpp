@@ -88,12 +88,14 @@ FitRecord read_fit_json(const std::filesystem::path& path, const std::string& fi
 
 // The file's fit group `group` (e.g. "fit/1056000", or "fit" of -o fit.h5: the groups that
 // write_fit_file and store_fit_in_run_file write); nullopt when there is no such group.
-// InputError (field "run file") when it lacks a parameter or holds a malformed frames list or
-// misfit map.
-std::optional<FitRecord> read_fit_group(const std::filesystem::path& file, const std::string& group);
+// InputError naming `field` when the file is missing, not HDF5 or damaged (checksums), or the
+// group lacks a parameter or holds a malformed frames list or misfit map.
+std::optional<FitRecord> read_fit_group(const std::filesystem::path& file, const std::string& group,
+                                        const std::string& field = "run file");
 // The run file's fit of frame `step`: /fit/<step>, else a multi-frame /fit/frames_<a>_..._<b>
 // that includes `step`; nullopt when there is neither.
-std::optional<FitRecord> read_frame_fit(const std::filesystem::path& run_file, long step);
+std::optional<FitRecord> read_frame_fit(const std::filesystem::path& run_file, long step,
+                                        const std::string& field = "run file");
 
 // -o fit.json | fit.h5 (group /fit), written through AtomicOutput.
 void write_fit_file(const std::filesystem::path& path, const FitRecord& record);

@@ -2,14 +2,43 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <type_traits>
 
 namespace tridem::app::h5 {
 
 namespace {
 
-[[noreturn]] void fail(const std::string& what, const std::string& where) {
-  throw Error("HDF5: " + what + " (" + where + ")");
+herr_t collect_error(unsigned, const H5E_error2_t* e, void* out) {
+  if (e->desc != nullptr) static_cast<std::vector<std::string>*>(out)->emplace_back(e->desc);
+  return 0;
+}
+
+// Why the HDF5 call that just failed failed, from its error stack (innermost first), in words a
+// user can act on: a checksum mismatch (the Fletcher32 checksum of a dataset chunk, or a metadata
+// checksum of the 1.10 format), a truncated file, or HDF5's own description of the innermost
+// error.
+std::string hdf5_cause() {
+  std::vector<std::string> messages;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, collect_error, &messages);
+  auto any = [&](const char* word) {
+    return std::any_of(messages.begin(), messages.end(),
+                       [&](const std::string& m) { return m.find(word) != std::string::npos; });
+  };
+  if (any("checksum")) return kDamagedChecksum;
+  if (any("truncated")) return kDamagedTruncated;
+  return messages.empty() ? std::string() : messages.front();
+}
+
+[[noreturn]] void fail(const std::string& what, const std::string& where) { throw Error(what, where, hdf5_cause()); }
+
+// The answer of an H5*exists call: > 0 yes, 0 no. A failure (< 0) on a damaged file is an Error;
+// any other failure (a path through a dataset, say) means no.
+bool exists_answer(htri_t status, const std::string& what, const std::string& where) {
+  if (status >= 0) return status > 0;
+  Error e(what, where, hdf5_cause());
+  if (e.damaged()) throw e;
+  return false;
 }
 
 hid_t check_id(hid_t id, const std::string& what, const std::string& where) {
@@ -103,6 +132,21 @@ Handle creation_props(hid_t kind, Times times, const std::string& where) {
 }
 hid_t or_default(const Handle& props) { return props.valid() ? props.get() : H5P_DEFAULT; }
 
+// Every non-empty dataset is stored in chunks of whole rows, at most kChunkBytes each (one chunk
+// for all but checkpoint states), each with its Fletcher32 checksum, which H5Dread verifies: a
+// damaged chunk fails to read instead of returning altered numbers. (An empty dataset has no
+// storage to check and cannot be chunked.)
+constexpr hsize_t kChunkBytes = hsize_t{1} << 20;
+void checksummed_chunks(hid_t dcpl, const std::vector<hsize_t>& extent, std::size_t element_bytes,
+                        const std::string& where) {
+  std::vector<hsize_t> chunk = extent;
+  hsize_t row_bytes = element_bytes;
+  for (std::size_t k = 1; k < extent.size(); ++k) row_bytes *= extent[k];
+  chunk[0] = std::clamp<hsize_t>(kChunkBytes / row_bytes, 1, extent[0]);
+  check(H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data()), "cannot set chunked layout", where);
+  check(H5Pset_fletcher32(dcpl), "cannot set the Fletcher32 checksum filter", where);
+}
+
 // Creates the missing groups above `path` (relative to loc), with the File's time setting.
 void create_parents(hid_t loc, const std::string& path, Times times, const std::string& where) {
   const auto parts = split_path(path);
@@ -130,7 +174,7 @@ Handle open_object(hid_t loc, const std::string& object, const std::string& wher
 void create_attr(hid_t loc, const std::string& object, const std::string& key, hid_t file_type,
                  hid_t mem_type, const void* data, const std::string& where) {
   Handle obj = open_object(loc, object, where);
-  if (H5Aexists(obj.get(), key.c_str()) > 0)
+  if (exists_answer(H5Aexists(obj.get(), key.c_str()), "cannot look up attribute", where))
     check(H5Adelete(obj.get(), key.c_str()), "cannot replace attribute", where);
   Handle space(check_id(H5Screate(H5S_SCALAR), "cannot create dataspace", where));
   Handle attr(check_id(H5Acreate2(obj.get(), key.c_str(), file_type, space.get(), H5P_DEFAULT,
@@ -190,8 +234,9 @@ bool Group::exists(const std::string& path) const {
   std::string prefix = path.starts_with("/") ? "/" : "";
   for (const auto& part : parts) {
     prefix += part;
-    if (H5Lexists(id(), prefix.c_str(), H5P_DEFAULT) <= 0) return false;
-    if (H5Oexists_by_name(id(), prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+    const std::string w = where(prefix);
+    if (!exists_answer(H5Lexists(id(), prefix.c_str(), H5P_DEFAULT), "cannot look up link", w)) return false;
+    if (!exists_answer(H5Oexists_by_name(id(), prefix.c_str(), H5P_DEFAULT), "cannot look up object", w)) return false;
     prefix += '/';
   }
   return true;
@@ -237,12 +282,16 @@ void Group::write_array(const std::string& name, const T* data, const std::vecto
   create_parents(id(), name, times_, w);
   Handle space(check_id(H5Screate_simple(static_cast<int>(extent.size()), extent.data(), nullptr),
                         "cannot create dataspace", w));
+  hsize_t total = 1;
+  for (hsize_t d : extent) total *= d;
   Handle dcpl = creation_props(H5P_DATASET_CREATE, times_, w);
+  if (total > 0) {
+    if (!dcpl.valid()) dcpl = Handle(check_id(H5Pcreate(H5P_DATASET_CREATE), "cannot create property list", w));
+    checksummed_chunks(dcpl.get(), extent, sizeof(T), w);
+  }
   Handle ds(check_id(H5Dcreate2(id(), name.c_str(), TypeOf<T>::file(), space.get(), H5P_DEFAULT,
                                 or_default(dcpl), H5P_DEFAULT),
                      "cannot create dataset (does it already exist?)", w));
-  hsize_t total = 1;
-  for (hsize_t d : extent) total *= d;
   if (total > 0)
     check(H5Dwrite(ds.get(), TypeOf<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
           "cannot write dataset", w);
@@ -366,15 +415,16 @@ void Group::set_attr(const std::string& key, const std::string& value, const std
 }
 
 bool Group::has_attr(const std::string& key, const std::string& object) const {
-  Handle obj = open_object(id(), object, where(object));
-  return H5Aexists(obj.get(), key.c_str()) > 0;
+  const std::string w = where(object) + "@" + key;
+  Handle obj = open_object(id(), object, w);
+  return exists_answer(H5Aexists(obj.get(), key.c_str()), "cannot look up attribute", w);
 }
 
 AttrInfo Group::attr_info(const std::string& key, const std::string& object) const {
   const std::string w = where(object) + "@" + key;
   AttrInfo info;
   Handle obj = open_object(id(), object, w);
-  if (H5Aexists(obj.get(), key.c_str()) <= 0) return info;
+  if (!exists_answer(H5Aexists(obj.get(), key.c_str()), "cannot look up attribute", w)) return info;
   info.exists = true;
   Handle attr(check_id(H5Aopen(obj.get(), key.c_str(), H5P_DEFAULT), "cannot open attribute", w));
   Handle type(H5Aget_type(attr.get()));
@@ -417,22 +467,51 @@ std::string Group::attr_string(const std::string& key, const std::string& object
   return out;
 }
 
+std::string library_version() {
+  unsigned major = 0, minor = 0, release = 0;
+  H5get_libversion(&major, &minor, &release);
+  return std::to_string(major) + "." + std::to_string(minor) + "." + std::to_string(release);
+}
+
+std::string damage_text(const Error& e, const std::string& file) {
+  std::string object;
+  if (e.object.rfind(file + ":", 0) == 0) {
+    object = e.object.substr(file.size() + 1);
+    if (const auto at = object.find('@'); at != std::string::npos)
+      object = "attribute " + object.substr(at + 1) + " of " + object.substr(0, at);
+  }
+  return "damaged file: " + (object.empty() ? "" : object + ": ") + e.cause;
+}
+
 // ---- files -----------------------------------------------------------------------------------
 
 namespace {
 
-Handle open_file(const std::string& name, File::Mode mode) {
+// Objects are written in the HDF5 1.10 file format, whose metadata (superblock, object headers
+// with their attributes, chunk indexes, group heaps) carry checksums that HDF5 verifies on every
+// read; with the datasets' Fletcher32 checksums nearly every damaged byte is detected. (Not
+// checked by HDF5: the global heap that holds variable-length strings such as `config`.) Readable
+// by HDF5 1.10 and later (h5py, ParaView).
+Handle writer_access_props(const std::string& name) {
+  Handle fapl(check_id(H5Pcreate(H5P_FILE_ACCESS), "cannot create property list", name));
+  check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_V110), "cannot set the file format", name);
+  return fapl;
+}
+
+Handle open_file(const std::string& name, File::Mode mode, Times times) {
   silence_hdf5_errors();
   hid_t id = -1;
   switch (mode) {
     case File::Mode::truncate:
-      id = H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+      // The file creation properties are the root group's creation properties (its times).
+      id = H5Fcreate(name.c_str(), H5F_ACC_TRUNC, or_default(creation_props(H5P_FILE_CREATE, times, name)),
+                     writer_access_props(name).get());
       break;
     case File::Mode::read:
       id = H5Fopen(name.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
       break;
     case File::Mode::read_write:
-      id = H5Fopen(name.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+      id = H5Fopen(name.c_str(), H5F_ACC_RDWR, writer_access_props(name).get());
       break;
   }
   if (id < 0)
@@ -443,7 +522,7 @@ Handle open_file(const std::string& name, File::Mode mode) {
 }  // namespace
 
 File::File(const std::string& file_name, Mode mode, Times times)
-    : Group(open_file(file_name, mode), file_name, "/", times) {}
+    : Group(open_file(file_name, mode, times), file_name, "/", times) {}
 
 void File::flush() { check(H5Fflush(id(), H5F_SCOPE_LOCAL), "cannot flush file", where("")); }
 

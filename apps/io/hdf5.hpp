@@ -5,7 +5,10 @@
 // printing is switched off). Data layout: vectors are 1-D datasets; Eigen::Matrix2Xd (one column
 // per point) is stored as an N x 2 dataset, one row per point, in row-major file order, so h5py
 // reads it as an (N, 2) array; an Eigen::MatrixXd is stored row-major, rows x cols. File types
-// are the standard little-endian ones, so a file reads the same on any machine.
+// are the standard little-endian ones, so a file reads the same on any machine. Files are
+// written in the HDF5 1.10 format (checksummed metadata) and every non-empty dataset in chunks
+// with a Fletcher32 checksum, so a damaged file fails to read (Error::damaged) instead of giving
+// altered numbers.
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -17,10 +20,29 @@ namespace tridem::app::h5 {
 
 using Hid = std::int64_t;  // hid_t without including hdf5.h here
 
-// what() = "HDF5: <problem> (<file>:<object path>)".
+// The cause a failed read of a damaged file reports: a checksum mismatch (HDF5 verifies the
+// datasets' Fletcher32 checksums and the metadata checksums of the files tridem writes) or a
+// file shorter than its superblock says.
+inline constexpr const char* kDamagedChecksum = "checksum mismatch";
+inline constexpr const char* kDamagedTruncated = "file truncated";
+
+// what() = "HDF5: <problem> (<file>:<object path>)[: <cause>]".
 struct Error : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  Error(const std::string& problem, std::string object_, std::string cause_)
+      : std::runtime_error("HDF5: " + problem + " (" + object_ + ")" + (cause_.empty() ? "" : ": " + cause_)),
+        object(std::move(object_)), cause(std::move(cause_)) {}
+  std::string object;  // "<file>:<object path>" (the file alone when opening it failed)
+  std::string cause;   // HDF5's reason, or kDamagedChecksum / kDamagedTruncated; may be empty
+  // The file is damaged, as opposed to lacking what was asked for.
+  [[nodiscard]] bool damaged() const { return cause == kDamagedChecksum || cause == kDamagedTruncated; }
 };
+
+// The HDF5 library in use, "1.10.8".
+std::string library_version();
+
+// "damaged file: <object>: <cause>" for a damaged() error on `file`, the object named as
+// readers name it: "/frames/1000/position", "attribute slip of /frames/1000".
+std::string damage_text(const Error& error, const std::string& file);
 
 // Whether objects created through a File carry HDF5's modification times. Without them the same
 // content gives the same bytes (run files, checkpoints and assembly files are written so).
