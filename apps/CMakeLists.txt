@@ -1,16 +1,20 @@
+set(TRIDEM_LIBRARY_VERSIONS "Eigen ${Eigen3_VERSION}, Ceres ${Ceres_VERSION}, NLopt ${NLopt_VERSION}, HDF5 ${HDF5_VERSION}, \
+CLI11 ${CLI11_VERSION}, toml++ ${tomlplusplus_VERSION}, nlohmann-json ${nlohmann_json_VERSION}, cairo ${CAIRO_VERSION}, \
+OpenMP ${OpenMP_CXX_VERSION}, ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.hpp @ONLY)
 
 # Everything but main(): the CLI, config (toml++), HDF5/CSV I/O and cairo figures. Kept as a library so
 # tests can call the I/O code directly.
 add_library(tridem_app STATIC
   commands/trishear.cpp commands/simulate.cpp commands/bench.cpp commands/fit.cpp commands/plot.cpp
-  commands/sweep.cpp
+  commands/sweep.cpp commands/report.cpp
   common/atomic_file.cpp common/progress.cpp
   config/dem_params.cpp config/toml_file.cpp config/config_file.cpp config/simulate_config.cpp
   io/hdf5.cpp io/csv.cpp io/run_file.cpp io/run_recorder.cpp io/assembly_cache.cpp io/fit_record.cpp
   io/fit_input.cpp
   plot/canvas.cpp plot/trishear_figure.cpp plot/dem_frame.cpp plot/fit_figures.cpp plot/study_figures.cpp
   study/cases.cpp study/measure.cpp study/tables.cpp study/runner.cpp study/folder.cpp study/mpi.cpp
+  report/html.cpp report/study_report.cpp
 )
 # Shipped data (cached assemblies, scenarios) in the source tree.
 target_compile_definitions(tridem_app PRIVATE TRIDEM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -72,6 +72,7 @@ int main(int argc, char** argv) {
   tridem::app::add_plot_command(root);
   tridem::app::add_sweep_command(root);
   tridem::app::add_fit_command(root);
+  tridem::app::add_report_command(root);
   refuse_empty_and_negative(root);
 
   try {

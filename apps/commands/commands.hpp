@@ -12,5 +12,6 @@ void add_bench_command(CLI::App& root);
 void add_plot_command(CLI::App& root);
 void add_sweep_command(CLI::App& root);
 void add_fit_command(CLI::App& root);
+void add_report_command(CLI::App& root);
 
 }  // namespace tridem::app
