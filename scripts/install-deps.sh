@@ -17,6 +17,14 @@ packages=(
   nlohmann-json3-dev   # nlohmann-json 3.11
   libopenmpi-dev openmpi-bin  # optional: `tridem sweep` over MPI ranks (Open MPI)
 )
+# Optional test tools: the programs users read tridem's files with (tests labelled "readers";
+# each is skipped with a message where its program is absent). Not installed when
+# TRIDEM_NO_READERS=1; a failure to install them is a warning, not an error.
+optional=(
+  python3-h5py python3-matplotlib python3-pil  # docs/examples/read_run.py; the screenshot check
+  paraview python3-paraview xvfb                # run.xdmf opened by `xvfb-run pvbatch`
+  chromium                                      # `tridem report` rendered headless
+)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -25,14 +33,30 @@ for p in "${packages[@]}"; do
   fi
 done
 
-if [ ${#missing[@]} -eq 0 ]; then
+missing_optional=()
+if [ "${TRIDEM_NO_READERS:-0}" != 1 ]; then
+  for p in "${optional[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+      missing_optional+=("$p")
+    fi
+  done
+fi
+
+if [ ${#missing[@]} -eq 0 ] && [ ${#missing_optional[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages present"
   exit 0
 fi
 
-echo "install-deps: installing ${missing[*]}"
 sudo_cmd=()
 if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
 export DEBIAN_FRONTEND=noninteractive
 "${sudo_cmd[@]}" apt-get update -qq
-"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "install-deps: installing ${missing[*]}"
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+if [ ${#missing_optional[@]} -gt 0 ]; then
+  echo "install-deps: installing the optional test tools ${missing_optional[*]}"
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing_optional[@]}" ||
+    echo "install-deps: warning: optional test tools not installed; their tests will be skipped"
+fi

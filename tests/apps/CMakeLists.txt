@@ -13,3 +13,28 @@ if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
   target_compile_definitions(test_apps_sweep PRIVATE TRIDEM_HAVE_MPI=1 TRIDEM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
 tridem_add_test(test_apps_trishear SOURCES test_trishear_cli.cpp LIBS tridem_app)
+
+# The run file and the report read by the programs users own (issue 12): h5py (docs/examples),
+# ParaView (xvfb-run pvbatch) and headless Chromium. Inputs made once by the fixture "readers";
+# each reader test exits 77 (ctest: skipped, with its message) where its program is absent.
+# /usr/bin/python3: the Debian python that has python3-h5py (not a pyenv python).
+set(readers_dir ${CMAKE_CURRENT_BINARY_DIR}/readers)
+set(readers_src ${CMAKE_CURRENT_SOURCE_DIR}/readers)
+add_test(NAME "readers: a tiny run file and study folder"
+         COMMAND bash ${readers_src}/make_inputs.sh $<TARGET_FILE:tridem> ${readers_dir})
+set_tests_properties("readers: a tiny run file and study folder" PROPERTIES FIXTURES_SETUP readers
+                     LABELS readers TIMEOUT 300)
+add_test(NAME "readers: the h5py example docs/examples/read_run.py draws a frame"
+         COMMAND /usr/bin/python3 ${readers_src}/h5py_example.py ${PROJECT_SOURCE_DIR} ${readers_dir}/run.h5 ${readers_dir})
+add_test(NAME "readers: ParaView opens run.xdmf (points, arrays, time steps)"
+         COMMAND bash ${readers_src}/paraview_xdmf.sh ${readers_dir}/run.xdmf 300 3)
+add_test(NAME "readers: tridem report renders in headless Chromium (figures, no console messages)"
+         COMMAND /usr/bin/python3 ${readers_src}/report_chromium.py $<TARGET_FILE:tridem> ${readers_dir}/study ${readers_dir})
+set_tests_properties("readers: the h5py example docs/examples/read_run.py draws a frame" PROPERTIES LABELS "readers;h5py")
+set_tests_properties("readers: ParaView opens run.xdmf (points, arrays, time steps)" PROPERTIES LABELS "readers;paraview")
+set_tests_properties("readers: tridem report renders in headless Chromium (figures, no console messages)"
+                     PROPERTIES LABELS "readers;chromium")
+set_tests_properties("readers: the h5py example docs/examples/read_run.py draws a frame"
+                     "readers: ParaView opens run.xdmf (points, arrays, time steps)"
+                     "readers: tridem report renders in headless Chromium (figures, no console messages)"
+                     PROPERTIES FIXTURES_REQUIRED readers SKIP_RETURN_CODE 77 TIMEOUT 300)
