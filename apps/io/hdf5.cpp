@@ -3,6 +3,9 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
 #include <type_traits>
 
 namespace tridem::app::h5 {
@@ -498,8 +501,71 @@ Handle writer_access_props(const std::string& name) {
   return fapl;
 }
 
+// HDF5 keeps variable-length strings (the config, version and units attributes) in global heap
+// collections, the one structure of the file without a checksum, and HDF5 1.10 trusts the sizes
+// it finds there: a damaged object size makes H5HG_read copy past its buffer (a crash), a zero
+// size makes the collection's parser loop for ever. So before HDF5 opens a file for reading,
+// every collection in it is checked against the file format specification (HDF5 File Format
+// Specification 3.0, III.E "Global Heap"): header "GCOL", version 1, 3 reserved bytes, the
+// collection size (8 bytes, header included, at least 4096); then objects of a 16-byte header
+// (index 2, reference count 2, reserved 4, size 8) and their data padded to 8 bytes, up to the
+// free-space object (index 0) whose size is the rest; the objects must fill the collection
+// exactly, with no index twice. A single damaged byte of a size or an index breaks that.
+// Returns "" or what is wrong, naming the collection's byte offset.
+std::string damaged_global_heap(const std::string& name) {
+  std::ifstream in(name, std::ios::binary);
+  if (!in) return {};
+  in.seekg(0, std::ios::end);
+  const auto file_size = static_cast<std::uint64_t>(in.tellg());
+  auto u64 = [](const unsigned char* p) {
+    std::uint64_t v = 0;
+    for (int k = 7; k >= 0; --k) v = (v << 8) | p[k];
+    return v;
+  };
+  constexpr std::size_t kBlock = std::size_t{1} << 20;
+  constexpr unsigned char kHeader[8] = {'G', 'C', 'O', 'L', 1, 0, 0, 0};
+  std::vector<unsigned char> block(kBlock + sizeof kHeader);
+  for (std::uint64_t base = 0; base < file_size; base += kBlock) {
+    in.clear();
+    in.seekg(static_cast<std::streamoff>(base));
+    in.read(reinterpret_cast<char*>(block.data()), static_cast<std::streamsize>(block.size()));
+    const auto got = static_cast<std::size_t>(in.gcount());
+    for (std::size_t k = 0; k + sizeof kHeader <= got && k < kBlock; ++k) {
+      if (std::memcmp(block.data() + k, kHeader, sizeof kHeader) != 0) continue;
+      const std::uint64_t start = base + k;
+      const std::string where = "global heap collection at byte " + std::to_string(start) + " ";
+      std::vector<unsigned char> c(16);
+      in.clear();
+      in.seekg(static_cast<std::streamoff>(start));
+      in.read(reinterpret_cast<char*>(c.data()), 16);
+      const std::uint64_t size = u64(c.data() + 8);
+      if (size < 4096 || size > file_size - start) return where + "has an impossible size";
+      c.resize(size);
+      in.read(reinterpret_cast<char*>(c.data() + 16), static_cast<std::streamsize>(size - 16));
+      if (static_cast<std::uint64_t>(in.gcount()) != size - 16) return where + "is cut short";
+      std::vector<bool> seen(65536, false);
+      std::uint64_t at = 16;
+      while (at < size) {
+        if (size - at < 16) break;  // a tail too short for an object header is free space
+        const unsigned idx = c[at] | (c[at + 1] << 8);
+        const std::uint64_t object = u64(c.data() + at + 8);
+        const std::uint64_t need = idx > 0 ? 16 + (object + 7) / 8 * 8 : object;
+        if (idx > 0 && seen[idx]) return where + "holds object " + std::to_string(idx) + " twice";
+        if (idx > 0) seen[idx] = true;
+        if (need == 0 || object > size || need > size - at) return where + "has objects that overrun it";
+        at += need;
+      }
+      in.clear();
+    }
+  }
+  return {};
+}
+
 Handle open_file(const std::string& name, File::Mode mode, Times times) {
   silence_hdf5_errors();
+  if (mode != File::Mode::truncate)
+    if (const std::string heap = damaged_global_heap(name); !heap.empty())
+      throw Error("cannot open file", name, std::string(kDamagedHeap) + ": " + heap);
   hid_t id = -1;
   switch (mode) {
     case File::Mode::truncate:

@@ -25,6 +25,9 @@ using Hid = std::int64_t;  // hid_t without including hdf5.h here
 // file shorter than its superblock says.
 inline constexpr const char* kDamagedChecksum = "checksum mismatch";
 inline constexpr const char* kDamagedTruncated = "file truncated";
+// The storage of variable-length strings, which HDF5 does not checksum, is inconsistent
+// (checked by tridem before HDF5 reads it: HDF5 1.10 would crash).
+inline constexpr const char* kDamagedHeap = "damaged string storage";
 
 // what() = "HDF5: <problem> (<file>:<object path>)[: <cause>]".
 struct Error : std::runtime_error {
@@ -32,9 +35,11 @@ struct Error : std::runtime_error {
       : std::runtime_error("HDF5: " + problem + " (" + object_ + ")" + (cause_.empty() ? "" : ": " + cause_)),
         object(std::move(object_)), cause(std::move(cause_)) {}
   std::string object;  // "<file>:<object path>" (the file alone when opening it failed)
-  std::string cause;   // HDF5's reason, or kDamagedChecksum / kDamagedTruncated; may be empty
+  std::string cause;   // HDF5's reason, or kDamagedChecksum / kDamagedTruncated / kDamagedHeap...; may be empty
   // The file is damaged, as opposed to lacking what was asked for.
-  [[nodiscard]] bool damaged() const { return cause == kDamagedChecksum || cause == kDamagedTruncated; }
+  [[nodiscard]] bool damaged() const {
+    return cause == kDamagedChecksum || cause == kDamagedTruncated || cause.rfind(kDamagedHeap, 0) == 0;
+  }
 };
 
 // The HDF5 library in use, "1.10.8".
