@@ -1,4 +1,6 @@
 #include <iostream>
+#include <regex>
+#include <sstream>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -53,6 +55,16 @@ std::string parse_error_text(const CLI::App& root, const CLI::ParseError& e) {
     if (type.find("INT") != std::string::npos) return text + ": must be an integer";
     if (type.find("FLOAT") != std::string::npos) return text + ": must be a number";
     return text + ": not a valid value";
+  }
+  // A value outside a set: "--figure: nonsense not in {auto,frames}" (IsMember) or
+  // "--equilibrium: Check loose value in {radii->1,settled->0} OR {1,0} FAILED" (CheckedTransformer).
+  static const std::regex member(R"(^(\S+): (?:Check )?(.*?)(?: value)? (?:not )?in \{([^}]*)\}.*$)");
+  if (std::smatch m; std::regex_match(text, m, member)) {
+    std::string names;
+    std::stringstream items(m[3].str());
+    for (std::string item; std::getline(items, item, ',');)
+      names += (names.empty() ? "" : ", ") + item.substr(0, item.find("->"));
+    return m[1].str() + " = " + m[2].str() + ": must be one of " + names;
   }
   // CLI11 prints a validator's message as "<option>: <message>".
   if (const auto at = text.find(std::string(": ") + kValueTag); at != std::string::npos)

@@ -76,7 +76,10 @@ void run_sweep(SweepOptions& o) {
   }
 
   MpiWorld world;
-  if (world.rank() == 0) prepare_folder(o.output, cases);
+  if (world.rank() == 0) {
+    refuse_busy_folder(o.output, cases);
+    prepare_folder(o.output, cases);
+  }
   world.barrier();
 
   long failed = 0;

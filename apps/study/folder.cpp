@@ -36,7 +36,12 @@ std::string read_text(const fs::path& path) {
 
 void prepare_folder(const fs::path& output, const std::vector<Case>& cases) {
   std::error_code ec;
-  fs::create_directories(output, ec);
+  // The folder itself is made here, not the directories above it: a mistyped parent is an error,
+  // as for every other output.
+  const fs::path folder = output.has_filename() ? output : output.parent_path();  // "out/" is "out"
+  const fs::path parent = folder.parent_path().empty() ? fs::path(".") : folder.parent_path();
+  if (!fs::is_directory(parent, ec)) throw input_error("-o", output.string(), "its directory does not exist");
+  fs::create_directory(output, ec);
   if (!fs::is_directory(output)) throw input_error("-o", output.string(), "cannot create the sweep folder");
   for (const Case& c : cases) {
     const fs::path dir = output / c.name;

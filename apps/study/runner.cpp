@@ -14,6 +14,7 @@
 #include <mutex>
 #include <thread>
 
+#include "common/errors.hpp"
 #include "io/hdf5.hpp"
 
 extern char** environ;
@@ -198,6 +199,19 @@ class Runner {
 };
 
 }  // namespace
+
+void refuse_busy_folder(const fs::path& output, const std::vector<Case>& cases) {
+  for (const Case& c : cases) {
+    const fs::path lock = output / c.name / ".lock";
+    const int fd = ::open(lock.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) continue;  // never run
+    const bool busy = ::flock(fd, LOCK_EX | LOCK_NB) != 0;
+    ::close(fd);
+    if (busy)
+      throw input_error("-o", output.string(),
+                        "another sweep is running in this folder (it holds " + lock.string() + "); wait for it to end");
+  }
+}
 
 bool run_file_complete(const fs::path& run_file) {
   std::error_code ec;

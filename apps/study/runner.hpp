@@ -32,6 +32,10 @@ struct CaseOutcome {
   double seconds = 0;            // wall time spent on it by this sweep
 };
 
+// InputError (field -o) when another sweep (or a child it left) holds the lock of one of the
+// cases in `output`: two sweeps on one folder would split its cases and write its tables twice.
+void refuse_busy_folder(const std::filesystem::path& output, const std::vector<Case>& cases);
+
 // True if <dir>/run.h5 is a complete run file (root attribute complete = 1).
 bool run_file_complete(const std::filesystem::path& run_file);
 
