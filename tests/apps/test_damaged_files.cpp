@@ -18,26 +18,19 @@
 #include "simulate_test_util.hpp"
 
 namespace fs = std::filesystem;
-using tridem::app::InputError;
-using tridem::app::RunData;
 using tridem_test::Result;
 using tridem_test::run_tridem;
 using tridem_test::slurp;
 using tridem_test::TempDir;
+using tridem::app::InputError;
+using tridem::app::RunData;
 
 namespace {
 
-const fs::path& cache_dir() {
-  static const TempDir dir("damage-assembly-cache");
-  return dir.path;
-}
-
 // A small run that breaks bonds, with a checkpoint kept beside it.
-std::string small_run() {
-  return "simulate --particles 300 --cover-thickness 10 --steps 4000 --slip-per-step 1e-3 "
-         "--frames 1000,2000,4000 --windows 1000_2000 --tip-every 250 --checkpoint-every 2000 --keep-checkpoint -q "
-         "--assembly-cache '" + cache_dir().string() + "'";
-}
+const std::string kSmallRun = "simulate --particles 300 --cover-thickness 10 --steps 4000 --slip-per-step 1e-3 "
+                              "--frames 1000,2000,4000 --windows 1000_2000 --tip-every 250 --checkpoint-every 2000 "
+                              "--keep-checkpoint -q";
 
 template <class T>
 void append(std::string& out, const T* data, std::size_t n) {
@@ -152,8 +145,9 @@ void report(const std::string& what, const Outcome& o) {
 }  // namespace
 
 TEST_CASE("a run file or checkpoint damaged at ~1400 offsets is refused or reads the same numbers", "[apps][damage]") {
-  TempDir dir("damage");
-  const Result made = run_tridem(dir.path, small_run() + " -o run.h5");
+  TempDir dir("damage"), cache("damage-cache");
+  const std::string small_run = kSmallRun + " --assembly-cache '" + cache.path.string() + "'";
+  const Result made = run_tridem(dir.path, small_run + " -o run.h5");
   INFO(made.err);
   REQUIRE(made.status == 0);
   const fs::path bad = dir.path / "bad.h5";
@@ -201,7 +195,7 @@ TEST_CASE("a run file or checkpoint damaged at ~1400 offsets is refused or reads
     bytes[at] = static_cast<char>(bytes[at] ^ 0x5a);
     write_bytes(ckpt, bytes);
     fs::remove(dir.path / "run.h5");
-    const Result r = run_tridem(dir.path, small_run() + " -o run.h5 --resume");
+    const Result r = run_tridem(dir.path, small_run + " -o run.h5 --resume");
     INFO(r.err);
     CHECK(r.status == 2);
     CHECK(r.err.find("--resume = run.h5.ckpt: damaged file: /checkpoint/state: checksum mismatch") != std::string::npos);
