@@ -24,8 +24,9 @@ set(readers_dir ${CMAKE_CURRENT_BINARY_DIR}/readers)
 set(readers_src ${CMAKE_CURRENT_SOURCE_DIR}/readers)
 add_test(NAME "readers: a tiny run file and study folder"
          COMMAND bash ${readers_src}/make_inputs.sh $<TARGET_FILE:tridem> ${readers_dir})
+# ~20 s in a Release build; the sanitizer build's fits take minutes.
 set_tests_properties("readers: a tiny run file and study folder" PROPERTIES FIXTURES_SETUP readers
-                     LABELS readers TIMEOUT 300)
+                     LABELS readers TIMEOUT 1800)
 add_test(NAME "readers: the h5py example docs/examples/read_run.py draws a frame"
          COMMAND /usr/bin/python3 ${readers_src}/h5py_example.py ${PROJECT_SOURCE_DIR} ${readers_dir}/run.h5 ${readers_dir})
 add_test(NAME "readers: ParaView opens run.xdmf (points, arrays, time steps)"
