@@ -7,8 +7,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir="${TRIDEM_SANITIZE_DIR:-build-sanitize}"
 flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
-# -O1 with line tables: a third of -O2's compile time, and fast enough for the DEM tests.
-cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+# The Release optimisation (-O3, -march=native): the assembly cache key holds a fingerprint of a
+# deposition, whose last bits depend on the optimiser (an -O1 build gives another hash and fails
+# "the standard assembly keeps its cache file name"); line tables for the reports.
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O3 -g1 -DNDEBUG" \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" "$@"
 cmake --build "$build_dir" -j "$(nproc)"
