@@ -205,7 +205,10 @@ TEST_CASE("measured p/s is the slope of tip propagation against slip", "[sweep]"
   run.surface[20000] = top;
   run.initial_position.resize(2, 100);
   run.radius.resize(100);
-  for (int k = 0; k < 100; ++k) run.initial_position.col(k) << k + 0.5, 39.5, run.radius[k] = 0.5;
+  for (int k = 0; k < 100; ++k) {
+    run.initial_position.col(k) << k + 0.5, 39.5;
+    run.radius[k] = 0.5;
+  }
   const CaseMeasures m = measure_run(run, MeasureOptions{});
   CHECK(m.ps_samples == 20);  // slip 0 excluded
   CHECK(m.measured_ps == Approx(2.5).epsilon(1e-12));
