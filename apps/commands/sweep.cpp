@@ -84,7 +84,10 @@ void run_sweep(SweepOptions& o) {
   const std::vector<Case> runs = packing_runs(cases, packings);
 
   MpiWorld world;
-  if (world.rank() == 0) prepare_folder(o.output, runs);
+  if (world.rank() == 0) {
+    refuse_busy_folder(o.output, runs);
+    prepare_folder(o.output, runs);
+  }
   world.barrier();
 
   long failed = 0;
