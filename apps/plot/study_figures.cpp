@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <numbers>
 
@@ -245,13 +246,18 @@ void plot_vectors(const RunData& run, const fs::path& input, const StudyPlotOpti
 
 struct Series {
   std::vector<double> x, y, lo, hi;  // bar from lo to hi (NaN: no bar)
-  std::vector<bool> open;            // drawn open: the fit has a parameter on a bound
+  std::vector<bool> open;            // drawn open (empty: every point filled)
 };
 
-struct Panel {
-  std::string title, x_label;
-  double x_min, x_max;
-  Series fitted, tracked, front;
+enum class Marker { disc, square, triangle, diamond };
+
+// How a series is drawn: its marker, filled or open (white inside), colour, and a page offset
+// along x [points] so that series at the same x stay apart.
+struct SeriesStyle {
+  Marker marker = Marker::disc;
+  bool filled = true;
+  Color colour = plot::colors::black;
+  double offset_pt = 0;
 };
 
 double nice_step(double span, int target) {
@@ -261,104 +267,225 @@ double nice_step(double span, int target) {
   return 10 * mag;
 }
 
-// Open upward triangle marker centred at (x, y) [points].
-void triangle(cairo_t* cr, double x, double y) {
-  cairo_move_to(cr, x, y - 3.2);
-  cairo_line_to(cr, x + 3, y + 2.2);
-  cairo_line_to(cr, x - 3, y + 2.2);
-  cairo_close_path(cr);
+// A chart's plot area on the page [points] and the ranges it shows; a log x axis when log_x.
+struct ChartFrame {
+  double left, top, w, h;
+  double x_min, x_max, y_min, y_max;
+  bool log_x = false;
+  [[nodiscard]] double X(double x) const {
+    if (log_x) return left + std::log(x / x_min) / std::log(x_max / x_min) * w;
+    return left + (x - x_min) / (x_max - x_min) * w;
+  }
+  [[nodiscard]] double Y(double y) const { return top + h - (y - y_min) / (y_max - y_min) * h; }
+};
+
+void set_colour(cairo_t* cr, const Color& c) { cairo_set_source_rgba(cr, c.r, c.g, c.b, c.a); }
+
+// A marker centred at page (x, y): 5 points across, 0.75-point outline; open markers are white
+// inside (the bar does not show through).
+void draw_marker(cairo_t* cr, double x, double y, const SeriesStyle& s, bool open) {
+  cairo_new_sub_path(cr);
+  switch (s.marker) {
+    case Marker::disc: cairo_arc(cr, x, y, 2.5, 0, 2 * std::numbers::pi); break;
+    case Marker::square: cairo_rectangle(cr, x - 2.5, y - 2.5, 5, 5); break;
+    case Marker::triangle:
+      cairo_move_to(cr, x, y - 3.2);
+      cairo_line_to(cr, x + 3, y + 2.2);
+      cairo_line_to(cr, x - 3, y + 2.2);
+      cairo_close_path(cr);
+      break;
+    case Marker::diamond:
+      cairo_move_to(cr, x, y - 3.2);
+      cairo_line_to(cr, x + 3.2, y);
+      cairo_line_to(cr, x, y + 3.2);
+      cairo_line_to(cr, x - 3.2, y);
+      cairo_close_path(cr);
+      break;
+  }
+  set_colour(cr, s.colour);
+  if (s.filled && !open) {
+    cairo_fill(cr);
+    return;
+  }
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_fill_preserve(cr);
+  set_colour(cr, s.colour);
+  cairo_set_line_width(cr, 0.75);
   cairo_stroke(cr);
 }
 
-void draw_panel(cairo_t* cr, const Panel& p, double left, double top, double w, double h, double y_max) {
-  auto X = [&](double x) { return left + (x - p.x_min) / (p.x_max - p.x_min) * w; };
-  auto Y = [&](double y) { return top + h - y / y_max * h; };
+// The frame, its ticks and tick labels (x: 1-2-5 per decade on a log axis), the x label below,
+// the title above and the y label rotated left of the tick labels. Nothing is cut: the caller
+// leaves ~40 points below, ~16 above and ~30 left.
+void draw_frame(cairo_t* cr, const ChartFrame& f, const std::string& title, const std::string& x_label,
+                const std::string& y_label) {
   cairo_set_source_rgb(cr, 0, 0, 0);
   cairo_set_line_width(cr, 0.6);
-  cairo_rectangle(cr, left, top, w, h);
+  cairo_rectangle(cr, f.left, f.top, f.w, f.h);
   cairo_stroke(cr);
   cairo_set_font_size(cr, 8);
   cairo_text_extents_t e;
-  const double xs = nice_step(p.x_max - p.x_min, 5);
-  for (double v = std::ceil(p.x_min / xs - 1e-9) * xs; v <= p.x_max + 1e-9; v += xs) {
-    cairo_move_to(cr, X(v), top + h);
-    cairo_line_to(cr, X(v), top + h + 3);
-    cairo_stroke(cr);
+  auto label = [&](double v) {
     char t[32];
     std::snprintf(t, sizeof t, "%g", std::abs(v) < 1e-12 ? 0.0 : v);
-    cairo_text_extents(cr, t, &e);
-    cairo_move_to(cr, X(v) - e.width / 2, top + h + 12);
-    cairo_show_text(cr, t);
-  }
-  const double ys = nice_step(y_max, 5);
-  for (double v = 0; v <= y_max + 1e-9; v += ys) {
-    cairo_move_to(cr, left - 3, Y(v));
-    cairo_line_to(cr, left, Y(v));
+    return std::string(t);
+  };
+  auto x_tick = [&](double v) {
+    cairo_move_to(cr, f.X(v), f.top + f.h);
+    cairo_line_to(cr, f.X(v), f.top + f.h + 3);
     cairo_stroke(cr);
-    char t[32];
-    std::snprintf(t, sizeof t, "%g", v);
-    cairo_text_extents(cr, t, &e);
-    cairo_move_to(cr, left - 5 - e.width, Y(v) + 3);
-    cairo_show_text(cr, t);
+    const std::string t = label(v);
+    cairo_text_extents(cr, t.c_str(), &e);
+    cairo_move_to(cr, f.X(v) - e.width / 2, f.top + f.h + 12);
+    cairo_show_text(cr, t.c_str());
+  };
+  if (f.log_x) {
+    for (double decade = std::pow(10.0, std::floor(std::log10(f.x_min))); decade <= f.x_max; decade *= 10)
+      for (double m : {1.0, 2.0, 5.0})
+        if (m * decade >= f.x_min * (1 - 1e-9) && m * decade <= f.x_max * (1 + 1e-9)) x_tick(m * decade);
+  } else {
+    const double xs = nice_step(f.x_max - f.x_min, 5);
+    for (double v = std::ceil(f.x_min / xs - 1e-9) * xs; v <= f.x_max + 1e-9; v += xs) x_tick(v);
   }
-  cairo_text_extents(cr, p.x_label.c_str(), &e);
-  cairo_move_to(cr, left + w / 2 - e.width / 2, top + h + 24);
-  cairo_show_text(cr, p.x_label.c_str());
-  cairo_text_extents(cr, p.title.c_str(), &e);
-  cairo_move_to(cr, left + w / 2 - e.width / 2, top - 6);
-  cairo_show_text(cr, p.title.c_str());
+  const double ys = nice_step(f.y_max - f.y_min, 5);
+  double widest = 0;
+  for (double v = std::ceil(f.y_min / ys - 1e-9) * ys; v <= f.y_max + 1e-9; v += ys) {
+    cairo_move_to(cr, f.left - 3, f.Y(v));
+    cairo_line_to(cr, f.left, f.Y(v));
+    cairo_stroke(cr);
+    const std::string t = label(v);
+    cairo_text_extents(cr, t.c_str(), &e);
+    widest = std::max(widest, e.width);
+    cairo_move_to(cr, f.left - 5 - e.width, f.Y(v) + 3);
+    cairo_show_text(cr, t.c_str());
+  }
+  cairo_text_extents(cr, x_label.c_str(), &e);
+  cairo_move_to(cr, f.left + f.w / 2 - e.width / 2, f.top + f.h + 24);
+  cairo_show_text(cr, x_label.c_str());
+  cairo_text_extents(cr, title.c_str(), &e);
+  cairo_move_to(cr, f.left + f.w / 2 - e.width / 2, f.top - 6);
+  cairo_show_text(cr, title.c_str());
+  cairo_text_extents(cr, y_label.c_str(), &e);
   cairo_save(cr);
-  cairo_move_to(cr, left - 24, top + h / 2 + 10);
+  cairo_move_to(cr, f.left - 5 - widest - 6, f.top + f.h / 2 + e.width / 2);
   cairo_rotate(cr, -std::numbers::pi / 2);
-  cairo_show_text(cr, "p/s");
+  cairo_show_text(cr, y_label.c_str());
   cairo_restore(cr);
-  // Data: fitted p/s as circles (filled; open when a packing's fit sits on a bound), tracked-tip p/s as
-  // open squares, front p/s as open triangles, each with its bar, clipped to the panel (a bar may
-  // reach below p/s = 0).
+}
+
+// The points of a series with their bars (lo to hi, none where either end is NaN), clipped to the
+// frame by the caller.
+void draw_series(cairo_t* cr, const ChartFrame& f, const Series& s, const SeriesStyle& style) {
+  for (std::size_t k = 0; k < s.x.size(); ++k) {
+    const double x = f.X(s.x[k]) + style.offset_pt;
+    if (std::isfinite(s.lo[k]) && std::isfinite(s.hi[k])) {
+      set_colour(cr, style.colour);
+      cairo_set_line_width(cr, 0.75);
+      cairo_move_to(cr, x, f.Y(s.lo[k]));
+      cairo_line_to(cr, x, f.Y(s.hi[k]));
+      for (double end : {s.lo[k], s.hi[k]}) {
+        cairo_move_to(cr, x - 2, f.Y(end));
+        cairo_line_to(cr, x + 2, f.Y(end));
+      }
+      cairo_stroke(cr);
+    }
+    draw_marker(cr, x, f.Y(s.y[k]), style, k < s.open.size() && s.open[k]);
+  }
+}
+
+// One legend entry: its symbol centred 3 points above the text's baseline at x + 4, the text
+// from x + 12.
+struct LegendItem {
+  enum class Kind { marker, band, dashed_line } kind = Kind::marker;
+  SeriesStyle style;  // marker: the series' look; band and line: the colour
+  std::string text;
+};
+
+void draw_legend_item(cairo_t* cr, double x, double baseline, const LegendItem& item) {
+  const double cy = baseline - 3;
+  switch (item.kind) {
+    case LegendItem::Kind::marker: draw_marker(cr, x + 4, cy, item.style, false); break;
+    case LegendItem::Kind::band:
+      set_colour(cr, item.style.colour);
+      cairo_rectangle(cr, x - 1, cy - 3, 10, 6);
+      cairo_fill(cr);
+      break;
+    case LegendItem::Kind::dashed_line: {
+      const double dash[] = {3, 2};
+      set_colour(cr, item.style.colour);
+      cairo_set_line_width(cr, 0.9);
+      cairo_set_dash(cr, dash, 2, 0);
+      cairo_move_to(cr, x - 1, cy);
+      cairo_line_to(cr, x + 9, cy);
+      cairo_stroke(cr);
+      cairo_set_dash(cr, nullptr, 0, 0);
+      break;
+    }
+  }
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_move_to(cr, x + 12, baseline);
+  cairo_show_text(cr, item.text.c_str());
+}
+
+// Draws a chart page of width x height points with `draw` and writes it to `output` (PNG at 300
+// dpi, SVG or PDF by extension), atomically.
+void write_chart(const fs::path& output, double width, double height, const std::function<void(cairo_t*)>& draw) {
+  const plot::Format format = Canvas::format_for(output, "-o");
+  AtomicOutput out(output, "-o");
+  const double scale = format == plot::Format::png ? 300.0 / 72.0 : 1.0;  // PNG at 300 dpi
+  cairo_surface_t* surface = nullptr;
+  switch (format) {
+    case plot::Format::png:
+      surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(width * scale), static_cast<int>(height * scale));
+      break;
+    case plot::Format::svg: surface = cairo_svg_surface_create(out.temp_path().c_str(), width, height); break;
+    case plot::Format::pdf: surface = cairo_pdf_surface_create(out.temp_path().c_str(), width, height); break;
+  }
+  std::unique_ptr<cairo_t, void (*)(cairo_t*)> cr(cairo_create(surface), cairo_destroy);
+  cairo_scale(cr.get(), scale, scale);
+  cairo_set_source_rgb(cr.get(), 1, 1, 1);
+  cairo_paint(cr.get());
+  cairo_select_font_face(cr.get(), "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr.get(), 8);
+  draw(cr.get());
+  cr.reset();
+  cairo_status_t status = cairo_surface_status(surface);
+  if (status == CAIRO_STATUS_SUCCESS) {
+    if (format == plot::Format::png) status = cairo_surface_write_to_png(surface, out.temp_path().c_str());
+    else {
+      cairo_surface_finish(surface);
+      status = cairo_surface_status(surface);
+    }
+  }
+  cairo_surface_destroy(surface);
+  if (status != CAIRO_STATUS_SUCCESS)
+    throw std::runtime_error("cairo: cannot write " + output.string() + ": " + cairo_status_to_string(status));
+  out.commit();
+}
+
+struct PsPanel {
+  std::string title, x_label;
+  double x_min, x_max;
+  Series fitted, tracked, front;
+};
+
+// The p/s styles: fitted p/s as circles (filled; open when a packing's fit sits on a bound),
+// tracked-tip p/s as open squares, front p/s as open triangles, side by side (page offsets) so
+// their bars stay apart.
+const SeriesStyle kFittedStyle{Marker::disc, true, plot::colors::black, 0};
+const SeriesStyle kTrackedStyle{Marker::square, false, plot::colors::blue, -5};
+const SeriesStyle kFrontStyle{Marker::triangle, false, Color{0.80, 0.20, 0.10, 1}, 5};
+
+void draw_ps_panel(cairo_t* cr, const PsPanel& p, double left, double top, double w, double h, double y_max) {
+  const ChartFrame f{left, top, w, h, p.x_min, p.x_max, 0, y_max};
+  draw_frame(cr, f, p.title, p.x_label, "p/s");
+  // Clipped to the panel (a bar may reach below p/s = 0).
   cairo_save(cr);
   cairo_rectangle(cr, left, top, w, h);
   cairo_clip(cr);
-  // An error bar from lo to hi at page x (none where either end is NaN).
-  auto bar = [&](double x, double lo, double hi) {
-    if (!std::isfinite(lo) || !std::isfinite(hi)) return;
-    cairo_set_line_width(cr, 0.75);
-    cairo_move_to(cr, x, Y(lo));
-    cairo_line_to(cr, x, Y(hi));
-    for (double end : {lo, hi}) {
-      cairo_move_to(cr, x - 2, Y(end));
-      cairo_line_to(cr, x + 2, Y(end));
-    }
-    cairo_stroke(cr);
-  };
-  // The three estimates of a case side by side (page offsets), so their bars stay apart.
-  constexpr double kTrackedOffset = -5, kFrontOffset = 5;
-  for (std::size_t k = 0; k < p.fitted.x.size(); ++k) {
-    const double x = X(p.fitted.x[k]), y = Y(p.fitted.y[k]);
-    bar(x, p.fitted.lo[k], p.fitted.hi[k]);
-    cairo_new_sub_path(cr);
-    cairo_arc(cr, x, y, 2.5, 0, 2 * std::numbers::pi);
-    if (p.fitted.open[k]) {
-      cairo_set_source_rgb(cr, 1, 1, 1);
-      cairo_fill_preserve(cr);
-      cairo_set_source_rgb(cr, 0, 0, 0);
-      cairo_stroke(cr);
-    } else {
-      cairo_fill(cr);
-    }
-  }
-  cairo_set_source_rgb(cr, 0.12, 0.30, 0.70);
-  for (std::size_t k = 0; k < p.tracked.x.size(); ++k) {
-    const double x = X(p.tracked.x[k]) + kTrackedOffset;
-    bar(x, p.tracked.lo[k], p.tracked.hi[k]);
-    cairo_rectangle(cr, x - 2.5, Y(p.tracked.y[k]) - 2.5, 5, 5);
-    cairo_stroke(cr);
-  }
-  cairo_set_source_rgb(cr, 0.80, 0.20, 0.10);
-  for (std::size_t k = 0; k < p.front.x.size(); ++k) {
-    const double x = X(p.front.x[k]) + kFrontOffset;
-    bar(x, p.front.lo[k], p.front.hi[k]);
-    triangle(cr, x, Y(p.front.y[k]));
-  }
+  draw_series(cr, f, p.fitted, kFittedStyle);
+  draw_series(cr, f, p.tracked, kTrackedStyle);
+  draw_series(cr, f, p.front, kFrontStyle);
   cairo_restore(cr);
 }
 
@@ -372,8 +499,8 @@ void plot_sweep_folder(const fs::path& dir, const fs::path& output) {
       study::measure_ensembles(dir, study::group_seeds(dir, study::folder_case_runs(dir)), study::MeasureOptions{});
   if (std::none_of(cases.begin(), cases.end(), [](const study::CaseEnsemble& e) { return !e.runs.empty(); }))
     throw input_error("input", dir.string(), "no finished case in this sweep folder");
-  Panel strength{"dip 45 deg", "breaking strain", 0, 0.11, {}, {}, {}};
-  Panel dip{"breaking strain 0.05", "basement fault dip [deg]", 20, 90, {}, {}, {}};
+  PsPanel strength{"dip 45 deg", "breaking strain", 0, 0.11, {}, {}, {}};
+  PsPanel dip{"breaking strain 0.05", "basement fault dip [deg]", 20, 90, {}, {}, {}};
   double y_max = 3.5;
   // Appends the ensemble of `value` over the runs at x; false when no run measured it.
   auto add = [&y_max](Series& series, double x, const study::CaseEnsemble& e, const std::function<double(const study::CaseMeasures&)>& value,
@@ -412,63 +539,18 @@ void plot_sweep_folder(const fs::path& dir, const fs::path& output) {
   }
   y_max = std::min(y_max, 20.0);
   const double pw = 200, ph = 150, ml = 40, mt = 22, gap = 40, mb = 70;
-  const double width = ml + pw + gap + pw + 12, height = mt + ph + mb;
-  const plot::Format format = Canvas::format_for(output, "-o");
-  AtomicOutput out(output, "-o");
-  const double scale = format == plot::Format::png ? 300.0 / 72.0 : 1.0;  // PNG at 300 dpi
-  cairo_surface_t* surface = nullptr;
-  switch (format) {
-    case plot::Format::png:
-      surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(width * scale), static_cast<int>(height * scale));
-      break;
-    case plot::Format::svg: surface = cairo_svg_surface_create(out.temp_path().c_str(), width, height); break;
-    case plot::Format::pdf: surface = cairo_pdf_surface_create(out.temp_path().c_str(), width, height); break;
-  }
-  std::unique_ptr<cairo_t, void (*)(cairo_t*)> cr(cairo_create(surface), cairo_destroy);
-  cairo_scale(cr.get(), scale, scale);
-  cairo_set_source_rgb(cr.get(), 1, 1, 1);
-  cairo_paint(cr.get());
-  cairo_select_font_face(cr.get(), "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  draw_panel(cr.get(), strength, ml, mt, pw, ph, y_max);
-  draw_panel(cr.get(), dip, ml + pw + gap, mt, pw, ph, y_max);
-  // Legend under the panels.
-  cairo_set_source_rgb(cr.get(), 0, 0, 0);
-  const double ly = mt + ph + 44;
-  cairo_arc(cr.get(), ml + 4, ly - 3, 2.5, 0, 2 * std::numbers::pi);
-  cairo_fill(cr.get());
-  cairo_move_to(cr.get(), ml + 12, ly);
-  cairo_show_text(cr.get(), "trishear fit, all frames; bars: +-1 sd over packings");
-  cairo_new_sub_path(cr.get());
-  cairo_arc(cr.get(), ml + 4, ly + 9, 2.5, 0, 2 * std::numbers::pi);
-  cairo_set_line_width(cr.get(), 0.75);
-  cairo_stroke(cr.get());
-  cairo_move_to(cr.get(), ml + 12, ly + 12);
-  cairo_show_text(cr.get(), "(1 packing: p/s profile within 1 %); open: on a bound");
-  cairo_set_source_rgb(cr.get(), 0.12, 0.30, 0.70);
-  cairo_rectangle(cr.get(), ml + pw + gap + 1.5, ly - 5.5, 5, 5);
-  cairo_stroke(cr.get());
-  cairo_set_source_rgb(cr.get(), 0, 0, 0);
-  cairo_move_to(cr.get(), ml + pw + gap + 12, ly);
-  cairo_show_text(cr.get(), "tracked DEM fault tip");
-  cairo_set_source_rgb(cr.get(), 0.80, 0.20, 0.10);
-  cairo_set_line_width(cr.get(), 0.75);
-  triangle(cr.get(), ml + pw + gap + 4, ly + 9);
-  cairo_set_source_rgb(cr.get(), 0, 0, 0);
-  cairo_move_to(cr.get(), ml + pw + gap + 12, ly + 12);
-  cairo_show_text(cr.get(), "broken-bond fault front");
-  cr.reset();
-  cairo_status_t status = cairo_surface_status(surface);
-  if (status == CAIRO_STATUS_SUCCESS) {
-    if (format == plot::Format::png) status = cairo_surface_write_to_png(surface, out.temp_path().c_str());
-    else {
-      cairo_surface_finish(surface);
-      status = cairo_surface_status(surface);
-    }
-  }
-  cairo_surface_destroy(surface);
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw std::runtime_error("cairo: cannot write " + output.string() + ": " + cairo_status_to_string(status));
-  out.commit();
+  write_chart(output, ml + pw + gap + pw + 12, mt + ph + mb, [&](cairo_t* cr) {
+    draw_ps_panel(cr, strength, ml, mt, pw, ph, y_max);
+    draw_ps_panel(cr, dip, ml + pw + gap, mt, pw, ph, y_max);
+    // Legend under the panels.
+    const double ly = mt + ph + 44;
+    SeriesStyle open_fit = kFittedStyle;
+    open_fit.filled = false;
+    draw_legend_item(cr, ml, ly, {LegendItem::Kind::marker, kFittedStyle, "trishear fit, all frames; bars: +-1 sd over packings"});
+    draw_legend_item(cr, ml, ly + 12, {LegendItem::Kind::marker, open_fit, "(1 packing: p/s profile within 1 %); open: on a bound"});
+    draw_legend_item(cr, ml + pw + gap, ly, {LegendItem::Kind::marker, kTrackedStyle, "tracked DEM fault tip"});
+    draw_legend_item(cr, ml + pw + gap, ly + 12, {LegendItem::Kind::marker, kFrontStyle, "broken-bond fault front"});
+  });
 }
 
 }  // namespace
