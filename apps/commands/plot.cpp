@@ -162,9 +162,10 @@ void add_plot_command(CLI::App& root) {
   // The fit figures join the study's --figure choices (plot/study_figures owns the option).
   CLI::Option* figure = cmd->get_option("--figure");
   if (CLI::Validator* v = figure->get_validator(); v != nullptr)
-    *v = CLI::IsMember({"auto", "frames", "vectors", "fit", "misfit"});
+    *v = CLI::IsMember({"auto", "frames", "vectors", "fit", "misfit", "calibration"});
   figure->description("run file: frames (four frames stacked), vectors (a displacement window), fit (DEM beds with the "
-                      "best-fit trishear beds), misfit (the fit's (ps, apex) misfit map); a sweep folder: p/s charts");
+                      "best-fit trishear beds), misfit (the fit's (ps, apex) misfit map); a sweep folder: p/s charts, or "
+                      "calibration (ensemble measures against --x KEY)");
   cmd->get_option("--fit")->description(
       "fit/misfit: fit JSON (tridem fit --json) or fit.h5 (default: /fit/<frame> in the run file, else fit.json "
       "beside it); vectors: velocity fit JSON (default: fit-velocity-<a_b>.json beside the run)");
