@@ -723,12 +723,12 @@ void plot_calibration(const Calibration& c, const std::string& input, const fs::
       {"(d) front breached the cover", "fraction of packings", {"front_breached"}, NAN, NAN, NAN, -0.05, 1.05},
       {"(e) cover level, footwall", "level [length units]", {"footwall_level"}, NAN, NAN, c.cover_thickness, NAN, NAN}};
   const std::vector<SeriesStyle>& styles = series_styles();
-  // Legend under the panels, two columns: the series, then what (b)'s open markers, the band and
-  // the lines mean.
+  // Legend under the panels, two columns: the series (when there are several), then what (b)'s
+  // open markers, the band and the lines mean.
   std::vector<LegendItem> legend;
-  for (std::size_t s = 0; s < series_values.size(); ++s)
-    legend.push_back({LegendItem::Kind::marker, styles[s % styles.size()],
-                      c.series_key.empty() ? "mean over packings" : c.series_key + " = " + shown_value(series_values[s])});
+  if (!c.series_key.empty())
+    for (std::size_t s = 0; s < series_values.size(); ++s)
+      legend.push_back({LegendItem::Kind::marker, styles[s % styles.size()], c.series_key + " = " + shown_value(series_values[s])});
   if (legend.size() % 2 == 1) legend.push_back({LegendItem::Kind::text, {}, ""});
   legend.push_back({LegendItem::Kind::marker, {Marker::disc, false, plot::colors::black, 0},
                     "(b) open: front cluster main fault; filled: corner to tip"});

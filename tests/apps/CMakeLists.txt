@@ -13,3 +13,4 @@ if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
   target_compile_definitions(test_apps_sweep PRIVATE TRIDEM_HAVE_MPI=1 TRIDEM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
 tridem_add_test(test_apps_trishear SOURCES test_trishear_cli.cpp LIBS tridem_app)
+tridem_add_test(test_apps_plot_calibration SOURCES test_plot_calibration.cpp LIBS tridem_app)  # helper "calfig"
