@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "plot/study_figures.hpp"
+#include "plot/calibration_figure.hpp"
 #include "simulate_test_util.hpp"
 #include "study/cases.hpp"
 #include "study/folder.hpp"
