@@ -1,21 +1,21 @@
 // Study figures (see study_figures.hpp). Frames and vectors are drawn on plot::Canvas (equal
-// scales, no vertical exaggeration); the p/s charts are x-y charts drawn with cairo directly.
+// scales, no vertical exaggeration); the p/s charts are plot/chart x-y charts.
 #include "plot/study_figures.hpp"
 
-#include <cairo-pdf.h>
-#include <cairo-svg.h>
 #include <cairo.h>
 
 #include <algorithm>
 #include <cmath>
-#include <memory>
+#include <functional>
 #include <numbers>
 
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
 #include "dem/observers.hpp"
 #include "io/run_file.hpp"
+#include "plot/calibration_figure.hpp"
 #include "plot/canvas.hpp"
+#include "plot/chart.hpp"
 #include "plot/dem_frame.hpp"
 #include "study/cases.hpp"
 #include "study/folder.hpp"
@@ -28,6 +28,11 @@ namespace {
 namespace fs = std::filesystem;
 using plot::Canvas;
 using plot::Color;
+using plot::ChartFrame;
+using plot::LegendItem;
+using plot::Marker;
+using plot::Series;
+using plot::SeriesStyle;
 using plot::Stroke;
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
@@ -241,124 +246,29 @@ void plot_vectors(const RunData& run, const fs::path& input, const StudyPlotOpti
   out.commit();
 }
 
-// ---- x-y charts (cairo) -------------------------------------------------------------------
-
-struct Series {
-  std::vector<double> x, y, lo, hi;  // bar from lo to hi (NaN: no bar)
-  std::vector<bool> open;            // drawn open: the fit has a parameter on a bound
-};
-
-struct Panel {
+struct PsPanel {
   std::string title, x_label;
   double x_min, x_max;
   Series fitted, tracked, front;
 };
 
-double nice_step(double span, int target) {
-  const double raw = span / target, mag = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 2.5, 5.0, 10.0})
-    if (raw <= m * mag) return m * mag;
-  return 10 * mag;
-}
+// The p/s styles: fitted p/s as circles (filled; open when a packing's fit sits on a bound),
+// tracked-tip p/s as open squares, front p/s as open triangles, side by side (page offsets) so
+// their bars stay apart.
+const SeriesStyle kFittedStyle{Marker::disc, true, plot::colors::black, 0};
+const SeriesStyle kTrackedStyle{Marker::square, false, plot::colors::blue, -5};
+const SeriesStyle kFrontStyle{Marker::triangle, false, Color{0.80, 0.20, 0.10, 1}, 5};
 
-// Open upward triangle marker centred at (x, y) [points].
-void triangle(cairo_t* cr, double x, double y) {
-  cairo_move_to(cr, x, y - 3.2);
-  cairo_line_to(cr, x + 3, y + 2.2);
-  cairo_line_to(cr, x - 3, y + 2.2);
-  cairo_close_path(cr);
-  cairo_stroke(cr);
-}
-
-void draw_panel(cairo_t* cr, const Panel& p, double left, double top, double w, double h, double y_max) {
-  auto X = [&](double x) { return left + (x - p.x_min) / (p.x_max - p.x_min) * w; };
-  auto Y = [&](double y) { return top + h - y / y_max * h; };
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  cairo_set_line_width(cr, 0.6);
-  cairo_rectangle(cr, left, top, w, h);
-  cairo_stroke(cr);
-  cairo_set_font_size(cr, 8);
-  cairo_text_extents_t e;
-  const double xs = nice_step(p.x_max - p.x_min, 5);
-  for (double v = std::ceil(p.x_min / xs - 1e-9) * xs; v <= p.x_max + 1e-9; v += xs) {
-    cairo_move_to(cr, X(v), top + h);
-    cairo_line_to(cr, X(v), top + h + 3);
-    cairo_stroke(cr);
-    char t[32];
-    std::snprintf(t, sizeof t, "%g", std::abs(v) < 1e-12 ? 0.0 : v);
-    cairo_text_extents(cr, t, &e);
-    cairo_move_to(cr, X(v) - e.width / 2, top + h + 12);
-    cairo_show_text(cr, t);
-  }
-  const double ys = nice_step(y_max, 5);
-  for (double v = 0; v <= y_max + 1e-9; v += ys) {
-    cairo_move_to(cr, left - 3, Y(v));
-    cairo_line_to(cr, left, Y(v));
-    cairo_stroke(cr);
-    char t[32];
-    std::snprintf(t, sizeof t, "%g", v);
-    cairo_text_extents(cr, t, &e);
-    cairo_move_to(cr, left - 5 - e.width, Y(v) + 3);
-    cairo_show_text(cr, t);
-  }
-  cairo_text_extents(cr, p.x_label.c_str(), &e);
-  cairo_move_to(cr, left + w / 2 - e.width / 2, top + h + 24);
-  cairo_show_text(cr, p.x_label.c_str());
-  cairo_text_extents(cr, p.title.c_str(), &e);
-  cairo_move_to(cr, left + w / 2 - e.width / 2, top - 6);
-  cairo_show_text(cr, p.title.c_str());
-  cairo_save(cr);
-  cairo_move_to(cr, left - 24, top + h / 2 + 10);
-  cairo_rotate(cr, -std::numbers::pi / 2);
-  cairo_show_text(cr, "p/s");
-  cairo_restore(cr);
-  // Data: fitted p/s as circles (filled; open when a packing's fit sits on a bound), tracked-tip p/s as
-  // open squares, front p/s as open triangles, each with its bar, clipped to the panel (a bar may
-  // reach below p/s = 0).
+void draw_ps_panel(cairo_t* cr, const PsPanel& p, double left, double top, double w, double h, double y_max) {
+  const ChartFrame f{left, top, w, h, p.x_min, p.x_max, 0, y_max};
+  draw_frame(cr, f, p.title, p.x_label, "p/s");
+  // Clipped to the panel (a bar may reach below p/s = 0).
   cairo_save(cr);
   cairo_rectangle(cr, left, top, w, h);
   cairo_clip(cr);
-  // An error bar from lo to hi at page x (none where either end is NaN).
-  auto bar = [&](double x, double lo, double hi) {
-    if (!std::isfinite(lo) || !std::isfinite(hi)) return;
-    cairo_set_line_width(cr, 0.75);
-    cairo_move_to(cr, x, Y(lo));
-    cairo_line_to(cr, x, Y(hi));
-    for (double end : {lo, hi}) {
-      cairo_move_to(cr, x - 2, Y(end));
-      cairo_line_to(cr, x + 2, Y(end));
-    }
-    cairo_stroke(cr);
-  };
-  // The three estimates of a case side by side (page offsets), so their bars stay apart.
-  constexpr double kTrackedOffset = -5, kFrontOffset = 5;
-  for (std::size_t k = 0; k < p.fitted.x.size(); ++k) {
-    const double x = X(p.fitted.x[k]), y = Y(p.fitted.y[k]);
-    bar(x, p.fitted.lo[k], p.fitted.hi[k]);
-    cairo_new_sub_path(cr);
-    cairo_arc(cr, x, y, 2.5, 0, 2 * std::numbers::pi);
-    if (p.fitted.open[k]) {
-      cairo_set_source_rgb(cr, 1, 1, 1);
-      cairo_fill_preserve(cr);
-      cairo_set_source_rgb(cr, 0, 0, 0);
-      cairo_stroke(cr);
-    } else {
-      cairo_fill(cr);
-    }
-  }
-  cairo_set_source_rgb(cr, 0.12, 0.30, 0.70);
-  for (std::size_t k = 0; k < p.tracked.x.size(); ++k) {
-    const double x = X(p.tracked.x[k]) + kTrackedOffset;
-    bar(x, p.tracked.lo[k], p.tracked.hi[k]);
-    cairo_rectangle(cr, x - 2.5, Y(p.tracked.y[k]) - 2.5, 5, 5);
-    cairo_stroke(cr);
-  }
-  cairo_set_source_rgb(cr, 0.80, 0.20, 0.10);
-  for (std::size_t k = 0; k < p.front.x.size(); ++k) {
-    const double x = X(p.front.x[k]) + kFrontOffset;
-    bar(x, p.front.lo[k], p.front.hi[k]);
-    triangle(cr, x, Y(p.front.y[k]));
-  }
+  draw_series(cr, f, p.fitted, kFittedStyle);
+  draw_series(cr, f, p.tracked, kTrackedStyle);
+  draw_series(cr, f, p.front, kFrontStyle);
   cairo_restore(cr);
 }
 
@@ -372,8 +282,8 @@ void plot_sweep_folder(const fs::path& dir, const fs::path& output) {
       study::measure_ensembles(dir, study::group_seeds(dir, study::folder_case_runs(dir)), study::MeasureOptions{});
   if (std::none_of(cases.begin(), cases.end(), [](const study::CaseEnsemble& e) { return !e.runs.empty(); }))
     throw input_error("input", dir.string(), "no finished case in this sweep folder");
-  Panel strength{"dip 45 deg", "breaking strain", 0, 0.11, {}, {}, {}};
-  Panel dip{"breaking strain 0.05", "basement fault dip [deg]", 20, 90, {}, {}, {}};
+  PsPanel strength{"dip 45 deg", "breaking strain", 0, 0.11, {}, {}, {}};
+  PsPanel dip{"breaking strain 0.05", "basement fault dip [deg]", 20, 90, {}, {}, {}};
   double y_max = 3.5;
   // Appends the ensemble of `value` over the runs at x; false when no run measured it.
   auto add = [&y_max](Series& series, double x, const study::CaseEnsemble& e, const std::function<double(const study::CaseMeasures&)>& value,
@@ -412,72 +322,29 @@ void plot_sweep_folder(const fs::path& dir, const fs::path& output) {
   }
   y_max = std::min(y_max, 20.0);
   const double pw = 200, ph = 150, ml = 40, mt = 22, gap = 40, mb = 70;
-  const double width = ml + pw + gap + pw + 12, height = mt + ph + mb;
-  const plot::Format format = Canvas::format_for(output, "-o");
-  AtomicOutput out(output, "-o");
-  const double scale = format == plot::Format::png ? 300.0 / 72.0 : 1.0;  // PNG at 300 dpi
-  cairo_surface_t* surface = nullptr;
-  switch (format) {
-    case plot::Format::png:
-      surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(width * scale), static_cast<int>(height * scale));
-      break;
-    case plot::Format::svg: surface = cairo_svg_surface_create(out.temp_path().c_str(), width, height); break;
-    case plot::Format::pdf: surface = cairo_pdf_surface_create(out.temp_path().c_str(), width, height); break;
-  }
-  std::unique_ptr<cairo_t, void (*)(cairo_t*)> cr(cairo_create(surface), cairo_destroy);
-  cairo_scale(cr.get(), scale, scale);
-  cairo_set_source_rgb(cr.get(), 1, 1, 1);
-  cairo_paint(cr.get());
-  cairo_select_font_face(cr.get(), "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  draw_panel(cr.get(), strength, ml, mt, pw, ph, y_max);
-  draw_panel(cr.get(), dip, ml + pw + gap, mt, pw, ph, y_max);
-  // Legend under the panels.
-  cairo_set_source_rgb(cr.get(), 0, 0, 0);
-  const double ly = mt + ph + 44;
-  cairo_arc(cr.get(), ml + 4, ly - 3, 2.5, 0, 2 * std::numbers::pi);
-  cairo_fill(cr.get());
-  cairo_move_to(cr.get(), ml + 12, ly);
-  cairo_show_text(cr.get(), "trishear fit, all frames; bars: +-1 sd over packings");
-  cairo_new_sub_path(cr.get());
-  cairo_arc(cr.get(), ml + 4, ly + 9, 2.5, 0, 2 * std::numbers::pi);
-  cairo_set_line_width(cr.get(), 0.75);
-  cairo_stroke(cr.get());
-  cairo_move_to(cr.get(), ml + 12, ly + 12);
-  cairo_show_text(cr.get(), "(1 packing: p/s profile within 1 %); open: on a bound");
-  cairo_set_source_rgb(cr.get(), 0.12, 0.30, 0.70);
-  cairo_rectangle(cr.get(), ml + pw + gap + 1.5, ly - 5.5, 5, 5);
-  cairo_stroke(cr.get());
-  cairo_set_source_rgb(cr.get(), 0, 0, 0);
-  cairo_move_to(cr.get(), ml + pw + gap + 12, ly);
-  cairo_show_text(cr.get(), "tracked DEM fault tip");
-  cairo_set_source_rgb(cr.get(), 0.80, 0.20, 0.10);
-  cairo_set_line_width(cr.get(), 0.75);
-  triangle(cr.get(), ml + pw + gap + 4, ly + 9);
-  cairo_set_source_rgb(cr.get(), 0, 0, 0);
-  cairo_move_to(cr.get(), ml + pw + gap + 12, ly + 12);
-  cairo_show_text(cr.get(), "broken-bond fault front");
-  cr.reset();
-  cairo_status_t status = cairo_surface_status(surface);
-  if (status == CAIRO_STATUS_SUCCESS) {
-    if (format == plot::Format::png) status = cairo_surface_write_to_png(surface, out.temp_path().c_str());
-    else {
-      cairo_surface_finish(surface);
-      status = cairo_surface_status(surface);
-    }
-  }
-  cairo_surface_destroy(surface);
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw std::runtime_error("cairo: cannot write " + output.string() + ": " + cairo_status_to_string(status));
-  out.commit();
+  plot::write_chart(output, ml + pw + gap + pw + 12, mt + ph + mb, [&](cairo_t* cr) {
+    draw_ps_panel(cr, strength, ml, mt, pw, ph, y_max);
+    draw_ps_panel(cr, dip, ml + pw + gap, mt, pw, ph, y_max);
+    // Legend under the panels.
+    const double ly = mt + ph + 44;
+    SeriesStyle open_fit = kFittedStyle;
+    open_fit.filled = false;
+    plot::draw_legend_item(cr, ml, ly, {LegendItem::Kind::marker, kFittedStyle, "trishear fit, all frames; bars: +-1 sd over packings"});
+    plot::draw_legend_item(cr, ml, ly + 12, {LegendItem::Kind::marker, open_fit, "(1 packing: p/s profile within 1 %); open: on a bound"});
+    plot::draw_legend_item(cr, ml + pw + gap, ly, {LegendItem::Kind::marker, kTrackedStyle, "tracked DEM fault tip"});
+    plot::draw_legend_item(cr, ml + pw + gap, ly + 12, {LegendItem::Kind::marker, kFrontStyle, "broken-bond fault front"});
+  });
 }
 
 }  // namespace
 
 void add_study_plot_options(CLI::App& cmd, StudyPlotOptions& o) {
   cmd.add_option("--figure", o.figure, "run file: frames (four frames stacked) or vectors (a displacement window); "
-                                       "a sweep folder: p/s charts")
-      ->check(CLI::IsMember({"auto", "frames", "vectors"}))
+                                       "a sweep folder: p/s charts, or calibration (measures against --x)")
+      ->check(CLI::IsMember({"auto", "frames", "vectors", "calibration"}))
       ->capture_default_str();
+  cmd.add_option("--x", o.x_key, "calibration: the simulate key on the x axis (e.g. gravity); the cases may differ "
+                                 "in one more key, drawn as one series per value");
   cmd.add_option("--window", o.window, "vectors: displacement window a_b (default: the first stored)");
   cmd.add_option("--exaggeration", o.exaggeration, "vectors: displacement drawn this many times its length")
       ->capture_default_str();
@@ -487,6 +354,16 @@ void add_study_plot_options(CLI::App& cmd, StudyPlotOptions& o) {
 
 bool plot_study(const StudyPlotOptions& o, const fs::path& input, const fs::path& output) {
   std::error_code ec;
+  if (o.figure == "calibration") {
+    if (!fs::is_directory(input, ec)) throw input_error("input", input.string(), "--figure calibration needs a sweep folder");
+    if (output.empty()) throw input_error("-o", "\"\"", "an output figure (.png, .svg or .pdf) is required");
+    (void)Canvas::format_for(output, "-o");
+    Calibration calibration = calibration_cases(input, o.x_key);
+    measure_calibration(input, calibration);
+    plot_calibration(calibration, input.string(), output);
+    return true;
+  }
+  if (!o.x_key.empty()) throw input_error("--x", o.x_key, "only with --figure calibration");
   if (fs::is_directory(input, ec)) {
     if (output.empty()) throw input_error("-o", "\"\"", "an output figure (.png, .svg or .pdf) is required");
     plot_sweep_folder(input, output);

@@ -2,16 +2,20 @@
 // Study figures for `tridem plot` (helper "sweep"): a sweep folder gives p/s against breaking
 // strain and against dip (fit with one-sigma bars, and the tracked-tip p/s); a run file with
 // --figure frames gives four frames stacked (paper figs 4-10); --figure vectors gives the
-// incremental displacement vectors of a window with the best-fit trishear zone (fig. 11).
+// incremental displacement vectors of a window with the best-fit trishear zone (fig. 11); a sweep
+// folder with --figure calibration --x KEY gives the ensemble measures against KEY's value
+// (plot/calibration_figure).
 #include <filesystem>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
+
 namespace tridem::app {
 
 struct StudyPlotOptions {
-  std::string figure = "auto";  // auto | frames | vectors
+  std::string figure = "auto";  // auto | frames | vectors | calibration
+  std::string x_key;            // calibration: the simulate key on the x axis (e.g. gravity)
   std::string window;           // vectors: displacement window a_b (default: the first stored)
   double exaggeration = 10;     // vectors: drawn length = displacement * exaggeration (paper: 10)
   double grid = 2.0;            // vectors: averaging cell [length]

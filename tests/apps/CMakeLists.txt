@@ -15,6 +15,7 @@ if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
   target_compile_definitions(test_apps_sweep PRIVATE TRIDEM_HAVE_MPI=1 TRIDEM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
 tridem_add_test(test_apps_trishear SOURCES test_trishear_cli.cpp LIBS tridem_app)
+tridem_add_test(test_apps_plot_calibration SOURCES test_plot_calibration.cpp LIBS tridem_app)
 
 # The run file and the report read by the programs users own (issue 12): h5py (docs/examples),
 # ParaView (xvfb-run pvbatch) and headless Chromium. Inputs made once by the fixture "readers";
