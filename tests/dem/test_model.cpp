@@ -22,8 +22,11 @@ Params fast_fault_params(double dip) {
 
 TEST_CASE("assembly: same seed gives the same packing, another seed another", "[dem][assembly]") {
   Params p = small_model_params();
+  // The floor-overlap bound below was set at the former default gravity 0.008: the relaxed
+  // discs' overlap with the floor grows with the overburden (g 0.032 gives 0.066).
+  p.gravity = 0.008;
   const Assembly a = build_assembly(p);
-  const Assembly& b = small_assembly();
+  const Assembly b = build_assembly(p);
   CHECK(a.position == b.position);
   CHECK(a.radius == b.radius);
   CHECK(a.width == b.width);
