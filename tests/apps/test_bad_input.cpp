@@ -107,7 +107,7 @@ std::vector<Bad> cases(const fs::path& cache) {
       {sim + "--seed -1 -o s.h5", "--seed = -1: must be an integer >= 0"},
       {sim + "--steps '' -o s.h5", "--steps = \"\": must not be empty"},
       {sim + "--density nan -o s.h5", "--density = nan: must be a finite number"},
-      {sim + "--equilibrium loose -o s.h5", "--equilibrium = loose: must be one of radii, settled"},
+      {sim + "--equilibrium loose -o s.h5", "--equilibrium = loose: must be one of contact, radii, settled"},
       {sim + "--config syntax.toml -o s.h5", "syntax.toml:1:15: not valid TOML"},
       {sim + "--config dup.toml -o s.h5", "dup.toml:2:7: not valid TOML"},
       {sim + "--config missing.toml -o s.h5", "--config: File does not exist: missing.toml"},

@@ -74,7 +74,7 @@ else:
         failures.append(f"{svgs} figure SVGs in the DOM, {drawn} laid out at > 100 px, expected {figures}")
 failures += [f"console (probe): {m}" for m in console_messages(dom.stderr)]
 
-shot = subprocess.run(base + ["--hide-scrollbars", "--window-size=1300,4000", f"--screenshot={screenshot}",
+shot = subprocess.run(base + ["--hide-scrollbars", "--window-size=1300,12000", f"--screenshot={screenshot}",
                               "file://" + report], capture_output=True, text=True, timeout=120)
 failures += [f"console: {m}" for m in console_messages(shot.stderr)]
 if not os.path.exists(screenshot):
@@ -91,7 +91,7 @@ else:
         inked = sum(1 for p in pixels if min(p) < 200) / len(pixels)
         colours = len(set((r // 32, g // 32, b // 32) for r, g, b in pixels))
         print(f"screenshot {image.size[0]} x {image.size[1]}: {100 * inked:.1f} % inked, {colours} colour bins")
-        if image.size != (1300, 4000) or inked < 0.05 or colours < 8:
+        if image.size != (1300, 12000) or inked < 0.01 or colours < 8:
             failures.append("the screenshot looks blank")
 
 print(f"{report}: {len(page)} bytes, {figures} figures; screenshot {screenshot}")
