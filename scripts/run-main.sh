@@ -21,7 +21,14 @@ echo "== trishear forward model: dip 45, p/s 2, apex 60, slip 26.4"
   -o "$out/trishear-fold.h5" --plot "$out/trishear-fold.png"
 
 steps_flag=()
-if [ -n "${TRIDEM_MAIN_STEPS:-}" ]; then steps_flag=(--steps "$TRIDEM_MAIN_STEPS"); fi
+if [ -n "${TRIDEM_MAIN_STEPS:-}" ]; then
+  # A shorter run keeps the paper's frames and displacement windows at the same fractions of the
+  # slip (330,000 ... 1,056,000 and 132000_165000, 660000_693000 of 1,056,000 steps).
+  s=$TRIDEM_MAIN_STEPS
+  at() { echo $(( s * $1 / 1056000 > 0 ? s * $1 / 1056000 : 1 )); }
+  steps_flag=(--steps "$s" --frames "$(at 330000),$(at 660000),$(at 858000),$s"
+              --windows "$(at 132000)_$(at 165000),$(at 660000)_$(at 693000)")
+fi
 echo "== DEM standard model (data/scenarios/standard-45.toml) on $threads threads"
 "$tridem" simulate --config data/scenarios/standard-45.toml "${steps_flag[@]}" \
   --threads "$threads" -o "$out/standard-45.h5"
