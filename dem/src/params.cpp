@@ -1,4 +1,5 @@
 #include "dem/params.hpp"
+#include "dem/force_law.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -59,10 +60,9 @@ double Params::min_mass() const {
   return unit_mass ? 1.0 : density * std::numbers::pi * kRadii[0] * kRadii[0];
 }
 
-// Velocity Verlet is stable for omega_max dt < 2; the stiffest mode of a disc of mass m_min
-// held by z springs K has omega_max <= sqrt(z K / m_min) (Allen & Tildesley 1987, sec. 3.2).
+// The critical step of the lightest disc (force_law.hpp: 2 / sqrt(z K / m_min)).
 double Params::critical_dt(int max_coordination) const {
-  return 2.0 / std::sqrt(max_coordination * spring_constant / min_mass());
+  return dem::critical_dt(max_coordination, spring_constant, min_mass());
 }
 
 void check_stable_dt(const Params& p) {
