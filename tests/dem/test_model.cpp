@@ -42,6 +42,41 @@ TEST_CASE("assembly: same seed gives the same packing, another seed another", "[
   CHECK((a.position.row(1).transpose() - a.radius).minCoeff() > -0.05);
 }
 
+TEST_CASE("bond rest lengths: contact = max(settled distance, r_i + r_j), radii = r_i + r_j", "[dem][assembly]") {
+  // setup.cpp bond_neighbours: the same neighbours are bonded under every rule; only R_ij differs.
+  Params settled = small_model_params();
+  settled.equilibrium = Equilibrium::settled;
+  Params contact = settled, radii = settled;
+  contact.equilibrium = Equilibrium::contact;
+  radii.equilibrium = Equilibrium::radii;
+  const Bonds bs = Simulation(settled, small_assembly()).bonds();
+  const Bonds bc = Simulation(contact, small_assembly()).bonds();
+  const Bonds br = Simulation(radii, small_assembly()).bonds();
+  REQUIRE(bc.i == bs.i);
+  REQUIRE(bc.j == bs.j);
+  REQUIRE(br.i == bs.i);
+  const Eigen::VectorXd& r = small_assembly().radius;
+  int overlapped = 0;
+  for (std::size_t k = 0; k < bs.i.size(); ++k) {
+    const double sum = r[bs.i[k]] + r[bs.j[k]];
+    CHECK(br.rest_length[k] == sum);
+    CHECK(bc.rest_length[k] == std::max(bs.rest_length[k], sum));
+    overlapped += bs.rest_length[k] < sum;
+  }
+  CHECK(overlapped > 0);  // the relaxed packing has overlapped contacts, so the rules differ
+}
+
+TEST_CASE("gravity number G = (M g / W) / (K eps_b)", "[dem][assembly]") {
+  Params p = small_model_params();
+  const Simulation sim(p, small_assembly());
+  const Eigen::VectorXd& r = small_assembly().radius;
+  const double mass = p.density * M_PI * r.squaredNorm();  // every disc, mass = density pi r^2
+  const double expected = mass * p.gravity / small_assembly().width / (p.spring_constant * p.breaking_strain);
+  CHECK(sim.gravity_number() == Approx(expected).epsilon(1e-12));
+  p.gravity *= 2;
+  CHECK(Simulation(p, small_assembly()).gravity_number() == Approx(2 * expected).epsilon(1e-12));
+}
+
 TEST_CASE("settled bonded assembly: mean bonds per disc of a 2D random packing", "[dem][assembly]") {
   Simulation sim(small_model_params(), small_assembly());
   INFO("mean bonds per disc " << sim.mean_bonds_per_particle());
