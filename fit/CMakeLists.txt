@@ -10,6 +10,8 @@ add_library(tridem_fit STATIC
   src/fit.cpp
 )
 target_include_directories(tridem_fit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# No errno from sqrt/pow/log: they inline into the Jet arithmetic (values unchanged).
+target_compile_options(tridem_fit PRIVATE -fno-math-errno)
 
 # NLopt's C API (nlopt.h). Debian ships a CMake config (target NLopt::nlopt); fall back to a
 # plain header/library search where the config is missing or names no target.

@@ -28,6 +28,17 @@ T sign0(const T& v) {
   return T(0);
 }
 
+// s == 1 with no derivative part (a double, or a Jet of a fit that holds s): the linear field
+// needs no pow, which for a Jet costs a pow and a log per call (18 % of a history fit's time).
+template <class T>
+bool is_fixed_one(const T& s) {
+  if constexpr (std::is_arithmetic_v<T>) {
+    return s == 1.0;
+  } else {
+    return s.a == 1.0 && s.v.isZero();
+  }
+}
+
 // |u|^e with 0^e = 0 (e > 0 always here: e = 1/s or (1+s)/s).
 template <class T>
 T pow_abs(const T& u, const T& e) {
@@ -88,11 +99,10 @@ Region region(const Vec2<T>& P, const T& m) {
 // (s = 1 is Erslev's linear field as written by Allmendinger 1998):
 //   vx = v0/2 (sign(u) |u|^(1/s) + 1),   vy = v0/2 m/(1+s) (|u|^((1+s)/s) - 1).
 // Defined for any u (|u| > 1 is its smooth continuation, used by the integrator's stages).
+// Inlined into the integrator's RK4 stages, its hottest path.
 template <class T>
-Vec2<T> zone_velocity(const T& u, const T& m, const T& s, const T& v0) {
-  if constexpr (std::is_same_v<T, double>) {
-    if (s == 1.0) return Vec2<T>(0.5 * v0 * (u + 1.0), 0.25 * v0 * m * (u * u - 1.0));
-  }
+[[gnu::always_inline]] inline Vec2<T> zone_velocity(const T& u, const T& m, const T& s, const T& v0) {
+  if (detail::is_fixed_one(s)) return Vec2<T>(0.5 * v0 * (u + 1.0), 0.25 * v0 * m * (u * u - 1.0));
   const T vx = v0 / T(2) * (detail::sign0(u) * detail::pow_abs(u, T(1) / s) + T(1));
   const T vy = v0 / T(2) * m / (T(1) + s) * (detail::pow_abs(u, (T(1) + s) / s) - T(1));
   return Vec2<T>(vx, vy);

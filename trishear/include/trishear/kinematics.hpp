@@ -45,9 +45,10 @@ struct Motion {
 };
 
 // Tip-frame drift inside the zone: the zone formula for x > 0 (any u), the exact piecewise field
-// if an RK4 stage steps behind the tip.
+// if an RK4 stage steps behind the tip. Inlined with the RK4 step below: called ~100 times per
+// zone point, the calls and their returned vectors cost a fifth of the integration.
 template <class T>
-Vec2<T> zone_drift(const Vec2<T>& P, const Motion<T>& k) {
+[[gnu::always_inline]] inline Vec2<T> zone_drift(const Vec2<T>& P, const Motion<T>& k) {
   Vec2<T> v = P(0) > T(0) ? zone_velocity(T(P(1) / (k.m * P(0))), k.m, k.s, k.v0)
                           : tip_frame_velocity(P, k.m, k.s, k.v0);
   v(0) -= k.ps;
@@ -55,7 +56,7 @@ Vec2<T> zone_drift(const Vec2<T>& P, const Motion<T>& k) {
 }
 
 template <class T>
-Vec2<T> rk4_zone_step(const Vec2<T>& P, const T& h, const Motion<T>& k) {
+[[gnu::always_inline]] inline Vec2<T> rk4_zone_step(const Vec2<T>& P, const T& h, const Motion<T>& k) {
   const Vec2<T> k1 = zone_drift(P, k);
   const Vec2<T> k2 = zone_drift(Vec2<T>(P + (h / T(2)) * k1), k);
   const Vec2<T> k3 = zone_drift(Vec2<T>(P + (h / T(2)) * k2), k);
