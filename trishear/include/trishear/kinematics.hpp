@@ -42,6 +42,14 @@ struct Motion {
   T ps;   // tip speed along x per unit slip magnitude
   T v0;   // +1 reverse, -1 normal, 0 no slip
   T dir;  // +1 forward, -1 backward
+  // s = 1 held fixed (detail::is_fixed_one): the zone drift of the linear field (Allmendinger
+  // 1998; zone_velocity), dir (v0 (u + 1)/2 - ps, v0 m (u^2 - 1)/4) with u = y / (m x), is
+  // (vx_slope u + vx_at_fault, vy_scale (u^2 - 1)) per unit slip; its constants folded once
+  // per point make the integration a third faster.
+  bool linear;
+  T vx_slope;     // dir v0 / 2
+  T vx_at_fault;  // dir (v0 / 2 - ps)
+  T vy_scale;     // dir v0 m / 4
 };
 
 // Tip-frame drift inside the zone: the zone formula for x > 0 (any u), the exact piecewise field
@@ -49,6 +57,10 @@ struct Motion {
 // zone point, the calls and their returned vectors cost a fifth of the integration.
 template <class T>
 [[gnu::always_inline]] inline Vec2<T> zone_drift(const Vec2<T>& P, const Motion<T>& k) {
+  if (k.linear && P(0) > T(0)) {
+    const T u = P(1) / (k.m * P(0));
+    return Vec2<T>(k.vx_slope * u + k.vx_at_fault, k.vy_scale * (u * u - T(1)));
+  }
   Vec2<T> v = P(0) > T(0) ? zone_velocity(T(P(1) / (k.m * P(0))), k.m, k.s, k.v0)
                           : tip_frame_velocity(P, k.m, k.s, k.v0);
   v(0) -= k.ps;
@@ -191,7 +203,10 @@ Vec2<T> advect_tip_frame(Vec2<T> P, const T& total, const Motion<T>& k, int n) {
 template <class T>
 Motion<T> motion(const Params<T>& p, const T& slip, double dir) {
   using std::tan;
-  return Motion<T>{T(tan(p.apex_angle / T(2))), p.s, p.ps, detail::sign0(slip), T(dir)};
+  const T m = tan(p.apex_angle / T(2));
+  const T v0 = detail::sign0(slip);
+  return Motion<T>{m, p.s, p.ps, v0, T(dir), detail::is_fixed_one(p.s), T(dir * v0 / T(2)),
+                   T(dir * (v0 / T(2) - p.ps)), T(dir * v0 * m / T(4))};
 }
 
 inline void check_increments(const Integration& in) {
