@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <ceres/jet.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <tuple>
@@ -285,6 +286,46 @@ TEST_CASE("kinematics: Jet derivatives agree with central finite differences",
       }
     }
   }
+}
+
+TEST_CASE("kinematics: s = 1 held fixed (the folded linear drift) matches the general field",
+          "[trishear][kinematics]") {
+  // A Jet s with a derivative part takes the general pow formula; a constant s = 1 (double, or a
+  // Jet without derivatives: a fit that holds s) the folded one. Same values and derivatives.
+  // The grid is offset so that no start lies on the tip or on the fault line (u = 0), where the
+  // general formula's |u|^(1/s) has no derivative (pow_abs returns a constant 0 there).
+  constexpr int N = 7;  // fault, apex, ps, tip_x, tip_y, slip, s
+  using J = ceres::Jet<double, N>;
+  const Eigen::Matrix2Xd starts = grid(-20.13, 19.91, -7.97, 12.07, 21, 11);
+  double worst_value = 0, worst_derivative = 0;
+  for (const Case& c : cases()) {
+    if (c.p.s != 1.0) continue;
+    const double v[N] = {c.p.fault_angle, c.p.apex_angle, c.p.ps, c.p.tip_x, c.p.tip_y, c.slip, 1.0};
+    J general[N], held[N];
+    for (int k = 0; k < N; ++k) {
+      general[k] = J(v[k], k);
+      held[k] = k == N - 1 ? J(1.0) : J(v[k], k);
+    }
+    const Params<J> pg{general[0], general[1], general[2], general[6], general[3], general[4]};
+    const Params<J> ph{held[0], held[1], held[2], held[6], held[3], held[4]};
+    for (Eigen::Index i = 0; i < starts.cols(); ++i) {
+      const Vec2<J> X(J(starts(0, i)), J(starts(1, i)));
+      for (bool fwd : {true, false}) {
+        const Vec2<J> a = fwd ? forward(pg, general[5], X) : backward(pg, general[5], X);
+        const Vec2<J> b = fwd ? forward(ph, held[5], X) : backward(ph, held[5], X);
+        const Vec2<double> d = fwd ? forward(c.p, c.slip, Vec2<double>(starts.col(i)))
+                                   : backward(c.p, c.slip, Vec2<double>(starts.col(i)));
+        for (int r = 0; r < 2; ++r) {
+          worst_value = std::max({worst_value, std::abs(a(r).a - b(r).a), std::abs(b(r).a - d(r))});
+          for (int k = 0; k < N - 1; ++k)
+            worst_derivative = std::max(worst_derivative, std::abs(a(r).v[k] - b(r).v[k]) / std::max(1.0, std::abs(a(r).v[k])));
+        }
+      }
+    }
+  }
+  INFO("worst value difference " << worst_value << ", derivative " << worst_derivative);
+  CHECK(worst_value < 1e-12);
+  CHECK(worst_derivative < 1e-12);
 }
 
 TEST_CASE("kinematics: zero slip moves nothing; bad increments are rejected", "[trishear][kinematics]") {
