@@ -12,8 +12,7 @@
 namespace {
 
 constexpr const char* kNegativeRule = "must be an integer >= 0";
-// What our validators say, rewritten by parse_error_text into "<option> = <value>: <rule>".
-constexpr const char* kValueTag = "value ";
+using tridem::app::kValueTag;
 
 // CLI11 turns an empty argument into 0 and wraps "-1" into a huge unsigned number; every option
 // of every subcommand refuses both before the conversion.

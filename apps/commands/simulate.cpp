@@ -14,6 +14,7 @@
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
 #include "common/progress.hpp"
+#include "config/dem_params.hpp"
 #include "config/simulate_config.hpp"
 #include "dem/run.hpp"
 #include "dem/simulation.hpp"
@@ -41,7 +42,7 @@ dem::Simulation start_simulation(const SimulateOptions& o, const fs::path& check
                                  std::uint64_t config_hash, RunData& data) {
   const dem::Params& p = o.input.params;
   if (!o.resume) return dem::Simulation(p, load_or_build_assembly(p, {o.assembly_cache, o.quiet}));
-  Checkpoint c = read_checkpoint(checkpoint_path, config_hash, "--resume");
+  Checkpoint c = read_checkpoint(checkpoint_path, config_hash, "--resume", p.sense);
   std::istringstream state(c.state);
   std::optional<dem::Simulation> sim;
   try {
@@ -108,8 +109,8 @@ void run_simulate(CLI::App& cmd, SimulateOptions& o) {
     fs::remove(checkpoint_path, ignored);
   }
   if (!o.quiet) {
-    std::cout << "wrote " << o.output.string() << ": " << data.particles << " discs, " << p.steps << " steps, slip "
-              << sim.slip() << ", " << sim.broken_bond_count() << " of " << sim.bond_count()
+    std::cout << "wrote " << o.output.string() << ": " << data.particles << " discs, " << p.steps << " steps, "
+              << sense_name(p.sense) << " fault, slip " << sim.slip() << ", " << sim.broken_bond_count() << " of " << sim.bond_count()
               << " bonds broken, " << data.frames.size() << " frames, gravity number " << sim.gravity_number() << "\n";
   }
 }

@@ -10,6 +10,10 @@ namespace tridem::app {
 
 constexpr int kExitBadInput = 2;
 
+// What our CLI validators say, "value <value>: <rule>", rewritten by main.cpp into
+// "<option> = <value>: <rule>".
+constexpr const char* kValueTag = "value ";
+
 struct InputError : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };

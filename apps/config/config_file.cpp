@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "common/errors.hpp"
 #include "config/toml_file.hpp"
 
 namespace tridem::app {
@@ -70,7 +71,11 @@ void apply_config_entry(CLI::App& cmd, const toml::key& toml_key, const toml::no
     else op->add_result(inputs);
     op->run_callback();
   } catch (const CLI::ParseError& e) {  // a value the option refuses (not a choice, out of range)
-    throw toml_error(value.source(), key, toml_text(value), e.what());
+    std::string rule = e.what();
+    // Our validators say "<option>: value <value>: <rule>": key and value are quoted already.
+    if (const auto at = rule.find(std::string(": ") + kValueTag); at != std::string::npos)
+      if (const auto r = rule.find(": ", at + 2); r != std::string::npos) rule = rule.substr(r + 2);
+    throw toml_error(value.source(), key, toml_text(value), rule);
   }
 }
 

@@ -35,6 +35,16 @@ std::string equilibrium_name(dem::Equilibrium e) {
   return "?";
 }
 
+}  // namespace
+
+std::string sense_name(dem::Sense sense) {
+  for (const auto& [name, value] : dem::kSenseNames)
+    if (value == sense) return std::string(name);
+  return "?";
+}
+
+namespace {
+
 // Shortest text that reads back to the same double (std::to_chars round-trip guarantee).
 std::string exact(double v) {
   std::array<char, 64> buf{};
@@ -76,6 +86,8 @@ std::string toml_value(const Spec& spec, const ParamInput& in) {
     t << (v ? "true" : "false");
   } else if constexpr (std::is_same_v<T, dem::Equilibrium>) {
     t << toml_quoted(equilibrium_name(v));
+  } else if constexpr (std::is_same_v<T, dem::Sense>) {
+    t << toml_quoted(sense_name(v));
   } else if constexpr (std::is_same_v<T, std::vector<long>>) {
     t << list(v);
   } else if constexpr (std::is_same_v<T, Windows>) {
@@ -146,6 +158,20 @@ void add_param_options(CLI::App& cmd, ParamInput& in, bool schedule) {
           ->transform(CLI::CheckedTransformer(names).description(""))
           ->type_name(type)
           ->default_str(equilibrium_name(field));
+    } else if constexpr (std::is_same_v<T, dem::Sense>) {
+      // The brief's message, "sense = <value>: must be reverse or normal", through the validator
+      // convention of main.cpp (kValueTag).
+      const CLI::Validator names(
+          [](std::string& text) {
+            for (const auto& [name, value] : dem::kSenseNames)
+              if (text == name) {
+                text = std::to_string(static_cast<int>(value));
+                return std::string();
+              }
+            return std::string(kValueTag) + text + ": must be reverse or normal";
+          },
+          "", "SENSE");
+      cmd.add_option(flag, field, help)->transform(names)->type_name("reverse|normal")->default_str(sense_name(field));
     } else if constexpr (std::is_same_v<T, std::vector<long>>) {
       if (schedule) cmd.add_option(flag, field, help)->delimiter(',');
     } else if constexpr (std::is_same_v<T, Windows>) {
@@ -231,6 +257,11 @@ std::string params_toml(const ParamInput& in, bool physics_only) {
   std::string t;
   dem::for_each_param([&](const auto& spec) {
     if (spec.key.empty() || (physics_only && spec.effect == dem::Effect::none)) return;
+    // A reverse run lists no sense, so that its resolved config and config hash are those of the
+    // runs made before the sense existed (the default, like theirs, is reverse).
+    if constexpr (std::is_same_v<FieldType<decltype(spec)>, dem::Sense>) {
+      if (in.params.*spec.member == dem::Sense::reverse) return;
+    }
     t += std::string(spec.key) + " = " + toml_value(spec, in) + '\n';
   });
   return t;

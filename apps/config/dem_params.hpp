@@ -48,7 +48,8 @@ void resolve_schedule(ParamInput& input);
 void validate_params(const dem::Params& params);
 
 // `key = value` lines of every keyed row in table order (doubles in shortest round-trip form,
-// angles in degrees as given); with `physics_only`, the rows that change results only.
+// angles in degrees as given; `sense` only when normal); with `physics_only`, the rows that
+// change results only.
 std::string params_toml(const ParamInput& input, bool physics_only);
 
 // The Params a settled assembly depends on (dem::ParamSpec::assembly_key), in key order.
@@ -56,6 +57,9 @@ std::string assembly_key_text(const dem::Params& params);
 
 // 64-bit FNV-1a of a text (config hashes, cache keys): stable across runs and machines.
 std::uint64_t fnv1a64(const std::string& text);
+
+// "reverse" or "normal".
+std::string sense_name(dem::Sense sense);
 
 // A TOML basic string: text in double quotes, with " and backslash escaped.
 std::string toml_quoted(const std::string& text);

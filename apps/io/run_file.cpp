@@ -213,6 +213,7 @@ void write_layout(h5::Group& file, const RunData& d) {
   file.set_attr("fault_dip_deg", d.fault_dip_deg);
   file.set_attr("breaking_strain", d.breaking_strain);
   file.set_attr("slip_per_step", d.slip_per_step);
+  if (d.sense == dem::Sense::normal) file.set_attr("sense", std::string("normal"));
   file.set_attr("tip_x", d.tip_x);
   file.set_attr("tip_y", d.tip_y);
   file.set_attr("basement_top_y", d.basement_top_y);
@@ -294,6 +295,12 @@ RunData read_layout(const h5::Group& file) {
   d.fault_dip_deg = attribute<double>(file, "fault_dip_deg");
   d.breaking_strain = attribute<double>(file, "breaking_strain");
   d.slip_per_step = checked_attribute(file, "slip_per_step", finite_number, kFiniteRule);
+  if (file.has_attr("sense")) {
+    const std::string sense = attribute<std::string>(file, "sense");
+    if (sense != "reverse" && sense != "normal")
+      throw ReadFailure("attribute sense of / = \"" + sense + "\": must be reverse or normal");
+    d.sense = sense == "normal" ? dem::Sense::normal : dem::Sense::reverse;
+  }
   d.tip_x = checked_attribute(file, "tip_x", finite_coordinate, kBoundedRule.c_str());
   d.tip_y = checked_attribute(file, "tip_y", finite_coordinate, kBoundedRule.c_str());
   d.basement_top_y = checked_attribute(file, "basement_top_y", finite_coordinate, kBoundedRule.c_str());
@@ -424,7 +431,7 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
 }
 
 Checkpoint read_checkpoint(const std::filesystem::path& path, std::uint64_t expected_config_hash,
-                           const std::string& field) {
+                           const std::string& field, dem::Sense expected_sense) {
   Checkpoint c = read_or_explain(path, field, "not a usable tridem checkpoint", [](const h5::File& file) {
     Checkpoint c;
     const h5::Group g = group(file, "checkpoint");
@@ -437,6 +444,11 @@ Checkpoint read_checkpoint(const std::filesystem::path& path, std::uint64_t expe
     c.data = read_layout(file);
     return c;
   });
+  if (c.data.sense != expected_sense) {
+    const char* other = c.data.sense == dem::Sense::normal ? "normal" : "reverse";
+    throw input_error(field, path.string(),
+                      std::string("checkpoint of a ") + other + "-fault run: resume needs --sense " + other);
+  }
   if (c.config_hash != expected_config_hash)
     throw input_error(field, path.string(),
                       "checkpoint was written for another configuration (config hash differs); resume "

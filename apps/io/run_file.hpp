@@ -14,6 +14,8 @@
 
 #include <Eigen/Core>
 
+#include "dem/params.hpp"
+
 namespace tridem::app {
 
 inline constexpr const char* kRunFileVersion = "tridem-run 1";
@@ -46,6 +48,9 @@ struct RunData {
   std::string units = kRunUnits;
   std::uint64_t seed = 0;
   double fault_dip_deg = 0, breaking_strain = 0, slip_per_step = 0;
+  // Attribute "sense" = "normal" in a normal-fault run; absent (reverse) otherwise, as in every
+  // run file written before it existed. Frame and tip slips are signed by it (< 0 normal).
+  dem::Sense sense = dem::Sense::reverse;
   double tip_x = 0, tip_y = 0, basement_top_y = 0, width = 0;  // basement geometry [length]
   std::int64_t particles = 0, steps = 0;
   double mean_bonds_per_particle = 0;   // of the intact network at step 0
@@ -90,9 +95,10 @@ struct Checkpoint {
 void write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint);
 
 // Throws InputError naming `field` (e.g. "--resume") if the file is missing, truncated, not a
-// tridem checkpoint, or was written for another configuration (hash != expected_config_hash).
+// tridem checkpoint, of a run of the other fault sense, or was written for another configuration
+// (hash != expected_config_hash).
 Checkpoint read_checkpoint(const std::filesystem::path& path, std::uint64_t expected_config_hash,
-                           const std::string& field);
+                           const std::string& field, dem::Sense expected_sense = dem::Sense::reverse);
 
 // ---- cached assemblies -------------------------------------------------------------------
 // A settled assembly (dem::Assembly's arrays) keyed by the text of the Params it depends on.

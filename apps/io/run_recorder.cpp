@@ -28,6 +28,7 @@ void fill_static(RunData& d, const dem::Simulation& sim, const RunLabel& label) 
   d.fault_dip_deg = label.fault_dip_deg;
   d.breaking_strain = p.breaking_strain;
   d.slip_per_step = p.slip_per_step;
+  d.sense = p.sense;
   d.tip_x = g.tip_x;
   d.tip_y = g.tip_y;
   d.basement_top_y = g.basement_top_y;

@@ -78,7 +78,9 @@ void plot_dem_frame(const RunData& run, const DemFramePlot& options, const std::
   double top = run.basement_top_y;
   for (long i = 0; i < n; ++i) top = std::max(top, pos(1, i) + run.radius(i));
   const double depth_shown = std::max(4.0, 0.12 * (top - run.basement_top_y));
-  const plot::Box box{0.0, run.width, run.basement_top_y - depth_shown, top + 1.0};
+  // A normal fault's hanging-wall top has dropped by |slip| sin(dip) below the basement top.
+  const double lowest_top = run.basement_top_y + std::min(0.0, f.slip) * std::sin(dem::radians_from_degrees(run.fault_dip_deg));
+  const plot::Box box{0.0, run.width, lowest_top - depth_shown, top + 1.0};
 
   plot::Layout layout;
   layout.png_dpi = kPngDpi;

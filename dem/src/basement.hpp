@@ -1,6 +1,7 @@
 #pragma once
 // Rigid basement blocks and side walls (DESIGN section 3: X right, Y up, the fault rising to the
-// right through the tip, hanging wall on the left moving up-dip by the slip s (cos d, sin d)).
+// right through the tip, hanging wall on the left moving by the signed slip s (cos d, sin d):
+// up-dip when s > 0 (reverse), down-dip when s < 0 (normal)).
 // Internal to dem/src; the outlines and heights of the public API are in basement.cpp.
 #include <Eigen/Core>
 #include <cmath>
@@ -14,9 +15,11 @@ namespace tridem::dem {
 struct Segment { Eigen::Vector2d a, b; bool include_end = true; };
 inline constexpr int kWallSegments = 5;   // most segments wall_segments returns
 
-// Basement surfaces and side walls at slip s: footwall top, hanging-wall top, exposed fault face
-// (when s > 0), left side wall (moves with the hanging wall), right side wall (fixed). Returns
-// the number written to `out`.
+// Basement surfaces and side walls at signed slip s: footwall top, hanging-wall top, exposed
+// fault face (when s != 0: the hanging wall's face above the footwall top when s > 0, the
+// footwall's face above the hanging-wall top when s < 0; both lie on the fault line between the
+// tip and the moved tip), left side wall (moves with the hanging wall), right side wall (fixed).
+// Returns the number written to `out`.
 int wall_segments(const Geometry& g, double s, double wall_height, Segment out[kWallSegments]);
 
 // The walls at the state's step; none when SetupOptions::walls is off.

@@ -21,7 +21,7 @@ void set_damping(Simulation::State& s) {
 
 void place_welded(Simulation::State& s) {
   const Eigen::Vector2d dir = s.geo.up_dip();
-  const Eigen::Vector2d hw_offset = s.step * s.p.slip_per_step * dir, hw_velocity = s.p.slip_per_step / s.p.dt * dir;
+  const Eigen::Vector2d hw_offset = slip_at(s, s.step) * dir, hw_velocity = slip_sign(s.p.sense) * s.p.slip_per_step / s.p.dt * dir;
   for (int i : s.welded_idx) {
     const bool hw = s.kind[i] == static_cast<std::int8_t>(Kind::welded_hanging_wall);
     s.x.col(i) = hw ? Eigen::Vector2d(s.x0.col(i) + hw_offset) : Eigen::Vector2d(s.x0.col(i));
@@ -53,12 +53,12 @@ void thread_blocks(const Simulation::State& s, int t, int nt, int& b0, int& b1) 
   b1 = t + 1 == nt ? static_cast<int>(end.size()) : first_after(t + 1);
 }
 
-// The rigid blocks' positions at a step: hanging-wall discs at x0 + slip (cos, sin) dip, footwall
+// The rigid blocks' positions at a step: hanging-wall discs at x0 + signed slip (cos, sin) dip, footwall
 // discs at x0.
 struct WeldedMotion {
   double offx, offy;
   WeldedMotion(const Simulation::State& s, long step) {
-    const Eigen::Vector2d off = step * s.p.slip_per_step * s.geo.up_dip();
+    const Eigen::Vector2d off = slip_at(s, step) * s.geo.up_dip();
     offx = off.x();
     offy = off.y();
   }
@@ -159,7 +159,7 @@ double first_kick_drift(Simulation::State& s, int b0, int b1, const StepConstant
 }
 
 int segments_at(const Simulation::State& s, long step, Segment seg[kWallSegments]) {
-  return s.opt.walls ? wall_segments(s.geo, step * s.p.slip_per_step, wall_height(s), seg) : 0;
+  return s.opt.walls ? wall_segments(s.geo, slip_at(s, step), wall_height(s), seg) : 0;
 }
 
 }  // namespace
@@ -198,7 +198,7 @@ void advance_steps(Simulation::State& s, long n) {
       ++step;
       double moved2 = 0;
       for (int u = 0; u < nt; ++u) moved2 = std::max(moved2, max_disp[kPad * (2 * u + parity)]);
-      const double wall_move = step * s.p.slip_per_step - slip_ref;
+      const double wall_move = slip_at(s, step) - slip_ref;
       if (moved2 > half_skin2 || wall_move * wall_move > half_skin2) {
 #pragma omp single
         {

@@ -200,7 +200,7 @@ void build_list(Simulation::State& s) {
 void rebuild(Simulation::State& s) {
   renumber(s);
   s.xref = s.x;
-  s.slip_ref = s.step * s.p.slip_per_step;
+  s.slip_ref = slip_at(s, s.step);
   build_list(s);
 }
 

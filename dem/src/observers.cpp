@@ -13,8 +13,9 @@ FaultTipTracker::FaultTipTracker(const Simulation& sim)
 TipSample FaultTipTracker::sample(const Simulation& sim) {
   const Geometry& g = sim.geometry();
   const double c = std::cos(g.fault_dip_rad), sn = std::sin(g.fault_dip_rad), s = sim.slip();
-  // Root: the hanging-wall basement tip, moved up-dip by the slip.
-  const double tx = g.tip_x + s * c, ty = g.tip_y + s * sn;
+  // Root: the basement corner on the fault (the moved hanging-wall tip; normal: the footwall's).
+  const Eigen::Vector2d corner = g.fault_corner(s);
+  const double tx = corner.x(), ty = corner.y();
   std::vector<double> along;   // fault-parallel coordinate of broken-bond midpoints in the band
   for (int k : sim.broken_bonds()) {   // every tip_every steps: no copy of all positions and bonds
     const auto [i, j] = sim.bond(k);

@@ -38,7 +38,7 @@ Simulation::~Simulation() = default;
 const Params& Simulation::params() const { return s_->p; }
 const Geometry& Simulation::geometry() const { return s_->geo; }
 long Simulation::step() const { return s_->step; }
-double Simulation::slip() const { return s_->step * s_->p.slip_per_step; }
+double Simulation::slip() const { return slip_at(*s_, s_->step); }
 double Simulation::time() const { return s_->step * s_->p.dt; }
 int Simulation::particle_count() const { return s_->n; }
 Eigen::Matrix2Xd Simulation::positions() const { return to_original(*s_, s_->x); }

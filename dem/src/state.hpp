@@ -62,4 +62,9 @@ struct Simulation::State {
   std::map<long, Eigen::Matrix2Xd> window_starts;   // original order
 };
 
+// Signed slip at a step: step x slip_per_step up-dip (reverse) or down-dip (normal) [length].
+inline double slip_at(const Simulation::State& s, long step) {
+  return step * s.p.slip_per_step * slip_sign(s.p.sense);
+}
+
 }  // namespace tridem::dem

@@ -208,9 +208,10 @@ struct TipTrackView { std::span<const double> slip, x, y; };
 
 // Tip propagation. ps: least-squares slope, against slip, of the tracked tip's distance from the
 // initial basement tip along the fault (up-dip unit vector (cos d, sin d)), over the samples with
-// slip > 0 and the tip inside the cover (below both the initial and the final surface by
-// breach_margin); NaN with < 3 such samples. The final tip is taken relative to the moved
-// basement tip (the hanging-wall corner): height_fraction = (tip y - corner y) / (surface y
+// slip != 0 (against |slip|: the tip climbs up-dip in both senses) and the tip inside the cover
+// (below both the initial and the final surface by breach_margin); NaN with < 3 such samples. The
+// final tip is taken relative to the basement corner Geometry::fault_corner (reverse: the moved
+// hanging-wall corner; normal: the footwall corner at the initial tip): height_fraction = (tip y - corner y) / (surface y
 // above the tip - corner y); breached: the tip reached the surface (within breach_margin).
 // fault_angle_deg: the angle of the localised fault in the cover, the principal direction
 // (through the corner) of the final positions of broken-bond midpoints within the tip's reach of
@@ -230,7 +231,7 @@ TipPropagation tip_propagation(const TipTrackView&, const Geometry&, const Surfa
                                const Bonds&, const MeasureOptions&);
 
 // The fault front of one frame: the broken-bond midpoint farthest up-dip in the single-linkage
-// cluster rooted at the moved hanging-wall basement corner; the corner itself (bonds = 0) when no
+// cluster rooted at the basement corner (Geometry::fault_corner); the corner itself (bonds = 0) when no
 // midpoint lies within the link distance of it.
 struct FaultFront {
   Eigen::Vector2d point = Eigen::Vector2d::Constant(NAN);
@@ -279,12 +280,12 @@ struct FrontSample {
   double localisation = NAN;      // localisation_index of every broken bond about main_fault
 };
 
-// Post-hoc fault front at every frame with slip > 0 (docs/sweep.md): the bonds broken by the
-// frame's step, at their midpoints in that frame, single-linkage clustered from the moved basement
-// corner (link = front_link_factor x mean rest length); the front is the cluster's farthest point
+// Post-hoc fault front at every frame with slip != 0 (docs/sweep.md): the bonds broken by the
+// frame's step, at their midpoints in that frame, single-linkage clustered from the basement
+// corner (Geometry::fault_corner) (link = front_link_factor x mean rest length); the front is the cluster's farthest point
 // up-dip. A frame's front is in the cover while below its own surface by breach_margin (without
 // one, below both the initial and the final surface, as for the tip). ps: least-squares slope
-// of the front's up-dip distance from the initial tip against slip over the frames whose cluster
+// of the front's up-dip distance from the initial tip against |slip| over the frames whose cluster
 // is not empty and whose front lies in the cover; NaN with < 3. The last frame's front gives
 // height_fraction (as TipPropagation's), breached and depth (surface y above the front - front y).
 // The tracker (FaultTipTracker) only admits broken bonds within tip_band of the straight
@@ -316,13 +317,13 @@ GriddedField grid_displacement(const Eigen::Matrix2Xd& pos, const Eigen::Matrix2
 
 // The hanging-wall boundary of the deforming zone measured on the DEM's incremental
 // displacement field of a window: in each transition_cell row of the cover above the basement
-// corner at the window start, the first cell (from the hanging wall, left) whose mean
-// fault-parallel displacement of free discs drops below transition_fraction of the slip
-// increment, with footwall-like cells (< 1 - transition_fraction) further right; a least-squares
+// corner at the window start (Geometry::fault_corner), the first cell (from the hanging wall,
+// left) whose mean fault-parallel displacement of free discs drops below transition_fraction of
+// the signed slip increment (< 0 for a normal run: the fraction is of the hanging wall's motion), with footwall-like cells (< 1 - transition_fraction) further right; a least-squares
 // line x(y) through those points gives the dip [deg] and its sense (antithetic: dipping against
 // the fault). `start_position` and `start_slip`: the frame at the window start; `kind` per disc
 // (Kind values, 0 free). NaN dip with fewer than 3 rows, fewer than 10 free discs, a slip
-// increment <= 0 or arrays of different lengths.
+// increment of 0 or arrays of different lengths.
 struct HangingWallBoundary {
   double dip_deg = NAN;
   bool antithetic = false;
@@ -346,8 +347,8 @@ HangingWallBoundary hanging_wall_boundary(const Eigen::Matrix2Xd& start_position
 // fraction >= transition_fraction at least 5 cells (10 units) and at least the row's transition
 // width left of the row's boundary (all of a row without one; nearer cells may hold discs of the
 // zone: the 0.85 contour lies inside it, and its edge crosses a row obliquely). hanging_wall_angle_deg: direction from +x of the mean displacement of its free
-// discs; NaN without any. hanging_wall_scatter: the rms over those discs of |displacement - their
-// mean| over the slip increment: the field's own noise in a block that moves rigidly (the floor
+// discs, in (-180, 180] (about dip - 180 in a normal run); NaN without any. hanging_wall_scatter:
+// the rms over those discs of |displacement - their mean| over |slip increment|: the field's own noise in a block that moves rigidly (the floor
 // any model's misfit sits on).
 struct TransitionZone {
   int rows = 0;

@@ -13,9 +13,10 @@ struct TipSample { long step; double slip, x, y; };
 
 // Upper end of the localised broken-bond zone rooted at the basement tip (docs/dem.md): broken
 // bonds whose midpoint lies within Params::tip_band of the fault line extended from the moved
-// hanging-wall tip into the cover at the basement dip, chained upward from that tip with gaps of
-// at most Params::tip_link along the line (the first gap counted from the top of the welded
-// layer); the tip is the chain's farthest point projected on the line (the moved basement tip
+// hanging-wall tip (normal sense: from the footwall's corner at the initial tip,
+// Geometry::fault_corner) into the cover at the basement dip, chained upward from that corner
+// with gaps of at most Params::tip_link along the line (the first gap counted from the top of
+// the welded layer); the tip is the chain's farthest point projected on the line (the corner
 // itself when no bond has broken there).
 class FaultTipTracker {
  public:

@@ -28,6 +28,15 @@ enum class Equilibrium {
 inline constexpr std::pair<std::string_view, Equilibrium> kEquilibriumNames[] = {
     {"settled", Equilibrium::settled}, {"radii", Equilibrium::radii}, {"contact", Equilibrium::contact}};
 
+// Which way the hanging wall moves along the basement fault: up-dip (reverse, the paper's
+// contraction) or down-dip (normal, extension). Slips are signed by it: > 0 reverse, < 0 normal
+// (the trishear convention, DESIGN section 3).
+enum class Sense { reverse, normal };
+inline constexpr std::pair<std::string_view, Sense> kSenseNames[] = {{"reverse", Sense::reverse}, {"normal", Sense::normal}};
+// +1 (reverse) or -1 (normal): the sign of the slip. Multiplying by it is exact, so a reverse
+// run's numbers are those of a run that never heard of a sense.
+constexpr double slip_sign(Sense sense) { return sense == Sense::normal ? -1.0 : 1.0; }
+
 // How a disc moves: integrated, or prescribed with one of the rigid basement blocks.
 enum class Kind : std::int8_t { free = 0, welded_footwall = 1, welded_hanging_wall = 2 };
 
@@ -64,10 +73,12 @@ struct Params {
 
   // ---- basement, welding, loading and time ------------------------------------------------
   double fault_dip = radians_from_degrees(45.0);  // basement fault dip [rad], in (0, pi/2)
+  Sense sense = Sense::reverse;       // the hanging wall moves up (reverse) or down (normal) the fault
   double weld_distance = 1.5;         // discs whose centre lies within this distance of the
                                       // basement top or a side wall are welded [length]
   long steps = 1056000;               // total steps (paper: 1,056,000)
-  double slip_per_step = 2.5e-5;      // hanging-wall displacement along the fault per step [length]
+  double slip_per_step = 2.5e-5;      // hanging-wall displacement along the fault per step, in the
+                                      // direction `sense` gives [length]
   double dt = 0.05;                   // time step [time]; must be <= dt_safety * critical dt
   double dt_safety = 0.5;             // accepted fraction of the critical step 2/omega_max
   double skin = 0.4;                  // Verlet-list skin [length]
@@ -213,6 +224,8 @@ inline constexpr std::tuple kParamTable{
           Effect::trajectory, 0, "bond neighbours with gap < bond-gap*(r_i + r_j)"),
     param(&Params::fault_dip, "fault_dip", "dip", "deg", within('(', 0, 90, ')', "degrees"), Effect::trajectory, 0,
           "basement fault dip, in (0, 90)"),
+    param(&Params::sense, "sense", "sense", "", Rule{}, Effect::trajectory, 0,
+          "fault sense: reverse (the hanging wall moves up the fault) | normal (down the fault)"),
     param(&Params::steps, "steps", "steps", "", greater_than(0), Effect::output, 0, "time steps to run"),
     param(&Params::slip_per_step, "slip_per_step", "slip-per-step", "length",
           within('[', 0, 0.05, ']', "(a tenth of the smallest disc radius per step)"), Effect::trajectory, 0,

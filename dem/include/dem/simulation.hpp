@@ -3,7 +3,7 @@
 // (dem/force_law.hpp), total force eq. 3 with damping -nu v and gravity, velocity Verlet eq. 4,
 // rigid basement blocks with a fault of dip delta through the tip at the basement top (DESIGN
 // section 3 conventions: X right, Y up, fault rising to the right, hanging wall on the left
-// moving up-dip).
+// moving up-dip, or down-dip with Params::sense = normal).
 #include <Eigen/Core>
 #include <cmath>
 #include <cstddef>
@@ -29,8 +29,15 @@ struct Geometry {
   double basement_top_y = 0;          // initial basement top (0)
   double tip_x = 0, tip_y = 0;        // initial fault tip, on the basement top mid-model
   double fault_dip_rad = 0;
-  // Hanging-wall motion per unit slip: up-dip, (cos dip, sin dip).
+  // Hanging-wall motion per unit (signed) slip: up-dip, (cos dip, sin dip).
   Eigen::Vector2d up_dip() const { return Eigen::Vector2d(std::cos(fault_dip_rad), std::sin(fault_dip_rad)); }
+  // The basement's convex corner on the fault after a signed slip s (> 0 reverse, < 0 normal):
+  // the upper end of the exposed fault face, where the cover's fault roots. Reverse: the
+  // hanging-wall corner, moved up-dip to tip + s (cos d, sin d); normal: the footwall corner at
+  // the initial tip (the hanging wall drops away from it and exposes the footwall's face).
+  Eigen::Vector2d fault_corner(double s) const {
+    return Eigen::Vector2d(tip_x, tip_y) + (s > 0 ? s : 0.0) * up_dip();
+  }
 };
 
 // What the constructor sets up (tests switch parts off; runs use the defaults).
@@ -53,7 +60,8 @@ class Simulation {
   const Params& params() const;
   const Geometry& geometry() const;
   long step() const;
-  double slip() const;                 // hanging-wall displacement along the fault [length]
+  double slip() const;                 // hanging-wall displacement along the fault, up-dip
+                                       // positive: > 0 reverse, < 0 normal [length]
   double time() const;                 // step * dt
   int particle_count() const;
 

@@ -53,11 +53,11 @@ TipPropagation tip_propagation(const TipTrackView& tip, const Geometry& g, const
   const Eigen::Vector2d tip0(g.tip_x, g.tip_y);
   std::vector<double> s, dist;
   for (std::size_t k = 0; k < tip.slip.size(); ++k) {
-    if (!(tip.slip[k] > 0)) continue;
+    if (!(std::abs(tip.slip[k]) > 0)) continue;
     const double x = tip.x[k], y = tip.y[k];
     // "In the cover": below both the initial and the final surface by the margin.
     if (!(y < lower_surface_at(initial_surface, final_surface, x) - o.breach_margin)) continue;
-    s.push_back(tip.slip[k]);
+    s.push_back(std::abs(tip.slip[k]));
     dist.push_back((Eigen::Vector2d(x, y) - tip0).dot(up));
   }
   m.samples = static_cast<int>(s.size());
@@ -65,7 +65,7 @@ TipPropagation tip_propagation(const TipTrackView& tip, const Geometry& g, const
   if (tip.x.empty()) return m;
   m.final_x = tip.x.back();
   m.final_y = tip.y.back();
-  const Eigen::Vector2d corner = tip0 + tip.slip.back() * up;
+  const Eigen::Vector2d corner = g.fault_corner(tip.slip.back());
   const double surface_above = profile_at(final_surface.x, final_surface.y, m.final_x);
   if (surface_above - corner.y() > 0) m.height_fraction = (m.final_y - corner.y()) / (surface_above - corner.y());
   m.breached = m.final_y >= surface_above - o.breach_margin;
@@ -177,8 +177,8 @@ FrontPropagation front_propagation(const std::vector<FrameView>& frames, const B
   const Eigen::Vector2d tip0(g.tip_x, g.tip_y);
   std::vector<double> s, dist;
   for (const FrameView& frame : frames) {
-    if (!(frame.slip > 0)) continue;
-    const Eigen::Vector2d corner = tip0 + frame.slip * up;
+    if (!(std::abs(frame.slip) > 0)) continue;
+    const Eigen::Vector2d corner = g.fault_corner(frame.slip);
     const Eigen::Matrix2Xd midpoints = broken_bond_midpoints(*frame.position, frame.step, bonds);
     const FaultFront f = fault_front(midpoints, corner, up, m.link);
     FrontSample sample;
@@ -197,7 +197,7 @@ FrontPropagation front_propagation(const std::vector<FrameView>& frames, const B
     // A front that is only the corner says nothing about propagation (its distance grows as the
     // slip by construction), so such frames stay out of the slope.
     if (sample.bonds > 0 && sample.in_cover) {
-      s.push_back(sample.slip);
+      s.push_back(std::abs(sample.slip));
       dist.push_back(sample.up_dip_distance);
     }
     m.fronts.push_back(sample);
@@ -206,7 +206,7 @@ FrontPropagation front_propagation(const std::vector<FrameView>& frames, const B
   if (s.size() >= 3) m.ps = least_squares_slope(s, dist);
   if (m.fronts.empty()) return m;
   const FrontSample& last = m.fronts.back();
-  const double corner_y = tip0.y() + last.slip * up.y();
+  const double corner_y = g.fault_corner(last.slip).y();
   const double surface_above = profile_at(final_surface.x, final_surface.y, last.x);
   if (surface_above - corner_y > 0) m.height_fraction = (last.y - corner_y) / (surface_above - corner_y);
   m.breached = last.y >= surface_above - o.breach_margin;

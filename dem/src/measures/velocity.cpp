@@ -47,7 +47,7 @@ namespace {
 struct TransitionGrid {
   GriddedField fraction, vector;
   Eigen::Matrix2Xd position, displacement;  // the free discs
-  Eigen::Vector2d corner = Eigen::Vector2d::Constant(NAN);  // moved basement corner at the window start
+  Eigen::Vector2d corner = Eigen::Vector2d::Constant(NAN);  // Geometry::fault_corner at the window start
 };
 
 TransitionGrid transition_grid(const Eigen::Matrix2Xd& start_position, double start_slip, const Eigen::Matrix2Xd& disp,
@@ -55,9 +55,9 @@ TransitionGrid transition_grid(const Eigen::Matrix2Xd& start_position, double st
                                const MeasureOptions& o) {
   TransitionGrid t;
   t.fraction.nx = 0;
-  if (disp.cols() != start_position.cols() || !(increment > 0)) return t;
+  if (disp.cols() != start_position.cols() || !(std::abs(increment) > 0)) return t;
   const Eigen::Vector2d up_dip = geo.up_dip();
-  t.corner = Eigen::Vector2d(geo.tip_x, geo.tip_y) + start_slip * up_dip;
+  t.corner = geo.fault_corner(start_slip);
   std::vector<Eigen::Index> free;
   for (Eigen::Index i = 0; i < disp.cols(); ++i)
     if (static_cast<std::size_t>(i) < kind.size() && kind[static_cast<std::size_t>(i)] == 0) free.push_back(i);
@@ -192,7 +192,7 @@ TransitionZone transition_zone(const Eigen::Matrix2Xd& start_position, double st
       ss += (t.displacement.col(i) - mean).squaredNorm();
       ++n;
     }
-    z.hanging_wall_scatter = std::sqrt(ss / n) / increment;
+    z.hanging_wall_scatter = std::sqrt(ss / n) / std::abs(increment);
   }
   z.rows = static_cast<int>(ys.size());
   if (z.rows == 0) return z;
