@@ -25,7 +25,7 @@ using namespace study;
 
 // Keys with their own sweep flag (a comma list each), in the order their axes are added; any
 // other key through --vary key=a,b,c.
-const char* const kAxisKeys[] = {"breaking-strain", "dip", "steps", "particles", "seed"};
+const char* const kAxisKeys[] = {"breaking-strain", "dip", "sense", "steps", "particles", "seed"};
 
 struct SweepOptions {
   std::vector<std::pair<std::string, std::string>> lists;  // kAxisKeys -> comma list

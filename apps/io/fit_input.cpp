@@ -206,6 +206,9 @@ double cover_thickness(const RunData& run) {
   return std::max(1.0, top - run.basement_top_y);
 }
 
+// Whether a frame has slipped in the run's sense (slip > 0 reverse, < 0 normal).
+bool slipped(const RunData& run, const RunFrame& f) { return f.slip * dem::slip_sign(run.sense) > 0; }
+
 // --frame: "last", "all", a step, or a comma list of steps and "last"; sorted, unique.
 std::vector<long> selected_frames(const FitInputOptions& o, const RunData& run) {
   std::set<long> steps;
@@ -217,7 +220,7 @@ std::vector<long> selected_frames(const FitInputOptions& o, const RunData& run) 
       steps.insert(run.frames.rbegin()->first);
     } else if (item == "all") {
       for (const auto& [step, f] : run.frames)
-        if (f.slip > 0) steps.insert(step);
+        if (slipped(run, f)) steps.insert(step);
     } else {
       const long step = parse_step(item, "--frame");
       if (!run.frames.count(step))
@@ -238,10 +241,12 @@ Input read_run_frame(const FitInputOptions& o, const RunData& run) {
   if (run.frames.empty()) throw input_error("RUN", o.run, "the run file has no frames (/frames is empty)");
   const std::vector<long> steps = selected_frames(o, run);
   const RunFrame& last = run.frames.at(steps.back());
-  if (steps.size() > 1 && !(last.slip > 0))
-    throw input_error("--frame", o.frame, "a multi-frame fit needs the last selected frame to have slip > 0");
+  if (steps.size() > 1 && !slipped(run, last))
+    throw input_error("--frame", o.frame,
+                      std::string("a multi-frame fit needs the last selected frame to have slip ") +
+                          (run.sense == dem::Sense::normal ? "< 0 (normal fault)" : "> 0"));
   for (long step : steps)
-    if (steps.size() > 1 && !(run.frames.at(step).slip > 0))
+    if (steps.size() > 1 && !slipped(run, run.frames.at(step)))
       throw input_error("--frame", std::to_string(step), "a frame with zero slip cannot join a multi-frame fit");
   const std::vector<Eigen::Index> ids = free_discs(run);
   if (ids.empty()) throw input_error("RUN", o.run, "the run file has no free cover discs (/particles/kind all welded)");
@@ -350,8 +355,10 @@ Input read_run_velocity(const FitInputOptions& o, const RunData& run) {
   const Extent e = extent_of(in.problem.velocity.position);
   set_spec(in.defaults, fit::kTipX, std::clamp(tx, e.x_min, e.x_max), e.x_min, e.x_max);
   set_spec(in.defaults, fit::kTipY, std::clamp(ty, run.basement_top_y, e.y_max), run.basement_top_y, e.y_max);
-  const double increment = static_cast<double>(b - a) * run.slip_per_step;
-  set_spec(in.defaults, fit::kSlip, increment, 0.5 * std::min(increment, 2 * increment), 1.5 * std::max(increment, 0.5 * increment));
+  // Signed: a normal run's hanging wall moves down-dip (trishear slip < 0).
+  const double increment = slip_between(run, a, b);
+  set_spec(in.defaults, fit::kSlip, increment, std::min(0.5 * increment, 1.5 * increment),
+           std::max(0.5 * increment, 1.5 * increment));
   if (increment == 0) set_spec(in.defaults, fit::kSlip, 0, 0, 1);
   in.default_free = {fit::kTipX, fit::kTipY, fit::kApex};
   return in;

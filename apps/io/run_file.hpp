@@ -72,6 +72,11 @@ struct RunData {
   std::map<long, SurfaceSample> surface;
 };
 
+// The signed slip between steps a and b of a run: (b - a) slip_per_step, < 0 for a normal fault.
+inline double slip_between(const RunData& run, long a, long b) {
+  return static_cast<double>(b - a) * run.slip_per_step * dem::slip_sign(run.sense);
+}
+
 // Writes `data` to `path`, creating or truncating it. Callers write to an AtomicOutput's
 // temporary path and commit.
 void write_run_file(const std::filesystem::path& path, const RunData& data);

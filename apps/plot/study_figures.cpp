@@ -73,7 +73,11 @@ std::vector<const RunFrame*> paper_frames(const RunData& run) {
 void plot_frames(const RunData& run, const fs::path& output) {
   if (run.frames.empty()) throw input_error("input", "run file", "has no frames to draw");
   const std::vector<const RunFrame*> frames = paper_frames(run);
-  const double depth = 6.0;  // basement shown below the cover [length]
+  // Basement shown below the cover [length]: 6 units, and below a normal fault's hanging wall,
+  // which drops by |slip| sin(dip).
+  double drop = 0;
+  for (const RunFrame* f : frames) drop = std::max(drop, -f->slip * std::sin(dem::radians_from_degrees(run.fault_dip_deg)));
+  const double depth = 6.0 + drop;
   const double height = cover_top(run) + 4.0, gap = 4.0, pitch = height + depth + gap;
   const auto n = static_cast<double>(frames.size());
   const plot::Box box{0, run.width, -depth - (n - 1) * pitch, height};
@@ -161,14 +165,16 @@ void plot_vectors(const RunData& run, const fs::path& input, const StudyPlotOpti
   // side of the moved basement corner.
   const dem::Geometry geometry = study::run_geometry(run);
   const RunFrame& f = start->second;
-  const double corner_x = run.tip_x + f.slip * geometry.up_dip().x();
+  const double corner_x = geometry.fault_corner(f.slip).x();
   const double half = std::max(10.0, 1.5 * (top - run.basement_top_y));
-  const plot::Box box{std::max(0.0, corner_x - half), std::min(run.width, corner_x + half), -4.0, top};
+  // Down to 4 units below the basement top, or below a normal fault's dropped hanging wall.
+  const double bottom = std::min(0.0, f.slip) * geometry.up_dip().y() - 4.0;
+  const plot::Box box{std::max(0.0, corner_x - half), std::min(run.width, corner_x + half), bottom, top};
   // The transition zone shaded: cells of free discs whose mean displacement along the fault lies
   // between 1 - transition_fraction and transition_fraction of the slip increment (neither the
   // rigid hanging wall nor the fixed footwall; the cells dem::transition_zone measures).
   const study::MeasureOptions measure;
-  const double increment = static_cast<double>(b - a) * run.slip_per_step;
+  const double increment = slip_between(run, a, b);
   std::vector<Eigen::Index> free;
   for (std::size_t i = 0; i < run.kind.size(); ++i)
     if (run.kind[i] == 0) free.push_back(static_cast<Eigen::Index>(i));
@@ -180,7 +186,7 @@ void plot_vectors(const RunData& run, const fs::path& input, const StudyPlotOpti
   const dem::GriddedField zone_cells = dem::grid_displacement(free_pos, free_disp, measure.transition_cell);
   const Color shade{0.95, 0.60, 0.15, 0.35};
   std::vector<Canvas::LegendEntry> legend = {{"displacement x " + std::to_string(static_cast<int>(o.exaggeration)), Stroke{}, false, {}}};
-  if (increment > 0) {
+  if (std::abs(increment) > 0) {
     // Labels of at most ~20 characters: the legend's columns are 120 pt wide.
     legend.push_back({"transition " + std::to_string(static_cast<int>(std::lround(100 * (1 - measure.transition_fraction)))) + "-" +
                           std::to_string(static_cast<int>(std::lround(100 * measure.transition_fraction))) + " %",
@@ -193,7 +199,7 @@ void plot_vectors(const RunData& run, const fs::path& input, const StudyPlotOpti
   Canvas c(out.temp_path(), Canvas::format_for(output, "-o"), box, layout);
   if (f.footwall_outline.cols() > 2) c.polygon(f.footwall_outline, dem_palette::footwall);
   if (f.hanging_wall_outline.cols() > 2) c.polygon(f.hanging_wall_outline, dem_palette::hanging_wall);
-  if (increment > 0)
+  if (std::abs(increment) > 0)
     for (int r = 0; r < zone_cells.ny; ++r)
       for (int col = 0; col < zone_cells.nx; ++col) {
         if (zone_cells.count(r, col) == 0) continue;

@@ -1,7 +1,10 @@
 #include "study/ensemble.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
+
+#include "config/dem_params.hpp"
 
 namespace tridem::app::study {
 
@@ -341,6 +344,17 @@ const std::vector<Column<FrameRow>>& frame_columns() {
   return columns;
 }
 
+std::vector<Column<CaseMeasures>> case_columns(const std::vector<CaseEnsemble>& cases) {
+  std::vector<Column<CaseMeasures>> columns = table_columns();
+  const bool normal = std::any_of(cases.begin(), cases.end(), [](const CaseEnsemble& e) {
+    return std::any_of(e.runs.begin(), e.runs.end(), [](const CaseMeasures& m) { return m.sense == dem::Sense::normal; });
+  });
+  if (!normal) return columns;
+  const auto dip = std::find_if(columns.begin(), columns.end(), [](const auto& c) { return c.name == "dip_deg"; });
+  columns.insert(dip + 1, text("sense", [](const CaseMeasures& m) { return sense_name(m.sense); }));
+  return columns;
+}
+
 template <class Row>
 std::string ensemble_csv(const std::vector<Column<Row>>& columns, const std::vector<std::vector<Row>>& groups) {
   std::ostringstream out;
@@ -369,7 +383,7 @@ template std::string ensemble_csv(const std::vector<Column<WindowRow>>&, const s
 template std::string ensemble_csv(const std::vector<Column<FrameRow>>&, const std::vector<std::vector<FrameRow>>&);
 
 std::string packings_csv(const std::vector<CaseEnsemble>& cases) {
-  const auto& columns = table_columns();
+  const std::vector<Column<CaseMeasures>> columns = case_columns(cases);
   std::ostringstream out;
   out << "case,packing,seed";
   for (std::size_t k = 1; k < columns.size(); ++k) out << ',' << columns[k].name;

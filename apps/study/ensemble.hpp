@@ -53,6 +53,10 @@ struct FrameRow {
 };
 
 const std::vector<Column<CaseMeasures>>& table_columns();  // table.csv, packings.csv
+// The columns of table.csv and packings.csv for these cases: table_columns(), and a text column
+// `sense` after dip_deg when some run is a normal fault (a study of reverse faults keeps the
+// columns it had before the sense existed).
+std::vector<Column<CaseMeasures>> case_columns(const std::vector<CaseEnsemble>& cases);
 const std::vector<Column<WindowRow>>& window_columns();    // velocity.csv
 const std::vector<Column<FrameRow>>& frame_columns();      // frames.csv
 

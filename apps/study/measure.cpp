@@ -6,6 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 
 #include <nlohmann/json.hpp>
@@ -34,7 +35,7 @@ const FrontSample* front_at(const CaseMeasures& m, long step) {
 // See VelocityWindowFit::dem_hw_boundary_dip_deg and VelocityWindowFit::zone.
 void measure_transition(const RunData& run, long a, long b, const Eigen::Matrix2Xd& disp, const MeasureOptions& o,
                         const CaseMeasures& m, VelocityWindowFit& v) {
-  v.slip_increment = static_cast<double>(b - a) * run.slip_per_step;
+  v.slip_increment = slip_between(run, a, b);
   const auto frame = run.frames.find(a);
   if (frame == run.frames.end()) return;
   const dem::Geometry g = run_geometry(run);
@@ -44,10 +45,12 @@ void measure_transition(const RunData& run, long a, long b, const Eigen::Matrix2
   v.dem_hw_boundary_antithetic = h.antithetic;
   v.dem_boundary_rows = h.rows;
   v.zone = dem::transition_zone(frame->second.position, frame->second.slip, disp, v.slip_increment, run.kind, g, o);
-  v.hw_vector_misalignment_deg = std::abs(v.zone.hanging_wall_angle_deg - run.fault_dip_deg);
+  // The hanging wall moves at the dip (reverse) or at dip - 180 deg (normal: down-dip, to the left).
+  const double motion_deg = run.sense == dem::Sense::normal ? run.fault_dip_deg - 180.0 : run.fault_dip_deg;
+  v.hw_vector_misalignment_deg = std::abs(v.zone.hanging_wall_angle_deg - motion_deg);
   const Eigen::Vector2d apex(v.zone.apex_x, v.zone.apex_y);
   if (!apex.allFinite()) return;
-  const Eigen::Vector2d corner = Eigen::Vector2d(run.tip_x, run.tip_y) + frame->second.slip * g.up_dip();
+  const Eigen::Vector2d corner = g.fault_corner(frame->second.slip);
   v.apex_distance = (apex - corner).norm();
   if (const FrontSample* f = front_at(m, a)) v.apex_distance = std::min(v.apex_distance, (apex - Eigen::Vector2d(f->x, f->y)).norm());
 }
@@ -65,6 +68,12 @@ void measure_bed_tops(const RunData& run, const dem::SurfaceProfile& initial_sur
                              dem::bed_tops(last.position, run.radius, run.bed, beds, run.width),
                              dem::broken_bond_midpoints(last.position, last.step, bonds), fault, run.width,
                              run.basement_top_y, o);
+  // The anticlinal hinge is the upper one: the hanging-wall side's (left) in a reverse run, the
+  // footwall side's (right) in a normal run, where the left hinge is the synclinal one.
+  if (run.sense == dem::Sense::normal) {
+    std::swap(m.beds.anticline_thickness_ratio, m.beds.syncline_thickness_ratio);
+    std::swap(m.beds.anticline_broken_density, m.beds.syncline_broken_density);
+  }
   m.upper_bed = beds - 2;
   const double half = 0.5 * (dem::median(initial_surface.y) + run.basement_top_y);
   for (int k = 0; k < beds; ++k) {
@@ -73,7 +82,7 @@ void measure_bed_tops(const RunData& run, const dem::SurfaceProfile& initial_sur
     if (m.deep_bed < 0 && std::isfinite(m.beds.top[static_cast<std::size_t>(k)].zone_width)) m.deep_bed = k;
   }
   const dem::SurfaceMeasures& mid = m.beds.top[static_cast<std::size_t>(m.mid_bed)];
-  const Eigen::Vector2d corner = Eigen::Vector2d(run.tip_x, run.tip_y) + last.slip * run_geometry(run).up_dip();
+  const Eigen::Vector2d corner = run_geometry(run).fault_corner(last.slip);
   m.mid_bed_hw_fraction = dem::hanging_wall_fraction(mid.hinge_left, mid.hinge_right, corner, run.fault_dip_deg / kDeg,
                                                      0.5 * (mid.footwall_level + mid.hanging_wall_level));
   if (m.deep_bed >= 0) m.zone_widening = m.zone_width - m.beds.top[static_cast<std::size_t>(m.deep_bed)].zone_width;
@@ -143,10 +152,11 @@ CaseMeasures measure_run(const RunData& run, const MeasureOptions& o) {
   CaseMeasures m;
   m.breaking_strain = run.breaking_strain;
   m.dip_deg = run.fault_dip_deg;
+  m.sense = run.sense;
   m.particles = run.particles;
   m.steps = run.steps;
   m.seed = run.seed;
-  m.final_slip = run.frames.empty() ? static_cast<double>(run.steps) * run.slip_per_step : run.frames.rbegin()->second.slip;
+  m.final_slip = run.frames.empty() ? slip_between(run, 0, run.steps) : run.frames.rbegin()->second.slip;
   m.bonds = static_cast<long>(run.break_step.size());
   m.broken_bonds = static_cast<long>(std::count_if(run.break_step.begin(), run.break_step.end(), [](std::int64_t s) { return s >= 0; }));
   if (run.surface.empty()) return m;
@@ -168,7 +178,7 @@ CaseMeasures measure_run(const RunData& run, const MeasureOptions& o) {
   m.zone_hinge_right = surface.hinge_right;
   m.surface_chord_dip_deg = surface.chord_dip_deg;
   m.zone_hw_fraction = dem::hanging_wall_fraction(surface.hinge_left, surface.hinge_right,
-                                                  Eigen::Vector2d(g.tip_x, g.tip_y) + m.final_slip * g.up_dip(),
+                                                  g.fault_corner(m.final_slip),
                                                   g.fault_dip_rad, 0.5 * (surface.footwall_level + surface.hanging_wall_level));
 
   const dem::TipPropagation tip =
@@ -222,7 +232,7 @@ CaseMeasures measure_run(const RunData& run, const MeasureOptions& o) {
   m.localisation_index = last_front.localisation;
   if (last_front.broken > 0) m.front_cluster_fraction = static_cast<double>(last_front.bonds) / last_front.broken;
   if (last_front.bonds > 0) {
-    const Eigen::Vector2d r = Eigen::Vector2d(last_front.x, last_front.y) - (Eigen::Vector2d(g.tip_x, g.tip_y) + last_front.slip * g.up_dip());
+    const Eigen::Vector2d r = Eigen::Vector2d(last_front.x, last_front.y) - g.fault_corner(last_front.slip);
     m.front_line_angle_deg = std::atan2(r.y(), r.x()) * kDeg;
   }
   measure_bed_tops(run, initial, o, m);

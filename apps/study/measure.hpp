@@ -69,6 +69,7 @@ struct CaseMeasures {
   int packing = 1;                // packing k of the case (assembly seed = the case's seed + k - 1)
   std::uint64_t seed = 0;         // the run's assembly seed
   double breaking_strain = NAN, dip_deg = NAN;
+  dem::Sense sense = dem::Sense::reverse;  // the run file's sense (slips < 0 when normal)
   long particles = 0, steps = 0;
   double final_slip = NAN;
   // Tip propagation: slope of the tracked tip's distance from the initial basement tip, along the

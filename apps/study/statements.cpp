@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <map>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -43,20 +44,31 @@ std::string stats_text(const Stats& s) {
   return g3(s.mean) + " ± " + g3(s.sd) + " (" + std::to_string(s.n) + ")";
 }
 
+// The cases of one fault sense. Reverse: the paper's selections. Normal (extension, beyond the
+// paper): the strength series is the normal cases at their most frequent dip, the dip series
+// those at breaking strain 0.05, and the standard model's checks read every normal case, each
+// on its own (the paper's standard is a reverse model; see select()).
 struct Study {
+  dem::Sense sense = dem::Sense::reverse;
   std::vector<const CaseEnsemble*> all, strengths, dips;
   const CaseEnsemble* standard = nullptr;
   const CaseEnsemble* weak = nullptr;
   const CaseEnsemble* strong = nullptr;
+  double strength_dip = 45;
 
-  explicit Study(const std::vector<CaseEnsemble>& cases) {
+  Study(const std::vector<CaseEnsemble>& cases, dem::Sense of_sense) : sense(of_sense) {
+    std::map<double, int> at_dip;
+    for (const CaseEnsemble& e : cases)
+      if (!e.runs.empty() && e.runs.front().sense == sense) ++at_dip[e.runs.front().dip_deg];
+    if (sense == dem::Sense::normal && !at_dip.empty())
+      strength_dip = std::max_element(at_dip.begin(), at_dip.end(), [](auto& a, auto& b) { return a.second < b.second; })->first;
     for (const CaseEnsemble& e : cases) {
-      if (e.runs.empty()) continue;
+      if (e.runs.empty() || e.runs.front().sense != sense) continue;
       const CaseMeasures& m = e.runs.front();
       all.push_back(&e);
-      if (near(m.dip_deg, 45)) strengths.push_back(&e);
+      if (near(m.dip_deg, strength_dip)) strengths.push_back(&e);
       if (near(m.breaking_strain, 0.05)) dips.push_back(&e);
-      if (near(m.dip_deg, 45) && near(m.breaking_strain, 0.05)) standard = &e;
+      if (sense == dem::Sense::reverse && near(m.dip_deg, 45) && near(m.breaking_strain, 0.05)) standard = &e;
     }
     std::stable_sort(strengths.begin(), strengths.end(),
                      [](auto* a, auto* b) { return a->runs.front().breaking_strain < b->runs.front().breaking_strain; });
@@ -70,6 +82,10 @@ struct Study {
   }
 };
 
+bool has_cases(const std::vector<CaseEnsemble>& cases, dem::Sense sense) {
+  return std::any_of(cases.begin(), cases.end(), [&](const CaseEnsemble& e) { return !e.runs.empty() && e.runs.front().sense == sense; });
+}
+
 std::string eps_label(const CaseEnsemble* e) { return "eps_b " + num(e->runs.front().breaking_strain); }
 std::string dip_label(const CaseEnsemble* e) { return "dip " + num(e->runs.front().dip_deg); }
 
@@ -80,6 +96,13 @@ std::vector<std::pair<std::string, const CaseEnsemble*>> select(const Study& s, 
   auto two = [](const std::string& la, const CaseEnsemble* a, const std::string& lb, const CaseEnsemble* b) {
     return a && b ? P{{la, a}, {lb, b}} : P{};
   };
+  if (s.sense == dem::Sense::normal) {
+    // No standard model among normal faults: its checks read every case (each must agree), its
+    // frames the strongest cover's, and "standard vs strongest" the weakest against the strongest.
+    if (c == Cases::standard) c = Cases::every;
+    if (c == Cases::frames_standard) c = Cases::frames_strong;
+    if (c == Cases::standard_strong) c = Cases::weak_and_strong;
+  }
   switch (c) {
     case Cases::standard: case Cases::frames_standard: return one("standard", s.standard);
     case Cases::weak: return s.weak ? one(eps_label(s.weak), s.weak) : P{};
@@ -180,6 +203,18 @@ struct Statement {
   std::vector<Check> checks;
   std::vector<std::string> also;  // columns reported beside, on the first check's cases
 };
+
+// The statements that are about contraction or quote a number of the paper's reverse models,
+// not applicable to normal faults: S4 (the standard model's 25 deg), S6, S11, S13, S14 and S25
+// (thickening and hinge faulting of a contractional fold), S7 (the 45 deg of the standard
+// model's fault), S8 (a hanging-wall anticline and footwall syncline: the drag folds of a
+// reverse fault), S29 (the antithetic boundary of Fig. 11b). The others are geometric or
+// kinematic (widening, asymmetry, steepening, localisation, p/s, the velocity field) and are
+// evaluated on the normal cases as on the reverse ones.
+bool applies_to_normal_faults(const std::string& id) {
+  static const std::set<std::string> contraction = {"S4", "S6", "S7", "S8", "S11", "S13", "S14", "S25", "S29"};
+  return contraction.count(id) == 0;
+}
 
 // Every statement of sections 3 and 4 (the list and rules of docs/sweep.md). Existing statements
 // 1-7 of the earlier table are S4, S7, S9, S15, S20, S24, S29 with their measures.
@@ -413,6 +448,7 @@ Verdict trend(const std::vector<Stats>& points, bool increasing, std::vector<int
 }
 
 std::string verdict_text(Verdict v) {
+  if (v == Verdict::not_applicable) return "not applicable (normal fault)";
   return v == Verdict::agrees ? "agrees" : v == Verdict::differs ? "differs" : "undetermined";
 }
 
@@ -436,6 +472,11 @@ std::vector<StatementResult> evaluate_all(const Study& s) {
   std::vector<StatementResult> out;
   for (Statement& st : statements()) {
     StatementResult r{std::move(st), {}, {}, Verdict::undetermined};
+    if (s.sense == dem::Sense::normal && !applies_to_normal_faults(r.statement.id)) {
+      r.verdict = Verdict::not_applicable;
+      out.push_back(std::move(r));
+      continue;
+    }
     std::vector<Verdict> verdicts;
     for (const Check& c : r.statement.checks) {
       CheckResult k{c, points_of(s, c.column, c.cases), {}, Verdict::undetermined};
@@ -460,32 +501,51 @@ std::string cases_of(const Statement& st) {
 
 }  // namespace
 
-std::string statements_markdown(const std::vector<CaseEnsemble>& cases) {
-  const Study s(cases);
+namespace {
+
+// The statements table of one sense's cases (reverse: the paper's header, as before normal
+// faults existed).
+constexpr const char* kRules =
+    "Numbers are mean ± sd (n) over the packings of a case (n: the packings that measured it). Rules "
+    "(docs/sweep.md): a threshold holds when mean ± 2 standard errors (sd / sqrt(n)) lies on its side (agrees), "
+    "the opposite side (differs), else undetermined; a trend holds when every neighbouring pair differs in the "
+    "stated direction by more than 2 sqrt(sd_a^2/n_a + sd_b^2/n_b), else the extremes decide with that margin. "
+    "Every verdict needs n >= 2 (one packing has no scatter: undetermined). A statement with several checks "
+    "agrees when all agree and differs when one differs. Column names are those of table.csv / frames.csv. "
+    "A statement resting on a fit reports `*_converged` beside it: the fraction of packings whose fit file "
+    "says the fit converged (n: the packings whose fit file says either; n/a: none does); a history fit known "
+    "not to have converged gives no `hist_ps_determined`.";
+
+// `alone`: the study has no reverse cases, so the normal section opens the file.
+void statements_section(std::ostringstream& out, const Study& s, bool alone = false) {
   std::size_t most = 0, fewest = 0;
   for (const CaseEnsemble* e : s.all) {
     most = std::max(most, e->runs.size());
     fewest = fewest == 0 ? e->runs.size() : std::min(fewest, e->runs.size());
   }
-  std::ostringstream out;
-  out << "# The paper's statements against this study\n\n"
-         "Finch, Hardy & Gawthorpe (2003), sections 3 and 4. Standard model: dip 45 deg, breaking strain 0.05; "
-         "strength series at dip 45 (weakest and strongest cover in this study: "
-      << (s.weak ? num(s.weak->runs.front().breaking_strain) : "n/a") << " and "
-      << (s.strong ? num(s.strong->runs.front().breaking_strain) : "n/a") << "); dip series at breaking strain 0.05. "
-      << "Packings per case: " << (most == fewest ? std::to_string(most) : std::to_string(fewest) + " to " + std::to_string(most))
-      << ".\n\nNumbers are mean ± sd (n) over the packings of a case (n: the packings that measured it). Rules "
-         "(docs/sweep.md): a threshold holds when mean ± 2 standard errors (sd / sqrt(n)) lies on its side (agrees), "
-         "the opposite side (differs), else undetermined; a trend holds when every neighbouring pair differs in the "
-         "stated direction by more than 2 sqrt(sd_a^2/n_a + sd_b^2/n_b), else the extremes decide with that margin. "
-         "Every verdict needs n >= 2 (one packing has no scatter: undetermined). A statement with several checks "
-         "agrees when all agree and differs when one differs. Column names are those of table.csv / frames.csv. "
-         "A statement resting on a fit reports `*_converged` beside it: the fraction of packings whose fit file "
-         "says the fit converged (n: the packings whose fit file says either; n/a: none does); a history fit known "
-         "not to have converged gives no `hist_ps_determined`.\n\n";
+  const std::string packings = most == fewest ? std::to_string(most) : std::to_string(fewest) + " to " + std::to_string(most);
+  if (s.sense == dem::Sense::normal) {
+    out << (alone ? "# The paper's statements against this study: normal faults\n\n" : "\n## Normal-fault cases\n\n")
+        << "The same statements on the cases with `sense = normal` alone (beyond the paper, which models reverse "
+           "faults): strength series at dip " << num(s.strength_dip) << " (weakest and strongest cover: "
+        << (s.weak ? num(s.weak->runs.front().breaking_strain) : "n/a") << " and "
+        << (s.strong ? num(s.strong->runs.front().breaking_strain) : "n/a")
+        << "); there is no standard model, so its checks read every normal case (each must agree), its stored "
+           "frames the strongest cover's, and \"standard vs strongest\" the weakest against the strongest. "
+           "Statements about contraction or quoting a number of the paper's reverse models are not applicable "
+           "(docs/sweep.md). Packings per case: " << packings << ". " << (alone ? kRules : "Rules as above.") << "\n\n";
+  } else {
+    out << "# The paper's statements against this study\n\n"
+           "Finch, Hardy & Gawthorpe (2003), sections 3 and 4. Standard model: dip 45 deg, breaking strain 0.05; "
+           "strength series at dip 45 (weakest and strongest cover in this study: "
+        << (s.weak ? num(s.weak->runs.front().breaking_strain) : "n/a") << " and "
+        << (s.strong ? num(s.strong->runs.front().breaking_strain) : "n/a") << "); dip series at breaking strain 0.05. "
+        << "Packings per case: " << packings
+        << ".\n\n" << kRules << "\n\n";
+  }
   out << "| id | statement (paper) | case(s) | measure | ensemble: mean ± sd (n) | rule | verdict |\n"
          "|---|---|---|---|---|---|---|\n";
-  int agree = 0, differ = 0;
+  int agree = 0, differ = 0, not_applicable = 0;
   for (const StatementResult& r : evaluate_all(s)) {
     std::string numbers, rules;
     for (const CheckResult& k : r.checks) {
@@ -499,34 +559,55 @@ std::string statements_markdown(const std::vector<CaseEnsemble>& cases) {
         << r.statement.definition << " | " << numbers << " | " << rules << " | " << verdict_text(r.verdict) << " |\n";
     agree += r.verdict == Verdict::agrees;
     differ += r.verdict == Verdict::differs;
+    not_applicable += r.verdict == Verdict::not_applicable;
   }
   const int all = static_cast<int>(statements().size());
-  out << "\n" << agree << " agree, " << differ << " differ, " << all - agree - differ << " undetermined of " << all
-      << " statements.\n";
+  out << "\n" << agree << " agree, " << differ << " differ, " << all - agree - differ - not_applicable << " undetermined";
+  if (s.sense == dem::Sense::normal) out << ", " << not_applicable << " not applicable";
+  out << " of " << all << " statements.\n";
+  if (s.sense == dem::Sense::normal) return;
   out << "\nMeasures and their definitions: docs/sweep.md (\"Measures\", \"Statement measures\"). A symmetric trishear "
          "zone around a fault at angle f has its hanging-wall boundary at f + apex/2 from the horizontal, so with "
          "f = 45 deg an antithetic dip below 45 deg needs apex > 180 deg: S29 is judged on the DEM field.\n";
+}
+
+void statements_rows(std::ostringstream& out, const Study& study) {
+  const std::string prefix = study.sense == dem::Sense::normal ? "normal faults: " : "";
+  for (const StatementResult& r : evaluate_all(study)) {
+    auto rows = [&](const std::string& check, const std::string& column, const std::string& rule, const std::string& verdict,
+                    const std::vector<std::pair<std::string, Stats>>& points, const std::string& cases) {
+      const std::string head = r.statement.id + "," + verdict_text(r.verdict) + "," + check + "," + column + "," +
+                               csv_field(prefix + cases) + "," + csv_field(rule) + "," + verdict + ",";
+      if (points.empty()) out << head << "n/a,n/a,n/a,0\n";
+      for (const auto& [label, st] : points)
+        out << head << csv_field(label) << ',' << num(st.mean) << ',' << num(st.sd) << ',' << st.n << '\n';
+    };
+    if (r.verdict == Verdict::not_applicable) rows("", "", "", "", {}, cases_of(r.statement));
+    for (std::size_t k = 0; k < r.checks.size(); ++k) {
+      const Check& c = r.checks[k].check;
+      rows(std::to_string(k + 1), c.column, rule_text(c.rule, c.cases), verdict_text(r.checks[k].verdict), r.checks[k].points,
+           cases_text(c.cases));
+    }
+    for (const auto& [column, points] : r.also) rows("also", column, "", "", points, cases_text(r.statement.checks.front().cases));
+  }
+}
+
+}  // namespace
+
+std::string statements_markdown(const std::vector<CaseEnsemble>& cases) {
+  std::ostringstream out;
+  const bool normal = has_cases(cases, dem::Sense::normal), reverse = !normal || has_cases(cases, dem::Sense::reverse);
+  if (reverse) statements_section(out, Study(cases, dem::Sense::reverse));
+  if (normal) statements_section(out, Study(cases, dem::Sense::normal), !reverse);
   return out.str();
 }
 
 std::string statements_csv(const std::vector<CaseEnsemble>& cases) {
   std::ostringstream out;
   out << "id,verdict,check,column,cases,rule,check_verdict,point,mean,sd,n\n";
-  for (const StatementResult& r : evaluate_all(Study(cases))) {
-    auto rows = [&](const std::string& check, const std::string& column, const std::string& rule, const std::string& verdict,
-                    const std::vector<std::pair<std::string, Stats>>& points, Cases c) {
-      const std::string head = r.statement.id + "," + verdict_text(r.verdict) + "," + check + "," + column + "," +
-                               csv_field(cases_text(c)) + "," + csv_field(rule) + "," + verdict + ",";
-      if (points.empty()) out << head << "n/a,n/a,n/a,0\n";
-      for (const auto& [label, st] : points)
-        out << head << csv_field(label) << ',' << num(st.mean) << ',' << num(st.sd) << ',' << st.n << '\n';
-    };
-    for (std::size_t k = 0; k < r.checks.size(); ++k) {
-      const Check& c = r.checks[k].check;
-      rows(std::to_string(k + 1), c.column, rule_text(c.rule, c.cases), verdict_text(r.checks[k].verdict), r.checks[k].points, c.cases);
-    }
-    for (const auto& [column, points] : r.also) rows("also", column, "", "", points, r.statement.checks.front().cases);
-  }
+  const bool normal = has_cases(cases, dem::Sense::normal);
+  if (!normal || has_cases(cases, dem::Sense::reverse)) statements_rows(out, Study(cases, dem::Sense::reverse));
+  if (normal) statements_rows(out, Study(cases, dem::Sense::normal));
   return out.str();
 }
 

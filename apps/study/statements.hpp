@@ -9,7 +9,8 @@
 
 namespace tridem::app::study {
 
-enum class Verdict { agrees, differs, undetermined };
+// not_applicable: a statement about contraction, on normal-fault cases.
+enum class Verdict { agrees, differs, undetermined, not_applicable };
 
 // A threshold rule on one ensemble (mean +- 2 standard errors, sd / sqrt(n)): `above` agrees when
 // mean - 2 SE > t, differs when mean + 2 SE < t; `below` the mirror; `within` agrees when the
@@ -28,11 +29,14 @@ Verdict trend(const std::vector<Stats>& points, bool increasing, std::vector<int
 
 std::string verdict_text(Verdict v);
 
-// statements.md: every statement S1-S35 as a row, and a count of the verdicts.
+// statements.md: every statement S1-S35 as a row, and a count of the verdicts; the reverse-fault
+// cases first (the paper's models), then, when the study has normal-fault cases, the same table
+// on those alone (contractional statements "not applicable (normal fault)").
 std::string statements_markdown(const std::vector<CaseEnsemble>& cases);
 // statements.csv: one row per point of each check (a case, or a stored frame) and of each
 // reported-beside column: id, the statement's verdict, check (1, 2, ... or `also`), column,
-// cases, rule, the check's verdict, point (its label), mean, sd, n.
+// cases, rule, the check's verdict, point (its label), mean, sd, n. Rows of normal-fault cases
+// follow, their cases prefixed "normal faults: ".
 std::string statements_csv(const std::vector<CaseEnsemble>& cases);
 
 }  // namespace tridem::app::study

@@ -95,7 +95,7 @@ std::string significant(double v) {
 std::string table_csv(const std::vector<CaseEnsemble>& cases) {
   std::vector<std::vector<CaseMeasures>> groups;
   for (const CaseEnsemble& e : cases) groups.push_back(e.runs);
-  return ensemble_csv(table_columns(), groups);
+  return ensemble_csv(case_columns(cases), groups);
 }
 
 std::string velocity_csv(const std::vector<CaseEnsemble>& cases) {
