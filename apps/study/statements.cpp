@@ -86,6 +86,17 @@ bool has_cases(const std::vector<CaseEnsemble>& cases, dem::Sense sense) {
   return std::any_of(cases.begin(), cases.end(), [&](const CaseEnsemble& e) { return !e.runs.empty() && e.runs.front().sense == sense; });
 }
 
+// The selection a check reads in this study. No standard model among normal faults: its checks
+// read every case (each must agree), its frames the strongest cover's, and "standard vs
+// strongest" the weakest against the strongest.
+Cases for_sense(const Study& s, Cases c) {
+  if (s.sense == dem::Sense::reverse) return c;
+  if (c == Cases::standard) return Cases::every;
+  if (c == Cases::frames_standard) return Cases::frames_strong;
+  if (c == Cases::standard_strong) return Cases::weak_and_strong;
+  return c;
+}
+
 std::string eps_label(const CaseEnsemble* e) { return "eps_b " + num(e->runs.front().breaking_strain); }
 std::string dip_label(const CaseEnsemble* e) { return "dip " + num(e->runs.front().dip_deg); }
 
@@ -96,13 +107,7 @@ std::vector<std::pair<std::string, const CaseEnsemble*>> select(const Study& s, 
   auto two = [](const std::string& la, const CaseEnsemble* a, const std::string& lb, const CaseEnsemble* b) {
     return a && b ? P{{la, a}, {lb, b}} : P{};
   };
-  if (s.sense == dem::Sense::normal) {
-    // No standard model among normal faults: its checks read every case (each must agree), its
-    // frames the strongest cover's, and "standard vs strongest" the weakest against the strongest.
-    if (c == Cases::standard) c = Cases::every;
-    if (c == Cases::frames_standard) c = Cases::frames_strong;
-    if (c == Cases::standard_strong) c = Cases::weak_and_strong;
-  }
+  c = for_sense(s, c);
   switch (c) {
     case Cases::standard: case Cases::frames_standard: return one("standard", s.standard);
     case Cases::weak: return s.weak ? one(eps_label(s.weak), s.weak) : P{};
@@ -492,10 +497,18 @@ std::vector<StatementResult> evaluate_all(const Study& s) {
 }
 
 // Every check's cases, each once, in order.
-std::string cases_of(const Statement& st) {
+// A selection as this study reads it: the normal strength series at its own dip.
+std::string cases_text(const Study& s, Cases c) {
+  std::string t = cases_text(for_sense(s, c));
+  if (s.sense == dem::Sense::normal)
+    if (const auto at = t.find("dip 45"); at != std::string::npos && c != Cases::standard) t.replace(at, 6, "dip " + num(s.strength_dip));
+  return t;
+}
+
+std::string cases_of(const Statement& st, const Study& s) {
   std::string t;
   for (const Check& c : st.checks)
-    if (t.find(cases_text(c.cases)) == std::string::npos) t += (t.empty() ? "" : "; ") + cases_text(c.cases);
+    if (t.find(cases_text(s, c.cases)) == std::string::npos) t += (t.empty() ? "" : "; ") + cases_text(s, c.cases);
   return t;
 }
 
@@ -552,10 +565,10 @@ void statements_section(std::ostringstream& out, const Study& s, bool alone = fa
       const Check& c = k.check;
       numbers += (numbers.empty() ? "" : "<br>") + std::string("`") + c.column + "`: " + points_text(k.points) +
                  (k.note.empty() ? "" : " (" + k.note + ")") + (r.checks.size() > 1 ? " [" + verdict_text(k.verdict) + "]" : "");
-      rules += (rules.empty() ? "" : "<br>") + std::string("`") + c.column + "` " + rule_text(c.rule, c.cases);
+      rules += (rules.empty() ? "" : "<br>") + std::string("`") + c.column + "` " + rule_text(c.rule, for_sense(s, c.cases));
     }
     for (const auto& [column, points] : r.also) numbers += "<br>also `" + column + "`: " + points_text(points);
-    out << "| " << r.statement.id << " | " << r.statement.words << " | " << cases_of(r.statement) << " | "
+    out << "| " << r.statement.id << " | " << r.statement.words << " | " << cases_of(r.statement, s) << " | "
         << r.statement.definition << " | " << numbers << " | " << rules << " | " << verdict_text(r.verdict) << " |\n";
     agree += r.verdict == Verdict::agrees;
     differ += r.verdict == Verdict::differs;
@@ -582,13 +595,13 @@ void statements_rows(std::ostringstream& out, const Study& study) {
       for (const auto& [label, st] : points)
         out << head << csv_field(label) << ',' << num(st.mean) << ',' << num(st.sd) << ',' << st.n << '\n';
     };
-    if (r.verdict == Verdict::not_applicable) rows("", "", "", "", {}, cases_of(r.statement));
+    if (r.verdict == Verdict::not_applicable) rows("", "", "", "", {}, cases_of(r.statement, study));
     for (std::size_t k = 0; k < r.checks.size(); ++k) {
       const Check& c = r.checks[k].check;
-      rows(std::to_string(k + 1), c.column, rule_text(c.rule, c.cases), verdict_text(r.checks[k].verdict), r.checks[k].points,
-           cases_text(c.cases));
+      rows(std::to_string(k + 1), c.column, rule_text(c.rule, for_sense(study, c.cases)), verdict_text(r.checks[k].verdict),
+           r.checks[k].points, cases_text(study, c.cases));
     }
-    for (const auto& [column, points] : r.also) rows("also", column, "", "", points, cases_text(r.statement.checks.front().cases));
+    for (const auto& [column, points] : r.also) rows("also", column, "", "", points, cases_text(study, r.statement.checks.front().cases));
   }
 }
 
