@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <numbers>
 
 #include "common/atomic_file.hpp"
@@ -279,7 +280,9 @@ void draw_ps_panel(cairo_t* cr, const PsPanel& p, double left, double top, doubl
 }
 
 // p/s against breaking strain (cases at 45 deg) and against dip (cases at 0.05), for a sweep
-// folder; a panel with fewer than one case is drawn empty with its axes. Each case is the
+// folder; a panel with fewer than one case is drawn empty with its axes. The panels read the
+// reverse-fault cases; a study of normal faults alone, its cases, the strength panel at their
+// most frequent dip. Each case is the
 // ensemble of its packings (study::measure_ensembles, seeds grouped as packings): a point is the
 // mean over the packings, its bar +- one sd; with one packing the history fit's p/s-profile range
 // (the fitted p/s) and no bar (tracked tip, front).
@@ -288,8 +291,20 @@ void plot_sweep_folder(const fs::path& dir, const fs::path& output) {
       study::measure_ensembles(dir, study::group_seeds(dir, study::folder_case_runs(dir)), study::MeasureOptions{});
   if (std::none_of(cases.begin(), cases.end(), [](const study::CaseEnsemble& e) { return !e.runs.empty(); }))
     throw input_error("input", dir.string(), "no finished case in this sweep folder");
-  PsPanel strength{"dip 45 deg", "breaking strain", 0, 0.11, {}, {}, {}};
-  PsPanel dip{"breaking strain 0.05", "basement fault dip [deg]", 20, 90, {}, {}, {}};
+  const auto sense_of = [](const study::CaseEnsemble& e) { return e.runs.empty() ? dem::Sense::reverse : e.runs.front().sense; };
+  const dem::Sense sense = std::any_of(cases.begin(), cases.end(), [&](const study::CaseEnsemble& e) {
+    return !e.runs.empty() && sense_of(e) == dem::Sense::reverse;
+  }) ? dem::Sense::reverse : dem::Sense::normal;
+  double strength_dip = 45;
+  if (sense == dem::Sense::normal) {
+    std::map<double, int> at_dip;
+    for (const study::CaseEnsemble& e : cases)
+      if (!e.runs.empty()) ++at_dip[e.runs.front().dip_deg];
+    strength_dip = std::max_element(at_dip.begin(), at_dip.end(), [](auto& a, auto& b) { return a.second < b.second; })->first;
+  }
+  const std::string normal_note = sense == dem::Sense::normal ? ", normal fault" : "";
+  PsPanel strength{"dip " + study::num(strength_dip) + " deg" + normal_note, "breaking strain", 0, 0.11, {}, {}, {}};
+  PsPanel dip{"breaking strain 0.05" + normal_note, "basement fault dip [deg]", 20, 90, {}, {}, {}};
   double y_max = 3.5;
   // Appends the ensemble of `value` over the runs at x; false when no run measured it.
   auto add = [&y_max](Series& series, double x, const study::CaseEnsemble& e, const std::function<double(const study::CaseMeasures&)>& value,
@@ -307,9 +322,9 @@ void plot_sweep_folder(const fs::path& dir, const fs::path& output) {
     return true;
   };
   for (const study::CaseEnsemble& e : cases) {
-    if (e.runs.empty()) continue;
+    if (e.runs.empty() || sense_of(e) != sense) continue;
     const study::CaseMeasures& first = e.runs.front();
-    for (auto [panel, x, on] : {std::tuple{&strength, first.breaking_strain, std::abs(first.dip_deg - 45) < 1e-9},
+    for (auto [panel, x, on] : {std::tuple{&strength, first.breaking_strain, std::abs(first.dip_deg - strength_dip) < 1e-9},
                                 std::tuple{&dip, first.dip_deg, std::abs(first.breaking_strain - 0.05) < 1e-9}}) {
       if (!on) continue;
       // The history fit (every frame) where the case has one; else the last-frame fit. One frame
