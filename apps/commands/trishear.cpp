@@ -5,6 +5,7 @@
 #include <fstream>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
 #include "common/limits.hpp"
+#include "config/dem_params.hpp"
 #include "io/csv.hpp"
 #include "io/hdf5.hpp"
 #include "plot/canvas.hpp"
@@ -37,6 +39,7 @@ struct TrishearOptions {
   bool backward = false;
   std::string output;
   std::string plot;
+  std::optional<dem::Sense> sense;  // --sense: --slip is the magnitude, the sense its sign
 };
 
 std::string join(const std::vector<double>& v) {
@@ -184,7 +187,12 @@ void write_hdf5(const std::filesystem::path& file, const TrishearOptions& o,
   h.set_attr("points_source", o.points.empty() ? std::string("--beds ") + join(o.beds) : o.points);
 }
 
-void run_trishear(const TrishearOptions& o) {
+void run_trishear(TrishearOptions& o) {
+  if (o.sense) {
+    if (o.slip < 0)
+      throw input_error("--slip", o.slip, "with --sense, give the slip's magnitude (>= 0); the sense sets its sign");
+    o.slip *= dem::slip_sign(*o.sense);
+  }
   // Everything that can be wrong with the input is checked before any output is opened.
   const trishear::Params<double> params = validated_params(o);
   if (o.output.empty()) throw input_error("-o", "\"\"", "an output file is required");
@@ -220,7 +228,10 @@ void add_trishear_command(CLI::App& root) {
   cmd->add_option("--dip", o->dip_deg, "Fault (ramp) dip [deg], in (0, 90]; the fault rises to the right")->required();
   cmd->add_option("--ps", o->ps, "Propagation-to-slip ratio p/s, >= 0")->required();
   cmd->add_option("--apex", o->apex_deg, "Full apical angle of the trishear zone [deg], in (0, 180)")->required();
-  cmd->add_option("--slip", o->slip, "Fault slip [length]; > 0 reverse, < 0 normal")->required();
+  cmd->add_option("--slip", o->slip, "Fault slip [length]; > 0 reverse, < 0 normal (with --sense: its magnitude)")->required();
+  cmd->add_option("--sense", o->sense, "reverse or normal: --slip is then the slip's magnitude and the sense its sign")
+      ->transform(sense_names())
+      ->type_name("reverse|normal");
   cmd->add_option("--tip", o->tip, "Initial fault tip x,y [length]")->delimiter(',')->expected(2)->capture_default_str();
   cmd->add_option("--s", o->s, "Concentration factor s (> 0; 1 = linear field)")->capture_default_str();
   cmd->add_option("--increments", o->increments, "Slip increments (RK4 steps in the zone), >= 1")->capture_default_str();

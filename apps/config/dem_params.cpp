@@ -43,6 +43,19 @@ std::string sense_name(dem::Sense sense) {
   return "?";
 }
 
+CLI::Validator sense_names() {
+  return CLI::Validator(
+      [](std::string& text) {
+        for (const auto& [name, value] : dem::kSenseNames)
+          if (text == name) {
+            text = std::to_string(static_cast<int>(value));
+            return std::string();
+          }
+        return std::string(kValueTag) + text + ": must be reverse or normal";
+      },
+      "", "SENSE");
+}
+
 namespace {
 
 // Shortest text that reads back to the same double (std::to_chars round-trip guarantee).
@@ -159,19 +172,7 @@ void add_param_options(CLI::App& cmd, ParamInput& in, bool schedule) {
           ->type_name(type)
           ->default_str(equilibrium_name(field));
     } else if constexpr (std::is_same_v<T, dem::Sense>) {
-      // The brief's message, "sense = <value>: must be reverse or normal", through the validator
-      // convention of main.cpp (kValueTag).
-      const CLI::Validator names(
-          [](std::string& text) {
-            for (const auto& [name, value] : dem::kSenseNames)
-              if (text == name) {
-                text = std::to_string(static_cast<int>(value));
-                return std::string();
-              }
-            return std::string(kValueTag) + text + ": must be reverse or normal";
-          },
-          "", "SENSE");
-      cmd.add_option(flag, field, help)->transform(names)->type_name("reverse|normal")->default_str(sense_name(field));
+      cmd.add_option(flag, field, help)->transform(sense_names())->type_name("reverse|normal")->default_str(sense_name(field));
     } else if constexpr (std::is_same_v<T, std::vector<long>>) {
       if (schedule) cmd.add_option(flag, field, help)->delimiter(',');
     } else if constexpr (std::is_same_v<T, Windows>) {

@@ -60,6 +60,9 @@ std::uint64_t fnv1a64(const std::string& text);
 
 // "reverse" or "normal".
 std::string sense_name(dem::Sense sense);
+// The transform of a dem::Sense option: "reverse" or "normal", else "--sense = <value>: must be
+// reverse or normal" (main.cpp's validator convention, kValueTag).
+CLI::Validator sense_names();
 
 // A TOML basic string: text in double quotes, with " and backslash escaped.
 std::string toml_quoted(const std::string& text);

@@ -42,3 +42,4 @@ set_tests_properties("readers: the h5py example docs/examples/read_run.py draws 
                      "readers: ParaView opens run.xdmf (points, arrays, time steps)"
                      "readers: tridem report renders in headless Chromium (figures, no console messages)"
                      PROPERTIES FIXTURES_REQUIRED readers SKIP_RETURN_CODE 77 TIMEOUT 300)
+tridem_add_test(test_apps_normal SOURCES test_normal_fault.cpp LIBS tridem_app)  # normal faults (issue 13 part 3)

@@ -259,3 +259,26 @@ TEST_CASE("pairs: slip fractions are validated", "[fit][pairs][frames]") {
   CHECK_THROWS_WITH(opt.validate(), Catch::Contains("profile_ps"));
 }
 
+
+TEST_CASE("pairs: a normal-fault fold (slip < 0) recovers p/s, apex, tip and slip", "[fit][pairs][normal]") {
+  // The hanging wall moves down the fault (slip < 0, the trishear convention); the slip bounds
+  // are the mirror of the reverse ones, as a normal run's fit takes them from its sense.
+  const auto [dip, ps, apex] = GENERATE(table<double, double, double>({{60, 1.5, 60}, {45, 2.5, 90}}));
+  Truth t;
+  t.fault_deg = dip; t.ps = ps; t.apex_deg = apex; t.slip = -20.0;
+  FitProblem fp = pairs_problem(t);
+  fp.parameters.spec[kSlip].lower = -40.0;
+  fp.parameters.spec[kSlip].upper = 0.0;
+  fp.parameters.spec[kSlip].value = -20.0;
+  FitOptions opt;
+  opt.map_ps = opt.map_apex = 0;
+  const FitResult r = fit(fp, opt);
+  INFO("dip " << dip << " ps " << r.values[kPs] << " apex " << r.values[kApex] * 180 / std::numbers::pi << " tip "
+              << r.values[kTipX] << "," << r.values[kTipY] << " slip " << r.values[kSlip] << " rms " << r.rms);
+  CHECK(rel(r.values[kPs], ps) < 0.02);
+  CHECK(rel(r.values[kApex], deg(apex)) < 0.02);
+  CHECK(std::abs(r.values[kTipX] - t.tip_x) < 0.1);
+  CHECK(std::abs(r.values[kTipY] - t.tip_y) < 0.1);
+  CHECK(rel(r.values[kSlip], t.slip) < 0.01);
+  CHECK(r.rms < 0.01);
+}
