@@ -39,7 +39,7 @@ std::string small_run() {
 
 }  // namespace
 
-TEST_CASE("--sense: anything but reverse or normal is exit 2 with the rule", "[apps][normal][input]") {
+TEST_CASE("simulate and sweep sense: anything but reverse or normal is exit 2 with the rule", "[apps][normal][input]") {
   TempDir dir("sense-input");
   const Result cli = run_tridem(dir.path, small_run() + " --sense up -o run.h5");
   CHECK(cli.status == 2);
@@ -138,7 +138,7 @@ TEST_CASE("trishear --sense: the slip's magnitude, signed by the sense", "[apps]
   CHECK_FALSE(fs::exists(dir.path / "e.csv"));
 }
 
-TEST_CASE("study tables: a sense column with normal cases; statements of normal faults", "[apps][normal][sweep]") {
+TEST_CASE("study tables: a sense column with normal cases, and the statements of normal faults", "[apps][normal][sweep]") {
   using namespace tridem::app::study;
   auto ensemble = [](const std::string& name, double eps, tridem::dem::Sense sense, double width, double dip) {
     CaseEnsemble e{name, 3, {}};
