@@ -40,6 +40,19 @@ struct TempDir {
   TempDir& operator=(const TempDir&) = delete;
 };
 
+// Shared assembly cache for the whole test binary (small assemblies settle in well under 1 s).
+inline const std::filesystem::path& cache_dir() {
+  static const TempDir dir("assembly-cache");
+  return dir.path;
+}
+
+// A small model that breaks bonds within a few thousand steps (large slip per step).
+inline std::string small_run() {
+  return "simulate --particles 300 --cover-thickness 10 --steps 4000 --slip-per-step 5e-4 "
+         "--frames 1000,3000 --windows 500_2500,3000_4000 --tip-every 250 --assembly-cache '" +
+         cache_dir().string() + "'";
+}
+
 // `tridem <args>` with `dir` as the working directory; stdout and stderr captured.
 inline Result run_tridem(const std::filesystem::path& dir, const std::string& args) {
   const std::filesystem::path out = dir / ".stdout.txt", err = dir / ".stderr.txt";

@@ -17,39 +17,27 @@
 #include "study/tables.hpp"
 
 namespace fs = std::filesystem;
+using namespace tridem_test;
 using tridem::app::RunData;
-using tridem_test::Result;
-using tridem_test::run_tridem;
-using tridem_test::slurp;
-using tridem_test::TempDir;
 
 namespace {
 
-const fs::path& cache_dir() {
-  static const TempDir dir("normal-assembly-cache");
-  return dir.path;
-}
-
-// The small model of test_simulate.cpp (300 discs, 4000 steps, 2 units of slip).
-std::string small_run() {
-  return "simulate --particles 300 --cover-thickness 10 --steps 4000 --slip-per-step 5e-4 "
-         "--frames 1000,3000 --windows 500_2500,3000_4000 --tip-every 250 -q --assembly-cache '" +
-         cache_dir().string() + "'";
-}
+// The small model of test_simulate.cpp (300 discs, 4000 steps, 2 units of slip), quiet.
+std::string quiet_run() { return small_run() + " -q"; }
 
 }  // namespace
 
 TEST_CASE("simulate and sweep sense: anything but reverse or normal is exit 2 with the rule", "[apps][normal][input]") {
   TempDir dir("sense-input");
-  const Result cli = run_tridem(dir.path, small_run() + " --sense up -o run.h5");
+  const Result cli = run_tridem(dir.path, quiet_run() + " --sense up -o run.h5");
   CHECK(cli.status == 2);
   CHECK(cli.err.find("sense = up: must be reverse or normal") != std::string::npos);
   const fs::path conf = dir.path / "bad.toml";
   std::ofstream(conf) << "sense = \"sideways\"\n";
-  const Result toml = run_tridem(dir.path, small_run() + " --config bad.toml -o run.h5");
+  const Result toml = run_tridem(dir.path, quiet_run() + " --config bad.toml -o run.h5");
   CHECK(toml.status == 2);
   CHECK(toml.err.find("bad.toml:1:9: sense = \"sideways\": must be reverse or normal") != std::string::npos);
-  const Result number = run_tridem(dir.path, small_run() + " --sense 1 -o run.h5");
+  const Result number = run_tridem(dir.path, quiet_run() + " --sense 1 -o run.h5");
   CHECK(number.status == 2);
   CHECK(number.err.find("sense = 1: must be reverse or normal") != std::string::npos);
   const Result sweep = run_tridem(dir.path, "sweep --dip 60 --sense reverse,downward --no-fit -q -o sw");
@@ -60,8 +48,8 @@ TEST_CASE("simulate and sweep sense: anything but reverse or normal is exit 2 wi
 
 TEST_CASE("a normal run file: attribute sense, slips < 0, the resolved config says so", "[apps][normal][run_file]") {
   TempDir dir("sense-run");
-  REQUIRE(run_tridem(dir.path, small_run() + " --sense normal -o normal.h5").status == 0);
-  REQUIRE(run_tridem(dir.path, small_run() + " -o reverse.h5").status == 0);
+  REQUIRE(run_tridem(dir.path, quiet_run() + " --sense normal -o normal.h5").status == 0);
+  REQUIRE(run_tridem(dir.path, quiet_run() + " -o reverse.h5").status == 0);
   const RunData normal = tridem::app::read_run_file(dir.path / "normal.h5");
   const RunData reverse = tridem::app::read_run_file(dir.path / "reverse.h5");
   CHECK(normal.sense == tridem::dem::Sense::normal);
@@ -85,7 +73,7 @@ TEST_CASE("a normal run file: attribute sense, slips < 0, the resolved config sa
 
 TEST_CASE("resume refuses a checkpoint of the other sense", "[apps][normal][resume]") {
   TempDir dir("sense-resume");
-  const std::string args = small_run() + " --checkpoint-every 1000 -o run.h5";
+  const std::string args = quiet_run() + " --checkpoint-every 1000 -o run.h5";
   REQUIRE(run_tridem(dir.path, args + " --sense normal --stop-after 2000").status == 0);
   const Result as_reverse = run_tridem(dir.path, args + " --resume");
   CHECK(as_reverse.status == 2);
@@ -104,7 +92,7 @@ TEST_CASE("resume refuses a checkpoint of the other sense", "[apps][normal][resu
 
 TEST_CASE("a normal run is fitted with slip < 0", "[apps][normal][fit]") {
   TempDir dir("sense-fit");
-  REQUIRE(run_tridem(dir.path, small_run() + " --sense normal --dip 60 -o run.h5").status == 0);
+  REQUIRE(run_tridem(dir.path, quiet_run() + " --sense normal --dip 60 -o run.h5").status == 0);
   const Result r = run_tridem(dir.path, "fit run.h5 --frame all --json --no-store -o fit.json");
   INFO(r.err);
   REQUIRE(r.status == 0);

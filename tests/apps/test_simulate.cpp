@@ -27,21 +27,10 @@ using tridem_test::Result;
 using tridem_test::run_tridem;
 using tridem_test::slurp;
 using tridem_test::TempDir;
+using tridem_test::cache_dir;
+using tridem_test::small_run;
 
 namespace {
-
-// Shared assembly cache for the whole test binary (small assemblies settle in well under 1 s).
-const fs::path& cache_dir() {
-  static const TempDir dir("assembly-cache");
-  return dir.path;
-}
-
-// A small model that breaks bonds within a few thousand steps (large slip per step).
-std::string small_run() {
-  return "simulate --particles 300 --cover-thickness 10 --steps 4000 --slip-per-step 5e-4 "
-         "--frames 1000,3000 --windows 500_2500,3000_4000 --tip-every 250 --assembly-cache '" +
-         cache_dir().string() + "'";
-}
 
 template <class M>
 bool same_bits(const M& a, const M& b) {

@@ -2,6 +2,8 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <tuple>
 #include <vector>
 
 #include "synthetic.hpp"
@@ -275,10 +277,11 @@ TEST_CASE("pairs: a normal-fault fold (slip < 0) recovers p/s, apex, tip and sli
   const FitResult r = fit(fp, opt);
   INFO("dip " << dip << " ps " << r.values[kPs] << " apex " << r.values[kApex] * 180 / std::numbers::pi << " tip "
               << r.values[kTipX] << "," << r.values[kTipY] << " slip " << r.values[kSlip] << " rms " << r.rms);
-  CHECK(rel(r.values[kPs], ps) < 0.02);
-  CHECK(rel(r.values[kApex], deg(apex)) < 0.02);
-  CHECK(std::abs(r.values[kTipX] - t.tip_x) < 0.1);
-  CHECK(std::abs(r.values[kTipY] - t.tip_y) < 0.1);
-  CHECK(rel(r.values[kSlip], t.slip) < 0.01);
+  for (const auto& [p, truth, tolerance] : {std::tuple{kPs, ps, 0.02}, {kApex, deg(apex), 0.02}, {kSlip, t.slip, 0.01}}) {
+    INFO(param_name(p));
+    CHECK(rel(r.values[p], truth) < tolerance);
+  }
+  CHECK(r.values[kSlip] < 0);
+  CHECK(std::hypot(r.values[kTipX] - t.tip_x, r.values[kTipY] - t.tip_y) < 0.1);
   CHECK(r.rms < 0.01);
 }
