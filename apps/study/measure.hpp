@@ -42,15 +42,15 @@ struct VelocityWindowFit {
   // of the moved basement corner and the fault front at the window start [length].
   dem::TransitionZone zone;
   double apex_distance = NAN;
-  double slip_increment = NAN;     // (b - a) x slip_per_step [length]
+  double slip_increment = NAN;     // (b - a) x slip_per_step, signed (< 0 normal) [length]
   double hw_vector_misalignment_deg = NAN;  // |zone.hanging_wall_angle_deg - fault dip|
   // The boundary's dip counted against the fault: an antithetic dip d as d, a synthetic one as
   // 180 - d (continuous through the vertical; the paper's Fig. 11b boundary: 25).
   [[nodiscard]] double dem_hw_boundary_antithetic_deg() const {
     return dem_hw_boundary_antithetic ? dem_hw_boundary_dip_deg : 180.0 - dem_hw_boundary_dip_deg;
   }
-  // Velocity-fit rms over the slip increment (the field's scale).
-  [[nodiscard]] double rms_norm() const { return fit.rms / slip_increment; }
+  // Velocity-fit rms over the slip increment's magnitude (the field's scale).
+  [[nodiscard]] double rms_norm() const { return fit.rms / std::abs(slip_increment); }
 };
 
 // Measures of one stored frame (slip > 0): its own top surface (/surface/<step>, measure_surface)
