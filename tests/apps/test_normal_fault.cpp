@@ -172,6 +172,11 @@ TEST_CASE("study tables: a sense column with normal cases, and the statements of
   const std::string csv = statements_csv(normal);
   CHECK(csv.find("\nS4,not applicable (normal fault),,,normal faults: every case,,,n/a,n/a,n/a,0\n") != std::string::npos);
   CHECK(csv.find("\nS15,agrees,1,zone_width,normal faults: strength series (dip 60),") != std::string::npos);
+  // A normal window's slip increment is < 0; the velocity fit's rms is scaled by its magnitude.
+  VelocityWindowFit window;
+  window.fit.rms = 0.1;
+  window.slip_increment = -2.0;
+  CHECK(window.rms_norm() == Approx(0.05));
   // A reverse-only study: no normal section; a mixed one: the reverse table first, then the normal one.
   CHECK(statements_markdown(reverse).find("Normal-fault") == std::string::npos);
   normal.push_back(reverse.front());
