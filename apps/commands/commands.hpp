@@ -13,5 +13,7 @@ void add_plot_command(CLI::App& root);
 void add_sweep_command(CLI::App& root);
 void add_fit_command(CLI::App& root);
 void add_report_command(CLI::App& root);
+void add_export_command(CLI::App& root);
+void add_import_command(CLI::App& root);
 
 }  // namespace tridem::app

@@ -1,0 +1,64 @@
+// `tridem export lammps CONFIG -o DIR`: the model `tridem simulate` would run (same options, same
+// cached assembly, bonds, rest lengths and welding) written as a LAMMPS system (io/lammps_model,
+// docs/lammps.md).
+#include <iostream>
+#include <memory>
+
+#include "commands/commands.hpp"
+#include "common/errors.hpp"
+#include "common/progress.hpp"
+#include "config/simulate_config.hpp"
+#include "dem/simulation.hpp"
+#include "io/assembly_cache.hpp"
+#include "io/lammps_model.hpp"
+#include "io/run_recorder.hpp"
+
+namespace tridem::app {
+
+namespace {
+
+struct ExportOptions {
+  SimulateOptions simulate;
+  LammpsExportOptions lammps;
+};
+
+void run_export_lammps(CLI::App& cmd, ExportOptions& o) {
+  resolve_simulate_options(cmd, o.simulate);
+  const dem::Params& p = o.simulate.input.params;
+  as_flag_error([&] { dem::check_gravity_load(p); });
+  const dem::Simulation sim(p, load_or_build_assembly(p, {o.simulate.assembly_cache, o.simulate.quiet}));
+  const RunLabel label{resolved_config_toml(o.simulate), o.simulate.input.degrees.at("dip")};
+  RunData data;
+  fill_static(data, sim, label);
+  ProgressLine silent(false, 0, p.steps);
+  RunRecorder(data, silent, {}, label, 0, 0).on_frame(sim);  // step 0: the importer's reference
+  const LammpsExportSummary s = write_lammps_model(o.simulate.output, sim, data, o.lammps);
+  if (!o.simulate.quiet)
+    std::cout << "wrote " << o.simulate.output.string() << ": " << s.atoms << " discs (" << s.free << " free, "
+              << s.welded_footwall << " welded footwall, " << s.welded_hanging_wall << " welded hanging wall), "
+              << s.bonds << " bonds (" << s.exact_bonds << " with their exact rest length) in " << s.bond_types
+              << " bond types, rest-length error max " << s.max_rest_length_error << " rms " << s.rms_rest_length_error
+              << " of R, " << s.dump_steps.size() << " dumps; run: cd " << o.simulate.output.string()
+              << " && mpirun -n 2 lmp -in " << kLammpsInput << "\n";
+}
+
+}  // namespace
+
+void add_export_command(CLI::App& root) {
+  CLI::App* cmd = root.add_subcommand("export", "Write the DEM model for another code");
+  cmd->require_subcommand(1);
+  auto options = std::make_shared<ExportOptions>();
+  CLI::App* lammps = cmd->add_subcommand("lammps", "Write the model as a LAMMPS input and data file (directory -o)");
+  add_simulate_options(*lammps, options->simulate);
+  lammps->add_option("config_toml", options->simulate.config_file, "simulate config TOML (as --config)")
+      ->check(CLI::ExistingFile);
+  lammps->add_option("--rest-length-tolerance", options->lammps.rest_length_tolerance,
+                     "largest relative rest-length error of a bond grouped into a shared bond type")
+      ->capture_default_str();
+  lammps->add_option("--grouped-check-every", options->lammps.grouped_check_every,
+                     "steps between the breaking checks of grouped bond types (exact types: every step)")
+      ->capture_default_str();
+  lammps->callback([lammps, options] { run_export_lammps(*lammps, *options); });
+}
+
+}  // namespace tridem::app
