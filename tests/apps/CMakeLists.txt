@@ -42,3 +42,13 @@ set_tests_properties("readers: the h5py example docs/examples/read_run.py draws 
                      "readers: ParaView opens run.xdmf (points, arrays, time steps)"
                      "readers: tridem report renders in headless Chromium (figures, no console messages)"
                      PROPERTIES FIXTURES_REQUIRED readers SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# tridem export/import lammps (issue 13 part 4): the exported files and the importer here; the
+# runs under LAMMPS (2 MPI ranks, 200 steps) exit 77 (skipped) where lmp or mpirun is absent.
+tridem_add_test(test_apps_lammps SOURCES test_lammps.cpp LIBS tridem_app)
+foreach(check run still fall)
+  add_test(NAME "lammps: ${check}"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lammps/lammps_run.sh $<TARGET_FILE:tridem>
+                   ${CMAKE_CURRENT_BINARY_DIR}/lammps ${check})
+  set_tests_properties("lammps: ${check}" PROPERTIES LABELS lammps SKIP_RETURN_CODE 77 TIMEOUT 300)
+endforeach()
