@@ -155,7 +155,7 @@ std::string input_file(const dem::Simulation& sim, const AtomTypes& types, const
   for (std::size_t k = 0; k < classes.rest_length.size(); ++k)
     in << "fix break" << k + 1 << " all bond/break " << (classes.anchored[k] ? 1 : o.grouped_check_every) << ' ' << k + 1
        << ' ' << num((1 + p.breaking_strain) * classes.rest_length[k]) << '\n';
-  in << "\ntimestep " << num(p.dt) << "\nthermo 10000\nthermo_style custom step atoms bonds ke pe cpu\n"
+  in << "\ntimestep " << num(p.dt) << "\nthermo 10000\nthermo_style custom step atoms bonds ke pe cpu\nthermo_modify flush yes\n"
         "compute bond_list all property/local batom1 batom2 btype\n"
         "shell mkdir dumps\n"
         "# dumps at the frames and the window ends: the next one after `step`\n"
