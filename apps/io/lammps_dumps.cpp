@@ -143,8 +143,15 @@ std::vector<std::uint8_t> read_bond_dump(const fs::path& path, long step, const 
   return intact;
 }
 
-Eigen::Matrix2Xd translated(const Eigen::Matrix2Xd& outline, const Eigen::Vector2d& by) {
-  return outline.colwise() + by;
+// dem::Simulation::hanging_wall_outline at slip `s` from its step-0 polygon (bottom left, bottom
+// on the fault, tip, top left): the top corners move up-dip by s, the bottom left corner along
+// the bottom, the bottom corner on the fault line stays.
+Eigen::Matrix2Xd moved_hanging_wall(Eigen::Matrix2Xd outline, const Eigen::Vector2d& by) {
+  if (outline.cols() != 4) return outline;
+  outline(0, 0) += by.x();
+  outline.col(2) += by;
+  outline.col(3) += by;
+  return outline;
 }
 
 }  // namespace
@@ -178,8 +185,7 @@ RunData import_lammps_run(const fs::path& dir) {
     f.time = static_cast<double>(step) * p.dt;
     f.position = std::move(d.position);
     f.velocity = std::move(d.velocity);
-    // The hanging-wall block moved rigidly up-dip; the footwall stays.
-    f.hanging_wall_outline = translated(start.hanging_wall_outline, f.slip * up_dip);
+    f.hanging_wall_outline = moved_hanging_wall(start.hanging_wall_outline, f.slip * up_dip);
     f.footwall_outline = start.footwall_outline;
     f.bond_intact = intact;
     f.broken_bonds = std::count(intact.begin(), intact.end(), 0);
