@@ -12,6 +12,8 @@
 #include <memory>
 #include <vector>
 
+#include <sys/resource.h>
+
 #include <nlohmann/json.hpp>
 
 #include "commands/commands.hpp"
@@ -39,11 +41,19 @@ dem::Params bench_defaults() {
 struct BenchOptions {
   ParamInput input{bench_defaults()};
   int repeats = 1;
+  int tile = 1;
   long compaction_steps = 0;
   bool stats = false;
   bool json = false;
   std::string assembly_cache;
 };
+
+// Peak resident set size of this process so far [MB] (Linux reports ru_maxrss in KiB).
+double peak_resident_mb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -95,13 +105,15 @@ void run_bench(BenchOptions& o) {
   dem::Params p = o.input.params;
   if (o.repeats <= 0) throw input_error("--repeats", o.repeats, "must be > 0");
   if (o.compaction_steps < 0) throw input_error("--compaction", o.compaction_steps, "must be >= 0");
+  if (o.tile < 1 || o.tile > 1024) throw input_error("--tile", o.tile, "must be in [1, 1024]");
+  if (o.tile > 1 && o.stats) throw input_error("--tile", o.tile, "cannot be combined with --stats (a deposition)");
   p.frame_steps = {std::max(1L, p.steps / 2), p.steps};
   p.displacement_windows = {{p.steps / 4, std::max(p.steps / 4 + 1, p.steps / 2)}};
   validate_params(p);
   as_flag_error([&] { dem::check_gravity_load(p); });
 
-  const dem::Assembly assembly =
-      o.stats ? deposit_and_report(p) : load_or_build_assembly(p, {o.assembly_cache, o.json});
+  const dem::Assembly assembly = o.stats ? deposit_and_report(p)
+                                 : dem::tiled_assembly(load_or_build_assembly(p, {o.assembly_cache, o.json}), o.tile);
   const dem::Simulation model(p, assembly);
   if (o.stats) report_model(model);
   if (o.compaction_steps > 0) report_compaction(p, assembly, o.compaction_steps);
@@ -135,6 +147,8 @@ void run_bench(BenchOptions& o) {
     j["threads"] = p.threads;
     j["seconds"] = best;
     j["particle_steps_per_s"] = rate;
+    j["peak_resident_mb"] = peak_resident_mb();
+    j["tile"] = o.tile;
     std::cout << j.dump() << '\n';
   } else {
     std::cout << model.particle_count() << " particles x " << p.steps << " steps on " << p.threads
@@ -142,7 +156,7 @@ void run_bench(BenchOptions& o) {
               << "wall clock, ";
     if (o.repeats == 1) std::cout << "one run";
     else std::cout << "best of " << o.repeats << " runs, median " << seconds[seconds.size() / 2] << " s";
-    std::cout << "; " << broken << " bonds broke)\n";
+    std::cout << "; " << broken << " bonds broke; peak resident " << peak_resident_mb() << " MB)\n";
   }
 }
 
@@ -154,6 +168,10 @@ void add_bench_command(CLI::App& root) {
   // The physics flags of `tridem simulate` (--steps: steps to time, --threads: OpenMP threads).
   add_param_options(*cmd, options->input, false);
   cmd->add_option("--assembly-cache", options->assembly_cache, "assembly cache directory (none: off)");
+  cmd->add_option("--tile", options->tile,
+                  "time K copies of the assembly side by side in width (K x --particles discs, the same cover "
+                  "geometry without a new deposition: the scaling benchmark)")
+      ->capture_default_str();
   cmd->add_option("--repeats", options->repeats, "timed runs from the same model; report the best and the median")
       ->capture_default_str();
   auto* stats = cmd->add_flag("--stats", options->stats,
@@ -164,7 +182,7 @@ void add_bench_command(CLI::App& root) {
                       "also run the bonded model this many steps with the basement at rest and report its "
                       "gravitational compaction: near-vertical bond strain per 5-unit layer, column strain (0: off)")
           ->capture_default_str();
-  cmd->add_flag("--json", options->json, "print {particles, steps, threads, seconds, particle_steps_per_s} as JSON")
+  cmd->add_flag("--json", options->json, "print {particles, steps, threads, seconds, particle_steps_per_s, peak_resident_mb, tile} as JSON")
       ->excludes(stats)
       ->excludes(compaction);
   cmd->callback([options] { run_bench(*options); });

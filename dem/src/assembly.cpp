@@ -174,6 +174,23 @@ double cover_level(const Assembly& a) {
   return median(inner);
 }
 
+Assembly tiled_assembly(const Assembly& a, int copies) {
+  if (copies < 1) throw std::invalid_argument("copies = " + std::to_string(copies) + ": must be >= 1");
+  const Eigen::Index n = a.radius.size();
+  Assembly out;
+  out.position.resize(2, n * copies);
+  out.radius.resize(n * copies);
+  for (int c = 0; c < copies; ++c) {
+    out.position.middleCols(c * n, n) = a.position;
+    out.position.row(0).segment(c * n, n).array() += c * a.width;
+    out.radius.segment(c * n, n) = a.radius;
+  }
+  out.width = copies * a.width;
+  out.thickness = a.thickness;
+  out.seed = a.seed;
+  return out;
+}
+
 Assembly build_assembly(const Params& p) { return build_assembly(p, nullptr); }
 
 Assembly build_assembly(const Params& p, AssemblyStats* stats) {

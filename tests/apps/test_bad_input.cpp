@@ -207,6 +207,9 @@ std::vector<Bad> cases(const fs::path& cache) {
       {"bench --steps -1", "--steps = -1: must be > 0"},
       {"bench --dip 95", "--dip = 95: must lie in (0, 90) degrees"},
       {"bench --threads 0", "--threads = 0: must be > 0"},
+      {"bench --tile 0", "--tile = 0: must be in [1, 1024]"},
+      {"bench --tile 2000", "--tile = 2000: must be in [1, 1024]"},
+      {"bench --tile 2 --stats", "--tile = 2: cannot be combined with --stats"},
       {"bench --gravity 10", "--gravity = 10: the cover would compact by"},
       {"bench --particles 300 --dt nan", "--dt = nan: must be a finite number"},
       // report

@@ -1,5 +1,6 @@
 // The fault model: welding, basement walls, neighbour lists, determinism, checkpoints.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -40,6 +41,33 @@ TEST_CASE("assembly: same seed gives the same packing, another seed another", "[
   CHECK(a.position.row(0).minCoeff() > 0.0);
   CHECK(a.position.row(0).maxCoeff() < a.width);
   CHECK((a.position.row(1).transpose() - a.radius).minCoeff() > -0.05);
+}
+
+TEST_CASE("tiled assembly: exact shifted copies, seams without deep overlaps", "[dem][assembly]") {
+  const Params p = small_model_params();
+  const Assembly a = build_assembly(p);
+  const int copies = 3;
+  const Assembly t = tiled_assembly(a, copies);
+  const Eigen::Index n = a.radius.size();
+  REQUIRE(t.radius.size() == copies * n);
+  CHECK(t.width == copies * a.width);
+  CHECK(t.thickness == a.thickness);
+  for (int c = 0; c < copies; ++c) {
+    CHECK(t.radius.segment(c * n, n) == a.radius);
+    CHECK(t.position.row(1).segment(c * n, n) == a.position.row(1).segment(0, n));
+    // x + c W, to the rounding of that sum
+    const double shift_error =
+        (t.position.row(0).segment(c * n, n).array() - c * a.width - a.position.row(0).array()).abs().maxCoeff();
+    CHECK(shift_error <= 1e-14 * copies * a.width);
+  }
+  // Discs that settled against the side walls meet at a seam: their overlap there is bounded by
+  // twice their overlap with a wall, which the deposition keeps below the floor's 0.05.
+  double seam_overlap = 0;
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = n; j < 2 * n; ++j)
+      seam_overlap = std::max(seam_overlap, t.radius[i] + t.radius[j] - (t.position.col(i) - t.position.col(j)).norm());
+  CHECK(seam_overlap < 0.1);
+  CHECK_THROWS_WITH(tiled_assembly(a, 0), "copies = 0: must be >= 1");
 }
 
 TEST_CASE("bond rest lengths: contact = max(settled distance, r_i + r_j), radii = r_i + r_j", "[dem][assembly]") {

@@ -37,6 +37,11 @@ Assembly build_assembly(const Params&, AssemblyStats* stats);
 // width [length].
 double cover_level(const Assembly&);
 
+// `copies` copies of an assembly side by side in x (width copies * a.width): a large cover of the
+// same geometry without a new deposition, for scaling benchmarks. The seams are two faces that
+// settled against side walls, so the packing is looser there; not a settled packing for science.
+Assembly tiled_assembly(const Assembly& a, int copies);
+
 // Uniform random placement without overlap in [0,width] x [0,height] (no settling); for tests.
 Assembly random_placement(const Params&, double width, double height, int count);
 
