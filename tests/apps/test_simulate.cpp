@@ -14,6 +14,8 @@
 #include <string>
 #include <tuple>
 
+#include <nlohmann/json.hpp>
+
 #include "dem/assembly.hpp"
 #include "config/simulate_config.hpp"
 #include "io/assembly_cache.hpp"
@@ -493,4 +495,23 @@ TEST_CASE("progress line on a terminal only", "[apps][simulate][progress]") {
   fs::remove(dir.path / "run.h5");
   const Result quiet = run_tridem(dir.path, "--version > /dev/null; script -qec \"" + inner + " -q\" /dev/null");
   CHECK(quiet.out.find("steps/s") == std::string::npos);
+}
+
+TEST_CASE("bench --tile K times K copies of the assembly and reports its memory", "[apps][bench]") {
+  TempDir dir("bench-tile");
+  const std::string args = "bench --particles 300 --cover-thickness 10 --steps 50 --json --assembly-cache '" +
+                           cache_dir().string() + "'";
+  const Result one = run_tridem(dir.path, args);
+  const Result three = run_tridem(dir.path, args + " --tile 3");
+  REQUIRE(one.status == 0);
+  REQUIRE(three.status == 0);
+  const nlohmann::json a = nlohmann::json::parse(one.out), b = nlohmann::json::parse(three.out);
+  CHECK(a["particles"] == 300);
+  CHECK(a["tile"] == 1);
+  CHECK(b["particles"] == 900);
+  CHECK(b["tile"] == 3);
+  CHECK(b["steps"] == 50);
+  CHECK(b["particle_steps_per_s"].get<double>() > 0);
+  CHECK(b["peak_resident_mb"].get<double>() >= a["peak_resident_mb"].get<double>() * 0.9);
+  CHECK(a["peak_resident_mb"].get<double>() > 1.0);
 }
