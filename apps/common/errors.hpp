@@ -2,6 +2,7 @@
 // Bad-input convention shared by every subcommand: the libraries (dem, trishear, fit) throw
 // std::invalid_argument whose message names the field, the value and the rule; apps add
 // InputError for files and flags. main() turns both into one message and exit status 2.
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -23,14 +24,17 @@ template <class Value>
   return InputError(msg.str());
 }
 
-// Runs a library check whose messages name a Params field with the same name as its flag
-// ("gravity = 10: ...") and quotes the flag instead ("--gravity = 10: ...").
+// Runs a library check whose messages name a Params field ("cover_thickness = 1e308: ...") and
+// quotes its flag instead ("--cover-thickness = 1e308: ..."; flags spell the field with '-').
 template <class Check>
 void as_flag_error(Check check) {
   try {
     check();
   } catch (const std::invalid_argument& e) {
-    throw InputError(std::string("--") + e.what());
+    std::string message = e.what();
+    const std::size_t field_end = std::min(message.find(" = "), message.size());
+    std::replace(message.begin(), message.begin() + static_cast<std::ptrdiff_t>(field_end), '_', '-');
+    throw InputError("--" + message);
   }
 }
 

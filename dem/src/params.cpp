@@ -84,6 +84,16 @@ void check_stable_dt(const Params& p) {
 void check_gravity_load(const Params& p) {
   double mean_area = 0;
   for (double r : kRadii) mean_area += std::numbers::pi * r * r / 4;
+  // The deposition's narrowest domain is 8 r_max wide (dem/src/assembly.cpp): n discs of mean area
+  // A fill it at packing fraction phi to a thickness of at most n A / (phi 8 r_max).
+  const double thickest = p.particles * mean_area / (p.packing_fraction_estimate * 8.0 * kMaxRadius);
+  if (!(p.cover_thickness <= thickest)) {
+    std::ostringstream rule;
+    rule.precision(4);
+    rule << "must be <= " << thickest << ": " << p.particles << " discs fill no thicker cover over the narrowest "
+         << "domain (n A / (phi 8 r_max), A = " << mean_area << ", phi = " << p.packing_fraction_estimate << ")";
+    fail("cover_thickness", p.cover_thickness, rule.str());
+  }
   const double rho = p.unit_mass ? 1.0 / mean_area : p.density;
   const double strain = 0.83 * rho * p.gravity * p.cover_thickness / (0.85 * p.spring_constant);
   if (!(strain <= 0.25)) {

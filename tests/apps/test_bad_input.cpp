@@ -99,6 +99,7 @@ std::vector<Bad> cases(const fs::path& cache) {
       // simulate
       {sim + "--gravity 1e308 -o s.h5", "--gravity = 1e+308: the cover would compact by inf %"},
       {sim + "--gravity 10 -o s.h5", "--gravity = 10: the cover would compact by 488 %"},
+      {sim + "--cover-thickness 500 -o s.h5", "--cover-thickness = 500: must be <= 89.97: 300 discs fill no thicker"},
       {"simulate --particles 1e9 -o s.h5", "--particles = 1e9: must be an integer"},
       {"simulate --particles 100000000 -o s.h5", "--particles = 100000000: must be <= 1e+07"},
       {sim + "--slip-per-step 1 -o s.h5", "--slip-per-step = 1: must lie in [0, 0.05]"},
@@ -207,6 +208,7 @@ std::vector<Bad> cases(const fs::path& cache) {
       {"bench --steps -1", "--steps = -1: must be > 0"},
       {"bench --dip 95", "--dip = 95: must lie in (0, 90) degrees"},
       {"bench --threads 0", "--threads = 0: must be > 0"},
+      {"bench --cover-thickness 1e308", "--cover-thickness = 1e+308: must be <= 1776"},
       {"bench --tile 0", "--tile = 0: must be in [1, 1024]"},
       {"bench --tile 2000", "--tile = 2000: must be in [1, 1024]"},
       {"bench --tile 2 --stats", "--tile = 2: cannot be combined with --stats"},

@@ -136,7 +136,8 @@ constexpr Rule checked_by(void (*rule)(const Params&)) { return Rule{}.and_also(
 // Rules on several fields (defined in params.cpp).
 void check_stable_dt(const Params&);
 // Not a rule of validate() (unit tests load tiny models hard on purpose): what a deposition
-// needs to settle, checked by the commands that deposit a cover (simulate, bench).
+// needs (the discs fill the cover's thickness, and the cover settles under its own weight),
+// checked by the commands that deposit a cover (simulate, bench).
 void check_gravity_load(const Params&);
 void check_frame_steps(const Params&);
 void check_displacement_windows(const Params&);
