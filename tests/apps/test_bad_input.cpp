@@ -99,7 +99,8 @@ std::vector<Bad> cases(const fs::path& cache) {
       // simulate
       {sim + "--gravity 1e308 -o s.h5", "--gravity = 1e+308: the cover would compact by inf %"},
       {sim + "--gravity 10 -o s.h5", "--gravity = 10: the cover would compact by 488 %"},
-      {sim + "--cover-thickness 500 -o s.h5", "--cover-thickness = 500: must be <= 89.97: 300 discs fill no thicker"},
+      {"simulate --particles 300 --cover-thickness 500 --steps 100 -q " + cache_flag + "-o s.h5",
+       "--cover-thickness = 500: must be <= 89.94: 300 discs fill no thicker"},
       {"simulate --particles 1e9 -o s.h5", "--particles = 1e9: must be an integer"},
       {"simulate --particles 100000000 -o s.h5", "--particles = 100000000: must be <= 1e+07"},
       {sim + "--slip-per-step 1 -o s.h5", "--slip-per-step = 1: must lie in [0, 0.05]"},
