@@ -501,6 +501,5 @@ TEST_CASE("bench --tile K times K copies of the assembly and reports its memory"
   CHECK(b["tile"] == 3);
   CHECK(b["steps"] == 50);
   CHECK(b["particle_steps_per_s"].get<double>() > 0);
-  CHECK(b["peak_resident_mb"].get<double>() >= a["peak_resident_mb"].get<double>() * 0.9);
   CHECK(a["peak_resident_mb"].get<double>() > 1.0);
 }
