@@ -196,7 +196,7 @@ Assembly build_assembly(const Params& p) { return build_assembly(p, nullptr); }
 Assembly build_assembly(const Params& p, AssemblyStats* stats) {
   p.validate();
   // Width from the count: n discs of mean area A fill width * thickness at packing fraction phi.
-  const double min_width = 8.0 * kMaxRadius;
+  const double min_width = kMinCoverWidth;
   const double first_width =
       std::max(min_width, p.particles * mean_disc_area() / (p.packing_fraction_estimate * p.cover_thickness));
   if (stats) *stats = AssemblyStats{};

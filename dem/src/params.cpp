@@ -84,9 +84,9 @@ void check_stable_dt(const Params& p) {
 void check_gravity_load(const Params& p) {
   double mean_area = 0;
   for (double r : kRadii) mean_area += std::numbers::pi * r * r / 4;
-  // The deposition's narrowest domain is 8 r_max wide (dem/src/assembly.cpp): n discs of mean area
-  // A fill it at packing fraction phi to a thickness of at most n A / (phi 8 r_max).
-  const double thickest = p.particles * mean_area / (p.packing_fraction_estimate * 8.0 * kMaxRadius);
+  // n discs of mean area A fill the narrowest cover (kMinCoverWidth = 8 r_max) at packing fraction
+  // phi to a thickness of at most n A / (phi 8 r_max).
+  const double thickest = p.particles * mean_area / (p.packing_fraction_estimate * kMinCoverWidth);
   if (!(p.cover_thickness <= thickest)) {
     std::ostringstream rule;
     rule.precision(4);

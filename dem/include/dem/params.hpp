@@ -106,6 +106,8 @@ struct Params {
 // Radii of the four disc sizes (paper, section 2.1) [length].
 inline constexpr double kRadii[4] = {0.5, 0.7, 0.9, 1.0};
 inline constexpr double kMaxRadius = 1.0;
+// The narrowest cover a deposition makes: 8 r_max wide [length] (dem/src/assembly.cpp).
+inline constexpr double kMinCoverWidth = 8.0 * kMaxRadius;
 // Coordination assumed by Params::validate() before an assembly exists (dense 2D packing).
 inline constexpr int kAssumedMaxCoordination = 7;
 
