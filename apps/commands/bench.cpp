@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -42,6 +43,7 @@ struct BenchOptions {
   ParamInput input{bench_defaults()};
   int repeats = 1;
   int tile = 1;
+  long warmup = 0;
   long compaction_steps = 0;
   bool stats = false;
   bool json = false;
@@ -107,15 +109,24 @@ void run_bench(BenchOptions& o) {
   if (o.compaction_steps < 0) throw input_error("--compaction", o.compaction_steps, "must be >= 0");
   if (o.tile < 1 || o.tile > 1024) throw input_error("--tile", o.tile, "must be in [1, 1024]");
   if (o.tile > 1 && o.stats) throw input_error("--tile", o.tile, "cannot be combined with --stats (a deposition)");
-  p.frame_steps = {std::max(1L, p.steps / 2), p.steps};
-  p.displacement_windows = {{p.steps / 4, std::max(p.steps / 4 + 1, p.steps / 2)}};
+  if (o.warmup < 0) throw input_error("--warmup", o.warmup, "must be >= 0");
+  if (o.warmup > std::numeric_limits<long>::max() - p.steps)
+    throw input_error("--warmup", o.warmup, "must leave warmup + steps representable (<= " +
+                                                std::to_string(std::numeric_limits<long>::max() - p.steps) + ")");
+  // The timed steps follow the warm-up: the run goes on to warmup + steps, its events among the timed steps.
+  const long timed = p.steps, w = o.warmup;
+  p.steps = w + timed;
+  p.frame_steps = {w + std::max(1L, timed / 2), w + timed};
+  p.displacement_windows = {{w + timed / 4, w + std::max(timed / 4 + 1, timed / 2)}};
   validate_params(p);
   as_flag_error([&] { dem::check_gravity_load(p); });
 
   const dem::Assembly assembly = o.stats ? deposit_and_report(p)
                                  : dem::tiled_assembly(load_or_build_assembly(p, {o.assembly_cache, o.json}), o.tile);
-  const dem::Simulation model(p, assembly);
+  dem::Simulation model(p, assembly);
   if (o.stats) report_model(model);
+  model.advance(w);   // not timed: e.g. the start-up rebuilds of a settled cover under the bonded model
+  const long rebuilds_before = model.neighbour_rebuilds();
   if (o.compaction_steps > 0) report_compaction(p, assembly, o.compaction_steps);
 
   // The sink and schedule of `tridem simulate` (its default progress interval; the progress line
@@ -126,6 +137,7 @@ void run_bench(BenchOptions& o) {
   schedule.progress_every = 10000;
   std::vector<double> seconds;
   std::size_t broken = 0;
+  long rebuilds = 0;
   for (int r = 0; r < o.repeats; ++r) {
     dem::Simulation sim(model);
     RunData data;
@@ -135,28 +147,33 @@ void run_bench(BenchOptions& o) {
     dem::run(sim, schedule, sink);
     seconds.push_back(seconds_since(start));
     broken = sim.broken_bond_count();
+    rebuilds = sim.neighbour_rebuilds() - rebuilds_before;
   }
   std::sort(seconds.begin(), seconds.end());
   const double best = seconds.front();
-  const double rate = static_cast<double>(model.particle_count()) * static_cast<double>(p.steps) / best;
+  const double rate = static_cast<double>(model.particle_count()) * static_cast<double>(timed) / best;
 
   if (o.json) {
     nlohmann::ordered_json j;  // keys in the documented order
     j["particles"] = model.particle_count();
-    j["steps"] = p.steps;
+    j["steps"] = timed;
     j["threads"] = p.threads;
     j["seconds"] = best;
     j["particle_steps_per_s"] = rate;
     j["peak_resident_mb"] = peak_resident_mb();
     j["tile"] = o.tile;
+    j["warmup"] = w;
+    j["rebuilds"] = rebuilds;
     std::cout << j.dump() << '\n';
   } else {
-    std::cout << model.particle_count() << " particles x " << p.steps << " steps on " << p.threads
+    std::cout << model.particle_count() << " particles x " << timed << " steps on " << p.threads
               << " thread(s): " << best << " s, " << rate << " particle-steps/s (bond breaking and observers on; "
               << "wall clock, ";
     if (o.repeats == 1) std::cout << "one run";
     else std::cout << "best of " << o.repeats << " runs, median " << seconds[seconds.size() / 2] << " s";
-    std::cout << "; " << broken << " bonds broke; peak resident " << peak_resident_mb() << " MB)\n";
+    std::cout << "; " << broken << " bonds broke; " << rebuilds << " neighbour-list rebuilds";
+    if (w > 0) std::cout << " after " << w << " untimed warm-up steps";
+    std::cout << "; peak resident " << peak_resident_mb() << " MB)\n";
   }
 }
 
@@ -172,6 +189,10 @@ void add_bench_command(CLI::App& root) {
                   "time K copies of the assembly side by side in width (K x --particles discs, the same cover "
                   "geometry without a new deposition: the scaling benchmark)")
       ->capture_default_str();
+  cmd->add_option("--warmup", options->warmup,
+                  "advance the model this many steps before timing (not timed; the timed --steps follow): "
+                  "steady-state cost without the start-up rebuilds of a settled cover")
+      ->capture_default_str();
   cmd->add_option("--repeats", options->repeats, "timed runs from the same model; report the best and the median")
       ->capture_default_str();
   auto* stats = cmd->add_flag("--stats", options->stats,
@@ -182,7 +203,7 @@ void add_bench_command(CLI::App& root) {
                       "also run the bonded model this many steps with the basement at rest and report its "
                       "gravitational compaction: near-vertical bond strain per 5-unit layer, column strain (0: off)")
           ->capture_default_str();
-  cmd->add_flag("--json", options->json, "print {particles, steps, threads, seconds, particle_steps_per_s, peak_resident_mb, tile} as JSON")
+  cmd->add_flag("--json", options->json, "print {particles, steps, threads, seconds, particle_steps_per_s, peak_resident_mb, tile, warmup, rebuilds} as JSON")
       ->excludes(stats)
       ->excludes(compaction);
   cmd->callback([options] { run_bench(*options); });

@@ -102,14 +102,17 @@ struct StepConstants {
                                               Lanes::Real& vy, Lanes::Real& max_d2) {
   using L = Lanes;
   const L::Real de = L::load(q.damp_explicit + i0, valid);
-  L::Real px, py, wx, wy, rx, ry;
+  L::Real px, py, rx, ry;
   L::load_xy(q.xc + 2 * i0, valid, px, py);
   half_kick_drift(vx, px, ax, de, c.h, c.dt);
   half_kick_drift(vy, py, ay, de, c.h, c.dt);
-  const L::Mask hanging = L::kind_is(q.kind + i0, static_cast<std::int8_t>(Kind::welded_hanging_wall), valid);
-  L::load_xy(q.x0 + 2 * i0, valid, wx, wy);
-  px = L::select(free, px, L::select(hanging, wx + c.offx, wx));
-  py = L::select(free, py, L::select(hanging, wy + c.offy, wy));
+  if (free != valid) [[unlikely]] {   // welded discs sort last in their column: few groups hold any
+    const L::Mask hanging = L::kind_is(q.kind + i0, static_cast<std::int8_t>(Kind::welded_hanging_wall), valid);
+    L::Real wx, wy;
+    L::load_xy(q.x0 + 2 * i0, valid, wx, wy);
+    px = L::select(free, px, L::select(hanging, wx + c.offx, wx));
+    py = L::select(free, py, L::select(hanging, wy + c.offy, wy));
+  }
   L::store_xy(q.xn + 2 * i0, px, py, valid);
   L::load_xy(q.xref + 2 * i0, valid, rx, ry);
   const L::Real dx = px - rx, dy = py - ry;
@@ -129,7 +132,9 @@ void step_block(Simulation::State& s, const StepArrays& q, const StepConstants& 
     const L::Mask free = L::kind_is(q.kind + i0, static_cast<std::int8_t>(Kind::free), valid);
     const L::Real inv_m = L::load(q.inv_m + i0, valid), di = L::load(q.damp_implicit + i0, valid);
     const L::Real ax = f.fx * inv_m, ay = f.fy * inv_m - c.g;   // eq. 3: gravity along -y
-    L::store_xy(q.a + 2 * i0, ax, ay, free);
+    // a is read only after advance() returns (the next advance's first half kick, forces(),
+    // checkpoints): the fused steps hand it on in registers, so only the last step stores it
+    if constexpr (!kDrift) L::store_xy(q.a + 2 * i0, ax, ay, free);
     L::Real vx, vy;
     L::load_xy(q.v + 2 * i0, valid, vx, vy);
     vx = (vx + c.h * ax) * di;

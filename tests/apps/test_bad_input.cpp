@@ -213,6 +213,8 @@ std::vector<Bad> cases(const fs::path& cache) {
       {"bench --tile 0", "--tile = 0: must be in [1, 1024]"},
       {"bench --tile 2000", "--tile = 2000: must be in [1, 1024]"},
       {"bench --tile 2 --stats", "--tile = 2: cannot be combined with --stats"},
+      {"bench --warmup -5", "--warmup = -5: must be >= 0"},
+      {"bench --warmup 9223372036854775807", "--warmup = 9223372036854775807: must leave warmup + steps representable"},
       {"bench --gravity 10", "--gravity = 10: the cover would compact by"},
       {"bench --particles 300 --dt nan", "--dt = nan: must be a finite number"},
       // report

@@ -503,3 +503,21 @@ TEST_CASE("bench --tile K times K copies of the assembly and reports its memory"
   CHECK(b["particle_steps_per_s"].get<double>() > 0);
   CHECK(a["peak_resident_mb"].get<double>() > 1.0);
 }
+
+TEST_CASE("bench --warmup advances the model untimed and times the steps after it", "[apps][bench]") {
+  TempDir dir("bench-warmup");
+  const std::string args = "bench --particles 300 --cover-thickness 10 --steps 60 --json --assembly-cache '" +
+                           cache_dir().string() + "'";
+  const Result cold = run_tridem(dir.path, args);
+  const Result warm = run_tridem(dir.path, args + " --warmup 400");
+  REQUIRE(cold.status == 0);
+  REQUIRE(warm.status == 0);
+  const nlohmann::json a = nlohmann::json::parse(cold.out), b = nlohmann::json::parse(warm.out);
+  CHECK(a["warmup"] == 0);
+  CHECK(b["warmup"] == 400);
+  CHECK(b["steps"] == 60);   // the timed steps, not warmup + steps
+  CHECK(a["rebuilds"].get<long>() >= 0);
+  CHECK(b["rebuilds"].get<long>() >= 0);
+  // the settled cover's start-up rebuilds fall in the cold run's first steps, not after 400 steps
+  CHECK(b["rebuilds"].get<long>() <= a["rebuilds"].get<long>());
+}
