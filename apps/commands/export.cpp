@@ -25,6 +25,9 @@ struct ExportOptions {
 void run_export_lammps(CLI::App& cmd, ExportOptions& o) {
   resolve_simulate_options(cmd, o.simulate);
   const dem::Params& p = o.simulate.input.params;
+  // The LAMMPS model has one bond style and one pair table for the whole cover.
+  if (!p.layers.empty())
+    throw input_error("layer", std::to_string(p.layers.size()) + " layers", "tridem export lammps writes a homogeneous cover only");
   as_flag_error([&] { dem::check_gravity_load(p); });
   const dem::Simulation sim(p, load_or_build_assembly(p, {o.simulate.assembly_cache, o.simulate.quiet}));
   const RunLabel label{resolved_config_toml(o.simulate), o.simulate.input.degrees.at("dip")};

@@ -58,13 +58,6 @@ CLI::Validator sense_names() {
 
 namespace {
 
-// Shortest text that reads back to the same double (std::to_chars round-trip guarantee).
-std::string exact(double v) {
-  std::array<char, 64> buf{};
-  auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return std::string(buf.data(), end);
-}
-
 template <class T>
 std::string list(const std::vector<T>& values) {
   std::ostringstream s;
@@ -109,7 +102,7 @@ std::string toml_value(const Spec& spec, const ParamInput& in) {
     // CLI11 cannot read an empty TOML array back: "none" stands for no windows.
     t << (windows.empty() ? std::string("\"none\"") : list(windows));
   } else if constexpr (std::is_floating_point_v<T>) {
-    t << exact(spec.in_degrees() ? in.degrees.at(std::string(spec.key)) : v);
+    t << toml_number(spec.in_degrees() ? in.degrees.at(std::string(spec.key)) : v);
   } else {
     t << v;
   }
@@ -124,6 +117,12 @@ ParamInput::ParamInput(const dem::Params& defaults) : params(defaults) {
       if (spec.in_degrees()) degrees[std::string(spec.key)] = dem::degrees_from_radians(params.*spec.member);
     }
   });
+}
+
+std::string toml_number(double v) {
+  std::array<char, 64> buf{};
+  auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  return std::string(buf.data(), end);
 }
 
 std::string toml_quoted(const std::string& text) {
@@ -278,7 +277,7 @@ std::string assembly_key_text(const dem::Params& p) {
       std::replace(name.begin(), name.end(), '-', '_');
       const auto v = p.*spec.member;
       std::ostringstream t;
-      if constexpr (std::is_floating_point_v<decltype(v)>) t << name << '=' << exact(v);
+      if constexpr (std::is_floating_point_v<decltype(v)>) t << name << '=' << toml_number(v);
       else t << name << '=' << v;
       entries.emplace_back(spec.assembly_key, t.str());
     }

@@ -5,7 +5,9 @@
 // file. The resolved config (every key's final value) is TOML text that reads back to the same
 // run (see docs/run-file.md).
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <toml++/toml.h>
@@ -14,8 +16,16 @@
 
 namespace tridem::app {
 
+// One `[[layer]]` table of a config (docs/dem.md "Layered cover"); K defaults to the run's --K.
+struct LayerSetting {
+  double thickness = 0;
+  double breaking_strain = 0;
+  std::optional<double> K;
+};
+
 struct SimulateOptions {
   ParamInput input;                       // physics and schedule
+  std::vector<LayerSetting> layers;       // config [[layer]] tables, bottom to top (into input.params.layers)
   std::filesystem::path output;           // -o
   std::filesystem::path config_file;      // --config
   std::filesystem::path checkpoint_file;  // default: <output>.ckpt
@@ -32,6 +42,13 @@ struct SimulateOptions {
 // Registers every `tridem simulate` flag, including --config.
 void add_simulate_options(CLI::App& cmd, SimulateOptions& options);
 
+// A config's keys into the options the command line left unset (config_file's apply_config),
+// plus what only simulate takes: `[[layer]]` tables (layers), and `config = "<file>"`, a base
+// config (relative to `dir`, the including file's folder) whose keys apply where this one's and
+// the command line's do not. InputError at file:line:column for a bad layer or base.
+void apply_simulate_config(CLI::App& cmd, SimulateOptions& options, const toml::table& config,
+                           const std::filesystem::path& dir);
+
 // After parsing: the config file read into the options the command line left unset, then every
 // value checked (finite, in range; dem::Params::validate), windows parsed, defaults clipped to
 // the run length. Throws std::invalid_argument naming the flag.
@@ -42,12 +59,14 @@ void resolve_simulate_options(CLI::App& cmd, SimulateOptions& options);
 SimulateOptions resolve_simulate_config(const std::string& toml_text, const std::string& source);
 
 // Throws InputError at `value` (file, line, column) unless `key = value` is a setting `tridem
-// simulate` takes: a known key, a value of its type that the option accepts. Ranges are checked
-// later, when a whole config is resolved.
-void check_simulate_setting(const toml::key& key, const toml::node& value);
+// simulate` takes: a known key, a value of its type that the option accepts (`layer`: an array of
+// layer tables; `config`: a readable base config, relative to `dir`). Ranges are checked later,
+// when a whole config is resolved.
+void check_simulate_setting(const toml::key& key, const toml::node& value, const std::filesystem::path& dir = {});
 
 // TOML text of every physics and schedule key with its final value (doubles in shortest
-// round-trip form, so it reads back bit for bit). With `physics_only`, only the keys that change
+// round-trip form, so it reads back bit for bit), the layers last as `[[layer]]` tables (none in a
+// homogeneous run, whose text is as before layers existed). With `physics_only`, only the keys that change
 // the run's numbers: that text is what a checkpoint's config hash covers (threads, quiet, paths
 // and the like may differ between a run and its resume).
 std::string resolved_config_toml(const SimulateOptions& options, bool physics_only = false);

@@ -231,6 +231,7 @@ void write_layout(h5::Group& file, const RunData& d) {
     g.write("kind", d.kind);
     g.write("bed", d.bed);
     g.write("initial_position", d.initial_position);
+    if (!d.layers.empty()) g.write("layer", d.layer);
     // 0..N-1: the XDMF sidecar's Polyvertex connectivity (one point cell per disc).
     std::vector<std::int32_t> id(static_cast<std::size_t>(d.particles));
     for (std::size_t k = 0; k < id.size(); ++k) id[k] = static_cast<std::int32_t>(k);
@@ -244,6 +245,24 @@ void write_layout(h5::Group& file, const RunData& d) {
     g.write("pairs", pairs);
     g.write("rest_length", d.rest_length);
     g.write("break_step", d.break_step);
+    if (!d.layers.empty()) {
+      g.write("breaking_strain", d.bond_breaking_strain);
+      g.write("K", d.bond_K);
+    }
+  }
+  if (!d.layers.empty()) {
+    h5::Group g = file.create_group("layers");
+    const auto column = [&](double RunLayer::*field) {
+      std::vector<double> values;
+      for (const RunLayer& l : d.layers) values.push_back(l.*field);
+      return values;
+    };
+    g.write("thickness", column(&RunLayer::thickness));
+    g.write("breaking_strain", column(&RunLayer::breaking_strain));
+    g.write("K", column(&RunLayer::K));
+    g.write("base", column(&RunLayer::base));
+    g.write("top", column(&RunLayer::top));
+    g.set_attr("interface_breaking_strain", d.interface_breaking_strain);
   }
   {
     h5::Group g = file.create_group("frames");
@@ -282,6 +301,35 @@ void write_layout(h5::Group& file, const RunData& d) {
       g.set_attr("forelimb_dip_deg", s.forelimb_dip_deg, name);
     }
   }
+}
+
+bool positive_number(double v) { return std::isfinite(v) && v > 0; }
+
+// /layers, /particles/layer, /bonds/breaking_strain and /bonds/K of a layered run (m bonds).
+void read_layers(const h5::Group& file, RunData& d, long m) {
+  const h5::Group g = group(file, "layers");
+  const long count = check_dataset(g, "thickness", -1, 0);
+  if (count < 1) throw ReadFailure("/layers/thickness is empty: a layered run has at least one layer");
+  const auto column = [&](const std::string& name, bool (*ok)(double), const char* rule) {
+    std::vector<double> values = dataset(g, name, count, 0, &h5::Group::read_doubles);
+    check_values(values, g, name, ok, rule);
+    return values;
+  };
+  const std::vector<double> thickness = column("thickness", positive_number, "must be a finite number > 0");
+  const std::vector<double> strain = column("breaking_strain", positive_number, "must be a finite number > 0");
+  const std::vector<double> K = column("K", positive_number, "must be a finite number > 0");
+  const std::vector<double> base = column("base", finite_coordinate, kBoundedRule.c_str());
+  const std::vector<double> top = column("top", finite_coordinate, kBoundedRule.c_str());
+  for (long k = 0; k < count; ++k) d.layers.push_back({thickness[k], strain[k], K[k], base[k], top[k]});
+  d.interface_breaking_strain = checked_attribute(g, "interface_breaking_strain", finite_number, kFiniteRule);
+  const h5::Group particles = group(file, "particles");
+  d.layer = dataset(particles, "layer", static_cast<long>(d.particles), 0, &h5::Group::read_int32);
+  check_range(d.layer, particles, "layer", 0, count - 1);
+  const h5::Group bonds = group(file, "bonds");
+  d.bond_breaking_strain = dataset(bonds, "breaking_strain", m, 0, &h5::Group::read_doubles);
+  check_values(d.bond_breaking_strain, bonds, "breaking_strain", positive_number, "must be a finite number > 0");
+  d.bond_K = dataset(bonds, "K", m, 0, &h5::Group::read_doubles);
+  check_values(d.bond_K, bonds, "K", positive_number, "must be a finite number > 0");
 }
 
 RunData read_layout(const h5::Group& file) {
@@ -340,6 +388,7 @@ RunData read_layout(const h5::Group& file) {
     d.break_step = dataset(g, "break_step", m, 0, &h5::Group::read_int64);
     check_range(d.break_step, g, "break_step", -1, d.steps);
   }
+  if (file.exists("layers")) read_layers(file, d, m);
   {
     const h5::Group g = group(file, "frames");
     for (const std::string& name : member_names(g)) {

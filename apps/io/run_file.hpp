@@ -41,6 +41,12 @@ struct SurfaceSample {                  // /surface/<step>, K x 2 (x, y)
   double forelimb_dip_deg = 0;          // attribute
 };
 
+// One bed of a layered cover (/layers, docs/run-file.md): its parameters and where it lies.
+struct RunLayer {
+  double thickness = 0, breaking_strain = 0, K = 0;  // as configured (dem::Layer)
+  double base = 0, top = 0;             // heights above the basement top; the top layer's top is the cover top [length]
+};
+
 struct RunData {
   // root attributes
   std::string version = kRunFileVersion;
@@ -65,6 +71,12 @@ struct RunData {
   std::vector<std::int32_t> bond_i, bond_j;
   std::vector<double> rest_length;
   std::vector<std::int64_t> break_step;  // -1 while intact
+  // layered cover only (a homogeneous run's file has none of these): /layers (L rows, attribute
+  // interface_breaking_strain, 0: none), /particles/layer (N), /bonds/breaking_strain and /bonds/K (M)
+  std::vector<RunLayer> layers;
+  double interface_breaking_strain = 0;
+  std::vector<std::int32_t> layer;
+  std::vector<double> bond_breaking_strain, bond_K;
   // observers
   std::map<long, RunFrame> frames;
   std::map<std::pair<long, long>, Eigen::Matrix2Xd> displacement;  // /displacement/<a>_<b>

@@ -49,6 +49,20 @@ void fill_static(RunData& d, const dem::Simulation& sim, const RunLabel& label) 
   d.bond_j.assign(bonds.j.begin(), bonds.j.end());
   d.rest_length = bonds.rest_length;
   d.break_step.assign(bonds.break_step.begin(), bonds.break_step.end());
+  d.layers.clear();
+  if (p.layers.empty()) return;
+  double base = 0;
+  for (std::size_t k = 0; k < p.layers.size(); ++k) {
+    const dem::Layer& l = p.layers[k];
+    const double top = k + 1 == p.layers.size() ? sim.cover_top() : base + l.thickness;
+    d.layers.push_back({l.thickness, l.breaking_strain, l.spring_constant, base, top});
+    base += l.thickness;
+  }
+  d.interface_breaking_strain = p.interface_breaking_strain;
+  const std::vector<int> layer = sim.layers();
+  d.layer.assign(layer.begin(), layer.end());
+  d.bond_breaking_strain = bonds.breaking_strain;
+  d.bond_K = bonds.spring_constant;
 }
 
 void RunRecorder::on_frame(const dem::Simulation& sim) {

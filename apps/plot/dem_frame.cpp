@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <sstream>
 
@@ -36,21 +37,66 @@ std::string number(double v) {
 
 plot::Color bed_color(int bed) { return bed % 2 == 0 ? dem_palette::bed_light : dem_palette::bed_dark; }
 
+namespace {
+
+// A layer's shade of a bed colour: strength s in [0, 1] (0 the weakest layer's breaking strain, 1
+// the strongest's) from half-way to white (weak) to 35 % towards black (strong).
+plot::Color layer_shade(plot::Color c, double s) {
+  const double to_white = 0.5 * (1.0 - s), to_black = 0.35 * s;
+  const auto mix = [&](double v) { return (v + (1.0 - v) * to_white) * (1.0 - to_black); };
+  return {mix(c.r), mix(c.g), mix(c.b), c.a};
+}
+
+// Each layer's strength in [0, 1] by breaking strain (0.5 for all when they are equal).
+std::vector<double> layer_strengths(const RunData& run) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (const RunLayer& l : run.layers) lo = std::min(lo, l.breaking_strain), hi = std::max(hi, l.breaking_strain);
+  std::vector<double> s;
+  for (const RunLayer& l : run.layers) s.push_back(hi > lo ? (l.breaking_strain - lo) / (hi - lo) : 0.5);
+  return s;
+}
+
+}  // namespace
+
+DiscColors disc_colors(const RunData& run) {
+  DiscColors c;
+  c.palette = {dem_palette::bed_light, dem_palette::bed_dark, dem_palette::welded};
+  const bool layered = !run.layers.empty() && run.layer.size() == run.bed.size();
+  if (layered)
+    for (double s : layer_strengths(run)) {
+      c.palette.push_back(layer_shade(dem_palette::bed_light, s));
+      c.palette.push_back(layer_shade(dem_palette::bed_dark, s));
+    }
+  c.index.resize(run.bed.size());
+  for (std::size_t i = 0; i < run.bed.size(); ++i) {
+    const int parity = run.bed[i] % 2 == 0 ? 0 : 1;
+    c.index[i] = i < run.kind.size() && run.kind[i] != 0 ? 2 : layered ? 3 + 2 * run.layer[i] + parity : parity;
+  }
+  return c;
+}
+
+std::vector<plot::Canvas::LegendEntry> layer_legend(const RunData& run) {
+  if (run.layers.empty()) return {};
+  const std::vector<double> s = layer_strengths(run);
+  const auto [weak, strong] = std::minmax_element(s.begin(), s.end());
+  char text[2][64];
+  std::snprintf(text[0], sizeof text[0], "weak layer, eps_b %.3g", run.layers[weak - s.begin()].breaking_strain);
+  std::snprintf(text[1], sizeof text[1], "strong layer, eps_b %.3g", run.layers[strong - s.begin()].breaking_strain);
+  return {{text[0], plot::Stroke{}, true, layer_shade(dem_palette::bed_light, *weak)},
+          {text[1], plot::Stroke{}, true, layer_shade(dem_palette::bed_light, *strong)}};
+}
+
 void draw_dem_discs(plot::Canvas& canvas, const RunData& run, const RunFrame& f) {
   // Basement blocks, from the outlines stored with the frame.
   const plot::Stroke edge{plot::colors::black, 0.5, {}};
   if (f.footwall_outline.cols() >= 3) canvas.polygon(f.footwall_outline, dem_palette::footwall, &edge);
   if (f.hanging_wall_outline.cols() >= 3) canvas.polygon(f.hanging_wall_outline, dem_palette::hanging_wall, &edge);
 
-  // Discs by bed in two alternating colours; welded discs grey.
-  const auto n = static_cast<std::size_t>(f.position.cols());
+  // Discs by bed in two alternating colours (shaded by layer); welded discs grey.
   std::vector<double> radius(run.radius.data(), run.radius.data() + run.radius.size());
-  std::vector<int> colour(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const bool welded = i < run.kind.size() && run.kind[i] != 0;
-    colour[i] = welded ? 2 : (i >= run.bed.size() || run.bed[i] % 2 == 0 ? 0 : 1);
-  }
-  canvas.circles(f.position, radius, colour, {dem_palette::bed_light, dem_palette::bed_dark, dem_palette::welded});
+  DiscColors colors = disc_colors(run);
+  colors.index.resize(static_cast<std::size_t>(f.position.cols()), 0);
+  canvas.circles(f.position, radius, colors.index, colors.palette);
 }
 
 long resolve_frame(const RunData& run, const std::string& frame) {

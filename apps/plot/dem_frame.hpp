@@ -4,6 +4,7 @@
 // equal scales (no vertical exaggeration), axes in length units and a km scale bar.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "io/run_file.hpp"
 #include "plot/canvas.hpp"
@@ -28,6 +29,17 @@ struct DemFramePlot {
 
 // The stored step `frame` names; InputError naming --frame (listing the stored steps) otherwise.
 long resolve_frame(const RunData& run, const std::string& frame);
+
+// Each disc's colour (an index into `palette`): its marker bed's (bed_light / bed_dark
+// alternating), welded discs grey. In a layered run (RunData::layers) each layer shades its beds'
+// colours by its breaking strain, the strongest layer darkest, the weakest lightest.
+struct DiscColors {
+  std::vector<int> index;
+  std::vector<plot::Color> palette;
+};
+DiscColors disc_colors(const RunData& run);
+// Legend entries for a layered run's shading (none for a homogeneous run).
+std::vector<plot::Canvas::LegendEntry> layer_legend(const RunData& run);
 
 // The frame's basement blocks (grey, from the stored outlines) and discs filled by marker bed in
 // the two alternating bed colours, welded discs dark grey: the base of every DEM figure.

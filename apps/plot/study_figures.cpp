@@ -82,22 +82,20 @@ void plot_frames(const RunData& run, const fs::path& output) {
   const double height = cover_top(run) + 4.0, gap = 4.0, pitch = height + depth + gap;
   const auto n = static_cast<double>(frames.size());
   const plot::Box box{0, run.width, -depth - (n - 1) * pitch, height};
-  const std::vector<Color> palette = {dem_palette::bed_light, dem_palette::bed_dark, dem_palette::welded};
   // The key sits below the axes: inside, a boxed legend would hide part of the top panel's cover.
   // Labels of at most ~20 characters: the legend's columns are 120 pt wide.
-  const std::vector<Canvas::LegendEntry> legend = {{"marker beds", Stroke{}, true, dem_palette::bed_light},
-                                                   {"(alternate beds)", Stroke{}, true, dem_palette::bed_dark},
-                                                   {"welded to basement", Stroke{}, true, dem_palette::welded},
-                                                   {"broken bond", Stroke{dem_palette::crack, 1.0, {}}, false, {}}};
+  std::vector<Canvas::LegendEntry> legend = {{"marker beds", Stroke{}, true, dem_palette::bed_light},
+                                             {"(alternate beds)", Stroke{}, true, dem_palette::bed_dark},
+                                             {"welded to basement", Stroke{}, true, dem_palette::welded},
+                                             {"broken bond", Stroke{dem_palette::crack, 1.0, {}}, false, {}}};
+  for (const Canvas::LegendEntry& e : layer_legend(run)) legend.push_back(e);
   AtomicOutput out(output, "-o");
   plot::Layout layout;
   layout.plot_width_pt = 330;
   layout.max_plot_height_pt = 2000;
   layout.margin_bottom_pt += Canvas::legend_height_below(legend.size(), layout.plot_width_pt, layout) + 4;
   Canvas c(out.temp_path(), Canvas::format_for(output, "-o"), box, layout);
-  std::vector<int> colour(run.bed.size());
-  for (std::size_t i = 0; i < run.bed.size(); ++i)
-    colour[i] = run.kind[i] != 0 ? 2 : (run.bed[i] % 2 == 0 ? 0 : 1);
+  const DiscColors colors = disc_colors(run);
   std::vector<double> radius(run.radius.data(), run.radius.data() + run.radius.size());
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const RunFrame& f = *frames[k];
@@ -110,7 +108,7 @@ void plot_frames(const RunData& run, const fs::path& output) {
     };
     if (f.footwall_outline.cols() > 2) c.polygon(clip(f.footwall_outline), dem_palette::footwall);
     if (f.hanging_wall_outline.cols() > 2) c.polygon(clip(f.hanging_wall_outline), dem_palette::hanging_wall);
-    c.circles(shifted(f.position, dy), radius, colour, palette);
+    c.circles(shifted(f.position, dy), radius, colors.index, colors.palette);
     // Broken bonds at this frame, as short dark-red segments between the two discs.
     for (std::size_t b = 0; b < f.bond_intact.size(); ++b) {
       if (f.bond_intact[b] != 0) continue;
@@ -125,8 +123,12 @@ void plot_frames(const RunData& run, const fs::path& output) {
     c.text({1.0, dy + height - 0.5}, label, 0, 0, 1);
   }
   char title[160];
-  std::snprintf(title, sizeof title, "dip %.0f deg, breaking strain %.3g, %ld discs", run.fault_dip_deg,
-                run.breaking_strain, static_cast<long>(run.particles));
+  if (run.layers.empty())
+    std::snprintf(title, sizeof title, "dip %.0f deg, breaking strain %.3g, %ld discs", run.fault_dip_deg,
+                  run.breaking_strain, static_cast<long>(run.particles));
+  else
+    std::snprintf(title, sizeof title, "dip %.0f deg, %zu layers, %ld discs", run.fault_dip_deg, run.layers.size(),
+                  static_cast<long>(run.particles));
   c.title(title);
   c.axes("x [length units; 1 = 250 m]", "y [length units], panels offset");
   c.scale_bar(4.0, "1 km");

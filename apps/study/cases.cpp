@@ -25,9 +25,10 @@ std::string trim(const std::string& s) {
 
 // The value as it appears in a directory name: strings unquoted, anything outside a portable
 // file-name alphabet replaced by '_'.
+std::string unquoted(const std::string& value);
+
 std::string name_text(const std::string& value) {
-  std::string v = value;
-  if (v.size() >= 2 && v.front() == '"' && v.back() == '"') v = v.substr(1, v.size() - 2);
+  std::string v = unquoted(value);
   for (char& c : v) {
     const bool ok = std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+' || c == '_';
     if (!ok) c = '_';
@@ -35,12 +36,19 @@ std::string name_text(const std::string& value) {
   return v;
 }
 
+// The text between the quotes of a TOML string value.
+std::string unquoted(const std::string& value) {
+  return value.size() >= 2 && value.front() == '"' && value.back() == '"' ? value.substr(1, value.size() - 2) : value;
+}
+
+// A base config (`config = "<file>"`, simulate_config.hpp) is named by its file's stem.
 std::string case_name(const std::map<std::string, std::string>& axes) {
   std::string name;
   for (const auto& [key, value] : axes) {
     std::string k = key;
     std::replace(k.begin(), k.end(), '-', '_');
-    name += (name.empty() ? "" : ",") + k + "=" + name_text(value);
+    const std::string shown = key == "config" ? std::filesystem::path(unquoted(value)).stem().string() : value;
+    name += (name.empty() ? "" : ",") + k + "=" + name_text(shown);
   }
   return name.empty() ? "default" : name;
 }
@@ -169,6 +177,13 @@ std::string study_value(const toml::node& value, const std::string& field) {
   return toml_text(value);
 }
 
+// A `config` value (a base config file) as an absolute path, relative ones taken from `dir`: a
+// case's case.toml lives in the sweep folder, elsewhere.
+std::string absolute_config(const std::string& value, const std::filesystem::path& dir) {
+  const std::filesystem::path path(unquoted(value));
+  return path.is_absolute() ? value : toml_quoted(std::filesystem::absolute(dir / path).lexically_normal().string());
+}
+
 void check_study_key(const toml::key& key, const std::string& field) {
   try {
     check_key(std::string(key.str()), field);
@@ -182,6 +197,12 @@ void check_study_key(const toml::key& key, const std::string& field) {
 StudySpec read_study_file(const std::filesystem::path& path) {
   if (!std::ifstream(path)) throw input_error("--study", path.string(), "cannot read the study file");
   const toml::table document = read_toml_file(path);
+  const std::filesystem::path dir = path.parent_path();
+  const auto value_of = [&dir](const toml::key& key, const toml::node& value, const std::string& field) {
+    check_simulate_setting(key, value, dir);
+    const std::string text = study_value(value, field);
+    return key.str() == "config" ? absolute_config(text, dir) : text;
+  };
   StudySpec spec;
   for (const auto& [key, value] : entries_in_file_order(document)) {
     const std::string name(key->str());
@@ -198,8 +219,7 @@ StudySpec read_study_file(const std::filesystem::path& path) {
     }
     if (section == nullptr) {
       // Top-level keys are fixed settings; an array is one array value (e.g. frames = [...]).
-      check_simulate_setting(*key, *value);
-      spec.fixed[name] = study_value(*value, name);
+      spec.fixed[name] = value_of(*key, *value, name);
       continue;
     }
     Product product{name, {}};
@@ -211,13 +231,9 @@ StudySpec read_study_file(const std::filesystem::path& path) {
       Axis axis{std::string(axis_key->str()), {}};
       if (const toml::array* list = axis_value->as_array()) {
         if (list->empty()) throw toml_error(axis_value->source(), field, "[]", "an axis needs at least one value");
-        for (const toml::node& v : *list) {
-          check_simulate_setting(*axis_key, v);
-          axis.values.push_back(study_value(v, field));
-        }
+        for (const toml::node& v : *list) axis.values.push_back(value_of(*axis_key, v, field));
       } else {
-        check_simulate_setting(*axis_key, *axis_value);
-        axis.values.push_back(study_value(*axis_value, field));
+        axis.values.push_back(value_of(*axis_key, *axis_value, field));
       }
       product.axes.push_back(std::move(axis));
     }
@@ -269,6 +285,13 @@ StudySpec build_study(const StudyRequest& request) {
         if (a.key == key) a.values = {value}, swept = true;
     if (!swept) spec.fixed[key] = value;
   }
+  // base configs given on the command line: relative to the working folder
+  const std::filesystem::path here = std::filesystem::current_path();
+  for (Product& p : spec.products)
+    for (Axis& a : p.axes)
+      if (a.key == "config")
+        for (std::string& v : a.values) v = absolute_config(v, here);
+  if (const auto it = spec.fixed.find("config"); it != spec.fixed.end()) it->second = absolute_config(it->second, here);
   return spec;
 }
 

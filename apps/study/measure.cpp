@@ -62,7 +62,7 @@ void measure_bed_tops(const RunData& run, const dem::SurfaceProfile& initial_sur
   const int beds = run.bed.empty() ? 0 : *std::max_element(run.bed.begin(), run.bed.end()) + 1;
   if (beds < 2) return;
   const RunFrame& last = run.frames.rbegin()->second;
-  const dem::Bonds bonds{run.bond_i, run.bond_j, run.rest_length, run.break_step};
+  const dem::Bonds bonds{run.bond_i, run.bond_j, run.rest_length, run.break_step, run.bond_breaking_strain, run.bond_K};
   const dem::FaultSegment fault = m.fronts.empty() ? dem::FaultSegment{} : m.fronts.back().main_fault;
   m.beds = dem::measure_beds(dem::bed_tops(run.initial_position, run.radius, run.bed, beds, run.width),
                              dem::bed_tops(last.position, run.radius, run.bed, beds, run.width),
@@ -161,7 +161,7 @@ CaseMeasures measure_run(const RunData& run, const MeasureOptions& o) {
   m.broken_bonds = static_cast<long>(std::count_if(run.break_step.begin(), run.break_step.end(), [](std::int64_t s) { return s >= 0; }));
   if (run.surface.empty()) return m;
   const dem::Geometry g = run_geometry(run);
-  const dem::Bonds bonds{run.bond_i, run.bond_j, run.rest_length, run.break_step};
+  const dem::Bonds bonds{run.bond_i, run.bond_j, run.rest_length, run.break_step, run.bond_breaking_strain, run.bond_K};
   const dem::SurfaceProfile initial = dem::surface_profile(run.initial_position, run.radius, run.width);
   const SurfaceSample& last = run.surface.rbegin()->second;
   const dem::SurfaceProfile final_surface = profile(last);

@@ -16,11 +16,20 @@ namespace tridem::dem {
 namespace {
 
 constexpr char kMagic[16] = "TRIDEM-DEM-CK01";
+// Opens the per-pair block (State::per_pair: each disc's layer and K, each bond's eps_b and K),
+// written before the trailer only when pairs differ, so a homogeneous run's checkpoint has the
+// bytes it had before layers existed.
+constexpr char kPerPairMagic[16] = "TRIDEM-DEM-PP01";
 
-// The Effect::trajectory parameters (dem/params.hpp) and the set-up; observers, steps and threads
-// may differ on resume.
+// The Effect::trajectory parameters (dem/params.hpp), the layers (none in a homogeneous run, whose
+// fingerprint is unchanged) and the set-up; observers, steps and threads may differ on resume.
 std::vector<double> fingerprint(const Params& p, const SetupOptions& o) {
   std::vector<double> fp = trajectory_values(p);
+  if (!p.layers.empty()) {
+    fp.push_back(static_cast<double>(p.layers.size()));
+    for (const Layer& l : p.layers) fp.insert(fp.end(), {l.thickness, l.breaking_strain, l.spring_constant});
+    fp.push_back(p.interface_breaking_strain);
+  }
   fp.insert(fp.end(), {double(o.bond), double(o.weld), double(o.walls)});
   return fp;
 }
@@ -98,6 +107,10 @@ void Simulation::save_checkpoint(std::ostream& os) const {
   w.pod(s.nbroken); w.pod(s.max_bonds); w.pod(s.slip_ref); w.pod(s.rebuilds);
   w.pod<std::uint64_t>(s.window_starts.size());
   for (const auto& [step, pos] : s.window_starts) { w.pod(step); w.mat(pos); }
+  if (s.per_pair) {
+    os.write(kPerPairMagic, sizeof kPerPairMagic);
+    w.vec(s.layer); w.vecd(s.disc_K); w.vec(s.bstrain); w.vec(s.bK);
+  }
   os.write(kMagic, sizeof kMagic);   // trailer: detects truncation at the very end
   if (!os) throw std::runtime_error("checkpoint: write failed");
 }
@@ -134,8 +147,22 @@ Simulation Simulation::load_checkpoint(std::istream& is, const Params& p) {
     s.window_starts[step] = rd.mat();
   }
   is.read(magic, sizeof magic);
+  s.per_pair = is && std::memcmp(magic, kPerPairMagic, sizeof magic) == 0;
+  if (s.per_pair) {
+    s.layer = rd.vec<int>(); s.disc_K = rd.vecd(); s.bstrain = rd.vec<double>(); s.bK = rd.vec<double>();
+    is.read(magic, sizeof magic);
+  }
   if (!is || std::memcmp(magic, kMagic, sizeof magic) != 0) bad_checkpoint("truncated");
   const auto n = static_cast<long>(s.n);
+  if (!s.per_pair) {   // a homogeneous run: every disc and bond of Params' K and eps_b
+    s.layer.assign(s.n, 0);
+    s.disc_K = Eigen::VectorXd::Constant(s.n, p.spring_constant);
+    s.bstrain.assign(s.bi.size(), p.breaking_strain);
+    s.bK.assign(s.bi.size(), p.spring_constant);
+  }
+  if (long(s.layer.size()) != n || s.disc_K.size() != n ||
+      s.bstrain.size() != s.bi.size() || s.bK.size() != s.bi.size())
+    bad_checkpoint("inconsistent per-pair strengths");
   if (n <= 0 || s.x.cols() != n || s.v.cols() != n || s.a.cols() != n || s.x0.cols() != n ||
       s.xref.cols() != n || s.r.size() != n || s.m.size() != n || long(s.kind.size()) != n ||
       long(s.bed.size()) != n || long(s.orig.size()) != n || s.bi.size() != s.bj.size() ||

@@ -22,14 +22,17 @@ void record_breaks(Simulation::State& s, int b, long step) {
   }
 }
 
-void compute_forces(Simulation::State& s) {
+namespace {
+
+template <bool kPerPair>
+void compute_forces_of(Simulation::State& s) {
   Segment seg[kWallSegments];
   const int nseg = segments_now(s, seg);
   const int nblocks = static_cast<int>(s.block_offset.size()) - 1;
   for (int b = 0; b < nblocks; ++b) {
     bool broke = false;
     for_lane_groups(s, b, [&](int i0, int slot0, Lanes::Mask valid) {
-      const LaneForces f = lane_forces(s, s.x.data(), i0, slot0, valid, seg, nseg);
+      const LaneForces f = lane_forces<kPerPair>(s, s.x.data(), i0, slot0, valid, seg, nseg);
       broke |= f.broke;
       double fx[Lanes::kWidth], fy[Lanes::kWidth];
       Lanes::store(fx, f.fx, valid);
@@ -44,19 +47,26 @@ void compute_forces(Simulation::State& s) {
   }
 }
 
+}  // namespace
+
+void compute_forces(Simulation::State& s) {
+  if (s.per_pair) compute_forces_of<true>(s);
+  else compute_forces_of<false>(s);
+}
+
 double Simulation::potential_energy() const {
   const State& s = *s_;
-  const double K = s.p.spring_constant;
   double e = 0;
   for (std::size_t b = 0; b < s.bi.size(); ++b) {
     const int i = s.cur[s.bi[b]], j = s.cur[s.bj[b]];
-    e += pair_energy((s.x.col(j) - s.x.col(i)).norm(), s.brest[b], K, s.bbreak[b] < 0);
+    e += pair_energy((s.x.col(j) - s.x.col(i)).norm(), s.brest[b], s.bK[b], s.bbreak[b] < 0);
   }
   for (int i : s.free_idx) e += s.m[i] * s.p.gravity * s.x(1, i);
   for (int b = 0; b + 1 < static_cast<int>(s.block_offset.size()); ++b)   // contacts
     for (int k = s.block_offset[b]; k < s.block_offset[b + 1]; ++k) {
       const int i = b * kLanes + (k - s.block_offset[b]) % kLanes, j = s.slot_j[k];
-      if (s.slot_bond[k] == -1 && owns_pair(s, i, j)) e += pair_energy((s.x.col(j) - s.x.col(i)).norm(), -s.slot_R[k], K, false);
+      if (s.slot_bond[k] == -1 && owns_pair(s, i, j))
+        e += pair_energy((s.x.col(j) - s.x.col(i)).norm(), -s.slot_R[k], pair_K(s.disc_K[i], s.disc_K[j]), false);
     }
   if (s.opt.walls) {   // a wall is a contact of R = r_i (wall_force)
     Segment seg[kWallSegments];
@@ -65,7 +75,7 @@ double Simulation::potential_energy() const {
       for (int w = 0; w < ns; ++w) {
         double qx, qy;
         if (!closest_on_segment(seg[w], s.x(0, i), s.x(1, i), qx, qy)) continue;
-        e += pair_energy(std::hypot(s.x(0, i) - qx, s.x(1, i) - qy), s.r[i], K, false);
+        e += pair_energy(std::hypot(s.x(0, i) - qx, s.x(1, i) - qy), s.r[i], s.disc_K[i], false);
       }
   }
   return e;

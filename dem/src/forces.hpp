@@ -38,14 +38,20 @@ struct LaneForces {
 // order, x y interleaved), in slot order, then of the walls' forces. No branch per pair: padding
 // slots (j = the disc itself, R = 0) give exactly 0. A bond breaks here (pair_law) and its slot
 // becomes -R; its partner's slot breaks in the same step, as it sees the same distance.
+// kPerPair (State::per_pair, a layered cover): each slot's K and eps_b R come from slot_K /
+// slot_break, the walls use the disc's K; otherwise Params' K and eps_b are broadcast (the
+// homogeneous loop, two loads per slot fewer).
+template <bool kPerPair>
 [[gnu::always_inline]] inline LaneForces lane_forces(Simulation::State& s, const double* __restrict x, int i0, int slot0,
                                                      Lanes::Mask valid, const Segment* seg, int nseg) {
   using L = Lanes;
-  const L::Real K = L::broadcast(s.p.spring_constant), eps = L::broadcast(s.p.breaking_strain);
+  const L::Real K_all = L::broadcast(s.p.spring_constant), eps = L::broadcast(s.p.breaking_strain);
   const L::Real one = L::broadcast(1.0), tiny = L::broadcast(DBL_MIN);
   const int nk = s.block_slots(i0 / kLanes);
   const int* __restrict sj = s.slot_j.data() + slot0;
   double* __restrict sR = s.slot_R.data() + slot0;
+  const double* __restrict sK = kPerPair ? s.slot_K.data() + slot0 : nullptr;
+  const double* __restrict sB = kPerPair ? s.slot_break.data() + slot0 : nullptr;
   L::Real xi, yi;
   L::load_xy(x + 2 * i0, valid, xi, yi);
   L::Real fx = L::zero(), fy = L::zero();
@@ -58,7 +64,16 @@ struct LaneForces {
     const L::Real r = L::sqrt(r2), inv_r = r * (one / r2);   // the divide runs beside the sqrt
     const L::Real stored = L::load(sR), R = L::abs(stored);
     const L::Real intact = L::select(L::greater(stored, L::zero()), one, L::zero());
-    const PairForceOf<L::Real> f = pair_law<L>(r, R, eps * R, K, intact);
+    L::Real K = K_all, break_extension;
+    if constexpr (kPerPair) {
+      K = L::load(sK);
+      break_extension = L::load(sB);
+      sK += kLanes;
+      sB += kLanes;
+    } else {
+      break_extension = eps * R;
+    }
+    const PairForceOf<L::Real> f = pair_law<L>(r, R, break_extension, K, intact);
     const L::Mask now_broken = L::not_equal(f.intact, intact);
     if (L::any(now_broken)) [[unlikely]] {
       L::store(sR, -R, now_broken);
@@ -75,7 +90,8 @@ struct LaneForces {
     for (int l = 0; l < L::kWidth; ++l) {
       const int i = i0 + l;
       if (i >= s.n || !s.near_wall[i]) continue;
-      const Eigen::Vector2d w = wall_force(x[2 * i], x[2 * i + 1], s.r[i], s.p.spring_constant, seg, nseg);
+      const double K_wall = kPerPair ? s.disc_K[i] : s.p.spring_constant;
+      const Eigen::Vector2d w = wall_force(x[2 * i], x[2 * i + 1], s.r[i], K_wall, seg, nseg);
       ax[l] += w.x();
       ay[l] += w.y();
     }

@@ -117,14 +117,15 @@ struct StepConstants {
 }
 
 // One step of block b (eq. 4): forces at q.xc, the final half kick (implicit damping) to v(t);
-// with kDrift also the next step's half kick and drift into q.xn (kick_drift).
-template <bool kDrift>
+// with kDrift also the next step's half kick and drift into q.xn (kick_drift). kPerPair:
+// lane_forces' per-pair K and eps_b (State::per_pair).
+template <bool kDrift, bool kPerPair>
 void step_block(Simulation::State& s, const StepArrays& q, const StepConstants& c, int b, long step,
                 const Segment* seg, int nseg, Lanes::Real& max_d2) {
   using L = Lanes;
   bool broke = false;
   for_lane_groups(s, b, [&](int i0, int slot0, L::Mask valid) {
-    const LaneForces f = lane_forces(s, q.xc, i0, slot0, valid, seg, nseg);
+    const LaneForces f = lane_forces<kPerPair>(s, q.xc, i0, slot0, valid, seg, nseg);
     broke |= f.broke;
     const L::Mask free = L::kind_is(q.kind + i0, static_cast<std::int8_t>(Kind::free), valid);
     const L::Real inv_m = L::load(q.inv_m + i0, valid), di = L::load(q.damp_implicit + i0, valid);
@@ -138,6 +139,16 @@ void step_block(Simulation::State& s, const StepArrays& q, const StepConstants& 
     L::store_xy(q.v + 2 * i0, vx, vy, free);
   });
   if (broke) [[unlikely]] record_breaks(s, b, step);
+}
+
+// Step of blocks [b0, b1); the last step of advance() leaves the next drift to the next call.
+template <bool kPerPair>
+void step_blocks(Simulation::State& s, const StepArrays& q, const StepConstants& c, int b0, int b1, long step,
+                 const Segment* seg, int nseg, bool last, Lanes::Real& max_d2) {
+  for (int b = b0; b < b1; ++b) {
+    if (last) step_block<false, kPerPair>(s, q, c, b, step, seg, nseg, max_d2);
+    else step_block<true, kPerPair>(s, q, c, b, step, seg, nseg, max_d2);
+  }
 }
 
 // The first half kick and drift of advance(), in place, over blocks [b0, b1); returns the largest
@@ -218,10 +229,8 @@ void advance_steps(Simulation::State& s, long n) {
       const StepConstants c(s, WeldedMotion(s, step + 1));
       const bool last = it + 1 == n;
       Lanes::Real d2 = Lanes::zero();
-      for (int b = b0; b < b1; ++b) {
-        if (last) step_block<false>(s, q, c, b, step, seg, nseg, d2);
-        else step_block<true>(s, q, c, b, step, seg, nseg, d2);
-      }
+      if (s.per_pair) step_blocks<true>(s, q, c, b0, b1, step, seg, nseg, last, d2);
+      else step_blocks<false>(s, q, c, b0, b1, step, seg, nseg, last, d2);
       parity ^= 1;
       max_disp[kPad * (2 * t + parity)] = Lanes::max_of(d2);
 #pragma omp barrier

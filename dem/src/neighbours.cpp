@@ -78,6 +78,8 @@ void renumber(Simulation::State& s) {
   permute(s.damp_implicit, new_to_old);
   permute(s.kind, new_to_old);
   permute(s.bed, new_to_old);
+  permute(s.layer, new_to_old);
+  permute(s.disc_K, new_to_old);
   permute(s.orig, new_to_old);
   permute(s.partners, new_to_old);
   for (int k = 0; k < s.n; ++k) s.cur[s.orig[k]] = k;
@@ -119,6 +121,9 @@ void build_list(Simulation::State& s) {
   auto add_pair = [&](int i, int j, double signed_R, int bond) {
     pi.push_back(i); pj.push_back(j); pR.push_back(signed_R); pbond.push_back(bond);
   };
+  // per_pair: a pair's K (the bond's, or the discs' series constant) and break extension eps_b R
+  const auto K_of = [&](int q) { return pbond[q] >= 0 ? s.bK[pbond[q]] : pair_K(s.disc_K[pi[q]], s.disc_K[pj[q]]); };
+  const auto break_of = [&](int q) { return pbond[q] >= 0 ? s.bstrain[pbond[q]] * s.brest[pbond[q]] : 0.0; };
   for (int b = 0; b < nb; ++b) add_pair(s.cur[s.bi[b]], s.cur[s.bj[b]], s.bbreak[b] < 0 ? s.brest[b] : -s.brest[b], b);
 
   const CellGrid g = make_grid(s.xref, 2.0 * kMaxRadius + skin);
@@ -159,18 +164,24 @@ void build_list(Simulation::State& s) {
   s.slot_j.resize(nslots);
   s.slot_R.assign(nslots, 0.0);
   s.slot_bond.assign(nslots, -2);
+  s.slot_K.assign(s.per_pair ? nslots : 0, 0.0);
+  s.slot_break.assign(s.per_pair ? nslots : 0, 0.0);
   for (int b = 0; b < nblocks; ++b)
     for (int k = s.block_offset[b]; k < s.block_offset[b + 1]; ++k) s.slot_j[k] = std::min(b * kLanes + (k - s.block_offset[b]) % kLanes, n - 1);
   std::fill(count.begin(), count.end(), 0);
-  auto add_slot = [&](int i, int j, double signed_R, int bond) {
+  auto add_slot = [&](int i, int j, int q) {
     const int b = i / kLanes, k = s.block_offset[b] + count[i]++ * kLanes + i % kLanes;
     s.slot_j[k] = j;
-    s.slot_R[k] = signed_R;
-    s.slot_bond[k] = bond;
+    s.slot_R[k] = pR[q];
+    s.slot_bond[k] = pbond[q];
+    if (s.per_pair) {
+      s.slot_K[k] = K_of(q);
+      s.slot_break[k] = break_of(q);
+    }
   };
   for (int q = 0; q < np; ++q) {
-    if (is_free(pi[q])) add_slot(pi[q], pj[q], pR[q], pbond[q]);
-    if (is_free(pj[q])) add_slot(pj[q], pi[q], pR[q], pbond[q]);
+    if (is_free(pi[q])) add_slot(pi[q], pj[q], q);
+    if (is_free(pj[q])) add_slot(pj[q], pi[q], q);
   }
   s.partners.assign(count.begin(), count.begin() + n);
   s.x_next.resize(2, n);

@@ -1,6 +1,7 @@
 #include "dem/params.hpp"
 #include "dem/force_law.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -60,9 +61,15 @@ double Params::min_mass() const {
   return unit_mass ? 1.0 : density * std::numbers::pi * kRadii[0] * kRadii[0];
 }
 
-// The critical step of the lightest disc (force_law.hpp: 2 / sqrt(z K / m_min)).
+double Params::stiffest_spring_constant() const {
+  double K = spring_constant;
+  for (const Layer& layer : layers) K = std::max(K, layer.spring_constant);
+  return K;
+}
+
+// The critical step of the lightest disc on the stiffest springs (force_law.hpp: 2 / sqrt(z K / m_min)).
 double Params::critical_dt(int max_coordination) const {
-  return dem::critical_dt(max_coordination, spring_constant, min_mass());
+  return dem::critical_dt(max_coordination, stiffest_spring_constant(), min_mass());
 }
 
 void check_stable_dt(const Params& p) {
@@ -71,7 +78,7 @@ void check_stable_dt(const Params& p) {
     std::ostringstream rule;
     rule.precision(4);
     rule << "unstable: must be <= dt_safety * 2/sqrt(z K/m_min) = " << limit << " (z = " << kAssumedMaxCoordination
-         << ", K = " << p.spring_constant << ", m_min = " << p.min_mass() << ")";
+         << ", K = " << p.stiffest_spring_constant() << ", m_min = " << p.min_mass() << ")";
     fail("dt", p.dt, rule.str());
   }
 }
@@ -118,7 +125,24 @@ void check_displacement_windows(const Params& p) {
            "each window a_b needs 0 <= a < b <= steps");
 }
 
+void check_layers(const Params& p) {
+  const Rule rule = positive();
+  for (std::size_t k = 0; k < p.layers.size(); ++k) {
+    const Layer& layer = p.layers[k];
+    const std::string name = "layers[" + std::to_string(k) + "].";
+    for (const auto& [field, value] : {std::pair{"thickness", layer.thickness}, std::pair{"breaking_strain", layer.breaking_strain},
+                                       std::pair{"spring_constant", layer.spring_constant}})
+      if (!rule.holds(value)) fail(name + field, value, rule.text(value));
+  }
+  const double eps_i = p.interface_breaking_strain;
+  if (!non_negative().holds(eps_i)) fail("interface_breaking_strain", eps_i, "must be a finite number > 0 (0: none)");
+  if (eps_i > 0 && p.layers.empty())
+    fail("interface_breaking_strain", eps_i, "needs layers (only a layered cover has layer boundaries)");
+}
+
+// The layers first: the dt rule reads their stiffest K.
 void Params::validate() const {
+  check_layers(*this);
   for_each_param([this](const auto& spec) {
     using T = std::remove_cvref_t<decltype(this->*spec.member)>;
     if constexpr (std::is_arithmetic_v<T>) {

@@ -89,6 +89,50 @@ void bond_neighbours(Simulation::State& s) {
   s.max_bonds = n ? *std::max_element(nbonds.begin(), nbonds.end()) : 0;
 }
 
+// Layers (Params::layers, bottom to top from the basement top y = 0): a disc belongs to the layer
+// holding its initial centre height, the top layer reaching up to the cover top; a layer whose
+// base lies at or above the cover top would hold no disc and is refused. Homogeneous: layer 0 of
+// Params' K.
+void assign_layers(Simulation::State& s) {
+  const std::vector<Layer>& layers = s.p.layers;
+  s.layer.assign(s.n, 0);
+  s.disc_K = Eigen::VectorXd::Constant(s.n, s.p.spring_constant);
+  if (layers.empty()) return;
+  std::vector<double> base(layers.size(), 0.0);
+  for (std::size_t k = 1; k < layers.size(); ++k) base[k] = base[k - 1] + layers[k - 1].thickness;
+  if (base.back() >= s.thickness) {
+    std::ostringstream msg;
+    msg << "layers[" << layers.size() - 1 << "] base = " << base.back() << ": must lie below the cover top "
+        << s.thickness << " (the layers below it are thicker than the cover; it would hold no disc)";
+    throw std::invalid_argument(msg.str());
+  }
+  for (int i = 0; i < s.n; ++i) {
+    const int k = static_cast<int>(std::upper_bound(base.begin(), base.end(), s.x(1, i)) - base.begin()) - 1;
+    s.layer[i] = std::max(k, 0);
+    s.disc_K[i] = layers[s.layer[i]].spring_constant;
+  }
+}
+
+// Each bond's eps_b and K: its layer's eps_b inside a layer; across a boundary the interface
+// strain if set, else the weaker layer's (a boundary is no stronger than the beds it joins); K
+// the series constant of its discs (pair_K).
+void set_bond_strengths(Simulation::State& s) {
+  const Params& p = s.p;
+  const std::size_t nb = s.bi.size();
+  s.bstrain.assign(nb, p.breaking_strain);
+  s.bK.assign(nb, p.spring_constant);
+  if (p.layers.empty()) return;
+  for (std::size_t b = 0; b < nb; ++b) {
+    const int i = s.bi[b], j = s.bj[b], li = s.layer[i], lj = s.layer[j];
+    s.bK[b] = pair_K(s.disc_K[i], s.disc_K[j]);
+    s.bstrain[b] = li == lj ? p.layers[li].breaking_strain
+                   : p.interface_breaking_strain > 0
+                       ? p.interface_breaking_strain
+                       : std::min(p.layers[li].breaking_strain, p.layers[lj].breaking_strain);
+  }
+  s.per_pair = true;
+}
+
 }  // namespace
 
 Simulation::Simulation() : s_(std::make_unique<State>()) {}
@@ -131,7 +175,9 @@ Simulation::Simulation(const Params& p, const Assembly& asmb, const SetupOptions
   std::iota(s.orig.begin(), s.orig.end(), 0);
   std::iota(s.cur.begin(), s.cur.end(), 0);
   weld_and_mark_beds(s, asmb.width);
+  assign_layers(s);
   if (opt.bond) bond_neighbours(s);
+  set_bond_strengths(s);
   check_dt(s, critical_dt());
   rebuild(s);
   rebuild(s);        // the second numbering sorts each column by the partner counts the first found

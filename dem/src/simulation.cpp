@@ -69,7 +69,13 @@ std::vector<int> Simulation::beds() const {
   for (int k = 0; k < s_->n; ++k) out[s_->orig[k]] = s_->bed[k];
   return out;
 }
-Bonds Simulation::bonds() const { return Bonds{s_->bi, s_->bj, s_->brest, s_->bbreak}; }
+std::vector<int> Simulation::layers() const {
+  std::vector<int> out(s_->n);
+  for (int k = 0; k < s_->n; ++k) out[s_->orig[k]] = s_->layer[k];
+  return out;
+}
+double Simulation::cover_top() const { return s_->thickness; }
+Bonds Simulation::bonds() const { return Bonds{s_->bi, s_->bj, s_->brest, s_->bbreak, s_->bstrain, s_->bK}; }
 Eigen::Vector2d Simulation::position(int id) const { return s_->x.col(s_->cur.at(id)); }
 std::vector<int> Simulation::broken_bonds() const {
   std::vector<int> out;
@@ -86,9 +92,10 @@ double Simulation::gravity_number() const {
   return s_->m.sum() * p.gravity / s_->geo.width / (p.spring_constant * p.breaking_strain);
 }
 int Simulation::max_coordination() const { return s_->max_bonds; }
-// The stiffest disc: the lightest one with the most bonds, plus one wall or contact.
+// The stiffest disc: the lightest one with the most bonds, plus one wall or contact, all of the
+// largest K.
 double Simulation::critical_dt() const {
-  return dem::critical_dt(s_->max_bonds + 1, s_->p.spring_constant, s_->m.minCoeff());
+  return dem::critical_dt(s_->max_bonds + 1, s_->disc_K.maxCoeff(), s_->m.minCoeff());
 }
 long Simulation::neighbour_rebuilds() const { return s_->rebuilds; }
 void Simulation::set_threads(int threads) {

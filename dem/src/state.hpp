@@ -29,6 +29,8 @@ struct Simulation::State {
   Eigen::VectorXd damp_implicit;      // 1 / (1 + dt nu / (2 m))
   std::vector<std::int8_t> kind;
   std::vector<int> bed;
+  std::vector<int> layer;             // layer of the cover (Params::layers; 0 when homogeneous)
+  Eigen::VectorXd disc_K;             // the disc's spring constant [mass/time^2]
   std::vector<int> orig;              // original id of current index
   std::vector<int> cur;               // current index of original id
   std::vector<int> free_idx, welded_idx;
@@ -37,6 +39,10 @@ struct Simulation::State {
   std::vector<int> bi, bj;
   std::vector<double> brest;
   std::vector<long> bbreak;
+  std::vector<double> bstrain, bK;    // each bond's eps_b [-] and K [mass/time^2]
+  // Whether pairs differ in K or eps_b (a layered cover): then the slots carry each pair's K and
+  // break extension eps_b R; otherwise the pair loop broadcasts Params' (the homogeneous loop).
+  bool per_pair = false;
   long nbroken = 0;
   int max_bonds = 0;
 
@@ -50,6 +56,8 @@ struct Simulation::State {
   std::vector<double> slot_R;          // +R intact bond (tension allowed), -R broken bond or
                                        // contact (R = r_i + r_j), 0 padding [length]
   std::vector<int> slot_bond;          // bond id; -1 contact, -2 padding (cold: breaks, energy)
+  std::vector<double> slot_K;          // per_pair only: the pair's K (pair_K) [mass/time^2]
+  std::vector<double> slot_break;      // per_pair only: the bond's eps_b R, 0 contact/padding [length]
   std::vector<std::uint8_t> block_near_wall;  // some lane is a wall candidate
   std::vector<long> block_work_end;    // running sum of the blocks' work (thread slabs)
   std::vector<std::uint8_t> near_wall; // per disc: free and within r + skin of a wall at the build
@@ -61,6 +69,11 @@ struct Simulation::State {
 
   std::map<long, Eigen::Matrix2Xd> window_starts;   // original order
 };
+
+// Spring constant of a pair of discs of constants a and b: the series constant 2 a b / (a + b),
+// two half-springs, one in each disc, in series (the contact acts at the mid-point); exactly a
+// when a == b, so a homogeneous cover keeps its K to the bit.
+inline double pair_K(double a, double b) { return a == b ? a : 2.0 * a * b / (a + b); }
 
 // Signed slip at a step: step x slip_per_step up-dip (reverse) or down-dip (normal) [length].
 inline double slip_at(const Simulation::State& s, long step) {

@@ -88,6 +88,8 @@ void make_inputs(const fs::path& d, const fs::path& cache) {
   write(d / "dup.toml", "dip = [30]\ndip = [40]\n");
   write(d / "type.toml", "[vary]\ndip = \"steep\"\n");
   write(d / "unknown.toml", "colour = 3\n");
+  write(d / "layer.toml", "[[layer]]\nthickness = 10\nbreaking_strain = 0.1\n[[layer]]\nthickness = 10\nbreaking_strain = -1\n");
+  write(d / "layerkey.toml", "[[layer]]\nthickness = 10\nbreaking_strain = 0.1\ncolour = 3\n");
   fs::create_directory(d / "nocase");
 }
 
@@ -113,6 +115,9 @@ std::vector<Bad> cases(const fs::path& cache) {
       {sim + "--config syntax.toml -o s.h5", "syntax.toml:1:15: not valid TOML"},
       {sim + "--config dup.toml -o s.h5", "dup.toml:2:7: not valid TOML"},
       {sim + "--config missing.toml -o s.h5", "--config: File does not exist: missing.toml"},
+      {sim + "--config layer.toml -o s.h5", "layer.toml:6:19: layer[1].breaking_strain = -1: must be > 0"},
+      {sim + "--config layerkey.toml -o s.h5", "layerkey.toml:4:1: layer[0].colour = 3: unknown key (a layer takes"},
+      {sim + "--interface-breaking-strain 0.01 -o s.h5", "--interface-breaking-strain = 0.01: needs [[layer]] tables"},
       {sim + "-o /no-such-dir/s.h5", "-o = /no-such-dir/s.h5: its directory does not exist"},
       {sim + "--threads 0 -o s.h5", "--threads = 0: must be >= 1"},
       {sim + "--checkpoint-every -5 -o s.h5", "--checkpoint-every = -5: must be >= 0"},

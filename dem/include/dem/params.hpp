@@ -45,6 +45,14 @@ enum class Kind : std::int8_t { free = 0, welded_footwall = 1, welded_hanging_wa
 constexpr double radians_from_degrees(double deg) { return deg * 3.14159265358979323846 / 180.0; }
 constexpr double degrees_from_radians(double rad) { return rad * 180.0 / 3.14159265358979323846; }
 
+// One bed of a mechanically layered cover (docs/dem.md "Layered cover"), listed bottom to top in
+// Params::layers: its discs (by initial centre height) bond with this breaking strain and stiffness.
+struct Layer {
+  double thickness = 0;               // [length]; the top layer reaches the cover top whatever its thickness
+  double breaking_strain = 0;         // eps_b of the bonds inside the layer [-]
+  double spring_constant = 0;         // K of its discs [mass/time^2]
+};
+
 struct Params {
   // ---- assembly --------------------------------------------------------------------------
   int particles = 5925;               // discs in the cover (paper: 5,925)
@@ -93,14 +101,25 @@ struct Params {
 
   int threads = 1;                    // OpenMP threads; results are bitwise identical for any count
 
+  // ---- layered cover (not rows of kParamTable: a list of tables; docs/dem.md "Layered cover") ---
+  // Bottom to top from the basement top; empty: a homogeneous cover of breaking_strain and
+  // spring_constant. A bond inside a layer takes the layer's eps_b; a bond across a boundary
+  // takes interface_breaking_strain, or without it (0) the smaller of its two layers' eps_b. A pair
+  // of discs of stiffness K_a, K_b acts with the series constant 2 K_a K_b / (K_a + K_b).
+  std::vector<Layer> layers;
+  double interface_breaking_strain = 0;  // [-]; 0: none (the weaker layer's eps_b)
+
   // Throws std::invalid_argument("<field> = <value>: <rule>") on the first bad field, in table
   // order (angles quoted in degrees as "<field>_deg").
   void validate() const;
 
   // Mass of the lightest possible disc (r = 0.5) [mass].
   double min_mass() const;
-  // Critical Verlet step 2/omega_max, omega_max = sqrt(z K / m_min), for coordination z [time].
+  // Critical Verlet step 2/omega_max, omega_max = sqrt(z K / m_min), for coordination z and the
+  // stiffest K (spring_constant, or the stiffest layer's) [time].
   double critical_dt(int max_coordination) const;
+  // The largest K of the run: spring_constant, or the stiffest layer's when layered.
+  double stiffest_spring_constant() const;
 };
 
 // Radii of the four disc sizes (paper, section 2.1) [length].
@@ -154,6 +173,8 @@ void check_stable_dt(const Params&);
 void check_gravity_load(const Params&);
 void check_frame_steps(const Params&);
 void check_displacement_windows(const Params&);
+// layers and interface_breaking_strain: "layers[k].breaking_strain = -1: must be a finite number > 0".
+void check_layers(const Params&);
 
 // What a parameter changes.
 enum class Effect : std::uint8_t {

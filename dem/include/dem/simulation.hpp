@@ -22,6 +22,8 @@ struct Bonds {                        // i < j, ORIGINAL particle ids
   std::vector<int> i, j;
   std::vector<double> rest_length;    // R_ij [length]
   std::vector<long> break_step;       // -1 while intact
+  std::vector<double> breaking_strain;  // eps_b of each bond (Params' or its layers', setup.cpp) [-]
+  std::vector<double> spring_constant;  // K of each bond [mass/time^2]
 };
 
 struct Geometry {
@@ -74,6 +76,9 @@ class Simulation {
   Eigen::VectorXd masses() const;
   std::vector<Kind> kinds() const;
   std::vector<int> beds() const;
+  std::vector<int> layers() const;     // Params::layers index by initial centre height (0: homogeneous)
+  double cover_top() const;            // the cover's top at set-up, above the basement top: where
+                                       // the top layer ends [length]
   Bonds bonds() const;                 // with current break steps
   Eigen::Vector2d position(int id) const;   // of one disc (ORIGINAL id), no copy of the rest
   std::vector<int> broken_bonds() const;    // ids of the broken bonds, in id order
@@ -88,7 +93,7 @@ class Simulation {
   // cliffs against gravity; G >> 1: gravity dominates. [-]
   double gravity_number() const;
   int max_coordination() const;             // most bonds on one disc
-  double critical_dt() const;               // 2 / sqrt(z_max K / m_min) for this assembly [time]
+  double critical_dt() const;               // 2 / sqrt(z_max K_max / m_min) for this assembly [time]
   double kinetic_energy() const;            // sum m v^2 / 2 (free discs)
   double potential_energy() const;          // springs + contacts + walls + gravity (free discs)
   double max_free_speed() const;
