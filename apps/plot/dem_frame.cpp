@@ -166,8 +166,10 @@ void plot_dem_frame(const RunData& run, const DemFramePlot& options, const std::
   std::ostringstream title;
   title.precision(4);
   title << "step " << step << "   slip " << f.slip << " units (" << f.slip * kMetresPerUnit / 1000.0
-        << " km)   fault dip " << run.fault_dip_deg << "\u00b0   breaking strain " << run.breaking_strain
-        << "   " << f.broken_bonds << " broken bonds (red)";
+        << " km)   fault dip " << run.fault_dip_deg << "\u00b0   ";
+  if (run.layers.empty()) title << "breaking strain " << run.breaking_strain;
+  else title << run.layers.size() << " layers";
+  title << "   " << f.broken_bonds << " broken bonds (red)";
   canvas.title(title.str());
   canvas.finish();
   out.commit();
