@@ -1,5 +1,6 @@
 #pragma once
 // Small systems shared by the DEM tests.
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -53,6 +54,22 @@ inline Eigen::Matrix2Xd random_velocities(int n, double scale, unsigned seed) {
   Eigen::Matrix2Xd v(2, n);
   for (int i = 0; i < n; ++i) v.col(i) << normal(rng), normal(rng);
   return v;
+}
+
+// Largest drift of the total energy (kinetic + potential) relative to its start, sampled every
+// 0.5 time units over t_end, of the small assembly with p (bare: no damping, gravity, walls) from
+// random velocities of scale 0.02.
+inline double relative_energy_drift(const Params& p, double t_end) {
+  Simulation sim(p, small_assembly(), kBare);
+  sim.set_velocities(random_velocities(sim.particle_count(), 0.02, 5));
+  const double e0 = sim.kinetic_energy() + sim.potential_energy();
+  double worst = 0;
+  const long steps = std::lround(t_end / p.dt), every = std::lround(0.5 / p.dt);
+  for (long k = 0; k < steps; k += every) {
+    sim.advance(every);
+    worst = std::max(worst, std::abs(sim.kinetic_energy() + sim.potential_energy() - e0));
+  }
+  return worst / e0;
 }
 
 }  // namespace tridem::dem::testing

@@ -78,16 +78,7 @@ double max_energy_error(double dt, double t_end) {
   Params p = bare_params();
   p.dt = dt;
   p.breaking_strain = 10.0;   // no breaking: keep the potential smooth
-  Simulation sim(p, small_assembly(), kBare);
-  sim.set_velocities(random_velocities(sim.particle_count(), 0.02, 5));
-  const double e0 = sim.kinetic_energy() + sim.potential_energy();
-  double worst = 0;
-  const long steps = std::lround(t_end / dt), every = std::lround(0.5 / dt);
-  for (long k = 0; k < steps; k += every) {
-    sim.advance(every);
-    worst = std::max(worst, std::abs(sim.kinetic_energy() + sim.potential_energy() - e0));
-  }
-  return worst / e0;
+  return relative_energy_drift(p, t_end);
 }
 }  // namespace
 

@@ -163,30 +163,18 @@ TEST_CASE("layers: one layer of the run's K and eps_b gives the homogeneous run 
   CHECK(a.potential_energy() == b.potential_energy());
 }
 
-namespace {
-double layered_energy_error(double dt, double t_end) {
-  Params p = bare_params();
-  p.dt = dt;
-  p.layers = {{4.0, 10.0, 20.0}, {4.0, 10.0, 40.0}, {4.0, 10.0, 10.0}};   // no breaking
-  Simulation sim(p, small_assembly(), kBare);
-  sim.set_velocities(random_velocities(sim.particle_count(), 0.02, 5));
-  const double e0 = sim.kinetic_energy() + sim.potential_energy();
-  double worst = 0;
-  const long steps = std::lround(t_end / dt), every = std::lround(0.5 / dt);
-  for (long k = 0; k < steps; k += every) {
-    sim.advance(every);
-    worst = std::max(worst, std::abs(sim.kinetic_energy() + sim.potential_energy() - e0));
-  }
-  return worst / e0;
-}
-}  // namespace
-
 TEST_CASE("layers: energy conserved without damping as in the homogeneous cover; the error shrinks as dt^2",
           "[dem][layers]") {
-  const double coarse = layered_energy_error(0.04, 40.0), fine = layered_energy_error(0.02, 40.0);
-  INFO("relative energy error: dt 0.04 -> " << coarse << ", dt 0.02 -> " << fine);
-  CHECK(coarse < 1e-2);
-  CHECK(coarse / fine == Approx(4.0).epsilon(0.25));
+  std::vector<double> drift;   // at dt 0.04 and 0.02
+  for (double dt : {0.04, 0.02}) {
+    Params p = bare_params();
+    p.dt = dt;
+    p.layers = {{4.0, 10.0, 20.0}, {4.0, 10.0, 40.0}, {4.0, 10.0, 10.0}};   // K 20 / 40 / 10, no breaking
+    drift.push_back(relative_energy_drift(p, 40.0));
+  }
+  INFO("relative energy error of the layered cover: dt 0.04 -> " << drift[0] << ", dt 0.02 -> " << drift[1]);
+  CHECK(drift[0] < 1e-2);   // the homogeneous cover's tolerance (test_integrator.cpp)
+  CHECK(drift[0] / drift[1] == Approx(4.0).epsilon(0.25));
 }
 
 TEST_CASE("layers: a checkpoint resumes a layered run bit for bit", "[dem][layers]") {
@@ -225,14 +213,7 @@ TEST_CASE("layers: the dt check and the critical step use the stiffest K", "[dem
   const Eigen::VectorXd m = sim.masses();
   CHECK(sim.critical_dt() == critical_dt(sim.max_coordination() + 1, 40.0, m.minCoeff()));
   p.layers[1].spring_constant = 2000.0;
-  try {
-    p.validate();
-    FAIL("a dt unstable for the stiffest layer must be refused");
-  } catch (const std::invalid_argument& e) {
-    const std::string msg = e.what();
-    CHECK(msg.rfind("dt = 0.04: unstable", 0) == 0);
-    CHECK(msg.find("K = 2000") != std::string::npos);
-  }
+  CHECK_THROWS_WITH(p.validate(), Catch::StartsWith("dt = 0.04: unstable") && Catch::Contains("K = 2000"));
 }
 
 TEST_CASE("layers: bad layers are refused naming the layer and the rule", "[dem][layers]") {
