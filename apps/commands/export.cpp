@@ -1,6 +1,9 @@
 // `tridem export lammps CONFIG -o DIR`: the model `tridem simulate` would run (same options, same
 // cached assembly, bonds, rest lengths and welding) written as a LAMMPS system (io/lammps_model,
-// docs/lammps.md).
+// docs/lammps.md). `tridem export growth-traces RUN -o CSV`: a growth run's bed-top traces at a
+// frame (bed,deposition_slip,x,y), the input of `tridem fit --growth-traces`.
+#include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <memory>
 
@@ -9,9 +12,12 @@
 #include "common/progress.hpp"
 #include "config/simulate_config.hpp"
 #include "dem/simulation.hpp"
+#include "common/atomic_file.hpp"
 #include "io/assembly_cache.hpp"
+#include "io/fit_input.hpp"
 #include "io/lammps_model.hpp"
 #include "io/run_recorder.hpp"
+#include "plot/dem_frame.hpp"
 
 namespace tridem::app {
 
@@ -42,6 +48,30 @@ void run_export_lammps(CLI::App& cmd, ExportOptions& o) {
               << " && mpirun -n 2 lmp -in " << kLammpsInput << "\n";
 }
 
+struct GrowthTraceOptions {
+  std::string run, frame = "last";
+  std::filesystem::path output;
+  bool quiet = false;
+};
+
+void run_export_growth_traces(const GrowthTraceOptions& o) {
+  AtomicOutput out(o.output, "-o");
+  const RunData run = read_run_file(o.run, "RUN");
+  if (!has_growth(run)) throw input_error("RUN", o.run, "the run has no growth strata (no /particles/deposited_step)");
+  const long step = resolve_frame(run, o.frame);
+  const GrowthObservations g = growth_observations(run, step);
+  {
+    std::ofstream csv(out.temp_path());
+    csv << "bed,deposition_slip,x,y\n" << std::setprecision(17);
+    for (const GrowthTracePoint& t : g.traces) csv << t.bed << ',' << t.deposition_slip << ',' << t.x << ',' << t.y << '\n';
+    if (!csv) throw input_error("-o", o.output.string(), "write failed");
+  }
+  out.commit();
+  if (!o.quiet)
+    std::cout << "wrote " << o.output.string() << ": " << g.traces.size() << " bed-top points of the growth beds at frame "
+              << step << "\n";
+}
+
 }  // namespace
 
 void add_export_command(CLI::App& root) {
@@ -59,6 +89,14 @@ void add_export_command(CLI::App& root) {
                      "steps between the breaking checks of grouped bond types (exact types: every step)")
       ->capture_default_str();
   lammps->callback([lammps, options] { run_export_lammps(*lammps, *options); });
+
+  auto traces = std::make_shared<GrowthTraceOptions>();
+  CLI::App* growth = cmd->add_subcommand("growth-traces", "Write a growth run's bed-top traces (CSV bed,deposition_slip,x,y)");
+  growth->add_option("run", traces->run, "run file (tridem simulate --growth-rate)")->required()->check(CLI::ExistingFile);
+  growth->add_option("--frame", traces->frame, "frame step or last")->capture_default_str();
+  growth->add_option("-o,--output", traces->output, "CSV file to write")->required();
+  growth->add_flag("-q,--quiet", traces->quiet, "no summary line");
+  growth->callback([traces] { run_export_growth_traces(*traces); });
 }
 
 }  // namespace tridem::app

@@ -258,6 +258,7 @@ std::string params_toml(const ParamInput& in, bool physics_only) {
   std::string t;
   dem::for_each_param([&](const auto& spec) {
     if (spec.key.empty() || (physics_only && spec.effect == dem::Effect::none)) return;
+    if (!dem::listed(in.params, spec.field)) return;   // growth keys in growth runs only
     // A reverse run lists no sense, so that its resolved config and config hash are those of the
     // runs made before the sense existed (the default, like theirs, is reverse).
     if constexpr (std::is_same_v<FieldType<decltype(spec)>, dem::Sense>) {

@@ -40,7 +40,26 @@ struct FitInput {
 // parameter flags, std::invalid_argument for a problem the library refuses.
 FitInput read_fit_input(const FitInputOptions& o, const std::optional<RunData>& run);
 
-// Indices of the free (not welded) cover discs of a run.
+// The growth observations of a run's frame (docs/fit.md "Growth strata"; none without growth).
+struct GrowthDisc {
+  Eigen::Index id;                     // disc id in the run file
+  int bed;                             // its growth bed
+  double deposition_slip;              // signed slip at its bed's deposition [length]
+  Eigen::Vector2d deposition_position; // where it was bonded (/particles/initial_position)
+  Eigen::Vector2d position;            // at the frame
+};
+struct GrowthTracePoint {              // a point of a growth bed's top at the frame
+  int bed;
+  double deposition_slip, x, y;
+};
+struct GrowthObservations {
+  std::vector<GrowthDisc> discs;       // free growth discs bonded by the frame, in id order
+  std::vector<GrowthTracePoint> traces;  // bed-top traces of the beds deposited by the frame
+};
+// Throws InputError naming `field` if the run has no frame `step`.
+GrowthObservations growth_observations(const RunData& run, long step, const std::string& field = "--frame");
+
+// Indices of the free (not welded) pre-growth cover discs of a run (growth discs excluded).
 std::vector<Eigen::Index> free_discs(const RunData& run);
 
 // A flag's text as a finite number; InputError naming `field` otherwise.

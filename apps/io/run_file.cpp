@@ -143,6 +143,18 @@ Eigen::Matrix2Xd points(const h5::Group& g, const std::string& name, long rows) 
   return p;
 }
 
+// An N x 2 dataset over the discs at `step`: NaN rows (both coordinates) allowed for the growth
+// discs deposited after it, every other row finite coordinates.
+Eigen::Matrix2Xd deposited_points(const h5::Group& g, const std::string& name, const RunData& d, long step) {
+  if (!has_growth(d)) return points(g, name, static_cast<long>(d.particles));
+  Eigen::Matrix2Xd p = dataset(g, name, static_cast<long>(d.particles), 2, &h5::Group::read_points);
+  for (Eigen::Index i = 0; i < p.cols(); ++i) {
+    const bool absent = !deposited_by(d, static_cast<std::size_t>(i), step) && std::isnan(p(0, i)) && std::isnan(p(1, i));
+    if (!absent) check_values(p.col(i), g, name, finite_coordinate, kBoundedRule.c_str());
+  }
+  return p;
+}
+
 // Lengths or masses (radius, mass).
 Eigen::VectorXd bounded_vector(const h5::Group& g, const std::string& name, long rows) {
   Eigen::VectorXd v = eigen_vector(g, name, rows);
@@ -223,6 +235,10 @@ void write_layout(h5::Group& file, const RunData& d) {
   file.set_attr("mean_bonds_per_particle", d.mean_bonds_per_particle);
   file.set_attr("gravity_number", d.gravity_number);
   file.set_attr("complete", std::int32_t{d.complete ? 1 : 0});
+  if (has_growth(d)) {
+    file.set_attr("growth_rate", d.growth_rate);
+    file.set_attr("growth_settle_steps", d.growth_settle_steps);
+  }
 
   {
     h5::Group g = file.create_group("particles");
@@ -231,6 +247,7 @@ void write_layout(h5::Group& file, const RunData& d) {
     g.write("kind", d.kind);
     g.write("bed", d.bed);
     g.write("initial_position", d.initial_position);
+    if (has_growth(d)) g.write("deposited_step", d.deposited_step);
     // 0..N-1: the XDMF sidecar's Polyvertex connectivity (one point cell per disc).
     std::vector<std::int32_t> id(static_cast<std::size_t>(d.particles));
     for (std::size_t k = 0; k < id.size(); ++k) id[k] = static_cast<std::int32_t>(k);
@@ -244,6 +261,12 @@ void write_layout(h5::Group& file, const RunData& d) {
     g.write("pairs", pairs);
     g.write("rest_length", d.rest_length);
     g.write("break_step", d.break_step);
+    if (has_growth(d)) g.write("formed_step", d.bond_formed_step);
+  }
+  if (has_growth(d)) {
+    h5::Group g = file.create_group("beds");
+    g.write("deposited_step", d.bed_deposited_step);
+    g.write("deposited_slip", d.bed_deposited_slip);
   }
   {
     h5::Group g = file.create_group("frames");
@@ -325,6 +348,14 @@ RunData read_layout(const h5::Group& file) {
     check_range(d.kind, g, "kind", 0, 2);
     d.bed = dataset(g, "bed", n, 0, &h5::Group::read_int32);
     d.initial_position = points(g, "initial_position", n);
+    if (g.exists("deposited_step")) {
+      d.deposited_step = dataset(g, "deposited_step", n, 0, &h5::Group::read_int64);
+      check_range(d.deposited_step, g, "deposited_step", -1, d.steps);
+    }
+  }
+  if (has_growth(d)) {
+    d.growth_rate = checked_attribute(file, "growth_rate", finite_number, kFiniteRule);
+    d.growth_settle_steps = attribute<std::int64_t>(file, "growth_settle_steps");
   }
   long m = 0;
   {
@@ -339,6 +370,18 @@ RunData read_layout(const h5::Group& file) {
     check_values(d.rest_length, g, "rest_length", finite_coordinate, kBoundedRule.c_str());
     d.break_step = dataset(g, "break_step", m, 0, &h5::Group::read_int64);
     check_range(d.break_step, g, "break_step", -1, d.steps);
+    if (has_growth(d)) {
+      d.bond_formed_step = dataset(g, "formed_step", m, 0, &h5::Group::read_int64);
+      check_range(d.bond_formed_step, g, "formed_step", -1, d.steps);
+    }
+  }
+  if (has_growth(d)) {
+    const h5::Group g = group(file, "beds");
+    const long beds = check_dataset(g, "deposited_step", -1, 0);
+    d.bed_deposited_step = dataset(g, "deposited_step", beds, 0, &h5::Group::read_int64);
+    check_range(d.bed_deposited_step, g, "deposited_step", -1, d.steps);
+    d.bed_deposited_slip = dataset(g, "deposited_slip", beds, 0, &h5::Group::read_doubles);
+    check_range(d.bed, group(file, "particles"), "bed", 0, beds - 1);
   }
   {
     const h5::Group g = group(file, "frames");
@@ -352,8 +395,8 @@ RunData read_layout(const h5::Group& file) {
       f.slip = checked_attribute(fg, "slip", finite_coordinate, kBoundedRule.c_str());
       f.time = checked_attribute(fg, "time", finite_number, kFiniteRule);
       f.broken_bonds = static_cast<long>(attribute<std::int64_t>(fg, "broken_bonds"));
-      f.position = points(fg, "position", n);
-      f.velocity = points(fg, "velocity", n);
+      f.position = deposited_points(fg, "position", d, step);
+      f.velocity = deposited_points(fg, "velocity", d, step);
       f.hanging_wall_outline = points(fg, "hanging_wall_outline", -1);
       f.footwall_outline = points(fg, "footwall_outline", -1);
       f.bond_intact = dataset(fg, "bond_intact", m, 0, &h5::Group::read_uint8);
@@ -369,7 +412,7 @@ RunData read_layout(const h5::Group& file) {
       const long a = parse_step(name.substr(0, sep), "/displacement");
       const long b = parse_step(name.substr(sep + 1), "/displacement");
       if (!(a < b)) throw ReadFailure("/displacement/" + name + " is not named <a>_<b> with a < b");
-      d.displacement.emplace(std::make_pair(a, b), points(g, name, n));
+      d.displacement.emplace(std::make_pair(a, b), deposited_points(g, name, d, a));
     }
   }
   {

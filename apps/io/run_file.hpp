@@ -65,12 +65,28 @@ struct RunData {
   std::vector<std::int32_t> bond_i, bond_j;
   std::vector<double> rest_length;
   std::vector<std::int64_t> break_step;  // -1 while intact
+  // Growth strata (docs/run-file.md "Growth strata"); all empty, and growth_rate 0, in a run
+  // without growth (no datasets, no attribute: the files of runs before growth existed).
+  double growth_rate = 0;                      // root attributes, growth runs only
+  std::int64_t growth_settle_steps = 0;        // deposition -> bonding (initial_position then)
+  std::vector<std::int64_t> deposited_step;    // /particles/deposited_step: -1 pre-growth
+  std::vector<std::int64_t> bond_formed_step;  // /bonds/formed_step: -1 initial bonds
+  std::vector<std::int64_t> bed_deposited_step;  // /beds/deposited_step (B beds): -1 pre-growth
+  std::vector<double> bed_deposited_slip;      // /beds/deposited_slip: signed slip, NaN pre-growth
   // observers
   std::map<long, RunFrame> frames;
   std::map<std::pair<long, long>, Eigen::Matrix2Xd> displacement;  // /displacement/<a>_<b>
   TipTrack tip;
   std::map<long, SurfaceSample> surface;
 };
+
+// Whether a run deposited growth strata (the file has /particles/deposited_step).
+inline bool has_growth(const RunData& run) { return !run.deposited_step.empty(); }
+// Whether disc i of a growth run had been deposited by `step` (always, for pre-growth discs and
+// runs without growth): frames hold NaN positions and velocities for the others.
+inline bool deposited_by(const RunData& run, std::size_t i, long step) {
+  return run.deposited_step.empty() || run.deposited_step[i] <= step;
+}
 
 // The signed slip between steps a and b of a run: (b - a) slip_per_step, < 0 for a normal fault.
 inline double slip_between(const RunData& run, long a, long b) {

@@ -1,5 +1,6 @@
 #include "io/run_recorder.hpp"
 
+#include <cmath>
 #include <sstream>
 
 #include "common/atomic_file.hpp"
@@ -13,6 +14,32 @@ Eigen::Matrix2Xd points(const std::vector<Eigen::Vector2d>& outline) {
   Eigen::Matrix2Xd m(2, static_cast<Eigen::Index>(outline.size()));
   for (std::size_t k = 0; k < outline.size(); ++k) m.col(static_cast<Eigen::Index>(k)) = outline[k];
   return m;
+}
+
+// The growth datasets, and every frame over all discs and bonds now (docs/run-file.md "Growth
+// strata"): NaN positions and velocities for the discs deposited after the frame, bond_intact 0
+// for the bonds formed after it.
+void fill_growth(RunData& d, const dem::Simulation& sim) {
+  const std::vector<long> deposited = sim.deposited_steps(), formed = sim.bond_formed_steps();
+  d.growth_rate = sim.params().growth_rate;
+  d.growth_settle_steps = sim.params().growth_settle_steps;
+  d.deposited_step.assign(deposited.begin(), deposited.end());
+  d.bond_formed_step.assign(formed.begin(), formed.end());
+  d.bed_deposited_step.assign(static_cast<std::size_t>(sim.params().beds), -1);
+  d.bed_deposited_slip.assign(static_cast<std::size_t>(sim.params().beds), NAN);
+  for (const dem::GrowthBed& b : sim.growth_beds()) {
+    d.bed_deposited_step.push_back(b.step);
+    d.bed_deposited_slip.push_back(b.slip);
+  }
+  const Eigen::Index n = sim.particle_count();
+  for (auto& [step, f] : d.frames) {
+    const Eigen::Index had = f.position.cols();
+    for (Eigen::Matrix2Xd* m : {&f.position, &f.velocity}) {
+      m->conservativeResize(2, n);
+      m->rightCols(n - had).setConstant(NAN);
+    }
+    f.bond_intact.resize(formed.size(), 0);
+  }
 }
 
 }  // namespace
@@ -49,6 +76,7 @@ void fill_static(RunData& d, const dem::Simulation& sim, const RunLabel& label) 
   d.bond_j.assign(bonds.j.begin(), bonds.j.end());
   d.rest_length = bonds.rest_length;
   d.break_step.assign(bonds.break_step.begin(), bonds.break_step.end());
+  if (dem::grows(p)) fill_growth(d, sim);
 }
 
 void RunRecorder::on_frame(const dem::Simulation& sim) {

@@ -36,21 +36,52 @@ std::string number(double v) {
 
 plot::Color bed_color(int bed) { return bed % 2 == 0 ? dem_palette::bed_light : dem_palette::bed_dark; }
 
+namespace {
+
+// Discs of `run` at f.position, coloured by bed and kind.
+void draw_dem_disc_colours(plot::Canvas& canvas, const RunData& run, const RunFrame& f) {
+  const auto n = static_cast<std::size_t>(f.position.cols());
+  std::vector<double> radius(run.radius.data(), run.radius.data() + run.radius.size());
+  std::vector<int> colour(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool welded = i < run.kind.size() && run.kind[i] != 0;
+    const bool growth = i < run.deposited_step.size() && run.deposited_step[i] >= 0;
+    colour[i] = welded ? 2 : (i >= run.bed.size() || run.bed[i] % 2 == 0 ? 0 : 1) + (growth ? 3 : 0);
+  }
+  canvas.circles(f.position, radius, colour,
+                 {dem_palette::bed_light, dem_palette::bed_dark, dem_palette::welded, dem_palette::growth_light,
+                  dem_palette::growth_dark});
+}
+
+}  // namespace
+
 void draw_dem_discs(plot::Canvas& canvas, const RunData& run, const RunFrame& f) {
   // Basement blocks, from the outlines stored with the frame.
   const plot::Stroke edge{plot::colors::black, 0.5, {}};
   if (f.footwall_outline.cols() >= 3) canvas.polygon(f.footwall_outline, dem_palette::footwall, &edge);
   if (f.hanging_wall_outline.cols() >= 3) canvas.polygon(f.hanging_wall_outline, dem_palette::hanging_wall, &edge);
 
-  // Discs by bed in two alternating colours; welded discs grey.
-  const auto n = static_cast<std::size_t>(f.position.cols());
-  std::vector<double> radius(run.radius.data(), run.radius.data() + run.radius.size());
-  std::vector<int> colour(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const bool welded = i < run.kind.size() && run.kind[i] != 0;
-    colour[i] = welded ? 2 : (i >= run.bed.size() || run.bed[i] % 2 == 0 ? 0 : 1);
+  // Discs by bed in two alternating colours, growth beds in two greens; welded discs grey. Growth
+  // discs not yet deposited at the frame (NaN positions) are not drawn.
+  if (has_growth(run)) {
+    std::vector<Eigen::Index> shown;
+    for (Eigen::Index i = 0; i < f.position.cols(); ++i)
+      if (deposited_by(run, static_cast<std::size_t>(i), f.step)) shown.push_back(i);
+    RunData deposited;
+    deposited.radius = run.radius(shown);
+    for (Eigen::Index i : shown) {
+      const auto k = static_cast<std::size_t>(i);
+      deposited.kind.push_back(run.kind[k]);
+      deposited.bed.push_back(run.bed[k]);
+      deposited.deposited_step.push_back(run.deposited_step[k]);
+    }
+    RunFrame at;
+    at.step = f.step;
+    at.position = f.position(Eigen::all, shown);
+    draw_dem_disc_colours(canvas, deposited, at);
+  } else {
+    draw_dem_disc_colours(canvas, run, f);
   }
-  canvas.circles(f.position, radius, colour, {dem_palette::bed_light, dem_palette::bed_dark, dem_palette::welded});
 }
 
 long resolve_frame(const RunData& run, const std::string& frame) {

@@ -16,6 +16,9 @@ namespace dem_palette {
 inline constexpr plot::Color bed_light{0.95, 0.80, 0.45, 1};
 inline constexpr plot::Color bed_dark{0.30, 0.50, 0.75, 1};
 inline constexpr plot::Color welded{0.45, 0.45, 0.45, 1};
+// Growth beds (syn-kinematic strata): their own alternating pair, greens.
+inline constexpr plot::Color growth_light{0.72, 0.88, 0.55, 1};
+inline constexpr plot::Color growth_dark{0.20, 0.55, 0.30, 1};
 inline constexpr plot::Color hanging_wall{0.66, 0.66, 0.66, 1};
 inline constexpr plot::Color footwall{0.76, 0.76, 0.76, 1};
 inline constexpr plot::Color crack{0.75, 0.05, 0.05, 1};

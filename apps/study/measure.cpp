@@ -14,6 +14,7 @@
 #include "common/errors.hpp"
 #include "dem/measures.hpp"
 #include "fit/problem.hpp"
+#include "io/fit_input.hpp"
 #include "trishear/kinematics.hpp"
 
 namespace tridem::app::study {
@@ -59,7 +60,9 @@ void measure_transition(const RunData& run, long a, long b, const Eigen::Matrix2
 void measure_bed_tops(const RunData& run, const dem::SurfaceProfile& initial_surface, const MeasureOptions& o,
                       CaseMeasures& m) {
   if (run.frames.empty() || static_cast<Eigen::Index>(run.bed.size()) != run.initial_position.cols()) return;
-  const int beds = run.bed.empty() ? 0 : *std::max_element(run.bed.begin(), run.bed.end()) + 1;
+  // the pre-growth beds (a growth run's beds follow them: docs/run-file.md "Growth strata")
+  const int beds = has_growth(run) ? static_cast<int>(std::count(run.bed_deposited_step.begin(), run.bed_deposited_step.end(), -1))
+                   : run.bed.empty() ? 0 : *std::max_element(run.bed.begin(), run.bed.end()) + 1;
   if (beds < 2) return;
   const RunFrame& last = run.frames.rbegin()->second;
   const dem::Bonds bonds{run.bond_i, run.bond_j, run.rest_length, run.break_step};
@@ -270,9 +273,7 @@ void measure_fits(const RunData& run, CaseMeasures& m) {
   const fit::Vector v = model_values(m.history);
   const trishear::Params<double> p{v[fit::kFaultAngle], v[fit::kApex], v[fit::kPs], v[fit::kConcentration], v[fit::kTipX], v[fit::kTipY]};
   const Eigen::Matrix2Xd& last = run.frames.rbegin()->second.position;
-  std::vector<Eigen::Index> free;
-  for (std::size_t i = 0; i < run.kind.size(); ++i)
-    if (run.kind[i] == 0) free.push_back(static_cast<Eigen::Index>(i));
+  const std::vector<Eigen::Index> free = free_discs(run);
   if (free.empty() || !std::isfinite(v[fit::kSlip])) return;
   Eigen::Matrix2Xd initial(2, static_cast<Eigen::Index>(free.size()));
   for (std::size_t k = 0; k < free.size(); ++k) initial.col(static_cast<Eigen::Index>(k)) = run.initial_position.col(free[k]);

@@ -96,6 +96,9 @@ void Simulation::save_checkpoint(std::ostream& os) const {
   w.vec(s.kind); w.vec(s.bed); w.vec(s.orig);
   w.vec(s.bi); w.vec(s.bj); w.vec(s.brest); w.vec(s.bbreak);
   w.pod(s.nbroken); w.pod(s.max_bonds); w.pod(s.slip_ref); w.pod(s.rebuilds);
+  if (grows(s.p)) {   // a run without growth keeps the format of the runs before growth
+    w.vec(s.deposited_step); w.vec(s.bond_formed_step); w.vec(s.growth_beds);
+  }
   w.pod<std::uint64_t>(s.window_starts.size());
   for (const auto& [step, pos] : s.window_starts) { w.pod(step); w.mat(pos); }
   os.write(kMagic, sizeof kMagic);   // trailer: detects truncation at the very end
@@ -127,6 +130,9 @@ Simulation Simulation::load_checkpoint(std::istream& is, const Params& p) {
   s.bi = rd.vec<int>(); s.bj = rd.vec<int>(); s.brest = rd.vec<double>(); s.bbreak = rd.vec<long>();
   s.nbroken = rd.pod<long>(); s.max_bonds = rd.pod<int>(); s.slip_ref = rd.pod<double>();
   s.rebuilds = rd.pod<long>();
+  if (grows(p)) {
+    s.deposited_step = rd.vec<long>(); s.bond_formed_step = rd.vec<long>(); s.growth_beds = rd.vec<GrowthBed>();
+  }
   const auto nw = rd.pod<std::uint64_t>();
   if (nw > 100000) bad_checkpoint("corrupt window count");
   for (std::uint64_t k = 0; k < nw; ++k) {
@@ -139,7 +145,9 @@ Simulation Simulation::load_checkpoint(std::istream& is, const Params& p) {
   if (n <= 0 || s.x.cols() != n || s.v.cols() != n || s.a.cols() != n || s.x0.cols() != n ||
       s.xref.cols() != n || s.r.size() != n || s.m.size() != n || long(s.kind.size()) != n ||
       long(s.bed.size()) != n || long(s.orig.size()) != n || s.bi.size() != s.bj.size() ||
-      s.bi.size() != s.brest.size() || s.bi.size() != s.bbreak.size())
+      s.bi.size() != s.brest.size() || s.bi.size() != s.bbreak.size() ||
+      !(s.deposited_step.empty() || long(s.deposited_step.size()) == n) ||
+      !(s.bond_formed_step.empty() || s.bond_formed_step.size() == s.bi.size()))
     bad_checkpoint("inconsistent array sizes");
   s.cur.assign(n, -1);
   for (int k = 0; k < s.n; ++k) {

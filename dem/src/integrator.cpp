@@ -10,6 +10,7 @@
 #include <omp.h>
 
 #include "forces.hpp"
+#include "growth.hpp"
 #include "neighbours.hpp"
 
 namespace tridem::dem {
@@ -239,7 +240,8 @@ void advance_steps(Simulation::State& s, long n) {
 
 void Simulation::advance(long n) {
   if (n < 0) throw std::invalid_argument("advance n = " + std::to_string(n) + ": must be >= 0");
-  advance_steps(*s_, n);
+  if (grows(s_->p)) advance_growing(*s_, n);
+  else advance_steps(*s_, n);
 }
 
 }  // namespace tridem::dem

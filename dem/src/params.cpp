@@ -138,7 +138,7 @@ std::vector<double> trajectory_values(const Params& p) {
   for_each_param([&](const auto& spec) {
     using T = std::remove_cvref_t<decltype(p.*spec.member)>;
     if constexpr (std::is_arithmetic_v<T> || std::is_enum_v<T>) {
-      if (spec.effect == Effect::trajectory) values.push_back(static_cast<double>(p.*spec.member));
+      if (spec.effect == Effect::trajectory && listed(p, spec.field)) values.push_back(static_cast<double>(p.*spec.member));
     }
   });
   return values;

@@ -1,6 +1,7 @@
 #include "dem/run.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -8,6 +9,13 @@ namespace tridem::dem {
 namespace {
 
 long next_multiple_after(long step, long every) { return every > 0 ? (step / every + 1) * every : -1; }
+
+// Window-start positions of all n discs now: NaN for the growth discs deposited since.
+Eigen::Matrix2Xd with_new_discs(const Eigen::Matrix2Xd& start, int n) {
+  Eigen::Matrix2Xd out = Eigen::Matrix2Xd::Constant(2, n, std::numeric_limits<double>::quiet_NaN());
+  out.leftCols(start.cols()) = start;
+  return out;
+}
 
 }  // namespace
 
@@ -31,7 +39,7 @@ void run(Simulation& sim, const RunSchedule& sched, RunSink& sink) {
                                       std::to_string(b) +
                                       ": start positions missing (resumed past the window start "
                                       "from a checkpoint that does not hold them)");
-        sink.on_displacement(a, b, displacement(*start, sim.positions()));
+        sink.on_displacement(a, b, displacement(with_new_discs(*start, sim.particle_count()), sim.positions()));
       }
     // drop window starts no longer needed
     for (const auto& [a, b] : p.displacement_windows) {

@@ -11,6 +11,7 @@
 
 #include "dem/simulation.hpp"
 #include "forces.hpp"
+#include "growth.hpp"
 #include "integrator.hpp"
 #include "neighbours.hpp"
 #include "state.hpp"
@@ -78,9 +79,7 @@ void bond_neighbours(Simulation::State& s) {
       const double d = (s.x.col(j) - s.x.col(i)).norm(), sum = s.r[i] + s.r[j];
       s.bi.push_back(i);
       s.bj.push_back(j);
-      s.brest.push_back(p.equilibrium == Equilibrium::settled ? d
-                        : p.equilibrium == Equilibrium::radii ? sum
-                                                              : std::max(d, sum));
+      s.brest.push_back(bond_rest_length(p.equilibrium, d, sum));
       s.bbreak.push_back(-1);
       ++nbonds[i];
       ++nbonds[j];

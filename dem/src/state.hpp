@@ -60,6 +60,11 @@ struct Simulation::State {
   long rebuilds = 0;
 
   std::map<long, Eigen::Matrix2Xd> window_starts;   // original order
+
+  // Growth strata (growth.cpp), empty in a run without growth: per disc (original id) and bond.
+  std::vector<long> deposited_step;    // -1 pre-growth
+  std::vector<long> bond_formed_step;  // -1 initial
+  std::vector<GrowthBed> growth_beds;
 };
 
 // Signed slip at a step: step x slip_per_step up-dip (reverse) or down-dip (normal) [length].

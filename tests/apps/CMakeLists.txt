@@ -43,6 +43,7 @@ set_tests_properties("readers: the h5py example docs/examples/read_run.py draws 
                      "readers: tridem report renders in headless Chromium (figures, no console messages)"
                      PROPERTIES FIXTURES_REQUIRED readers SKIP_RETURN_CODE 77 TIMEOUT 300)
 tridem_add_test(test_apps_normal SOURCES test_normal_fault.cpp LIBS tridem_app)  # normal faults (issue 13 part 3)
+tridem_add_test(test_apps_growth SOURCES test_growth.cpp LIBS tridem_app)  # growth strata (issue 13 part 1)
 
 # tridem export/import lammps (issue 13 part 4): the exported files and the importer here; the
 # runs under LAMMPS (2 MPI ranks, 200 steps) exit 77 (skipped) where lmp or mpirun is absent.

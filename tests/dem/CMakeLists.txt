@@ -8,3 +8,5 @@ tridem_add_test(test_dem_bed_measures SOURCES test_bed_measures.cpp LIBS tridem_
 tridem_add_test(test_dem_zone_measures SOURCES test_zone_measures.cpp LIBS tridem_dem)
 # Normal faults (Params::sense): kinematics of the dropped hanging wall, checkpoints.
 tridem_add_test(test_dem_normal SOURCES test_normal_fault.cpp LIBS tridem_dem)
+# Growth strata (dem/growth.hpp): deposition, tags, determinism across threads and checkpoints.
+tridem_add_test(test_dem_growth SOURCES test_growth.cpp LIBS tridem_dem)

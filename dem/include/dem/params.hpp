@@ -91,6 +91,15 @@ struct Params {
   double tip_band = 3.0;              // half-width of the band around the fault line [length]
   double tip_link = 2.5;              // max gap between broken bonds of one zone [length]
 
+  // ---- growth strata (docs/dem.md "Growth strata") -----------------------------------------
+  // Base-level mode: the depositional level starts at the cover's initial thickness and rises by
+  // growth_rate per unit |slip|, by growth_layer per deposition event; each event fills the space
+  // between the surface and the level with new discs (one marker bed), bonded after
+  // growth_settle_steps. growth_rate = 0: no growth, and no growth field is listed or hashed.
+  double growth_rate = 0.0;           // sediment thickness per unit |slip| [length/length]
+  double growth_layer = 2.0;          // level rise per deposition event [length]
+  long growth_settle_steps = 25000;   // steps from a deposition to the bonding of its discs
+
   int threads = 1;                    // OpenMP threads; results are bitwise identical for any count
 
   // Throws std::invalid_argument("<field> = <value>: <rule>") on the first bad field, in table
@@ -254,6 +263,12 @@ inline constexpr std::tuple kParamTable{
     param(&Params::displacement_windows, "displacement_windows", "windows", "",
           checked_by(check_displacement_windows), Effect::output, 0,
           "displacement windows a_b, comma list, or none (default: 132000_165000,660000_693000 up to --steps)"),
+    param(&Params::growth_rate, "growth_rate", "growth-rate", "length/length", at_least(0), Effect::trajectory, 0,
+          "growth strata: sediment thickness deposited per unit of slip (0: no growth)"),
+    param(&Params::growth_layer, "growth_layer", "growth-layer", "length", greater_than(0), Effect::trajectory, 0,
+          "growth strata: rise of the depositional level per deposition event (one growth bed each)"),
+    param(&Params::growth_settle_steps, "growth_settle_steps", "growth-settle-steps", "steps", at_least(0),
+          Effect::trajectory, 0, "growth strata: steps from a deposition to the bonding of its discs"),
     param(&Params::threads, "threads", "threads", "", at_least(1), Effect::none, 0,
           "OpenMP threads (results do not depend on it)"),
 };
@@ -264,8 +279,15 @@ constexpr void for_each_param(F&& f) {
   std::apply([&](const auto&... spec) { (f(spec), ...); }, kParamTable);
 }
 
-// The values of every Effect::trajectory parameter, in table order, as doubles (the checkpoint
-// fingerprint: a resumed run must have the same).
+// Whether a run deposits growth strata (Params::growth_rate > 0).
+inline bool grows(const Params& p) { return p.growth_rate > 0; }
+// Whether a table row is listed (resolved config, config hash, fingerprint) for these Params: the
+// growth rows only in a growth run, so that runs without growth keep the hashes and checkpoints
+// of the runs made before growth existed.
+inline bool listed(const Params& p, std::string_view field) { return grows(p) || !field.starts_with("growth_"); }
+
+// The values of every listed Effect::trajectory parameter, in table order, as doubles (the
+// checkpoint fingerprint: a resumed run must have the same).
 std::vector<double> trajectory_values(const Params&);
 
 }  // namespace tridem::dem

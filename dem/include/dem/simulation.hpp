@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "dem/assembly.hpp"
+#include "dem/growth.hpp"
 #include "dem/params.hpp"
 
 namespace tridem::dem {
@@ -93,6 +94,12 @@ class Simulation {
   double potential_energy() const;          // springs + contacts + walls + gravity (free discs)
   double max_free_speed() const;
   long neighbour_rebuilds() const;
+
+  // Growth strata (dem/growth.hpp; none unless Params::growth_rate > 0). Discs and bonds of a
+  // growth bed are appended at its event: ids n, n+1, ... and bond ids after the last.
+  std::vector<long> deposited_steps() const;     // per disc: -1 pre-growth, else its deposition step
+  std::vector<long> bond_formed_steps() const;   // per bond: -1 initial, else the step it formed
+  std::vector<GrowthBed> growth_beds() const;    // the events so far, in order
 
   // Tests: set velocities of free discs (original ids); welded ones keep their block velocity.
   void set_velocities(const Eigen::Matrix2Xd&);

@@ -26,6 +26,7 @@ std::vector<SurfaceProfile> envelopes(const Eigen::Matrix2Xd& pos, const Eigen::
     if (g < 0 || g >= groups) continue;
     std::vector<double>& t = top[static_cast<std::size_t>(g)];
     const double xi = pos(0, i), yi = pos(1, i), ri = radius[i];
+    if (!std::isfinite(xi) || !std::isfinite(yi)) continue;   // a growth disc not yet deposited
     const int lo = std::max(0, static_cast<int>(std::ceil((xi - ri) / dx - 0.5)));
     const int hi = std::min(nb - 1, static_cast<int>(std::floor((xi + ri) / dx - 0.5)));
     for (int b = lo; b <= hi; ++b) {

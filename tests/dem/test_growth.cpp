@@ -1,0 +1,177 @@
+// Growth strata (dem/growth.hpp, docs/dem.md "Growth strata"): the deposition fills to the
+// rising level, discs and bonds are tagged with their steps and beds, the run is bitwise the
+// same on 1 and 2 threads and across a checkpoint, and growth_rate = 0 changes nothing.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "dem/growth.hpp"
+#include "dem/measures.hpp"
+#include "dem/observers.hpp"
+#include "dem/simulation.hpp"
+#include "fixtures.hpp"
+
+using namespace tridem::dem;
+using tridem::dem::testing::small_assembly;
+using tridem::dem::testing::small_model_params;
+
+namespace {
+
+// The small cover with a fast level: 4 units of sediment per unit of slip, an event every 0.25
+// slip = 1000 steps, bonded 3000 steps later.
+Params growth_params() {
+  Params p = small_model_params();
+  p.slip_per_step = 2.5e-4;
+  p.growth_rate = 4.0;
+  p.growth_layer = 1.0;
+  p.growth_settle_steps = 3000;
+  return p;
+}
+
+double median_surface(const Simulation& sim) { return median(surface_profile(sim).y); }
+
+}  // namespace
+
+TEST_CASE("growth event steps: k growth_layer / (growth_rate slip_per_step), bonding after the delay", "[dem][growth]") {
+  const Params p = growth_params();
+  CHECK(growth_event_step(p, 1) == 1000);
+  CHECK(growth_event_step(p, 3) == 3000);
+  CHECK(growth_bond_step(p, 2) == 5000);
+  CHECK(next_growth_step(p, 0) == 1000);
+  CHECK(next_growth_step(p, 1000) == 2000);
+  CHECK(next_growth_step(p, 3500) == 4000);   // event 4 (deposition) before event 1's bonding
+  CHECK(next_growth_step(p, 4000) == 5000);
+  Params none = p;
+  none.growth_rate = 0;
+  CHECK(growth_event_step(none, 1) == kNever);
+  CHECK(next_growth_step(none, 0) == kNever);
+}
+
+TEST_CASE("deposition fills the space below the rising level; discs, beds and bonds tagged", "[dem][growth]") {
+  const Params p = growth_params();
+  Simulation sim(p, small_assembly());
+  const int n0 = sim.particle_count();
+  const std::size_t bonds0 = sim.bond_count();
+  const double level0 = median_surface(sim);
+  sim.advance(8000);   // 8 events, the first 5 bonded; then let the last settle
+  const std::vector<GrowthBed> beds = sim.growth_beds();
+  REQUIRE(beds.size() == 8);
+  const int n = sim.particle_count();
+  REQUIRE(n > n0);
+  const std::vector<long> deposited = sim.deposited_steps();
+  const std::vector<int> bed = sim.beds();
+  const Eigen::VectorXd r = sim.radii();
+  int counted = 0;
+  double area = 0;
+  for (std::size_t k = 0; k < beds.size(); ++k) {
+    CHECK(beds[k].bed == p.beds + static_cast<int>(k));
+    CHECK(beds[k].step == growth_event_step(p, static_cast<long>(k) + 1));
+    CHECK(beds[k].slip == Approx(beds[k].step * p.slip_per_step));
+    CHECK(beds[k].discs % 4 == 0);   // the four radii in equal numbers
+    counted += beds[k].discs;
+  }
+  CHECK(counted == n - n0);
+  for (int i = 0; i < n; ++i) {
+    if (i < n0) {
+      CHECK(deposited[i] == -1);
+      CHECK(bed[i] < p.beds);
+      continue;
+    }
+    REQUIRE(deposited[i] > 0);
+    const auto event = std::find_if(beds.begin(), beds.end(), [&](const GrowthBed& b) { return b.step == deposited[i]; });
+    REQUIRE(event != beds.end());
+    CHECK(bed[i] == event->bed);
+    area += std::numbers::pi * r[i] * r[i];
+  }
+  // Area balance: the deposited disc area is the packing fraction times the level's rise over
+  // the width between the walls, less the hanging wall's uplift (slip sin dip over about half the
+  // width, 9 % of the rise here) and the top's roughness (the surface counts from the highest disc
+  // top of each column): within 20 %.
+  const double rise = beds.back().level - level0;
+  CHECK(rise == Approx(8 * p.growth_layer));
+  const double expected = p.packing_fraction_estimate * rise * sim.geometry().width;
+  CHECK(area == Approx(expected).epsilon(0.20));
+  // The surface has followed the level to within a layer and a disc diameter (the last bed is
+  // still settling).
+  sim.advance(6000);
+  CHECK(std::abs(median_surface(sim) - beds.back().level) < p.growth_layer + 2 * kMaxRadius);
+  // Bonds: the initial ones formed at -1; every new one joins a growth disc, formed at its
+  // bed's deposition + the delay.
+  const Bonds b = sim.bonds();
+  const std::vector<long> formed = sim.bond_formed_steps();
+  REQUIRE(formed.size() == b.i.size());
+  REQUIRE(b.i.size() > bonds0);
+  for (std::size_t k = 0; k < b.i.size(); ++k) {
+    if (k < bonds0) {
+      CHECK(formed[k] == -1);
+      continue;
+    }
+    const long newer = std::max(deposited[b.i[k]], deposited[b.j[k]]);
+    REQUIRE(newer > 0);
+    CHECK(formed[k] == newer + p.growth_settle_steps);
+    CHECK(b.i[k] < b.j[k]);
+  }
+}
+
+TEST_CASE("growth runs are bitwise the same on 1 and 2 threads and across a checkpoint", "[dem][growth]") {
+  const Params p = growth_params();
+  Simulation straight(p, small_assembly());
+  straight.advance(6500);
+  Simulation resumed(p, small_assembly());
+  resumed.set_threads(2);
+  resumed.advance(2500);   // after event 2's deposition, before its bonding
+  std::stringstream ck;
+  resumed.save_checkpoint(ck);
+  Simulation loaded = Simulation::load_checkpoint(ck, p);
+  loaded.set_threads(2);
+  loaded.advance(1700);
+  loaded.advance(2300);
+  REQUIRE(loaded.particle_count() == straight.particle_count());
+  CHECK(loaded.step() == straight.step());
+  CHECK(loaded.bond_count() == straight.bond_count());
+  CHECK(loaded.deposited_steps() == straight.deposited_steps());
+  CHECK(loaded.bond_formed_steps() == straight.bond_formed_steps());
+  CHECK((loaded.positions().array() == straight.positions().array()).all());
+  CHECK((loaded.velocities().array() == straight.velocities().array()).all());
+  // a checkpoint of a growth run is refused without growth
+  std::stringstream again;
+  loaded.save_checkpoint(again);
+  CHECK_THROWS_WITH(Simulation::load_checkpoint(again, small_model_params()), Catch::Contains("other parameters"));
+}
+
+TEST_CASE("growth_rate = 0: no growth field in the fingerprint, the trajectory of a run without growth",
+          "[dem][growth]") {
+  Params p = small_model_params();
+  Params other = p;
+  other.growth_layer = 7.0;
+  other.growth_settle_steps = 1;
+  CHECK(trajectory_values(p) == trajectory_values(other));
+  Params growing = p;
+  growing.growth_rate = 0.5;
+  CHECK(trajectory_values(growing).size() == trajectory_values(p).size() + 3);
+  Simulation a(p, small_assembly()), b(other, small_assembly());
+  a.advance(1500);
+  b.advance(1500);
+  CHECK(a.particle_count() == b.particle_count());
+  CHECK((a.positions().array() == b.positions().array()).all());
+  CHECK(a.growth_beds().empty());
+  CHECK(a.deposited_steps() == std::vector<long>(static_cast<std::size_t>(a.particle_count()), -1));
+  std::stringstream ck;
+  a.save_checkpoint(ck);
+  CHECK_NOTHROW(Simulation::load_checkpoint(ck, other));   // the same trajectory, so the same checkpoint
+}
+
+TEST_CASE("growth parameters: rules", "[dem][growth]") {
+  Params p = small_model_params();
+  p.growth_rate = -1;
+  CHECK_THROWS_WITH(p.validate(), "growth_rate = -1: must be >= 0");
+  p.growth_rate = 0.5;
+  p.growth_layer = 0;
+  CHECK_THROWS_WITH(p.validate(), "growth_layer = 0: must be > 0");
+  p.growth_layer = 2;
+  p.growth_settle_steps = -1;
+  CHECK_THROWS_WITH(p.validate(), "growth_settle_steps = -1: must be >= 0");
+}
