@@ -17,8 +17,8 @@ Eigen::Matrix2Xd points(const std::vector<Eigen::Vector2d>& outline) {
 }
 
 // The growth datasets, and every frame over all discs and bonds now (docs/run-file.md "Growth
-// strata"): NaN positions and velocities for the discs deposited after the frame, bond_intact 0
-// for the bonds formed after it.
+// strata"): NaN positions and velocities for the discs deposited after the frame (displacement
+// windows: after the window's end), bond_intact 0 for the bonds formed after it.
 void fill_growth(RunData& d, const dem::Simulation& sim) {
   const std::vector<long> deposited = sim.deposited_steps(), formed = sim.bond_formed_steps();
   d.growth_rate = sim.params().growth_rate;
@@ -32,14 +32,17 @@ void fill_growth(RunData& d, const dem::Simulation& sim) {
     d.bed_deposited_slip.push_back(b.slip);
   }
   const Eigen::Index n = sim.particle_count();
+  const auto pad = [n](Eigen::Matrix2Xd& m) {
+    const Eigen::Index had = m.cols();
+    m.conservativeResize(2, n);
+    m.rightCols(n - had).setConstant(NAN);
+  };
   for (auto& [step, f] : d.frames) {
-    const Eigen::Index had = f.position.cols();
-    for (Eigen::Matrix2Xd* m : {&f.position, &f.velocity}) {
-      m->conservativeResize(2, n);
-      m->rightCols(n - had).setConstant(NAN);
-    }
+    pad(f.position);
+    pad(f.velocity);
     f.bond_intact.resize(formed.size(), 0);
   }
+  for (auto& [window, displacement] : d.displacement) pad(displacement);
 }
 
 }  // namespace

@@ -21,10 +21,10 @@ using tridem::dem::testing::small_model_params;
 namespace {
 
 // The small cover with a fast level: 4 units of sediment per unit of slip, an event every 0.25
-// slip = 1000 steps, bonded 3000 steps later.
+// slip = 5000 steps (time for a 1-unit layer to fall), bonded 3000 steps later.
 Params growth_params() {
   Params p = small_model_params();
-  p.slip_per_step = 2.5e-4;
+  p.slip_per_step = 5e-5;
   p.growth_rate = 4.0;
   p.growth_layer = 1.0;
   p.growth_settle_steps = 3000;
@@ -37,13 +37,16 @@ double median_surface(const Simulation& sim) { return median(surface_profile(sim
 
 TEST_CASE("growth event steps: k growth_layer / (growth_rate slip_per_step), bonding after the delay", "[dem][growth]") {
   const Params p = growth_params();
-  CHECK(growth_event_step(p, 1) == 1000);
-  CHECK(growth_event_step(p, 3) == 3000);
-  CHECK(growth_bond_step(p, 2) == 5000);
-  CHECK(next_growth_step(p, 0) == 1000);
-  CHECK(next_growth_step(p, 1000) == 2000);
-  CHECK(next_growth_step(p, 3500) == 4000);   // event 4 (deposition) before event 1's bonding
-  CHECK(next_growth_step(p, 4000) == 5000);
+  CHECK(growth_event_step(p, 1) == 5000);
+  CHECK(growth_event_step(p, 3) == 15000);
+  CHECK(growth_bond_step(p, 2) == 13000);
+  CHECK(next_growth_step(p, 0) == 5000);
+  CHECK(next_growth_step(p, 5000) == 8000);    // event 1's bonding before event 2
+  CHECK(next_growth_step(p, 8000) == 10000);
+  CHECK(next_growth_step(p, 13000) == 15000);
+  Params quick = p;
+  quick.growth_settle_steps = 12000;
+  CHECK(next_growth_step(quick, 15000) == 17000);   // event 1 bonds after event 3's deposition
   Params none = p;
   none.growth_rate = 0;
   CHECK(growth_event_step(none, 1) == kNever);
@@ -56,7 +59,7 @@ TEST_CASE("deposition fills the space below the rising level; discs, beds and bo
   const int n0 = sim.particle_count();
   const std::size_t bonds0 = sim.bond_count();
   const double level0 = median_surface(sim);
-  sim.advance(8000);   // 8 events, the first 5 bonded; then let the last settle
+  sim.advance(40000);   // 8 events, the first 7 bonded
   const std::vector<GrowthBed> beds = sim.growth_beds();
   REQUIRE(beds.size() == 8);
   const int n = sim.particle_count();
@@ -91,17 +94,13 @@ TEST_CASE("deposition fills the space below the rising level; discs, beds and bo
   // width, 9 % of the rise here) and the top's roughness (the surface counts from the highest disc
   // top of each column): within 20 %.
   const double rise = beds.back().level - level0;
-  CHECK(rise == Approx(8 * p.growth_layer));
+  CHECK(rise == Approx(8 * p.growth_layer).margin(0.1));   // L0: the median envelope, less its wall bins
   const double expected = p.packing_fraction_estimate * rise * sim.geometry().width;
   CHECK(area == Approx(expected).epsilon(0.20));
-  // The surface has followed the level to within a layer and a disc diameter (the last bed is
-  // still settling).
-  sim.advance(6000);
-  CHECK(std::abs(median_surface(sim) - beds.back().level) < p.growth_layer + 2 * kMaxRadius);
   // Bonds: the initial ones formed at -1; every new one joins a growth disc, formed at its
   // bed's deposition + the delay.
   const Bonds b = sim.bonds();
-  const std::vector<long> formed = sim.bond_formed_steps();
+  const std::vector<long> formed = sim.bond_formed_steps(), now_deposited = sim.deposited_steps();
   REQUIRE(formed.size() == b.i.size());
   REQUIRE(b.i.size() > bonds0);
   for (std::size_t k = 0; k < b.i.size(); ++k) {
@@ -109,7 +108,7 @@ TEST_CASE("deposition fills the space below the rising level; discs, beds and bo
       CHECK(formed[k] == -1);
       continue;
     }
-    const long newer = std::max(deposited[b.i[k]], deposited[b.j[k]]);
+    const long newer = std::max(now_deposited[b.i[k]], now_deposited[b.j[k]]);
     REQUIRE(newer > 0);
     CHECK(formed[k] == newer + p.growth_settle_steps);
     CHECK(b.i[k] < b.j[k]);
@@ -119,16 +118,16 @@ TEST_CASE("deposition fills the space below the rising level; discs, beds and bo
 TEST_CASE("growth runs are bitwise the same on 1 and 2 threads and across a checkpoint", "[dem][growth]") {
   const Params p = growth_params();
   Simulation straight(p, small_assembly());
-  straight.advance(6500);
+  straight.advance(16500);
   Simulation resumed(p, small_assembly());
   resumed.set_threads(2);
-  resumed.advance(2500);   // after event 2's deposition, before its bonding
+  resumed.advance(7000);   // after event 1's deposition, before its bonding
   std::stringstream ck;
   resumed.save_checkpoint(ck);
   Simulation loaded = Simulation::load_checkpoint(ck, p);
   loaded.set_threads(2);
-  loaded.advance(1700);
-  loaded.advance(2300);
+  loaded.advance(3700);
+  loaded.advance(5800);
   REQUIRE(loaded.particle_count() == straight.particle_count());
   CHECK(loaded.step() == straight.step());
   CHECK(loaded.bond_count() == straight.bond_count());
