@@ -40,7 +40,7 @@ struct FitInput {
 // parameter flags, std::invalid_argument for a problem the library refuses.
 FitInput read_fit_input(const FitInputOptions& o, const std::optional<RunData>& run);
 
-// The growth observations of a run's frame (docs/fit.md "Growth strata"; none without growth).
+// The growth observations of a run's frame (docs/run-file.md "Growth strata"; none without growth).
 struct GrowthDisc {
   Eigen::Index id;                     // disc id in the run file
   int bed;                             // its growth bed

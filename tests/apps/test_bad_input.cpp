@@ -122,7 +122,6 @@ std::vector<Bad> cases(const fs::path& cache) {
       {sim + "--growth-rate 0.5 --growth-layer 0 -o s.h5", "--growth-layer = 0: must be > 0"},
       {sim + "--growth-layer -2 -o s.h5", "--growth-layer = -2: must be > 0"},
       {sim + "--growth-rate 0.5 --growth-settle-steps -1 -o s.h5", "--growth-settle-steps = -1: must be >= 0"},
-      {"export growth-traces run.h5 -o t.csv", "RUN = run.h5: the run has no growth strata"},
       {resume + "--resume --checkpoint run.h5 -o s.h5", "--resume = run.h5: not a usable tridem checkpoint: group /checkpoint is missing"},
       {resume + "--dip 50 --resume --checkpoint run.h5.ckpt -o s.h5",
        "--resume = run.h5.ckpt: checkpoint was written for another configuration"},

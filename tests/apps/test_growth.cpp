@@ -102,6 +102,10 @@ TEST_CASE("a run without growth has no growth paths and lists no growth key", "[
   CHECK_FALSE(f.exists("beds"));
   CHECK_FALSE(f.has_attr("growth_rate"));
   CHECK(tridem::app::growth_observations(d, 4000).discs.empty());
+  const Result e = run_tridem(dir.path, "export growth-traces run.h5 -o t.csv");
+  CHECK(e.status == 2);
+  CHECK(e.err.find("RUN = run.h5: the run has no growth strata") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir.path / "t.csv"));
 }
 
 TEST_CASE("a resumed growth run equals the uninterrupted one, byte for byte", "[apps][growth][resume]") {
