@@ -173,7 +173,8 @@ void Canvas::circles(const Eigen::Matrix2Xd& centres, const std::vector<double>&
     cairo_new_path(cr_);
     bool any = false;
     for (std::size_t i = 0; i < n; ++i) {
-      if (colour_index[i] != static_cast<int>(c)) continue;
+      // a NaN centre is a disc that is not there (a growth disc not yet deposited)
+      if (colour_index[i] != static_cast<int>(c) || !centres.col(static_cast<Eigen::Index>(i)).allFinite()) continue;
       const Eigen::Vector2d q = to_page(centres.col(static_cast<Eigen::Index>(i)));
       const double r = (radius.size() == 1 ? radius[0] : radius[i]) * scale_;
       cairo_new_sub_path(cr_);

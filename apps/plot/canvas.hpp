@@ -86,7 +86,8 @@ class Canvas {
   // Data (clipped to the plot area). Points are columns of a 2 x N matrix, world units.
   void polyline(const Eigen::Matrix2Xd& points, const Stroke& stroke);
   void polygon(const Eigen::Matrix2Xd& points, const Color& fill, const Stroke* outline = nullptr);
-  // Many discs in one path per colour: colour_index[i] picks palette[colour_index[i]].
+  // Many discs in one path per colour: colour_index[i] picks palette[colour_index[i]]; discs with
+  // a non-finite centre are left out.
   // radius in world units (one per disc, or a single value for all).
   void circles(const Eigen::Matrix2Xd& centres, const std::vector<double>& radius,
                const std::vector<int>& colour_index, const std::vector<Color>& palette);

@@ -60,7 +60,8 @@ std::vector<double> layer_strengths(const RunData& run) {
 
 DiscColors disc_colors(const RunData& run) {
   DiscColors c;
-  c.palette = {dem_palette::bed_light, dem_palette::bed_dark, dem_palette::welded};
+  c.palette = {dem_palette::bed_light, dem_palette::bed_dark, dem_palette::welded, dem_palette::growth_light,
+               dem_palette::growth_dark};
   const bool layered = !run.layers.empty() && run.layer.size() == run.bed.size();
   if (layered)
     for (double s : layer_strengths(run)) {
@@ -70,7 +71,11 @@ DiscColors disc_colors(const RunData& run) {
   c.index.resize(run.bed.size());
   for (std::size_t i = 0; i < run.bed.size(); ++i) {
     const int parity = run.bed[i] % 2 == 0 ? 0 : 1;
-    c.index[i] = i < run.kind.size() && run.kind[i] != 0 ? 2 : layered ? 3 + 2 * run.layer[i] + parity : parity;
+    const bool growth = i < run.deposited_step.size() && run.deposited_step[i] >= 0;
+    c.index[i] = i < run.kind.size() && run.kind[i] != 0 ? 2
+                 : growth                                 ? 3 + parity
+                 : layered                                ? 5 + 2 * run.layer[i] + parity
+                                                          : parity;
   }
   return c;
 }
@@ -92,7 +97,8 @@ void draw_dem_discs(plot::Canvas& canvas, const RunData& run, const RunFrame& f)
   if (f.footwall_outline.cols() >= 3) canvas.polygon(f.footwall_outline, dem_palette::footwall, &edge);
   if (f.hanging_wall_outline.cols() >= 3) canvas.polygon(f.hanging_wall_outline, dem_palette::hanging_wall, &edge);
 
-  // Discs by bed in two alternating colours (shaded by layer); welded discs grey.
+  // Discs by bed in two alternating colours (shaded by layer), growth beds in two greens; welded
+  // discs grey. Growth discs not yet deposited at the frame have NaN positions: circles skips them.
   std::vector<double> radius(run.radius.data(), run.radius.data() + run.radius.size());
   DiscColors colors = disc_colors(run);
   colors.index.resize(static_cast<std::size_t>(f.position.cols()), 0);
