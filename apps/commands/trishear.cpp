@@ -1,8 +1,11 @@
 // `tridem trishear`: forward-model (or restore) marker points through a trishear fold and write
-// CSV (bed,x0,y0,x,y) or HDF5, optionally with a figure. Angles in degrees at this interface.
+// CSV (bed,x0,y0,x,y; with growth beds also growth,deposition_slip) or HDF5, optionally with a
+// figure. Angles in degrees at this interface.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <optional>
@@ -16,6 +19,7 @@
 #include "common/limits.hpp"
 #include "config/dem_params.hpp"
 #include "io/csv.hpp"
+#include "io/fit_input.hpp"
 #include "io/hdf5.hpp"
 #include "plot/canvas.hpp"
 #include "plot/trishear_figure.hpp"
@@ -40,6 +44,16 @@ struct TrishearOptions {
   std::string output;
   std::string plot;
   std::optional<dem::Sense> sense;  // --sense: --slip is the magnitude, the sense its sign
+  std::string growth_beds;          // --growth-beds S1:Y1,S2:Y2,... (deposition slip:level)
+  std::optional<double> growth_rate, growth_every;  // --growth-rate R --growth-every DS
+  [[nodiscard]] bool growth() const { return !growth_beds.empty() || growth_rate || growth_every; }
+};
+
+// The pre-growth points and the growth strata (empty without --growth-*), in output order.
+struct Model {
+  trishear::PointSet in;             // pre-growth input points
+  Eigen::Matrix2Xd out;              // ... moved
+  trishear::GrowthStrata growth;     // growth beds: deposited and deformed positions
 };
 
 std::string join(const std::vector<double>& v) {
@@ -92,9 +106,20 @@ trishear::Params<double> validated_params(const TrishearOptions& o) {
   return p;
 }
 
+// --x-range and --dx: the sampling of --beds and of growth beds.
+void check_sampling(const TrishearOptions& o) {
+  if (o.x_range.size() != 2) throw input_error("--x-range", join(o.x_range), "must be two numbers min,max");
+  for (double v : o.x_range) require_coordinate("--x-range", v, join(o.x_range));
+  if (!(o.x_range[1] > o.x_range[0])) throw input_error("--x-range", join(o.x_range), "needs min < max");
+  require_finite("--dx", o.dx);
+  if (!(o.dx > 0)) throw input_error("--dx", o.dx, "must be > 0");
+  if ((o.x_range[1] - o.x_range[0]) / o.dx > 1e7)
+    throw input_error("--dx", o.dx, "gives more than 1e7 points per bed");
+}
+
 trishear::PointSet input_points(const TrishearOptions& o) {
   if (!o.points.empty()) {
-    const CsvTable t = read_csv(o.points, {"x", "y"}, "--points");
+    const CsvTable t = read_csv(o.points, {"x", "y"}, "--points", {"deposition_slip"});
     if (t.rows() == 0) throw input_error("--points", o.points, "holds a header but no points");
     check_coordinates(t, {"x", "y"}, o.points, "--points");
     trishear::PointSet ps;
@@ -117,14 +142,57 @@ trishear::PointSet input_points(const TrishearOptions& o) {
   if (o.beds.empty()) throw input_error("--points/--beds", "(none)", "give --points FILE or --beds LIST");
   for (double b : o.beds) require_finite("--beds", b);
   for (double b : o.beds) require_coordinate("--beds", b, join(o.beds));
-  if (o.x_range.size() != 2) throw input_error("--x-range", join(o.x_range), "must be two numbers min,max");
-  for (double v : o.x_range) require_coordinate("--x-range", v, join(o.x_range));
-  if (!(o.x_range[1] > o.x_range[0])) throw input_error("--x-range", join(o.x_range), "needs min < max");
-  require_finite("--dx", o.dx);
-  if (!(o.dx > 0)) throw input_error("--dx", o.dx, "must be > 0");
-  if ((o.x_range[1] - o.x_range[0]) / o.dx > 1e7)
-    throw input_error("--dx", o.dx, "gives more than 1e7 points per bed");
+  check_sampling(o);
   return trishear::flat_beds(o.beds, o.x_range[0], o.x_range[1], o.dx);
+}
+
+std::string growth_source(const TrishearOptions& o) {
+  if (!o.growth_beds.empty()) return "--growth-beds " + o.growth_beds;
+  return "--growth-rate " + join({o.growth_rate.value_or(0)}) + " --growth-every " + join({o.growth_every.value_or(0)});
+}
+
+// The growth beds of --growth-beds S:Y,... or --growth-rate R --growth-every DS (levels from the
+// top of the pre-growth points `pre`), with `o.slip` already signed. Slips of --growth-beds are
+// signed like --slip, or magnitudes with --sense.
+std::vector<trishear::GrowthBed> growth_beds(const TrishearOptions& o, const trishear::PointSet& pre) {
+  if (!o.growth()) return {};
+  const std::string flag = o.growth_beds.empty() ? "--growth-rate" : "--growth-beds";
+  const std::string shown = o.growth_beds.empty() ? join({o.growth_rate.value_or(NAN)}) : o.growth_beds;
+  if (o.backward) throw input_error(flag, shown, "growth beds are forward-modelled only (not with --backward)");
+  check_sampling(o);
+  if (!o.growth_beds.empty()) {
+    if (o.growth_rate || o.growth_every)
+      throw input_error("--growth-beds", o.growth_beds, "give either --growth-beds or --growth-rate with --growth-every");
+    const double sign = o.sense ? dem::slip_sign(*o.sense) : 1.0;
+    std::vector<trishear::GrowthBed> out;
+    std::stringstream list(o.growth_beds);
+    std::string item;
+    while (std::getline(list, item, ',')) {
+      const auto colon = item.find(':');
+      if (colon == std::string::npos)
+        throw input_error("--growth-beds", o.growth_beds, "expected SLIP:LEVEL pairs, e.g. 3:10,6:11.5 (\"" + item + "\")");
+      const double slip = parse_number(item.substr(0, colon), "--growth-beds");
+      const double level = parse_number(item.substr(colon + 1), "--growth-beds");
+      require_coordinate("--growth-beds", slip, o.growth_beds);
+      require_coordinate("--growth-beds", level, o.growth_beds);
+      const double deposition = sign * slip;
+      if (deposition * o.slip < 0 || std::abs(deposition) > std::abs(o.slip))
+        throw input_error("--growth-beds", o.growth_beds,
+                          "each deposition slip must lie between 0 and --slip " + join({o.slip}) +
+                              (o.sense ? " (magnitudes, with --sense)" : " (the same sign, no larger)"));
+      out.push_back({deposition, level});
+    }
+    if (out.empty()) throw input_error("--growth-beds", o.growth_beds, "expected SLIP:LEVEL pairs, e.g. 3:10,6:11.5");
+    return out;
+  }
+  if (!o.growth_rate) throw input_error("--growth-every", join({*o.growth_every}), "needs --growth-rate");
+  if (!o.growth_every) throw input_error("--growth-rate", join({*o.growth_rate}), "needs --growth-every");
+  const double rate = *o.growth_rate, every = *o.growth_every;
+  if (!(rate >= 0) || !std::isfinite(rate)) throw input_error("--growth-rate", rate, "must be a finite number >= 0");
+  if (rate > kMaxCoordinate) throw input_error("--growth-rate", rate, "must be <= 1e6 (level rise per unit slip)");
+  if (!(every > 0) || !std::isfinite(every)) throw input_error("--growth-every", every, "must be a finite number > 0");
+  if (std::abs(o.slip) / every > 10'000) throw input_error("--growth-every", every, "gives more than 10000 growth beds");
+  return trishear::growth_schedule(o.slip, pre.xy.row(1).maxCoeff(), rate, every);
 }
 
 enum class OutKind { csv, hdf5 };
@@ -144,31 +212,51 @@ std::string number(double v) {
   return std::string(buf, r.ptr);
 }
 
-void write_csv(const std::filesystem::path& file, const trishear::PointSet& in,
-               const Eigen::Matrix2Xd& out) {
+// With growth beds two more columns: growth (0 pre-growth, 1 growth) and deposition_slip (empty
+// for a pre-growth bed), so that the file is a `tridem fit --traces` input as it stands.
+void write_csv(const std::filesystem::path& file, const Model& m, bool growth) {
   std::ofstream f(file);
-  f << "bed,x0,y0,x,y\n";
-  for (Eigen::Index i = 0; i < in.xy.cols(); ++i)
-    f << in.bed[static_cast<std::size_t>(i)] << ',' << number(in.xy(0, i)) << ',' << number(in.xy(1, i))
-      << ',' << number(out(0, i)) << ',' << number(out(1, i)) << '\n';
+  f << (growth ? "bed,x0,y0,x,y,growth,deposition_slip\n" : "bed,x0,y0,x,y\n");
+  for (Eigen::Index i = 0; i < m.in.xy.cols(); ++i)
+    f << m.in.bed[static_cast<std::size_t>(i)] << ',' << number(m.in.xy(0, i)) << ',' << number(m.in.xy(1, i))
+      << ',' << number(m.out(0, i)) << ',' << number(m.out(1, i)) << (growth ? ",0,\n" : "\n");
+  const trishear::GrowthStrata& g = m.growth;
+  for (Eigen::Index i = 0; i < g.deposited.cols(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    f << g.bed[k] << ',' << number(g.deposited(0, i)) << ',' << number(g.deposited(1, i)) << ','
+      << number(g.deformed(0, i)) << ',' << number(g.deformed(1, i)) << ",1," << number(g.deposition_slip[k]) << '\n';
+  }
   f.flush();
   if (!f) throw std::runtime_error("cannot write " + file.string());
 }
 
 void write_hdf5(const std::filesystem::path& file, const TrishearOptions& o,
-                const trishear::Params<double>& p, const trishear::PointSet& in,
-                const Eigen::Matrix2Xd& out) {
+                const trishear::Params<double>& p, const Model& m) {
   h5::File h(file.string(), h5::File::Mode::truncate);
-  auto row = [](const Eigen::Matrix2Xd& m, int r) {
-    std::vector<double> v(static_cast<std::size_t>(m.cols()));
-    for (Eigen::Index i = 0; i < m.cols(); ++i) v[static_cast<std::size_t>(i)] = m(r, i);
+  const trishear::GrowthStrata& g = m.growth;
+  // Row r of the pre-growth points followed by the growth beds' (none without growth).
+  auto row = [&](const Eigen::Matrix2Xd& pre, const Eigen::Matrix2Xd& growth, int r) {
+    std::vector<double> v;
+    for (Eigen::Index i = 0; i < pre.cols(); ++i) v.push_back(pre(r, i));
+    for (Eigen::Index i = 0; i < growth.cols(); ++i) v.push_back(growth(r, i));
     return v;
   };
-  h.write("bed", std::vector<std::int32_t>(in.bed.begin(), in.bed.end()));
-  h.write("x0", row(in.xy, 0));
-  h.write("y0", row(in.xy, 1));
-  h.write("x", row(out, 0));
-  h.write("y", row(out, 1));
+  std::vector<std::int32_t> bed(m.in.bed.begin(), m.in.bed.end());
+  bed.insert(bed.end(), g.bed.begin(), g.bed.end());
+  h.write("bed", bed);
+  h.write("x0", row(m.in.xy, g.deposited, 0));
+  h.write("y0", row(m.in.xy, g.deposited, 1));
+  h.write("x", row(m.out, g.deformed, 0));
+  h.write("y", row(m.out, g.deformed, 1));
+  if (o.growth()) {
+    std::vector<std::int8_t> growth(m.in.bed.size(), 0);
+    growth.resize(bed.size(), 1);
+    std::vector<double> slip(m.in.bed.size(), std::numeric_limits<double>::quiet_NaN());
+    slip.insert(slip.end(), g.deposition_slip.begin(), g.deposition_slip.end());
+    h.write("growth", growth);
+    h.write("deposition_slip", slip);
+    h.set_attr("growth_beds", growth_source(o));
+  }
   h.set_attr("tridem_version", std::string(kVersion));
   h.set_attr("command", "trishear");
   h.set_attr("direction", o.backward ? "backward" : "forward");
@@ -203,16 +291,30 @@ void run_trishear(TrishearOptions& o) {
     figure = std::make_unique<AtomicOutput>(o.plot, "--plot");
   }
   AtomicOutput data(o.output, "-o");
-  const trishear::PointSet in = input_points(o);
+  Model m;
+  m.in = input_points(o);
+  const std::vector<trishear::GrowthBed> growth = growth_beds(o, m.in);
 
   const trishear::Integration integration{o.increments};
-  const Eigen::Matrix2Xd out = o.backward ? trishear::backward(params, o.slip, in.xy, integration)
-                                          : trishear::forward(params, o.slip, in.xy, integration);
+  m.out = o.backward ? trishear::backward(params, o.slip, m.in.xy, integration)
+                     : trishear::forward(params, o.slip, m.in.xy, integration);
+  const int first_growth_bed = *std::max_element(m.in.bed.begin(), m.in.bed.end()) + 1;
+  if (!growth.empty())
+    m.growth = trishear::growth_strata(params, o.slip, m.in, growth, o.x_range[0], o.x_range[1], o.dx, integration,
+                                       first_growth_bed);
 
-  if (kind == OutKind::csv) write_csv(data.temp_path(), in, out);
-  else write_hdf5(data.temp_path(), o, params, in, out);
+  if (kind == OutKind::csv) write_csv(data.temp_path(), m, o.growth());
+  else write_hdf5(data.temp_path(), o, params, m);
   if (figure) {
-    TrishearFigure fig{params, o.slip, o.backward, in.xy, out, in.bed};
+    TrishearFigure fig{params, o.slip, o.backward, m.in.xy, m.out, m.in.bed};
+    if (o.growth()) {
+      fig.input.conservativeResize(2, m.in.xy.cols() + m.growth.deposited.cols());
+      fig.output.conservativeResize(2, fig.input.cols());
+      fig.input.rightCols(m.growth.deposited.cols()) = m.growth.deposited;
+      fig.output.rightCols(m.growth.deformed.cols()) = m.growth.deformed;
+      fig.bed.insert(fig.bed.end(), m.growth.bed.begin(), m.growth.bed.end());
+      fig.first_growth_bed = first_growth_bed;
+    }
     draw_trishear_figure(fig, figure->temp_path(), o.plot);
   }
   data.commit();
@@ -241,7 +343,14 @@ void add_trishear_command(CLI::App& root) {
   cmd->add_option("--dx", o->dx, "Point spacing along the flat beds [length]")->capture_default_str();
   points->excludes(beds);
   cmd->add_flag("--backward", o->backward, "Restore: the input points are deformed positions");
-  cmd->add_option("-o,--output", o->output, "Output: .csv (bed,x0,y0,x,y) or .h5/.hdf5")->required();
+  cmd->add_option("--growth-beds", o->growth_beds,
+                  "Growth beds S1:Y1,S2:Y2,...: laid flat at level Y when the slip was S, then deformed by the "
+                  "remaining slip (sampled over --x-range every --dx; onlap where the fold stands above Y)");
+  cmd->add_option("--growth-rate", o->growth_rate,
+                  "Growth beds at the level top of the pre-growth points + R |s| (level rise per unit slip, >= 0)");
+  cmd->add_option("--growth-every", o->growth_every, "With --growth-rate: a growth bed every DS of |slip| (> 0)");
+  cmd->add_option("-o,--output", o->output,
+                  "Output: .csv (bed,x0,y0,x,y; growth,deposition_slip with growth beds) or .h5/.hdf5")->required();
   cmd->add_option("--plot", o->plot, "Figure: .png, .svg or .pdf");
   cmd->callback([o] { run_trishear(*o); });
 }

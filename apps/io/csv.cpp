@@ -1,6 +1,8 @@
 #include "io/csv.hpp"
 
+#include <algorithm>
 #include <charconv>
+#include <limits>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -53,7 +55,7 @@ const std::vector<double>& CsvTable::column(const std::string& name) const {
 }
 
 CsvTable read_csv(const std::filesystem::path& file, const std::vector<std::string>& required,
-                  const std::string& field) {
+                  const std::string& field, const std::vector<std::string>& may_be_empty) {
   const std::string where = file.string();
   if (std::filesystem::is_directory(file)) throw input_error(field, where, "is a directory, not a CSV file");
   std::ifstream in(file);
@@ -94,6 +96,10 @@ CsvTable read_csv(const std::filesystem::path& file, const std::vector<std::stri
                                           std::to_string(table.header.size()));
     for (std::size_t j = 0; j < fields.size(); ++j) {
       const std::string& f = fields[j];
+      if (f.empty() && std::find(may_be_empty.begin(), may_be_empty.end(), table.header[j]) != may_be_empty.end()) {
+        table.columns[j].push_back(std::numeric_limits<double>::quiet_NaN());
+        continue;
+      }
       double v = 0;
       const auto [end, ec] = std::from_chars(f.data(), f.data() + f.size(), v);
       const std::string at = "line " + std::to_string(line_no) + ", column " + table.header[j] + ": ";

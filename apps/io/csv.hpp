@@ -21,9 +21,10 @@ struct CsvTable {
 };
 
 // Reads `file`; `field` names the flag or key that gave the path (used in every message).
-// Every name in `required` must be a header column.
+// Every name in `required` must be a header column. Cells of the columns in `may_be_empty` may
+// also be empty, read as NaN (e.g. deposition_slip: empty for a pre-growth bed).
 CsvTable read_csv(const std::filesystem::path& file, const std::vector<std::string>& required,
-                  const std::string& field);
+                  const std::string& field, const std::vector<std::string>& may_be_empty = {});
 
 // Every value of `columns` (coordinates, elevations) lies within +-kMaxCoordinate length units
 // (common/limits.hpp); InputError "<field> = <file>: line L, column C: <value> ..." otherwise.

@@ -50,7 +50,8 @@ void draw_trishear_figure(const TrishearFigure& fig, const std::filesystem::path
   const double diag = std::hypot(box.x_max - box.x_min, box.y_max - box.y_min);
 
   Layout layout;
-  layout.margin_bottom_pt += Canvas::legend_height_below(4, layout.plot_width_pt, layout) + 4;
+  const bool growth = !fig.bed.empty() && *std::max_element(fig.bed.begin(), fig.bed.end()) >= fig.first_growth_bed;
+  layout.margin_bottom_pt += Canvas::legend_height_below(growth ? 5 : 4, layout.plot_width_pt, layout) + 4;
   Canvas c(file, Canvas::format_for(target, "--plot"), box, layout);
 
   // Final trishear zone: the triangle between y = +-m x of the tip frame at the deformed tip.
@@ -76,11 +77,13 @@ void draw_trishear_figure(const TrishearFigure& fig, const std::filesystem::path
   const Eigen::Matrix2Xd& undeformed = fig.backward ? fig.output : fig.input;
   const Eigen::Matrix2Xd& deformed = fig.backward ? fig.input : fig.output;
   for (const auto& [b, pts] : by_bed(undeformed, fig.bed))
-    c.polyline(pts, Stroke{colors::grey, 0.5, {1.5, 1.5}});
+    c.polyline(pts, Stroke{b >= fig.first_growth_bed ? colors::light_grey : colors::grey, 0.5, {1.5, 1.5}});
   const Color bed_colors[2] = {colors::blue, colors::red};
+  const Color growth_colors[2] = {colors::green, colors::orange};
   for (const auto& [b, pts] : by_bed(deformed, fig.bed)) {
-    if (pts.cols() == 1) c.markers(pts, 1.2, bed_colors[std::abs(b) % 2]);
-    c.polyline(pts, Stroke{bed_colors[std::abs(b) % 2], 1.0, {}});
+    const Color& color = b >= fig.first_growth_bed ? growth_colors[std::abs(b) % 2] : bed_colors[std::abs(b) % 2];
+    if (pts.cols() == 1) c.markers(pts, 1.2, color);
+    c.polyline(pts, Stroke{color, 1.0, {}});
   }
 
   // Fault: from below the box up to the final tip, and the initial tip marked.
@@ -100,11 +103,12 @@ void draw_trishear_figure(const TrishearFigure& fig, const std::filesystem::path
                 fig.backward ? "restoration" : "forward", p.fault_angle * deg, p.apex_angle * deg,
                 p.ps, p.s, fig.slip);
   c.title(title);
-  c.legend({{"deformed beds", Stroke{colors::blue, 1.0, {}}, false, {}},
-            {"undeformed beds", Stroke{colors::grey, 0.5, {1.5, 1.5}}, false, {}},
-            {"fault", Stroke{colors::black, 1.5, {}}, false, {}},
-            {"final trishear zone", {}, true, Color{0.95, 0.85, 0.55, 0.8}}},
-           Canvas::Place::below);
+  std::vector<Canvas::LegendEntry> legend = {{"deformed beds", Stroke{colors::blue, 1.0, {}}, false, {}},
+                                     {"undeformed beds", Stroke{colors::grey, 0.5, {1.5, 1.5}}, false, {}},
+                                     {"fault", Stroke{colors::black, 1.5, {}}, false, {}},
+                                     {"final trishear zone", {}, true, Color{0.95, 0.85, 0.55, 0.8}}};
+  if (growth) legend.insert(legend.begin() + 1, {"growth beds (deposited flat)", Stroke{colors::green, 1.0, {}}, false, {}});
+  c.legend(legend, Canvas::Place::below);
   c.finish();
 }
 

@@ -246,6 +246,39 @@ Vec2<T> backward(const Params<T>& p, const T& slip, const Vec2<T>& X,
   return from_tip_frame(p, T(0), P);
 }
 
+// The fold once `slip_done` of slip has accumulated, as a fold of its own: the same fault and
+// zone with the tip at tip_position(p, slip_done). The field depends on the slip done only
+// through the tip (field.hpp: velocity), so the slip from s_d to s of `p` is the slip s - s_d of
+// after_slip(p, s_d) (s_d, s of one sign, |s| >= |s_d|). slip_done = 0 returns p unchanged.
+template <class T>
+Params<T> after_slip(const Params<T>& p, const T& slip_done) {
+  if (slip_done == T(0)) return p;
+  Params<T> q = p;
+  const Vec2<T> tip = tip_position(p, slip_done);
+  q.tip_x = tip(0);
+  q.tip_y = tip(1);
+  return q;
+}
+
+// Growth strata (docs/trishear.md "Growth strata"): position at slip `slip` of a point laid down
+// at X_d when the slip was `deposition_slip`: the kinematics from s_d to s (the tip already
+// propagated by (p/s)|s_d|), not from 0 to s - s_d. If |slip| < |s_d| or their signs differ (a
+// fit's trial slip below a bed's deposition) the remaining slip s - s_d changes sign and the
+// bed moves by the opposite sense: continuous through s = s_d, the model's extrapolation.
+template <class T>
+Vec2<T> forward_from(const Params<T>& p, const T& deposition_slip, const T& slip, const Vec2<T>& X_d,
+                     const Integration& in = {}) {
+  return forward(after_slip(p, deposition_slip), T(slip - deposition_slip), X_d, in);
+}
+
+// Restored (deposition-time) position of a point laid down when the slip was `deposition_slip`
+// and found at X after `slip`: restored by the slip after its deposition only.
+template <class T>
+Vec2<T> backward_to(const Params<T>& p, const T& deposition_slip, const T& slip, const Vec2<T>& X,
+                    const Integration& in = {}) {
+  return backward(after_slip(p, deposition_slip), T(slip - deposition_slip), X, in);
+}
+
 // Many points (columns of xy), OpenMP-parallel over points; thread-safe.
 Eigen::Matrix2Xd forward(const Params<double>& p, double slip, const Eigen::Matrix2Xd& xy,
                          const Integration& in = {});
