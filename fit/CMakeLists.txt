@@ -7,6 +7,7 @@ add_library(tridem_fit STATIC
   src/global.cpp
   src/polish.cpp
   src/uncertainty.cpp
+  src/growth.cpp
   src/fit.cpp
 )
 target_include_directories(tridem_fit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

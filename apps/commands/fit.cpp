@@ -50,6 +50,8 @@ void check_flags(const FitCliOptions& o) {
     throw input_error("input", sources == 0 ? std::string("(none)") : std::string("several"),
                       "give exactly one of RUN.h5, --pairs f.csv, --traces f.csv");
   if (!in.velocity.empty() && in.run.empty()) throw input_error("--velocity", in.velocity, "needs a run file (RUN.h5)");
+  if (!in.growth_traces.empty() && !in.velocity.empty())
+    throw input_error("--growth-traces", in.growth_traces, "adds to a --traces, --pairs or run-file frame fit, not --velocity");
   if (!in.bed_elevations.empty() && in.traces.empty())
     throw input_error("--bed-elevations", in.bed_elevations, "applies to --traces only");
   if (!o.output.empty()) {
@@ -164,7 +166,10 @@ void add_fit_command(CLI::App& root) {
                   "comma list")
       ->capture_default_str();
   cmd->add_option("--pairs", o->input.pairs, "correspondences CSV, columns x0,y0,x,y");
-  cmd->add_option("--traces", o->input.traces, "deformed horizons CSV, columns bed,x,y");
+  cmd->add_option("--traces", o->input.traces,
+                  "deformed horizons CSV, columns bed,x,y (optional deposition_slip: growth beds; empty: pre-growth)");
+  cmd->add_option("--growth-traces", o->input.growth_traces,
+                  "growth beds CSV, columns bed,deposition_slip,x,y, added to a --traces, --pairs or run-file fit");
   cmd->add_option("--bed-elevations", o->input.bed_elevations,
                   "traces mode: known restored elevations, bed=elevation list or CSV with columns bed,elevation");
   cmd->add_option("--velocity", o->input.velocity, "run-file mode: fit the instantaneous field to displacement window a_b");

@@ -146,22 +146,82 @@ std::map<int, double> read_bed_elevations(const std::string& text) {
   return out;
 }
 
-Input read_traces_csv(const FitInputOptions& o) {
-  const CsvTable t = read_csv(o.traces, {"bed", "x", "y"}, "--traces");
-  if (t.rows() == 0) throw input_error("--traces", o.traces, "the file has no data rows (need columns bed,x,y)");
-  check_coordinates(t, {"x", "y"}, o.traces, "--traces");
-  Input in;
-  in.problem.mode = fit::Mode::traces;
+// A traces CSV (--traces: bed,x,y and an optional deposition_slip, empty for a pre-growth bed;
+// --growth-traces: bed,deposition_slip,x,y, every row a growth bed). A bed's rows must agree on
+// its deposition slip.
+fit::Traces traces_from_csv(const std::string& file, const std::string& field, bool growth_only) {
+  const std::vector<std::string> columns = growth_only ? std::vector<std::string>{"bed", "deposition_slip", "x", "y"}
+                                                       : std::vector<std::string>{"bed", "x", "y"};
+  const CsvTable t = read_csv(file, columns, field, growth_only ? std::vector<std::string>{} : std::vector<std::string>{"deposition_slip"});
+  if (t.rows() == 0)
+    throw input_error(field, file, growth_only ? "the file has no data rows (need columns bed,deposition_slip,x,y)"
+                                               : "the file has no data rows (need columns bed,x,y)");
+  check_coordinates(t, {"x", "y"}, file, field);
+  const bool slips = t.has("deposition_slip");
+  fit::Traces traces;
   const auto n = static_cast<Eigen::Index>(t.rows());
-  in.problem.traces.xy.resize(2, n);
+  traces.xy.resize(2, n);
+  std::map<int, std::pair<double, std::size_t>> first;  // bed -> (deposition slip or NaN, its line)
   for (Eigen::Index k = 0; k < n; ++k) {
     const auto r = static_cast<std::size_t>(k);
     const double bed = t.column("bed")[r];
     if (bed != std::floor(bed) || std::abs(bed) > 1e9)
-      throw input_error("--traces", o.traces + ": line " + std::to_string(t.line_of_row[r]), "column bed must hold integers");
-    in.problem.traces.bed.push_back(static_cast<int>(bed));
-    in.problem.traces.xy.col(k) << t.column("x")[r], t.column("y")[r];
+      throw input_error(field, file + ": line " + std::to_string(t.line_of_row[r]), "column bed must hold integers");
+    traces.bed.push_back(static_cast<int>(bed));
+    traces.xy.col(k) << t.column("x")[r], t.column("y")[r];
+    if (!slips) continue;
+    const double d = t.column("deposition_slip")[r];
+    const std::string at = file + ": line " + std::to_string(t.line_of_row[r]);
+    if (std::abs(d) > kMaxCoordinate) throw input_error(field, at, "column deposition_slip must lie within +-1e6 length units");
+    const auto [it, fresh] = first.try_emplace(static_cast<int>(bed), d, t.line_of_row[r]);
+    const bool same = std::isnan(d) ? std::isnan(it->second.first) : d == it->second.first;
+    if (!fresh && !same)
+      throw input_error(field, at, "column deposition_slip: bed " + std::to_string(static_cast<int>(bed)) +
+                                       " has another deposition slip on line " + std::to_string(it->second.second) +
+                                       " (a bed's rows must agree; empty: a pre-growth bed)");
   }
+  for (const auto& [bed, d] : first)
+    if (!std::isnan(d.first)) traces.deposition_slip[bed] = d.first;
+  return traces;
+}
+
+// Growth beds must be deposited within the slip: a traces fit's default slip search starts at the
+// largest deposition slip (its sign: a normal fault's growth beds carry negative slips).
+void growth_slip_defaults(Input& in) {
+  double reach = 0;
+  for (const auto& [bed, d] : in.problem.traces.deposition_slip)
+    if (std::abs(d) > std::abs(reach)) reach = d;
+  if (reach == 0) return;
+  const fit::ParamSpec& slip = in.defaults.spec[fit::kSlip];
+  const double width = std::max(std::abs(slip.upper - slip.lower), 0.5 * std::abs(reach));
+  if (reach > 0) set_spec(in.defaults, fit::kSlip, reach + 0.5 * width, reach, reach + width);
+  else set_spec(in.defaults, fit::kSlip, reach - 0.5 * width, reach - width, reach);
+}
+
+// --growth-traces: growth beds added to a --traces fit or a pairs (run-file or --pairs) fit.
+void add_growth_traces(Input& in, const FitInputOptions& o) {
+  const fit::Traces growth = traces_from_csv(o.growth_traces, "--growth-traces", true);
+  fit::Traces& traces = in.problem.traces;
+  for (int bed : growth.bed)
+    if (std::find(traces.bed.begin(), traces.bed.end(), bed) != traces.bed.end())
+      throw input_error("--growth-traces", o.growth_traces,
+                        "bed " + std::to_string(bed) + " is also a bed of --traces (growth beds need their own ids)");
+  const Eigen::Index n0 = traces.xy.cols();
+  traces.xy.conservativeResize(2, n0 + growth.xy.cols());
+  traces.xy.rightCols(growth.xy.cols()) = growth.xy;
+  traces.bed.insert(traces.bed.end(), growth.bed.begin(), growth.bed.end());
+  traces.deposition_slip.insert(growth.deposition_slip.begin(), growth.deposition_slip.end());
+  if (in.problem.mode == fit::Mode::traces) {
+    in.bed = traces.bed;
+    growth_slip_defaults(in);
+  }
+  in.description += " + growth traces " + o.growth_traces;
+}
+
+Input read_traces_csv(const FitInputOptions& o) {
+  Input in;
+  in.problem.mode = fit::Mode::traces;
+  in.problem.traces = traces_from_csv(o.traces, "--traces", false);
   in.problem.traces.elevation = read_bed_elevations(o.bed_elevations);
   in.bed = in.problem.traces.bed;
   for (const auto& [bed, e] : in.problem.traces.elevation)
@@ -177,6 +237,7 @@ Input read_traces_csv(const FitInputOptions& o) {
   set_spec(in.defaults, fit::kTipY, e.y_min, e.y_min - 0.5 * h, e.y_max);
   set_spec(in.defaults, fit::kSlip, 0.5 * h, 0.0, h);
   in.default_free = {fit::kPs, fit::kApex, fit::kTipX, fit::kTipY, fit::kSlip};
+  growth_slip_defaults(in);
   return in;
 }
 
@@ -459,6 +520,7 @@ FitInput read_fit_input(const FitInputOptions& o, const std::optional<RunData>& 
   } else {
     in = o.velocity.empty() ? read_run_frame(o, run.value()) : read_run_velocity(o, run.value());
   }
+  if (!o.growth_traces.empty()) add_growth_traces(in, o);
   in.problem.parameters = resolve_parameters(in, o);
   in.problem.validate();
   return FitInput(std::move(in));

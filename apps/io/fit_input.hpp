@@ -20,6 +20,7 @@ struct FitInputOptions {
   std::string run;                     // positional RUN.h5
   std::string frame = "last";          // last, all, a step or a comma list
   std::string pairs, traces, bed_elevations, velocity;
+  std::string growth_traces;           // --growth-traces: bed,deposition_slip,x,y (docs/fit.md)
   std::optional<double> dip_deg;
   double s = 1.0;
   std::vector<std::string> free, fix, bounds;

@@ -61,7 +61,8 @@ std::array<double, kParamCount> block_values(const ParameterBlock& block, const 
 }
 
 // The Ceres problem of one block: the parameter block `b` (block.size values, bounds [-1, 1])
-// and, in trace mode, one unbounded 2-vector line block per unknown-elevation bed.
+// and, in trace mode, one unbounded 2-vector line block per unknown-elevation bed. Growth
+// observations (and a pairs fit's traces) are added by add_growth_residuals (growth.cpp).
 std::unique_ptr<ceres::Problem> make_problem(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling,
                                              ceres::LossFunction* loss, const ParameterBlock& block, double* b,
                                              std::vector<std::array<double, 2>>& lines) {
@@ -73,24 +74,27 @@ std::unique_ptr<ceres::Problem> make_problem(const FitProblem& fp, const Evaluat
   switch (fp.mode) {
     case Mode::pairs:
       for (Eigen::Index k = 0; k < obs.cols(); ++k)
-        problem->AddResidualBlock(PairResidual::Create(ev.initial().col(k), obs.col(k), scaling, integration,
-                                                       ev.slip_fraction(k), ev.fault_blend(), block),
-                                  loss, b);
+        if (ev.slip_start_fraction(k) == 0.0)
+          problem->AddResidualBlock(PairResidual::Create(ev.initial().col(k), obs.col(k), scaling, integration,
+                                                         ev.slip_fraction(k), ev.fault_blend(), block),
+                                    loss, b);
       break;
     case Mode::velocity:
       for (Eigen::Index k = 0; k < obs.cols(); ++k)
         problem->AddResidualBlock(VelocityResidual::Create(ev.initial().col(k), obs.col(k), scaling, block), loss, b);
       break;
     case Mode::traces: {
+      const Eigen::Matrix2Xd& traced = ev.traced();
       const auto& beds = ev.beds();
       for (std::size_t g = 0; g < beds.size(); ++g) {
         const auto& bed = beds[g];
+        if (bed.growth) continue;
         for (int c : bed.cols) {
           if (bed.known) {
             problem->AddResidualBlock(
-                TraceElevationResidual::Create(obs.col(c), bed.elevation, scaling, integration, block), loss, b);
+                TraceElevationResidual::Create(traced.col(c), bed.elevation, scaling, integration, block), loss, b);
           } else {
-            problem->AddResidualBlock(TraceLineResidual::Create(obs.col(c), bed.x_ref, scaling, integration, block),
+            problem->AddResidualBlock(TraceLineResidual::Create(traced.col(c), bed.x_ref, scaling, integration, block),
                                       loss, b, lines[g].data());
           }
         }
@@ -98,6 +102,7 @@ std::unique_ptr<ceres::Problem> make_problem(const FitProblem& fp, const Evaluat
       break;
     }
   }
+  add_growth_residuals(fp, ev, scaling, loss, block, b, lines, *problem);
   for (int k = 0; k < block.size; ++k) {
     problem->SetParameterLowerBound(b, k, -1.0);
     problem->SetParameterUpperBound(b, k, 1.0);
@@ -208,7 +213,7 @@ Solved polish(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling,
   Solved s;
   s.u = u;
   s.cost = std::numeric_limits<double>::infinity();
-  if (fp.mode == Mode::traces)
+  if (!ev.beds().empty())
     for (const Line& l : ev.lines(scaling.to_physical(u))) s.lines.push_back({l.a, l.b});
   Mask candidates = free_mask(fp.parameters);
   for (std::size_t i = 0; i < kParamCount; ++i) candidates[i] = candidates[i] && !held[i];
@@ -273,7 +278,7 @@ bool covariance_sigma(const FitProblem& fp, const Evaluator& ev, const Scaling& 
   if (!covariance.GetCovarianceBlock(b.data(), b.data(), c)) return false;
 
   const int m = problem->NumResiduals();
-  const int n = block.size + 2 * static_cast<int>(best.lines.size());
+  const int n = block.size + ev.nuisance_count();
   if (m <= n) return false;
   const double variance = 2.0 * best.cost / static_cast<double>(m - n);
   for (int k = 0; k < block.size; ++k) {

@@ -10,6 +10,14 @@
 #include "evaluator.hpp"
 #include "fit/problem.hpp"
 
+namespace ceres {
+class Problem;
+}
+
+namespace tridem::fit {
+struct ParameterBlock;
+}
+
 namespace tridem::fit::detail {
 
 // Which parameters a polish may move.
@@ -34,6 +42,13 @@ struct Solved {
 // One-sigma of the free parameters at `best` (see fit.cpp); false when Ceres cannot compute it.
 bool covariance_sigma(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling, const FitOptions& options,
                       ceres::LossFunction* loss, Solved best, Vector& sigma);
+
+// Adds to `problem` the growth observations (growth.cpp: pairs that start at a fraction of the
+// slip, growth beds' points) and, in pairs mode, the traces: pre-growth beds with their line
+// block, growth beds of unknown level with their level block (the first of lines[g]).
+void add_growth_residuals(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling, ceres::LossFunction* loss,
+                          const ParameterBlock& block, double* b, std::vector<std::array<double, 2>>& lines,
+                          ceres::Problem& problem);
 
 // Scaled coordinates of physical values `v`, free ones clamped into the box [-1, 1] (a start
 // taken from another parameter set may lie just outside it).

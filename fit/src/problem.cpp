@@ -23,6 +23,30 @@ void check_finite(const Eigen::Matrix2Xd& m, const std::string& field) {
     if (!m.col(k).allFinite()) fail(field + " column " + std::to_string(k), str(m(0, k)) + "," + str(m(1, k)), "coordinates must be finite");
 }
 
+// The traces' checks (trace mode, and a pairs fit's further traces).
+void validate_traces(const Traces& traces) {
+  if (static_cast<Eigen::Index>(traces.bed.size()) != traces.xy.cols())
+    fail("traces bed", std::to_string(traces.bed.size()) + " ids",
+         "must match the " + std::to_string(traces.xy.cols()) + " points");
+  check_finite(traces.xy, "traces");
+  std::map<int, int> count;
+  for (int b : traces.bed) ++count[b];
+  for (const auto& [bed, n] : count) {
+    const bool known = traces.elevation.count(bed) > 0;
+    const bool growth = traces.deposition_slip.count(bed) > 0;
+    const int need = known ? 1 : (growth ? 2 : 3);
+    if (n < need)
+      fail("traces bed " + std::to_string(bed), std::to_string(n) + " points",
+           known    ? "a bed needs at least 1 point"
+           : growth ? "a growth bed of unknown level needs at least 2 points"
+                    : "a bed of unknown elevation needs at least 3 points");
+  }
+  for (const auto& [bed, e] : traces.elevation)
+    if (!std::isfinite(e)) fail("bed elevation " + std::to_string(bed), str(e), "must be finite");
+  for (const auto& [bed, s] : traces.deposition_slip)
+    if (!std::isfinite(s)) fail("deposition_slip of bed " + std::to_string(bed), str(s), "must be finite");
+}
+
 }  // namespace
 
 std::string_view mode_name(Mode m) {
@@ -36,7 +60,7 @@ std::string_view mode_name(Mode m) {
 
 int FitProblem::observation_count() const {
   switch (mode) {
-    case Mode::pairs: return static_cast<int>(pairs.initial.cols());
+    case Mode::pairs: return static_cast<int>(pairs.initial.cols() + traces.xy.cols());
     case Mode::traces: return static_cast<int>(traces.xy.cols());
     case Mode::velocity: return static_cast<int>(velocity.position.cols());
   }
@@ -60,6 +84,19 @@ void FitProblem::validate() const {
           if (!(pairs.slip_fraction(k) > 0) || !std::isfinite(pairs.slip_fraction(k)))
             fail("pairs slip_fraction[" + std::to_string(k) + "]", str(pairs.slip_fraction(k)), "must be a finite number > 0");
       }
+      if (pairs.slip_start_fraction.size() != 0) {
+        if (pairs.slip_start_fraction.size() != pairs.initial.cols())
+          fail("pairs slip_start_fraction", std::to_string(pairs.slip_start_fraction.size()) + " values",
+               "must be empty or match the " + std::to_string(pairs.initial.cols()) + " points");
+        for (Eigen::Index k = 0; k < pairs.slip_start_fraction.size(); ++k) {
+          const double start = pairs.slip_start_fraction(k);
+          const double end = pairs.slip_fraction.size() != 0 ? pairs.slip_fraction(k) : 1.0;
+          if (!(start >= 0 && start <= end) || !std::isfinite(start))
+            fail("pairs slip_start_fraction[" + std::to_string(k) + "]", str(start),
+                 "must be a finite number in [0, the observation's slip_fraction " + str(end) + "]");
+        }
+      }
+      if (traces.xy.cols() != 0 || !traces.bed.empty()) validate_traces(traces);
       break;
     case Mode::velocity:
       if (velocity.position.cols() == 0) fail("velocity", "0 points", "need at least one displacement vector");
@@ -71,21 +108,7 @@ void FitProblem::validate() const {
       break;
     case Mode::traces: {
       if (traces.xy.cols() == 0) fail("traces", "0 points", "need at least one bed trace");
-      if (static_cast<Eigen::Index>(traces.bed.size()) != traces.xy.cols())
-        fail("traces bed", std::to_string(traces.bed.size()) + " ids",
-             "must match the " + std::to_string(traces.xy.cols()) + " points");
-      check_finite(traces.xy, "traces");
-      std::map<int, int> count;
-      for (int b : traces.bed) ++count[b];
-      for (const auto& [bed, n] : count) {
-        const bool known = traces.elevation.count(bed) > 0;
-        const int need = known ? 1 : 3;
-        if (n < need)
-          fail("traces bed " + std::to_string(bed), std::to_string(n) + " points",
-               known ? "a bed needs at least 1 point" : "a bed of unknown elevation needs at least 3 points");
-      }
-      for (const auto& [bed, e] : traces.elevation)
-        if (!std::isfinite(e)) fail("bed elevation " + std::to_string(bed), str(e), "must be finite");
+      validate_traces(traces);
       break;
     }
   }

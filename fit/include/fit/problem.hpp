@@ -26,6 +26,11 @@ struct Pairs {
   // (several frames of one run fitted together share p/s, apex and tip; each frame's slip is the
   // fitted slip times its known fraction). Empty: every observation at the full slip.
   Eigen::VectorXd slip_fraction;
+  // Optional, one per column: growth strata (DEM discs deposited during the run, docs/fit.md
+  // "Growth strata"): the point was at `initial` when the slip was slip_start_fraction x the slip
+  // parameter and is modelled by the kinematics from there to slip_fraction x the slip
+  // (trishear::forward_from). Empty: every observation starts at slip 0.
+  Eigen::VectorXd slip_start_fraction;
 };
 
 struct Traces {
@@ -33,6 +38,11 @@ struct Traces {
   std::vector<int> bed;                  // bed id of each column
   std::map<int, double> elevation;       // optional: known restored elevation per bed [length];
                                          // beds without one must restore to a straight line
+  // Optional: growth beds, each with the (signed) slip at its deposition [length]. A growth bed
+  // is restored by the slip after its deposition only (trishear::backward_to) and must restore
+  // flat: horizontal at its known elevation, or at an unknown level (one nuisance parameter).
+  // Beds without one are pre-growth beds, as above.
+  std::map<int, double> deposition_slip;
 };
 
 struct VelocityField {
@@ -44,11 +54,14 @@ struct VelocityField {
 struct FitProblem {
   Mode mode = Mode::pairs;
   Pairs pairs;
+  // Trace mode's observations; in pairs mode optional further observations fitted together with
+  // the pairs (growth traces of a DEM run), after the pairs in the observation order.
   Traces traces;
   VelocityField velocity;
   ParameterSet parameters;
 
-  // Number of observations of the active mode (points, displacement vectors).
+  // Number of observations of the active mode (points, displacement vectors; pairs mode: the
+  // pairs and then the traces).
   [[nodiscard]] int observation_count() const;
   // Throws std::invalid_argument naming the field: empty data, mismatched sizes, non-finite
   // values, a trace bed with fewer than 3 points (2 with a known elevation), invalid parameters.

@@ -232,6 +232,28 @@ class TraceElevationResidual {
   const ParameterBlock block_;
 };
 
+// Growth strata (docs/fit.md "Growth strata"): their functors and cost functions are compiled in
+// fit/src/growth.cpp, never here: more trishear instantiations in the polish's translation unit
+// change how the compiler inlines the pre-growth functors above (and, through fused
+// multiply-adds, their last bits). Every number of a fit without growth observations stays as it
+// was to the bit.
+//  - growth_pair_misfit: a pair that starts at `initial` when the slip is start_fraction x the slip
+//    parameter S (a DEM disc deposited then) and ends at end_fraction x S: the kinematics from the
+//    one to the other (trishear::forward_from) and the fault-blended misfit in the fold as it stood
+//    at the start (the same fault and final tip). Residual [length], 2 components.
+//  - restored_growth_point: a growth bed's point restored by the slip after its deposition only
+//    (trishear::backward_to).
+//  - their Ceres cost functions (a growth bed's restored point must lie at its known elevation,
+//    or at an unknown level, a 1-value block; residual = restored y - level [length]) are added
+//    by detail::add_growth_residuals (fit/src/polish.hpp).
+[[nodiscard]] Eigen::Vector2d growth_pair_misfit(const trishear::Params<double>& p, double slip_parameter,
+                                                 double start_fraction, double end_fraction,
+                                                 const Eigen::Vector2d& initial, const Eigen::Vector2d& observed,
+                                                 const trishear::Integration& integration, double blend);
+[[nodiscard]] Eigen::Vector2d restored_growth_point(const trishear::Params<double>& p, double slip,
+                                                    double deposition_slip, const Eigen::Vector2d& deformed,
+                                                    const trishear::Integration& integration);
+
 // Velocity mode (paper fig. 11): the incremental displacement over a window is the
 // instantaneous trishear field (Zehnder & Allmendinger 2000) at unit slip rate times the slip
 // increment; kTipX/kTipY are the tip during the window, kSlip the slip increment, ps unused.
