@@ -486,15 +486,22 @@ TEST_CASE("progress line on a terminal only", "[apps][simulate][progress]") {
   CHECK(quiet.out.find("steps/s") == std::string::npos);
 }
 
+namespace {
+
+// `tridem bench` of a 300-disc cover for `steps` steps with `extra` flags, its JSON line.
+nlohmann::json small_bench(const TempDir& dir, int steps, const std::string& extra) {
+  const Result r = run_tridem(dir.path, "bench --particles 300 --cover-thickness 10 --steps " + std::to_string(steps) +
+                                            " --json --assembly-cache '" + cache_dir().string() + "'" + extra);
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  return nlohmann::json::parse(r.out);
+}
+
+}  // namespace
+
 TEST_CASE("bench --tile K times K copies of the assembly and reports its memory", "[apps][bench]") {
   TempDir dir("bench-tile");
-  const std::string args = "bench --particles 300 --cover-thickness 10 --steps 50 --json --assembly-cache '" +
-                           cache_dir().string() + "'";
-  const Result one = run_tridem(dir.path, args);
-  const Result three = run_tridem(dir.path, args + " --tile 3");
-  REQUIRE(one.status == 0);
-  REQUIRE(three.status == 0);
-  const nlohmann::json a = nlohmann::json::parse(one.out), b = nlohmann::json::parse(three.out);
+  const nlohmann::json a = small_bench(dir, 50, ""), b = small_bench(dir, 50, " --tile 3");
   CHECK(a["particles"] == 300);
   CHECK(a["tile"] == 1);
   CHECK(b["particles"] == 900);
@@ -506,13 +513,7 @@ TEST_CASE("bench --tile K times K copies of the assembly and reports its memory"
 
 TEST_CASE("bench --warmup advances the model untimed and times the steps after it", "[apps][bench]") {
   TempDir dir("bench-warmup");
-  const std::string args = "bench --particles 300 --cover-thickness 10 --steps 60 --json --assembly-cache '" +
-                           cache_dir().string() + "'";
-  const Result cold = run_tridem(dir.path, args);
-  const Result warm = run_tridem(dir.path, args + " --warmup 400");
-  REQUIRE(cold.status == 0);
-  REQUIRE(warm.status == 0);
-  const nlohmann::json a = nlohmann::json::parse(cold.out), b = nlohmann::json::parse(warm.out);
+  const nlohmann::json a = small_bench(dir, 60, ""), b = small_bench(dir, 60, " --warmup 400");
   CHECK(a["warmup"] == 0);
   CHECK(b["warmup"] == 400);
   CHECK(b["steps"] == 60);   // the timed steps, not warmup + steps
