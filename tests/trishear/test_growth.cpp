@@ -81,7 +81,9 @@ TEST_CASE("growth: a bed laid down at s_d follows the field from s_d, not from 0
 TEST_CASE("growth: restored by the slip after its deposition a growth bed is flat again", "[trishear][growth]") {
   for (double s_d : {3.0, 12.0, 21.0}) {
     const double level = 10.0 + 0.5 * s_d;
-    for (double x = -30; x <= 40; x += 1.0) {
+    // x off the levels' grid (.25): no point on the fault line y = x itself, whose side rounding
+    // decides (x = level = 16 restored 8 units away in an -O1 build)
+    for (double x = -29.75; x <= 40; x += 1.0) {
       const Eigen::Vector2d X_d(x, level);
       const Eigen::Vector2d deformed = forward_from(kFold, s_d, kSlip, X_d);
       const Eigen::Vector2d restored = backward_to(kFold, s_d, kSlip, deformed);
