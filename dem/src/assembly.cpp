@@ -24,12 +24,6 @@ struct Rng {
   std::uint64_t below(std::uint64_t n) { return static_cast<std::uint64_t>(uniform() * n); }
 };
 
-double mean_disc_area() {
-  double s = 0;
-  for (double r : kRadii) s += r * r;
-  return 3.14159265358979323846 * s / 4.0;
-}
-
 Params deposition_params(const Params& p, double gravity, double viscosity) {
   Params q = p;
   q.gravity = gravity;

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <numbers>
 #include <random>
 
 #include "dem/measures.hpp"
@@ -80,7 +79,7 @@ void append_discs(Simulation::State& s, const std::vector<double>& r, const std:
     s.v.col(k).setZero();
     s.a.col(k) = Eigen::Vector2d(0.0, -s.p.gravity);
     s.r[k] = r[q];
-    s.m[k] = s.p.unit_mass ? 1.0 : s.p.density * std::numbers::pi * r[q] * r[q];
+    s.m[k] = s.p.disc_mass(r[q]);
     s.inv_m[k] = 1.0 / s.m[k];
     // growth beds take the run's K; a layered run counts them in its top layer
     s.disc_K[k] = s.p.spring_constant;
@@ -123,9 +122,7 @@ void deposit(Simulation::State& s, long k) {
   }
   std::vector<double> cumulative(columns + 1, 0.0);
   for (int c = 0; c < columns; ++c) cumulative[c + 1] = cumulative[c] + std::max(0.0, level - top[c]) * w;
-  double mean_area = 0;
-  for (double r : kRadii) mean_area += std::numbers::pi * r * r / 4;
-  const double wanted = p.packing_fraction_estimate * cumulative[columns] / mean_area;
+  const double wanted = p.packing_fraction_estimate * cumulative[columns] / mean_disc_area();
   const int m = 4 * static_cast<int>(std::lround(wanted / 4));
   EventRandom rnd(p.seed, k);
   std::vector<double> radii;

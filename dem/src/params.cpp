@@ -57,8 +57,14 @@ std::string Rule::text(double v) const {
   return {};
 }
 
-double Params::min_mass() const {
-  return unit_mass ? 1.0 : density * std::numbers::pi * kRadii[0] * kRadii[0];
+double Params::disc_mass(double r) const { return unit_mass ? 1.0 : density * std::numbers::pi * r * r; }
+
+double Params::min_mass() const { return disc_mass(kRadii[0]); }
+
+double mean_disc_area() {
+  double s = 0;
+  for (double r : kRadii) s += r * r;
+  return std::numbers::pi * s / 4.0;
 }
 
 double Params::stiffest_spring_constant() const {
@@ -89,8 +95,7 @@ void check_stable_dt(const Params& p) {
 // the 25 % allowed: 49 % (g = 1, H = 10) settles into a heap with discs thrown 1,000 units away,
 // 490 % (g = 10) does not settle in minutes.
 void check_gravity_load(const Params& p) {
-  double mean_area = 0;
-  for (double r : kRadii) mean_area += std::numbers::pi * r * r / 4;
+  const double mean_area = mean_disc_area();
   // n discs of mean area A fill the narrowest cover (kMinCoverWidth = 8 r_max) at packing fraction
   // phi to a thickness of at most n A / (phi 8 r_max).
   const double thickest = p.particles * mean_area / (p.packing_fraction_estimate * kMinCoverWidth);

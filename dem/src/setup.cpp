@@ -3,7 +3,6 @@
 // check, the first list and forces.
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
@@ -163,7 +162,7 @@ Simulation::Simulation(const Params& p, const Assembly& asmb, const SetupOptions
   s.a = Eigen::Matrix2Xd::Zero(2, n);
   s.r = asmb.radius;
   s.m.resize(n);
-  for (int i = 0; i < n; ++i) s.m[i] = p.unit_mass ? 1.0 : p.density * std::numbers::pi * s.r[i] * s.r[i];
+  for (int i = 0; i < n; ++i) s.m[i] = p.disc_mass(s.r[i]);
   s.inv_m = s.m.cwiseInverse();
   set_damping(s);
   s.kind.assign(n, static_cast<std::int8_t>(Kind::free));

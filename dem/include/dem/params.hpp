@@ -123,6 +123,8 @@ struct Params {
   // order (angles quoted in degrees as "<field>_deg").
   void validate() const;
 
+  // Mass of a disc of radius r: density pi r^2, or 1 with unit_mass [mass].
+  double disc_mass(double r) const;
   // Mass of the lightest possible disc (r = 0.5) [mass].
   double min_mass() const;
   // Critical Verlet step 2/omega_max, omega_max = sqrt(z K / m_min), for coordination z and the
@@ -134,6 +136,8 @@ struct Params {
 
 // Radii of the four disc sizes (paper, section 2.1) [length].
 inline constexpr double kRadii[4] = {0.5, 0.7, 0.9, 1.0};
+// Mean area of the four radii drawn in equal numbers, pi sum r^2 / 4 [length^2].
+double mean_disc_area();
 inline constexpr double kMaxRadius = 1.0;
 // The narrowest cover a deposition makes: 8 r_max wide [length] (dem/src/assembly.cpp).
 inline constexpr double kMinCoverWidth = 8.0 * kMaxRadius;
