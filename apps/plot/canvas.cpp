@@ -421,10 +421,19 @@ void Canvas::legend(const std::vector<LegendEntry>& entries, Place place) {
       set_color(cr_, e.fill);
       cairo_fill(cr_);
     } else {
+      const double split = e.alternate ? ex + swatch / 2 : ex + swatch;
       set_stroke(e.line);
       cairo_move_to(cr_, ex, cy);
-      cairo_line_to(cr_, ex + swatch, cy);
+      cairo_line_to(cr_, split, cy);
       cairo_stroke(cr_);
+      if (e.alternate) {
+        Stroke second = e.line;
+        second.color = *e.alternate;
+        set_stroke(second);
+        cairo_move_to(cr_, split, cy);
+        cairo_line_to(cr_, ex + swatch, cy);
+        cairo_stroke(cr_);
+      }
     }
     set_color(cr_, colors::black);
     cairo_move_to(cr_, ex + pad + swatch, cy + font * 0.35);

@@ -8,6 +8,7 @@
 // then commit the AtomicOutput. Nothing is written before finish().
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -112,6 +113,8 @@ class Canvas {
     Stroke line;           // drawn as a short line ...
     bool filled = false;   // ... or as a filled swatch of `fill`
     Color fill = colors::black;
+    // Beds drawn in two alternating colours: the line's second half in this one.
+    std::optional<Color> alternate = std::nullopt;
   };
   enum class Place { top_left, top_right, bottom_left, bottom_right, below };
   // Boxed, inside the plot area at a corner, or `below` the x-axis label in rows that wrap at

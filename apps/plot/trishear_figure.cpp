@@ -103,11 +103,11 @@ void draw_trishear_figure(const TrishearFigure& fig, const std::filesystem::path
                 fig.backward ? "restoration" : "forward", p.fault_angle * deg, p.apex_angle * deg,
                 p.ps, p.s, fig.slip);
   c.title(title);
-  std::vector<Canvas::LegendEntry> legend = {{"deformed beds", Stroke{colors::blue, 1.0, {}}, false, {}},
+  std::vector<Canvas::LegendEntry> legend = {{"deformed beds (alternating)", Stroke{colors::blue, 1.0, {}}, false, {}, colors::red},
                                      {"undeformed beds", Stroke{colors::grey, 0.5, {1.5, 1.5}}, false, {}},
                                      {"fault", Stroke{colors::black, 1.5, {}}, false, {}},
                                      {"final trishear zone", {}, true, Color{0.95, 0.85, 0.55, 0.8}}};
-  if (growth) legend.insert(legend.begin() + 1, {"growth beds (deposited flat)", Stroke{colors::green, 1.0, {}}, false, {}});
+  if (growth) legend.insert(legend.begin() + 1, {"growth beds, deposited flat (alternating)", Stroke{colors::green, 1.0, {}}, false, {}, colors::orange});
   c.legend(legend, Canvas::Place::below);
   c.finish();
 }
