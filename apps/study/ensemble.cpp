@@ -349,9 +349,30 @@ std::vector<Column<CaseMeasures>> case_columns(const std::vector<CaseEnsemble>& 
   const bool normal = std::any_of(cases.begin(), cases.end(), [](const CaseEnsemble& e) {
     return std::any_of(e.runs.begin(), e.runs.end(), [](const CaseMeasures& m) { return m.sense == dem::Sense::normal; });
   });
-  if (!normal) return columns;
-  const auto dip = std::find_if(columns.begin(), columns.end(), [](const auto& c) { return c.name == "dip_deg"; });
-  columns.insert(dip + 1, text("sense", [](const CaseMeasures& m) { return sense_name(m.sense); }));
+  auto any_run = [&](auto&& pred) {
+    return std::any_of(cases.begin(), cases.end(), [&](const CaseEnsemble& e) { return std::any_of(e.runs.begin(), e.runs.end(), pred); });
+  };
+  // Columns of what a study may hold beyond the paper's models, present only when it does (the
+  // tables of other studies keep their columns).
+  auto after = [&](const char* name) {
+    return std::find_if(columns.begin(), columns.end(), [&](const auto& c) { return c.name == name; }) + 1;
+  };
+  if (normal) columns.insert(after("dip_deg"), text("sense", [](const CaseMeasures& m) { return sense_name(m.sense); }));
+  if (any_run([](const CaseMeasures& m) { return m.layers > 0; })) {
+    columns.insert(after("breaking_strain"),
+                   {setting_int("layers", [](const CaseMeasures& m) { return static_cast<double>(m.layers); }),
+                    setting("mean_breaking_strain", [](const CaseMeasures& m) { return m.mean_breaking_strain; })});
+  }
+  if (any_run([](const CaseMeasures& m) { return m.growth_rate != 0; })) {
+    columns.insert(after("dip_deg"), setting("growth_rate", [](const CaseMeasures& m) { return m.growth_rate; }));
+    // fit-growth.json: the last frame with the growth-bed tops (NaN for cases without growth)
+    columns.insert(after("fit_rms"),
+                   {fit_value("growth_fit_ps", &CaseMeasures::growth_fit, fit::kPs),
+                    fit_sigma("growth_fit_ps_sigma", &CaseMeasures::growth_fit, fit::kPs),
+                    fit_value("growth_fit_apex_deg", &CaseMeasures::growth_fit, fit::kApex),
+                    real("growth_fit_rms", [](const CaseMeasures& m) { return m.growth_fit.rms; }),
+                    integer("growth_fit_converged", [](const CaseMeasures& m) { return m.growth_fit_converged; })});
+  }
   return columns;
 }
 

@@ -156,6 +156,17 @@ CaseMeasures measure_run(const RunData& run, const MeasureOptions& o) {
   m.breaking_strain = run.breaking_strain;
   m.dip_deg = run.fault_dip_deg;
   m.sense = run.sense;
+  m.layers = static_cast<int>(run.layers.size());
+  m.mean_breaking_strain = run.breaking_strain;
+  if (!run.layers.empty()) {
+    double thickness = 0, weighted = 0;
+    for (const RunLayer& l : run.layers) {
+      thickness += l.thickness;  // as configured: the mean the user set (the top layer ends at the cover top)
+      weighted += l.thickness * l.breaking_strain;
+    }
+    if (thickness > 0) m.mean_breaking_strain = weighted / thickness;
+  }
+  m.growth_rate = run.growth_rate;
   m.particles = run.particles;
   m.steps = run.steps;
   m.seed = run.seed;
@@ -309,6 +320,8 @@ CaseMeasures measure_case(const fs::path& case_dir, const std::string& name, con
   m.history = read_case_fit(history_fit_path(case_dir));
   m.fit_converged = fit_converged(fit_path(case_dir));
   m.hist_converged = fit_converged(history_fit_path(case_dir));
+  m.growth_fit = read_case_fit(case_dir / "fit-growth.json");
+  m.growth_fit_converged = fit_converged(case_dir / "fit-growth.json");
   for (const auto& [window, field] : run.displacement) {
     VelocityWindowFit v;
     measure_transition(run, window.first, window.second, field, o, m, v);

@@ -70,6 +70,12 @@ struct CaseMeasures {
   std::uint64_t seed = 0;         // the run's assembly seed
   double breaking_strain = NAN, dip_deg = NAN;
   dem::Sense sense = dem::Sense::reverse;  // the run file's sense (slips < 0 when normal)
+  // Beyond the paper's homogeneous, pre-kinematic cover: the run's [[layer]] count (0:
+  // homogeneous), their thickness-weighted mean breaking strain (breaking_strain when homogeneous),
+  // and the growth-strata rate (0: none).
+  int layers = 0;
+  double mean_breaking_strain = NAN;
+  double growth_rate = 0;
   long particles = 0, steps = 0;
   double final_slip = NAN;
   // Tip propagation: slope of the tracked tip's distance from the initial basement tip, along the
@@ -134,6 +140,8 @@ struct CaseMeasures {
   FitRecord fit;                           // run-file mode, last frame
   FitRecord history;                       // run-file mode, every frame fitted together
   double fit_converged = NAN, hist_converged = NAN;  // fit_converged() of each
+  FitRecord growth_fit;                    // growth runs: the last frame with its growth-bed tops (fit-growth.json)
+  double growth_fit_converged = NAN;
   std::vector<VelocityWindowFit> velocity; // one per stored displacement window, in step order
 };
 

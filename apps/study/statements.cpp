@@ -1,6 +1,7 @@
 #include "study/statements.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <cstdio>
 #include <map>
 #include <set>
@@ -605,22 +606,162 @@ void statements_rows(std::ostringstream& out, const Study& study) {
   }
 }
 
+// ---- beyond the paper: layered covers and growth strata ------------------------------------------
+
+// The paper's models: a homogeneous cover without growth strata. Layered and growth cases are
+// not points of its strength or dip series (a layered cover of mean breaking strain 0.055 is not
+// a cover of strength 0.055), so the paper's statements read the others only.
+bool paper_model(const CaseEnsemble& e) {
+  return e.runs.empty() || (e.runs.front().layers == 0 && e.runs.front().growth_rate == 0);
+}
+
+// The paper's closing expectation (section 5): "mechanically-layered cover stratigraphy would
+// promote ... more kink-like geometries". Each layered case against its reference: the
+// homogeneous case without growth of the same sense and dip whose breaking strain is the layered
+// cover's thickness-weighted mean (within kSameMeanStrength, relative). Kink-like: a steeper
+// steepest forelimb dip on a narrower fold zone, each by the trend rule over the pair
+// (reference -> layered).
+constexpr double kSameMeanStrength = 0.01;
+constexpr const char* kLayeringWords = "mechanically-layered cover stratigraphy would promote more kink-like geometries (section 5)";
+struct LayeringCheck {
+  const char* column;
+  Rule rule;
+};
+const std::vector<LayeringCheck> kLayeringChecks = {{"forelimb_max_dip_deg", kIncreasing}, {"zone_width", kDecreasing}};
+const std::vector<const char*> kLayeringAlso = {"forelimb_dip_deg", "forelimb_limb_width", "upper_bed_limb_dip_deg",
+                                                "mid_bed_limb_dip_deg", "hist_ps_determined", "localisation_index",
+                                                "broken_bonds"};
+
+struct LayeringResult {
+  const CaseEnsemble* layered = nullptr;
+  const CaseEnsemble* reference = nullptr;  // none in this study: every check undetermined
+  std::vector<CheckResult> checks;
+  std::vector<std::pair<std::string, std::vector<std::pair<std::string, Stats>>>> also;
+  Verdict verdict = Verdict::undetermined;
+};
+
+std::vector<LayeringResult> evaluate_layering(const std::vector<CaseEnsemble>& cases) {
+  std::vector<LayeringResult> out;
+  for (const CaseEnsemble& e : cases) {
+    if (e.runs.empty() || e.runs.front().layers == 0) continue;
+    const CaseMeasures& l = e.runs.front();
+    LayeringResult r;
+    r.layered = &e;
+    for (const CaseEnsemble& h : cases) {
+      if (h.runs.empty() || !paper_model(h)) continue;
+      const CaseMeasures& m = h.runs.front();
+      if (m.sense == l.sense && near(m.dip_deg, l.dip_deg) &&
+          std::abs(m.breaking_strain - l.mean_breaking_strain) <= kSameMeanStrength * l.mean_breaking_strain) {
+        r.reference = &h;
+        break;
+      }
+    }
+    auto points = [&](const std::string& column) {
+      std::vector<std::pair<std::string, Stats>> p;
+      if (r.reference) p = {{"homogeneous " + r.reference->name, case_stats(column, *r.reference)}, {"layered " + e.name, case_stats(column, e)}};
+      return p;
+    };
+    std::vector<Verdict> verdicts;
+    for (const LayeringCheck& c : kLayeringChecks) {
+      CheckResult k{Check{c.column, Cases::every, c.rule}, points(c.column), {}, Verdict::undetermined};
+      k.verdict = evaluate(c.rule, k.points, k.note);
+      verdicts.push_back(k.verdict);
+      r.checks.push_back(std::move(k));
+    }
+    for (const char* a : kLayeringAlso) r.also.emplace_back(a, points(a));
+    r.verdict = combine(verdicts);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::string layering_rule_text(const Rule& r) {
+  return std::string(r.kind == RuleKind::increasing ? "higher" : "lower") + " in the layered case (trend rule over the pair)";
+}
+
+std::string beyond_names(const std::vector<CaseEnsemble>& cases) {
+  std::string t;
+  for (const CaseEnsemble& e : cases) {
+    if (paper_model(e)) continue;
+    const CaseMeasures& m = e.runs.front();
+    std::string what;
+    if (m.layers > 0) what = std::to_string(m.layers) + " layers, mean breaking strain " + num(m.mean_breaking_strain);
+    if (m.growth_rate != 0) what += std::string(what.empty() ? "" : "; ") + "growth strata at rate " + num(m.growth_rate);
+    t += (t.empty() ? "" : ", ") + e.name + " (" + what + ")";
+  }
+  return t;
+}
+
+void beyond_section(std::ostringstream& out, const std::vector<CaseEnsemble>& cases) {
+  const std::string names = beyond_names(cases);
+  if (names.empty()) return;
+  out << "\n## Beyond the paper: layered covers and growth strata\n\n"
+         "Not read by the statements above (the paper's models are homogeneous covers without growth strata): "
+      << names << ".\n";
+  const std::vector<LayeringResult> layering = evaluate_layering(cases);
+  if (layering.empty()) return;
+  out << "\nL1, \"" << kLayeringWords << "\": each layered case against the homogeneous case of the same fault "
+         "sense and dip whose breaking strain is the layered cover's thickness-weighted mean breaking strain (within 1 %). "
+         "Kink-like: a steeper steepest forelimb dip on a narrower fold zone. Rules as above (a trend over the pair "
+         "homogeneous -> layered).\n\n"
+         "| id | layered case | reference | ensemble: mean ± sd (n) | rule | verdict |\n|---|---|---|---|---|---|\n";
+  for (const LayeringResult& r : layering) {
+    std::string numbers, rules;
+    for (const CheckResult& k : r.checks) {
+      numbers += (numbers.empty() ? "" : "<br>") + std::string("`") + k.check.column + "`: " + points_text(k.points) +
+                 " [" + verdict_text(k.verdict) + "]";
+      rules += (rules.empty() ? "" : "<br>") + std::string("`") + k.check.column + "` " + layering_rule_text(k.check.rule);
+    }
+    for (const auto& [column, points] : r.also) numbers += "<br>also `" + column + "`: " + points_text(points);
+    out << "| L1 | " << r.layered->name << " | "
+        << (r.reference ? r.reference->name : "none (no homogeneous case of the same mean strength, sense and dip)") << " | "
+        << numbers << " | " << rules << " | " << verdict_text(r.verdict) << " |\n";
+  }
+}
+
+void beyond_rows(std::ostringstream& out, const std::vector<CaseEnsemble>& cases) {
+  for (const LayeringResult& r : evaluate_layering(cases)) {
+    const std::string pair = "layered: " + r.layered->name + " vs " + (r.reference ? r.reference->name : std::string("none"));
+    auto rows = [&](const std::string& check, const std::string& column, const std::string& rule, const std::string& verdict,
+                    const std::vector<std::pair<std::string, Stats>>& points) {
+      const std::string head = std::string("L1,") + verdict_text(r.verdict) + "," + check + "," + column + "," + csv_field(pair) +
+                               "," + csv_field(rule) + "," + verdict + ",";
+      if (points.empty()) out << head << "n/a,n/a,n/a,0\n";
+      for (const auto& [label, st] : points) out << head << csv_field(label) << ',' << num(st.mean) << ',' << num(st.sd) << ',' << st.n << '\n';
+    };
+    for (std::size_t k = 0; k < r.checks.size(); ++k)
+      rows(std::to_string(k + 1), r.checks[k].check.column, layering_rule_text(r.checks[k].check.rule),
+           verdict_text(r.checks[k].verdict), r.checks[k].points);
+    for (const auto& [column, points] : r.also) rows("also", column, "", "", points);
+  }
+}
+
+std::vector<CaseEnsemble> paper_cases(const std::vector<CaseEnsemble>& cases) {
+  std::vector<CaseEnsemble> out;
+  std::copy_if(cases.begin(), cases.end(), std::back_inserter(out), paper_model);
+  return out;
+}
+
 }  // namespace
 
-std::string statements_markdown(const std::vector<CaseEnsemble>& cases) {
+std::string statements_markdown(const std::vector<CaseEnsemble>& all) {
   std::ostringstream out;
+  const std::vector<CaseEnsemble> cases = paper_cases(all);
   const bool normal = has_cases(cases, dem::Sense::normal), reverse = !normal || has_cases(cases, dem::Sense::reverse);
   if (reverse) statements_section(out, Study(cases, dem::Sense::reverse));
   if (normal) statements_section(out, Study(cases, dem::Sense::normal), !reverse);
+  beyond_section(out, all);
   return out.str();
 }
 
-std::string statements_csv(const std::vector<CaseEnsemble>& cases) {
+std::string statements_csv(const std::vector<CaseEnsemble>& all) {
   std::ostringstream out;
   out << "id,verdict,check,column,cases,rule,check_verdict,point,mean,sd,n\n";
+  const std::vector<CaseEnsemble> cases = paper_cases(all);
   const bool normal = has_cases(cases, dem::Sense::normal);
   if (!normal || has_cases(cases, dem::Sense::reverse)) statements_rows(out, Study(cases, dem::Sense::reverse));
   if (normal) statements_rows(out, Study(cases, dem::Sense::normal));
+  beyond_rows(out, all);
   return out.str();
 }
 

@@ -13,6 +13,10 @@
 #include "io/run_file.hpp"
 #include "simulate_test_util.hpp"
 #include "study/cases.hpp"
+#include "study/ensemble.hpp"
+#include "study/measure.hpp"
+#include "study/statements.hpp"
+#include "study/tables.hpp"
 
 namespace fs = std::filesystem;
 using namespace tridem_test;
@@ -158,4 +162,67 @@ TEST_CASE("the layered study: cases named by their config's stem, each with its 
   Case steeper = cases[1];
   steeper.settings["dip"] = "60";
   CHECK(resolved(steeper).input.params.fault_dip == tridem::dem::radians_from_degrees(60));
+}
+
+TEST_CASE("statements: layered cases leave the paper's series and are read against their homogeneous reference (L1)", "[apps][layers][sweep]") {
+  using namespace tridem::app::study;
+  // Measures of a run file: the layer count and the thickness-weighted mean breaking strain.
+  RunData run;
+  run.breaking_strain = 0.05;
+  run.layers = {{10, 0.10, 20, 0, 10}, {30, 0.02, 20, 10, 39.5}};
+  const CaseMeasures measured = measure_run(run, {});
+  CHECK(measured.layers == 2);
+  CHECK(measured.mean_breaking_strain == Approx((10 * 0.10 + 30 * 0.02) / 40).epsilon(1e-12));
+  CHECK(measure_run(RunData{}, {}).layers == 0);
+
+  auto ensemble = [](const std::string& name, double eps, int layers, double mean, double width, double steepest) {
+    CaseEnsemble e{name, 3, {}};
+    for (int k = 0; k < 3; ++k) {
+      CaseMeasures m;
+      m.name = name;
+      m.packing = k + 1;
+      m.breaking_strain = eps;
+      m.layers = layers;
+      m.mean_breaking_strain = mean;
+      m.dip_deg = 45;
+      m.zone_width = width + k;
+      m.forelimb_max_dip_deg = steepest + k;
+      m.forelimb_dip_deg = 20 + k;
+      e.runs.push_back(m);
+    }
+    return e;
+  };
+  std::vector<CaseEnsemble> cases = {ensemble("homogeneous-45-0.055", 0.055, 0, 0.055, 8, 45),
+                                     ensemble("layered-45-4x10", 0.055, 4, 0.055, 19, 31)};
+  const std::string md = statements_markdown(cases);
+  auto row = [&](const std::string& text, const std::string& id) {
+    const auto at = text.find("\n| " + id + " | ");
+    REQUIRE(at != std::string::npos);
+    return text.substr(at + 1, text.find('\n', at + 1) - at - 1);
+  };
+  // The paper's strength series holds the homogeneous case only (one case: no series), so S15
+  // finds no cases, where it read the two as a series of equal strengths before.
+  CHECK(row(md, "S15").find("case(s) not in this study") != std::string::npos);
+  CHECK(md.find("## Beyond the paper: layered covers and growth strata") != std::string::npos);
+  CHECK(md.find("layered-45-4x10 (4 layers, mean breaking strain 0.055)") != std::string::npos);
+  // Wider and gentler than the reference by more than the scatter: kink-like differs.
+  const std::string l1 = row(md, "L1");
+  CHECK(l1.find("| layered-45-4x10 | homogeneous-45-0.055 |") != std::string::npos);
+  CHECK(l1.find("`forelimb_max_dip_deg`: homogeneous homogeneous-45-0.055: 46 ± 1 (3); layered layered-45-4x10: 32 ± 1 (3) [differs]") !=
+        std::string::npos);
+  CHECK(l1.find("| differs |") != std::string::npos);
+  const std::string csv = statements_csv(cases);
+  CHECK(csv.find("\nL1,differs,1,forelimb_max_dip_deg,layered: layered-45-4x10 vs homogeneous-45-0.055,") != std::string::npos);
+  CHECK(csv.find("\nL1,differs,2,zone_width,") != std::string::npos);
+
+  // Steeper and narrower: agrees. No reference of the same mean strength: undetermined.
+  cases[1] = ensemble("layered-45-4x10", 0.055, 4, 0.055, 4, 60);
+  CHECK(row(statements_markdown(cases), "L1").find("| agrees |") != std::string::npos);
+  cases[1] = ensemble("layered-45-4x10", 0.055, 4, 0.07, 4, 60);
+  const std::string none = row(statements_markdown(cases), "L1");
+  CHECK(none.find("| none (no homogeneous case of the same mean strength, sense and dip) |") != std::string::npos);
+  CHECK(none.find("| undetermined |") != std::string::npos);
+  // The table gains `layers` and `mean_breaking_strain` after breaking_strain; a homogeneous study keeps its columns.
+  CHECK(table_csv(cases).rfind("case,breaking_strain,layers,mean_breaking_strain,dip_deg,", 0) == 0);
+  CHECK(table_csv({cases[0]}).rfind("case,breaking_strain,dip_deg,", 0) == 0);
 }
