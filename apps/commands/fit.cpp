@@ -52,6 +52,8 @@ void check_flags(const FitCliOptions& o) {
   if (!in.velocity.empty() && in.run.empty()) throw input_error("--velocity", in.velocity, "needs a run file (RUN.h5)");
   if (!in.growth_traces.empty() && !in.velocity.empty())
     throw input_error("--growth-traces", in.growth_traces, "adds to a --traces, --pairs or run-file frame fit, not --velocity");
+  if (in.growth_discs && (in.run.empty() || !in.velocity.empty()))
+    throw input_error("--growth-discs", "true", "adds a growth run's discs to a run-file frame fit (RUN.h5, not --pairs, --traces or --velocity)");
   if (!in.bed_elevations.empty() && in.traces.empty())
     throw input_error("--bed-elevations", in.bed_elevations, "applies to --traces only");
   if (!o.output.empty()) {
@@ -169,7 +171,11 @@ void add_fit_command(CLI::App& root) {
   cmd->add_option("--traces", o->input.traces,
                   "deformed horizons CSV, columns bed,x,y (optional deposition_slip: growth beds; empty: pre-growth)");
   cmd->add_option("--growth-traces", o->input.growth_traces,
-                  "growth beds CSV, columns bed,deposition_slip,x,y, added to a --traces, --pairs or run-file fit");
+                  "growth beds CSV, columns bed,deposition_slip,x,y, added to a --traces, --pairs or run-file fit; `run`: "
+                  "the run file's growth-bed tops at the fitted frame (one-frame run-file fits)");
+  cmd->add_flag("--growth-discs", o->input.growth_discs,
+                "run-file frame fit of a growth run: its bonded growth discs join the fit, each from its bonding "
+                "position at its bonding slip (default: the pre-growth discs only)");
   cmd->add_option("--bed-elevations", o->input.bed_elevations,
                   "traces mode: known restored elevations, bed=elevation list or CSV with columns bed,elevation");
   cmd->add_option("--velocity", o->input.velocity, "run-file mode: fit the instantaneous field to displacement window a_b");

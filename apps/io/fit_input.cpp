@@ -199,9 +199,32 @@ void growth_slip_defaults(Input& in) {
   else set_spec(in.defaults, fit::kSlip, reach - 0.5 * width, reach - width, reach);
 }
 
+// --growth-traces run: the growth-bed tops of the fitted frame (as `tridem export growth-traces`).
+fit::Traces run_growth_traces(const RunData& run, const Input& in, const FitInputOptions& o) {
+  if (in.frames.size() != 1)
+    throw input_error("--growth-traces", o.growth_traces,
+                      "takes the run file's growth beds in a fit of one frame (--frame last or a step), not of " +
+                          std::to_string(in.frames.size()) + " frames");
+  if (!has_growth(run)) throw input_error("--growth-traces", o.growth_traces, o.run + " has no growth strata (/particles/deposited_step)");
+  fit::Traces t;
+  const GrowthObservations g = growth_observations(run, in.frames.back());
+  if (g.traces.empty())
+    throw input_error("--growth-traces", o.growth_traces, "no growth bed of " + o.run + " was deposited by frame " + std::to_string(in.frames.back()));
+  t.xy.resize(2, static_cast<Eigen::Index>(g.traces.size()));
+  for (std::size_t k = 0; k < g.traces.size(); ++k) {
+    t.xy.col(static_cast<Eigen::Index>(k)) = Eigen::Vector2d(g.traces[k].x, g.traces[k].y);
+    t.bed.push_back(g.traces[k].bed);
+    t.deposition_slip[g.traces[k].bed] = g.traces[k].deposition_slip;
+  }
+  return t;
+}
+
 // --growth-traces: growth beds added to a --traces fit or a pairs (run-file or --pairs) fit.
-void add_growth_traces(Input& in, const FitInputOptions& o) {
-  const fit::Traces growth = traces_from_csv(o.growth_traces, "--growth-traces", true);
+void add_growth_traces(Input& in, const FitInputOptions& o, const std::optional<RunData>& run) {
+  const bool from_run = o.growth_traces == "run";
+  if (from_run && (!run || !o.pairs.empty() || !o.traces.empty()))
+    throw input_error("--growth-traces", o.growth_traces, "`run` takes the growth beds of a run-file fit (RUN.h5)");
+  const fit::Traces growth = from_run ? run_growth_traces(*run, in, o) : traces_from_csv(o.growth_traces, "--growth-traces", true);
   fit::Traces& traces = in.problem.traces;
   for (int bed : growth.bed)
     if (std::find(traces.bed.begin(), traces.bed.end(), bed) != traces.bed.end())
@@ -216,7 +239,7 @@ void add_growth_traces(Input& in, const FitInputOptions& o) {
     in.bed = traces.bed;
     growth_slip_defaults(in);
   }
-  in.description += " + growth traces " + o.growth_traces;
+  in.description += from_run ? " + the run's growth-bed tops" : " + growth traces " + o.growth_traces;
 }
 
 Input read_traces_csv(const FitInputOptions& o) {
@@ -298,6 +321,45 @@ std::vector<long> selected_frames(const FitInputOptions& o, const RunData& run) 
 // observations carry slip fraction frame slip / last frame slip, and the fitted slip is the last
 // frame's. A single frame's p/s trades off against the tip along the fault almost exactly; the
 // history separates them (docs/fit.md).
+// --growth-discs: every free growth disc bonded by a fitted frame joins the pairs, from where it
+// was bonded (/particles/initial_position) at the slip of its bonding step (deposited_step +
+// growth_settle_steps) to its frame position: Pairs::slip_start_fraction = that slip / the last
+// frame's slip (docs/fit.md "Growth strata"). Appended after the pre-growth discs, frame by frame.
+void add_growth_discs(Input& in, const FitInputOptions& o, const RunData& run, const std::vector<long>& steps) {
+  if (!has_growth(run)) throw input_error("--growth-discs", o.run, "the run has no growth strata (/particles/deposited_step)");
+  const double last_slip = run.frames.at(steps.back()).slip;
+  if (last_slip == 0) throw input_error("--growth-discs", o.frame, "the last fitted frame has no slip");
+  fit::Pairs& pairs = in.problem.pairs;
+  const Eigen::Index n0 = pairs.initial.cols();
+  std::vector<Eigen::Vector2d> initial, observed;
+  std::vector<double> start, end;
+  for (long step : steps) {
+    const double frame_fraction = run.frames.at(step).slip / last_slip;
+    for (const GrowthDisc& d : growth_observations(run, step).discs) {
+      const long bonded = run.deposited_step[static_cast<std::size_t>(d.id)] + run.growth_settle_steps;
+      initial.push_back(d.deposition_position);
+      observed.push_back(d.position);
+      start.push_back(slip_between(run, 0, bonded) / last_slip);
+      end.push_back(frame_fraction);
+    }
+  }
+  if (initial.empty()) throw input_error("--growth-discs", o.frame, "no growth disc of " + o.run + " was bonded by the fitted frame(s)");
+  const auto n = n0 + static_cast<Eigen::Index>(initial.size());
+  pairs.initial.conservativeResize(2, n);
+  pairs.observed.conservativeResize(2, n);
+  if (pairs.slip_fraction.size() == 0) pairs.slip_fraction = Eigen::VectorXd::Ones(n0);
+  pairs.slip_fraction.conservativeResize(n);
+  pairs.slip_start_fraction = Eigen::VectorXd::Zero(n);
+  for (std::size_t k = 0; k < initial.size(); ++k) {
+    const auto col = n0 + static_cast<Eigen::Index>(k);
+    pairs.initial.col(col) = initial[k];
+    pairs.observed.col(col) = observed[k];
+    pairs.slip_fraction(col) = end[k];
+    pairs.slip_start_fraction(col) = start[k];
+  }
+  in.description += " + " + std::to_string(initial.size()) + " growth-disc observations";
+}
+
 Input read_run_frame(const FitInputOptions& o, const RunData& run) {
   if (run.frames.empty()) throw input_error("RUN", o.run, "the run file has no frames (/frames is empty)");
   const std::vector<long> steps = selected_frames(o, run);
@@ -342,6 +404,7 @@ Input read_run_frame(const FitInputOptions& o, const RunData& run) {
     }
     in.description += " (slip " + std::to_string(last.slip) + " at the last)";
   }
+  if (o.growth_discs) add_growth_discs(in, o, run, steps);
   // The run's own dip, tip and slip are the reference values (and the fixed values unless freed).
   // The initial tip is held at the basement corner at the cover base, as in the paper (Finch et
   // al. 2003, section 2): freed (--free ...,tip), a DEM fold's best fit can put it deep in the
@@ -551,7 +614,7 @@ FitInput read_fit_input(const FitInputOptions& o, const std::optional<RunData>& 
   } else {
     in = o.velocity.empty() ? read_run_frame(o, run.value()) : read_run_velocity(o, run.value());
   }
-  if (!o.growth_traces.empty()) add_growth_traces(in, o);
+  if (!o.growth_traces.empty()) add_growth_traces(in, o, run);
   in.problem.parameters = resolve_parameters(in, o);
   in.problem.validate();
   return FitInput(std::move(in));

@@ -20,7 +20,10 @@ struct FitInputOptions {
   std::string run;                     // positional RUN.h5
   std::string frame = "last";          // last, all, a step or a comma list
   std::string pairs, traces, bed_elevations, velocity;
-  std::string growth_traces;           // --growth-traces: bed,deposition_slip,x,y (docs/fit.md)
+  std::string growth_traces;           // --growth-traces: bed,deposition_slip,x,y (docs/fit.md), or
+                                       // "run": the run file's own growth-bed tops at the frame
+  bool growth_discs = false;           // --growth-discs: a growth run's bonded growth discs join a
+                                       // run-file frame fit, from their bonding position and slip
   std::optional<double> dip_deg;
   double s = 1.0;
   std::vector<std::string> free, fix, bounds;

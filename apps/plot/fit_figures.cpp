@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "common/atomic_file.hpp"
+#include "dem/measures.hpp"
 #include "common/errors.hpp"
 #include "io/fit_input.hpp"
 #include "plot/canvas.hpp"
@@ -34,6 +35,7 @@ constexpr double kBedGap = 10 * kBedSpacing;  // wider jumps along a model bed a
 constexpr double kZoomCovers = 2.5;       // zoomed overlay: tips -/+ this many cover thicknesses
 
 constexpr Color kModelBed{0.05, 0.05, 0.05, 1};
+constexpr Color kModelGrowthBed{0.10, 0.45, 0.15, 1};  // a dark green: the DEM's growth beds are greens
 constexpr Color kHalo{1, 1, 1, 0.9};
 constexpr Color kFault{0.80, 0.08, 0.08, 1};
 constexpr Color kWhite{1, 1, 1, 1};
@@ -107,6 +109,7 @@ struct OverlayData {
   double base = 0;                  // initial base of the cover (basement top) [length]
   double top = 0;                   // highest observed point [length]
   std::vector<double> elevations;   // initial bed interfaces and cover top [length]
+  std::vector<trishear::GrowthBed> growth;  // growth beds deposited by the frame: flat at their level
   std::string note;                 // drawn in the top-left corner (frame, DEM slip)
   std::string data_label = "DEM beds (discs)";
 };
@@ -123,6 +126,24 @@ void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms, con
   const double cover = std::max(1.0, (d.elevations.empty() ? d.top : d.elevations.back()) - d.base);
 
   const std::vector<Eigen::Matrix2Xd> beds = trishear::model_beds(p, slip, d.elevations, d.x_min, d.x_max, kBedSpacing);
+  // Growth beds: laid flat at their level at their deposition slip and deformed by the slip since
+  // (trishear::growth_strata, with onlap onto the pre-growth model beds), one polyline per bed.
+  // A bed the DEM laid at a slip beyond the fitted slip is not in the model yet: not drawn.
+  std::vector<trishear::GrowthBed> laid;
+  for (const trishear::GrowthBed& b : d.growth)
+    if (b.deposition_slip * slip >= 0 && std::abs(b.deposition_slip) <= std::abs(slip)) laid.push_back(b);
+  std::vector<Eigen::Matrix2Xd> growth_beds;
+  if (!laid.empty()) {
+    const trishear::PointSet pre = trishear::flat_beds(d.elevations, d.x_min, d.x_max, kBedSpacing);
+    const trishear::GrowthStrata g =
+        trishear::growth_strata(p, slip, pre, laid, d.x_min, d.x_max, kBedSpacing, trishear::Integration{}, 0);
+    for (std::size_t k = 0; k < g.bed.size();) {
+      std::size_t e = k;
+      while (e < g.bed.size() && g.bed[e] == g.bed[k]) ++e;
+      growth_beds.push_back(g.deformed.middleCols(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(e - k)));
+      k = e;
+    }
+  }
 
   // Window: zoomed on the fold (tips -/+ kZoomCovers cover thicknesses, the hanging wall's shift
   // included) within the initial extent (the footwall does not move), or the whole model; from a
@@ -135,16 +156,18 @@ void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms, con
     if (!(x1 - x0 > 1.0)) x0 = d.x_min, x1 = d.x_max;
   }
   double top = d.top;
-  for (const Eigen::Matrix2Xd& b : beds)
-    for (Eigen::Index k = 0; k < b.cols(); ++k)
-      if (b(0, k) >= x0 && b(0, k) <= x1 && std::isfinite(b(1, k))) top = std::max(top, b(1, k));
+  const std::vector<Eigen::Matrix2Xd>* const line_sets[] = {&beds, &growth_beds};
+  for (const auto* set : line_sets)
+    for (const Eigen::Matrix2Xd& b : *set)
+      for (Eigen::Index k = 0; k < b.cols(); ++k)
+        if (b(0, k) >= x0 && b(0, k) <= x1 && std::isfinite(b(1, k))) top = std::max(top, b(1, k));
   plot::Layout layout = layout_for(o.width_px);
   const double depth = std::max(3.0, 0.1 * cover);
   // Headroom for the note line above the highest bed (text height in world units).
   const double headroom = d.note.empty() ? 1.5 : 1.0 + 1.6 * layout.font_pt * (x1 - x0) / layout.plot_width_pt;
   const plot::Box box{x0, x1, std::min(d.base, tip0.y()) - depth, top + headroom};
 
-  const std::size_t legend_entries = 4;
+  const std::size_t legend_entries = growth_beds.empty() ? 4 : 5;
   layout.margin_bottom_pt += Canvas::legend_height_below(legend_entries, layout.plot_width_pt, layout);
   layout.max_plot_height_pt = 3 * layout.plot_width_pt;
 
@@ -162,14 +185,19 @@ void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms, con
     const Stroke bed_stroke{kModelBed, 0.9, {}};
     // A bed cut by the fault below the tip has its two cutoffs `slip` apart along the fault:
     // break the line there rather than draw a segment along the fault.
-    for (const Eigen::Matrix2Xd& b : beds) {
-      Eigen::Index start = 0;
-      for (Eigen::Index k = 1; k <= b.cols(); ++k)
-        if (k == b.cols() || (b.col(k) - b.col(k - 1)).norm() > kBedGap) {
-          haloed(c, b.middleCols(start, k - start), bed_stroke);
-          start = k;
-        }
-    }
+    const Stroke growth_stroke{kModelGrowthBed, 0.9, {}};
+    const Stroke strokes[] = {bed_stroke, growth_stroke};
+    for (int s = 0; s < 2; ++s)
+      for (const Eigen::Matrix2Xd& b : *line_sets[s]) {
+        const Stroke& stroke = strokes[s];
+        Eigen::Index start = 0;
+        // (a growth bed's gaps are also its onlap: no bed where the fold stood above the level)
+        for (Eigen::Index k = 1; k <= b.cols(); ++k)
+          if (k == b.cols() || (b.col(k) - b.col(k - 1)).norm() > kBedGap) {
+            haloed(c, b.middleCols(start, k - start), stroke);
+            start = k;
+          }
+      }
     const Stroke fault_stroke{kFault, 1.1, {}};
     const Stroke zone_stroke{kFault, 0.9, {3.0, 2.0}};
     const double below = (tip0.y() - box.y_min) / std::max(1e-6, up_dip.y());
@@ -198,11 +226,17 @@ void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms, con
                         "\u00b0, slip " + fmt("%.1f", slip) + " (" + fmt("%.2f", slip * kMetresPerUnit / 1000) + " km)";
     if (std::isfinite(rms)) title += ", rms " + fmt("%.3f", rms);
     c.title(title);
-    c.legend({{d.data_label + (o.rms_on.empty() ? "" : "; rms over " + o.rms_on), {}, true, bed_color(1)},
-              {"best-fit trishear beds", bed_stroke},
-              {"fitted fault; tip: initial \u2022 black, final \u2022 red", fault_stroke},
-              {"trishear zone at final tip", zone_stroke}},
-             Canvas::Place::below);
+    std::vector<Canvas::LegendEntry> legend;
+    Canvas::LegendEntry data_entry;
+    data_entry.label = d.data_label + (o.rms_on.empty() ? "" : "; rms over " + o.rms_on);
+    data_entry.filled = true;
+    data_entry.fill = bed_color(1);
+    legend.push_back(data_entry);
+    legend.push_back({"best-fit trishear beds", bed_stroke});
+    if (!growth_beds.empty()) legend.push_back({"best-fit growth beds (laid flat at deposition)", growth_stroke});
+    legend.push_back({"fitted fault; tip: initial \u2022 black, final \u2022 red", fault_stroke});
+    legend.push_back({"trishear zone at final tip", zone_stroke});
+    c.legend(legend, Canvas::Place::below);
     c.finish();
   }
   out.commit();
@@ -340,6 +374,27 @@ void plot_run_fit_overlay(const RunData& run, long step, const fit::Vector& best
     bed.push_back(run.bed[static_cast<std::size_t>(ids[k])]);
   }
   d.elevations = trishear::bed_interfaces(free_initial, bed, cover_top_height(initial, run.radius));
+  if (has_growth(run)) {
+    // The DEM's depositional level (dem/src/growth.cpp): the median height of the pre-growth
+    // cover's surface at set-up, risen by growth_rate per unit |slip| (event k at k growth_layer,
+    // reached when |slip| = k growth_layer / growth_rate: the same level to within one step's slip).
+    std::vector<Eigen::Index> all_pre;
+    for (Eigen::Index i = 0; i < initial.cols(); ++i)
+      if (run.deposited_step[static_cast<std::size_t>(i)] < 0) all_pre.push_back(i);
+    Eigen::Matrix2Xd pre(2, static_cast<Eigen::Index>(all_pre.size()));
+    Eigen::VectorXd pre_radius(static_cast<Eigen::Index>(all_pre.size()));
+    for (std::size_t k = 0; k < all_pre.size(); ++k) {
+      pre.col(static_cast<Eigen::Index>(k)) = initial.col(all_pre[k]);
+      pre_radius[static_cast<Eigen::Index>(k)] = run.radius[all_pre[k]];
+    }
+    const double level0 = dem::median(dem::surface_profile(pre, pre_radius, run.width, 1.0).y);
+    for (std::size_t b = 0; b < run.bed_deposited_step.size(); ++b) {
+      const long deposited = static_cast<long>(run.bed_deposited_step[b]);
+      if (deposited < 0 || deposited > step) continue;
+      const double s_d = run.bed_deposited_slip[b];
+      d.growth.push_back({s_d, level0 + run.growth_rate * std::abs(s_d)});
+    }
+  }
   char note[160];
   std::snprintf(note, sizeof note, "DEM step %ld, slip %.1f; fault dip %.0f\u00b0, breaking strain %.3g", step,
                 frame->second.slip, run.fault_dip_deg, run.breaking_strain);
