@@ -85,6 +85,12 @@ std::vector<std::string> stored_windows(const fs::path& run_file) {
   return windows;
 }
 
+// Whether a run deposited growth strata (/particles/deposited_step, docs/run-file.md).
+bool stored_growth(const fs::path& run_file) {
+  h5::File f(run_file.string(), h5::File::Mode::read);
+  return f.exists("particles/deposited_step");
+}
+
 class Runner {
  public:
   Runner(const std::vector<Case>& cases, const RunnerOptions& o) : cases_(cases), o_(o) {}
@@ -144,9 +150,11 @@ class Runner {
 
     if (ok && o_.fit) {
       std::vector<std::string> windows;
+      bool growth = false;
       {
         std::lock_guard<std::mutex> guard(shared_.hdf5);
         windows = stored_windows(run);
+        growth = stored_growth(run);
       }
       std::string history_frames = "all";
       std::error_code exists_ec;
@@ -170,6 +178,9 @@ class Runner {
       // fault breaches the cover, only the frames before the breach (frames_before_breach).
       fits.push_back({dir / "fit-history.json", {"--frame", history_frames, "--profile-ps", "11"}});
       for (const std::string& w : windows) fits.push_back({dir / ("fit-velocity-" + w + ".json"), {"--velocity", w}});
+      // A growth run: the last frame again with its growth-bed tops, which date the fold's growth
+      // (docs/fit.md "Growth strata").
+      if (growth) fits.push_back({dir / "fit-growth.json", {"--frame", "last", "--growth-traces", "run"}});
       for (const auto& [target, mode] : fits) {
         std::error_code ec;
         if (fs::exists(target, ec)) continue;
@@ -246,6 +257,7 @@ bool run_file_complete(const fs::path& run_file) {
 std::vector<fs::path> required_fit_files(const fs::path& case_dir) {
   std::vector<fs::path> files = {case_dir / "fit.json", case_dir / "fit-history.json"};
   for (const std::string& w : stored_windows(case_dir / "run.h5")) files.push_back(case_dir / ("fit-velocity-" + w + ".json"));
+  if (stored_growth(case_dir / "run.h5")) files.push_back(case_dir / "fit-growth.json");
   return files;
 }
 
