@@ -89,7 +89,18 @@ std::size_t Simulation::bond_count() const { return s_->bi.size(); }
 double Simulation::mean_bonds_per_particle() const { return 2.0 * s_->bi.size() / s_->n; }
 double Simulation::gravity_number() const {
   const Params& p = s_->p;
-  return s_->m.sum() * p.gravity / s_->geo.width / (p.spring_constant * p.breaking_strain);
+  const double per_width = p.gravity / s_->geo.width;
+  if (p.layers.empty()) return s_->m.sum() * per_width / (p.spring_constant * p.breaking_strain);
+  // Layered: each layer's base carries the discs of that layer and those above it, against its
+  // own K eps_b; the cover's number is the largest (the homogeneous one when all layers agree).
+  std::vector<double> mass(p.layers.size(), 0.0);
+  for (int i = 0; i < s_->n; ++i) mass[static_cast<std::size_t>(s_->layer[i])] += s_->m[i];
+  double above = 0, largest = 0;
+  for (std::size_t l = p.layers.size(); l-- > 0;) {
+    above += mass[l];
+    largest = std::max(largest, above * per_width / (p.layers[l].spring_constant * p.layers[l].breaking_strain));
+  }
+  return largest;
 }
 int Simulation::max_coordination() const { return s_->max_bonds; }
 // The stiffest disc: the lightest one with the most bonds, plus one wall or contact, all of the

@@ -245,3 +245,23 @@ TEST_CASE("layers: bad layers are refused naming the layer and the rule", "[dem]
     CHECK(std::string(e.what()).rfind("layers[1] base = 50: must lie below the cover top", 0) == 0);
   }
 }
+
+TEST_CASE("layers: the gravity number is the largest over layers of the weight on its base against its own K eps_b",
+          "[dem][layers]") {
+  Params p = layered_small_params();  // eps_b 0.10 / 0.01 / 0.05 from the base, K 20 / 20 / 30
+  const Simulation sim(p, small_assembly());
+  const std::vector<int> layer = sim.layers();
+  const Eigen::VectorXd m = sim.masses();
+  double above[3] = {0, 0, 0};
+  for (int i = 0; i < sim.particle_count(); ++i)
+    for (int l = 0; l <= layer[i]; ++l) above[l] += m[i];
+  const double w = p.gravity / small_assembly().width;
+  const double expected = std::max({above[0] * w / (20 * 0.10), above[1] * w / (20 * 0.01), above[2] * w / (30 * 0.05)});
+  CHECK(expected == Approx(above[1] * w / (20 * 0.01)));  // the weak middle layer decides
+  CHECK(sim.gravity_number() == Approx(expected).epsilon(1e-12));
+  // One layer of the run's K and eps_b: the homogeneous number.
+  Params one = small_model_params();
+  one.layers = {{100.0, one.breaking_strain, one.spring_constant}};
+  CHECK(Simulation(one, small_assembly()).gravity_number() ==
+        Approx(Simulation(small_model_params(), small_assembly()).gravity_number()).epsilon(1e-12));
+}

@@ -91,7 +91,8 @@ class Simulation {
   // width at its base (M the total disc mass, W the width; force per unit length in 2D) over the
   // tensile force per unit length at which bonds break, K eps_b (eq. 1: a bond of rest length R
   // breaks at K eps_b R; about one bond per R crosses a unit length). G << 1: cohesion holds
-  // cliffs against gravity; G >> 1: gravity dominates. [-]
+  // cliffs against gravity; G >> 1: gravity dominates. [-] A layered cover (Params::layers):
+  // the largest over its layers of (mass of the layer and those above it) g / W / (K_l eps_l).
   double gravity_number() const;
   int max_coordination() const;             // most bonds on one disc
   double critical_dt() const;               // 2 / sqrt(z_max K_max / m_min) for this assembly [time]
