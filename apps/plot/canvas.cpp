@@ -373,10 +373,36 @@ namespace {
 constexpr double kLegendSwatch = 14, kLegendPad = 4, kLegendColumnPt = 120;
 }  // namespace
 
+namespace {
+// Columns of a legend below the plot: as wide as the widest entry (at least kLegendColumnPt), as
+// many as fit the plot's width.
+double legend_column_width(double widest_label_pt) { return std::max(kLegendPad * 2 + kLegendSwatch + widest_label_pt, kLegendColumnPt); }
+std::size_t legend_per_row(double plot_width_pt, double column_w) {
+  return std::max<std::size_t>(1, static_cast<std::size_t>(plot_width_pt / column_w));
+}
+double legend_rows_height(std::size_t entries, std::size_t per_row, const Layout& layout) {
+  return static_cast<double>((entries + per_row - 1) / per_row) * layout.font_pt * 1.35 + 2 * kLegendPad;
+}
+}  // namespace
+
 double Canvas::legend_height_below(std::size_t entries, double plot_width_pt, const Layout& layout) {
-  const auto per_row = std::max<std::size_t>(1, static_cast<std::size_t>(plot_width_pt / kLegendColumnPt));
-  const std::size_t rows = (entries + per_row - 1) / per_row;
-  return static_cast<double>(rows) * layout.font_pt * 1.35 + 2 * kLegendPad;
+  return legend_rows_height(entries, legend_per_row(plot_width_pt, kLegendColumnPt), layout);
+}
+
+double Canvas::legend_height_below(const std::vector<LegendEntry>& entries, double plot_width_pt, const Layout& layout) {
+  cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 1, 1);
+  cairo_t* cr = cairo_create(scratch);
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, layout.font_pt);
+  double widest = 0;
+  cairo_text_extents_t ext;
+  for (const LegendEntry& e : entries) {
+    cairo_text_extents(cr, e.label.c_str(), &ext);
+    widest = std::max(widest, ext.x_advance);
+  }
+  cairo_destroy(cr);
+  cairo_surface_destroy(scratch);
+  return legend_rows_height(entries.size(), legend_per_row(plot_width_pt, legend_column_width(widest)), layout);
 }
 
 void Canvas::legend(const std::vector<LegendEntry>& entries, Place place) {
@@ -395,8 +421,8 @@ void Canvas::legend(const std::vector<LegendEntry>& entries, Place place) {
   double column_w = pad * 2 + swatch + widest;
   double x = 0, y = 0, bw = 0, bh = 0;
   if (place == Place::below) {
-    column_w = std::max(column_w, kLegendColumnPt);
-    per_row = std::max<std::size_t>(1, static_cast<std::size_t>(plot_w / kLegendColumnPt));
+    column_w = legend_column_width(widest);
+    per_row = legend_per_row(plot_w, column_w);
     x = layout_.margin_left_pt;
     y = layout_.margin_top_pt + plot_h_ + layout_.font_pt * 3 + 10;
   } else {

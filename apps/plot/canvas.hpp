@@ -123,6 +123,10 @@ class Canvas {
   void legend(const std::vector<LegendEntry>& entries, Place place = Place::top_left);
   [[nodiscard]] static double legend_height_below(std::size_t entries, double plot_width_pt,
                                                   const Layout& layout = {});
+  // The same for entries of these labels, which may be wider than a column (a legend below wraps
+  // into fewer, wider columns then).
+  [[nodiscard]] static double legend_height_below(const std::vector<LegendEntry>& entries, double plot_width_pt,
+                                                  const Layout& layout = {});
 
   // World -> figure points (for tests and custom drawing).
   [[nodiscard]] Eigen::Vector2d to_page(const Eigen::Vector2d& world) const;

@@ -167,8 +167,21 @@ void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms, con
   const double headroom = d.note.empty() ? 1.5 : 1.0 + 1.6 * layout.font_pt * (x1 - x0) / layout.plot_width_pt;
   const plot::Box box{x0, x1, std::min(d.base, tip0.y()) - depth, top + headroom};
 
-  const std::size_t legend_entries = growth_beds.empty() ? 4 : 5;
-  layout.margin_bottom_pt += Canvas::legend_height_below(legend_entries, layout.plot_width_pt, layout);
+  const Stroke bed_stroke{kModelBed, 0.9, {}};
+  const Stroke growth_stroke{kModelGrowthBed, 0.9, {}};
+  const Stroke fault_stroke{kFault, 1.1, {}};
+  const Stroke zone_stroke{kFault, 0.9, {3.0, 2.0}};
+  std::vector<Canvas::LegendEntry> legend;
+  Canvas::LegendEntry data_entry;
+  data_entry.label = d.data_label + (o.rms_on.empty() ? "" : "; rms over " + o.rms_on);
+  data_entry.filled = true;
+  data_entry.fill = bed_color(1);
+  legend.push_back(data_entry);
+  legend.push_back({"best-fit trishear beds", bed_stroke});
+  if (!growth_beds.empty()) legend.push_back({"best-fit growth beds (laid flat at deposition)", growth_stroke});
+  legend.push_back({"fitted fault; tip: initial \u2022 black, final \u2022 red", fault_stroke});
+  legend.push_back({"trishear zone at final tip", zone_stroke});
+  layout.margin_bottom_pt += Canvas::legend_height_below(legend, layout.plot_width_pt, layout);
   layout.max_plot_height_pt = 3 * layout.plot_width_pt;
 
   AtomicOutput out(output, field);
@@ -182,10 +195,8 @@ void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms, con
       c.circles(d.points, {0.5}, colour, {bed_color(0), bed_color(1)});
     }
     // Model beds, then the fault (from below the window to the final tip) and the zone.
-    const Stroke bed_stroke{kModelBed, 0.9, {}};
     // A bed cut by the fault below the tip has its two cutoffs `slip` apart along the fault:
     // break the line there rather than draw a segment along the fault.
-    const Stroke growth_stroke{kModelGrowthBed, 0.9, {}};
     const Stroke strokes[] = {bed_stroke, growth_stroke};
     for (int s = 0; s < 2; ++s)
       for (const Eigen::Matrix2Xd& b : *line_sets[s]) {
@@ -198,8 +209,6 @@ void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms, con
             start = k;
           }
       }
-    const Stroke fault_stroke{kFault, 1.1, {}};
-    const Stroke zone_stroke{kFault, 0.9, {3.0, 2.0}};
     const double below = (tip0.y() - box.y_min) / std::max(1e-6, up_dip.y());
     Eigen::Matrix2Xd fault(2, 2);
     fault.col(0) = tip0 - below * up_dip;
@@ -226,16 +235,6 @@ void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms, con
                         "\u00b0, slip " + fmt("%.1f", slip) + " (" + fmt("%.2f", slip * kMetresPerUnit / 1000) + " km)";
     if (std::isfinite(rms)) title += ", rms " + fmt("%.3f", rms);
     c.title(title);
-    std::vector<Canvas::LegendEntry> legend;
-    Canvas::LegendEntry data_entry;
-    data_entry.label = d.data_label + (o.rms_on.empty() ? "" : "; rms over " + o.rms_on);
-    data_entry.filled = true;
-    data_entry.fill = bed_color(1);
-    legend.push_back(data_entry);
-    legend.push_back({"best-fit trishear beds", bed_stroke});
-    if (!growth_beds.empty()) legend.push_back({"best-fit growth beds (laid flat at deposition)", growth_stroke});
-    legend.push_back({"fitted fault; tip: initial \u2022 black, final \u2022 red", fault_stroke});
-    legend.push_back({"trishear zone at final tip", zone_stroke});
     c.legend(legend, Canvas::Place::below);
     c.finish();
   }
@@ -477,7 +476,25 @@ void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const f
   // inside the lowest contour, and the full-data best fit, which minimises another misfit (all
   // the fit's observations) and may sit outside it, drawn apart. On all of them they coincide.
   const bool has_minimum = map.stride > 1 && std::isfinite(map.minimum_ps) && std::isfinite(map.minimum_apex);
-  layout.margin_bottom_pt += Canvas::legend_height_below(has_minimum ? 5 : 4, layout.plot_width_pt, layout);
+  // Contours at fixed multiples of the map's own minimum: the re-fitted one when recorded (at
+  // or below every node), else the lowest node.
+  const double best_rms = map.minimum_rms > 0 ? std::min(std::pow(10.0, lo), map.minimum_rms) : std::pow(10.0, lo);
+  const std::array<std::pair<double, Stroke>, 3> levels = {{{1.01, Stroke{plot::colors::black, 0.8, {}}},
+                                                           {1.05, Stroke{plot::colors::black, 0.8, {4.0, 2.0}}},
+                                                           {1.2, Stroke{plot::colors::black, 0.8, {0.8, 1.8}}}}};
+  const Color best_fit_colour = has_minimum ? plot::colors::orange : kFault;
+  std::vector<Canvas::LegendEntry> legend;
+  if (has_minimum)
+    legend.push_back({std::string(map.minimum_converged ? "map minimum" : "map min., unconverged") + " (p/s " +
+                          fmt("%.2f", map.minimum_ps) + ", " + fmt("%.1f", map.minimum_apex * kDegPerRad) + "\u00b0)",
+                      {}, true, kFault});
+  legend.push_back({std::string(has_minimum ? "fit, all data" : "best fit") + " (p/s " + fmt("%.2f", best[fit::kPs]) +
+                        (has_minimum ? ", " : ", apex ") + fmt("%.1f", best[fit::kApex] * kDegPerRad) + "\u00b0)",
+                    {}, true, best_fit_colour});
+  legend.push_back({"rms = 1.01 x minimum (" + fmt("%.4g", best_rms) + ")", levels[0].second});
+  legend.push_back({"rms = 1.05 x minimum", levels[1].second});
+  legend.push_back({"rms = 1.2 x minimum", levels[2].second});
+  layout.margin_bottom_pt += Canvas::legend_height_below(legend, layout.plot_width_pt, layout);
   AtomicOutput out(output, field);
   {
     Canvas c(out.temp_path(), format, plot::Box{a0, a1, 0, (p1 - p0) * stretch}, layout);
@@ -495,15 +512,8 @@ void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const f
         const Stroke seam{fill, 0.3, {}};  // hides hairline seams between cells in PNG
         c.polygon(cell, fill, &seam);
       }
-    // Contours at fixed multiples of the map's own minimum: the re-fitted one when recorded (at
-    // or below every node), else the lowest node.
-    const double best_rms =
-        map.minimum_rms > 0 ? std::min(std::pow(10.0, lo), map.minimum_rms) : std::pow(10.0, lo);
     std::vector<double> stretched_ps;
     for (double ps : map.ps) stretched_ps.push_back((ps - p0) * stretch);
-    const std::array<std::pair<double, Stroke>, 3> levels = {{{1.01, Stroke{plot::colors::black, 0.8, {}}},
-                                                             {1.05, Stroke{plot::colors::black, 0.8, {4.0, 2.0}}},
-                                                             {1.2, Stroke{plot::colors::black, 0.8, {0.8, 1.8}}}}};
     const double tolerance = 1e-9 * (a1 - a0);
     std::vector<std::pair<Eigen::Matrix2Xd, Stroke>> contours;
     for (const auto& [factor, stroke] : levels)
@@ -511,7 +521,6 @@ void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const f
         contours.emplace_back(std::move(line), stroke);
     for (const auto& [line, stroke] : contours) c.polyline(line, Stroke{Color{1, 1, 1, 0.8}, stroke.width_pt + 0.8, {}});
     for (const auto& [line, stroke] : contours) c.polyline(line, stroke);
-    const Color best_fit_colour = has_minimum ? plot::colors::orange : kFault;
     ringed_marker(c, world(best[fit::kApex] * kDegPerRad, best[fit::kPs]), 2.4, best_fit_colour);
     if (has_minimum) ringed_marker(c, world(map.minimum_apex * kDegPerRad, map.minimum_ps), 2.4, kFault);
 
@@ -528,18 +537,6 @@ void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const f
     bar.label = "rms misfit [length units], log scale";
     c.color_bar(bar);
     c.title("rms misfit" + misfit_map_observations(map) + ", others at the best fit");
-    std::vector<Canvas::LegendEntry> legend;
-    if (has_minimum)
-      legend.push_back({std::string(map.minimum_converged ? "map minimum" : "map min., unconverged") + " (p/s " +
-                            fmt("%.2f", map.minimum_ps) + ", " + fmt("%.1f", map.minimum_apex * kDegPerRad) + "\u00b0)",
-                        {}, true, kFault});
-    // Labels stay short: the legend's two columns are as wide as its widest label.
-    legend.push_back({std::string(has_minimum ? "fit, all data" : "best fit") + " (p/s " + fmt("%.2f", best[fit::kPs]) +
-                          (has_minimum ? ", " : ", apex ") + fmt("%.1f", best[fit::kApex] * kDegPerRad) + "\u00b0)",
-                      {}, true, best_fit_colour});
-    legend.push_back({"rms = 1.01 x minimum (" + fmt("%.4g", best_rms) + ")", levels[0].second});
-    legend.push_back({"rms = 1.05 x minimum", levels[1].second});
-    legend.push_back({"rms = 1.2 x minimum", levels[2].second});
     c.legend(legend, Canvas::Place::below);
     c.finish();
   }

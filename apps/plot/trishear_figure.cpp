@@ -51,7 +51,12 @@ void draw_trishear_figure(const TrishearFigure& fig, const std::filesystem::path
 
   Layout layout;
   const bool growth = !fig.bed.empty() && *std::max_element(fig.bed.begin(), fig.bed.end()) >= fig.first_growth_bed;
-  layout.margin_bottom_pt += Canvas::legend_height_below(growth ? 5 : 4, layout.plot_width_pt, layout) + 4;
+  std::vector<Canvas::LegendEntry> legend = {{"deformed beds (alternating)", Stroke{colors::blue, 1.0, {}}, false, {}, colors::red},
+                                             {"undeformed beds", Stroke{colors::grey, 0.5, {1.5, 1.5}}, false, {}},
+                                             {"fault", Stroke{colors::black, 1.5, {}}, false, {}},
+                                             {"final trishear zone", {}, true, Color{0.95, 0.85, 0.55, 0.8}}};
+  if (growth) legend.insert(legend.begin() + 1, {"growth beds, laid flat (alternating)", Stroke{colors::green, 1.0, {}}, false, {}, colors::orange});
+  layout.margin_bottom_pt += Canvas::legend_height_below(legend, layout.plot_width_pt, layout) + 4;
   Canvas c(file, Canvas::format_for(target, "--plot"), box, layout);
 
   // Final trishear zone: the triangle between y = +-m x of the tip frame at the deformed tip.
@@ -103,11 +108,6 @@ void draw_trishear_figure(const TrishearFigure& fig, const std::filesystem::path
                 fig.backward ? "restoration" : "forward", p.fault_angle * deg, p.apex_angle * deg,
                 p.ps, p.s, fig.slip);
   c.title(title);
-  std::vector<Canvas::LegendEntry> legend = {{"deformed beds (alternating)", Stroke{colors::blue, 1.0, {}}, false, {}, colors::red},
-                                     {"undeformed beds", Stroke{colors::grey, 0.5, {1.5, 1.5}}, false, {}},
-                                     {"fault", Stroke{colors::black, 1.5, {}}, false, {}},
-                                     {"final trishear zone", {}, true, Color{0.95, 0.85, 0.55, 0.8}}};
-  if (growth) legend.insert(legend.begin() + 1, {"growth beds, deposited flat (alternating)", Stroke{colors::green, 1.0, {}}, false, {}, colors::orange});
   c.legend(legend, Canvas::Place::below);
   c.finish();
 }
