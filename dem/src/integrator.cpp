@@ -147,11 +147,42 @@ void step_block(Simulation::State& s, const StepArrays& q, const StepConstants& 
   if (broke) [[unlikely]] record_breaks(s, b, step);
 }
 
+// Software prefetch of block b's streams (its slots, positions, velocities, reference positions,
+// 1/m and damping factors), kPrefetchBlocks blocks ahead of the block being stepped. Beyond the
+// caches the step otherwise waits on memory: measured (docs/dem.md "Scaling", 1 thread) 379,200
+// discs 0.96-1.06e8 -> 1.20-1.28e8 particle-steps/s, 1,516,800 discs 6.0-6.5e7 -> 8.6-9.2e7;
+// at 5,925 discs it cost 6 % (1 and 2 threads), at 23,700 nothing, so only models of at least
+// kPrefetchMinDiscs discs prefetch. A hint only: the numbers are the same (tested bitwise).
+constexpr int kPrefetchBlocks = 8;   // 4: +10 %, 8: +25 %, 16: +20 % at 379,200 discs
+constexpr int kPrefetchMinDiscs = 50000;
+[[gnu::always_inline]] inline void prefetch_block(const Simulation::State& s, const StepArrays& q, int b) {
+  constexpr std::size_t kLine = 64;
+  auto read = [](const void* p, std::size_t bytes) {
+    for (std::size_t o = 0; o < bytes; o += kLine) __builtin_prefetch(static_cast<const char*>(p) + o, 0, 0);
+  };
+  auto write = [](const void* p, std::size_t bytes) {
+    for (std::size_t o = 0; o < bytes; o += kLine) __builtin_prefetch(static_cast<const char*>(p) + o, 1, 0);
+  };
+  const int s0 = s.block_offset[b], s1 = s.block_offset[b + 1], i0 = b * kLanes;
+  const auto slots = static_cast<std::size_t>(s1 - s0);
+  read(s.slot_j.data() + s0, sizeof(int) * slots);
+  read(s.slot_R.data() + s0, sizeof(double) * slots);
+  read(q.xc + 2 * i0, 2 * sizeof(double) * kLanes);
+  write(q.v + 2 * i0, 2 * sizeof(double) * kLanes);
+  write(q.xn + 2 * i0, 2 * sizeof(double) * kLanes);
+  read(q.xref + 2 * i0, 2 * sizeof(double) * kLanes);
+  read(q.inv_m + i0, sizeof(double) * kLanes);
+  read(q.damp_implicit + i0, sizeof(double) * kLanes);
+  read(q.damp_explicit + i0, sizeof(double) * kLanes);
+}
+
 // Step of blocks [b0, b1); the last step of advance() leaves the next drift to the next call.
 template <bool kPerPair>
 void step_blocks(Simulation::State& s, const StepArrays& q, const StepConstants& c, int b0, int b1, long step,
                  const Segment* seg, int nseg, bool last, Lanes::Real& max_d2) {
+  const bool prefetch = s.n >= kPrefetchMinDiscs;
   for (int b = b0; b < b1; ++b) {
+    if (prefetch && b + kPrefetchBlocks < b1) prefetch_block(s, q, b + kPrefetchBlocks);
     if (last) step_block<false, kPerPair>(s, q, c, b, step, seg, nseg, max_d2);
     else step_block<true, kPerPair>(s, q, c, b, step, seg, nseg, max_d2);
   }

@@ -232,6 +232,22 @@ TEST_CASE("3 threads (uneven slabs, a partial last block) and advance in chunks 
   CHECK(one.bonds().break_step == three.bonds().break_step);
 }
 
+TEST_CASE("a model large enough to prefetch (>= 50,000 discs) gives the 1-thread state on 3 threads bitwise",
+          "[dem][determinism]") {
+  // 170 copies of the small model side by side: 51,000 discs, the prefetching step
+  // (integrator.cpp, kPrefetchMinDiscs), each thread stopping its prefetch at its slab's end.
+  Params p = fast_fault_params(45);
+  Simulation one(p, tiled_assembly(small_assembly(), 170));
+  REQUIRE(one.particle_count() >= 50000);
+  Simulation three(one);
+  three.set_threads(3);
+  one.advance(150);
+  three.advance(150);
+  CHECK(one.positions() == three.positions());
+  CHECK(one.velocities() == three.velocities());
+  CHECK(one.bonds().break_step == three.bonds().break_step);
+}
+
 TEST_CASE("resume from a checkpoint equals an uninterrupted run (bitwise)", "[dem][checkpoint]") {
   Params p = fast_fault_params(45);
   Simulation straight(p, small_assembly());
