@@ -316,11 +316,6 @@ std::vector<long> selected_frames(const FitInputOptions& o, const RunData& run) 
   return {steps.begin(), steps.end()};
 }
 
-// Run-file mode: every free cover disc, initial position -> its position at each selected frame.
-// Several frames are fitted together (one p/s, apex and tip for the whole history): each frame's
-// observations carry slip fraction frame slip / last frame slip, and the fitted slip is the last
-// frame's. A single frame's p/s trades off against the tip along the fault almost exactly; the
-// history separates them (docs/fit.md).
 // --growth-discs: every free growth disc bonded by a fitted frame joins the pairs, from where it
 // was bonded (/particles/initial_position) at the slip of its bonding step (deposited_step +
 // growth_settle_steps) to its frame position: Pairs::slip_start_fraction = that slip / the last
@@ -360,6 +355,11 @@ void add_growth_discs(Input& in, const FitInputOptions& o, const RunData& run, c
   in.description += " + " + std::to_string(initial.size()) + " growth-disc observations";
 }
 
+// Run-file mode: every free cover disc, initial position -> its position at each selected frame.
+// Several frames are fitted together (one p/s, apex and tip for the whole history): each frame's
+// observations carry slip fraction frame slip / last frame slip, and the fitted slip is the last
+// frame's. A single frame's p/s trades off against the tip along the fault almost exactly; the
+// history separates them (docs/fit.md).
 Input read_run_frame(const FitInputOptions& o, const RunData& run) {
   if (run.frames.empty()) throw input_error("RUN", o.run, "the run file has no frames (/frames is empty)");
   const std::vector<long> steps = selected_frames(o, run);

@@ -371,9 +371,7 @@ void Canvas::color_bar(const ColorBar& bar) {
 
 namespace {
 constexpr double kLegendSwatch = 14, kLegendPad = 4, kLegendColumnPt = 120;
-}  // namespace
 
-namespace {
 // Columns of a legend below the plot: as wide as the widest entry (at least kLegendColumnPt), as
 // many as fit the plot's width.
 double legend_column_width(double widest_label_pt) { return std::max(kLegendPad * 2 + kLegendSwatch + widest_label_pt, kLegendColumnPt); }

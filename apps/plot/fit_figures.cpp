@@ -11,8 +11,8 @@
 #include <numbers>
 
 #include "common/atomic_file.hpp"
-#include "dem/measures.hpp"
 #include "common/errors.hpp"
+#include "dem/measures.hpp"
 #include "io/fit_input.hpp"
 #include "plot/canvas.hpp"
 #include "plot/dem_frame.hpp"
@@ -374,8 +374,8 @@ void plot_run_fit_overlay(const RunData& run, long step, const fit::Vector& best
   }
   d.elevations = trishear::bed_interfaces(free_initial, bed, cover_top_height(initial, run.radius));
   if (has_growth(run)) {
-    // The DEM's depositional level (dem/src/growth.cpp): the median height of the pre-growth
-    // cover's surface at set-up, risen by growth_rate per unit |slip| (event k at k growth_layer,
+    // The DEM's depositional level (dem/src/growth.cpp): dem::cover_level of the pre-growth
+    // cover at set-up, risen by growth_rate per unit |slip| (event k at k growth_layer,
     // reached when |slip| = k growth_layer / growth_rate: the same level to within one step's slip).
     std::vector<Eigen::Index> all_pre;
     for (Eigen::Index i = 0; i < initial.cols(); ++i)
@@ -386,7 +386,7 @@ void plot_run_fit_overlay(const RunData& run, long step, const fit::Vector& best
       pre.col(static_cast<Eigen::Index>(k)) = initial.col(all_pre[k]);
       pre_radius[static_cast<Eigen::Index>(k)] = run.radius[all_pre[k]];
     }
-    const double level0 = dem::median(dem::surface_profile(pre, pre_radius, run.width, 1.0).y);
+    const double level0 = dem::cover_level(pre, pre_radius, run.width);
     for (std::size_t b = 0; b < run.bed_deposited_step.size(); ++b) {
       const long deposited = static_cast<long>(run.bed_deposited_step[b]);
       if (deposited < 0 || deposited > step) continue;

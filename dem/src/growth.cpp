@@ -65,7 +65,7 @@ double initial_level(const Simulation::State& s) {
     x0.col(static_cast<Eigen::Index>(q)) = s.x0.col(pre[q]);
     r[static_cast<Eigen::Index>(q)] = s.r[pre[q]];
   }
-  return median(surface_profile(x0, r, s.geo.width, 1.0).y);
+  return cover_level(x0, r, s.geo.width);
 }
 
 // Appends m discs (radii r, positions x, at rest) to the state: original ids n .. n + m - 1.

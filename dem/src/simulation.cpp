@@ -89,8 +89,8 @@ std::size_t Simulation::bond_count() const { return s_->bi.size(); }
 double Simulation::mean_bonds_per_particle() const { return 2.0 * s_->bi.size() / s_->n; }
 double Simulation::gravity_number() const {
   const Params& p = s_->p;
+  if (p.layers.empty()) return s_->m.sum() * p.gravity / s_->geo.width / (p.spring_constant * p.breaking_strain);
   const double per_width = p.gravity / s_->geo.width;
-  if (p.layers.empty()) return s_->m.sum() * per_width / (p.spring_constant * p.breaking_strain);
   // Layered: each layer's base carries the discs of that layer and those above it, against its
   // own K eps_b; the cover's number is the largest (the homogeneous one when all layers agree).
   std::vector<double> mass(p.layers.size(), 0.0);

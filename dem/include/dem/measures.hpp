@@ -32,6 +32,9 @@ double least_squares_slope(std::span<const double> x, std::span<const double> y)
 struct SurfaceProfile { std::vector<double> x, y; };
 SurfaceProfile surface_profile(const Eigen::Matrix2Xd& pos, const Eigen::VectorXd& radius,
                                double width, double dx = 1.0);
+// The undeformed cover level [length]: the median height of surface_profile (1-unit bins) of
+// these discs. Growth strata's depositional level starts here (docs/dem.md "Growth strata").
+double cover_level(const Eigen::Matrix2Xd& pos, const Eigen::VectorXd& radius, double width);
 // Steepest dip [deg] of the profile after a 9-bin moving average (slopes over +-2 bins). A
 // maximum over a rough profile: it catches disc-scale scarps, so it reads high as a limb dip.
 double forelimb_dip_deg(const SurfaceProfile&);

@@ -50,6 +50,10 @@ SurfaceProfile surface_profile(const Eigen::Matrix2Xd& pos, const Eigen::VectorX
   return envelopes(pos, radius, {}, 1, width, dx).front();
 }
 
+double cover_level(const Eigen::Matrix2Xd& pos, const Eigen::VectorXd& radius, double width) {
+  return median(surface_profile(pos, radius, width, 1.0).y);
+}
+
 std::vector<SurfaceProfile> bed_tops(const Eigen::Matrix2Xd& pos, const Eigen::VectorXd& radius,
                                      std::span<const std::int32_t> bed, int beds, double width, double dx) {
   if (beds < 1) throw std::invalid_argument("beds = " + std::to_string(beds) + ": must be >= 1");
