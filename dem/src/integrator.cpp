@@ -4,6 +4,11 @@
 #include "integrator.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <array>
+#include <bit>
+#include <cstdint>
+#include <map>
 #include <stdexcept>
 #include <string>
 
@@ -18,6 +23,30 @@ namespace tridem::dem {
 void set_damping(Simulation::State& s) {
   s.damp_explicit = s.p.viscosity * s.inv_m;
   s.damp_implicit = (1.0 + 0.5 * s.p.dt * s.damp_explicit.array()).inverse().matrix();
+  index_mass_classes(s);
+}
+
+void index_mass_classes(Simulation::State& s) {
+  // keyed by the three factors' bits: a class's table entries are its discs' own values, exactly
+  std::map<std::array<std::uint64_t, 3>, int> classes;
+  const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
+  s.mass_class.resize(static_cast<std::size_t>(s.n));
+  s.class_inv_m.clear();
+  s.class_damp_explicit.clear();
+  s.class_damp_implicit.clear();
+  for (int i = 0; i < s.n; ++i) {
+    const auto [it, added] = classes.try_emplace(
+        {bits(s.inv_m[i]), bits(s.damp_explicit[i]), bits(s.damp_implicit[i])}, static_cast<int>(classes.size()));
+    if (added) {
+      s.class_inv_m.push_back(s.inv_m[i]);
+      s.class_damp_explicit.push_back(s.damp_explicit[i]);
+      s.class_damp_implicit.push_back(s.damp_implicit[i]);
+    }
+    s.mass_class[i] = it->second;
+  }
+  s.mass_classes = static_cast<int>(classes.size());
+  const auto padded = static_cast<std::size_t>(std::max(s.mass_classes, kMassTableMin));
+  for (auto* t : {&s.class_inv_m, &s.class_damp_explicit, &s.class_damp_implicit}) t->resize(padded, 0.0);
 }
 
 void place_welded(Simulation::State& s) {
@@ -73,15 +102,29 @@ struct StepArrays {
   double* a;
   const double* xref;
   const double* x0;
-  const double* inv_m;
-  const double* damp_implicit;
-  const double* damp_explicit;
+  const std::int32_t* mass_class;   // and its tables (State::mass_class)
+  const double* class_inv_m;
+  const double* class_damp_implicit;
+  const double* class_damp_explicit;
+  int mass_classes;
   const std::int8_t* kind;
 };
 
 StepArrays step_arrays(Simulation::State& s, const double* xc, double* xn) {
-  return {xc, xn, s.v.data(), s.a.data(), s.xref.data(), s.x0.data(), s.inv_m.data(), s.damp_implicit.data(),
-          s.damp_explicit.data(), s.kind.data()};
+  return {xc, xn, s.v.data(), s.a.data(), s.xref.data(), s.x0.data(), s.mass_class.data(), s.class_inv_m.data(),
+          s.class_damp_implicit.data(), s.class_damp_explicit.data(), s.mass_classes, s.kind.data()};
+}
+
+// A disc's class factor (the class tables of StepArrays) for the lanes from i0.
+[[gnu::always_inline]] inline Lanes::Real class_factor(const StepArrays& q, const double* table, int i0, Lanes::Mask valid) {
+  return Lanes::lookup(table, q.mass_classes, q.mass_class + i0, valid);
+}
+
+// Squared displacement (px, py) - (rx, ry): the one expression of the list's displacement test,
+// whether it runs in the step's pass or after it (exact_displacement2).
+[[gnu::always_inline]] inline Lanes::Real displacement2(Lanes::Real px, Lanes::Real py, Lanes::Real rx, Lanes::Real ry) {
+  const Lanes::Real dx = px - rx, dy = py - ry;
+  return dx * dx + dy * dy;
 }
 
 // The numbers of one step, broadcast to the lanes: dt, dt/2, g, and the hanging wall's offset at
@@ -94,17 +137,20 @@ struct StepConstants {
 };
 
 // The next step's half kick and drift of the lane group's free discs (from q.xc to q.xn, which
-// may be the same array), the welded discs at their block's position at the next step; raises
-// max_d2 to the largest squared displacement since the last list build. The one code path of
-// both the first step of advance() and the fused steps, so chunked and straight runs agree
-// bitwise.
+// may be the same array), the welded discs at their block's position at the next step. Raises
+// max_d2 to the largest squared displacement: with kExact since the last list build (reading
+// the reference positions), otherwise in this drift only (advance_steps sums those into a bound).
+// The one code path of both the first step of advance() and the fused steps, so chunked and
+// straight runs agree bitwise.
+template <bool kExact>
 [[gnu::always_inline]] inline void kick_drift(const StepArrays& q, const StepConstants& c, int i0, Lanes::Mask valid,
                                               Lanes::Mask free, Lanes::Real ax, Lanes::Real ay, Lanes::Real& vx,
                                               Lanes::Real& vy, Lanes::Real& max_d2) {
   using L = Lanes;
-  const L::Real de = L::load(q.damp_explicit + i0, valid);
+  const L::Real de = class_factor(q, q.class_damp_explicit, i0, valid);
   L::Real px, py, rx, ry;
   L::load_xy(q.xc + 2 * i0, valid, px, py);
+  const L::Real px0 = px, py0 = py;
   half_kick_drift(vx, px, ax, de, c.h, c.dt);
   half_kick_drift(vy, py, ay, de, c.h, c.dt);
   if (free != valid) [[unlikely]] {   // welded discs sort last in their column: few groups hold any
@@ -115,15 +161,19 @@ struct StepConstants {
     py = L::select(free, py, L::select(hanging, wy + c.offy, wy));
   }
   L::store_xy(q.xn + 2 * i0, px, py, valid);
-  L::load_xy(q.xref + 2 * i0, valid, rx, ry);
-  const L::Real dx = px - rx, dy = py - ry;
-  max_d2 = L::max(max_d2, L::select(valid, dx * dx + dy * dy, L::zero()));
+  if constexpr (kExact) {
+    L::load_xy(q.xref + 2 * i0, valid, rx, ry);
+  } else {
+    rx = px0;
+    ry = py0;
+  }
+  max_d2 = L::max(max_d2, L::select(valid, displacement2(px, py, rx, ry), L::zero()));
 }
 
 // One step of block b (eq. 4): forces at q.xc, the final half kick (implicit damping) to v(t);
-// with kDrift also the next step's half kick and drift into q.xn (kick_drift). kPerPair:
-// lane_forces' per-pair K and eps_b (State::per_pair).
-template <bool kDrift, bool kPerPair>
+// with kDrift also the next step's half kick and drift into q.xn (kick_drift<kExact>).
+// kPerPair: lane_forces' per-pair K and eps_b (State::per_pair).
+template <bool kDrift, bool kPerPair, bool kExact>
 void step_block(Simulation::State& s, const StepArrays& q, const StepConstants& c, int b, long step,
                 const Segment* seg, int nseg, Lanes::Real& max_d2) {
   using L = Lanes;
@@ -132,7 +182,7 @@ void step_block(Simulation::State& s, const StepArrays& q, const StepConstants& 
     const LaneForces f = lane_forces<kPerPair>(s, q.xc, i0, slot0, valid, seg, nseg);
     broke |= f.broke;
     const L::Mask free = L::kind_is(q.kind + i0, static_cast<std::int8_t>(Kind::free), valid);
-    const L::Real inv_m = L::load(q.inv_m + i0, valid), di = L::load(q.damp_implicit + i0, valid);
+    const L::Real inv_m = class_factor(q, q.class_inv_m, i0, valid), di = class_factor(q, q.class_damp_implicit, i0, valid);
     const L::Real ax = f.fx * inv_m, ay = f.fy * inv_m - c.g;   // eq. 3: gravity along -y
     // a is read only after advance() returns (the next advance's first half kick, forces(),
     // checkpoints): the fused steps hand it on in registers, so only the last step stores it
@@ -141,21 +191,22 @@ void step_block(Simulation::State& s, const StepArrays& q, const StepConstants& 
     L::load_xy(q.v + 2 * i0, valid, vx, vy);
     vx = (vx + c.h * ax) * di;
     vy = (vy + c.h * ay) * di;
-    if constexpr (kDrift) kick_drift(q, c, i0, valid, free, ax, ay, vx, vy, max_d2);
+    if constexpr (kDrift) kick_drift<kExact>(q, c, i0, valid, free, ax, ay, vx, vy, max_d2);
     L::store_xy(q.v + 2 * i0, vx, vy, free);
   });
   if (broke) [[unlikely]] record_breaks(s, b, step);
 }
 
-// Software prefetch of block b's streams (its slots, positions, velocities, reference positions,
-// 1/m and damping factors), kPrefetchBlocks blocks ahead of the block being stepped. Beyond the
+// Software prefetch of block b's streams (its slots, positions, velocities, mass classes; the
+// reference positions when the step reads them), kPrefetchBlocks blocks ahead of the block being
+// stepped. Beyond the
 // caches the step otherwise waits on memory: measured (docs/dem.md "Scaling", 1 thread) 379,200
 // discs 0.96-1.06e8 -> 1.20-1.28e8 particle-steps/s, 1,516,800 discs 6.0-6.5e7 -> 8.6-9.2e7;
 // at 5,925 discs it cost 6 % (1 and 2 threads), at 23,700 nothing, so only models of at least
 // kPrefetchMinDiscs discs prefetch. A hint only: the numbers are the same (tested bitwise).
 constexpr int kPrefetchBlocks = 8;   // 4: +10 %, 8: +25 %, 16: +20 % at 379,200 discs
 constexpr int kPrefetchMinDiscs = 50000;
-[[gnu::always_inline]] inline void prefetch_block(const Simulation::State& s, const StepArrays& q, int b) {
+[[gnu::always_inline]] inline void prefetch_block(const Simulation::State& s, const StepArrays& q, int b, bool exact) {
   constexpr std::size_t kLine = 64;
   auto read = [](const void* p, std::size_t bytes) {
     for (std::size_t o = 0; o < bytes; o += kLine) __builtin_prefetch(static_cast<const char*>(p) + o, 0, 0);
@@ -170,22 +221,37 @@ constexpr int kPrefetchMinDiscs = 50000;
   read(q.xc + 2 * i0, 2 * sizeof(double) * kLanes);
   write(q.v + 2 * i0, 2 * sizeof(double) * kLanes);
   write(q.xn + 2 * i0, 2 * sizeof(double) * kLanes);
-  read(q.xref + 2 * i0, 2 * sizeof(double) * kLanes);
-  read(q.inv_m + i0, sizeof(double) * kLanes);
-  read(q.damp_implicit + i0, sizeof(double) * kLanes);
-  read(q.damp_explicit + i0, sizeof(double) * kLanes);
+  if (exact) read(q.xref + 2 * i0, 2 * sizeof(double) * kLanes);
+  read(q.mass_class + i0, sizeof(std::int32_t) * kLanes);
 }
 
 // Step of blocks [b0, b1); the last step of advance() leaves the next drift to the next call.
+// exact: the displacement test of this step's drift reads the reference positions (kick_drift).
 template <bool kPerPair>
 void step_blocks(Simulation::State& s, const StepArrays& q, const StepConstants& c, int b0, int b1, long step,
-                 const Segment* seg, int nseg, bool last, Lanes::Real& max_d2) {
+                 const Segment* seg, int nseg, bool last, bool exact, Lanes::Real& max_d2) {
   const bool prefetch = s.n >= kPrefetchMinDiscs;
   for (int b = b0; b < b1; ++b) {
-    if (prefetch && b + kPrefetchBlocks < b1) prefetch_block(s, q, b + kPrefetchBlocks);
-    if (last) step_block<false, kPerPair>(s, q, c, b, step, seg, nseg, max_d2);
-    else step_block<true, kPerPair>(s, q, c, b, step, seg, nseg, max_d2);
+    if (prefetch && b + kPrefetchBlocks < b1) prefetch_block(s, q, b + kPrefetchBlocks, exact);
+    if (last) step_block<false, kPerPair, true>(s, q, c, b, step, seg, nseg, max_d2);
+    else if (exact) step_block<true, kPerPair, true>(s, q, c, b, step, seg, nseg, max_d2);
+    else step_block<true, kPerPair, false>(s, q, c, b, step, seg, nseg, max_d2);
   }
+}
+
+// The largest squared displacement since the last list build of the discs of blocks [b0, b1)
+// at positions xn (the displacement test after a pass that did not read the reference positions).
+double exact_displacement2(const Simulation::State& s, const double* xn, int b0, int b1) {
+  using L = Lanes;
+  L::Real max_d2 = L::zero();
+  for (int b = b0; b < b1; ++b)
+    for_lane_groups(s, b, [&](int i0, int, L::Mask valid) {
+      L::Real px, py, rx, ry;
+      L::load_xy(xn + 2 * i0, valid, px, py);
+      L::load_xy(s.xref.data() + 2 * i0, valid, rx, ry);
+      max_d2 = L::max(max_d2, L::select(valid, displacement2(px, py, rx, ry), L::zero()));
+    });
+  return L::max_of(max_d2);
 }
 
 // The first half kick and drift of advance(), in place, over blocks [b0, b1); returns the largest
@@ -200,7 +266,7 @@ double first_kick_drift(Simulation::State& s, int b0, int b1, const StepConstant
       L::Real ax, ay, vx, vy;
       L::load_xy(q.a + 2 * i0, valid, ax, ay);
       L::load_xy(q.v + 2 * i0, valid, vx, vy);
-      kick_drift(q, c, i0, valid, free, ax, ay, vx, vy, max_d2);
+      kick_drift<true>(q, c, i0, valid, free, ax, ay, vx, vy, max_d2);
       L::store_xy(q.v + 2 * i0, vx, vy, free);
     });
   return L::max_of(max_d2);
@@ -220,9 +286,20 @@ int segments_at(const Simulation::State& s, long step, Segment seg[kWallSegments
 // still being read), then one barrier. One parallel region for all n steps; threads own fixed
 // slabs of blocks and every disc sums its own forces in a fixed order, so the result does not
 // depend on the thread count.
+//
+// The list is rebuilt when a disc has moved more than skin/2 since the last build (or the
+// hanging wall has). Each thread keeps an upper bound on its discs' displacement since the
+// build: the exact largest displacement when a pass measured it, plus the largest displacement
+// of each drift since (the triangle inequality). While the bound stays below
+// kExactFrom skin/2, the thread's discs cannot have moved skin/2, so its passes skip the
+// reference positions (16 bytes a disc-step) and it reports 0; near that, it measures exactly.
+// The rebuild steps, hence the results, are those of the exact test on every step.
 void advance_steps(Simulation::State& s, long n) {
   if (n <= 0) return;
   const double half_skin2 = 0.25 * s.p.skin * s.p.skin;
+  // far below 1: the bound's rounding (a few ulps a step) never reaches the margin
+  constexpr double kExactFrom = 0.9;
+  const double exact_from = kExactFrom * 0.5 * s.p.skin;
   const int threads = s.p.threads;
   // per thread and step parity: the largest squared displacement since the build (own cache line)
   constexpr int kPad = 8;
@@ -239,6 +316,8 @@ void advance_steps(Simulation::State& s, long n) {
     double slip_ref = s.slip_ref;
     long step = first;
     max_disp[kPad * 2 * t] = first_kick_drift(s, b0, b1, StepConstants(s, WeldedMotion(s, step + 1)));
+    double bound = std::sqrt(max_disp[kPad * 2 * t]);   // of this thread's discs' |x - xref|
+    double last_drift = 0;                               // the largest displacement of the last drift
     int parity = 0;
     bool swapped = false;
 #pragma omp barrier
@@ -259,17 +338,31 @@ void advance_steps(Simulation::State& s, long n) {
         swapped = false;
         slip_ref = s.slip_ref;
         thread_blocks(s, t, nt, b0, b1);
+        bound = 0;
       }
       Segment seg[kWallSegments];
       const int nseg = segments_at(s, step, seg);
       const StepArrays q = step_arrays(s, xc, xn);
       const StepConstants c(s, WeldedMotion(s, step + 1));
       const bool last = it + 1 == n;
+      const bool exact = bound + 2 * last_drift >= exact_from;   // likely to reach the margin: measure
       Lanes::Real d2 = Lanes::zero();
-      if (s.per_pair) step_blocks<true>(s, q, c, b0, b1, step, seg, nseg, last, d2);
-      else step_blocks<false>(s, q, c, b0, b1, step, seg, nseg, last, d2);
+      if (s.per_pair) step_blocks<true>(s, q, c, b0, b1, step, seg, nseg, last, exact, d2);
+      else step_blocks<false>(s, q, c, b0, b1, step, seg, nseg, last, exact, d2);
+      double reported = Lanes::max_of(d2);
+      if (!last && exact) {
+        bound = std::sqrt(reported);
+      } else if (!last) {
+        last_drift = std::sqrt(reported);
+        bound += last_drift;
+        reported = 0;
+        if (bound >= exact_from) {
+          reported = exact_displacement2(s, xn, b0, b1);
+          bound = std::sqrt(reported);
+        }
+      }
       parity ^= 1;
-      max_disp[kPad * (2 * t + parity)] = Lanes::max_of(d2);
+      max_disp[kPad * (2 * t + parity)] = reported;
 #pragma omp barrier
       if (!last) {
         std::swap(xc, xn);

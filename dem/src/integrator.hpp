@@ -6,8 +6,11 @@
 namespace tridem::dem {
 
 // Per-disc damping factors from the masses, nu and dt: nu / m (explicit first half kick) and
-// 1 / (1 + dt nu / (2 m)) (semi-implicit second half kick).
+// 1 / (1 + dt nu / (2 m)) (semi-implicit second half kick); then index_mass_classes.
 void set_damping(Simulation::State& s);
+
+// State::mass_class and its tables from the per-disc 1/m and damping factors.
+void index_mass_classes(Simulation::State& s);
 
 // Welded discs at the state's step: x0 plus the hanging wall's offset (or x0 on the footwall),
 // the block's velocity, no acceleration.

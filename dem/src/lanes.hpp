@@ -44,6 +44,7 @@ struct ScalarLanes : ScalarMath {
     x = xy[2 * *j];
     y = xy[2 * *j + 1];
   }
+  static Real lookup(const double* table, int, const std::int32_t* index, Mask m) { return m ? table[*index] : 0.0; }
   static Mask kind_is(const std::int8_t* kind, std::int8_t k, Mask m) { return m && *kind == k; }
   static Mask not_equal(Real a, Real b) { return a != b; }
   static bool any(Mask m) { return m; }
@@ -91,6 +92,14 @@ struct VectorLanes {
     hi = _mm512_insertf64x2(hi, pair(7), 3);
     x = _mm512_permutex2var_pd(lo, _mm512_setr_epi64(0, 2, 4, 6, 8, 10, 12, 14), hi);
     y = _mm512_permutex2var_pd(lo, _mm512_setr_epi64(1, 3, 5, 7, 9, 11, 13, 15), hi);
+  }
+  // table[index[l]] of the valid lanes, 0 elsewhere: one two-register permute when the table
+  // has at most 16 entries (State: padded to kMassTableMin), a gather beyond
+  static Real lookup(const double* table, int entries, const std::int32_t* index, Mask m) {
+    const __m256i k = _mm256_maskz_loadu_epi32(m, index);
+    if (entries <= 16) [[likely]]
+      return _mm512_maskz_permutex2var_pd(m, _mm512_loadu_pd(table), _mm512_maskz_cvtepi32_epi64(m, k), _mm512_loadu_pd(table + 8));
+    return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), m, k, table, 8);
   }
   static Mask kind_is(const std::int8_t* kind, std::int8_t k, Mask m) {
     const __m128i v = _mm_maskz_loadu_epi8(m, kind);

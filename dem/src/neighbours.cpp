@@ -82,6 +82,7 @@ void renumber(Simulation::State& s) {
   permute(s.disc_K, new_to_old);
   permute(s.orig, new_to_old);
   permute(s.partners, new_to_old);
+  permute(s.mass_class, new_to_old);
   for (int k = 0; k < s.n; ++k) s.cur[s.orig[k]] = k;
   index_kinds(s);
 }

@@ -11,6 +11,9 @@ namespace tridem::dem {
 
 // Discs per block of the neighbour slots: one AVX-512 vector of doubles.
 inline constexpr int kLanes = 8;
+// Entries of the mass-class tables at least (padding): a lookup in up to 16 is one register
+// permute (Lanes::lookup).
+inline constexpr int kMassTableMin = 16;
 
 struct Simulation::State {
   Params p;
@@ -27,6 +30,13 @@ struct Simulation::State {
   Eigen::VectorXd r, m, inv_m;
   Eigen::VectorXd damp_explicit;      // nu / m
   Eigen::VectorXd damp_implicit;      // 1 / (1 + dt nu / (2 m))
+  // The step's per-disc factors by class (index_mass_classes): discs with the same 1/m, nu/m and
+  // 1/(1 + dt nu/(2m)) share a class, so a step streams a 4-byte class per disc instead of 24
+  // bytes of factors. The tables hold the classes' exact values, padded with 0 to at least
+  // kMassTableMin entries (Lanes::lookup).
+  std::vector<std::int32_t> mass_class;   // per disc
+  std::vector<double> class_inv_m, class_damp_explicit, class_damp_implicit;
+  int mass_classes = 0;
   std::vector<std::int8_t> kind;
   std::vector<int> bed;
   std::vector<int> layer;             // layer of the cover (Params::layers; 0 when homogeneous)

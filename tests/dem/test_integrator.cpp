@@ -55,6 +55,32 @@ TEST_CASE("terminal velocity m g / nu under damping; transient v_t (1 - exp(-nu 
   CHECK(-sim.velocities()(1, 0) == Approx(p.gravity / p.viscosity).epsilon(1e-10));
 }
 
+TEST_CASE("terminal velocity m g / nu of each disc of 40 different masses (the step's class tables beyond 16 entries)",
+          "[dem][integrator]") {
+  // The step reads 1/m and the damping factors through mass classes (integrator.cpp,
+  // index_mass_classes): up to 16 classes by a register permute, beyond by a gather. 9 radii
+  // take the first, 40 the second; every disc must reach its own m g / nu.
+  Params p = bare_params();
+  p.gravity = 0.2;
+  p.viscosity = 3.0;
+  for (int kinds : {9, 40}) {
+    Assembly a;
+    const int n = 2 * kinds + 3;   // not a multiple of the 8 lanes of a block
+    a.position.resize(2, n);
+    a.radius.resize(n);
+    for (int i = 0; i < n; ++i) {
+      a.position.col(i) = Eigen::Vector2d(5.0 + 3.0 * i, 1e4);
+      a.radius[i] = 0.5 + 0.5 * (i % kinds) / (kinds - 1);
+    }
+    a.width = 5.0 + 3.0 * n;
+    a.thickness = 1e4;
+    Simulation sim(p, a, kBare);
+    sim.advance(4000);   // t = 200 >> m / nu
+    const Eigen::VectorXd m = sim.masses();
+    for (int i = 0; i < n; ++i) CHECK(-sim.velocities()(1, i) == Approx(m[i] * p.gravity / p.viscosity).epsilon(1e-10));
+  }
+}
+
 TEST_CASE("equal and opposite forces: momentum conserved without walls and gravity", "[dem][integrator]") {
   Params p = bare_params();
   Simulation sim(p, small_assembly(), kBare);

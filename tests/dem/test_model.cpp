@@ -232,6 +232,37 @@ TEST_CASE("3 threads (uneven slabs, a partial last block) and advance in chunks 
   CHECK(one.bonds().break_step == three.bonds().break_step);
 }
 
+TEST_CASE("the list rebuilds on the steps of the exact displacement test: one step per advance against one advance",
+          "[dem][determinism]") {
+  // advance(1) decides every rebuild from the exact displacements since the build; a long
+  // advance skips the reference positions while its bound (integrator.cpp, advance_steps) says no
+  // disc can have moved skin/2. Both must rebuild on the same steps, hence give the same state.
+  // Bare discs thrown about rebuild by their own displacement, the fault model mostly by the
+  // hanging wall's.
+  auto check = [](const Simulation& start, long steps, int min_rebuilds) {
+    Simulation straight(start), stepped(start), two(start);
+    two.set_threads(2);
+    const long before = start.neighbour_rebuilds();
+    straight.advance(steps);
+    two.advance(steps);
+    for (long k = 0; k < steps; ++k) stepped.advance(1);
+    CHECK(straight.neighbour_rebuilds() - before >= min_rebuilds);
+    CHECK(stepped.neighbour_rebuilds() == straight.neighbour_rebuilds());
+    CHECK(two.neighbour_rebuilds() == straight.neighbour_rebuilds());
+    CHECK(stepped.positions() == straight.positions());
+    CHECK(stepped.velocities() == straight.velocities());
+    CHECK(two.positions() == straight.positions());
+    CHECK(stepped.bonds().break_step == straight.bonds().break_step);
+  };
+  SECTION("bare discs with random velocities") {
+    Params p = bare_params();
+    Simulation sim(p, small_assembly(), kBare);
+    sim.set_velocities(random_velocities(sim.particle_count(), 0.05, 7));
+    check(sim, 1500, 5);
+  }
+  SECTION("the fault model") { check(Simulation(fast_fault_params(45), small_assembly()), 1500, 3); }
+}
+
 TEST_CASE("a model large enough to prefetch (>= 50,000 discs) gives the 1-thread state on 3 threads bitwise",
           "[dem][determinism]") {
   // 170 copies of the small model side by side: 51,000 discs, the prefetching step
