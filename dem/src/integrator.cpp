@@ -102,22 +102,12 @@ struct StepArrays {
   double* a;
   const double* xref;
   const double* x0;
-  const std::int32_t* mass_class;   // and its tables (State::mass_class)
-  const double* class_inv_m;
-  const double* class_damp_implicit;
-  const double* class_damp_explicit;
-  int mass_classes;
+  const std::int32_t* mass_class;   // State::mass_class (the tables: StepConstants)
   const std::int8_t* kind;
 };
 
 StepArrays step_arrays(Simulation::State& s, const double* xc, double* xn) {
-  return {xc, xn, s.v.data(), s.a.data(), s.xref.data(), s.x0.data(), s.mass_class.data(), s.class_inv_m.data(),
-          s.class_damp_implicit.data(), s.class_damp_explicit.data(), s.mass_classes, s.kind.data()};
-}
-
-// A disc's class factor (the class tables of StepArrays) for the lanes from i0.
-[[gnu::always_inline]] inline Lanes::Real class_factor(const StepArrays& q, const double* table, int i0, Lanes::Mask valid) {
-  return Lanes::lookup(table, q.mass_classes, q.mass_class + i0, valid);
+  return {xc, xn, s.v.data(), s.a.data(), s.xref.data(), s.x0.data(), s.mass_class.data(), s.kind.data()};
 }
 
 // Squared displacement (px, py) - (rx, ry): the one expression of the list's displacement test,
@@ -128,12 +118,17 @@ StepArrays step_arrays(Simulation::State& s, const double* xc, double* xn) {
 }
 
 // The numbers of one step, broadcast to the lanes: dt, dt/2, g, and the hanging wall's offset at
-// the next step (WeldedMotion).
+// the next step (WeldedMotion); the mass classes' tables of 1/m and the damping factors, held in
+// registers for the step.
 struct StepConstants {
   Lanes::Real dt, h, g, offx, offy;
+  Lanes::Table inv_m, damp_explicit, damp_implicit;
   StepConstants(const Simulation::State& s, const WeldedMotion& next)
       : dt(Lanes::broadcast(s.p.dt)), h(Lanes::broadcast(0.5 * s.p.dt)), g(Lanes::broadcast(s.p.gravity)),
-        offx(Lanes::broadcast(next.offx)), offy(Lanes::broadcast(next.offy)) {}
+        offx(Lanes::broadcast(next.offx)), offy(Lanes::broadcast(next.offy)),
+        inv_m(Lanes::table(s.class_inv_m.data(), s.mass_classes)),
+        damp_explicit(Lanes::table(s.class_damp_explicit.data(), s.mass_classes)),
+        damp_implicit(Lanes::table(s.class_damp_implicit.data(), s.mass_classes)) {}
 };
 
 // The next step's half kick and drift of the lane group's free discs (from q.xc to q.xn, which
@@ -147,7 +142,7 @@ template <bool kExact>
                                               Lanes::Mask free, Lanes::Real ax, Lanes::Real ay, Lanes::Real& vx,
                                               Lanes::Real& vy, Lanes::Real& max_d2) {
   using L = Lanes;
-  const L::Real de = class_factor(q, q.class_damp_explicit, i0, valid);
+  const L::Real de = L::lookup(c.damp_explicit, q.mass_class + i0, valid);
   L::Real px, py, rx, ry;
   L::load_xy(q.xc + 2 * i0, valid, px, py);
   const L::Real px0 = px, py0 = py;
@@ -182,7 +177,7 @@ void step_block(Simulation::State& s, const StepArrays& q, const StepConstants& 
     const LaneForces f = lane_forces<kPerPair>(s, q.xc, i0, slot0, valid, seg, nseg);
     broke |= f.broke;
     const L::Mask free = L::kind_is(q.kind + i0, static_cast<std::int8_t>(Kind::free), valid);
-    const L::Real inv_m = class_factor(q, q.class_inv_m, i0, valid), di = class_factor(q, q.class_damp_implicit, i0, valid);
+    const L::Real inv_m = L::lookup(c.inv_m, q.mass_class + i0, valid), di = L::lookup(c.damp_implicit, q.mass_class + i0, valid);
     const L::Real ax = f.fx * inv_m, ay = f.fy * inv_m - c.g;   // eq. 3: gravity along -y
     // a is read only after advance() returns (the next advance's first half kick, forces(),
     // checkpoints): the fused steps hand it on in registers, so only the last step stores it

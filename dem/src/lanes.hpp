@@ -44,7 +44,12 @@ struct ScalarLanes : ScalarMath {
     x = xy[2 * *j];
     y = xy[2 * *j + 1];
   }
-  static Real lookup(const double* table, int, const std::int32_t* index, Mask m) { return m ? table[*index] : 0.0; }
+  // a small table of values looked up by index (lookup)
+  struct Table {
+    const double* values;
+  };
+  static Table table(const double* values, int) { return {values}; }
+  static Real lookup(const Table& t, const std::int32_t* index, Mask m) { return m ? t.values[*index] : 0.0; }
   static Mask kind_is(const std::int8_t* kind, std::int8_t k, Mask m) { return m && *kind == k; }
   static Mask not_equal(Real a, Real b) { return a != b; }
   static bool any(Mask m) { return m; }
@@ -93,13 +98,22 @@ struct VectorLanes {
     x = _mm512_permutex2var_pd(lo, _mm512_setr_epi64(0, 2, 4, 6, 8, 10, 12, 14), hi);
     y = _mm512_permutex2var_pd(lo, _mm512_setr_epi64(1, 3, 5, 7, 9, 11, 13, 15), hi);
   }
-  // table[index[l]] of the valid lanes, 0 elsewhere: one two-register permute when the table
-  // has at most 16 entries (State: padded to kMassTableMin), a gather beyond
-  static Real lookup(const double* table, int entries, const std::int32_t* index, Mask m) {
+  // A table of values (at least 16, State: padded to kMassTableMin), its first 16 in two
+  // registers. lookup: values[index[l]] of the valid lanes, 0 elsewhere, by one two-register
+  // permute when the table has at most 16 entries, by a gather beyond.
+  struct Table {
+    Real lo, hi;
+    const double* values;
+    int entries;
+  };
+  static Table table(const double* values, int entries) {
+    return {_mm512_loadu_pd(values), _mm512_loadu_pd(values + 8), values, entries};
+  }
+  static Real lookup(const Table& t, const std::int32_t* index, Mask m) {
     const __m256i k = _mm256_maskz_loadu_epi32(m, index);
-    if (entries <= 16) [[likely]]
-      return _mm512_maskz_permutex2var_pd(m, _mm512_loadu_pd(table), _mm512_maskz_cvtepi32_epi64(m, k), _mm512_loadu_pd(table + 8));
-    return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), m, k, table, 8);
+    if (t.entries <= 16) [[likely]]
+      return _mm512_maskz_permutex2var_pd(m, t.lo, _mm512_maskz_cvtepi32_epi64(m, k), t.hi);
+    return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), m, k, t.values, 8);
   }
   static Mask kind_is(const std::int8_t* kind, std::int8_t k, Mask m) {
     const __m128i v = _mm_maskz_loadu_epi8(m, kind);
