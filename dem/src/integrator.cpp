@@ -4,9 +4,9 @@
 #include "integrator.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <array>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <stdexcept>
@@ -194,10 +194,9 @@ void step_block(Simulation::State& s, const StepArrays& q, const StepConstants& 
 
 // Software prefetch of block b's streams (its slots, positions, velocities, mass classes; the
 // reference positions when the step reads them), kPrefetchBlocks blocks ahead of the block being
-// stepped. Beyond the
-// caches the step otherwise waits on memory: measured (docs/dem.md "Scaling", 1 thread) 379,200
-// discs 0.96-1.06e8 -> 1.20-1.28e8 particle-steps/s, 1,516,800 discs 6.0-6.5e7 -> 8.6-9.2e7;
-// at 5,925 discs it cost 6 % (1 and 2 threads), at 23,700 nothing, so only models of at least
+// stepped. Beyond the caches the step otherwise waits on memory: measured (docs/dem.md
+// "Scaling", 1 thread) 379,200 discs 0.96-1.06e8 -> 1.20-1.28e8 particle-steps/s, 1,516,800
+// discs 6.0-6.5e7 -> 8.6-9.2e7; at 5,925 discs it cost 6 % (1 and 2 threads), at 23,700 nothing, so only models of at least
 // kPrefetchMinDiscs discs prefetch. A hint only: the numbers are the same (tested bitwise).
 constexpr int kPrefetchBlocks = 8;   // 4: +10 %, 8: +25 %, 16: +20 % at 379,200 discs
 constexpr int kPrefetchMinDiscs = 50000;
