@@ -4,7 +4,8 @@
 // construction of the bonded model is not timed. On request it also reports the model
 // (--stats: deposition, bonds, welding, critical step) and the cover's gravitational compaction
 // (--compaction: dem::compaction after a run with the basement at rest), the measurements
-// docs/dem.md quotes.
+// docs/dem.md quotes. --config takes the model of a `tridem simulate` config ([[layer]] tables
+// included; its run length, threads and schedule are bench's own).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -21,6 +22,7 @@
 #include "common/errors.hpp"
 #include "common/progress.hpp"
 #include "config/dem_params.hpp"
+#include "config/simulate_config.hpp"
 #include "dem/assembly.hpp"
 #include "dem/measures.hpp"
 #include "dem/run.hpp"
@@ -41,6 +43,8 @@ dem::Params bench_defaults() {
 
 struct BenchOptions {
   ParamInput input{bench_defaults()};
+  std::filesystem::path config_file;   // --config: a simulate config's model
+  std::vector<LayerSetting> layers;    // its [[layer]] tables
   int repeats = 1;
   int tile = 1;
   long warmup = 0;
@@ -101,9 +105,11 @@ void report_compaction(const dem::Params& params, const dem::Assembly& assembly,
                 l.bonds);
 }
 
-void run_bench(BenchOptions& o) {
+void run_bench(CLI::App& cmd, BenchOptions& o) {
+  if (!o.config_file.empty()) apply_model_config(cmd, o.layers, o.config_file);
   if (o.input.params.threads <= 0) throw input_error("--threads", o.input.params.threads, "must be > 0");
   check_param_input(o.input);
+  resolve_layers(cmd, o.input, o.layers);
   dem::Params p = o.input.params;
   if (o.repeats <= 0) throw input_error("--repeats", o.repeats, "must be > 0");
   if (o.compaction_steps < 0) throw input_error("--compaction", o.compaction_steps, "must be >= 0");
@@ -164,6 +170,7 @@ void run_bench(BenchOptions& o) {
     j["tile"] = o.tile;
     j["warmup"] = w;
     j["rebuilds"] = rebuilds;
+    j["layers"] = p.layers.size();
     std::cout << j.dump() << '\n';
   } else {
     std::cout << model.particle_count() << " particles x " << timed << " steps on " << p.threads
@@ -173,6 +180,7 @@ void run_bench(BenchOptions& o) {
     else std::cout << "best of " << o.repeats << " runs, median " << seconds[seconds.size() / 2] << " s";
     std::cout << "; " << broken << " bonds broke; " << rebuilds << " neighbour-list rebuilds";
     if (w > 0) std::cout << " after " << w << " untimed warm-up steps";
+    if (!p.layers.empty()) std::cout << "; " << p.layers.size() << " layers";
     std::cout << "; peak resident " << peak_resident_mb() << " MB)\n";
   }
 }
@@ -183,7 +191,15 @@ void add_bench_command(CLI::App& root) {
   auto options = std::make_shared<BenchOptions>();
   CLI::App* cmd = root.add_subcommand("bench", "Time the standard DEM model's loop (particle-steps per second)");
   // The physics flags of `tridem simulate` (--steps: steps to time, --threads: OpenMP threads).
+  cmd->add_option("--config", options->config_file,
+                  "a tridem simulate config: its model (every physics key, [[layer]] tables, base configs) where "
+                  "the command line leaves it; its steps, threads, frames, windows and files are not used")
+      ->configurable(false)
+      ->check(CLI::ExistingFile);
   add_param_options(*cmd, options->input, false);
+  cmd->add_option("--interface-breaking-strain", options->input.params.interface_breaking_strain,
+                  "breaking strain of the bonds across a layer boundary ([[layer]] tables of --config; default: the "
+                  "weaker layer's)");
   cmd->add_option("--assembly-cache", options->assembly_cache, "assembly cache directory (none: off)");
   cmd->add_option("--tile", options->tile,
                   "time K copies of the assembly side by side in width (K x --particles discs, the same cover "
@@ -203,10 +219,10 @@ void add_bench_command(CLI::App& root) {
                       "also run the bonded model this many steps with the basement at rest and report its "
                       "gravitational compaction: near-vertical bond strain per 5-unit layer, column strain (0: off)")
           ->capture_default_str();
-  cmd->add_flag("--json", options->json, "print {particles, steps, threads, seconds, particle_steps_per_s, peak_resident_mb, tile, warmup, rebuilds} as JSON")
+  cmd->add_flag("--json", options->json, "print {particles, steps, threads, seconds, particle_steps_per_s, peak_resident_mb, tile, warmup, rebuilds, layers} as JSON")
       ->excludes(stats)
       ->excludes(compaction);
-  cmd->callback([options] { run_bench(*options); });
+  cmd->callback([options, cmd] { run_bench(*cmd, *options); });
 }
 
 }  // namespace tridem::app

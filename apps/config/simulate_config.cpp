@@ -76,29 +76,38 @@ fs::path base_config(const toml::node& value, const fs::path& dir, int depth) {
   return path;
 }
 
-void apply_simulate_config_at(CLI::App& cmd, SimulateOptions& o, const toml::table& config, const fs::path& dir,
-                              int depth) {
+// The keys of a simulate config that are the run's, not its model's (apply_model_config skips them).
+bool run_key(const std::string& name) { return name == "steps" || name == "threads"; }
+
+// With model_only (apply_model_config), a key that is the run's (run_key) or that `cmd` does not
+// take is checked as a simulate setting and skipped.
+void apply_simulate_config_at(CLI::App& cmd, std::vector<LayerSetting>& layers, const toml::table& config,
+                              const fs::path& dir, int depth, bool model_only) {
   std::vector<fs::path> bases;   // applied last: this file's keys win over its bases'
   for (const auto& [key, value] : entries_in_file_order(config)) {
     const std::string name(key->str());
     if (name == "layer") {
-      std::vector<LayerSetting> layers = read_layers(*key, *value);
-      if (o.layers.empty()) o.layers = std::move(layers);
+      std::vector<LayerSetting> read = read_layers(*key, *value);
+      if (layers.empty()) layers = std::move(read);
     } else if (name == "config") {
       bases.push_back(base_config(*value, dir, depth));
+    } else if (model_only && (run_key(name) || cmd.get_option_no_throw("--" + name) == nullptr)) {
+      check_simulate_setting(*key, *value, dir);
     } else {
       apply_config_entry(cmd, *key, *value);
     }
   }
-  for (const fs::path& base : bases) apply_simulate_config_at(cmd, o, read_toml_file(base), base.parent_path(), depth + 1);
+  for (const fs::path& base : bases)
+    apply_simulate_config_at(cmd, layers, read_toml_file(base), base.parent_path(), depth + 1, model_only);
 }
+}  // namespace
 
 // Params::layers from the [[layer]] tables (K: the run's unless set) and the interface strain's
 // interface rules; the library checks the rest (dem::check_layers, the layers' cover at set-up).
-void resolve_layers(CLI::App& cmd, SimulateOptions& o) {
-  dem::Params& p = o.input.params;
+void resolve_layers(CLI::App& cmd, ParamInput& input, const std::vector<LayerSetting>& layers) {
+  dem::Params& p = input.params;
   p.layers.clear();
-  for (const LayerSetting& l : o.layers) p.layers.push_back({l.thickness, l.breaking_strain, l.K.value_or(p.spring_constant)});
+  for (const LayerSetting& l : layers) p.layers.push_back({l.thickness, l.breaking_strain, l.K.value_or(p.spring_constant)});
   if (cmd.count("--interface-breaking-strain") == 0) return;
   const double eps = p.interface_breaking_strain;
   if (!std::isfinite(eps) || !(eps > 0)) throw input_error("--interface-breaking-strain", eps, "must be a finite number > 0");
@@ -106,10 +115,13 @@ void resolve_layers(CLI::App& cmd, SimulateOptions& o) {
     throw input_error("--interface-breaking-strain", eps, "needs [[layer]] tables in the config (bonds across layer boundaries)");
 }
 
-}  // namespace
 
 void apply_simulate_config(CLI::App& cmd, SimulateOptions& o, const toml::table& config, const fs::path& dir) {
-  apply_simulate_config_at(cmd, o, config, dir, 0);
+  apply_simulate_config_at(cmd, o.layers, config, dir, 0, false);
+}
+
+void apply_model_config(CLI::App& cmd, std::vector<LayerSetting>& layers, const fs::path& config_file) {
+  apply_simulate_config_at(cmd, layers, read_toml_file(config_file), config_file.parent_path(), 0, true);
 }
 
 void add_simulate_options(CLI::App& cmd, SimulateOptions& o) {
@@ -143,7 +155,7 @@ void resolve_simulate_options(CLI::App& cmd, SimulateOptions& o) {
   o.input.windows_given = cmd.count("--windows") > 0;
   if (o.output.empty() && !o.print_config) throw input_error("-o", "\"\"", "an output run file (HDF5) is required");
   check_param_input(o.input);
-  resolve_layers(cmd, o);
+  resolve_layers(cmd, o.input, o.layers);
   if (o.checkpoint_every < 0) throw input_error("--checkpoint-every", o.checkpoint_every, "must be >= 0");
   if (o.progress_every <= 0) throw input_error("--progress-every", o.progress_every, "must be > 0");
   if (o.stop_after < 0) throw input_error("--stop-after", o.stop_after, "must be >= 0");
@@ -171,7 +183,7 @@ void check_simulate_setting(const toml::key& key, const toml::node& value, const
     (void)read_layers(key, value);
   } else if (key.str() == "config") {
     const fs::path base = base_config(value, dir, 0);
-    apply_simulate_config_at(app, o, read_toml_file(base), base.parent_path(), 1);
+    apply_simulate_config_at(app, o.layers, read_toml_file(base), base.parent_path(), 1, false);
   } else {
     apply_config_entry(app, key, value);
   }

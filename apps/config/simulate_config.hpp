@@ -49,6 +49,17 @@ void add_simulate_options(CLI::App& cmd, SimulateOptions& options);
 void apply_simulate_config(CLI::App& cmd, SimulateOptions& options, const toml::table& config,
                            const std::filesystem::path& dir);
 
+// A simulate config's model for a command that takes the model but not the run (`tridem bench
+// --config`): its physics keys into `cmd`'s options the command line left unset, its `[[layer]]`
+// tables into layers, its base configs likewise. The run's own keys (steps, threads, and those
+// `cmd` does not take: frames, windows, output, checkpoints, progress) are checked as simulate
+// settings and skipped. InputError at file:line:column.
+void apply_model_config(CLI::App& cmd, std::vector<LayerSetting>& layers, const std::filesystem::path& config_file);
+
+// Params::layers from the [[layer]] tables (K: the run's --K unless set), and the rules of
+// --interface-breaking-strain (finite, > 0, only with layers). Throws InputError naming the flag.
+void resolve_layers(CLI::App& cmd, ParamInput& input, const std::vector<LayerSetting>& layers);
+
 // After parsing: the config file read into the options the command line left unset, then every
 // value checked (finite, in range; dem::Params::validate), windows parsed, defaults clipped to
 // the run length. Throws std::invalid_argument naming the flag.

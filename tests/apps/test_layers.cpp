@@ -8,6 +8,8 @@
 #include <fstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "config/simulate_config.hpp"
 #include "io/hdf5.hpp"
 #include "io/run_file.hpp"
@@ -134,6 +136,37 @@ TEST_CASE("tridem export lammps refuses a layered cover", "[apps][layers][input]
   CHECK(r.status == 2);
   CHECK(r.err.find("layer = 2 layers: tridem export lammps writes a homogeneous cover only") != std::string::npos);
   CHECK_FALSE(fs::exists(dir.path / "lmp"));
+}
+
+TEST_CASE("bench --config times a simulate config's layered model; its steps and threads stay bench's", "[apps][layers][bench]") {
+  TempDir dir("layers-bench");
+  // a simulate config: model keys, [[layer]] tables, and the run's own keys (bench skips those)
+  std::ofstream(dir.path / "layers.toml") << "particles = 300\ncover-thickness = 10\nsteps = 4000\nthreads = 2\n"
+                                             "frames = [1000, 4000]\noutput = \"run.h5\"\n"
+                                          << kTwoLayers;
+  const std::string bench = "bench --json --assembly-cache '" + cache_dir().string() + "' --steps 40 --config layers.toml";
+  const Result layered = run_tridem(dir.path, bench);
+  INFO(layered.err);
+  REQUIRE(layered.status == 0);
+  const nlohmann::json j = nlohmann::json::parse(layered.out);
+  CHECK(j["layers"] == 2);
+  CHECK(j["particles"] == 300);
+  CHECK(j["steps"] == 40);
+  CHECK(j["threads"] == 1);
+  CHECK_FALSE(fs::exists(dir.path / "run.h5"));
+  // the command line wins over the config, as in simulate
+  const Result more = run_tridem(dir.path, bench + " --particles 400");
+  REQUIRE(more.status == 0);
+  CHECK(nlohmann::json::parse(more.out)["particles"] == 400);
+  // a key simulate does not take is refused where it stands
+  std::ofstream(dir.path / "typo.toml") << "particles = 300\ncover-thickness = 10\nbreaking-strainx = 0.1\n";
+  const Result typo = run_tridem(dir.path, "bench --steps 10 --config typo.toml");
+  CHECK(typo.status == 2);
+  CHECK(typo.err.find("typo.toml:3:1: config key = breaking-strainx: unknown key") != std::string::npos);
+  // the interface strain needs layers, whether from a flag or a config
+  const Result lonely = run_tridem(dir.path, "bench --steps 10 --particles 300 --cover-thickness 10 --interface-breaking-strain 0.01");
+  CHECK(lonely.status == 2);
+  CHECK(lonely.err.find("--interface-breaking-strain = 0.01: needs [[layer]] tables") != std::string::npos);
 }
 
 TEST_CASE("the layered study: cases named by their config's stem, each with its scenario's layers", "[apps][layers][sweep]") {
