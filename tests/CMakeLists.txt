@@ -14,6 +14,14 @@ function(tridem_add_test name)
     TRIDEM_EXE="$<TARGET_FILE:tridem>"
     TRIDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(${name} tridem)
+  # catch_discover_tests splits a test name at ';' (a CMake list), and the halves then match no
+  # test case: ctest would pass them without running anything. Refuse such names here.
+  foreach(source ${T_SOURCES})
+    file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/${source} cases REGEX "TEST_CASE\\(\"[^\"]*;")
+    if(cases)
+      message(FATAL_ERROR "${source}: a TEST_CASE name holds ';', which ctest cannot run: ${cases}")
+    endif()
+  endforeach()
   catch_discover_tests(${name} TEST_SPEC "~[slow]" PROPERTIES TIMEOUT 600)
   catch_discover_tests(${name} TEST_SPEC "[slow]" TEST_PREFIX "slow:" PROPERTIES LABELS slow TIMEOUT 7200)
 endfunction()

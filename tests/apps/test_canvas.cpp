@@ -53,7 +53,7 @@ TEST_CASE("canvas: one world unit has the same length along x and y", "[apps][pl
   CHECK(c.page_height_pt() < c.page_width_pt());  // 100 x 40 box is landscape
 }
 
-TEST_CASE("canvas: format comes from the extension; others are input errors", "[apps][plot]") {
+TEST_CASE("canvas: format comes from the extension, others are input errors", "[apps][plot]") {
   CHECK(Canvas::format_for("a.png", "--plot") == Format::png);
   CHECK(Canvas::format_for("dir/a.SVG", "--plot") == Format::svg);
   CHECK(Canvas::format_for("a.pdf", "--plot") == Format::pdf);

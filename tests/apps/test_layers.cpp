@@ -138,7 +138,7 @@ TEST_CASE("tridem export lammps refuses a layered cover", "[apps][layers][input]
   CHECK_FALSE(fs::exists(dir.path / "lmp"));
 }
 
-TEST_CASE("bench --config times a simulate config's layered model; its steps and threads stay bench's", "[apps][layers][bench]") {
+TEST_CASE("bench --config times a simulate config's layered model, its steps and threads stay bench's", "[apps][layers][bench]") {
   TempDir dir("layers-bench");
   // a simulate config: model keys, [[layer]] tables, and the run's own keys (bench skips those)
   std::ofstream(dir.path / "layers.toml") << "particles = 300\ncover-thickness = 10\nsteps = 4000\nthreads = 2\n"

@@ -297,7 +297,7 @@ struct ModelRun {
 
 }  // namespace
 
-TEST_CASE("history fit per bed: exact model gives zero rms; a misfit growing upward gives a positive slope", "[sweep][measures][fits]") {
+TEST_CASE("history fit per bed: exact model gives zero rms, a misfit growing upward gives a positive slope", "[sweep][measures][fits]") {
   ModelRun r;
   CaseMeasures m;
   m.history = r.fit;

@@ -25,7 +25,7 @@ SurfaceProfile profile(int width, F f) {
 
 }  // namespace
 
-TEST_CASE("bed tops: the surface envelope of each bed's discs; bad bed arrays are refused", "[dem][measures][beds]") {
+TEST_CASE("bed tops: the surface envelope of each bed's discs, bad bed arrays are refused", "[dem][measures][beds]") {
   Eigen::Matrix2Xd x(2, 3);
   x << 0.5, 0.5, 3.5, 1.0, 3.0, 1.0;
   Eigen::VectorXd r(3);
@@ -98,7 +98,7 @@ TEST_CASE("curvature: a parabola's y'' and the anticline-syncline pair beside a 
   CHECK(std::isnan(fault_side_curvature(bed, FaultSegment{}, 6.0, 1.0).footwall));
 }
 
-TEST_CASE("hinges and chord dip of a planar limb; the fold's share on the hanging-wall side", "[dem][measures][beds]") {
+TEST_CASE("hinges and chord dip of a planar limb, the fold's share on the hanging-wall side", "[dem][measures][beds]") {
   // Hanging wall at 60 (left), footwall at 40, a 30 deg limb from x = 100: the hinges lie where
   // the smoothed profile leaves its levels by 10 % of the relief (2 units).
   const double slope = std::tan(30 / kDeg);

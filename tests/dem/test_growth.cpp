@@ -53,7 +53,7 @@ TEST_CASE("growth event steps: k growth_layer / (growth_rate slip_per_step), bon
   CHECK(next_growth_step(none, 0) == kNever);
 }
 
-TEST_CASE("deposition fills the space below the rising level; discs, beds and bonds tagged", "[dem][growth]") {
+TEST_CASE("deposition fills the space below the rising level, discs, beds and bonds tagged", "[dem][growth]") {
   const Params p = growth_params();
   Simulation sim(p, small_assembly());
   const int n0 = sim.particle_count();
@@ -176,7 +176,7 @@ TEST_CASE("growth parameters: rules", "[dem][growth]") {
   CHECK_THROWS_WITH(p.validate(), "growth_settle_steps = -1: must be >= 0");
 }
 
-TEST_CASE("growth bonds take growth_breaking_strain; the run switches to per-pair strengths bitwise across a checkpoint",
+TEST_CASE("growth bonds take growth_breaking_strain, the run switches to per-pair strengths bitwise across a checkpoint",
           "[dem][growth]") {
   Params p = growth_params();
   p.growth_breaking_strain = 4 * p.breaking_strain;

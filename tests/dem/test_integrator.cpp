@@ -34,7 +34,7 @@ TEST_CASE("free fall: y = y0 - g t^2 / 2 (exact for velocity Verlet)", "[dem][in
   CHECK(sim.positions()(0, 0) == 50.0);
 }
 
-TEST_CASE("terminal velocity m g / nu under damping; transient v_t (1 - exp(-nu t / m))", "[dem][integrator]") {
+TEST_CASE("terminal velocity m g / nu under damping, transient v_t (1 - exp(-nu t / m))", "[dem][integrator]") {
   Params p = bare_params();
   p.gravity = 0.2;
   p.viscosity = 3.0;
@@ -108,7 +108,7 @@ double max_energy_error(double dt, double t_end) {
 }
 }  // namespace
 
-TEST_CASE("energy conserved without damping; the error shrinks as dt^2", "[dem][integrator]") {
+TEST_CASE("energy conserved without damping, the error shrinks as dt^2", "[dem][integrator]") {
   const double coarse = max_energy_error(0.04, 40.0), fine = max_energy_error(0.02, 40.0);
   INFO("relative energy error: dt 0.04 -> " << coarse << ", dt 0.02 -> " << fine);
   CHECK(coarse < 1e-2);

@@ -75,7 +75,7 @@ TEST_CASE("layers: a disc belongs to the layer holding its initial centre height
   CHECK(sim.cover_top() > 8.0);
 }
 
-TEST_CASE("layers: bonds inside a layer take its eps_b; across a boundary the weaker one's, or the interface strain",
+TEST_CASE("layers: bonds inside a layer take its eps_b, across a boundary the weaker one's, or the interface strain",
           "[dem][layers]") {
   for (double interface : {0.0, 0.003}) {
     Params p = layered_small_params();
@@ -163,7 +163,7 @@ TEST_CASE("layers: one layer of the run's K and eps_b gives the homogeneous run 
   CHECK(a.potential_energy() == b.potential_energy());
 }
 
-TEST_CASE("layers: energy conserved without damping as in the homogeneous cover; the error shrinks as dt^2",
+TEST_CASE("layers: energy conserved without damping as in the homogeneous cover, the error shrinks as dt^2",
           "[dem][layers]") {
   std::vector<double> drift;   // at dt 0.04 and 0.02
   for (double dt : {0.04, 0.02}) {

@@ -29,7 +29,7 @@ SurfaceProfile ramp_profile(double hw, double fw, double dip_deg, double limb_to
 
 }  // namespace
 
-TEST_CASE("surface profile: envelope of the disc tops at bin centres; forelimb dip of a ramp", "[dem][observers]") {
+TEST_CASE("surface profile: envelope of the disc tops at bin centres, forelimb dip of a ramp", "[dem][observers]") {
   Eigen::Matrix2Xd x(2, 3);
   x << 0.5, 1.2, 3.5, 1.0, 2.0, 5.0;
   Eigen::VectorXd r(3);
@@ -71,7 +71,7 @@ TEST_CASE("forelimb mean dip: a planar 30 deg limb between two flats", "[dem][ob
   CHECK(limb.x_last - limb.x_first == limb.bins - 1);
 }
 
-TEST_CASE("forelimb mean dip: +-0.5 noise on a 30 deg limb stays within 2 deg; the steepest slope reads high",
+TEST_CASE("forelimb mean dip: +-0.5 noise on a 30 deg limb stays within 2 deg, the steepest slope reads high",
           "[dem][observers][limb]") {
   const SurfaceProfile clean = ramp_profile(60.0, 40.0, 30.0, 40.0, 120);
   std::mt19937 rng(20031);
@@ -98,7 +98,7 @@ TEST_CASE("forelimb mean dip: +-0.5 noise on a 30 deg limb stays within 2 deg; t
   CHECK(steepest_higher >= kTrials * 9 / 10);
 }
 
-TEST_CASE("forelimb mean dip: a disc-sized block on the limb barely moves it; the steepest slope jumps",
+TEST_CASE("forelimb mean dip: a disc-sized block on the limb barely moves it, the steepest slope jumps",
           "[dem][observers][limb]") {
   SurfaceProfile p = ramp_profile(60.0, 40.0, 30.0, 40.0, 120);
   // A block one disc diameter (1.5) high and 2 bins wide sitting on the middle of the limb.
@@ -173,7 +173,7 @@ TEST_CASE("moving average: truncated window at the ends", "[dem][observers][limb
   CHECK_THROWS_AS(moving_average(y, -1), std::invalid_argument);
 }
 
-TEST_CASE("fault front: the cluster is seeded within the link of the corner; a bad link is refused", "[dem][measures][front]") {
+TEST_CASE("fault front: the cluster is seeded within the link of the corner, a bad link is refused", "[dem][measures][front]") {
   const Eigen::Vector2d corner(0, 0), up(std::cos(45 / kDeg), std::sin(45 / kDeg));
   Eigen::Matrix2Xd mid(2, 3);
   mid.col(0) = 3.0 * up;   // beyond a link of 2.5 from the corner

@@ -172,7 +172,7 @@ TEST_CASE("cell/Verlet list finds exactly the all-pairs contacts", "[dem][neighb
   CHECK(sim.neighbour_rebuilds() > 5);
 }
 
-TEST_CASE("welded discs follow their block exactly; no disc enters the basement", "[dem][boundaries]") {
+TEST_CASE("welded discs follow their block exactly, no disc enters the basement", "[dem][boundaries]") {
   for (double dip : {30.0, 45.0, 60.0, 80.0}) {
     INFO("dip " << dip);
     const Params p = fast_fault_params(dip);

@@ -75,7 +75,7 @@ struct RecordingSink : RunSink {
 };
 }  // namespace
 
-TEST_CASE("run: frames, windows, tips at their steps; resumed run reproduces them", "[dem][run]") {
+TEST_CASE("run: frames, windows, tips at their steps, resumed run reproduces them", "[dem][run]") {
   Params p = small_model_params();
   p.slip_per_step = 2.5e-3;
   p.steps = 1000;

@@ -222,7 +222,7 @@ FitProblem history_problem(const Truth& t, const std::vector<double>& slips, dou
 
 }  // namespace
 
-TEST_CASE("pairs: several frames of one history are fitted together; the p/s profile bottoms at the truth", "[fit][pairs][frames]") {
+TEST_CASE("pairs: several frames of one history are fitted together, the p/s profile bottoms at the truth", "[fit][pairs][frames]") {
   Truth t;
   t.ps = 2.0; t.apex_deg = 50; t.slip = 20;
   FitOptions opt;

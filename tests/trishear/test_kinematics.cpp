@@ -328,7 +328,7 @@ TEST_CASE("kinematics: s = 1 held fixed (the folded linear drift) matches the ge
   CHECK(worst_derivative < 1e-12);
 }
 
-TEST_CASE("kinematics: zero slip moves nothing; bad increments are rejected", "[trishear][kinematics]") {
+TEST_CASE("kinematics: zero slip moves nothing, bad increments are rejected", "[trishear][kinematics]") {
   const auto p = params(30, 60, 1.5);
   const Vec2<double> X0(3, 0.2);
   CHECK(forward(p, 0.0, X0) == X0);
