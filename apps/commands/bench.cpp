@@ -197,9 +197,7 @@ void add_bench_command(CLI::App& root) {
       ->configurable(false)
       ->check(CLI::ExistingFile);
   add_param_options(*cmd, options->input, false);
-  cmd->add_option("--interface-breaking-strain", options->input.params.interface_breaking_strain,
-                  "breaking strain of the bonds across a layer boundary ([[layer]] tables of --config; default: the "
-                  "weaker layer's)");
+  add_interface_strain_option(*cmd, options->input);
   cmd->add_option("--assembly-cache", options->assembly_cache, "assembly cache directory (none: off)");
   cmd->add_option("--tile", options->tile,
                   "time K copies of the assembly side by side in width (K x --particles discs, the same cover "

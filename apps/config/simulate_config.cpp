@@ -100,6 +100,7 @@ void apply_simulate_config_at(CLI::App& cmd, std::vector<LayerSetting>& layers, 
   for (const fs::path& base : bases)
     apply_simulate_config_at(cmd, layers, read_toml_file(base), base.parent_path(), depth + 1, model_only);
 }
+
 }  // namespace
 
 // Params::layers from the [[layer]] tables (K: the run's unless set) and the interface strain's
@@ -115,6 +116,11 @@ void resolve_layers(CLI::App& cmd, ParamInput& input, const std::vector<LayerSet
     throw input_error("--interface-breaking-strain", eps, "needs [[layer]] tables in the config (bonds across layer boundaries)");
 }
 
+void add_interface_strain_option(CLI::App& cmd, ParamInput& input) {
+  cmd.add_option("--interface-breaking-strain", input.params.interface_breaking_strain,
+                 "breaking strain of the bonds across a layer boundary ([[layer]] tables of --config; default: the "
+                 "weaker layer's)");
+}
 
 void apply_simulate_config(CLI::App& cmd, SimulateOptions& o, const toml::table& config, const fs::path& dir) {
   apply_simulate_config_at(cmd, o.layers, config, dir, 0, false);
@@ -129,9 +135,7 @@ void add_simulate_options(CLI::App& cmd, SimulateOptions& o) {
       ->configurable(false)
       ->check(CLI::ExistingFile);
   add_param_options(cmd, o.input);
-  cmd.add_option("--interface-breaking-strain", o.input.params.interface_breaking_strain,
-                 "breaking strain of the bonds across a layer boundary ([[layer]] tables of --config; default: the "
-                 "weaker layer's)");
+  add_interface_strain_option(cmd, o.input);
   cmd.add_option("-o,--output", o.output, "run file (HDF5) to write");
   cmd.add_option("--checkpoint-every", o.checkpoint_every, "steps between checkpoints (0: none)")
       ->capture_default_str();

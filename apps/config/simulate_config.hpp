@@ -56,6 +56,9 @@ void apply_simulate_config(CLI::App& cmd, SimulateOptions& options, const toml::
 // settings and skipped. InputError at file:line:column.
 void apply_model_config(CLI::App& cmd, std::vector<LayerSetting>& layers, const std::filesystem::path& config_file);
 
+// --interface-breaking-strain (simulate, bench), into input.params.interface_breaking_strain.
+void add_interface_strain_option(CLI::App& cmd, ParamInput& input);
+
 // Params::layers from the [[layer]] tables (K: the run's --K unless set), and the rules of
 // --interface-breaking-strain (finite, > 0, only with layers). Throws InputError naming the flag.
 void resolve_layers(CLI::App& cmd, ParamInput& input, const std::vector<LayerSetting>& layers);

@@ -234,15 +234,15 @@ void step_blocks(Simulation::State& s, const StepArrays& q, const StepConstants&
 }
 
 // The largest squared displacement since the last list build of the discs of blocks [b0, b1)
-// at positions xn (the displacement test after a pass that did not read the reference positions).
-double exact_displacement2(const Simulation::State& s, const double* xn, int b0, int b1) {
+// at positions q.xn (the displacement test after a pass that did not read the reference positions).
+double exact_displacement2(const Simulation::State& s, const StepArrays& q, int b0, int b1) {
   using L = Lanes;
   L::Real max_d2 = L::zero();
   for (int b = b0; b < b1; ++b)
     for_lane_groups(s, b, [&](int i0, int, L::Mask valid) {
       L::Real px, py, rx, ry;
-      L::load_xy(xn + 2 * i0, valid, px, py);
-      L::load_xy(s.xref.data() + 2 * i0, valid, rx, ry);
+      L::load_xy(q.xn + 2 * i0, valid, px, py);
+      L::load_xy(q.xref + 2 * i0, valid, rx, ry);
       max_d2 = L::max(max_d2, L::select(valid, displacement2(px, py, rx, ry), L::zero()));
     });
   return L::max_of(max_d2);
@@ -351,7 +351,7 @@ void advance_steps(Simulation::State& s, long n) {
         bound += last_drift;
         reported = 0;
         if (bound >= exact_from) {
-          reported = exact_displacement2(s, xn, b0, b1);
+          reported = exact_displacement2(s, q, b0, b1);
           bound = std::sqrt(reported);
         }
       }
