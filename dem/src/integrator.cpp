@@ -193,11 +193,15 @@ void step_block(Simulation::State& s, const StepArrays& q, const StepConstants& 
 }
 
 // Software prefetch of block b's streams (its slots, positions, velocities, mass classes; the
-// reference positions when the step reads them), kPrefetchBlocks blocks ahead of the block being
+// reference positions when the step reads them; the initial positions when it holds welded
+// discs, whose drift places them from x0), kPrefetchBlocks blocks ahead of the block being
 // stepped. Beyond the caches the step otherwise waits on memory: measured (docs/dem.md
 // "Scaling", 1 thread) 379,200 discs 0.96-1.06e8 -> 1.20-1.28e8 particle-steps/s, 1,516,800
-// discs 6.0-6.5e7 -> 8.6-9.2e7; at 5,925 discs it cost 6 % (1 and 2 threads), at 23,700 nothing, so only models of at least
-// kPrefetchMinDiscs discs prefetch. A hint only: the numbers are the same (tested bitwise).
+// discs 6.0-6.5e7 -> 8.6-9.2e7; at 5,925 discs it cost 6 % (1 and 2 threads), at 23,700 nothing,
+// so only models of at least kPrefetchMinDiscs discs prefetch. x0 was left out until stop 21:
+// its load then held a fifth of the 1.5M-disc step's time (perf), and prefetching it took that
+// model from 1.1-1.2e8 to 1.3e8 (docs/dem.md "Benchmark"). A hint only: the numbers are the
+// same (tested bitwise).
 constexpr int kPrefetchBlocks = 8;   // 4: +10 %, 8: +25 %, 16: +20 % at 379,200 discs
 constexpr int kPrefetchMinDiscs = 50000;
 [[gnu::always_inline]] inline void prefetch_block(const Simulation::State& s, const StepArrays& q, int b, bool exact) {
@@ -216,6 +220,7 @@ constexpr int kPrefetchMinDiscs = 50000;
   write(q.v + 2 * i0, 2 * sizeof(double) * kLanes);
   write(q.xn + 2 * i0, 2 * sizeof(double) * kLanes);
   if (exact) read(q.xref + 2 * i0, 2 * sizeof(double) * kLanes);
+  if (s.block_welded[b]) read(q.x0 + 2 * i0, 2 * sizeof(double) * kLanes);
   read(q.mass_class + i0, sizeof(std::int32_t) * kLanes);
 }
 

@@ -185,6 +185,8 @@ void build_list(Simulation::State& s) {
     if (is_free(pj[q])) add_slot(pj[q], pi[q], q);
   }
   s.partners.assign(count.begin(), count.begin() + n);
+  s.block_welded.assign(nblocks, 0);
+  for (int i : s.welded_idx) s.block_welded[i / kLanes] = 1;
   s.x_next.resize(2, n);
   // wall candidates: free discs within r + skin of a wall at the build
   s.near_wall.assign(n, 0);

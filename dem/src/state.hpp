@@ -69,6 +69,7 @@ struct Simulation::State {
   std::vector<double> slot_K;          // per_pair only: the pair's K (pair_K) [mass/time^2]
   std::vector<double> slot_break;      // per_pair only: the bond's eps_b R, 0 contact/padding [length]
   std::vector<std::uint8_t> block_near_wall;  // some lane is a wall candidate
+  std::vector<std::uint8_t> block_welded;     // some lane is a welded disc (its drift reads x0)
   std::vector<long> block_work_end;    // running sum of the blocks' work (thread slabs)
   std::vector<std::uint8_t> near_wall; // per disc: free and within r + skin of a wall at the build
   std::vector<int> partners;           // per disc: its slots at the last build (0: welded)
