@@ -196,9 +196,9 @@ void step_block(Simulation::State& s, const StepArrays& q, const StepConstants& 
 // reference positions when the step reads them; the initial positions when it holds welded
 // discs, whose drift places them from x0), kPrefetchBlocks blocks ahead of the block being
 // stepped. Beyond the caches the step otherwise waits on memory: measured (docs/dem.md
-// "Scaling", 1 thread) 379,200 discs 0.96-1.06e8 -> 1.20-1.28e8 particle-steps/s, 1,516,800
-// discs 6.0-6.5e7 -> 8.6-9.2e7; at 5,925 discs it cost 6 % (1 and 2 threads), at 23,700 nothing,
-// so only models of at least kPrefetchMinDiscs discs prefetch. Every stream counts: without x0,
+// "Benchmark", "Software prefetch", 1 thread) 379,200 discs 0.96-1.06e8 -> 1.20-1.28e8
+// particle-steps/s, 1,516,800 discs 6.0-6.5e7 -> 8.6-9.2e7; at 5,925 discs it cost 6 % (1 and
+// 2 threads), at 23,700 nothing, so only models of at least kPrefetchMinDiscs discs prefetch. Every stream counts: without x0,
 // its load held a fifth of the 1.5M-disc step's time (perf), 1.17e8 against 1.29e8 with it
 // (docs/dem.md "Benchmark"). A hint only: the numbers are the same (tested bitwise).
 constexpr int kPrefetchBlocks = 8;   // 4: +10 %, 8: +25 %, 16: +20 % at 379,200 discs
