@@ -18,11 +18,14 @@ using tridem::app::kValueTag;
 // of every subcommand refuses both before the conversion.
 void refuse_empty_and_negative(CLI::App& app) {
   const CLI::Validator non_empty(
-      [](std::string& v) { return v.empty() ? std::string(kValueTag) + "\"\": must not be empty" : std::string(); }, "",
-      "NONEMPTY");
+      [](std::string& v) {
+        return v.empty() ? std::string(kValueTag) + "\"\": must not be empty" : std::string();
+      },
+      "", "NONEMPTY");
   const CLI::Validator non_negative(
       [](std::string& v) {
-        return v.rfind('-', 0) == 0 ? std::string(kValueTag) + v + ": " + kNegativeRule : std::string();
+        return v.rfind('-', 0) == 0 ? std::string(kValueTag) + v + ": " + kNegativeRule
+                                    : std::string();
       },
       "", "NONNEGATIVE");
   for (CLI::Option* option : app.get_options()) {
@@ -30,7 +33,8 @@ void refuse_empty_and_negative(CLI::App& app) {
     option->check(non_empty);
     if (option->get_type_name().find("UINT") != std::string::npos) option->check(non_negative);
   }
-  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) refuse_empty_and_negative(*sub);
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    refuse_empty_and_negative(*sub);
 }
 
 // The option `name` ("--steps") of the subcommand that was parsed.
@@ -48,7 +52,8 @@ std::string parse_error_text(const CLI::App& root, const CLI::ParseError& e) {
   if (text.rfind(convert, 0) == 0) {
     text = text.substr(convert.size());
     const auto eq = text.find(" = ");
-    const CLI::Option* option = eq == std::string::npos ? nullptr : parsed_option(root, text.substr(0, eq));
+    const CLI::Option* option =
+        eq == std::string::npos ? nullptr : parsed_option(root, text.substr(0, eq));
     const std::string type = option != nullptr ? option->get_type_name() : "";
     if (type.find("UINT") != std::string::npos) return text + ": " + kNegativeRule;
     if (type.find("INT") != std::string::npos) return text + ": must be an integer";
@@ -56,8 +61,10 @@ std::string parse_error_text(const CLI::App& root, const CLI::ParseError& e) {
     return text + ": not a valid value";
   }
   // A value outside a set: "--figure: nonsense not in {auto,frames}" (IsMember) or
-  // "--equilibrium: Check loose value in {radii->1,settled->0} OR {1,0} FAILED" (CheckedTransformer).
-  static const std::regex member(R"(^(\S+): (?:Check )?(.*?)(?: value)? (?:not )?in \{([^}]*)\}.*$)");
+  // "--equilibrium: Check loose value in {radii->1,settled->0} OR {1,0} FAILED"
+  // (CheckedTransformer).
+  static const std::regex member(
+      R"(^(\S+): (?:Check )?(.*?)(?: value)? (?:not )?in \{([^}]*)\}.*$)");
   if (std::smatch m; std::regex_match(text, m, member)) {
     std::string names;
     std::stringstream items(m[3].str());

@@ -16,8 +16,12 @@ namespace {
 
 using namespace tridem;
 using Clock = std::chrono::steady_clock;
-double deg(double d) { return d * std::numbers::pi / 180.0; }
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double deg(double d) {
+  return d * std::numbers::pi / 180.0;
+}
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 const trishear::Params<double> kTruth{deg(45), deg(60), 2.0, 1.0, 0.0, 0.0};
 constexpr double kSlip = 20.0;
@@ -31,8 +35,8 @@ trishear::PointSet cover(int rows, int per_row) {
 
 fit::ParameterSet parameters(bool traces) {
   fit::ParameterSet set;
-  const double v[fit::kParamCount] = {kTruth.ps, kTruth.apex_angle, kTruth.tip_x, kTruth.tip_y, kSlip,
-                                      kTruth.fault_angle, kTruth.s};
+  const double v[fit::kParamCount] = {kTruth.ps, kTruth.apex_angle,  kTruth.tip_x, kTruth.tip_y,
+                                      kSlip,     kTruth.fault_angle, kTruth.s};
   for (int i = 0; i < fit::kParamCount; ++i) set.spec[static_cast<std::size_t>(i)].value = v[i];
   auto free = [&](fit::Param p, double lo, double hi) {
     set.spec[p] = {0.5 * (lo + hi), lo, hi, true};
@@ -46,11 +50,13 @@ fit::ParameterSet parameters(bool traces) {
 }
 
 void report(const char* name, const fit::FitResult& r) {
-  std::printf("%s: n_obs %d  seconds %.3f (global %.3f, polish+covariance %.3f, map %.3f)  evaluations %ld  rms %.2e  ps %.4f  apex %.3f deg  "
-              "tip %.3f,%.3f  slip %.3f\n",
-              name, r.n_obs, r.seconds, r.global_seconds, r.polish_seconds, r.map_seconds, r.evaluations, r.rms, r.values[fit::kPs],
-              r.values[fit::kApex] * 180 / std::numbers::pi, r.values[fit::kTipX], r.values[fit::kTipY],
-              r.values[fit::kSlip]);
+  std::printf(
+      "%s: n_obs %d  seconds %.3f (global %.3f, polish+covariance %.3f, map %.3f)  evaluations %ld "
+      " rms %.2e  ps %.4f  apex %.3f deg  "
+      "tip %.3f,%.3f  slip %.3f\n",
+      name, r.n_obs, r.seconds, r.global_seconds, r.polish_seconds, r.map_seconds, r.evaluations,
+      r.rms, r.values[fit::kPs], r.values[fit::kApex] * 180 / std::numbers::pi,
+      r.values[fit::kTipX], r.values[fit::kTipY], r.values[fit::kSlip]);
   std::printf("  polished %d starts; final polish %s after %d iterations: %s\n", r.starts_polished,
               r.converged ? "converged" : "NOT converged", r.iterations, r.termination.c_str());
 }
@@ -59,12 +65,18 @@ void bench_model(int n) {
   const trishear::PointSet ps = cover(20, n / 20);
   for (int inc : {24, 48, 1000}) {
     const auto t0 = Clock::now();
-    const Eigen::Matrix2Xd out = trishear::forward(kTruth, kSlip, ps.xy, trishear::Integration{inc});
-    std::printf("model: forward double, %ld points, %d increments: %.4f s\n", ps.xy.cols(), inc, since(t0));
+    const Eigen::Matrix2Xd out =
+        trishear::forward(kTruth, kSlip, ps.xy, trishear::Integration{inc});
+    std::printf("model: forward double, %ld points, %d increments: %.4f s\n", ps.xy.cols(), inc,
+                since(t0));
   }
   using J = ceres::Jet<double, fit::kParamCount>;
-  trishear::Params<J> pj{J(kTruth.fault_angle, 5), J(kTruth.apex_angle, 1), J(kTruth.ps, 0), J(1.0, 6),
-                         J(0.0, 2), J(0.0, 3)};
+  trishear::Params<J> pj{J(kTruth.fault_angle, 5),
+                         J(kTruth.apex_angle, 1),
+                         J(kTruth.ps, 0),
+                         J(1.0, 6),
+                         J(0.0, 2),
+                         J(0.0, 3)};
   for (int inc : {24, 48}) {
     const auto t0 = Clock::now();
     double sink = 0;
@@ -72,7 +84,8 @@ void bench_model(int n) {
       const Eigen::Matrix<J, 2, 1> x(J(ps.xy(0, k)), J(ps.xy(1, k)));
       sink += trishear::forward(pj, J(kSlip, 4), x, trishear::Integration{inc})(0).v[0];
     }
-    std::printf("model: forward Jet<7>, %ld points, %d increments: %.4f s (%g)\n", ps.xy.cols(), inc, since(t0), sink);
+    std::printf("model: forward Jet<7>, %ld points, %d increments: %.4f s (%g)\n", ps.xy.cols(),
+                inc, since(t0), sink);
   }
 }
 

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   omp_set_num_threads(1);
 
   const double deg = std::numbers::pi / 180;
-  // DESIGN section 1's example: dip 45, p/s 2, apex 60, slip 26.4; ten beds through a
+  // The case of docs/trishear.md "Speed": dip 45, p/s 2, apex 60, slip 26.4; ten beds through a
   // 40-unit cover, 1,000 points each over 100 units.
   const Params<double> p{45 * deg, 60 * deg, 2.0, 1.0, 0.0, 0.0};
   const double slip = 26.4;
@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
   std::printf("bench_trishear: %ld points, slip %.1f, %d increments, 1 thread: best %.4f s of %d\n",
               static_cast<long>(beds.xy.cols()), slip, integration.increments, best, repeats);
   if (accuracy) {
-    const Eigen::Matrix2Xd fine = forward(p, slip, beds.xy, Integration{16 * integration.increments});
+    const Eigen::Matrix2Xd fine =
+        forward(p, slip, beds.xy, Integration{16 * integration.increments});
     const Eigen::Matrix2Xd back = backward(p, slip, out, integration);
     std::printf("max |default - 16x increments| = %.3g; max |backward(forward) - start| = %.3g\n",
                 (out - fine).colwise().norm().maxCoeff(),

@@ -23,7 +23,8 @@ struct ReportOptions {
 
 void run_report(const ReportOptions& o) {
   const std::string ext = o.output.extension().string();
-  if (ext != ".html" && ext != ".htm") throw input_error("-o", o.output.string(), "the report must end in .html or .htm");
+  if (ext != ".html" && ext != ".htm")
+    throw input_error("-o", o.output.string(), "the report must end in .html or .htm");
   AtomicOutput out(o.output, "-o");
   const std::string page = report::study_report_html(o.folder, "STUDY_FOLDER");
   {
@@ -39,8 +40,9 @@ void run_report(const ReportOptions& o) {
 
 void add_report_command(CLI::App& root) {
   auto o = std::make_shared<ReportOptions>();
-  CLI::App* cmd = root.add_subcommand(
-      "report", "Write one self-contained HTML page of a sweep folder: tables, statements, figures, configs, versions");
+  CLI::App* cmd = root.add_subcommand("report",
+                                      "Write one self-contained HTML page of a sweep folder: "
+                                      "tables, statements, figures, configs, versions");
   cmd->add_option("STUDY_FOLDER", o->folder, "sweep folder (tridem sweep -o)")->required();
   cmd->add_option("-o,--output", o->output, "the page: report.html")->required();
   cmd->callback([o] { run_report(*o); });

@@ -48,9 +48,12 @@ dem::Simulation start_simulation(const SimulateOptions& o, const fs::path& check
   try {
     sim.emplace(dem::Simulation::load_checkpoint(state, p));
   } catch (const std::invalid_argument& e) {
-    throw input_error("--resume", checkpoint_path.string(), std::string("unusable checkpoint: ") + e.what());
+    throw input_error("--resume", checkpoint_path.string(),
+                      std::string("unusable checkpoint: ") + e.what());
   }
-  if (sim->step() != c.step) throw input_error("--resume", checkpoint_path.string(), "checkpoint step and DEM state disagree");
+  if (sim->step() != c.step)
+    throw input_error("--resume", checkpoint_path.string(),
+                      "checkpoint step and DEM state disagree");
   data = std::move(c.data);
   return std::move(*sim);
 }
@@ -73,7 +76,8 @@ void run_simulate(CLI::App& cmd, SimulateOptions& o) {
   as_flag_error([&] { dem::check_gravity_load(p); });
   const RunLabel label{resolved_config_toml(o), o.input.degrees.at("dip")};
   const std::uint64_t config_hash = fnv1a64(resolved_config_toml(o, true));
-  const fs::path checkpoint_path = o.checkpoint_file.empty() ? fs::path(o.output.string() + ".ckpt") : o.checkpoint_file;
+  const fs::path checkpoint_path =
+      o.checkpoint_file.empty() ? fs::path(o.output.string() + ".ckpt") : o.checkpoint_file;
 
   AtomicOutput out(o.output, "-o");  // checks the directory before hours of work
   AtomicOutput xdmf_out(xdmf_path_for(o.output), "-o");
@@ -109,9 +113,10 @@ void run_simulate(CLI::App& cmd, SimulateOptions& o) {
     fs::remove(checkpoint_path, ignored);
   }
   if (!o.quiet) {
-    std::cout << "wrote " << o.output.string() << ": " << data.particles << " discs, " << p.steps << " steps, "
-              << sense_name(p.sense) << " fault, slip " << sim.slip() << ", " << sim.broken_bond_count() << " of " << sim.bond_count()
-              << " bonds broken, " << data.frames.size() << " frames, gravity number " << sim.gravity_number() << "\n";
+    std::cout << "wrote " << o.output.string() << ": " << data.particles << " discs, " << p.steps
+              << " steps, " << sense_name(p.sense) << " fault, slip " << sim.slip() << ", "
+              << sim.broken_bond_count() << " of " << sim.bond_count() << " bonds broken, "
+              << data.frames.size() << " frames, gravity number " << sim.gravity_number() << "\n";
   }
 }
 
@@ -119,7 +124,8 @@ void run_simulate(CLI::App& cmd, SimulateOptions& o) {
 
 void add_simulate_command(CLI::App& root) {
   auto options = std::make_shared<SimulateOptions>();
-  CLI::App* cmd = root.add_subcommand("simulate", "Run the bonded-disc DEM of a blind basement fault (HDF5 run file)");
+  CLI::App* cmd = root.add_subcommand(
+      "simulate", "Run the bonded-disc DEM of a blind basement fault (HDF5 run file)");
   add_simulate_options(*cmd, *options);
   cmd->callback([cmd, options] { run_simulate(*cmd, *options); });
 }

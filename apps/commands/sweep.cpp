@@ -33,10 +33,10 @@ struct SweepOptions {
   std::vector<std::string> set;
   fs::path study_file;
   bool paper = false;
-  int packings = 0;         // 0: the study file's, else 1
+  int packings = 0;  // 0: the study file's, else 1
   fs::path output;
-  int jobs = 0;             // 0: cores / MPI ranks on this node
-  int threads = 0;          // 0: cores shared among the running cases
+  int jobs = 0;     // 0: cores / MPI ranks on this node
+  int threads = 0;  // 0: cores shared among the running cases
   long checkpoint_every = 100000;
   bool no_fit = false;
   std::vector<std::string> fit_args;
@@ -46,29 +46,36 @@ struct SweepOptions {
   bool quiet = false;
 };
 
-fs::path paper_study_file() { return fs::path(TRIDEM_DATA_DIR) / "studies" / "paper.toml"; }
+fs::path paper_study_file() {
+  return fs::path(TRIDEM_DATA_DIR) / "studies" / "paper.toml";
+}
 
 StudyRequest study_request(const SweepOptions& o) {
-  if (o.paper && !o.study_file.empty()) throw input_error("--paper", "with --study", "give one study: --paper or --study FILE");
+  if (o.paper && !o.study_file.empty())
+    throw input_error("--paper", "with --study", "give one study: --paper or --study FILE");
   if (o.packings < 0) throw input_error("--packings", o.packings, "must be >= 1");
-  return StudyRequest{o.paper ? paper_study_file() : o.study_file, o.lists, o.vary, o.set, o.packings};
+  return StudyRequest{o.paper ? paper_study_file() : o.study_file, o.lists, o.vary, o.set,
+                      o.packings};
 }
 
 void run_sweep(SweepOptions& o) {
   if (o.output.empty()) throw input_error("-o", "\"\"", "the sweep folder is required");
   if (o.jobs < 0) throw input_error("--jobs", o.jobs, "must be >= 1 (0: the number of cores)");
   if (o.threads < 0) throw input_error("--threads", o.threads, "must be >= 1 (0: automatic)");
-  if (o.checkpoint_every < 0) throw input_error("--checkpoint-every", o.checkpoint_every, "must be >= 0");
-  if (!(o.measure.zone_threshold > 0)) throw input_error("--zone-threshold", o.measure.zone_threshold, "must be > 0");
+  if (o.checkpoint_every < 0)
+    throw input_error("--checkpoint-every", o.checkpoint_every, "must be >= 0");
+  if (!(o.measure.zone_threshold > 0))
+    throw input_error("--zone-threshold", o.measure.zone_threshold, "must be > 0");
   const auto start = std::chrono::steady_clock::now();
 
-  const bool have_spec = o.paper || !o.study_file.empty() || !o.vary.empty() ||
-                         std::any_of(o.lists.begin(), o.lists.end(), [](const auto& l) { return !l.second.empty(); });
+  const bool have_spec =
+      o.paper || !o.study_file.empty() || !o.vary.empty() ||
+      std::any_of(o.lists.begin(), o.lists.end(), [](const auto& l) { return !l.second.empty(); });
   if (o.tables_only && !have_spec) {
     const FolderSummary s = write_folder_tables(o.output, {}, o.measure);
     if (!o.quiet)
-      std::cout << "sweep: tables of " << s.finished << " finished of " << s.cases << " cases (" << s.finished_runs
-                << " of " << s.runs << " runs) in " << o.output.string() << "\n";
+      std::cout << "sweep: tables of " << s.finished << " finished of " << s.cases << " cases ("
+                << s.finished_runs << " of " << s.runs << " runs) in " << o.output.string() << "\n";
     return;
   }
 
@@ -95,7 +102,8 @@ void run_sweep(SweepOptions& o) {
     const int cores = std::max(1u, std::thread::hardware_concurrency());
     std::vector<std::size_t> mine;
     for (std::size_t i = 0; i < runs.size(); ++i)
-      if (static_cast<int>(i % static_cast<std::size_t>(world.size())) == world.rank()) mine.push_back(i);
+      if (static_cast<int>(i % static_cast<std::size_t>(world.size())) == world.rank())
+        mine.push_back(i);
     RunnerOptions r;
     r.executable = fs::read_symlink("/proc/self/exe");
     r.output = o.output;
@@ -116,44 +124,59 @@ void run_sweep(SweepOptions& o) {
 
   if (world.rank() == 0) {
     const FolderSummary s = write_folder_tables(o.output, case_runs(cases, packings), o.measure);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!o.quiet)
-      std::cout << "sweep: " << s.cases << " cases x " << packings << " packing(s), " << s.finished_runs
-                << " runs with a complete run file, " << failed << " not finished; "
-                << "tables in " << o.output.string() << " (" << static_cast<long>(wall + 0.5) << " s wall"
-                << (world.active() ? ", " + std::to_string(world.size()) + " MPI ranks" : "") << ")\n";
+      std::cout << "sweep: " << s.cases << " cases x " << packings << " packing(s), "
+                << s.finished_runs << " runs with a complete run file, " << failed
+                << " not finished; "
+                << "tables in " << o.output.string() << " (" << static_cast<long>(wall + 0.5)
+                << " s wall"
+                << (world.active() ? ", " + std::to_string(world.size()) + " MPI ranks" : "")
+                << ")\n";
   }
-  if (failed > 0) throw std::runtime_error(std::to_string(failed) + " case(s) not finished; see their log.txt");
+  if (failed > 0)
+    throw std::runtime_error(std::to_string(failed) + " case(s) not finished; see their log.txt");
 }
 
 }  // namespace
 
 void add_sweep_command(CLI::App& root) {
   auto o = std::make_shared<SweepOptions>();
-  CLI::App* cmd = root.add_subcommand("sweep", "Simulate and fit every case of a parameter study; write its tables");
+  CLI::App* cmd = root.add_subcommand(
+      "sweep", "Simulate and fit every case of a parameter study; write its tables");
   for (const char* key : kAxisKeys) o->lists.emplace_back(key, "");
   for (auto& [key, list] : o->lists)
     cmd->add_option("--" + key, list, "values to sweep, comma list: " + param_help(key));
   cmd->add_option("--vary", o->vary, "any simulate key to sweep: key=v1,v2,... (repeatable)");
   cmd->add_option("--set", o->set, "a simulate key fixed for every case: key=value (repeatable)");
   cmd->add_option("--study", o->study_file, "study file (TOML, see docs/sweep.md)");
-  cmd->add_flag("--paper", o->paper, "the paper's seven models, 5 packings each (data/studies/paper.toml)");
+  cmd->add_flag("--paper", o->paper,
+                "the paper's seven models, 5 packings each (data/studies/paper.toml)");
   cmd->add_option("--packings", o->packings,
-                  "independent packings per case (assembly seeds: the case's seed + 0 ... N-1; default: the study "
+                  "independent packings per case (assembly seeds: the case's seed + 0 ... N-1; "
+                  "default: the study "
                   "file's `packings`, else 1)");
   cmd->add_option("-o,--output", o->output, "sweep folder (one directory per case, tables)");
-  cmd->add_option("-j,--jobs", o->jobs, "cases run side by side (0: cores, shared among MPI ranks on a node)")
+  cmd->add_option("-j,--jobs", o->jobs,
+                  "cases run side by side (0: cores, shared among MPI ranks on a node)")
       ->capture_default_str();
-  cmd->add_option("--threads", o->threads, "threads of each simulation (0: cores / running cases)")->capture_default_str();
-  cmd->add_option("--checkpoint-every", o->checkpoint_every, "simulate checkpoint interval [steps] (0: none)")
+  cmd->add_option("--threads", o->threads, "threads of each simulation (0: cores / running cases)")
+      ->capture_default_str();
+  cmd->add_option("--checkpoint-every", o->checkpoint_every,
+                  "simulate checkpoint interval [steps] (0: none)")
       ->capture_default_str();
   cmd->add_flag("--no-fit", o->no_fit, "simulate only; fit columns say n/a");
-  cmd->add_option("--fit-arg", o->fit_args, "extra argument for every `tridem fit` (repeatable, e.g. --fit-arg=--robust=cauchy:0.5)")
+  cmd->add_option(
+         "--fit-arg", o->fit_args,
+         "extra argument for every `tridem fit` (repeatable, e.g. --fit-arg=--robust=cauchy:0.5)")
       ->allow_extra_args(false);
-  cmd->add_option("--zone-threshold", o->measure.zone_threshold, "deformed-zone width threshold [length]")
+  cmd->add_option("--zone-threshold", o->measure.zone_threshold,
+                  "deformed-zone width threshold [length]")
       ->capture_default_str();
   cmd->add_flag("--list", o->list, "print the case names and exit");
-  cmd->add_flag("--tables-only", o->tables_only, "run nothing; rebuild the tables from the finished cases");
+  cmd->add_flag("--tables-only", o->tables_only,
+                "run nothing; rebuild the tables from the finished cases");
   cmd->add_flag("-q,--quiet", o->quiet, "no progress lines, no summary");
   cmd->callback([o] { run_sweep(*o); });
 }

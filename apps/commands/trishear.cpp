@@ -51,9 +51,9 @@ struct TrishearOptions {
 
 // The pre-growth points and the growth strata (empty without --growth-*), in output order.
 struct Model {
-  trishear::PointSet in;             // pre-growth input points
-  Eigen::Matrix2Xd out;              // ... moved
-  trishear::GrowthStrata growth;     // growth beds: deposited and deformed positions
+  trishear::PointSet in;          // pre-growth input points
+  Eigen::Matrix2Xd out;           // ... moved
+  trishear::GrowthStrata growth;  // growth beds: deposited and deformed positions
 };
 
 std::string join(const std::vector<double>& v) {
@@ -88,29 +88,37 @@ trishear::Params<double> validated_params(const TrishearOptions& o) {
   require_finite("--s", o.s);
   require_finite("--slip", o.slip);
   require_coordinate("--slip", o.slip, join({o.slip}));
-  if (!(o.dip_deg > 0 && o.dip_deg <= 90)) throw input_error("--dip", o.dip_deg, "must lie in (0, 90] degrees");
-  if (!(o.apex_deg > 0 && o.apex_deg < 180)) throw input_error("--apex", o.apex_deg, "must lie in (0, 180) degrees");
+  if (!(o.dip_deg > 0 && o.dip_deg <= 90))
+    throw input_error("--dip", o.dip_deg, "must lie in (0, 90] degrees");
+  if (!(o.apex_deg > 0 && o.apex_deg < 180))
+    throw input_error("--apex", o.apex_deg, "must lie in (0, 180) degrees");
   if (!(o.ps >= 0)) throw input_error("--ps", o.ps, "the propagation-to-slip ratio must be >= 0");
   if (!(o.s > 0)) throw input_error("--s", o.s, "the concentration factor must be > 0");
   if (o.tip.size() != 2) throw input_error("--tip", join(o.tip), "must be two numbers x,y");
   for (double v : o.tip) require_coordinate("--tip", v, join(o.tip));
   // More increments than this only cost time: 1000 already integrate to 1e-10 (docs/trishear.md).
   if (o.increments < 1) throw input_error("--increments", o.increments, "must be at least 1");
-  if (o.increments > 10'000) throw input_error("--increments", o.increments, "must be at most 10000");
+  if (o.increments > 10'000)
+    throw input_error("--increments", o.increments, "must be at most 10000");
   // p/s x slip is the tip's propagation, a length; s beyond 1e6 is a step function already.
   if (std::abs(o.ps * o.slip) > kMaxCoordinate)
-    throw input_error("--ps", o.ps, "p/s x |--slip| (the tip's propagation) must lie within 1e6 length units");
-  if (o.s > kMaxCoordinate) throw input_error("--s", o.s, "the concentration factor must be <= 1e6");
-  trishear::Params<double> p{o.dip_deg * kRadPerDeg, o.apex_deg * kRadPerDeg, o.ps, o.s, o.tip[0], o.tip[1]};
+    throw input_error("--ps", o.ps,
+                      "p/s x |--slip| (the tip's propagation) must lie within 1e6 length units");
+  if (o.s > kMaxCoordinate)
+    throw input_error("--s", o.s, "the concentration factor must be <= 1e6");
+  trishear::Params<double> p{
+      o.dip_deg * kRadPerDeg, o.apex_deg * kRadPerDeg, o.ps, o.s, o.tip[0], o.tip[1]};
   trishear::validate(p);  // the library's own check, a backstop
   return p;
 }
 
 // --x-range and --dx: the sampling of --beds and of growth beds.
 void check_sampling(const TrishearOptions& o) {
-  if (o.x_range.size() != 2) throw input_error("--x-range", join(o.x_range), "must be two numbers min,max");
+  if (o.x_range.size() != 2)
+    throw input_error("--x-range", join(o.x_range), "must be two numbers min,max");
   for (double v : o.x_range) require_coordinate("--x-range", v, join(o.x_range));
-  if (!(o.x_range[1] > o.x_range[0])) throw input_error("--x-range", join(o.x_range), "needs min < max");
+  if (!(o.x_range[1] > o.x_range[0]))
+    throw input_error("--x-range", join(o.x_range), "needs min < max");
   require_finite("--dx", o.dx);
   if (!(o.dx > 0)) throw input_error("--dx", o.dx, "must be > 0");
   if ((o.x_range[1] - o.x_range[0]) / o.dx > 1e7)
@@ -126,20 +134,23 @@ trishear::PointSet input_points(const TrishearOptions& o) {
     ps.xy.resize(2, static_cast<Eigen::Index>(t.rows()));
     const auto& x = t.column("x");
     const auto& y = t.column("y");
-    for (std::size_t i = 0; i < t.rows(); ++i) ps.xy.col(static_cast<Eigen::Index>(i)) << x[i], y[i];
+    for (std::size_t i = 0; i < t.rows(); ++i)
+      ps.xy.col(static_cast<Eigen::Index>(i)) << x[i], y[i];
     ps.bed.assign(t.rows(), 0);
     if (t.has("bed")) {
       const auto& b = t.column("bed");
       for (std::size_t i = 0; i < t.rows(); ++i) {
         if (b[i] != std::round(b[i]) || std::abs(b[i]) > 1e9)
-          throw input_error("--points", o.points, "line " + std::to_string(t.line_of_row[i]) +
-                                                      ", column bed: must be an integer");
+          throw input_error(
+              "--points", o.points,
+              "line " + std::to_string(t.line_of_row[i]) + ", column bed: must be an integer");
         ps.bed[i] = static_cast<int>(b[i]);
       }
     }
     return ps;
   }
-  if (o.beds.empty()) throw input_error("--points/--beds", "(none)", "give --points FILE or --beds LIST");
+  if (o.beds.empty())
+    throw input_error("--points/--beds", "(none)", "give --points FILE or --beds LIST");
   for (double b : o.beds) require_finite("--beds", b);
   for (double b : o.beds) require_coordinate("--beds", b, join(o.beds));
   check_sampling(o);
@@ -148,21 +159,26 @@ trishear::PointSet input_points(const TrishearOptions& o) {
 
 std::string growth_source(const TrishearOptions& o) {
   if (!o.growth_beds.empty()) return "--growth-beds " + o.growth_beds;
-  return "--growth-rate " + join({o.growth_rate.value_or(0)}) + " --growth-every " + join({o.growth_every.value_or(0)});
+  return "--growth-rate " + join({o.growth_rate.value_or(0)}) + " --growth-every " +
+         join({o.growth_every.value_or(0)});
 }
 
 // The growth beds of --growth-beds S:Y,... or --growth-rate R --growth-every DS (levels from the
 // top of the pre-growth points `pre`), with `o.slip` already signed. Slips of --growth-beds are
 // signed like --slip, or magnitudes with --sense.
-std::vector<trishear::GrowthBed> growth_beds(const TrishearOptions& o, const trishear::PointSet& pre) {
+std::vector<trishear::GrowthBed> growth_beds(const TrishearOptions& o,
+                                             const trishear::PointSet& pre) {
   if (!o.growth()) return {};
   const std::string flag = o.growth_beds.empty() ? "--growth-rate" : "--growth-beds";
-  const std::string shown = o.growth_beds.empty() ? join({o.growth_rate.value_or(NAN)}) : o.growth_beds;
-  if (o.backward) throw input_error(flag, shown, "growth beds are forward-modelled only (not with --backward)");
+  const std::string shown =
+      o.growth_beds.empty() ? join({o.growth_rate.value_or(NAN)}) : o.growth_beds;
+  if (o.backward)
+    throw input_error(flag, shown, "growth beds are forward-modelled only (not with --backward)");
   check_sampling(o);
   if (!o.growth_beds.empty()) {
     if (o.growth_rate || o.growth_every)
-      throw input_error("--growth-beds", o.growth_beds, "give either --growth-beds or --growth-rate with --growth-every");
+      throw input_error("--growth-beds", o.growth_beds,
+                        "give either --growth-beds or --growth-rate with --growth-every");
     const double sign = o.sense ? dem::slip_sign(*o.sense) : 1.0;
     std::vector<trishear::GrowthBed> out;
     std::stringstream list(o.growth_beds);
@@ -170,28 +186,38 @@ std::vector<trishear::GrowthBed> growth_beds(const TrishearOptions& o, const tri
     while (std::getline(list, item, ',')) {
       const auto colon = item.find(':');
       if (colon == std::string::npos)
-        throw input_error("--growth-beds", o.growth_beds, "expected SLIP:LEVEL pairs, e.g. 3:10,6:11.5 (\"" + item + "\")");
+        throw input_error("--growth-beds", o.growth_beds,
+                          "expected SLIP:LEVEL pairs, e.g. 3:10,6:11.5 (\"" + item + "\")");
       const double slip = parse_number(item.substr(0, colon), "--growth-beds");
       const double level = parse_number(item.substr(colon + 1), "--growth-beds");
       require_coordinate("--growth-beds", slip, o.growth_beds);
       require_coordinate("--growth-beds", level, o.growth_beds);
       const double deposition = sign * slip;
       if (deposition * o.slip < 0 || std::abs(deposition) > std::abs(o.slip))
-        throw input_error("--growth-beds", o.growth_beds,
-                          "each deposition slip must lie between 0 and --slip " + join({o.slip}) +
-                              (o.sense ? " (magnitudes, with --sense)" : " (the same sign, no larger)"));
+        throw input_error(
+            "--growth-beds", o.growth_beds,
+            "each deposition slip must lie between 0 and --slip " + join({o.slip}) +
+                (o.sense ? " (magnitudes, with --sense)" : " (the same sign, no larger)"));
       out.push_back({deposition, level});
     }
-    if (out.empty()) throw input_error("--growth-beds", o.growth_beds, "expected SLIP:LEVEL pairs, e.g. 3:10,6:11.5");
+    if (out.empty())
+      throw input_error("--growth-beds", o.growth_beds,
+                        "expected SLIP:LEVEL pairs, e.g. 3:10,6:11.5");
     return out;
   }
-  if (!o.growth_rate) throw input_error("--growth-every", join({*o.growth_every}), "needs --growth-rate");
-  if (!o.growth_every) throw input_error("--growth-rate", join({*o.growth_rate}), "needs --growth-every");
+  if (!o.growth_rate)
+    throw input_error("--growth-every", join({*o.growth_every}), "needs --growth-rate");
+  if (!o.growth_every)
+    throw input_error("--growth-rate", join({*o.growth_rate}), "needs --growth-every");
   const double rate = *o.growth_rate, every = *o.growth_every;
-  if (!(rate >= 0) || !std::isfinite(rate)) throw input_error("--growth-rate", rate, "must be a finite number >= 0");
-  if (rate > kMaxCoordinate) throw input_error("--growth-rate", rate, "must be <= 1e6 (level rise per unit slip)");
-  if (!(every > 0) || !std::isfinite(every)) throw input_error("--growth-every", every, "must be a finite number > 0");
-  if (std::abs(o.slip) / every > 10'000) throw input_error("--growth-every", every, "gives more than 10000 growth beds");
+  if (!(rate >= 0) || !std::isfinite(rate))
+    throw input_error("--growth-rate", rate, "must be a finite number >= 0");
+  if (rate > kMaxCoordinate)
+    throw input_error("--growth-rate", rate, "must be <= 1e6 (level rise per unit slip)");
+  if (!(every > 0) || !std::isfinite(every))
+    throw input_error("--growth-every", every, "must be a finite number > 0");
+  if (std::abs(o.slip) / every > 10'000)
+    throw input_error("--growth-every", every, "gives more than 10000 growth beds");
   return trishear::growth_schedule(o.slip, pre.xy.row(1).maxCoeff(), rate, every);
 }
 
@@ -218,13 +244,15 @@ void write_csv(const std::filesystem::path& file, const Model& m, bool growth) {
   std::ofstream f(file);
   f << (growth ? "bed,x0,y0,x,y,growth,deposition_slip\n" : "bed,x0,y0,x,y\n");
   for (Eigen::Index i = 0; i < m.in.xy.cols(); ++i)
-    f << m.in.bed[static_cast<std::size_t>(i)] << ',' << number(m.in.xy(0, i)) << ',' << number(m.in.xy(1, i))
-      << ',' << number(m.out(0, i)) << ',' << number(m.out(1, i)) << (growth ? ",0,\n" : "\n");
+    f << m.in.bed[static_cast<std::size_t>(i)] << ',' << number(m.in.xy(0, i)) << ','
+      << number(m.in.xy(1, i)) << ',' << number(m.out(0, i)) << ',' << number(m.out(1, i))
+      << (growth ? ",0,\n" : "\n");
   const trishear::GrowthStrata& g = m.growth;
   for (Eigen::Index i = 0; i < g.deposited.cols(); ++i) {
     const auto k = static_cast<std::size_t>(i);
     f << g.bed[k] << ',' << number(g.deposited(0, i)) << ',' << number(g.deposited(1, i)) << ','
-      << number(g.deformed(0, i)) << ',' << number(g.deformed(1, i)) << ",1," << number(g.deposition_slip[k]) << '\n';
+      << number(g.deformed(0, i)) << ',' << number(g.deformed(1, i)) << ",1,"
+      << number(g.deposition_slip[k]) << '\n';
   }
   f.flush();
   if (!f) throw std::runtime_error("cannot write " + file.string());
@@ -271,14 +299,16 @@ void write_hdf5(const std::filesystem::path& file, const TrishearOptions& o,
   h.set_attr("final_tip_x", tip1.x());
   h.set_attr("final_tip_y", tip1.y());
   h.set_attr("increments", static_cast<std::int64_t>(o.increments));
-  h.set_attr("length_unit", "model length unit (the DEM's lattice unit; 1 unit = 250 m in Finch et al. 2003)");
+  h.set_attr("length_unit",
+             "model length unit (the DEM's lattice unit; 1 unit = 250 m in Finch et al. 2003)");
   h.set_attr("points_source", o.points.empty() ? std::string("--beds ") + join(o.beds) : o.points);
 }
 
 void run_trishear(TrishearOptions& o) {
   if (o.sense) {
     if (o.slip < 0)
-      throw input_error("--slip", o.slip, "with --sense, give the slip's magnitude (>= 0); the sense sets its sign");
+      throw input_error("--slip", o.slip,
+                        "with --sense, give the slip's magnitude (>= 0); the sense sets its sign");
     o.slip *= dem::slip_sign(*o.sense);
   }
   // Everything that can be wrong with the input is checked before any output is opened.
@@ -300,11 +330,13 @@ void run_trishear(TrishearOptions& o) {
                      : trishear::forward(params, o.slip, m.in.xy, integration);
   const int first_growth_bed = *std::max_element(m.in.bed.begin(), m.in.bed.end()) + 1;
   if (!growth.empty())
-    m.growth = trishear::growth_strata(params, o.slip, m.in, growth, o.x_range[0], o.x_range[1], o.dx, integration,
-                                       first_growth_bed);
+    m.growth = trishear::growth_strata(params, o.slip, m.in, growth, o.x_range[0], o.x_range[1],
+                                       o.dx, integration, first_growth_bed);
 
-  if (kind == OutKind::csv) write_csv(data.temp_path(), m, o.growth());
-  else write_hdf5(data.temp_path(), o, params, m);
+  if (kind == OutKind::csv)
+    write_csv(data.temp_path(), m, o.growth());
+  else
+    write_hdf5(data.temp_path(), o, params, m);
   if (figure) {
     TrishearFigure fig{params, o.slip, o.backward, m.in.xy, m.out, m.in.bed};
     if (o.growth()) {
@@ -327,30 +359,53 @@ void add_trishear_command(CLI::App& root) {
   auto o = std::make_shared<TrishearOptions>();
   CLI::App* cmd = root.add_subcommand(
       "trishear", "Forward-model or restore points through a trishear fault-propagation fold");
-  cmd->add_option("--dip", o->dip_deg, "Fault (ramp) dip [deg], in (0, 90]; the fault rises to the right")->required();
+  cmd->add_option("--dip", o->dip_deg,
+                  "Fault (ramp) dip [deg], in (0, 90]; the fault rises to the right")
+      ->required();
   cmd->add_option("--ps", o->ps, "Propagation-to-slip ratio p/s, >= 0")->required();
-  cmd->add_option("--apex", o->apex_deg, "Full apical angle of the trishear zone [deg], in (0, 180)")->required();
-  cmd->add_option("--slip", o->slip, "Fault slip [length]; > 0 reverse, < 0 normal (with --sense: its magnitude)")->required();
-  cmd->add_option("--sense", o->sense, "reverse or normal: --slip is then the slip's magnitude and the sense its sign")
+  cmd->add_option("--apex", o->apex_deg,
+                  "Full apical angle of the trishear zone [deg], in (0, 180)")
+      ->required();
+  cmd->add_option("--slip", o->slip,
+                  "Fault slip [length]; > 0 reverse, < 0 normal (with --sense: its magnitude)")
+      ->required();
+  cmd->add_option("--sense", o->sense,
+                  "reverse or normal: --slip is then the slip's magnitude and the sense its sign")
       ->transform(sense_names())
       ->type_name("reverse|normal");
-  cmd->add_option("--tip", o->tip, "Initial fault tip x,y [length]")->delimiter(',')->expected(2)->capture_default_str();
-  cmd->add_option("--s", o->s, "Concentration factor s (> 0; 1 = linear field)")->capture_default_str();
-  cmd->add_option("--increments", o->increments, "Slip increments (RK4 steps in the zone), >= 1")->capture_default_str();
-  auto* points = cmd->add_option("--points", o->points, "Input points: CSV with columns x,y and optionally bed");
-  auto* beds = cmd->add_option("--beds", o->beds, "Flat beds at these elevations, e.g. 2,4,6")->delimiter(',');
-  cmd->add_option("--x-range", o->x_range, "x extent of the flat beds: min,max")->delimiter(',')->expected(2)->capture_default_str();
-  cmd->add_option("--dx", o->dx, "Point spacing along the flat beds [length]")->capture_default_str();
+  cmd->add_option("--tip", o->tip, "Initial fault tip x,y [length]")
+      ->delimiter(',')
+      ->expected(2)
+      ->capture_default_str();
+  cmd->add_option("--s", o->s, "Concentration factor s (> 0; 1 = linear field)")
+      ->capture_default_str();
+  cmd->add_option("--increments", o->increments, "Slip increments (RK4 steps in the zone), >= 1")
+      ->capture_default_str();
+  auto* points = cmd->add_option("--points", o->points,
+                                 "Input points: CSV with columns x,y and optionally bed");
+  auto* beds = cmd->add_option("--beds", o->beds, "Flat beds at these elevations, e.g. 2,4,6")
+                   ->delimiter(',');
+  cmd->add_option("--x-range", o->x_range, "x extent of the flat beds: min,max")
+      ->delimiter(',')
+      ->expected(2)
+      ->capture_default_str();
+  cmd->add_option("--dx", o->dx, "Point spacing along the flat beds [length]")
+      ->capture_default_str();
   points->excludes(beds);
   cmd->add_flag("--backward", o->backward, "Restore: the input points are deformed positions");
-  cmd->add_option("--growth-beds", o->growth_beds,
-                  "Growth beds S1:Y1,S2:Y2,...: laid flat at level Y when the slip was S, then deformed by the "
-                  "remaining slip (sampled over --x-range every --dx; onlap where the fold stands above Y)");
+  cmd->add_option(
+      "--growth-beds", o->growth_beds,
+      "Growth beds S1:Y1,S2:Y2,...: laid flat at level Y when the slip was S, then deformed by the "
+      "remaining slip (sampled over --x-range every --dx; onlap where the fold stands above Y)");
   cmd->add_option("--growth-rate", o->growth_rate,
-                  "Growth beds at the level top of the pre-growth points + R |s| (level rise per unit slip, >= 0)");
-  cmd->add_option("--growth-every", o->growth_every, "With --growth-rate: a growth bed every DS of |slip| (> 0)");
-  cmd->add_option("-o,--output", o->output,
-                  "Output: .csv (bed,x0,y0,x,y; growth,deposition_slip with growth beds) or .h5/.hdf5")->required();
+                  "Growth beds at the level top of the pre-growth points + R |s| (level rise per "
+                  "unit slip, >= 0)");
+  cmd->add_option("--growth-every", o->growth_every,
+                  "With --growth-rate: a growth bed every DS of |slip| (> 0)");
+  cmd->add_option(
+         "-o,--output", o->output,
+         "Output: .csv (bed,x0,y0,x,y; growth,deposition_slip with growth beds) or .h5/.hdf5")
+      ->required();
   cmd->add_option("--plot", o->plot, "Figure: .png, .svg or .pdf");
   cmd->callback([o] { run_trishear(*o); });
 }

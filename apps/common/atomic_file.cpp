@@ -29,8 +29,7 @@ void AtomicOutput::check_target(const fs::path& target, const std::string& field
     throw input_error(field, target.string(), "its directory is not writable");
 }
 
-AtomicOutput::AtomicOutput(fs::path target, const std::string& field)
-    : target_(std::move(target)) {
+AtomicOutput::AtomicOutput(fs::path target, const std::string& field) : target_(std::move(target)) {
   check_target(target_, field);
   std::string name = ".";
   name += target_.filename().string();

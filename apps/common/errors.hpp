@@ -37,7 +37,8 @@ void as_flag_error(Check check) {
   } catch (const std::invalid_argument& e) {
     std::string message = e.what();
     const std::size_t field_end = std::min(message.find(" = "), message.size());
-    std::replace(message.begin(), message.begin() + static_cast<std::ptrdiff_t>(field_end), '_', '-');
+    std::replace(message.begin(), message.begin() + static_cast<std::ptrdiff_t>(field_end), '_',
+                 '-');
     throw InputError("--" + message);
   }
 }

@@ -23,11 +23,13 @@ std::string format_duration(double seconds) {
 
 void ProgressLine::update(const dem::Simulation& sim) {
   if (!enabled_) return;
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const long done = sim.step() - first_step_;
   const double rate = elapsed > 0 ? done / elapsed : 0.0;
   const double eta = rate > 0 ? (last_step_ - sim.step()) / rate : NAN;
-  std::fprintf(stderr, "\r  step %ld/%ld (%.1f%%)  %.0f steps/s  slip %.3f  broken bonds %zu  ETA %s   ",
+  std::fprintf(stderr,
+               "\r  step %ld/%ld (%.1f%%)  %.0f steps/s  slip %.3f  broken bonds %zu  ETA %s   ",
                sim.step(), last_step_, 100.0 * sim.step() / last_step_, rate, sim.slip(),
                sim.broken_bond_count(), format_duration(eta).c_str());
   std::fflush(stderr);

@@ -10,7 +10,9 @@ namespace tridem::app {
 class ProgressLine {
  public:
   ProgressLine(bool enabled, long first_step, long last_step)
-      : enabled_(enabled), first_step_(first_step), last_step_(last_step),
+      : enabled_(enabled),
+        first_step_(first_step),
+        last_step_(last_step),
         start_(std::chrono::steady_clock::now()) {}
   ~ProgressLine() { finish(); }
   ProgressLine(const ProgressLine&) = delete;

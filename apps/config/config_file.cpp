@@ -43,7 +43,8 @@ std::string input_text(const toml::node& value, const std::string& key, Expect e
 }  // namespace
 
 void apply_config(CLI::App& cmd, const toml::table& config) {
-  for (const auto& [key, value] : entries_in_file_order(config)) apply_config_entry(cmd, *key, *value);
+  for (const auto& [key, value] : entries_in_file_order(config))
+    apply_config_entry(cmd, *key, *value);
 }
 
 void apply_config_entry(CLI::App& cmd, const toml::key& toml_key, const toml::node& value) {
@@ -54,21 +55,25 @@ void apply_config_entry(CLI::App& cmd, const toml::key& toml_key, const toml::no
   CLI::Option* op = cmd.get_option_no_throw("--" + key);
   if (op == nullptr && key.size() == 1) op = cmd.get_option_no_throw("-" + key);
   if (op == nullptr || !op->get_configurable())
-    throw toml_error(toml_key.source(), "config key", key,
-                     "unknown key (keys are the long flag names without --, at top level; see --help)");
+    throw toml_error(
+        toml_key.source(), "config key", key,
+        "unknown key (keys are the long flag names without --, at top level; see --help)");
   const Expect expect = expected(*op);
   std::vector<std::string> inputs;
   if (const toml::array* list = value.as_array()) {
     if (op->get_items_expected_max() <= 1 || list->empty())
-      throw toml_error(value.source(), key, toml_text(value), "takes one value, or a non-empty array where a list is allowed");
+      throw toml_error(value.source(), key, toml_text(value),
+                       "takes one value, or a non-empty array where a list is allowed");
     for (const toml::node& element : *list) inputs.push_back(input_text(element, key, expect));
   } else {
     inputs.push_back(input_text(value, key, expect));
   }
   if (op->count() > 0) return;  // the command line wins
   try {
-    if (expect == Expect::flag) op->add_result(op->get_flag_value(key, inputs.front()));
-    else op->add_result(inputs);
+    if (expect == Expect::flag)
+      op->add_result(op->get_flag_value(key, inputs.front()));
+    else
+      op->add_result(inputs);
     op->run_callback();
   } catch (const CLI::ParseError& e) {  // a value the option refuses (not a choice, out of range)
     std::string rule = e.what();

@@ -2,8 +2,8 @@
 // Config files: TOML whose top-level keys are a command's long flag names without `--`.
 #include <filesystem>
 
-#include <CLI/CLI.hpp>
 #include <toml++/toml.h>
+#include <CLI/CLI.hpp>
 
 namespace tridem::app {
 

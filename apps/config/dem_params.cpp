@@ -15,7 +15,8 @@ namespace tridem::app {
 namespace {
 
 template <class Spec>
-using FieldType = std::remove_cvref_t<decltype(std::declval<dem::Params&>().*std::declval<Spec>().member)>;
+using FieldType =
+    std::remove_cvref_t<decltype(std::declval<dem::Params&>().*std::declval<Spec>().member)>;
 
 using Windows = std::vector<std::pair<long, long>>;
 
@@ -23,7 +24,9 @@ using Windows = std::vector<std::pair<long, long>>;
 // name the flag alone.
 constexpr std::string_view kCheckedFirst[] = {"steps", "particles"};
 
-std::string flag_of(std::string_view key) { return "--" + std::string(key); }
+std::string flag_of(std::string_view key) {
+  return "--" + std::string(key);
+}
 
 std::string help_of(std::string_view help, std::string_view unit) {
   return std::string(help) + (unit.empty() ? "" : " [" + std::string(unit) + "]");
@@ -78,7 +81,9 @@ std::pair<long, long> parse_window(const std::string& text) {
     auto rb = std::from_chars(first + sep + 1, last, b);
     ok = ra.ec == std::errc{} && ra.ptr == first + sep && rb.ec == std::errc{} && rb.ptr == last;
   }
-  if (!ok) throw input_error("--windows", text, "each window is <start>_<end> in steps, e.g. 132000_165000");
+  if (!ok)
+    throw input_error("--windows", text,
+                      "each window is <start>_<end> in steps, e.g. 132000_165000");
   return {a, b};
 }
 
@@ -98,7 +103,8 @@ std::string toml_value(const Spec& spec, const ParamInput& in) {
     t << list(v);
   } else if constexpr (std::is_same_v<T, Windows>) {
     std::vector<std::string> windows;
-    for (const auto& [a, b] : v) windows.push_back(toml_quoted(std::to_string(a) + "_" + std::to_string(b)));
+    for (const auto& [a, b] : v)
+      windows.push_back(toml_quoted(std::to_string(a) + "_" + std::to_string(b)));
     // CLI11 cannot read an empty TOML array back: "none" stands for no windows.
     t << (windows.empty() ? std::string("\"none\"") : list(windows));
   } else if constexpr (std::is_floating_point_v<T>) {
@@ -114,7 +120,8 @@ std::string toml_value(const Spec& spec, const ParamInput& in) {
 ParamInput::ParamInput(const dem::Params& defaults) : params(defaults) {
   dem::for_each_param([&](const auto& spec) {
     if constexpr (std::is_floating_point_v<FieldType<decltype(spec)>>) {
-      if (spec.in_degrees()) degrees[std::string(spec.key)] = dem::degrees_from_radians(params.*spec.member);
+      if (spec.in_degrees())
+        degrees[std::string(spec.key)] = dem::degrees_from_radians(params.*spec.member);
     }
   });
 }
@@ -171,7 +178,10 @@ void add_param_options(CLI::App& cmd, ParamInput& in, bool schedule) {
           ->type_name(type)
           ->default_str(equilibrium_name(field));
     } else if constexpr (std::is_same_v<T, dem::Sense>) {
-      cmd.add_option(flag, field, help)->transform(sense_names())->type_name("reverse|normal")->default_str(sense_name(field));
+      cmd.add_option(flag, field, help)
+          ->transform(sense_names())
+          ->type_name("reverse|normal")
+          ->default_str(sense_name(field));
     } else if constexpr (std::is_same_v<T, std::vector<long>>) {
       if (schedule) cmd.add_option(flag, field, help)->delimiter(',');
     } else if constexpr (std::is_same_v<T, Windows>) {
@@ -204,7 +214,8 @@ void check_param_input(ParamInput& in) {
     });
   dem::for_each_param([&](const auto& spec) {
     if constexpr (std::is_floating_point_v<FieldType<decltype(spec)>>) {
-      if (spec.in_degrees()) p.*spec.member = dem::radians_from_degrees(in.degrees.at(std::string(spec.key)));
+      if (spec.in_degrees())
+        p.*spec.member = dem::radians_from_degrees(in.degrees.at(std::string(spec.key)));
     }
   });
 }
@@ -214,7 +225,8 @@ void resolve_schedule(ParamInput& in) {
   std::vector<long> frames;
   for (long f : p.frame_steps) {
     if (in.frames_given && (f <= 0 || f > p.steps))
-      throw input_error("--frames", f, "frame steps must lie in [1, --steps = " + std::to_string(p.steps) + "]");
+      throw input_error("--frames", f,
+                        "frame steps must lie in [1, --steps = " + std::to_string(p.steps) + "]");
     if (f <= p.steps) frames.push_back(f);
   }
   frames.push_back(p.steps);  // the final state is always a frame (plot --frame last, XDMF)
@@ -228,7 +240,8 @@ void resolve_schedule(ParamInput& in) {
     for (const std::string& w : none ? std::vector<std::string>{} : in.windows) {
       auto [a, b] = parse_window(w);
       if (a < 0 || b <= a || b > p.steps)
-        throw input_error("--windows", w, "need 0 <= start < end <= --steps = " + std::to_string(p.steps));
+        throw input_error("--windows", w,
+                          "need 0 <= start < end <= --steps = " + std::to_string(p.steps));
       windows.emplace_back(a, b);
     }
   } else {
@@ -247,7 +260,8 @@ void validate_params(const dem::Params& p) {
     dem::for_each_param([&](const auto& spec) {
       const std::string field = spec.message_name();
       if (!spec.key.empty() && msg.rfind(field + " ", 0) == 0)
-        throw InputError(flag_of(spec.key) + msg.substr(field.size()) + " [dem::Params::" + field + "]");
+        throw InputError(flag_of(spec.key) + msg.substr(field.size()) + " [dem::Params::" + field +
+                         "]");
     });
     throw;
   }
@@ -257,7 +271,7 @@ std::string params_toml(const ParamInput& in, bool physics_only) {
   std::string t;
   dem::for_each_param([&](const auto& spec) {
     if (spec.key.empty() || (physics_only && spec.effect == dem::Effect::none)) return;
-    if (!dem::listed(in.params, spec.field)) return;   // growth keys in growth runs only
+    if (!dem::listed(in.params, spec.field)) return;  // growth keys in growth runs only
     // A reverse run lists no sense, so that its resolved config and config hash are those of the
     // runs made before the sense existed (the default, like theirs, is reverse).
     if constexpr (std::is_same_v<FieldType<decltype(spec)>, dem::Sense>) {
@@ -278,8 +292,10 @@ std::string assembly_key_text(const dem::Params& p) {
       std::replace(name.begin(), name.end(), '-', '_');
       const auto v = p.*spec.member;
       std::ostringstream t;
-      if constexpr (std::is_floating_point_v<decltype(v)>) t << name << '=' << toml_number(v);
-      else t << name << '=' << v;
+      if constexpr (std::is_floating_point_v<decltype(v)>)
+        t << name << '=' << toml_number(v);
+      else
+        t << name << '=' << v;
       entries.emplace_back(spec.assembly_key, t.str());
     }
   });

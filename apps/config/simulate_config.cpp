@@ -21,7 +21,8 @@ double layer_number(const toml::node& value, const std::string& field) {
   if (!value.is_integer() && !value.is_floating_point())
     throw toml_error(value.source(), field, toml_text(value), "must be a number");
   const double v = *value.value<double>();
-  if (!std::isfinite(v)) throw toml_error(value.source(), field, toml_text(value), "must be a finite number");
+  if (!std::isfinite(v))
+    throw toml_error(value.source(), field, toml_text(value), "must be a finite number");
   if (!(v > 0)) throw toml_error(value.source(), field, toml_text(value), "must be > 0");
   return v;
 }
@@ -31,8 +32,9 @@ double layer_number(const toml::node& value, const std::string& field) {
 std::vector<LayerSetting> read_layers(const toml::key& key, const toml::node& value) {
   const toml::array* list = value.as_array();
   if (list == nullptr || !list->is_array_of_tables())
-    throw toml_error(key.source(), "layer", toml_text(value),
-                     std::string("must be [[layer]] tables, bottom to top, each with ") + kLayerKeys);
+    throw toml_error(
+        key.source(), "layer", toml_text(value),
+        std::string("must be [[layer]] tables, bottom to top, each with ") + kLayerKeys);
   std::vector<LayerSetting> layers;
   for (std::size_t k = 0; k < list->size(); ++k) {
     const toml::table& table = *list->get(k)->as_table();
@@ -54,9 +56,12 @@ std::vector<LayerSetting> read_layers(const toml::key& key, const toml::node& va
                          std::string("unknown key (a layer takes ") + kLayerKeys + ")");
       }
     }
-    if (!has_thickness) throw toml_error(table.source(), name + ".thickness", "(none)", "every layer needs a thickness > 0");
+    if (!has_thickness)
+      throw toml_error(table.source(), name + ".thickness", "(none)",
+                       "every layer needs a thickness > 0");
     if (!has_strain)
-      throw toml_error(table.source(), name + ".breaking_strain", "(none)", "every layer needs a breaking_strain > 0");
+      throw toml_error(table.source(), name + ".breaking_strain", "(none)",
+                       "every layer needs a breaking_strain > 0");
     layers.push_back(layer);
   }
   return layers;
@@ -65,25 +70,34 @@ std::vector<LayerSetting> read_layers(const toml::key& key, const toml::node& va
 // The file a `config = "<file>"` names, relative to `dir` (the folder of the file naming it).
 fs::path base_config(const toml::node& value, const fs::path& dir, int depth) {
   const auto* name = value.as_string();
-  if (name == nullptr) throw toml_error(value.source(), "config", toml_text(value), "must be a string (a config file)");
+  if (name == nullptr)
+    throw toml_error(value.source(), "config", toml_text(value),
+                     "must be a string (a config file)");
   if (depth >= kMaxConfigDepth)
     throw toml_error(value.source(), "config", toml_text(value),
-                     "base configs nest deeper than " + std::to_string(kMaxConfigDepth) + " (does one name itself?)");
-  const fs::path path = fs::path(name->get()).is_absolute() ? fs::path(name->get()) : dir / name->get();
+                     "base configs nest deeper than " + std::to_string(kMaxConfigDepth) +
+                         " (does one name itself?)");
+  const fs::path path =
+      fs::path(name->get()).is_absolute() ? fs::path(name->get()) : dir / name->get();
   if (!fs::is_regular_file(path))
     throw toml_error(value.source(), "config", toml_text(value),
-                     "cannot read this base config (" + path.string() + "; paths are relative to the file naming it)");
+                     "cannot read this base config (" + path.string() +
+                         "; paths are relative to the file naming it)");
   return path;
 }
 
-// The keys of a simulate config that are the run's, not its model's (apply_model_config skips them).
-bool run_key(const std::string& name) { return name == "steps" || name == "threads"; }
+// The keys of a simulate config that are the run's, not its model's (apply_model_config skips
+// them).
+bool run_key(const std::string& name) {
+  return name == "steps" || name == "threads";
+}
 
 // With model_only (apply_model_config), a key that is the run's (run_key) or that `cmd` does not
 // take is checked as a simulate setting and skipped.
-void apply_simulate_config_at(CLI::App& cmd, std::vector<LayerSetting>& layers, const toml::table& config,
-                              const fs::path& dir, int depth, bool model_only) {
-  std::vector<fs::path> bases;   // applied last: this file's keys win over its bases'
+void apply_simulate_config_at(CLI::App& cmd, std::vector<LayerSetting>& layers,
+                              const toml::table& config, const fs::path& dir, int depth,
+                              bool model_only) {
+  std::vector<fs::path> bases;  // applied last: this file's keys win over its bases'
   for (const auto& [key, value] : entries_in_file_order(config)) {
     const std::string name(key->str());
     if (name == "layer") {
@@ -98,7 +112,8 @@ void apply_simulate_config_at(CLI::App& cmd, std::vector<LayerSetting>& layers, 
     }
   }
   for (const fs::path& base : bases)
-    apply_simulate_config_at(cmd, layers, read_toml_file(base), base.parent_path(), depth + 1, model_only);
+    apply_simulate_config_at(cmd, layers, read_toml_file(base), base.parent_path(), depth + 1,
+                             model_only);
 }
 
 }  // namespace
@@ -108,30 +123,38 @@ void apply_simulate_config_at(CLI::App& cmd, std::vector<LayerSetting>& layers, 
 void resolve_layers(CLI::App& cmd, ParamInput& input, const std::vector<LayerSetting>& layers) {
   dem::Params& p = input.params;
   p.layers.clear();
-  for (const LayerSetting& l : layers) p.layers.push_back({l.thickness, l.breaking_strain, l.K.value_or(p.spring_constant)});
+  for (const LayerSetting& l : layers)
+    p.layers.push_back({l.thickness, l.breaking_strain, l.K.value_or(p.spring_constant)});
   if (cmd.count("--interface-breaking-strain") == 0) return;
   const double eps = p.interface_breaking_strain;
-  if (!std::isfinite(eps) || !(eps > 0)) throw input_error("--interface-breaking-strain", eps, "must be a finite number > 0");
+  if (!std::isfinite(eps) || !(eps > 0))
+    throw input_error("--interface-breaking-strain", eps, "must be a finite number > 0");
   if (p.layers.empty())
-    throw input_error("--interface-breaking-strain", eps, "needs [[layer]] tables in the config (bonds across layer boundaries)");
+    throw input_error("--interface-breaking-strain", eps,
+                      "needs [[layer]] tables in the config (bonds across layer boundaries)");
 }
 
 void add_interface_strain_option(CLI::App& cmd, ParamInput& input) {
   cmd.add_option("--interface-breaking-strain", input.params.interface_breaking_strain,
-                 "breaking strain of the bonds across a layer boundary ([[layer]] tables of --config; default: the "
+                 "breaking strain of the bonds across a layer boundary ([[layer]] tables of "
+                 "--config; default: the "
                  "weaker layer's)");
 }
 
-void apply_simulate_config(CLI::App& cmd, SimulateOptions& o, const toml::table& config, const fs::path& dir) {
+void apply_simulate_config(CLI::App& cmd, SimulateOptions& o, const toml::table& config,
+                           const fs::path& dir) {
   apply_simulate_config_at(cmd, o.layers, config, dir, 0, false);
 }
 
-void apply_model_config(CLI::App& cmd, std::vector<LayerSetting>& layers, const fs::path& config_file) {
-  apply_simulate_config_at(cmd, layers, read_toml_file(config_file), config_file.parent_path(), 0, true);
+void apply_model_config(CLI::App& cmd, std::vector<LayerSetting>& layers,
+                        const fs::path& config_file) {
+  apply_simulate_config_at(cmd, layers, read_toml_file(config_file), config_file.parent_path(), 0,
+                           true);
 }
 
 void add_simulate_options(CLI::App& cmd, SimulateOptions& o) {
-  cmd.add_option("--config", o.config_file, "TOML file; every flag is also a key (flag name without --)")
+  cmd.add_option("--config", o.config_file,
+                 "TOML file; every flag is also a key (flag name without --)")
       ->configurable(false)
       ->check(CLI::ExistingFile);
   add_param_options(cmd, o.input);
@@ -140,31 +163,40 @@ void add_simulate_options(CLI::App& cmd, SimulateOptions& o) {
   cmd.add_option("--checkpoint-every", o.checkpoint_every, "steps between checkpoints (0: none)")
       ->capture_default_str();
   cmd.add_option("--checkpoint", o.checkpoint_file, "checkpoint file (default: <output>.ckpt)");
-  cmd.add_flag("--keep-checkpoint", o.keep_checkpoint, "keep the checkpoint after the run completes");
-  cmd.add_flag("--resume", o.resume, "continue from the checkpoint (same command line plus --resume)");
-  cmd.add_option("--assembly-cache", o.assembly_cache,
-                 "directory of cached settled assemblies (default: $TRIDEM_ASSEMBLY_CACHE, else "
-                 "~/.cache/tridem/assemblies; the shipped data/assemblies is also read); none: off");
-  cmd.add_option("--progress-every", o.progress_every, "steps between progress updates")->capture_default_str();
+  cmd.add_flag("--keep-checkpoint", o.keep_checkpoint,
+               "keep the checkpoint after the run completes");
+  cmd.add_flag("--resume", o.resume,
+               "continue from the checkpoint (same command line plus --resume)");
+  cmd.add_option(
+      "--assembly-cache", o.assembly_cache,
+      "directory of cached settled assemblies (default: $TRIDEM_ASSEMBLY_CACHE, else "
+      "~/.cache/tridem/assemblies; the shipped data/assemblies is also read); none: off");
+  cmd.add_option("--progress-every", o.progress_every, "steps between progress updates")
+      ->capture_default_str();
   cmd.add_flag("-q,--quiet", o.quiet, "no progress line");
-  cmd.add_flag("--print-config", o.print_config, "print the resolved config (TOML) and exit without running")
+  cmd.add_flag("--print-config", o.print_config,
+               "print the resolved config (TOML) and exit without running")
       ->configurable(false);
   // Hidden, for tests: stop (exit 0, no run file) after the first checkpoint at or past this step.
   cmd.add_option("--stop-after", o.stop_after)->group("");
 }
 
 void resolve_simulate_options(CLI::App& cmd, SimulateOptions& o) {
-  if (!o.config_file.empty()) apply_simulate_config(cmd, o, read_toml_file(o.config_file), o.config_file.parent_path());
+  if (!o.config_file.empty())
+    apply_simulate_config(cmd, o, read_toml_file(o.config_file), o.config_file.parent_path());
   o.input.frames_given = cmd.count("--frames") > 0;
   o.input.windows_given = cmd.count("--windows") > 0;
-  if (o.output.empty() && !o.print_config) throw input_error("-o", "\"\"", "an output run file (HDF5) is required");
+  if (o.output.empty() && !o.print_config)
+    throw input_error("-o", "\"\"", "an output run file (HDF5) is required");
   check_param_input(o.input);
   resolve_layers(cmd, o.input, o.layers);
-  if (o.checkpoint_every < 0) throw input_error("--checkpoint-every", o.checkpoint_every, "must be >= 0");
+  if (o.checkpoint_every < 0)
+    throw input_error("--checkpoint-every", o.checkpoint_every, "must be >= 0");
   if (o.progress_every <= 0) throw input_error("--progress-every", o.progress_every, "must be > 0");
   if (o.stop_after < 0) throw input_error("--stop-after", o.stop_after, "must be >= 0");
   if (o.stop_after > 0 && o.checkpoint_every == 0)
-    throw input_error("--stop-after", o.stop_after, "stops at a checkpoint: needs --checkpoint-every > 0");
+    throw input_error("--stop-after", o.stop_after,
+                      "stops at a checkpoint: needs --checkpoint-every > 0");
   resolve_schedule(o.input);
 }
 
@@ -197,7 +229,8 @@ std::string resolved_config_toml(const SimulateOptions& o, bool physics_only) {
   std::string t = "# tridem simulate: resolved configuration (every key's final value)\n";
   t += params_toml(o.input, physics_only);
   const dem::Params& p = o.input.params;
-  if (p.interface_breaking_strain > 0) t += "interface-breaking-strain = " + toml_number(p.interface_breaking_strain) + '\n';
+  if (p.interface_breaking_strain > 0)
+    t += "interface-breaking-strain = " + toml_number(p.interface_breaking_strain) + '\n';
   if (!physics_only) {
     t += "checkpoint-every = " + std::to_string(o.checkpoint_every) + '\n';
     t += "progress-every = " + std::to_string(o.progress_every) + '\n';
@@ -205,7 +238,8 @@ std::string resolved_config_toml(const SimulateOptions& o, bool physics_only) {
     t += "output = " + toml_quoted(o.output.string()) + '\n';
   }
   for (const dem::Layer& l : p.layers)
-    t += "\n[[layer]]\nthickness = " + toml_number(l.thickness) + "\nbreaking_strain = " + toml_number(l.breaking_strain) +
+    t += "\n[[layer]]\nthickness = " + toml_number(l.thickness) +
+         "\nbreaking_strain = " + toml_number(l.breaking_strain) +
          "\nK = " + toml_number(l.spring_constant) + '\n';
   return t;
 }

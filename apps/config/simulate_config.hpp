@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <toml++/toml.h>
+#include <CLI/CLI.hpp>
 
 #include "config/dem_params.hpp"
 
@@ -24,8 +24,9 @@ struct LayerSetting {
 };
 
 struct SimulateOptions {
-  ParamInput input;                       // physics and schedule
-  std::vector<LayerSetting> layers;       // config [[layer]] tables, bottom to top (into input.params.layers)
+  ParamInput input;  // physics and schedule
+  std::vector<LayerSetting>
+      layers;  // config [[layer]] tables, bottom to top (into input.params.layers)
   std::filesystem::path output;           // -o
   std::filesystem::path config_file;      // --config
   std::filesystem::path checkpoint_file;  // default: <output>.ckpt
@@ -36,7 +37,7 @@ struct SimulateOptions {
   bool resume = false;
   bool quiet = false;
   bool keep_checkpoint = false;
-  bool print_config = false;              // print the resolved config and exit
+  bool print_config = false;  // print the resolved config and exit
 };
 
 // Registers every `tridem simulate` flag, including --config.
@@ -54,7 +55,8 @@ void apply_simulate_config(CLI::App& cmd, SimulateOptions& options, const toml::
 // tables into layers, its base configs likewise. The run's own keys (steps, threads, and those
 // `cmd` does not take: frames, windows, output, checkpoints, progress) are checked as simulate
 // settings and skipped. InputError at file:line:column.
-void apply_model_config(CLI::App& cmd, std::vector<LayerSetting>& layers, const std::filesystem::path& config_file);
+void apply_model_config(CLI::App& cmd, std::vector<LayerSetting>& layers,
+                        const std::filesystem::path& config_file);
 
 // --interface-breaking-strain (simulate, bench), into input.params.interface_breaking_strain.
 void add_interface_strain_option(CLI::App& cmd, ParamInput& input);
@@ -76,13 +78,14 @@ SimulateOptions resolve_simulate_config(const std::string& toml_text, const std:
 // simulate` takes: a known key, a value of its type that the option accepts (`layer`: an array of
 // layer tables; `config`: a readable base config, relative to `dir`). Ranges are checked later,
 // when a whole config is resolved.
-void check_simulate_setting(const toml::key& key, const toml::node& value, const std::filesystem::path& dir = {});
+void check_simulate_setting(const toml::key& key, const toml::node& value,
+                            const std::filesystem::path& dir = {});
 
 // TOML text of every physics and schedule key with its final value (doubles in shortest
 // round-trip form, so it reads back bit for bit), the layers last as `[[layer]]` tables (none in a
-// homogeneous run, whose text is as before layers existed). With `physics_only`, only the keys that change
-// the run's numbers: that text is what a checkpoint's config hash covers (threads, quiet, paths
-// and the like may differ between a run and its resume).
+// homogeneous run, whose text is as before layers existed). With `physics_only`, only the keys that
+// change the run's numbers: that text is what a checkpoint's config hash covers (threads, quiet,
+// paths and the like may differ between a run and its resume).
 std::string resolved_config_toml(const SimulateOptions& options, bool physics_only = false);
 
 }  // namespace tridem::app

@@ -33,7 +33,8 @@ toml::table parse_toml_text(std::string_view text, const std::string& source) {
   }
 }
 
-std::vector<std::pair<const toml::key*, const toml::node*>> entries_in_file_order(const toml::table& table) {
+std::vector<std::pair<const toml::key*, const toml::node*>> entries_in_file_order(
+    const toml::table& table) {
   std::vector<std::pair<const toml::key*, const toml::node*>> entries;
   for (const auto& [key, node] : table) entries.emplace_back(&key, &node);
   std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
@@ -48,8 +49,8 @@ std::string where(const toml::source_region& region) {
   return path + ":" + std::to_string(region.begin.line) + ":" + std::to_string(region.begin.column);
 }
 
-InputError toml_error(const toml::source_region& region, const std::string& field, const std::string& value,
-                      const std::string& rule) {
+InputError toml_error(const toml::source_region& region, const std::string& field,
+                      const std::string& value, const std::string& rule) {
   return InputError(where(region) + ": " + field + " = " + value + ": " + rule);
 }
 

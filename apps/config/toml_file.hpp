@@ -20,7 +20,8 @@ toml::table read_toml_file(const std::filesystem::path& path);
 toml::table parse_toml_text(std::string_view text, const std::string& source);
 
 // A table's entries in the order they appear in the document (toml++ keeps keys sorted).
-std::vector<std::pair<const toml::key*, const toml::node*>> entries_in_file_order(const toml::table& table);
+std::vector<std::pair<const toml::key*, const toml::node*>> entries_in_file_order(
+    const toml::table& table);
 
 // "<source>:<line>:<column>" of a key or node.
 std::string where(const toml::source_region& region);

@@ -18,12 +18,16 @@ namespace fs = std::filesystem;
 
 fs::path default_assembly_cache_dir() {
   if (const char* dir = std::getenv("TRIDEM_ASSEMBLY_CACHE"); dir && *dir) return dir;
-  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return fs::path(xdg) / "tridem" / "assemblies";
-  if (const char* home = std::getenv("HOME"); home && *home) return fs::path(home) / ".cache" / "tridem" / "assemblies";
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg)
+    return fs::path(xdg) / "tridem" / "assemblies";
+  if (const char* home = std::getenv("HOME"); home && *home)
+    return fs::path(home) / ".cache" / "tridem" / "assemblies";
   return fs::path(".tridem-cache") / "assemblies";
 }
 
-fs::path shipped_assembly_dir() { return fs::path(TRIDEM_DATA_DIR) / "assemblies"; }
+fs::path shipped_assembly_dir() {
+  return fs::path(TRIDEM_DATA_DIR) / "assemblies";
+}
 
 std::string deposition_fingerprint() {
   // The deposition code itself can change (dem/src/assembly.cpp) while the Params stay the same;
@@ -36,7 +40,8 @@ std::string deposition_fingerprint() {
     tiny.cover_thickness = 3.0;
     tiny.seed = 20030101;
     const dem::Assembly a = dem::build_assembly(tiny);
-    std::string bytes(reinterpret_cast<const char*>(a.position.data()), sizeof(double) * a.position.size());
+    std::string bytes(reinterpret_cast<const char*>(a.position.data()),
+                      sizeof(double) * a.position.size());
     bytes.append(reinterpret_cast<const char*>(a.radius.data()), sizeof(double) * a.radius.size());
     char hex[17];
     std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a64(bytes)));
@@ -51,14 +56,16 @@ std::string assembly_cache_key(const dem::Params& p) {
 
 std::string assembly_file_name(const dem::Params& p) {
   char hash[17];
-  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a64(assembly_cache_key(p))));
-  return "assembly-n" + std::to_string(p.particles) + "-seed" + std::to_string(p.seed) + "-" + hash + ".h5";
+  std::snprintf(hash, sizeof hash, "%016llx",
+                static_cast<unsigned long long>(fnv1a64(assembly_cache_key(p))));
+  return "assembly-n" + std::to_string(p.particles) + "-seed" + std::to_string(p.seed) + "-" +
+         hash + ".h5";
 }
 
 void store_assembly(const fs::path& path, const dem::Params& p, const dem::Assembly& a) {
   AtomicOutput out(path, "--assembly-cache");
-  write_assembly_file(out.temp_path(), AssemblyFile{assembly_cache_key(p), a.position, a.radius, a.width,
-                                                    a.thickness, a.seed});
+  write_assembly_file(out.temp_path(), AssemblyFile{assembly_cache_key(p), a.position, a.radius,
+                                                    a.width, a.thickness, a.seed});
   out.commit();
 }
 
@@ -87,13 +94,15 @@ bool try_load(const fs::path& path, const dem::Params& p, dem::Assembly& out) {
 
 dem::Assembly load_or_build_assembly(const dem::Params& p, const AssemblyCacheOptions& options) {
   if (options.directory == "none") return dem::build_assembly(p);
-  const fs::path cache_dir = options.directory.empty() ? default_assembly_cache_dir() : fs::path(options.directory);
+  const fs::path cache_dir =
+      options.directory.empty() ? default_assembly_cache_dir() : fs::path(options.directory);
   const std::string name = assembly_file_name(p);
   dem::Assembly a;
   if (try_load(cache_dir / name, p, a) || try_load(shipped_assembly_dir() / name, p, a)) return a;
 
-  if (!options.quiet) std::cerr << "tridem: settling a new assembly (" << p.particles << " discs); cached as "
-                                << (cache_dir / name).string() << '\n';
+  if (!options.quiet)
+    std::cerr << "tridem: settling a new assembly (" << p.particles << " discs); cached as "
+              << (cache_dir / name).string() << '\n';
   a = dem::build_assembly(p);
   try {
     std::error_code ec;

@@ -12,8 +12,8 @@
 namespace tridem::app {
 
 struct AssemblyCacheOptions {
-  std::string directory;                // "" = default location, "none" = no cache at all
-  bool quiet = false;                   // no notes on stderr
+  std::string directory;  // "" = default location, "none" = no cache at all
+  bool quiet = false;     // no notes on stderr
 };
 
 // Default cache directory: $TRIDEM_ASSEMBLY_CACHE, else $XDG_CACHE_HOME/tridem/assemblies, else
@@ -29,10 +29,12 @@ std::string assembly_cache_key(const dem::Params& params);
 std::string assembly_file_name(const dem::Params& params);
 
 // Returns the cached assembly for `params`, or builds it (dem::build_assembly) and stores it.
-dem::Assembly load_or_build_assembly(const dem::Params& params, const AssemblyCacheOptions& options);
+dem::Assembly load_or_build_assembly(const dem::Params& params,
+                                     const AssemblyCacheOptions& options);
 
 // Writes `assembly` for `params` to `path` atomically (used by the cache and to regenerate
 // the shipped file).
-void store_assembly(const std::filesystem::path& path, const dem::Params& params, const dem::Assembly& assembly);
+void store_assembly(const std::filesystem::path& path, const dem::Params& params,
+                    const dem::Assembly& assembly);
 
 }  // namespace tridem::app

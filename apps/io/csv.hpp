@@ -10,9 +10,9 @@
 namespace tridem::app {
 
 struct CsvTable {
-  std::vector<std::string> header;             // column names, in file order
-  std::vector<std::vector<double>> columns;    // columns[j][row]
-  std::vector<std::size_t> line_of_row;        // 1-based file line of each data row
+  std::vector<std::string> header;           // column names, in file order
+  std::vector<std::vector<double>> columns;  // columns[j][row]
+  std::vector<std::size_t> line_of_row;      // 1-based file line of each data row
 
   [[nodiscard]] std::size_t rows() const { return line_of_row.size(); }
   [[nodiscard]] bool has(const std::string& name) const;

@@ -20,13 +20,16 @@ namespace {
 constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
 // A flag's value in the library's units (radians for angles).
-double internal(fit::Param p, double v) { return fit::is_angle(p) ? v * kRadPerDeg : v; }
+double internal(fit::Param p, double v) {
+  return fit::is_angle(p) ? v * kRadPerDeg : v;
+}
 
 // A length flag value (an elevation, a tip coordinate, a slip): a finite number within
 // +-kMaxCoordinate (common/limits.hpp).
 double parse_length(const std::string& text, const std::string& field) {
   const double v = parse_number(text, field);
-  if (std::abs(v) > kMaxCoordinate) throw input_error(field, text, "must lie within +-1e6 length units");
+  if (std::abs(v) > kMaxCoordinate)
+    throw input_error(field, text, "must lie within +-1e6 length units");
   return v;
 }
 
@@ -65,8 +68,9 @@ void require_width(const Eigen::Matrix2Xd& xy, const std::string& field, const s
                    const std::string& column) {
   const Extent e = extent_of(xy);
   if (!(e.x_max > e.x_min))
-    throw input_error(field, file, "every point has the same " + column + " (" + std::to_string(e.x_min) +
-                                       "): the points must span a width in x");
+    throw input_error(field, file,
+                      "every point has the same " + column + " (" + std::to_string(e.x_min) +
+                          "): the points must span a width in x");
 }
 
 void set_spec(fit::ParameterSet& set, fit::Param p, double value, double lower, double upper) {
@@ -95,13 +99,15 @@ void pairs_defaults(Input& in, double dip_deg, double s) {
   const Eigen::Matrix2Xd d = in.problem.pairs.observed - in.problem.pairs.initial;
   const double reach = std::max(1e-6, 1.5 * d.colwise().norm().maxCoeff());
   const bool normal = d.row(0).mean() < 0;
-  set_spec(in.defaults, fit::kSlip, normal ? -reach / 3 : reach / 3, normal ? -reach : 0.0, normal ? 0.0 : reach);
+  set_spec(in.defaults, fit::kSlip, normal ? -reach / 3 : reach / 3, normal ? -reach : 0.0,
+           normal ? 0.0 : reach);
   in.default_free = {fit::kPs, fit::kApex, fit::kTipX, fit::kTipY, fit::kSlip};
 }
 
 Input read_pairs_csv(const FitInputOptions& o) {
   const CsvTable t = read_csv(o.pairs, {"x0", "y0", "x", "y"}, "--pairs");
-  if (t.rows() == 0) throw input_error("--pairs", o.pairs, "the file has no data rows (need columns x0,y0,x,y)");
+  if (t.rows() == 0)
+    throw input_error("--pairs", o.pairs, "the file has no data rows (need columns x0,y0,x,y)");
   check_coordinates(t, {"x0", "y0", "x", "y"}, o.pairs, "--pairs");
   Input in;
   in.problem.mode = fit::Mode::pairs;
@@ -124,15 +130,19 @@ std::map<int, double> read_bed_elevations(const std::string& text) {
   std::map<int, double> out;
   if (text.empty()) return out;
   auto bed_id = [&](double v, const std::string& where) {
-    if (v != std::floor(v) || std::abs(v) > 1e9) throw input_error("--bed-elevations", where, "bed ids must be integers");
+    if (v != std::floor(v) || std::abs(v) > 1e9)
+      throw input_error("--bed-elevations", where, "bed ids must be integers");
     return static_cast<int>(v);
   };
   if (std::filesystem::exists(text)) {
     const CsvTable t = read_csv(text, {"bed", "elevation"}, "--bed-elevations");
-    if (t.rows() == 0) throw input_error("--bed-elevations", text, "the file has no data rows (need columns bed,elevation)");
+    if (t.rows() == 0)
+      throw input_error("--bed-elevations", text,
+                        "the file has no data rows (need columns bed,elevation)");
     check_coordinates(t, {"elevation"}, text, "--bed-elevations");
     for (std::size_t r = 0; r < t.rows(); ++r)
-      out[bed_id(t.column("bed")[r], text + ": line " + std::to_string(t.line_of_row[r]))] = t.column("elevation")[r];
+      out[bed_id(t.column("bed")[r], text + ": line " + std::to_string(t.line_of_row[r]))] =
+          t.column("elevation")[r];
     return out;
   }
   std::stringstream ss(text);
@@ -140,7 +150,9 @@ std::map<int, double> read_bed_elevations(const std::string& text) {
   while (std::getline(ss, item, ',')) {
     const auto eq = item.find('=');
     if (eq == std::string::npos)
-      throw input_error("--bed-elevations", item, "expected bed=elevation (or an existing CSV file with columns bed,elevation)");
+      throw input_error(
+          "--bed-elevations", item,
+          "expected bed=elevation (or an existing CSV file with columns bed,elevation)");
     out[bed_id(parse_number(item.substr(0, eq), "--bed-elevations bed"), item)] =
         parse_length(item.substr(eq + 1), "--bed-elevations " + item.substr(0, eq));
   }
@@ -151,12 +163,17 @@ std::map<int, double> read_bed_elevations(const std::string& text) {
 // --growth-traces: bed,deposition_slip,x,y, every row a growth bed). A bed's rows must agree on
 // its deposition slip.
 fit::Traces traces_from_csv(const std::string& file, const std::string& field, bool growth_only) {
-  const std::vector<std::string> columns = growth_only ? std::vector<std::string>{"bed", "deposition_slip", "x", "y"}
-                                                       : std::vector<std::string>{"bed", "x", "y"};
-  const CsvTable t = read_csv(file, columns, field, growth_only ? std::vector<std::string>{} : std::vector<std::string>{"deposition_slip"});
+  const std::vector<std::string> columns =
+      growth_only ? std::vector<std::string>{"bed", "deposition_slip", "x", "y"}
+                  : std::vector<std::string>{"bed", "x", "y"};
+  const CsvTable t = read_csv(
+      file, columns, field,
+      growth_only ? std::vector<std::string>{} : std::vector<std::string>{"deposition_slip"});
   if (t.rows() == 0)
-    throw input_error(field, file, growth_only ? "the file has no data rows (need columns bed,deposition_slip,x,y)"
-                                               : "the file has no data rows (need columns bed,x,y)");
+    throw input_error(field, file,
+                      growth_only
+                          ? "the file has no data rows (need columns bed,deposition_slip,x,y)"
+                          : "the file has no data rows (need columns bed,x,y)");
   check_coordinates(t, {"x", "y"}, file, field);
   const bool slips = t.has("deposition_slip");
   fit::Traces traces;
@@ -167,19 +184,23 @@ fit::Traces traces_from_csv(const std::string& file, const std::string& field, b
     const auto r = static_cast<std::size_t>(k);
     const double bed = t.column("bed")[r];
     if (bed != std::floor(bed) || std::abs(bed) > 1e9)
-      throw input_error(field, file + ": line " + std::to_string(t.line_of_row[r]), "column bed must hold integers");
+      throw input_error(field, file + ": line " + std::to_string(t.line_of_row[r]),
+                        "column bed must hold integers");
     traces.bed.push_back(static_cast<int>(bed));
     traces.xy.col(k) << t.column("x")[r], t.column("y")[r];
     if (!slips) continue;
     const double d = t.column("deposition_slip")[r];
     const std::string at = file + ": line " + std::to_string(t.line_of_row[r]);
-    if (std::abs(d) > kMaxCoordinate) throw input_error(field, at, "column deposition_slip must lie within +-1e6 length units");
+    if (std::abs(d) > kMaxCoordinate)
+      throw input_error(field, at, "column deposition_slip must lie within +-1e6 length units");
     const auto [it, fresh] = first.try_emplace(static_cast<int>(bed), d, t.line_of_row[r]);
     const bool same = std::isnan(d) ? std::isnan(it->second.first) : d == it->second.first;
     if (!fresh && !same)
-      throw input_error(field, at, "column deposition_slip: bed " + std::to_string(static_cast<int>(bed)) +
-                                       " has another deposition slip on line " + std::to_string(it->second.second) +
-                                       " (a bed's rows must agree; empty: a pre-growth bed)");
+      throw input_error(field, at,
+                        "column deposition_slip: bed " + std::to_string(static_cast<int>(bed)) +
+                            " has another deposition slip on line " +
+                            std::to_string(it->second.second) +
+                            " (a bed's rows must agree; empty: a pre-growth bed)");
   }
   for (const auto& [bed, d] : first)
     if (!std::isnan(d.first)) traces.deposition_slip[bed] = d.first;
@@ -195,21 +216,28 @@ void growth_slip_defaults(Input& in) {
   if (reach == 0) return;
   const fit::ParamSpec& slip = in.defaults.spec[fit::kSlip];
   const double width = std::max(std::abs(slip.upper - slip.lower), 0.5 * std::abs(reach));
-  if (reach > 0) set_spec(in.defaults, fit::kSlip, reach + 0.5 * width, reach, reach + width);
-  else set_spec(in.defaults, fit::kSlip, reach - 0.5 * width, reach - width, reach);
+  if (reach > 0)
+    set_spec(in.defaults, fit::kSlip, reach + 0.5 * width, reach, reach + width);
+  else
+    set_spec(in.defaults, fit::kSlip, reach - 0.5 * width, reach - width, reach);
 }
 
 // --growth-traces run: the growth-bed tops of the fitted frame (as `tridem export growth-traces`).
 fit::Traces run_growth_traces(const RunData& run, const Input& in, const FitInputOptions& o) {
   if (in.frames.size() != 1)
+    throw input_error(
+        "--growth-traces", o.growth_traces,
+        "takes the run file's growth beds in a fit of one frame (--frame last or a step), not of " +
+            std::to_string(in.frames.size()) + " frames");
+  if (!has_growth(run))
     throw input_error("--growth-traces", o.growth_traces,
-                      "takes the run file's growth beds in a fit of one frame (--frame last or a step), not of " +
-                          std::to_string(in.frames.size()) + " frames");
-  if (!has_growth(run)) throw input_error("--growth-traces", o.growth_traces, o.run + " has no growth strata (/particles/deposited_step)");
+                      o.run + " has no growth strata (/particles/deposited_step)");
   fit::Traces t;
   const GrowthObservations g = growth_observations(run, in.frames.back());
   if (g.traces.empty())
-    throw input_error("--growth-traces", o.growth_traces, "no growth bed of " + o.run + " was deposited by frame " + std::to_string(in.frames.back()));
+    throw input_error("--growth-traces", o.growth_traces,
+                      "no growth bed of " + o.run + " was deposited by frame " +
+                          std::to_string(in.frames.back()));
   t.xy.resize(2, static_cast<Eigen::Index>(g.traces.size()));
   for (std::size_t k = 0; k < g.traces.size(); ++k) {
     t.xy.col(static_cast<Eigen::Index>(k)) = Eigen::Vector2d(g.traces[k].x, g.traces[k].y);
@@ -223,13 +251,16 @@ fit::Traces run_growth_traces(const RunData& run, const Input& in, const FitInpu
 void add_growth_traces(Input& in, const FitInputOptions& o, const std::optional<RunData>& run) {
   const bool from_run = o.growth_traces == "run";
   if (from_run && (!run || !o.pairs.empty() || !o.traces.empty()))
-    throw input_error("--growth-traces", o.growth_traces, "`run` takes the growth beds of a run-file fit (RUN.h5)");
-  const fit::Traces growth = from_run ? run_growth_traces(*run, in, o) : traces_from_csv(o.growth_traces, "--growth-traces", true);
+    throw input_error("--growth-traces", o.growth_traces,
+                      "`run` takes the growth beds of a run-file fit (RUN.h5)");
+  const fit::Traces growth = from_run ? run_growth_traces(*run, in, o)
+                                      : traces_from_csv(o.growth_traces, "--growth-traces", true);
   fit::Traces& traces = in.problem.traces;
   for (int bed : growth.bed)
     if (std::find(traces.bed.begin(), traces.bed.end(), bed) != traces.bed.end())
       throw input_error("--growth-traces", o.growth_traces,
-                        "bed " + std::to_string(bed) + " is also a bed of --traces (growth beds need their own ids)");
+                        "bed " + std::to_string(bed) +
+                            " is also a bed of --traces (growth beds need their own ids)");
   const Eigen::Index n0 = traces.xy.cols();
   traces.xy.conservativeResize(2, n0 + growth.xy.cols());
   traces.xy.rightCols(growth.xy.cols()) = growth.xy;
@@ -239,7 +270,8 @@ void add_growth_traces(Input& in, const FitInputOptions& o, const std::optional<
     in.bed = traces.bed;
     growth_slip_defaults(in);
   }
-  in.description += from_run ? " + the run's growth-bed tops" : " + growth traces " + o.growth_traces;
+  in.description +=
+      from_run ? " + the run's growth-bed tops" : " + growth traces " + o.growth_traces;
 }
 
 Input read_traces_csv(const FitInputOptions& o) {
@@ -249,7 +281,8 @@ Input read_traces_csv(const FitInputOptions& o) {
   in.problem.traces.elevation = read_bed_elevations(o.bed_elevations);
   in.bed = in.problem.traces.bed;
   for (const auto& [bed, e] : in.problem.traces.elevation)
-    if (std::find(in.problem.traces.bed.begin(), in.problem.traces.bed.end(), bed) == in.problem.traces.bed.end())
+    if (std::find(in.problem.traces.bed.begin(), in.problem.traces.bed.end(), bed) ==
+        in.problem.traces.bed.end())
       throw input_error("--bed-elevations", bed, "no trace in " + o.traces + " has this bed id");
   in.description = "traces " + o.traces;
   require_width(in.problem.traces.xy, "--traces", o.traces, "x");
@@ -273,7 +306,8 @@ long parse_step(const std::string& text, const std::string& field) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used == 0 || used != text.size() || v < 0) throw input_error(field, text, "must be a step number >= 0");
+  if (used == 0 || used != text.size() || v < 0)
+    throw input_error(field, text, "must be a step number >= 0");
   return v;
 }
 
@@ -291,7 +325,9 @@ double cover_thickness(const RunData& run) {
 }
 
 // Whether a frame has slipped in the run's sense (slip > 0 reverse, < 0 normal).
-bool slipped(const RunData& run, const RunFrame& f) { return f.slip * dem::slip_sign(run.sense) > 0; }
+bool slipped(const RunData& run, const RunFrame& f) {
+  return f.slip * dem::slip_sign(run.sense) > 0;
+}
 
 // --frame: "last", "all", a step, or a comma list of steps and "last"; sorted, unique.
 std::vector<long> selected_frames(const FitInputOptions& o, const RunData& run) {
@@ -308,11 +344,14 @@ std::vector<long> selected_frames(const FitInputOptions& o, const RunData& run) 
     } else {
       const long step = parse_step(item, "--frame");
       if (!run.frames.count(step))
-        throw input_error("--frame", item, "no such frame in " + o.run + " (frames: " + available_frames(run) + ")");
+        throw input_error("--frame", item,
+                          "no such frame in " + o.run + " (frames: " + available_frames(run) + ")");
       steps.insert(step);
     }
   }
-  if (steps.empty()) throw input_error("--frame", o.frame, "expected last, all, a frame step or a comma list of them");
+  if (steps.empty())
+    throw input_error("--frame", o.frame,
+                      "expected last, all, a frame step or a comma list of them");
   return {steps.begin(), steps.end()};
 }
 
@@ -320,10 +359,14 @@ std::vector<long> selected_frames(const FitInputOptions& o, const RunData& run) 
 // was bonded (/particles/initial_position) at the slip of its bonding step (deposited_step +
 // growth_settle_steps) to its frame position: Pairs::slip_start_fraction = that slip / the last
 // frame's slip (docs/fit.md "Growth strata"). Appended after the pre-growth discs, frame by frame.
-void add_growth_discs(Input& in, const FitInputOptions& o, const RunData& run, const std::vector<long>& steps) {
-  if (!has_growth(run)) throw input_error("--growth-discs", o.run, "the run has no growth strata (/particles/deposited_step)");
+void add_growth_discs(Input& in, const FitInputOptions& o, const RunData& run,
+                      const std::vector<long>& steps) {
+  if (!has_growth(run))
+    throw input_error("--growth-discs", o.run,
+                      "the run has no growth strata (/particles/deposited_step)");
   const double last_slip = run.frames.at(steps.back()).slip;
-  if (last_slip == 0) throw input_error("--growth-discs", o.frame, "the last fitted frame has no slip");
+  if (last_slip == 0)
+    throw input_error("--growth-discs", o.frame, "the last fitted frame has no slip");
   fit::Pairs& pairs = in.problem.pairs;
   const Eigen::Index n0 = pairs.initial.cols();
   std::vector<Eigen::Vector2d> initial, observed;
@@ -331,14 +374,17 @@ void add_growth_discs(Input& in, const FitInputOptions& o, const RunData& run, c
   for (long step : steps) {
     const double frame_fraction = run.frames.at(step).slip / last_slip;
     for (const GrowthDisc& d : growth_observations(run, step).discs) {
-      const long bonded = run.deposited_step[static_cast<std::size_t>(d.id)] + run.growth_settle_steps;
+      const long bonded =
+          run.deposited_step[static_cast<std::size_t>(d.id)] + run.growth_settle_steps;
       initial.push_back(d.deposition_position);
       observed.push_back(d.position);
       start.push_back(slip_between(run, 0, bonded) / last_slip);
       end.push_back(frame_fraction);
     }
   }
-  if (initial.empty()) throw input_error("--growth-discs", o.frame, "no growth disc of " + o.run + " was bonded by the fitted frame(s)");
+  if (initial.empty())
+    throw input_error("--growth-discs", o.frame,
+                      "no growth disc of " + o.run + " was bonded by the fitted frame(s)");
   const auto n = n0 + static_cast<Eigen::Index>(initial.size());
   pairs.initial.conservativeResize(2, n);
   pairs.observed.conservativeResize(2, n);
@@ -361,7 +407,8 @@ void add_growth_discs(Input& in, const FitInputOptions& o, const RunData& run, c
 // frame's. A single frame's p/s trades off against the tip along the fault almost exactly; the
 // history separates them (docs/fit.md).
 Input read_run_frame(const FitInputOptions& o, const RunData& run) {
-  if (run.frames.empty()) throw input_error("RUN", o.run, "the run file has no frames (/frames is empty)");
+  if (run.frames.empty())
+    throw input_error("RUN", o.run, "the run file has no frames (/frames is empty)");
   const std::vector<long> steps = selected_frames(o, run);
   const RunFrame& last = run.frames.at(steps.back());
   if (steps.size() > 1 && !slipped(run, last))
@@ -370,9 +417,12 @@ Input read_run_frame(const FitInputOptions& o, const RunData& run) {
                           (run.sense == dem::Sense::normal ? "< 0 (normal fault)" : "> 0"));
   for (long step : steps)
     if (steps.size() > 1 && !slipped(run, run.frames.at(step)))
-      throw input_error("--frame", std::to_string(step), "a frame with zero slip cannot join a multi-frame fit");
+      throw input_error("--frame", std::to_string(step),
+                        "a frame with zero slip cannot join a multi-frame fit");
   const std::vector<Eigen::Index> ids = free_discs(run);
-  if (ids.empty()) throw input_error("RUN", o.run, "the run file has no free cover discs (/particles/kind all welded)");
+  if (ids.empty())
+    throw input_error("RUN", o.run,
+                      "the run file has no free cover discs (/particles/kind all welded)");
   Input in;
   in.problem.mode = fit::Mode::pairs;
   const auto per_frame = static_cast<Eigen::Index>(ids.size());
@@ -390,10 +440,12 @@ Input read_run_frame(const FitInputOptions& o, const RunData& run) {
     }
   }
   if (run.bed.size() == run.kind.size())
-    for (std::size_t k = 0; k < ids.size(); ++k) in.bed.push_back(run.bed[static_cast<std::size_t>(ids[k])]);
+    for (std::size_t k = 0; k < ids.size(); ++k)
+      in.bed.push_back(run.bed[static_cast<std::size_t>(ids[k])]);
   in.frames = steps;
   if (steps.size() == 1) {
-    in.description = o.run + " frame " + std::to_string(steps.back()) + " (slip " + std::to_string(last.slip) + ")";
+    in.description = o.run + " frame " + std::to_string(steps.back()) + " (slip " +
+                     std::to_string(last.slip) + ")";
     in.store_name = std::to_string(steps.back());
   } else {
     in.description = o.run + " frames";
@@ -417,7 +469,8 @@ Input read_run_frame(const FitInputOptions& o, const RunData& run) {
   // wide there): down to one cover thickness.
   set_spec(in.defaults, fit::kTipY, run.tip_y, run.tip_y - t, run.tip_y + 0.5 * t);
   const double slip = last.slip;
-  set_spec(in.defaults, fit::kSlip, slip, std::min(0.5 * slip, 1.5 * slip), std::max(0.5 * slip, 1.5 * slip));
+  set_spec(in.defaults, fit::kSlip, slip, std::min(0.5 * slip, 1.5 * slip),
+           std::max(0.5 * slip, 1.5 * slip));
   in.default_free = {fit::kPs, fit::kApex, fit::kSlip};
   return in;
 }
@@ -443,19 +496,25 @@ Eigen::Matrix2Xd positions_at(const RunData& run, long a, long b, const Eigen::M
 
 Input read_run_velocity(const FitInputOptions& o, const RunData& run) {
   const auto us = o.velocity.find('_');
-  if (us == std::string::npos) throw input_error("--velocity", o.velocity, "expected a window a_b, e.g. 132000_165000");
+  if (us == std::string::npos)
+    throw input_error("--velocity", o.velocity, "expected a window a_b, e.g. 132000_165000");
   const long a = parse_step(o.velocity.substr(0, us), "--velocity");
   const long b = parse_step(o.velocity.substr(us + 1), "--velocity");
   const auto it = run.displacement.find({a, b});
   if (it == run.displacement.end()) {
     std::string have;
-    for (const auto& [w, d] : run.displacement) have += (have.empty() ? "" : ", ") + std::to_string(w.first) + "_" + std::to_string(w.second);
-    throw input_error("--velocity", o.velocity, "no such displacement window in " + o.run + " (windows: " + (have.empty() ? "none" : have) + ")");
+    for (const auto& [w, d] : run.displacement)
+      have += (have.empty() ? "" : ", ") + std::to_string(w.first) + "_" + std::to_string(w.second);
+    throw input_error("--velocity", o.velocity,
+                      "no such displacement window in " + o.run +
+                          " (windows: " + (have.empty() ? "none" : have) + ")");
   }
   const Eigen::Matrix2Xd& d = it->second;
   const Eigen::Matrix2Xd start = positions_at(run, a, b, d);
   const std::vector<Eigen::Index> ids = free_discs(run);
-  if (ids.empty()) throw input_error("RUN", o.run, "the run file has no free cover discs (/particles/kind all welded)");
+  if (ids.empty())
+    throw input_error("RUN", o.run,
+                      "the run file has no free cover discs (/particles/kind all welded)");
   Input in;
   in.problem.mode = fit::Mode::velocity;
   in.problem.velocity.position.resize(2, static_cast<Eigen::Index>(ids.size()));
@@ -474,11 +533,16 @@ Input read_run_velocity(const FitInputOptions& o, const RunData& run) {
   double best = 1e300;
   for (std::size_t k = 0; k < run.tip.step.size(); ++k) {
     const double dist = std::abs(static_cast<double>(run.tip.step[k]) - mid);
-    if (dist < best) { best = dist; tx = run.tip.x[k]; ty = run.tip.y[k]; }
+    if (dist < best) {
+      best = dist;
+      tx = run.tip.x[k];
+      ty = run.tip.y[k];
+    }
   }
   const Extent e = extent_of(in.problem.velocity.position);
   set_spec(in.defaults, fit::kTipX, std::clamp(tx, e.x_min, e.x_max), e.x_min, e.x_max);
-  set_spec(in.defaults, fit::kTipY, std::clamp(ty, run.basement_top_y, e.y_max), run.basement_top_y, e.y_max);
+  set_spec(in.defaults, fit::kTipY, std::clamp(ty, run.basement_top_y, e.y_max), run.basement_top_y,
+           e.y_max);
   // Signed: a normal run's hanging wall moves down-dip (trishear slip < 0).
   const double increment = slip_between(run, a, b);
   set_spec(in.defaults, fit::kSlip, increment, std::min(0.5 * increment, 1.5 * increment),
@@ -498,25 +562,32 @@ fit::ParameterSet resolve_parameters(const Input& in, const FitInputOptions& o) 
     for (const auto& name : o.free)
       for (fit::Param p : params_named(name, "--free")) free.insert(p);
   }
-  if (o.dip_deg && !std::isfinite(*o.dip_deg)) throw input_error("--dip", *o.dip_deg, "must be a finite number");
+  if (o.dip_deg && !std::isfinite(*o.dip_deg))
+    throw input_error("--dip", *o.dip_deg, "must be a finite number");
   std::set<fit::Param> explicit_bounds;
   for (const auto& item : o.bounds) {
     const auto eq = item.find('='), colon = item.find(':');
     if (eq == std::string::npos || colon == std::string::npos || colon < eq)
-      throw input_error("--bounds", item, "expected name=lower:upper, e.g. ps=0:5 (angles in degrees)");
+      throw input_error("--bounds", item,
+                        "expected name=lower:upper, e.g. ps=0:5 (angles in degrees)");
     const std::string name = item.substr(0, eq);
-    if (name == "tip") throw input_error("--bounds", item, "give tip_x and tip_y bounds separately");
+    if (name == "tip")
+      throw input_error("--bounds", item, "give tip_x and tip_y bounds separately");
     const fit::Param p = fit::param_from_name(name, "--bounds");
-    const double lo = parse_value(p, item.substr(eq + 1, colon - eq - 1), "--bounds " + name + " lower");
+    const double lo =
+        parse_value(p, item.substr(eq + 1, colon - eq - 1), "--bounds " + name + " lower");
     const double hi = parse_value(p, item.substr(colon + 1), "--bounds " + name + " upper");
-    if (!(lo < hi)) throw input_error("--bounds", item, "lower bound must be below the upper bound");
+    if (!(lo < hi))
+      throw input_error("--bounds", item, "lower bound must be below the upper bound");
     set.spec[p].lower = internal(p, lo);
     set.spec[p].upper = internal(p, hi);
     explicit_bounds.insert(p);
   }
   if (o.ps_min) {  // the paper's bound p/s >= 1 (Finch et al. 2003: the tip outruns the slip)
     if (!(*o.ps_min >= 0 && *o.ps_min < set.spec[fit::kPs].upper))
-      throw input_error("--ps-min", *o.ps_min, "must lie in [0, the upper p/s bound " + std::to_string(set.spec[fit::kPs].upper) + ")");
+      throw input_error(
+          "--ps-min", *o.ps_min,
+          "must lie in [0, the upper p/s bound " + std::to_string(set.spec[fit::kPs].upper) + ")");
     set.spec[fit::kPs].lower = *o.ps_min;
     explicit_bounds.insert(fit::kPs);
   }
@@ -526,11 +597,16 @@ fit::ParameterSet resolve_parameters(const Input& in, const FitInputOptions& o) 
     const std::string name = item.substr(0, eq);
     for (fit::Param p : params_named(name, "--fix")) {
       if (eq != std::string::npos) {
-        if (name == "tip") throw input_error("--fix", item, "fix tip_x and tip_y separately (or --fix tip to hold the default tip)");
+        if (name == "tip")
+          throw input_error(
+              "--fix", item,
+              "fix tip_x and tip_y separately (or --fix tip to hold the default tip)");
         set.spec[p].value = internal(p, parse_value(p, item.substr(eq + 1), "--fix " + name));
       }
-      if (explicit_bounds.count(p) && (set.spec[p].value < set.spec[p].lower || set.spec[p].value > set.spec[p].upper))
-        throw input_error("--fix", item, "the fixed value lies outside the --bounds given for " + name);
+      if (explicit_bounds.count(p) &&
+          (set.spec[p].value < set.spec[p].lower || set.spec[p].value > set.spec[p].upper))
+        throw input_error("--fix", item,
+                          "the fixed value lies outside the --bounds given for " + name);
       fixed.insert(p);
       free.erase(p);
     }
@@ -544,10 +620,12 @@ fit::ParameterSet resolve_parameters(const Input& in, const FitInputOptions& o) 
     const auto p = static_cast<fit::Param>(i);
     set.spec[p].free = free.count(p) > 0;
     // A reference value outside user bounds moves to their middle.
-    if (set.spec[p].free && (set.spec[p].value < set.spec[p].lower || set.spec[p].value > set.spec[p].upper))
+    if (set.spec[p].free &&
+        (set.spec[p].value < set.spec[p].lower || set.spec[p].value > set.spec[p].upper))
       set.spec[p].value = 0.5 * (set.spec[p].lower + set.spec[p].upper);
   }
-  if (set.free_count() == 0) throw input_error("--free", "(none)", "at least one parameter must be free");
+  if (set.free_count() == 0)
+    throw input_error("--free", "(none)", "at least one parameter must be free");
   // Library rules (domains, bounds), quoted with the CLI's degrees.
   set.validate();
   return set;
@@ -563,14 +641,16 @@ double parse_number(const std::string& text, const std::string& field) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used == 0 || used != text.size() || !std::isfinite(v)) throw input_error(field, text, "must be a finite number");
+  if (used == 0 || used != text.size() || !std::isfinite(v))
+    throw input_error(field, text, "must be a finite number");
   return v;
 }
 
 std::vector<Eigen::Index> free_discs(const RunData& run) {
   std::vector<Eigen::Index> ids;
   for (Eigen::Index k = 0; k < run.initial_position.cols(); ++k)
-    if (run.kind[static_cast<std::size_t>(k)] == 0 && deposited_by(run, static_cast<std::size_t>(k), -1))
+    if (run.kind[static_cast<std::size_t>(k)] == 0 &&
+        deposited_by(run, static_cast<std::size_t>(k), -1))
       ids.push_back(k);
   return ids;
 }
@@ -580,19 +660,24 @@ GrowthObservations growth_observations(const RunData& run, long step, const std:
   if (!has_growth(run)) return out;
   const auto frame = run.frames.find(step);
   if (frame == run.frames.end())
-    throw input_error(field, std::to_string(step), "no such frame (frames: " + available_frames(run) + ")");
+    throw input_error(field, std::to_string(step),
+                      "no such frame (frames: " + available_frames(run) + ")");
   const RunFrame& f = frame->second;
-  const auto slip_of_bed = [&](int bed) { return run.bed_deposited_slip[static_cast<std::size_t>(bed)]; };
+  const auto slip_of_bed = [&](int bed) {
+    return run.bed_deposited_slip[static_cast<std::size_t>(bed)];
+  };
   for (std::size_t k = 0; k < run.deposited_step.size(); ++k) {
     const long deposited = static_cast<long>(run.deposited_step[k]);
     if (deposited < 0 || run.kind[k] != 0 || deposited + run.growth_settle_steps > step) continue;
     const auto id = static_cast<Eigen::Index>(k);
-    out.discs.push_back({id, run.bed[k], slip_of_bed(run.bed[k]), run.initial_position.col(id), f.position.col(id)});
+    out.discs.push_back({id, run.bed[k], slip_of_bed(run.bed[k]), run.initial_position.col(id),
+                         f.position.col(id)});
   }
   // Bed tops as dem::surface_profile of a simulation trims them: not within one disc diameter
   // of a side wall (the left one moved with the hanging wall).
   const int beds = static_cast<int>(run.bed_deposited_step.size());
-  const std::vector<dem::SurfaceProfile> tops = dem::bed_tops(f.position, run.radius, run.bed, beds, run.width);
+  const std::vector<dem::SurfaceProfile> tops =
+      dem::bed_tops(f.position, run.radius, run.bed, beds, run.width);
   const double left = f.slip * std::cos(run.fault_dip_deg * kRadPerDeg) + 2 * dem::kMaxRadius;
   const double right = run.width - 2 * dem::kMaxRadius;
   for (int bed = 0; bed < beds; ++bed) {
@@ -600,7 +685,8 @@ GrowthObservations growth_observations(const RunData& run, long step, const std:
     if (deposited < 0 || deposited > step) continue;
     const dem::SurfaceProfile& top = tops[static_cast<std::size_t>(bed)];
     for (std::size_t q = 0; q < top.x.size(); ++q)
-      if (top.x[q] >= left && top.x[q] <= right) out.traces.push_back({bed, slip_of_bed(bed), top.x[q], top.y[q]});
+      if (top.x[q] >= left && top.x[q] <= right)
+        out.traces.push_back({bed, slip_of_bed(bed), top.x[q], top.y[q]});
   }
   return out;
 }

@@ -17,26 +17,26 @@ namespace tridem::app {
 
 // The flags that choose and shape the problem.
 struct FitInputOptions {
-  std::string run;                     // positional RUN.h5
-  std::string frame = "last";          // last, all, a step or a comma list
+  std::string run;             // positional RUN.h5
+  std::string frame = "last";  // last, all, a step or a comma list
   std::string pairs, traces, bed_elevations, velocity;
-  std::string growth_traces;           // --growth-traces: bed,deposition_slip,x,y (docs/fit.md), or
-                                       // "run": the run file's own growth-bed tops at the frame
-  bool growth_discs = false;           // --growth-discs: a growth run's bonded growth discs join a
-                                       // run-file frame fit, from their bonding position and slip
+  std::string growth_traces;  // --growth-traces: bed,deposition_slip,x,y (docs/fit.md), or
+                              // "run": the run file's own growth-bed tops at the frame
+  bool growth_discs = false;  // --growth-discs: a growth run's bonded growth discs join a
+                              // run-file frame fit, from their bonding position and slip
   std::optional<double> dip_deg;
   double s = 1.0;
   std::vector<std::string> free, fix, bounds;
-  std::optional<double> ps_min;        // --ps-min: lower p/s bound (after --bounds)
+  std::optional<double> ps_min;  // --ps-min: lower p/s bound (after --bounds)
 };
 
 struct FitInput {
-  fit::FitProblem problem;             // parameters resolved and validated
-  std::string description;             // for the summary and the record's `input`
-  std::string store_name;              // run-file modes: /fit/<store_name>
-  std::vector<int> bed;                // bed of each observation, for the figure (may be empty;
-                                       // multi-frame: of each disc of one frame)
-  std::vector<long> frames;            // run-file frame mode: the frames fitted (ascending)
+  fit::FitProblem problem;   // parameters resolved and validated
+  std::string description;   // for the summary and the record's `input`
+  std::string store_name;    // run-file modes: /fit/<store_name>
+  std::vector<int> bed;      // bed of each observation, for the figure (may be empty;
+                             // multi-frame: of each disc of one frame)
+  std::vector<long> frames;  // run-file frame mode: the frames fitted (ascending)
 };
 
 // Reads the input `o` names: --pairs or --traces CSV, else the run file `run` (read from o.run
@@ -46,22 +46,23 @@ FitInput read_fit_input(const FitInputOptions& o, const std::optional<RunData>& 
 
 // The growth observations of a run's frame (docs/run-file.md "Growth strata"; none without growth).
 struct GrowthDisc {
-  Eigen::Index id;                     // disc id in the run file
-  int bed;                             // its growth bed
-  double deposition_slip;              // signed slip at its bed's deposition [length]
-  Eigen::Vector2d deposition_position; // where it was bonded (/particles/initial_position)
-  Eigen::Vector2d position;            // at the frame
+  Eigen::Index id;                      // disc id in the run file
+  int bed;                              // its growth bed
+  double deposition_slip;               // signed slip at its bed's deposition [length]
+  Eigen::Vector2d deposition_position;  // where it was bonded (/particles/initial_position)
+  Eigen::Vector2d position;             // at the frame
 };
-struct GrowthTracePoint {              // a point of a growth bed's top at the frame
+struct GrowthTracePoint {  // a point of a growth bed's top at the frame
   int bed;
   double deposition_slip, x, y;
 };
 struct GrowthObservations {
-  std::vector<GrowthDisc> discs;       // free growth discs bonded by the frame, in id order
+  std::vector<GrowthDisc> discs;         // free growth discs bonded by the frame, in id order
   std::vector<GrowthTracePoint> traces;  // bed-top traces of the beds deposited by the frame
 };
 // Throws InputError naming `field` if the run has no frame `step`.
-GrowthObservations growth_observations(const RunData& run, long step, const std::string& field = "--frame");
+GrowthObservations growth_observations(const RunData& run, long step,
+                                       const std::string& field = "--frame");
 
 // Indices of the free (not welded) pre-growth cover discs of a run (growth discs excluded).
 std::vector<Eigen::Index> free_discs(const RunData& run);

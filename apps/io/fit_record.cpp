@@ -31,7 +31,9 @@ std::string reported_name(fit::Param p) {
 }
 
 // Physical value as reported at this interface (degrees for angles).
-double shown(fit::Param p, double v) { return fit::is_angle(p) ? v / kRadPerDeg : v; }
+double shown(fit::Param p, double v) {
+  return fit::is_angle(p) ? v / kRadPerDeg : v;
+}
 
 std::optional<fit::Param> param_named(const std::string& name) {
   for (int i = 0; i < fit::kParamCount; ++i)
@@ -80,7 +82,8 @@ std::vector<std::string> free_names(const FitRecord& r) {
 
 json to_json(const FitRecord& r) {
   json j;
-  for (int i = 0; i < fit::kParamCount; ++i) j[reported_name(static_cast<fit::Param>(i))] = r.param[i].value;
+  for (int i = 0; i < fit::kParamCount; ++i)
+    j[reported_name(static_cast<fit::Param>(i))] = r.param[i].value;
   json sigma = json::object();
   json bounds = json::object();
   for (int i = 0; i < fit::kParamCount; ++i) {
@@ -142,9 +145,14 @@ json to_json(const FitRecord& r) {
       nodes.push_back(node);
     }
     const FitProfileRecord& p = r.profile;
-    j["ps_profile"] = {{"ps", p.ps},         {"rms", p.rms},     {"cost", p.cost},
-                       {"points", p.points}, {"stride", p.stride}, {"refitted", nodes},
-                       {"converged", p.converged}, {"iterations", p.iterations}};
+    j["ps_profile"] = {{"ps", p.ps},
+                       {"rms", p.rms},
+                       {"cost", p.cost},
+                       {"points", p.points},
+                       {"stride", p.stride},
+                       {"refitted", nodes},
+                       {"converged", p.converged},
+                       {"iterations", p.iterations}};
     j["profile_seconds"] = p.seconds;
     j["profile_restarted"] = p.restarted;
     j["profile_improved"] = p.improved;
@@ -152,14 +160,15 @@ json to_json(const FitRecord& r) {
   return j;
 }
 
-double json_number(const json& j, const std::string& key, const fs::path& path, const std::string& field,
-                   std::optional<double> fallback = std::nullopt) {
+double json_number(const json& j, const std::string& key, const fs::path& path,
+                   const std::string& field, std::optional<double> fallback = std::nullopt) {
   const auto it = j.find(key);
   if (it == j.end() || it->is_null()) {
     if (fallback) return *fallback;
     throw input_error(field, path.string(), "fit JSON has no number \"" + key + "\"");
   }
-  if (!it->is_number()) throw input_error(field, path.string(), "fit JSON \"" + key + "\" is not a number");
+  if (!it->is_number())
+    throw input_error(field, path.string(), "fit JSON \"" + key + "\" is not a number");
   return it->get<double>();
 }
 
@@ -194,7 +203,8 @@ FitMapRecord map_from_json(const json& m, const fs::path& path, const std::strin
     map.apex_deg = m.at("apex_deg").get<std::vector<double>>();
     const auto rows = m.at("rms").get<std::vector<std::vector<double>>>();
     if (rows.size() != map.ps.size()) throw std::invalid_argument("rms rows");
-    map.rms.resize(static_cast<Eigen::Index>(map.ps.size()), static_cast<Eigen::Index>(map.apex_deg.size()));
+    map.rms.resize(static_cast<Eigen::Index>(map.ps.size()),
+                   static_cast<Eigen::Index>(map.apex_deg.size()));
     for (std::size_t i = 0; i < rows.size(); ++i) {
       if (rows[i].size() != map.apex_deg.size()) throw std::invalid_argument("rms columns");
       for (std::size_t k = 0; k < rows[i].size(); ++k)
@@ -210,8 +220,9 @@ FitMapRecord map_from_json(const json& m, const fs::path& path, const std::strin
     }
     read_if(m, "best_fit_rms", map.best_fit_rms);
   } catch (const std::exception&) {
-    throw input_error(field, path.string(),
-                      "fit JSON \"misfit_map\" must hold ps (P), apex_deg (A) and rms (P rows of A numbers)");
+    throw input_error(
+        field, path.string(),
+        "fit JSON \"misfit_map\" must hold ps (P), apex_deg (A) and rms (P rows of A numbers)");
   }
   return map;
 }
@@ -231,7 +242,8 @@ FitProfileRecord profile_from_json(const json& p) {
     for (const auto& node : *nodes) {
       fit::Vector v;
       v.fill(NAN);
-      for (int i = 0; i < fit::kParamCount && node.is_object(); ++i) read_if(node, reported_name(static_cast<fit::Param>(i)), v[i]);
+      for (int i = 0; i < fit::kParamCount && node.is_object(); ++i)
+        read_if(node, reported_name(static_cast<fit::Param>(i)), v[i]);
       profile.refitted.push_back(v);
     }
   return profile;
@@ -277,8 +289,10 @@ void write_fit_group(h5::Group& g, const FitRecord& r) {
     g.write("profile_cost", r.profile.cost);
     g.set_attr("profile_points", static_cast<std::int64_t>(r.profile.points));
     g.set_attr("profile_stride", static_cast<std::int64_t>(r.profile.stride));
-    g.write("profile_converged", std::vector<std::int8_t>(r.profile.converged.begin(), r.profile.converged.end()));
-    g.write("profile_iterations", std::vector<std::int32_t>(r.profile.iterations.begin(), r.profile.iterations.end()));
+    g.write("profile_converged",
+            std::vector<std::int8_t>(r.profile.converged.begin(), r.profile.converged.end()));
+    g.write("profile_iterations",
+            std::vector<std::int32_t>(r.profile.iterations.begin(), r.profile.iterations.end()));
   }
   if (!r.map.ps.empty()) {
     g.write("misfit_ps", r.map.ps);
@@ -289,7 +303,8 @@ void write_fit_group(h5::Group& g, const FitRecord& r) {
     g.set_attr("misfit_minimum_ps", r.map.minimum_ps);
     g.set_attr("misfit_minimum_apex_deg", r.map.minimum_apex_deg);
     g.set_attr("misfit_minimum_rms", r.map.minimum_rms);
-    g.set_attr("misfit_minimum_converged", static_cast<std::int64_t>(r.map.minimum_converged ? 1 : 0));
+    g.set_attr("misfit_minimum_converged",
+               static_cast<std::int64_t>(r.map.minimum_converged ? 1 : 0));
     g.set_attr("misfit_best_fit_rms", r.map.best_fit_rms);
   }
 }
@@ -340,7 +355,8 @@ FitRecord read_group(const h5::Group& g, const std::string& where, const std::st
       try {
         r.frames.push_back(std::stol(step));
       } catch (const std::exception&) {
-        throw input_error(field, where, "attribute frames must be a comma list of steps, got " + list);
+        throw input_error(field, where,
+                          "attribute frames must be a comma list of steps, got " + list);
       }
     }
   }
@@ -348,8 +364,10 @@ FitRecord read_group(const h5::Group& g, const std::string& where, const std::st
     r.profile.ps = g.read_doubles("profile_ps");
     r.profile.rms = g.read_doubles("profile_rms");
     r.profile.cost = g.read_doubles("profile_cost");
-    if (g.has_attr("profile_points")) r.profile.points = static_cast<int>(g.attr_int64("profile_points"));
-    if (g.has_attr("profile_stride")) r.profile.stride = static_cast<int>(g.attr_int64("profile_stride"));
+    if (g.has_attr("profile_points"))
+      r.profile.points = static_cast<int>(g.attr_int64("profile_points"));
+    if (g.has_attr("profile_stride"))
+      r.profile.stride = static_cast<int>(g.attr_int64("profile_stride"));
     if (g.exists("profile_converged"))
       for (std::int8_t c : g.read_int8("profile_converged")) r.profile.converged.push_back(c == 1);
     if (g.exists("profile_iterations"))
@@ -361,9 +379,10 @@ FitRecord read_group(const h5::Group& g, const std::string& where, const std::st
     const std::string at = g.file_name() + ":" + g.path() + "/misfit_rms";
     const std::vector<std::size_t> shape = g.shape("misfit_rms");
     if (shape.size() != 2 || shape[0] != r.map.ps.size() || shape[1] != r.map.apex_deg.size())
-      throw input_error(field, at, "misfit_rms must be a " + std::to_string(r.map.ps.size()) + " x " +
-                                            std::to_string(r.map.apex_deg.size()) +
-                                            " dataset (misfit_ps x misfit_apex_deg)");
+      throw input_error(field, at,
+                        "misfit_rms must be a " + std::to_string(r.map.ps.size()) + " x " +
+                            std::to_string(r.map.apex_deg.size()) +
+                            " dataset (misfit_ps x misfit_apex_deg)");
     try {
       r.map.rms = g.read_matrix("misfit_rms");
     } catch (const h5::Error&) {
@@ -375,7 +394,8 @@ FitRecord read_group(const h5::Group& g, const std::string& where, const std::st
     r.map.minimum_apex_deg = number("misfit_minimum_apex_deg", NAN);
     r.map.minimum_rms = number("misfit_minimum_rms", NAN);
     r.map.best_fit_rms = number("misfit_best_fit_rms", NAN);
-    if (g.has_attr("misfit_minimum_converged")) r.map.minimum_converged = g.attr_int64("misfit_minimum_converged") == 1;
+    if (g.has_attr("misfit_minimum_converged"))
+      r.map.minimum_converged = g.attr_int64("misfit_minimum_converged") == 1;
   }
   return r;
 }
@@ -383,7 +403,8 @@ FitRecord read_group(const h5::Group& g, const std::string& where, const std::st
 }  // namespace
 
 FitRecord make_fit_record(const fit::FitProblem& problem, const fit::FitOptions& options,
-                          const fit::FitResult& result, const std::string& input, const std::vector<long>& frames) {
+                          const fit::FitResult& result, const std::string& input,
+                          const std::vector<long>& frames) {
   const fit::ParameterSet& set = problem.parameters;
   FitRecord r;
   r.present = true;
@@ -451,7 +472,8 @@ FitRecord make_fit_record(const fit::FitProblem& problem, const fit::FitOptions&
 fit::Vector model_values(const FitRecord& record) {
   fit::Vector v;
   for (int i = 0; i < fit::kParamCount; ++i)
-    v[i] = fit::is_angle(static_cast<fit::Param>(i)) ? record.param[i].value / kDegPerRad : record.param[i].value;
+    v[i] = fit::is_angle(static_cast<fit::Param>(i)) ? record.param[i].value / kDegPerRad
+                                                     : record.param[i].value;
   return v;
 }
 
@@ -470,11 +492,14 @@ fit::MisfitMap model_map(const FitRecord& record) {
   return map;
 }
 
-std::string fit_json(const FitRecord& record) { return to_json(record).dump(2); }
+std::string fit_json(const FitRecord& record) {
+  return to_json(record).dump(2);
+}
 
 FitRecord read_fit_json(const fs::path& path, const std::string& field) {
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw input_error(field, path.string(), "fit JSON file does not exist");
+  if (!fs::is_regular_file(path, ec))
+    throw input_error(field, path.string(), "fit JSON file does not exist");
   std::ifstream in(path);
   json j;
   try {
@@ -482,15 +507,18 @@ FitRecord read_fit_json(const fs::path& path, const std::string& field) {
   } catch (const json::exception& e) {
     throw input_error(field, path.string(), std::string("not JSON: ") + e.what());
   }
-  if (!j.is_object()) throw input_error(field, path.string(), "fit JSON must be an object (tridem fit --json)");
+  if (!j.is_object())
+    throw input_error(field, path.string(), "fit JSON must be an object (tridem fit --json)");
   FitRecord r;
   r.present = true;
   r.source = path.string();
   for (int i = 0; i < fit::kParamCount; ++i) {
     const auto p = static_cast<fit::Param>(i);
     const std::string name = reported_name(p);
-    r.param[i].value = json_number(j, name, path, field, p == fit::kConcentration ? std::optional(1.0) : std::nullopt);
-    if (const auto s = j.find("sigma"); s != j.end() && s->is_object()) read_if(*s, name, r.param[i].sigma);
+    r.param[i].value = json_number(j, name, path, field,
+                                   p == fit::kConcentration ? std::optional(1.0) : std::nullopt);
+    if (const auto s = j.find("sigma"); s != j.end() && s->is_object())
+      read_if(*s, name, r.param[i].sigma);
     if (const auto b = j.find("bounds"); b != j.end() && b->is_object()) {
       const std::vector<double> range = numbers_or_nan(*b, name);
       if (range.size() == 2) r.param[i].lower = range[0], r.param[i].upper = range[1];
@@ -521,11 +549,13 @@ FitRecord read_fit_json(const fs::path& path, const std::string& field) {
   read_if(j, "polish_seconds", r.polish_seconds);
   read_if(j, "map_seconds", r.map_seconds);
   read_if(j, "version", r.version);
-  if (const auto f = j.find("frame"); f != j.end() && f->is_number_integer()) r.frame = f->get<long>();
+  if (const auto f = j.find("frame"); f != j.end() && f->is_number_integer())
+    r.frame = f->get<long>();
   if (const auto f = j.find("frames"); f != j.end() && f->is_array())
     for (const auto& s : *f)
       if (s.is_number_integer()) r.frames.push_back(s.get<long>());
-  if (const auto m = j.find("misfit_map"); m != j.end() && m->is_object()) r.map = map_from_json(*m, path, field);
+  if (const auto m = j.find("misfit_map"); m != j.end() && m->is_object())
+    r.map = map_from_json(*m, path, field);
   if (const auto p = j.find("ps_profile"); p != j.end() && p->is_object()) {
     r.profile = profile_from_json(*p);
     read_if(j, "profile_seconds", r.profile.seconds);
@@ -542,26 +572,30 @@ namespace {
 template <class Read>
 auto read_fit_hdf5(const fs::path& file, const std::string& field, Read read) {
   std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) throw input_error(field, file.string(), "file does not exist");
+  if (!fs::is_regular_file(file, ec))
+    throw input_error(field, file.string(), "file does not exist");
   try {
     const h5::File f(file.string(), h5::File::Mode::read);
     return read(f);
   } catch (const h5::Error& e) {
     if (e.damaged()) throw input_error(field, file.string(), h5::damage_text(e, file.string()));
-    throw input_error(field, file.string(), std::string("cannot read its fit records: ") + e.what());
+    throw input_error(field, file.string(),
+                      std::string("cannot read its fit records: ") + e.what());
   }
 }
 
 }  // namespace
 
-std::optional<FitRecord> read_fit_group(const fs::path& file, const std::string& group, const std::string& field) {
+std::optional<FitRecord> read_fit_group(const fs::path& file, const std::string& group,
+                                        const std::string& field) {
   return read_fit_hdf5(file, field, [&](const h5::File& f) -> std::optional<FitRecord> {
     if (!f.exists(group)) return std::nullopt;
     return read_group(f.open_group(group), file.string() + ":/" + group, field);
   });
 }
 
-std::optional<FitRecord> read_frame_fit(const fs::path& run_file, long step, const std::string& field) {
+std::optional<FitRecord> read_frame_fit(const fs::path& run_file, long step,
+                                        const std::string& field) {
   if (auto single = read_fit_group(run_file, "fit/" + std::to_string(step), field)) return single;
   const std::vector<std::string> names = read_fit_hdf5(run_file, field, [](const h5::File& f) {
     return f.exists("fit") ? f.open_group("fit").children() : std::vector<std::string>{};
@@ -569,7 +603,8 @@ std::optional<FitRecord> read_frame_fit(const fs::path& run_file, long step, con
   for (const std::string& name : names) {
     if (name.rfind("frames_", 0) != 0) continue;
     std::optional<FitRecord> multi = read_fit_group(run_file, "fit/" + name, field);
-    if (multi && (multi->frame == step || std::find(multi->frames.begin(), multi->frames.end(), step) != multi->frames.end()))
+    if (multi && (multi->frame == step || std::find(multi->frames.begin(), multi->frames.end(),
+                                                    step) != multi->frames.end()))
       return multi;
   }
   return std::nullopt;
@@ -590,7 +625,8 @@ void write_fit_file(const fs::path& path, const FitRecord& record) {
   out.commit();
 }
 
-void store_fit_in_run_file(const fs::path& run_file, const std::string& name, const FitRecord& record) {
+void store_fit_in_run_file(const fs::path& run_file, const std::string& name,
+                           const FitRecord& record) {
   AtomicOutput out(run_file, "RUN");
   fs::copy_file(run_file, out.temp_path(), fs::copy_options::overwrite_existing);
   {
@@ -606,7 +642,8 @@ void store_fit_in_run_file(const fs::path& run_file, const std::string& name, co
 void print_fit_summary(std::ostream& out, const FitRecord& r) {
   out << "tridem fit: " << r.input << " (" << r.mode << " mode, " << r.n_obs << " observations)\n";
   char line[160];
-  std::snprintf(line, sizeof line, "  %-10s %14s %12s  %s\n", "parameter", "value", "sigma", "status");
+  std::snprintf(line, sizeof line, "  %-10s %14s %12s  %s\n", "parameter", "value", "sigma",
+                "status");
   out << line;
   for (int i = 0; i < fit::kParamCount; ++i) {
     const auto p = static_cast<fit::Param>(i);
@@ -620,10 +657,12 @@ void print_fit_summary(std::ostream& out, const FitRecord& r) {
       std::snprintf(b, sizeof b, " [%g, %g]", q.lower, q.upper);
       status += b;
     }
-    std::snprintf(line, sizeof line, "  %-10s %14.6g %12s  %s\n", reported_name(p).c_str(), q.value, sig, status.c_str());
+    std::snprintf(line, sizeof line, "  %-10s %14.6g %12s  %s\n", reported_name(p).c_str(), q.value,
+                  sig, status.c_str());
     out << line;
   }
-  std::snprintf(line, sizeof line, "  rms misfit %.4g (length units), %ld evaluations, %.2f s (global stage %.2f s)\n",
+  std::snprintf(line, sizeof line,
+                "  rms misfit %.4g (length units), %ld evaluations, %.2f s (global stage %.2f s)\n",
                 r.rms, r.evaluations, r.seconds, r.global_seconds);
   out << line;
   if (r.converged)
@@ -635,19 +674,24 @@ void print_fit_summary(std::ostream& out, const FitRecord& r) {
     out << "  one-sigma unavailable (the Jacobian is rank-deficient at the best fit)\n";
   for (const std::string& name : r.at_bound)
     out << "  " << name << " sits on its bound: its sigma is not a confidence interval\n";
-  if (r.frames.size() == 1 && r.param[fit::kPs].free && (r.param[fit::kTipX].free || r.param[fit::kTipY].free))
-    out << "  one frame: p/s trades against the initial tip along the fault; --frame all fits the whole history"
+  if (r.frames.size() == 1 && r.param[fit::kPs].free &&
+      (r.param[fit::kTipX].free || r.param[fit::kTipY].free))
+    out << "  one frame: p/s trades against the initial tip along the fault; --frame all fits the "
+           "whole history"
            " (docs/fit.md)\n";
   if (!r.profile.ps.empty()) {
     out << "  p/s profile (others re-fitted on " << r.profile.points << " observations): p/s -> rms"
         << " (* node not converged)\n   ";
     for (std::size_t k = 0; k < r.profile.ps.size(); ++k) {
       const bool unconverged = k < r.profile.converged.size() && !r.profile.converged[k];
-      std::snprintf(line, sizeof line, " %.3g:%.4g%s", r.profile.ps[k], r.profile.rms[k], unconverged ? "*" : "");
+      std::snprintf(line, sizeof line, " %.3g:%.4g%s", r.profile.ps[k], r.profile.rms[k],
+                    unconverged ? "*" : "");
       out << line;
     }
     out << '\n';
-    if (r.profile.improved) out << "  the profile found a lower misfit than the first best fit: the fit was restarted there\n";
+    if (r.profile.improved)
+      out << "  the profile found a lower misfit than the first best fit: the fit was restarted "
+             "there\n";
   }
 }
 

@@ -21,7 +21,7 @@ namespace tridem::app {
 
 // One parameter (fit::Param order). Bounds and sigma belong to free parameters only.
 struct FitParameter {
-  double value = NAN;               // best fit (fixed: as given)
+  double value = NAN;  // best fit (fixed: as given)
   bool free = false;
   double lower = NAN, upper = NAN;  // bounds
   double sigma = NAN;               // one-sigma; NaN when unavailable (JSON null)
@@ -31,9 +31,9 @@ struct FitParameter {
 // (ps[i], apex_deg[j]); empty when the fit made none.
 struct FitMapRecord {
   std::vector<double> ps, apex_deg;
-  Eigen::MatrixXd rms;              // [length]
-  int points = 0;                   // observations per node ...
-  int stride = 1;                   // ... every stride-th one of the fit's, from the first
+  Eigen::MatrixXd rms;  // [length]
+  int points = 0;       // observations per node ...
+  int stride = 1;       // ... every stride-th one of the fit's, from the first
   // The map's own minimum (fit::MisfitMap): p/s and apex re-fitted on the map's observations,
   // the other parameters at the best fit; best_fit_rms: the full-data best fit's rms on them.
   double minimum_ps = NAN, minimum_apex_deg = NAN, minimum_rms = NAN, best_fit_rms = NAN;
@@ -47,35 +47,35 @@ struct FitProfileRecord {
   std::vector<bool> converged;        // per node: its re-fit stopped on Ceres' tolerances
   std::vector<int> iterations;        // per node: Ceres iterations of its re-fit
   int points = 0;
-  int stride = 1;                     // observations 0, stride, 2 stride, ... of the fit's
+  int stride = 1;  // observations 0, stride, 2 stride, ... of the fit's
   double seconds = NAN;
   bool restarted = false, improved = false;
 };
 
 struct FitRecord {
-  bool present = false;               // not stored: false for no fit (e.g. a case's missing fit file)
+  bool present = false;  // not stored: false for no fit (e.g. a case's missing fit file)
   std::array<FitParameter, fit::kParamCount> param{};
   std::vector<std::string> at_bound;  // fit::param_name of the free parameters on a bound
   std::string mode = "pairs";         // pairs | traces | velocity
   std::string input;                  // what was fitted (file, frames)
   std::string robust;                 // the robust loss (fit::to_string)
   double rms = NAN, robust_cost = NAN;
-  double rms_plain = NAN;             // rms without the fault blend (fit::FitResult::rms_plain)
+  double rms_plain = NAN;  // rms without the fault blend (fit::FitResult::rms_plain)
   int n_obs = 0;
   long evaluations = 0;
   bool covariance_ok = false;
   int starts_polished = 0;
-  bool converged = false;             // the final polish stopped on Ceres' tolerances (no sigma,
-                                      // profile restart or statement rests on an unconverged fit)
-  std::string termination;            // Ceres' message for the final polish
-  int iterations = 0;                 // Ceres iterations of the final polish
+  bool converged = false;   // the final polish stopped on Ceres' tolerances (no sigma,
+                            // profile restart or statement rests on an unconverged fit)
+  std::string termination;  // Ceres' message for the final polish
+  int iterations = 0;       // Ceres iterations of the final polish
   double seconds = NAN, global_seconds = NAN, polish_seconds = NAN, map_seconds = NAN;
-  std::optional<long> frame;          // run-file mode: the fitted frame (multi-frame: the last)
-  std::vector<long> frames;           // run-file mode: every fitted frame, ascending
+  std::optional<long> frame;  // run-file mode: the fitted frame (multi-frame: the last)
+  std::vector<long> frames;   // run-file mode: every fitted frame, ascending
   FitMapRecord map;
   FitProfileRecord profile;
   std::string version;
-  std::string source;                 // not stored: the file (and group) it was read from
+  std::string source;  // not stored: the file (and group) it was read from
 
   [[nodiscard]] double value(fit::Param p) const { return param[p].value; }
   [[nodiscard]] double sigma(fit::Param p) const { return param[p].sigma; }
@@ -84,7 +84,8 @@ struct FitRecord {
 // The record of a finished fit of `problem`: `input` describes the data, `frames` the run-file
 // frames fitted together (empty otherwise; `frame` becomes the last).
 FitRecord make_fit_record(const fit::FitProblem& problem, const fit::FitOptions& options,
-                          const fit::FitResult& result, const std::string& input, const std::vector<long>& frames);
+                          const fit::FitResult& result, const std::string& input,
+                          const std::vector<long>& frames);
 
 // Physical values as the library takes them (angles in radians), for drawing a stored fit.
 fit::Vector model_values(const FitRecord& record);
@@ -113,10 +114,12 @@ std::optional<FitRecord> read_frame_fit(const std::filesystem::path& run_file, l
 void write_fit_file(const std::filesystem::path& path, const FitRecord& record);
 // /fit/<name> in the run file (replaced if present). The run file is copied, the copy gets the
 // group and replaces the original by rename, so an interrupted write never touches the run's data.
-void store_fit_in_run_file(const std::filesystem::path& run_file, const std::string& name, const FitRecord& record);
+void store_fit_in_run_file(const std::filesystem::path& run_file, const std::string& name,
+                           const FitRecord& record);
 
 // The terminal summary of `tridem fit`: one line per parameter, rms, evaluations, timings, the
-// warnings (not converged, parameters on a bound, one frame's p/s-tip trade-off) and the p/s profile.
+// warnings (not converged, parameters on a bound, one frame's p/s-tip trade-off) and the p/s
+// profile.
 void print_fit_summary(std::ostream& out, const FitRecord& record);
 
 }  // namespace tridem::app

@@ -33,7 +33,9 @@ std::string hdf5_cause() {
   return messages.empty() ? std::string() : messages.front();
 }
 
-[[noreturn]] void fail(const std::string& what, const std::string& where) { throw Error(what, where, hdf5_cause()); }
+[[noreturn]] void fail(const std::string& what, const std::string& where) {
+  throw Error(what, where, hdf5_cause());
+}
 
 // The answer of an H5*exists call: > 0 yes, 0 no. A failure (< 0) on a damaged file is an Error;
 // any other failure (a path through a dataset, say) means no.
@@ -55,7 +57,9 @@ void check(herr_t status, const std::string& what, const std::string& where) {
 
 // HDF5's automatic error-stack printing would write to stderr on every failed call (including
 // the expected ones in exists()); errors are reported through exceptions instead.
-void silence_hdf5_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+void silence_hdf5_errors() {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
 
 template <class T>
 struct TypeOf;
@@ -99,14 +103,30 @@ struct TypeOf<std::uint8_t> {
 void close_any(hid_t id) {
   if (id < 0) return;
   switch (H5Iget_type(id)) {
-    case H5I_FILE: H5Fclose(id); break;
-    case H5I_GROUP: H5Gclose(id); break;
-    case H5I_DATASET: H5Dclose(id); break;
-    case H5I_DATASPACE: H5Sclose(id); break;
-    case H5I_DATATYPE: H5Tclose(id); break;
-    case H5I_ATTR: H5Aclose(id); break;
-    case H5I_GENPROP_LST: H5Pclose(id); break;
-    default: H5Oclose(id); break;
+    case H5I_FILE:
+      H5Fclose(id);
+      break;
+    case H5I_GROUP:
+      H5Gclose(id);
+      break;
+    case H5I_DATASET:
+      H5Dclose(id);
+      break;
+    case H5I_DATASPACE:
+      H5Sclose(id);
+      break;
+    case H5I_DATATYPE:
+      H5Tclose(id);
+      break;
+    case H5I_ATTR:
+      H5Aclose(id);
+      break;
+    case H5I_GENPROP_LST:
+      H5Pclose(id);
+      break;
+    default:
+      H5Oclose(id);
+      break;
   }
 }
 
@@ -133,7 +153,9 @@ Handle creation_props(hid_t kind, Times times, const std::string& where) {
   check(H5Pset_obj_track_times(p.get(), 0), "cannot switch off modification times", where);
   return p;
 }
-hid_t or_default(const Handle& props) { return props.valid() ? props.get() : H5P_DEFAULT; }
+hid_t or_default(const Handle& props) {
+  return props.valid() ? props.get() : H5P_DEFAULT;
+}
 
 // Every non-empty dataset is stored in chunks of whole rows, at most kChunkBytes each (one chunk
 // for all but checkpoint states), each with its Fletcher32 checksum, which H5Dread verifies: a
@@ -146,7 +168,8 @@ void checksummed_chunks(hid_t dcpl, const std::vector<hsize_t>& extent, std::siz
   hsize_t row_bytes = element_bytes;
   for (std::size_t k = 1; k < extent.size(); ++k) row_bytes *= extent[k];
   chunk[0] = std::clamp<hsize_t>(kChunkBytes / row_bytes, 1, extent[0]);
-  check(H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data()), "cannot set chunked layout", where);
+  check(H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data()),
+        "cannot set chunked layout", where);
   check(H5Pset_fletcher32(dcpl), "cannot set the Fletcher32 checksum filter", where);
 }
 
@@ -180,9 +203,9 @@ void create_attr(hid_t loc, const std::string& object, const std::string& key, h
   if (exists_answer(H5Aexists(obj.get(), key.c_str()), "cannot look up attribute", where))
     check(H5Adelete(obj.get(), key.c_str()), "cannot replace attribute", where);
   Handle space(check_id(H5Screate(H5S_SCALAR), "cannot create dataspace", where));
-  Handle attr(check_id(H5Acreate2(obj.get(), key.c_str(), file_type, space.get(), H5P_DEFAULT,
-                                  H5P_DEFAULT),
-                       "cannot create attribute", where));
+  Handle attr(
+      check_id(H5Acreate2(obj.get(), key.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+               "cannot create attribute", where));
   check(H5Awrite(attr.get(), mem_type, data), "cannot write attribute", where);
 }
 
@@ -211,7 +234,9 @@ herr_t collect_name(hid_t, const char* name, const H5L_info_t*, void* out) {
 
 }  // namespace
 
-Handle::~Handle() { close_any(static_cast<hid_t>(id_)); }
+Handle::~Handle() {
+  close_any(static_cast<hid_t>(id_));
+}
 
 Handle& Handle::operator=(Handle&& other) noexcept {
   if (this != &other) {
@@ -238,8 +263,11 @@ bool Group::exists(const std::string& path) const {
   for (const auto& part : parts) {
     prefix += part;
     const std::string w = where(prefix);
-    if (!exists_answer(H5Lexists(id(), prefix.c_str(), H5P_DEFAULT), "cannot look up link", w)) return false;
-    if (!exists_answer(H5Oexists_by_name(id(), prefix.c_str(), H5P_DEFAULT), "cannot look up object", w)) return false;
+    if (!exists_answer(H5Lexists(id(), prefix.c_str(), H5P_DEFAULT), "cannot look up link", w))
+      return false;
+    if (!exists_answer(H5Oexists_by_name(id(), prefix.c_str(), H5P_DEFAULT),
+                       "cannot look up object", w))
+      return false;
     prefix += '/';
   }
   return true;
@@ -279,7 +307,8 @@ void Group::remove(const std::string& name) {
 // ---- datasets --------------------------------------------------------------------------------
 
 template <class T>
-void Group::write_array(const std::string& name, const T* data, const std::vector<std::size_t>& dims) {
+void Group::write_array(const std::string& name, const T* data,
+                        const std::vector<std::size_t>& dims) {
   const std::string w = where(name);
   const std::vector<hsize_t> extent(dims.begin(), dims.end());
   create_parents(id(), name, times_, w);
@@ -289,7 +318,8 @@ void Group::write_array(const std::string& name, const T* data, const std::vecto
   for (hsize_t d : extent) total *= d;
   Handle dcpl = creation_props(H5P_DATASET_CREATE, times_, w);
   if (total > 0) {
-    if (!dcpl.valid()) dcpl = Handle(check_id(H5Pcreate(H5P_DATASET_CREATE), "cannot create property list", w));
+    if (!dcpl.valid())
+      dcpl = Handle(check_id(H5Pcreate(H5P_DATASET_CREATE), "cannot create property list", w));
     checksummed_chunks(dcpl.get(), extent, sizeof(T), w);
   }
   Handle ds(check_id(H5Dcreate2(id(), name.c_str(), TypeOf<T>::file(), space.get(), H5P_DEFAULT,
@@ -309,15 +339,18 @@ std::vector<T> Group::read_array(const std::string& name, int rank, std::size_t 
   Handle ds(check_id(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), "no such dataset", w));
   Handle space(check_id(H5Dget_space(ds.get()), "cannot read dataspace", w));
   hsize_t extent[2] = {0, 0};
-  const std::string wanted = rank == 1       ? "expected a 1-D dataset"
-                             : columns == 0 ? "expected a 2-D dataset"
-                                            : "expected an N x " + std::to_string(columns) + " dataset";
+  const std::string wanted = rank == 1 ? "expected a 1-D dataset"
+                             : columns == 0
+                                 ? "expected a 2-D dataset"
+                                 : "expected an N x " + std::to_string(columns) + " dataset";
   if (H5Sget_simple_extent_ndims(space.get()) != rank) fail(wanted, w);
   H5Sget_simple_extent_dims(space.get(), extent, nullptr);
   if (columns != 0 && extent[1] != columns) fail(wanted, w);
   Handle type(check_id(H5Dget_type(ds.get()), "cannot read datatype", w));
   if (H5Tget_class(type.get()) != TypeOf<T>::kClass)
-    fail(std::is_floating_point_v<T> ? "expected a floating-point dataset" : "expected an integer dataset", w);
+    fail(std::is_floating_point_v<T> ? "expected a floating-point dataset"
+                                     : "expected an integer dataset",
+         w);
   std::vector<T> out(static_cast<std::size_t>(extent[0] * (rank == 2 ? extent[1] : 1)));
   if (!out.empty())
     check(H5Dread(ds.get(), TypeOf<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()),
@@ -326,11 +359,21 @@ std::vector<T> Group::read_array(const std::string& name, int rank, std::size_t 
   return out;
 }
 
-void Group::write(const std::string& name, const std::vector<double>& v) { write_array(name, v.data(), {v.size()}); }
-void Group::write(const std::string& name, const std::vector<std::int64_t>& v) { write_array(name, v.data(), {v.size()}); }
-void Group::write(const std::string& name, const std::vector<std::int32_t>& v) { write_array(name, v.data(), {v.size()}); }
-void Group::write(const std::string& name, const std::vector<std::int8_t>& v) { write_array(name, v.data(), {v.size()}); }
-void Group::write(const std::string& name, const std::vector<std::uint8_t>& v) { write_array(name, v.data(), {v.size()}); }
+void Group::write(const std::string& name, const std::vector<double>& v) {
+  write_array(name, v.data(), {v.size()});
+}
+void Group::write(const std::string& name, const std::vector<std::int64_t>& v) {
+  write_array(name, v.data(), {v.size()});
+}
+void Group::write(const std::string& name, const std::vector<std::int32_t>& v) {
+  write_array(name, v.data(), {v.size()});
+}
+void Group::write(const std::string& name, const std::vector<std::int8_t>& v) {
+  write_array(name, v.data(), {v.size()});
+}
+void Group::write(const std::string& name, const std::vector<std::uint8_t>& v) {
+  write_array(name, v.data(), {v.size()});
+}
 void Group::write(const std::string& name, const Eigen::VectorXd& v) {
   write_array(name, v.data(), {static_cast<std::size_t>(v.size())});
 }
@@ -344,14 +387,25 @@ void Group::write(const std::string& name, const Eigen::Matrix2Xi& pairs) {
 }
 void Group::write(const std::string& name, const Eigen::MatrixXd& m) {
   const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> row_major = m;
-  write_array(name, row_major.data(), {static_cast<std::size_t>(m.rows()), static_cast<std::size_t>(m.cols())});
+  write_array(name, row_major.data(),
+              {static_cast<std::size_t>(m.rows()), static_cast<std::size_t>(m.cols())});
 }
 
-std::vector<double> Group::read_doubles(const std::string& name) const { return read_array<double>(name, 1, 0); }
-std::vector<std::int64_t> Group::read_int64(const std::string& name) const { return read_array<std::int64_t>(name, 1, 0); }
-std::vector<std::int32_t> Group::read_int32(const std::string& name) const { return read_array<std::int32_t>(name, 1, 0); }
-std::vector<std::int8_t> Group::read_int8(const std::string& name) const { return read_array<std::int8_t>(name, 1, 0); }
-std::vector<std::uint8_t> Group::read_uint8(const std::string& name) const { return read_array<std::uint8_t>(name, 1, 0); }
+std::vector<double> Group::read_doubles(const std::string& name) const {
+  return read_array<double>(name, 1, 0);
+}
+std::vector<std::int64_t> Group::read_int64(const std::string& name) const {
+  return read_array<std::int64_t>(name, 1, 0);
+}
+std::vector<std::int32_t> Group::read_int32(const std::string& name) const {
+  return read_array<std::int32_t>(name, 1, 0);
+}
+std::vector<std::int8_t> Group::read_int8(const std::string& name) const {
+  return read_array<std::int8_t>(name, 1, 0);
+}
+std::vector<std::uint8_t> Group::read_uint8(const std::string& name) const {
+  return read_array<std::uint8_t>(name, 1, 0);
+}
 
 Eigen::Matrix2Xd Group::read_points(const std::string& name) const {
   const auto flat = read_array<double>(name, 2, 2);
@@ -389,7 +443,8 @@ std::vector<std::size_t> Group::shape(const std::string& name) const {
 
 template <class T>
 void Group::write_attr(const std::string& key, T value, const std::string& object) {
-  create_attr(id(), object, key, TypeOf<T>::file(), TypeOf<T>::memory(), &value, where(object) + "@" + key);
+  create_attr(id(), object, key, TypeOf<T>::file(), TypeOf<T>::memory(), &value,
+              where(object) + "@" + key);
 }
 
 template <class T>
@@ -406,10 +461,18 @@ T Group::read_attr(const std::string& key, const std::string& object) const {
   return value;
 }
 
-void Group::set_attr(const std::string& key, double value, const std::string& object) { write_attr(key, value, object); }
-void Group::set_attr(const std::string& key, std::int64_t value, const std::string& object) { write_attr(key, value, object); }
-void Group::set_attr(const std::string& key, std::int32_t value, const std::string& object) { write_attr(key, value, object); }
-void Group::set_attr(const std::string& key, std::uint64_t value, const std::string& object) { write_attr(key, value, object); }
+void Group::set_attr(const std::string& key, double value, const std::string& object) {
+  write_attr(key, value, object);
+}
+void Group::set_attr(const std::string& key, std::int64_t value, const std::string& object) {
+  write_attr(key, value, object);
+}
+void Group::set_attr(const std::string& key, std::int32_t value, const std::string& object) {
+  write_attr(key, value, object);
+}
+void Group::set_attr(const std::string& key, std::uint64_t value, const std::string& object) {
+  write_attr(key, value, object);
+}
 void Group::set_attr(const std::string& key, const std::string& value, const std::string& object) {
   const std::string w = where(object) + "@" + key;
   const Handle type = string_type(w);
@@ -438,7 +501,9 @@ AttrInfo Group::attr_info(const std::string& key, const std::string& object) con
   return info;
 }
 
-double Group::attr_double(const std::string& key, const std::string& object) const { return read_attr<double>(key, object); }
+double Group::attr_double(const std::string& key, const std::string& object) const {
+  return read_attr<double>(key, object);
+}
 std::int64_t Group::attr_int64(const std::string& key, const std::string& object) const {
   return read_attr<std::int64_t>(key, object);
 }
@@ -497,7 +562,8 @@ namespace {
 // by HDF5 1.10 and later (h5py, ParaView).
 Handle writer_access_props(const std::string& name) {
   Handle fapl(check_id(H5Pcreate(H5P_FILE_ACCESS), "cannot create property list", name));
-  check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_V110), "cannot set the file format", name);
+  check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_V110),
+        "cannot set the file format", name);
   return fapl;
 }
 
@@ -552,7 +618,8 @@ std::string damaged_global_heap(const std::string& name) {
         const std::uint64_t need = idx > 0 ? 16 + (object + 7) / 8 * 8 : object;
         if (idx > 0 && seen[idx]) return where + "holds object " + std::to_string(idx) + " twice";
         if (idx > 0) seen[idx] = true;
-        if (need == 0 || object > size || need > size - at) return where + "has objects that overrun it";
+        if (need == 0 || object > size || need > size - at)
+          return where + "has objects that overrun it";
         at += need;
       }
       in.clear();
@@ -570,7 +637,8 @@ Handle open_file(const std::string& name, File::Mode mode, Times times) {
   switch (mode) {
     case File::Mode::truncate:
       // The file creation properties are the root group's creation properties (its times).
-      id = H5Fcreate(name.c_str(), H5F_ACC_TRUNC, or_default(creation_props(H5P_FILE_CREATE, times, name)),
+      id = H5Fcreate(name.c_str(), H5F_ACC_TRUNC,
+                     or_default(creation_props(H5P_FILE_CREATE, times, name)),
                      writer_access_props(name).get());
       break;
     case File::Mode::read:
@@ -581,7 +649,9 @@ Handle open_file(const std::string& name, File::Mode mode, Times times) {
       break;
   }
   if (id < 0)
-    fail(mode == File::Mode::truncate ? "cannot create file" : "cannot open file (missing or not HDF5?)", name);
+    fail(mode == File::Mode::truncate ? "cannot create file"
+                                      : "cannot open file (missing or not HDF5?)",
+         name);
   return Handle(id);
 }
 
@@ -590,6 +660,8 @@ Handle open_file(const std::string& name, File::Mode mode, Times times) {
 File::File(const std::string& file_name, Mode mode, Times times)
     : Group(open_file(file_name, mode, times), file_name, "/", times) {}
 
-void File::flush() { check(H5Fflush(id(), H5F_SCOPE_LOCAL), "cannot flush file", where("")); }
+void File::flush() {
+  check(H5Fflush(id(), H5F_SCOPE_LOCAL), "cannot flush file", where(""));
+}
 
 }  // namespace tridem::app::h5

@@ -32,13 +32,17 @@ inline constexpr const char* kDamagedHeap = "damaged string storage";
 // what() = "HDF5: <problem> (<file>:<object path>)[: <cause>]".
 struct Error : std::runtime_error {
   Error(const std::string& problem, std::string object_, std::string cause_)
-      : std::runtime_error("HDF5: " + problem + " (" + object_ + ")" + (cause_.empty() ? "" : ": " + cause_)),
-        object(std::move(object_)), cause(std::move(cause_)) {}
+      : std::runtime_error("HDF5: " + problem + " (" + object_ + ")" +
+                           (cause_.empty() ? "" : ": " + cause_)),
+        object(std::move(object_)),
+        cause(std::move(cause_)) {}
   std::string object;  // "<file>:<object path>" (the file alone when opening it failed)
-  std::string cause;   // HDF5's reason, or kDamagedChecksum / kDamagedTruncated / kDamagedHeap...; may be empty
+  std::string cause;   // HDF5's reason, or kDamagedChecksum / kDamagedTruncated / kDamagedHeap...;
+                       // may be empty
   // The file is damaged, as opposed to lacking what was asked for.
   [[nodiscard]] bool damaged() const {
-    return cause == kDamagedChecksum || cause == kDamagedTruncated || cause.rfind(kDamagedHeap, 0) == 0;
+    return cause == kDamagedChecksum || cause == kDamagedTruncated ||
+           cause.rfind(kDamagedHeap, 0) == 0;
   }
 };
 
@@ -87,12 +91,13 @@ class Group {
   [[nodiscard]] const std::string& path() const { return path_; }
   [[nodiscard]] const std::string& file_name() const { return file_; }
 
-  [[nodiscard]] bool exists(const std::string& path) const;  // any link along the path missing -> false
-  Group create_group(const std::string& path);  // creates intermediate groups; error if it exists
+  [[nodiscard]] bool exists(
+      const std::string& path) const;            // any link along the path missing -> false
+  Group create_group(const std::string& path);   // creates intermediate groups; error if it exists
   Group require_group(const std::string& path);  // opens, or creates if missing
   [[nodiscard]] Group open_group(const std::string& path) const;
   [[nodiscard]] std::vector<std::string> children() const;  // names, in name order
-  void remove(const std::string& name);  // unlinks a child (group or dataset)
+  void remove(const std::string& name);                     // unlinks a child (group or dataset)
 
   // Datasets (error if `name` already exists).
   void write(const std::string& name, const std::vector<double>& v);
@@ -128,10 +133,14 @@ class Group {
   [[nodiscard]] bool has_attr(const std::string& key, const std::string& object = "") const;
   [[nodiscard]] AttrInfo attr_info(const std::string& key, const std::string& object = "") const;
   [[nodiscard]] double attr_double(const std::string& key, const std::string& object = "") const;
-  [[nodiscard]] std::int64_t attr_int64(const std::string& key, const std::string& object = "") const;
-  [[nodiscard]] std::int32_t attr_int32(const std::string& key, const std::string& object = "") const;
-  [[nodiscard]] std::uint64_t attr_uint64(const std::string& key, const std::string& object = "") const;
-  [[nodiscard]] std::string attr_string(const std::string& key, const std::string& object = "") const;
+  [[nodiscard]] std::int64_t attr_int64(const std::string& key,
+                                        const std::string& object = "") const;
+  [[nodiscard]] std::int32_t attr_int32(const std::string& key,
+                                        const std::string& object = "") const;
+  [[nodiscard]] std::uint64_t attr_uint64(const std::string& key,
+                                          const std::string& object = "") const;
+  [[nodiscard]] std::string attr_string(const std::string& key,
+                                        const std::string& object = "") const;
 
  protected:
   [[nodiscard]] Hid id() const { return h_.get(); }

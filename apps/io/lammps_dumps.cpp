@@ -22,7 +22,9 @@ namespace {
 class DumpReader {
  public:
   explicit DumpReader(fs::path path) : path_(std::move(path)), in_(path_) {
-    if (!in_) throw input_error(path_.string(), "(missing)", "no such dump: did the LAMMPS run reach this step?");
+    if (!in_)
+      throw input_error(path_.string(), "(missing)",
+                        "no such dump: did the LAMMPS run reach this step?");
   }
   [[nodiscard]] InputError error(const std::string& cell, const std::string& rule) const {
     return input_error(path_.string() + ":" + std::to_string(line_), "\"" + cell + "\"", rule);
@@ -31,7 +33,8 @@ class DumpReader {
     std::string text;
     if (!std::getline(in_, text)) throw error("", "the file ends early (truncated dump)");
     ++line_;
-    while (!text.empty() && (text.back() == '\r' || text.back() == ' ')) text.pop_back();  // dump local pads lines
+    while (!text.empty() && (text.back() == '\r' || text.back() == ' '))
+      text.pop_back();  // dump local pads lines
     return text;
   }
   void expect(const std::string& header) {
@@ -40,7 +43,8 @@ class DumpReader {
   }
   void expect_exactly(const std::string& header) {
     const std::string text = next();
-    if (text != header) throw error(text, "expected \"" + header + "\" (the columns in.tridem dumps)");
+    if (text != header)
+      throw error(text, "expected \"" + header + "\" (the columns in.tridem dumps)");
   }
   long integer(const std::string& cell, long lo, long hi, const std::string& what) const {
     std::size_t used = 0;
@@ -51,7 +55,9 @@ class DumpReader {
       throw error(cell, what + " must be an integer");
     }
     if (used != cell.size()) throw error(cell, what + " must be an integer");
-    if (v < lo || v > hi) throw error(cell, what + " must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    if (v < lo || v > hi)
+      throw error(cell,
+                  what + " must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     return v;
   }
   double number(const std::string& cell, const std::string& what) const {
@@ -62,7 +68,8 @@ class DumpReader {
     } catch (const std::exception&) {
       throw error(cell, what + " must be a number");
     }
-    if (used != cell.size() || !std::isfinite(v)) throw error(cell, what + " must be a finite number");
+    if (used != cell.size() || !std::isfinite(v))
+      throw error(cell, what + " must be a finite number");
     return v;
   }
   // The cells of the next line; exactly `n` of them.
@@ -90,7 +97,8 @@ class DumpReader {
     std::string text;
     while (std::getline(in_, text)) {
       ++line_;
-      if (text.find_first_not_of(" \t\r") != std::string::npos) throw error(text, "more lines than the header counts");
+      if (text.find_first_not_of(" \t\r") != std::string::npos)
+        throw error(text, "more lines than the header counts");
     }
   }
 
@@ -107,7 +115,8 @@ struct DiscDump {
 DiscDump read_disc_dump(const fs::path& path, long step, long particles) {
   DumpReader r(path);
   const std::string count = std::to_string(r.header(step, "ATOMS", particles));
-  if (std::stol(count) != particles) throw r.error(count, "the dump must hold every disc (" + std::to_string(particles) + ")");
+  if (std::stol(count) != particles)
+    throw r.error(count, "the dump must hold every disc (" + std::to_string(particles) + ")");
   r.expect_exactly("ITEM: ATOMS id x y vx vy");
   DiscDump d{Eigen::Matrix2Xd::Constant(2, particles, NAN), Eigen::Matrix2Xd::Zero(2, particles)};
   for (long k = 0; k < particles; ++k) {
@@ -122,8 +131,9 @@ DiscDump read_disc_dump(const fs::path& path, long step, long particles) {
 }
 
 // Which of the model's bonds the dump lists (intact: fix bond/break deletes a broken bond).
-std::vector<std::uint8_t> read_bond_dump(const fs::path& path, long step, const RunData& model,
-                                         const std::map<std::pair<long, long>, std::size_t>& bond_of) {
+std::vector<std::uint8_t> read_bond_dump(
+    const fs::path& path, long step, const RunData& model,
+    const std::map<std::pair<long, long>, std::size_t>& bond_of) {
   DumpReader r(path);
   const long n = r.header(step, "ENTRIES", static_cast<long>(model.bond_i.size()));
   r.expect_exactly("ITEM: ENTRIES c_bond_list[1] c_bond_list[2] c_bond_list[3]");
@@ -160,7 +170,9 @@ RunData import_lammps_run(const fs::path& dir) {
   RunData run = read_run_file(dir / kLammpsModel, "DIR");
   const SimulateOptions o = resolve_simulate_config(run.config, (dir / kLammpsModel).string());
   const dem::Params& p = o.input.params;
-  if (run.frames.count(0) == 0) throw input_error("DIR", (dir / kLammpsModel).string(), "no step-0 frame: not written by tridem export lammps");
+  if (run.frames.count(0) == 0)
+    throw input_error("DIR", (dir / kLammpsModel).string(),
+                      "no step-0 frame: not written by tridem export lammps");
   const RunFrame start = run.frames.at(0);
   run.frames.clear();
   run.surface.clear();
@@ -174,11 +186,13 @@ RunData import_lammps_run(const fs::path& dir) {
   run.break_step.assign(run.bond_i.size(), -1);
   for (long step : steps) {
     DiscDump d = read_disc_dump(lammps_disc_dump(dir, step), step, run.particles);
-    const std::vector<std::uint8_t> intact = read_bond_dump(lammps_bond_dump(dir, step), step, run, bond_of);
+    const std::vector<std::uint8_t> intact =
+        read_bond_dump(lammps_bond_dump(dir, step), step, run, bond_of);
     for (std::size_t b = 0; b < intact.size(); ++b)
       if (intact[b] == 0 && run.break_step[b] < 0) run.break_step[b] = step;  // broken by this dump
     positions[step] = d.position;
-    if (std::find(p.frame_steps.begin(), p.frame_steps.end(), step) == p.frame_steps.end()) continue;
+    if (std::find(p.frame_steps.begin(), p.frame_steps.end(), step) == p.frame_steps.end())
+      continue;
     RunFrame f;
     f.step = step;
     f.slip = static_cast<double>(step) * p.slip_per_step;
@@ -194,7 +208,8 @@ RunData import_lammps_run(const fs::path& dir) {
     const dem::SurfaceProfile full = dem::surface_profile(f.position, run.radius, run.width);
     SurfaceSample s;
     for (std::size_t k = 0; k < full.x.size(); ++k)
-      if (full.x[k] >= f.slip * c + 2 * dem::kMaxRadius && full.x[k] <= run.width - 2 * dem::kMaxRadius) {
+      if (full.x[k] >= f.slip * c + 2 * dem::kMaxRadius &&
+          full.x[k] <= run.width - 2 * dem::kMaxRadius) {
         s.x.push_back(full.x[k]);
         s.y.push_back(full.y[k]);
       }
@@ -202,7 +217,8 @@ RunData import_lammps_run(const fs::path& dir) {
     run.surface[step] = std::move(s);
     run.frames[step] = std::move(f);
   }
-  for (const auto& [a, b] : p.displacement_windows) run.displacement[{a, b}] = positions.at(b) - positions.at(a);
+  for (const auto& [a, b] : p.displacement_windows)
+    run.displacement[{a, b}] = positions.at(b) - positions.at(a);
   run.complete = true;
   return run;
 }

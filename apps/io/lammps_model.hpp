@@ -34,16 +34,17 @@ struct RestLengthClasses {
 // Exact classes: the values r_i + r_j that bonds have exactly (contact sums). A bond within
 // `tolerance` above such a value joins it; the rest, sorted, are grouped greedily into spans of
 // relative width 2 tolerance and take the span's mid value.
-RestLengthClasses rest_length_classes(const std::vector<double>& rest_length, const std::vector<double>& contact_sum,
-                                      double tolerance);
+RestLengthClasses rest_length_classes(const std::vector<double>& rest_length,
+                                      const std::vector<double>& contact_sum, double tolerance);
 
 // What the exported model is: counts and the rest-length error, for the command's summary and
 // the tests.
 struct LammpsExportSummary {
-  long atoms = 0, bonds = 0, atom_types = 0, bond_types = 0, anchored_bond_types = 0, exact_bonds = 0;
+  long atoms = 0, bonds = 0, atom_types = 0, bond_types = 0, anchored_bond_types = 0,
+       exact_bonds = 0;
   long free = 0, welded_footwall = 0, welded_hanging_wall = 0;
   double max_rest_length_error = 0, rms_rest_length_error = 0;
-  std::vector<long> dump_steps;   // frames and window ends (not 0)
+  std::vector<long> dump_steps;  // frames and window ends (not 0)
 };
 
 // Writes DIR/in.tridem, DIR/discs.data, DIR/contact.table, DIR/model.h5 (the run file's static
@@ -51,7 +52,8 @@ struct LammpsExportSummary {
 // and `static_data` (fill_static of it). The input dumps to DIR/dumps/ at every step of
 // dump_steps.
 LammpsExportSummary write_lammps_model(const std::filesystem::path& dir, const dem::Simulation& sim,
-                                       const RunData& static_data, const LammpsExportOptions& options);
+                                       const RunData& static_data,
+                                       const LammpsExportOptions& options);
 
 // The steps the exported input dumps: the frames and both ends of every displacement window
 // (step 0, the exported model itself, excluded).
@@ -60,7 +62,9 @@ std::vector<long> lammps_dump_steps(const dem::Params& params);
 // File names inside the export directory (the importer reads the same).
 inline constexpr const char* kLammpsInput = "in.tridem";
 inline constexpr const char* kLammpsModel = "model.h5";
-std::filesystem::path lammps_disc_dump(const std::filesystem::path& dir, long step);  // DIR/dumps/discs.<step>.txt
-std::filesystem::path lammps_bond_dump(const std::filesystem::path& dir, long step);  // DIR/dumps/bonds.<step>.txt
+std::filesystem::path lammps_disc_dump(const std::filesystem::path& dir,
+                                       long step);  // DIR/dumps/discs.<step>.txt
+std::filesystem::path lammps_bond_dump(const std::filesystem::path& dir,
+                                       long step);  // DIR/dumps/bonds.<step>.txt
 
 }  // namespace tridem::app

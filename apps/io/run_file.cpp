@@ -54,7 +54,8 @@ std::vector<std::string> member_names(const h5::Group& g) {
 // A scalar attribute of `g` (or of its child `object`).
 template <class T>
 T attribute(const h5::Group& g, const std::string& name, const std::string& object = "") {
-  const std::string where = "attribute " + name + " of " + (object.empty() ? g.path() : path_of(g, object));
+  const std::string where =
+      "attribute " + name + " of " + (object.empty() ? g.path() : path_of(g, object));
   const h5::AttrInfo a = g.attr_info(name, object);
   if (!a.exists) throw ReadFailure(where + " is missing");
   if constexpr (std::is_same_v<T, std::string>) {
@@ -63,42 +64,56 @@ T attribute(const h5::Group& g, const std::string& name, const std::string& obje
   if (a.elements != 1) throw ReadFailure(where + " is not a scalar");
   return or_fail(
       [&] {
-        if constexpr (std::is_same_v<T, std::string>) return g.attr_string(name, object);
-        else if constexpr (std::is_same_v<T, double>) return g.attr_double(name, object);
-        else if constexpr (std::is_same_v<T, std::int64_t>) return g.attr_int64(name, object);
-        else if constexpr (std::is_same_v<T, std::int32_t>) return g.attr_int32(name, object);
-        else return g.attr_uint64(name, object);
+        if constexpr (std::is_same_v<T, std::string>)
+          return g.attr_string(name, object);
+        else if constexpr (std::is_same_v<T, double>)
+          return g.attr_double(name, object);
+        else if constexpr (std::is_same_v<T, std::int64_t>)
+          return g.attr_int64(name, object);
+        else if constexpr (std::is_same_v<T, std::int32_t>)
+          return g.attr_int32(name, object);
+        else
+          return g.attr_uint64(name, object);
       },
-      where + (std::is_same_v<T, std::string> ? " is unreadable" : " is unreadable or not a number"));
+      where +
+          (std::is_same_v<T, std::string> ? " is unreadable" : " is unreadable or not a number"));
 }
 
 // A floating-point attribute that must satisfy `rule_ok`; `rule` says what it must be.
-double checked_attribute(const h5::Group& g, const std::string& name, bool (*rule_ok)(double), const char* rule,
-                         const std::string& object = "") {
+double checked_attribute(const h5::Group& g, const std::string& name, bool (*rule_ok)(double),
+                         const char* rule, const std::string& object = "") {
   const double v = attribute<double>(g, name, object);
   if (!rule_ok(v)) {
     std::ostringstream msg;
-    msg << "attribute " << name << " of " << (object.empty() ? g.path() : path_of(g, object)) << " = " << v << ": "
-        << rule;
+    msg << "attribute " << name << " of " << (object.empty() ? g.path() : path_of(g, object))
+        << " = " << v << ": " << rule;
     throw ReadFailure(msg.str());
   }
   return v;
 }
-bool finite_coordinate(double v) { return std::isfinite(v) && std::abs(v) <= kMaxCoordinate; }
-bool finite_number(double v) { return std::isfinite(v); }
+bool finite_coordinate(double v) {
+  return std::isfinite(v) && std::abs(v) <= kMaxCoordinate;
+}
+bool finite_number(double v) {
+  return std::isfinite(v);
+}
 
 // Checks that dataset `name` has rank 1 (cols == 0) or is rows x cols (`rows` < 0: any row
 // count); returns its row count.
 long check_dataset(const h5::Group& g, const std::string& name, long rows, std::size_t cols) {
   const std::string where = "dataset " + path_of(g, name);
-  const std::vector<std::size_t> dims = or_fail([&] { return g.shape(name); }, where + " is missing");
+  const std::vector<std::size_t> dims =
+      or_fail([&] { return g.shape(name); }, where + " is missing");
   const std::size_t want_rank = cols == 0 ? 1 : 2;
   if (dims.size() != want_rank)
-    throw ReadFailure(where + " has rank " + std::to_string(dims.size()) + ", expected " + std::to_string(want_rank));
+    throw ReadFailure(where + " has rank " + std::to_string(dims.size()) + ", expected " +
+                      std::to_string(want_rank));
   if (cols != 0 && dims[1] != cols)
-    throw ReadFailure(where + " has " + std::to_string(dims[1]) + " columns, expected " + std::to_string(cols));
+    throw ReadFailure(where + " has " + std::to_string(dims[1]) + " columns, expected " +
+                      std::to_string(cols));
   if (rows >= 0 && dims[0] != static_cast<std::size_t>(rows))
-    throw ReadFailure(where + " has " + std::to_string(dims[0]) + " rows, expected " + std::to_string(rows));
+    throw ReadFailure(where + " has " + std::to_string(dims[0]) + " rows, expected " +
+                      std::to_string(rows));
   return static_cast<long>(dims[0]);
 }
 
@@ -111,13 +126,14 @@ auto dataset(const h5::Group& g, const std::string& name, long rows, std::size_t
 
 // Every value of a floating-point dataset must pass `ok` (finite coordinates, positive lengths).
 template <class Values>
-void check_values(const Values& values, const h5::Group& g, const std::string& name, bool (*ok)(double),
-                  const char* rule) {
+void check_values(const Values& values, const h5::Group& g, const std::string& name,
+                  bool (*ok)(double), const char* rule) {
   const double* v = values.data();
   for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(values.size()); ++k)
     if (!ok(v[k])) {
       std::ostringstream msg;
-      msg << "dataset " << path_of(g, name) << " holds " << v[k] << " (element " << k << "): " << rule;
+      msg << "dataset " << path_of(g, name) << " holds " << v[k] << " (element " << k
+          << "): " << rule;
       throw ReadFailure(msg.str());
     }
 }
@@ -145,11 +161,13 @@ Eigen::Matrix2Xd points(const h5::Group& g, const std::string& name, long rows) 
 
 // An N x 2 dataset over the discs at `step`: NaN rows (both coordinates) allowed for the growth
 // discs deposited after it, every other row finite coordinates.
-Eigen::Matrix2Xd deposited_points(const h5::Group& g, const std::string& name, const RunData& d, long step) {
+Eigen::Matrix2Xd deposited_points(const h5::Group& g, const std::string& name, const RunData& d,
+                                  long step) {
   if (!has_growth(d)) return points(g, name, static_cast<long>(d.particles));
   Eigen::Matrix2Xd p = dataset(g, name, static_cast<long>(d.particles), 2, &h5::Group::read_points);
   for (Eigen::Index i = 0; i < p.cols(); ++i) {
-    const bool absent = !deposited_by(d, static_cast<std::size_t>(i), step) && std::isnan(p(0, i)) && std::isnan(p(1, i));
+    const bool absent = !deposited_by(d, static_cast<std::size_t>(i), step) &&
+                        std::isnan(p(0, i)) && std::isnan(p(1, i));
     if (!absent) check_values(p.col(i), g, name, finite_coordinate, kBoundedRule.c_str());
   }
   return p;
@@ -164,13 +182,13 @@ Eigen::VectorXd bounded_vector(const h5::Group& g, const std::string& name, long
 
 // Integer codes that index or classify: every value in [lo, hi].
 template <class Int>
-void check_range(const std::vector<Int>& values, const h5::Group& g, const std::string& name, long long lo,
-                 long long hi) {
+void check_range(const std::vector<Int>& values, const h5::Group& g, const std::string& name,
+                 long long lo, long long hi) {
   for (std::size_t k = 0; k < values.size(); ++k)
     if (values[k] < lo || values[k] > hi)
-      throw ReadFailure("dataset " + path_of(g, name) + " holds " + std::to_string(values[k]) + " (element " +
-                        std::to_string(k) + "): values must lie in [" + std::to_string(lo) + ", " +
-                        std::to_string(hi) + "]");
+      throw ReadFailure("dataset " + path_of(g, name) + " holds " + std::to_string(values[k]) +
+                        " (element " + std::to_string(k) + "): values must lie in [" +
+                        std::to_string(lo) + ", " + std::to_string(hi) + "]");
 }
 
 long parse_step(const std::string& text, const std::string& where) {
@@ -189,7 +207,8 @@ h5::File open_file_for_reading(const std::filesystem::path& path, const std::str
     return h5::File(path.string(), h5::File::Mode::read);
   } catch (const h5::Error& e) {
     if (e.damaged()) throw input_error(field, path.string(), h5::damage_text(e, path.string()));
-    throw input_error(field, path.string(), "not a readable HDF5 file (truncated or another format)");
+    throw input_error(field, path.string(),
+                      "not a readable HDF5 file (truncated or another format)");
   }
 }
 
@@ -197,7 +216,8 @@ h5::File open_file_for_reading(const std::filesystem::path& path, const std::str
 // `field` and the path, prefixed by `what` ("not a tridem run file"), or by "damaged file" with
 // the damaged object's path when a checksum failed or the file is truncated.
 template <class Read>
-auto read_or_explain(const std::filesystem::path& path, const std::string& field, const std::string& what, Read read) {
+auto read_or_explain(const std::filesystem::path& path, const std::string& field,
+                     const std::string& what, Read read) {
   const h5::File file = open_file_for_reading(path, field);
   try {
     return read(file);
@@ -318,7 +338,8 @@ void write_layout(h5::Group& file, const RunData& d) {
     h5::Group g = file.create_group("surface");
     for (const auto& [step, s] : d.surface) {
       Eigen::Matrix2Xd xy(2, static_cast<Eigen::Index>(s.x.size()));
-      for (std::size_t k = 0; k < s.x.size(); ++k) xy.col(static_cast<Eigen::Index>(k)) << s.x[k], s.y[k];
+      for (std::size_t k = 0; k < s.x.size(); ++k)
+        xy.col(static_cast<Eigen::Index>(k)) << s.x[k], s.y[k];
       const std::string name = std::to_string(step);
       g.write(name, xy);
       g.set_attr("forelimb_dip_deg", s.forelimb_dip_deg, name);
@@ -326,31 +347,39 @@ void write_layout(h5::Group& file, const RunData& d) {
   }
 }
 
-bool positive_number(double v) { return std::isfinite(v) && v > 0; }
+bool positive_number(double v) {
+  return std::isfinite(v) && v > 0;
+}
 
 // /layers, /particles/layer, /bonds/breaking_strain and /bonds/K of a layered run (m bonds).
 void read_layers(const h5::Group& file, RunData& d, long m) {
   const h5::Group g = group(file, "layers");
   const long count = check_dataset(g, "thickness", -1, 0);
-  if (count < 1) throw ReadFailure("/layers/thickness is empty: a layered run has at least one layer");
+  if (count < 1)
+    throw ReadFailure("/layers/thickness is empty: a layered run has at least one layer");
   const auto column = [&](const std::string& name, bool (*ok)(double), const char* rule) {
     std::vector<double> values = dataset(g, name, count, 0, &h5::Group::read_doubles);
     check_values(values, g, name, ok, rule);
     return values;
   };
-  const std::vector<double> thickness = column("thickness", positive_number, "must be a finite number > 0");
-  const std::vector<double> strain = column("breaking_strain", positive_number, "must be a finite number > 0");
+  const std::vector<double> thickness =
+      column("thickness", positive_number, "must be a finite number > 0");
+  const std::vector<double> strain =
+      column("breaking_strain", positive_number, "must be a finite number > 0");
   const std::vector<double> K = column("K", positive_number, "must be a finite number > 0");
   const std::vector<double> base = column("base", finite_coordinate, kBoundedRule.c_str());
   const std::vector<double> top = column("top", finite_coordinate, kBoundedRule.c_str());
-  for (long k = 0; k < count; ++k) d.layers.push_back({thickness[k], strain[k], K[k], base[k], top[k]});
-  d.interface_breaking_strain = checked_attribute(g, "interface_breaking_strain", finite_number, kFiniteRule);
+  for (long k = 0; k < count; ++k)
+    d.layers.push_back({thickness[k], strain[k], K[k], base[k], top[k]});
+  d.interface_breaking_strain =
+      checked_attribute(g, "interface_breaking_strain", finite_number, kFiniteRule);
   const h5::Group particles = group(file, "particles");
   d.layer = dataset(particles, "layer", static_cast<long>(d.particles), 0, &h5::Group::read_int32);
   check_range(d.layer, particles, "layer", 0, count - 1);
   const h5::Group bonds = group(file, "bonds");
   d.bond_breaking_strain = dataset(bonds, "breaking_strain", m, 0, &h5::Group::read_doubles);
-  check_values(d.bond_breaking_strain, bonds, "breaking_strain", positive_number, "must be a finite number > 0");
+  check_values(d.bond_breaking_strain, bonds, "breaking_strain", positive_number,
+               "must be a finite number > 0");
   d.bond_K = dataset(bonds, "K", m, 0, &h5::Group::read_doubles);
   check_values(d.bond_K, bonds, "K", positive_number, "must be a finite number > 0");
 }
@@ -374,17 +403,20 @@ RunData read_layout(const h5::Group& file) {
   }
   d.tip_x = checked_attribute(file, "tip_x", finite_coordinate, kBoundedRule.c_str());
   d.tip_y = checked_attribute(file, "tip_y", finite_coordinate, kBoundedRule.c_str());
-  d.basement_top_y = checked_attribute(file, "basement_top_y", finite_coordinate, kBoundedRule.c_str());
+  d.basement_top_y =
+      checked_attribute(file, "basement_top_y", finite_coordinate, kBoundedRule.c_str());
   d.width = checked_attribute(file, "width", finite_coordinate, kBoundedRule.c_str());
   d.particles = attribute<std::int64_t>(file, "particles");
   if (d.particles <= 0 || d.particles > kMaxRunParticles)
-    throw ReadFailure("attribute particles of / = " + std::to_string(d.particles) + ": must lie in [1, " +
-                      std::to_string(kMaxRunParticles) + "]");
+    throw ReadFailure("attribute particles of / = " + std::to_string(d.particles) +
+                      ": must lie in [1, " + std::to_string(kMaxRunParticles) + "]");
   d.steps = attribute<std::int64_t>(file, "steps");
-  if (d.steps < 0) throw ReadFailure("attribute steps of / = " + std::to_string(d.steps) + ": must be >= 0");
+  if (d.steps < 0)
+    throw ReadFailure("attribute steps of / = " + std::to_string(d.steps) + ": must be >= 0");
   d.mean_bonds_per_particle = attribute<double>(file, "mean_bonds_per_particle");
   // Optional: run files written before the attribute existed read as NaN.
-  d.gravity_number = file.has_attr("gravity_number") ? attribute<double>(file, "gravity_number") : NAN;
+  d.gravity_number =
+      file.has_attr("gravity_number") ? attribute<double>(file, "gravity_number") : NAN;
   d.complete = attribute<std::int32_t>(file, "complete") == 1;
   const long n = static_cast<long>(d.particles);
 
@@ -440,7 +472,8 @@ RunData read_layout(const h5::Group& file) {
       RunFrame f;
       f.step = static_cast<long>(attribute<std::int64_t>(fg, "step"));
       if (f.step != step)
-        throw ReadFailure("attribute step of " + fg.path() + " = " + std::to_string(f.step) + ": must equal the group's step");
+        throw ReadFailure("attribute step of " + fg.path() + " = " + std::to_string(f.step) +
+                          ": must equal the group's step");
       f.slip = checked_attribute(fg, "slip", finite_coordinate, kBoundedRule.c_str());
       f.time = checked_attribute(fg, "time", finite_number, kFiniteRule);
       f.broken_bonds = static_cast<long>(attribute<std::int64_t>(fg, "broken_bonds"));
@@ -457,7 +490,8 @@ RunData read_layout(const h5::Group& file) {
     const h5::Group g = group(file, "displacement");
     for (const std::string& name : member_names(g)) {
       const auto sep = name.find('_');
-      if (sep == std::string::npos) throw ReadFailure("/displacement/" + name + " is not named <a>_<b>");
+      if (sep == std::string::npos)
+        throw ReadFailure("/displacement/" + name + " is not named <a>_<b>");
       const long a = parse_step(name.substr(0, sep), "/displacement");
       const long b = parse_step(name.substr(sep + 1), "/displacement");
       if (!(a < b)) throw ReadFailure("/displacement/" + name + " is not named <a>_<b> with a < b");
@@ -496,7 +530,8 @@ void write_run_file(const std::filesystem::path& path, const RunData& data) {
 }
 
 RunData read_run_file(const std::filesystem::path& path, const std::string& field) {
-  return read_or_explain(path, field, "not a tridem run file", [](const h5::File& file) { return read_layout(file); });
+  return read_or_explain(path, field, "not a tridem run file",
+                         [](const h5::File& file) { return read_layout(file); });
 }
 
 bool is_run_file(const std::filesystem::path& path) {
@@ -504,8 +539,8 @@ bool is_run_file(const std::filesystem::path& path) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) return false;
     const h5::File file(path.string(), h5::File::Mode::read);
-    return attribute<std::string>(file, "version").rfind("tridem-run ", 0) == 0 && file.exists("particles") &&
-           file.exists("frames");
+    return attribute<std::string>(file, "version").rfind("tridem-run ", 0) == 0 &&
+           file.exists("particles") && file.exists("frames");
   } catch (const std::exception&) {
     return false;
   }
@@ -524,27 +559,31 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
 
 Checkpoint read_checkpoint(const std::filesystem::path& path, std::uint64_t expected_config_hash,
                            const std::string& field, dem::Sense expected_sense) {
-  Checkpoint c = read_or_explain(path, field, "not a usable tridem checkpoint", [](const h5::File& file) {
-    Checkpoint c;
-    const h5::Group g = group(file, "checkpoint");
-    const std::string magic = attribute<std::string>(g, "magic");
-    if (magic != kCheckpointMagic) throw ReadFailure("magic = \"" + magic + "\", expected \"" + kCheckpointMagic + "\"");
-    c.config_hash = attribute<std::uint64_t>(g, "config_hash");
-    c.step = static_cast<long>(attribute<std::int64_t>(g, "step"));
-    const std::vector<std::uint8_t> bytes = dataset(g, "state", -1, 0, &h5::Group::read_uint8);
-    c.state.assign(bytes.begin(), bytes.end());
-    c.data = read_layout(file);
-    return c;
-  });
+  Checkpoint c =
+      read_or_explain(path, field, "not a usable tridem checkpoint", [](const h5::File& file) {
+        Checkpoint c;
+        const h5::Group g = group(file, "checkpoint");
+        const std::string magic = attribute<std::string>(g, "magic");
+        if (magic != kCheckpointMagic)
+          throw ReadFailure("magic = \"" + magic + "\", expected \"" + kCheckpointMagic + "\"");
+        c.config_hash = attribute<std::uint64_t>(g, "config_hash");
+        c.step = static_cast<long>(attribute<std::int64_t>(g, "step"));
+        const std::vector<std::uint8_t> bytes = dataset(g, "state", -1, 0, &h5::Group::read_uint8);
+        c.state.assign(bytes.begin(), bytes.end());
+        c.data = read_layout(file);
+        return c;
+      });
   if (c.data.sense != expected_sense) {
     const char* other = c.data.sense == dem::Sense::normal ? "normal" : "reverse";
-    throw input_error(field, path.string(),
-                      std::string("checkpoint of a ") + other + "-fault run: resume needs --sense " + other);
+    throw input_error(
+        field, path.string(),
+        std::string("checkpoint of a ") + other + "-fault run: resume needs --sense " + other);
   }
   if (c.config_hash != expected_config_hash)
-    throw input_error(field, path.string(),
-                      "checkpoint was written for another configuration (config hash differs); resume "
-                      "needs the same command line as the interrupted run");
+    throw input_error(
+        field, path.string(),
+        "checkpoint was written for another configuration (config hash differs); resume "
+        "needs the same command line as the interrupted run");
   return c;
 }
 
@@ -585,9 +624,10 @@ std::string xdmf_text(const RunData& d, const std::string& h5_name) {
     x << "\" NumberType=\"" << number_type << "\" Precision=\"" << precision << "\" Format=\"HDF\">"
       << h5_name << ':' << path << "</DataItem>\n";
   };
-  auto attribute = [&](const char* name, const char* type, const std::string& path, const char* number_type,
-                       int precision, int cols) {
-    x << "      <Attribute Name=\"" << name << "\" AttributeType=\"" << type << "\" Center=\"Node\">\n";
+  auto attribute = [&](const char* name, const char* type, const std::string& path,
+                       const char* number_type, int precision, int cols) {
+    x << "      <Attribute Name=\"" << name << "\" AttributeType=\"" << type
+      << "\" Center=\"Node\">\n";
     item(path, number_type, precision, cols);
     x << "      </Attribute>\n";
   };
@@ -597,7 +637,8 @@ std::string xdmf_text(const RunData& d, const std::string& h5_name) {
     const std::string base = "/frames/" + std::to_string(step);
     x << "    <Grid Name=\"step_" << step << "\" GridType=\"Uniform\">\n";
     x << "      <Time Value=\"" << f.time << "\"/>\n";
-    x << "      <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\">\n";
+    x << "      <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
+      << "\" NodesPerElement=\"1\">\n";
     item("/particles/id", "Int", 4, 0);
     x << "      </Topology>\n";
     x << "      <Geometry GeometryType=\"XY\">\n";

@@ -22,7 +22,7 @@ inline constexpr const char* kRunFileVersion = "tridem-run 1";
 inline constexpr const char* kRunUnits = "1 length unit = 250 m (Finch et al. 2003)";
 inline constexpr const char* kCheckpointMagic = "tridem-checkpoint 1";
 
-struct RunFrame {                       // /frames/<step>
+struct RunFrame {  // /frames/<step>
   long step = 0;
   double slip = 0, time = 0;            // attributes
   long broken_bonds = 0;                // attribute
@@ -31,26 +31,27 @@ struct RunFrame {                       // /frames/<step>
   std::vector<std::uint8_t> bond_intact;  // M, 1 while the bond is intact at this step
 };
 
-struct TipTrack {                       // /tip
+struct TipTrack {  // /tip
   std::vector<std::int64_t> step;
   std::vector<double> slip, x, y;
 };
 
-struct SurfaceSample {                  // /surface/<step>, K x 2 (x, y)
+struct SurfaceSample {  // /surface/<step>, K x 2 (x, y)
   std::vector<double> x, y;
-  double forelimb_dip_deg = 0;          // attribute
+  double forelimb_dip_deg = 0;  // attribute
 };
 
 // One bed of a layered cover (/layers, docs/run-file.md): its parameters and where it lies.
 struct RunLayer {
   double thickness = 0, breaking_strain = 0, K = 0;  // as configured (dem::Layer)
-  double base = 0, top = 0;             // heights above the basement top; the top layer's top is the cover top [length]
+  double base = 0,
+         top = 0;  // heights above the basement top; the top layer's top is the cover top [length]
 };
 
 struct RunData {
   // root attributes
   std::string version = kRunFileVersion;
-  std::string config;                   // resolved config, TOML text
+  std::string config;  // resolved config, TOML text
   std::string units = kRunUnits;
   std::uint64_t seed = 0;
   double fault_dip_deg = 0, breaking_strain = 0, slip_per_step = 0;
@@ -59,12 +60,12 @@ struct RunData {
   dem::Sense sense = dem::Sense::reverse;
   double tip_x = 0, tip_y = 0, basement_top_y = 0, width = 0;  // basement geometry [length]
   std::int64_t particles = 0, steps = 0;
-  double mean_bonds_per_particle = 0;   // of the intact network at step 0
-  double gravity_number = NAN;          // dem::Simulation::gravity_number (NaN: written before it existed)
+  double mean_bonds_per_particle = 0;  // of the intact network at step 0
+  double gravity_number = NAN;  // dem::Simulation::gravity_number (NaN: written before it existed)
   bool complete = false;
   // /particles
   Eigen::VectorXd radius, mass;
-  std::vector<std::int8_t> kind;        // 0 free, 1 welded footwall, 2 welded hanging wall
+  std::vector<std::int8_t> kind;  // 0 free, 1 welded footwall, 2 welded hanging wall
   std::vector<std::int32_t> bed;
   Eigen::Matrix2Xd initial_position;
   // /bonds (original particle ids, i < j)
@@ -72,19 +73,20 @@ struct RunData {
   std::vector<double> rest_length;
   std::vector<std::int64_t> break_step;  // -1 while intact
   // layered cover only (a homogeneous run's file has none of these): /layers (L rows, attribute
-  // interface_breaking_strain, 0: none), /particles/layer (N), /bonds/breaking_strain and /bonds/K (M)
+  // interface_breaking_strain, 0: none), /particles/layer (N), /bonds/breaking_strain and /bonds/K
+  // (M)
   std::vector<RunLayer> layers;
   double interface_breaking_strain = 0;
   std::vector<std::int32_t> layer;
   std::vector<double> bond_breaking_strain, bond_K;
   // Growth strata (docs/run-file.md "Growth strata"); all empty, and growth_rate 0, in a run
   // without growth (no datasets, no attribute: the files of runs before growth existed).
-  double growth_rate = 0;                      // root attributes, growth runs only
-  std::int64_t growth_settle_steps = 0;        // deposition -> bonding (initial_position then)
-  std::vector<std::int64_t> deposited_step;    // /particles/deposited_step: -1 pre-growth
-  std::vector<std::int64_t> bond_formed_step;  // /bonds/formed_step: -1 initial bonds
+  double growth_rate = 0;                        // root attributes, growth runs only
+  std::int64_t growth_settle_steps = 0;          // deposition -> bonding (initial_position then)
+  std::vector<std::int64_t> deposited_step;      // /particles/deposited_step: -1 pre-growth
+  std::vector<std::int64_t> bond_formed_step;    // /bonds/formed_step: -1 initial bonds
   std::vector<std::int64_t> bed_deposited_step;  // /beds/deposited_step (B beds): -1 pre-growth
-  std::vector<double> bed_deposited_slip;      // /beds/deposited_slip: signed slip, NaN pre-growth
+  std::vector<double> bed_deposited_slip;  // /beds/deposited_slip: signed slip, NaN pre-growth
   // observers
   std::map<long, RunFrame> frames;
   std::map<std::pair<long, long>, Eigen::Matrix2Xd> displacement;  // /displacement/<a>_<b>
@@ -93,7 +95,9 @@ struct RunData {
 };
 
 // Whether a run deposited growth strata (the file has /particles/deposited_step).
-inline bool has_growth(const RunData& run) { return !run.deposited_step.empty(); }
+inline bool has_growth(const RunData& run) {
+  return !run.deposited_step.empty();
+}
 // Whether disc i of a growth run had been deposited by `step` (always, for pre-growth discs and
 // runs without growth): frames hold NaN positions and velocities for the others.
 inline bool deposited_by(const RunData& run, std::size_t i, long step) {
@@ -119,10 +123,10 @@ bool is_run_file(const std::filesystem::path& path);
 
 // ---- checkpoints -----------------------------------------------------------------------
 struct Checkpoint {
-  RunData data;                         // what the sink had gathered (complete = false)
-  std::uint64_t config_hash = 0;        // fnv1a64 of the physics-only resolved config
+  RunData data;                   // what the sink had gathered (complete = false)
+  std::uint64_t config_hash = 0;  // fnv1a64 of the physics-only resolved config
   long step = 0;
-  std::string state;                    // dem::Simulation::save_checkpoint bytes
+  std::string state;  // dem::Simulation::save_checkpoint bytes
 };
 
 void write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint);
@@ -131,13 +135,14 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& check
 // tridem checkpoint, of a run of the other fault sense, or was written for another configuration
 // (hash != expected_config_hash).
 Checkpoint read_checkpoint(const std::filesystem::path& path, std::uint64_t expected_config_hash,
-                           const std::string& field, dem::Sense expected_sense = dem::Sense::reverse);
+                           const std::string& field,
+                           dem::Sense expected_sense = dem::Sense::reverse);
 
 // ---- cached assemblies -------------------------------------------------------------------
 // A settled assembly (dem::Assembly's arrays) keyed by the text of the Params it depends on.
 struct AssemblyFile {
-  std::string key;                      // config/dem_params assembly_key_text
-  Eigen::Matrix2Xd position;            // N x 2 on disk
+  std::string key;            // config/dem_params assembly_key_text
+  Eigen::Matrix2Xd position;  // N x 2 on disk
   Eigen::VectorXd radius;
   double width = 0, thickness = 0;
   std::uint64_t seed = 0;

@@ -107,7 +107,8 @@ void RunRecorder::on_frame(const dem::Simulation& sim) {
   f.footwall_outline = points(sim.footwall_outline());
   const dem::Bonds bonds = sim.bonds();
   f.bond_intact.resize(bonds.break_step.size());
-  for (std::size_t k = 0; k < bonds.break_step.size(); ++k) f.bond_intact[k] = bonds.break_step[k] < 0 ? 1 : 0;
+  for (std::size_t k = 0; k < bonds.break_step.size(); ++k)
+    f.bond_intact[k] = bonds.break_step[k] < 0 ? 1 : 0;
   f.broken_bonds = static_cast<long>(sim.broken_bond_count());
   data_.frames[f.step] = std::move(f);
 

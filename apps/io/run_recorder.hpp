@@ -30,13 +30,19 @@ void fill_static(RunData& d, const dem::Simulation& sim, const RunLabel& label);
 // same file) and writes checkpoints.
 class RunRecorder final : public dem::RunSink {
  public:
-  RunRecorder(RunData& data, ProgressLine& progress, std::filesystem::path checkpoint_path, RunLabel label,
-              std::uint64_t config_hash, long stop_after)
-      : data_(data), progress_(progress), checkpoint_path_(std::move(checkpoint_path)), label_(std::move(label)),
-        config_hash_(config_hash), stop_after_(stop_after) {}
+  RunRecorder(RunData& data, ProgressLine& progress, std::filesystem::path checkpoint_path,
+              RunLabel label, std::uint64_t config_hash, long stop_after)
+      : data_(data),
+        progress_(progress),
+        checkpoint_path_(std::move(checkpoint_path)),
+        label_(std::move(label)),
+        config_hash_(config_hash),
+        stop_after_(stop_after) {}
 
   void on_frame(const dem::Simulation& sim) override;
-  void on_displacement(long a, long b, const Eigen::Matrix2Xd& d) override { data_.displacement[{a, b}] = d; }
+  void on_displacement(long a, long b, const Eigen::Matrix2Xd& d) override {
+    data_.displacement[{a, b}] = d;
+  }
   void on_tip(const dem::TipSample& t) override;
   void on_progress(const dem::Simulation& sim) override { progress_.update(sim); }
   void on_checkpoint(const dem::Simulation& sim) override;

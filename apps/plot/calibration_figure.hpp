@@ -18,15 +18,15 @@ namespace tridem::app {
 // resolves it (a key left out has its default), the seed aside.
 struct CalibrationCase {
   study::CaseRuns runs;
-  double x = NAN;                 // the case's value of x_key
-  std::string series;             // its value of series_key, as written in TOML ("" without one)
-  study::CaseEnsemble ensemble;   // its measured packings (measure_calibration)
+  double x = NAN;                // the case's value of x_key
+  std::string series;            // its value of series_key, as written in TOML ("" without one)
+  study::CaseEnsemble ensemble;  // its measured packings (measure_calibration)
 };
 struct Calibration {
-  std::string x_key;              // as the cases' settings spell it ("breaking-strain")
-  std::string series_key;         // the other key that differs, "" when only x_key does
-  double dip_deg = NAN;           // the basement dip shared by every case (NaN when it differs)
-  double cover_thickness = NAN;   // the cover thickness shared by every case (NaN when it differs)
+  std::string x_key;             // as the cases' settings spell it ("breaking-strain")
+  std::string series_key;        // the other key that differs, "" when only x_key does
+  double dip_deg = NAN;          // the basement dip shared by every case (NaN when it differs)
+  double cover_thickness = NAN;  // the cover thickness shared by every case (NaN when it differs)
   std::vector<CalibrationCase> cases;  // series in order of first appearance, x ascending within
 };
 
@@ -38,6 +38,7 @@ Calibration calibration_cases(const std::filesystem::path& dir, const std::strin
 void measure_calibration(const std::filesystem::path& dir, Calibration& calibration);
 // The calibration figure of measured cases (docs/sweep.md "Figures"); InputError naming the
 // input when no case has a finished run.
-void plot_calibration(const Calibration& calibration, const std::string& input, const std::filesystem::path& output);
+void plot_calibration(const Calibration& calibration, const std::string& input,
+                      const std::filesystem::path& output);
 
 }  // namespace tridem::app

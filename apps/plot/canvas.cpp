@@ -36,7 +36,9 @@ std::string format_number(double v, double step) {
   return buf;
 }
 
-void set_color(cairo_t* cr, const Color& c) { cairo_set_source_rgba(cr, c.r, c.g, c.b, c.a); }
+void set_color(cairo_t* cr, const Color& c) {
+  cairo_set_source_rgba(cr, c.r, c.g, c.b, c.a);
+}
 
 }  // namespace
 
@@ -54,8 +56,8 @@ Canvas::Canvas(std::filesystem::path file, Format format, const Box& world, cons
   if (!(std::isfinite(w) && std::isfinite(h) && w > 0 && h > 0))
     throw std::invalid_argument("plot box = [" + std::to_string(world.x_min) + ", " +
                                 std::to_string(world.x_max) + "] x [" +
-                                std::to_string(world.y_min) + ", " +
-                                std::to_string(world.y_max) + "]: must have a positive, finite size");
+                                std::to_string(world.y_min) + ", " + std::to_string(world.y_max) +
+                                "]: must have a positive, finite size");
   scale_ = layout_.plot_width_pt / w;
   plot_h_ = h * scale_;
   if (plot_h_ > layout_.max_plot_height_pt) {  // tall box: shrink to keep the page sane
@@ -115,7 +117,9 @@ void Canvas::begin_clip() {
   cairo_clip(cr_);
 }
 
-void Canvas::end_clip() { cairo_restore(cr_); }
+void Canvas::end_clip() {
+  cairo_restore(cr_);
+}
 
 void Canvas::set_stroke(const Stroke& s) {
   set_color(cr_, s.color);
@@ -128,8 +132,10 @@ void Canvas::path(const Eigen::Matrix2Xd& pts, bool close) {
   cairo_new_path(cr_);
   for (Eigen::Index i = 0; i < pts.cols(); ++i) {
     const Eigen::Vector2d q = to_page(pts.col(i));
-    if (i == 0) cairo_move_to(cr_, q.x(), q.y());
-    else cairo_line_to(cr_, q.x(), q.y());
+    if (i == 0)
+      cairo_move_to(cr_, q.x(), q.y());
+    else
+      cairo_line_to(cr_, q.x(), q.y());
   }
   if (close) cairo_close_path(cr_);
 }
@@ -174,7 +180,9 @@ void Canvas::circles(const Eigen::Matrix2Xd& centres, const std::vector<double>&
     bool any = false;
     for (std::size_t i = 0; i < n; ++i) {
       // a NaN centre is a disc that is not there (a growth disc not yet deposited)
-      if (colour_index[i] != static_cast<int>(c) || !centres.col(static_cast<Eigen::Index>(i)).allFinite()) continue;
+      if (colour_index[i] != static_cast<int>(c) ||
+          !centres.col(static_cast<Eigen::Index>(i)).allFinite())
+        continue;
       const Eigen::Vector2d q = to_page(centres.col(static_cast<Eigen::Index>(i)));
       const double r = (radius.size() == 1 ? radius[0] : radius[i]) * scale_;
       cairo_new_sub_path(cr_);
@@ -309,7 +317,8 @@ void Canvas::scale_bar(double length_world, const std::string& label) {
   cairo_text_extents_t label_ext;
   cairo_text_extents(cr_, label.c_str(), &label_ext);
   const double back_w = std::max(len, label_ext.width) + 6;
-  cairo_rectangle(cr_, x1 - len / 2 - back_w / 2, y - 5 - layout_.font_pt, back_w, layout_.font_pt + 8);
+  cairo_rectangle(cr_, x1 - len / 2 - back_w / 2, y - 5 - layout_.font_pt, back_w,
+                  layout_.font_pt + 8);
   cairo_set_source_rgba(cr_, 1, 1, 1, 0.75);
   cairo_fill(cr_);
   set_stroke(Stroke{colors::black, 1.5, {}});
@@ -339,7 +348,8 @@ void Canvas::color_bar(const ColorBar& bar) {
   const double top = layout_.margin_top_pt, h = plot_h_, font = layout_.font_pt;
   const double band = h / static_cast<double>(bar.ramp.size());
   for (std::size_t k = 0; k < bar.ramp.size(); ++k) {  // overlap a hair so no seams show
-    cairo_rectangle(cr_, x0, top + h - band * static_cast<double>(k + 1), kColorBarWidth, band + 0.3);
+    cairo_rectangle(cr_, x0, top + h - band * static_cast<double>(k + 1), kColorBarWidth,
+                    band + 0.3);
     set_color(cr_, bar.ramp[k]);
     cairo_fill(cr_);
   }
@@ -374,20 +384,25 @@ constexpr double kLegendSwatch = 14, kLegendPad = 4, kLegendColumnPt = 120;
 
 // Columns of a legend below the plot: as wide as the widest entry (at least kLegendColumnPt), as
 // many as fit the plot's width.
-double legend_column_width(double widest_label_pt) { return std::max(kLegendPad * 2 + kLegendSwatch + widest_label_pt, kLegendColumnPt); }
+double legend_column_width(double widest_label_pt) {
+  return std::max(kLegendPad * 2 + kLegendSwatch + widest_label_pt, kLegendColumnPt);
+}
 std::size_t legend_per_row(double plot_width_pt, double column_w) {
   return std::max<std::size_t>(1, static_cast<std::size_t>(plot_width_pt / column_w));
 }
 double legend_rows_height(std::size_t entries, std::size_t per_row, const Layout& layout) {
-  return static_cast<double>((entries + per_row - 1) / per_row) * layout.font_pt * 1.35 + 2 * kLegendPad;
+  return static_cast<double>((entries + per_row - 1) / per_row) * layout.font_pt * 1.35 +
+         2 * kLegendPad;
 }
 }  // namespace
 
-double Canvas::legend_height_below(std::size_t entries, double plot_width_pt, const Layout& layout) {
+double Canvas::legend_height_below(std::size_t entries, double plot_width_pt,
+                                   const Layout& layout) {
   return legend_rows_height(entries, legend_per_row(plot_width_pt, kLegendColumnPt), layout);
 }
 
-double Canvas::legend_height_below(const std::vector<LegendEntry>& entries, double plot_width_pt, const Layout& layout) {
+double Canvas::legend_height_below(const std::vector<LegendEntry>& entries, double plot_width_pt,
+                                   const Layout& layout) {
   cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 1, 1);
   cairo_t* cr = cairo_create(scratch);
   cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
@@ -400,7 +415,8 @@ double Canvas::legend_height_below(const std::vector<LegendEntry>& entries, doub
   }
   cairo_destroy(cr);
   cairo_surface_destroy(scratch);
-  return legend_rows_height(entries.size(), legend_per_row(plot_width_pt, legend_column_width(widest)), layout);
+  return legend_rows_height(entries.size(),
+                            legend_per_row(plot_width_pt, legend_column_width(widest)), layout);
 }
 
 void Canvas::legend(const std::vector<LegendEntry>& entries, Place place) {

@@ -53,19 +53,19 @@ struct AxisScale {
 
 // A vertical colour bar in the right margin, beside the plot area over its full height.
 struct ColorBar {
-  std::vector<Color> ramp;  // bottom to top, drawn as equal bands
+  std::vector<Color> ramp;                            // bottom to top, drawn as equal bands
   std::vector<std::pair<double, std::string>> ticks;  // (fraction of the height in [0, 1], label)
-  std::string label;        // drawn rotated, right of the tick labels
+  std::string label;                                  // drawn rotated, right of the tick labels
 };
 
 struct Layout {
-  double plot_width_pt = 300;   // width of the plot area; its height follows from the aspect
+  double plot_width_pt = 300;  // width of the plot area; its height follows from the aspect
   double margin_left_pt = 42;
   double margin_right_pt = 12;
   double margin_top_pt = 22;
   double margin_bottom_pt = 34;
   double font_pt = 8;
-  double png_dpi = 300;         // PNG pixels per inch (SVG/PDF are vector, in points)
+  double png_dpi = 300;             // PNG pixels per inch (SVG/PDF are vector, in points)
   double max_plot_height_pt = 900;  // refuse absurd aspect ratios
 };
 
@@ -110,8 +110,8 @@ class Canvas {
   [[nodiscard]] static double color_bar_margin_pt(const Layout& layout = {});
   struct LegendEntry {
     std::string label;
-    Stroke line;           // drawn as a short line ...
-    bool filled = false;   // ... or as a filled swatch of `fill`
+    Stroke line;          // drawn as a short line ...
+    bool filled = false;  // ... or as a filled swatch of `fill`
     Color fill = colors::black;
     // Beds drawn in two alternating colours: the line's second half in this one.
     std::optional<Color> alternate = std::nullopt;
@@ -125,8 +125,8 @@ class Canvas {
                                                   const Layout& layout = {});
   // The same for entries of these labels, which may be wider than a column (a legend below wraps
   // into fewer, wider columns then).
-  [[nodiscard]] static double legend_height_below(const std::vector<LegendEntry>& entries, double plot_width_pt,
-                                                  const Layout& layout = {});
+  [[nodiscard]] static double legend_height_below(const std::vector<LegendEntry>& entries,
+                                                  double plot_width_pt, const Layout& layout = {});
 
   // World -> figure points (for tests and custom drawing).
   [[nodiscard]] Eigen::Vector2d to_page(const Eigen::Vector2d& world) const;

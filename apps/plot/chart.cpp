@@ -20,7 +20,9 @@ double ChartFrame::X(double x) const {
   return left + (x - x_min) / (x_max - x_min) * w;
 }
 
-double ChartFrame::Y(double y) const { return top + h - (y - y_min) / (y_max - y_min) * h; }
+double ChartFrame::Y(double y) const {
+  return top + h - (y - y_min) / (y_max - y_min) * h;
+}
 
 double nice_step(double span, int target) {
   const double raw = span / target, mag = std::pow(10.0, std::floor(std::log10(raw)));
@@ -29,13 +31,19 @@ double nice_step(double span, int target) {
   return 10 * mag;
 }
 
-void set_colour(cairo_t* cr, const Color& c) { cairo_set_source_rgba(cr, c.r, c.g, c.b, c.a); }
+void set_colour(cairo_t* cr, const Color& c) {
+  cairo_set_source_rgba(cr, c.r, c.g, c.b, c.a);
+}
 
 void draw_marker(cairo_t* cr, double x, double y, const SeriesStyle& s, bool open) {
   cairo_new_sub_path(cr);
   switch (s.marker) {
-    case Marker::disc: cairo_arc(cr, x, y, 2.5, 0, 2 * std::numbers::pi); break;
-    case Marker::square: cairo_rectangle(cr, x - 2.5, y - 2.5, 5, 5); break;
+    case Marker::disc:
+      cairo_arc(cr, x, y, 2.5, 0, 2 * std::numbers::pi);
+      break;
+    case Marker::square:
+      cairo_rectangle(cr, x - 2.5, y - 2.5, 5, 5);
+      break;
     case Marker::triangle:
       cairo_move_to(cr, x, y - 3.2);
       cairo_line_to(cr, x + 3, y + 2.2);
@@ -62,8 +70,8 @@ void draw_marker(cairo_t* cr, double x, double y, const SeriesStyle& s, bool ope
   cairo_stroke(cr);
 }
 
-void draw_frame(cairo_t* cr, const ChartFrame& f, const std::string& title, const std::string& x_label,
-                const std::string& y_label) {
+void draw_frame(cairo_t* cr, const ChartFrame& f, const std::string& title,
+                const std::string& x_label, const std::string& y_label) {
   cairo_set_source_rgb(cr, 0, 0, 0);
   cairo_set_line_width(cr, 0.6);
   cairo_rectangle(cr, f.left, f.top, f.w, f.h);
@@ -85,9 +93,11 @@ void draw_frame(cairo_t* cr, const ChartFrame& f, const std::string& title, cons
     cairo_show_text(cr, t.c_str());
   };
   if (f.log_x) {
-    for (double decade = std::pow(10.0, std::floor(std::log10(f.x_min))); decade <= f.x_max; decade *= 10)
+    for (double decade = std::pow(10.0, std::floor(std::log10(f.x_min))); decade <= f.x_max;
+         decade *= 10)
       for (double m : {1.0, 2.0, 5.0})
-        if (m * decade >= f.x_min * (1 - 1e-9) && m * decade <= f.x_max * (1 + 1e-9)) x_tick(m * decade);
+        if (m * decade >= f.x_min * (1 - 1e-9) && m * decade <= f.x_max * (1 + 1e-9))
+          x_tick(m * decade);
   } else {
     const double xs = nice_step(f.x_max - f.x_min, 5);
     for (double v = std::ceil(f.x_min / xs - 1e-9) * xs; v <= f.x_max + 1e-9; v += xs) x_tick(v);
@@ -139,7 +149,9 @@ void draw_series(cairo_t* cr, const ChartFrame& f, const Series& s, const Series
 void draw_legend_item(cairo_t* cr, double x, double baseline, const LegendItem& item) {
   const double cy = baseline - 3;
   switch (item.kind) {
-    case LegendItem::Kind::marker: draw_marker(cr, x + 4, cy, item.style, false); break;
+    case LegendItem::Kind::marker:
+      draw_marker(cr, x + 4, cy, item.style, false);
+      break;
     case LegendItem::Kind::band:
       set_colour(cr, item.style.colour);
       cairo_rectangle(cr, x - 1, cy - 3, 10, 6);
@@ -156,24 +168,31 @@ void draw_legend_item(cairo_t* cr, double x, double baseline, const LegendItem& 
       cairo_set_dash(cr, nullptr, 0, 0);
       break;
     }
-    case LegendItem::Kind::text: break;
+    case LegendItem::Kind::text:
+      break;
   }
   cairo_set_source_rgb(cr, 0, 0, 0);
   cairo_move_to(cr, x + 12, baseline);
   cairo_show_text(cr, item.text.c_str());
 }
 
-void write_chart(const std::filesystem::path& output, double width, double height, const std::function<void(cairo_t*)>& draw) {
+void write_chart(const std::filesystem::path& output, double width, double height,
+                 const std::function<void(cairo_t*)>& draw) {
   const Format format = Canvas::format_for(output, "-o");
   AtomicOutput out(output, "-o");
   const double scale = format == Format::png ? 300.0 / 72.0 : 1.0;  // PNG at 300 dpi
   cairo_surface_t* surface = nullptr;
   switch (format) {
     case Format::png:
-      surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(width * scale), static_cast<int>(height * scale));
+      surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(width * scale),
+                                           static_cast<int>(height * scale));
       break;
-    case Format::svg: surface = cairo_svg_surface_create(out.temp_path().c_str(), width, height); break;
-    case Format::pdf: surface = cairo_pdf_surface_create(out.temp_path().c_str(), width, height); break;
+    case Format::svg:
+      surface = cairo_svg_surface_create(out.temp_path().c_str(), width, height);
+      break;
+    case Format::pdf:
+      surface = cairo_pdf_surface_create(out.temp_path().c_str(), width, height);
+      break;
   }
   std::unique_ptr<cairo_t, void (*)(cairo_t*)> cr(cairo_create(surface), cairo_destroy);
   cairo_scale(cr.get(), scale, scale);
@@ -185,7 +204,8 @@ void write_chart(const std::filesystem::path& output, double width, double heigh
   cr.reset();
   cairo_status_t status = cairo_surface_status(surface);
   if (status == CAIRO_STATUS_SUCCESS) {
-    if (format == Format::png) status = cairo_surface_write_to_png(surface, out.temp_path().c_str());
+    if (format == Format::png)
+      status = cairo_surface_write_to_png(surface, out.temp_path().c_str());
     else {
       cairo_surface_finish(surface);
       status = cairo_surface_status(surface);
@@ -193,7 +213,8 @@ void write_chart(const std::filesystem::path& output, double width, double heigh
   }
   cairo_surface_destroy(surface);
   if (status != CAIRO_STATUS_SUCCESS)
-    throw std::runtime_error("cairo: cannot write " + output.string() + ": " + cairo_status_to_string(status));
+    throw std::runtime_error("cairo: cannot write " + output.string() + ": " +
+                             cairo_status_to_string(status));
   out.commit();
 }
 

@@ -48,8 +48,8 @@ void draw_marker(_cairo* cr, double x, double y, const SeriesStyle& s, bool open
 // The frame, its ticks and tick labels (x: 1-2-5 per decade on a log axis), the x label below,
 // the title above and the y label rotated left of the tick labels. Nothing is cut: the caller
 // leaves ~40 points below, ~16 above and ~30 left.
-void draw_frame(_cairo* cr, const ChartFrame& f, const std::string& title, const std::string& x_label,
-                const std::string& y_label);
+void draw_frame(_cairo* cr, const ChartFrame& f, const std::string& title,
+                const std::string& x_label, const std::string& y_label);
 
 // The points of a series with their bars (lo to hi, none where either end is NaN); the caller
 // clips to the frame.
@@ -70,6 +70,7 @@ void draw_target_line(_cairo* cr, const ChartFrame& f, double y, const Color& co
 // Draws a chart page of width x height points with `draw` (white background, 8-point sans-serif)
 // and writes it to `output` (PNG at 300 dpi, SVG or PDF by extension; else an InputError naming
 // -o), atomically.
-void write_chart(const std::filesystem::path& output, double width, double height, const std::function<void(_cairo*)>& draw);
+void write_chart(const std::filesystem::path& output, double width, double height,
+                 const std::function<void(_cairo*)>& draw);
 
 }  // namespace tridem::app::plot

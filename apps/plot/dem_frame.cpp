@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <charconv>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "common/atomic_file.hpp"
@@ -16,7 +16,6 @@ namespace {
 
 constexpr double kMetresPerUnit = 250.0;  // Finch et al. (2003)
 constexpr double kPngDpi = 300.0;
-
 
 // Largest 1, 2 or 5 times a power of ten not above `v` (scale-bar lengths).
 double nice_floor(double v) {
@@ -35,7 +34,9 @@ std::string number(double v) {
 
 }  // namespace
 
-plot::Color bed_color(int bed) { return bed % 2 == 0 ? dem_palette::bed_light : dem_palette::bed_dark; }
+plot::Color bed_color(int bed) {
+  return bed % 2 == 0 ? dem_palette::bed_light : dem_palette::bed_dark;
+}
 
 namespace {
 
@@ -50,9 +51,11 @@ plot::Color layer_shade(plot::Color c, double s) {
 // Each layer's strength in [0, 1] by breaking strain (0.5 for all when they are equal).
 std::vector<double> layer_strengths(const RunData& run) {
   double lo = INFINITY, hi = -INFINITY;
-  for (const RunLayer& l : run.layers) lo = std::min(lo, l.breaking_strain), hi = std::max(hi, l.breaking_strain);
+  for (const RunLayer& l : run.layers)
+    lo = std::min(lo, l.breaking_strain), hi = std::max(hi, l.breaking_strain);
   std::vector<double> s;
-  for (const RunLayer& l : run.layers) s.push_back(hi > lo ? (l.breaking_strain - lo) / (hi - lo) : 0.5);
+  for (const RunLayer& l : run.layers)
+    s.push_back(hi > lo ? (l.breaking_strain - lo) / (hi - lo) : 0.5);
   return s;
 }
 
@@ -60,8 +63,8 @@ std::vector<double> layer_strengths(const RunData& run) {
 
 DiscColors disc_colors(const RunData& run) {
   DiscColors c;
-  c.palette = {dem_palette::bed_light, dem_palette::bed_dark, dem_palette::welded, dem_palette::growth_light,
-               dem_palette::growth_dark};
+  c.palette = {dem_palette::bed_light, dem_palette::bed_dark, dem_palette::welded,
+               dem_palette::growth_light, dem_palette::growth_dark};
   const bool layered = !run.layers.empty() && run.layer.size() == run.bed.size();
   if (layered)
     for (double s : layer_strengths(run)) {
@@ -73,9 +76,9 @@ DiscColors disc_colors(const RunData& run) {
     const int parity = run.bed[i] % 2 == 0 ? 0 : 1;
     const bool growth = i < run.deposited_step.size() && run.deposited_step[i] >= 0;
     c.index[i] = i < run.kind.size() && run.kind[i] != 0 ? 2
-                 : growth                                 ? 3 + parity
-                 : layered                                ? 5 + 2 * run.layer[i] + parity
-                                                          : parity;
+                 : growth                                ? 3 + parity
+                 : layered                               ? 5 + 2 * run.layer[i] + parity
+                                                         : parity;
   }
   return c;
 }
@@ -85,8 +88,10 @@ std::vector<plot::Canvas::LegendEntry> layer_legend(const RunData& run) {
   const std::vector<double> s = layer_strengths(run);
   const auto [weak, strong] = std::minmax_element(s.begin(), s.end());
   char text[2][64];
-  std::snprintf(text[0], sizeof text[0], "weak layer, eps_b %.3g", run.layers[weak - s.begin()].breaking_strain);
-  std::snprintf(text[1], sizeof text[1], "strong layer, eps_b %.3g", run.layers[strong - s.begin()].breaking_strain);
+  std::snprintf(text[0], sizeof text[0], "weak layer, eps_b %.3g",
+                run.layers[weak - s.begin()].breaking_strain);
+  std::snprintf(text[1], sizeof text[1], "strong layer, eps_b %.3g",
+                run.layers[strong - s.begin()].breaking_strain);
   return {{text[0], plot::Stroke{}, true, layer_shade(dem_palette::bed_light, *weak)},
           {text[1], plot::Stroke{}, true, layer_shade(dem_palette::bed_light, *strong)}};
 }
@@ -94,8 +99,10 @@ std::vector<plot::Canvas::LegendEntry> layer_legend(const RunData& run) {
 void draw_dem_discs(plot::Canvas& canvas, const RunData& run, const RunFrame& f) {
   // Basement blocks, from the outlines stored with the frame.
   const plot::Stroke edge{plot::colors::black, 0.5, {}};
-  if (f.footwall_outline.cols() >= 3) canvas.polygon(f.footwall_outline, dem_palette::footwall, &edge);
-  if (f.hanging_wall_outline.cols() >= 3) canvas.polygon(f.hanging_wall_outline, dem_palette::hanging_wall, &edge);
+  if (f.footwall_outline.cols() >= 3)
+    canvas.polygon(f.footwall_outline, dem_palette::footwall, &edge);
+  if (f.hanging_wall_outline.cols() >= 3)
+    canvas.polygon(f.hanging_wall_outline, dem_palette::hanging_wall, &edge);
 
   // Discs by bed in two alternating colours (shaded by layer), growth beds in two greens; welded
   // discs grey. Growth discs not yet deposited at the frame have NaN positions: circles skips them.
@@ -117,7 +124,8 @@ long resolve_frame(const RunData& run, const std::string& frame) {
   return step;
 }
 
-void plot_dem_frame(const RunData& run, const DemFramePlot& options, const std::filesystem::path& output) {
+void plot_dem_frame(const RunData& run, const DemFramePlot& options,
+                    const std::filesystem::path& output) {
   const plot::Format format = plot::Canvas::format_for(output, "-o");
   if (options.width_px < 200 || options.width_px > 20000)
     throw input_error("--width-px", options.width_px, "must lie in [200, 20000]");
@@ -131,7 +139,9 @@ void plot_dem_frame(const RunData& run, const DemFramePlot& options, const std::
   for (long i = 0; i < n; ++i) top = std::max(top, pos(1, i) + run.radius(i));
   const double depth_shown = std::max(4.0, 0.12 * (top - run.basement_top_y));
   // A normal fault's hanging-wall top has dropped by |slip| sin(dip) below the basement top.
-  const double lowest_top = run.basement_top_y + std::min(0.0, f.slip) * std::sin(dem::radians_from_degrees(run.fault_dip_deg));
+  const double lowest_top =
+      run.basement_top_y +
+      std::min(0.0, f.slip) * std::sin(dem::radians_from_degrees(run.fault_dip_deg));
   const plot::Box box{0.0, run.width, lowest_top - depth_shown, top + 1.0};
 
   plot::Layout layout;
@@ -141,7 +151,8 @@ void plot_dem_frame(const RunData& run, const DemFramePlot& options, const std::
   layout.margin_right_pt = 1.5 * layout.font_pt;
   layout.margin_top_pt = 2.8 * layout.font_pt;
   layout.margin_bottom_pt = 4.2 * layout.font_pt;
-  layout.plot_width_pt = options.width_px * 72.0 / kPngDpi - layout.margin_left_pt - layout.margin_right_pt;
+  layout.plot_width_pt =
+      options.width_px * 72.0 / kPngDpi - layout.margin_left_pt - layout.margin_right_pt;
 
   AtomicOutput out(output, "-o");
   plot::Canvas canvas(out.temp_path(), format, box, layout);
@@ -150,7 +161,8 @@ void plot_dem_frame(const RunData& run, const DemFramePlot& options, const std::
 
   // Broken bonds as cracks: a short segment across the line of centres at the contact point,
   // so the broken bonds of a fault zone draw as the fault trace.
-  const plot::Stroke crack{dem_palette::crack, std::max(0.4, 0.15 * layout.plot_width_pt / run.width), {}};
+  const plot::Stroke crack{
+      dem_palette::crack, std::max(0.4, 0.15 * layout.plot_width_pt / run.width), {}};
   Eigen::Matrix2Xd segment(2, 2);
   for (std::size_t k = 0; k < run.break_step.size(); ++k) {
     if (run.break_step[k] < 0 || run.break_step[k] > step) continue;
@@ -173,8 +185,10 @@ void plot_dem_frame(const RunData& run, const DemFramePlot& options, const std::
   title.precision(4);
   title << "step " << step << "   slip " << f.slip << " units (" << f.slip * kMetresPerUnit / 1000.0
         << " km)   fault dip " << run.fault_dip_deg << "\u00b0   ";
-  if (run.layers.empty()) title << "breaking strain " << run.breaking_strain;
-  else title << run.layers.size() << " layers";
+  if (run.layers.empty())
+    title << "breaking strain " << run.breaking_strain;
+  else
+    title << run.layers.size() << " layers";
   title << "   " << f.broken_bonds << " broken bonds (red)";
   canvas.title(title.str());
   canvas.finish();

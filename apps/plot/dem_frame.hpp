@@ -26,8 +26,8 @@ inline constexpr plot::Color crack{0.75, 0.05, 0.05, 1};
 }  // namespace dem_palette
 
 struct DemFramePlot {
-  std::string frame = "last";          // a stored step or "last"
-  int width_px = 2400;                 // figure width at 300 dpi [pixels]
+  std::string frame = "last";  // a stored step or "last"
+  int width_px = 2400;         // figure width at 300 dpi [pixels]
 };
 
 // The stored step `frame` names; InputError naming --frame (listing the stored steps) otherwise.
@@ -52,6 +52,7 @@ plot::Color bed_color(int bed);
 
 // Draws into `output` (format from its extension: .png, .svg, .pdf; InputError otherwise),
 // written atomically.
-void plot_dem_frame(const RunData& run, const DemFramePlot& options, const std::filesystem::path& output);
+void plot_dem_frame(const RunData& run, const DemFramePlot& options,
+                    const std::filesystem::path& output);
 
 }  // namespace tridem::app

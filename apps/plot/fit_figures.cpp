@@ -30,18 +30,20 @@ using plot::Stroke;
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 constexpr double kMetresPerUnit = 250.0;  // Finch et al. (2003)
 constexpr double kPngDpi = 300.0;
-constexpr double kBedSpacing = 0.5;       // model-bed polyline point spacing [length]
+constexpr double kBedSpacing = 0.5;           // model-bed polyline point spacing [length]
 constexpr double kBedGap = 10 * kBedSpacing;  // wider jumps along a model bed are fault cutoffs
-constexpr double kZoomCovers = 2.5;       // zoomed overlay: tips -/+ this many cover thicknesses
+constexpr double kZoomCovers = 2.5;  // zoomed overlay: tips -/+ this many cover thicknesses
 
 constexpr Color kModelBed{0.05, 0.05, 0.05, 1};
-constexpr Color kModelGrowthBed{0.10, 0.45, 0.15, 1};  // a dark green: the DEM's growth beds are greens
+constexpr Color kModelGrowthBed{0.10, 0.45, 0.15,
+                                1};  // a dark green: the DEM's growth beds are greens
 constexpr Color kHalo{1, 1, 1, 0.9};
 constexpr Color kFault{0.80, 0.08, 0.08, 1};
 constexpr Color kWhite{1, 1, 1, 1};
 
 trishear::Params<double> params_of(const fit::Vector& v) {
-  return {v[fit::kFaultAngle], v[fit::kApex], v[fit::kPs], v[fit::kConcentration], v[fit::kTipX], v[fit::kTipY]};
+  return {v[fit::kFaultAngle],    v[fit::kApex], v[fit::kPs],
+          v[fit::kConcentration], v[fit::kTipX], v[fit::kTipY]};
 }
 
 std::string fmt(const char* f, double v) {
@@ -52,7 +54,8 @@ std::string fmt(const char* f, double v) {
 
 // Text sizes and margins scaled from the figure width (as apps/plot/dem_frame does).
 plot::Layout layout_for(int width_px, double right_margin_fonts = 1.5) {
-  if (width_px < 200 || width_px > 20000) throw input_error("--width-px", width_px, "must lie in [200, 20000]");
+  if (width_px < 200 || width_px > 20000)
+    throw input_error("--width-px", width_px, "must lie in [200, 20000]");
   plot::Layout layout;
   layout.png_dpi = kPngDpi;
   const double page_pt = width_px * 72.0 / kPngDpi;
@@ -67,13 +70,13 @@ plot::Layout layout_for(int width_px, double right_margin_fonts = 1.5) {
 
 // Eight stops of matplotlib's viridis (perceptually uniform, colour-blind safe), dark = low.
 constexpr std::array<Color, 8> kViridis = {{{0.267, 0.005, 0.329, 1},
-                                             {0.275, 0.194, 0.497, 1},
-                                             {0.213, 0.359, 0.552, 1},
-                                             {0.153, 0.498, 0.558, 1},
-                                             {0.122, 0.632, 0.530, 1},
-                                             {0.290, 0.762, 0.429, 1},
-                                             {0.626, 0.854, 0.224, 1},
-                                             {0.993, 0.906, 0.144, 1}}};
+                                            {0.275, 0.194, 0.497, 1},
+                                            {0.213, 0.359, 0.552, 1},
+                                            {0.153, 0.498, 0.558, 1},
+                                            {0.122, 0.632, 0.530, 1},
+                                            {0.290, 0.762, 0.429, 1},
+                                            {0.626, 0.854, 0.224, 1},
+                                            {0.993, 0.906, 0.144, 1}}};
 
 Color viridis(double t) {
   t = std::clamp(t, 0.0, 1.0) * static_cast<double>(kViridis.size() - 1);
@@ -101,21 +104,22 @@ void ringed_marker(Canvas& c, const Eigen::Vector2d& at, double radius_pt, const
 
 // What the overlay draws under the model: a DEM frame or a bare point set.
 struct OverlayData {
-  const RunData* run = nullptr;     // DEM: discs, basement, welded discs from the run file
+  const RunData* run = nullptr;  // DEM: discs, basement, welded discs from the run file
   const RunFrame* frame = nullptr;
-  Eigen::Matrix2Xd points;          // otherwise: observed points drawn as discs of radius 0.5
+  Eigen::Matrix2Xd points;  // otherwise: observed points drawn as discs of radius 0.5
   std::vector<int> bed;
-  double x_min = 0, x_max = 0;      // initial extent of the beds [length]
-  double base = 0;                  // initial base of the cover (basement top) [length]
-  double top = 0;                   // highest observed point [length]
-  std::vector<double> elevations;   // initial bed interfaces and cover top [length]
-  std::vector<trishear::GrowthBed> growth;  // growth beds deposited by the frame: flat at their level
-  std::string note;                 // drawn in the top-left corner (frame, DEM slip)
+  double x_min = 0, x_max = 0;     // initial extent of the beds [length]
+  double base = 0;                 // initial base of the cover (basement top) [length]
+  double top = 0;                  // highest observed point [length]
+  std::vector<double> elevations;  // initial bed interfaces and cover top [length]
+  std::vector<trishear::GrowthBed>
+      growth;        // growth beds deposited by the frame: flat at their level
+  std::string note;  // drawn in the top-left corner (frame, DEM slip)
   std::string data_label = "DEM beds (discs)";
 };
 
-void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms, const FitFigureOptions& o,
-                  const fs::path& output, const std::string& field) {
+void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms,
+                  const FitFigureOptions& o, const fs::path& output, const std::string& field) {
   const plot::Format format = Canvas::format_for(output, field);
   const trishear::Params<double> p = params_of(best);
   trishear::validate(p);
@@ -125,22 +129,25 @@ void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms, con
   const Eigen::Vector2d up_dip(std::cos(p.fault_angle), std::sin(p.fault_angle));
   const double cover = std::max(1.0, (d.elevations.empty() ? d.top : d.elevations.back()) - d.base);
 
-  const std::vector<Eigen::Matrix2Xd> beds = trishear::model_beds(p, slip, d.elevations, d.x_min, d.x_max, kBedSpacing);
+  const std::vector<Eigen::Matrix2Xd> beds =
+      trishear::model_beds(p, slip, d.elevations, d.x_min, d.x_max, kBedSpacing);
   // Growth beds: laid flat at their level at their deposition slip and deformed by the slip since
   // (trishear::growth_strata, with onlap onto the pre-growth model beds), one polyline per bed.
   // A bed the DEM laid at a slip beyond the fitted slip is not in the model yet: not drawn.
   std::vector<trishear::GrowthBed> laid;
   for (const trishear::GrowthBed& b : d.growth)
-    if (b.deposition_slip * slip >= 0 && std::abs(b.deposition_slip) <= std::abs(slip)) laid.push_back(b);
+    if (b.deposition_slip * slip >= 0 && std::abs(b.deposition_slip) <= std::abs(slip))
+      laid.push_back(b);
   std::vector<Eigen::Matrix2Xd> growth_beds;
   if (!laid.empty()) {
     const trishear::PointSet pre = trishear::flat_beds(d.elevations, d.x_min, d.x_max, kBedSpacing);
-    const trishear::GrowthStrata g =
-        trishear::growth_strata(p, slip, pre, laid, d.x_min, d.x_max, kBedSpacing, trishear::Integration{}, 0);
+    const trishear::GrowthStrata g = trishear::growth_strata(
+        p, slip, pre, laid, d.x_min, d.x_max, kBedSpacing, trishear::Integration{}, 0);
     for (std::size_t k = 0; k < g.bed.size();) {
       std::size_t e = k;
       while (e < g.bed.size() && g.bed[e] == g.bed[k]) ++e;
-      growth_beds.push_back(g.deformed.middleCols(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(e - k)));
+      growth_beds.push_back(
+          g.deformed.middleCols(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(e - k)));
       k = e;
     }
   }
@@ -164,7 +171,8 @@ void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms, con
   plot::Layout layout = layout_for(o.width_px);
   const double depth = std::max(3.0, 0.1 * cover);
   // Headroom for the note line above the highest bed (text height in world units).
-  const double headroom = d.note.empty() ? 1.5 : 1.0 + 1.6 * layout.font_pt * (x1 - x0) / layout.plot_width_pt;
+  const double headroom =
+      d.note.empty() ? 1.5 : 1.0 + 1.6 * layout.font_pt * (x1 - x0) / layout.plot_width_pt;
   const plot::Box box{x0, x1, std::min(d.base, tip0.y()) - depth, top + headroom};
 
   const Stroke bed_stroke{kModelBed, 0.9, {}};
@@ -178,7 +186,8 @@ void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms, con
   data_entry.fill = bed_color(1);
   legend.push_back(data_entry);
   legend.push_back({"best-fit trishear beds", bed_stroke});
-  if (!growth_beds.empty()) legend.push_back({"best-fit growth beds (laid flat at deposition)", growth_stroke});
+  if (!growth_beds.empty())
+    legend.push_back({"best-fit growth beds (laid flat at deposition)", growth_stroke});
   legend.push_back({"fitted fault; tip: initial \u2022 black, final \u2022 red", fault_stroke});
   legend.push_back({"trishear zone at final tip", zone_stroke});
   layout.margin_bottom_pt += Canvas::legend_height_below(legend, layout.plot_width_pt, layout);
@@ -191,7 +200,8 @@ void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms, con
       draw_dem_discs(c, *d.run, *d.frame);
     } else {
       std::vector<int> colour(static_cast<std::size_t>(d.points.cols()), 0);
-      for (std::size_t k = 0; k < colour.size() && k < d.bed.size(); ++k) colour[k] = d.bed[k] % 2 == 0 ? 0 : 1;
+      for (std::size_t k = 0; k < colour.size() && k < d.bed.size(); ++k)
+        colour[k] = d.bed[k] % 2 == 0 ? 0 : 1;
       c.circles(d.points, {0.5}, colour, {bed_color(0), bed_color(1)});
     }
     // Model beds, then the fault (from below the window to the final tip) and the zone.
@@ -225,14 +235,17 @@ void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms, con
     ringed_marker(c, tip0, 1.8, plot::colors::black);
     ringed_marker(c, tip1, 2.2, kFault);
     if (!d.note.empty()) {
-      const double pad = 3.0 / ((layout.plot_width_pt) / (box.x_max - box.x_min));  // 3 pt in world units
+      const double pad =
+          3.0 / ((layout.plot_width_pt) / (box.x_max - box.x_min));  // 3 pt in world units
       c.text({box.x_min + pad, box.y_max - pad}, d.note, layout.font_pt * 0.9, 0, 1);
     }
 
     c.axes("x [length units; 1 unit = 250 m]", "y [length units]");
     c.scale_bar(1000.0 / kMetresPerUnit, "1 km");
-    std::string title = "best fit: p/s " + fmt("%.2f", best[fit::kPs]) + ", apex " + fmt("%.1f", best[fit::kApex] * kDegPerRad) +
-                        "\u00b0, slip " + fmt("%.1f", slip) + " (" + fmt("%.2f", slip * kMetresPerUnit / 1000) + " km)";
+    std::string title = "best fit: p/s " + fmt("%.2f", best[fit::kPs]) + ", apex " +
+                        fmt("%.1f", best[fit::kApex] * kDegPerRad) + "\u00b0, slip " +
+                        fmt("%.1f", slip) + " (" + fmt("%.2f", slip * kMetresPerUnit / 1000) +
+                        " km)";
     if (std::isfinite(rms)) title += ", rms " + fmt("%.3f", rms);
     c.title(title);
     c.legend(legend, Canvas::Place::below);
@@ -262,7 +275,8 @@ double cover_top_height(const Eigen::Matrix2Xd& initial, const Eigen::VectorXd& 
   return tops[tops.size() / 2];
 }
 
-std::vector<Eigen::Matrix2d> contour_segments(const std::vector<double>& x, const std::vector<double>& y,
+std::vector<Eigen::Matrix2d> contour_segments(const std::vector<double>& x,
+                                              const std::vector<double>& y,
                                               const Eigen::MatrixXd& z, double level) {
   std::vector<Eigen::Matrix2d> out;
   const auto ny = static_cast<Eigen::Index>(y.size()), nx = static_cast<Eigen::Index>(x.size());
@@ -270,8 +284,9 @@ std::vector<Eigen::Matrix2d> contour_segments(const std::vector<double>& x, cons
   for (Eigen::Index i = 0; i + 1 < ny; ++i)
     for (Eigen::Index j = 0; j + 1 < nx; ++j) {
       // Corners counter-clockwise from (j, i); edge e joins corner e and e + 1.
-      const std::array<Eigen::Vector2d, 4> p = {Eigen::Vector2d(x[j], y[i]), Eigen::Vector2d(x[j + 1], y[i]),
-                                                Eigen::Vector2d(x[j + 1], y[i + 1]), Eigen::Vector2d(x[j], y[i + 1])};
+      const std::array<Eigen::Vector2d, 4> p = {
+          Eigen::Vector2d(x[j], y[i]), Eigen::Vector2d(x[j + 1], y[i]),
+          Eigen::Vector2d(x[j + 1], y[i + 1]), Eigen::Vector2d(x[j], y[i + 1])};
       const std::array<double, 4> v = {z(i, j), z(i, j + 1), z(i + 1, j + 1), z(i + 1, j)};
       if (!std::all_of(v.begin(), v.end(), [](double q) { return std::isfinite(q); })) continue;
       std::array<Eigen::Vector2d, 4> cross;
@@ -314,9 +329,12 @@ std::vector<Eigen::Matrix2d> contour_segments(const std::vector<double>& x, cons
   return out;
 }
 
-std::vector<Eigen::Matrix2Xd> join_segments(const std::vector<Eigen::Matrix2d>& segments, double tolerance) {
+std::vector<Eigen::Matrix2Xd> join_segments(const std::vector<Eigen::Matrix2d>& segments,
+                                            double tolerance) {
   std::vector<bool> used(segments.size(), false);
-  auto near = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return (a - b).norm() <= tolerance; };
+  auto near = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a - b).norm() <= tolerance;
+  };
   std::vector<Eigen::Matrix2Xd> out;
   for (std::size_t first = 0; first < segments.size(); ++first) {
     if (used[first]) continue;
@@ -332,8 +350,10 @@ std::vector<Eigen::Matrix2Xd> join_segments(const std::vector<Eigen::Matrix2d>& 
           for (int c = 0; c < 2 && !grown; ++c)
             if (near(segments[k].col(c), end)) {
               const Eigen::Vector2d other = segments[k].col(1 - c);
-              if (at_tail) line.push_back(other);
-              else line.insert(line.begin(), other);
+              if (at_tail)
+                line.push_back(other);
+              else
+                line.insert(line.begin(), other);
               used[k] = grown = true;
             }
         }
@@ -349,9 +369,11 @@ std::vector<Eigen::Matrix2Xd> join_segments(const std::vector<Eigen::Matrix2d>& 
 // ---- figures ---------------------------------------------------------------------------------
 
 void plot_run_fit_overlay(const RunData& run, long step, const fit::Vector& best, double rms,
-                          const FitFigureOptions& options, const fs::path& output, const std::string& field) {
+                          const FitFigureOptions& options, const fs::path& output,
+                          const std::string& field) {
   const auto frame = run.frames.find(step);
-  if (frame == run.frames.end()) throw input_error("--frame", step, "not a stored frame of the run file");
+  if (frame == run.frames.end())
+    throw input_error("--frame", step, "not a stored frame of the run file");
   OverlayData d;
   d.run = &run;
   d.frame = &frame->second;
@@ -376,7 +398,8 @@ void plot_run_fit_overlay(const RunData& run, long step, const fit::Vector& best
   if (has_growth(run)) {
     // The DEM's depositional level (dem/src/growth.cpp): dem::cover_level of the pre-growth
     // cover at set-up, risen by growth_rate per unit |slip| (event k at k growth_layer,
-    // reached when |slip| = k growth_layer / growth_rate: the same level to within one step's slip).
+    // reached when |slip| = k growth_layer / growth_rate: the same level to within one step's
+    // slip).
     std::vector<Eigen::Index> all_pre;
     for (Eigen::Index i = 0; i < initial.cols(); ++i)
       if (run.deposited_step[static_cast<std::size_t>(i)] < 0) all_pre.push_back(i);
@@ -395,18 +418,23 @@ void plot_run_fit_overlay(const RunData& run, long step, const fit::Vector& best
     }
   }
   char note[160];
-  std::snprintf(note, sizeof note, "DEM step %ld, slip %.1f; fault dip %.0f\u00b0, breaking strain %.3g", step,
+  std::snprintf(note, sizeof note,
+                "DEM step %ld, slip %.1f; fault dip %.0f\u00b0, breaking strain %.3g", step,
                 frame->second.slip, run.fault_dip_deg, run.breaking_strain);
   d.note = note;
   draw_overlay(d, best, rms, options, output, field);
 }
 
-void plot_fit_overlay(const Eigen::Matrix2Xd& initial, const Eigen::Matrix2Xd& observed, const std::vector<int>& bed,
-                      const fit::Vector& best, bool traces, const fs::path& output, double rms) {
-  if (observed.cols() == 0) throw input_error("--plot", output.string(), "no observed points to draw");
+void plot_fit_overlay(const Eigen::Matrix2Xd& initial, const Eigen::Matrix2Xd& observed,
+                      const std::vector<int>& bed, const fit::Vector& best, bool traces,
+                      const fs::path& output, double rms) {
+  if (observed.cols() == 0)
+    throw input_error("--plot", output.string(), "no observed points to draw");
   OverlayData d;
   d.points = observed;
-  d.bed = bed.size() == static_cast<std::size_t>(observed.cols()) ? bed : std::vector<int>(observed.cols(), 0);
+  d.bed = bed.size() == static_cast<std::size_t>(observed.cols())
+              ? bed
+              : std::vector<int>(observed.cols(), 0);
   Eigen::Matrix2Xd start = initial;
   if (traces) {
     // The restored beds: each bed's mean restored height is its initial elevation.
@@ -419,7 +447,8 @@ void plot_fit_overlay(const Eigen::Matrix2Xd& initial, const Eigen::Matrix2Xd& o
     }
     for (const auto& [b, sc] : sum) d.elevations.push_back(sc.first / sc.second);
   } else {
-    if (start.cols() != observed.cols()) throw input_error("--plot", output.string(), "initial and observed points differ in number");
+    if (start.cols() != observed.cols())
+      throw input_error("--plot", output.string(), "initial and observed points differ in number");
     d.elevations = trishear::bed_interfaces(start, d.bed, start.row(1).maxCoeff());
   }
   d.x_min = start.row(0).minCoeff();
@@ -434,27 +463,32 @@ void plot_fit_overlay(const Eigen::Matrix2Xd& initial, const Eigen::Matrix2Xd& o
 
 std::string fitted_observations(int n_obs, const std::vector<long>& frames) {
   if (frames.size() > 1)
-    return std::to_string(n_obs) + " obs., frames " + std::to_string(frames.front()) + "-" + std::to_string(frames.back());
+    return std::to_string(n_obs) + " obs., frames " + std::to_string(frames.front()) + "-" +
+           std::to_string(frames.back());
   return "all " + std::to_string(n_obs) + " observations";
 }
 
 std::string misfit_map_observations(const fit::MisfitMap& map) {
   if (map.points <= 0) return {};
   if (map.stride <= 1) return " on all " + std::to_string(map.points) + " observations of the fit";
-  return " on " + std::to_string(map.points) + " points (every " + std::to_string(map.stride) + "th observation)";
+  return " on " + std::to_string(map.points) + " points (every " + std::to_string(map.stride) +
+         "th observation)";
 }
 
 void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const fs::path& output,
                      const FitFigureOptions& options, const std::string& field) {
   const plot::Format format = Canvas::format_for(output, field);
-  const auto np = static_cast<Eigen::Index>(map.ps.size()), na = static_cast<Eigen::Index>(map.apex.size());
+  const auto np = static_cast<Eigen::Index>(map.ps.size()),
+             na = static_cast<Eigen::Index>(map.apex.size());
   if (np < 2 || na < 2 || map.rms.rows() != np || map.rms.cols() != na)
     throw input_error(field, output.string(),
-                      "the misfit map must be at least 2 x 2 (ps x apex), got " + std::to_string(np) + " x " + std::to_string(na));
+                      "the misfit map must be at least 2 x 2 (ps x apex), got " +
+                          std::to_string(np) + " x " + std::to_string(na));
   std::vector<double> apex_deg;
   for (double a : map.apex) apex_deg.push_back(a * kDegPerRad);
   const double a0 = apex_deg.front(), a1 = apex_deg.back(), p0 = map.ps.front(), p1 = map.ps.back();
-  if (!(a1 > a0) || !(p1 > p0)) throw input_error(field, output.string(), "misfit map axes must increase");
+  if (!(a1 > a0) || !(p1 > p0))
+    throw input_error(field, output.string(), "misfit map axes must increase");
   // World: x = apex [deg]; y = (ps - p0) * stretch, so the plot is 4 wide by 3 high.
   const double stretch = 0.75 * (a1 - a0) / (p1 - p0);
   auto world = [&](double apex, double ps) { return Eigen::Vector2d(apex, (ps - p0) * stretch); };
@@ -465,32 +499,43 @@ void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const f
         lo = std::min(lo, std::log10(map.rms(i, j)));
         hi = std::max(hi, std::log10(map.rms(i, j)));
       }
-  if (!std::isfinite(lo)) throw input_error(field, output.string(), "the misfit map holds no finite positive rms");
+  if (!std::isfinite(lo))
+    throw input_error(field, output.string(), "the misfit map holds no finite positive rms");
   if (!(hi > lo)) hi = lo + 1e-3;
   auto shade = [&](double rms) { return viridis((std::log10(rms) - lo) / (hi - lo)); };
 
   plot::Layout layout = layout_for(options.width_px);
   layout.margin_right_pt = Canvas::color_bar_margin_pt(layout);
-  layout.plot_width_pt = options.width_px * 72.0 / kPngDpi - layout.margin_left_pt - layout.margin_right_pt;
+  layout.plot_width_pt =
+      options.width_px * 72.0 / kPngDpi - layout.margin_left_pt - layout.margin_right_pt;
   // A map on a strided subset: its own minimum (re-fitted on the map's observations), the marker
   // inside the lowest contour, and the full-data best fit, which minimises another misfit (all
   // the fit's observations) and may sit outside it, drawn apart. On all of them they coincide.
-  const bool has_minimum = map.stride > 1 && std::isfinite(map.minimum_ps) && std::isfinite(map.minimum_apex);
+  const bool has_minimum =
+      map.stride > 1 && std::isfinite(map.minimum_ps) && std::isfinite(map.minimum_apex);
   // Contours at fixed multiples of the map's own minimum: the re-fitted one when recorded (at
   // or below every node), else the lowest node.
-  const double best_rms = map.minimum_rms > 0 ? std::min(std::pow(10.0, lo), map.minimum_rms) : std::pow(10.0, lo);
-  const std::array<std::pair<double, Stroke>, 3> levels = {{{1.01, Stroke{plot::colors::black, 0.8, {}}},
-                                                           {1.05, Stroke{plot::colors::black, 0.8, {4.0, 2.0}}},
-                                                           {1.2, Stroke{plot::colors::black, 0.8, {0.8, 1.8}}}}};
+  const double best_rms =
+      map.minimum_rms > 0 ? std::min(std::pow(10.0, lo), map.minimum_rms) : std::pow(10.0, lo);
+  const std::array<std::pair<double, Stroke>, 3> levels = {
+      {{1.01, Stroke{plot::colors::black, 0.8, {}}},
+       {1.05, Stroke{plot::colors::black, 0.8, {4.0, 2.0}}},
+       {1.2, Stroke{plot::colors::black, 0.8, {0.8, 1.8}}}}};
   const Color best_fit_colour = has_minimum ? plot::colors::orange : kFault;
   std::vector<Canvas::LegendEntry> legend;
   if (has_minimum)
-    legend.push_back({std::string(map.minimum_converged ? "map minimum" : "map min., unconverged") + " (p/s " +
-                          fmt("%.2f", map.minimum_ps) + ", " + fmt("%.1f", map.minimum_apex * kDegPerRad) + "\u00b0)",
-                      {}, true, kFault});
-  legend.push_back({std::string(has_minimum ? "fit, all data" : "best fit") + " (p/s " + fmt("%.2f", best[fit::kPs]) +
-                        (has_minimum ? ", " : ", apex ") + fmt("%.1f", best[fit::kApex] * kDegPerRad) + "\u00b0)",
-                    {}, true, best_fit_colour});
+    legend.push_back({std::string(map.minimum_converged ? "map minimum" : "map min., unconverged") +
+                          " (p/s " + fmt("%.2f", map.minimum_ps) + ", " +
+                          fmt("%.1f", map.minimum_apex * kDegPerRad) + "\u00b0)",
+                      {},
+                      true,
+                      kFault});
+  legend.push_back({std::string(has_minimum ? "fit, all data" : "best fit") + " (p/s " +
+                        fmt("%.2f", best[fit::kPs]) + (has_minimum ? ", " : ", apex ") +
+                        fmt("%.1f", best[fit::kApex] * kDegPerRad) + "\u00b0)",
+                    {},
+                    true,
+                    best_fit_colour});
   legend.push_back({"rms = 1.01 x minimum (" + fmt("%.4g", best_rms) + ")", levels[0].second});
   legend.push_back({"rms = 1.05 x minimum", levels[1].second});
   legend.push_back({"rms = 1.2 x minimum", levels[2].second});
@@ -517,12 +562,15 @@ void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const f
     const double tolerance = 1e-9 * (a1 - a0);
     std::vector<std::pair<Eigen::Matrix2Xd, Stroke>> contours;
     for (const auto& [factor, stroke] : levels)
-      for (Eigen::Matrix2Xd& line : join_segments(contour_segments(apex_deg, stretched_ps, map.rms, factor * best_rms), tolerance))
+      for (Eigen::Matrix2Xd& line : join_segments(
+               contour_segments(apex_deg, stretched_ps, map.rms, factor * best_rms), tolerance))
         contours.emplace_back(std::move(line), stroke);
-    for (const auto& [line, stroke] : contours) c.polyline(line, Stroke{Color{1, 1, 1, 0.8}, stroke.width_pt + 0.8, {}});
+    for (const auto& [line, stroke] : contours)
+      c.polyline(line, Stroke{Color{1, 1, 1, 0.8}, stroke.width_pt + 0.8, {}});
     for (const auto& [line, stroke] : contours) c.polyline(line, stroke);
     ringed_marker(c, world(best[fit::kApex] * kDegPerRad, best[fit::kPs]), 2.4, best_fit_colour);
-    if (has_minimum) ringed_marker(c, world(map.minimum_apex * kDegPerRad, map.minimum_ps), 2.4, kFault);
+    if (has_minimum)
+      ringed_marker(c, world(map.minimum_apex * kDegPerRad, map.minimum_ps), 2.4, kFault);
 
     c.axes("apex angle [deg]", "p/s", plot::AxisScale{}, plot::AxisScale{p0, 1.0 / stretch});
     plot::ColorBar bar;
@@ -531,9 +579,11 @@ void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const f
     for (int e = static_cast<int>(std::floor(lo)) - 1; e <= static_cast<int>(std::ceil(hi)); ++e)
       for (double m : {1.0, 2.0, 5.0}) {
         const double t = std::log10(m) + e;
-        if (t >= lo - 1e-9 && t <= hi + 1e-9) bar.ticks.emplace_back((t - lo) / (hi - lo), fmt("%g", m * std::pow(10.0, e)));
+        if (t >= lo - 1e-9 && t <= hi + 1e-9)
+          bar.ticks.emplace_back((t - lo) / (hi - lo), fmt("%g", m * std::pow(10.0, e)));
       }
-    if (bar.ticks.size() < 2) bar.ticks = {{0.0, fmt("%.3g", std::pow(10.0, lo))}, {1.0, fmt("%.3g", std::pow(10.0, hi))}};
+    if (bar.ticks.size() < 2)
+      bar.ticks = {{0.0, fmt("%.3g", std::pow(10.0, lo))}, {1.0, fmt("%.3g", std::pow(10.0, hi))}};
     bar.label = "rms misfit [length units], log scale";
     c.color_bar(bar);
     c.title("rms misfit" + misfit_map_observations(map) + ", others at the best fit");

@@ -21,18 +21,20 @@ double cover_top_height(const Eigen::Matrix2Xd& initial, const Eigen::VectorXd& 
 
 // Contour segments of a grid field z(i, j) at (x[j], y[i]) at `level` (marching squares, linear
 // interpolation along cell edges). Each segment is a 2 x 2 matrix of (x, y) columns.
-std::vector<Eigen::Matrix2d> contour_segments(const std::vector<double>& x, const std::vector<double>& y,
+std::vector<Eigen::Matrix2d> contour_segments(const std::vector<double>& x,
+                                              const std::vector<double>& y,
                                               const Eigen::MatrixXd& z, double level);
 
 // Segments joined end to end into polylines (ends closer than `tolerance` count as shared), so a
 // dashed contour keeps its dash pattern along the line.
-std::vector<Eigen::Matrix2Xd> join_segments(const std::vector<Eigen::Matrix2d>& segments, double tolerance);
+std::vector<Eigen::Matrix2Xd> join_segments(const std::vector<Eigen::Matrix2d>& segments,
+                                            double tolerance);
 
 struct FitFigureOptions {
-  bool full = false;     // overlay: the whole model width (default: zoomed on the fold)
-  int width_px = 1500;   // figure width at 300 dpi [pixels] (1500 = 12.7 cm, a journal column)
-  std::string rms_on;    // overlay: the observations the fit's rms is over (fitted_observations),
-                         // stated in the legend
+  bool full = false;    // overlay: the whole model width (default: zoomed on the fold)
+  int width_px = 1500;  // figure width at 300 dpi [pixels] (1500 = 12.7 cm, a journal column)
+  std::string rms_on;   // overlay: the observations the fit's rms is over (fitted_observations),
+                        // stated in the legend
 };
 
 // "all N observations", or "N obs., frames a-b" when several frames were fitted together (the
@@ -62,9 +64,10 @@ std::string misfit_map_observations(const fit::MisfitMap& map);
 
 // rms misfit over (apex [deg] across, p/s up): log colour scale with a colour bar, contours at
 // 1.01, 1.05 and 1.2 x the map's minimum; the map's own minimum (re-fitted on the map's
-// observations, inside the lowest contour) and the full-data best fit marked and labelled apart. InputError naming `field` for a
-// map smaller than 2 x 2.
-void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const std::filesystem::path& output,
-                     const FitFigureOptions& options = {}, const std::string& field = "--plot-map");
+// observations, inside the lowest contour) and the full-data best fit marked and labelled apart.
+// InputError naming `field` for a map smaller than 2 x 2.
+void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best,
+                     const std::filesystem::path& output, const FitFigureOptions& options = {},
+                     const std::string& field = "--plot-map");
 
 }  // namespace tridem::app

@@ -28,8 +28,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using plot::Canvas;
-using plot::Color;
 using plot::ChartFrame;
+using plot::Color;
 using plot::LegendItem;
 using plot::Marker;
 using plot::Series;
@@ -48,7 +48,8 @@ Eigen::Matrix2Xd shifted(const Eigen::Matrix2Xd& points, double dy) {
 double cover_top(const RunData& run) {
   double top = 0;
   for (const auto& [step, f] : run.frames)
-    for (Eigen::Index i = 0; i < f.position.cols(); ++i) top = std::max(top, f.position(1, i) + run.radius[i]);
+    for (Eigen::Index i = 0; i < f.position.cols(); ++i)
+      top = std::max(top, f.position(1, i) + run.radius[i]);
   return top;
 }
 
@@ -77,23 +78,26 @@ void plot_frames(const RunData& run, const fs::path& output) {
   // Basement shown below the cover [length]: 6 units, and below a normal fault's hanging wall,
   // which drops by |slip| sin(dip).
   double drop = 0;
-  for (const RunFrame* f : frames) drop = std::max(drop, -f->slip * std::sin(dem::radians_from_degrees(run.fault_dip_deg)));
+  for (const RunFrame* f : frames)
+    drop = std::max(drop, -f->slip * std::sin(dem::radians_from_degrees(run.fault_dip_deg)));
   const double depth = 6.0 + drop;
   const double height = cover_top(run) + 4.0, gap = 4.0, pitch = height + depth + gap;
   const auto n = static_cast<double>(frames.size());
   const plot::Box box{0, run.width, -depth - (n - 1) * pitch, height};
   // The key sits below the axes: inside, a boxed legend would hide part of the top panel's cover.
   // Labels of at most ~20 characters: the legend's columns are 120 pt wide.
-  std::vector<Canvas::LegendEntry> legend = {{"marker beds", Stroke{}, true, dem_palette::bed_light},
-                                             {"(alternate beds)", Stroke{}, true, dem_palette::bed_dark},
-                                             {"welded to basement", Stroke{}, true, dem_palette::welded},
-                                             {"broken bond", Stroke{dem_palette::crack, 1.0, {}}, false, {}}};
+  std::vector<Canvas::LegendEntry> legend = {
+      {"marker beds", Stroke{}, true, dem_palette::bed_light},
+      {"(alternate beds)", Stroke{}, true, dem_palette::bed_dark},
+      {"welded to basement", Stroke{}, true, dem_palette::welded},
+      {"broken bond", Stroke{dem_palette::crack, 1.0, {}}, false, {}}};
   for (const Canvas::LegendEntry& e : layer_legend(run)) legend.push_back(e);
   AtomicOutput out(output, "-o");
   plot::Layout layout;
   layout.plot_width_pt = 330;
   layout.max_plot_height_pt = 2000;
-  layout.margin_bottom_pt += Canvas::legend_height_below(legend.size(), layout.plot_width_pt, layout) + 4;
+  layout.margin_bottom_pt +=
+      Canvas::legend_height_below(legend.size(), layout.plot_width_pt, layout) + 4;
   Canvas c(out.temp_path(), Canvas::format_for(output, "-o"), box, layout);
   const DiscColors colors = disc_colors(run);
   std::vector<double> radius(run.radius.data(), run.radius.data() + run.radius.size());
@@ -107,7 +111,8 @@ void plot_frames(const RunData& run, const fs::path& output) {
       return shifted(o, dy);
     };
     if (f.footwall_outline.cols() > 2) c.polygon(clip(f.footwall_outline), dem_palette::footwall);
-    if (f.hanging_wall_outline.cols() > 2) c.polygon(clip(f.hanging_wall_outline), dem_palette::hanging_wall);
+    if (f.hanging_wall_outline.cols() > 2)
+      c.polygon(clip(f.hanging_wall_outline), dem_palette::hanging_wall);
     c.circles(shifted(f.position, dy), radius, colors.index, colors.palette);
     // Broken bonds at this frame, as short dark-red segments between the two discs.
     for (std::size_t b = 0; b < f.bond_intact.size(); ++b) {
@@ -118,17 +123,17 @@ void plot_frames(const RunData& run, const fs::path& output) {
       c.polyline(shifted(seg, dy), Stroke{dem_palette::crack, 0.5, {}});
     }
     char label[160];
-    std::snprintf(label, sizeof label, "(%c) step %ld, slip %.1f (%.2f km), %ld bonds broken", static_cast<char>('a' + k),
-                  f.step, f.slip, f.slip * 0.25, f.broken_bonds);
+    std::snprintf(label, sizeof label, "(%c) step %ld, slip %.1f (%.2f km), %ld bonds broken",
+                  static_cast<char>('a' + k), f.step, f.slip, f.slip * 0.25, f.broken_bonds);
     c.text({1.0, dy + height - 0.5}, label, 0, 0, 1);
   }
   char title[160];
   if (run.layers.empty())
-    std::snprintf(title, sizeof title, "dip %.0f deg, breaking strain %.3g, %ld discs", run.fault_dip_deg,
-                  run.breaking_strain, static_cast<long>(run.particles));
+    std::snprintf(title, sizeof title, "dip %.0f deg, breaking strain %.3g, %ld discs",
+                  run.fault_dip_deg, run.breaking_strain, static_cast<long>(run.particles));
   else
-    std::snprintf(title, sizeof title, "dip %.0f deg, %zu layers, %ld discs", run.fault_dip_deg, run.layers.size(),
-                  static_cast<long>(run.particles));
+    std::snprintf(title, sizeof title, "dip %.0f deg, %zu layers, %ld discs", run.fault_dip_deg,
+                  run.layers.size(), static_cast<long>(run.particles));
   c.title(title);
   c.axes("x [length units; 1 = 250 m]", "y [length units], panels offset");
   c.scale_bar(4.0, "1 km");
@@ -139,8 +144,10 @@ void plot_frames(const RunData& run, const fs::path& output) {
 
 // Paper fig. 11: displacement over a window, averaged on a grid, drawn exaggerated from the
 // window-start positions, with the best-fit trishear zone (fault, zone boundaries) over it.
-void plot_vectors(const RunData& run, const fs::path& input, const StudyPlotOptions& o, const fs::path& output) {
-  if (run.displacement.empty()) throw input_error("input", input.string(), "has no displacement windows (/displacement)");
+void plot_vectors(const RunData& run, const fs::path& input, const StudyPlotOptions& o,
+                  const fs::path& output) {
+  if (run.displacement.empty())
+    throw input_error("input", input.string(), "has no displacement windows (/displacement)");
   if (!(o.exaggeration > 0)) throw input_error("--exaggeration", o.exaggeration, "must be > 0");
   if (!(o.grid > 0)) throw input_error("--grid", o.grid, "must be > 0");
   auto window = run.displacement.begin();
@@ -152,14 +159,17 @@ void plot_vectors(const RunData& run, const fs::path& input, const StudyPlotOpti
       if (key == o.window) window = it;
     }
     if (study::window_key(window->first.first, window->first.second) != o.window)
-      throw input_error("--window", o.window, "not a stored displacement window (stored: " + stored + ")");
+      throw input_error("--window", o.window,
+                        "not a stored displacement window (stored: " + stored + ")");
   }
   const auto [a, b] = window->first;
   const auto start = run.frames.find(a);
   if (start == run.frames.end())
-    throw input_error("--window", study::window_key(a, b),
-                      "the run file has no frame at the window start (tridem sweep stores one; with simulate add "
-                      "--frames " + std::to_string(a) + ",...)");
+    throw input_error(
+        "--window", study::window_key(a, b),
+        "the run file has no frame at the window start (tridem sweep stores one; with simulate add "
+        "--frames " +
+            std::to_string(a) + ",...)");
   const Eigen::Matrix2Xd& pos = start->second.position;
   const dem::GriddedField g = dem::grid_displacement(pos, window->second, o.grid);
 
@@ -172,7 +182,8 @@ void plot_vectors(const RunData& run, const fs::path& input, const StudyPlotOpti
   const double half = std::max(10.0, 1.5 * (top - run.basement_top_y));
   // Down to 4 units below the basement top, or below a normal fault's dropped hanging wall.
   const double bottom = std::min(0.0, f.slip) * geometry.up_dip().y() - 4.0;
-  const plot::Box box{std::max(0.0, corner_x - half), std::min(run.width, corner_x + half), bottom, top};
+  const plot::Box box{std::max(0.0, corner_x - half), std::min(run.width, corner_x + half), bottom,
+                      top};
   // The transition zone shaded: cells of free discs whose mean displacement along the fault lies
   // between 1 - transition_fraction and transition_fraction of the slip increment (neither the
   // rigid hanging wall nor the fixed footwall; the cells dem::transition_zone measures).
@@ -181,36 +192,51 @@ void plot_vectors(const RunData& run, const fs::path& input, const StudyPlotOpti
   std::vector<Eigen::Index> free;
   for (std::size_t i = 0; i < run.kind.size(); ++i)
     if (run.kind[i] == 0) free.push_back(static_cast<Eigen::Index>(i));
-  Eigen::Matrix2Xd free_pos(2, static_cast<Eigen::Index>(free.size())), free_disp(2, free_pos.cols());
+  Eigen::Matrix2Xd free_pos(2, static_cast<Eigen::Index>(free.size())),
+      free_disp(2, free_pos.cols());
   for (std::size_t k = 0; k < free.size(); ++k) {
     free_pos.col(static_cast<Eigen::Index>(k)) = pos.col(free[k]);
     free_disp.col(static_cast<Eigen::Index>(k)) = window->second.col(free[k]);
   }
-  const dem::GriddedField zone_cells = dem::grid_displacement(free_pos, free_disp, measure.transition_cell);
+  const dem::GriddedField zone_cells =
+      dem::grid_displacement(free_pos, free_disp, measure.transition_cell);
   const Color shade{0.95, 0.60, 0.15, 0.35};
-  std::vector<Canvas::LegendEntry> legend = {{"displacement x " + std::to_string(static_cast<int>(o.exaggeration)), Stroke{}, false, {}}};
+  std::vector<Canvas::LegendEntry> legend = {
+      {"displacement x " + std::to_string(static_cast<int>(o.exaggeration)), Stroke{}, false, {}}};
   if (std::abs(increment) > 0) {
     // Labels of at most ~20 characters: the legend's columns are 120 pt wide.
-    legend.push_back({"transition " + std::to_string(static_cast<int>(std::lround(100 * (1 - measure.transition_fraction)))) + "-" +
-                          std::to_string(static_cast<int>(std::lround(100 * measure.transition_fraction))) + " %",
-                      Stroke{}, true, shade});
+    legend.push_back(
+        {"transition " +
+             std::to_string(
+                 static_cast<int>(std::lround(100 * (1 - measure.transition_fraction)))) +
+             "-" +
+             std::to_string(static_cast<int>(std::lround(100 * measure.transition_fraction))) +
+             " %",
+         Stroke{}, true, shade});
   }
   plot::Layout layout;
   layout.plot_width_pt = 330;
-  layout.margin_bottom_pt += Canvas::legend_height_below(legend.size() + 1, layout.plot_width_pt, layout) + 4;
+  layout.margin_bottom_pt +=
+      Canvas::legend_height_below(legend.size() + 1, layout.plot_width_pt, layout) + 4;
   AtomicOutput out(output, "-o");
   Canvas c(out.temp_path(), Canvas::format_for(output, "-o"), box, layout);
   if (f.footwall_outline.cols() > 2) c.polygon(f.footwall_outline, dem_palette::footwall);
-  if (f.hanging_wall_outline.cols() > 2) c.polygon(f.hanging_wall_outline, dem_palette::hanging_wall);
+  if (f.hanging_wall_outline.cols() > 2)
+    c.polygon(f.hanging_wall_outline, dem_palette::hanging_wall);
   if (std::abs(increment) > 0)
     for (int r = 0; r < zone_cells.ny; ++r)
       for (int col = 0; col < zone_cells.nx; ++col) {
         if (zone_cells.count(r, col) == 0) continue;
-        const double along = (zone_cells.ux(r, col) * geometry.up_dip().x() + zone_cells.uy(r, col) * geometry.up_dip().y()) / increment;
-        if (along >= measure.transition_fraction || along <= 1 - measure.transition_fraction) continue;
-        const double x0 = zone_cells.x0 + col * zone_cells.dx, y0 = zone_cells.y0 + r * zone_cells.dx;
+        const double along = (zone_cells.ux(r, col) * geometry.up_dip().x() +
+                              zone_cells.uy(r, col) * geometry.up_dip().y()) /
+                             increment;
+        if (along >= measure.transition_fraction || along <= 1 - measure.transition_fraction)
+          continue;
+        const double x0 = zone_cells.x0 + col * zone_cells.dx,
+                     y0 = zone_cells.y0 + r * zone_cells.dx;
         Eigen::Matrix2Xd cell(2, 4);
-        cell << x0, x0 + zone_cells.dx, x0 + zone_cells.dx, x0, y0, y0, y0 + zone_cells.dx, y0 + zone_cells.dx;
+        cell << x0, x0 + zone_cells.dx, x0 + zone_cells.dx, x0, y0, y0, y0 + zone_cells.dx,
+            y0 + zone_cells.dx;
         c.polygon(cell, shade);
       }
   for (int r = 0; r < g.ny; ++r)
@@ -221,12 +247,16 @@ void plot_vectors(const RunData& run, const fs::path& input, const StudyPlotOpti
       if (u.norm() * o.exaggeration < 0.05 * o.grid) continue;
       c.arrow(from, from + o.exaggeration * u, Stroke{plot::colors::black, 0.4, {}}, 2.0);
     }
-  // Best-fit zone: tip, fault line and the two boundaries at fault -/+ apex/2 (DESIGN section 3).
+  // Best-fit zone: tip, fault line and the two boundaries at fault -/+ apex/2
+  // (docs/ARCHITECTURE.md, Conventions).
   const fs::path fit_file =
-      o.fit_file.empty() ? study::velocity_fit_path(input.parent_path(), study::window_key(a, b)) : fs::path(o.fit_file);
+      o.fit_file.empty() ? study::velocity_fit_path(input.parent_path(), study::window_key(a, b))
+                         : fs::path(o.fit_file);
   const FitRecord velocity_fit = study::read_case_fit(fit_file);
-  const double apex_deg = velocity_fit.value(fit::kApex), fault_deg = velocity_fit.value(fit::kFaultAngle);
-  if (velocity_fit.present && std::isfinite(velocity_fit.value(fit::kTipX)) && std::isfinite(apex_deg)) {
+  const double apex_deg = velocity_fit.value(fit::kApex),
+               fault_deg = velocity_fit.value(fit::kFaultAngle);
+  if (velocity_fit.present && std::isfinite(velocity_fit.value(fit::kTipX)) &&
+      std::isfinite(apex_deg)) {
     const double fault = (std::isfinite(fault_deg) ? fault_deg : run.fault_dip_deg) / kDeg;
     const double half = 0.5 * apex_deg / kDeg, reach = 2.0 * top;
     const Eigen::Vector2d tip(velocity_fit.value(fit::kTipX), velocity_fit.value(fit::kTipY));
@@ -241,12 +271,18 @@ void plot_vectors(const RunData& run, const fs::path& input, const StudyPlotOpti
     ray(fault + half, zone);
     ray(fault, Stroke{plot::colors::red, 0.75, {3, 2}});
     c.markers(tip.replicate(1, 1), 2.5, plot::colors::red);
-    legend.push_back({"trishear, apex " + std::to_string(static_cast<int>(std::lround(apex_deg))) + " deg", zone, false, {}});
+    legend.push_back(
+        {"trishear, apex " + std::to_string(static_cast<int>(std::lround(apex_deg))) + " deg",
+         zone,
+         false,
+         {}});
   }
   char title[200];
   // The shaded cells: displacement along the fault between 15 and 85 % of the window's slip.
-  std::snprintf(title, sizeof title, "steps %ld-%ld, dip %.0f deg, eps_b %.3g; shaded: %.0f-%.0f %% of slip", a, b,
-                run.fault_dip_deg, run.breaking_strain, 100 * (1 - measure.transition_fraction), 100 * measure.transition_fraction);
+  std::snprintf(title, sizeof title,
+                "steps %ld-%ld, dip %.0f deg, eps_b %.3g; shaded: %.0f-%.0f %% of slip", a, b,
+                run.fault_dip_deg, run.breaking_strain, 100 * (1 - measure.transition_fraction),
+                100 * measure.transition_fraction);
   c.title(title);
   c.axes("x [length units; 1 = 250 m]", "y [length units]");
   c.scale_bar(4.0, "1 km");
@@ -268,7 +304,8 @@ const SeriesStyle kFittedStyle{Marker::disc, true, plot::colors::black, 0};
 const SeriesStyle kTrackedStyle{Marker::square, false, plot::colors::blue, -5};
 const SeriesStyle kFrontStyle{Marker::triangle, false, Color{0.80, 0.20, 0.10, 1}, 5};
 
-void draw_ps_panel(cairo_t* cr, const PsPanel& p, double left, double top, double w, double h, double y_max) {
+void draw_ps_panel(cairo_t* cr, const PsPanel& p, double left, double top, double w, double h,
+                   double y_max) {
   const ChartFrame f{left, top, w, h, p.x_min, p.x_max, 0, y_max};
   draw_frame(cr, f, p.title, p.x_label, "p/s");
   // Clipped to the panel (a bar may reach below p/s = 0).
@@ -289,27 +326,43 @@ void draw_ps_panel(cairo_t* cr, const PsPanel& p, double left, double top, doubl
 // mean over the packings, its bar +- one sd; with one packing the history fit's p/s-profile range
 // (the fitted p/s) and no bar (tracked tip, front).
 void plot_sweep_folder(const fs::path& dir, const fs::path& output) {
-  const std::vector<study::CaseEnsemble> cases =
-      study::measure_ensembles(dir, study::group_seeds(dir, study::folder_case_runs(dir)), study::MeasureOptions{});
-  if (std::none_of(cases.begin(), cases.end(), [](const study::CaseEnsemble& e) { return !e.runs.empty(); }))
+  const std::vector<study::CaseEnsemble> cases = study::measure_ensembles(
+      dir, study::group_seeds(dir, study::folder_case_runs(dir)), study::MeasureOptions{});
+  if (std::none_of(cases.begin(), cases.end(),
+                   [](const study::CaseEnsemble& e) { return !e.runs.empty(); }))
     throw input_error("input", dir.string(), "no finished case in this sweep folder");
-  const auto sense_of = [](const study::CaseEnsemble& e) { return e.runs.empty() ? dem::Sense::reverse : e.runs.front().sense; };
-  const dem::Sense sense = std::any_of(cases.begin(), cases.end(), [&](const study::CaseEnsemble& e) {
-    return !e.runs.empty() && sense_of(e) == dem::Sense::reverse;
-  }) ? dem::Sense::reverse : dem::Sense::normal;
+  const auto sense_of = [](const study::CaseEnsemble& e) {
+    return e.runs.empty() ? dem::Sense::reverse : e.runs.front().sense;
+  };
+  const dem::Sense sense =
+      std::any_of(cases.begin(), cases.end(),
+                  [&](const study::CaseEnsemble& e) {
+                    return !e.runs.empty() && sense_of(e) == dem::Sense::reverse;
+                  })
+          ? dem::Sense::reverse
+          : dem::Sense::normal;
   double strength_dip = 45;
   if (sense == dem::Sense::normal) {
     std::map<double, int> at_dip;
     for (const study::CaseEnsemble& e : cases)
       if (!e.runs.empty()) ++at_dip[e.runs.front().dip_deg];
-    strength_dip = std::max_element(at_dip.begin(), at_dip.end(), [](auto& a, auto& b) { return a.second < b.second; })->first;
+    strength_dip = std::max_element(at_dip.begin(), at_dip.end(), [](auto& a, auto& b) {
+                     return a.second < b.second;
+                   })->first;
   }
   const std::string normal_note = sense == dem::Sense::normal ? ", normal fault" : "";
-  PsPanel strength{"dip " + study::num(strength_dip) + " deg" + normal_note, "breaking strain", 0, 0.11, {}, {}, {}};
+  PsPanel strength{"dip " + study::num(strength_dip) + " deg" + normal_note,
+                   "breaking strain",
+                   0,
+                   0.11,
+                   {},
+                   {},
+                   {}};
   PsPanel dip{"breaking strain 0.05" + normal_note, "basement fault dip [deg]", 20, 90, {}, {}, {}};
   double y_max = 3.5;
   // Appends the ensemble of `value` over the runs at x; false when no run measured it.
-  auto add = [&y_max](Series& series, double x, const study::CaseEnsemble& e, const std::function<double(const study::CaseMeasures&)>& value,
+  auto add = [&y_max](Series& series, double x, const study::CaseEnsemble& e,
+                      const std::function<double(const study::CaseMeasures&)>& value,
                       std::pair<double, double> single_range) {
     std::vector<double> v;
     for (const study::CaseMeasures& m : e.runs) v.push_back(value(m));
@@ -320,26 +373,39 @@ void plot_sweep_folder(const fs::path& dir, const fs::path& output) {
     series.y.push_back(st.mean);
     series.lo.push_back(spread ? st.mean - st.sd : std::min(single_range.first, st.mean));
     series.hi.push_back(spread ? st.mean + st.sd : std::max(single_range.second, st.mean));
-    y_max = std::max(y_max, 1.1 * std::max(st.mean, std::isfinite(series.hi.back()) ? series.hi.back() : 0.0));
+    y_max = std::max(
+        y_max, 1.1 * std::max(st.mean, std::isfinite(series.hi.back()) ? series.hi.back() : 0.0));
     return true;
   };
   for (const study::CaseEnsemble& e : cases) {
     if (e.runs.empty() || sense_of(e) != sense) continue;
     const study::CaseMeasures& first = e.runs.front();
-    for (auto [panel, x, on] : {std::tuple{&strength, first.breaking_strain, std::abs(first.dip_deg - strength_dip) < 1e-9},
-                                std::tuple{&dip, first.dip_deg, std::abs(first.breaking_strain - 0.05) < 1e-9}}) {
+    for (auto [panel, x, on] :
+         {std::tuple{&strength, first.breaking_strain,
+                     std::abs(first.dip_deg - strength_dip) < 1e-9},
+          std::tuple{&dip, first.dip_deg, std::abs(first.breaking_strain - 0.05) < 1e-9}}) {
       if (!on) continue;
       // The history fit (every frame) where the case has one; else the last-frame fit. One frame
       // alone trades p/s against the tip (docs/fit.md).
-      const bool history = std::any_of(e.runs.begin(), e.runs.end(), [](const study::CaseMeasures& m) { return std::isfinite(m.history.value(fit::kPs)); });
-      const auto record = [history](const study::CaseMeasures& m) -> const FitRecord& { return history ? m.history : m.fit; };
+      const bool history = std::any_of(
+          e.runs.begin(), e.runs.end(),
+          [](const study::CaseMeasures& m) { return std::isfinite(m.history.value(fit::kPs)); });
+      const auto record = [history](const study::CaseMeasures& m) -> const FitRecord& {
+        return history ? m.history : m.fit;
+      };
       const FitRecord& one = record(first);
       const std::pair<double, double> single =
           history ? study::ps_profile_range(one)
-                  : std::pair<double, double>{one.value(fit::kPs) - one.sigma(fit::kPs), one.value(fit::kPs) + one.sigma(fit::kPs)};
-      if (add(panel->fitted, x, e, [&](const study::CaseMeasures& m) { return record(m).value(fit::kPs); }, single))
-        panel->fitted.open.push_back(std::any_of(e.runs.begin(), e.runs.end(), [&](const study::CaseMeasures& m) { return !record(m).at_bound.empty(); }));
-      add(panel->tracked, x, e, [](const study::CaseMeasures& m) { return m.measured_ps; }, {NAN, NAN});
+                  : std::pair<double, double>{one.value(fit::kPs) - one.sigma(fit::kPs),
+                                              one.value(fit::kPs) + one.sigma(fit::kPs)};
+      if (add(
+              panel->fitted, x, e,
+              [&](const study::CaseMeasures& m) { return record(m).value(fit::kPs); }, single))
+        panel->fitted.open.push_back(
+            std::any_of(e.runs.begin(), e.runs.end(),
+                        [&](const study::CaseMeasures& m) { return !record(m).at_bound.empty(); }));
+      add(panel->tracked, x, e, [](const study::CaseMeasures& m) { return m.measured_ps; },
+          {NAN, NAN});
       add(panel->front, x, e, [](const study::CaseMeasures& m) { return m.front_ps; }, {NAN, NAN});
     }
   }
@@ -352,34 +418,47 @@ void plot_sweep_folder(const fs::path& dir, const fs::path& output) {
     const double ly = mt + ph + 44;
     SeriesStyle open_fit = kFittedStyle;
     open_fit.filled = false;
-    plot::draw_legend_item(cr, ml, ly, {LegendItem::Kind::marker, kFittedStyle, "trishear fit, all frames; bars: +-1 sd over packings"});
-    plot::draw_legend_item(cr, ml, ly + 12, {LegendItem::Kind::marker, open_fit, "(1 packing: p/s profile within 1 %); open: on a bound"});
-    plot::draw_legend_item(cr, ml + pw + gap, ly, {LegendItem::Kind::marker, kTrackedStyle, "tracked DEM fault tip"});
-    plot::draw_legend_item(cr, ml + pw + gap, ly + 12, {LegendItem::Kind::marker, kFrontStyle, "broken-bond fault front"});
+    plot::draw_legend_item(cr, ml, ly,
+                           {LegendItem::Kind::marker, kFittedStyle,
+                            "trishear fit, all frames; bars: +-1 sd over packings"});
+    plot::draw_legend_item(cr, ml, ly + 12,
+                           {LegendItem::Kind::marker, open_fit,
+                            "(1 packing: p/s profile within 1 %); open: on a bound"});
+    plot::draw_legend_item(cr, ml + pw + gap, ly,
+                           {LegendItem::Kind::marker, kTrackedStyle, "tracked DEM fault tip"});
+    plot::draw_legend_item(cr, ml + pw + gap, ly + 12,
+                           {LegendItem::Kind::marker, kFrontStyle, "broken-bond fault front"});
   });
 }
 
 }  // namespace
 
 void add_study_plot_options(CLI::App& cmd, StudyPlotOptions& o) {
-  cmd.add_option("--figure", o.figure, "run file: frames (four frames stacked) or vectors (a displacement window); "
-                                       "a sweep folder: p/s charts, or calibration (measures against --x)")
+  cmd.add_option("--figure", o.figure,
+                 "run file: frames (four frames stacked) or vectors (a displacement window); "
+                 "a sweep folder: p/s charts, or calibration (measures against --x)")
       ->check(CLI::IsMember({"auto", "frames", "vectors", "calibration"}))
       ->capture_default_str();
-  cmd.add_option("--x", o.x_key, "calibration: the simulate key on the x axis (e.g. gravity); the cases may differ "
-                                 "in one more key, drawn as one series per value");
-  cmd.add_option("--window", o.window, "vectors: displacement window a_b (default: the first stored)");
-  cmd.add_option("--exaggeration", o.exaggeration, "vectors: displacement drawn this many times its length")
+  cmd.add_option("--x", o.x_key,
+                 "calibration: the simulate key on the x axis (e.g. gravity); the cases may differ "
+                 "in one more key, drawn as one series per value");
+  cmd.add_option("--window", o.window,
+                 "vectors: displacement window a_b (default: the first stored)");
+  cmd.add_option("--exaggeration", o.exaggeration,
+                 "vectors: displacement drawn this many times its length")
       ->capture_default_str();
   cmd.add_option("--grid", o.grid, "vectors: averaging cell [length]")->capture_default_str();
-  cmd.add_option("--fit", o.fit_file, "vectors: velocity fit JSON (default: fit-velocity-<a_b>.json beside the run)");
+  cmd.add_option("--fit", o.fit_file,
+                 "vectors: velocity fit JSON (default: fit-velocity-<a_b>.json beside the run)");
 }
 
 bool plot_study(const StudyPlotOptions& o, const fs::path& input, const fs::path& output) {
   std::error_code ec;
   if (o.figure == "calibration") {
-    if (!fs::is_directory(input, ec)) throw input_error("input", input.string(), "--figure calibration needs a sweep folder");
-    if (output.empty()) throw input_error("-o", "\"\"", "an output figure (.png, .svg or .pdf) is required");
+    if (!fs::is_directory(input, ec))
+      throw input_error("input", input.string(), "--figure calibration needs a sweep folder");
+    if (output.empty())
+      throw input_error("-o", "\"\"", "an output figure (.png, .svg or .pdf) is required");
     (void)Canvas::format_for(output, "-o");
     Calibration calibration = calibration_cases(input, o.x_key);
     measure_calibration(input, calibration);
@@ -388,16 +467,21 @@ bool plot_study(const StudyPlotOptions& o, const fs::path& input, const fs::path
   }
   if (!o.x_key.empty()) throw input_error("--x", o.x_key, "only with --figure calibration");
   if (fs::is_directory(input, ec)) {
-    if (output.empty()) throw input_error("-o", "\"\"", "an output figure (.png, .svg or .pdf) is required");
+    if (output.empty())
+      throw input_error("-o", "\"\"", "an output figure (.png, .svg or .pdf) is required");
     plot_sweep_folder(input, output);
     return true;
   }
   if (o.figure == "auto") return false;
-  if (output.empty()) throw input_error("-o", "\"\"", "an output figure (.png, .svg or .pdf) is required");
-  if (!is_run_file(input)) throw input_error("input", input.string(), "--figure " + o.figure + " needs a DEM run file");
+  if (output.empty())
+    throw input_error("-o", "\"\"", "an output figure (.png, .svg or .pdf) is required");
+  if (!is_run_file(input))
+    throw input_error("input", input.string(), "--figure " + o.figure + " needs a DEM run file");
   const RunData run = read_run_file(input, "input");
-  if (o.figure == "frames") plot_frames(run, output);
-  else plot_vectors(run, input, o, output);
+  if (o.figure == "frames")
+    plot_frames(run, output);
+  else
+    plot_vectors(run, input, o, output);
   return true;
 }
 

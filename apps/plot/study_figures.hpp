@@ -10,7 +10,6 @@
 
 #include <CLI/CLI.hpp>
 
-
 namespace tridem::app {
 
 struct StudyPlotOptions {
@@ -19,7 +18,8 @@ struct StudyPlotOptions {
   std::string window;           // vectors: displacement window a_b (default: the first stored)
   double exaggeration = 10;     // vectors: drawn length = displacement * exaggeration (paper: 10)
   double grid = 2.0;            // vectors: averaging cell [length]
-  std::string fit_file;         // vectors: velocity fit JSON (default: fit-velocity-<a_b>.json beside the run)
+  std::string
+      fit_file;  // vectors: velocity fit JSON (default: fit-velocity-<a_b>.json beside the run)
 };
 
 void add_study_plot_options(CLI::App& cmd, StudyPlotOptions& options);

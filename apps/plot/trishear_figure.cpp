@@ -19,7 +19,8 @@ std::map<int, Eigen::Matrix2Xd> by_bed(const Eigen::Matrix2Xd& xy, const std::ve
   std::map<int, Eigen::Matrix2Xd> out;
   for (const auto& [b, cols] : idx) {
     Eigen::Matrix2Xd m(2, static_cast<Eigen::Index>(cols.size()));
-    for (std::size_t k = 0; k < cols.size(); ++k) m.col(static_cast<Eigen::Index>(k)) = xy.col(cols[k]);
+    for (std::size_t k = 0; k < cols.size(); ++k)
+      m.col(static_cast<Eigen::Index>(k)) = xy.col(cols[k]);
     out.emplace(b, std::move(m));
   }
   return out;
@@ -50,12 +51,19 @@ void draw_trishear_figure(const TrishearFigure& fig, const std::filesystem::path
   const double diag = std::hypot(box.x_max - box.x_min, box.y_max - box.y_min);
 
   Layout layout;
-  const bool growth = !fig.bed.empty() && *std::max_element(fig.bed.begin(), fig.bed.end()) >= fig.first_growth_bed;
-  std::vector<Canvas::LegendEntry> legend = {{"deformed beds (alternating)", Stroke{colors::blue, 1.0, {}}, false, {}, colors::red},
-                                             {"undeformed beds", Stroke{colors::grey, 0.5, {1.5, 1.5}}, false, {}},
-                                             {"fault", Stroke{colors::black, 1.5, {}}, false, {}},
-                                             {"final trishear zone", {}, true, Color{0.95, 0.85, 0.55, 0.8}}};
-  if (growth) legend.insert(legend.begin() + 1, {"growth beds, laid flat (alternating)", Stroke{colors::green, 1.0, {}}, false, {}, colors::orange});
+  const bool growth =
+      !fig.bed.empty() && *std::max_element(fig.bed.begin(), fig.bed.end()) >= fig.first_growth_bed;
+  std::vector<Canvas::LegendEntry> legend = {
+      {"deformed beds (alternating)", Stroke{colors::blue, 1.0, {}}, false, {}, colors::red},
+      {"undeformed beds", Stroke{colors::grey, 0.5, {1.5, 1.5}}, false, {}},
+      {"fault", Stroke{colors::black, 1.5, {}}, false, {}},
+      {"final trishear zone", {}, true, Color{0.95, 0.85, 0.55, 0.8}}};
+  if (growth)
+    legend.insert(legend.begin() + 1, {"growth beds, laid flat (alternating)",
+                                       Stroke{colors::green, 1.0, {}},
+                                       false,
+                                       {},
+                                       colors::orange});
   layout.margin_bottom_pt += Canvas::legend_height_below(legend, layout.plot_width_pt, layout) + 4;
   Canvas c(file, Canvas::format_for(target, "--plot"), box, layout);
 
@@ -82,11 +90,14 @@ void draw_trishear_figure(const TrishearFigure& fig, const std::filesystem::path
   const Eigen::Matrix2Xd& undeformed = fig.backward ? fig.output : fig.input;
   const Eigen::Matrix2Xd& deformed = fig.backward ? fig.input : fig.output;
   for (const auto& [b, pts] : by_bed(undeformed, fig.bed))
-    c.polyline(pts, Stroke{b >= fig.first_growth_bed ? colors::light_grey : colors::grey, 0.5, {1.5, 1.5}});
+    c.polyline(
+        pts,
+        Stroke{b >= fig.first_growth_bed ? colors::light_grey : colors::grey, 0.5, {1.5, 1.5}});
   const Color bed_colors[2] = {colors::blue, colors::red};
   const Color growth_colors[2] = {colors::green, colors::orange};
   for (const auto& [b, pts] : by_bed(deformed, fig.bed)) {
-    const Color& color = b >= fig.first_growth_bed ? growth_colors[std::abs(b) % 2] : bed_colors[std::abs(b) % 2];
+    const Color& color =
+        b >= fig.first_growth_bed ? growth_colors[std::abs(b) % 2] : bed_colors[std::abs(b) % 2];
     if (pts.cols() == 1) c.markers(pts, 1.2, color);
     c.polyline(pts, Stroke{color, 1.0, {}});
   }
@@ -104,7 +115,8 @@ void draw_trishear_figure(const TrishearFigure& fig, const std::filesystem::path
   c.axes("x [length]", "y [length]");
   char title[256];
   const double deg = 180.0 / std::numbers::pi;
-  std::snprintf(title, sizeof title, "trishear %s: dip %g\u00b0, apex %g\u00b0, p/s %g, s %g, slip %g",
+  std::snprintf(title, sizeof title,
+                "trishear %s: dip %g\u00b0, apex %g\u00b0, p/s %g, s %g, slip %g",
                 fig.backward ? "restoration" : "forward", p.fault_angle * deg, p.apex_angle * deg,
                 p.ps, p.s, fig.slip);
   c.title(title);

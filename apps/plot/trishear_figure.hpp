@@ -15,9 +15,9 @@ namespace tridem::app {
 struct TrishearFigure {
   trishear::Params<double> params;  // radians
   double slip = 0;
-  bool backward = false;            // input = deformed, output = restored
-  Eigen::Matrix2Xd input, output;   // columns = points, in input order
-  std::vector<int> bed;             // bed index per point
+  bool backward = false;           // input = deformed, output = restored
+  Eigen::Matrix2Xd input, output;  // columns = points, in input order
+  std::vector<int> bed;            // bed index per point
   // Beds from this index on are growth beds (input = their flat deposited positions), drawn in
   // greens and oranges apart from the pre-growth blues and reds.
   int first_growth_bed = std::numeric_limits<int>::max();

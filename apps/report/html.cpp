@@ -20,7 +20,9 @@ std::vector<std::string> split_lines(const std::string& text) {
   return lines;
 }
 
-bool is_row(const std::string& line) { return trim(line).rfind('|', 0) == 0; }
+bool is_row(const std::string& line) {
+  return trim(line).rfind('|', 0) == 0;
+}
 
 // "| a | b \| c |" -> {"a", "b | c"}.
 std::vector<std::string> cells(const std::string& line) {
@@ -82,11 +84,20 @@ std::string escape(const std::string& text) {
   out.reserve(text.size());
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -115,7 +126,8 @@ std::string table_html(const PipeTable& table) {
     h << "<tr>";
     for (const std::string& c : row) {
       const bool verdict = c == "agrees" || c == "differs" || c == "n/a";
-      h << (verdict ? "<td class=\"" + std::string(c == "n/a" ? "na" : c) + "\">" : std::string("<td>"))
+      h << (verdict ? "<td class=\"" + std::string(c == "n/a" ? "na" : c) + "\">"
+                    : std::string("<td>"))
         << inline_html(c) << "</td>";
     }
     h << "</tr>\n";
@@ -127,8 +139,8 @@ std::string table_html(const PipeTable& table) {
 std::string markdown_html(const std::string& markdown, int heading_shift) {
   const std::vector<std::string> lines = split_lines(markdown);
   std::ostringstream h;
-  std::string paragraph;            // text lines joined
-  std::vector<std::string> items;   // "- " items; continuation lines join the last one
+  std::string paragraph;           // text lines joined
+  std::vector<std::string> items;  // "- " items; continuation lines join the last one
   auto flush = [&] {
     if (!paragraph.empty()) h << "<p>" << inline_html(paragraph) << "</p>\n";
     paragraph.clear();
@@ -153,7 +165,8 @@ std::string markdown_html(const std::string& markdown, int heading_shift) {
       flush();
       const std::size_t hashes = std::min(line.find_first_not_of('#'), line.size());
       const int level = std::min(6, static_cast<int>(hashes) + heading_shift);
-      h << "<h" << level << ">" << inline_html(trim(line.substr(hashes))) << "</h" << level << ">\n";
+      h << "<h" << level << ">" << inline_html(trim(line.substr(hashes))) << "</h" << level
+        << ">\n";
     } else if (line.rfind("- ", 0) == 0) {
       if (!paragraph.empty()) h << "<p>" << inline_html(paragraph) << "</p>\n";
       paragraph.clear();

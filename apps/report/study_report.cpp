@@ -50,7 +50,8 @@ struct ScratchDir {
 // why it could not be drawn (missing data is not an error of the report).
 class Figures {
  public:
-  std::string draw(const StudyPlotOptions& options, const fs::path& input, const std::string& caption) {
+  std::string draw(const StudyPlotOptions& options, const fs::path& input,
+                   const std::string& caption) {
     const fs::path file = scratch_.path / ("figure-" + std::to_string(++count_) + ".svg");
     std::string body;
     try {
@@ -80,7 +81,8 @@ std::vector<fs::path> files_with(const fs::path& folder, const std::string& exte
 // The short commit of the source tree the executable was built from, "" when unknown.
 std::string git_commit() {
   const fs::path source = fs::path(TRIDEM_DATA_DIR).parent_path();
-  const std::string cmd = "git -C '" + source.string() + "' describe --always --dirty --abbrev=12 2>/dev/null";
+  const std::string cmd =
+      "git -C '" + source.string() + "' describe --always --dirty --abbrev=12 2>/dev/null";
   std::FILE* p = ::popen(cmd.c_str(), "r");
   if (p == nullptr) return {};
   char buf[128] = {};
@@ -108,7 +110,9 @@ pre { background: #f6f6f6; padding: 0.6em; overflow-x: auto; font-size: 0.85em; 
 
 std::string study_report_html(const fs::path& folder, const std::string& field) {
   const std::vector<std::string> cases = study::folder_cases(folder, field);
-  if (cases.empty()) throw input_error(field, folder.string(), "holds no case (no cases.csv, no case directory with a case.toml)");
+  if (cases.empty())
+    throw input_error(field, folder.string(),
+                      "holds no case (no cases.csv, no case directory with a case.toml)");
   // Every complete run file is read once here, so that a damaged one fails the report (exit 2)
   // instead of turning into a note.
   std::vector<bool> complete;
@@ -121,9 +125,11 @@ std::string study_report_html(const fs::path& folder, const std::string& field) 
   Figures figures;
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-    << "<link rel=\"icon\" href=\"data:,\">\n<title>tridem study report: " << escape(folder.filename().string())
-    << "</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n";
-  h << "<h1>tridem study report: " << escape(fs::absolute(folder).lexically_normal().string()) << "</h1>\n";
+    << "<link rel=\"icon\" href=\"data:,\">\n<title>tridem study report: "
+    << escape(folder.filename().string()) << "</title>\n<style>" << kStyle
+    << "</style>\n</head>\n<body>\n";
+  h << "<h1>tridem study report: " << escape(fs::absolute(folder).lexically_normal().string())
+    << "</h1>\n";
   h << "<p>" << cases.size() << " cases, " << std::count(complete.begin(), complete.end(), true)
     << " with a complete run file. Tables, statements and figures as <code>tridem sweep</code> and "
        "<code>tridem plot</code> make them (docs/sweep.md).</p>\n";
@@ -139,28 +145,34 @@ std::string study_report_html(const fs::path& folder, const std::string& field) 
 
   h << "<h2>Statements</h2>\n";
   const fs::path statements = folder / "statements.md";
-  h << (fs::exists(statements) ? markdown_html(read_text(statements), 2)
-                               : std::string("<p class=\"note\">no statements.md in the folder</p>\n"));
+  h << (fs::exists(statements)
+            ? markdown_html(read_text(statements), 2)
+            : std::string("<p class=\"note\">no statements.md in the folder</p>\n"));
 
   h << "<h2>Figures</h2>\n";
-  h << figures.draw(StudyPlotOptions{}, folder, "p/s against breaking strain and dip: fits with one-sigma bars, "
-                                                "tracked-tip and broken-bond-front p/s (tridem plot FOLDER)");
+  h << figures.draw(StudyPlotOptions{}, folder,
+                    "p/s against breaking strain and dip: fits with one-sigma bars, "
+                    "tracked-tip and broken-bond-front p/s (tridem plot FOLDER)");
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const std::string& name = cases[k];
     const fs::path dir = folder / name;
-    h << "<h3>" << escape(name) << "</h3>\n<p>status: " << escape(study::case_status(dir)) << "</p>\n";
+    h << "<h3>" << escape(name) << "</h3>\n<p>status: " << escape(study::case_status(dir))
+      << "</p>\n";
     if (!complete[k]) {
       h << "<p class=\"note\">no complete run file: no figures</p>\n";
       continue;
     }
     StudyPlotOptions frames;
     frames.figure = "frames";
-    h << figures.draw(frames, dir / "run.h5", name + ": the stored frames (tridem plot run.h5 --figure frames)");
+    h << figures.draw(frames, dir / "run.h5",
+                      name + ": the stored frames (tridem plot run.h5 --figure frames)");
     StudyPlotOptions vectors;
     vectors.figure = "vectors";
-    h << figures.draw(vectors, dir / "run.h5",
-                      name + ": incremental displacement of the first window with the best-fit trishear zone "
-                             "(tridem plot run.h5 --figure vectors)");
+    h << figures.draw(
+        vectors, dir / "run.h5",
+        name +
+            ": incremental displacement of the first window with the best-fit trishear zone "
+            "(tridem plot run.h5 --figure vectors)");
   }
 
   h << "<h2>Configs</h2>\n";
@@ -172,8 +184,9 @@ std::string study_report_html(const fs::path& folder, const std::string& field) 
   }
 
   const std::string commit = git_commit();
-  h << "<h2>Versions</h2>\n<ul>\n<li>tridem " << escape(kVersion) << "</li>\n<li>git commit: "
-    << escape(commit.empty() ? "unknown" : commit) << "</li>\n<li>built with: " << escape(kLibraryVersions)
+  h << "<h2>Versions</h2>\n<ul>\n<li>tridem " << escape(kVersion)
+    << "</li>\n<li>git commit: " << escape(commit.empty() ? "unknown" : commit)
+    << "</li>\n<li>built with: " << escape(kLibraryVersions)
     << "</li>\n<li>HDF5 library at run time: " << escape(h5::library_version()) << "</li>\n</ul>\n";
   h << "<p>" << figures.drawn() << " figures.</p>\n</body>\n</html>\n";
   return h.str();

@@ -30,7 +30,8 @@ std::string unquoted(const std::string& value);
 std::string name_text(const std::string& value) {
   std::string v = unquoted(value);
   for (char& c : v) {
-    const bool ok = std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+' || c == '_';
+    const bool ok =
+        std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+' || c == '_';
     if (!ok) c = '_';
   }
   return v;
@@ -38,7 +39,9 @@ std::string name_text(const std::string& value) {
 
 // The text between the quotes of a TOML string value.
 std::string unquoted(const std::string& value) {
-  return value.size() >= 2 && value.front() == '"' && value.back() == '"' ? value.substr(1, value.size() - 2) : value;
+  return value.size() >= 2 && value.front() == '"' && value.back() == '"'
+             ? value.substr(1, value.size() - 2)
+             : value;
 }
 
 // A base config (`config = "<file>"`, simulate_config.hpp) is named by its file's stem.
@@ -47,17 +50,21 @@ std::string case_name(const std::map<std::string, std::string>& axes) {
   for (const auto& [key, value] : axes) {
     std::string k = key;
     std::replace(k.begin(), k.end(), '-', '_');
-    const std::string shown = key == "config" ? std::filesystem::path(unquoted(value)).stem().string() : value;
+    const std::string shown =
+        key == "config" ? std::filesystem::path(unquoted(value)).stem().string() : value;
     name += (name.empty() ? "" : ",") + k + "=" + name_text(shown);
   }
   return name.empty() ? "default" : name;
 }
 
 void check_key(const std::string& key, const std::string& field) {
-  if (key.empty()) throw input_error(field, "\"\"", "a config key is required (e.g. breaking-strain)");
+  if (key.empty())
+    throw input_error(field, "\"\"", "a config key is required (e.g. breaking-strain)");
   for (char c : key) {
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_'))
-      throw input_error(field, key, "config keys are letters, digits, '-' and '_' (the simulate flag without --)");
+      throw input_error(
+          field, key,
+          "config keys are letters, digits, '-' and '_' (the simulate flag without --)");
   }
 }
 
@@ -67,7 +74,8 @@ std::string canonical_value(const std::string& raw, const std::string& field) {
   const std::string text = trim(raw);
   if (text.empty()) throw input_error(field, "\"\"", "a value is required");
   if (text == "true" || text == "false") return text;
-  if (text.front() == '[' || (text.size() >= 2 && text.front() == '"' && text.back() == '"')) return text;
+  if (text.front() == '[' || (text.size() >= 2 && text.front() == '"' && text.back() == '"'))
+    return text;
   double v = 0;
   const char* first = text.data();
   const char* last = text.data() + text.size();
@@ -82,9 +90,11 @@ std::string canonical_value(const std::string& raw, const std::string& field) {
   return toml_quoted(text);
 }
 
-std::pair<std::string, std::string> parse_assignment(const std::string& text, const std::string& field) {
+std::pair<std::string, std::string> parse_assignment(const std::string& text,
+                                                     const std::string& field) {
   const auto eq = text.find('=');
-  if (eq == std::string::npos) throw input_error(field, text, "expected key=value (a simulate config key)");
+  if (eq == std::string::npos)
+    throw input_error(field, text, "expected key=value (a simulate config key)");
   const std::string key = trim(text.substr(0, eq));
   check_key(key, field);
   return {key, canonical_value(text.substr(eq + 1), field + " " + key)};
@@ -113,24 +123,31 @@ std::vector<std::string> split_values(const std::string& text) {
 }
 
 std::vector<Case> expand(const StudySpec& spec) {
-  if (spec.products.empty()) throw input_error("sweep", "no swept key", "give at least one list (e.g. --dip 30,45) or a study file");
+  if (spec.products.empty())
+    throw input_error("sweep", "no swept key",
+                      "give at least one list (e.g. --dip 30,45) or a study file");
   std::vector<Case> cases;
   std::set<std::map<std::string, std::string>> seen;
   std::map<std::string, std::map<std::string, std::string>> by_name;
   for (const Product& product : spec.products) {
-    const std::string where = product.name.empty() ? std::string("sweep") : "[" + product.name + "]";
+    const std::string where =
+        product.name.empty() ? std::string("sweep") : "[" + product.name + "]";
     std::set<std::string> keys;
     for (const Axis& axis : product.axes) {
-      if (axis.values.empty()) throw input_error(where + " " + axis.key, "[]", "an axis needs at least one value");
-      if (!keys.insert(axis.key).second) throw input_error(where + " " + axis.key, "twice", "a key may be swept once per product");
+      if (axis.values.empty())
+        throw input_error(where + " " + axis.key, "[]", "an axis needs at least one value");
+      if (!keys.insert(axis.key).second)
+        throw input_error(where + " " + axis.key, "twice", "a key may be swept once per product");
       if (spec.fixed.count(axis.key) != 0)
-        throw input_error(where + " " + axis.key, "swept and fixed", "a key is either swept or set (--set), not both");
+        throw input_error(where + " " + axis.key, "swept and fixed",
+                          "a key is either swept or set (--set), not both");
     }
     // Odometer over the axes: the last axis varies fastest.
     std::vector<std::size_t> index(product.axes.size(), 0);
     while (true) {
       Case c;
-      for (std::size_t a = 0; a < product.axes.size(); ++a) c.axes[product.axes[a].key] = product.axes[a].values[index[a]];
+      for (std::size_t a = 0; a < product.axes.size(); ++a)
+        c.axes[product.axes[a].key] = product.axes[a].values[index[a]];
       c.settings = spec.fixed;
       for (const auto& [k, v] : c.axes) c.settings[k] = v;
       c.name = case_name(c.axes);
@@ -168,10 +185,12 @@ namespace {
 
 // The canonical value text of a study-file value (numbers as canonical_value writes them).
 std::string study_value(const toml::node& value, const std::string& field) {
-  if (value.is_integer() || value.is_floating_point()) return canonical_value(toml_text(value), field);
+  if (value.is_integer() || value.is_floating_point())
+    return canonical_value(toml_text(value), field);
   if (const toml::array* list = value.as_array()) {
     std::string text = "[";
-    for (const toml::node& element : *list) text += (text.size() > 1 ? ", " : "") + study_value(element, field);
+    for (const toml::node& element : *list)
+      text += (text.size() > 1 ? ", " : "") + study_value(element, field);
     return text + "]";
   }
   return toml_text(value);
@@ -181,7 +200,9 @@ std::string study_value(const toml::node& value, const std::string& field) {
 // case's case.toml lives in the sweep folder, elsewhere.
 std::string absolute_config(const std::string& value, const std::filesystem::path& dir) {
   const std::filesystem::path path(unquoted(value));
-  return path.is_absolute() ? value : toml_quoted(std::filesystem::absolute(dir / path).lexically_normal().string());
+  return path.is_absolute()
+             ? value
+             : toml_quoted(std::filesystem::absolute(dir / path).lexically_normal().string());
 }
 
 void check_study_key(const toml::key& key, const std::string& field) {
@@ -195,10 +216,12 @@ void check_study_key(const toml::key& key, const std::string& field) {
 }  // namespace
 
 StudySpec read_study_file(const std::filesystem::path& path) {
-  if (!std::ifstream(path)) throw input_error("--study", path.string(), "cannot read the study file");
+  if (!std::ifstream(path))
+    throw input_error("--study", path.string(), "cannot read the study file");
   const toml::table document = read_toml_file(path);
   const std::filesystem::path dir = path.parent_path();
-  const auto value_of = [&dir](const toml::key& key, const toml::node& value, const std::string& field) {
+  const auto value_of = [&dir](const toml::key& key, const toml::node& value,
+                               const std::string& field) {
     check_simulate_setting(key, value, dir);
     const std::string text = study_value(value, field);
     return key.str() == "config" ? absolute_config(text, dir) : text;
@@ -208,7 +231,8 @@ StudySpec read_study_file(const std::filesystem::path& path) {
     const std::string name(key->str());
     check_study_key(*key, "study key");
     if (value->is_array_of_tables())
-      throw toml_error(key->source(), "[[" + name + "]]", "array of tables", "a product is one [section]");
+      throw toml_error(key->source(), "[[" + name + "]]", "array of tables",
+                       "a product is one [section]");
     const toml::table* section = value->as_table();
     if (name == "packings") {
       const auto n = value->value<std::int64_t>();
@@ -227,10 +251,12 @@ StudySpec read_study_file(const std::filesystem::path& path) {
       const std::string field = "[" + name + "] " + std::string(axis_key->str());
       check_study_key(*axis_key, "[" + name + "] key");
       if (axis_value->is_table() || axis_value->is_array_of_tables())
-        throw toml_error(axis_key->source(), field, "a table", "a study file has one level of [sections]");
+        throw toml_error(axis_key->source(), field, "a table",
+                         "a study file has one level of [sections]");
       Axis axis{std::string(axis_key->str()), {}};
       if (const toml::array* list = axis_value->as_array()) {
-        if (list->empty()) throw toml_error(axis_value->source(), field, "[]", "an axis needs at least one value");
+        if (list->empty())
+          throw toml_error(axis_value->source(), field, "[]", "an axis needs at least one value");
         for (const toml::node& v : *list) axis.values.push_back(value_of(*axis_key, v, field));
       } else {
         axis.values.push_back(value_of(*axis_key, *axis_value, field));
@@ -239,7 +265,9 @@ StudySpec read_study_file(const std::filesystem::path& path) {
     }
     spec.products.push_back(std::move(product));
   }
-  if (spec.products.empty()) throw input_error("--study", path.string(), "no [section] (product of swept keys) in the study file");
+  if (spec.products.empty())
+    throw input_error("--study", path.string(),
+                      "no [section] (product of swept keys) in the study file");
   return spec;
 }
 
@@ -253,13 +281,15 @@ StudySpec build_study(const StudyRequest& request) {
   auto add_axis = [&](const std::string& key, const std::string& list, const std::string& field) {
     if (list.empty()) return;
     Axis axis{key, {}};
-    for (const std::string& v : split_values(list)) axis.values.push_back(canonical_value(v, field));
+    for (const std::string& v : split_values(list))
+      axis.values.push_back(canonical_value(v, field));
     cli.axes.push_back(std::move(axis));
   };
   for (const auto& [key, list] : request.lists) add_axis(key, list, "--" + key);
   for (const std::string& v : request.vary) {
     const auto eq = v.find('=');
-    if (eq == std::string::npos) throw input_error("--vary", v, "expected key=v1,v2,... (a simulate config key)");
+    if (eq == std::string::npos)
+      throw input_error("--vary", v, "expected key=v1,v2,... (a simulate config key)");
     const auto [key, first] = parse_assignment(v.substr(0, eq) + "=x", "--vary");
     (void)first;
     add_axis(key, v.substr(eq + 1), "--vary " + key);
@@ -269,9 +299,11 @@ StudySpec build_study(const StudyRequest& request) {
     for (Product& p : spec.products)
       for (const Axis& a : cli.axes)
         std::erase_if(p.axes, [&](const Axis& b) { return b.key == a.key; });
-    if (spec.products.empty()) spec.products.push_back(std::move(cli));
+    if (spec.products.empty())
+      spec.products.push_back(std::move(cli));
     else
-      for (Product& p : spec.products) p.axes.insert(p.axes.end(), cli.axes.begin(), cli.axes.end());
+      for (Product& p : spec.products)
+        p.axes.insert(p.axes.end(), cli.axes.begin(), cli.axes.end());
   }
   for (const Product& p : spec.products)
     for (const Axis& a : p.axes) spec.fixed.erase(a.key);  // a swept key is not also fixed
@@ -291,7 +323,8 @@ StudySpec build_study(const StudyRequest& request) {
     for (Axis& a : p.axes)
       if (a.key == "config")
         for (std::string& v : a.values) v = absolute_config(v, here);
-  if (const auto it = spec.fixed.find("config"); it != spec.fixed.end()) it->second = absolute_config(it->second, here);
+  if (const auto it = spec.fixed.find("config"); it != spec.fixed.end())
+    it->second = absolute_config(it->second, here);
   return spec;
 }
 
@@ -318,7 +351,8 @@ void scale_schedule(Case& c, const dem::Params& p) {
     std::string list;
     for (const auto& [a, b] : d.displacement_windows)
       if (scaled(b) > scaled(a))
-        list += (list.empty() ? "\"" : ", \"") + std::to_string(scaled(a)) + "_" + std::to_string(scaled(b)) + "\"";
+        list += (list.empty() ? "\"" : ", \"") + std::to_string(scaled(a)) + "_" +
+                std::to_string(scaled(b)) + "\"";
     if (!list.empty()) c.settings["windows"] = "[" + list + "]";
   }
   if (c.settings.count("frames") == 0) {
@@ -365,7 +399,8 @@ std::vector<Case> distinct_cases(std::vector<Case> expanded) {
 }
 
 long paper_step(long step, long steps) {
-  return std::lround(static_cast<double>(step) * static_cast<double>(steps) / static_cast<double>(dem::Params{}.steps));
+  return std::lround(static_cast<double>(step) * static_cast<double>(steps) /
+                     static_cast<double>(dem::Params{}.steps));
 }
 
 std::vector<long> paper_frame_steps(long steps) {

@@ -16,7 +16,7 @@ struct Axis {
 };
 
 struct Product {
-  std::string name;                 // study-file section name ("" for the command line)
+  std::string name;  // study-file section name ("" for the command line)
   std::vector<Axis> axes;
 };
 
@@ -27,8 +27,8 @@ struct StudySpec {
 };
 
 struct Case {
-  std::string name;                             // directory name, e.g. "breaking_strain=0.05,dip=45"
-  std::map<std::string, std::string> axes;      // the swept keys of this case -> value text
+  std::string name;                         // directory name, e.g. "breaking_strain=0.05,dip=45"
+  std::map<std::string, std::string> axes;  // the swept keys of this case -> value text
   std::map<std::string, std::string> settings;  // every key set for the case (axes + fixed)
 };
 
@@ -39,7 +39,8 @@ struct Case {
 std::string canonical_value(const std::string& text, const std::string& field);
 
 // "key=value" -> (key, canonical value); InputError naming `field` if malformed.
-std::pair<std::string, std::string> parse_assignment(const std::string& text, const std::string& field);
+std::pair<std::string, std::string> parse_assignment(const std::string& text,
+                                                     const std::string& field);
 
 // Splits a comma list of values (brackets keep their commas: "[1,2],[3]" is two values).
 std::vector<std::string> split_values(const std::string& text);
@@ -62,11 +63,12 @@ StudySpec read_study_file(const std::filesystem::path& path);
 // What a sweep's command line asks for. Keys swept on the command line replace the same keys in
 // the study file's products; --set wins over both (a swept key becomes a one-value axis).
 struct StudyRequest {
-  std::filesystem::path study_file;                        // "" if none
-  std::vector<std::pair<std::string, std::string>> lists;  // key -> comma list of values ("" = none)
-  std::vector<std::string> vary;                           // key=v1,v2,...
-  std::vector<std::string> set;                            // key=value
-  int packings = 0;                                        // --packings; 0: the study file's (else 1)
+  std::filesystem::path study_file;  // "" if none
+  std::vector<std::pair<std::string, std::string>>
+      lists;                      // key -> comma list of values ("" = none)
+  std::vector<std::string> vary;  // key=v1,v2,...
+  std::vector<std::string> set;   // key=value
+  int packings = 0;               // --packings; 0: the study file's (else 1)
 };
 StudySpec build_study(const StudyRequest& request);
 

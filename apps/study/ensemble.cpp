@@ -13,14 +13,22 @@ namespace {
 constexpr double kKmPerUnit = 0.25;  // 1 length unit = 250 m (Finch et al. 2003)
 
 const dem::SurfaceMeasures* bed_top(const CaseMeasures& m, int k) {
-  return k >= 0 && static_cast<std::size_t>(k) < m.beds.top.size() ? &m.beds.top[static_cast<std::size_t>(k)] : nullptr;
+  return k >= 0 && static_cast<std::size_t>(k) < m.beds.top.size()
+             ? &m.beds.top[static_cast<std::size_t>(k)]
+             : nullptr;
 }
 double bed_height(const CaseMeasures& m, int k) {
   return bed_top(m, k) ? m.beds.height[static_cast<std::size_t>(k)] : NAN;
 }
-double bed_width(const CaseMeasures& m, int k) { return bed_top(m, k) ? bed_top(m, k)->zone_width : NAN; }
-double bed_dip(const CaseMeasures& m, int k) { return bed_top(m, k) ? bed_top(m, k)->limb.dip_deg : NAN; }
-double bed_chord(const CaseMeasures& m, int k) { return bed_top(m, k) ? bed_top(m, k)->chord_dip_deg : NAN; }
+double bed_width(const CaseMeasures& m, int k) {
+  return bed_top(m, k) ? bed_top(m, k)->zone_width : NAN;
+}
+double bed_dip(const CaseMeasures& m, int k) {
+  return bed_top(m, k) ? bed_top(m, k)->limb.dip_deg : NAN;
+}
+double bed_chord(const CaseMeasures& m, int k) {
+  return bed_top(m, k) ? bed_top(m, k)->chord_dip_deg : NAN;
+}
 
 double first_finite(const std::vector<double>& v, bool from_end) {
   for (std::size_t k = 0; k < v.size(); ++k) {
@@ -32,14 +40,27 @@ double first_finite(const std::vector<double>& v, bool from_end) {
 
 using C = Column<CaseMeasures>;
 using Get = std::function<double(const CaseMeasures&)>;
-C setting(std::string name, Get g) { return {std::move(name), Format::setting_real, std::move(g), {}}; }
-C setting_int(std::string name, Get g) { return {std::move(name), Format::setting_integer, std::move(g), {}}; }
-C real(std::string name, Get g) { return {std::move(name), Format::real, std::move(g), {}}; }
-C integer(std::string name, Get g) { return {std::move(name), Format::integer, std::move(g), {}}; }
-C text(std::string name, std::function<std::string(const CaseMeasures&)> t) { return {std::move(name), Format::text, {}, std::move(t)}; }
+C setting(std::string name, Get g) {
+  return {std::move(name), Format::setting_real, std::move(g), {}};
+}
+C setting_int(std::string name, Get g) {
+  return {std::move(name), Format::setting_integer, std::move(g), {}};
+}
+C real(std::string name, Get g) {
+  return {std::move(name), Format::real, std::move(g), {}};
+}
+C integer(std::string name, Get g) {
+  return {std::move(name), Format::integer, std::move(g), {}};
+}
+C text(std::string name, std::function<std::string(const CaseMeasures&)> t) {
+  return {std::move(name), Format::text, {}, std::move(t)};
+}
 // A column of the first displacement window (NaN / `none` without one).
 C window_real(std::string name, std::function<double(const VelocityWindowFit&)> g) {
-  return real(std::move(name), [g](const CaseMeasures& m) { const auto* v = first_window(m); return v ? g(*v) : NAN; });
+  return real(std::move(name), [g](const CaseMeasures& m) {
+    const auto* v = first_window(m);
+    return v ? g(*v) : NAN;
+  });
 }
 C fit_value(std::string name, FitRecord CaseMeasures::*record, fit::Param p) {
   return real(std::move(name), [record, p](const CaseMeasures& m) { return (m.*record).value(p); });
@@ -57,18 +78,27 @@ std::vector<C> make_table_columns() {
       setting_int("particles", [](const M& m) { return static_cast<double>(m.particles); }),
       setting_int("steps", [](const M& m) { return static_cast<double>(m.steps); }),
       real("slip", [](const M& m) { return m.final_slip; }),
-      fit_value("fit_ps", &M::fit, fit::kPs), fit_sigma("fit_ps_sigma", &M::fit, fit::kPs),
-      fit_value("fit_apex_deg", &M::fit, fit::kApex), fit_sigma("fit_apex_sigma", &M::fit, fit::kApex),
-      fit_value("fit_tip_x", &M::fit, fit::kTipX), fit_sigma("fit_tip_x_sigma", &M::fit, fit::kTipX),
-      fit_value("fit_tip_y", &M::fit, fit::kTipY), fit_sigma("fit_tip_y_sigma", &M::fit, fit::kTipY),
-      fit_value("fit_slip", &M::fit, fit::kSlip), fit_sigma("fit_slip_sigma", &M::fit, fit::kSlip),
+      fit_value("fit_ps", &M::fit, fit::kPs),
+      fit_sigma("fit_ps_sigma", &M::fit, fit::kPs),
+      fit_value("fit_apex_deg", &M::fit, fit::kApex),
+      fit_sigma("fit_apex_sigma", &M::fit, fit::kApex),
+      fit_value("fit_tip_x", &M::fit, fit::kTipX),
+      fit_sigma("fit_tip_x_sigma", &M::fit, fit::kTipX),
+      fit_value("fit_tip_y", &M::fit, fit::kTipY),
+      fit_sigma("fit_tip_y_sigma", &M::fit, fit::kTipY),
+      fit_value("fit_slip", &M::fit, fit::kSlip),
+      fit_sigma("fit_slip_sigma", &M::fit, fit::kSlip),
       real("fit_rms", [](const M& m) { return m.fit.rms; }),
-      fit_value("hist_ps", &M::history, fit::kPs), fit_sigma("hist_ps_sigma", &M::history, fit::kPs),
-      fit_value("hist_apex_deg", &M::history, fit::kApex), fit_sigma("hist_apex_sigma", &M::history, fit::kApex),
-      fit_value("hist_tip_x", &M::history, fit::kTipX), fit_value("hist_tip_y", &M::history, fit::kTipY),
+      fit_value("hist_ps", &M::history, fit::kPs),
+      fit_sigma("hist_ps_sigma", &M::history, fit::kPs),
+      fit_value("hist_apex_deg", &M::history, fit::kApex),
+      fit_sigma("hist_apex_sigma", &M::history, fit::kApex),
+      fit_value("hist_tip_x", &M::history, fit::kTipX),
+      fit_value("hist_tip_y", &M::history, fit::kTipY),
       fit_value("hist_slip", &M::history, fit::kSlip),
       real("hist_rms", [](const M& m) { return m.history.rms; }),
-      integer("hist_frames", [](const M& m) { return static_cast<double>(m.history.frames.size()); }),
+      integer("hist_frames",
+              [](const M& m) { return static_cast<double>(m.history.frames.size()); }),
       real("hist_ps_profile_lo", [](const M& m) { return ps_profile_range(m.history).first; }),
       real("hist_ps_profile_hi", [](const M& m) { return ps_profile_range(m.history).second; }),
       text("hist_at_bound", [](const M& m) { return bound_text(m.history); }),
@@ -83,23 +113,46 @@ std::vector<C> make_table_columns() {
       real("zone_width", [](const M& m) { return m.zone_width; }),
       real("zone_width_km", [](const M& m) { return m.zone_width * kKmPerUnit; }),
       real("zone_width_threshold", [](const M& m) { return m.zone_width_threshold; }),
-      real("zone_width_threshold_km", [](const M& m) { return m.zone_width_threshold * kKmPerUnit; }),
+      real("zone_width_threshold_km",
+           [](const M& m) { return m.zone_width_threshold * kKmPerUnit; }),
       real("footwall_level", [](const M& m) { return m.footwall_level; }),
       real("hanging_wall_level", [](const M& m) { return m.hanging_wall_level; }),
       integer("bonds", [](const M& m) { return static_cast<double>(m.bonds); }),
       integer("broken_bonds", [](const M& m) { return static_cast<double>(m.broken_bonds); }),
       real("broken_fraction",
-           [](const M& m) { return m.bonds > 0 ? static_cast<double>(m.broken_bonds) / static_cast<double>(m.bonds) : NAN; }),
-      text("vel_window", [](const M& m) { const auto* v = first_window(m); return v ? v->window : std::string("none"); }),
+           [](const M& m) {
+             return m.bonds > 0 ? static_cast<double>(m.broken_bonds) / static_cast<double>(m.bonds)
+                                : NAN;
+           }),
+      text("vel_window",
+           [](const M& m) {
+             const auto* v = first_window(m);
+             return v ? v->window : std::string("none");
+           }),
       window_real("vel_tip_x", [](const VelocityWindowFit& v) { return v.fit.value(fit::kTipX); }),
       window_real("vel_tip_y", [](const VelocityWindowFit& v) { return v.fit.value(fit::kTipY); }),
-      window_real("vel_apex_deg", [](const VelocityWindowFit& v) { return v.fit.value(fit::kApex); }),
+      window_real("vel_apex_deg",
+                  [](const VelocityWindowFit& v) { return v.fit.value(fit::kApex); }),
       window_real("vel_rms", [](const VelocityWindowFit& v) { return v.fit.rms; }),
-      window_real("vel_hw_boundary_dip_deg", [](const VelocityWindowFit& v) { return v.hw_boundary_dip_deg; }),
-      text("vel_hw_boundary_sense", [](const M& m) { const auto* v = first_window(m); return v ? fit_sense(*v) : std::string("n/a"); }),
-      window_real("dem_hw_boundary_dip_deg", [](const VelocityWindowFit& v) { return v.dem_hw_boundary_dip_deg; }),
-      text("dem_hw_boundary_sense", [](const M& m) { const auto* v = first_window(m); return v ? dem_sense(*v) : std::string("n/a"); }),
-      integer("dem_boundary_rows", [](const M& m) { const auto* v = first_window(m); return v ? v->dem_boundary_rows : 0.0; }),
+      window_real("vel_hw_boundary_dip_deg",
+                  [](const VelocityWindowFit& v) { return v.hw_boundary_dip_deg; }),
+      text("vel_hw_boundary_sense",
+           [](const M& m) {
+             const auto* v = first_window(m);
+             return v ? fit_sense(*v) : std::string("n/a");
+           }),
+      window_real("dem_hw_boundary_dip_deg",
+                  [](const VelocityWindowFit& v) { return v.dem_hw_boundary_dip_deg; }),
+      text("dem_hw_boundary_sense",
+           [](const M& m) {
+             const auto* v = first_window(m);
+             return v ? dem_sense(*v) : std::string("n/a");
+           }),
+      integer("dem_boundary_rows",
+              [](const M& m) {
+                const auto* v = first_window(m);
+                return v ? v->dem_boundary_rows : 0.0;
+              }),
       real("front_ps", [](const M& m) { return m.front_ps; }),
       integer("front_ps_samples", [](const M& m) { return m.front_ps_samples; }),
       real("front_height_fraction", [](const M& m) { return m.front_height_fraction; }),
@@ -130,12 +183,15 @@ std::vector<C> make_table_columns() {
       real("zone_widening", [](const M& m) { return m.zone_widening; }),
       real("bed_dip_height_slope", [](const M& m) { return m.beds.dip_height_slope; }),
       integer("hinge_beds", [](const M& m) { return m.beds.hinge_beds; }),
-      real("anticline_thickness_ratio", [](const M& m) { return m.beds.anticline_thickness_ratio; }),
+      real("anticline_thickness_ratio",
+           [](const M& m) { return m.beds.anticline_thickness_ratio; }),
       real("syncline_thickness_ratio", [](const M& m) { return m.beds.syncline_thickness_ratio; }),
       real("anticline_broken_density", [](const M& m) { return m.beds.anticline_broken_density; }),
       real("syncline_broken_density", [](const M& m) { return m.beds.syncline_broken_density; }),
       real("hinge_broken_density_excess",
-           [](const M& m) { return m.beds.anticline_broken_density - m.beds.syncline_broken_density; }),
+           [](const M& m) {
+             return m.beds.anticline_broken_density - m.beds.syncline_broken_density;
+           }),
       real("limb_thickness_ratio", [](const M& m) { return m.beds.limb_thickness_ratio; }),
       real("limb_thickness_cv", [](const M& m) { return m.beds.limb_thickness_cv; }),
       real("zone_thickness_log_rms", [](const M& m) { return m.beds.zone_thickness_log_rms; }),
@@ -146,25 +202,39 @@ std::vector<C> make_table_columns() {
       real("front_line_angle_deg", [](const M& m) { return m.front_line_angle_deg; }),
       real("localisation_index", [](const M& m) { return m.localisation_index; }),
       real("front_cluster_fraction", [](const M& m) { return m.front_cluster_fraction; }),
-      window_real("dem_hw_boundary_antithetic_deg", [](const VelocityWindowFit& v) { return v.dem_hw_boundary_antithetic_deg(); }),
-      integer("transition_rows", [](const M& m) { const auto* v = first_window(m); return v ? v->zone.rows : 0.0; }),
-      window_real("transition_width_slope", [](const VelocityWindowFit& v) { return v.zone.width_height_slope; }),
+      window_real("dem_hw_boundary_antithetic_deg",
+                  [](const VelocityWindowFit& v) { return v.dem_hw_boundary_antithetic_deg(); }),
+      integer("transition_rows",
+              [](const M& m) {
+                const auto* v = first_window(m);
+                return v ? v->zone.rows : 0.0;
+              }),
+      window_real("transition_width_slope",
+                  [](const VelocityWindowFit& v) { return v.zone.width_height_slope; }),
       window_real("transition_apex_x", [](const VelocityWindowFit& v) { return v.zone.apex_x; }),
       window_real("transition_apex_y", [](const VelocityWindowFit& v) { return v.zone.apex_y; }),
-      window_real("transition_apex_distance", [](const VelocityWindowFit& v) { return v.apex_distance; }),
-      window_real("transition_monotonic_fraction", [](const VelocityWindowFit& v) { return v.zone.monotonic_fraction; }),
-      window_real("hw_vector_misalignment_deg", [](const VelocityWindowFit& v) { return v.hw_vector_misalignment_deg; }),
+      window_real("transition_apex_distance",
+                  [](const VelocityWindowFit& v) { return v.apex_distance; }),
+      window_real("transition_monotonic_fraction",
+                  [](const VelocityWindowFit& v) { return v.zone.monotonic_fraction; }),
+      window_real("hw_vector_misalignment_deg",
+                  [](const VelocityWindowFit& v) { return v.hw_vector_misalignment_deg; }),
       window_real("vel_rms_norm", [](const VelocityWindowFit& v) { return v.rms_norm(); }),
-      window_real("hw_scatter_norm", [](const VelocityWindowFit& v) { return v.zone.hanging_wall_scatter; }),
-      window_real("vel_rms_excess", [](const VelocityWindowFit& v) { return v.rms_norm() / v.zone.hanging_wall_scatter; }),
+      window_real("hw_scatter_norm",
+                  [](const VelocityWindowFit& v) { return v.zone.hanging_wall_scatter; }),
+      window_real(
+          "vel_rms_excess",
+          [](const VelocityWindowFit& v) { return v.rms_norm() / v.zone.hanging_wall_scatter; }),
       real("vel_tip_advance", [](const M& m) { return m.vel_tip_advance; }),
       real("front_window_advance", [](const M& m) { return m.front_window_advance; }),
-      real("vel_tip_advance_ratio", [](const M& m) { return m.vel_tip_advance / m.front_window_advance; }),
+      real("vel_tip_advance_ratio",
+           [](const M& m) { return m.vel_tip_advance / m.front_window_advance; }),
       real("hist_bed_rms_bottom", [](const M& m) { return first_finite(m.hist_bed_rms, false); }),
       real("hist_bed_rms_top", [](const M& m) { return first_finite(m.hist_bed_rms, true); }),
       real("hist_bed_rms_slope", [](const M& m) { return m.hist_bed_rms_slope; }),
       real("hist_ps_determined", [](const M& m) { return determined_history_ps(m); }),
-      // 1 / 0 per run (n/a: the fit file does not say); the ensemble mean is the fraction converged.
+      // 1 / 0 per run (n/a: the fit file does not say); the ensemble mean is the fraction
+      // converged.
       integer("fit_converged", [](const M& m) { return m.fit_converged; }),
       integer("hist_converged", [](const M& m) { return m.hist_converged; }),
       window_real("vel_converged", [](const VelocityWindowFit& v) { return v.fit_converged; }),
@@ -180,35 +250,54 @@ std::vector<Column<WindowRow>> make_window_columns() {
     return V{std::move(name), Format::real, [g](const W& w) { return g(*w.window); }, {}};
   };
   auto f = [&r](std::string name, fit::Param p, bool sigma) {
-    return r(std::move(name), [p, sigma](const VelocityWindowFit& v) { return sigma ? v.fit.sigma(p) : v.fit.value(p); });
+    return r(std::move(name), [p, sigma](const VelocityWindowFit& v) {
+      return sigma ? v.fit.sigma(p) : v.fit.value(p);
+    });
   };
   return {
       V{"case", Format::text, {}, [](const W& w) { return w.run->name; }},
-      V{"breaking_strain", Format::setting_real, [](const W& w) { return w.run->breaking_strain; }, {}},
+      V{"breaking_strain",
+        Format::setting_real,
+        [](const W& w) { return w.run->breaking_strain; },
+        {}},
       V{"dip_deg", Format::setting_real, [](const W& w) { return w.run->dip_deg; }, {}},
       V{"window", Format::text, {}, [](const W& w) { return w.window->window; }},
-      f("tip_x", fit::kTipX, false), f("tip_x_sigma", fit::kTipX, true),
-      f("tip_y", fit::kTipY, false), f("tip_y_sigma", fit::kTipY, true),
-      f("apex_deg", fit::kApex, false), f("apex_sigma", fit::kApex, true),
-      f("fault_deg", fit::kFaultAngle, false), f("slip_increment", fit::kSlip, false),
+      f("tip_x", fit::kTipX, false),
+      f("tip_x_sigma", fit::kTipX, true),
+      f("tip_y", fit::kTipY, false),
+      f("tip_y_sigma", fit::kTipY, true),
+      f("apex_deg", fit::kApex, false),
+      f("apex_sigma", fit::kApex, true),
+      f("fault_deg", fit::kFaultAngle, false),
+      f("slip_increment", fit::kSlip, false),
       r("rms", [](const VelocityWindowFit& v) { return v.fit.rms; }),
       r("hw_boundary_dip_deg", [](const VelocityWindowFit& v) { return v.hw_boundary_dip_deg; }),
       V{"hw_boundary_sense", Format::text, {}, [](const W& w) { return fit_sense(*w.window); }},
-      r("dem_hw_boundary_dip_deg", [](const VelocityWindowFit& v) { return v.dem_hw_boundary_dip_deg; }),
+      r("dem_hw_boundary_dip_deg",
+        [](const VelocityWindowFit& v) { return v.dem_hw_boundary_dip_deg; }),
       V{"dem_hw_boundary_sense", Format::text, {}, [](const W& w) { return dem_sense(*w.window); }},
-      V{"dem_boundary_rows", Format::integer, [](const W& w) { return w.window->dem_boundary_rows; }, {}},
-      r("dem_hw_boundary_antithetic_deg", [](const VelocityWindowFit& v) { return v.dem_hw_boundary_antithetic_deg(); }),
+      V{"dem_boundary_rows",
+        Format::integer,
+        [](const W& w) { return w.window->dem_boundary_rows; },
+        {}},
+      r("dem_hw_boundary_antithetic_deg",
+        [](const VelocityWindowFit& v) { return v.dem_hw_boundary_antithetic_deg(); }),
       V{"transition_rows", Format::integer, [](const W& w) { return w.window->zone.rows; }, {}},
-      r("transition_width_slope", [](const VelocityWindowFit& v) { return v.zone.width_height_slope; }),
+      r("transition_width_slope",
+        [](const VelocityWindowFit& v) { return v.zone.width_height_slope; }),
       r("transition_apex_x", [](const VelocityWindowFit& v) { return v.zone.apex_x; }),
       r("transition_apex_y", [](const VelocityWindowFit& v) { return v.zone.apex_y; }),
       r("transition_apex_distance", [](const VelocityWindowFit& v) { return v.apex_distance; }),
-      r("transition_monotonic_fraction", [](const VelocityWindowFit& v) { return v.zone.monotonic_fraction; }),
-      r("hw_vector_angle_deg", [](const VelocityWindowFit& v) { return v.zone.hanging_wall_angle_deg; }),
-      r("hw_vector_misalignment_deg", [](const VelocityWindowFit& v) { return v.hw_vector_misalignment_deg; }),
+      r("transition_monotonic_fraction",
+        [](const VelocityWindowFit& v) { return v.zone.monotonic_fraction; }),
+      r("hw_vector_angle_deg",
+        [](const VelocityWindowFit& v) { return v.zone.hanging_wall_angle_deg; }),
+      r("hw_vector_misalignment_deg",
+        [](const VelocityWindowFit& v) { return v.hw_vector_misalignment_deg; }),
       r("rms_norm", [](const VelocityWindowFit& v) { return v.rms_norm(); }),
       r("hw_scatter_norm", [](const VelocityWindowFit& v) { return v.zone.hanging_wall_scatter; }),
-      r("rms_excess", [](const VelocityWindowFit& v) { return v.rms_norm() / v.zone.hanging_wall_scatter; }),
+      r("rms_excess",
+        [](const VelocityWindowFit& v) { return v.rms_norm() / v.zone.hanging_wall_scatter; }),
       V{"fit_converged", Format::integer, [](const W& w) { return w.window->fit_converged; }, {}},
   };
 }
@@ -224,9 +313,15 @@ std::vector<Column<FrameRow>> make_frame_columns() {
   };
   return {
       V{"case", Format::text, {}, [](const F& f) { return f.run->name; }},
-      V{"breaking_strain", Format::setting_real, [](const F& f) { return f.run->breaking_strain; }, {}},
+      V{"breaking_strain",
+        Format::setting_real,
+        [](const F& f) { return f.run->breaking_strain; },
+        {}},
       V{"dip_deg", Format::setting_real, [](const F& f) { return f.run->dip_deg; }, {}},
-      V{"step", Format::setting_integer, [](const F& f) { return static_cast<double>(f.frame->step); }, {}},
+      V{"step",
+        Format::setting_integer,
+        [](const F& f) { return static_cast<double>(f.frame->step); },
+        {}},
       r("slip", [](const FrameMeasures& f) { return f.slip; }),
       r("surface_limb_dip_deg", [](const FrameMeasures& f) { return f.limb_dip_deg; }),
       r("surface_zone_width", [](const FrameMeasures& f) { return f.zone_width; }),
@@ -238,13 +333,15 @@ std::vector<Column<FrameRow>> make_frame_columns() {
   };
 }
 
-bool measure(Format f) { return f == Format::real || f == Format::integer; }
+bool measure(Format f) {
+  return f == Format::real || f == Format::integer;
+}
 
 // The group's value of a numeric column as written.
 std::string number_cell(Format format, const Stats& s) {
   if (s.n == 0) return "n/a";
-  if ((format == Format::integer || format == Format::setting_integer) && s.mean == std::floor(s.mean) &&
-      std::abs(s.mean) < 9e15) {
+  if ((format == Format::integer || format == Format::setting_integer) &&
+      s.mean == std::floor(s.mean) && std::abs(s.mean) < 9e15) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%lld", static_cast<long long>(s.mean));
     return buf;
@@ -290,7 +387,9 @@ std::string bound_text(const FitRecord& f) {
   return s.empty() ? "none" : s;
 }
 
-const VelocityWindowFit* first_window(const CaseMeasures& m) { return m.velocity.empty() ? nullptr : &m.velocity.front(); }
+const VelocityWindowFit* first_window(const CaseMeasures& m) {
+  return m.velocity.empty() ? nullptr : &m.velocity.front();
+}
 
 std::string fit_sense(const VelocityWindowFit& v) {
   if (!std::isfinite(v.hw_boundary_dip_deg)) return "n/a";
@@ -347,37 +446,49 @@ const std::vector<Column<FrameRow>>& frame_columns() {
 std::vector<Column<CaseMeasures>> case_columns(const std::vector<CaseEnsemble>& cases) {
   std::vector<Column<CaseMeasures>> columns = table_columns();
   const bool normal = std::any_of(cases.begin(), cases.end(), [](const CaseEnsemble& e) {
-    return std::any_of(e.runs.begin(), e.runs.end(), [](const CaseMeasures& m) { return m.sense == dem::Sense::normal; });
+    return std::any_of(e.runs.begin(), e.runs.end(),
+                       [](const CaseMeasures& m) { return m.sense == dem::Sense::normal; });
   });
   auto any_run = [&](auto&& pred) {
-    return std::any_of(cases.begin(), cases.end(), [&](const CaseEnsemble& e) { return std::any_of(e.runs.begin(), e.runs.end(), pred); });
+    return std::any_of(cases.begin(), cases.end(), [&](const CaseEnsemble& e) {
+      return std::any_of(e.runs.begin(), e.runs.end(), pred);
+    });
   };
   // Columns of what a study may hold beyond the paper's models, present only when it does (the
   // tables of other studies keep their columns).
   auto after = [&](const char* name) {
-    return std::find_if(columns.begin(), columns.end(), [&](const auto& c) { return c.name == name; }) + 1;
+    return std::find_if(columns.begin(), columns.end(),
+                        [&](const auto& c) { return c.name == name; }) +
+           1;
   };
-  if (normal) columns.insert(after("dip_deg"), text("sense", [](const CaseMeasures& m) { return sense_name(m.sense); }));
+  if (normal)
+    columns.insert(after("dip_deg"),
+                   text("sense", [](const CaseMeasures& m) { return sense_name(m.sense); }));
   if (any_run([](const CaseMeasures& m) { return m.layers > 0; })) {
-    columns.insert(after("breaking_strain"),
-                   {setting_int("layers", [](const CaseMeasures& m) { return static_cast<double>(m.layers); }),
-                    setting("mean_breaking_strain", [](const CaseMeasures& m) { return m.mean_breaking_strain; })});
+    columns.insert(
+        after("breaking_strain"),
+        {setting_int("layers", [](const CaseMeasures& m) { return static_cast<double>(m.layers); }),
+         setting("mean_breaking_strain",
+                 [](const CaseMeasures& m) { return m.mean_breaking_strain; })});
   }
   if (any_run([](const CaseMeasures& m) { return m.growth_rate != 0; })) {
-    columns.insert(after("dip_deg"), setting("growth_rate", [](const CaseMeasures& m) { return m.growth_rate; }));
+    columns.insert(after("dip_deg"),
+                   setting("growth_rate", [](const CaseMeasures& m) { return m.growth_rate; }));
     // fit-growth.json: the last frame with the growth-bed tops (NaN for cases without growth)
     columns.insert(after("fit_rms"),
                    {fit_value("growth_fit_ps", &CaseMeasures::growth_fit, fit::kPs),
                     fit_sigma("growth_fit_ps_sigma", &CaseMeasures::growth_fit, fit::kPs),
                     fit_value("growth_fit_apex_deg", &CaseMeasures::growth_fit, fit::kApex),
                     real("growth_fit_rms", [](const CaseMeasures& m) { return m.growth_fit.rms; }),
-                    integer("growth_fit_converged", [](const CaseMeasures& m) { return m.growth_fit_converged; })});
+                    integer("growth_fit_converged",
+                            [](const CaseMeasures& m) { return m.growth_fit_converged; })});
   }
   return columns;
 }
 
 template <class Row>
-std::string ensemble_csv(const std::vector<Column<Row>>& columns, const std::vector<std::vector<Row>>& groups) {
+std::string ensemble_csv(const std::vector<Column<Row>>& columns,
+                         const std::vector<std::vector<Row>>& groups) {
   std::ostringstream out;
   std::string header;
   for (const auto& c : columns) header += (header.empty() ? "" : ",") + c.name;
@@ -399,9 +510,12 @@ std::string ensemble_csv(const std::vector<Column<Row>>& columns, const std::vec
   return out.str();
 }
 
-template std::string ensemble_csv(const std::vector<Column<CaseMeasures>>&, const std::vector<std::vector<CaseMeasures>>&);
-template std::string ensemble_csv(const std::vector<Column<WindowRow>>&, const std::vector<std::vector<WindowRow>>&);
-template std::string ensemble_csv(const std::vector<Column<FrameRow>>&, const std::vector<std::vector<FrameRow>>&);
+template std::string ensemble_csv(const std::vector<Column<CaseMeasures>>&,
+                                  const std::vector<std::vector<CaseMeasures>>&);
+template std::string ensemble_csv(const std::vector<Column<WindowRow>>&,
+                                  const std::vector<std::vector<WindowRow>>&);
+template std::string ensemble_csv(const std::vector<Column<FrameRow>>&,
+                                  const std::vector<std::vector<FrameRow>>&);
 
 std::string packings_csv(const std::vector<CaseEnsemble>& cases) {
   const std::vector<Column<CaseMeasures>> columns = case_columns(cases);

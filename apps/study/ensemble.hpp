@@ -23,8 +23,8 @@ Stats stats_of(std::span<const double> values);
 // One case's finished runs, in packing order (name = the case).
 struct CaseEnsemble {
   std::string name;
-  int packings = 1;                 // packings asked for (runs finished or not)
-  std::vector<CaseMeasures> runs;   // the runs with a complete run file
+  int packings = 1;                // packings asked for (runs finished or not)
+  std::vector<CaseMeasures> runs;  // the runs with a complete run file
 };
 
 // What a column holds and how it is written: `setting` columns (case settings, equal in every
@@ -37,8 +37,8 @@ template <class Row>
 struct Column {
   std::string name;
   Format format;
-  std::function<double(const Row&)> number;       // numeric formats
-  std::function<std::string(const Row&)> text;    // Format::text
+  std::function<double(const Row&)> number;     // numeric formats
+  std::function<std::string(const Row&)> text;  // Format::text
 };
 
 // A row of velocity.csv: one run's displacement window.
@@ -57,8 +57,8 @@ const std::vector<Column<CaseMeasures>>& table_columns();  // table.csv, packing
 // `sense` after dip_deg when some run is a normal fault (a study of reverse faults keeps the
 // columns it had before the sense existed).
 std::vector<Column<CaseMeasures>> case_columns(const std::vector<CaseEnsemble>& cases);
-const std::vector<Column<WindowRow>>& window_columns();    // velocity.csv
-const std::vector<Column<FrameRow>>& frame_columns();      // frames.csv
+const std::vector<Column<WindowRow>>& window_columns();  // velocity.csv
+const std::vector<Column<FrameRow>>& frame_columns();    // frames.csv
 
 // Texts of the tables: a fit's parameters on a bound (`;`-separated, `none`, `n/a` without a
 // fit), the first displacement window (nullptr without one), the sense of a window's fitted and
@@ -77,7 +77,8 @@ std::string csv_field(const std::string& s);
 // measure column. Text columns: the value when every row agrees, else the rows' values joined by
 // '/'. An empty group list gives the header alone.
 template <class Row>
-std::string ensemble_csv(const std::vector<Column<Row>>& columns, const std::vector<std::vector<Row>>& groups);
+std::string ensemble_csv(const std::vector<Column<Row>>& columns,
+                         const std::vector<std::vector<Row>>& groups);
 
 // CSV of single rows, one per run: case, packing, seed, then every column but the first (case).
 std::string packings_csv(const std::vector<CaseEnsemble>& cases);

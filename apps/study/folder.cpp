@@ -41,9 +41,11 @@ void prepare_folder(const fs::path& output, const std::vector<Case>& cases) {
   // as for every other output.
   const fs::path folder = output.has_filename() ? output : output.parent_path();  // "out/" is "out"
   const fs::path parent = folder.parent_path().empty() ? fs::path(".") : folder.parent_path();
-  if (!fs::is_directory(parent, ec)) throw input_error("-o", output.string(), "its directory does not exist");
+  if (!fs::is_directory(parent, ec))
+    throw input_error("-o", output.string(), "its directory does not exist");
   fs::create_directory(output, ec);
-  if (!fs::is_directory(output)) throw input_error("-o", output.string(), "cannot create the sweep folder");
+  if (!fs::is_directory(output))
+    throw input_error("-o", output.string(), "cannot create the sweep folder");
   for (const Case& c : cases) {
     const fs::path dir = output / c.name;
     const fs::path toml = dir / "case.toml";
@@ -62,7 +64,8 @@ void prepare_folder(const fs::path& output, const std::vector<Case>& cases) {
 
 std::vector<std::string> folder_cases(const fs::path& dir, const std::string& field) {
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw input_error(field, dir.string(), "not a sweep folder (no such directory)");
+  if (!fs::is_directory(dir, ec))
+    throw input_error(field, dir.string(), "not a sweep folder (no such directory)");
   std::vector<std::string> names;
   std::ifstream list(dir / "cases.csv");
   if (list) {
@@ -81,7 +84,8 @@ std::vector<std::string> folder_cases(const fs::path& dir, const std::string& fi
     return names;
   }
   for (const fs::directory_entry& e : fs::directory_iterator(dir))
-    if (e.is_directory() && fs::exists(e.path() / "case.toml")) names.push_back(e.path().filename().string());
+    if (e.is_directory() && fs::exists(e.path() / "case.toml"))
+      names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
   return names;
 }
@@ -112,9 +116,11 @@ std::vector<CaseRuns> folder_case_runs(const fs::path& dir) {
     if (fs::is_directory(dir / name, ec))
       for (const fs::directory_entry& e : fs::directory_iterator(dir / name)) {
         const std::string f = e.path().filename().string();
-        if (!e.is_directory() || f.rfind("packing-", 0) != 0 || !fs::exists(e.path() / "case.toml")) continue;
+        if (!e.is_directory() || f.rfind("packing-", 0) != 0 || !fs::exists(e.path() / "case.toml"))
+          continue;
         const std::string k = f.substr(8);
-        if (!k.empty() && k.find_first_not_of("0123456789") == std::string::npos) packings.push_back(std::stoi(k));
+        if (!k.empty() && k.find_first_not_of("0123456789") == std::string::npos)
+          packings.push_back(std::stoi(k));
       }
     std::sort(packings.begin(), packings.end());
     for (int k : packings)
@@ -124,7 +130,8 @@ std::vector<CaseRuns> folder_case_runs(const fs::path& dir) {
   return out;
 }
 
-std::vector<CaseEnsemble> measure_ensembles(const fs::path& dir, const std::vector<CaseRuns>& cases, const MeasureOptions& o) {
+std::vector<CaseEnsemble> measure_ensembles(const fs::path& dir, const std::vector<CaseRuns>& cases,
+                                            const MeasureOptions& o) {
   std::vector<CaseEnsemble> out;
   for (const CaseRuns& c : cases) {
     CaseEnsemble e{c.name, static_cast<int>(c.runs.size()), {}};
@@ -165,18 +172,21 @@ std::string name_without_seed(const std::string& name) {
 
 std::vector<CaseRuns> group_seeds(const fs::path& dir, const std::vector<CaseRuns>& cases) {
   std::vector<CaseRuns> out;
-  std::vector<std::string> keys;           // settings without the seed, per output case
+  std::vector<std::string> keys;               // settings without the seed, per output case
   std::vector<std::vector<std::string>> seen;  // settings with the seed of its runs
   std::vector<int> members;
   for (const CaseRuns& c : cases) {
     const std::string key = run_settings(dir / c.name, true);
     const auto at = std::find(keys.begin(), keys.end(), key);
     const std::size_t g = static_cast<std::size_t>(at - keys.begin());
-    if (at == keys.end()) keys.push_back(key), out.push_back(CaseRuns{c.name, {}}), seen.emplace_back(), members.push_back(0);
+    if (at == keys.end())
+      keys.push_back(key), out.push_back(CaseRuns{c.name, {}}), seen.emplace_back(),
+          members.push_back(0);
     ++members[g];
     for (const std::string& run : c.runs) {
       const std::string settings = run_settings(dir / run, false);
-      if (std::find(seen[g].begin(), seen[g].end(), settings) != seen[g].end()) continue;  // the same run twice
+      if (std::find(seen[g].begin(), seen[g].end(), settings) != seen[g].end())
+        continue;  // the same run twice
       seen[g].push_back(settings);
       out[g].runs.push_back(run);
     }
@@ -186,7 +196,8 @@ std::vector<CaseRuns> group_seeds(const fs::path& dir, const std::vector<CaseRun
   return out;
 }
 
-FolderSummary write_folder_tables(const fs::path& dir, std::vector<CaseRuns> cases, const MeasureOptions& o) {
+FolderSummary write_folder_tables(const fs::path& dir, std::vector<CaseRuns> cases,
+                                  const MeasureOptions& o) {
   if (cases.empty()) cases = folder_case_runs(dir);
   // cases.csv lists the case directories (what folder_cases reads back); the tables group them.
   std::ostringstream list;
@@ -199,7 +210,9 @@ FolderSummary write_folder_tables(const fs::path& dir, std::vector<CaseRuns> cas
       complete += status != "pending";
     }
     const int n = static_cast<int>(c.runs.size());
-    const std::string status = finished == n ? "finished" : complete == n ? "fits missing" : "pending";
+    const std::string status = finished == n   ? "finished"
+                               : complete == n ? "fits missing"
+                                               : "pending";
     list << '"' << c.name << "\"," << status << ',' << n << ',' << finished << '\n';
   }
   write_text_file(dir / "cases.csv", list.str());

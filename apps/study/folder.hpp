@@ -23,7 +23,8 @@ void prepare_folder(const std::filesystem::path& dir, const std::vector<Case>& c
 
 // The folder's cases in sweep order: cases.csv if present, else the subdirectories holding a
 // case.toml, sorted by name. Throws InputError naming `field` if `dir` is not a directory.
-std::vector<std::string> folder_cases(const std::filesystem::path& dir, const std::string& field = "-o");
+std::vector<std::string> folder_cases(const std::filesystem::path& dir,
+                                      const std::string& field = "-o");
 
 // "finished" (run file complete, every fit file present), "fits missing" (run only), "pending".
 std::string case_status(const std::filesystem::path& case_dir);
@@ -44,10 +45,12 @@ std::vector<CaseRuns> folder_case_runs(const std::filesystem::path& dir);
 // a calibration's --seed 1,2,3, is an ensemble): each group becomes one case, named by its first
 // member's name without the `seed=<v>` component, holding every member's runs (a run whose
 // settings, seed included, repeat an earlier run's is counted once). Reads each run's case.toml.
-std::vector<CaseRuns> group_seeds(const std::filesystem::path& dir, const std::vector<CaseRuns>& cases);
+std::vector<CaseRuns> group_seeds(const std::filesystem::path& dir,
+                                  const std::vector<CaseRuns>& cases);
 
 // The ensemble of every case: its runs with a complete run file, measured (packing k, seed).
-std::vector<CaseEnsemble> measure_ensembles(const std::filesystem::path& dir, const std::vector<CaseRuns>& cases,
+std::vector<CaseEnsemble> measure_ensembles(const std::filesystem::path& dir,
+                                            const std::vector<CaseRuns>& cases,
                                             const MeasureOptions& options);
 
 struct FolderSummary {

@@ -8,7 +8,6 @@
 #include <string>
 #include <utility>
 
-
 #include <nlohmann/json.hpp>
 
 #include "common/errors.hpp"
@@ -25,7 +24,9 @@ namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
-dem::SurfaceProfile profile(const SurfaceSample& s) { return dem::SurfaceProfile{s.x, s.y}; }
+dem::SurfaceProfile profile(const SurfaceSample& s) {
+  return dem::SurfaceProfile{s.x, s.y};
+}
 
 const FrontSample* front_at(const CaseMeasures& m, long step) {
   for (const FrontSample& f : m.fronts)
@@ -34,43 +35,55 @@ const FrontSample* front_at(const CaseMeasures& m, long step) {
 }
 
 // See VelocityWindowFit::dem_hw_boundary_dip_deg and VelocityWindowFit::zone.
-void measure_transition(const RunData& run, long a, long b, const Eigen::Matrix2Xd& disp, const MeasureOptions& o,
-                        const CaseMeasures& m, VelocityWindowFit& v) {
+void measure_transition(const RunData& run, long a, long b, const Eigen::Matrix2Xd& disp,
+                        const MeasureOptions& o, const CaseMeasures& m, VelocityWindowFit& v) {
   v.slip_increment = slip_between(run, a, b);
   const auto frame = run.frames.find(a);
   if (frame == run.frames.end()) return;
   const dem::Geometry g = run_geometry(run);
-  const dem::HangingWallBoundary h =
-      dem::hanging_wall_boundary(frame->second.position, frame->second.slip, disp, v.slip_increment, run.kind, g, o);
+  const dem::HangingWallBoundary h = dem::hanging_wall_boundary(
+      frame->second.position, frame->second.slip, disp, v.slip_increment, run.kind, g, o);
   v.dem_hw_boundary_dip_deg = h.dip_deg;
   v.dem_hw_boundary_antithetic = h.antithetic;
   v.dem_boundary_rows = h.rows;
-  v.zone = dem::transition_zone(frame->second.position, frame->second.slip, disp, v.slip_increment, run.kind, g, o);
-  // The hanging wall moves at the dip (reverse) or at dip - 180 deg (normal: down-dip, to the left).
-  const double motion_deg = run.sense == dem::Sense::normal ? run.fault_dip_deg - 180.0 : run.fault_dip_deg;
+  v.zone = dem::transition_zone(frame->second.position, frame->second.slip, disp, v.slip_increment,
+                                run.kind, g, o);
+  // The hanging wall moves at the dip (reverse) or at dip - 180 deg (normal: down-dip, to the
+  // left).
+  const double motion_deg =
+      run.sense == dem::Sense::normal ? run.fault_dip_deg - 180.0 : run.fault_dip_deg;
   v.hw_vector_misalignment_deg = std::abs(v.zone.hanging_wall_angle_deg - motion_deg);
   const Eigen::Vector2d apex(v.zone.apex_x, v.zone.apex_y);
   if (!apex.allFinite()) return;
   const Eigen::Vector2d corner = g.fault_corner(frame->second.slip);
   v.apex_distance = (apex - corner).norm();
-  if (const FrontSample* f = front_at(m, a)) v.apex_distance = std::min(v.apex_distance, (apex - Eigen::Vector2d(f->x, f->y)).norm());
+  if (const FrontSample* f = front_at(m, a))
+    v.apex_distance = std::min(v.apex_distance, (apex - Eigen::Vector2d(f->x, f->y)).norm());
 }
 
 // The bed tops of the last frame and what the study reads from them (CaseMeasures::beds).
-void measure_bed_tops(const RunData& run, const dem::SurfaceProfile& initial_surface, const MeasureOptions& o,
-                      CaseMeasures& m) {
-  if (run.frames.empty() || static_cast<Eigen::Index>(run.bed.size()) != run.initial_position.cols()) return;
+void measure_bed_tops(const RunData& run, const dem::SurfaceProfile& initial_surface,
+                      const MeasureOptions& o, CaseMeasures& m) {
+  if (run.frames.empty() ||
+      static_cast<Eigen::Index>(run.bed.size()) != run.initial_position.cols())
+    return;
   // the pre-growth beds (a growth run's beds follow them: docs/run-file.md "Growth strata")
-  const int beds = has_growth(run) ? static_cast<int>(std::count(run.bed_deposited_step.begin(), run.bed_deposited_step.end(), -1))
-                   : run.bed.empty() ? 0 : *std::max_element(run.bed.begin(), run.bed.end()) + 1;
+  const int beds = has_growth(run)   ? static_cast<int>(std::count(run.bed_deposited_step.begin(),
+                                                                   run.bed_deposited_step.end(), -1))
+                   : run.bed.empty() ? 0
+                                     : *std::max_element(run.bed.begin(), run.bed.end()) + 1;
   if (beds < 2) return;
   const RunFrame& last = run.frames.rbegin()->second;
-  const dem::Bonds bonds{run.bond_i, run.bond_j, run.rest_length, run.break_step, run.bond_breaking_strain, run.bond_K};
-  const dem::FaultSegment fault = m.fronts.empty() ? dem::FaultSegment{} : m.fronts.back().main_fault;
-  m.beds = dem::measure_beds(dem::bed_tops(run.initial_position, run.radius, run.bed, beds, run.width),
-                             dem::bed_tops(last.position, run.radius, run.bed, beds, run.width),
-                             dem::broken_bond_midpoints(last.position, last.step, bonds), fault, run.width,
-                             run.basement_top_y, o);
+  const dem::Bonds bonds{
+      run.bond_i, run.bond_j, run.rest_length, run.break_step, run.bond_breaking_strain,
+      run.bond_K};
+  const dem::FaultSegment fault =
+      m.fronts.empty() ? dem::FaultSegment{} : m.fronts.back().main_fault;
+  m.beds =
+      dem::measure_beds(dem::bed_tops(run.initial_position, run.radius, run.bed, beds, run.width),
+                        dem::bed_tops(last.position, run.radius, run.bed, beds, run.width),
+                        dem::broken_bond_midpoints(last.position, last.step, bonds), fault,
+                        run.width, run.basement_top_y, o);
   // The anticlinal hinge is the upper one: the hanging-wall side's (left) in a reverse run, the
   // footwall side's (right) in a normal run, where the left hinge is the synclinal one.
   if (run.sense == dem::Sense::normal) {
@@ -81,14 +94,19 @@ void measure_bed_tops(const RunData& run, const dem::SurfaceProfile& initial_sur
   const double half = 0.5 * (dem::median(initial_surface.y) + run.basement_top_y);
   for (int k = 0; k < beds; ++k) {
     const double h = m.beds.height[static_cast<std::size_t>(k)];
-    if (m.mid_bed < 0 || std::abs(h - half) < std::abs(m.beds.height[static_cast<std::size_t>(m.mid_bed)] - half)) m.mid_bed = k;
-    if (m.deep_bed < 0 && std::isfinite(m.beds.top[static_cast<std::size_t>(k)].zone_width)) m.deep_bed = k;
+    if (m.mid_bed < 0 ||
+        std::abs(h - half) < std::abs(m.beds.height[static_cast<std::size_t>(m.mid_bed)] - half))
+      m.mid_bed = k;
+    if (m.deep_bed < 0 && std::isfinite(m.beds.top[static_cast<std::size_t>(k)].zone_width))
+      m.deep_bed = k;
   }
   const dem::SurfaceMeasures& mid = m.beds.top[static_cast<std::size_t>(m.mid_bed)];
   const Eigen::Vector2d corner = run_geometry(run).fault_corner(last.slip);
-  m.mid_bed_hw_fraction = dem::hanging_wall_fraction(mid.hinge_left, mid.hinge_right, corner, run.fault_dip_deg / kDeg,
-                                                     0.5 * (mid.footwall_level + mid.hanging_wall_level));
-  if (m.deep_bed >= 0) m.zone_widening = m.zone_width - m.beds.top[static_cast<std::size_t>(m.deep_bed)].zone_width;
+  m.mid_bed_hw_fraction =
+      dem::hanging_wall_fraction(mid.hinge_left, mid.hinge_right, corner, run.fault_dip_deg / kDeg,
+                                 0.5 * (mid.footwall_level + mid.hanging_wall_level));
+  if (m.deep_bed >= 0)
+    m.zone_widening = m.zone_width - m.beds.top[static_cast<std::size_t>(m.deep_bed)].zone_width;
   if (m.zone_width > 0) m.zone_width_base_fraction = m.beds.width_at_base / m.zone_width;
 }
 
@@ -104,11 +122,17 @@ dem::Geometry run_geometry(const RunData& run) {
   return g;
 }
 
-std::string window_key(long a, long b) { return std::to_string(a) + "_" + std::to_string(b); }
+std::string window_key(long a, long b) {
+  return std::to_string(a) + "_" + std::to_string(b);
+}
 
-fs::path fit_path(const fs::path& case_dir) { return case_dir / "fit.json"; }
+fs::path fit_path(const fs::path& case_dir) {
+  return case_dir / "fit.json";
+}
 
-fs::path history_fit_path(const fs::path& case_dir) { return case_dir / "fit-history.json"; }
+fs::path history_fit_path(const fs::path& case_dir) {
+  return case_dir / "fit-history.json";
+}
 
 fs::path velocity_fit_path(const fs::path& case_dir, const std::string& window) {
   return case_dir / ("fit-velocity-" + window + ".json");
@@ -161,7 +185,8 @@ CaseMeasures measure_run(const RunData& run, const MeasureOptions& o) {
   if (!run.layers.empty()) {
     double thickness = 0, weighted = 0;
     for (const RunLayer& l : run.layers) {
-      thickness += l.thickness;  // as configured: the mean the user set (the top layer ends at the cover top)
+      thickness += l.thickness;  // as configured: the mean the user set (the top layer ends at the
+                                 // cover top)
       weighted += l.thickness * l.breaking_strain;
     }
     if (thickness > 0) m.mean_breaking_strain = weighted / thickness;
@@ -170,13 +195,18 @@ CaseMeasures measure_run(const RunData& run, const MeasureOptions& o) {
   m.particles = run.particles;
   m.steps = run.steps;
   m.seed = run.seed;
-  m.final_slip = run.frames.empty() ? slip_between(run, 0, run.steps) : run.frames.rbegin()->second.slip;
+  m.final_slip =
+      run.frames.empty() ? slip_between(run, 0, run.steps) : run.frames.rbegin()->second.slip;
   m.bonds = static_cast<long>(run.break_step.size());
-  m.broken_bonds = static_cast<long>(std::count_if(run.break_step.begin(), run.break_step.end(), [](std::int64_t s) { return s >= 0; }));
+  m.broken_bonds = static_cast<long>(std::count_if(run.break_step.begin(), run.break_step.end(),
+                                                   [](std::int64_t s) { return s >= 0; }));
   if (run.surface.empty()) return m;
   const dem::Geometry g = run_geometry(run);
-  const dem::Bonds bonds{run.bond_i, run.bond_j, run.rest_length, run.break_step, run.bond_breaking_strain, run.bond_K};
-  const dem::SurfaceProfile initial = dem::surface_profile(run.initial_position, run.radius, run.width);
+  const dem::Bonds bonds{
+      run.bond_i, run.bond_j, run.rest_length, run.break_step, run.bond_breaking_strain,
+      run.bond_K};
+  const dem::SurfaceProfile initial =
+      dem::surface_profile(run.initial_position, run.radius, run.width);
   const SurfaceSample& last = run.surface.rbegin()->second;
   const dem::SurfaceProfile final_surface = profile(last);
 
@@ -191,13 +221,13 @@ CaseMeasures measure_run(const RunData& run, const MeasureOptions& o) {
   m.zone_hinge_left = surface.hinge_left;
   m.zone_hinge_right = surface.hinge_right;
   m.surface_chord_dip_deg = surface.chord_dip_deg;
-  m.zone_hw_fraction = dem::hanging_wall_fraction(surface.hinge_left, surface.hinge_right,
-                                                  g.fault_corner(m.final_slip),
-                                                  g.fault_dip_rad, 0.5 * (surface.footwall_level + surface.hanging_wall_level));
+  m.zone_hw_fraction = dem::hanging_wall_fraction(
+      surface.hinge_left, surface.hinge_right, g.fault_corner(m.final_slip), g.fault_dip_rad,
+      0.5 * (surface.footwall_level + surface.hanging_wall_level));
 
-  const dem::TipPropagation tip =
-      dem::tip_propagation({run.tip.slip, run.tip.x, run.tip.y}, g, initial, final_surface,
-                           run.frames.empty() ? nullptr : &run.frames.rbegin()->second.position, bonds, o);
+  const dem::TipPropagation tip = dem::tip_propagation(
+      {run.tip.slip, run.tip.x, run.tip.y}, g, initial, final_surface,
+      run.frames.empty() ? nullptr : &run.frames.rbegin()->second.position, bonds, o);
   m.measured_ps = tip.ps;
   m.ps_samples = tip.samples;
   m.final_tip_x = tip.final_x;
@@ -210,7 +240,8 @@ CaseMeasures measure_run(const RunData& run, const MeasureOptions& o) {
   std::vector<dem::FrameView> frames;
   for (const auto& [step, frame] : run.frames) {
     const auto own = run.surface.find(step);
-    const dem::SurfaceProfile* top = own == run.surface.end() ? nullptr : &(surfaces[step] = profile(own->second));
+    const dem::SurfaceProfile* top =
+        own == run.surface.end() ? nullptr : &(surfaces[step] = profile(own->second));
     frames.push_back({step, frame.slip, &frame.position, top});
   }
   dem::FrontPropagation front = dem::front_propagation(frames, bonds, g, initial, final_surface, o);
@@ -244,16 +275,19 @@ CaseMeasures measure_run(const RunData& run, const MeasureOptions& o) {
   m.final_front_bonds = last_front.bonds;
   m.front_cluster_angle_deg = dem::segment_angle_deg(last_front.main_fault);
   m.localisation_index = last_front.localisation;
-  if (last_front.broken > 0) m.front_cluster_fraction = static_cast<double>(last_front.bonds) / last_front.broken;
+  if (last_front.broken > 0)
+    m.front_cluster_fraction = static_cast<double>(last_front.bonds) / last_front.broken;
   if (last_front.bonds > 0) {
-    const Eigen::Vector2d r = Eigen::Vector2d(last_front.x, last_front.y) - g.fault_corner(last_front.slip);
+    const Eigen::Vector2d r =
+        Eigen::Vector2d(last_front.x, last_front.y) - g.fault_corner(last_front.slip);
     m.front_line_angle_deg = std::atan2(r.y(), r.x()) * kDeg;
   }
   measure_bed_tops(run, initial, o, m);
   return m;
 }
 
-std::vector<double> rms_per_bed(const std::vector<double>& residual, const std::vector<std::int32_t>& bed, int beds) {
+std::vector<double> rms_per_bed(const std::vector<double>& residual,
+                                const std::vector<std::int32_t>& bed, int beds) {
   std::vector<double> sum(static_cast<std::size_t>(std::max(0, beds)), 0.0), count(sum.size(), 0.0);
   for (std::size_t i = 0; i < residual.size() && i < bed.size(); ++i) {
     if (bed[i] < 0 || bed[i] >= beds || !std::isfinite(residual[i])) continue;
@@ -273,7 +307,9 @@ void measure_fits(const RunData& run, CaseMeasures& m) {
     const Eigen::Vector2d a(early.fit.value(fit::kTipX), early.fit.value(fit::kTipY));
     const Eigen::Vector2d b(late.fit.value(fit::kTipX), late.fit.value(fit::kTipY));
     m.vel_tip_advance = (b - a).dot(up);
-    const auto start = [](const VelocityWindowFit& v) { return std::stol(v.window.substr(0, v.window.find('_'))); };
+    const auto start = [](const VelocityWindowFit& v) {
+      return std::stol(v.window.substr(0, v.window.find('_')));
+    };
     const FrontSample* fa = front_at(m, start(early));
     const FrontSample* fb = front_at(m, start(late));
     if (fa && fb) m.front_window_advance = fb->up_dip_distance - fa->up_dip_distance;
@@ -282,17 +318,21 @@ void measure_fits(const RunData& run, CaseMeasures& m) {
   // The history fit forward-models every free disc to the last frame (trishear, the fit's own
   // integration; docs/fit.md): residual = |model - DEM| per disc, rms per bed.
   const fit::Vector v = model_values(m.history);
-  const trishear::Params<double> p{v[fit::kFaultAngle], v[fit::kApex], v[fit::kPs], v[fit::kConcentration], v[fit::kTipX], v[fit::kTipY]};
+  const trishear::Params<double> p{v[fit::kFaultAngle],    v[fit::kApex], v[fit::kPs],
+                                   v[fit::kConcentration], v[fit::kTipX], v[fit::kTipY]};
   const Eigen::Matrix2Xd& last = run.frames.rbegin()->second.position;
   const std::vector<Eigen::Index> free = free_discs(run);
   if (free.empty() || !std::isfinite(v[fit::kSlip])) return;
   Eigen::Matrix2Xd initial(2, static_cast<Eigen::Index>(free.size()));
-  for (std::size_t k = 0; k < free.size(); ++k) initial.col(static_cast<Eigen::Index>(k)) = run.initial_position.col(free[k]);
-  const Eigen::Matrix2Xd model = trishear::forward(p, v[fit::kSlip], initial, trishear::Integration{fit::FitOptions{}.increments});
+  for (std::size_t k = 0; k < free.size(); ++k)
+    initial.col(static_cast<Eigen::Index>(k)) = run.initial_position.col(free[k]);
+  const Eigen::Matrix2Xd model = trishear::forward(
+      p, v[fit::kSlip], initial, trishear::Integration{fit::FitOptions{}.increments});
   const int beds = *std::max_element(run.bed.begin(), run.bed.end()) + 1;
   std::vector<double> residual(free.size());
   std::vector<std::int32_t> bed(free.size());
-  std::vector<double> height_sum(static_cast<std::size_t>(beds), 0.0), height_count(height_sum.size(), 0.0);
+  std::vector<double> height_sum(static_cast<std::size_t>(beds), 0.0),
+      height_count(height_sum.size(), 0.0);
   for (std::size_t k = 0; k < free.size(); ++k) {
     residual[k] = (model.col(static_cast<Eigen::Index>(k)) - last.col(free[k])).norm();
     bed[k] = run.bed[static_cast<std::size_t>(free[k])];
@@ -303,7 +343,8 @@ void measure_fits(const RunData& run, CaseMeasures& m) {
   std::vector<double> h, r;
   for (int k = 0; k < beds; ++k)
     if (std::isfinite(m.hist_bed_rms[static_cast<std::size_t>(k)]))
-      h.push_back(height_sum[static_cast<std::size_t>(k)] / height_count[static_cast<std::size_t>(k)]),
+      h.push_back(height_sum[static_cast<std::size_t>(k)] /
+                  height_count[static_cast<std::size_t>(k)]),
           r.push_back(m.hist_bed_rms[static_cast<std::size_t>(k)]);
   if (h.size() >= 3) m.hist_bed_rms_slope = dem::least_squares_slope(h, r);
 }
@@ -312,7 +353,8 @@ double determined_history_ps(const CaseMeasures& m) {
   return m.history.at_bound.empty() && m.hist_converged != 0.0 ? m.history.value(fit::kPs) : NAN;
 }
 
-CaseMeasures measure_case(const fs::path& case_dir, const std::string& name, const MeasureOptions& o) {
+CaseMeasures measure_case(const fs::path& case_dir, const std::string& name,
+                          const MeasureOptions& o) {
   const RunData run = read_run_file(case_dir / "run.h5", "case " + name);
   CaseMeasures m = measure_run(run, o);
   m.name = name;

@@ -22,12 +22,12 @@ using MeasureOptions = dem::MeasureOptions;
 using FrontSample = dem::FrontSample;
 
 struct VelocityWindowFit {
-  std::string window;            // "a_b"
+  std::string window;  // "a_b"
   FitRecord fit;
-  double fit_converged = NAN;    // fit_converged() of its file: 1, 0, NaN unknown
+  double fit_converged = NAN;  // fit_converged() of its file: 1, 0, NaN unknown
   // Hanging-wall boundary of the trishear zone, the line at fault + apex/2 from the +x axis
-  // through the tip (DESIGN section 3: the hanging wall lies on the left, above the fault).
-  // Above 90 deg it dips away from the fault's dip direction: antithetic.
+  // through the tip (docs/ARCHITECTURE.md, Conventions: the hanging wall lies on the left, above
+  // the fault). Above 90 deg it dips away from the fault's dip direction: antithetic.
   double hw_boundary_dip_deg = NAN;
   bool hw_boundary_antithetic = false;
   // The same boundary measured on the DEM field itself (needs a frame at the window start):
@@ -42,7 +42,7 @@ struct VelocityWindowFit {
   // of the moved basement corner and the fault front at the window start [length].
   dem::TransitionZone zone;
   double apex_distance = NAN;
-  double slip_increment = NAN;     // (b - a) x slip_per_step, signed (< 0 normal) [length]
+  double slip_increment = NAN;              // (b - a) x slip_per_step, signed (< 0 normal) [length]
   double hw_vector_misalignment_deg = NAN;  // |zone.hanging_wall_angle_deg - fault dip|
   // The boundary's dip counted against the fault: an antithetic dip d as d, a synthetic one as
   // 180 - d (continuous through the vertical; the paper's Fig. 11b boundary: 25).
@@ -66,8 +66,8 @@ struct FrameMeasures {
 
 struct CaseMeasures {
   std::string name;
-  int packing = 1;                // packing k of the case (assembly seed = the case's seed + k - 1)
-  std::uint64_t seed = 0;         // the run's assembly seed
+  int packing = 1;         // packing k of the case (assembly seed = the case's seed + k - 1)
+  std::uint64_t seed = 0;  // the run's assembly seed
   double breaking_strain = NAN, dip_deg = NAN;
   dem::Sense sense = dem::Sense::reverse;  // the run file's sense (slips < 0 when normal)
   // Beyond the paper's homogeneous, pre-kinematic cover: the run's [[layer]] count (0:
@@ -85,8 +85,8 @@ struct CaseMeasures {
   int ps_samples = 0;
   // Final tracked tip relative to the moved basement tip (the hanging-wall corner).
   double fault_angle_in_cover_deg = NAN;  // angle of the corner->tip line; NaN if < 1 unit long
-  double tip_height_fraction = NAN;       // (tip y - corner y) / (surface y above the tip - corner y)
-  bool tip_breached = false;              // the tip reached the surface (within breach_margin)
+  double tip_height_fraction = NAN;  // (tip y - corner y) / (surface y above the tip - corner y)
+  bool tip_breached = false;         // the tip reached the surface (within breach_margin)
   double final_tip_x = NAN, final_tip_y = NAN;
   // Post-hoc fault front from the stored frames (docs/sweep.md): at each frame the broken bonds
   // at their midpoints in that frame, single-linkage clustered from the moved basement corner
@@ -98,23 +98,28 @@ struct CaseMeasures {
   double front_link = NAN;
   double front_ps = NAN;
   int front_ps_samples = 0;
-  double front_height_fraction = NAN;     // last frame, as tip_height_fraction
-  bool front_breached = false;            // last frame's front within breach_margin of the surface
-  double front_depth = NAN;               // last frame: surface y above the front - front y [length]
+  double front_height_fraction = NAN;  // last frame, as tip_height_fraction
+  bool front_breached = false;         // last frame's front within breach_margin of the surface
+  double front_depth = NAN;            // last frame: surface y above the front - front y [length]
   double final_front_x = NAN, final_front_y = NAN;
   int final_front_bonds = 0;
   // Forelimb mean dip between the hinges (dem::forelimb_mean_dip_deg on the final surface with
   // the undeformed levels below); NaN when the relief is below zone_threshold.
   double forelimb_dip_deg = NAN;
-  double forelimb_max_dip_deg = NAN;      // steepest smoothed slope: /surface/<last> attribute (dem::forelimb_dip_deg)
-  double forelimb_limb_width = NAN;       // [length] first to last bin centre of the limb the mean dip rests on
-  double zone_width = NAN;                // [length] between the hinges (zone_relief_fraction); NaN without relief
-  double zone_width_threshold = NAN;      // [length] departure by more than zone_threshold (the first definition)
+  double forelimb_max_dip_deg =
+      NAN;  // steepest smoothed slope: /surface/<last> attribute (dem::forelimb_dip_deg)
+  double forelimb_limb_width =
+      NAN;  // [length] first to last bin centre of the limb the mean dip rests on
+  double zone_width =
+      NAN;  // [length] between the hinges (zone_relief_fraction); NaN without relief
+  double zone_width_threshold =
+      NAN;  // [length] departure by more than zone_threshold (the first definition)
   double footwall_level = NAN, hanging_wall_level = NAN;  // undeformed surface heights [length]
   long bonds = 0, broken_bonds = 0;
   // Final surface: the hinges of zone_width, the chord dip between them, the fraction of the zone
   // on the hanging-wall side of the basement fault line at mid-relief (dem::hanging_wall_fraction).
-  double zone_hinge_left = NAN, zone_hinge_right = NAN, surface_chord_dip_deg = NAN, zone_hw_fraction = NAN;
+  double zone_hinge_left = NAN, zone_hinge_right = NAN, surface_chord_dip_deg = NAN,
+         zone_hw_fraction = NAN;
   // The marker beds at the last frame (dem::measure_beds, the main fault of the last front
   // cluster): every bed top, and three of them: the upper bed (top of bed B-2, the highest
   // complete one: bed B-1's top is the surface), the mid-cover bed (the top nearest half the
@@ -137,19 +142,20 @@ struct CaseMeasures {
   // per bed, and its least-squares slope against the bed's mean initial height.
   std::vector<double> hist_bed_rms;
   double hist_bed_rms_slope = NAN;
-  FitRecord fit;                           // run-file mode, last frame
-  FitRecord history;                       // run-file mode, every frame fitted together
+  FitRecord fit;                                     // run-file mode, last frame
+  FitRecord history;                                 // run-file mode, every frame fitted together
   double fit_converged = NAN, hist_converged = NAN;  // fit_converged() of each
-  FitRecord growth_fit;                    // growth runs: the last frame with its growth-bed tops (fit-growth.json)
+  FitRecord growth_fit;  // growth runs: the last frame with its growth-bed tops (fit-growth.json)
   double growth_fit_converged = NAN;
-  std::vector<VelocityWindowFit> velocity; // one per stored displacement window, in step order
+  std::vector<VelocityWindowFit> velocity;  // one per stored displacement window, in step order
 };
 
 // Fit output file of a case: <dir>/fit.json, <dir>/fit-history.json (`--frame all`),
 // <dir>/fit-velocity-<a>_<b>.json.
 std::filesystem::path fit_path(const std::filesystem::path& case_dir);
 std::filesystem::path history_fit_path(const std::filesystem::path& case_dir);
-std::filesystem::path velocity_fit_path(const std::filesystem::path& case_dir, const std::string& window);
+std::filesystem::path velocity_fit_path(const std::filesystem::path& case_dir,
+                                        const std::string& window);
 
 // A case's fit file (read_fit_json), or an absent record (present = false, values NaN) when the
 // file does not exist.
@@ -164,7 +170,8 @@ double fit_converged(const std::filesystem::path& path);
 // lowest node's: [lowest, highest] such node, NaN without a profile. How flat the misfit is in
 // p/s: an indication, not a confidence interval (DEM residuals are spatially correlated).
 constexpr double kPsProfileTolerance = 0.01;
-std::pair<double, double> ps_profile_range(const FitRecord& f, double tolerance = kPsProfileTolerance);
+std::pair<double, double> ps_profile_range(const FitRecord& f,
+                                           double tolerance = kPsProfileTolerance);
 
 // The run's geometry as the dem measures take it.
 dem::Geometry run_geometry(const RunData& run);
@@ -183,10 +190,12 @@ CaseMeasures measure_run(const RunData& run, const MeasureOptions& options);
 void measure_fits(const RunData& run, CaseMeasures& m);
 
 // rms of `residual` (distance per disc) per bed id (0 ... beds - 1, NaN for an empty bed).
-std::vector<double> rms_per_bed(const std::vector<double>& residual, const std::vector<std::int32_t>& bed, int beds);
+std::vector<double> rms_per_bed(const std::vector<double>& residual,
+                                const std::vector<std::int32_t>& bed, int beds);
 
 // measure_run on <dir>/run.h5 plus the fit files beside it.
-CaseMeasures measure_case(const std::filesystem::path& case_dir, const std::string& name, const MeasureOptions& options);
+CaseMeasures measure_case(const std::filesystem::path& case_dir, const std::string& name,
+                          const MeasureOptions& options);
 
 // The history p/s when the history fit has no parameter on a bound and is not known to have
 // stopped short of convergence (else NaN: the data, or the fit, do not determine it).

@@ -55,7 +55,8 @@ int run_child(const std::vector<std::string>& argv, const fs::path& log, int loc
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                   O_WRONLY | O_CREAT | O_APPEND, 0644);
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   if (lock_fd >= 0) posix_spawn_file_actions_adddup2(&actions, lock_fd, 3);
   pid_t pid = 0;
@@ -119,9 +120,17 @@ class Runner {
     if (!complete(run)) {
       say(position, total, c.name, "simulate");
       const fs::path checkpoint = fs::path(run.string() + ".ckpt");
-      std::vector<std::string> argv = {o_.executable.string(), "simulate", "--config", (dir / "case.toml").string(),
-                                       "-o", run.string(), "--quiet", "--threads", std::to_string(o_.threads),
-                                       "--checkpoint-every", std::to_string(o_.checkpoint_every)};
+      std::vector<std::string> argv = {o_.executable.string(),
+                                       "simulate",
+                                       "--config",
+                                       (dir / "case.toml").string(),
+                                       "-o",
+                                       run.string(),
+                                       "--quiet",
+                                       "--threads",
+                                       std::to_string(o_.threads),
+                                       "--checkpoint-every",
+                                       std::to_string(o_.checkpoint_every)};
       std::error_code ec;
       int status = 0;
       if (o_.checkpoint_every > 0 && fs::exists(checkpoint, ec)) {
@@ -144,7 +153,8 @@ class Runner {
       out.ran_simulate = true;
       if (status != 0 || !complete(run)) {
         ok = false;
-        out.note = "simulate failed (exit " + std::to_string(status) + "; see " + log.string() + ")";
+        out.note =
+            "simulate failed (exit " + std::to_string(status) + "; see " + log.string() + ")";
       }
     }
 
@@ -162,25 +172,34 @@ class Runner {
         std::optional<std::vector<long>> before;
         {
           std::lock_guard<std::mutex> guard(shared_.hdf5);
-          before = frames_before_breach(measure_run(read_run_file(run, "case " + c.name), MeasureOptions{}));
+          before = frames_before_breach(
+              measure_run(read_run_file(run, "case " + c.name), MeasureOptions{}));
         }
         if (before && !before->empty()) {
           history_frames.clear();
-          for (long step : *before) history_frames += (history_frames.empty() ? "" : ",") + std::to_string(step);
+          for (long step : *before)
+            history_frames += (history_frames.empty() ? "" : ",") + std::to_string(step);
         }
         if (before)
-          append_log(log, before->empty() ? std::string("the fault front breaches the cover by the first stored frame: every frame is fitted")
-                                          : "the fault front breaches the cover: history fit of the frames before it: " + history_frames);
+          append_log(
+              log,
+              before->empty()
+                  ? std::string("the fault front breaches the cover by the first stored frame: "
+                                "every frame is fitted")
+                  : "the fault front breaches the cover: history fit of the frames before it: " +
+                        history_frames);
       }
       std::vector<std::pair<fs::path, std::vector<std::string>>> fits;
       fits.push_back({dir / "fit.json", {"--frame", "last"}});
       // Every frame together: one frame's p/s trades off against the tip (docs/fit.md); where the
       // fault breaches the cover, only the frames before the breach (frames_before_breach).
       fits.push_back({dir / "fit-history.json", {"--frame", history_frames, "--profile-ps", "11"}});
-      for (const std::string& w : windows) fits.push_back({dir / ("fit-velocity-" + w + ".json"), {"--velocity", w}});
+      for (const std::string& w : windows)
+        fits.push_back({dir / ("fit-velocity-" + w + ".json"), {"--velocity", w}});
       // A growth run: the last frame again with its growth-bed tops, which date the fold's growth
       // (docs/fit.md "Growth strata").
-      if (growth) fits.push_back({dir / "fit-growth.json", {"--frame", "last", "--growth-traces", "run"}});
+      if (growth)
+        fits.push_back({dir / "fit-growth.json", {"--frame", "last", "--growth-traces", "run"}});
       for (const auto& [target, mode] : fits) {
         std::error_code ec;
         if (fs::exists(target, ec)) continue;
@@ -195,8 +214,8 @@ class Runner {
         ++out.ran_fits;
         if (status != 0 || !fs::exists(target, ec)) {
           ok = false;
-          out.note += std::string(out.note.empty() ? "" : "; ") + target.filename().string() + " failed (exit " +
-                      std::to_string(status) + "; see " + log.string() + ")";
+          out.note += std::string(out.note.empty() ? "" : "; ") + target.filename().string() +
+                      " failed (exit " + std::to_string(status) + "; see " + log.string() + ")";
         }
       }
     }
@@ -217,10 +236,12 @@ class Runner {
     return run_file_complete(run);
   }
 
-  void say(std::size_t position, std::size_t total, const std::string& name, const std::string& what) {
+  void say(std::size_t position, std::size_t total, const std::string& name,
+           const std::string& what) {
     if (o_.quiet) return;
     std::lock_guard<std::mutex> guard(shared_.log);
-    std::cerr << "sweep [" << position + 1 << "/" << total << "] " << name << ": " << what << std::endl;
+    std::cerr << "sweep [" << position + 1 << "/" << total << "] " << name << ": " << what
+              << std::endl;
   }
 
   const std::vector<Case>& cases_;
@@ -239,7 +260,8 @@ void refuse_busy_folder(const fs::path& output, const std::vector<Case>& cases) 
     ::close(fd);
     if (busy)
       throw input_error("-o", output.string(),
-                        "another sweep is running in this folder (it holds " + lock.string() + "); wait for it to end");
+                        "another sweep is running in this folder (it holds " + lock.string() +
+                            "); wait for it to end");
   }
 }
 
@@ -256,7 +278,8 @@ bool run_file_complete(const fs::path& run_file) {
 
 std::vector<fs::path> required_fit_files(const fs::path& case_dir) {
   std::vector<fs::path> files = {case_dir / "fit.json", case_dir / "fit-history.json"};
-  for (const std::string& w : stored_windows(case_dir / "run.h5")) files.push_back(case_dir / ("fit-velocity-" + w + ".json"));
+  for (const std::string& w : stored_windows(case_dir / "run.h5"))
+    files.push_back(case_dir / ("fit-velocity-" + w + ".json"));
   if (stored_growth(case_dir / "run.h5")) files.push_back(case_dir / "fit-growth.json");
   return files;
 }
@@ -264,7 +287,8 @@ std::vector<fs::path> required_fit_files(const fs::path& case_dir) {
 bool fit_available(const fs::path& executable) {
   // Without the subcommand, `tridem fit --help` prints the root's help (and exits 0), so look at
   // the usage line: "Usage: tridem fit ..." only when fit exists.
-  const fs::path help = fs::temp_directory_path() / ("tridem-sweep-" + std::to_string(::getpid()) + "-fit-help.txt");
+  const fs::path help =
+      fs::temp_directory_path() / ("tridem-sweep-" + std::to_string(::getpid()) + "-fit-help.txt");
   const std::vector<std::string> argv = {executable.string(), "fit", "--help"};
   const int status = run_child(argv, help, -1);
   std::ifstream in(help);
@@ -276,13 +300,15 @@ bool fit_available(const fs::path& executable) {
   return status == 0 && found;
 }
 
-std::vector<CaseOutcome> run_cases(const std::vector<Case>& cases, const std::vector<std::size_t>& mine,
+std::vector<CaseOutcome> run_cases(const std::vector<Case>& cases,
+                                   const std::vector<std::size_t>& mine,
                                    const RunnerOptions& options) {
   Runner runner(cases, options);
   std::vector<CaseOutcome> outcomes(mine.size());
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
-    for (std::size_t k = next++; k < mine.size(); k = next++) outcomes[k] = runner.process(mine[k], k, mine.size());
+    for (std::size_t k = next++; k < mine.size(); k = next++)
+      outcomes[k] = runner.process(mine[k], k, mine.size());
   };
   const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(mine.size())));
   std::vector<std::thread> pool;

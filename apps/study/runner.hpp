@@ -25,11 +25,11 @@ struct RunnerOptions {
 
 struct CaseOutcome {
   std::string name;
-  bool finished = false;         // run.h5 complete and every fit file present (when fitting)
-  bool ran_simulate = false;     // this sweep ran (or resumed) the simulation
-  int ran_fits = 0;              // fits run by this sweep
-  std::string note;              // why it is not finished (failed step, lock held), "" if fine
-  double seconds = 0;            // wall time spent on it by this sweep
+  bool finished = false;      // run.h5 complete and every fit file present (when fitting)
+  bool ran_simulate = false;  // this sweep ran (or resumed) the simulation
+  int ran_fits = 0;           // fits run by this sweep
+  std::string note;           // why it is not finished (failed step, lock held), "" if fine
+  double seconds = 0;         // wall time spent on it by this sweep
 };
 
 // InputError (field -o) when another sweep (or a child it left) holds the lock of one of the
@@ -49,7 +49,8 @@ bool fit_available(const std::filesystem::path& executable);
 // Runs cases[i] for every i in `mine` (an MPI rank's share, or all) with up to options.jobs at
 // once; the case directories and their case.toml must exist. Returns one outcome per entry of
 // `mine`, in that order.
-std::vector<CaseOutcome> run_cases(const std::vector<Case>& cases, const std::vector<std::size_t>& mine,
+std::vector<CaseOutcome> run_cases(const std::vector<Case>& cases,
+                                   const std::vector<std::size_t>& mine,
                                    const RunnerOptions& options);
 
 }  // namespace tridem::app::study

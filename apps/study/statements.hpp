@@ -25,7 +25,8 @@ Verdict within(const Stats& s, double lo, double hi);
 // the opposite direction by that margin -> differs; otherwise the extremes (first and last)
 // decide with the same margin, else undetermined. `unseparated` receives the indices i of the
 // pairs (i, i + 1) not separated in the stated direction.
-Verdict trend(const std::vector<Stats>& points, bool increasing, std::vector<int>* unseparated = nullptr);
+Verdict trend(const std::vector<Stats>& points, bool increasing,
+              std::vector<int>* unseparated = nullptr);
 
 std::string verdict_text(Verdict v);
 

@@ -11,7 +11,8 @@ namespace tridem::app::study {
 namespace {
 
 constexpr double kKmPerUnit = 0.25;  // 1 length unit = 250 m (Finch et al. 2003)
-constexpr const char* kFirstStatementColumn = "zone_hinge_left";  // the first column added for the statements
+constexpr const char* kFirstStatementColumn =
+    "zone_hinge_left";  // the first column added for the statements
 
 using Get = std::function<double(const CaseMeasures&)>;
 
@@ -38,14 +39,16 @@ Stats stats(const CaseEnsemble& e, const Get& get) {
 // One markdown cell: with one run the value (± the fit's sigma when `sigma` is given), as the
 // single-run tables always showed; with several, mean ± sd (n) over the runs that measured it.
 std::string ens(const CaseEnsemble& e, const Get& get, int decimals, const Get& sigma = {}) {
-  if (e.runs.size() == 1) return pm(get(e.runs.front()), sigma ? sigma(e.runs.front()) : NAN, decimals);
+  if (e.runs.size() == 1)
+    return pm(get(e.runs.front()), sigma ? sigma(e.runs.front()) : NAN, decimals);
   const Stats s = stats(e, get);
   if (s.n == 0) return "n/a";
   return pm(s.mean, s.sd, decimals) + " (" + std::to_string(s.n) + ")";
 }
 
 // A text cell: the runs' texts when they agree, else joined by '/'.
-std::string ens_text(const CaseEnsemble& e, const std::function<std::string(const CaseMeasures&)>& get) {
+std::string ens_text(const CaseEnsemble& e,
+                     const std::function<std::string(const CaseMeasures&)>& get) {
   std::string first = get(e.runs.front()), joined;
   bool same = true;
   for (const CaseMeasures& m : e.runs) {
@@ -74,11 +77,15 @@ Get fit_sigma(FitRecord CaseMeasures::*record, fit::Param p) {
   return [record, p](const CaseMeasures& m) { return (m.*record).sigma(p); };
 }
 Get window_value(std::function<double(const VelocityWindowFit&)> g) {
-  return [g](const CaseMeasures& m) { const VelocityWindowFit* v = first_window(m); return v ? g(*v) : NAN; };
+  return [g](const CaseMeasures& m) {
+    const VelocityWindowFit* v = first_window(m);
+    return v ? g(*v) : NAN;
+  };
 }
 
 // A pair of fit values "x, y" (n/a when no run has x).
-std::string pair_cell(const CaseEnsemble& e, const Get& x, const Get& y, int decimals, const Get& sx = {}, const Get& sy = {}) {
+std::string pair_cell(const CaseEnsemble& e, const Get& x, const Get& y, int decimals,
+                      const Get& sx = {}, const Get& sy = {}) {
   if (!any_finite(e, x)) return "n/a";
   return ens(e, x, decimals, sx) + ", " + ens(e, y, decimals, sy);
 }
@@ -128,62 +135,120 @@ std::string table_markdown(const std::vector<CaseEnsemble>& cases) {
   using M = CaseMeasures;
   std::ostringstream out;
   out << "| case | eps_b | dip [deg] | fit p/s | fit apex [deg] | fit tip x, y | fit slip | rms | "
-         "history p/s | history apex [deg] | history tip x, y | history rms | p/s profile within 1 % | history on bound | "
-         "tip p/s | front p/s | forelimb dip, mean (steepest) [deg] | zone width, hinges (1-unit threshold) [km] | broken bonds | velocity window | vel tip x, y | "
-         "vel apex [deg] | HW boundary dip, fit [deg] | HW boundary dip, DEM [deg] | converged (last frame, history) |\n";
-  out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+         "history p/s | history apex [deg] | history tip x, y | history rms | p/s profile within 1 "
+         "% | history on bound | "
+         "tip p/s | front p/s | forelimb dip, mean (steepest) [deg] | zone width, hinges (1-unit "
+         "threshold) [km] | broken bonds | velocity window | vel tip x, y | "
+         "vel apex [deg] | HW boundary dip, fit [deg] | HW boundary dip, DEM [deg] | converged "
+         "(last frame, history) |\n";
+  out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+         "---|---|---|\n";
   for (const CaseEnsemble& e : cases) {
     if (e.runs.empty()) continue;
     const M& first = e.runs.front();
-    out << "| " << e.name << " | " << num(first.breaking_strain) << " | " << num(first.dip_deg) << " | "
-        << ens(e, fit_value(&M::fit, fit::kPs), 2, fit_sigma(&M::fit, fit::kPs)) << " | "
+    out << "| " << e.name << " | " << num(first.breaking_strain) << " | " << num(first.dip_deg)
+        << " | " << ens(e, fit_value(&M::fit, fit::kPs), 2, fit_sigma(&M::fit, fit::kPs)) << " | "
         << ens(e, fit_value(&M::fit, fit::kApex), 1, fit_sigma(&M::fit, fit::kApex)) << " | "
-        << pair_cell(e, fit_value(&M::fit, fit::kTipX), fit_value(&M::fit, fit::kTipY), 2, fit_sigma(&M::fit, fit::kTipX),
-                     fit_sigma(&M::fit, fit::kTipY))
-        << " | " << ens(e, fit_value(&M::fit, fit::kSlip), 2, fit_sigma(&M::fit, fit::kSlip)) << " | "
-        << ens(e, [](const M& m) { return m.fit.rms; }, 3) << " | "
-        << ens(e, fit_value(&M::history, fit::kPs), 2, fit_sigma(&M::history, fit::kPs)) << " | "
-        << ens(e, fit_value(&M::history, fit::kApex), 1, fit_sigma(&M::history, fit::kApex)) << " | "
-        << pair_cell(e, fit_value(&M::history, fit::kTipX), fit_value(&M::history, fit::kTipY), 2) << " | "
-        << ens(e, [](const M& m) { return m.history.rms; }, 3) << " | "
-        << ens_text(e, [](const M& m) { return range_text(m.history); }) << " | "
+        << pair_cell(e, fit_value(&M::fit, fit::kTipX), fit_value(&M::fit, fit::kTipY), 2,
+                     fit_sigma(&M::fit, fit::kTipX), fit_sigma(&M::fit, fit::kTipY))
+        << " | " << ens(e, fit_value(&M::fit, fit::kSlip), 2, fit_sigma(&M::fit, fit::kSlip))
+        << " | "
+        << ens(
+               e, [](const M& m) { return m.fit.rms; }, 3)
+        << " | " << ens(e, fit_value(&M::history, fit::kPs), 2, fit_sigma(&M::history, fit::kPs))
+        << " | "
+        << ens(e, fit_value(&M::history, fit::kApex), 1, fit_sigma(&M::history, fit::kApex))
+        << " | "
+        << pair_cell(e, fit_value(&M::history, fit::kTipX), fit_value(&M::history, fit::kTipY), 2)
+        << " | "
+        << ens(
+               e, [](const M& m) { return m.history.rms; }, 3)
+        << " | " << ens_text(e, [](const M& m) { return range_text(m.history); }) << " | "
         << ens_text(e, [](const M& m) { return bound_text(m.history); }) << " | "
-        << ens(e, [](const M& m) { return m.measured_ps; }, 2) << " | " << ens(e, [](const M& m) { return m.front_ps; }, 2) << " | "
-        << ens(e, [](const M& m) { return m.forelimb_dip_deg; }, 1) << " ("
-        << ens(e, [](const M& m) { return m.forelimb_max_dip_deg; }, 1) << ") | "
-        << ens(e, [](const M& m) { return m.zone_width * kKmPerUnit; }, 2) << " ("
-        << ens(e, [](const M& m) { return m.zone_width_threshold * kKmPerUnit; }, 2) << ") | "
-        << ens(e, [](const M& m) { return static_cast<double>(m.broken_bonds); }, 0) << " of " << first.bonds << " | ";
+        << ens(
+               e, [](const M& m) { return m.measured_ps; }, 2)
+        << " | "
+        << ens(
+               e, [](const M& m) { return m.front_ps; }, 2)
+        << " | "
+        << ens(
+               e, [](const M& m) { return m.forelimb_dip_deg; }, 1)
+        << " ("
+        << ens(
+               e, [](const M& m) { return m.forelimb_max_dip_deg; }, 1)
+        << ") | "
+        << ens(
+               e, [](const M& m) { return m.zone_width * kKmPerUnit; }, 2)
+        << " ("
+        << ens(
+               e, [](const M& m) { return m.zone_width_threshold * kKmPerUnit; }, 2)
+        << ") | "
+        << ens(
+               e, [](const M& m) { return static_cast<double>(m.broken_bonds); }, 0)
+        << " of " << first.bonds << " | ";
     if (first_window(first)) {
-      const Get dem_dip = window_value([](const VelocityWindowFit& v) { return v.dem_hw_boundary_dip_deg; });
-      const Get fit_dip = window_value([](const VelocityWindowFit& v) { return v.hw_boundary_dip_deg; });
-      out << ens_text(e, [](const M& m) { return first_window(m) ? first_window(m)->window : std::string("none"); }) << " | "
-          << pair_cell(e, window_value([](const VelocityWindowFit& v) { return v.fit.value(fit::kTipX); }),
-                       window_value([](const VelocityWindowFit& v) { return v.fit.value(fit::kTipY); }), 2)
-          << " | " << ens(e, window_value([](const VelocityWindowFit& v) { return v.fit.value(fit::kApex); }), 1) << " | "
+      const Get dem_dip =
+          window_value([](const VelocityWindowFit& v) { return v.dem_hw_boundary_dip_deg; });
+      const Get fit_dip =
+          window_value([](const VelocityWindowFit& v) { return v.hw_boundary_dip_deg; });
+      out << ens_text(e,
+                      [](const M& m) {
+                        return first_window(m) ? first_window(m)->window : std::string("none");
+                      })
+          << " | "
+          << pair_cell(
+                 e,
+                 window_value([](const VelocityWindowFit& v) { return v.fit.value(fit::kTipX); }),
+                 window_value([](const VelocityWindowFit& v) { return v.fit.value(fit::kTipY); }),
+                 2)
+          << " | "
+          << ens(e,
+                 window_value([](const VelocityWindowFit& v) { return v.fit.value(fit::kApex); }),
+                 1)
+          << " | "
           << (any_finite(e, fit_dip)
-                  ? ens(e, fit_dip, 1) + " " + ens_text(e, [](const M& m) { return first_window(m) ? fit_sense(*first_window(m)) : "n/a"; })
+                  ? ens(e, fit_dip, 1) + " " +
+                        ens_text(e,
+                                 [](const M& m) {
+                                   return first_window(m) ? fit_sense(*first_window(m)) : "n/a";
+                                 })
                   : std::string("n/a"))
           << " | "
           << (any_finite(e, dem_dip)
-                  ? ens(e, dem_dip, 1) + " " + ens_text(e, [](const M& m) { return first_window(m) ? dem_sense(*first_window(m)) : "n/a"; })
+                  ? ens(e, dem_dip, 1) + " " +
+                        ens_text(e,
+                                 [](const M& m) {
+                                   return first_window(m) ? dem_sense(*first_window(m)) : "n/a";
+                                 })
                   : std::string("n/a"))
           << " | ";
     } else {
       out << "none | n/a | n/a | n/a | n/a | ";
     }
-    out << ens(e, [](const M& m) { return m.fit_converged; }, 2) << ", " << ens(e, [](const M& m) { return m.hist_converged; }, 2)
+    out << ens(
+               e, [](const M& m) { return m.fit_converged; }, 2)
+        << ", "
+        << ens(
+               e, [](const M& m) { return m.hist_converged; }, 2)
         << " |\n";
   }
-  out << "\nLengths in model units (1 unit = 250 m); zone width in km. Fit columns from `tridem fit` (run-file "
-         "mode, last frame; ± one sigma); history columns from `tridem fit --frame all` (every stored frame fitted "
-         "together) with its p/s profile: the p/s nodes whose re-fitted rms is within 1 % of the lowest; `tip p/s` from the DEM's tracked fault tip; `front p/s` from the post-hoc broken-bond front of the stored frames; converged: 1 when the fit's polish stopped on Ceres' tolerances, 0 when it did not (its values are not a minimum), over several packings the fraction converged; n/a: not measured "
+  out << "\nLengths in model units (1 unit = 250 m); zone width in km. Fit columns from `tridem "
+         "fit` (run-file "
+         "mode, last frame; ± one sigma); history columns from `tridem fit --frame all` (every "
+         "stored frame fitted "
+         "together) with its p/s profile: the p/s nodes whose re-fitted rms is within 1 % of the "
+         "lowest; `tip p/s` from the DEM's tracked fault tip; `front p/s` from the post-hoc "
+         "broken-bond front of the stored frames; converged: 1 when the fit's polish stopped on "
+         "Ceres' tolerances, 0 when it did not (its values are not a minimum), over several "
+         "packings the fraction converged; n/a: not measured "
          "(see docs/sweep.md).\n";
 
   // The measures of the paper's statements, one row per table.csv column, one column per case.
   out << "\n## Measures of the paper's statements\n\n"
-         "One row per table.csv column (defined in docs/sweep.md \"Statement measures\"), one column per case. With "
-         "several packings a cell is mean ± sd (n) over the packings that measured it (above too: a cell with (n) is "
+         "One row per table.csv column (defined in docs/sweep.md \"Statement measures\"), one "
+         "column per case. With "
+         "several packings a cell is mean ± sd (n) over the packings that measured it (above too: "
+         "a cell with (n) is "
          "an ensemble, without it a single run, ± the fit's one sigma).\n\n| measure |";
   std::string rule = "|---|";
   for (const CaseEnsemble& e : cases)
@@ -200,10 +265,11 @@ std::string table_markdown(const std::vector<CaseEnsemble>& cases) {
     for (const CaseEnsemble& e : cases) {
       if (e.runs.empty()) continue;
       const Stats s = stats(e, columns[k].number);
-      out << ' ' << (e.runs.size() == 1 ? significant(s.mean)
-                                          : s.n == 0 ? std::string("n/a")
-                                                     : significant(s.mean) + (s.n >= 2 ? " ± " + significant(s.sd) : "") +
-                                                           " (" + std::to_string(s.n) + ")")
+      out << ' '
+          << (e.runs.size() == 1 ? significant(s.mean)
+              : s.n == 0         ? std::string("n/a")
+                         : significant(s.mean) + (s.n >= 2 ? " ± " + significant(s.sd) : "") +
+                               " (" + std::to_string(s.n) + ")")
           << " |";
     }
     out << '\n';

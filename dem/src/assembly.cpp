@@ -20,7 +20,7 @@ namespace {
 struct Rng {
   std::mt19937_64 engine;
   explicit Rng(std::uint64_t seed) : engine(seed) {}
-  double uniform() { return static_cast<double>(engine() >> 11) * 0x1.0p-53; }   // [0, 1)
+  double uniform() { return static_cast<double>(engine() >> 11) * 0x1.0p-53; }  // [0, 1)
   std::uint64_t below(std::uint64_t n) { return static_cast<std::uint64_t>(uniform() * n); }
 };
 
@@ -71,7 +71,7 @@ Assembly random_placement(const Params& p, double width, double height, int coun
   for (int i = 0; i < count; ++i) {
     const double r = radius[i];
     for (int attempt = 0;; ++attempt) {
-      if (attempt > 0 && attempt % 2000 == 0) {   // box full: extend it upward
+      if (attempt > 0 && attempt % 2000 == 0) {  // box full: extend it upward
         h *= 1.05;
         ny = static_cast<int>(h / cell) + 1;
         grid.resize(static_cast<std::size_t>(nx) * ny);
@@ -84,7 +84,10 @@ Assembly random_placement(const Params& p, double width, double height, int coun
         for (int xx = std::max(0, cx - 1); xx <= std::min(nx - 1, cx + 1) && !overlap; ++xx)
           for (int j : grid[static_cast<std::size_t>(yy) * nx + xx]) {
             const double dx = pos(0, j) - x, dy = pos(1, j) - y, s = radius[j] + r;
-            if (dx * dx + dy * dy < s * s) { overlap = true; break; }
+            if (dx * dx + dy * dy < s * s) {
+              overlap = true;
+              break;
+            }
           }
       if (overlap) continue;
       pos(0, i) = x;
@@ -108,7 +111,7 @@ namespace {
 // settle_gravity, trim to the n lowest centres, relaxation under the run's gravity.
 Assembly deposit(const Params& p, double width, AssemblyStats* stats) {
   const int n = p.particles;
-  const int extra = n + std::max(8, n / 15);            // deposit a little more, then trim
+  const int extra = n + std::max(8, n / 15);  // deposit a little more, then trim
   const double loose_height = extra * mean_disc_area() / (0.45 * width);
   Assembly loose = random_placement(p, width, loose_height, extra);
 
@@ -140,7 +143,8 @@ Assembly deposit(const Params& p, double width, AssemblyStats* stats) {
   // 3. Relax under the run's gravity and damping (the contacts unload to their final overlap).
   Simulation relax(deposition_params(p, p.gravity, std::max(p.viscosity, p.settle_viscosity)),
                    trimmed, bare);
-  const double v_relax = 1e-2 * std::sqrt(std::max(p.gravity, p.settle_gravity * 1e-2) * kMaxRadius);
+  const double v_relax =
+      1e-2 * std::sqrt(std::max(p.gravity, p.settle_gravity * 1e-2) * kMaxRadius);
   const long relax_steps = settle_until_rest(relax, v_relax, 30000);
 
   Assembly out;
@@ -153,7 +157,8 @@ Assembly deposit(const Params& p, double width, AssemblyStats* stats) {
     stats->settle_steps += settle_steps;
     stats->relax_steps += relax_steps;
     stats->max_speed = relax.max_free_speed();
-    stats->packing_fraction = 3.14159265358979323846 * out.radius.squaredNorm() / (width * out.thickness);
+    stats->packing_fraction =
+        3.14159265358979323846 * out.radius.squaredNorm() / (width * out.thickness);
   }
   return out;
 }
@@ -169,7 +174,8 @@ double cover_level(const Assembly& a) {
 }
 
 Assembly tiled_assembly(const Assembly& a, int copies) {
-  if (copies < 1) throw std::invalid_argument("copies = " + std::to_string(copies) + ": must be >= 1");
+  if (copies < 1)
+    throw std::invalid_argument("copies = " + std::to_string(copies) + ": must be >= 1");
   const Eigen::Index n = a.radius.size();
   Assembly out;
   out.position.resize(2, n * copies);
@@ -185,14 +191,17 @@ Assembly tiled_assembly(const Assembly& a, int copies) {
   return out;
 }
 
-Assembly build_assembly(const Params& p) { return build_assembly(p, nullptr); }
+Assembly build_assembly(const Params& p) {
+  return build_assembly(p, nullptr);
+}
 
 Assembly build_assembly(const Params& p, AssemblyStats* stats) {
   p.validate();
   // Width from the count: n discs of mean area A fill width * thickness at packing fraction phi.
   const double min_width = kMinCoverWidth;
   const double first_width =
-      std::max(min_width, p.particles * mean_disc_area() / (p.packing_fraction_estimate * p.cover_thickness));
+      std::max(min_width,
+               p.particles * mean_disc_area() / (p.packing_fraction_estimate * p.cover_thickness));
   if (stats) *stats = AssemblyStats{};
   const Assembly first = deposit(p, first_width, stats);
   // The packing fraction depends on the run's gravity (the contacts' overlap under the

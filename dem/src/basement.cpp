@@ -1,5 +1,5 @@
 // Rigid basement geometry: the walls the discs feel and the blocks' outlines and heights that
-// plots and tests read (DESIGN section 3 conventions).
+// plots and tests read (the conventions of docs/ARCHITECTURE.md).
 #include "basement.hpp"
 
 #include <algorithm>
@@ -32,7 +32,8 @@ int segments_now(const Simulation::State& s, Segment out[kWallSegments]) {
 double Simulation::basement_depth() const {
   const double depth = std::max(10.0, 0.25 * s_->thickness);
   if (s_->p.sense == Sense::reverse) return depth;
-  // normal: as far below the hanging-wall top at the run's last step, steps x slip_per_step sin(dip) down
+  // normal: as far below the hanging-wall top at the run's last step, steps x slip_per_step
+  // sin(dip) down
   return depth + s_->p.steps * s_->p.slip_per_step * std::sin(s_->geo.fault_dip_rad);
 }
 
@@ -48,8 +49,9 @@ std::vector<Eigen::Vector2d> Simulation::hanging_wall_outline() const {
   const Geometry& g = s_->geo;
   const double depth = basement_depth();
   const double run = (g.tip_y - (g.basement_top_y - depth)) / std::tan(g.fault_dip_rad);
-  // The block left of the fault, translated along the fault by the signed slip; below, it is drawn down to
-  // y = -depth along the fault line (which passes through (tip_x - run, -depth) for any slip).
+  // The block left of the fault, translated along the fault by the signed slip; below, it is drawn
+  // down to y = -depth along the fault line (which passes through (tip_x - run, -depth) for any
+  // slip).
   const Vec2 off = slip() * g.up_dip();
   return {Vec2(off.x(), g.basement_top_y - depth), Vec2(g.tip_x - run, g.basement_top_y - depth),
           Vec2(g.tip_x, g.tip_y) + off, Vec2(0.0, g.basement_top_y) + off};
@@ -68,12 +70,13 @@ double Simulation::height_above_basement(const Eigen::Vector2d& p) const {
     if (fy <= 0) return p.y() - g.basement_top_y;
     if (fx <= s) return above_hw;
     if (fx < 0) return std::min(above_hw, fy);
-    return p.x() >= g.tip_x ? p.y() - g.basement_top_y : std::hypot(p.x() - g.tip_x, p.y() - g.tip_y);
+    return p.x() >= g.tip_x ? p.y() - g.basement_top_y
+                            : std::hypot(p.x() - g.tip_x, p.y() - g.tip_y);
   }
   if (fy > 0) {
     // hanging-wall side: the block's top is at y = s sin(dip) up to the moved tip (fx <= s)
     if (fx <= s) return p.y() - (g.basement_top_y + s * sn);
-    return std::hypot(fx - s, fy);   // above/beyond the moved tip, outside the block
+    return std::hypot(fx - s, fy);  // above/beyond the moved tip, outside the block
   }
   // footwall side: footwall top at y = 0, exposed hanging-wall fault face for 0 < fx < s
   const double above_fw = p.y() - g.basement_top_y;

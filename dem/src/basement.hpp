@@ -1,8 +1,8 @@
 #pragma once
-// Rigid basement blocks and side walls (DESIGN section 3: X right, Y up, the fault rising to the
-// right through the tip, hanging wall on the left moving by the signed slip s (cos d, sin d):
-// up-dip when s > 0 (reverse), down-dip when s < 0 (normal)).
-// Internal to dem/src; the outlines and heights of the public API are in basement.cpp.
+// Rigid basement blocks and side walls (docs/ARCHITECTURE.md, Conventions: X right, Y up, the fault
+// rising to the right through the tip, hanging wall on the left moving by the signed slip s (cos d,
+// sin d): up-dip when s > 0 (reverse), down-dip when s < 0 (normal)). Internal to dem/src; the
+// outlines and heights of the public API are in basement.cpp.
 #include <Eigen/Core>
 #include <cmath>
 #include <limits>
@@ -12,8 +12,11 @@
 
 namespace tridem::dem {
 
-struct Segment { Eigen::Vector2d a, b; bool include_end = true; };
-inline constexpr int kWallSegments = 5;   // most segments wall_segments returns
+struct Segment {
+  Eigen::Vector2d a, b;
+  bool include_end = true;
+};
+inline constexpr int kWallSegments = 5;  // most segments wall_segments returns
 
 // Basement surfaces and side walls at signed slip s: footwall top, hanging-wall top, exposed
 // fault face (when s != 0: the hanging wall's face above the footwall top when s > 0, the
@@ -26,7 +29,9 @@ int wall_segments(const Geometry& g, double s, double wall_height, Segment out[k
 int segments_now(const Simulation::State& s, Segment out[kWallSegments]);
 
 // Height of the side walls: far above the cover [length].
-inline double wall_height(const Simulation::State& s) { return 10.0 * s.thickness + 100.0; }
+inline double wall_height(const Simulation::State& s) {
+  return 10.0 * s.thickness + 100.0;
+}
 
 // Closest point of segment to p; returns false when the closest point is an excluded end.
 inline bool closest_on_segment(const Segment& sg, double px, double py, double& qx, double& qy) {
@@ -46,7 +51,8 @@ inline bool closest_on_segment(const Segment& sg, double px, double py, double& 
 // Force of the walls on a disc of radius ri at (xi, yi): a wall acts as a contact (pair_law,
 // repulsion only) whose equilibrium separation is the disc's radius, along the normal:
 // K (r_i - d) at distance d < r_i.
-inline Eigen::Vector2d wall_force(double xi, double yi, double ri, double K, const Segment* seg, int nseg) {
+inline Eigen::Vector2d wall_force(double xi, double yi, double ri, double K, const Segment* seg,
+                                  int nseg) {
   double fx = 0, fy = 0;
   for (int w = 0; w < nseg; ++w) {
     double qx, qy;

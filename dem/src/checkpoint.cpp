@@ -27,7 +27,8 @@ std::vector<double> fingerprint(const Params& p, const SetupOptions& o) {
   std::vector<double> fp = trajectory_values(p);
   if (!p.layers.empty()) {
     fp.push_back(static_cast<double>(p.layers.size()));
-    for (const Layer& l : p.layers) fp.insert(fp.end(), {l.thickness, l.breaking_strain, l.spring_constant});
+    for (const Layer& l : p.layers)
+      fp.insert(fp.end(), {l.thickness, l.breaking_strain, l.spring_constant});
     fp.push_back(p.interface_breaking_strain);
   }
   fp.insert(fp.end(), {double(o.bond), double(o.weld), double(o.walls)});
@@ -36,8 +37,12 @@ std::vector<double> fingerprint(const Params& p, const SetupOptions& o) {
 
 struct Writer {
   std::ostream& os;
-  template <class T> void pod(const T& v) { os.write(reinterpret_cast<const char*>(&v), sizeof(T)); }
-  template <class T> void vec(const std::vector<T>& v) {
+  template <class T>
+  void pod(const T& v) {
+    os.write(reinterpret_cast<const char*>(&v), sizeof(T));
+  }
+  template <class T>
+  void vec(const std::vector<T>& v) {
     pod<std::uint64_t>(v.size());
     if (!v.empty()) os.write(reinterpret_cast<const char*>(v.data()), sizeof(T) * v.size());
   }
@@ -58,7 +63,8 @@ struct Writer {
 struct Reader {
   std::istream& is;
   std::uint64_t limit;
-  template <class T> T pod() {
+  template <class T>
+  T pod() {
     T v{};
     is.read(reinterpret_cast<char*>(&v), sizeof(T));
     if (!is) bad_checkpoint("truncated");
@@ -69,7 +75,8 @@ struct Reader {
     if (n > limit) bad_checkpoint("corrupt (array size " + std::to_string(n) + ")");
     return n;
   }
-  template <class T> std::vector<T> vec() {
+  template <class T>
+  std::vector<T> vec() {
     std::vector<T> v(size());
     if (!v.empty()) is.read(reinterpret_cast<char*>(v.data()), sizeof(T) * v.size());
     if (!is) bad_checkpoint("truncated");
@@ -100,21 +107,42 @@ void Simulation::save_checkpoint(std::ostream& os) const {
   w.pod(s.step);
   w.pod(s.thickness);
   w.pod(s.geo);
-  w.mat(s.x); w.mat(s.v); w.mat(s.a); w.mat(s.x0); w.mat(s.xref);
-  w.vecd(s.r); w.vecd(s.m);
-  w.vec(s.kind); w.vec(s.bed); w.vec(s.orig);
-  w.vec(s.bi); w.vec(s.bj); w.vec(s.brest); w.vec(s.bbreak);
-  w.pod(s.nbroken); w.pod(s.max_bonds); w.pod(s.slip_ref); w.pod(s.rebuilds);
-  if (grows(s.p)) {   // a run without growth keeps the format of the runs before growth
-    w.vec(s.deposited_step); w.vec(s.bond_formed_step); w.vec(s.growth_beds);
+  w.mat(s.x);
+  w.mat(s.v);
+  w.mat(s.a);
+  w.mat(s.x0);
+  w.mat(s.xref);
+  w.vecd(s.r);
+  w.vecd(s.m);
+  w.vec(s.kind);
+  w.vec(s.bed);
+  w.vec(s.orig);
+  w.vec(s.bi);
+  w.vec(s.bj);
+  w.vec(s.brest);
+  w.vec(s.bbreak);
+  w.pod(s.nbroken);
+  w.pod(s.max_bonds);
+  w.pod(s.slip_ref);
+  w.pod(s.rebuilds);
+  if (grows(s.p)) {  // a run without growth keeps the format of the runs before growth
+    w.vec(s.deposited_step);
+    w.vec(s.bond_formed_step);
+    w.vec(s.growth_beds);
   }
   w.pod<std::uint64_t>(s.window_starts.size());
-  for (const auto& [step, pos] : s.window_starts) { w.pod(step); w.mat(pos); }
+  for (const auto& [step, pos] : s.window_starts) {
+    w.pod(step);
+    w.mat(pos);
+  }
   if (s.per_pair) {
     os.write(kPerPairMagic, sizeof kPerPairMagic);
-    w.vec(s.layer); w.vecd(s.disc_K); w.vec(s.bstrain); w.vec(s.bK);
+    w.vec(s.layer);
+    w.vecd(s.disc_K);
+    w.vec(s.bstrain);
+    w.vec(s.bK);
   }
-  os.write(kMagic, sizeof kMagic);   // trailer: detects truncation at the very end
+  os.write(kMagic, sizeof kMagic);  // trailer: detects truncation at the very end
   if (!os) throw std::runtime_error("checkpoint: write failed");
 }
 
@@ -122,13 +150,15 @@ Simulation Simulation::load_checkpoint(std::istream& is, const Params& p) {
   p.validate();
   char magic[sizeof kMagic];
   is.read(magic, sizeof magic);
-  if (!is || std::memcmp(magic, kMagic, sizeof magic) != 0) bad_checkpoint("not a tridem DEM checkpoint");
+  if (!is || std::memcmp(magic, kMagic, sizeof magic) != 0)
+    bad_checkpoint("not a tridem DEM checkpoint");
   Reader rd{is, 1ull << 32};
   const std::vector<double> fp = rd.vec<double>();
   // SetupOptions are the last three entries of the fingerprint.
   if (fp.size() < 3) bad_checkpoint("corrupt header");
   SetupOptions opt{fp[fp.size() - 3] != 0, fp[fp.size() - 2] != 0, fp[fp.size() - 1] != 0};
-  if (fp != fingerprint(p, opt)) bad_checkpoint("written with other parameters than the ones given");
+  if (fp != fingerprint(p, opt))
+    bad_checkpoint("written with other parameters than the ones given");
   Simulation sim;
   State& s = *sim.s_;
   s.p = p;
@@ -137,14 +167,28 @@ Simulation Simulation::load_checkpoint(std::istream& is, const Params& p) {
   s.step = rd.pod<long>();
   s.thickness = rd.pod<double>();
   s.geo = rd.pod<Geometry>();
-  s.x = rd.mat(); s.v = rd.mat(); s.a = rd.mat(); s.x0 = rd.mat(); s.xref = rd.mat();
-  s.r = rd.vecd(); s.m = rd.vecd();
-  s.kind = rd.vec<std::int8_t>(); s.bed = rd.vec<int>(); s.orig = rd.vec<int>();
-  s.bi = rd.vec<int>(); s.bj = rd.vec<int>(); s.brest = rd.vec<double>(); s.bbreak = rd.vec<long>();
-  s.nbroken = rd.pod<long>(); s.max_bonds = rd.pod<int>(); s.slip_ref = rd.pod<double>();
+  s.x = rd.mat();
+  s.v = rd.mat();
+  s.a = rd.mat();
+  s.x0 = rd.mat();
+  s.xref = rd.mat();
+  s.r = rd.vecd();
+  s.m = rd.vecd();
+  s.kind = rd.vec<std::int8_t>();
+  s.bed = rd.vec<int>();
+  s.orig = rd.vec<int>();
+  s.bi = rd.vec<int>();
+  s.bj = rd.vec<int>();
+  s.brest = rd.vec<double>();
+  s.bbreak = rd.vec<long>();
+  s.nbroken = rd.pod<long>();
+  s.max_bonds = rd.pod<int>();
+  s.slip_ref = rd.pod<double>();
   s.rebuilds = rd.pod<long>();
   if (grows(p)) {
-    s.deposited_step = rd.vec<long>(); s.bond_formed_step = rd.vec<long>(); s.growth_beds = rd.vec<GrowthBed>();
+    s.deposited_step = rd.vec<long>();
+    s.bond_formed_step = rd.vec<long>();
+    s.growth_beds = rd.vec<GrowthBed>();
   }
   const auto nw = rd.pod<std::uint64_t>();
   if (nw > 100000) bad_checkpoint("corrupt window count");
@@ -155,19 +199,22 @@ Simulation Simulation::load_checkpoint(std::istream& is, const Params& p) {
   is.read(magic, sizeof magic);
   s.per_pair = is && std::memcmp(magic, kPerPairMagic, sizeof magic) == 0;
   if (s.per_pair) {
-    s.layer = rd.vec<int>(); s.disc_K = rd.vecd(); s.bstrain = rd.vec<double>(); s.bK = rd.vec<double>();
+    s.layer = rd.vec<int>();
+    s.disc_K = rd.vecd();
+    s.bstrain = rd.vec<double>();
+    s.bK = rd.vec<double>();
     is.read(magic, sizeof magic);
   }
   if (!is || std::memcmp(magic, kMagic, sizeof magic) != 0) bad_checkpoint("truncated");
   const auto n = static_cast<long>(s.n);
-  if (!s.per_pair) {   // a homogeneous run: every disc and bond of Params' K and eps_b
+  if (!s.per_pair) {  // a homogeneous run: every disc and bond of Params' K and eps_b
     s.layer.assign(s.n, 0);
     s.disc_K = Eigen::VectorXd::Constant(s.n, p.spring_constant);
     s.bstrain.assign(s.bi.size(), p.breaking_strain);
     s.bK.assign(s.bi.size(), p.spring_constant);
   }
-  if (long(s.layer.size()) != n || s.disc_K.size() != n ||
-      s.bstrain.size() != s.bi.size() || s.bK.size() != s.bi.size())
+  if (long(s.layer.size()) != n || s.disc_K.size() != n || s.bstrain.size() != s.bi.size() ||
+      s.bK.size() != s.bi.size())
     bad_checkpoint("inconsistent per-pair strengths");
   if (n <= 0 || s.x.cols() != n || s.v.cols() != n || s.a.cols() != n || s.x0.cols() != n ||
       s.xref.cols() != n || s.r.size() != n || s.m.size() != n || long(s.kind.size()) != n ||
@@ -178,16 +225,18 @@ Simulation Simulation::load_checkpoint(std::istream& is, const Params& p) {
     bad_checkpoint("inconsistent array sizes");
   s.cur.assign(n, -1);
   for (int k = 0; k < s.n; ++k) {
-    if (s.orig[k] < 0 || s.orig[k] >= s.n || s.cur[s.orig[k]] != -1) bad_checkpoint("corrupt permutation");
+    if (s.orig[k] < 0 || s.orig[k] >= s.n || s.cur[s.orig[k]] != -1)
+      bad_checkpoint("corrupt permutation");
     s.cur[s.orig[k]] = k;
   }
   for (std::size_t b = 0; b < s.bi.size(); ++b)
-    if (s.bi[b] < 0 || s.bj[b] < 0 || s.bi[b] >= s.n || s.bj[b] >= s.n) bad_checkpoint("corrupt bond");
+    if (s.bi[b] < 0 || s.bj[b] < 0 || s.bi[b] >= s.n || s.bj[b] >= s.n)
+      bad_checkpoint("corrupt bond");
   s.inv_m = s.m.cwiseInverse();
   set_damping(s);
   index_kinds(s);
   build_list(s);
-  --s.rebuilds;   // restoring the list is not a rebuild of the run
+  --s.rebuilds;  // restoring the list is not a rebuild of the run
   return sim;
 }
 

@@ -50,8 +50,10 @@ void compute_forces_of(Simulation::State& s) {
 }  // namespace
 
 void compute_forces(Simulation::State& s) {
-  if (s.per_pair) compute_forces_of<true>(s);
-  else compute_forces_of<false>(s);
+  if (s.per_pair)
+    compute_forces_of<true>(s);
+  else
+    compute_forces_of<false>(s);
 }
 
 double Simulation::potential_energy() const {
@@ -62,13 +64,14 @@ double Simulation::potential_energy() const {
     e += pair_energy((s.x.col(j) - s.x.col(i)).norm(), s.brest[b], s.bK[b], s.bbreak[b] < 0);
   }
   for (int i : s.free_idx) e += s.m[i] * s.p.gravity * s.x(1, i);
-  for (int b = 0; b + 1 < static_cast<int>(s.block_offset.size()); ++b)   // contacts
+  for (int b = 0; b + 1 < static_cast<int>(s.block_offset.size()); ++b)  // contacts
     for (int k = s.block_offset[b]; k < s.block_offset[b + 1]; ++k) {
       const int i = b * kLanes + (k - s.block_offset[b]) % kLanes, j = s.slot_j[k];
       if (s.slot_bond[k] == -1 && owns_pair(s, i, j))
-        e += pair_energy((s.x.col(j) - s.x.col(i)).norm(), -s.slot_R[k], pair_K(s.disc_K[i], s.disc_K[j]), false);
+        e += pair_energy((s.x.col(j) - s.x.col(i)).norm(), -s.slot_R[k],
+                         pair_K(s.disc_K[i], s.disc_K[j]), false);
     }
-  if (s.opt.walls) {   // a wall is a contact of R = r_i (wall_force)
+  if (s.opt.walls) {  // a wall is a contact of R = r_i (wall_force)
     Segment seg[kWallSegments];
     const int ns = wall_segments(s.geo, slip(), wall_height(s), seg);
     for (int i : s.free_idx)

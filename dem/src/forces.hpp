@@ -15,7 +15,9 @@ namespace tridem::dem {
 static_assert(Lanes::kWidth == 1 || Lanes::kWidth == kLanes, "a vector of lanes is one block");
 
 // Discs of block b (the last block may be partial).
-inline int block_lanes(const Simulation::State& s, int b) { return std::min(kLanes, s.n - b * kLanes); }
+inline int block_lanes(const Simulation::State& s, int b) {
+  return std::min(kLanes, s.n - b * kLanes);
+}
 
 // Calls body(i0, slot0, valid) for each group of Lanes::kWidth discs of block b: first disc i0,
 // its first slot, the mask of lanes that hold discs. Slot rows are kLanes apart.
@@ -30,8 +32,8 @@ template <class Body>
 }
 
 struct LaneForces {
-  Lanes::Real fx, fy;   // [mass length/time^2]
-  bool broke;           // a bond broke in this step
+  Lanes::Real fx, fy;  // [mass length/time^2]
+  bool broke;          // a bond broke in this step
 };
 
 // Sum of the pair forces on the discs i0.. (a lane group, `valid` lanes) at positions x (current
@@ -42,8 +44,10 @@ struct LaneForces {
 // slot_break, the walls use the disc's K; otherwise Params' K and eps_b are broadcast (the
 // homogeneous loop, two loads per slot fewer).
 template <bool kPerPair>
-[[gnu::always_inline]] inline LaneForces lane_forces(Simulation::State& s, const double* __restrict x, int i0, int slot0,
-                                                     Lanes::Mask valid, const Segment* seg, int nseg) {
+[[gnu::always_inline]] inline LaneForces lane_forces(Simulation::State& s,
+                                                     const double* __restrict x, int i0, int slot0,
+                                                     Lanes::Mask valid, const Segment* seg,
+                                                     int nseg) {
   using L = Lanes;
   const L::Real K_all = L::broadcast(s.p.spring_constant), eps = L::broadcast(s.p.breaking_strain);
   const L::Real one = L::broadcast(1.0), tiny = L::broadcast(DBL_MIN);
@@ -61,7 +65,7 @@ template <bool kPerPair>
     L::gather_xy(x, sj, xj, yj);
     const L::Real dx = xj - xi, dy = yj - yi;
     const L::Real r2 = L::max(dx * dx + dy * dy, tiny);
-    const L::Real r = L::sqrt(r2), inv_r = r * (one / r2);   // the divide runs beside the sqrt
+    const L::Real r = L::sqrt(r2), inv_r = r * (one / r2);  // the divide runs beside the sqrt
     const L::Real stored = L::load(sR), R = L::abs(stored);
     const L::Real intact = L::select(L::greater(stored, L::zero()), one, L::zero());
     L::Real K = K_all, break_extension;
@@ -79,7 +83,7 @@ template <bool kPerPair>
       L::store(sR, -R, now_broken);
       broke = true;
     }
-    const L::Real over_r = f.force * inv_r;   // > 0 pulls i towards j
+    const L::Real over_r = f.force * inv_r;  // > 0 pulls i towards j
     fx = fx + over_r * dx;
     fy = fy + over_r * dy;
   }

@@ -18,7 +18,8 @@ namespace tridem::dem {
 
 long growth_event_step(const Params& p, long k) {
   if (!grows(p) || !(p.slip_per_step > 0) || k < 1) return kNever;
-  const double step = std::ceil(static_cast<double>(k) * p.growth_layer / (p.growth_rate * p.slip_per_step));
+  const double step =
+      std::ceil(static_cast<double>(k) * p.growth_layer / (p.growth_rate * p.slip_per_step));
   return step < static_cast<double>(kNever) / 2 ? static_cast<long>(step) : kNever;
 }
 
@@ -31,8 +32,9 @@ namespace {
 
 // The first event k whose step (deposition, or bonding with `bonding`) lies after `step`.
 long first_event_after(const Params& p, long step, bool bonding) {
-  const double per_event = p.growth_layer / (p.growth_rate * p.slip_per_step);   // steps
-  long k = std::max(1L, static_cast<long>((step - (bonding ? p.growth_settle_steps : 0)) / per_event) - 1);
+  const double per_event = p.growth_layer / (p.growth_rate * p.slip_per_step);  // steps
+  long k = std::max(
+      1L, static_cast<long>((step - (bonding ? p.growth_settle_steps : 0)) / per_event) - 1);
   while ((bonding ? growth_bond_step(p, k) : growth_event_step(p, k)) <= step) ++k;
   return k;
 }
@@ -69,7 +71,8 @@ double initial_level(const Simulation::State& s) {
 }
 
 // Appends m discs (radii r, positions x, at rest) to the state: original ids n .. n + m - 1.
-void append_discs(Simulation::State& s, const std::vector<double>& r, const std::vector<Eigen::Vector2d>& x, int bed) {
+void append_discs(Simulation::State& s, const std::vector<double>& r,
+                  const std::vector<Eigen::Vector2d>& x, int bed) {
   const int n = s.n, m = static_cast<int>(r.size()), total = n + m;
   for (Eigen::Matrix2Xd* a : {&s.x, &s.v, &s.a, &s.x0, &s.xref}) a->conservativeResize(2, total);
   for (Eigen::VectorXd* a : {&s.r, &s.m, &s.inv_m, &s.disc_K}) a->conservativeResize(total);
@@ -108,12 +111,13 @@ void deposit(Simulation::State& s, long k) {
   const double w = 2.0 * kMaxRadius + kGap;
   Segment seg[kWallSegments];
   const int nseg = wall_segments(s.geo, slip_at(s, s.step), wall_height(s), seg);
-  const double left = seg[nseg - 2].a.x() + kMaxRadius + kJitter, right = s.geo.width - kMaxRadius - kJitter;
+  const double left = seg[nseg - 2].a.x() + kMaxRadius + kJitter,
+               right = s.geo.width - kMaxRadius - kJitter;
   const int columns = std::max(0, static_cast<int>(std::floor((right - left) / w)) + 1);
   std::vector<double> top(columns, s.geo.basement_top_y), reach(columns, s.geo.basement_top_y);
   for (int i = 0; i < s.n; ++i) {
     const double xi = s.x(0, i), ti = s.x(1, i) + s.r[i];
-    const double span = s.r[i] + kMaxRadius + kJitter;   // columns whose discs it could touch
+    const double span = s.r[i] + kMaxRadius + kJitter;  // columns whose discs it could touch
     for (int c = std::max(0, static_cast<int>(std::ceil((xi - span - left) / w)));
          c < columns && left + c * w < xi + span; ++c) {
       reach[c] = std::max(reach[c], ti);
@@ -121,17 +125,20 @@ void deposit(Simulation::State& s, long k) {
     }
   }
   std::vector<double> cumulative(columns + 1, 0.0);
-  for (int c = 0; c < columns; ++c) cumulative[c + 1] = cumulative[c] + std::max(0.0, level - top[c]) * w;
+  for (int c = 0; c < columns; ++c)
+    cumulative[c + 1] = cumulative[c] + std::max(0.0, level - top[c]) * w;
   const double wanted = p.packing_fraction_estimate * cumulative[columns] / mean_disc_area();
   const int m = 4 * static_cast<int>(std::lround(wanted / 4));
   EventRandom rnd(p.seed, k);
   std::vector<double> radii;
   for (int q = 0; q < m; ++q) radii.push_back(kRadii[q % 4]);
   for (int q = m - 1; q > 0; --q)
-    std::swap(radii[q], radii[static_cast<int>(rnd.uniform() * (q + 1))]);   // Fisher-Yates
+    std::swap(radii[q], radii[static_cast<int>(rnd.uniform() * (q + 1))]);  // Fisher-Yates
   std::vector<Eigen::Vector2d> at;
   for (int c = 0; c < columns && m > 0; ++c) {
-    const auto share = [&](int cc) { return static_cast<int>(std::lround(m * cumulative[cc] / cumulative[columns])); };
+    const auto share = [&](int cc) {
+      return static_cast<int>(std::lround(m * cumulative[cc] / cumulative[columns]));
+    };
     for (int q = 0, count = share(c + 1) - share(c); q < count; ++q) {
       const double y = reach[c] + kMaxRadius + kJitter + q * w;
       at.emplace_back(left + c * w + rnd.jitter(), y + rnd.jitter());
@@ -151,14 +158,14 @@ void deposit(Simulation::State& s, long k) {
 // their positions now become their initial positions (the deposition position of the fit).
 void bond_event(Simulation::State& s, long k) {
   const Params& p = s.p;
-  if (s.deposited_step.empty()) return;   // no event has deposited a disc yet
+  if (s.deposited_step.empty()) return;  // no event has deposited a disc yet
   const long deposited = growth_event_step(p, k);
   const auto deposited_at = [&](int i) { return s.deposited_step[s.orig[i]]; };
   const auto is_new = [&](int i) { return deposited_at(i) == deposited; };
   const double reach = 2.0 * kMaxRadius * (1.0 + p.bond_gap);
   const CellGrid g = make_grid(s.x, reach);
   const CellBins bins = bin_discs(g, s.x);
-  std::vector<std::pair<int, int>> pairs;   // original ids, i < j
+  std::vector<std::pair<int, int>> pairs;  // original ids, i < j
   for (int i = 0; i < s.n; ++i) {
     if (!is_new(i)) continue;
     s.x0.col(i) = s.x.col(i);
@@ -167,7 +174,8 @@ void bond_event(Simulation::State& s, long k) {
       // this event's discs once per pair; later events' discs bond to these at their own turn
       if (j == i || deposited_at(j) > deposited || (is_new(j) && s.orig[j] < s.orig[i])) return;
       const double d = (s.x.col(j) - s.x.col(i)).norm(), sum = s.r[i] + s.r[j];
-      if (d - sum < p.bond_gap * sum) pairs.emplace_back(std::min(s.orig[i], s.orig[j]), std::max(s.orig[i], s.orig[j]));
+      if (d - sum < p.bond_gap * sum)
+        pairs.emplace_back(std::min(s.orig[i], s.orig[j]), std::max(s.orig[i], s.orig[j]));
     });
   }
   if (pairs.empty()) return;
@@ -205,8 +213,11 @@ void advance_growing(Simulation::State& s, long n) {
   while (s.step < end) {
     advance_steps(s, std::min(end, next_growth_step(s.p, s.step)) - s.step);
     // deposition first, so that with growth_settle_steps = 0 an event bonds at once
-    for (long k = first_event_after(s.p, s.step - 1, false); growth_event_step(s.p, k) == s.step; ++k) deposit(s, k);
-    for (long k = first_event_after(s.p, s.step - 1, true); growth_bond_step(s.p, k) == s.step; ++k) bond_event(s, k);
+    for (long k = first_event_after(s.p, s.step - 1, false); growth_event_step(s.p, k) == s.step;
+         ++k)
+      deposit(s, k);
+    for (long k = first_event_after(s.p, s.step - 1, true); growth_bond_step(s.p, k) == s.step; ++k)
+      bond_event(s, k);
   }
 }
 
@@ -218,6 +229,8 @@ std::vector<long> Simulation::deposited_steps() const {
 std::vector<long> Simulation::bond_formed_steps() const {
   return s_->bond_formed_step.empty() ? std::vector<long>(s_->bi.size(), -1) : s_->bond_formed_step;
 }
-std::vector<GrowthBed> Simulation::growth_beds() const { return s_->growth_beds; }
+std::vector<GrowthBed> Simulation::growth_beds() const {
+  return s_->growth_beds;
+}
 
 }  // namespace tridem::dem

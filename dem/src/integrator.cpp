@@ -35,8 +35,9 @@ void index_mass_classes(Simulation::State& s) {
   s.class_damp_explicit.clear();
   s.class_damp_implicit.clear();
   for (int i = 0; i < s.n; ++i) {
-    const auto [it, added] = classes.try_emplace(
-        {bits(s.inv_m[i]), bits(s.damp_explicit[i]), bits(s.damp_implicit[i])}, static_cast<int>(classes.size()));
+    const auto [it, added] =
+        classes.try_emplace({bits(s.inv_m[i]), bits(s.damp_explicit[i]), bits(s.damp_implicit[i])},
+                            static_cast<int>(classes.size()));
     if (added) {
       s.class_inv_m.push_back(s.inv_m[i]);
       s.class_damp_explicit.push_back(s.damp_explicit[i]);
@@ -46,12 +47,14 @@ void index_mass_classes(Simulation::State& s) {
   }
   s.mass_classes = static_cast<int>(classes.size());
   const auto padded = static_cast<std::size_t>(std::max(s.mass_classes, kMassTableMin));
-  for (auto* t : {&s.class_inv_m, &s.class_damp_explicit, &s.class_damp_implicit}) t->resize(padded, 0.0);
+  for (auto* t : {&s.class_inv_m, &s.class_damp_explicit, &s.class_damp_implicit})
+    t->resize(padded, 0.0);
 }
 
 void place_welded(Simulation::State& s) {
   const Eigen::Vector2d dir = s.geo.up_dip();
-  const Eigen::Vector2d hw_offset = slip_at(s, s.step) * dir, hw_velocity = slip_sign(s.p.sense) * s.p.slip_per_step / s.p.dt * dir;
+  const Eigen::Vector2d hw_offset = slip_at(s, s.step) * dir,
+                        hw_velocity = slip_sign(s.p.sense) * s.p.slip_per_step / s.p.dt * dir;
   for (int i : s.welded_idx) {
     const bool hw = s.kind[i] == static_cast<std::int8_t>(Kind::welded_hanging_wall);
     s.x.col(i) = hw ? Eigen::Vector2d(s.x0.col(i) + hw_offset) : Eigen::Vector2d(s.x0.col(i));
@@ -65,7 +68,8 @@ namespace {
 // First half kick (explicit damping) and drift, v += dt/2 (a - nu v / m), x += dt v, of one
 // coordinate of a disc or of a vector of lanes.
 template <class Real>
-[[gnu::always_inline]] inline void half_kick_drift(Real& v, Real& x, Real a, Real damp, Real h, Real dt) {
+[[gnu::always_inline]] inline void half_kick_drift(Real& v, Real& x, Real a, Real damp, Real h,
+                                                   Real dt) {
   v = v + h * (a - damp * v);
   x = x + dt * v;
 }
@@ -83,8 +87,8 @@ void thread_blocks(const Simulation::State& s, int t, int nt, int& b0, int& b1) 
   b1 = t + 1 == nt ? static_cast<int>(end.size()) : first_after(t + 1);
 }
 
-// The rigid blocks' positions at a step: hanging-wall discs at x0 + signed slip (cos, sin) dip, footwall
-// discs at x0.
+// The rigid blocks' positions at a step: hanging-wall discs at x0 + signed slip (cos, sin) dip,
+// footwall discs at x0.
 struct WeldedMotion {
   double offx, offy;
   WeldedMotion(const Simulation::State& s, long step) {
@@ -96,23 +100,25 @@ struct WeldedMotion {
 
 // What one step's per-disc pass reads and writes (current order, x y interleaved).
 struct StepArrays {
-  const double* xc;          // positions at this step (all discs)
-  double* xn;                // positions at the next step (drift), own blocks only
+  const double* xc;  // positions at this step (all discs)
+  double* xn;        // positions at the next step (drift), own blocks only
   double* v;
   double* a;
   const double* xref;
   const double* x0;
-  const std::int32_t* mass_class;   // State::mass_class (the tables: StepConstants)
+  const std::int32_t* mass_class;  // State::mass_class (the tables: StepConstants)
   const std::int8_t* kind;
 };
 
 StepArrays step_arrays(Simulation::State& s, const double* xc, double* xn) {
-  return {xc, xn, s.v.data(), s.a.data(), s.xref.data(), s.x0.data(), s.mass_class.data(), s.kind.data()};
+  return {xc,           xn, s.v.data(), s.a.data(), s.xref.data(), s.x0.data(), s.mass_class.data(),
+          s.kind.data()};
 }
 
 // Squared displacement (px, py) - (rx, ry): the one expression of the list's displacement test,
 // whether it runs in the step's pass or after it (exact_displacement2).
-[[gnu::always_inline]] inline Lanes::Real displacement2(Lanes::Real px, Lanes::Real py, Lanes::Real rx, Lanes::Real ry) {
+[[gnu::always_inline]] inline Lanes::Real displacement2(Lanes::Real px, Lanes::Real py,
+                                                        Lanes::Real rx, Lanes::Real ry) {
   const Lanes::Real dx = px - rx, dy = py - ry;
   return dx * dx + dy * dy;
 }
@@ -124,8 +130,11 @@ struct StepConstants {
   Lanes::Real dt, h, g, offx, offy;
   Lanes::Table inv_m, damp_explicit, damp_implicit;
   StepConstants(const Simulation::State& s, const WeldedMotion& next)
-      : dt(Lanes::broadcast(s.p.dt)), h(Lanes::broadcast(0.5 * s.p.dt)), g(Lanes::broadcast(s.p.gravity)),
-        offx(Lanes::broadcast(next.offx)), offy(Lanes::broadcast(next.offy)),
+      : dt(Lanes::broadcast(s.p.dt)),
+        h(Lanes::broadcast(0.5 * s.p.dt)),
+        g(Lanes::broadcast(s.p.gravity)),
+        offx(Lanes::broadcast(next.offx)),
+        offy(Lanes::broadcast(next.offy)),
         inv_m(Lanes::table(s.class_inv_m.data(), s.mass_classes)),
         damp_explicit(Lanes::table(s.class_damp_explicit.data(), s.mass_classes)),
         damp_implicit(Lanes::table(s.class_damp_implicit.data(), s.mass_classes)) {}
@@ -138,9 +147,10 @@ struct StepConstants {
 // The one code path of both the first step of advance() and the fused steps, so chunked and
 // straight runs agree bitwise.
 template <bool kExact>
-[[gnu::always_inline]] inline void kick_drift(const StepArrays& q, const StepConstants& c, int i0, Lanes::Mask valid,
-                                              Lanes::Mask free, Lanes::Real ax, Lanes::Real ay, Lanes::Real& vx,
-                                              Lanes::Real& vy, Lanes::Real& max_d2) {
+[[gnu::always_inline]] inline void kick_drift(const StepArrays& q, const StepConstants& c, int i0,
+                                              Lanes::Mask valid, Lanes::Mask free, Lanes::Real ax,
+                                              Lanes::Real ay, Lanes::Real& vx, Lanes::Real& vy,
+                                              Lanes::Real& max_d2) {
   using L = Lanes;
   const L::Real de = L::lookup(c.damp_explicit, q.mass_class + i0, valid);
   L::Real px, py, rx, ry;
@@ -148,8 +158,9 @@ template <bool kExact>
   const L::Real px0 = px, py0 = py;
   half_kick_drift(vx, px, ax, de, c.h, c.dt);
   half_kick_drift(vy, py, ay, de, c.h, c.dt);
-  if (free != valid) [[unlikely]] {   // welded discs sort last in their column: few groups hold any
-    const L::Mask hanging = L::kind_is(q.kind + i0, static_cast<std::int8_t>(Kind::welded_hanging_wall), valid);
+  if (free != valid) [[unlikely]] {  // welded discs sort last in their column: few groups hold any
+    const L::Mask hanging =
+        L::kind_is(q.kind + i0, static_cast<std::int8_t>(Kind::welded_hanging_wall), valid);
     L::Real wx, wy;
     L::load_xy(q.x0 + 2 * i0, valid, wx, wy);
     px = L::select(free, px, L::select(hanging, wx + c.offx, wx));
@@ -177,8 +188,9 @@ void step_block(Simulation::State& s, const StepArrays& q, const StepConstants& 
     const LaneForces f = lane_forces<kPerPair>(s, q.xc, i0, slot0, valid, seg, nseg);
     broke |= f.broke;
     const L::Mask free = L::kind_is(q.kind + i0, static_cast<std::int8_t>(Kind::free), valid);
-    const L::Real inv_m = L::lookup(c.inv_m, q.mass_class + i0, valid), di = L::lookup(c.damp_implicit, q.mass_class + i0, valid);
-    const L::Real ax = f.fx * inv_m, ay = f.fy * inv_m - c.g;   // eq. 3: gravity along -y
+    const L::Real inv_m = L::lookup(c.inv_m, q.mass_class + i0, valid),
+                  di = L::lookup(c.damp_implicit, q.mass_class + i0, valid);
+    const L::Real ax = f.fx * inv_m, ay = f.fy * inv_m - c.g;  // eq. 3: gravity along -y
     // a is read only after advance() returns (the next advance's first half kick, forces(),
     // checkpoints): the fused steps hand it on in registers, so only the last step stores it
     if constexpr (!kDrift) L::store_xy(q.a + 2 * i0, ax, ay, free);
@@ -189,7 +201,8 @@ void step_block(Simulation::State& s, const StepArrays& q, const StepConstants& 
     if constexpr (kDrift) kick_drift<kExact>(q, c, i0, valid, free, ax, ay, vx, vy, max_d2);
     L::store_xy(q.v + 2 * i0, vx, vy, free);
   });
-  if (broke) [[unlikely]] record_breaks(s, b, step);
+  if (broke) [[unlikely]]
+    record_breaks(s, b, step);
 }
 
 // Software prefetch of block b's streams (its slots, positions, velocities, mass classes; the
@@ -198,18 +211,22 @@ void step_block(Simulation::State& s, const StepArrays& q, const StepConstants& 
 // stepped. Beyond the caches the step otherwise waits on memory: measured (docs/dem.md
 // "Benchmark", "Software prefetch", 1 thread) 379,200 discs 0.96-1.06e8 -> 1.20-1.28e8
 // particle-steps/s, 1,516,800 discs 6.0-6.5e7 -> 8.6-9.2e7; at 5,925 discs it cost 6 % (1 and
-// 2 threads), at 23,700 nothing, so only models of at least kPrefetchMinDiscs discs prefetch. Every stream counts: without x0,
-// its load held a fifth of the 1.5M-disc step's time (perf), 1.17e8 against 1.29e8 with it
-// (docs/dem.md "Benchmark"). A hint only: the numbers are the same (tested bitwise).
-constexpr int kPrefetchBlocks = 8;   // 4: +10 %, 8: +25 %, 16: +20 % at 379,200 discs
+// 2 threads), at 23,700 nothing, so only models of at least kPrefetchMinDiscs discs prefetch. Every
+// stream counts: without x0, its load held a fifth of the 1.5M-disc step's time (perf), 1.17e8
+// against 1.29e8 with it (docs/dem.md "Benchmark"). A hint only: the numbers are the same (tested
+// bitwise).
+constexpr int kPrefetchBlocks = 8;  // 4: +10 %, 8: +25 %, 16: +20 % at 379,200 discs
 constexpr int kPrefetchMinDiscs = 50000;
-[[gnu::always_inline]] inline void prefetch_block(const Simulation::State& s, const StepArrays& q, int b, bool exact) {
+[[gnu::always_inline]] inline void prefetch_block(const Simulation::State& s, const StepArrays& q,
+                                                  int b, bool exact) {
   constexpr std::size_t kLine = 64;
   auto read = [](const void* p, std::size_t bytes) {
-    for (std::size_t o = 0; o < bytes; o += kLine) __builtin_prefetch(static_cast<const char*>(p) + o, 0, 0);
+    for (std::size_t o = 0; o < bytes; o += kLine)
+      __builtin_prefetch(static_cast<const char*>(p) + o, 0, 0);
   };
   auto write = [](const void* p, std::size_t bytes) {
-    for (std::size_t o = 0; o < bytes; o += kLine) __builtin_prefetch(static_cast<const char*>(p) + o, 1, 0);
+    for (std::size_t o = 0; o < bytes; o += kLine)
+      __builtin_prefetch(static_cast<const char*>(p) + o, 1, 0);
   };
   const int s0 = s.block_offset[b], s1 = s.block_offset[b + 1], i0 = b * kLanes;
   const auto slots = static_cast<std::size_t>(s1 - s0);
@@ -226,14 +243,18 @@ constexpr int kPrefetchMinDiscs = 50000;
 // Step of blocks [b0, b1); the last step of advance() leaves the next drift to the next call.
 // exact: the displacement test of this step's drift reads the reference positions (kick_drift).
 template <bool kPerPair>
-void step_blocks(Simulation::State& s, const StepArrays& q, const StepConstants& c, int b0, int b1, long step,
-                 const Segment* seg, int nseg, bool last, bool exact, Lanes::Real& max_d2) {
+void step_blocks(Simulation::State& s, const StepArrays& q, const StepConstants& c, int b0, int b1,
+                 long step, const Segment* seg, int nseg, bool last, bool exact,
+                 Lanes::Real& max_d2) {
   const bool prefetch = s.n >= kPrefetchMinDiscs;
   for (int b = b0; b < b1; ++b) {
     if (prefetch && b + kPrefetchBlocks < b1) prefetch_block(s, q, b + kPrefetchBlocks, exact);
-    if (last) step_block<false, kPerPair, true>(s, q, c, b, step, seg, nseg, max_d2);
-    else if (exact) step_block<true, kPerPair, true>(s, q, c, b, step, seg, nseg, max_d2);
-    else step_block<true, kPerPair, false>(s, q, c, b, step, seg, nseg, max_d2);
+    if (last)
+      step_block<false, kPerPair, true>(s, q, c, b, step, seg, nseg, max_d2);
+    else if (exact)
+      step_block<true, kPerPair, true>(s, q, c, b, step, seg, nseg, max_d2);
+    else
+      step_block<true, kPerPair, false>(s, q, c, b, step, seg, nseg, max_d2);
   }
 }
 
@@ -303,7 +324,7 @@ void advance_steps(Simulation::State& s, long n) {
   constexpr int kPad = 8;
   std::vector<double> max_disp(2 * kPad * static_cast<std::size_t>(threads), 0.0);
   const long first = s.step;
-  bool in_next = false;   // whether the current positions are in s.x_next (swapped at the end)
+  bool in_next = false;  // whether the current positions are in s.x_next (swapped at the end)
 #pragma omp parallel num_threads(threads)
   {
     const int nt = omp_get_num_threads(), t = omp_get_thread_num();
@@ -313,9 +334,10 @@ void advance_steps(Simulation::State& s, long n) {
     double* xn = s.x_next.data();
     double slip_ref = s.slip_ref;
     long step = first;
-    max_disp[kPad * 2 * t] = first_kick_drift(s, b0, b1, StepConstants(s, WeldedMotion(s, step + 1)));
-    double bound = std::sqrt(max_disp[kPad * 2 * t]);   // of this thread's discs' |x - xref|
-    double last_drift = 0;                               // the largest displacement of the last drift
+    max_disp[kPad * 2 * t] =
+        first_kick_drift(s, b0, b1, StepConstants(s, WeldedMotion(s, step + 1)));
+    double bound = std::sqrt(max_disp[kPad * 2 * t]);  // of this thread's discs' |x - xref|
+    double last_drift = 0;                             // the largest displacement of the last drift
     int parity = 0;
     bool swapped = false;
 #pragma omp barrier
@@ -343,10 +365,13 @@ void advance_steps(Simulation::State& s, long n) {
       const StepArrays q = step_arrays(s, xc, xn);
       const StepConstants c(s, WeldedMotion(s, step + 1));
       const bool last = it + 1 == n;
-      const bool exact = bound + 2 * last_drift >= exact_from;   // likely to reach the margin: measure
+      const bool exact =
+          bound + 2 * last_drift >= exact_from;  // likely to reach the margin: measure
       Lanes::Real d2 = Lanes::zero();
-      if (s.per_pair) step_blocks<true>(s, q, c, b0, b1, step, seg, nseg, last, exact, d2);
-      else step_blocks<false>(s, q, c, b0, b1, step, seg, nseg, last, exact, d2);
+      if (s.per_pair)
+        step_blocks<true>(s, q, c, b0, b1, step, seg, nseg, last, exact, d2);
+      else
+        step_blocks<false>(s, q, c, b0, b1, step, seg, nseg, last, exact, d2);
       double reported = Lanes::max_of(d2);
       if (!last && exact) {
         bound = std::sqrt(reported);
@@ -376,8 +401,10 @@ void advance_steps(Simulation::State& s, long n) {
 
 void Simulation::advance(long n) {
   if (n < 0) throw std::invalid_argument("advance n = " + std::to_string(n) + ": must be >= 0");
-  if (grows(s_->p)) advance_growing(*s_, n);
-  else advance_steps(*s_, n);
+  if (grows(s_->p))
+    advance_growing(*s_, n);
+  else
+    advance_steps(*s_, n);
 }
 
 }  // namespace tridem::dem

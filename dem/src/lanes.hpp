@@ -13,8 +13,8 @@
 
 #include "dem/force_law.hpp"
 
-#if defined(__AVX512F__) && defined(__AVX512DQ__) && defined(__AVX512BW__) && defined(__AVX512VL__) && \
-    defined(__BMI2__)
+#if defined(__AVX512F__) && defined(__AVX512DQ__) && defined(__AVX512BW__) && \
+    defined(__AVX512VL__) && defined(__BMI2__)
 #include <immintrin.h>
 #define TRIDEM_VECTOR_LANES 1
 #endif
@@ -49,7 +49,9 @@ struct ScalarLanes : ScalarMath {
     const double* values;
   };
   static Table table(const double* values, int) { return {values}; }
-  static Real lookup(const Table& t, const std::int32_t* index, Mask m) { return m ? t.values[*index] : 0.0; }
+  static Real lookup(const Table& t, const std::int32_t* index, Mask m) {
+    return m ? t.values[*index] : 0.0;
+  }
   static Mask kind_is(const std::int8_t* kind, std::int8_t k, Mask m) { return m && *kind == k; }
   static Mask not_equal(Real a, Real b) { return a != b; }
   static bool any(Mask m) { return m; }
@@ -62,7 +64,7 @@ struct ScalarLanes : ScalarMath {
 #ifdef TRIDEM_VECTOR_LANES
 struct VectorLanes {
   static constexpr int kWidth = 8;
-  typedef double Real __attribute__((vector_size(64)));   // + - * / act lane by lane (GCC, Clang)
+  typedef double Real __attribute__((vector_size(64)));  // + - * / act lane by lane (GCC, Clang)
   using Mask = __mmask8;
   static Mask lanes(int count) { return static_cast<Mask>(count >= 8 ? 0xFF : (1u << count) - 1u); }
   static Real zero() { return _mm512_setzero_pd(); }
@@ -81,9 +83,12 @@ struct VectorLanes {
   }
   static void store_xy(double* xy, Real x, Real y, Mask m) {
     const __mmask16 e = pairs(m);
-    _mm512_mask_storeu_pd(xy, static_cast<Mask>(e), _mm512_permutex2var_pd(x, _mm512_setr_epi64(0, 8, 1, 9, 2, 10, 3, 11), y));
-    _mm512_mask_storeu_pd(xy + 8, static_cast<Mask>(e >> 8),
-                          _mm512_permutex2var_pd(x, _mm512_setr_epi64(4, 12, 5, 13, 6, 14, 7, 15), y));
+    _mm512_mask_storeu_pd(
+        xy, static_cast<Mask>(e),
+        _mm512_permutex2var_pd(x, _mm512_setr_epi64(0, 8, 1, 9, 2, 10, 3, 11), y));
+    _mm512_mask_storeu_pd(
+        xy + 8, static_cast<Mask>(e >> 8),
+        _mm512_permutex2var_pd(x, _mm512_setr_epi64(4, 12, 5, 13, 6, 14, 7, 15), y));
   }
   static void gather_xy(const double* xy, const int* j, Real& x, Real& y) {
     // eight 16-byte loads: faster here than two vgatherdpd (docs/dem.md, Speed)
@@ -124,7 +129,8 @@ struct VectorLanes {
   static Mask not_equal(Real a, Real b) { return _mm512_cmp_pd_mask(a, b, _CMP_NEQ_UQ); }
   static Real select(Mask m, Real a, Real b) { return _mm512_mask_blend_pd(m, b, a); }
   static bool any(Mask m) { return m != 0; }
-  // maskz forms: the plain ones pass _mm512_undefined_pd(), which GCC 12 -Wmaybe-uninitialized flags
+  // maskz forms: the plain ones pass _mm512_undefined_pd(), which GCC 12 -Wmaybe-uninitialized
+  // flags
   static Real sqrt(Real a) { return _mm512_maskz_sqrt_pd(0xFF, a); }
   static Real max(Real a, Real b) { return _mm512_maskz_max_pd(0xFF, a, b); }
   static Real abs(Real a) { return _mm512_abs_pd(a); }

@@ -1,5 +1,5 @@
 // Neighbours: cell grid, counting-sort binning, spatial renumbering, pair-list build; and the
-// all-pairs contact search the tests check the list against (DESIGN section 2, "keep an
+// all-pairs contact search the tests check the list against (docs/dem.md, "keep an
 // all-pairs twin for tests").
 #include "neighbours.hpp"
 
@@ -52,8 +52,12 @@ void permute(std::vector<T>& v, const std::vector<int>& new_to_old) {
   for (std::size_t k = 0; k < new_to_old.size(); ++k) out[k] = v[new_to_old[k]];
   v.swap(out);
 }
-void permute(Eigen::Matrix2Xd& m, const std::vector<int>& new_to_old) { m = Eigen::Matrix2Xd(m(Eigen::all, new_to_old)); }
-void permute(Eigen::VectorXd& m, const std::vector<int>& new_to_old) { m = Eigen::VectorXd(m(new_to_old)); }
+void permute(Eigen::Matrix2Xd& m, const std::vector<int>& new_to_old) {
+  m = Eigen::Matrix2Xd(m(Eigen::all, new_to_old));
+}
+void permute(Eigen::VectorXd& m, const std::vector<int>& new_to_old) {
+  m = Eigen::VectorXd(m(new_to_old));
+}
 
 // Renumbers the discs column of cells by column of cells, so that neighbours are near in memory;
 // within a column, by their partner count at the last build (most first), so that the eight
@@ -64,8 +68,9 @@ void renumber(Simulation::State& s) {
   const CellGrid g = make_grid(s.x, 2.0 * kMaxRadius + s.p.skin);
   const CellBins bins = bin_discs(g, s.x);
   std::vector<int> new_to_old = bins.members;
-  for (int cx = 0; cx < g.nx; ++cx)   // a column's discs are one run of the cell order
-    std::stable_sort(new_to_old.begin() + bins.start[g.index(cx, 0)], new_to_old.begin() + bins.start[g.index(cx + 1, 0)],
+  for (int cx = 0; cx < g.nx; ++cx)  // a column's discs are one run of the cell order
+    std::stable_sort(new_to_old.begin() + bins.start[g.index(cx, 0)],
+                     new_to_old.begin() + bins.start[g.index(cx + 1, 0)],
                      [&](int a, int b) { return s.partners[a] > s.partners[b]; });
   permute(s.x, new_to_old);
   permute(s.v, new_to_old);
@@ -120,12 +125,20 @@ void build_list(Simulation::State& s) {
   for (auto* v : {&pi, &pj, &pbond}) v->reserve(nb + n);
   pR.reserve(nb + n);
   auto add_pair = [&](int i, int j, double signed_R, int bond) {
-    pi.push_back(i); pj.push_back(j); pR.push_back(signed_R); pbond.push_back(bond);
+    pi.push_back(i);
+    pj.push_back(j);
+    pR.push_back(signed_R);
+    pbond.push_back(bond);
   };
   // per_pair: a pair's K (the bond's, or the discs' series constant) and break extension eps_b R
-  const auto K_of = [&](int q) { return pbond[q] >= 0 ? s.bK[pbond[q]] : pair_K(s.disc_K[pi[q]], s.disc_K[pj[q]]); };
-  const auto break_of = [&](int q) { return pbond[q] >= 0 ? s.bstrain[pbond[q]] * s.brest[pbond[q]] : 0.0; };
-  for (int b = 0; b < nb; ++b) add_pair(s.cur[s.bi[b]], s.cur[s.bj[b]], s.bbreak[b] < 0 ? s.brest[b] : -s.brest[b], b);
+  const auto K_of = [&](int q) {
+    return pbond[q] >= 0 ? s.bK[pbond[q]] : pair_K(s.disc_K[pi[q]], s.disc_K[pj[q]]);
+  };
+  const auto break_of = [&](int q) {
+    return pbond[q] >= 0 ? s.bstrain[pbond[q]] * s.brest[pbond[q]] : 0.0;
+  };
+  for (int b = 0; b < nb; ++b)
+    add_pair(s.cur[s.bi[b]], s.cur[s.bj[b]], s.bbreak[b] < 0 ? s.brest[b] : -s.brest[b], b);
 
   const CellGrid g = make_grid(s.xref, 2.0 * kMaxRadius + skin);
   const CellBins bins = bin_discs(g, s.xref);
@@ -156,9 +169,10 @@ void build_list(Simulation::State& s) {
   s.block_work_end.assign(nblocks, 0);
   long work = 0;
   for (int b = 0; b < nblocks; ++b) {
-    const int longest = *std::max_element(count.begin() + b * kLanes, count.begin() + (b + 1) * kLanes);
+    const int longest =
+        *std::max_element(count.begin() + b * kLanes, count.begin() + (b + 1) * kLanes);
     s.block_offset[b + 1] = s.block_offset[b] + longest * kLanes;
-    work += longest + 1;   // slots, plus the lanes' own update
+    work += longest + 1;  // slots, plus the lanes' own update
     s.block_work_end[b] = work;
   }
   const int nslots = s.block_offset[nblocks];
@@ -168,7 +182,8 @@ void build_list(Simulation::State& s) {
   s.slot_K.assign(s.per_pair ? nslots : 0, 0.0);
   s.slot_break.assign(s.per_pair ? nslots : 0, 0.0);
   for (int b = 0; b < nblocks; ++b)
-    for (int k = s.block_offset[b]; k < s.block_offset[b + 1]; ++k) s.slot_j[k] = std::min(b * kLanes + (k - s.block_offset[b]) % kLanes, n - 1);
+    for (int k = s.block_offset[b]; k < s.block_offset[b + 1]; ++k)
+      s.slot_j[k] = std::min(b * kLanes + (k - s.block_offset[b]) % kLanes, n - 1);
   std::fill(count.begin(), count.end(), 0);
   auto add_slot = [&](int i, int j, int q) {
     const int b = i / kLanes, k = s.block_offset[b] + count[i]++ * kLanes + i % kLanes;
@@ -246,7 +261,8 @@ std::vector<std::pair<int, int>> Simulation::overlapping_contacts_verlet() const
   for (int b = 0; b + 1 < static_cast<int>(s.block_offset.size()); ++b)
     for (int k = s.block_offset[b]; k < s.block_offset[b + 1]; ++k) {
       const int i = b * kLanes + (k - s.block_offset[b]) % kLanes, j = s.slot_j[k];
-      if (s.slot_bond[k] == -1 && owns_pair(s, i, j) && (s.x.col(j) - s.x.col(i)).norm() < -s.slot_R[k]) {
+      if (s.slot_bond[k] == -1 && owns_pair(s, i, j) &&
+          (s.x.col(j) - s.x.col(i)).norm() < -s.slot_R[k]) {
         const int a = s.orig[i], c = s.orig[j];
         out.emplace_back(std::min(a, c), std::max(a, c));
       }

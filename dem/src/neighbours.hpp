@@ -1,5 +1,5 @@
 #pragma once
-// Neighbours (DESIGN section 6): a cell grid with counting-sort binning, spatial renumbering of
+// Neighbours (docs/dem.md, Speed): a cell grid with counting-sort binning, spatial renumbering of
 // the discs at every list build, and the half pair list with a skin. Internal to dem/src.
 #include <Eigen/Core>
 #include <algorithm>
@@ -40,7 +40,8 @@ void for_each_near(const CellGrid& g, const CellBins& bins, int c, F&& f) {
   const int cx = c / g.ny, cy = c % g.ny;
   const int y_lo = std::max(0, cy - 1), y_hi = std::min(g.ny - 1, cy + 1);
   for (int xx = std::max(0, cx - 1); xx <= std::min(g.nx - 1, cx + 1); ++xx)
-    for (int q = bins.start[g.index(xx, y_lo)]; q < bins.start[g.index(xx, y_hi) + 1]; ++q) f(bins.members[q]);
+    for (int q = bins.start[g.index(xx, y_lo)]; q < bins.start[g.index(xx, y_hi) + 1]; ++q)
+      f(bins.members[q]);
 }
 
 // free_idx and welded_idx from kind, in index order.

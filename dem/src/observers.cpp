@@ -16,8 +16,8 @@ TipSample FaultTipTracker::sample(const Simulation& sim) {
   // Root: the basement corner on the fault (the moved hanging-wall tip; normal: the footwall's).
   const Eigen::Vector2d corner = g.fault_corner(s);
   const double tx = corner.x(), ty = corner.y();
-  std::vector<double> along;   // fault-parallel coordinate of broken-bond midpoints in the band
-  for (int k : sim.broken_bonds()) {   // every tip_every steps: no copy of all positions and bonds
+  std::vector<double> along;  // fault-parallel coordinate of broken-bond midpoints in the band
+  for (int k : sim.broken_bonds()) {  // every tip_every steps: no copy of all positions and bonds
     const auto [i, j] = sim.bond(k);
     const Eigen::Vector2d xi = sim.position(i), xj = sim.position(j);
     const double mx = 0.5 * (xi.x() + xj.x()) - tx;

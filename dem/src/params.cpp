@@ -30,11 +30,16 @@ std::string number(double v) {
 
 bool Rule::holds(double v) const {
   switch (test) {
-    case Test::none: return true;
-    case Test::greater: return v > lo && v <= hi;
-    case Test::at_least: return v >= lo;
-    case Test::positive: return std::isfinite(v) && v > 0 && v <= hi;
-    case Test::non_negative: return std::isfinite(v) && v >= 0;
+    case Test::none:
+      return true;
+    case Test::greater:
+      return v > lo && v <= hi;
+    case Test::at_least:
+      return v >= lo;
+    case Test::positive:
+      return std::isfinite(v) && v > 0 && v <= hi;
+    case Test::non_negative:
+      return std::isfinite(v) && v >= 0;
     case Test::interval:
       return (open == '[' ? v >= lo : v > lo) && (close == ']' ? v <= hi : v < hi);
   }
@@ -44,22 +49,31 @@ bool Rule::holds(double v) const {
 std::string Rule::text(double v) const {
   const std::string why = note.empty() ? std::string() : " " + std::string(note);
   switch (test) {
-    case Test::none: return {};
-    case Test::greater: return v > lo ? "must be <= " + number(hi) + why : "must be > " + number(lo);
-    case Test::at_least: return "must be >= " + number(lo);
+    case Test::none:
+      return {};
+    case Test::greater:
+      return v > lo ? "must be <= " + number(hi) + why : "must be > " + number(lo);
+    case Test::at_least:
+      return "must be >= " + number(lo);
     case Test::positive:
       if (std::isfinite(v) && v > 0) return "must be <= " + number(hi) + why;
       return "must be a finite number > 0";
-    case Test::non_negative: return "must be a finite number >= 0";
+    case Test::non_negative:
+      return "must be a finite number >= 0";
     case Test::interval:
-      return "must lie in " + std::string(1, open) + number(lo) + ", " + number(hi) + std::string(1, close) + why;
+      return "must lie in " + std::string(1, open) + number(lo) + ", " + number(hi) +
+             std::string(1, close) + why;
   }
   return {};
 }
 
-double Params::disc_mass(double r) const { return unit_mass ? 1.0 : density * std::numbers::pi * r * r; }
+double Params::disc_mass(double r) const {
+  return unit_mass ? 1.0 : density * std::numbers::pi * r * r;
+}
 
-double Params::min_mass() const { return disc_mass(kRadii[0]); }
+double Params::min_mass() const {
+  return disc_mass(kRadii[0]);
+}
 
 double mean_disc_area() {
   double s = 0;
@@ -73,7 +87,8 @@ double Params::stiffest_spring_constant() const {
   return K;
 }
 
-// The critical step of the lightest disc on the stiffest springs (force_law.hpp: 2 / sqrt(z K / m_min)).
+// The critical step of the lightest disc on the stiffest springs (force_law.hpp: 2 / sqrt(z K /
+// m_min)).
 double Params::critical_dt(int max_coordination) const {
   return dem::critical_dt(max_coordination, stiffest_spring_constant(), min_mass());
 }
@@ -83,8 +98,9 @@ void check_stable_dt(const Params& p) {
   if (p.dt > limit) {
     std::ostringstream rule;
     rule.precision(4);
-    rule << "unstable: must be <= dt_safety * 2/sqrt(z K/m_min) = " << limit << " (z = " << kAssumedMaxCoordination
-         << ", K = " << p.stiffest_spring_constant() << ", m_min = " << p.min_mass() << ")";
+    rule << "unstable: must be <= dt_safety * 2/sqrt(z K/m_min) = " << limit
+         << " (z = " << kAssumedMaxCoordination << ", K = " << p.stiffest_spring_constant()
+         << ", m_min = " << p.min_mass() << ")";
     fail("dt", p.dt, rule.str());
   }
 }
@@ -102,8 +118,10 @@ void check_gravity_load(const Params& p) {
   if (!(p.cover_thickness <= thickest)) {
     std::ostringstream rule;
     rule.precision(4);
-    rule << "must be <= " << thickest << ": " << p.particles << " discs fill no thicker cover over the narrowest "
-         << "domain (n A / (phi 8 r_max), A = " << mean_area << ", phi = " << p.packing_fraction_estimate << ")";
+    rule << "must be <= " << thickest << ": " << p.particles
+         << " discs fill no thicker cover over the narrowest "
+         << "domain (n A / (phi 8 r_max), A = " << mean_area
+         << ", phi = " << p.packing_fraction_estimate << ")";
     fail("cover_thickness", p.cover_thickness, rule.str());
   }
   const double rho = p.unit_mass ? 1.0 / mean_area : p.density;
@@ -111,8 +129,9 @@ void check_gravity_load(const Params& p) {
   if (!(strain <= 0.25)) {
     std::ostringstream rule;
     rule.precision(3);
-    rule << "the cover would compact by " << 100 * strain << " % under its own weight (0.83 rho g H / (0.85 K) with rho = "
-         << rho << ", H = " << p.cover_thickness << ", K = " << p.spring_constant
+    rule << "the cover would compact by " << 100 * strain
+         << " % under its own weight (0.83 rho g H / (0.85 K) with rho = " << rho
+         << ", H = " << p.cover_thickness << ", K = " << p.spring_constant
          << "; docs/dem.md \"Gravity\"); must give at most 25 %";
     fail("gravity", p.gravity, rule.str());
   }
@@ -135,14 +154,17 @@ void check_layers(const Params& p) {
   for (std::size_t k = 0; k < p.layers.size(); ++k) {
     const Layer& layer = p.layers[k];
     const std::string name = "layers[" + std::to_string(k) + "].";
-    for (const auto& [field, value] : {std::pair{"thickness", layer.thickness}, std::pair{"breaking_strain", layer.breaking_strain},
+    for (const auto& [field, value] : {std::pair{"thickness", layer.thickness},
+                                       std::pair{"breaking_strain", layer.breaking_strain},
                                        std::pair{"spring_constant", layer.spring_constant}})
       if (!rule.holds(value)) fail(name + field, value, rule.text(value));
   }
   const double eps_i = p.interface_breaking_strain;
-  if (!non_negative().holds(eps_i)) fail("interface_breaking_strain", eps_i, "must be a finite number > 0 (0: none)");
+  if (!non_negative().holds(eps_i))
+    fail("interface_breaking_strain", eps_i, "must be a finite number > 0 (0: none)");
   if (eps_i > 0 && p.layers.empty())
-    fail("interface_breaking_strain", eps_i, "needs layers (only a layered cover has layer boundaries)");
+    fail("interface_breaking_strain", eps_i,
+         "needs layers (only a layered cover has layer boundaries)");
 }
 
 // The layers first: the dt rule reads their stiffest K.
@@ -167,7 +189,8 @@ std::vector<double> trajectory_values(const Params& p) {
   for_each_param([&](const auto& spec) {
     using T = std::remove_cvref_t<decltype(p.*spec.member)>;
     if constexpr (std::is_arithmetic_v<T> || std::is_enum_v<T>) {
-      if (spec.effect == Effect::trajectory && listed(p, spec.field)) values.push_back(static_cast<double>(p.*spec.member));
+      if (spec.effect == Effect::trajectory && listed(p, spec.field))
+        values.push_back(static_cast<double>(p.*spec.member));
     }
   });
   return values;

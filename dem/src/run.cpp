@@ -8,7 +8,9 @@
 namespace tridem::dem {
 namespace {
 
-long next_multiple_after(long step, long every) { return every > 0 ? (step / every + 1) * every : -1; }
+long next_multiple_after(long step, long every) {
+  return every > 0 ? (step / every + 1) * every : -1;
+}
 
 // Window-start positions of all n discs now: NaN for the growth discs deposited since.
 Eigen::Matrix2Xd with_new_discs(const Eigen::Matrix2Xd& start, int n) {
@@ -22,9 +24,11 @@ Eigen::Matrix2Xd with_new_discs(const Eigen::Matrix2Xd& start, int n) {
 void run(Simulation& sim, const RunSchedule& sched, RunSink& sink) {
   const Params& p = sim.params();
   if (sched.checkpoint_every < 0)
-    throw std::invalid_argument("checkpoint_every = " + std::to_string(sched.checkpoint_every) + ": must be >= 0");
+    throw std::invalid_argument("checkpoint_every = " + std::to_string(sched.checkpoint_every) +
+                                ": must be >= 0");
   if (sched.progress_every < 0)
-    throw std::invalid_argument("progress_every = " + std::to_string(sched.progress_every) + ": must be >= 0");
+    throw std::invalid_argument("progress_every = " + std::to_string(sched.progress_every) +
+                                ": must be >= 0");
   FaultTipTracker tracker(sim);
   const long end = p.steps;
 
@@ -39,17 +43,21 @@ void run(Simulation& sim, const RunSchedule& sched, RunSink& sink) {
                                       std::to_string(b) +
                                       ": start positions missing (resumed past the window start "
                                       "from a checkpoint that does not hold them)");
-        sink.on_displacement(a, b, displacement(with_new_discs(*start, sim.particle_count()), sim.positions()));
+        sink.on_displacement(
+            a, b, displacement(with_new_discs(*start, sim.particle_count()), sim.positions()));
       }
     // drop window starts no longer needed
     for (const auto& [a, b] : p.displacement_windows) {
-      const bool still_needed = std::any_of(p.displacement_windows.begin(), p.displacement_windows.end(),
-                                            [&](const auto& w) { return w.first == a && w.second > st; });
+      const bool still_needed =
+          std::any_of(p.displacement_windows.begin(), p.displacement_windows.end(),
+                      [&](const auto& w) { return w.first == a && w.second > st; });
       if (!still_needed && sim.window_start(a)) sim.forget_window_start(a);
     }
-    if (std::find(p.frame_steps.begin(), p.frame_steps.end(), st) != p.frame_steps.end()) sink.on_frame(sim);
+    if (std::find(p.frame_steps.begin(), p.frame_steps.end(), st) != p.frame_steps.end())
+      sink.on_frame(sim);
     if (st % p.tip_every == 0) sink.on_tip(tracker.sample(sim));
-    if (sched.progress_every > 0 && (st % sched.progress_every == 0 || st == end)) sink.on_progress(sim);
+    if (sched.progress_every > 0 && (st % sched.progress_every == 0 || st == end))
+      sink.on_progress(sim);
     if (checkpoints && sched.checkpoint_every > 0 && st % sched.checkpoint_every == 0 && st > 0)
       sink.on_checkpoint(sim);
   };
@@ -58,9 +66,14 @@ void run(Simulation& sim, const RunSchedule& sched, RunSink& sink) {
   while (sim.step() < end) {
     const long st = sim.step();
     long next = end;
-    auto consider = [&](long s) { if (s > st && s < next) next = s; };
+    auto consider = [&](long s) {
+      if (s > st && s < next) next = s;
+    };
     for (long f : p.frame_steps) consider(f);
-    for (const auto& [a, b] : p.displacement_windows) { consider(a); consider(b); }
+    for (const auto& [a, b] : p.displacement_windows) {
+      consider(a);
+      consider(b);
+    }
     consider(next_multiple_after(st, p.tip_every));
     consider(next_multiple_after(st, sched.progress_every));
     consider(next_multiple_after(st, sched.checkpoint_every));

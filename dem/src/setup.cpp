@@ -43,13 +43,16 @@ void weld_and_mark_beds(Simulation::State& s, double width) {
     s.bed[i] = std::clamp(static_cast<int>(std::floor(yi / layer)), 0, p.beds - 1);
     if (!s.opt.weld) continue;
     const bool near_base = yi - s.geo.basement_top_y < p.weld_distance;
-    const bool near_left = xi < p.weld_distance, near_right = xi > width - p.weld_distance;
-    if (near_left) s.kind[i] = static_cast<std::int8_t>(Kind::welded_hanging_wall);
-    else if (near_right) s.kind[i] = static_cast<std::int8_t>(Kind::welded_footwall);
+    const bool near_left = xi<p.weld_distance, near_right = xi> width - p.weld_distance;
+    if (near_left)
+      s.kind[i] = static_cast<std::int8_t>(Kind::welded_hanging_wall);
+    else if (near_right)
+      s.kind[i] = static_cast<std::int8_t>(Kind::welded_footwall);
     else if (near_base) {
       // hanging wall = left of / above the fault line through the tip (fault-normal FY > 0)
       const double fy = -(xi - s.geo.tip_x) * sn + (yi - s.geo.tip_y) * c;
-      s.kind[i] = static_cast<std::int8_t>(fy > 0 ? Kind::welded_hanging_wall : Kind::welded_footwall);
+      s.kind[i] =
+          static_cast<std::int8_t>(fy > 0 ? Kind::welded_hanging_wall : Kind::welded_footwall);
     }
   }
 }
@@ -100,12 +103,14 @@ void assign_layers(Simulation::State& s) {
   for (std::size_t k = 1; k < layers.size(); ++k) base[k] = base[k - 1] + layers[k - 1].thickness;
   if (base.back() >= s.thickness) {
     std::ostringstream msg;
-    msg << "layers[" << layers.size() - 1 << "] base = " << base.back() << ": must lie below the cover top "
-        << s.thickness << " (the layers below it are thicker than the cover; it would hold no disc)";
+    msg << "layers[" << layers.size() - 1 << "] base = " << base.back()
+        << ": must lie below the cover top " << s.thickness
+        << " (the layers below it are thicker than the cover; it would hold no disc)";
     throw std::invalid_argument(msg.str());
   }
   for (int i = 0; i < s.n; ++i) {
-    const int k = static_cast<int>(std::upper_bound(base.begin(), base.end(), s.x(1, i)) - base.begin()) - 1;
+    const int k =
+        static_cast<int>(std::upper_bound(base.begin(), base.end(), s.x(1, i)) - base.begin()) - 1;
     s.layer[i] = std::max(k, 0);
     s.disc_K[i] = layers[s.layer[i]].spring_constant;
   }
@@ -144,7 +149,8 @@ Simulation::Simulation(const Params& p, const Assembly& asmb, const SetupOptions
     throw std::invalid_argument("assembly = " + std::to_string(asmb.position.cols()) +
                                 " positions / " + std::to_string(n) +
                                 " radii: needs the same number (> 0) of each");
-  if (!(asmb.width > 0)) throw std::invalid_argument("assembly.width = " + std::to_string(asmb.width) + ": must be > 0");
+  if (!(asmb.width > 0))
+    throw std::invalid_argument("assembly.width = " + std::to_string(asmb.width) + ": must be > 0");
   State& s = *s_;
   s.p = p;
   s.opt = opt;
@@ -178,7 +184,7 @@ Simulation::Simulation(const Params& p, const Assembly& asmb, const SetupOptions
   set_bond_strengths(s);
   check_dt(s, critical_dt());
   rebuild(s);
-  rebuild(s);        // the second numbering sorts each column by the partner counts the first found
+  rebuild(s);  // the second numbering sorts each column by the partner counts the first found
   s.rebuilds = 1;
   place_welded(s);
   compute_forces(s);

@@ -1,7 +1,7 @@
 // Bonded-disc DEM engine. Physics: Finch, Hardy & Gawthorpe (2003) section 2, eqs. 1-4, one file
 // per concept: force_law.hpp (eq. 1), forces.cpp (eq. 3), integrator.cpp (eq. 4), basement.cpp,
 // neighbours.cpp, setup.cpp, checkpoint.cpp. Here: copies, accessors and observer state.
-// Speed (DESIGN section 6): struct of arrays, spatial renumbering at every neighbour-list build,
+// Speed (docs/dem.md, Speed): struct of arrays, spatial renumbering at every neighbour-list build,
 // a per-particle (gather) list with a skin so that each disc sums its own forces in a fixed
 // order: results are bitwise independent of the thread count, with no atomics.
 #include <algorithm>
@@ -35,15 +35,33 @@ Simulation& Simulation::operator=(const Simulation& o) {
 Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 Simulation::~Simulation() = default;
 
-const Params& Simulation::params() const { return s_->p; }
-const Geometry& Simulation::geometry() const { return s_->geo; }
-long Simulation::step() const { return s_->step; }
-double Simulation::slip() const { return slip_at(*s_, s_->step); }
-double Simulation::time() const { return s_->step * s_->p.dt; }
-int Simulation::particle_count() const { return s_->n; }
-Eigen::Matrix2Xd Simulation::positions() const { return to_original(*s_, s_->x); }
-Eigen::Matrix2Xd Simulation::velocities() const { return to_original(*s_, s_->v); }
-Eigen::Matrix2Xd Simulation::initial_positions() const { return to_original(*s_, s_->x0); }
+const Params& Simulation::params() const {
+  return s_->p;
+}
+const Geometry& Simulation::geometry() const {
+  return s_->geo;
+}
+long Simulation::step() const {
+  return s_->step;
+}
+double Simulation::slip() const {
+  return slip_at(*s_, s_->step);
+}
+double Simulation::time() const {
+  return s_->step * s_->p.dt;
+}
+int Simulation::particle_count() const {
+  return s_->n;
+}
+Eigen::Matrix2Xd Simulation::positions() const {
+  return to_original(*s_, s_->x);
+}
+Eigen::Matrix2Xd Simulation::velocities() const {
+  return to_original(*s_, s_->v);
+}
+Eigen::Matrix2Xd Simulation::initial_positions() const {
+  return to_original(*s_, s_->x0);
+}
 Eigen::Matrix2Xd Simulation::forces() const {
   Eigen::Matrix2Xd f(2, s_->n);
   for (int k = 0; k < s_->n; ++k) f.col(s_->orig[k]) = s_->a.col(k) * s_->m[k];
@@ -74,22 +92,37 @@ std::vector<int> Simulation::layers() const {
   for (int k = 0; k < s_->n; ++k) out[s_->orig[k]] = s_->layer[k];
   return out;
 }
-double Simulation::cover_top() const { return s_->thickness; }
-Bonds Simulation::bonds() const { return Bonds{s_->bi, s_->bj, s_->brest, s_->bbreak, s_->bstrain, s_->bK}; }
-Eigen::Vector2d Simulation::position(int id) const { return s_->x.col(s_->cur.at(id)); }
+double Simulation::cover_top() const {
+  return s_->thickness;
+}
+Bonds Simulation::bonds() const {
+  return Bonds{s_->bi, s_->bj, s_->brest, s_->bbreak, s_->bstrain, s_->bK};
+}
+Eigen::Vector2d Simulation::position(int id) const {
+  return s_->x.col(s_->cur.at(id));
+}
 std::vector<int> Simulation::broken_bonds() const {
   std::vector<int> out;
   for (std::size_t b = 0; b < s_->bbreak.size(); ++b)
     if (s_->bbreak[b] >= 0) out.push_back(static_cast<int>(b));
   return out;
 }
-std::pair<int, int> Simulation::bond(int b) const { return {s_->bi.at(b), s_->bj.at(b)}; }
-std::size_t Simulation::broken_bond_count() const { return static_cast<std::size_t>(s_->nbroken); }
-std::size_t Simulation::bond_count() const { return s_->bi.size(); }
-double Simulation::mean_bonds_per_particle() const { return 2.0 * s_->bi.size() / s_->n; }
+std::pair<int, int> Simulation::bond(int b) const {
+  return {s_->bi.at(b), s_->bj.at(b)};
+}
+std::size_t Simulation::broken_bond_count() const {
+  return static_cast<std::size_t>(s_->nbroken);
+}
+std::size_t Simulation::bond_count() const {
+  return s_->bi.size();
+}
+double Simulation::mean_bonds_per_particle() const {
+  return 2.0 * s_->bi.size() / s_->n;
+}
 double Simulation::gravity_number() const {
   const Params& p = s_->p;
-  if (p.layers.empty()) return s_->m.sum() * p.gravity / s_->geo.width / (p.spring_constant * p.breaking_strain);
+  if (p.layers.empty())
+    return s_->m.sum() * p.gravity / s_->geo.width / (p.spring_constant * p.breaking_strain);
   const double per_width = p.gravity / s_->geo.width;
   // Layered: each layer's base carries the discs of that layer and those above it, against its
   // own K eps_b; the cover's number is the largest (the homogeneous one when all layers agree).
@@ -98,19 +131,25 @@ double Simulation::gravity_number() const {
   double above = 0, largest = 0;
   for (std::size_t l = p.layers.size(); l-- > 0;) {
     above += mass[l];
-    largest = std::max(largest, above * per_width / (p.layers[l].spring_constant * p.layers[l].breaking_strain));
+    largest = std::max(
+        largest, above * per_width / (p.layers[l].spring_constant * p.layers[l].breaking_strain));
   }
   return largest;
 }
-int Simulation::max_coordination() const { return s_->max_bonds; }
+int Simulation::max_coordination() const {
+  return s_->max_bonds;
+}
 // The stiffest disc: the lightest one with the most bonds, plus one wall or contact, all of the
 // largest K.
 double Simulation::critical_dt() const {
   return dem::critical_dt(s_->max_bonds + 1, s_->disc_K.maxCoeff(), s_->m.minCoeff());
 }
-long Simulation::neighbour_rebuilds() const { return s_->rebuilds; }
+long Simulation::neighbour_rebuilds() const {
+  return s_->rebuilds;
+}
 void Simulation::set_threads(int threads) {
-  if (threads < 1) throw std::invalid_argument("threads = " + std::to_string(threads) + ": must be >= 1");
+  if (threads < 1)
+    throw std::invalid_argument("threads = " + std::to_string(threads) + ": must be >= 1");
   s_->p.threads = threads;
 }
 
@@ -128,11 +167,15 @@ void Simulation::set_velocities(const Eigen::Matrix2Xd& vel) {
     if (s_->kind[k] == 0) s_->v.col(k) = vel.col(s_->orig[k]);
 }
 
-void Simulation::record_window_start(long start_step) { s_->window_starts[start_step] = positions(); }
+void Simulation::record_window_start(long start_step) {
+  s_->window_starts[start_step] = positions();
+}
 const Eigen::Matrix2Xd* Simulation::window_start(long start_step) const {
   auto it = s_->window_starts.find(start_step);
   return it == s_->window_starts.end() ? nullptr : &it->second;
 }
-void Simulation::forget_window_start(long start_step) { s_->window_starts.erase(start_step); }
+void Simulation::forget_window_start(long start_step) {
+  s_->window_starts.erase(start_step);
+}
 
 }  // namespace tridem::dem

@@ -28,7 +28,10 @@ Line fit_line(const Eigen::Matrix2Xd& restored, const std::vector<int>& cols, do
   const double n = static_cast<double>(cols.size());
   for (int c : cols) {
     const double x = restored(0, c) - x_ref, y = restored(1, c);
-    sx += x; sy += y; sxx += x * x; sxy += x * y;
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
   }
   const double det = n * sxx - sx * sx;
   Line line;
@@ -57,12 +60,18 @@ std::vector<int> strided(int n, int limit) {
 
 std::unique_ptr<ceres::LossFunction> make_loss(const RobustLoss& loss) {
   switch (loss.kind) {
-    case RobustLoss::Kind::none: return nullptr;
-    case RobustLoss::Kind::huber: return std::make_unique<ceres::HuberLoss>(loss.scale);
-    case RobustLoss::Kind::soft_l1: return std::make_unique<ceres::SoftLOneLoss>(loss.scale);
-    case RobustLoss::Kind::cauchy: return std::make_unique<ceres::CauchyLoss>(loss.scale);
-    case RobustLoss::Kind::arctan: return std::make_unique<ceres::ArctanLoss>(loss.scale);
-    case RobustLoss::Kind::tukey: return std::make_unique<ceres::TukeyLoss>(loss.scale);
+    case RobustLoss::Kind::none:
+      return nullptr;
+    case RobustLoss::Kind::huber:
+      return std::make_unique<ceres::HuberLoss>(loss.scale);
+    case RobustLoss::Kind::soft_l1:
+      return std::make_unique<ceres::SoftLOneLoss>(loss.scale);
+    case RobustLoss::Kind::cauchy:
+      return std::make_unique<ceres::CauchyLoss>(loss.scale);
+    case RobustLoss::Kind::arctan:
+      return std::make_unique<ceres::ArctanLoss>(loss.scale);
+    case RobustLoss::Kind::tukey:
+      return std::make_unique<ceres::TukeyLoss>(loss.scale);
   }
   return nullptr;
 }
@@ -71,7 +80,8 @@ int thread_count(const FitOptions& options) {
   return options.threads > 0 ? options.threads : std::max(1, omp_get_max_threads());
 }
 
-Evaluator::Evaluator(const FitProblem& problem, std::vector<int> subset, int increments, double fault_blend)
+Evaluator::Evaluator(const FitProblem& problem, std::vector<int> subset, int increments,
+                     double fault_blend)
     : problem_(problem), subset_(std::move(subset)), fault_blend_(fault_blend) {
   integration_.increments = increments;
   std::vector<int> trace_subset;  // indices into problem.traces
@@ -79,7 +89,8 @@ Evaluator::Evaluator(const FitProblem& problem, std::vector<int> subset, int inc
     // Observations 0 .. n_pairs - 1 are the pairs, the rest the traces (FitProblem::traces).
     const auto n_pairs = static_cast<int>(problem.pairs.initial.cols());
     std::vector<int> pair_subset;
-    for (int k : subset_) (k < n_pairs ? pair_subset : trace_subset).push_back(k < n_pairs ? k : k - n_pairs);
+    for (int k : subset_)
+      (k < n_pairs ? pair_subset : trace_subset).push_back(k < n_pairs ? k : k - n_pairs);
     initial_.resize(2, static_cast<Eigen::Index>(pair_subset.size()));
     observed_.resize(2, initial_.cols());
     slip_fraction_.setOnes(initial_.cols());
@@ -130,12 +141,12 @@ Evaluator::Evaluator(const FitProblem& problem, std::vector<int> subset, int inc
   }
 }
 
-
-
 // A growth bed's restored level: the mean restored y (its line is flat). Out of line, like every
-// growth path here: the pre-growth loops keep the code the compiler made of them (fit/residuals.hpp).
+// growth path here: the pre-growth loops keep the code the compiler made of them
+// (fit/residuals.hpp).
 namespace {
-[[gnu::noinline]] Line growth_level(const Eigen::Matrix2Xd& restored, const std::vector<int>& cols) {
+[[gnu::noinline]] Line growth_level(const Eigen::Matrix2Xd& restored,
+                                    const std::vector<int>& cols) {
   double sum = 0;
   for (int c : cols) sum += restored(1, c);
   return Line{sum / static_cast<double>(cols.size()), 0.0};
@@ -173,8 +184,10 @@ bool Evaluator::residuals(const Vector& v, Eigen::Matrix2Xd& r) const {
         if (g.known) {
           for (int c : g.cols) r(0, c) = restored(1, c) - g.elevation;
         } else {
-          const Line line = g.growth ? growth_level(restored, g.cols) : fit_line(restored, g.cols, g.x_ref);
-          for (int c : g.cols) r(0, c) = restored(1, c) - (line.a + line.b * (restored(0, c) - g.x_ref));
+          const Line line =
+              g.growth ? growth_level(restored, g.cols) : fit_line(restored, g.cols, g.x_ref);
+          for (int c : g.cols)
+            r(0, c) = restored(1, c) - (line.a + line.b * (restored(0, c) - g.x_ref));
         }
       }
       break;
@@ -187,7 +200,9 @@ std::vector<Line> Evaluator::lines(const Vector& v) const {
   const Eigen::Matrix2Xd restored = restore(trishear_params(v), v[kSlip]);
   std::vector<Line> out;
   for (const auto& g : beds_)
-    out.push_back(g.known ? Line{} : (g.growth ? growth_level(restored, g.cols) : fit_line(restored, g.cols, g.x_ref)));
+    out.push_back(g.known ? Line{}
+                          : (g.growth ? growth_level(restored, g.cols)
+                                      : fit_line(restored, g.cols, g.x_ref)));
   return out;
 }
 
@@ -207,19 +222,22 @@ Eigen::Matrix2Xd Evaluator::restore(const trishear::Params<double>& p, double sl
   return out;
 }
 
-[[gnu::noinline]] Eigen::Vector2d Evaluator::growth_pair(const trishear::Params<double>& p, double slip,
-                                                         Eigen::Index k) const {
+[[gnu::noinline]] Eigen::Vector2d Evaluator::growth_pair(const trishear::Params<double>& p,
+                                                         double slip, Eigen::Index k) const {
   const Eigen::Vector2d x0 = initial_.col(k);
-  return growth_pair_misfit(p, slip, slip_start_fraction_(k), slip_fraction_(k), x0, observed_.col(k), integration_,
-                            fault_blend_);
+  return growth_pair_misfit(p, slip, slip_start_fraction_(k), slip_fraction_(k), x0,
+                            observed_.col(k), integration_, fault_blend_);
 }
 
-// A growth bed's points restored by the slip after their deposition (restore() moved them by all of it).
+// A growth bed's points restored by the slip after their deposition (restore() moved them by all of
+// it).
 [[gnu::noinline]] void Evaluator::restore_growth(const trishear::Params<double>& p, double slip,
                                                  Eigen::Matrix2Xd& out) const {
   for (const auto& g : beds_)
     if (g.growth)
-      for (int c : g.cols) out.col(c) = restored_growth_point(p, slip, g.deposition_slip, traced_.col(c), integration_);
+      for (int c : g.cols)
+        out.col(c) =
+            restored_growth_point(p, slip, g.deposition_slip, traced_.col(c), integration_);
 }
 
 // A pairs fit's traces, in the residual columns after the pairs'.
@@ -232,8 +250,10 @@ Eigen::Matrix2Xd Evaluator::restore(const trishear::Params<double>& p, double sl
     if (g.known) {
       for (int c : g.cols) r(0, first + c) = restored(1, c) - g.elevation;
     } else {
-      const Line line = g.growth ? growth_level(restored, g.cols) : fit_line(restored, g.cols, g.x_ref);
-      for (int c : g.cols) r(0, first + c) = restored(1, c) - (line.a + line.b * (restored(0, c) - g.x_ref));
+      const Line line =
+          g.growth ? growth_level(restored, g.cols) : fit_line(restored, g.cols, g.x_ref);
+      for (int c : g.cols)
+        r(0, first + c) = restored(1, c) - (line.a + line.b * (restored(0, c) - g.x_ref));
     }
   }
 }

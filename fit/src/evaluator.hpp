@@ -18,7 +18,8 @@ namespace tridem::fit::detail {
 using Clock = std::chrono::steady_clock;
 [[nodiscard]] double seconds_since(Clock::time_point t0);
 
-// Indices 0, stride, 2 stride, ... of every stride-th observation, stride = subset_stride(n, limit).
+// Indices 0, stride, 2 stride, ... of every stride-th observation, stride = subset_stride(n,
+// limit).
 [[nodiscard]] std::vector<int> strided(int n, int limit);
 
 [[nodiscard]] std::unique_ptr<ceres::LossFunction> make_loss(const RobustLoss& loss);
@@ -42,10 +43,10 @@ class Evaluator {
     int bed = 0;
     bool known = false;
     double elevation = 0;
-    bool growth = false;          // a growth bed: restored by the slip after its deposition,
-    double deposition_slip = 0;   // ... flat (level a nuisance unless known); 0 pre-growth
+    bool growth = false;         // a growth bed: restored by the slip after its deposition,
+    double deposition_slip = 0;  // ... flat (level a nuisance unless known); 0 pre-growth
     double x_ref = 0;
-    std::vector<int> cols;        // columns of traced()
+    std::vector<int> cols;  // columns of traced()
     // Nuisance values of its line: a pre-growth bed's (a, b), counted for every such bed as the
     // covariance always has; a growth bed's level (none when known).
     [[nodiscard]] int nuisance() const { return growth ? (known ? 0 : 1) : 2; }
@@ -75,7 +76,8 @@ class Evaluator {
   // of the global stage made it 20 times slower on the loaded 2-core machine (0.26 -> 5.4 s).
   [[nodiscard]] Eigen::Matrix2Xd restore(const trishear::Params<double>& p, double slip) const;
   // Growth observations and a pairs fit's traces, out of line (evaluator.cpp).
-  [[nodiscard]] Eigen::Vector2d growth_pair(const trishear::Params<double>& p, double slip, Eigen::Index k) const;
+  [[nodiscard]] Eigen::Vector2d growth_pair(const trishear::Params<double>& p, double slip,
+                                            Eigen::Index k) const;
   void restore_growth(const trishear::Params<double>& p, double slip, Eigen::Matrix2Xd& out) const;
   void pair_fit_traces(const trishear::Params<double>& p, double slip, Eigen::Matrix2Xd& r) const;
 
@@ -84,9 +86,9 @@ class Evaluator {
   trishear::Integration integration_;
   double fault_blend_;
   Eigen::Matrix2Xd initial_, observed_;
-  Eigen::VectorXd slip_fraction_;  // pairs mode: fraction of the slip parameter per column
+  Eigen::VectorXd slip_fraction_;        // pairs mode: fraction of the slip parameter per column
   Eigen::VectorXd slip_start_fraction_;  // pairs mode: ... at which it starts (0: at slip 0)
-  Eigen::Matrix2Xd traced_;        // trace points (trace mode, or a pairs fit's traces)
+  Eigen::Matrix2Xd traced_;              // trace points (trace mode, or a pairs fit's traces)
   std::vector<BedGroup> beds_;
   bool has_growth_beds_ = false;
 };

@@ -24,8 +24,10 @@ int subset_stride(int n, int limit) {
   return (n + limit - 1) / limit;
 }
 
-double rms_misfit(const FitProblem& problem, const Vector& values, int increments, double fault_blend) {
-  return rms_at(Evaluator(problem, strided(problem.observation_count(), 0), increments, fault_blend), values);
+double rms_misfit(const FitProblem& problem, const Vector& values, int increments,
+                  double fault_blend) {
+  return rms_at(
+      Evaluator(problem, strided(problem.observation_count(), 0), increments, fault_blend), values);
 }
 
 FitResult fit(const FitProblem& problem, const FitOptions& options) {
@@ -63,8 +65,8 @@ FitResult fit(const FitProblem& problem, const FitOptions& options) {
   Solved best;
   best.cost = std::numeric_limits<double>::infinity();
   {
-    const Evaluator subset(problem, strided(result.n_obs, options.polish_points), options.increments,
-                           options.fault_blend);
+    const Evaluator subset(problem, strided(result.n_obs, options.polish_points),
+                           options.increments, options.fault_blend);
     double best_full_cost = std::numeric_limits<double>::infinity();
     std::string failure;
     for (const Vector& s : starts) {
@@ -75,20 +77,24 @@ FitResult fit(const FitProblem& problem, const FitOptions& options) {
       double full_cost = p.cost;
       Eigen::Matrix2Xd r;
       if (staged && std::isfinite(p.cost))
-        full_cost = full.residuals(scaling.to_physical(p.u), r) ? robust_cost(r, loss.get())
-                                                                 : std::numeric_limits<double>::infinity();
+        full_cost = full.residuals(scaling.to_physical(p.u), r)
+                        ? robust_cost(r, loss.get())
+                        : std::numeric_limits<double>::infinity();
       if (!std::isfinite(full_cost)) failure = p.message;
       if (full_cost < best_full_cost) {
         best_full_cost = full_cost;
         best = std::move(p);
       }
     }
-    if (!std::isfinite(best_full_cost)) throw std::runtime_error("fit: the polish failed from every start: " + failure);
+    if (!std::isfinite(best_full_cost))
+      throw std::runtime_error("fit: the polish failed from every start: " + failure);
   }
   if (staged) {
-    Solved p = polish(problem, full, scaling, options, loss.get(), best.u, none, options.final_iterations);
+    Solved p =
+        polish(problem, full, scaling, options, loss.get(), best.u, none, options.final_iterations);
     result.evaluations += p.evaluations;
-    if (!std::isfinite(p.cost)) throw std::runtime_error("fit: the final polish failed: " + p.message);
+    if (!std::isfinite(p.cost))
+      throw std::runtime_error("fit: the final polish failed: " + p.message);
     best = std::move(p);
   }
 
@@ -103,19 +109,24 @@ FitResult fit(const FitProblem& problem, const FitOptions& options) {
   const auto t_profile = Clock::now();
   double best_on_subset = 0;
   if (best.converged)
-    result.profile = ps_profile(problem, options, loss.get(), scaling.to_physical(best.u), best_on_subset);
+    result.profile =
+        ps_profile(problem, options, loss.get(), scaling.to_physical(best.u), best_on_subset);
   result.evaluations += result.profile.evaluations;
   const PsProfile& profile = result.profile;
   std::size_t lowest = profile.ps.size();
   for (std::size_t k = 0; k < profile.ps.size(); ++k)
-    if (profile.converged[k] && (lowest == profile.ps.size() || profile.cost[k] < profile.cost[lowest])) lowest = k;
+    if (profile.converged[k] &&
+        (lowest == profile.ps.size() || profile.cost[k] < profile.cost[lowest]))
+      lowest = k;
   if (lowest < profile.ps.size() && profile.cost[lowest] < (1 - 1e-6) * best_on_subset) {
     Eigen::Matrix2Xd r;
-    const double node_full_cost = full.residuals(profile.values[lowest], r) ? robust_cost(r, loss.get())
-                                                                            : std::numeric_limits<double>::infinity();
+    const double node_full_cost = full.residuals(profile.values[lowest], r)
+                                      ? robust_cost(r, loss.get())
+                                      : std::numeric_limits<double>::infinity();
     if (node_full_cost < best.cost) {
-      Solved p = polish(problem, full, scaling, options, loss.get(), scaled_start(scaling, set, profile.values[lowest]),
-                        none, options.final_iterations);
+      Solved p = polish(problem, full, scaling, options, loss.get(),
+                        scaled_start(scaling, set, profile.values[lowest]), none,
+                        options.final_iterations);
       result.evaluations += p.evaluations;
       result.profile_restarted = true;
       if (p.cost < best.cost) {
@@ -133,7 +144,8 @@ FitResult fit(const FitProblem& problem, const FitOptions& options) {
   result.iterations = best.iterations;
   result.sigma.fill(std::numeric_limits<double>::quiet_NaN());
   if (options.covariance && best.converged)
-    result.covariance_ok = covariance_sigma(problem, full, scaling, options, loss.get(), best, result.sigma);
+    result.covariance_ok =
+        covariance_sigma(problem, full, scaling, options, loss.get(), best, result.sigma);
   result.polish_seconds = seconds_since(t_polish) - result.profile_seconds;
   result.rms = rms_at(full, result.values);
   result.rms_plain = rms_misfit(problem, result.values, options.increments, 0.0);

@@ -28,7 +28,8 @@ struct GlobalObjective {
 
   double operator()(const double* x) {
     Vector u{};
-    for (std::size_t k = 0; k < free_index.size(); ++k) u[static_cast<std::size_t>(free_index[k])] = x[k];
+    for (std::size_t k = 0; k < free_index.size(); ++k)
+      u[static_cast<std::size_t>(free_index[k])] = x[k];
     double cost = std::numeric_limits<double>::max();
     if (evaluator->residuals(scaling->to_physical(u), r)) cost = robust_cost(r, loss);
     history.push_back({cost, u});
@@ -45,7 +46,8 @@ double nlopt_objective(unsigned n, const double* x, double* grad, void* data) {
 // The best `count` evaluated points, each at least `separation` (scaled, max-norm) from the
 // ones already taken.
 std::vector<Candidate> distinct_best(std::vector<Candidate> history, int count, double separation) {
-  std::sort(history.begin(), history.end(), [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
+  std::sort(history.begin(), history.end(),
+            [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
   std::vector<Candidate> out;
   for (const auto& c : history) {
     if (static_cast<int>(out.size()) >= count) break;
@@ -63,8 +65,8 @@ std::vector<Candidate> distinct_best(std::vector<Candidate> history, int count, 
 
 }  // namespace
 
-GlobalStage global_stage(const FitProblem& problem, const Scaling& scaling, const FitOptions& options,
-                         const ceres::LossFunction* loss) {
+GlobalStage global_stage(const FitProblem& problem, const Scaling& scaling,
+                         const FitOptions& options, const ceres::LossFunction* loss) {
   GlobalStage out;
   const ParameterSet& set = problem.parameters;
   std::vector<int> free_index;
@@ -81,17 +83,20 @@ GlobalStage global_stage(const FitProblem& problem, const Scaling& scaling, cons
   if (!opt) throw std::runtime_error("NLopt could not create the global optimiser");
   const Vector reference_u = scaling.to_scaled(set.values());
   std::vector<double> lo(n, -1.0), hi(n, 1.0), x(n);
-  for (unsigned k = 0; k < n; ++k) x[k] = std::clamp(reference_u[static_cast<std::size_t>(free_index[k])], -1.0, 1.0);
+  for (unsigned k = 0; k < n; ++k)
+    x[k] = std::clamp(reference_u[static_cast<std::size_t>(free_index[k])], -1.0, 1.0);
   nlopt_set_lower_bounds(opt, lo.data());
   nlopt_set_upper_bounds(opt, hi.data());
   nlopt_set_min_objective(opt, nlopt_objective, &objective);
   nlopt_set_maxeval(opt, options.global_evaluations);
-  nlopt_srand(static_cast<unsigned long>(options.seed));  // NLopt's own generator: reproducible runs
+  nlopt_srand(
+      static_cast<unsigned long>(options.seed));  // NLopt's own generator: reproducible runs
   double best = 0;
   nlopt_optimize(opt, x.data(), &best);  // a stop on maxeval is the normal outcome
   nlopt_destroy(opt);
   out.evaluations = static_cast<long>(objective.history.size());
-  for (const Candidate& c : distinct_best(objective.history, options.starts, 0.1)) out.starts.push_back(c.u);
+  for (const Candidate& c : distinct_best(objective.history, options.starts, 0.1))
+    out.starts.push_back(c.u);
   if (!out.starts.empty()) out.best_rms = rms_at(coarse, scaling.to_physical(out.starts.front()));
   return out;
 }

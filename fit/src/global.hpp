@@ -19,7 +19,7 @@ struct GlobalStage {
 // observations, `options.global_increments` increments, the plain misfit) from the reference
 // values; starts are at least 0.1 apart (scaled max-norm) so that the polish starts from
 // distinct basins.
-[[nodiscard]] GlobalStage global_stage(const FitProblem& problem, const Scaling& scaling, const FitOptions& options,
-                                       const ceres::LossFunction* loss);
+[[nodiscard]] GlobalStage global_stage(const FitProblem& problem, const Scaling& scaling,
+                                       const FitOptions& options, const ceres::LossFunction* loss);
 
 }  // namespace tridem::fit::detail

@@ -9,7 +9,7 @@ namespace tridem::fit {
 namespace {
 
 constexpr std::array<std::string_view, kParamCount> kNames = {"ps",   "apex",  "tip_x", "tip_y",
-                                                               "slip", "fault", "s"};
+                                                              "slip", "fault", "s"};
 
 [[noreturn]] void fail(std::string_view field, double value, std::string_view rule) {
   std::ostringstream msg;
@@ -17,7 +17,9 @@ constexpr std::array<std::string_view, kParamCount> kNames = {"ps",   "apex",  "
   throw std::invalid_argument(msg.str());
 }
 
-double to_reported(Param p, double v) { return is_angle(p) ? v * 180.0 / std::numbers::pi : v; }
+double to_reported(Param p, double v) {
+  return is_angle(p) ? v * 180.0 / std::numbers::pi : v;
+}
 
 // Domain of each parameter, checked on fixed values and on both bounds of free ones.
 void check_domain(Param p, std::string_view field, double v) {
@@ -28,7 +30,8 @@ void check_domain(Param p, std::string_view field, double v) {
       if (v < 0) fail(field, shown, "p/s must be >= 0");
       break;
     case kApex:
-      if (!(v > 0 && v < std::numbers::pi)) fail(field, shown, "apex angle must lie in (0, 180) degrees");
+      if (!(v > 0 && v < std::numbers::pi))
+        fail(field, shown, "apex angle must lie in (0, 180) degrees");
       break;
     case kFaultAngle:
       if (!(v > 0 && v <= std::numbers::pi / 2))
@@ -44,13 +47,16 @@ void check_domain(Param p, std::string_view field, double v) {
 
 }  // namespace
 
-std::string_view param_name(Param p) { return kNames.at(static_cast<std::size_t>(p)); }
+std::string_view param_name(Param p) {
+  return kNames.at(static_cast<std::size_t>(p));
+}
 
 Param param_from_name(std::string_view name, const std::string& field) {
   for (int i = 0; i < kParamCount; ++i)
     if (kNames[static_cast<std::size_t>(i)] == name) return static_cast<Param>(i);
-  throw std::invalid_argument(field + " = " + std::string(name) +
-                              ": unknown parameter (known: ps, apex, tip, tip_x, tip_y, slip, fault, s)");
+  throw std::invalid_argument(
+      field + " = " + std::string(name) +
+      ": unknown parameter (known: ps, apex, tip, tip_x, tip_y, slip, fault, s)");
 }
 
 int ParameterSet::free_count() const {
@@ -61,7 +67,8 @@ int ParameterSet::free_count() const {
 
 Vector ParameterSet::values() const {
   Vector v{};
-  for (int i = 0; i < kParamCount; ++i) v[static_cast<std::size_t>(i)] = spec[static_cast<std::size_t>(i)].value;
+  for (int i = 0; i < kParamCount; ++i)
+    v[static_cast<std::size_t>(i)] = spec[static_cast<std::size_t>(i)].value;
   return v;
 }
 
@@ -85,7 +92,8 @@ void ParameterSet::validate() const {
       check_domain(p, name, s.value);
     }
   }
-  if (free_count() == 0) throw std::invalid_argument("free parameters = none: at least one parameter must be free");
+  if (free_count() == 0)
+    throw std::invalid_argument("free parameters = none: at least one parameter must be free");
 }
 
 Scaling::Scaling(const ParameterSet& set) {
@@ -103,7 +111,8 @@ Scaling::Scaling(const ParameterSet& set) {
 
 Vector Scaling::to_scaled(const Vector& physical) const {
   Vector u{};
-  for (std::size_t i = 0; i < kParamCount; ++i) u[i] = half[i] > 0 ? (physical[i] - mid[i]) / half[i] : 0.0;
+  for (std::size_t i = 0; i < kParamCount; ++i)
+    u[i] = half[i] > 0 ? (physical[i] - mid[i]) / half[i] : 0.0;
   return u;
 }
 

@@ -56,15 +56,17 @@ ParameterBlock block_of(const Mask& movable, const Vector& u) {
 std::array<double, kParamCount> block_values(const ParameterBlock& block, const Vector& u) {
   std::array<double, kParamCount> b{};
   for (int k = 0; k < block.size; ++k)
-    b[static_cast<std::size_t>(k)] = u[static_cast<std::size_t>(block.index[static_cast<std::size_t>(k)])];
+    b[static_cast<std::size_t>(k)] =
+        u[static_cast<std::size_t>(block.index[static_cast<std::size_t>(k)])];
   return b;
 }
 
 // The Ceres problem of one block: the parameter block `b` (block.size values, bounds [-1, 1])
 // and, in trace mode, one unbounded 2-vector line block per unknown-elevation bed. Growth
 // observations (and a pairs fit's traces) are added by add_growth_residuals (growth.cpp).
-std::unique_ptr<ceres::Problem> make_problem(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling,
-                                             ceres::LossFunction* loss, const ParameterBlock& block, double* b,
+std::unique_ptr<ceres::Problem> make_problem(const FitProblem& fp, const Evaluator& ev,
+                                             const Scaling& scaling, ceres::LossFunction* loss,
+                                             const ParameterBlock& block, double* b,
                                              std::vector<std::array<double, 2>>& lines) {
   ceres::Problem::Options po;
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -75,13 +77,15 @@ std::unique_ptr<ceres::Problem> make_problem(const FitProblem& fp, const Evaluat
     case Mode::pairs:
       for (Eigen::Index k = 0; k < obs.cols(); ++k)
         if (ev.slip_start_fraction(k) == 0.0)
-          problem->AddResidualBlock(PairResidual::Create(ev.initial().col(k), obs.col(k), scaling, integration,
-                                                         ev.slip_fraction(k), ev.fault_blend(), block),
-                                    loss, b);
+          problem->AddResidualBlock(
+              PairResidual::Create(ev.initial().col(k), obs.col(k), scaling, integration,
+                                   ev.slip_fraction(k), ev.fault_blend(), block),
+              loss, b);
       break;
     case Mode::velocity:
       for (Eigen::Index k = 0; k < obs.cols(); ++k)
-        problem->AddResidualBlock(VelocityResidual::Create(ev.initial().col(k), obs.col(k), scaling, block), loss, b);
+        problem->AddResidualBlock(
+            VelocityResidual::Create(ev.initial().col(k), obs.col(k), scaling, block), loss, b);
       break;
     case Mode::traces: {
       const Eigen::Matrix2Xd& traced = ev.traced();
@@ -91,11 +95,13 @@ std::unique_ptr<ceres::Problem> make_problem(const FitProblem& fp, const Evaluat
         if (bed.growth) continue;
         for (int c : bed.cols) {
           if (bed.known) {
-            problem->AddResidualBlock(
-                TraceElevationResidual::Create(traced.col(c), bed.elevation, scaling, integration, block), loss, b);
+            problem->AddResidualBlock(TraceElevationResidual::Create(traced.col(c), bed.elevation,
+                                                                     scaling, integration, block),
+                                      loss, b);
           } else {
-            problem->AddResidualBlock(TraceLineResidual::Create(traced.col(c), bed.x_ref, scaling, integration, block),
-                                      loss, b, lines[g].data());
+            problem->AddResidualBlock(
+                TraceLineResidual::Create(traced.col(c), bed.x_ref, scaling, integration, block),
+                loss, b, lines[g].data());
           }
         }
       }
@@ -145,13 +151,15 @@ class BoundWatch : public ceres::IterationCallback {
 
 // Gradient of the Ceres cost with respect to the scaled parameters in `movable` at `s` (zero
 // elsewhere): its sign on a bound says whether the cost falls outside the box.
-Vector cost_gradient(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling, const FitOptions& options,
-                     ceres::LossFunction* loss, const Mask& movable, Solved s) {
+Vector cost_gradient(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling,
+                     const FitOptions& options, ceres::LossFunction* loss, const Mask& movable,
+                     Solved s) {
   Vector g{};
   const ParameterBlock block = block_of(movable, s.u);
   if (block.size == 0) return g;
   std::array<double, kParamCount> b = block_values(block, s.u);
-  const std::unique_ptr<ceres::Problem> problem = make_problem(fp, ev, scaling, loss, block, b.data(), s.lines);
+  const std::unique_ptr<ceres::Problem> problem =
+      make_problem(fp, ev, scaling, loss, block, b.data(), s.lines);
   ceres::Problem::EvaluateOptions eo;
   eo.parameter_blocks = {b.data()};
   eo.num_threads = thread_count(options);
@@ -159,14 +167,15 @@ Vector cost_gradient(const FitProblem& fp, const Evaluator& ev, const Scaling& s
   std::vector<double> gradient;
   problem->Evaluate(eo, &cost, nullptr, &gradient, nullptr);
   for (int k = 0; k < block.size; ++k)
-    g[static_cast<std::size_t>(block.index[static_cast<std::size_t>(k)])] = gradient[static_cast<std::size_t>(k)];
+    g[static_cast<std::size_t>(block.index[static_cast<std::size_t>(k)])] =
+        gradient[static_cast<std::size_t>(k)];
   return g;
 }
 
 // One Levenberg-Marquardt solve of the parameters in `movable` from `start`.
-Solved solve(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling, const FitOptions& options,
-             ceres::LossFunction* loss, const Solved& start, const Mask& movable, const Mask& watched, int iterations,
-             bool& stopped_on_bound) {
+Solved solve(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling,
+             const FitOptions& options, ceres::LossFunction* loss, const Solved& start,
+             const Mask& movable, const Mask& watched, int iterations, bool& stopped_on_bound) {
   Solved out = start;
   out.evaluations = 0;
   out.iterations = 0;
@@ -178,7 +187,8 @@ Solved solve(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling, 
     return out;
   }
   std::array<double, kParamCount> b = block_values(block, start.u);
-  const std::unique_ptr<ceres::Problem> problem = make_problem(fp, ev, scaling, loss, block, b.data(), out.lines);
+  const std::unique_ptr<ceres::Problem> problem =
+      make_problem(fp, ev, scaling, loss, block, b.data(), out.lines);
   ceres::Solver::Options so = solver_options(options, iterations, problem->NumResiduals());
   BoundWatch watch(b.data(), block, watched);
   so.callbacks.push_back(&watch);
@@ -186,9 +196,12 @@ Solved solve(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling, 
   ceres::Solver::Summary summary;
   ceres::Solve(so, problem.get(), &summary);
   for (int k = 0; k < block.size; ++k)
-    out.u[static_cast<std::size_t>(block.index[static_cast<std::size_t>(k)])] = b[static_cast<std::size_t>(k)];
-  out.cost = summary.IsSolutionUsable() ? summary.final_cost : std::numeric_limits<double>::infinity();
-  out.evaluations = std::max(0, summary.num_residual_evaluations) + std::max(0, summary.num_jacobian_evaluations);
+    out.u[static_cast<std::size_t>(block.index[static_cast<std::size_t>(k)])] =
+        b[static_cast<std::size_t>(k)];
+  out.cost =
+      summary.IsSolutionUsable() ? summary.final_cost : std::numeric_limits<double>::infinity();
+  out.evaluations =
+      std::max(0, summary.num_residual_evaluations) + std::max(0, summary.num_jacobian_evaluations);
   out.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
   out.converged = summary.termination_type == ceres::CONVERGENCE;
   out.message = summary.message;
@@ -208,8 +221,9 @@ Mask free_mask(const ParameterSet& set) {
 // outward is held there and the others re-solved; a held one whose cost falls inward is
 // released; until the set settles (the Karush-Kuhn-Tucker conditions). Converged: the last
 // solve stopped on Ceres' tolerances and the set settled.
-Solved polish(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling, const FitOptions& options,
-              ceres::LossFunction* loss, const Vector& u, const Mask& held, int iterations) {
+Solved polish(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling,
+              const FitOptions& options, ceres::LossFunction* loss, const Vector& u,
+              const Mask& held, int iterations) {
   Solved s;
   s.u = u;
   s.cost = std::numeric_limits<double>::infinity();
@@ -226,13 +240,15 @@ Solved polish(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling,
     Mask movable{};
     for (std::size_t i = 0; i < kParamCount; ++i) movable[i] = candidates[i] && !on_bound[i];
     bool stopped_on_bound = false;
-    Solved next = solve(fp, ev, scaling, options, loss, s, movable, watched, iterations - used, stopped_on_bound);
+    Solved next = solve(fp, ev, scaling, options, loss, s, movable, watched, iterations - used,
+                        stopped_on_bound);
     evaluations += next.evaluations;
     used += next.iterations;
     s = std::move(next);
     if (!std::isfinite(s.cost)) break;
     bool any_on_bound = false;
-    for (std::size_t i = 0; i < kParamCount; ++i) any_on_bound = any_on_bound || (candidates[i] && std::abs(s.u[i]) >= 1.0);
+    for (std::size_t i = 0; i < kParamCount; ++i)
+      any_on_bound = any_on_bound || (candidates[i] && std::abs(s.u[i]) >= 1.0);
     settled = !stopped_on_bound;
     if (!any_on_bound) continue;
     const Vector g = cost_gradient(fp, ev, scaling, options, loss, candidates, s);
@@ -245,7 +261,8 @@ Solved polish(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling,
         on_bound[i] = outward;
         settled = false;
       }
-      if (side != 0.0 && !outward) watched[i] = false;  // on a bound but pulled inward: the solver may move it
+      if (side != 0.0 && !outward)
+        watched[i] = false;  // on a bound but pulled inward: the solver may move it
     }
   }
   s.evaluations = evaluations;
@@ -253,20 +270,24 @@ Solved polish(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling,
   s.converged = s.converged && settled && std::isfinite(s.cost);
   std::string bounds;
   for (std::size_t i = 0; i < kParamCount; ++i)
-    if (on_bound[i]) bounds += (bounds.empty() ? "" : ", ") + std::string(param_name(static_cast<Param>(i)));
+    if (on_bound[i])
+      bounds += (bounds.empty() ? "" : ", ") + std::string(param_name(static_cast<Param>(i)));
   if (!bounds.empty()) s.message += " (held on a bound: " + bounds + ")";
-  if (std::isfinite(s.cost) && !settled && used < iterations) s.message += " (the active set of bounds did not settle)";
+  if (std::isfinite(s.cost) && !settled && used < iterations)
+    s.message += " (the active set of bounds did not settle)";
   return s;
 }
 
 // Ceres' covariance (dense SVD) at the best fit, scaled by the residual variance estimate
 // 2 cost / (m - n) (m residual components, n free values; the classical estimate when no
 // robust loss is used).
-bool covariance_sigma(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling, const FitOptions& options,
-                      ceres::LossFunction* loss, Solved best, Vector& sigma) {
+bool covariance_sigma(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling,
+                      const FitOptions& options, ceres::LossFunction* loss, Solved best,
+                      Vector& sigma) {
   const ParameterBlock block = block_of(free_mask(fp.parameters), best.u);
   std::array<double, kParamCount> b = block_values(block, best.u);
-  const std::unique_ptr<ceres::Problem> problem = make_problem(fp, ev, scaling, loss, block, b.data(), best.lines);
+  const std::unique_ptr<ceres::Problem> problem =
+      make_problem(fp, ev, scaling, loss, block, b.data(), best.lines);
 
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;

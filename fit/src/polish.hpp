@@ -30,25 +30,27 @@ struct Solved {
   double cost = 0;                           // Ceres cost 0.5 sum rho; infinity if it failed
   long evaluations = 0;                      // Ceres residual and Jacobian evaluations
   int iterations = 0;
-  bool converged = false;                    // stopped on Ceres' tolerances, bounds settled
-  std::string message;                       // Ceres' message (+ the bounds it holds)
+  bool converged = false;  // stopped on Ceres' tolerances, bounds settled
+  std::string message;     // Ceres' message (+ the bounds it holds)
 };
 
 // Polish from the scaled start `u` on `ev`'s observations, moving the free parameters not in
 // `held`, to convergence or `iterations`.
-[[nodiscard]] Solved polish(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling, const FitOptions& options,
-                            ceres::LossFunction* loss, const Vector& u, const Mask& held, int iterations);
+[[nodiscard]] Solved polish(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling,
+                            const FitOptions& options, ceres::LossFunction* loss, const Vector& u,
+                            const Mask& held, int iterations);
 
 // One-sigma of the free parameters at `best` (see fit.cpp); false when Ceres cannot compute it.
-bool covariance_sigma(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling, const FitOptions& options,
-                      ceres::LossFunction* loss, Solved best, Vector& sigma);
+bool covariance_sigma(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling,
+                      const FitOptions& options, ceres::LossFunction* loss, Solved best,
+                      Vector& sigma);
 
 // Adds to `problem` the growth observations (growth.cpp: pairs that start at a fraction of the
 // slip, growth beds' points) and, in pairs mode, the traces: pre-growth beds with their line
 // block, growth beds of unknown level with their level block (the first of lines[g]).
-void add_growth_residuals(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling, ceres::LossFunction* loss,
-                          const ParameterBlock& block, double* b, std::vector<std::array<double, 2>>& lines,
-                          ceres::Problem& problem);
+void add_growth_residuals(const FitProblem& fp, const Evaluator& ev, const Scaling& scaling,
+                          ceres::LossFunction* loss, const ParameterBlock& block, double* b,
+                          std::vector<std::array<double, 2>>& lines, ceres::Problem& problem);
 
 // Scaled coordinates of physical values `v`, free ones clamped into the box [-1, 1] (a start
 // taken from another parameter set may lie just outside it).

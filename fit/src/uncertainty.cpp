@@ -8,14 +8,17 @@
 
 namespace tridem::fit::detail {
 
-PsProfile ps_profile(const FitProblem& fp, const FitOptions& options, ceres::LossFunction* loss, const Vector& best,
-                     double& best_cost) {
+PsProfile ps_profile(const FitProblem& fp, const FitOptions& options, ceres::LossFunction* loss,
+                     const Vector& best, double& best_cost) {
   PsProfile out;
   best_cost = std::numeric_limits<double>::infinity();
   const ParamSpec& ps = fp.parameters.spec[kPs];
-  if (options.profile_ps < 2 || !ps.free || fp.mode == Mode::velocity || fp.parameters.free_count() < 2) return out;
+  if (options.profile_ps < 2 || !ps.free || fp.mode == Mode::velocity ||
+      fp.parameters.free_count() < 2)
+    return out;
   const int n_obs = fp.observation_count();
-  const Evaluator ev(fp, strided(n_obs, options.profile_points), options.increments, options.fault_blend);
+  const Evaluator ev(fp, strided(n_obs, options.profile_points), options.increments,
+                     options.fault_blend);
   out.points = ev.size();
   out.stride = subset_stride(n_obs, options.profile_points);
   {
@@ -29,7 +32,9 @@ PsProfile ps_profile(const FitProblem& fp, const FitOptions& options, ceres::Los
   out.values.assign(n, best);
   out.converged.assign(n, false);
   out.iterations.assign(n, 0);
-  for (std::size_t i = 0; i < n; ++i) out.ps[i] = ps.lower + (ps.upper - ps.lower) * static_cast<double>(i) / static_cast<double>(n - 1);
+  for (std::size_t i = 0; i < n; ++i)
+    out.ps[i] =
+        ps.lower + (ps.upper - ps.lower) * static_cast<double>(i) / static_cast<double>(n - 1);
   std::size_t centre = 0;
   for (std::size_t i = 1; i < n; ++i)
     if (std::abs(out.ps[i] - best[kPs]) < std::abs(out.ps[centre] - best[kPs])) centre = i;
@@ -39,8 +44,9 @@ PsProfile ps_profile(const FitProblem& fp, const FitOptions& options, ceres::Los
   auto solve_node = [&](std::size_t i, const Vector& start_physical) {
     Vector start = start_physical;
     start[kPs] = out.ps[i];
-    const Solved p = polish(fp, ev, scaling, options, loss, scaled_start(scaling, fp.parameters, start), held,
-                            options.profile_iterations);
+    const Solved p =
+        polish(fp, ev, scaling, options, loss, scaled_start(scaling, fp.parameters, start), held,
+               options.profile_iterations);
     const Vector v = scaling.to_physical(p.u);
     out.values[i] = v;
     out.cost[i] = p.cost / static_cast<double>(out.points);
@@ -55,20 +61,24 @@ PsProfile ps_profile(const FitProblem& fp, const FitOptions& options, ceres::Los
   return out;
 }
 
-MisfitMap misfit_map(const FitProblem& fp, const FitOptions& options, ceres::LossFunction* loss, const Vector& best) {
+MisfitMap misfit_map(const FitProblem& fp, const FitOptions& options, ceres::LossFunction* loss,
+                     const Vector& best) {
   MisfitMap map;
   const auto& ps = fp.parameters.spec[kPs];
   const auto& apex = fp.parameters.spec[kApex];
-  if (options.map_ps <= 0 || options.map_apex <= 0 || !ps.free || !apex.free || fp.mode == Mode::velocity)
+  if (options.map_ps <= 0 || options.map_apex <= 0 || !ps.free || !apex.free ||
+      fp.mode == Mode::velocity)
     return map;
   const int n_obs = fp.observation_count();
-  const Evaluator ev(fp, strided(n_obs, options.map_points), options.increments, options.fault_blend);
+  const Evaluator ev(fp, strided(n_obs, options.map_points), options.increments,
+                     options.fault_blend);
   map.points = ev.size();
   map.stride = subset_stride(n_obs, options.map_points);
   auto axis = [](const ParamSpec& s, int n) {
     std::vector<double> a(static_cast<std::size_t>(n));
     for (int i = 0; i < n; ++i)
-      a[static_cast<std::size_t>(i)] = n == 1 ? 0.5 * (s.lower + s.upper) : s.lower + (s.upper - s.lower) * i / (n - 1);
+      a[static_cast<std::size_t>(i)] =
+          n == 1 ? 0.5 * (s.lower + s.upper) : s.lower + (s.upper - s.lower) * i / (n - 1);
     return a;
   };
   map.ps = axis(ps, options.map_ps);
@@ -100,14 +110,15 @@ MisfitMap misfit_map(const FitProblem& fp, const FitOptions& options, ceres::Los
   Solved m;
   m.cost = std::numeric_limits<double>::infinity();
   for (const Vector& start : {best, lowest_node}) {
-    Solved s = polish(fp, ev, scaling, options, loss, scaled_start(scaling, fp.parameters, start), held,
-                      options.final_iterations);
+    Solved s = polish(fp, ev, scaling, options, loss, scaled_start(scaling, fp.parameters, start),
+                      held, options.final_iterations);
     if (std::isfinite(s.cost) && !(s.cost >= m.cost)) m = std::move(s);
   }
   const Vector v = scaling.to_physical(m.u);
   map.minimum_ps = v[kPs];
   map.minimum_apex = v[kApex];
-  map.minimum_rms = std::isfinite(m.cost) ? rms_at(ev, v) : std::numeric_limits<double>::quiet_NaN();
+  map.minimum_rms =
+      std::isfinite(m.cost) ? rms_at(ev, v) : std::numeric_limits<double>::quiet_NaN();
   map.minimum_converged = m.converged;
   return map;
 }

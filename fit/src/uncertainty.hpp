@@ -12,12 +12,13 @@ namespace tridem::fit::detail {
 // each polish starts from its neighbour's solution (the valley is followed, not re-found).
 // `best_cost` receives the cost per observation of `best` on the profile's observations
 // (infinity when there is no profile).
-[[nodiscard]] PsProfile ps_profile(const FitProblem& fp, const FitOptions& options, ceres::LossFunction* loss,
-                                   const Vector& best, double& best_cost);
+[[nodiscard]] PsProfile ps_profile(const FitProblem& fp, const FitOptions& options,
+                                   ceres::LossFunction* loss, const Vector& best,
+                                   double& best_cost);
 
 // rms over the (ps, apex) grid with the other parameters at `best`, on `options.map_points`
 // observations, and the map's own minimum; empty unless ps and apex are free (not velocity).
-[[nodiscard]] MisfitMap misfit_map(const FitProblem& fp, const FitOptions& options, ceres::LossFunction* loss,
-                                   const Vector& best);
+[[nodiscard]] MisfitMap misfit_map(const FitProblem& fp, const FitOptions& options,
+                                   ceres::LossFunction* loss, const Vector& best);
 
 }  // namespace tridem::fit::detail

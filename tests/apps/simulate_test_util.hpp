@@ -56,8 +56,8 @@ inline std::string small_run() {
 // `tridem <args>` with `dir` as the working directory; stdout and stderr captured.
 inline Result run_tridem(const std::filesystem::path& dir, const std::string& args) {
   const std::filesystem::path out = dir / ".stdout.txt", err = dir / ".stderr.txt";
-  const std::string cmd = "cd '" + dir.string() + "' && '" TRIDEM_EXE "' " + args + " > '" + out.string() +
-                          "' 2> '" + err.string() + "' < /dev/null";
+  const std::string cmd = "cd '" + dir.string() + "' && '" TRIDEM_EXE "' " + args + " > '" +
+                          out.string() + "' 2> '" + err.string() + "' < /dev/null";
   const int raw = std::system(cmd.c_str());
   Result r{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
   std::filesystem::remove(out);

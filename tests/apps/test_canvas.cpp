@@ -1,10 +1,10 @@
 // The cairo canvas: equal aspect, format by extension, and real PNG/SVG/PDF files.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 
 #include "common/errors.hpp"
 #include "plot/canvas.hpp"
@@ -23,8 +23,7 @@ std::string head_bytes(const fs::path& p, std::size_t n) {
 
 void draw_everything(Canvas& c) {
   Eigen::Matrix2Xd line(2, 3);
-  line << -40, 0, 40,
-          5, 8, 12;
+  line << -40, 0, 40, 5, 8, 12;
   c.polygon(line, colors::sand);
   c.polyline(line, Stroke{colors::blue, 1.0, {3, 2}});
   Eigen::Matrix2Xd centres = Eigen::Matrix2Xd::Random(2, 2000) * 30;
@@ -39,17 +38,19 @@ void draw_everything(Canvas& c) {
   c.scale_bar(10, "10 units");
   c.legend({{"bed", Stroke{colors::blue, 1.0, {}}, false, {}}, {"zone", {}, true, colors::sand}});
   c.legend({{"fault", Stroke{colors::black, 1.5, {}}, false, {}}}, Canvas::Place::bottom_right);
-  c.legend({{"a", {}, true, colors::red}, {"b", {}, true, colors::green}, {"c", {}, true, colors::blue}},
-           Canvas::Place::below);
+  c.legend(
+      {{"a", {}, true, colors::red}, {"b", {}, true, colors::green}, {"c", {}, true, colors::blue}},
+      Canvas::Place::below);
 }
 }  // namespace
 
 TEST_CASE("canvas: one world unit has the same length along x and y", "[apps][plot]") {
-  const fs::path p = fs::temp_directory_path() / ("tridem_canvas_aspect_" + std::to_string(::getpid()) + ".png");
+  const fs::path p =
+      fs::temp_directory_path() / ("tridem_canvas_aspect_" + std::to_string(::getpid()) + ".png");
   Canvas c(p, Format::png, Box{-50, 50, -10, 30});
   const Eigen::Vector2d o = c.to_page({0, 0}), ex = c.to_page({1, 0}), ey = c.to_page({0, 1});
   CHECK((ex - o).norm() == Approx((ey - o).norm()).epsilon(1e-12));
-  CHECK(ey.y() < o.y());  // y up on the page
+  CHECK(ey.y() < o.y());                          // y up on the page
   CHECK(c.page_height_pt() < c.page_width_pt());  // 100 x 40 box is landscape
 }
 
@@ -63,7 +64,8 @@ TEST_CASE("canvas: format comes from the extension, others are input errors", "[
 }
 
 TEST_CASE("canvas: writes valid PNG, SVG and PDF files", "[apps][plot]") {
-  const std::string stem = (fs::temp_directory_path() / ("tridem_canvas_" + std::to_string(::getpid()))).string();
+  const std::string stem =
+      (fs::temp_directory_path() / ("tridem_canvas_" + std::to_string(::getpid()))).string();
   const std::vector<std::pair<std::string, std::string>> cases = {
       {".png", "\x89PNG"}, {".svg", "<?xml"}, {".pdf", "%PDF"}};
   for (const auto& [ext, magic] : cases) {

@@ -18,19 +18,20 @@
 #include "simulate_test_util.hpp"
 
 namespace fs = std::filesystem;
+using tridem::app::InputError;
+using tridem::app::RunData;
 using tridem_test::Result;
 using tridem_test::run_tridem;
 using tridem_test::slurp;
 using tridem_test::TempDir;
-using tridem::app::InputError;
-using tridem::app::RunData;
 
 namespace {
 
 // A small run that breaks bonds, with a checkpoint kept beside it.
-const std::string kSmallRun = "simulate --particles 300 --cover-thickness 10 --steps 4000 --slip-per-step 1e-3 "
-                              "--frames 1000,2000,4000 --windows 1000_2000 --tip-every 250 --checkpoint-every 2000 "
-                              "--keep-checkpoint -q";
+const std::string kSmallRun =
+    "simulate --particles 300 --cover-thickness 10 --steps 4000 --slip-per-step 1e-3 "
+    "--frames 1000,2000,4000 --windows 1000_2000 --tip-every 250 --checkpoint-every 2000 "
+    "--keep-checkpoint -q";
 
 template <class T>
 void append(std::string& out, const T* data, std::size_t n) {
@@ -45,10 +46,12 @@ void append(std::string& out, const Vector& v) {
 // exactly when these strings are equal).
 std::string numbers_of(const RunData& d) {
   std::string out;
-  const double scalars[] = {d.fault_dip_deg, d.breaking_strain, d.slip_per_step, d.tip_x,   d.tip_y,
-                            d.basement_top_y, d.width,          d.mean_bonds_per_particle};
+  const double scalars[] = {
+      d.fault_dip_deg, d.breaking_strain, d.slip_per_step, d.tip_x,
+      d.tip_y,         d.basement_top_y,  d.width,         d.mean_bonds_per_particle};
   append(out, scalars, std::size(scalars));
-  const std::int64_t counts[] = {d.particles, d.steps, static_cast<std::int64_t>(d.seed), d.complete};
+  const std::int64_t counts[] = {d.particles, d.steps, static_cast<std::int64_t>(d.seed),
+                                 d.complete};
   append(out, counts, std::size(counts));
   for (const auto* v : {&d.radius, &d.mass}) append(out, *v);
   append(out, d.kind);
@@ -59,9 +62,11 @@ std::string numbers_of(const RunData& d) {
   append(out, d.rest_length);
   append(out, d.break_step);
   for (const auto& [step, f] : d.frames) {
-    const double head[] = {static_cast<double>(step), f.slip, f.time, static_cast<double>(f.broken_bonds)};
+    const double head[] = {static_cast<double>(step), f.slip, f.time,
+                           static_cast<double>(f.broken_bonds)};
     append(out, head, std::size(head));
-    for (const auto* m : {&f.position, &f.velocity, &f.hanging_wall_outline, &f.footwall_outline}) append(out, *m);
+    for (const auto* m : {&f.position, &f.velocity, &f.hanging_wall_outline, &f.footwall_outline})
+      append(out, *m);
     append(out, f.bond_intact);
   }
   for (const auto& [window, xy] : d.displacement) {
@@ -105,7 +110,8 @@ struct Outcome {
 };
 
 template <class Read>
-Outcome damage_everywhere(const fs::path& good, const fs::path& scratch, const std::string& reference, Read read) {
+Outcome damage_everywhere(const fs::path& good, const fs::path& scratch,
+                          const std::string& reference, Read read) {
   const std::string bytes = slurp(good);
   Outcome o;
   for (std::size_t at : damage_offsets(bytes.size())) {
@@ -144,7 +150,8 @@ void report(const std::string& what, const Outcome& o) {
 
 }  // namespace
 
-TEST_CASE("a run file or checkpoint damaged at ~1400 offsets is refused or reads the same numbers", "[apps][damage]") {
+TEST_CASE("a run file or checkpoint damaged at ~1400 offsets is refused or reads the same numbers",
+          "[apps][damage]") {
   TempDir dir("damage"), cache("damage-cache");
   const std::string small_run = kSmallRun + " --assembly-cache '" + cache.path.string() + "'";
   const Result made = run_tridem(dir.path, small_run + " -o run.h5");
@@ -153,8 +160,9 @@ TEST_CASE("a run file or checkpoint damaged at ~1400 offsets is refused or reads
   const fs::path bad = dir.path / "bad.h5";
 
   SECTION("run file: the library reader") {
-    const Outcome o = damage_everywhere(dir.path / "run.h5", bad, numbers_of(tridem::app::read_run_file(dir.path / "run.h5")),
-                                        [](const fs::path& p) { return numbers_of(tridem::app::read_run_file(p)); });
+    const Outcome o = damage_everywhere(
+        dir.path / "run.h5", bad, numbers_of(tridem::app::read_run_file(dir.path / "run.h5")),
+        [](const fs::path& p) { return numbers_of(tridem::app::read_run_file(p)); });
     report("run file", o);
     INFO("altered numbers read after damage at offsets " << Catch::Detail::stringify(o.altered_at));
     CHECK(o.altered == 0);
@@ -165,12 +173,14 @@ TEST_CASE("a run file or checkpoint damaged at ~1400 offsets is refused or reads
     const std::size_t at = o.damaged_objects.at("/frames/4000/position");
     bytes[at] = static_cast<char>(bytes[at] ^ 0x5a);
     write_bytes(bad, bytes);
-    for (const std::string& command : {std::string("fit bad.h5 --frame last --no-store -o fit.json"),
-                                       std::string("plot bad.h5 --frame last -o frame.png")}) {
+    for (const std::string& command :
+         {std::string("fit bad.h5 --frame last --no-store -o fit.json"),
+          std::string("plot bad.h5 --frame last -o frame.png")}) {
       const Result r = run_tridem(dir.path, command);
       INFO(command << "\n" << r.err);
       CHECK(r.status == 2);
-      CHECK(r.err.find("damaged file: /frames/4000/position: checksum mismatch") != std::string::npos);
+      CHECK(r.err.find("damaged file: /frames/4000/position: checksum mismatch") !=
+            std::string::npos);
       CHECK_FALSE(fs::exists(dir.path / "fit.json"));
       CHECK_FALSE(fs::exists(dir.path / "frame.png"));
     }
@@ -180,7 +190,9 @@ TEST_CASE("a run file or checkpoint damaged at ~1400 offsets is refused or reads
     const fs::path ckpt = dir.path / "run.h5.ckpt";
     REQUIRE(fs::exists(ckpt));
     const std::uint64_t hash =
-        tridem::app::h5::File(ckpt.string(), tridem::app::h5::File::Mode::read).open_group("checkpoint").attr_uint64("config_hash");
+        tridem::app::h5::File(ckpt.string(), tridem::app::h5::File::Mode::read)
+            .open_group("checkpoint")
+            .attr_uint64("config_hash");
     auto read = [hash](const fs::path& p) {
       const tridem::app::Checkpoint c = tridem::app::read_checkpoint(p, hash, "--resume");
       return numbers_of(c.data) + c.state + std::to_string(c.step);
@@ -198,7 +210,9 @@ TEST_CASE("a run file or checkpoint damaged at ~1400 offsets is refused or reads
     const Result r = run_tridem(dir.path, small_run + " -o run.h5 --resume");
     INFO(r.err);
     CHECK(r.status == 2);
-    CHECK(r.err.find("--resume = run.h5.ckpt: damaged file: /checkpoint/state: checksum mismatch") != std::string::npos);
+    CHECK(
+        r.err.find("--resume = run.h5.ckpt: damaged file: /checkpoint/state: checksum mismatch") !=
+        std::string::npos);
     CHECK_FALSE(fs::exists(dir.path / "run.h5"));
   }
 }

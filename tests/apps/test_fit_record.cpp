@@ -3,11 +3,11 @@
 // file again replaces the group.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
 #include <string>
-#include <unistd.h>
 
 #include "io/fit_record.hpp"
 #include "io/hdf5.hpp"
@@ -18,7 +18,8 @@ using tridem::app::FitRecord;
 namespace {
 
 fs::path temp_file(const std::string& name) {
-  return fs::temp_directory_path() / ("tridem_fit_record_" + std::to_string(::getpid()) + "_" + name);
+  return fs::temp_directory_path() /
+         ("tridem_fit_record_" + std::to_string(::getpid()) + "_" + name);
 }
 
 // A finished multi-frame fit with ps, apex, tip and slip free, a map and a profile.
@@ -72,7 +73,8 @@ FitRecord sample_record() {
   r.profile.iterations = {5, 50};
   r.profile_seconds = 0.5;
   r.profile_restarted = true;
-  return tridem::app::make_fit_record(problem, fit::FitOptions{}, r, "run.h5 frames 400 800", {400, 800});
+  return tridem::app::make_fit_record(problem, fit::FitOptions{}, r, "run.h5 frames 400 800",
+                                      {400, 800});
 }
 
 void check_stored_fields(const FitRecord& a, const FitRecord& b) {
@@ -80,9 +82,12 @@ void check_stored_fields(const FitRecord& a, const FitRecord& b) {
     INFO("parameter " << i);
     CHECK(a.param[i].value == b.param[i].value);
     CHECK(a.param[i].free == b.param[i].free);
-    CHECK((a.param[i].lower == b.param[i].lower || (std::isnan(a.param[i].lower) && std::isnan(b.param[i].lower))));
-    CHECK((a.param[i].upper == b.param[i].upper || (std::isnan(a.param[i].upper) && std::isnan(b.param[i].upper))));
-    CHECK((a.param[i].sigma == b.param[i].sigma || (std::isnan(a.param[i].sigma) && std::isnan(b.param[i].sigma))));
+    CHECK((a.param[i].lower == b.param[i].lower ||
+           (std::isnan(a.param[i].lower) && std::isnan(b.param[i].lower))));
+    CHECK((a.param[i].upper == b.param[i].upper ||
+           (std::isnan(a.param[i].upper) && std::isnan(b.param[i].upper))));
+    CHECK((a.param[i].sigma == b.param[i].sigma ||
+           (std::isnan(a.param[i].sigma) && std::isnan(b.param[i].sigma))));
   }
   CHECK(a.at_bound == b.at_bound);
   CHECK(a.mode == b.mode);
@@ -146,7 +151,8 @@ TEST_CASE("fit record: JSON round trip keeps every field", "[apps][fit][record]"
   fs::remove(path);
 }
 
-TEST_CASE("fit record: HDF5 group round trip, and a stored group is replaced", "[apps][fit][record]") {
+TEST_CASE("fit record: HDF5 group round trip, and a stored group is replaced",
+          "[apps][fit][record]") {
   const FitRecord r = sample_record();
   const fs::path path = temp_file("fit.h5");
   tridem::app::write_fit_file(path, r);

@@ -2,11 +2,11 @@
 // file, a group and a dataset, children listing, exists(), and errors that name the path.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
 #include <string>
-#include <unistd.h>
 
 #include "io/hdf5.hpp"
 
@@ -26,8 +26,7 @@ TEST_CASE("hdf5: datasets, groups and attributes round-trip exactly", "[apps][hd
   const std::vector<std::int32_t> i32 = {7, -8, 9};
   const std::vector<std::int8_t> i8 = {-128, 0, 127};
   Eigen::Matrix2Xd pts(2, 3);
-  pts << 1, 2, 3,
-         4, 5, 6;
+  pts << 1, 2, 3, 4, 5, 6;
   {
     File f(path.string(), File::Mode::truncate);
     f.set_attr("version", "0.1.0");

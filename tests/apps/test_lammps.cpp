@@ -25,8 +25,9 @@ using tridem_test::TempDir;
 
 namespace {
 
-const std::string kModel = "export lammps --particles 300 --cover-thickness 10 --steps 200 --frames 100,200 "
-                           "--windows 100_200 -q -o model";
+const std::string kModel =
+    "export lammps --particles 300 --cover-thickness 10 --steps 200 --frames 100,200 "
+    "--windows 100_200 -q -o model";
 
 // The exported model in `dir`/model (300 discs, 200 steps), its assembly cached in `dir`.
 tridem::app::RunData export_model(const fs::path& dir, const std::string& extra = "") {
@@ -51,9 +52,10 @@ std::vector<std::vector<std::string>> section(const std::string& text, const std
   return rows;
 }
 
-// The input's "bond_coeff <type> ..." lines, or its "fix breakK all bond/break <every> <type> <Rmax>"
-// lines ("fix"), by bond type.
-std::map<int, std::vector<std::string>> input_lines(const std::string& text, const std::string& first) {
+// The input's "bond_coeff <type> ..." lines, or its "fix breakK all bond/break <every> <type>
+// <Rmax>" lines ("fix"), by bond type.
+std::map<int, std::vector<std::string>> input_lines(const std::string& text,
+                                                    const std::string& first) {
   std::map<int, std::vector<std::string>> out;
   std::istringstream in(text);
   for (std::string line; std::getline(in, line);) {
@@ -73,17 +75,24 @@ std::map<int, std::vector<std::string>> input_lines(const std::string& text, con
 void write_dumps(const fs::path& dir, const tridem::app::RunData& run, long step) {
   fs::create_directories(dir / "dumps");
   std::ofstream d(tridem::app::lammps_disc_dump(dir, step));
-  d << "ITEM: TIMESTEP\n" << step << "\nITEM: NUMBER OF ATOMS\n" << run.particles
+  d << "ITEM: TIMESTEP\n"
+    << step << "\nITEM: NUMBER OF ATOMS\n"
+    << run.particles
     << "\nITEM: BOX BOUNDS ss ss pp\n0 1\n0 1\n-0.5 0.5\nITEM: ATOMS id x y vx vy\n";
   char buf[128];
   for (long i = 0; i < run.particles; ++i) {
-    std::snprintf(buf, sizeof buf, "%ld %.17g %.17g 0 0\n", i + 1, run.initial_position(0, i), run.initial_position(1, i));
+    std::snprintf(buf, sizeof buf, "%ld %.17g %.17g 0 0\n", i + 1, run.initial_position(0, i),
+                  run.initial_position(1, i));
     d << buf;
   }
   std::ofstream b(tridem::app::lammps_bond_dump(dir, step));
-  b << "ITEM: TIMESTEP\n" << step << "\nITEM: NUMBER OF ENTRIES\n" << run.bond_i.size()
-    << "\nITEM: BOX BOUNDS ss ss pp\n0 1\n0 1\n-0.5 0.5\nITEM: ENTRIES c_bond_list[1] c_bond_list[2] c_bond_list[3] \n";
-  for (std::size_t k = 0; k < run.bond_i.size(); ++k) b << run.bond_j[k] + 1 << ' ' << run.bond_i[k] + 1 << " 1 \n";
+  b << "ITEM: TIMESTEP\n"
+    << step << "\nITEM: NUMBER OF ENTRIES\n"
+    << run.bond_i.size()
+    << "\nITEM: BOX BOUNDS ss ss pp\n0 1\n0 1\n-0.5 0.5\nITEM: ENTRIES c_bond_list[1] "
+       "c_bond_list[2] c_bond_list[3] \n";
+  for (std::size_t k = 0; k < run.bond_i.size(); ++k)
+    b << run.bond_j[k] + 1 << ' ' << run.bond_i[k] + 1 << " 1 \n";
 }
 
 // Replaces line `line` (1-based) of `path` by `text`.
@@ -97,8 +106,9 @@ void replace_line(const fs::path& path, int line, const std::string& text) {
 
 }  // namespace
 
-TEST_CASE("export lammps: the data file and input hold the model's discs, bonds, rest lengths and groups",
-          "[apps][lammps]") {
+TEST_CASE(
+    "export lammps: the data file and input hold the model's discs, bonds, rest lengths and groups",
+    "[apps][lammps]") {
   TempDir dir("lammps-export");
   const tridem::app::RunData model = export_model(dir.path);
   const std::string data = slurp(dir.path / "model" / "discs.data");
@@ -122,8 +132,10 @@ TEST_CASE("export lammps: the data file and input hold the model's discs, bonds,
     REQUIRE(std::stod(a[4]) == model.initial_position(1, id));
   }
   // groups by molecule: free, welded footwall, welded hanging wall
-  REQUIRE(input.find("group free molecule 0\ngroup footwall molecule 1\ngroup hanging_wall molecule 2\n") !=
-          std::string::npos);
+  REQUIRE(
+      input.find(
+          "group free molecule 0\ngroup footwall molecule 1\ngroup hanging_wall molecule 2\n") !=
+      std::string::npos);
   REQUIRE(input.find("fix integrate free nve\n") != std::string::npos);
   REQUIRE(input.find("fix hanging_wall hanging_wall move linear ") != std::string::npos);
 
@@ -150,15 +162,19 @@ TEST_CASE("export lammps: the data file and input hold the model's discs, bonds,
     if (contact_sum) REQUIRE(breaks.at(type)[4] == "1");
   }
   REQUIRE(worst <= 0.0025);
-  REQUIRE(exact > static_cast<long>(bonds.size()) / 2);  // `contact`: most bonds have R = r_i + r_j exactly
+  REQUIRE(exact >
+          static_cast<long>(bonds.size()) / 2);  // `contact`: most bonds have R = r_i + r_j exactly
   // dumps at the frames and the window ends; the run length
-  REQUIRE(input.find("variable dump_next equal \"100+(step>=100)*100+(step>=200)*200\"\n") != std::string::npos);
+  REQUIRE(input.find("variable dump_next equal \"100+(step>=100)*100+(step>=200)*200\"\n") !=
+          std::string::npos);
   REQUIRE(input.find("\nrun 200\n") != std::string::npos);
   REQUIRE(fs::exists(dir.path / "model" / "contact.table"));
-  REQUIRE(slurp(dir.path / "model" / "README").find("mpirun -n 2 lmp -in in.tridem") != std::string::npos);
+  REQUIRE(slurp(dir.path / "model" / "README").find("mpirun -n 2 lmp -in in.tridem") !=
+          std::string::npos);
 }
 
-TEST_CASE("lammps rest-length classes: contact sums exact, the others within the tolerance", "[apps][lammps]") {
+TEST_CASE("lammps rest-length classes: contact sums exact, the others within the tolerance",
+          "[apps][lammps]") {
   using tridem::app::rest_length_classes;
   // three bonds at the contact sum 1.0, one 0.1 % above it, two near 1.5 with gaps, one alone
   const std::vector<double> R{1.0, 1.0, 1.0, 1.001, 1.52, 1.525, 1.9};
@@ -170,11 +186,13 @@ TEST_CASE("lammps rest-length classes: contact sums exact, the others within the
   REQUIRE(c.exact_bonds == 4);
   REQUIRE(c.max_relative_error == Approx((1.5225 - 1.52) / 1.52));  // the span's lower end
   REQUIRE(c.max_relative_error <= 0.0025);
-  REQUIRE_THROWS_WITH(rest_length_classes(R, sum, 0), "--rest-length-tolerance = 0: must lie in (0, 0.5)");
+  REQUIRE_THROWS_WITH(rest_length_classes(R, sum, 0),
+                      "--rest-length-tolerance = 0: must lie in (0, 0.5)");
 }
 
-TEST_CASE("import lammps: dumps read back bit for bit, bad dumps exit 2 with the file, line and rule",
-          "[apps][lammps]") {
+TEST_CASE(
+    "import lammps: dumps read back bit for bit, bad dumps exit 2 with the file, line and rule",
+    "[apps][lammps]") {
   TempDir dir("lammps-import");
   const tridem::app::RunData model = export_model(dir.path);
   const fs::path m = dir.path / "model";
@@ -197,13 +215,15 @@ TEST_CASE("import lammps: dumps read back bit for bit, bad dumps exit 2 with the
   const std::string discs = "model/dumps/discs.200.txt", bonds = "model/dumps/bonds.200.txt";
   struct Bad {
     std::string file;
-    int line;            // 0: remove the file
+    int line;  // 0: remove the file
     std::string text;
     std::string expect;
   };
   const std::vector<Bad> cases{
       {discs, 0, "", discs + " = (missing): no such dump: did the LAMMPS run reach this step?"},
-      {discs, 9, "ITEM: ATOMS id x y", discs + ":9 = \"ITEM: ATOMS id x y\": expected \"ITEM: ATOMS id x y vx vy\" (the columns in.tridem dumps)"},
+      {discs, 9, "ITEM: ATOMS id x y",
+       discs + ":9 = \"ITEM: ATOMS id x y\": expected \"ITEM: ATOMS id x y vx vy\" (the columns "
+               "in.tridem dumps)"},
       {discs, 10, "1 abc 2 0 0", discs + ":10 = \"abc\": x must be a number"},
       {discs, 10, "1 1 2 0", discs + ":10 = \"1 1 2 0\": expected 5 columns"},
       {discs, 10, "301 1 2 0 0", discs + ":10 = \"301\": the atom id must lie in [1, 300]"},
@@ -216,8 +236,10 @@ TEST_CASE("import lammps: dumps read back bit for bit, bad dumps exit 2 with the
   for (const Bad& c : cases) {
     INFO(c.expect);
     write_dumps(m, model, 200);
-    if (c.line == 0) fs::remove(dir.path / c.file);
-    else replace_line(dir.path / c.file, c.line, c.text);
+    if (c.line == 0)
+      fs::remove(dir.path / c.file);
+    else
+      replace_line(dir.path / c.file, c.line, c.text);
     const auto r = run_tridem(dir.path, "import lammps model -o bad.h5");
     CHECK(r.status == 2);
     CHECK(r.err == "tridem: error: " + c.expect + "\n");

@@ -26,7 +26,9 @@ using tridem::app::RunData;
 
 namespace {
 
-std::string quiet_run() { return small_run() + " -q"; }
+std::string quiet_run() {
+  return small_run() + " -q";
+}
 
 // Two layers over the small model's 10-unit cover: strong at the base, weak and stiffer on top.
 constexpr const char* kTwoLayers =
@@ -36,7 +38,8 @@ constexpr const char* kTwoLayers =
 
 }  // namespace
 
-TEST_CASE("a layered run file: /layers, /particles/layer, /bonds/breaking_strain and /bonds/K", "[apps][layers]") {
+TEST_CASE("a layered run file: /layers, /particles/layer, /bonds/breaking_strain and /bonds/K",
+          "[apps][layers]") {
   TempDir dir("layers-run");
   std::ofstream(dir.path / "layers.toml") << kTwoLayers;
   REQUIRE(run_tridem(dir.path, quiet_run() + " --config layers.toml -o layered.h5").status == 0);
@@ -45,15 +48,16 @@ TEST_CASE("a layered run file: /layers, /particles/layer, /bonds/breaking_strain
   REQUIRE(run.layers.size() == 2);
   CHECK(run.layers[0].thickness == 5);
   CHECK(run.layers[0].breaking_strain == 0.05);
-  CHECK(run.layers[0].K == 20);   // the run's K
+  CHECK(run.layers[0].K == 20);  // the run's K
   CHECK(run.layers[1].K == 30);
   CHECK(run.layers[0].base == 0);
   CHECK(run.layers[0].top == 5);
   CHECK(run.layers[1].base == 5);
-  CHECK(run.layers[1].top > 9);   // the cover top
+  CHECK(run.layers[1].top > 9);  // the cover top
   CHECK(run.interface_breaking_strain == 0.004);
   REQUIRE(run.layer.size() == static_cast<std::size_t>(run.particles));
-  for (std::size_t i = 0; i < run.layer.size(); ++i) CHECK(run.layer[i] == (run.initial_position(1, i) < 5 ? 0 : 1));
+  for (std::size_t i = 0; i < run.layer.size(); ++i)
+    CHECK(run.layer[i] == (run.initial_position(1, i) < 5 ? 0 : 1));
   REQUIRE(run.bond_breaking_strain.size() == run.bond_i.size());
   REQUIRE(run.bond_K.size() == run.bond_i.size());
   for (std::size_t b = 0; b < run.bond_i.size(); ++b) {
@@ -63,13 +67,16 @@ TEST_CASE("a layered run file: /layers, /particles/layer, /bonds/breaking_strain
   }
   // The resolved config lists the layers and reads back to the same run.
   CHECK(run.config.find("interface-breaking-strain = 0.004\n") != std::string::npos);
-  CHECK(run.config.find("[[layer]]\nthickness = 5\nbreaking_strain = 0.01\nK = 30\n") != std::string::npos);
+  CHECK(run.config.find("[[layer]]\nthickness = 5\nbreaking_strain = 0.01\nK = 30\n") !=
+        std::string::npos);
   std::ofstream(dir.path / "resolved.toml") << run.config;
-  const Result again = run_tridem(dir.path, "simulate --config resolved.toml --print-config -o layered.h5");
+  const Result again =
+      run_tridem(dir.path, "simulate --config resolved.toml --print-config -o layered.h5");
   REQUIRE(again.status == 0);
   CHECK(again.out == run.config);
   // A homogeneous run's file has none of these.
-  const tridem::app::h5::File plain((dir.path / "homogeneous.h5").string(), tridem::app::h5::File::Mode::read);
+  const tridem::app::h5::File plain((dir.path / "homogeneous.h5").string(),
+                                    tridem::app::h5::File::Mode::read);
   CHECK_FALSE(plain.exists("layers"));
   CHECK_FALSE(plain.exists("particles/layer"));
   CHECK_FALSE(plain.exists("bonds/breaking_strain"));
@@ -96,25 +103,36 @@ TEST_CASE("a layered run resumes from its checkpoint to the same run file", "[ap
   CHECK(a.bond_breaking_strain == b.bond_breaking_strain);
 }
 
-TEST_CASE("layered configs refused: exit 2 naming file, line, column, the layer and the rule", "[apps][layers][input]") {
+TEST_CASE("layered configs refused: exit 2 naming file, line, column, the layer and the rule",
+          "[apps][layers][input]") {
   TempDir dir("layers-input");
   const std::pair<std::string, std::string> bad[] = {
-      {"[[layer]]\nthickness = 10\nbreaking_strain = 0.1\n[[layer]]\nthickness = 10\nbreaking_strain = -1\n",
+      {"[[layer]]\nthickness = 10\nbreaking_strain = 0.1\n[[layer]]\nthickness = "
+       "10\nbreaking_strain = -1\n",
        "c.toml:6:19: layer[1].breaking_strain = -1: must be > 0"},
-      {"[[layer]]\nthickness = 0\nbreaking_strain = 0.1\n", "c.toml:2:13: layer[0].thickness = 0: must be > 0"},
-      {"[[layer]]\nthickness = 5\nbreaking_strain = 0.1\nK = -3\n", "c.toml:4:5: layer[0].K = -3: must be > 0"},
-      {"[[layer]]\nthickness = 5\nbreaking_strain = nan\n", "c.toml:3:19: layer[0].breaking_strain = nan: must be a finite number"},
-      {"[[layer]]\nthickness = \"thick\"\nbreaking_strain = 0.1\n", "layer[0].thickness = \"thick\": must be a number"},
+      {"[[layer]]\nthickness = 0\nbreaking_strain = 0.1\n",
+       "c.toml:2:13: layer[0].thickness = 0: must be > 0"},
+      {"[[layer]]\nthickness = 5\nbreaking_strain = 0.1\nK = -3\n",
+       "c.toml:4:5: layer[0].K = -3: must be > 0"},
+      {"[[layer]]\nthickness = 5\nbreaking_strain = nan\n",
+       "c.toml:3:19: layer[0].breaking_strain = nan: must be a finite number"},
+      {"[[layer]]\nthickness = \"thick\"\nbreaking_strain = 0.1\n",
+       "layer[0].thickness = \"thick\": must be a number"},
       {"[[layer]]\nthickness = 5\nbreaking_strain = 0.1\ncolour = 3\n",
-       "c.toml:4:1: layer[0].colour = 3: unknown key (a layer takes thickness, breaking_strain and K)"},
-      {"[[layer]]\nthickness = 5\n", "c.toml:1:1: layer[0].breaking_strain = (none): every layer needs a breaking_strain > 0"},
+       "c.toml:4:1: layer[0].colour = 3: unknown key (a layer takes thickness, breaking_strain and "
+       "K)"},
+      {"[[layer]]\nthickness = 5\n",
+       "c.toml:1:1: layer[0].breaking_strain = (none): every layer needs a breaking_strain > 0"},
       {"layer = 3\n", "c.toml:1:1: layer = 3: must be [[layer]] tables"},
-      {"interface-breaking-strain = 0.01\n", "--interface-breaking-strain = 0.01: needs [[layer]] tables"},
+      {"interface-breaking-strain = 0.01\n",
+       "--interface-breaking-strain = 0.01: needs [[layer]] tables"},
       {"interface-breaking-strain = -1\n[[layer]]\nthickness = 5\nbreaking_strain = 0.1\n",
        "--interface-breaking-strain = -1: must be a finite number > 0"},
-      {"[[layer]]\nthickness = 50\nbreaking_strain = 0.1\n[[layer]]\nthickness = 5\nbreaking_strain = 0.1\n",
+      {"[[layer]]\nthickness = 50\nbreaking_strain = 0.1\n[[layer]]\nthickness = "
+       "5\nbreaking_strain = 0.1\n",
        "layers[1] base = 50: must lie below the cover top"},
-      {"config = \"nowhere.toml\"\n", "c.toml:1:10: config = \"nowhere.toml\": cannot read this base config"},
+      {"config = \"nowhere.toml\"\n",
+       "c.toml:1:10: config = \"nowhere.toml\": cannot read this base config"},
       {"config = \"c.toml\"\n", "base configs nest deeper than 16"},
       {"[[layer]]\nthickness = 5\nbreaking_strain = 0.1\nK = 2000\n", "--dt = 0.05: unstable"},
   };
@@ -132,19 +150,25 @@ TEST_CASE("layered configs refused: exit 2 naming file, line, column, the layer 
 TEST_CASE("tridem export lammps refuses a layered cover", "[apps][layers][input]") {
   TempDir dir("layers-export");
   std::ofstream(dir.path / "layers.toml") << kTwoLayers;
-  const Result r = run_tridem(dir.path, "export lammps layers.toml --particles 300 --cover-thickness 10 -q -o lmp");
+  const Result r = run_tridem(
+      dir.path, "export lammps layers.toml --particles 300 --cover-thickness 10 -q -o lmp");
   CHECK(r.status == 2);
-  CHECK(r.err.find("layer = 2 layers: tridem export lammps writes a homogeneous cover only") != std::string::npos);
+  CHECK(r.err.find("layer = 2 layers: tridem export lammps writes a homogeneous cover only") !=
+        std::string::npos);
   CHECK_FALSE(fs::exists(dir.path / "lmp"));
 }
 
-TEST_CASE("bench --config times a simulate config's layered model, its steps and threads stay bench's", "[apps][layers][bench]") {
+TEST_CASE(
+    "bench --config times a simulate config's layered model, its steps and threads stay bench's",
+    "[apps][layers][bench]") {
   TempDir dir("layers-bench");
   // a simulate config: model keys, [[layer]] tables, and the run's own keys (bench skips those)
-  std::ofstream(dir.path / "layers.toml") << "particles = 300\ncover-thickness = 10\nsteps = 4000\nthreads = 2\n"
-                                             "frames = [1000, 4000]\noutput = \"run.h5\"\n"
-                                          << kTwoLayers;
-  const std::string bench = "bench --json --assembly-cache '" + cache_dir().string() + "' --steps 40 --config layers.toml";
+  std::ofstream(dir.path / "layers.toml")
+      << "particles = 300\ncover-thickness = 10\nsteps = 4000\nthreads = 2\n"
+         "frames = [1000, 4000]\noutput = \"run.h5\"\n"
+      << kTwoLayers;
+  const std::string bench = "bench --json --assembly-cache '" + cache_dir().string() +
+                            "' --steps 40 --config layers.toml";
   const Result layered = run_tridem(dir.path, bench);
   INFO(layered.err);
   REQUIRE(layered.status == 0);
@@ -159,17 +183,23 @@ TEST_CASE("bench --config times a simulate config's layered model, its steps and
   REQUIRE(more.status == 0);
   CHECK(nlohmann::json::parse(more.out)["particles"] == 400);
   // a key simulate does not take is refused where it stands
-  std::ofstream(dir.path / "typo.toml") << "particles = 300\ncover-thickness = 10\nbreaking-strainx = 0.1\n";
+  std::ofstream(dir.path / "typo.toml")
+      << "particles = 300\ncover-thickness = 10\nbreaking-strainx = 0.1\n";
   const Result typo = run_tridem(dir.path, "bench --steps 10 --config typo.toml");
   CHECK(typo.status == 2);
-  CHECK(typo.err.find("typo.toml:3:1: config key = breaking-strainx: unknown key") != std::string::npos);
+  CHECK(typo.err.find("typo.toml:3:1: config key = breaking-strainx: unknown key") !=
+        std::string::npos);
   // the interface strain needs layers, whether from a flag or a config
-  const Result lonely = run_tridem(dir.path, "bench --steps 10 --particles 300 --cover-thickness 10 --interface-breaking-strain 0.01");
+  const Result lonely = run_tridem(
+      dir.path,
+      "bench --steps 10 --particles 300 --cover-thickness 10 --interface-breaking-strain 0.01");
   CHECK(lonely.status == 2);
-  CHECK(lonely.err.find("--interface-breaking-strain = 0.01: needs [[layer]] tables") != std::string::npos);
+  CHECK(lonely.err.find("--interface-breaking-strain = 0.01: needs [[layer]] tables") !=
+        std::string::npos);
 }
 
-TEST_CASE("the layered study: cases named by their config's stem, each with its scenario's layers", "[apps][layers][sweep]") {
+TEST_CASE("the layered study: cases named by their config's stem, each with its scenario's layers",
+          "[apps][layers][sweep]") {
   using namespace tridem::app::study;
   const StudySpec spec = read_study_file(fs::path(TRIDEM_SOURCE_DIR) / "data/studies/layered.toml");
   CHECK(spec.packings == 3);
@@ -178,7 +208,9 @@ TEST_CASE("the layered study: cases named by their config's stem, each with its 
   CHECK(cases[0].name == "config=homogeneous-45-0.055");
   CHECK(cases[1].name == "config=layered-45-4x10");
   CHECK(cases[2].name == "config=layered-45-4x10-slip");
-  const auto resolved = [](const Case& c) { return tridem::app::resolve_simulate_config(case_config_toml(c), "case.toml"); };
+  const auto resolved = [](const Case& c) {
+    return tridem::app::resolve_simulate_config(case_config_toml(c), "case.toml");
+  };
   CHECK(resolved(cases[0]).input.params.layers.empty());
   CHECK(resolved(cases[0]).input.params.breaking_strain == 0.055);
   const tridem::dem::Params layered = resolved(cases[1]).input.params;
@@ -197,7 +229,10 @@ TEST_CASE("the layered study: cases named by their config's stem, each with its 
   CHECK(resolved(steeper).input.params.fault_dip == tridem::dem::radians_from_degrees(60));
 }
 
-TEST_CASE("statements: layered cases leave the paper's series and are read against their homogeneous reference (L1)", "[apps][layers][sweep]") {
+TEST_CASE(
+    "statements: layered cases leave the paper's series and are read against their homogeneous "
+    "reference (L1)",
+    "[apps][layers][sweep]") {
   using namespace tridem::app::study;
   // Measures of a run file: the layer count and the thickness-weighted mean breaking strain.
   RunData run;
@@ -208,7 +243,8 @@ TEST_CASE("statements: layered cases leave the paper's series and are read again
   CHECK(measured.mean_breaking_strain == Approx((10 * 0.10 + 30 * 0.02) / 40).epsilon(1e-12));
   CHECK(measure_run(RunData{}, {}).layers == 0);
 
-  auto ensemble = [](const std::string& name, double eps, int layers, double mean, double width, double steepest) {
+  auto ensemble = [](const std::string& name, double eps, int layers, double mean, double width,
+                     double steepest) {
     CaseEnsemble e{name, 3, {}};
     for (int k = 0; k < 3; ++k) {
       CaseMeasures m;
@@ -241,11 +277,12 @@ TEST_CASE("statements: layered cases leave the paper's series and are read again
   // Wider and gentler than the reference by more than the scatter: kink-like differs.
   const std::string l1 = row(md, "L1");
   CHECK(l1.find("| layered-45-4x10 | homogeneous-45-0.055 |") != std::string::npos);
-  CHECK(l1.find("`forelimb_max_dip_deg`: homogeneous homogeneous-45-0.055: 46 ± 1 (3); layered layered-45-4x10: 32 ± 1 (3) [differs]") !=
-        std::string::npos);
+  CHECK(l1.find("`forelimb_max_dip_deg`: homogeneous homogeneous-45-0.055: 46 ± 1 (3); layered "
+                "layered-45-4x10: 32 ± 1 (3) [differs]") != std::string::npos);
   CHECK(l1.find("| differs |") != std::string::npos);
   const std::string csv = statements_csv(cases);
-  CHECK(csv.find("\nL1,differs,1,forelimb_max_dip_deg,layered: layered-45-4x10 vs homogeneous-45-0.055,") != std::string::npos);
+  CHECK(csv.find("\nL1,differs,1,forelimb_max_dip_deg,layered: layered-45-4x10 vs "
+                 "homogeneous-45-0.055,") != std::string::npos);
   CHECK(csv.find("\nL1,differs,2,zone_width,") != std::string::npos);
 
   // Steeper and narrower: agrees. No reference of the same mean strength: undetermined.
@@ -253,9 +290,12 @@ TEST_CASE("statements: layered cases leave the paper's series and are read again
   CHECK(row(statements_markdown(cases), "L1").find("| agrees |") != std::string::npos);
   cases[1] = ensemble("layered-45-4x10", 0.055, 4, 0.07, 4, 60);
   const std::string none = row(statements_markdown(cases), "L1");
-  CHECK(none.find("| none (no homogeneous case of the same mean strength, sense and dip) |") != std::string::npos);
+  CHECK(none.find("| none (no homogeneous case of the same mean strength, sense and dip) |") !=
+        std::string::npos);
   CHECK(none.find("| undetermined |") != std::string::npos);
-  // The table gains `layers` and `mean_breaking_strain` after breaking_strain; a homogeneous study keeps its columns.
-  CHECK(table_csv(cases).rfind("case,breaking_strain,layers,mean_breaking_strain,dip_deg,", 0) == 0);
+  // The table gains `layers` and `mean_breaking_strain` after breaking_strain; a homogeneous study
+  // keeps its columns.
+  CHECK(table_csv(cases).rfind("case,breaking_strain,layers,mean_breaking_strain,dip_deg,", 0) ==
+        0);
   CHECK(table_csv({cases[0]}).rfind("case,breaking_strain,dip_deg,", 0) == 0);
 }

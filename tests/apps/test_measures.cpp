@@ -2,15 +2,15 @@
 // undeformed levels feed the zone width between the hinges and the forelimb mean dip; the
 // post-hoc fault front; the fit measures (per-bed rms of the history fit, velocity-tip advance);
 // the ensembles over packings and the statement rules (study/ensemble, study/statements).
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
+#include "simulate_test_util.hpp"
 #include "study/ensemble.hpp"
 #include "study/measure.hpp"
-#include "simulate_test_util.hpp"
 #include "study/statements.hpp"
 #include "trishear/kinematics.hpp"
 
@@ -44,7 +44,8 @@ tridem::app::RunData sagging_fold(double sag) {
 
 }  // namespace
 
-TEST_CASE("zone width between the hinges ignores a hanging-wall sag the 1-unit threshold catches", "[sweep][measures]") {
+TEST_CASE("zone width between the hinges ignores a hanging-wall sag the 1-unit threshold catches",
+          "[sweep][measures]") {
   const double slope = std::tan(30 / kDeg);
   // Sag 0.9: below both thresholds, the edges are on the limb. 10 % of the relief 20 is 2:
   // the limb is 2 below the sagged flat at x = 100 + 1.1 / slope, 2 above the footwall at
@@ -148,7 +149,9 @@ struct FrontRun {
 
 }  // namespace
 
-TEST_CASE("fault front: a straight broken-bond chain at 30 deg gives its end and p/s 1 + 2 cos 15 deg", "[sweep][measures][front]") {
+TEST_CASE(
+    "fault front: a straight broken-bond chain at 30 deg gives its end and p/s 1 + 2 cos 15 deg",
+    "[sweep][measures][front]") {
   FrontRun r;
   r.add_chain(30);
   const CaseMeasures m = measure_run(r.run, MeasureOptions{});
@@ -173,27 +176,34 @@ TEST_CASE("fault front: a straight broken-bond chain at 30 deg gives its end and
   CHECK(m.final_front_bonds == 16);
 }
 
-TEST_CASE("fault front: a disconnected cluster up-dip and a higher back-thrust branch do not move the front", "[sweep][measures][front]") {
+TEST_CASE(
+    "fault front: a disconnected cluster up-dip and a higher back-thrust branch do not move the "
+    "front",
+    "[sweep][measures][front]") {
   FrontRun r;
   r.add_chain(45);
   // A cluster that broke before the first frame, 30 to 34 units up-dip of the corner: its
   // nearest point is 14 units beyond the chain's top at slip 8, far more than the link 2.5.
   const Eigen::Vector2d up(std::cos(45 / kDeg), std::sin(45 / kDeg));
   for (int k = 0; k < 5; ++k)
-    r.add_bond(100, [&r, up, k](double s) { return Eigen::Vector2d(r.corner(s) + (30.0 + k) * up); });
+    r.add_bond(100,
+               [&r, up, k](double s) { return Eigen::Vector2d(r.corner(s) + (30.0 + k) * up); });
   // A back-thrust branch from the chain's 3rd bond, rising at 135 deg (normal to the fault) to
   // 10 units: 3 sin 45 + 10 sin 45 = 9.2 above the corner, higher than the chain's top
   // (2 S sin 45) up to slip 6, but never farther up-dip (3 against 2 S >= 4).
   const Eigen::Vector2d back(std::cos(135 / kDeg), std::sin(135 / kDeg));
   for (int k = 1; k <= 10; ++k)
-    r.add_bond(1000, [&r, up, back, k](double s) { return Eigen::Vector2d(r.corner(s) + 3.0 * up + k * back); });
+    r.add_bond(1000, [&r, up, back, k](double s) {
+      return Eigen::Vector2d(r.corner(s) + 3.0 * up + k * back);
+    });
   const CaseMeasures m = measure_run(r.run, MeasureOptions{});
   REQUIRE(m.fronts.size() == 4);
   for (const auto& f : m.fronts) {
     const Eigen::Vector2d expected = r.corner(f.slip) + 2 * f.slip * up;
     CHECK(f.x == Approx(expected.x()).margin(1e-9));
     CHECK(f.y == Approx(expected.y()).margin(1e-9));
-    CHECK(f.bonds == static_cast<int>(std::lround(2 * f.slip)) + 10);  // chain + branch, not the cluster
+    CHECK(f.bonds ==
+          static_cast<int>(std::lround(2 * f.slip)) + 10);  // chain + branch, not the cluster
   }
   CHECK(m.front_ps == Approx(3.0).epsilon(1e-9));  // S + 2 S
   // Bridge the gap with bonds 17-29 units along the line that break at slip 7: from the frame at
@@ -209,7 +219,8 @@ TEST_CASE("fault front: a disconnected cluster up-dip and a higher back-thrust b
   CHECK(bridged.fronts[2].bonds == 12 + 10);  // slip 6: gap still open
 }
 
-TEST_CASE("fault front: no broken bonds leaves the front at the moved corner and p/s n/a", "[sweep][measures][front]") {
+TEST_CASE("fault front: no broken bonds leaves the front at the moved corner and p/s n/a",
+          "[sweep][measures][front]") {
   FrontRun r;
   const Eigen::Vector2d up(std::cos(45 / kDeg), std::sin(45 / kDeg));
   for (int k = 1; k <= 5; ++k)  // intact bonds along the fault count for nothing
@@ -235,11 +246,12 @@ TEST_CASE("fault front: a bond index outside the frame is refused", "[sweep][mea
   CHECK_THROWS_AS(measure_run(r.run, MeasureOptions{}), std::invalid_argument);
 }
 
-TEST_CASE("fault front: a front at the surface is breached and its frame leaves the slope", "[sweep][measures][front]") {
+TEST_CASE("fault front: a front at the surface is breached and its frame leaves the slope",
+          "[sweep][measures][front]") {
   FrontRun r;
   r.add_chain(45);
-  // Last frame (slip 8): the chain's top is at corner y + 16 sin 45 = 24 sin 45; a surface 1.0 above
-  // it puts the front within breach_margin (1.5). The frame at slip 6 keeps its flat 60.
+  // Last frame (slip 8): the chain's top is at corner y + 16 sin 45 = 24 sin 45; a surface 1.0
+  // above it puts the front within breach_margin (1.5). The frame at slip 6 keeps its flat 60.
   const double top_y = 24 * std::sin(45 / kDeg);
   for (double& y : r.run.surface.rbegin()->second.y) y = top_y + 1.0;
   const CaseMeasures m = measure_run(r.run, MeasureOptions{});
@@ -251,7 +263,8 @@ TEST_CASE("fault front: a front at the surface is breached and its frame leaves 
   CHECK(m.front_breached);
   CHECK(m.front_depth == Approx(1.0).epsilon(1e-9));
   const double corner_y = 8 * std::sin(45 / kDeg);
-  CHECK(m.front_height_fraction == Approx((top_y - corner_y) / (top_y + 1.0 - corner_y)).epsilon(1e-9));
+  CHECK(m.front_height_fraction ==
+        Approx((top_y - corner_y) / (top_y + 1.0 - corner_y)).epsilon(1e-9));
 }
 
 // ---- fit measures: per-bed rms of the history fit, velocity-tip advance (measure_fits) --------
@@ -284,20 +297,29 @@ struct ModelRun {
     tridem::app::RunFrame last;
     last.step = 1000;
     last.slip = 10;
-    last.position = tridem::trishear::forward(p, 10.0, run.initial_position, tridem::trishear::Integration{24});
+    last.position =
+        tridem::trishear::forward(p, 10.0, run.initial_position, tridem::trishear::Integration{24});
     last.position.col(n) = run.initial_position.col(n);
     run.frames[1000] = last;
     fit.present = true;
     using namespace tridem::fit;
-    for (const auto& [param, value] : {std::pair{kPs, 1.5}, {kApex, 60.0}, {kTipX, 50.0}, {kTipY, -5.0}, {kSlip, 10.0},
-                                       {kFaultAngle, 45.0}, {kConcentration, 1.0}})
+    for (const auto& [param, value] : {std::pair{kPs, 1.5},
+                                       {kApex, 60.0},
+                                       {kTipX, 50.0},
+                                       {kTipY, -5.0},
+                                       {kSlip, 10.0},
+                                       {kFaultAngle, 45.0},
+                                       {kConcentration, 1.0}})
       fit.param[param].value = value;  // interface units: degrees
   }
 };
 
 }  // namespace
 
-TEST_CASE("history fit per bed: exact model gives zero rms, a misfit growing upward gives a positive slope", "[sweep][measures][fits]") {
+TEST_CASE(
+    "history fit per bed: exact model gives zero rms, a misfit growing upward gives a positive "
+    "slope",
+    "[sweep][measures][fits]") {
   ModelRun r;
   CaseMeasures m;
   m.history = r.fit;
@@ -323,7 +345,8 @@ TEST_CASE("history fit per bed: exact model gives zero rms, a misfit growing upw
   CHECK(std::isnan(rms[3]));  // empty bed
 }
 
-TEST_CASE("velocity-tip advance between the first and the last window, against the front's", "[sweep][measures][fits]") {
+TEST_CASE("velocity-tip advance between the first and the last window, against the front's",
+          "[sweep][measures][fits]") {
   ModelRun r;
   CaseMeasures m;
   for (const char* w : {"100_200", "700_800"}) {
@@ -340,13 +363,15 @@ TEST_CASE("velocity-tip advance between the first and the last window, against t
   late.step = 700, late.up_dip_distance = 13;
   m.fronts = {early, late};
   tridem::app::study::measure_fits(r.run, m);
-  CHECK(m.vel_tip_advance == Approx(20 / std::sqrt(2.0)).epsilon(1e-12));  // (10, 10) along (cos 45, sin 45)
+  CHECK(m.vel_tip_advance ==
+        Approx(20 / std::sqrt(2.0)).epsilon(1e-12));  // (10, 10) along (cos 45, sin 45)
   CHECK(m.front_window_advance == Approx(10));
 }
 
 // ---- ensembles and the statement rules --------------------------------------------------------
 
-TEST_CASE("ensemble statistics and columns: mean, sample sd, n over finite values", "[sweep][ensemble]") {
+TEST_CASE("ensemble statistics and columns: mean, sample sd, n over finite values",
+          "[sweep][ensemble]") {
   using tridem::app::study::stats_of;
   const double v[] = {1, 2, NAN, 3};
   const auto s = stats_of(v);
@@ -365,7 +390,8 @@ TEST_CASE("ensemble statistics and columns: mean, sample sd, n over finite value
   a.broken_bonds = 10, b.broken_bonds = 13;
   a.forelimb_dip_deg = 20, b.forelimb_dip_deg = 24;
   b.history.present = true;
-  const std::string csv = tridem::app::study::ensemble_csv(tridem::app::study::table_columns(), {{a, b}});
+  const std::string csv =
+      tridem::app::study::ensemble_csv(tridem::app::study::table_columns(), {{a, b}});
   const std::vector<std::string> rows = [&] {
     std::vector<std::string> out;
     std::istringstream in(csv);
@@ -394,9 +420,10 @@ TEST_CASE("ensemble statistics and columns: mean, sample sd, n over finite value
   CHECK(field("packings") == "2");
 }
 
-TEST_CASE("statement rules: thresholds by two standard errors, the trend rule, n = 1 undetermined", "[sweep][statements]") {
+TEST_CASE("statement rules: thresholds by two standard errors, the trend rule, n = 1 undetermined",
+          "[sweep][statements]") {
   using namespace tridem::app::study;
-  const Stats tight{25.0, 1.0, 4};   // SE 0.5
+  const Stats tight{25.0, 1.0, 4};  // SE 0.5
   CHECK(within(tight, 20, 30) == Verdict::agrees);
   CHECK(within(tight, 25.5, 30) == Verdict::undetermined);  // 24 ... 26 straddles the band's edge
   CHECK(within(tight, 27.5, 30) == Verdict::differs);
@@ -413,7 +440,7 @@ TEST_CASE("statement rules: thresholds by two standard errors, the trend rule, n
   CHECK(trend(rising, false) == Verdict::differs);
   std::vector<int> open;
   const std::vector<Stats> mixed = {{1, 1, 4}, {2, 1, 4}, {5, 1, 4}};  // first pair not separated
-  CHECK(trend(mixed, true, &open) == Verdict::agrees);                // the extremes decide
+  CHECK(trend(mixed, true, &open) == Verdict::agrees);                 // the extremes decide
   CHECK(open == std::vector<int>{0});
   const std::vector<Stats> flat = {{1, 1, 4}, {5, 1, 4}, {1.5, 1, 4}};
   CHECK(trend(flat, true) == Verdict::undetermined);
@@ -421,7 +448,8 @@ TEST_CASE("statement rules: thresholds by two standard errors, the trend rule, n
   CHECK(trend({{1, 1, 4}}, true) == Verdict::undetermined);
 }
 
-TEST_CASE("statements.md: every statement S1-S35 is a row, its verdict following the ensembles", "[sweep][statements]") {
+TEST_CASE("statements.md: every statement S1-S35 is a row, its verdict following the ensembles",
+          "[sweep][statements]") {
   using namespace tridem::app::study;
   // The paper's seven models, three packings each, every measure n/a but the surface dip and
   // the zone width: the standard dips 24.5-25.5 (S4 agrees), the zone narrows with strength
@@ -449,11 +477,13 @@ TEST_CASE("statements.md: every statement S1-S35 is a row, its verdict following
   add(0.025, 45, zone[1]);
   add(0.1, 45, zone[3]);
   const std::string md = statements_markdown(cases);
-  for (int s = 1; s <= 35; ++s) CHECK(md.find("\n| S" + std::to_string(s) + " | ") != std::string::npos);
+  for (int s = 1; s <= 35; ++s)
+    CHECK(md.find("\n| S" + std::to_string(s) + " | ") != std::string::npos);
   auto verdict = [&](const std::string& id) {
     const auto at = md.find("\n| " + id + " | ");
     const std::string row = md.substr(at + 1, md.find('\n', at + 1) - at - 1);
-    return row.substr(row.rfind("| ", row.size() - 3) + 2, row.size() - row.rfind("| ", row.size() - 3) - 4);
+    return row.substr(row.rfind("| ", row.size() - 3) + 2,
+                      row.size() - row.rfind("| ", row.size() - 3) - 4);
   };
   CHECK(verdict("S4") == "agrees");
   CHECK(verdict("S15") == "agrees");
@@ -485,17 +515,20 @@ TEST_CASE("statements.md: every statement S1-S35 is a row, its verdict following
   CHECK(determined_history_ps(cases[5].runs[0]) == Approx(3));
   const std::string md2 = statements_markdown(cases);
   const auto s20 = md2.find("\n| S20 | ");
-  CHECK(md2.substr(s20, md2.find('\n', s20 + 1) - s20).find("also `hist_converged`: eps_b 0.01: 0 ± 0 (3)") != std::string::npos);
-  CHECK(md2.substr(s20, md2.find('\n', s20 + 1) - s20).find("| undetermined |") != std::string::npos);
+  CHECK(md2.substr(s20, md2.find('\n', s20 + 1) - s20)
+            .find("also `hist_converged`: eps_b 0.01: 0 ± 0 (3)") != std::string::npos);
+  CHECK(md2.substr(s20, md2.find('\n', s20 + 1) - s20).find("| undetermined |") !=
+        std::string::npos);
 
   // statements.csv: one row per point of each check; S4's single check on the standard case.
   const std::string csv = statements_csv(cases);
   CHECK(csv.rfind("id,verdict,check,column,cases,rule,check_verdict,point,mean,sd,n\n", 0) == 0);
-  CHECK(csv.find("\nS4,agrees,1,forelimb_dip_deg,standard,within 20 to 30 (2 SE),agrees,standard,25,0.5,3\n") != std::string::npos);
-  CHECK(csv.find("\nS15,agrees,1,zone_width,strength series (dip 45),decreasing with eps_b (trend rule),agrees,eps_b 0.01,41,1,3\n") !=
-        std::string::npos);
-  CHECK(csv.find("\nS29,undetermined,1,dem_hw_boundary_antithetic_deg,strongest at dip 45,within 15 to 35 (2 SE),undetermined,eps_b 0.1,n/a,n/a,0\n") !=
-        std::string::npos);
+  CHECK(csv.find("\nS4,agrees,1,forelimb_dip_deg,standard,within 20 to 30 (2 "
+                 "SE),agrees,standard,25,0.5,3\n") != std::string::npos);
+  CHECK(csv.find("\nS15,agrees,1,zone_width,strength series (dip 45),decreasing with eps_b (trend "
+                 "rule),agrees,eps_b 0.01,41,1,3\n") != std::string::npos);
+  CHECK(csv.find("\nS29,undetermined,1,dem_hw_boundary_antithetic_deg,strongest at dip 45,within "
+                 "15 to 35 (2 SE),undetermined,eps_b 0.1,n/a,n/a,0\n") != std::string::npos);
 }
 
 TEST_CASE("a fit file's converged key: 1, 0, or NaN when absent", "[sweep][statements]") {

@@ -23,11 +23,14 @@ using tridem::app::RunData;
 namespace {
 
 // The small model of test_simulate.cpp (300 discs, 4000 steps, 2 units of slip), quiet.
-std::string quiet_run() { return small_run() + " -q"; }
+std::string quiet_run() {
+  return small_run() + " -q";
+}
 
 }  // namespace
 
-TEST_CASE("simulate and sweep sense: anything but reverse or normal is exit 2 with the rule", "[apps][normal][input]") {
+TEST_CASE("simulate and sweep sense: anything but reverse or normal is exit 2 with the rule",
+          "[apps][normal][input]") {
   TempDir dir("sense-input");
   const Result cli = run_tridem(dir.path, quiet_run() + " --sense up -o run.h5");
   CHECK(cli.status == 2);
@@ -36,17 +39,20 @@ TEST_CASE("simulate and sweep sense: anything but reverse or normal is exit 2 wi
   std::ofstream(conf) << "sense = \"sideways\"\n";
   const Result toml = run_tridem(dir.path, quiet_run() + " --config bad.toml -o run.h5");
   CHECK(toml.status == 2);
-  CHECK(toml.err.find("bad.toml:1:9: sense = \"sideways\": must be reverse or normal") != std::string::npos);
+  CHECK(toml.err.find("bad.toml:1:9: sense = \"sideways\": must be reverse or normal") !=
+        std::string::npos);
   const Result number = run_tridem(dir.path, quiet_run() + " --sense 1 -o run.h5");
   CHECK(number.status == 2);
   CHECK(number.err.find("sense = 1: must be reverse or normal") != std::string::npos);
-  const Result sweep = run_tridem(dir.path, "sweep --dip 60 --sense reverse,downward --no-fit -q -o sw");
+  const Result sweep =
+      run_tridem(dir.path, "sweep --dip 60 --sense reverse,downward --no-fit -q -o sw");
   CHECK(sweep.status == 2);
   CHECK(sweep.err.find("must be reverse or normal") != std::string::npos);
   CHECK_FALSE(fs::exists(dir.path / "run.h5"));
 }
 
-TEST_CASE("a normal run file: attribute sense, slips < 0, the resolved config says so", "[apps][normal][run_file]") {
+TEST_CASE("a normal run file: attribute sense, slips < 0, the resolved config says so",
+          "[apps][normal][run_file]") {
   TempDir dir("sense-run");
   REQUIRE(run_tridem(dir.path, quiet_run() + " --sense normal -o normal.h5").status == 0);
   REQUIRE(run_tridem(dir.path, quiet_run() + " -o reverse.h5").status == 0);
@@ -54,7 +60,7 @@ TEST_CASE("a normal run file: attribute sense, slips < 0, the resolved config sa
   const RunData reverse = tridem::app::read_run_file(dir.path / "reverse.h5");
   CHECK(normal.sense == tridem::dem::Sense::normal);
   CHECK(reverse.sense == tridem::dem::Sense::reverse);
-  CHECK(normal.slip_per_step == reverse.slip_per_step);   // the magnitude; the sense gives the sign
+  CHECK(normal.slip_per_step == reverse.slip_per_step);  // the magnitude; the sense gives the sign
   CHECK(normal.frames.at(3000).slip == Approx(-1.5));
   CHECK(reverse.frames.at(3000).slip == Approx(1.5));
   CHECK(normal.tip.slip.back() == Approx(-2.0));
@@ -62,9 +68,11 @@ TEST_CASE("a normal run file: attribute sense, slips < 0, the resolved config sa
   CHECK(normal.config.find("sense = \"normal\"\n") != std::string::npos);
   // A reverse run's file is as before the sense existed: no attribute, no config line.
   CHECK(reverse.config.find("sense") == std::string::npos);
-  const tridem::app::h5::File rf((dir.path / "reverse.h5").string(), tridem::app::h5::File::Mode::read);
+  const tridem::app::h5::File rf((dir.path / "reverse.h5").string(),
+                                 tridem::app::h5::File::Mode::read);
   CHECK_FALSE(rf.has_attr("sense"));
-  const tridem::app::h5::File nf((dir.path / "normal.h5").string(), tridem::app::h5::File::Mode::read);
+  const tridem::app::h5::File nf((dir.path / "normal.h5").string(),
+                                 tridem::app::h5::File::Mode::read);
   CHECK(nf.attr_string("sense") == "normal");
   // The written image reads back the same sense.
   tridem::app::write_run_file(dir.path / "copy.h5", normal);
@@ -77,17 +85,19 @@ TEST_CASE("resume refuses a checkpoint of the other sense", "[apps][normal][resu
   REQUIRE(run_tridem(dir.path, args + " --sense normal --stop-after 2000").status == 0);
   const Result as_reverse = run_tridem(dir.path, args + " --resume");
   CHECK(as_reverse.status == 2);
-  CHECK(as_reverse.err.find("--resume = run.h5.ckpt: checkpoint of a normal-fault run: resume needs --sense normal") !=
-        std::string::npos);
+  CHECK(as_reverse.err.find("--resume = run.h5.ckpt: checkpoint of a normal-fault run: resume "
+                            "needs --sense normal") != std::string::npos);
   CHECK_FALSE(fs::exists(dir.path / "run.h5"));
   REQUIRE(run_tridem(dir.path, args + " --sense normal --resume").status == 0);
-  CHECK(tridem::app::read_run_file(dir.path / "run.h5").frames.rbegin()->second.slip == Approx(-2.0));
+  CHECK(tridem::app::read_run_file(dir.path / "run.h5").frames.rbegin()->second.slip ==
+        Approx(-2.0));
   // And the other way round.
   fs::remove(dir.path / "run.h5");
   REQUIRE(run_tridem(dir.path, args + " --stop-after 2000").status == 0);
   const Result as_normal = run_tridem(dir.path, args + " --sense normal --resume");
   CHECK(as_normal.status == 2);
-  CHECK(as_normal.err.find("checkpoint of a reverse-fault run: resume needs --sense reverse") != std::string::npos);
+  CHECK(as_normal.err.find("checkpoint of a reverse-fault run: resume needs --sense reverse") !=
+        std::string::npos);
 }
 
 TEST_CASE("a normal run is fitted with slip < 0", "[apps][normal][fit]") {
@@ -101,15 +111,18 @@ TEST_CASE("a normal run is fitted with slip < 0", "[apps][normal][fit]") {
   CHECK(j["slip"].get<double>() < 0);
   CHECK(j["slip"].get<double>() >= -3.0);
   CHECK(j["slip"].get<double>() <= -1.0);
-  const Result v = run_tridem(dir.path, "fit run.h5 --velocity 500_2500 --json --no-store -o vel.json");
+  const Result v =
+      run_tridem(dir.path, "fit run.h5 --velocity 500_2500 --json --no-store -o vel.json");
   INFO(v.err);
   REQUIRE(v.status == 0);
   CHECK(nlohmann::json::parse(slurp(dir.path / "vel.json"))["slip"].get<double>() == Approx(-1.0));
 }
 
-TEST_CASE("trishear --sense: the slip's magnitude, signed by the sense", "[apps][normal][trishear]") {
+TEST_CASE("trishear --sense: the slip's magnitude, signed by the sense",
+          "[apps][normal][trishear]") {
   TempDir dir("sense-trishear");
-  const std::string fold = "trishear --dip 60 --ps 1.5 --apex 60 --beds 2,4 --x-range -20,20 --dx 2 ";
+  const std::string fold =
+      "trishear --dip 60 --ps 1.5 --apex 60 --beds 2,4 --x-range -20,20 --dx 2 ";
   REQUIRE(run_tridem(dir.path, fold + "--slip 10 --sense normal -o a.csv").status == 0);
   REQUIRE(run_tridem(dir.path, fold + "--slip -10 -o b.csv").status == 0);
   REQUIRE(run_tridem(dir.path, fold + "--slip 10 --sense reverse -o c.csv").status == 0);
@@ -119,16 +132,19 @@ TEST_CASE("trishear --sense: the slip's magnitude, signed by the sense", "[apps]
   CHECK(slurp(dir.path / "a.csv") != slurp(dir.path / "c.csv"));
   const Result negative = run_tridem(dir.path, fold + "--slip -10 --sense normal -o e.csv");
   CHECK(negative.status == 2);
-  CHECK(negative.err.find("--slip = -10: with --sense, give the slip's magnitude") != std::string::npos);
+  CHECK(negative.err.find("--slip = -10: with --sense, give the slip's magnitude") !=
+        std::string::npos);
   const Result bad = run_tridem(dir.path, fold + "--slip 10 --sense up -o e.csv");
   CHECK(bad.status == 2);
   CHECK(bad.err.find("--sense = up: must be reverse or normal") != std::string::npos);
   CHECK_FALSE(fs::exists(dir.path / "e.csv"));
 }
 
-TEST_CASE("study tables: a sense column with normal cases, and the statements of normal faults", "[apps][normal][sweep]") {
+TEST_CASE("study tables: a sense column with normal cases, and the statements of normal faults",
+          "[apps][normal][sweep]") {
   using namespace tridem::app::study;
-  auto ensemble = [](const std::string& name, double eps, tridem::dem::Sense sense, double width, double dip) {
+  auto ensemble = [](const std::string& name, double eps, tridem::dem::Sense sense, double width,
+                     double dip) {
     CaseEnsemble e{name, 3, {}};
     for (int k = 0; k < 3; ++k) {
       CaseMeasures m;
@@ -143,9 +159,11 @@ TEST_CASE("study tables: a sense column with normal cases, and the statements of
     }
     return e;
   };
-  const std::vector<CaseEnsemble> reverse = {ensemble("breaking_strain=0.05,dip=60", 0.05, tridem::dem::Sense::reverse, 30, 30)};
-  std::vector<CaseEnsemble> normal = {ensemble("breaking_strain=0.01", 0.01, tridem::dem::Sense::normal, 90, 10),
-                                      ensemble("breaking_strain=0.1", 0.1, tridem::dem::Sense::normal, 20, 40)};
+  const std::vector<CaseEnsemble> reverse = {
+      ensemble("breaking_strain=0.05,dip=60", 0.05, tridem::dem::Sense::reverse, 30, 30)};
+  std::vector<CaseEnsemble> normal = {
+      ensemble("breaking_strain=0.01", 0.01, tridem::dem::Sense::normal, 90, 10),
+      ensemble("breaking_strain=0.1", 0.1, tridem::dem::Sense::normal, 20, 40)};
   // A study of reverse faults keeps its columns; normal cases add `sense` after dip_deg.
   CHECK(table_csv(reverse).find(",sense,") == std::string::npos);
   CHECK(packings_csv(reverse).find(",sense,") == std::string::npos);
@@ -166,18 +184,22 @@ TEST_CASE("study tables: a sense column with normal cases, and the statements of
   for (const char* id : {"S4", "S6", "S7", "S8", "S11", "S13", "S14", "S25", "S29"})
     CHECK(row(md, id).find("| not applicable (normal fault) |") != std::string::npos);
   CHECK(row(md, "S15").find("strength series (dip 60)") != std::string::npos);
-  CHECK(row(md, "S15").find("| agrees |") != std::string::npos);          // weaker: broader
-  CHECK(row(md, "S16").find("| agrees |") != std::string::npos);          // weaker: shallower
+  CHECK(row(md, "S15").find("| agrees |") != std::string::npos);  // weaker: broader
+  CHECK(row(md, "S16").find("| agrees |") != std::string::npos);  // weaker: shallower
   CHECK(md.find("9 not applicable of 35 statements") != std::string::npos);
   const std::string csv = statements_csv(normal);
-  CHECK(csv.find("\nS4,not applicable (normal fault),,,normal faults: every case,,,n/a,n/a,n/a,0\n") != std::string::npos);
-  CHECK(csv.find("\nS15,agrees,1,zone_width,normal faults: strength series (dip 60),") != std::string::npos);
+  CHECK(csv.find(
+            "\nS4,not applicable (normal fault),,,normal faults: every case,,,n/a,n/a,n/a,0\n") !=
+        std::string::npos);
+  CHECK(csv.find("\nS15,agrees,1,zone_width,normal faults: strength series (dip 60),") !=
+        std::string::npos);
   // A normal window's slip increment is < 0; the velocity fit's rms is scaled by its magnitude.
   VelocityWindowFit window;
   window.fit.rms = 0.1;
   window.slip_increment = -2.0;
   CHECK(window.rms_norm() == Approx(0.05));
-  // A reverse-only study: no normal section; a mixed one: the reverse table first, then the normal one.
+  // A reverse-only study: no normal section; a mixed one: the reverse table first, then the normal
+  // one.
   CHECK(statements_markdown(reverse).find("Normal-fault") == std::string::npos);
   normal.push_back(reverse.front());
   const std::string mixed = statements_markdown(normal);

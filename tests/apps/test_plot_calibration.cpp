@@ -22,11 +22,14 @@ using tridem_test::TempDir;
 namespace {
 
 // A sweep folder of case.toml files only: one case per settings map, named as the sweep names them.
-void make_folder(const fs::path& dir, const std::vector<std::map<std::string, std::string>>& settings) {
+void make_folder(const fs::path& dir,
+                 const std::vector<std::map<std::string, std::string>>& settings) {
   std::vector<study::Case> cases;
   for (const auto& s : settings) {
     std::string name;
-    for (const auto& [k, v] : s) name += (name.empty() ? "" : ",") + k + "=" + (v.front() == '"' ? v.substr(1, v.size() - 2) : v);
+    for (const auto& [k, v] : s)
+      name +=
+          (name.empty() ? "" : ",") + k + "=" + (v.front() == '"' ? v.substr(1, v.size() - 2) : v);
     cases.push_back({name, s, s});
   }
   study::prepare_folder(dir, cases);
@@ -37,7 +40,8 @@ void make_calibration_folder(const fs::path& dir) {
   std::vector<std::map<std::string, std::string>> settings;
   for (const char* eq : {"\"contact\"", "\"settled\""})
     for (const char* g : {"0.128", "0.008"})
-      for (const char* seed : {"1", "2"}) settings.push_back({{"equilibrium", eq}, {"gravity", g}, {"seed", seed}});
+      for (const char* seed : {"1", "2"})
+        settings.push_back({{"equilibrium", eq}, {"gravity", g}, {"seed", seed}});
   make_folder(dir, settings);
 }
 
@@ -49,11 +53,12 @@ TEST_CASE("calibration cases: x and series values from the case settings, seeds 
   const Calibration c = calibration_cases(dir.path, "gravity");
   CHECK(c.x_key == "gravity");
   CHECK(c.series_key == "equilibrium");
-  CHECK(c.dip_deg == 45);            // simulate's default, not written in case.toml
+  CHECK(c.dip_deg == 45);  // simulate's default, not written in case.toml
   CHECK(c.cover_thickness == 40);
   REQUIRE(c.cases.size() == 4);
   const std::vector<double> x = {0.008, 0.128, 0.008, 0.128};
-  const std::vector<std::string> series = {"\"contact\"", "\"contact\"", "\"settled\"", "\"settled\""};
+  const std::vector<std::string> series = {"\"contact\"", "\"contact\"", "\"settled\"",
+                                           "\"settled\""};
   for (std::size_t k = 0; k < 4; ++k) {
     CHECK(c.cases[k].x == x[k]);
     CHECK(c.cases[k].series == series[k]);
@@ -65,12 +70,16 @@ TEST_CASE("calibration cases: x and series values from the case settings, seeds 
 TEST_CASE("calibration cases: bad --x names the flag, the value and the rule") {
   const TempDir dir("calibration-bad");
   make_calibration_folder(dir.path / "two");
-  CHECK_THROWS_WITH(calibration_cases(dir.path / "two", ""), Catch::Contains("--x = \"\": --figure calibration needs"));
+  CHECK_THROWS_WITH(calibration_cases(dir.path / "two", ""),
+                    Catch::Contains("--x = \"\": --figure calibration needs"));
   CHECK_THROWS_WITH(calibration_cases(dir.path / "two", "breaking_strain"),
-                    Catch::Contains("--x = breaking_strain: every case of") && Catch::Contains("breaking-strain = 0.05") &&
+                    Catch::Contains("--x = breaking_strain: every case of") &&
+                        Catch::Contains("breaking-strain = 0.05") &&
                         Catch::Contains("they differ in equilibrium, gravity"));
-  CHECK_THROWS_WITH(calibration_cases(dir.path / "two", "equilibrium"), Catch::Contains("must be a number in every case"));
-  CHECK_THROWS_WITH(calibration_cases(dir.path / "two", "no-such-key"), Catch::Contains("--x = no-such-key: not a tridem simulate key"));
+  CHECK_THROWS_WITH(calibration_cases(dir.path / "two", "equilibrium"),
+                    Catch::Contains("must be a number in every case"));
+  CHECK_THROWS_WITH(calibration_cases(dir.path / "two", "no-such-key"),
+                    Catch::Contains("--x = no-such-key: not a tridem simulate key"));
   make_folder(dir.path / "three", {{{"gravity", "0.008"}, {"dip", "30"}, {"beds", "10"}},
                                    {{"gravity", "0.032"}, {"dip", "45"}, {"beds", "8"}}});
   CHECK_THROWS_WITH(calibration_cases(dir.path / "three", "gravity"),
@@ -89,10 +98,14 @@ TEST_CASE("calibration cases: bad --x names the flag, the value and the rule") {
     return r.err;
   };
   CHECK_THAT(err("plot two --figure calibration -o c.png"), Catch::Contains("--x = \"\""));
-  CHECK_THAT(err("plot two --figure calibration --x dip -o c.png"), Catch::Contains("--x = dip: every case of"));
-  CHECK_THAT(err("plot two --x gravity -o c.png"), Catch::Contains("--x = gravity: only with --figure calibration"));
-  CHECK_THAT(err("plot two --figure calibration --x gravity -o c.png"), Catch::Contains("no finished case"));
-  CHECK_THAT(err("plot two/equilibrium=contact,gravity=0.008,seed=1/case.toml --figure calibration --x gravity -o c.png"),
+  CHECK_THAT(err("plot two --figure calibration --x dip -o c.png"),
+             Catch::Contains("--x = dip: every case of"));
+  CHECK_THAT(err("plot two --x gravity -o c.png"),
+             Catch::Contains("--x = gravity: only with --figure calibration"));
+  CHECK_THAT(err("plot two --figure calibration --x gravity -o c.png"),
+             Catch::Contains("no finished case"));
+  CHECK_THAT(err("plot two/equilibrium=contact,gravity=0.008,seed=1/case.toml --figure calibration "
+                 "--x gravity -o c.png"),
              Catch::Contains("needs a sweep folder"));
   CHECK(!fs::exists(dir.path / "c.png"));
 }
@@ -119,5 +132,6 @@ TEST_CASE("calibration figure: drawn from ensembles, PNG and SVG") {
   }
   CHECK(slurp(dir.path / "c.png").substr(1, 3) == "PNG");
   for (CalibrationCase& k : c.cases) k.ensemble.runs.clear();
-  CHECK_THROWS_WITH(plot_calibration(c, "folder", dir.path / "none.png"), Catch::Contains("input = folder: no finished case"));
+  CHECK_THROWS_WITH(plot_calibration(c, "folder", dir.path / "none.png"),
+                    Catch::Contains("input = folder: no finished case"));
 }

@@ -34,8 +34,10 @@ struct FitRun {
     dir = fs::temp_directory_path() / ("tridem-test-plot-fit-" + std::to_string(::getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir / "bare");
-    const Result sim = run_tridem(dir, "simulate --particles 400 --cover-thickness 12 --steps 4000 --slip-per-step 8e-4 "
-                                       "--frames 1000 --assembly-cache none -q -o run.h5");
+    const Result sim = run_tridem(
+        dir,
+        "simulate --particles 400 --cover-thickness 12 --steps 4000 --slip-per-step 8e-4 "
+        "--frames 1000 --assembly-cache none -q -o run.h5");
     if (sim.status != 0) FAIL("simulate failed: " << sim.err);
     fs::copy_file(dir / "run.h5", dir / "bare" / "bare.h5");
     const Result fit = run_tridem(dir, "fit run.h5 --map 6x5 --evaluations 200 -o fit.json");
@@ -52,7 +54,9 @@ const fs::path& run_dir() {
   return run.dir;
 }
 
-bool is_png(const fs::path& p) { return slurp(p).rfind("\x89PNG\r\n\x1a\n", 0) == 0; }
+bool is_png(const fs::path& p) {
+  return slurp(p).rfind("\x89PNG\r\n\x1a\n", 0) == 0;
+}
 
 std::size_t count(const std::string& text, const std::string& what) {
   std::size_t n = 0;
@@ -79,7 +83,8 @@ TEST_CASE("the cover top ignores a proud disc", "[apps][plot][fit]") {
   CHECK(tridem::app::cover_top_height(top, r) == Approx(10.5));
 }
 
-TEST_CASE("marching squares: contours of a cone are circles, joined into one closed line", "[apps][plot][fit]") {
+TEST_CASE("marching squares: contours of a cone are circles, joined into one closed line",
+          "[apps][plot][fit]") {
   std::vector<double> x, y;
   for (int k = 0; k <= 60; ++k) x.push_back(-1.5 + 0.05 * k);
   y = x;
@@ -99,7 +104,8 @@ TEST_CASE("marching squares: contours of a cone are circles, joined into one clo
   CHECK(tridem::app::contour_segments(x, y, z, 5.0).empty());  // level above the field
 }
 
-TEST_CASE("plot --figure fit draws the DEM beds with one model line per bed interface", "[apps][plot][fit]") {
+TEST_CASE("plot --figure fit draws the DEM beds with one model line per bed interface",
+          "[apps][plot][fit]") {
   const fs::path& dir = run_dir();
   // From the run file's own /fit/4000 (written by tridem fit), from fit.json, as PNG/SVG/PDF.
   const Result png = run_tridem(dir, "plot run.h5 --figure fit -o overlay.png");
@@ -108,7 +114,9 @@ TEST_CASE("plot --figure fit draws the DEM beds with one model line per bed inte
   REQUIRE(run_tridem(dir, "plot run.h5 --figure fit --fit fit.json -o overlay.svg").status == 0);
   REQUIRE(run_tridem(dir, "plot run.h5 --figure fit --full -o overlay.pdf").status == 0);
   CHECK(slurp(dir / "overlay.pdf").rfind("%PDF", 0) == 0);
-  REQUIRE(run_tridem(dir, "plot run.h5 --figure fit --frame 1000 --width-px 900 -o early.png").status == 0);
+  REQUIRE(
+      run_tridem(dir, "plot run.h5 --figure fit --frame 1000 --width-px 900 -o early.png").status ==
+      0);
   CHECK(is_png(dir / "early.png"));
 
   // Model beds are drawn in rgb(5%, 5%, 5%): one line per interface between consecutive beds of
@@ -123,13 +131,16 @@ TEST_CASE("plot --figure fit draws the DEM beds with one model line per bed inte
 
   // fit.json beside the run file is the last resort: a copy of the run without /fit finds it.
   fs::create_directories(dir / "beside");
-  fs::copy_file(dir / "bare" / "bare.h5", dir / "beside" / "run.h5", fs::copy_options::overwrite_existing);
-  fs::copy_file(dir / "fit.json", dir / "beside" / "fit.json", fs::copy_options::overwrite_existing);
+  fs::copy_file(dir / "bare" / "bare.h5", dir / "beside" / "run.h5",
+                fs::copy_options::overwrite_existing);
+  fs::copy_file(dir / "fit.json", dir / "beside" / "fit.json",
+                fs::copy_options::overwrite_existing);
   CHECK(run_tridem(dir / "beside", "plot run.h5 --figure fit -o beside.png").status == 0);
   CHECK(is_png(dir / "beside" / "beside.png"));
 }
 
-TEST_CASE("plot --figure fit finds a multi-frame fit group for any of its frames", "[apps][plot][fit]") {
+TEST_CASE("plot --figure fit finds a multi-frame fit group for any of its frames",
+          "[apps][plot][fit]") {
   const fs::path& dir = run_dir();
   fs::create_directories(dir / "multi");
   const fs::path run = dir / "multi" / "run.h5";
@@ -137,8 +148,13 @@ TEST_CASE("plot --figure fit finds a multi-frame fit group for any of its frames
   {
     tridem::app::h5::File f(run.string(), tridem::app::h5::File::Mode::read_write);
     tridem::app::h5::Group g = f.create_group("fit/frames_1000_4000");
-    for (const auto& [key, value] : std::vector<std::pair<const char*, double>>{
-             {"ps", 1.0}, {"apex_deg", 50.0}, {"tip_x", 40.0}, {"tip_y", 0.0}, {"slip", 3.2}, {"fault_deg", 45.0}, {"rms", 0.3}})
+    for (const auto& [key, value] : std::vector<std::pair<const char*, double>>{{"ps", 1.0},
+                                                                                {"apex_deg", 50.0},
+                                                                                {"tip_x", 40.0},
+                                                                                {"tip_y", 0.0},
+                                                                                {"slip", 3.2},
+                                                                                {"fault_deg", 45.0},
+                                                                                {"rms", 0.3}})
       g.set_attr(key, value);
     g.set_attr("frame", std::int64_t{4000});
     g.set_attr("frames", "1000,4000");
@@ -150,14 +166,16 @@ TEST_CASE("plot --figure fit finds a multi-frame fit group for any of its frames
   CHECK(tridem::app::model_values(*found)[tridem::fit::kApex] == Approx(50 * kRad));
   CHECK_FALSE(tridem::app::read_frame_fit(run, 2500).has_value());
   CHECK(run_tridem(dir / "multi", "plot run.h5 --figure fit -o last.png").status == 0);
-  CHECK(run_tridem(dir / "multi", "plot run.h5 --figure fit --frame 1000 -o early.png").status == 0);
+  CHECK(run_tridem(dir / "multi", "plot run.h5 --figure fit --frame 1000 -o early.png").status ==
+        0);
   CHECK(is_png(dir / "multi" / "early.png"));
   const Result map = run_tridem(dir / "multi", "plot run.h5 --figure misfit -o nomap.png");
   CHECK(map.status == 2);  // this group holds no map
   CHECK_FALSE(fs::exists(dir / "multi" / "nomap.png"));
 }
 
-TEST_CASE("plot --figure misfit draws the map from the JSON or the /fit group", "[apps][plot][fit]") {
+TEST_CASE("plot --figure misfit draws the map from the JSON or the /fit group",
+          "[apps][plot][fit]") {
   const fs::path& dir = run_dir();
   REQUIRE(run_tridem(dir, "plot run.h5 --figure misfit -o map.png").status == 0);
   CHECK(is_png(dir / "map.png"));
@@ -169,8 +187,10 @@ TEST_CASE("plot --figure misfit draws the map from the JSON or the /fit group", 
 
 TEST_CASE("tridem fit --plot and --plot-map use the same renderers", "[apps][plot][fit]") {
   const fs::path& dir = run_dir();
-  const Result r = run_tridem(dir, "fit run.h5 --no-store --map 4x4 --evaluations 100 --plot fitplot.svg "
-                                   "--plot-map fitmap.png --json");
+  const Result r =
+      run_tridem(dir,
+                 "fit run.h5 --no-store --map 4x4 --evaluations 100 --plot fitplot.svg "
+                 "--plot-map fitmap.png --json");
   REQUIRE(r.status == 0);
   CHECK(is_png(dir / "fitmap.png"));
   CHECK(count(slurp(dir / "fitplot.svg"), "stroke:rgb(5%,5%,5%)") >= 2);  // model beds + legend
@@ -180,23 +200,28 @@ TEST_CASE("tridem fit --traces --plot draws one model line per trace bed", "[app
   const fs::path& dir = run_dir();
   // Five flat beds folded by a known trishear model, written as traces (bed,x,y).
   const tridem::trishear::Params<double> truth{40 * kRad, 50 * kRad, 1.5, 1.0, 0.0, 0.0};
-  const tridem::trishear::PointSet beds = tridem::trishear::flat_beds({2, 4, 6, 8, 10}, -40, 40, 1.0);
+  const tridem::trishear::PointSet beds =
+      tridem::trishear::flat_beds({2, 4, 6, 8, 10}, -40, 40, 1.0);
   const Eigen::Matrix2Xd folded = tridem::trishear::forward(truth, 8.0, beds.xy);
   {
     std::ofstream csv(dir / "traces.csv");
     csv << "bed,x,y\n";
     csv.precision(17);
-    for (Eigen::Index k = 0; k < folded.cols(); ++k) csv << beds.bed[k] << ',' << folded(0, k) << ',' << folded(1, k) << '\n';
+    for (Eigen::Index k = 0; k < folded.cols(); ++k)
+      csv << beds.bed[k] << ',' << folded(0, k) << ',' << folded(1, k) << '\n';
   }
-  const Result r = run_tridem(dir, "fit --traces traces.csv --dip 40 --evaluations 150 --map 0 --plot traces.svg");
+  const Result r = run_tridem(
+      dir, "fit --traces traces.csv --dip 40 --evaluations 150 --map 0 --plot traces.svg");
   REQUIRE(r.status == 0);
   // Each bed is one line, or two where the fault below the tip cuts it by more than 5 units.
-  const std::size_t lines = count(slurp(dir / "traces.svg"), "stroke:rgb(5%,5%,5%)") - 1;  // minus the legend
+  const std::size_t lines =
+      count(slurp(dir / "traces.svg"), "stroke:rgb(5%,5%,5%)") - 1;  // minus the legend
   CHECK(lines >= 5);
   CHECK(lines <= 10);
 }
 
-TEST_CASE("plot --figure fit|misfit: bad input is exit 2 with a message and nothing written", "[apps][plot][fit]") {
+TEST_CASE("plot --figure fit|misfit: bad input is exit 2 with a message and nothing written",
+          "[apps][plot][fit]") {
   const fs::path& dir = run_dir();
   // No fit anywhere: the bare run in a folder without fit.json.
   const Result none = run_tridem(dir / "bare", "plot bare.h5 --figure fit -o bad.png");
@@ -207,7 +232,8 @@ TEST_CASE("plot --figure fit|misfit: bad input is exit 2 with a message and noth
   check_nothing_named(dir / "bare", "bad");
 
   // A fit without a misfit map.
-  REQUIRE(run_tridem(dir, "fit run.h5 --no-store --map 0 --evaluations 100 -o nomap.json").status == 0);
+  REQUIRE(run_tridem(dir, "fit run.h5 --no-store --map 0 --evaluations 100 -o nomap.json").status ==
+          0);
   const Result nomap = run_tridem(dir, "plot run.h5 --figure misfit --fit nomap.json -o bad.png");
   CHECK(nomap.status == 2);
   CHECK(nomap.err.find("no misfit map") != std::string::npos);
@@ -232,7 +258,9 @@ TEST_CASE("plot --figure fit|misfit: bad input is exit 2 with a message and noth
   CHECK(frame.status == 2);
   CHECK(frame.err.find("2500") != std::string::npos);
   // --frame wins over the fit's own frame.
-  CHECK(run_tridem(dir, "plot run.h5 --figure fit --fit elsewhere.json --frame last -o elsewhere.png").status == 0);
+  CHECK(
+      run_tridem(dir, "plot run.h5 --figure fit --fit elsewhere.json --frame last -o elsewhere.png")
+          .status == 0);
 
   const Result ext = run_tridem(dir, "plot run.h5 --figure misfit -o bad.gif");
   CHECK(ext.status == 2);

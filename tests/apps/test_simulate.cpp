@@ -16,8 +16,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "dem/assembly.hpp"
 #include "config/simulate_config.hpp"
+#include "dem/assembly.hpp"
 #include "io/assembly_cache.hpp"
 #include "io/hdf5.hpp"
 #include "io/run_file.hpp"
@@ -25,12 +25,12 @@
 
 namespace fs = std::filesystem;
 using tridem::app::RunData;
+using tridem_test::cache_dir;
 using tridem_test::Result;
 using tridem_test::run_tridem;
 using tridem_test::slurp;
-using tridem_test::TempDir;
-using tridem_test::cache_dir;
 using tridem_test::small_run;
+using tridem_test::TempDir;
 
 namespace {
 
@@ -98,19 +98,38 @@ TEST_CASE("simulate writes every path of the run-file layout", "[apps][simulate]
   REQUIRE(r.status == 0);
   REQUIRE(fs::exists(dir.path / "run.h5"));
   REQUIRE(fs::exists(dir.path / "run.xdmf"));
-  REQUIRE(listing(dir.path) == std::vector<std::string>{"run.h5", "run.xdmf"});  // no temporaries, no checkpoint
+  REQUIRE(listing(dir.path) ==
+          std::vector<std::string>{"run.h5", "run.xdmf"});  // no temporaries, no checkpoint
 
   std::optional<tridem::app::h5::File> opened;
-  REQUIRE_NOTHROW(opened.emplace((dir.path / "run.h5").string(), tridem::app::h5::File::Mode::read));
+  REQUIRE_NOTHROW(
+      opened.emplace((dir.path / "run.h5").string(), tridem::app::h5::File::Mode::read));
   const tridem::app::h5::File& file = *opened;
-  for (const char* attr : {"version", "config", "seed", "units", "fault_dip_deg", "breaking_strain", "slip_per_step",
-                           "tip_x", "tip_y", "basement_top_y", "width", "particles", "steps", "complete"})
+  for (const char* attr :
+       {"version", "config", "seed", "units", "fault_dip_deg", "breaking_strain", "slip_per_step",
+        "tip_x", "tip_y", "basement_top_y", "width", "particles", "steps", "complete"})
     CHECK(file.has_attr(attr));
-  for (const char* path : {"/particles/radius", "/particles/mass", "/particles/kind", "/particles/bed",
-                           "/particles/initial_position", "/particles/id", "/bonds/pairs", "/bonds/rest_length", "/bonds/break_step",
-                           "/frames/1000/position", "/frames/1000/velocity", "/frames/3000/position",
-                           "/frames/4000/position", "/frames/4000/velocity", "/displacement/500_2500",
-                           "/displacement/3000_4000", "/tip/step", "/tip/x", "/tip/y", "/tip/slip", "/surface/1000",
+  for (const char* path : {"/particles/radius",
+                           "/particles/mass",
+                           "/particles/kind",
+                           "/particles/bed",
+                           "/particles/initial_position",
+                           "/particles/id",
+                           "/bonds/pairs",
+                           "/bonds/rest_length",
+                           "/bonds/break_step",
+                           "/frames/1000/position",
+                           "/frames/1000/velocity",
+                           "/frames/3000/position",
+                           "/frames/4000/position",
+                           "/frames/4000/velocity",
+                           "/displacement/500_2500",
+                           "/displacement/3000_4000",
+                           "/tip/step",
+                           "/tip/x",
+                           "/tip/y",
+                           "/tip/slip",
+                           "/surface/1000",
                            "/surface/4000"})
     CHECK(file.exists(path));
   const tridem::app::h5::Group frame = file.open_group("/frames/3000");
@@ -129,7 +148,8 @@ TEST_CASE("simulate writes every path of the run-file layout", "[apps][simulate]
     CHECK((d.break_step[k] == -1 || (d.break_step[k] > 0 && d.break_step[k] <= 4000)));
     if (d.break_step[k] >= 0) ++broken;
     CHECK(d.frames.at(4000).bond_intact[k] == (d.break_step[k] < 0 ? 1 : 0));
-    CHECK(d.frames.at(1000).bond_intact[k] == (d.break_step[k] < 0 || d.break_step[k] > 1000 ? 1 : 0));
+    CHECK(d.frames.at(1000).bond_intact[k] ==
+          (d.break_step[k] < 0 || d.break_step[k] > 1000 ? 1 : 0));
   }
   CHECK(d.frames.at(4000).broken_bonds == broken);
   CHECK(broken > 0);  // the small model is loaded hard enough to break bonds
@@ -163,7 +183,8 @@ TEST_CASE("a resumed run equals an uninterrupted run, bit for bit", "[apps][simu
   INFO(resumed.err);
   REQUIRE(resumed.status == 0);
   REQUIRE_FALSE(fs::exists(b.path / "run.h5.ckpt"));  // removed once the run is complete
-  require_same_run(tridem::app::read_run_file(a.path / "run.h5"), tridem::app::read_run_file(b.path / "run.h5"));
+  require_same_run(tridem::app::read_run_file(a.path / "run.h5"),
+                   tridem::app::read_run_file(b.path / "run.h5"));
 
   // Same command line (threads aside, which only the config text records): identical bytes.
   TempDir c("resumed-same-threads");
@@ -173,7 +194,8 @@ TEST_CASE("a resumed run equals an uninterrupted run, bit for bit", "[apps][simu
   CHECK(slurp(a.path / "run.xdmf") == slurp(c.path / "run.xdmf"));
 }
 
-TEST_CASE("resume without a usable checkpoint is an error, never a fresh start", "[apps][simulate][resume]") {
+TEST_CASE("resume without a usable checkpoint is an error, never a fresh start",
+          "[apps][simulate][resume]") {
   TempDir dir("bad-resume");
   const std::string args = small_run() + " --checkpoint-every 1000 -o run.h5 -q";
   const fs::path ckpt = dir.path / "run.h5.ckpt";
@@ -206,9 +228,11 @@ TEST_CASE("resume without a usable checkpoint is an error, never a fresh start",
   CHECK(fs::exists(dir.path / "run.h5"));
 }
 
-TEST_CASE("bad input: exit 2, one message naming field and value, no file left", "[apps][simulate][input]") {
+TEST_CASE("bad input: exit 2, one message naming field and value, no file left",
+          "[apps][simulate][input]") {
   TempDir dir("bad-input");
-  const std::string base = "simulate --cover-thickness 10 -q --assembly-cache '" + cache_dir().string() + "'";
+  const std::string base =
+      "simulate --cover-thickness 10 -q --assembly-cache '" + cache_dir().string() + "'";
   struct Case {
     std::string args, field, value;
   };
@@ -248,9 +272,11 @@ TEST_CASE("bad input: exit 2, one message naming field and value, no file left",
   };
   for (const auto& [text, needle] : configs) {
     INFO(text);
-    const fs::path conf = dir.path.parent_path() / ("tridem-test-simulate-" + std::to_string(::getpid()) + ".toml");
+    const fs::path conf =
+        dir.path.parent_path() / ("tridem-test-simulate-" + std::to_string(::getpid()) + ".toml");
     std::ofstream(conf) << text;
-    const Result r = run_tridem(dir.path, base + " --steps 100 --config '" + conf.string() + "' -o run.h5");
+    const Result r =
+        run_tridem(dir.path, base + " --steps 100 --config '" + conf.string() + "' -o run.h5");
     fs::remove(conf);
     INFO(r.err);
     CHECK(r.status == 2);
@@ -263,27 +289,36 @@ TEST_CASE("bad input: exit 2, one message naming field and value, no file left",
   CHECK(no_output.err.find("-o") != std::string::npos);
 }
 
-TEST_CASE("config file errors name file, line and column, exit 2 and leave no file", "[apps][simulate][config]") {
+TEST_CASE("config file errors name file, line and column, exit 2 and leave no file",
+          "[apps][simulate][config]") {
   TempDir dir("config-errors");
-  const std::string base = "simulate --cover-thickness 10 -q --assembly-cache '" + cache_dir().string() + "'";
+  const std::string base =
+      "simulate --cover-thickness 10 -q --assembly-cache '" + cache_dir().string() + "'";
   struct Case {
     std::string kind, text, where, needle;
   };
   const std::vector<Case> cases = {
       {"syntax error", "particles = 300\nsteps = [100\n", ":2:", "not valid TOML"},
-      {"wrong type", "particles = 300\nsteps = 1.5\n", ":2:9: steps = 1.5: must be an integer", "steps"},
-      {"wrong type (string for a number)", "dip = \"steep\"\n", ":1:7: dip = \"steep\": must be a number", "steep"},
-      {"wrong type (number for a flag)", "quiet = 1\n", ":1:9: quiet = 1: must be true or false", "quiet"},
-      {"unknown key", "particles = 300\n\nfrequency = 3\n", ":3:1: config key = frequency: unknown key", "frequency"},
+      {"wrong type", "particles = 300\nsteps = 1.5\n", ":2:9: steps = 1.5: must be an integer",
+       "steps"},
+      {"wrong type (string for a number)", "dip = \"steep\"\n",
+       ":1:7: dip = \"steep\": must be a number", "steep"},
+      {"wrong type (number for a flag)", "quiet = 1\n", ":1:9: quiet = 1: must be true or false",
+       "quiet"},
+      {"unknown key", "particles = 300\n\nfrequency = 3\n",
+       ":3:1: config key = frequency: unknown key", "frequency"},
       {"duplicate key", "particles = 300\ndip = 30\ndip = 40\n", ":3:", "cannot redefine"},
-      {"section", "particles = 300\n[simulate]\ndip = 30\n", ":2:2: config section = [simulate]", "[simulate]"},
+      {"section", "particles = 300\n[simulate]\ndip = 30\n", ":2:2: config section = [simulate]",
+       "[simulate]"},
       {"refused value", "equilibrium = \"tight\"\n", ":1:15: equilibrium = \"tight\"", "tight"},
   };
-  const fs::path conf = dir.path.parent_path() / ("tridem-test-errors-" + std::to_string(::getpid()) + ".toml");
+  const fs::path conf =
+      dir.path.parent_path() / ("tridem-test-errors-" + std::to_string(::getpid()) + ".toml");
   for (const Case& c : cases) {
     INFO(c.kind);
     std::ofstream(conf) << c.text;
-    const Result r = run_tridem(dir.path, base + " --steps 100 --config '" + conf.string() + "' -o run.h5");
+    const Result r =
+        run_tridem(dir.path, base + " --steps 100 --config '" + conf.string() + "' -o run.h5");
     INFO(r.err);
     CHECK(r.status == 2);
     CHECK(r.err.find(conf.string() + c.where) != std::string::npos);
@@ -297,15 +332,17 @@ TEST_CASE("config file: keys are flags, the command line wins, the resolved conf
           "[apps][simulate][config]") {
   TempDir a("config-a"), b("config-b");
   const fs::path conf = a.path / "run.toml";
-  std::ofstream(conf) << "# a small run\nparticles = 300\ncover-thickness = 10\nsteps = 1500\ndip = 30\n"
-                         "breaking-strain = 0.025\nslip-per-step = 5e-4\nframes = [500, 1000]\nquiet = true\n"
-                         "assembly-cache = \"" << cache_dir().string() << "\"\n";
+  std::ofstream(conf)
+      << "# a small run\nparticles = 300\ncover-thickness = 10\nsteps = 1500\ndip = 30\n"
+         "breaking-strain = 0.025\nslip-per-step = 5e-4\nframes = [500, 1000]\nquiet = true\n"
+         "assembly-cache = \""
+      << cache_dir().string() << "\"\n";
   REQUIRE(run_tridem(a.path, "simulate --config run.toml --dip 60 -o run.h5").status == 0);
   const RunData d = tridem::app::read_run_file(a.path / "run.h5");
-  CHECK(d.fault_dip_deg == 60.0);        // command line over config
-  CHECK(d.breaking_strain == 0.025);     // from the config
+  CHECK(d.fault_dip_deg == 60.0);     // command line over config
+  CHECK(d.breaking_strain == 0.025);  // from the config
   CHECK(d.steps == 1500);
-  CHECK(d.frames.size() == 3);           // 500, 1000 and the final step
+  CHECK(d.frames.size() == 3);  // 500, 1000 and the final step
   CHECK(d.config.find("dip = 60\n") != std::string::npos);
 
   // The stored resolved config alone reproduces the run, to the byte (it names the same -o).
@@ -316,16 +353,22 @@ TEST_CASE("config file: keys are flags, the command line wins, the resolved conf
   CHECK(slurp(a.path / "run.h5") == slurp(b.path / "run.h5"));
 }
 
-TEST_CASE("a cached assembly gives the same run as a freshly settled one", "[apps][simulate][cache]") {
+TEST_CASE("a cached assembly gives the same run as a freshly settled one",
+          "[apps][simulate][cache]") {
   TempDir a("cache-a"), b("cache-b"), own_cache("cache-dir");
-  const std::string args = "simulate --particles 200 --seed 7 --cover-thickness 8 --steps 500 -q -o run.h5 ";
+  const std::string args =
+      "simulate --particles 200 --seed 7 --cover-thickness 8 --steps 500 -q -o run.h5 ";
   REQUIRE(run_tridem(a.path, args + "--assembly-cache none").status == 0);
-  REQUIRE(run_tridem(b.path, args + "--assembly-cache '" + own_cache.path.string() + "'").status == 0);
+  REQUIRE(run_tridem(b.path, args + "--assembly-cache '" + own_cache.path.string() + "'").status ==
+          0);
   REQUIRE(listing(own_cache.path).size() == 1);  // stored
-  require_same_run(tridem::app::read_run_file(a.path / "run.h5"), tridem::app::read_run_file(b.path / "run.h5"));
+  require_same_run(tridem::app::read_run_file(a.path / "run.h5"),
+                   tridem::app::read_run_file(b.path / "run.h5"));
   fs::remove(b.path / "run.h5");
-  REQUIRE(run_tridem(b.path, args + "--assembly-cache '" + own_cache.path.string() + "'").status == 0);  // loaded
-  require_same_run(tridem::app::read_run_file(a.path / "run.h5"), tridem::app::read_run_file(b.path / "run.h5"));
+  REQUIRE(run_tridem(b.path, args + "--assembly-cache '" + own_cache.path.string() + "'").status ==
+          0);  // loaded
+  require_same_run(tridem::app::read_run_file(a.path / "run.h5"),
+                   tridem::app::read_run_file(b.path / "run.h5"));
 }
 
 TEST_CASE("run-file HDF5 round trip is exact", "[apps][run_file]") {
@@ -409,7 +452,8 @@ TEST_CASE("every shipped scenario is a valid config of its paper run", "[apps][s
   };
   for (const auto& [name, dip, strain] : scenarios) {
     INFO(name);
-    const Result r = run_tridem(dir.path, "simulate --print-config --config '" TRIDEM_SOURCE_DIR "/data/scenarios/" +
+    const Result r = run_tridem(dir.path, "simulate --print-config --config '" TRIDEM_SOURCE_DIR
+                                          "/data/scenarios/" +
                                               name + ".toml'");
     INFO(r.err);
     REQUIRE(r.status == 0);
@@ -433,7 +477,8 @@ TEST_CASE("docs/run-file.md lists every parameter of the table", "[apps][simulat
     REQUIRE(eq != std::string::npos);
     const std::string key = line.substr(0, eq);
     std::string help = tridem::app::param_help(key);
-    for (std::size_t at = help.find('|'); at != std::string::npos; at = help.find('|', at + 2)) help.insert(at, "\\");
+    for (std::size_t at = help.find('|'); at != std::string::npos; at = help.find('|', at + 2))
+      help.insert(at, "\\");
     const std::string row = "| `--" + key + "` | `" + line.substr(eq + 3) + "` | " + help + " |\n";
     INFO(row);
     CHECK(doc.find(row) != std::string::npos);
@@ -443,16 +488,19 @@ TEST_CASE("docs/run-file.md lists every parameter of the table", "[apps][simulat
 
 TEST_CASE("the standard assembly keeps its cache file name", "[apps][cache]") {
   // data/assemblies ships this file; the key text (hence the name) must not change.
-  CHECK(tridem::app::assembly_file_name(tridem::dem::Params{}) == "assembly-n5925-seed1-7c2c85cbbced3e16.h5");
+  CHECK(tridem::app::assembly_file_name(tridem::dem::Params{}) ==
+        "assembly-n5925-seed1-7c2c85cbbced3e16.h5");
 }
 
 TEST_CASE("the shipped standard assembly equals a fresh deposition", "[.slow][apps][cache]") {
   // Guards data/assemblies against changes of dem/src/assembly.cpp (regenerate: docs/run-file.md).
   const tridem::dem::Params standard;
-  const fs::path shipped = tridem::app::shipped_assembly_dir() / tridem::app::assembly_file_name(standard);
+  const fs::path shipped =
+      tridem::app::shipped_assembly_dir() / tridem::app::assembly_file_name(standard);
   INFO(shipped.string());
   REQUIRE(fs::exists(shipped));
-  const tridem::app::AssemblyFile stored = tridem::app::read_assembly_file(shipped, "shipped assembly");
+  const tridem::app::AssemblyFile stored =
+      tridem::app::read_assembly_file(shipped, "shipped assembly");
   const tridem::dem::Assembly fresh = tridem::dem::build_assembly(standard);
   CHECK(stored.key == tridem::app::assembly_cache_key(standard));
   CHECK(same_bits(stored.position, fresh.position));
@@ -466,15 +514,17 @@ TEST_CASE("progress line on a terminal only", "[apps][simulate][progress]") {
   const std::string args = small_run() + " --progress-every 500 -o run.h5";
   REQUIRE(run_tridem(dir.path, args).status == 0);  // settles (and caches) the assembly if needed
   fs::remove(dir.path / "run.h5");
-  const Result piped = run_tridem(dir.path, args);   // stderr is a file here: no progress line
+  const Result piped = run_tridem(dir.path, args);  // stderr is a file here: no progress line
   REQUIRE(piped.status == 0);
   CHECK(piped.err.empty());
   CHECK(piped.out.find("wrote run.h5") != std::string::npos);
   fs::remove(dir.path / "run.h5");
 
-  if (std::system("command -v script > /dev/null 2>&1") != 0) return;  // util-linux script fakes a terminal
+  if (std::system("command -v script > /dev/null 2>&1") != 0)
+    return;  // util-linux script fakes a terminal
   const std::string inner = "'" TRIDEM_EXE "' " + args;
-  const Result tty = run_tridem(dir.path, "--version > /dev/null; script -qec \"" + inner + "\" /dev/null");
+  const Result tty =
+      run_tridem(dir.path, "--version > /dev/null; script -qec \"" + inner + "\" /dev/null");
   // run_tridem prefixes the executable; the command after ';' runs under script's pseudo-terminal.
   INFO(tty.out);
   CHECK(tty.status == 0);
@@ -482,7 +532,8 @@ TEST_CASE("progress line on a terminal only", "[apps][simulate][progress]") {
   CHECK(tty.out.find("ETA") != std::string::npos);
   CHECK(tty.out.find("broken bonds") != std::string::npos);
   fs::remove(dir.path / "run.h5");
-  const Result quiet = run_tridem(dir.path, "--version > /dev/null; script -qec \"" + inner + " -q\" /dev/null");
+  const Result quiet =
+      run_tridem(dir.path, "--version > /dev/null; script -qec \"" + inner + " -q\" /dev/null");
   CHECK(quiet.out.find("steps/s") == std::string::npos);
 }
 
@@ -490,8 +541,9 @@ namespace {
 
 // `tridem bench` of a 300-disc cover for `steps` steps with `extra` flags, its JSON line.
 nlohmann::json small_bench(const TempDir& dir, int steps, const std::string& extra) {
-  const Result r = run_tridem(dir.path, "bench --particles 300 --cover-thickness 10 --steps " + std::to_string(steps) +
-                                            " --json --assembly-cache '" + cache_dir().string() + "'" + extra);
+  const Result r = run_tridem(dir.path, "bench --particles 300 --cover-thickness 10 --steps " +
+                                            std::to_string(steps) + " --json --assembly-cache '" +
+                                            cache_dir().string() + "'" + extra);
   INFO(r.err);
   REQUIRE(r.status == 0);
   return nlohmann::json::parse(r.out);
@@ -511,12 +563,13 @@ TEST_CASE("bench --tile K times K copies of the assembly and reports its memory"
   CHECK(a["peak_resident_mb"].get<double>() > 1.0);
 }
 
-TEST_CASE("bench --warmup advances the model untimed and times the steps after it", "[apps][bench]") {
+TEST_CASE("bench --warmup advances the model untimed and times the steps after it",
+          "[apps][bench]") {
   TempDir dir("bench-warmup");
   const nlohmann::json a = small_bench(dir, 60, ""), b = small_bench(dir, 60, " --warmup 400");
   CHECK(a["warmup"] == 0);
   CHECK(b["warmup"] == 400);
-  CHECK(b["steps"] == 60);   // the timed steps, not warmup + steps
+  CHECK(b["steps"] == 60);  // the timed steps, not warmup + steps
   CHECK(a["rebuilds"].get<long>() >= 0);
   CHECK(b["rebuilds"].get<long>() >= 0);
   // the settled cover's start-up rebuilds fall in the cold run's first steps, not after 400 steps

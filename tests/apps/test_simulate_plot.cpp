@@ -1,7 +1,7 @@
 // `tridem plot` on DEM run files: formats by extension, the paper's colours where they belong,
 // frame selection, and bad input (exit 2, no figure left behind).
-#include <catch2/catch.hpp>
 #include <cairo.h>
+#include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cstdlib>
@@ -27,8 +27,10 @@ const fs::path& run_dir() {
       path = fs::temp_directory_path() / ("tridem-test-plot-" + std::to_string(::getpid()));
       fs::remove_all(path);
       fs::create_directories(path);
-      const Result r = run_tridem(path, "simulate --particles 400 --cover-thickness 12 --steps 4000 --slip-per-step 8e-4 "
-                                        "--frames 1000 --assembly-cache none -q -o run.h5");
+      const Result r = run_tridem(
+          path,
+          "simulate --particles 400 --cover-thickness 12 --steps 4000 --slip-per-step 8e-4 "
+          "--frames 1000 --assembly-cache none -q -o run.h5");
       if (r.status != 0) FAIL("simulate failed: " << r.err);
     }
     ~Dir() {
@@ -59,7 +61,8 @@ PixelCounts count_pixels(const fs::path& png) {
       const auto* p = reinterpret_cast<const std::uint32_t*>(data + y * stride) + x;
       const int r = (*p >> 16) & 0xff, g = (*p >> 8) & 0xff, b = *p & 0xff;
       auto near = [&](double rr, double gg, double bb) {
-        return std::abs(r - rr * 255) < 6 && std::abs(g - gg * 255) < 6 && std::abs(b - bb * 255) < 6;
+        return std::abs(r - rr * 255) < 6 && std::abs(g - gg * 255) < 6 &&
+               std::abs(b - bb * 255) < 6;
       };
       if (near(0.95, 0.80, 0.45)) ++c.bed_light;
       if (near(0.30, 0.50, 0.75)) ++c.bed_dark;
@@ -87,8 +90,8 @@ TEST_CASE("plot draws a DEM frame as PNG, SVG and PDF", "[apps][plot]") {
   CHECK(last.height < last.width);  // equal scales: the cover is far wider than thick
   CHECK(last.bed_light > 1000);     // two alternating bed colours
   CHECK(last.bed_dark > 1000);
-  CHECK(last.grey > 1000);          // basement blocks
-  CHECK(last.crack > 0);            // broken bonds are marked
+  CHECK(last.grey > 1000);  // basement blocks
+  CHECK(last.crack > 0);    // broken bonds are marked
   const PixelCounts early = count_pixels(dir / "early.png");
   CHECK(early.crack < last.crack);  // fewer broken bonds at step 1000 than at the end
 }
@@ -108,6 +111,8 @@ TEST_CASE("plot: bad input is exit 2 with a message and no figure", "[apps][plot
   CHECK(foreign.err.find("foreign.h5") != std::string::npos);
   const Result missing = run_tridem(dir, "plot nothing.h5 -o bad.png");
   CHECK(missing.status == 2);
-  for (const auto& e : fs::directory_iterator(dir)) CHECK(e.path().filename().string().rfind("bad", 0) != 0);
-  for (const auto& e : fs::directory_iterator(dir)) CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);
+  for (const auto& e : fs::directory_iterator(dir))
+    CHECK(e.path().filename().string().rfind("bad", 0) != 0);
+  for (const auto& e : fs::directory_iterator(dir))
+    CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);
 }

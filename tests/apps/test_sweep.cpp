@@ -37,13 +37,16 @@ const fs::path& cache_dir() {
 std::string tiny_settings() {
   return "--set particles=300 --set cover-thickness=10 --set steps=4000 --set slip-per-step=1e-3 "
          "--set 'frames=[1000,2000,4000]' --set 'windows=[\"1000_2000\"]' --set tip-every=250 "
-         "--set 'assembly-cache=\"" + cache_dir().string() + "\"'";
+         "--set 'assembly-cache=\"" +
+         cache_dir().string() + "\"'";
 }
 
 std::string tiny_sweep(const fs::path& out) {
   // Fits cut down to what a test needs (the fit library's own tests check its accuracy).
   return "sweep --breaking-strain 0.02,0.1 --dip 45 " + tiny_settings() +
-         " --fit-arg=--evaluations=200 --fit-arg=--starts=1 --fit-arg=--map=0 --jobs 2 --quiet -o '" + out.string() + "'";
+         " --fit-arg=--evaluations=200 --fit-arg=--starts=1 --fit-arg=--map=0 --jobs 2 --quiet -o "
+         "'" +
+         out.string() + "'";
 }
 
 std::vector<std::string> lines(const std::string& text) {
@@ -58,9 +61,12 @@ std::vector<std::string> split_csv_line(const std::string& line) {
   std::string cur;
   bool quoted = false;
   for (char c : line) {
-    if (c == '"') quoted = !quoted;
-    else if (c == ',' && !quoted) out.push_back(cur), cur.clear();
-    else cur += c;
+    if (c == '"')
+      quoted = !quoted;
+    else if (c == ',' && !quoted)
+      out.push_back(cur), cur.clear();
+    else
+      cur += c;
   }
   out.push_back(cur);
   return out;
@@ -94,12 +100,14 @@ TEST_CASE("canonical values and assignments", "[sweep]") {
   CHECK(key == "steps");
   CHECK(value == "4000");
   CHECK_THROWS_WITH(parse_assignment("steps", "--set"), Catch::Contains("--set = steps"));
-  CHECK(split_values("0.01, 0.025,[1,2],\"a,b\"") == std::vector<std::string>{"0.01", "0.025", "[1,2]", "\"a,b\""});
+  CHECK(split_values("0.01, 0.025,[1,2],\"a,b\"") ==
+        std::vector<std::string>{"0.01", "0.025", "[1,2]", "\"a,b\""});
 }
 
 TEST_CASE("expansion: product, names, fixed settings, dedup", "[sweep]") {
   StudySpec spec;
-  spec.products.push_back(Product{"", {Axis{"breaking-strain", {"0.01", "0.05"}}, Axis{"dip", {"30", "45", "60"}}}});
+  spec.products.push_back(
+      Product{"", {Axis{"breaking-strain", {"0.01", "0.05"}}, Axis{"dip", {"30", "45", "60"}}}});
   spec.fixed["particles"] = "300";
   const std::vector<Case> cases = expand(spec);
   REQUIRE(cases.size() == 6);
@@ -110,8 +118,10 @@ TEST_CASE("expansion: product, names, fixed settings, dedup", "[sweep]") {
 
   // Two products sharing a case: the shared one is kept once, where it first appears.
   StudySpec two;
-  two.products.push_back(Product{"dips", {Axis{"dip", {"30", "45"}}, Axis{"breaking-strain", {"0.05"}}}});
-  two.products.push_back(Product{"strengths", {Axis{"dip", {"45"}}, Axis{"breaking-strain", {"0.01", "0.05"}}}});
+  two.products.push_back(
+      Product{"dips", {Axis{"dip", {"30", "45"}}, Axis{"breaking-strain", {"0.05"}}}});
+  two.products.push_back(
+      Product{"strengths", {Axis{"dip", {"45"}}, Axis{"breaking-strain", {"0.01", "0.05"}}}});
   const std::vector<Case> merged = expand(two);
   REQUIRE(merged.size() == 3);
   CHECK(merged[0].name == "breaking_strain=0.05,dip=30");
@@ -132,10 +142,11 @@ TEST_CASE("the shipped paper study has the paper's seven models", "[sweep]") {
   const std::vector<Case> cases = expand(spec);
   std::vector<std::string> names;
   for (const Case& c : cases) names.push_back(c.name);
-  CHECK(names == std::vector<std::string>{"breaking_strain=0.05,dip=30", "breaking_strain=0.05,dip=45",
-                                          "breaking_strain=0.05,dip=60", "breaking_strain=0.05,dip=80",
-                                          "breaking_strain=0.01,dip=45", "breaking_strain=0.025,dip=45",
-                                          "breaking_strain=0.1,dip=45"});
+  CHECK(names ==
+        std::vector<std::string>{"breaking_strain=0.05,dip=30", "breaking_strain=0.05,dip=45",
+                                 "breaking_strain=0.05,dip=60", "breaking_strain=0.05,dip=80",
+                                 "breaking_strain=0.01,dip=45", "breaking_strain=0.025,dip=45",
+                                 "breaking_strain=0.1,dip=45"});
   TempDir dir("sweep-list");
   const auto r = run_tridem(dir.path, "sweep --paper --list -o out");
   REQUIRE(r.status == 0);
@@ -143,11 +154,13 @@ TEST_CASE("the shipped paper study has the paper's seven models", "[sweep]") {
   CHECK_FALSE(fs::exists(dir.path / "out"));  // --list writes nothing
 }
 
-TEST_CASE("study files: sections are products, top-level keys fixed, errors name the key", "[sweep]") {
+TEST_CASE("study files: sections are products, top-level keys fixed, errors name the key",
+          "[sweep]") {
   TempDir dir("sweep-study");
   {
     std::ofstream f(dir.path / "s.toml");
-    f << "particles = 300\nequilibrium = \"radii\"\n[a]\ndip = [30, 60]\n[b]\nbreaking-strain = [0.01]\ndip = 30\n";
+    f << "particles = 300\nequilibrium = \"radii\"\n[a]\ndip = [30, 60]\n[b]\nbreaking-strain = "
+         "[0.01]\ndip = 30\n";
   }
   const StudySpec spec = read_study_file(dir.path / "s.toml");
   CHECK(spec.fixed.at("particles") == "300");
@@ -170,8 +183,10 @@ TEST_CASE("study file errors name file, line and column, exit 2 and write nothin
       {"nested section", "[a]\ndip = [30]\n[a.b]\nseed = 2\n", "s.toml:3:"},
       {"empty axis", "[a]\ndip = []\n", "s.toml:2:7"},
       {"wrong type", "[a]\ndip = [30, \"x\"]\n", "s.toml:2:12: dip = \"x\": must be a number"},
-      {"wrong type (fixed)", "steps = 1.5\n[a]\ndip = [30]\n", "s.toml:1:9: steps = 1.5: must be an integer"},
-      {"unknown key", "frequency = 3\n[a]\ndip = [30]\n", "s.toml:1:1: config key = frequency: unknown key"},
+      {"wrong type (fixed)", "steps = 1.5\n[a]\ndip = [30]\n",
+       "s.toml:1:9: steps = 1.5: must be an integer"},
+      {"unknown key", "frequency = 3\n[a]\ndip = [30]\n",
+       "s.toml:1:1: config key = frequency: unknown key"},
   };
   for (const Case& c : cases) {
     INFO(c.kind);
@@ -184,7 +199,8 @@ TEST_CASE("study file errors name file, line and column, exit 2 and write nothin
   }
 }
 
-TEST_CASE("packings: every case runs on N seeds, packing k >= 2 in <case>/packing-<k>", "[sweep][packings]") {
+TEST_CASE("packings: every case runs on N seeds, packing k >= 2 in <case>/packing-<k>",
+          "[sweep][packings]") {
   StudySpec spec;
   spec.products.push_back(Product{"", {Axis{"dip", {"30", "45"}}}});
   spec.fixed["particles"] = "300";
@@ -194,7 +210,7 @@ TEST_CASE("packings: every case runs on N seeds, packing k >= 2 in <case>/packin
   CHECK(runs[0].name == "dip=30");
   CHECK(runs[0].settings == cases[0].settings);  // packing 1 is the case itself
   CHECK(runs[1].name == "dip=30/packing-2");
-  CHECK(runs[1].settings.at("seed") == "2");      // simulate's default seed 1, + k - 1
+  CHECK(runs[1].settings.at("seed") == "2");  // simulate's default seed 1, + k - 1
   CHECK(runs[2].settings.at("seed") == "3");
   CHECK(runs[5].name == "dip=45/packing-3");
   CHECK(packing_run_name("a", 1) == "a");
@@ -213,14 +229,16 @@ TEST_CASE("packings: every case runs on N seeds, packing k >= 2 in <case>/packin
   CHECK(read_study_file(fs::path(TRIDEM_SOURCE_DIR) / "data/studies/paper.toml").packings == 5);
   for (const char* bad : {"packings = 0\n[a]\ndip = [30]\n", "packings = 1.5\n[a]\ndip = [30]\n"}) {
     std::ofstream(dir.path / "bad.toml") << bad;
-    CHECK_THROWS_WITH(read_study_file(dir.path / "bad.toml"), Catch::Contains("bad.toml:1:12") && Catch::Contains("integer >= 1"));
+    CHECK_THROWS_WITH(read_study_file(dir.path / "bad.toml"),
+                      Catch::Contains("bad.toml:1:12") && Catch::Contains("integer >= 1"));
   }
   const auto flag = run_tridem(dir.path, "sweep --dip 30 --packings -1 -o out");
   CHECK(flag.status == 2);
   CHECK(flag.err.find("--packings = -1") != std::string::npos);
 }
 
-TEST_CASE("a run of another length keeps the paper's frames and windows at the same fractions", "[sweep][packings]") {
+TEST_CASE("a run of another length keeps the paper's frames and windows at the same fractions",
+          "[sweep][packings]") {
   StudySpec spec;
   spec.products.push_back(Product{"", {Axis{"dip", {"45"}}}});
   spec.fixed["steps"] = "60000";
@@ -239,15 +257,19 @@ TEST_CASE("a run of another length keeps the paper's frames and windows at the s
   CHECK(own[0].settings.at("frames") == "[100, 18750, 37500, 48750, 60000]");
   StudySpec paper;
   paper.products.push_back(Product{"", {Axis{"dip", {"45"}}}});
-  CHECK(distinct_cases(expand(paper))[0].settings.at("frames") == "[132000, 330000, 660000, 858000, 1056000]");
+  CHECK(distinct_cases(expand(paper))[0].settings.at("frames") ==
+        "[132000, 330000, 660000, 858000, 1056000]");
   CHECK(distinct_cases(expand(paper))[0].settings.count("windows") == 0);
 }
 
-TEST_CASE("sweep over packings: runs per packing, ensemble tables, packings.csv, rebuilt from the folder", "[sweep][packings]") {
+TEST_CASE(
+    "sweep over packings: runs per packing, ensemble tables, packings.csv, rebuilt from the folder",
+    "[sweep][packings]") {
   TempDir dir("sweep-packings-e2e");
   const fs::path out = dir.path / "study";
-  const auto r = run_tridem(dir.path, "sweep --breaking-strain 0.1 --dip 45 " + tiny_settings() +
-                                          " --packings 2 --no-fit --jobs 2 --quiet -o '" + out.string() + "'");
+  const auto r =
+      run_tridem(dir.path, "sweep --breaking-strain 0.1 --dip 45 " + tiny_settings() +
+                               " --packings 2 --no-fit --jobs 2 --quiet -o '" + out.string() + "'");
   INFO(r.err);
   REQUIRE(r.status == 0);
   const std::string name = "breaking_strain=0.1,dip=45";
@@ -255,9 +277,11 @@ TEST_CASE("sweep over packings: runs per packing, ensemble tables, packings.csv,
   CHECK(run_file_complete(out / name / "packing-2" / "run.h5"));
   CHECK(slurp(out / name / "packing-2" / "case.toml").find("seed = 2\n") != std::string::npos);
   CHECK(slurp(out / name / "case.toml").find("seed") == std::string::npos);
-  for (const char* f : {"packings.csv", "frames.csv", "table.csv", "statements.md"}) CHECK(fs::exists(out / f));
-  CHECK(lines(slurp(out / "cases.csv")) == std::vector<std::string>{"case,status,packings,packings_finished",
-                                                                      "\"" + name + "\",fits missing,2,0"});
+  for (const char* f : {"packings.csv", "frames.csv", "table.csv", "statements.md"})
+    CHECK(fs::exists(out / f));
+  CHECK(lines(slurp(out / "cases.csv")) ==
+        std::vector<std::string>{"case,status,packings,packings_finished",
+                                 "\"" + name + "\",fits missing,2,0"});
 
   // packings.csv: one row per run under table.csv's names; table.csv: their mean, sd and n.
   const std::vector<std::string> runs = lines(slurp(out / "packings.csv"));
@@ -268,7 +292,8 @@ TEST_CASE("sweep over packings: runs per packing, ensemble tables, packings.csv,
     const std::vector<std::string> row = split_csv_line(runs[k]);
     CHECK(row[column(run_header, "packing")] == std::to_string(k));
     CHECK(row[column(run_header, "seed")] == std::to_string(k));
-    const tridem::app::RunData run = tridem::app::read_run_file(out / (k == 1 ? name : name + "/packing-2") / "run.h5");
+    const tridem::app::RunData run =
+        tridem::app::read_run_file(out / (k == 1 ? name : name + "/packing-2") / "run.h5");
     long b = 0;
     for (auto s : run.break_step) b += s >= 0;
     CHECK(std::stol(row[column(run_header, "broken_bonds")]) == b);
@@ -281,7 +306,8 @@ TEST_CASE("sweep over packings: runs per packing, ensemble tables, packings.csv,
   CHECK(row[column(header, "packings")] == "2");
   CHECK(std::stod(row[column(header, "broken_bonds")]) == Approx(0.5 * (broken[0] + broken[1])));
   CHECK(row[column(header, "broken_bonds_n")] == "2");
-  CHECK(std::stod(row[column(header, "broken_bonds_sd")]) == Approx(std::abs(broken[0] - broken[1]) / std::sqrt(2.0)).epsilon(1e-5));
+  CHECK(std::stod(row[column(header, "broken_bonds_sd")]) ==
+        Approx(std::abs(broken[0] - broken[1]) / std::sqrt(2.0)).epsilon(1e-5));
   CHECK(row[column(header, "fit_ps_n")] == "0");
   CHECK(slurp(out / "table.md").find(" (2)") != std::string::npos);
   const std::string statements = slurp(out / "statements.md");
@@ -289,38 +315,46 @@ TEST_CASE("sweep over packings: runs per packing, ensemble tables, packings.csv,
   CHECK(statements.find("Packings per case: 2.") != std::string::npos);
 
   // --tables-only on the folder alone finds the packings and writes the same tables.
-  const std::string before = slurp(out / "table.csv"), packings_before = slurp(out / "packings.csv");
+  const std::string before = slurp(out / "table.csv"),
+                    packings_before = slurp(out / "packings.csv");
   fs::remove(out / "table.csv");
   fs::remove(out / "cases.csv");
-  REQUIRE(run_tridem(dir.path, "sweep --tables-only --quiet -o '" + out.string() + "'").status == 0);
+  REQUIRE(run_tridem(dir.path, "sweep --tables-only --quiet -o '" + out.string() + "'").status ==
+          0);
   CHECK(slurp(out / "table.csv") == before);
   CHECK(slurp(out / "packings.csv") == packings_before);
 
   // A seed axis is an ensemble too: one row of two packings, and cases.csv keeps the case
   // directories, so a second --tables-only finds them again.
   const fs::path seeds = dir.path / "seeds";
-  const auto s = run_tridem(dir.path, "sweep --seed 1,2 --breaking-strain 0.1 --dip 45 " + tiny_settings() +
-                                          " --no-fit --jobs 2 --quiet -o '" + seeds.string() + "'");
+  const auto s =
+      run_tridem(dir.path, "sweep --seed 1,2 --breaking-strain 0.1 --dip 45 " + tiny_settings() +
+                               " --no-fit --jobs 2 --quiet -o '" + seeds.string() + "'");
   INFO(s.err);
   REQUIRE(s.status == 0);
   CHECK(lines(slurp(seeds / "cases.csv")) ==
-        std::vector<std::string>{"case,status,packings,packings_finished", "\"breaking_strain=0.1,dip=45,seed=1\",fits missing,1,0",
+        std::vector<std::string>{"case,status,packings,packings_finished",
+                                 "\"breaking_strain=0.1,dip=45,seed=1\",fits missing,1,0",
                                  "\"breaking_strain=0.1,dip=45,seed=2\",fits missing,1,0"});
   const std::vector<std::string> grouped = lines(slurp(seeds / "table.csv"));
   REQUIRE(grouped.size() == 2);
   CHECK(split_csv_line(grouped[1])[0] == name);
   CHECK(split_csv_line(grouped[1])[column(split_csv_line(grouped[0]), "packings")] == "2");
   for (int k = 0; k < 2; ++k) {
-    REQUIRE(run_tridem(dir.path, "sweep --tables-only --quiet -o '" + seeds.string() + "'").status == 0);
+    REQUIRE(
+        run_tridem(dir.path, "sweep --tables-only --quiet -o '" + seeds.string() + "'").status ==
+        0);
     CHECK(lines(slurp(seeds / "table.csv")) == grouped);
   }
 }
 
-TEST_CASE("cases differing only in seed are packings of one case, a run repeated counted once", "[sweep][packings]") {
+TEST_CASE("cases differing only in seed are packings of one case, a run repeated counted once",
+          "[sweep][packings]") {
   TempDir dir("sweep-seed-groups");
   auto make = [&](const std::string& run, const std::string& settings) {
     fs::create_directories(dir.path / run);
-    std::ofstream(dir.path / run / "case.toml") << "# tridem sweep case " << run << "\n" << settings;
+    std::ofstream(dir.path / run / "case.toml") << "# tridem sweep case " << run << "\n"
+                                                << settings;
   };
   make("dip=45,seed=1", "dip = 45\nseed = 1\n");
   make("dip=45,seed=1/packing-2", "dip = 45\nseed = 2\n");
@@ -328,12 +362,16 @@ TEST_CASE("cases differing only in seed are packings of one case, a run repeated
   make("dip=45,seed=3", "dip = 45\nseed = 3\n");
   make("dip=60,seed=1", "dip = 60\nseed = 1\n");
   make("dip=80", "dip = 80\n");
-  const std::vector<CaseRuns> groups = group_seeds(
-      dir.path, {{"dip=45,seed=1", {"dip=45,seed=1", "dip=45,seed=1/packing-2"}}, {"dip=45,seed=2", {"dip=45,seed=2"}},
-                 {"dip=60,seed=1", {"dip=60,seed=1"}}, {"dip=45,seed=3", {"dip=45,seed=3"}}, {"dip=80", {"dip=80"}}});
+  const std::vector<CaseRuns> groups =
+      group_seeds(dir.path, {{"dip=45,seed=1", {"dip=45,seed=1", "dip=45,seed=1/packing-2"}},
+                             {"dip=45,seed=2", {"dip=45,seed=2"}},
+                             {"dip=60,seed=1", {"dip=60,seed=1"}},
+                             {"dip=45,seed=3", {"dip=45,seed=3"}},
+                             {"dip=80", {"dip=80"}}});
   REQUIRE(groups.size() == 3);
   CHECK(groups[0].name == "dip=45");
-  CHECK(groups[0].runs == std::vector<std::string>{"dip=45,seed=1", "dip=45,seed=1/packing-2", "dip=45,seed=3"});
+  CHECK(groups[0].runs ==
+        std::vector<std::string>{"dip=45,seed=1", "dip=45,seed=1/packing-2", "dip=45,seed=3"});
   CHECK(groups[1].name == "dip=60,seed=1");  // alone: keeps its name
   CHECK(groups[1].runs == std::vector<std::string>{"dip=60,seed=1"});
   CHECK(groups[2].name == "dip=80");
@@ -367,7 +405,8 @@ TEST_CASE("measured p/s is the slope of tip propagation against slip", "[sweep]"
   const CaseMeasures m = measure_run(run, MeasureOptions{});
   CHECK(m.ps_samples == 20);  // slip 0 excluded
   CHECK(m.measured_ps == Approx(2.5).epsilon(1e-12));
-  CHECK(m.tip_height_fraction == Approx((2.5 * 10 - 10) * std::sin(d) / (40 - 10 * std::sin(d))).epsilon(1e-9));
+  CHECK(m.tip_height_fraction ==
+        Approx((2.5 * 10 - 10) * std::sin(d) / (40 - 10 * std::sin(d))).epsilon(1e-9));
   CHECK_FALSE(m.tip_breached);
 }
 
@@ -431,7 +470,10 @@ TEST_CASE("velocity transition boundary measured on a synthetic DEM field", "[sw
     const double h = p.y() - corner.y();
     const double hw_edge = corner.x() - h / std::tan(25.0 * M_PI / 180.0);
     const double fw_edge = corner.x() + h / std::tan(70.0 * M_PI / 180.0);
-    const double f = h <= 0 ? (p.x() < corner.x() ? 1.0 : 0.0) : p.x() < hw_edge ? 1.0 : p.x() < fw_edge ? 0.5 : 0.0;
+    const double f = h <= 0            ? (p.x() < corner.x() ? 1.0 : 0.0)
+                     : p.x() < hw_edge ? 1.0
+                     : p.x() < fw_edge ? 0.5
+                                       : 0.0;
     disp.col(i) = f * increment * up;
   }
   run.kind.assign(static_cast<std::size_t>(n), 0);
@@ -475,7 +517,8 @@ TEST_CASE("sweep end to end: tables, resume, checkpoints", "[sweep]") {
     CHECK(fs::exists(out / name / "case.toml"));
     CHECK(fs::exists(out / name / "fit.json") == fit_built);
   }
-  for (const char* f : {"cases.csv", "table.csv", "table.md", "velocity.csv", "statements.md"}) CHECK(fs::exists(out / f));
+  for (const char* f : {"cases.csv", "table.csv", "table.md", "velocity.csv", "statements.md"})
+    CHECK(fs::exists(out / f));
 
   // table.csv: one row per case, and its DEM columns agree with the run file itself.
   const std::vector<std::string> rows = lines(slurp(out / "table.csv"));
@@ -491,7 +534,8 @@ TEST_CASE("sweep end to end: tables, resume, checkpoints", "[sweep]") {
     CHECK(broken > 0);
     CHECK(std::stod(row[column(header, "dip_deg")]) == 45);
     CHECK(std::stod(row[column(header, "slip")]) == Approx(4.0));
-    CHECK(std::stod(row[column(header, "forelimb_max_dip_deg")]) == Approx(run.surface.rbegin()->second.forelimb_dip_deg).epsilon(1e-5));
+    CHECK(std::stod(row[column(header, "forelimb_max_dip_deg")]) ==
+          Approx(run.surface.rbegin()->second.forelimb_dip_deg).epsilon(1e-5));
     // The limb's mean dip (n/a when the relief is below the zone threshold) is an angle.
     if (const std::string dip = row[column(header, "forelimb_dip_deg")]; dip != "n/a") {
       CHECK(std::stod(dip) >= 0);
@@ -530,9 +574,10 @@ TEST_CASE("sweep end to end: tables, resume, checkpoints", "[sweep]") {
   fs::remove(out / b / "run.h5");
   for (const auto& e : fs::directory_iterator(out / b))
     if (e.path().filename().string().rfind("fit", 0) == 0) fs::remove(e.path());
-  const auto stopped = run_tridem(dir.path, "simulate --config '" + (out / b / "case.toml").string() + "' -o '" +
-                                                (out / b / "run.h5").string() +
-                                                "' --quiet --checkpoint-every 1000 --stop-after 2000");
+  const auto stopped =
+      run_tridem(dir.path, "simulate --config '" + (out / b / "case.toml").string() + "' -o '" +
+                               (out / b / "run.h5").string() +
+                               "' --quiet --checkpoint-every 1000 --stop-after 2000");
   REQUIRE(stopped.status == 0);
   REQUIRE(fs::exists(out / b / "run.h5.ckpt"));
   REQUIRE_FALSE(fs::exists(out / b / "run.h5"));
@@ -546,13 +591,18 @@ TEST_CASE("sweep end to end: tables, resume, checkpoints", "[sweep]") {
   for (const char* ext : {".png", ".svg", ".pdf"}) {
     const std::string e = ext;
     CHECK(run_tridem(dir.path, "plot '" + out.string() + "' -o ps" + e).status == 0);
-    CHECK(run_tridem(dir.path, "plot '" + (out / a / "run.h5").string() + "' --figure frames -o frames" + e).status == 0);
-    CHECK(run_tridem(dir.path, "plot '" + (out / a / "run.h5").string() + "' --figure vectors -o vec" + e).status == 0);
+    CHECK(run_tridem(dir.path,
+                     "plot '" + (out / a / "run.h5").string() + "' --figure frames -o frames" + e)
+              .status == 0);
+    CHECK(run_tridem(dir.path,
+                     "plot '" + (out / a / "run.h5").string() + "' --figure vectors -o vec" + e)
+              .status == 0);
     CHECK(fs::file_size(dir.path / ("ps" + e)) > 1000);
     CHECK(fs::file_size(dir.path / ("frames" + e)) > 1000);
     CHECK(fs::file_size(dir.path / ("vec" + e)) > 1000);
   }
-  const auto window = run_tridem(dir.path, "plot '" + (out / a / "run.h5").string() + "' --figure vectors --window 1_2 -o v.png");
+  const auto window = run_tridem(dir.path, "plot '" + (out / a / "run.h5").string() +
+                                               "' --figure vectors --window 1_2 -o v.png");
   CHECK(window.status == 2);
   CHECK(window.err.find("--window = 1_2") != std::string::npos);
   CHECK_FALSE(fs::exists(dir.path / "v.png"));
@@ -585,9 +635,11 @@ TEST_CASE("sweep bad input: exit 2, a message naming the field, nothing written"
   CHECK_FALSE(fs::exists(dir.path / "out"));
 
   // A folder made with other settings is refused before anything runs.
-  const auto list = run_tridem(dir.path, "sweep --dip 30 " + tiny_settings() + " --no-fit --quiet -o out");
+  const auto list =
+      run_tridem(dir.path, "sweep --dip 30 " + tiny_settings() + " --no-fit --quiet -o out");
   REQUIRE(list.status == 0);
-  const auto other = run_tridem(dir.path, "sweep --dip 30 " + tiny_settings() + " --set seed=7 --no-fit --quiet -o out");
+  const auto other = run_tridem(
+      dir.path, "sweep --dip 30 " + tiny_settings() + " --set seed=7 --no-fit --quiet -o out");
   CHECK(other.status == 2);
   CHECK(other.err.find("other settings") != std::string::npos);
 }
@@ -601,9 +653,10 @@ TEST_CASE("sweep over 2 MPI ranks gives the local sweep's tables", "[sweep][mpi]
   const fs::path local = dir.path / "local", ranks = dir.path / "ranks";
   const auto l = run_tridem(dir.path, tiny_sweep(local));
   REQUIRE(l.status == 0);
-  const std::string cmd = std::string("cd '") + dir.path.string() + "' && '" TRIDEM_MPIEXEC
-                          "' --allow-run-as-root --oversubscribe -n 2 '" TRIDEM_EXE "' " + tiny_sweep(ranks) +
-                          " > mpi.out 2> mpi.err < /dev/null";
+  const std::string cmd = std::string("cd '") + dir.path.string() +
+                          "' && '" TRIDEM_MPIEXEC
+                          "' --allow-run-as-root --oversubscribe -n 2 '" TRIDEM_EXE "' " +
+                          tiny_sweep(ranks) + " > mpi.out 2> mpi.err < /dev/null";
   const int raw = std::system(cmd.c_str());
   INFO(slurp(dir.path / "mpi.err"));
   REQUIRE(WIFEXITED(raw));

@@ -28,7 +28,8 @@ struct Run {
 
 // A fresh scratch directory per test case.
 fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("tridem_trishear_cli_" + name + "_" + std::to_string(::getpid()));
+  const fs::path d = fs::temp_directory_path() /
+                     ("tridem_trishear_cli_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -36,7 +37,8 @@ fs::path scratch(const std::string& name) {
 
 Run run_tridem(const std::string& args, const fs::path& dir) {
   const fs::path err = dir / "stderr.txt";
-  const std::string cmd = std::string(TRIDEM_EXE) + " trishear " + args + " 2> " + err.string() + " > /dev/null";
+  const std::string cmd =
+      std::string(TRIDEM_EXE) + " trishear " + args + " 2> " + err.string() + " > /dev/null";
   const int raw = std::system(cmd.c_str());
   std::ifstream in(err);
   std::stringstream ss;
@@ -60,7 +62,8 @@ const std::string kFold = "--dip 30 --ps 1.5 --apex 60 --slip 10 ";
 
 TEST_CASE("trishear CLI: flat beds to CSV, one row per point in input order", "[apps][trishear]") {
   const fs::path d = scratch("beds");
-  const Run r = run_tridem(kFold + "--beds 2,4,6 --x-range -50,50 --dx 1 -o " + (d / "out.csv").string(), d);
+  const Run r =
+      run_tridem(kFold + "--beds 2,4,6 --x-range -50,50 --dx 1 -o " + (d / "out.csv").string(), d);
   INFO(r.err);
   REQUIRE(r.status == 0);
   const auto t = tridem::app::read_csv(d / "out.csv", {"bed", "x0", "y0", "x", "y"}, "out");
@@ -82,11 +85,16 @@ TEST_CASE("trishear CLI: forward through --points then --backward restores the i
           "[apps][trishear]") {
   const fs::path d = scratch("roundtrip");
   write(d / "in.csv", "x,y,bed\n-20,3,0\n0.5,1,1\n4,0.2,1\n8,-1,2\n12.25,6,3\n30,-5,4\n");
-  const Run f = run_tridem(kFold + "--s 1.5 --tip 1,-1 --points " + (d / "in.csv").string() + " -o " + (d / "fwd.csv").string(), d);
+  const Run f = run_tridem(kFold + "--s 1.5 --tip 1,-1 --points " + (d / "in.csv").string() +
+                               " -o " + (d / "fwd.csv").string(),
+                           d);
   INFO(f.err);
   REQUIRE(f.status == 0);
-  // The forward output (bed,x0,y0,x,y) is itself a valid --points file: x,y are the deformed points.
-  const Run b = run_tridem(kFold + "--s 1.5 --tip 1,-1 --backward --points " + (d / "fwd.csv").string() + " -o " + (d / "back.csv").string(), d);
+  // The forward output (bed,x0,y0,x,y) is itself a valid --points file: x,y are the deformed
+  // points.
+  const Run b = run_tridem(kFold + "--s 1.5 --tip 1,-1 --backward --points " +
+                               (d / "fwd.csv").string() + " -o " + (d / "back.csv").string(),
+                           d);
   INFO(b.err);
   REQUIRE(b.status == 0);
   const auto in = tridem::app::read_csv(d / "in.csv", {"x", "y", "bed"}, "in");
@@ -106,9 +114,9 @@ TEST_CASE("trishear CLI: forward through --points then --backward restores the i
 
 TEST_CASE("trishear CLI: HDF5 output holds the arrays and the parameters", "[apps][trishear]") {
   const fs::path d = scratch("hdf5");
-  const Run r = run_tridem(kFold + "--beds 2,4 --x-range -10,10 --dx 2 --increments 50 -o " + (d / "fold.h5").string() +
-                           " --plot " + (d / "fold.svg").string(),
-                       d);
+  const Run r = run_tridem(kFold + "--beds 2,4 --x-range -10,10 --dx 2 --increments 50 -o " +
+                               (d / "fold.h5").string() + " --plot " + (d / "fold.svg").string(),
+                           d);
   INFO(r.err);
   REQUIRE(r.status == 0);
   tridem::app::h5::File f((d / "fold.h5").string(), tridem::app::h5::File::Mode::read);
@@ -130,7 +138,9 @@ TEST_CASE("trishear CLI: figures in PNG and PDF", "[apps][trishear]") {
   const fs::path d = scratch("plots");
   for (const char* ext : {".png", ".pdf"}) {
     const fs::path fig = d / (std::string("fold") + ext);
-    const Run r = run_tridem(kFold + "--beds 1,3,5 --x-range -30,30 --dx 0.5 -o " + (d / "o.csv").string() + " --plot " + fig.string(), d);
+    const Run r = run_tridem(kFold + "--beds 1,3,5 --x-range -30,30 --dx 0.5 -o " +
+                                 (d / "o.csv").string() + " --plot " + fig.string(),
+                             d);
     INFO(r.err);
     REQUIRE(r.status == 0);
     CHECK(fs::file_size(fig) > 1000);
@@ -150,28 +160,39 @@ TEST_CASE("trishear CLI: bad input -> exit 2, one clear message, no output", "[a
     std::string args, expect;
   };
   const std::vector<Bad> cases = {
-      {"--dip 30 --ps 1.5 --apex 0 --slip 10 " + beds + "-o " + out, "--apex = 0: must lie in (0, 180)"},
+      {"--dip 30 --ps 1.5 --apex 0 --slip 10 " + beds + "-o " + out,
+       "--apex = 0: must lie in (0, 180)"},
       {"--dip 30 --ps 1.5 --apex 180 --slip 10 " + beds + "-o " + out, "--apex = 180"},
-      {"--dip 0 --ps 1.5 --apex 60 --slip 10 " + beds + "-o " + out, "--dip = 0: must lie in (0, 90]"},
+      {"--dip 0 --ps 1.5 --apex 60 --slip 10 " + beds + "-o " + out,
+       "--dip = 0: must lie in (0, 90]"},
       {"--dip 90.5 --ps 1.5 --apex 60 --slip 10 " + beds + "-o " + out, "--dip = 90.5"},
-      {"--dip 30 --ps -1 --apex 60 --slip 10 " + beds + "-o " + out, "--ps = -1: the propagation-to-slip ratio must be >= 0"},
-      {"--dip 30 --ps 1.5 --apex 60 --slip inf " + beds + "-o " + out, "--slip = inf: must be a finite number"},
-      {"--dip 30 --ps nan --apex 60 --slip 1 " + beds + "-o " + out, "--ps = nan: must be a finite number"},
+      {"--dip 30 --ps -1 --apex 60 --slip 10 " + beds + "-o " + out,
+       "--ps = -1: the propagation-to-slip ratio must be >= 0"},
+      {"--dip 30 --ps 1.5 --apex 60 --slip inf " + beds + "-o " + out,
+       "--slip = inf: must be a finite number"},
+      {"--dip 30 --ps nan --apex 60 --slip 1 " + beds + "-o " + out,
+       "--ps = nan: must be a finite number"},
       {"--dip 30 --ps 1.5 --apex 60 --slip 10 --s 0 " + beds + "-o " + out, "--s = 0"},
       {kFold + "--increments 0 " + beds + "-o " + out, "--increments = 0: must be at least 1"},
       {kFold + beds + "--dx 0 -o " + out, "--dx = 0: must be > 0"},
       {kFold + beds + "--x-range 5,-5 -o " + out, "--x-range = 5,-5"},
       {kFold + "-o " + out, "give --points FILE or --beds LIST"},
       {kFold + "--points " + (d / "nocol.csv").string() + " -o " + out, "missing column 'y'"},
-      {kFold + "--points " + (d / "nan.csv").string() + " -o " + out, "line 3, column y: \"abc\" is not a number"},
+      {kFold + "--points " + (d / "nan.csv").string() + " -o " + out,
+       "line 3, column y: \"abc\" is not a number"},
       {kFold + "--points " + (d / "empty.csv").string() + " -o " + out, "the file is empty"},
-      {kFold + "--points " + (d / "ragged.csv").string() + " -o " + out, "line 3: has 1 fields, the header has 2"},
-      {kFold + "--points " + (d / "badbed.csv").string() + " -o " + out, "column bed: must be an integer"},
+      {kFold + "--points " + (d / "ragged.csv").string() + " -o " + out,
+       "line 3: has 1 fields, the header has 2"},
+      {kFold + "--points " + (d / "badbed.csv").string() + " -o " + out,
+       "column bed: must be an integer"},
       {kFold + "--points " + (d / "missing.csv").string() + " -o " + out, "cannot be opened"},
-      {kFold + beds + "-o /nonexistent-dir/out.csv", "-o = /nonexistent-dir/out.csv: its directory does not exist"},
+      {kFold + beds + "-o /nonexistent-dir/out.csv",
+       "-o = /nonexistent-dir/out.csv: its directory does not exist"},
       {kFold + beds + "-o " + (d / "out.txt").string(), "must end in .csv, .h5 or .hdf5"},
-      {kFold + beds + "-o " + out + " --plot " + (d / "fig.jpg").string(), "--plot = " + (d / "fig.jpg").string()},
-      {kFold + beds + "-o " + out + " --plot /nonexistent-dir/f.png", "--plot = /nonexistent-dir/f.png"},
+      {kFold + beds + "-o " + out + " --plot " + (d / "fig.jpg").string(),
+       "--plot = " + (d / "fig.jpg").string()},
+      {kFold + beds + "-o " + out + " --plot /nonexistent-dir/f.png",
+       "--plot = /nonexistent-dir/f.png"},
   };
   write(d / "stderr.txt", "");
   const std::size_t before = entries(d);

@@ -9,7 +9,8 @@
 using namespace tridem::dem;
 using namespace tridem::dem::testing;
 
-TEST_CASE("pair force law: intact bond attracts and repels, broken bond only repels", "[dem][force]") {
+TEST_CASE("pair force law: intact bond attracts and repels, broken bond only repels",
+          "[dem][force]") {
   const double K = 20, R = 1.5;
   CHECK(pair_force(1.6, R, K, true) == Approx(K * 0.1));
   CHECK(pair_force(1.4, R, K, true) == Approx(-K * 0.1));
@@ -18,22 +19,26 @@ TEST_CASE("pair force law: intact bond attracts and repels, broken bond only rep
   // break threshold, both sides (eps_b = 0.05 -> r - R > 0.075)
   CHECK_FALSE(bond_breaks(R + 0.0749, R, 0.05));
   CHECK(bond_breaks(R + 0.0751, R, 0.05));
-  CHECK_FALSE(bond_breaks(R - 0.5, R, 0.05));   // tension only
+  CHECK_FALSE(bond_breaks(R - 0.5, R, 0.05));  // tension only
 }
 
 namespace {
 // Two bonded discs pulled apart at constant relative speed (integrated by the engine, no damping).
-struct PullResult { long break_step = -1; double max_error_before = 0; double max_attraction_after = 0; };
+struct PullResult {
+  long break_step = -1;
+  double max_error_before = 0;
+  double max_attraction_after = 0;
+};
 
 PullResult pull_apart(double eps_b) {
   Params p = bare_params();
   p.breaking_strain = eps_b;
-  const double R = 0.7 + 0.9;   // touching: settled distance = r1 + r2
+  const double R = 0.7 + 0.9;  // touching: settled distance = r1 + r2
   Simulation sim(p, two_discs(0.7, 0.9, R), kBare);
   REQUIRE(sim.bond_count() == 1);
   REQUIRE(sim.bonds().rest_length[0] == Approx(R));
   Eigen::Matrix2Xd v(2, 2);
-  v << -0.5, 0.5, 0, 0;   // enough to stretch past 10 % (max extension ~ v_rel sqrt(mu/K))
+  v << -0.5, 0.5, 0, 0;  // enough to stretch past 10 % (max extension ~ v_rel sqrt(mu/K))
   sim.set_velocities(v);
   PullResult out;
   for (int k = 0; k < 4000 && out.break_step < 0; ++k) {
@@ -46,10 +51,11 @@ PullResult pull_apart(double eps_b) {
       // intact: force on disc 0 points to disc 1 with magnitude K (r - R)
       CHECK_FALSE(bond_breaks(r, R, eps_b));
       const double along = f.col(0).dot((x.col(1) - x.col(0)) / r);
-      out.max_error_before = std::max(out.max_error_before, std::abs(along - p.spring_constant * (r - R)));
+      out.max_error_before =
+          std::max(out.max_error_before, std::abs(along - p.spring_constant * (r - R)));
     } else {
       out.break_step = b.break_step[0];
-      CHECK(b.break_step[0] == sim.step());   // broke in the first step past the threshold
+      CHECK(b.break_step[0] == sim.step());  // broke in the first step past the threshold
       CHECK(bond_breaks(r, R, eps_b));
       CHECK(f.col(0).norm() == 0.0);
     }
@@ -88,9 +94,10 @@ TEST_CASE("broken bond: no attraction, repulsion K(r-R) while r < R, no healing"
     sim.advance(1);
     const Eigen::Matrix2Xd x = sim.positions(), f = sim.forces();
     const double r = (x.col(1) - x.col(0)).norm();
-    const double along = f.col(0).dot((x.col(1) - x.col(0)) / r);   // > 0 attracts
+    const double along = f.col(0).dot((x.col(1) - x.col(0)) / r);  // > 0 attracts
     min_r = std::min(min_r, r);
-    if (r >= R) max_attraction = std::max(max_attraction, std::abs(along));
+    if (r >= R)
+      max_attraction = std::max(max_attraction, std::abs(along));
     else {
       CHECK(along == Approx(p.spring_constant * (r - R)).margin(1e-12));
       repelled = true;
@@ -99,18 +106,18 @@ TEST_CASE("broken bond: no attraction, repulsion K(r-R) while r < R, no healing"
   CHECK(repelled);
   CHECK(min_r < R);
   CHECK(max_attraction == 0.0);
-  CHECK(sim.bonds().break_step[0] == broke_at);   // irreversible: the bond never heals
+  CHECK(sim.bonds().break_step[0] == broke_at);  // irreversible: the bond never heals
   const Eigen::Matrix2Xd x = sim.positions();
-  CHECK((x.col(1) - x.col(0)).norm() > R);         // they separated again
+  CHECK((x.col(1) - x.col(0)).norm() > R);  // they separated again
 }
 
 TEST_CASE("equilibrium option radii: R_ij = r_i + r_j", "[dem][force]") {
   Params p = bare_params();
   p.equilibrium = Equilibrium::radii;
-  Simulation sim(p, two_discs(0.5, 1.0, 1.53), kBare);   // 2 % gap, bonded (bond_gap 5 %)
+  Simulation sim(p, two_discs(0.5, 1.0, 1.53), kBare);  // 2 % gap, bonded (bond_gap 5 %)
   REQUIRE(sim.bond_count() == 1);
   CHECK(sim.bonds().rest_length[0] == 1.5);
   CHECK(sim.forces().col(0).x() == Approx(20 * 0.03));  // pulled together
-  Simulation far(p, two_discs(0.5, 1.0, 1.6), kBare);    // 6.7 % gap: not bonded
+  Simulation far(p, two_discs(0.5, 1.0, 1.6), kBare);   // 6.7 % gap: not bonded
   CHECK(far.bond_count() == 0);
 }

@@ -31,35 +31,40 @@ Params growth_params() {
   return p;
 }
 
-double median_surface(const Simulation& sim) { return median(surface_profile(sim).y); }
+double median_surface(const Simulation& sim) {
+  return median(surface_profile(sim).y);
+}
 
 }  // namespace
 
-TEST_CASE("growth event steps: k growth_layer / (growth_rate slip_per_step), bonding after the delay", "[dem][growth]") {
+TEST_CASE(
+    "growth event steps: k growth_layer / (growth_rate slip_per_step), bonding after the delay",
+    "[dem][growth]") {
   const Params p = growth_params();
   CHECK(growth_event_step(p, 1) == 5000);
   CHECK(growth_event_step(p, 3) == 15000);
   CHECK(growth_bond_step(p, 2) == 13000);
   CHECK(next_growth_step(p, 0) == 5000);
-  CHECK(next_growth_step(p, 5000) == 8000);    // event 1's bonding before event 2
+  CHECK(next_growth_step(p, 5000) == 8000);  // event 1's bonding before event 2
   CHECK(next_growth_step(p, 8000) == 10000);
   CHECK(next_growth_step(p, 13000) == 15000);
   Params quick = p;
   quick.growth_settle_steps = 12000;
-  CHECK(next_growth_step(quick, 15000) == 17000);   // event 1 bonds after event 3's deposition
+  CHECK(next_growth_step(quick, 15000) == 17000);  // event 1 bonds after event 3's deposition
   Params none = p;
   none.growth_rate = 0;
   CHECK(growth_event_step(none, 1) == kNever);
   CHECK(next_growth_step(none, 0) == kNever);
 }
 
-TEST_CASE("deposition fills the space below the rising level, discs, beds and bonds tagged", "[dem][growth]") {
+TEST_CASE("deposition fills the space below the rising level, discs, beds and bonds tagged",
+          "[dem][growth]") {
   const Params p = growth_params();
   Simulation sim(p, small_assembly());
   const int n0 = sim.particle_count();
   const std::size_t bonds0 = sim.bond_count();
   const double level0 = median_surface(sim);
-  sim.advance(40000);   // 8 events, the first 7 bonded
+  sim.advance(40000);  // 8 events, the first 7 bonded
   const std::vector<GrowthBed> beds = sim.growth_beds();
   REQUIRE(beds.size() == 8);
   const int n = sim.particle_count();
@@ -73,7 +78,7 @@ TEST_CASE("deposition fills the space below the rising level, discs, beds and bo
     CHECK(beds[k].bed == p.beds + static_cast<int>(k));
     CHECK(beds[k].step == growth_event_step(p, static_cast<long>(k) + 1));
     CHECK(beds[k].slip == Approx(beds[k].step * p.slip_per_step));
-    CHECK(beds[k].discs % 4 == 0);   // the four radii in equal numbers
+    CHECK(beds[k].discs % 4 == 0);  // the four radii in equal numbers
     counted += beds[k].discs;
   }
   CHECK(counted == n - n0);
@@ -84,7 +89,8 @@ TEST_CASE("deposition fills the space below the rising level, discs, beds and bo
       continue;
     }
     REQUIRE(deposited[i] > 0);
-    const auto event = std::find_if(beds.begin(), beds.end(), [&](const GrowthBed& b) { return b.step == deposited[i]; });
+    const auto event = std::find_if(beds.begin(), beds.end(),
+                                    [&](const GrowthBed& b) { return b.step == deposited[i]; });
     REQUIRE(event != beds.end());
     CHECK(bed[i] == event->bed);
     area += std::numbers::pi * r[i] * r[i];
@@ -94,7 +100,8 @@ TEST_CASE("deposition fills the space below the rising level, discs, beds and bo
   // width, 9 % of the rise here) and the top's roughness (the surface counts from the highest disc
   // top of each column): within 20 %.
   const double rise = beds.back().level - level0;
-  CHECK(rise == Approx(8 * p.growth_layer).margin(0.1));   // L0: the median envelope, less its wall bins
+  CHECK(rise ==
+        Approx(8 * p.growth_layer).margin(0.1));  // L0: the median envelope, less its wall bins
   const double expected = p.packing_fraction_estimate * rise * sim.geometry().width;
   CHECK(area == Approx(expected).epsilon(0.20));
   // Bonds: the initial ones formed at -1; every new one joins a growth disc, formed at its
@@ -115,13 +122,14 @@ TEST_CASE("deposition fills the space below the rising level, discs, beds and bo
   }
 }
 
-TEST_CASE("growth runs are bitwise the same on 1 and 2 threads and across a checkpoint", "[dem][growth]") {
+TEST_CASE("growth runs are bitwise the same on 1 and 2 threads and across a checkpoint",
+          "[dem][growth]") {
   const Params p = growth_params();
   Simulation straight(p, small_assembly());
   straight.advance(16500);
   Simulation resumed(p, small_assembly());
   resumed.set_threads(2);
-  resumed.advance(7000);   // after event 1's deposition, before its bonding
+  resumed.advance(7000);  // after event 1's deposition, before its bonding
   std::stringstream ck;
   resumed.save_checkpoint(ck);
   Simulation loaded = Simulation::load_checkpoint(ck, p);
@@ -138,11 +146,13 @@ TEST_CASE("growth runs are bitwise the same on 1 and 2 threads and across a chec
   // a checkpoint of a growth run is refused without growth
   std::stringstream again;
   loaded.save_checkpoint(again);
-  CHECK_THROWS_WITH(Simulation::load_checkpoint(again, small_model_params()), Catch::Contains("other parameters"));
+  CHECK_THROWS_WITH(Simulation::load_checkpoint(again, small_model_params()),
+                    Catch::Contains("other parameters"));
 }
 
-TEST_CASE("growth_rate = 0: no growth field in the fingerprint, the trajectory of a run without growth",
-          "[dem][growth]") {
+TEST_CASE(
+    "growth_rate = 0: no growth field in the fingerprint, the trajectory of a run without growth",
+    "[dem][growth]") {
   Params p = small_model_params();
   Params other = p;
   other.growth_layer = 7.0;
@@ -161,7 +171,8 @@ TEST_CASE("growth_rate = 0: no growth field in the fingerprint, the trajectory o
   CHECK(a.deposited_steps() == std::vector<long>(static_cast<std::size_t>(a.particle_count()), -1));
   std::stringstream ck;
   a.save_checkpoint(ck);
-  CHECK_NOTHROW(Simulation::load_checkpoint(ck, other));   // the same trajectory, so the same checkpoint
+  CHECK_NOTHROW(
+      Simulation::load_checkpoint(ck, other));  // the same trajectory, so the same checkpoint
 }
 
 TEST_CASE("growth parameters: rules", "[dem][growth]") {
@@ -176,31 +187,34 @@ TEST_CASE("growth parameters: rules", "[dem][growth]") {
   CHECK_THROWS_WITH(p.validate(), "growth_settle_steps = -1: must be >= 0");
 }
 
-TEST_CASE("growth bonds take growth_breaking_strain, the run switches to per-pair strengths bitwise across a checkpoint",
-          "[dem][growth]") {
+TEST_CASE(
+    "growth bonds take growth_breaking_strain, the run switches to per-pair strengths bitwise "
+    "across a checkpoint",
+    "[dem][growth]") {
   Params p = growth_params();
   p.growth_breaking_strain = 4 * p.breaking_strain;
   Simulation straight(p, small_assembly());
-  straight.advance(13500);   // events 1 and 2 deposited, event 1 bonded at 8000
+  straight.advance(13500);  // events 1 and 2 deposited, event 1 bonded at 8000
   const Bonds bonds = straight.bonds();
   const std::vector<long> formed = straight.bond_formed_steps();
   REQUIRE(formed.size() == bonds.i.size());
   int growth_bonds = 0;
   for (std::size_t b = 0; b < formed.size(); ++b) {
-    CHECK(bonds.breaking_strain[b] == (formed[b] >= 0 ? p.growth_breaking_strain : p.breaking_strain));
+    CHECK(bonds.breaking_strain[b] ==
+          (formed[b] >= 0 ? p.growth_breaking_strain : p.breaking_strain));
     CHECK(bonds.spring_constant[b] == p.spring_constant);
     growth_bonds += formed[b] >= 0;
   }
   CHECK(growth_bonds > 0);
   Simulation resumed(p, small_assembly());
-  resumed.advance(7000);   // before the first growth bonding: still the homogeneous loop
+  resumed.advance(7000);  // before the first growth bonding: still the homogeneous loop
   std::stringstream ck;
   resumed.save_checkpoint(ck);
   Simulation loaded = Simulation::load_checkpoint(ck, p);
   loaded.advance(6500);
   REQUIRE(loaded.particle_count() == straight.particle_count());
   CHECK((loaded.positions().array() == straight.positions().array()).all());
-  std::stringstream after;   // a checkpoint after the switch holds the per-pair strengths
+  std::stringstream after;  // a checkpoint after the switch holds the per-pair strengths
   loaded.save_checkpoint(after);
   Simulation again = Simulation::load_checkpoint(after, p);
   again.advance(2000);

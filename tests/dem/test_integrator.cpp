@@ -34,17 +34,19 @@ TEST_CASE("free fall: y = y0 - g t^2 / 2 (exact for velocity Verlet)", "[dem][in
   CHECK(sim.positions()(0, 0) == 50.0);
 }
 
-TEST_CASE("terminal velocity m g / nu under damping, transient v_t (1 - exp(-nu t / m))", "[dem][integrator]") {
+TEST_CASE("terminal velocity m g / nu under damping, transient v_t (1 - exp(-nu t / m))",
+          "[dem][integrator]") {
   Params p = bare_params();
   p.gravity = 0.2;
   p.viscosity = 3.0;
   for (double r : {0.5, 1.0}) {
     Simulation sim(p, one_disc(r, 1e4), kBare);
     const double m = sim.masses()[0], vt = m * p.gravity / p.viscosity;
-    sim.advance(20);   // t = 1: transient, O(dt^2) accurate
+    sim.advance(20);  // t = 1: transient, O(dt^2) accurate
     const double t = sim.time();
-    CHECK(-sim.velocities()(1, 0) == Approx(vt * (1 - std::exp(-p.viscosity * t / m))).epsilon(2e-3));
-    sim.advance(4000);   // t = 201 >> m / nu
+    CHECK(-sim.velocities()(1, 0) ==
+          Approx(vt * (1 - std::exp(-p.viscosity * t / m))).epsilon(2e-3));
+    sim.advance(4000);  // t = 201 >> m / nu
     CHECK(-sim.velocities()(1, 0) == Approx(vt).epsilon(1e-10));
   }
   Params unit = p;
@@ -55,8 +57,10 @@ TEST_CASE("terminal velocity m g / nu under damping, transient v_t (1 - exp(-nu 
   CHECK(-sim.velocities()(1, 0) == Approx(p.gravity / p.viscosity).epsilon(1e-10));
 }
 
-TEST_CASE("terminal velocity m g / nu of each disc of 40 different masses (the step's class tables beyond 16 entries)",
-          "[dem][integrator]") {
+TEST_CASE(
+    "terminal velocity m g / nu of each disc of 40 different masses (the step's class tables "
+    "beyond 16 entries)",
+    "[dem][integrator]") {
   // The step reads 1/m and the damping factors through mass classes (integrator.cpp,
   // index_mass_classes): up to 16 classes by a register permute, beyond by a gather. 9 radii
   // take the first, 40 the second; every disc must reach its own m g / nu.
@@ -65,7 +69,7 @@ TEST_CASE("terminal velocity m g / nu of each disc of 40 different masses (the s
   p.viscosity = 3.0;
   for (int kinds : {9, 40}) {
     Assembly a;
-    const int n = 2 * kinds + 3;   // not a multiple of the 8 lanes of a block
+    const int n = 2 * kinds + 3;  // not a multiple of the 8 lanes of a block
     a.position.resize(2, n);
     a.radius.resize(n);
     for (int i = 0; i < n; ++i) {
@@ -75,13 +79,15 @@ TEST_CASE("terminal velocity m g / nu of each disc of 40 different masses (the s
     a.width = 5.0 + 3.0 * n;
     a.thickness = 1e4;
     Simulation sim(p, a, kBare);
-    sim.advance(4000);   // t = 200 >> m / nu
+    sim.advance(4000);  // t = 200 >> m / nu
     const Eigen::VectorXd m = sim.masses();
-    for (int i = 0; i < n; ++i) CHECK(-sim.velocities()(1, i) == Approx(m[i] * p.gravity / p.viscosity).epsilon(1e-10));
+    for (int i = 0; i < n; ++i)
+      CHECK(-sim.velocities()(1, i) == Approx(m[i] * p.gravity / p.viscosity).epsilon(1e-10));
   }
 }
 
-TEST_CASE("equal and opposite forces: momentum conserved without walls and gravity", "[dem][integrator]") {
+TEST_CASE("equal and opposite forces: momentum conserved without walls and gravity",
+          "[dem][integrator]") {
   Params p = bare_params();
   Simulation sim(p, small_assembly(), kBare);
   REQUIRE(sim.bond_count() > 300);
@@ -103,7 +109,7 @@ namespace {
 double max_energy_error(double dt, double t_end) {
   Params p = bare_params();
   p.dt = dt;
-  p.breaking_strain = 10.0;   // no breaking: keep the potential smooth
+  p.breaking_strain = 10.0;  // no breaking: keep the potential smooth
   return relative_energy_drift(p, t_end);
 }
 }  // namespace
@@ -117,7 +123,7 @@ TEST_CASE("energy conserved without damping, the error shrinks as dt^2", "[dem][
 
 TEST_CASE("dt stability check refuses an unstable step with a clear message", "[dem][integrator]") {
   Params p = bare_params();
-  p.dt = 0.2;   // omega_max dt > 2 for the lightest disc
+  p.dt = 0.2;  // omega_max dt > 2 for the lightest disc
   try {
     p.validate();
     FAIL("validate accepted dt = 0.2");

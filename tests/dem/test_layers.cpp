@@ -33,7 +33,7 @@ Break pull_until_break(const Params& p, const Assembly& a) {
   REQUIRE(sim.bond_count() == 1);
   const double R = sim.bonds().rest_length[0];
   Eigen::Matrix2Xd v(2, 2);
-  v << -0.4, 0.4, 0, 0;   // fast enough to stretch past eps_b R before the bond pulls them back
+  v << -0.4, 0.4, 0, 0;  // fast enough to stretch past eps_b R before the bond pulls them back
   sim.set_velocities(v);
   Break b;
   double before = 0;
@@ -57,8 +57,10 @@ Params layered_small_params() {
 
 }  // namespace
 
-TEST_CASE("layers: a disc belongs to the layer holding its initial centre height, the top one up to the cover top",
-          "[dem][layers]") {
+TEST_CASE(
+    "layers: a disc belongs to the layer holding its initial centre height, the top one up to the "
+    "cover top",
+    "[dem][layers]") {
   const Params p = layered_small_params();
   const Simulation sim(p, small_assembly());
   const std::vector<int> layer = sim.layers();
@@ -75,8 +77,10 @@ TEST_CASE("layers: a disc belongs to the layer holding its initial centre height
   CHECK(sim.cover_top() > 8.0);
 }
 
-TEST_CASE("layers: bonds inside a layer take its eps_b, across a boundary the weaker one's, or the interface strain",
-          "[dem][layers]") {
+TEST_CASE(
+    "layers: bonds inside a layer take its eps_b, across a boundary the weaker one's, or the "
+    "interface strain",
+    "[dem][layers]") {
   for (double interface : {0.0, 0.003}) {
     Params p = layered_small_params();
     p.interface_breaking_strain = interface;
@@ -100,11 +104,13 @@ TEST_CASE("layers: bonds inside a layer take its eps_b, across a boundary the we
   }
 }
 
-TEST_CASE("layers: a bonded pair breaks at its layer's eps_b R, the first step r - R > eps_b R", "[dem][layers]") {
+TEST_CASE("layers: a bonded pair breaks at its layer's eps_b R, the first step r - R > eps_b R",
+          "[dem][layers]") {
   Params p = bare_params();
   // The pair sits at y = 50: in the lower layer (0 .. 60) or in the upper one (from 30).
-  for (const auto& [layers, expected] : {std::pair{std::vector<Layer>{{60, 0.02, 20}, {10, 0.07, 20}}, 0.02},
-                                         std::pair{std::vector<Layer>{{30, 0.02, 20}, {10, 0.07, 20}}, 0.07}}) {
+  for (const auto& [layers, expected] :
+       {std::pair{std::vector<Layer>{{60, 0.02, 20}, {10, 0.07, 20}}, 0.02},
+        std::pair{std::vector<Layer>{{30, 0.02, 20}, {10, 0.07, 20}}, 0.07}}) {
     p.layers = layers;
     const Break b = pull_until_break(p, two_discs_at(1.6, 50, 50));
     INFO("expected eps_b = " << expected);
@@ -114,9 +120,11 @@ TEST_CASE("layers: a bonded pair breaks at its layer's eps_b R, the first step r
   }
 }
 
-TEST_CASE("layers: a pair across a boundary acts with the series constant 2 K_a K_b / (K_a + K_b)", "[dem][layers]") {
+TEST_CASE("layers: a pair across a boundary acts with the series constant 2 K_a K_b / (K_a + K_b)",
+          "[dem][layers]") {
   Params p = bare_params();
-  p.layers = {{49.8, 0.5, 10.0}, {10.0, 0.5, 40.0}};   // disc 0 at y 49 (K 10), disc 1 at y 50.6 (K 40)
+  p.layers = {{49.8, 0.5, 10.0},
+              {10.0, 0.5, 40.0}};  // disc 0 at y 49 (K 10), disc 1 at y 50.6 (K 40)
   const double K_ab = 2 * 10.0 * 40.0 / 50.0;
   for (const bool bonded : {true, false}) {
     SetupOptions opt = kBare;
@@ -134,7 +142,7 @@ TEST_CASE("layers: a pair across a boundary acts with the series constant 2 K_a 
       sim.advance(1);
       const Eigen::Matrix2Xd x = sim.positions(), f = sim.forces();
       const double r = (x.col(1) - x.col(0)).norm();
-      const double along = f.col(0).dot((x.col(1) - x.col(0)) / r);   // > 0 attracts
+      const double along = f.col(0).dot((x.col(1) - x.col(0)) / r);  // > 0 attracts
       if (!bonded && r >= R) continue;
       ++acting;
       worst = std::max(worst, std::abs(along - K_ab * (r - R)));
@@ -145,12 +153,13 @@ TEST_CASE("layers: a pair across a boundary acts with the series constant 2 K_a 
   }
 }
 
-TEST_CASE("layers: one layer of the run's K and eps_b gives the homogeneous run bit for bit", "[dem][layers]") {
+TEST_CASE("layers: one layer of the run's K and eps_b gives the homogeneous run bit for bit",
+          "[dem][layers]") {
   Params homogeneous = small_model_params();
-  homogeneous.slip_per_step = 1e-3;   // 4 units of slip: bonds break
+  homogeneous.slip_per_step = 1e-3;  // 4 units of slip: bonds break
   Params layered = homogeneous;
   layered.layers = {{100.0, homogeneous.breaking_strain, homogeneous.spring_constant}};
-  layered.breaking_strain = 0.5;   // unused by a layered cover's bonds
+  layered.breaking_strain = 0.5;  // unused by a layered cover's bonds
   Simulation a(homogeneous, small_assembly()), b(layered, small_assembly());
   for (int k = 0; k < 4; ++k) {
     a.advance(1000);
@@ -163,17 +172,21 @@ TEST_CASE("layers: one layer of the run's K and eps_b gives the homogeneous run 
   CHECK(a.potential_energy() == b.potential_energy());
 }
 
-TEST_CASE("layers: energy conserved without damping as in the homogeneous cover, the error shrinks as dt^2",
-          "[dem][layers]") {
-  std::vector<double> drift;   // at dt 0.04 and 0.02
+TEST_CASE(
+    "layers: energy conserved without damping as in the homogeneous cover, the error shrinks as "
+    "dt^2",
+    "[dem][layers]") {
+  std::vector<double> drift;  // at dt 0.04 and 0.02
   for (double dt : {0.04, 0.02}) {
     Params p = bare_params();
     p.dt = dt;
-    p.layers = {{4.0, 10.0, 20.0}, {4.0, 10.0, 40.0}, {4.0, 10.0, 10.0}};   // K 20 / 40 / 10, no breaking
+    p.layers = {
+        {4.0, 10.0, 20.0}, {4.0, 10.0, 40.0}, {4.0, 10.0, 10.0}};  // K 20 / 40 / 10, no breaking
     drift.push_back(relative_energy_drift(p, 40.0));
   }
-  INFO("relative energy error of the layered cover: dt 0.04 -> " << drift[0] << ", dt 0.02 -> " << drift[1]);
-  CHECK(drift[0] < 1e-2);   // the homogeneous cover's tolerance (test_integrator.cpp)
+  INFO("relative energy error of the layered cover: dt 0.04 -> " << drift[0] << ", dt 0.02 -> "
+                                                                 << drift[1]);
+  CHECK(drift[0] < 1e-2);  // the homogeneous cover's tolerance (test_integrator.cpp)
   CHECK(drift[0] / drift[1] == Approx(4.0).epsilon(0.25));
 }
 
@@ -206,14 +219,15 @@ TEST_CASE("layers: a checkpoint resumes a layered run bit for bit", "[dem][layer
 TEST_CASE("layers: the dt check and the critical step use the stiffest K", "[dem][layers]") {
   Params p = small_model_params();
   p.layers = {{6.0, 0.05, 20.0}, {6.0, 0.05, 40.0}};
-  p.dt = 0.04;   // stable for K 40 on the most-bonded disc of the small model
+  p.dt = 0.04;  // stable for K 40 on the most-bonded disc of the small model
   CHECK(p.stiffest_spring_constant() == 40.0);
   CHECK(p.critical_dt(7) == critical_dt(7, 40.0, p.min_mass()));
   const Simulation sim(p, small_assembly());
   const Eigen::VectorXd m = sim.masses();
   CHECK(sim.critical_dt() == critical_dt(sim.max_coordination() + 1, 40.0, m.minCoeff()));
   p.layers[1].spring_constant = 2000.0;
-  CHECK_THROWS_WITH(p.validate(), Catch::StartsWith("dt = 0.04: unstable") && Catch::Contains("K = 2000"));
+  CHECK_THROWS_WITH(p.validate(),
+                    Catch::StartsWith("dt = 0.04: unstable") && Catch::Contains("K = 2000"));
 }
 
 TEST_CASE("layers: bad layers are refused naming the layer and the rule", "[dem][layers]") {
@@ -234,7 +248,9 @@ TEST_CASE("layers: bad layers are refused naming the layer and the rule", "[dem]
   CHECK(message(p) == "layers[0].spring_constant = -20: must be a finite number > 0");
   p.layers.clear();
   p.interface_breaking_strain = 0.01;
-  CHECK(message(p) == "interface_breaking_strain = 0.01: needs layers (only a layered cover has layer boundaries)");
+  CHECK(
+      message(p) ==
+      "interface_breaking_strain = 0.01: needs layers (only a layered cover has layer boundaries)");
   // Layers thicker than the cover leave the top one empty: refused at set-up.
   p.interface_breaking_strain = 0;
   p.layers = {{50.0, 0.1, 20.0}, {4.0, 0.1, 20.0}};
@@ -246,8 +262,10 @@ TEST_CASE("layers: bad layers are refused naming the layer and the rule", "[dem]
   }
 }
 
-TEST_CASE("layers: the gravity number is the largest over layers of the weight on its base against its own K eps_b",
-          "[dem][layers]") {
+TEST_CASE(
+    "layers: the gravity number is the largest over layers of the weight on its base against its "
+    "own K eps_b",
+    "[dem][layers]") {
   Params p = layered_small_params();  // eps_b 0.10 / 0.01 / 0.05 from the base, K 20 / 20 / 30
   const Simulation sim(p, small_assembly());
   const std::vector<int> layer = sim.layers();
@@ -256,7 +274,8 @@ TEST_CASE("layers: the gravity number is the largest over layers of the weight o
   for (int i = 0; i < sim.particle_count(); ++i)
     for (int l = 0; l <= layer[i]; ++l) above[l] += m[i];
   const double w = p.gravity / small_assembly().width;
-  const double expected = std::max({above[0] * w / (20 * 0.10), above[1] * w / (20 * 0.01), above[2] * w / (30 * 0.05)});
+  const double expected = std::max(
+      {above[0] * w / (20 * 0.10), above[1] * w / (20 * 0.01), above[2] * w / (30 * 0.05)});
   CHECK(expected == Approx(above[1] * w / (20 * 0.01)));  // the weak middle layer decides
   CHECK(sim.gravity_number() == Approx(expected).epsilon(1e-12));
   // One layer of the run's K and eps_b: the homogeneous number.

@@ -29,18 +29,20 @@ SurfaceProfile ramp_profile(double hw, double fw, double dip_deg, double limb_to
 
 }  // namespace
 
-TEST_CASE("surface profile: envelope of the disc tops at bin centres, forelimb dip of a ramp", "[dem][observers]") {
+TEST_CASE("surface profile: envelope of the disc tops at bin centres, forelimb dip of a ramp",
+          "[dem][observers]") {
   Eigen::Matrix2Xd x(2, 3);
   x << 0.5, 1.2, 3.5, 1.0, 2.0, 5.0;
   Eigen::VectorXd r(3);
   r << 0.5, 0.6, 1.0;
   const SurfaceProfile s = surface_profile(x, r, 5.0, 1.0);
-  // bin centres 0.5 .. 4.5; disc 0 spans [0, 1], disc 1 [0.6, 1.8] (covers 1.5 only), disc 2 [2.5, 4.5]
+  // bin centres 0.5 .. 4.5; disc 0 spans [0, 1], disc 1 [0.6, 1.8] (covers 1.5 only), disc 2
+  // [2.5, 4.5]
   REQUIRE(s.x.size() == 5);
   CHECK(s.x[0] == 0.5);
-  CHECK(s.y[0] == Approx(1.5));                                  // disc 0 top
-  CHECK(s.y[1] == Approx(2.0 + std::sqrt(0.36 - 0.09)));         // disc 1 at u = 0.3
-  CHECK(s.x[2] == 2.5);                                          // 2.5 touched by disc 2's rim
+  CHECK(s.y[0] == Approx(1.5));                           // disc 0 top
+  CHECK(s.y[1] == Approx(2.0 + std::sqrt(0.36 - 0.09)));  // disc 1 at u = 0.3
+  CHECK(s.x[2] == 2.5);                                   // 2.5 touched by disc 2's rim
   CHECK(s.y[2] == Approx(5.0));
   CHECK(s.y[3] == Approx(6.0));
   CHECK(s.y[4] == Approx(5.0));
@@ -67,12 +69,15 @@ TEST_CASE("forelimb mean dip: a planar 30 deg limb between two flats", "[dem][ob
   // (x = 57.3) plus the few bins the 9-bin average of the plane leaves unchanged: all on the plane.
   const LimbDip limb = forelimb_limb(p, 40.0, 60.0);
   CHECK(limb.bins == Approx(17.3).margin(1.0));
-  CHECK(0.5 * (limb.x_first + limb.x_last) == Approx(40.0 + 10.0 / std::tan(30.0 / kDeg)).margin(1.0));
+  CHECK(0.5 * (limb.x_first + limb.x_last) ==
+        Approx(40.0 + 10.0 / std::tan(30.0 / kDeg)).margin(1.0));
   CHECK(limb.x_last - limb.x_first == limb.bins - 1);
 }
 
-TEST_CASE("forelimb mean dip: +-0.5 noise on a 30 deg limb stays within 2 deg, the steepest slope reads high",
-          "[dem][observers][limb]") {
+TEST_CASE(
+    "forelimb mean dip: +-0.5 noise on a 30 deg limb stays within 2 deg, the steepest slope reads "
+    "high",
+    "[dem][observers][limb]") {
   const SurfaceProfile clean = ramp_profile(60.0, 40.0, 30.0, 40.0, 120);
   std::mt19937 rng(20031);
   std::uniform_real_distribution<double> noise(-0.5, 0.5);
@@ -89,8 +94,9 @@ TEST_CASE("forelimb mean dip: +-0.5 noise on a 30 deg limb stays within 2 deg, t
     if (steepest > mean_dip) ++steepest_higher;
   }
   const double bias = error_sum / kTrials, steepest_bias = steepest_excess_sum / kTrials;
-  INFO("mean dip: worst error " << worst_error << " deg, bias " << bias << "; steepest: bias " << steepest_bias
-                                << ", above the mean dip in " << steepest_higher << " of " << kTrials);
+  INFO("mean dip: worst error " << worst_error << " deg, bias " << bias << "; steepest: bias "
+                                << steepest_bias << ", above the mean dip in " << steepest_higher
+                                << " of " << kTrials);
   CHECK(worst_error < 2.0);
   CHECK(std::abs(bias) < 0.3);  // unbiased: 40 trials of ~0.6 deg scatter
   // A maximum over a noisy profile is biased upward.
@@ -98,8 +104,9 @@ TEST_CASE("forelimb mean dip: +-0.5 noise on a 30 deg limb stays within 2 deg, t
   CHECK(steepest_higher >= kTrials * 9 / 10);
 }
 
-TEST_CASE("forelimb mean dip: a disc-sized block on the limb barely moves it, the steepest slope jumps",
-          "[dem][observers][limb]") {
+TEST_CASE(
+    "forelimb mean dip: a disc-sized block on the limb barely moves it, the steepest slope jumps",
+    "[dem][observers][limb]") {
   SurfaceProfile p = ramp_profile(60.0, 40.0, 30.0, 40.0, 120);
   // A block one disc diameter (1.5) high and 2 bins wide sitting on the middle of the limb.
   const double clean_steepest = forelimb_dip_deg(p);
@@ -112,11 +119,12 @@ TEST_CASE("forelimb mean dip: a disc-sized block on the limb barely moves it, th
   CHECK(steepest > clean_steepest + 3.0);
 }
 
-TEST_CASE("forelimb mean dip: tanh fold equals the analytic least-squares dip over the 25-75 % band",
-          "[dem][observers][limb]") {
+TEST_CASE(
+    "forelimb mean dip: tanh fold equals the analytic least-squares dip over the 25-75 % band",
+    "[dem][observers][limb]") {
   // y = -(h/2) tanh(x / w): levels +-h/2, R = -h (hanging wall left, high). The band |y| <= h/4 is
-  // |x| <= a = w atanh(1/2). Least-squares slope over it: b = int x y dx / int x^2 dx (odd profile),
-  // evaluated here by Simpson's rule on the analytic curve.
+  // |x| <= a = w atanh(1/2). Least-squares slope over it: b = int x y dx / int x^2 dx (odd
+  // profile), evaluated here by Simpson's rule on the analytic curve.
   const double h = 30.0, w = 30.0, centre = 100.5;
   SurfaceProfile p;
   for (int k = 0; k < 200; ++k) {
@@ -143,7 +151,8 @@ TEST_CASE("forelimb mean dip: tanh fold equals the analytic least-squares dip ov
   CHECK(forelimb_dip_deg(p) > mean_dip + 1.0);
 }
 
-TEST_CASE("forelimb mean dip: bad levels throw, an unmeasurable limb is NaN", "[dem][observers][limb]") {
+TEST_CASE("forelimb mean dip: bad levels throw, an unmeasurable limb is NaN",
+          "[dem][observers][limb]") {
   const SurfaceProfile p = ramp_profile(60.0, 40.0, 30.0, 40.0, 120);
   CHECK_THROWS_AS(forelimb_mean_dip_deg(p, 40.0, 40.0), std::invalid_argument);
   CHECK_THROWS_AS(forelimb_mean_dip_deg(p, NAN, 60.0), std::invalid_argument);
@@ -173,10 +182,11 @@ TEST_CASE("moving average: truncated window at the ends", "[dem][observers][limb
   CHECK_THROWS_AS(moving_average(y, -1), std::invalid_argument);
 }
 
-TEST_CASE("fault front: the cluster is seeded within the link of the corner, a bad link is refused", "[dem][measures][front]") {
+TEST_CASE("fault front: the cluster is seeded within the link of the corner, a bad link is refused",
+          "[dem][measures][front]") {
   const Eigen::Vector2d corner(0, 0), up(std::cos(45 / kDeg), std::sin(45 / kDeg));
   Eigen::Matrix2Xd mid(2, 3);
-  mid.col(0) = 3.0 * up;   // beyond a link of 2.5 from the corner
+  mid.col(0) = 3.0 * up;  // beyond a link of 2.5 from the corner
   mid.col(1) = 5.0 * up;
   mid.col(2) = 7.0 * up;
   FaultFront f = fault_front(mid, corner, up, 2.5);
@@ -189,7 +199,8 @@ TEST_CASE("fault front: the cluster is seeded within the link of the corner, a b
   CHECK_THROWS_AS(fault_front(mid, corner, up, NAN), std::invalid_argument);
 }
 
-TEST_CASE("compaction: near-vertical bond strain per layer and the top's settlement", "[dem][measures][compaction]") {
+TEST_CASE("compaction: near-vertical bond strain per layer and the top's settlement",
+          "[dem][measures][compaction]") {
   // Disc 0-1: a vertical bond shortened by 1 % (midpoint y = 1.495, first layer); disc 2-3: a
   // horizontal bond stretched by 50 %, not near-vertical; disc 4 starts at y = 8 (within a layer
   // of the top, 10) and settles by 0.1.

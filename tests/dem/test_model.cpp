@@ -1,6 +1,6 @@
 // The fault model: welding, basement walls, neighbour lists, determinism, checkpoints.
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <sstream>
 
@@ -36,7 +36,8 @@ TEST_CASE("assembly: same seed gives the same packing, another seed another", "[
   CHECK(c.position != a.position);
   // count, radii in equal numbers, no big overlaps, inside the box, ~ target thickness
   CHECK(a.radius.size() == p.particles);
-  for (double r : kRadii) CHECK((a.radius.array() == r).count() == Approx(p.particles / 4).epsilon(0.15));
+  for (double r : kRadii)
+    CHECK((a.radius.array() == r).count() == Approx(p.particles / 4).epsilon(0.15));
   CHECK(a.thickness == Approx(p.cover_thickness).epsilon(0.15));
   CHECK(a.position.row(0).minCoeff() > 0.0);
   CHECK(a.position.row(0).maxCoeff() < a.width);
@@ -57,7 +58,9 @@ TEST_CASE("tiled assembly: exact shifted copies, seams without deep overlaps", "
     CHECK(t.position.row(1).segment(c * n, n) == a.position.row(1).segment(0, n));
     // x + c W, to the rounding of that sum
     const double shift_error =
-        (t.position.row(0).segment(c * n, n).array() - c * a.width - a.position.row(0).array()).abs().maxCoeff();
+        (t.position.row(0).segment(c * n, n).array() - c * a.width - a.position.row(0).array())
+            .abs()
+            .maxCoeff();
     CHECK(shift_error <= 1e-14 * copies * a.width);
   }
   // Discs that settled against the side walls meet at a seam: their overlap there is bounded by
@@ -65,12 +68,14 @@ TEST_CASE("tiled assembly: exact shifted copies, seams without deep overlaps", "
   double seam_overlap = 0;
   for (Eigen::Index i = 0; i < n; ++i)
     for (Eigen::Index j = n; j < 2 * n; ++j)
-      seam_overlap = std::max(seam_overlap, t.radius[i] + t.radius[j] - (t.position.col(i) - t.position.col(j)).norm());
+      seam_overlap = std::max(
+          seam_overlap, t.radius[i] + t.radius[j] - (t.position.col(i) - t.position.col(j)).norm());
   CHECK(seam_overlap < 0.1);
   CHECK_THROWS_WITH(tiled_assembly(a, 0), "copies = 0: must be >= 1");
 }
 
-TEST_CASE("bond rest lengths: contact = max(settled distance, r_i + r_j), radii = r_i + r_j", "[dem][assembly]") {
+TEST_CASE("bond rest lengths: contact = max(settled distance, r_i + r_j), radii = r_i + r_j",
+          "[dem][assembly]") {
   // setup.cpp bond_neighbours: the same neighbours are bonded under every rule; only R_ij differs.
   Params settled = small_model_params();
   settled.equilibrium = Equilibrium::settled;
@@ -99,13 +104,15 @@ TEST_CASE("gravity number G = (M g / W) / (K eps_b)", "[dem][assembly]") {
   const Simulation sim(p, small_assembly());
   const Eigen::VectorXd& r = small_assembly().radius;
   const double mass = p.density * M_PI * r.squaredNorm();  // every disc, mass = density pi r^2
-  const double expected = mass * p.gravity / small_assembly().width / (p.spring_constant * p.breaking_strain);
+  const double expected =
+      mass * p.gravity / small_assembly().width / (p.spring_constant * p.breaking_strain);
   CHECK(sim.gravity_number() == Approx(expected).epsilon(1e-12));
   p.gravity *= 2;
   CHECK(Simulation(p, small_assembly()).gravity_number() == Approx(2 * expected).epsilon(1e-12));
 }
 
-TEST_CASE("settled bonded assembly: mean bonds per disc of a 2D random packing", "[dem][assembly]") {
+TEST_CASE("settled bonded assembly: mean bonds per disc of a 2D random packing",
+          "[dem][assembly]") {
   Simulation sim(small_model_params(), small_assembly());
   INFO("mean bonds per disc " << sim.mean_bonds_per_particle());
   CHECK(sim.mean_bonds_per_particle() > 3.0);
@@ -124,7 +131,7 @@ TEST_CASE("static equilibrium: bonds across a cut carry the weight above it", "[
   p.slip_per_step = 0;
   Simulation sim(p, small_assembly(), SetupOptions{true, false, true});
   sim.advance(12000);
-  REQUIRE(sim.kinetic_energy() < 1e-5);   // (a few unbonded surface discs may still creep)
+  REQUIRE(sim.kinetic_energy() < 1e-5);  // (a few unbonded surface discs may still creep)
   const Eigen::Matrix2Xd x = sim.positions();
   const Eigen::VectorXd m = sim.masses();
   const Bonds b = sim.bonds();
@@ -172,7 +179,8 @@ TEST_CASE("cell/Verlet list finds exactly the all-pairs contacts", "[dem][neighb
   CHECK(sim.neighbour_rebuilds() > 5);
 }
 
-TEST_CASE("welded discs follow their block exactly, no disc enters the basement", "[dem][boundaries]") {
+TEST_CASE("welded discs follow their block exactly, no disc enters the basement",
+          "[dem][boundaries]") {
   for (double dip : {30.0, 45.0, 60.0, 80.0}) {
     INFO("dip " << dip);
     const Params p = fast_fault_params(dip);
@@ -180,19 +188,26 @@ TEST_CASE("welded discs follow their block exactly, no disc enters the basement"
     const Eigen::Matrix2Xd x0 = sim.positions();
     const std::vector<Kind> kind = sim.kinds();
     int hw = 0, fw = 0;
-    for (Kind k : kind) { hw += k == Kind::welded_hanging_wall; fw += k == Kind::welded_footwall; }
+    for (Kind k : kind) {
+      hw += k == Kind::welded_hanging_wall;
+      fw += k == Kind::welded_footwall;
+    }
     CHECK(hw > 10);
     CHECK(fw > 10);
     double min_height = 1e9;
     for (int chunk = 0; chunk < 4; ++chunk) {
       sim.advance(500);
       const Eigen::Matrix2Xd x = sim.positions();
-      const Eigen::Vector2d slip_vec = sim.slip() * Eigen::Vector2d(std::cos(dip * M_PI / 180), std::sin(dip * M_PI / 180));
+      const Eigen::Vector2d slip_vec =
+          sim.slip() * Eigen::Vector2d(std::cos(dip * M_PI / 180), std::sin(dip * M_PI / 180));
       const Eigen::VectorXd r = sim.radii();
       for (int i = 0; i < x.cols(); ++i) {
-        if (kind[i] == Kind::welded_footwall) REQUIRE(x.col(i) == x0.col(i));
-        else if (kind[i] == Kind::welded_hanging_wall) REQUIRE((x.col(i) - x0.col(i) - slip_vec).norm() < 1e-12);
-        else min_height = std::min(min_height, sim.height_above_basement(x.col(i)) / r[i]);
+        if (kind[i] == Kind::welded_footwall)
+          REQUIRE(x.col(i) == x0.col(i));
+        else if (kind[i] == Kind::welded_hanging_wall)
+          REQUIRE((x.col(i) - x0.col(i) - slip_vec).norm() < 1e-12);
+        else
+          min_height = std::min(min_height, sim.height_above_basement(x.col(i)) / r[i]);
       }
     }
     CHECK(sim.slip() == Approx(5.0));
@@ -215,8 +230,10 @@ TEST_CASE("1 and 2 threads give bitwise identical states", "[dem][determinism]")
   CHECK(one.bonds().break_step == two.bonds().break_step);
 }
 
-TEST_CASE("3 threads (uneven slabs, a partial last block) and advance in chunks give the 1-thread state bitwise",
-          "[dem][determinism]") {
+TEST_CASE(
+    "3 threads (uneven slabs, a partial last block) and advance in chunks give the 1-thread state "
+    "bitwise",
+    "[dem][determinism]") {
   Params p = fast_fault_params(45);
   Simulation one(p, small_assembly());
   REQUIRE(one.particle_count() % 8 != 0);
@@ -232,8 +249,10 @@ TEST_CASE("3 threads (uneven slabs, a partial last block) and advance in chunks 
   CHECK(one.bonds().break_step == three.bonds().break_step);
 }
 
-TEST_CASE("the list rebuilds on the steps of the exact displacement test: one step per advance against one advance",
-          "[dem][determinism]") {
+TEST_CASE(
+    "the list rebuilds on the steps of the exact displacement test: one step per advance against "
+    "one advance",
+    "[dem][determinism]") {
   // advance(1) decides every rebuild from the exact displacements since the build; a long
   // advance skips the reference positions while its bound (integrator.cpp, advance_steps) says no
   // disc can have moved skin/2. Both must rebuild on the same steps, hence give the same state.
@@ -260,11 +279,15 @@ TEST_CASE("the list rebuilds on the steps of the exact displacement test: one st
     sim.set_velocities(random_velocities(sim.particle_count(), 0.05, 7));
     check(sim, 1500, 5);
   }
-  SECTION("the fault model") { check(Simulation(fast_fault_params(45), small_assembly()), 1500, 3); }
+  SECTION("the fault model") {
+    check(Simulation(fast_fault_params(45), small_assembly()), 1500, 3);
+  }
 }
 
-TEST_CASE("a model large enough to prefetch (>= 50,000 discs) gives the 1-thread state on 3 threads bitwise",
-          "[dem][determinism]") {
+TEST_CASE(
+    "a model large enough to prefetch (>= 50,000 discs) gives the 1-thread state on 3 threads "
+    "bitwise",
+    "[dem][determinism]") {
   // 170 copies of the small model side by side: 51,000 discs, the prefetching step
   // (integrator.cpp, kPrefetchMinDiscs), each thread stopping its prefetch at its slab's end.
   Params p = fast_fault_params(45);
@@ -300,7 +323,8 @@ TEST_CASE("resume from a checkpoint equals an uninterrupted run (bitwise)", "[de
   CHECK(resumed.broken_bond_count() == straight.broken_bond_count());
 }
 
-TEST_CASE("checkpoint: truncated, foreign or other-parameter files are refused", "[dem][checkpoint]") {
+TEST_CASE("checkpoint: truncated, foreign or other-parameter files are refused",
+          "[dem][checkpoint]") {
   Params p = fast_fault_params(45);
   Simulation sim(p, small_assembly());
   sim.advance(10);
@@ -317,7 +341,8 @@ TEST_CASE("checkpoint: truncated, foreign or other-parameter files are refused",
   }
   {
     std::stringstream foreign("hello, this is not a checkpoint at all");
-    CHECK_THROWS_WITH(Simulation::load_checkpoint(foreign, p), Catch::Contains("not a tridem DEM checkpoint"));
+    CHECK_THROWS_WITH(Simulation::load_checkpoint(foreign, p),
+                      Catch::Contains("not a tridem DEM checkpoint"));
   }
   {
     Params other = p;
@@ -326,7 +351,7 @@ TEST_CASE("checkpoint: truncated, foreign or other-parameter files are refused",
     CHECK_THROWS_WITH(Simulation::load_checkpoint(in, other), Catch::Contains("other parameters"));
   }
   {
-    Params more = p;   // more steps or threads is a legitimate resume
+    Params more = p;  // more steps or threads is a legitimate resume
     more.steps = 2 * p.steps;
     more.threads = 2;
     std::stringstream in(bytes);
@@ -339,7 +364,7 @@ TEST_CASE("basement outlines and heights follow the slipped hanging wall", "[dem
   p.fault_dip = radians_from_degrees(30);
   p.slip_per_step = 1e-3;
   Simulation sim(p, small_assembly());
-  sim.advance(2000);   // slip 2
+  sim.advance(2000);  // slip 2
   const Geometry& g = sim.geometry();
   const double s = sim.slip(), c = std::cos(g.fault_dip_rad), sn = std::sin(g.fault_dip_rad);
   const Eigen::Vector2d tip(g.tip_x, g.tip_y), moved = tip + s * Eigen::Vector2d(c, sn);
@@ -353,10 +378,11 @@ TEST_CASE("basement outlines and heights follow the slipped hanging wall", "[dem
     return 0.5 * a;
   };
   const auto hw = sim.hanging_wall_outline(), fw = sim.footwall_outline();
-  CHECK(signed_area(hw) > 0);   // counter-clockwise
+  CHECK(signed_area(hw) > 0);  // counter-clockwise
   CHECK(signed_area(fw) > 0);
   auto has = [](const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& q) {
-    for (const auto& v : poly) if ((v - q).norm() < 1e-12) return true;
+    for (const auto& v : poly)
+      if ((v - q).norm() < 1e-12) return true;
     return false;
   };
   CHECK(has(hw, moved));
@@ -366,7 +392,8 @@ TEST_CASE("basement outlines and heights follow the slipped hanging wall", "[dem
   CHECK(sim.height_above_basement(Eigen::Vector2d(10.0, 5.0)) == Approx(5.0 - s * sn));
   CHECK(sim.height_above_basement(Eigen::Vector2d(g.width - 5, 3.0)) == Approx(3.0));
   // near the top of the exposed face (lower down, the footwall top is nearer)
-  const Eigen::Vector2d face_mid = tip + 0.9 * s * Eigen::Vector2d(c, sn) + 0.3 * Eigen::Vector2d(sn, -c);
+  const Eigen::Vector2d face_mid =
+      tip + 0.9 * s * Eigen::Vector2d(c, sn) + 0.3 * Eigen::Vector2d(sn, -c);
   CHECK(sim.height_above_basement(face_mid) == Approx(0.3));
   // the constructor refuses inconsistent assemblies
   Assembly bad = small_assembly();

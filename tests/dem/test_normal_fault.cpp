@@ -30,12 +30,13 @@ double mean_top(const SurfaceProfile& s, double x_lo, double x_hi) {
 
 }  // namespace
 
-TEST_CASE("normal fault: the hanging-wall basement moves down the fault by the slip", "[dem][normal]") {
+TEST_CASE("normal fault: the hanging-wall basement moves down the fault by the slip",
+          "[dem][normal]") {
   const Params p = normal_params();
   Simulation sim(p, small_assembly());
   const Eigen::Matrix2Xd x0 = sim.positions();
   const SurfaceProfile before = surface_profile(sim);
-  sim.advance(4000);   // slip -4
+  sim.advance(4000);  // slip -4
   const Geometry& g = sim.geometry();
   const double s = sim.slip(), c = std::cos(g.fault_dip_rad), sn = std::sin(g.fault_dip_rad);
   REQUIRE(s == Approx(-4.0));
@@ -69,14 +70,17 @@ TEST_CASE("normal fault: the hanging-wall basement moves down the fault by the s
   CHECK(has(sim.hanging_wall_outline(), Eigen::Vector2d(s * c, s * sn)));
   CHECK(has(sim.footwall_outline(), tip));
   CHECK((g.fault_corner(s) - tip).norm() == 0.0);
-  CHECK((g.fault_corner(-s) - (tip - s * Eigen::Vector2d(c, sn))).norm() < 1e-12);  // reverse: moved tip
+  CHECK((g.fault_corner(-s) - (tip - s * Eigen::Vector2d(c, sn))).norm() <
+        1e-12);  // reverse: moved tip
   // The basement is drawn below the hanging-wall top at the last step (steps x slip_per_step).
-  CHECK(sim.basement_depth() == Approx(std::max(10.0, 0.25 * small_assembly().thickness) + 4.0 * sn));
+  CHECK(sim.basement_depth() ==
+        Approx(std::max(10.0, 0.25 * small_assembly().thickness) + 4.0 * sn));
   // Heights: above the dropped hanging-wall top, above the footwall top, off the exposed
   // footwall face (the hanging-wall side of the fault line between the moved tip and the tip).
   CHECK(sim.height_above_basement(Eigen::Vector2d(10.0, 5.0)) == Approx(5.0 - s * sn));
   CHECK(sim.height_above_basement(Eigen::Vector2d(g.width - 5, 3.0)) == Approx(3.0));
-  const Eigen::Vector2d face_mid = tip + 0.5 * s * Eigen::Vector2d(c, sn) + 0.3 * Eigen::Vector2d(-sn, c);
+  const Eigen::Vector2d face_mid =
+      tip + 0.5 * s * Eigen::Vector2d(c, sn) + 0.3 * Eigen::Vector2d(-sn, c);
   CHECK(sim.height_above_basement(face_mid) == Approx(0.3));
   // Above the footwall's corner, left of it: the distance to the corner.
   const Eigen::Vector2d above_corner = tip + Eigen::Vector2d(-0.3, 2.0);
@@ -92,13 +96,15 @@ TEST_CASE("normal fault: the hanging-wall basement moves down the fault by the s
   // widening gap), the footwall side's stays within 0.1 |s| sin(dip).
   const SurfaceProfile after = surface_profile(sim);
   const double w = g.width;
-  const double drop_hw = mean_top(before, 0.05 * w, 0.25 * w) - mean_top(after, 0.05 * w + s * c, 0.25 * w + s * c);
+  const double drop_hw =
+      mean_top(before, 0.05 * w, 0.25 * w) - mean_top(after, 0.05 * w + s * c, 0.25 * w + s * c);
   const double drop_fw = mean_top(before, 0.8 * w, 0.95 * w) - mean_top(after, 0.8 * w, 0.95 * w);
   CHECK(drop_hw == Approx(-s * sn).epsilon(0.15));
   CHECK(std::abs(drop_fw) < 0.1 * -s * sn);
 }
 
-TEST_CASE("normal fault: the default sense is reverse and the sense only flips the motion", "[dem][normal]") {
+TEST_CASE("normal fault: the default sense is reverse and the sense only flips the motion",
+          "[dem][normal]") {
   Params reverse = normal_params();
   reverse.sense = Sense::reverse;
   CHECK(Params{}.sense == Sense::reverse);
@@ -115,7 +121,8 @@ TEST_CASE("normal fault: the default sense is reverse and the sense only flips t
   CHECK(down.slip() == Approx(-0.1));
 }
 
-TEST_CASE("normal fault: a checkpoint does not load with the other sense", "[dem][normal][checkpoint]") {
+TEST_CASE("normal fault: a checkpoint does not load with the other sense",
+          "[dem][normal][checkpoint]") {
   Simulation sim(normal_params(), small_assembly());
   sim.advance(200);
   std::stringstream ck;
@@ -124,7 +131,8 @@ TEST_CASE("normal fault: a checkpoint does not load with the other sense", "[dem
   Params reverse = normal_params();
   reverse.sense = Sense::reverse;
   std::istringstream as_reverse(bytes);
-  CHECK_THROWS_WITH(Simulation::load_checkpoint(as_reverse, reverse), Catch::Contains("other parameters"));
+  CHECK_THROWS_WITH(Simulation::load_checkpoint(as_reverse, reverse),
+                    Catch::Contains("other parameters"));
   std::istringstream as_normal(bytes);
   const Simulation back = Simulation::load_checkpoint(as_normal, normal_params());
   CHECK(back.slip() == sim.slip());

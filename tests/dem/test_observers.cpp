@@ -15,7 +15,7 @@ TEST_CASE("displacement and gridded field: uniform shift averages exactly", "[de
   Eigen::Matrix2Xd a(2, 5), b(2, 5);
   a << 0.1, 0.2, 1.5, 1.6, 2.9, 0.1, 0.3, 0.2, 1.4, 0.5;
   b = a.colwise() + Eigen::Vector2d(0.25, -0.5);
-  b(0, 4) += 1.0;   // one particle moves further
+  b(0, 4) += 1.0;  // one particle moves further
   const Eigen::Matrix2Xd d = displacement(a, b);
   CHECK(d(0, 0) == Approx(0.25));
   CHECK(d(1, 3) == Approx(-0.5));
@@ -31,7 +31,8 @@ TEST_CASE("displacement and gridded field: uniform shift averages exactly", "[de
   CHECK_THROWS_AS(displacement(a, Eigen::Matrix2Xd(2, 3)), std::invalid_argument);
 }
 
-TEST_CASE("fault tip: at the moved basement tip while no bond broke, then rises", "[dem][observers]") {
+TEST_CASE("fault tip: at the moved basement tip while no bond broke, then rises",
+          "[dem][observers]") {
   Params p = small_model_params();
   p.slip_per_step = 2.5e-3;
   Simulation sim(p, small_assembly());
@@ -40,7 +41,7 @@ TEST_CASE("fault tip: at the moved basement tip while no bond broke, then rises"
   TipSample t0 = tracker.sample(sim);
   CHECK(t0.x == g.tip_x);
   CHECK(t0.y == g.tip_y);
-  sim.advance(1600);   // 4 units of slip
+  sim.advance(1600);  // 4 units of slip
   const TipSample t = tracker.sample(sim);
   const double c = std::cos(g.fault_dip_rad), s = std::sin(g.fault_dip_rad);
   // on the fault line through the initial tip, at or above the moved basement tip
@@ -61,7 +62,10 @@ struct RecordingSink : RunSink {
   std::map<std::string, Eigen::Matrix2Xd> windows;
   std::map<long, Eigen::Matrix2Xd> frame_pos;
   std::string last_checkpoint;
-  void on_frame(const Simulation& s) override { frames.push_back(s.step()); frame_pos[s.step()] = s.positions(); }
+  void on_frame(const Simulation& s) override {
+    frames.push_back(s.step());
+    frame_pos[s.step()] = s.positions();
+  }
   void on_displacement(long a, long b, const Eigen::Matrix2Xd& d) override {
     windows[std::to_string(a) + "_" + std::to_string(b)] = d;
   }

@@ -54,7 +54,8 @@ Field synthetic_field(double start_slip, Profile profile) {
     const double h = p.y() - f.corner.y();
     double frac = p.x() < f.corner.x() ? 1.0 : 0.0;
     if (h > 0) {
-      const double hw = f.corner.x() - h / std::tan(25 / kDeg), fw = f.corner.x() + h / std::tan(70 / kDeg);
+      const double hw = f.corner.x() - h / std::tan(25 / kDeg),
+                   fw = f.corner.x() + h / std::tan(70 / kDeg);
       frac = p.x() < hw ? 1.0 : p.x() > fw ? 0.0 : profile((p.x() - hw) / (fw - hw));
     }
     f.displacement.col(i) = frac * f.increment * g.up_dip();
@@ -65,9 +66,11 @@ Field synthetic_field(double start_slip, Profile profile) {
 
 }  // namespace
 
-TEST_CASE("main fault: the principal segment of a cluster, its angle, and the localisation index", "[dem][measures][zone]") {
+TEST_CASE("main fault: the principal segment of a cluster, its angle, and the localisation index",
+          "[dem][measures][zone]") {
   // 21 points on a 30 deg line from (10, 5), and 9 points 10 units off it.
-  const Eigen::Vector2d a(10, 5), dir(std::cos(30 / kDeg), std::sin(30 / kDeg)), normal(-dir.y(), dir.x());
+  const Eigen::Vector2d a(10, 5), dir(std::cos(30 / kDeg), std::sin(30 / kDeg)),
+      normal(-dir.y(), dir.x());
   Eigen::Matrix2Xd p(2, 30);
   for (int k = 0; k <= 20; ++k) p.col(k) = a + k * dir;
   for (int k = 0; k < 9; ++k) p.col(21 + k) = a + (2.0 * k + 1) * dir + 10 * normal;
@@ -94,7 +97,8 @@ TEST_CASE("main fault: the principal segment of a cluster, its angle, and the lo
   CHECK(std::isnan(localisation_index(p, FaultSegment{}, 1.0)));
 }
 
-TEST_CASE("fault front: members of the cluster and the localisation of each frame", "[dem][measures][zone]") {
+TEST_CASE("fault front: members of the cluster and the localisation of each frame",
+          "[dem][measures][zone]") {
   // A chain of broken bonds up the fault from the moved corner plus four scattered ones far away.
   Geometry g = geometry();
   const Eigen::Vector2d up = g.up_dip();
@@ -126,12 +130,14 @@ TEST_CASE("fault front: members of the cluster and the localisation of each fram
   CHECK(s.localisation == Approx(12.0 / 16.0).epsilon(1e-12));  // 2 rest lengths of the main fault
 }
 
-TEST_CASE("transition zone: a linear decrease across a triangular zone rooted at the corner", "[dem][measures][zone]") {
+TEST_CASE("transition zone: a linear decrease across a triangular zone rooted at the corner",
+          "[dem][measures][zone]") {
   const Geometry g = geometry();
   const MeasureOptions o;
   const double start_slip = 0.1;
   const Field f = synthetic_field(start_slip, [](double u) { return 1 - u; });
-  const TransitionZone z = transition_zone(f.position, start_slip, f.displacement, f.increment, f.kind, g, o);
+  const TransitionZone z =
+      transition_zone(f.position, start_slip, f.displacement, f.increment, f.kind, g, o);
   CHECK(z.rows > 10);
   // The cells between fractions 0.85 and 0.15 span 70 % of the zone, whose width grows by
   // 1 / tan 25 + 1 / tan 70 per unit height; the line reaches width 0 at the corner.
@@ -145,16 +151,20 @@ TEST_CASE("transition zone: a linear decrease across a triangular zone rooted at
   // The boundary measure (rows with both edges, as the zone's) follows the 0.85 contour, 15 % of
   // the way into the zone: x = hw + 0.15 (fw - hw) moves by -1 / tan 25 + 0.15 x (the growth
   // above) per unit height, an antithetic dip of 29.5 deg.
-  const HangingWallBoundary b = hanging_wall_boundary(f.position, start_slip, f.displacement, f.increment, f.kind, g, o);
+  const HangingWallBoundary b =
+      hanging_wall_boundary(f.position, start_slip, f.displacement, f.increment, f.kind, g, o);
   CHECK(b.rows == z.rows);
   CHECK(b.antithetic);
-  const double contour = 1 / std::tan(25 / kDeg) - 0.15 * (1 / std::tan(25 / kDeg) + 1 / std::tan(70 / kDeg));
+  const double contour =
+      1 / std::tan(25 / kDeg) - 0.15 * (1 / std::tan(25 / kDeg) + 1 / std::tan(70 / kDeg));
   CHECK(b.dip_deg == Approx(std::atan(1 / contour) * kDeg).margin(1.5));
 
   // A rebound inside the zone (the fraction rises by 0.4 half-way across) is seen in the rows
   // wide enough to resolve it.
-  const Field bump = synthetic_field(start_slip, [](double u) { return u < 0.5 ? 1 - u : std::min(1.0, 1.4 - u); });
-  const TransitionZone zb = transition_zone(bump.position, start_slip, bump.displacement, bump.increment, bump.kind, g, o);
+  const Field bump = synthetic_field(
+      start_slip, [](double u) { return u < 0.5 ? 1 - u : std::min(1.0, 1.4 - u); });
+  const TransitionZone zb = transition_zone(bump.position, start_slip, bump.displacement,
+                                            bump.increment, bump.kind, g, o);
   CHECK(zb.monotonic_fraction < 0.8);
 
   // A zone of constant width has no apex; noise in the hanging wall shows as its scatter.
@@ -164,15 +174,18 @@ TEST_CASE("transition zone: a linear decrease across a triangular zone rooted at
   for (Eigen::Index i = 0; i < band.position.cols(); ++i) {
     const Eigen::Vector2d p = band.position.col(i);
     const double frac = p.x() < 90 ? 1.0 : p.x() > 110 ? 0.0 : (110 - p.x()) / 20;
-    band.displacement.col(i) = frac * band.increment * g.up_dip() + Eigen::Vector2d(noise(rng), noise(rng));
+    band.displacement.col(i) =
+        frac * band.increment * g.up_dip() + Eigen::Vector2d(noise(rng), noise(rng));
   }
-  const TransitionZone zc = transition_zone(band.position, start_slip, band.displacement, band.increment, band.kind, g, o);
+  const TransitionZone zc = transition_zone(band.position, start_slip, band.displacement,
+                                            band.increment, band.kind, g, o);
   CHECK(std::abs(zc.width_height_slope) < 0.05);
   CHECK((std::isnan(zc.apex_y) || std::abs(zc.apex_y - band.corner.y()) > 100));
   CHECK(zc.hanging_wall_scatter == Approx(std::sqrt(2.0) * 0.01 / band.increment).epsilon(0.05));
 
   // Unmeasurable input: no rows.
-  const TransitionZone none = transition_zone(f.position, start_slip, f.displacement, 0.0, f.kind, g, o);
+  const TransitionZone none =
+      transition_zone(f.position, start_slip, f.displacement, 0.0, f.kind, g, o);
   CHECK(none.rows == 0);
   CHECK(std::isnan(none.width_height_slope));
 }

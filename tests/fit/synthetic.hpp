@@ -9,17 +9,25 @@
 
 namespace tridem::fit::test {
 
-inline double deg(double d) { return d * std::numbers::pi / 180.0; }
+inline double deg(double d) {
+  return d * std::numbers::pi / 180.0;
+}
 
 struct Truth {
-  double ps = 2.0, apex_deg = 60.0, tip_x = 0.0, tip_y = 0.0, slip = 20.0, fault_deg = 45.0, s = 1.0;
+  double ps = 2.0, apex_deg = 60.0, tip_x = 0.0, tip_y = 0.0, slip = 20.0, fault_deg = 45.0,
+         s = 1.0;
   [[nodiscard]] trishear::Params<double> params() const {
     return {deg(fault_deg), deg(apex_deg), ps, s, tip_x, tip_y};
   }
   [[nodiscard]] Vector vector() const {
     Vector v{};
-    v[kPs] = ps; v[kApex] = deg(apex_deg); v[kTipX] = tip_x; v[kTipY] = tip_y;
-    v[kSlip] = slip; v[kFaultAngle] = deg(fault_deg); v[kConcentration] = s;
+    v[kPs] = ps;
+    v[kApex] = deg(apex_deg);
+    v[kTipX] = tip_x;
+    v[kTipY] = tip_y;
+    v[kSlip] = slip;
+    v[kFaultAngle] = deg(fault_deg);
+    v[kConcentration] = s;
     return v;
   }
 };
@@ -49,10 +57,14 @@ inline void add_noise(Eigen::Matrix2Xd& xy, double sigma, unsigned seed) {
 inline ParameterSet default_set(const Truth& t) {
   ParameterSet set;
   const Vector v = t.vector();
-  for (int i = 0; i < kParamCount; ++i) set.spec[static_cast<std::size_t>(i)].value = v[static_cast<std::size_t>(i)];
+  for (int i = 0; i < kParamCount; ++i)
+    set.spec[static_cast<std::size_t>(i)].value = v[static_cast<std::size_t>(i)];
   auto free = [&](Param p, double lo, double hi) {
     auto& s = set.spec[p];
-    s.free = true; s.lower = lo; s.upper = hi; s.value = 0.5 * (lo + hi);
+    s.free = true;
+    s.lower = lo;
+    s.upper = hi;
+    s.value = 0.5 * (lo + hi);
   };
   free(kPs, 0.0, 5.0);
   free(kApex, deg(10), deg(150));

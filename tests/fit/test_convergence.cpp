@@ -24,7 +24,9 @@ namespace {
 // splits the points ahead of the tip.
 FitProblem dem_like_problem() {
   Truth t;
-  t.ps = 2.0; t.apex_deg = 60; t.slip = 20;
+  t.ps = 2.0;
+  t.apex_deg = 60;
+  t.slip = 20;
   FitProblem fp;
   fp.mode = Mode::pairs;
   fp.pairs = synthetic_pairs(t, 10, 1.0);
@@ -37,7 +39,9 @@ FitProblem dem_like_problem() {
   return fp;
 }
 
-double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
+double rel(double a, double b) {
+  return std::abs(a - b) / std::abs(b);
+}
 
 // tests/fit/data/std45_last_every4.csv: every 4th free cover disc of the paper study's standard
 // run (breaking strain 0.05, dip 45, 5,633 free discs), initial position and position at the
@@ -87,9 +91,10 @@ FitResult check_starts_agree(const FitProblem& fp, double ps_difference, double 
   FitOptions base;
   base.map_ps = base.map_apex = 0;
   const FitResult reference = fit(fp, base);
-  INFO("reference: ps " << reference.values[kPs] << " apex " << reference.values[kApex] / deg(1) << " tip "
-                        << reference.values[kTipX] << "," << reference.values[kTipY] << " rms " << reference.rms
-                        << " iterations " << reference.iterations << ": " << reference.termination);
+  INFO("reference: ps " << reference.values[kPs] << " apex " << reference.values[kApex] / deg(1)
+                        << " tip " << reference.values[kTipX] << "," << reference.values[kTipY]
+                        << " rms " << reference.rms << " iterations " << reference.iterations
+                        << ": " << reference.termination);
   REQUIRE(reference.converged);
   CHECK(reference.iterations < base.final_iterations);
   struct Variant {
@@ -105,8 +110,8 @@ FitResult check_starts_agree(const FitProblem& fp, double ps_difference, double 
     o.starts = v.starts;
     o.global_evaluations = v.evaluations;
     const FitResult r = fit(fp, o);
-    INFO(v.name << ": ps " << r.values[kPs] << " apex " << r.values[kApex] / deg(1) << " rms " << r.rms
-                << " iterations " << r.iterations << ": " << r.termination);
+    INFO(v.name << ": ps " << r.values[kPs] << " apex " << r.values[kApex] / deg(1) << " rms "
+                << r.rms << " iterations " << r.iterations << ": " << r.termination);
     CHECK(r.converged);
     CHECK(rel(r.rms, reference.rms) < 1e-4);
     CHECK(std::abs(r.values[kPs] - reference.values[kPs]) < ps_difference);
@@ -117,7 +122,8 @@ FitResult check_starts_agree(const FitProblem& fp, double ps_difference, double 
 
 }  // namespace
 
-TEST_CASE("a DEM run's last frame: different seeds and start counts reach the same minimum", "[fit][convergence][dem]") {
+TEST_CASE("a DEM run's last frame: different seeds and start counts reach the same minimum",
+          "[fit][convergence][dem]") {
   // Real DEM scatter (a quarter of the standard run's discs): with the former 15-iteration
   // finishing polish, seeds 1 and 2 ended 3.2e-4 apart in rms.
   const FitProblem fp = dem_run_problem();
@@ -125,16 +131,21 @@ TEST_CASE("a DEM run's last frame: different seeds and start counts reach the sa
   check_starts_agree(fp, 0.05, deg(0.5));
 }
 
-TEST_CASE("DEM-like scatter: different seeds and start counts reach the same minimum", "[fit][convergence]") {
+TEST_CASE("DEM-like scatter: different seeds and start counts reach the same minimum",
+          "[fit][convergence]") {
   const FitProblem fp = dem_like_problem();
-  REQUIRE(fp.observation_count() > FitOptions{}.polish_points);  // the starts are polished on a subset
+  REQUIRE(fp.observation_count() >
+          FitOptions{}.polish_points);  // the starts are polished on a subset
   const FitResult r = check_starts_agree(fp, 0.01, deg(0.1));
   CHECK(r.covariance_ok);
 }
 
-TEST_CASE("a parameter whose optimum lies outside the box is held on its bound, and the fit converges", "[fit][convergence][bounds]") {
+TEST_CASE(
+    "a parameter whose optimum lies outside the box is held on its bound, and the fit converges",
+    "[fit][convergence][bounds]") {
   Truth t;
-  t.ps = 1.5; t.apex_deg = 70;
+  t.ps = 1.5;
+  t.apex_deg = 70;
   FitProblem fp;
   fp.mode = Mode::pairs;
   fp.pairs = synthetic_pairs(t, 6, 1.5);
@@ -153,7 +164,8 @@ TEST_CASE("a parameter whose optimum lies outside the box is held on its bound, 
   CHECK(r.iterations < opt.final_iterations);
 }
 
-TEST_CASE("profile nodes and the map's own minimum report their convergence", "[fit][convergence][profile][map]") {
+TEST_CASE("profile nodes and the map's own minimum report their convergence",
+          "[fit][convergence][profile][map]") {
   const FitProblem fp = dem_like_problem();
   FitOptions opt;
   opt.profile_ps = 6;
@@ -172,7 +184,8 @@ TEST_CASE("profile nodes and the map's own minimum report their convergence", "[
   CHECK(r.profile.stride == subset_stride(fp.observation_count(), 400));
   CHECK(r.profile.points == (fp.observation_count() + r.profile.stride - 1) / r.profile.stride);
   for (std::size_t k = 0; k < r.profile.ps.size(); ++k) {
-    INFO("node p/s " << r.profile.ps[k] << " rms " << r.profile.rms[k] << " iterations " << r.profile.iterations[k]);
+    INFO("node p/s " << r.profile.ps[k] << " rms " << r.profile.rms[k] << " iterations "
+                     << r.profile.iterations[k]);
     CHECK(r.profile.converged[k]);
     CHECK(r.profile.iterations[k] < opt.profile_iterations);
   }

@@ -23,12 +23,15 @@ using tridem::app::RunData;
 
 namespace {
 
-double deg(double d) { return d * std::numbers::pi / 180.0; }
+double deg(double d) {
+  return d * std::numbers::pi / 180.0;
+}
 
 struct Scratch {
   fs::path dir;
   Scratch() {
-    dir = fs::temp_directory_path() / ("tridem_fit_cli_" + std::to_string(::getpid()) + "_" + std::to_string(std::rand()));
+    dir = fs::temp_directory_path() /
+          ("tridem_fit_cli_" + std::to_string(::getpid()) + "_" + std::to_string(std::rand()));
     fs::create_directories(dir);
   }
   ~Scratch() { fs::remove_all(dir); }
@@ -42,7 +45,8 @@ struct Run {
 
 Run run_fit(const std::string& args, const Scratch& s) {
   const std::string out = s.path("stdout.txt"), err = s.path("stderr.txt");
-  const std::string cmd = std::string("OMP_NUM_THREADS=1 ") + TRIDEM_EXE + " fit " + args + " >" + out + " 2>" + err;
+  const std::string cmd =
+      std::string("OMP_NUM_THREADS=1 ") + TRIDEM_EXE + " fit " + args + " >" + out + " 2>" + err;
   const int raw = std::system(cmd.c_str());
   auto slurp = [](const std::string& p) {
     std::ifstream f(p);
@@ -57,11 +61,13 @@ const tridem::trishear::Params<double> kTruth{deg(45), deg(60), 2.0, 1.0, 0.0, 0
 
 void write_pairs_csv(const std::string& path) {
   const auto beds = tridem::trishear::flat_beds({2, 6, 10, 14}, -30, 30, 2.0);
-  const Eigen::Matrix2Xd x = tridem::trishear::forward(kTruth, 20.0, beds.xy, tridem::trishear::Integration{400});
+  const Eigen::Matrix2Xd x =
+      tridem::trishear::forward(kTruth, 20.0, beds.xy, tridem::trishear::Integration{400});
   std::ofstream f(path);
   f.precision(17);
   f << "x0,y0,x,y\n";
-  for (Eigen::Index k = 0; k < x.cols(); ++k) f << beds.xy(0, k) << ',' << beds.xy(1, k) << ',' << x(0, k) << ',' << x(1, k) << '\n';
+  for (Eigen::Index k = 0; k < x.cols(); ++k)
+    f << beds.xy(0, k) << ',' << beds.xy(1, k) << ',' << x(0, k) << ',' << x(1, k) << '\n';
 }
 
 // A run whose "DEM" is the trishear model itself: free cover discs on flat beds, two welded
@@ -97,18 +103,22 @@ RunData synthetic_run(bool with_frames) {
     f.time = 800;
     // Welded discs are put far off so that including them would spoil the fit.
     f.position = d.initial_position;
-    f.position.leftCols(beds.xy.cols()) = tridem::trishear::forward(kTruth, 20.0, beds.xy, tridem::trishear::Integration{400});
+    f.position.leftCols(beds.xy.cols()) =
+        tridem::trishear::forward(kTruth, 20.0, beds.xy, tridem::trishear::Integration{400});
     f.position.col(n - 2) << 100, 100;
     f.velocity = Eigen::Matrix2Xd::Zero(2, n);
     d.frames.emplace(800, f);
     tridem::app::RunFrame mid = f;
     mid.step = 400;
     mid.slip = 10;
-    mid.position = tridem::trishear::forward(kTruth, 10.0, d.initial_position, tridem::trishear::Integration{400});
+    mid.position = tridem::trishear::forward(kTruth, 10.0, d.initial_position,
+                                             tridem::trishear::Integration{400});
     d.frames.emplace(400, mid);
     // Window 400_440: slip 10 -> 11; the tip is then at ps * 10 along the fault.
-    const Eigen::Matrix2Xd a = tridem::trishear::forward(kTruth, 10.0, d.initial_position, tridem::trishear::Integration{400});
-    const Eigen::Matrix2Xd b = tridem::trishear::forward(kTruth, 11.0, d.initial_position, tridem::trishear::Integration{400});
+    const Eigen::Matrix2Xd a = tridem::trishear::forward(kTruth, 10.0, d.initial_position,
+                                                         tridem::trishear::Integration{400});
+    const Eigen::Matrix2Xd b = tridem::trishear::forward(kTruth, 11.0, d.initial_position,
+                                                         tridem::trishear::Integration{400});
     d.displacement[{400, 440}] = b - a;
   }
   return d;
@@ -119,7 +129,8 @@ RunData synthetic_run(bool with_frames) {
 TEST_CASE("tridem fit --pairs recovers the parameters and writes JSON", "[fit][cli]") {
   Scratch s;
   write_pairs_csv(s.path("pairs.csv"));
-  const Run r = run_fit("--pairs " + s.path("pairs.csv") + " --map 5x5 --json -o " + s.path("fit.json"), s);
+  const Run r =
+      run_fit("--pairs " + s.path("pairs.csv") + " --map 5x5 --json -o " + s.path("fit.json"), s);
   INFO(r.err);
   REQUIRE(r.status == 0);
   const auto j = nlohmann::json::parse(r.out);
@@ -127,19 +138,24 @@ TEST_CASE("tridem fit --pairs recovers the parameters and writes JSON", "[fit][c
   CHECK(j["apex_deg"].get<double>() == Approx(60.0).epsilon(0.02));
   CHECK(j["slip"].get<double>() == Approx(20.0).epsilon(0.01));
   CHECK(j["fault_deg"].get<double>() == Approx(45.0));
-  for (const char* key : {"tip_x", "tip_y", "s", "rms", "n_obs", "evaluations", "seconds"}) CHECK(j.contains(key));
+  for (const char* key : {"tip_x", "tip_y", "s", "rms", "n_obs", "evaluations", "seconds"})
+    CHECK(j.contains(key));
   CHECK(j["sigma"].contains("ps"));
   CHECK(j["misfit_map"]["rms"].size() == 5);
   const auto file = nlohmann::json::parse(std::ifstream(s.path("fit.json")));
   CHECK(file["ps"] == j["ps"]);
   CHECK(j["at_bound"].empty());
   // A box that excludes the truth (p/s 2) leaves p/s on its bound, and the output says so.
-  const Run b = run_fit("--pairs " + s.path("pairs.csv") + " --map 0 --json --bounds ps=0:1,tip_x=-0.5:0.5,tip_y=-0.5:0.5", s);
+  const Run b = run_fit("--pairs " + s.path("pairs.csv") +
+                            " --map 0 --json --bounds ps=0:1,tip_x=-0.5:0.5,tip_y=-0.5:0.5",
+                        s);
   REQUIRE(b.status == 0);
   INFO(b.out);
   const auto bj = nlohmann::json::parse(b.out)["at_bound"];
   CHECK(std::find(bj.begin(), bj.end(), "ps") != bj.end());
-  const Run bt = run_fit("--pairs " + s.path("pairs.csv") + " --map 0 --bounds ps=0:1,tip_x=-0.5:0.5,tip_y=-0.5:0.5", s);
+  const Run bt = run_fit(
+      "--pairs " + s.path("pairs.csv") + " --map 0 --bounds ps=0:1,tip_x=-0.5:0.5,tip_y=-0.5:0.5",
+      s);
   CHECK(bt.out.find("ps sits on its bound") != std::string::npos);
   // HDF5 output: group /fit with the same scalars and the misfit map.
   const Run h = run_fit("--pairs " + s.path("pairs.csv") + " --map 4x3 -o " + s.path("fit.h5"), s);
@@ -150,15 +166,17 @@ TEST_CASE("tridem fit --pairs recovers the parameters and writes JSON", "[fit][c
   CHECK(g.attr_double("ps") == Approx(2.0).epsilon(0.02));
   CHECK(g.shape("misfit_rms") == std::vector<std::size_t>{4, 3});
   // Figures: data with the best-fit model, and the misfit map.
-  const Run p = run_fit("--pairs " + s.path("pairs.csv") + " --map 4x4 --plot " + s.path("fit.png") +
-                        " --plot-map " + s.path("map.svg"), s);
+  const Run p = run_fit("--pairs " + s.path("pairs.csv") + " --map 4x4 --plot " +
+                            s.path("fit.png") + " --plot-map " + s.path("map.svg"),
+                        s);
   INFO(p.err);
   REQUIRE(p.status == 0);
   CHECK(fs::file_size(s.path("fit.png")) > 1000);
   CHECK(fs::file_size(s.path("map.svg")) > 1000);
 }
 
-TEST_CASE("tridem fit RUN.h5: free discs of the last frame, /fit/<frame> added safely", "[fit][cli][run]") {
+TEST_CASE("tridem fit RUN.h5: free discs of the last frame, /fit/<frame> added safely",
+          "[fit][cli][run]") {
   Scratch s;
   const std::string run = s.path("run.h5");
   tridem::app::write_run_file(run, synthetic_run(true));
@@ -168,7 +186,8 @@ TEST_CASE("tridem fit RUN.h5: free discs of the last frame, /fit/<frame> added s
   const auto j = nlohmann::json::parse(r.out);
   CHECK(j["ps"].get<double>() == Approx(2.0).epsilon(0.02));
   CHECK(j["apex_deg"].get<double>() == Approx(60.0).epsilon(0.02));
-  CHECK(j["n_obs"].get<int>() == static_cast<int>(synthetic_run(false).initial_position.cols()) - 2);
+  CHECK(j["n_obs"].get<int>() ==
+        static_cast<int>(synthetic_run(false).initial_position.cols()) - 2);
   const RunData back = tridem::app::read_run_file(run);
   const RunData orig = synthetic_run(true);
   CHECK(back.initial_position == orig.initial_position);
@@ -180,7 +199,8 @@ TEST_CASE("tridem fit RUN.h5: free discs of the last frame, /fit/<frame> added s
   REQUIRE(run_fit(run + " --frame 800 --map 0 --fix slip=20", s).status == 0);
 }
 
-TEST_CASE("tridem fit RUN.h5 --frame all: the frames fitted together, with a p/s profile", "[fit][cli][run][frames]") {
+TEST_CASE("tridem fit RUN.h5 --frame all: the frames fitted together, with a p/s profile",
+          "[fit][cli][run][frames]") {
   Scratch s;
   const std::string run = s.path("run.h5");
   tridem::app::write_run_file(run, synthetic_run(true));
@@ -212,8 +232,10 @@ TEST_CASE("tridem fit RUN.h5 --frame all: the frames fitted together, with a p/s
   CHECK(nlohmann::json::parse(list.out)["n_obs"].get<int>() == 2 * discs);
 }
 
-TEST_CASE("tridem fit RUN.h5: tip held at the basement corner, convergence reported, --ps-min, fault free",
-          "[fit][cli][run]") {
+TEST_CASE(
+    "tridem fit RUN.h5: tip held at the basement corner, convergence reported, --ps-min, fault "
+    "free",
+    "[fit][cli][run]") {
   Scratch s;
   const std::string run = s.path("run.h5");
   tridem::app::write_run_file(run, synthetic_run(true));
@@ -246,7 +268,8 @@ TEST_CASE("tridem fit RUN.h5: tip held at the basement corner, convergence repor
   CHECK(nlohmann::json::parse(fault.out)["fault_deg"].get<double>() == Approx(45.0).margin(0.5));
 }
 
-TEST_CASE("tridem fit RUN.h5 --velocity a_b: tip and apex of the instantaneous field", "[fit][cli][run]") {
+TEST_CASE("tridem fit RUN.h5 --velocity a_b: tip and apex of the instantaneous field",
+          "[fit][cli][run]") {
   Scratch s;
   const std::string run = s.path("run.h5");
   tridem::app::write_run_file(run, synthetic_run(true));
@@ -266,7 +289,8 @@ TEST_CASE("tridem fit RUN.h5 --velocity a_b: tip and apex of the instantaneous f
   CHECK(f.exists("fit/velocity_400_440"));
 }
 
-TEST_CASE("tridem fit: bad input gives one message, exit 2, nothing written", "[fit][cli][errors]") {
+TEST_CASE("tridem fit: bad input gives one message, exit 2, nothing written",
+          "[fit][cli][errors]") {
   Scratch s;
   write_pairs_csv(s.path("pairs.csv"));
   const std::string out = s.path("out.json");
@@ -288,7 +312,8 @@ TEST_CASE("tridem fit: bad input gives one message, exit 2, nothing written", "[
   expect_error("--pairs " + s.path("pairs.csv") + " --fix apex=200", "apex = 200");
   expect_error("--pairs " + s.path("pairs.csv") + " --free ps,dip", "unknown parameter");
   expect_error("--pairs " + s.path("pairs.csv") + " --robust gauss:1", "--robust");
-  expect_error("--pairs " + s.path("pairs.csv") + " --fix ps=1 --free ps,apex", "also given to --fix");
+  expect_error("--pairs " + s.path("pairs.csv") + " --fix ps=1 --free ps,apex",
+               "also given to --fix");
   expect_error("", "give exactly one of");
   expect_error("--pairs " + s.path("pairs.csv") + " --plot fig.bmp", "--plot");
   { std::ofstream(s.path("traces.csv")) << "bed,x,y\n0.5,1,2\n"; }

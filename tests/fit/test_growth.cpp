@@ -15,11 +15,15 @@ using namespace tridem::fit::test;
 
 namespace {
 
-double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
+double rel(double a, double b) {
+  return std::abs(a - b) / std::abs(b);
+}
 
 Truth growth_truth() {
   Truth t;
-  t.ps = 2.0; t.apex_deg = 60; t.slip = 26.4;
+  t.ps = 2.0;
+  t.apex_deg = 60;
+  t.slip = 26.4;
   return t;
 }
 
@@ -34,9 +38,9 @@ Fold growth_fold(const Truth& t, double dx) {
   f.pre = tridem::trishear::flat_beds({2, 6, 10, 14}, -40, 60, dx);
   const tridem::trishear::Integration exact{400};
   f.pre_deformed = tridem::trishear::forward(t.params(), t.slip, f.pre.xy, exact);
-  f.growth = tridem::trishear::growth_strata(t.params(), t.slip, f.pre,
-                                             tridem::trishear::growth_schedule(t.slip, 14.0, 0.5, 3.0), -40, 60, dx,
-                                             exact, 4);
+  f.growth = tridem::trishear::growth_strata(
+      t.params(), t.slip, f.pre, tridem::trishear::growth_schedule(t.slip, 14.0, 0.5, 3.0), -40, 60,
+      dx, exact, 4);
   return f;
 }
 
@@ -54,9 +58,12 @@ FitProblem traces_problem(const Truth& t, const Fold& f, bool with_growth) {
       fp.traces.deposition_slip[f.growth.bed[k]] = f.growth.deposition_slip[k];
   }
   fp.parameters = default_set(t);
-  fp.parameters.spec[kTipX].lower = -10; fp.parameters.spec[kTipX].upper = 10;
-  fp.parameters.spec[kTipY].lower = -5; fp.parameters.spec[kTipY].upper = 5;
-  fp.parameters.spec[kSlip].lower = 20; fp.parameters.spec[kSlip].upper = 32;
+  fp.parameters.spec[kTipX].lower = -10;
+  fp.parameters.spec[kTipX].upper = 10;
+  fp.parameters.spec[kTipY].lower = -5;
+  fp.parameters.spec[kTipY].upper = 5;
+  fp.parameters.spec[kSlip].lower = 20;
+  fp.parameters.spec[kSlip].upper = 32;
   return fp;
 }
 
@@ -72,8 +79,9 @@ double profile_width(const PsProfile& p) {
 
 }  // namespace
 
-TEST_CASE("growth traces: exact data recover p/s to 1e-3, and growth beds do not widen the p/s profile",
-          "[fit][traces][growth]") {
+TEST_CASE(
+    "growth traces: exact data recover p/s to 1e-3, and growth beds do not widen the p/s profile",
+    "[fit][traces][growth]") {
   const Truth t = growth_truth();
   const Fold f = growth_fold(t, 2.0);
   REQUIRE(f.growth.deformed.cols() > 50);
@@ -82,9 +90,9 @@ TEST_CASE("growth traces: exact data recover p/s to 1e-3, and growth beds do not
   opt.profile_ps = 11;  // p/s 0, 0.5, ..., 5
   const FitResult pre = fit(traces_problem(t, f, false), opt);
   const FitResult both = fit(traces_problem(t, f, true), opt);
-  INFO("pre-growth: ps " << pre.values[kPs] << " rms " << pre.rms << "; with growth: ps " << both.values[kPs]
-                         << " apex " << both.values[kApex] / deg(1) << " slip " << both.values[kSlip] << " rms "
-                         << both.rms);
+  INFO("pre-growth: ps " << pre.values[kPs] << " rms " << pre.rms << "; with growth: ps "
+                         << both.values[kPs] << " apex " << both.values[kApex] / deg(1) << " slip "
+                         << both.values[kSlip] << " rms " << both.rms);
   CHECK(both.n_obs == pre.n_obs + f.growth.deformed.cols());
   CHECK(both.converged);
   CHECK(std::abs(both.values[kPs] - t.ps) < 1e-3);
@@ -94,14 +102,18 @@ TEST_CASE("growth traces: exact data recover p/s to 1e-3, and growth beds do not
   REQUIRE(both.profile.ps.size() == 11);
   CHECK(profile_width(both.profile) <= profile_width(pre.profile));
   // Away from the truth, the growth beds' misfit rises at least as fast (relative to the minimum).
-  for (std::size_t k = 0; k < 11; ++k) INFO("profile ps " << pre.profile.ps[k] << ": " << pre.profile.rms[k] << " / " << both.profile.rms[k]);
+  for (std::size_t k = 0; k < 11; ++k)
+    INFO("profile ps " << pre.profile.ps[k] << ": " << pre.profile.rms[k] << " / "
+                       << both.profile.rms[k]);
 }
 
-TEST_CASE("growth traces: a known depositional level, and a growth bed needs 2 points", "[fit][traces][growth]") {
+TEST_CASE("growth traces: a known depositional level, and a growth bed needs 2 points",
+          "[fit][traces][growth]") {
   const Truth t = growth_truth();
   const Fold f = growth_fold(t, 2.0);
   FitProblem fp = traces_problem(t, f, true);
-  for (std::size_t k = 0; k < f.growth.bed.size(); ++k) fp.traces.elevation[f.growth.bed[k]] = f.growth.deposited(1, static_cast<Eigen::Index>(k));
+  for (std::size_t k = 0; k < f.growth.bed.size(); ++k)
+    fp.traces.elevation[f.growth.bed[k]] = f.growth.deposited(1, static_cast<Eigen::Index>(k));
   FitOptions opt;
   opt.map_ps = opt.map_apex = 0;
   const FitResult r = fit(fp, opt);
@@ -116,15 +128,21 @@ TEST_CASE("growth traces: a known depositional level, and a growth bed needs 2 p
   few.traces.bed = {7};
   few.traces.deposition_slip[7] = 3.0;
   few.parameters = default_set(t);
-  CHECK_THROWS_WITH(few.validate(), Catch::Contains("traces bed 7 = 1 points: a growth bed of unknown level needs at least 2 points"));
+  CHECK_THROWS_WITH(
+      few.validate(),
+      Catch::Contains(
+          "traces bed 7 = 1 points: a growth bed of unknown level needs at least 2 points"));
   few.traces.xy = Eigen::Matrix2Xd::Zero(2, 2);
   few.traces.bed = {7, 7};
   few.traces.deposition_slip[7] = NAN;
-  CHECK_THROWS_WITH(few.validate(), Catch::Contains("deposition_slip of bed 7 = nan: must be finite"));
+  CHECK_THROWS_WITH(few.validate(),
+                    Catch::Contains("deposition_slip of bed 7 = nan: must be finite"));
 }
 
-TEST_CASE("pairs: observations that start at a fraction of the slip (growth discs), and traces added to pairs",
-          "[fit][pairs][growth]") {
+TEST_CASE(
+    "pairs: observations that start at a fraction of the slip (growth discs), and traces added to "
+    "pairs",
+    "[fit][pairs][growth]") {
   const Truth t = growth_truth();
   // Pre-growth pairs from slip 0, and growth points laid at 0.25 and 0.5 of the slip observed
   // at the end (forward_from), all in one problem.
@@ -142,14 +160,15 @@ TEST_CASE("pairs: observations that start at a fraction of the slip (growth disc
   for (Eigen::Index k = 0; k < n1; ++k) {
     const double start = late.bed[static_cast<std::size_t>(k)] == 0 ? 0.25 : 0.5;
     fp.pairs.slip_start_fraction(n0 + k) = start;
-    fp.pairs.observed.col(n0 + k) =
-        tridem::trishear::forward_from(t.params(), start * t.slip, t.slip, Eigen::Vector2d(late.xy.col(k)), exact);
+    fp.pairs.observed.col(n0 + k) = tridem::trishear::forward_from(
+        t.params(), start * t.slip, t.slip, Eigen::Vector2d(late.xy.col(k)), exact);
   }
   fp.parameters = default_set(t);
   FitOptions opt;
   opt.map_ps = opt.map_apex = 0;
   const FitResult r = fit(fp, opt);
-  INFO("ps " << r.values[kPs] << " apex " << r.values[kApex] / deg(1) << " slip " << r.values[kSlip] << " rms " << r.rms);
+  INFO("ps " << r.values[kPs] << " apex " << r.values[kApex] / deg(1) << " slip " << r.values[kSlip]
+             << " rms " << r.rms);
   CHECK(rel(r.values[kPs], t.ps) < 0.01);
   CHECK(rel(r.values[kSlip], t.slip) < 0.01);
   CHECK(r.rms < 0.01);
@@ -163,7 +182,8 @@ TEST_CASE("pairs: observations that start at a fraction of the slip (growth disc
     FitProblem mixed = fp;
     mixed.traces.xy = f.growth.deformed;
     mixed.traces.bed = f.growth.bed;
-    for (std::size_t k = 0; k < f.growth.bed.size(); ++k) mixed.traces.deposition_slip[f.growth.bed[k]] = f.growth.deposition_slip[k];
+    for (std::size_t k = 0; k < f.growth.bed.size(); ++k)
+      mixed.traces.deposition_slip[f.growth.bed[k]] = f.growth.deposition_slip[k];
     CHECK(mixed.observation_count() == fp.observation_count() + f.growth.deformed.cols());
     CHECK(rms_misfit(mixed, t.vector(), 400) < 1e-5);
     const FitResult m = fit(mixed, opt);
@@ -173,8 +193,12 @@ TEST_CASE("pairs: observations that start at a fraction of the slip (growth disc
   }
   SECTION("start fractions are validated") {
     fp.pairs.slip_start_fraction(3) = 1.5;
-    CHECK_THROWS_WITH(fp.validate(), Catch::Contains("pairs slip_start_fraction[3] = 1.5: must be a finite number in [0"));
+    CHECK_THROWS_WITH(
+        fp.validate(),
+        Catch::Contains("pairs slip_start_fraction[3] = 1.5: must be a finite number in [0"));
     fp.pairs.slip_start_fraction = Eigen::VectorXd::Zero(2);
-    CHECK_THROWS_WITH(fp.validate(), Catch::Contains("pairs slip_start_fraction = 2 values: must be empty or match"));
+    CHECK_THROWS_WITH(
+        fp.validate(),
+        Catch::Contains("pairs slip_start_fraction = 2 values: must be empty or match"));
   }
 }

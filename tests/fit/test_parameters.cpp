@@ -12,21 +12,23 @@ TEST_CASE("parameter names round-trip and unknown names are rejected", "[fit][pa
     const auto p = static_cast<Param>(i);
     CHECK(param_from_name(param_name(p), "--free") == p);
   }
-  CHECK_THROWS_WITH(param_from_name("dip", "--free"), Catch::Contains("--free = dip") && Catch::Contains("unknown parameter"));
+  CHECK_THROWS_WITH(param_from_name("dip", "--free"),
+                    Catch::Contains("--free = dip") && Catch::Contains("unknown parameter"));
 }
 
 TEST_CASE("scaling maps the bounds to [-1, 1] and back", "[fit][params]") {
   const ParameterSet set = default_set(Truth{});
   const Scaling sc(set);
   Vector phys = set.values();
-  phys[kPs] = 5.0;       // upper bound
+  phys[kPs] = 5.0;        // upper bound
   phys[kApex] = deg(10);  // lower bound
   const Vector u = sc.to_scaled(phys);
   CHECK(u[kPs] == Approx(1.0));
   CHECK(u[kApex] == Approx(-1.0));
   CHECK(u[kFaultAngle] == 0.0);  // fixed: never moves
   const Vector back = sc.to_physical(u);
-  for (int i = 0; i < kParamCount; ++i) CHECK(back[static_cast<std::size_t>(i)] == Approx(phys[static_cast<std::size_t>(i)]));
+  for (int i = 0; i < kParamCount; ++i)
+    CHECK(back[static_cast<std::size_t>(i)] == Approx(phys[static_cast<std::size_t>(i)]));
 }
 
 TEST_CASE("invalid parameter sets name the parameter, the value and the rule", "[fit][params]") {
@@ -37,7 +39,8 @@ TEST_CASE("invalid parameter sets name the parameter, the value and the rule", "
     set.spec[kPs].lower = 3;
     set.spec[kPs].upper = 1;
     set.spec[kPs].value = 2;
-    CHECK_THROWS_WITH(set.validate(), Catch::Contains("ps bounds = 3:1") && Catch::Contains("lower bound must be below"));
+    CHECK_THROWS_WITH(set.validate(), Catch::Contains("ps bounds = 3:1") &&
+                                          Catch::Contains("lower bound must be below"));
   }
   SECTION("fixed apex out of range, quoted in degrees") {
     set.spec[kApex].free = false;
@@ -46,7 +49,8 @@ TEST_CASE("invalid parameter sets name the parameter, the value and the rule", "
   }
   SECTION("negative p/s bound") {
     set.spec[kPs].lower = -1;
-    CHECK_THROWS_WITH(set.validate(), Catch::Contains("ps lower bound = -1") && Catch::Contains(">= 0"));
+    CHECK_THROWS_WITH(set.validate(),
+                      Catch::Contains("ps lower bound = -1") && Catch::Contains(">= 0"));
   }
   SECTION("fixed s not positive") {
     set.spec[kConcentration].value = 0;
@@ -64,7 +68,8 @@ TEST_CASE("robust loss parsing", "[fit][params]") {
   CHECK(l.kind == RobustLoss::Kind::cauchy);
   CHECK(l.scale == 0.5);
   CHECK(to_string(l) == "cauchy:0.5");
-  CHECK_THROWS_WITH(parse_robust_loss("gauss:1", "--robust"), Catch::Contains("--robust = gauss:1"));
+  CHECK_THROWS_WITH(parse_robust_loss("gauss:1", "--robust"),
+                    Catch::Contains("--robust = gauss:1"));
   CHECK_THROWS_WITH(parse_robust_loss("huber", "--robust"), Catch::Contains("needs a scale"));
   CHECK_THROWS_WITH(parse_robust_loss("huber:-2", "--robust"), Catch::Contains("> 0"));
   CHECK_THROWS_WITH(parse_robust_loss("huber:x", "--robust"), Catch::Contains("must be a number"));

@@ -21,7 +21,9 @@ FitProblem pairs_problem(const Truth& t, int bed_count = 6, double dx = 2.0) {
   return fp;
 }
 
-double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
+double rel(double a, double b) {
+  return std::abs(a - b) / std::abs(b);
+}
 
 }  // namespace
 
@@ -33,14 +35,18 @@ TEST_CASE("pairs: exact data recover p/s and apex within 2%", "[fit][pairs]") {
       {45, 1.5, 90, 2.0},
   }));
   Truth t;
-  t.fault_deg = dip; t.ps = ps; t.apex_deg = apex; t.s = s;
+  t.fault_deg = dip;
+  t.ps = ps;
+  t.apex_deg = apex;
+  t.s = s;
   FitProblem fp = pairs_problem(t);
   FitOptions opt;
   opt.map_ps = opt.map_apex = 0;
   const FitResult r = fit(fp, opt);
-  INFO("dip " << dip << " ps " << r.values[kPs] << " apex " << r.values[kApex] * 180 / std::numbers::pi
-              << " tip " << r.values[kTipX] << "," << r.values[kTipY] << " slip " << r.values[kSlip]
-              << " rms " << r.rms << " evals " << r.evaluations << " s " << r.seconds);
+  INFO("dip " << dip << " ps " << r.values[kPs] << " apex "
+              << r.values[kApex] * 180 / std::numbers::pi << " tip " << r.values[kTipX] << ","
+              << r.values[kTipY] << " slip " << r.values[kSlip] << " rms " << r.rms << " evals "
+              << r.evaluations << " s " << r.seconds);
   CHECK(rel(r.values[kPs], ps) < 0.02);
   CHECK(rel(r.values[kApex], deg(apex)) < 0.02);
   CHECK(std::abs(r.values[kTipX] - t.tip_x) < 0.1);
@@ -50,16 +56,18 @@ TEST_CASE("pairs: exact data recover p/s and apex within 2%", "[fit][pairs]") {
   CHECK(r.n_obs == fp.observation_count());
 }
 
-TEST_CASE("pairs: noisy data recover p/s and apex within 5%, truth within 4 sigma", "[fit][pairs]") {
+TEST_CASE("pairs: noisy data recover p/s and apex within 5%, truth within 4 sigma",
+          "[fit][pairs]") {
   Truth t;
-  t.ps = 1.5; t.apex_deg = 70;
+  t.ps = 1.5;
+  t.apex_deg = 70;
   FitProblem fp = pairs_problem(t, 6, 1.5);
   add_noise(fp.pairs.observed, 0.05, 7);
   FitOptions opt;
   opt.map_ps = opt.map_apex = 0;
   const FitResult r = fit(fp, opt);
-  INFO("ps " << r.values[kPs] << " +- " << r.sigma[kPs] << " apex " << r.values[kApex] / deg(1) << " +- "
-             << r.sigma[kApex] / deg(1) << " rms " << r.rms);
+  INFO("ps " << r.values[kPs] << " +- " << r.sigma[kPs] << " apex " << r.values[kApex] / deg(1)
+             << " +- " << r.sigma[kApex] / deg(1) << " rms " << r.rms);
   CHECK(rel(r.values[kPs], t.ps) < 0.05);
   CHECK(rel(r.values[kApex], deg(t.apex_deg)) < 0.05);
   REQUIRE(r.covariance_ok);
@@ -74,32 +82,40 @@ TEST_CASE("pairs: noisy data recover p/s and apex within 5%, truth within 4 sigm
 
 TEST_CASE("pairs: 10% outliers are resisted by the robust loss", "[fit][pairs][robust]") {
   Truth t;
-  t.ps = 2.5; t.apex_deg = 50; t.fault_deg = 35;
+  t.ps = 2.5;
+  t.apex_deg = 50;
+  t.fault_deg = 35;
   FitProblem fp = pairs_problem(t, 6, 1.5);
   add_noise(fp.pairs.observed, 0.02, 3);
   std::mt19937 gen(11);
   std::uniform_real_distribution<double> jump(-4.0, 4.0);
   const Eigen::Index n = fp.pairs.observed.cols();
-  for (Eigen::Index k = 0; k < n; k += 10) fp.pairs.observed.col(k) += Eigen::Vector2d(jump(gen), jump(gen)) + Eigen::Vector2d(2, 2);
+  for (Eigen::Index k = 0; k < n; k += 10)
+    fp.pairs.observed.col(k) += Eigen::Vector2d(jump(gen), jump(gen)) + Eigen::Vector2d(2, 2);
   FitOptions opt;
   opt.map_ps = opt.map_apex = 0;
   opt.loss = parse_robust_loss("cauchy:0.1", "test");
   const FitResult robust = fit(fp, opt);
   opt.loss = RobustLoss{};
   const FitResult plain = fit(fp, opt);
-  INFO("robust ps " << robust.values[kPs] << " apex " << robust.values[kApex] / deg(1) << "; plain ps "
-                    << plain.values[kPs] << " apex " << plain.values[kApex] / deg(1));
+  INFO("robust ps " << robust.values[kPs] << " apex " << robust.values[kApex] / deg(1)
+                    << "; plain ps " << plain.values[kPs] << " apex "
+                    << plain.values[kApex] / deg(1));
   CHECK(rel(robust.values[kPs], t.ps) < 0.03);
   CHECK(rel(robust.values[kApex], deg(t.apex_deg)) < 0.03);
   // Without the loss the outliers pull the fit further from the truth.
-  const double err_robust = std::abs(robust.values[kPs] - t.ps) + std::abs(robust.values[kApex] - deg(t.apex_deg));
-  const double err_plain = std::abs(plain.values[kPs] - t.ps) + std::abs(plain.values[kApex] - deg(t.apex_deg));
+  const double err_robust =
+      std::abs(robust.values[kPs] - t.ps) + std::abs(robust.values[kApex] - deg(t.apex_deg));
+  const double err_plain =
+      std::abs(plain.values[kPs] - t.ps) + std::abs(plain.values[kApex] - deg(t.apex_deg));
   CHECK(err_robust < err_plain);
 }
 
 TEST_CASE("pairs: the global stage finds the true basin from a far start", "[fit][pairs][global]") {
   Truth t;
-  t.ps = 3.0; t.apex_deg = 100; t.fault_deg = 60;
+  t.ps = 3.0;
+  t.apex_deg = 100;
+  t.fault_deg = 60;
   FitProblem fp = pairs_problem(t);
   // Reference values at a far corner of the box: p/s 0.2, apex 140 deg, tip (15, 8), slip 35.
   fp.parameters.spec[kPs].value = 0.2;
@@ -121,20 +137,25 @@ TEST_CASE("pairs: the global stage finds the true basin from a far start", "[fit
 }
 
 TEST_CASE("traces: p/s and apex recovered from deformed beds alone", "[fit][traces]") {
-  const auto [ps, apex, s] = GENERATE(table<double, double, double>({{2.0, 60, 1.0}, {1.0, 80, 2.0}}));
+  const auto [ps, apex, s] =
+      GENERATE(table<double, double, double>({{2.0, 60, 1.0}, {1.0, 80, 2.0}}));
   Truth t;
-  t.ps = ps; t.apex_deg = apex; t.s = s;
+  t.ps = ps;
+  t.apex_deg = apex;
+  t.s = s;
   const tridem::trishear::PointSet beds0 = beds(6, 2.0);
   FitProblem fp;
   fp.mode = Mode::traces;
-  fp.traces.xy = tridem::trishear::forward(t.params(), t.slip, beds0.xy, tridem::trishear::Integration{400});
+  fp.traces.xy =
+      tridem::trishear::forward(t.params(), t.slip, beds0.xy, tridem::trishear::Integration{400});
   fp.traces.bed = beds0.bed;
   fp.parameters = default_set(t);
   FitOptions opt;
   opt.map_ps = opt.map_apex = 0;
   SECTION("straight restored beds (Allmendinger 1998)") {
     const FitResult r = fit(fp, opt);
-    INFO("ps " << r.values[kPs] << " apex " << r.values[kApex] / deg(1) << " slip " << r.values[kSlip] << " rms " << r.rms);
+    INFO("ps " << r.values[kPs] << " apex " << r.values[kApex] / deg(1) << " slip "
+               << r.values[kSlip] << " rms " << r.rms);
     CHECK(rel(r.values[kPs], ps) < 0.02);
     CHECK(rel(r.values[kApex], deg(apex)) < 0.02);
     CHECK(r.rms < 0.01);
@@ -148,7 +169,8 @@ TEST_CASE("traces: p/s and apex recovered from deformed beds alone", "[fit][trac
   }
 }
 
-TEST_CASE("velocity: tip and apex recovered from a synthetic incremental field", "[fit][velocity]") {
+TEST_CASE("velocity: tip and apex recovered from a synthetic incremental field",
+          "[fit][velocity]") {
   // Instantaneous field of a tip at (4, 9), apex 70 deg, dip 45, slip increment 0.8.
   const double tip_x = 4, tip_y = 9, apex = 70, increment = 0.8;
   const tridem::trishear::Params<double> p{deg(45), deg(apex), 0.0, 1.0, tip_x, tip_y};
@@ -163,7 +185,11 @@ TEST_CASE("velocity: tip and apex recovered from a synthetic incremental field",
   }
   add_noise(fp.velocity.displacement, 0.005, 5);
   Truth t;
-  t.ps = 0; t.apex_deg = apex; t.tip_x = tip_x; t.tip_y = tip_y; t.slip = increment;
+  t.ps = 0;
+  t.apex_deg = apex;
+  t.tip_x = tip_x;
+  t.tip_y = tip_y;
+  t.slip = increment;
   ParameterSet set = default_set(t);
   set.spec[kPs] = {0.0, 0.0, 0.0, false};
   set.spec[kSlip] = {increment, 0.0, 0.0, false};
@@ -171,7 +197,8 @@ TEST_CASE("velocity: tip and apex recovered from a synthetic incremental field",
   fp.parameters = set;
   FitOptions opt;
   const FitResult r = fit(fp, opt);
-  INFO("tip " << r.values[kTipX] << "," << r.values[kTipY] << " apex " << r.values[kApex] / deg(1) << " rms " << r.rms);
+  INFO("tip " << r.values[kTipX] << "," << r.values[kTipY] << " apex " << r.values[kApex] / deg(1)
+              << " rms " << r.rms);
   CHECK(std::abs(r.values[kTipX] - tip_x) < 0.1);
   CHECK(std::abs(r.values[kTipY] - tip_y) < 0.1);
   CHECK(rel(r.values[kApex], deg(apex)) < 0.02);
@@ -180,11 +207,12 @@ TEST_CASE("velocity: tip and apex recovered from a synthetic incremental field",
 
 TEST_CASE("misfit map: its minimum lies at the grid node nearest the best fit", "[fit][map]") {
   Truth t;
-  t.ps = 2.0; t.apex_deg = 70;
+  t.ps = 2.0;
+  t.apex_deg = 70;
   FitProblem fp = pairs_problem(t, 4, 2.0);
   FitOptions opt;
-  opt.map_ps = 11;   // ps step 0.5: 2.0 is a node
-  opt.map_apex = 15; // apex step 10 deg: 70 is a node
+  opt.map_ps = 11;    // ps step 0.5: 2.0 is a node
+  opt.map_apex = 15;  // apex step 10 deg: 70 is a node
   const FitResult r = fit(fp, opt);
   REQUIRE(r.map.rms.rows() == 11);
   REQUIRE(r.map.rms.cols() == 15);
@@ -200,7 +228,8 @@ namespace {
 
 // Frames of one synthetic history: the same beds after each slip in `slips`, stacked, with the
 // slip fraction of each column (slip / last slip).
-FitProblem history_problem(const Truth& t, const std::vector<double>& slips, double noise, unsigned seed) {
+FitProblem history_problem(const Truth& t, const std::vector<double>& slips, double noise,
+                           unsigned seed) {
   FitProblem fp;
   fp.mode = Mode::pairs;
   const Eigen::Matrix2Xd initial = beds(6, 2.0).xy;
@@ -212,7 +241,8 @@ FitProblem history_problem(const Truth& t, const std::vector<double>& slips, dou
   for (Eigen::Index f = 0; f < frames; ++f) {
     const double slip = slips[static_cast<std::size_t>(f)];
     fp.pairs.initial.middleCols(f * n, n) = initial;
-    fp.pairs.observed.middleCols(f * n, n) = tridem::trishear::forward(t.params(), slip, initial, tridem::trishear::Integration{400});
+    fp.pairs.observed.middleCols(f * n, n) =
+        tridem::trishear::forward(t.params(), slip, initial, tridem::trishear::Integration{400});
     fp.pairs.slip_fraction.segment(f * n, n).setConstant(slip / slips.back());
   }
   add_noise(fp.pairs.observed, noise, seed);
@@ -222,22 +252,28 @@ FitProblem history_problem(const Truth& t, const std::vector<double>& slips, dou
 
 }  // namespace
 
-TEST_CASE("pairs: several frames of one history are fitted together, the p/s profile bottoms at the truth", "[fit][pairs][frames]") {
+TEST_CASE(
+    "pairs: several frames of one history are fitted together, the p/s profile bottoms at the "
+    "truth",
+    "[fit][pairs][frames]") {
   Truth t;
-  t.ps = 2.0; t.apex_deg = 50; t.slip = 20;
+  t.ps = 2.0;
+  t.apex_deg = 50;
+  t.slip = 20;
   FitOptions opt;
   opt.map_ps = opt.map_apex = 0;
   opt.profile_ps = 6;  // p/s 0, 1, ..., 5
   const FitProblem history = history_problem(t, {5, 10, 20}, 0.1, 5);
   const FitResult r = fit(history, opt);
-  INFO("ps " << r.values[kPs] << " apex " << r.values[kApex] / deg(1) << " tip " << r.values[kTipX] << ","
-             << r.values[kTipY] << " slip " << r.values[kSlip] << " rms " << r.rms);
+  INFO("ps " << r.values[kPs] << " apex " << r.values[kApex] / deg(1) << " tip " << r.values[kTipX]
+             << "," << r.values[kTipY] << " slip " << r.values[kSlip] << " rms " << r.rms);
   CHECK(rel(r.values[kPs], t.ps) < 0.03);
   CHECK(rel(r.values[kApex], deg(t.apex_deg)) < 0.03);
   CHECK(rel(r.values[kSlip], t.slip) < 0.01);
   CHECK(r.n_obs == history.observation_count());
   REQUIRE(r.profile.ps.size() == 6);
-  const auto lowest = static_cast<std::size_t>(std::min_element(r.profile.rms.begin(), r.profile.rms.end()) - r.profile.rms.begin());
+  const auto lowest = static_cast<std::size_t>(
+      std::min_element(r.profile.rms.begin(), r.profile.rms.end()) - r.profile.rms.begin());
   CHECK(r.profile.ps[lowest] == Approx(2.0));
   // At the true p/s the re-fitted parameters are the truth; the noise (0.1 per component) sets
   // the rms there, and every other node fits worse.
@@ -252,7 +288,8 @@ TEST_CASE("pairs: slip fractions are validated", "[fit][pairs][frames]") {
   Truth t;
   FitProblem fp = pairs_problem(t);
   fp.pairs.slip_fraction = Eigen::VectorXd::Ones(3);
-  CHECK_THROWS_WITH(fp.validate(), Catch::Contains("pairs slip_fraction") && Catch::Contains("must be empty or match"));
+  CHECK_THROWS_WITH(fp.validate(), Catch::Contains("pairs slip_fraction") &&
+                                       Catch::Contains("must be empty or match"));
   fp.pairs.slip_fraction = Eigen::VectorXd::Ones(fp.pairs.initial.cols());
   fp.pairs.slip_fraction(4) = 0;
   CHECK_THROWS_WITH(fp.validate(), Catch::Contains("pairs slip_fraction[4] = 0"));
@@ -261,13 +298,17 @@ TEST_CASE("pairs: slip fractions are validated", "[fit][pairs][frames]") {
   CHECK_THROWS_WITH(opt.validate(), Catch::Contains("profile_ps"));
 }
 
-
-TEST_CASE("pairs: a normal-fault fold (slip < 0) recovers p/s, apex, tip and slip", "[fit][pairs][normal]") {
+TEST_CASE("pairs: a normal-fault fold (slip < 0) recovers p/s, apex, tip and slip",
+          "[fit][pairs][normal]") {
   // The hanging wall moves down the fault (slip < 0, the trishear convention); the slip bounds
   // are the mirror of the reverse ones, as a normal run's fit takes them from its sense.
-  const auto [dip, ps, apex] = GENERATE(table<double, double, double>({{60, 1.5, 60}, {45, 2.5, 90}}));
+  const auto [dip, ps, apex] =
+      GENERATE(table<double, double, double>({{60, 1.5, 60}, {45, 2.5, 90}}));
   Truth t;
-  t.fault_deg = dip; t.ps = ps; t.apex_deg = apex; t.slip = -20.0;
+  t.fault_deg = dip;
+  t.ps = ps;
+  t.apex_deg = apex;
+  t.slip = -20.0;
   FitProblem fp = pairs_problem(t);
   fp.parameters.spec[kSlip].lower = -40.0;
   fp.parameters.spec[kSlip].upper = 0.0;
@@ -275,9 +316,11 @@ TEST_CASE("pairs: a normal-fault fold (slip < 0) recovers p/s, apex, tip and sli
   FitOptions opt;
   opt.map_ps = opt.map_apex = 0;
   const FitResult r = fit(fp, opt);
-  INFO("dip " << dip << " ps " << r.values[kPs] << " apex " << r.values[kApex] * 180 / std::numbers::pi << " tip "
-              << r.values[kTipX] << "," << r.values[kTipY] << " slip " << r.values[kSlip] << " rms " << r.rms);
-  for (const auto& [p, truth, tolerance] : {std::tuple{kPs, ps, 0.02}, {kApex, deg(apex), 0.02}, {kSlip, t.slip, 0.01}}) {
+  INFO("dip " << dip << " ps " << r.values[kPs] << " apex "
+              << r.values[kApex] * 180 / std::numbers::pi << " tip " << r.values[kTipX] << ","
+              << r.values[kTipY] << " slip " << r.values[kSlip] << " rms " << r.rms);
+  for (const auto& [p, truth, tolerance] :
+       {std::tuple{kPs, ps, 0.02}, {kApex, deg(apex), 0.02}, {kSlip, t.slip, 0.01}}) {
     INFO(param_name(p));
     CHECK(rel(r.values[p], truth) < tolerance);
   }

@@ -51,11 +51,13 @@ TEST_CASE("GradientChecker: pair, trace and velocity residuals", "[fit][gradient
   const auto p = truth.params();
   // A point that spends part of the slip inside the zone: above the tip, ahead of it.
   const Eigen::Vector2d x0(6.0, 8.0);
-  const Eigen::Vector2d x = tridem::trishear::forward(p, truth.slip, x0, tridem::trishear::Integration{400});
+  const Eigen::Vector2d x =
+      tridem::trishear::forward(p, truth.slip, x0, tridem::trishear::Integration{400});
   REQUIRE((x - x0).norm() > 0.5);
 
   SECTION("pairs") {
-    std::unique_ptr<ceres::CostFunction> c(PairResidual::Create(x0, x + Eigen::Vector2d(0.1, -0.2), sc, in));
+    std::unique_ptr<ceres::CostFunction> c(
+        PairResidual::Create(x0, x + Eigen::Vector2d(0.1, -0.2), sc, in));
     check_gradient(c.get(), {u.data()});
   }
   SECTION("trace line") {
@@ -70,7 +72,8 @@ TEST_CASE("GradientChecker: pair, trace and velocity residuals", "[fit][gradient
   SECTION("velocity") {
     // Tip frame: inside the zone ahead of the current tip.
     const Eigen::Vector2d pos(3.0, 2.5);
-    std::unique_ptr<ceres::CostFunction> c(VelocityResidual::Create(pos, Eigen::Vector2d(0.2, 0.1), sc));
+    std::unique_ptr<ceres::CostFunction> c(
+        VelocityResidual::Create(pos, Eigen::Vector2d(0.2, 0.1), sc));
     check_gradient(c.get(), {u.data()});
   }
 }

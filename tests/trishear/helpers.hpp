@@ -8,7 +8,9 @@
 
 namespace tridem::trishear::testing {
 
-inline double rad(double deg) { return deg * std::numbers::pi / 180.0; }
+inline double rad(double deg) {
+  return deg * std::numbers::pi / 180.0;
+}
 
 inline Params<double> params(double dip_deg, double apex_deg, double ps, double s = 1.0,
                              double tip_x = 0.0, double tip_y = 0.0) {

@@ -16,11 +16,14 @@ namespace {
 constexpr double kRad = std::numbers::pi / 180.0;
 
 // Fault 45 deg, s = 1, initial tip (50, 0).
-Params<double> params(double ps, double apex_deg) { return {45 * kRad, apex_deg * kRad, ps, 1.0, 50, 0}; }
+Params<double> params(double ps, double apex_deg) {
+  return {45 * kRad, apex_deg * kRad, ps, 1.0, 50, 0};
+}
 
 }  // namespace
 
-TEST_CASE("model beds: slip 0 gives the initial horizontal lines, rigid blocks move exactly", "[trishear][beds]") {
+TEST_CASE("model beds: slip 0 gives the initial horizontal lines, rigid blocks move exactly",
+          "[trishear][beds]") {
   const std::vector<double> elevations = {2.0, 7.5, 12.0};
   const auto flat = model_beds(params(1.5, 60), 0.0, elevations, 0.0, 100.0, 0.5);
   REQUIRE(flat.size() == 3);

@@ -1,7 +1,7 @@
 // The Zehnder & Allmendinger (2000) field: incompressibility, boundary values, continuity,
-// limits and NaN-freedom (DESIGN section 3 analytic cases).
-#include <catch2/catch.hpp>
+// limits and NaN-freedom (docs/trishear.md "Integration scheme").
 #include <ceres/jet.h>
+#include <catch2/catch.hpp>
 
 #include <cmath>
 #include <limits>
@@ -69,15 +69,16 @@ TEST_CASE("field: regions, the tip is hanging wall, no NaN anywhere", "[trishear
   CHECK(region(Vec2<double>(1, -m), m) == Region::footwall);
   // On the fault line ahead of the tip, at the tip, at x -> 0+ and at denormal offsets.
   for (double s : {0.3, 1.0, 2.0, 5.0}) {
-    for (const Vec2<double>& P : {Vec2<double>(3, 0), Vec2<double>(0, 0), Vec2<double>(1e-300, 0),
-                                 Vec2<double>(1e-300, 1e-301), Vec2<double>(5e-324, -0.0),
-                                 Vec2<double>(-0.0, 0.0)}) {
+    for (const Vec2<double>& P :
+         {Vec2<double>(3, 0), Vec2<double>(0, 0), Vec2<double>(1e-300, 0),
+          Vec2<double>(1e-300, 1e-301), Vec2<double>(5e-324, -0.0), Vec2<double>(-0.0, 0.0)}) {
       const auto v = tip_frame_velocity(P, m, s, 1.0);
       CHECK(std::isfinite(v(0)));
       CHECK(std::isfinite(v(1)));
       // Jets: value and derivatives finite too (sign(0) = 0, 0^e = 0 without log(0)).
       ceres::Jet<double, 3> ms(m, 0), ss(s, 1);
-      const Vec2<ceres::Jet<double, 3>> Pj(ceres::Jet<double, 3>(P(0), 2), ceres::Jet<double, 3>(P(1)));
+      const Vec2<ceres::Jet<double, 3>> Pj(ceres::Jet<double, 3>(P(0), 2),
+                                           ceres::Jet<double, 3>(P(1)));
       const auto vj = tip_frame_velocity(Pj, ms, ss, ceres::Jet<double, 3>(1.0));
       for (int c = 0; c < 2; ++c) {
         CHECK(std::isfinite(vj(c).a));
@@ -93,7 +94,8 @@ TEST_CASE("field: regions, the tip is hanging wall, no NaN anywhere", "[trishear
   CHECK(std::isfinite(v(1)));
 }
 
-TEST_CASE("field: global velocity is the fault-frame field rotated by the dip", "[trishear][field]") {
+TEST_CASE("field: global velocity is the fault-frame field rotated by the dip",
+          "[trishear][field]") {
   const auto p = params(40, 70, 2.0, 1.0, 3.0, -2.0);
   // Rigid hanging wall far behind the tip moves along the fault at |v0| = 1.
   const Vec2<double> hw(p.tip_x - 20, p.tip_y + 10);
@@ -110,7 +112,8 @@ TEST_CASE("field: global velocity is the fault-frame field rotated by the dip", 
   CHECK(tip(1) == Approx(-2.0 + 10 * std::sin(rad(40))));
 }
 
-TEST_CASE("field: s -> infinity tends to rigid slip on the extended fault line", "[trishear][field]") {
+TEST_CASE("field: s -> infinity tends to rigid slip on the extended fault line",
+          "[trishear][field]") {
   const double m = std::tan(rad(60) / 2);
   double previous = std::numeric_limits<double>::infinity();
   for (double s : {10.0, 100.0, 1000.0, 10000.0}) {
@@ -132,15 +135,20 @@ TEST_CASE("field: validation names the field, the value (in degrees) and the rul
           "[trishear][field]") {
   CHECK_NOTHROW(validate(params(30, 60, 1.5)));
   CHECK_NOTHROW(validate(params(90, 179, 0.0, 0.1)));
-  CHECK_THROWS_WITH(validate(params(30, 0, 1)), Catch::Contains("apex_angle [deg] = 0") && Catch::Contains("(0, 180)"));
+  CHECK_THROWS_WITH(validate(params(30, 0, 1)),
+                    Catch::Contains("apex_angle [deg] = 0") && Catch::Contains("(0, 180)"));
   CHECK_THROWS_WITH(validate(params(30, 180, 1)), Catch::Contains("apex_angle [deg] = 180"));
-  CHECK_THROWS_WITH(validate(params(0, 60, 1)), Catch::Contains("fault_angle [deg] = 0") && Catch::Contains("(0, 90]"));
+  CHECK_THROWS_WITH(validate(params(0, 60, 1)),
+                    Catch::Contains("fault_angle [deg] = 0") && Catch::Contains("(0, 90]"));
   CHECK_THROWS_WITH(validate(params(95, 60, 1)), Catch::Contains("fault_angle [deg] = 95"));
-  CHECK_THROWS_WITH(validate(params(30, 60, -1)), Catch::Contains("ps = -1") && Catch::Contains(">= 0"));
+  CHECK_THROWS_WITH(validate(params(30, 60, -1)),
+                    Catch::Contains("ps = -1") && Catch::Contains(">= 0"));
   CHECK_THROWS_WITH(validate(params(30, 60, 1, 0)), Catch::Contains("s = 0"));
-  CHECK_THROWS_WITH(validate(params(30, 60, std::nan(""))), Catch::Contains("ps = nan") && Catch::Contains("finite"));
+  CHECK_THROWS_WITH(validate(params(30, 60, std::nan(""))),
+                    Catch::Contains("ps = nan") && Catch::Contains("finite"));
   CHECK_THROWS_WITH(validate(Integration{0}), Catch::Contains("increments = 0"));
-  CHECK_THROWS_AS(validate(params(30, 60, 1, 1, std::numeric_limits<double>::infinity())), std::invalid_argument);
+  CHECK_THROWS_AS(validate(params(30, 60, 1, 1, std::numeric_limits<double>::infinity())),
+                  std::invalid_argument);
 }
 
 TEST_CASE("flat beds: points per bed, spacing and bed index", "[trishear][beds]") {
@@ -166,7 +174,8 @@ TEST_CASE("field: global velocity Jets agree with finite differences", "[trishea
   const Vec2<double> X = from_tip_frame(p, slip_done, Vec2<double>(6.0, 1.1));
   const double v[8] = {p.fault_angle, p.apex_angle, p.ps, p.s, p.tip_x, p.tip_y, X(0), X(1)};
   auto eval = [&](const double* w) {
-    return velocity(Params<double>{w[0], w[1], w[2], w[3], w[4], w[5]}, slip_done, Vec2<double>(w[6], w[7]), 1.0);
+    return velocity(Params<double>{w[0], w[1], w[2], w[3], w[4], w[5]}, slip_done,
+                    Vec2<double>(w[6], w[7]), 1.0);
   };
   J jv[8];
   for (int k = 0; k < 8; ++k) jv[k] = J(v[k], k);

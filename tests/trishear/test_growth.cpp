@@ -22,7 +22,8 @@ constexpr double kSlip = 26.4;
 
 // The general kinematics: dX/dt = velocity(p, t, X) (the field with the tip where the slip done
 // t has put it), integrated by classical RK4 from slip t0 to t1 in `steps` steps.
-Eigen::Vector2d integrate_field(const Params<double>& p, double t0, double t1, Eigen::Vector2d X, int steps) {
+Eigen::Vector2d integrate_field(const Params<double>& p, double t0, double t1, Eigen::Vector2d X,
+                                int steps) {
   const double dt = (t1 - t0) / steps, h = std::abs(dt);  // slip done (signed), its magnitude
   const double v0 = t1 >= t0 ? 1.0 : -1.0;
   for (int k = 0; k < steps; ++k) {
@@ -38,7 +39,8 @@ Eigen::Vector2d integrate_field(const Params<double>& p, double t0, double t1, E
 
 }  // namespace
 
-TEST_CASE("growth: after_slip moves the tip only, and slip 0 leaves the fold as it is", "[trishear][growth]") {
+TEST_CASE("growth: after_slip moves the tip only, and slip 0 leaves the fold as it is",
+          "[trishear][growth]") {
   const Params<double> q = after_slip(kFold, 6.0);
   const Eigen::Vector2d tip = tip_position(kFold, 6.0);
   CHECK(q.tip_x == tip.x());
@@ -52,7 +54,8 @@ TEST_CASE("growth: after_slip moves the tip only, and slip 0 leaves the fold as 
   CHECK(after_slip(kFold, -6.0).tip_x == tip.x());
 }
 
-TEST_CASE("growth: a bed laid down at s_d follows the field from s_d, not from 0", "[trishear][growth]") {
+TEST_CASE("growth: a bed laid down at s_d follows the field from s_d, not from 0",
+          "[trishear][growth]") {
   const double s_d = 9.0, level = 12.0;
   for (double x = -30; x <= 40; x += 2.5) {
     const Eigen::Vector2d X_d(x, level);
@@ -66,19 +69,22 @@ TEST_CASE("growth: a bed laid down at s_d follows the field from s_d, not from 0
   for (double x = -30; x <= 40; x += 2.5) {
     const Eigen::Vector2d X0(x, 6.0);
     const Eigen::Vector2d at_deposition = forward(kFold, s_d, X0);
-    CHECK((forward_from(kFold, s_d, kSlip, at_deposition) - forward(kFold, kSlip, X0)).norm() < 1e-6);
+    CHECK((forward_from(kFold, s_d, kSlip, at_deposition) - forward(kFold, kSlip, X0)).norm() <
+          1e-6);
   }
   // From 0 by the remaining slip (the tip where it started) is another fold: somewhere the
   // two differ by far more than the integration error.
   double largest = 0;
   for (double x = -30; x <= 40; x += 2.5) {
     const Eigen::Vector2d X_d(x, level);
-    largest = std::max(largest, (forward_from(kFold, s_d, kSlip, X_d) - forward(kFold, kSlip - s_d, X_d)).norm());
+    largest = std::max(
+        largest, (forward_from(kFold, s_d, kSlip, X_d) - forward(kFold, kSlip - s_d, X_d)).norm());
   }
   CHECK(largest > 1.0);
 }
 
-TEST_CASE("growth: restored by the slip after its deposition a growth bed is flat again", "[trishear][growth]") {
+TEST_CASE("growth: restored by the slip after its deposition a growth bed is flat again",
+          "[trishear][growth]") {
   for (double s_d : {3.0, 12.0, 21.0}) {
     const double level = 10.0 + 0.5 * s_d;
     // x off the levels' grid (.25): no point on the fault line y = x itself, whose side rounding
@@ -98,7 +104,8 @@ TEST_CASE("growth: restored by the slip after its deposition a growth bed is fla
   CHECK((backward_to(kFold, -4.0, -10.0, deformed) - X_d).norm() < 1e-6);
 }
 
-TEST_CASE("growth: a schedule every DS of slip at rate R above the pre-growth top", "[trishear][growth]") {
+TEST_CASE("growth: a schedule every DS of slip at rate R above the pre-growth top",
+          "[trishear][growth]") {
   const std::vector<GrowthBed> beds = growth_schedule(kSlip, 14.0, 0.5, 3.0);
   REQUIRE(beds.size() == 8);  // 3, 6, ..., 24
   for (std::size_t k = 0; k < beds.size(); ++k) {
@@ -113,12 +120,14 @@ TEST_CASE("growth: a schedule every DS of slip at rate R above the pre-growth to
   CHECK_THROWS_WITH(growth_schedule(10, 0, 1, 0), Catch::Contains("growth every = 0"));
 }
 
-TEST_CASE("growth strata: the bed laid at the final slip is flat, earlier ones onlap the fold", "[trishear][growth]") {
+TEST_CASE("growth strata: the bed laid at the final slip is flat, earlier ones onlap the fold",
+          "[trishear][growth]") {
   const PointSet pre = flat_beds({2, 6, 10, 14}, -40, 60, 1.0);
   const std::vector<GrowthBed> beds = growth_schedule(kSlip, 14.0, 0.5, 3.0);
   std::vector<GrowthBed> with_last = beds;
   with_last.push_back({kSlip, 14.0 + 0.5 * kSlip});
-  const GrowthStrata g = growth_strata(kFold, kSlip, pre, with_last, -40, 60, 1.0, Integration{}, 4);
+  const GrowthStrata g =
+      growth_strata(kFold, kSlip, pre, with_last, -40, 60, 1.0, Integration{}, 4);
   REQUIRE(g.bed.size() == static_cast<std::size_t>(g.deformed.cols()));
   const int last = 4 + static_cast<int>(with_last.size()) - 1;
   int last_points = 0;
@@ -149,8 +158,10 @@ TEST_CASE("growth strata: the bed laid at the final slip is flat, earlier ones o
     for (Eigen::Index j = 0; j < top_then.cols(); ++j)
       if (std::abs(top_then(0, j) - g.deposited(0, k)) < 0.02) CHECK(top_then(1, j) <= 15.5 + 0.05);
   }
-  CHECK_THROWS_WITH(growth_strata(kFold, kSlip, pre, {{30.0, 20.0}}, -40, 60, 1.0, Integration{}, 4),
-                    Catch::Contains("growth bed deposition_slip = 30"));
-  CHECK_THROWS_WITH(growth_strata(kFold, kSlip, pre, {{-3.0, 20.0}}, -40, 60, 1.0, Integration{}, 4),
-                    Catch::Contains("growth bed deposition_slip = -3"));
+  CHECK_THROWS_WITH(
+      growth_strata(kFold, kSlip, pre, {{30.0, 20.0}}, -40, 60, 1.0, Integration{}, 4),
+      Catch::Contains("growth bed deposition_slip = 30"));
+  CHECK_THROWS_WITH(
+      growth_strata(kFold, kSlip, pre, {{-3.0, 20.0}}, -40, 60, 1.0, Integration{}, 4),
+      Catch::Contains("growth bed deposition_slip = -3"));
 }

@@ -1,8 +1,8 @@
 // Forward/backward kinematics against exact results: rigid blocks, the p/s = 1, s = 1, apex 60
 // closed form, stream-function conservation, area preservation, reversibility, the apex -> 0
 // limit and Jet derivatives against finite differences.
-#include <catch2/catch.hpp>
 #include <ceres/jet.h>
+#include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -17,7 +17,7 @@ using namespace tridem::trishear::testing;
 
 namespace {
 
-// DESIGN section 3: p/s = 1, s = 1, apex 60, start at tip-frame (10, 0):
+// docs/trishear.md "Integration scheme": p/s = 1, s = 1, apex 60, start at tip-frame (10, 0):
 // x = 10 (1 - 3S/40)^(2/3), y = (m - w) x, w = m (1 - 3S/40)^(-1/3), until the point leaves
 // the zone through y = -m x at S = 35/3; it is fixed afterwards, so its tip-frame x then
 // falls by (p/s) per unit slip.
@@ -69,7 +69,7 @@ TEST_CASE("kinematics: closed form p/s = 1, s = 1, apex 60 within 1e-6 for slip 
           "[trishear][kinematics]") {
   const auto p = params(30, 60, 1.0, 1.0, 2.0, -1.0);
   const Vec2<double> X0 = from_tip_frame(p, 0.0, Vec2<double>(10, 0));
-  // The value quoted in DESIGN section 3.
+  // The value quoted in docs/trishear.md "Integration scheme".
   const Vec2<double> at4 = to_tip_frame(p, 4.0, forward(p, 4.0, X0));
   CHECK(at4(0) == Approx(7.8837352).margin(5e-8));
   CHECK(at4(1) == Approx(-0.5746395).margin(5e-8));
@@ -93,7 +93,9 @@ TEST_CASE("kinematics: closed-form accuracy holds for any increment count",
   for (int n : {1, 3, 10, 100, 1000}) {
     double e = 0;
     for (double S : {4.0, 11.0, 20.0, 30.0})
-      e = std::max(e, (to_tip_frame(p, S, forward(p, S, X0, Integration{n})) - closed_form_tip_frame(S)).norm());
+      e = std::max(
+          e, (to_tip_frame(p, S, forward(p, S, X0, Integration{n})) - closed_form_tip_frame(S))
+                 .norm());
     INFO("increments " << n << " error " << e);
     CHECK(e < 1e-7);
   }
@@ -102,11 +104,12 @@ TEST_CASE("kinematics: closed-form accuracy holds for any increment count",
 TEST_CASE("kinematics: the hanging wall translates rigidly by the slip vector",
           "[trishear][kinematics]") {
   // p/s >= 1 (reverse) or any normal slip: a hanging-wall point never meets the zone.
-  for (const auto& [p, slip] : {std::pair{params(30, 60, 1.5), 10.0}, std::pair{params(60, 90, 1.0), 7.0},
-                                std::pair{params(45, 60, 0.3), -9.0}}) {
+  for (const auto& [p, slip] :
+       {std::pair{params(30, 60, 1.5), 10.0}, std::pair{params(60, 90, 1.0), 7.0},
+        std::pair{params(45, 60, 0.3), -9.0}}) {
     const Vec2<double> d = slip * Vec2<double>(std::cos(p.fault_angle), std::sin(p.fault_angle));
     for (const Vec2<double>& P0 : {Vec2<double>(-5, 3), Vec2<double>(-20, 0.01), Vec2<double>(2, 5),
-                                  Vec2<double>(1e-9, 1e-9), Vec2<double>(-1, 1e-9)}) {
+                                   Vec2<double>(1e-9, 1e-9), Vec2<double>(-1, 1e-9)}) {
       const Vec2<double> X0 = from_tip_frame(p, 0.0, P0);
       const Vec2<double> X = forward(p, slip, X0);
       CHECK((X - X0 - d).norm() < 1e-12);
@@ -116,8 +119,8 @@ TEST_CASE("kinematics: the hanging wall translates rigidly by the slip vector",
 
 TEST_CASE("kinematics: footwall points never move", "[trishear][kinematics]") {
   for (const auto& c : cases()) {
-    for (const Vec2<double>& P0 : {Vec2<double>(-5, -0.001), Vec2<double>(-30, -8), Vec2<double>(3, -20),
-                                  Vec2<double>(10, -10)}) {
+    for (const Vec2<double>& P0 : {Vec2<double>(-5, -0.001), Vec2<double>(-30, -8),
+                                   Vec2<double>(3, -20), Vec2<double>(10, -10)}) {
       const Vec2<double> X0 = from_tip_frame(c.p, 0.0, P0);
       INFO(c.name);
       if (region(P0, std::tan(c.p.apex_angle / 2)) != Region::footwall) continue;
@@ -135,8 +138,10 @@ TEST_CASE("kinematics: the tip-frame stream function is conserved along every pa
     const Eigen::Matrix2Xd X = forward(c.p, c.slip, X0);
     double worst = 0;
     for (Eigen::Index i = 0; i < X0.cols(); ++i) {
-      const double before = stream_function(to_tip_frame(c.p, 0.0, Vec2<double>(X0.col(i))), m, c.p.s, c.p.ps, v0);
-      const double after = stream_function(to_tip_frame(c.p, S, Vec2<double>(X.col(i))), m, c.p.s, c.p.ps, v0);
+      const double before =
+          stream_function(to_tip_frame(c.p, 0.0, Vec2<double>(X0.col(i))), m, c.p.s, c.p.ps, v0);
+      const double after =
+          stream_function(to_tip_frame(c.p, S, Vec2<double>(X.col(i))), m, c.p.s, c.p.ps, v0);
       worst = std::max(worst, std::abs(after - before));
     }
     INFO(c.name << ": worst stream-function change " << worst);
@@ -148,9 +153,11 @@ TEST_CASE("kinematics: area is preserved (Jacobian determinant 1, polygon areas)
           "[trishear][kinematics]") {
   using J2 = ceres::Jet<double, 2>;
   for (const auto& c : cases()) {
-    const Params<J2> pj{J2(c.p.fault_angle), J2(c.p.apex_angle), J2(c.p.ps), J2(c.p.s), J2(c.p.tip_x), J2(c.p.tip_y)};
+    const Params<J2> pj{J2(c.p.fault_angle), J2(c.p.apex_angle), J2(c.p.ps),
+                        J2(c.p.s),           J2(c.p.tip_x),      J2(c.p.tip_y)};
     double worst = 0;
-    const Eigen::Matrix2Xd X0 = grid(-10.3, 20.1, -8.05, 12.2, 13, 11);  // off the tip and fault line
+    const Eigen::Matrix2Xd X0 =
+        grid(-10.3, 20.1, -8.05, 12.2, 13, 11);  // off the tip and fault line
     for (Eigen::Index i = 0; i < X0.cols(); ++i) {
       const Vec2<J2> X = forward(pj, J2(c.slip), Vec2<J2>(J2(X0(0, i), 0), J2(X0(1, i), 1)));
       const double det = X(0).v[0] * X(1).v[1] - X(0).v[1] * X(1).v[0];
@@ -162,8 +169,9 @@ TEST_CASE("kinematics: area is preserved (Jacobian determinant 1, polygon areas)
   // A disc ahead of the tip, sheared through the zone and partly out into the footwall. (It
   // stays below the separatrix u* = 2 - sqrt(3): a disc across it is drawn out around the tip
   // into a curve that no polygon of a few thousand chords follows.)
-  for (const auto& [p, centre_tip, slip] : {std::tuple{params(30, 60, 1.5), Vec2<double>(8, -1.5), 10.0},
-                                            std::tuple{params(45, 80, 0.5), Vec2<double>(5, 3.0), 8.0}}) {
+  for (const auto& [p, centre_tip, slip] :
+       {std::tuple{params(30, 60, 1.5), Vec2<double>(8, -1.5), 10.0},
+        std::tuple{params(45, 80, 0.5), Vec2<double>(5, 3.0), 8.0}}) {
     const int n = 4000;
     Eigen::Matrix2Xd ring(2, n);
     const Vec2<double> centre = from_tip_frame(p, 0.0, centre_tip);
@@ -189,7 +197,8 @@ TEST_CASE("kinematics: forward then backward returns the start", "[trishear][kin
   }
 }
 
-TEST_CASE("kinematics: apex -> 0 tends to rigid slip on the extended fault", "[trishear][kinematics]") {
+TEST_CASE("kinematics: apex -> 0 tends to rigid slip on the extended fault",
+          "[trishear][kinematics]") {
   const auto base = params(45, 60, 1.5);
   const double slip = 10;
   const Eigen::Matrix2Xd X0 = grid(-30, 30, -20, 20, 31, 40);  // no point exactly on the fault line
@@ -218,7 +227,8 @@ TEST_CASE("kinematics: apex -> 0 tends to rigid slip on the extended fault", "[t
   CHECK(departure(0.1, 0.2) < 1e-9);
 }
 
-TEST_CASE("kinematics: s -> infinity tends to rigid slip on the extended fault", "[trishear][kinematics]") {
+TEST_CASE("kinematics: s -> infinity tends to rigid slip on the extended fault",
+          "[trishear][kinematics]") {
   // As s grows the zone's velocity jumps from 0 to v0 across y = 0 ever more sharply: points
   // above the fault line move with the hanging wall, points below stay.
   const double slip = 8;
@@ -255,20 +265,22 @@ TEST_CASE("kinematics: Jet derivatives agree with central finite differences",
     Vec2<double> tip_frame_start;
   };
   const std::vector<Probe> probes = {
-      {params(30, 60, 1.5, 1.0), 10.0, {6, 0.8}},     // through the zone, exits to the footwall
+      {params(30, 60, 1.5, 1.0), 10.0, {6, 0.8}},      // through the zone, exits to the footwall
       {params(45, 80, 0.5, 0.8, 1, 2), 8.0, {-3, 2}},  // hanging wall entering the zone
-      {params(60, 50, 2.0, 1.0), -6.0, {4, -1}},     // normal slip
-      {params(35, 70, 1.0, 1.0), 5.0, {9, -2}}};     // stays in the zone
+      {params(60, 50, 2.0, 1.0), -6.0, {4, -1}},       // normal slip
+      {params(35, 70, 1.0, 1.0), 5.0, {9, -2}}};       // stays in the zone
   for (const auto& pr : probes) {
     const Vec2<double> X0 = from_tip_frame(pr.p, 0.0, pr.tip_frame_start);
     const double values[N] = {pr.p.fault_angle, pr.p.apex_angle, pr.p.ps, pr.p.s, pr.p.tip_x,
-                              pr.p.tip_y, pr.slip, X0(0), X0(1)};
+                              pr.p.tip_y,       pr.slip,         X0(0),   X0(1)};
     auto eval = [&](const double* v) {
-      return forward(Params<double>{v[0], v[1], v[2], v[3], v[4], v[5]}, v[6], Vec2<double>(v[7], v[8]));
+      return forward(Params<double>{v[0], v[1], v[2], v[3], v[4], v[5]}, v[6],
+                     Vec2<double>(v[7], v[8]));
     };
     J jv[N];
     for (int k = 0; k < N; ++k) jv[k] = J(values[k], k);
-    const Vec2<J> Xj = forward(Params<J>{jv[0], jv[1], jv[2], jv[3], jv[4], jv[5]}, jv[6], Vec2<J>(jv[7], jv[8]));
+    const Vec2<J> Xj =
+        forward(Params<J>{jv[0], jv[1], jv[2], jv[3], jv[4], jv[5]}, jv[6], Vec2<J>(jv[7], jv[8]));
     const Vec2<double> Xd = eval(values);
     CHECK(Xj(0).a == Approx(Xd(0)).epsilon(1e-14));
     CHECK(Xj(1).a == Approx(Xd(1)).epsilon(1e-14));
@@ -281,7 +293,8 @@ TEST_CASE("kinematics: Jet derivatives agree with central finite differences",
       down[k] -= h;
       const Vec2<double> fd = (eval(up) - eval(down)) / (2 * h);
       for (int c = 0; c < 2; ++c) {
-        INFO("probe start (" << pr.tip_frame_start.transpose() << ") parameter " << k << " component " << c);
+        INFO("probe start (" << pr.tip_frame_start.transpose() << ") parameter " << k
+                             << " component " << c);
         CHECK(Xj(c).v[k] == Approx(fd(c)).epsilon(1e-5).margin(1e-6));
       }
     }
@@ -300,7 +313,8 @@ TEST_CASE("kinematics: s = 1 held fixed (the folded linear drift) matches the ge
   double worst_value = 0, worst_derivative = 0;
   for (const Case& c : cases()) {
     if (c.p.s != 1.0) continue;
-    const double v[N] = {c.p.fault_angle, c.p.apex_angle, c.p.ps, c.p.tip_x, c.p.tip_y, c.slip, 1.0};
+    const double v[N] = {c.p.fault_angle, c.p.apex_angle, c.p.ps, c.p.tip_x,
+                         c.p.tip_y,       c.slip,         1.0};
     J general[N], held[N];
     for (int k = 0; k < N; ++k) {
       general[k] = J(v[k], k);
@@ -318,7 +332,8 @@ TEST_CASE("kinematics: s = 1 held fixed (the folded linear drift) matches the ge
         for (int r = 0; r < 2; ++r) {
           worst_value = std::max({worst_value, std::abs(a(r).a - b(r).a), std::abs(b(r).a - d(r))});
           for (int k = 0; k < N - 1; ++k)
-            worst_derivative = std::max(worst_derivative, std::abs(a(r).v[k] - b(r).v[k]) / std::max(1.0, std::abs(a(r).v[k])));
+            worst_derivative = std::max(worst_derivative, std::abs(a(r).v[k] - b(r).v[k]) /
+                                                              std::max(1.0, std::abs(a(r).v[k])));
         }
       }
     }
@@ -328,7 +343,8 @@ TEST_CASE("kinematics: s = 1 held fixed (the folded linear drift) matches the ge
   CHECK(worst_derivative < 1e-12);
 }
 
-TEST_CASE("kinematics: zero slip moves nothing, bad increments are rejected", "[trishear][kinematics]") {
+TEST_CASE("kinematics: zero slip moves nothing, bad increments are rejected",
+          "[trishear][kinematics]") {
   const auto p = params(30, 60, 1.5);
   const Vec2<double> X0(3, 0.2);
   CHECK(forward(p, 0.0, X0) == X0);
@@ -337,7 +353,8 @@ TEST_CASE("kinematics: zero slip moves nothing, bad increments are rejected", "[
   Eigen::Matrix2Xd many(2, 1);
   many.col(0) = X0;
   CHECK_THROWS_WITH(forward(params(30, 0, 1.5), 1.0, many), Catch::Contains("apex_angle"));
-  CHECK_THROWS_WITH(forward(p, std::numeric_limits<double>::quiet_NaN(), many), Catch::Contains("slip = nan"));
+  CHECK_THROWS_WITH(forward(p, std::numeric_limits<double>::quiet_NaN(), many),
+                    Catch::Contains("slip = nan"));
 }
 
 TEST_CASE("kinematics: batch forward equals the single-point template", "[trishear][kinematics]") {

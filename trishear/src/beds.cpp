@@ -4,8 +4,8 @@
 #include <cmath>
 #include <iterator>
 #include <limits>
-#include <numeric>
 #include <map>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -14,7 +14,8 @@
 
 namespace tridem::trishear {
 
-std::vector<double> bed_interfaces(const Eigen::Matrix2Xd& initial, const std::vector<int>& bed, double cover_top) {
+std::vector<double> bed_interfaces(const Eigen::Matrix2Xd& initial, const std::vector<int>& bed,
+                                   double cover_top) {
   std::map<int, std::pair<double, double>> range;  // bed -> (lowest, highest) y
   for (std::size_t k = 0; k < bed.size() && k < static_cast<std::size_t>(initial.cols()); ++k) {
     const double y = initial(1, static_cast<Eigen::Index>(k));
@@ -31,8 +32,9 @@ std::vector<double> bed_interfaces(const Eigen::Matrix2Xd& initial, const std::v
   return out;
 }
 
-std::vector<Eigen::Matrix2Xd> model_beds(const Params<double>& params, double slip, const std::vector<double>& elevations,
-                                         double x_min, double x_max, double spacing) {
+std::vector<Eigen::Matrix2Xd> model_beds(const Params<double>& params, double slip,
+                                         const std::vector<double>& elevations, double x_min,
+                                         double x_max, double spacing) {
   if (!(spacing > 0) || !(x_max > x_min)) {
     std::ostringstream msg;
     msg << "bed line = " << spacing << ": needs spacing > 0 and x_max > x_min";
@@ -47,7 +49,8 @@ std::vector<Eigen::Matrix2Xd> model_beds(const Params<double>& params, double sl
     }
   const Eigen::Matrix2Xd moved = forward(params, slip, flat);
   std::vector<Eigen::Matrix2Xd> out;
-  for (std::size_t b = 0; b < elevations.size(); ++b) out.emplace_back(moved.middleCols(static_cast<Eigen::Index>(b) * n, n));
+  for (std::size_t b = 0; b < elevations.size(); ++b)
+    out.emplace_back(moved.middleCols(static_cast<Eigen::Index>(b) * n, n));
   return out;
 }
 
@@ -63,7 +66,8 @@ namespace {
 // segments spans x (both ends included), so folded and overturned beds give their highest y;
 // beyond the polyline's ends it continues flat at the end's height (the beds are flat in the far
 // field, and a sampled bed's ends move with its blocks).
-void raise_surface(const Eigen::Matrix2Xd& line, double x_min, double dx, std::vector<double>& surface) {
+void raise_surface(const Eigen::Matrix2Xd& line, double x_min, double dx,
+                   std::vector<double>& surface) {
   const auto n = static_cast<long>(surface.size());
   if (line.cols() == 0) return;
   auto raise = [&](long k, double y) {
@@ -87,7 +91,8 @@ void raise_surface(const Eigen::Matrix2Xd& line, double x_min, double dx, std::v
     const long k1 = std::min(n - 1, static_cast<long>(std::floor((hi - x_min) / dx)));
     for (long k = k0; k <= k1; ++k) {
       const double x = x_min + dx * static_cast<double>(k);
-      raise(k, hi > lo ? a.y() + (b.y() - a.y()) * (x - a.x()) / (b.x() - a.x()) : std::max(a.y(), b.y()));
+      raise(k, hi > lo ? a.y() + (b.y() - a.y()) * (x - a.x()) / (b.x() - a.x())
+                       : std::max(a.y(), b.y()));
     }
   }
 }
@@ -97,8 +102,10 @@ void raise_surface(const Eigen::Matrix2Xd& line, double x_min, double dx, std::v
 std::vector<GrowthBed> growth_schedule(double slip, double base, double rate, double every) {
   if (!std::isfinite(slip)) refuse("slip", slip, "must be a finite number");
   if (!std::isfinite(base)) refuse("growth base level", base, "must be a finite number");
-  if (!(rate >= 0) || !std::isfinite(rate)) refuse("growth rate", rate, "must be a finite number >= 0");
-  if (!(every > 0) || !std::isfinite(every)) refuse("growth every", every, "must be a finite number > 0");
+  if (!(rate >= 0) || !std::isfinite(rate))
+    refuse("growth rate", rate, "must be a finite number >= 0");
+  if (!(every > 0) || !std::isfinite(every))
+    refuse("growth every", every, "must be a finite number > 0");
   const double steps = std::floor(std::abs(slip) / every + 1e-9);
   if (steps > 1e6) refuse("growth every", every, "gives more than 1e6 growth beds");
   const double sign = slip < 0 ? -1.0 : 1.0;
@@ -111,14 +118,16 @@ std::vector<GrowthBed> growth_schedule(double slip, double base, double rate, do
 }
 
 GrowthStrata growth_strata(const Params<double>& params, double slip, const PointSet& pre,
-                           const std::vector<GrowthBed>& beds, double x_min, double x_max, double dx,
-                           const Integration& integration, int first_bed) {
+                           const std::vector<GrowthBed>& beds, double x_min, double x_max,
+                           double dx, const Integration& integration, int first_bed) {
   for (const GrowthBed& g : beds) {
-    if (!std::isfinite(g.deposition_slip)) refuse("growth bed deposition_slip", g.deposition_slip, "must be a finite number");
+    if (!std::isfinite(g.deposition_slip))
+      refuse("growth bed deposition_slip", g.deposition_slip, "must be a finite number");
     if (!std::isfinite(g.level)) refuse("growth bed level", g.level, "must be a finite number");
     if (g.deposition_slip * slip < 0 || std::abs(g.deposition_slip) > std::abs(slip))
       refuse("growth bed deposition_slip", g.deposition_slip,
-             "must lie between 0 and the slip " + std::to_string(slip) + " (the same sign, no larger)");
+             "must lie between 0 and the slip " + std::to_string(slip) +
+                 " (the same sign, no larger)");
   }
   const PointSet grid = flat_beds({0.0}, x_min, x_max, dx);
   const Eigen::Index n = grid.xy.cols();
@@ -137,22 +146,27 @@ GrowthStrata growth_strata(const Params<double>& params, double slip, const Poin
   std::vector<Eigen::Vector2d> deposited, deformed;
   for (std::size_t i = 0; i < order.size(); ++i) {
     const GrowthBed& g = beds[order[i]];
-    std::vector<double> surface(static_cast<std::size_t>(n), -std::numeric_limits<double>::infinity());
+    std::vector<double> surface(static_cast<std::size_t>(n),
+                                -std::numeric_limits<double>::infinity());
     const Eigen::Matrix2Xd pre_now = forward(params, g.deposition_slip, pre.xy, integration);
     for (const auto& [b, cols] : pre_columns) {
       Eigen::Matrix2Xd line(2, static_cast<Eigen::Index>(cols.size()));
-      for (std::size_t k = 0; k < cols.size(); ++k) line.col(static_cast<Eigen::Index>(k)) = pre_now.col(cols[k]);
+      for (std::size_t k = 0; k < cols.size(); ++k)
+        line.col(static_cast<Eigen::Index>(k)) = pre_now.col(cols[k]);
       raise_surface(line, x_min, dx, surface);
     }
     for (std::size_t j = 0; j < laid.size(); ++j)
-      raise_surface(forward(after_slip(params, laid_slip[j]), g.deposition_slip - laid_slip[j], laid[j], integration),
+      raise_surface(forward(after_slip(params, laid_slip[j]), g.deposition_slip - laid_slip[j],
+                            laid[j], integration),
                     x_min, dx, surface);
     std::vector<Eigen::Index> kept;
     for (Eigen::Index k = 0; k < n; ++k)
       if (g.level >= surface[static_cast<std::size_t>(k)]) kept.push_back(k);
     Eigen::Matrix2Xd flat(2, static_cast<Eigen::Index>(kept.size()));
-    for (std::size_t k = 0; k < kept.size(); ++k) flat.col(static_cast<Eigen::Index>(k)) << grid.xy(0, kept[k]), g.level;
-    const Eigen::Matrix2Xd moved = forward(after_slip(params, g.deposition_slip), slip - g.deposition_slip, flat, integration);
+    for (std::size_t k = 0; k < kept.size(); ++k)
+      flat.col(static_cast<Eigen::Index>(k)) << grid.xy(0, kept[k]), g.level;
+    const Eigen::Matrix2Xd moved =
+        forward(after_slip(params, g.deposition_slip), slip - g.deposition_slip, flat, integration);
     for (Eigen::Index k = 0; k < flat.cols(); ++k) {
       deposited.emplace_back(flat.col(k));
       deformed.emplace_back(moved.col(k));

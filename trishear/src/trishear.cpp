@@ -39,10 +39,11 @@ void validate(const Params<double>& p) {
   if (!(p.s > 0.0)) fail("s", p.s, "the concentration factor must be > 0");
 }
 
-void validate(const Integration& in) { detail::check_increments(in); }
+void validate(const Integration& in) {
+  detail::check_increments(in);
+}
 
-PointSet flat_beds(const std::vector<double>& elevations, double x_min, double x_max,
-                   double dx) {
+PointSet flat_beds(const std::vector<double>& elevations, double x_min, double x_max, double dx) {
   if (elevations.empty())
     throw std::invalid_argument("elevations = (none): at least one bed elevation is required");
   for (double e : elevations) require_finite("bed elevation", e);

@@ -10,21 +10,21 @@
 
 namespace tridem::dem {
 
-struct Assembly {                     // a settled, trimmed, not-yet-bonded packing
-  Eigen::Matrix2Xd position;          // [length], basement top at y = 0, x in [0, width]
-  Eigen::VectorXd radius;             // [length]
-  double width = 0, thickness = 0;    // [length]; thickness = highest disc top
+struct Assembly {                   // a settled, trimmed, not-yet-bonded packing
+  Eigen::Matrix2Xd position;        // [length], basement top at y = 0, x in [0, width]
+  Eigen::VectorXd radius;           // [length]
+  double width = 0, thickness = 0;  // [length]; thickness = highest disc top
   std::uint64_t seed = 0;
 };
 
-struct AssemblyStats {                // measured while building (for reports and docs)
-  long settle_steps = 0;              // steps under settle_gravity (both depositions)
-  long relax_steps = 0;               // steps under the run's gravity (both depositions)
-  double first_width = 0;             // width of the first deposition (packing_fraction_estimate)
-  double first_level = 0;             // its cover level [length]
-  double level = 0;                   // the final cover level (cover_level) [length]
-  double max_speed = 0;               // at the end [length/time]
-  double packing_fraction = 0;        // disc area / (width * thickness)
+struct AssemblyStats {          // measured while building (for reports and docs)
+  long settle_steps = 0;        // steps under settle_gravity (both depositions)
+  long relax_steps = 0;         // steps under the run's gravity (both depositions)
+  double first_width = 0;       // width of the first deposition (packing_fraction_estimate)
+  double first_level = 0;       // its cover level [length]
+  double level = 0;             // the final cover level (cover_level) [length]
+  double max_speed = 0;         // at the end [length/time]
+  double packing_fraction = 0;  // disc area / (width * thickness)
 };
 
 // Two depositions: the first at the width packing_fraction_estimate gives, the second at that

@@ -1,9 +1,9 @@
 #pragma once
 // The pair force law of the bonded-disc DEM, Finch, Hardy & Gawthorpe (2003) eq. 1, as one pure
 // function of the pair's geometry: the vectorised pair loop (dem/src/forces.cpp), the potential
-// energy and the tests all call it (DESIGN section 7: HOOMD-blue's evaluator, JAX-MD's
-// soft_sphere). Branch-free and generic in its number type, so that the pair loop runs it on a
-// vector of pairs at once.
+// energy and the tests all call it (the architecture notes in docs/ARCHITECTURE.md: HOOMD-blue's
+// evaluator, JAX-MD's soft_sphere). Branch-free and generic in its number type, so that the pair
+// loop runs it on a vector of pairs at once.
 #include <cmath>
 #include <limits>
 
@@ -25,7 +25,7 @@ struct ScalarMath {
 template <class Real = double>
 struct PairForceOf {
   Real force;
-  Real intact;   // 1 intact bond, 0 broken bond or plain contact
+  Real intact;  // 1 intact bond, 0 broken bond or plain contact
 };
 using PairForce = PairForceOf<double>;
 
@@ -43,7 +43,8 @@ inline PairForceOf<Real> pair_law(Real r, Real R, Real break_extension, Real K, 
   return {Math::select(Math::less(f, Math::zero()), f, still_intact * f), still_intact};
 }
 
-// Energy of the pair_law spring, K (r - R)^2 / 2 while it acts (intact, or r < R) [mass length^2/time^2].
+// Energy of the pair_law spring, K (r - R)^2 / 2 while it acts (intact, or r < R) [mass
+// length^2/time^2].
 inline double pair_energy(double r, double R, double K, bool intact) {
   const double extension = r - R;
   return intact || extension < 0 ? 0.5 * K * extension * extension : 0.0;
@@ -52,10 +53,13 @@ inline double pair_energy(double r, double R, double K, bool intact) {
 // pair_law without breaking: the force of an intact bond (tension_allowed) or of a broken bond /
 // contact.
 inline double pair_force(double r, double R, double K, bool tension_allowed) {
-  return pair_law(r, R, std::numeric_limits<double>::infinity(), K, tension_allowed ? 1.0 : 0.0).force;
+  return pair_law(r, R, std::numeric_limits<double>::infinity(), K, tension_allowed ? 1.0 : 0.0)
+      .force;
 }
 // pair_law's break criterion: r - R > eps_b R.
-inline bool bond_breaks(double r, double R, double eps_b) { return pair_law(r, R, eps_b * R, 1.0, 1.0).intact == 0.0; }
+inline bool bond_breaks(double r, double R, double eps_b) {
+  return pair_law(r, R, eps_b * R, 1.0, 1.0).intact == 0.0;
+}
 
 // Critical velocity-Verlet step 2/omega_max of discs held by these springs: velocity Verlet is
 // stable for omega_max dt < 2, and a disc of mass m_min held by z springs K has

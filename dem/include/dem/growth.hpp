@@ -21,11 +21,11 @@ long next_growth_step(const Params& p, long step);
 
 // One growth bed: the discs of one deposition event (a marker bed).
 struct GrowthBed {
-  int bed;            // marker-bed number: Params::beds + k - 1 (after the pre-growth beds)
-  long step;          // deposition step
-  double slip;        // signed slip at deposition [length]
-  double level;       // the depositional level it filled to [length]
-  int discs;          // discs deposited
+  int bed;       // marker-bed number: Params::beds + k - 1 (after the pre-growth beds)
+  long step;     // deposition step
+  double slip;   // signed slip at deposition [length]
+  double level;  // the depositional level it filled to [length]
+  int discs;     // discs deposited
 };
 
 inline constexpr long kNever = std::numeric_limits<long>::max();

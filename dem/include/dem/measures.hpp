@@ -29,7 +29,9 @@ double least_squares_slope(std::span<const double> x, std::span<const double> y)
 
 // Top of the cover: at each bin centre x_c (bins of width dx from x = 0), the highest point of
 // the discs spanning x_c, y + sqrt(r^2 - (x_c - x)^2); bins no disc spans are left out.
-struct SurfaceProfile { std::vector<double> x, y; };
+struct SurfaceProfile {
+  std::vector<double> x, y;
+};
 SurfaceProfile surface_profile(const Eigen::Matrix2Xd& pos, const Eigen::VectorXd& radius,
                                double width, double dx = 1.0);
 // The undeformed cover level [length]: the median height of surface_profile (1-unit bins) of
@@ -47,10 +49,14 @@ double forelimb_dip_deg(const SurfaceProfile&);
 // relief, which leaves out the hinge zones (the curvature at the top and foot of the limb).
 // The line is fitted to the unsmoothed heights (smoothing only selects the bins). NaN if fewer
 // than 3 bins qualify. Throws std::invalid_argument unless both levels are finite and R != 0.
-double forelimb_mean_dip_deg(const SurfaceProfile&, double footwall_level, double hanging_wall_level);
+double forelimb_mean_dip_deg(const SurfaceProfile&, double footwall_level,
+                             double hanging_wall_level);
 // The same fit with the limb it rests on: the first and last bin centres of the run and the
 // number of bins (a run of a few bins is a scarp, not a limb). dip_deg NaN, bins 0 if unmeasured.
-struct LimbDip { double dip_deg = NAN, x_first = NAN, x_last = NAN; int bins = 0; };
+struct LimbDip {
+  double dip_deg = NAN, x_first = NAN, x_last = NAN;
+  int bins = 0;
+};
 LimbDip forelimb_limb(const SurfaceProfile&, double footwall_level, double hanging_wall_level);
 
 // Settings of the measures of a finished run (the study's defaults; docs/sweep.md).
@@ -96,7 +102,7 @@ struct MeasureOptions {
 // The final surface's undeformed levels (median of the 5-bin-smoothed heights over the
 // reference_fraction of the width at each end, each band reaching at least half that fraction
 // past the profile's first or last bin, so that a side wall that moved in leaves it bins; the
-// hanging wall on the left, DESIGN section 3),
+// hanging wall on the left, docs/trishear.md),
 // the deformed-zone widths and the forelimb mean dip between the hinges. Zone width: scanning
 // inward from the inner edge of each reference band, the first bin of the smoothed surface that
 // departs from its side's level by more than the threshold, 0 if the surface never departs on
@@ -109,13 +115,14 @@ struct MeasureOptions {
 // 5-bin-smoothed profile, atan(|dy| / dx) (the hinges lie at 90 % and 10 % of the relief above
 // the footwall level, so the chord spans the middle 80 %).
 struct SurfaceMeasures {
-  double footwall_level = NAN, hanging_wall_level = NAN;   // [length]
-  double zone_width = NAN, zone_width_threshold = NAN;     // [length]
-  double hinge_left = NAN, hinge_right = NAN;              // [length] x of the hinges
+  double footwall_level = NAN, hanging_wall_level = NAN;  // [length]
+  double zone_width = NAN, zone_width_threshold = NAN;    // [length]
+  double hinge_left = NAN, hinge_right = NAN;             // [length] x of the hinges
   double chord_dip_deg = NAN;
   LimbDip limb;
 };
-SurfaceMeasures measure_surface(const SurfaceProfile& final_surface, double width, const MeasureOptions&);
+SurfaceMeasures measure_surface(const SurfaceProfile& final_surface, double width,
+                                const MeasureOptions&);
 
 // Asymmetry of the fold about the fault (Finch et al. 2003, section 3.1: "more of the fold in the
 // future hanging wall"): the fraction of the zone [hinge_left, hinge_right] lying left of the
@@ -123,8 +130,8 @@ SurfaceMeasures measure_surface(const SurfaceProfile& final_surface, double widt
 // taken at `height` (the mid-relief level): x_f = corner x + (height - corner y) / tan(dip),
 // fraction = clamp((x_f - hinge_left) / (hinge_right - hinge_left), 0, 1). NaN unless
 // hinge_right > hinge_left and every input is finite.
-double hanging_wall_fraction(double hinge_left, double hinge_right, const Eigen::Vector2d& corner, double dip_rad,
-                             double height);
+double hanging_wall_fraction(double hinge_left, double hinge_right, const Eigen::Vector2d& corner,
+                             double dip_rad, double height);
 
 // ---- marker beds (bed_tops: surface.cpp; the rest: beds.cpp) -----------------------------------
 
@@ -134,7 +141,8 @@ double hanging_wall_fraction(double hinge_left, double hinge_right, const Eigen:
 // std::invalid_argument when `bed` and the positions differ in length or beds < 1; discs whose
 // bed lies outside [0, beds) are ignored.
 std::vector<SurfaceProfile> bed_tops(const Eigen::Matrix2Xd& pos, const Eigen::VectorXd& radius,
-                                     std::span<const std::int32_t> bed, int beds, double width, double dx = 1.0);
+                                     std::span<const std::int32_t> bed, int beds, double width,
+                                     double dx = 1.0);
 
 // Orthogonal thickness of the layer between two interfaces (`base` below `top`), relative to
 // `reference` [length]: at each entry of `top`, its distance to the nearest point of the base
@@ -144,8 +152,11 @@ std::vector<SurfaceProfile> bed_tops(const Eigen::Matrix2Xd& pos, const Eigen::V
 // thickness x cos(dip) fails on the short, steep limbs of the DEM folds (the smoothed dip lags the
 // step). Both interfaces are bed-top envelopes carrying the same disc-radius offset, so their
 // distance is the bed's thickness, unbiased. Throws std::invalid_argument unless reference > 0.
-struct LayerThickness { std::vector<double> x, ratio; };
-LayerThickness layer_thickness_ratio(const SurfaceProfile& base, const SurfaceProfile& top, double reference);
+struct LayerThickness {
+  std::vector<double> x, ratio;
+};
+LayerThickness layer_thickness_ratio(const SurfaceProfile& base, const SurfaceProfile& top,
+                                     double reference);
 
 // Mean of `ratio` over the entries with lo <= x <= hi; NaN without one (or a NaN bound).
 double window_mean(const LayerThickness&, double lo, double hi);
@@ -168,8 +179,11 @@ struct FaultSegment {
 // its upper end; NaN (not cut) without one. Curvature (profile_curvature of the unsmoothed top)
 // over [x_c - gap - window, x_c - gap] on the hanging-wall side (left) and [x_c + gap, x_c + gap +
 // window] on the footwall side: an anticline is convex up (< 0), a syncline concave up (> 0).
-struct FaultSideCurvature { double crossing_x = NAN, hanging_wall = NAN, footwall = NAN; };
-FaultSideCurvature fault_side_curvature(const SurfaceProfile& bed_top, const FaultSegment&, double window, double gap);
+struct FaultSideCurvature {
+  double crossing_x = NAN, hanging_wall = NAN, footwall = NAN;
+};
+FaultSideCurvature fault_side_curvature(const SurfaceProfile& bed_top, const FaultSegment&,
+                                        double window, double gap);
 
 // What the study reads from the marker beds of one frame (docs/sweep.md): each bed top's
 // measure_surface (levels, zone width between its hinges, limb dip, chord dip) against its
@@ -180,8 +194,8 @@ FaultSideCurvature fault_side_curvature(const SurfaceProfile& bed_top, const Fau
 // along the limb between them; broken bonds per unit area inside the beds within the hinge
 // windows; and the curvature pair beside the fault.
 struct BedMeasures {
-  std::vector<double> height;             // initial median height of each bed top [length]
-  std::vector<SurfaceMeasures> top;       // each bed top at the frame
+  std::vector<double> height;        // initial median height of each bed top [length]
+  std::vector<SurfaceMeasures> top;  // each bed top at the frame
   // Least squares over the tops with a zone width: d(width)/d(height) [-], the line's width at
   // the cover base (height = cover_base) [length]; d(limb dip)/d(height) [deg/length] over the
   // tops with a limb dip.
@@ -200,26 +214,29 @@ struct BedMeasures {
   int fault_cut_beds = 0;
   double fault_fold_pair_fraction = NAN, fault_fold_curvature = NAN;
 };
-BedMeasures measure_beds(const std::vector<SurfaceProfile>& initial_tops, const std::vector<SurfaceProfile>& tops,
-                         const Eigen::Matrix2Xd& broken_midpoints, const FaultSegment& fault, double width,
-                         double cover_base, const MeasureOptions&);
+BedMeasures measure_beds(const std::vector<SurfaceProfile>& initial_tops,
+                         const std::vector<SurfaceProfile>& tops,
+                         const Eigen::Matrix2Xd& broken_midpoints, const FaultSegment& fault,
+                         double width, double cover_base, const MeasureOptions&);
 
 // ---- fault tip and fault front (fault.cpp) -----------------------------------------------------
 
 // A run's tracked fault tip (FaultTipTracker samples), as parallel arrays, not owned.
-struct TipTrackView { std::span<const double> slip, x, y; };
+struct TipTrackView {
+  std::span<const double> slip, x, y;
+};
 
 // Tip propagation. ps: least-squares slope, against slip, of the tracked tip's distance from the
 // initial basement tip along the fault (up-dip unit vector (cos d, sin d)), over the samples with
 // slip != 0 (against |slip|: the tip climbs up-dip in both senses) and the tip inside the cover
 // (below both the initial and the final surface by breach_margin); NaN with < 3 such samples. The
 // final tip is taken relative to the basement corner Geometry::fault_corner (reverse: the moved
-// hanging-wall corner; normal: the footwall corner at the initial tip): height_fraction = (tip y - corner y) / (surface y
-// above the tip - corner y); breached: the tip reached the surface (within breach_margin).
-// fault_angle_deg: the angle of the localised fault in the cover, the principal direction
-// (through the corner) of the final positions of broken-bond midpoints within the tip's reach of
-// the corner and within 40 deg of the basement dip (the tracker follows the basement dip by
-// construction, so this is the independent measure of the paper's "approximately 45 deg"); NaN
+// hanging-wall corner; normal: the footwall corner at the initial tip): height_fraction = (tip y -
+// corner y) / (surface y above the tip - corner y); breached: the tip reached the surface (within
+// breach_margin). fault_angle_deg: the angle of the localised fault in the cover, the principal
+// direction (through the corner) of the final positions of broken-bond midpoints within the tip's
+// reach of the corner and within 40 deg of the basement dip (the tracker follows the basement dip
+// by construction, so this is the independent measure of the paper's "approximately 45 deg"); NaN
 // if the reach is < 1 unit, without final positions (nullptr) or with fewer than 5 midpoints.
 struct TipPropagation {
   double ps = NAN;
@@ -229,29 +246,32 @@ struct TipPropagation {
   bool breached = false;
   double fault_angle_deg = NAN;
 };
-TipPropagation tip_propagation(const TipTrackView&, const Geometry&, const SurfaceProfile& initial_surface,
-                               const SurfaceProfile& final_surface, const Eigen::Matrix2Xd* final_position,
-                               const Bonds&, const MeasureOptions&);
+TipPropagation tip_propagation(const TipTrackView&, const Geometry&,
+                               const SurfaceProfile& initial_surface,
+                               const SurfaceProfile& final_surface,
+                               const Eigen::Matrix2Xd* final_position, const Bonds&,
+                               const MeasureOptions&);
 
 // The fault front of one frame: the broken-bond midpoint farthest up-dip in the single-linkage
-// cluster rooted at the basement corner (Geometry::fault_corner); the corner itself (bonds = 0) when no
-// midpoint lies within the link distance of it.
+// cluster rooted at the basement corner (Geometry::fault_corner); the corner itself (bonds = 0)
+// when no midpoint lies within the link distance of it.
 struct FaultFront {
   Eigen::Vector2d point = Eigen::Vector2d::Constant(NAN);
-  int bonds = 0;  // broken bonds in the cluster
+  int bonds = 0;                      // broken bonds in the cluster
   std::vector<Eigen::Index> members;  // the cluster's columns of `midpoints`
 };
 // Pure geometry: `midpoints` (2 x n), linked when |a - b| <= link; the cluster is seeded by the
 // midpoints within `link` of `corner`; "farthest up-dip" maximises (p - corner) . up_dip
 // (up_dip a unit vector). O(n^2) in the cluster search: n is the number of broken bonds
 // (hundreds in the paper's runs). Throws std::invalid_argument if link <= 0.
-FaultFront fault_front(const Eigen::Matrix2Xd& midpoints, const Eigen::Vector2d& corner, const Eigen::Vector2d& up_dip,
-                       double link);
+FaultFront fault_front(const Eigen::Matrix2Xd& midpoints, const Eigen::Vector2d& corner,
+                       const Eigen::Vector2d& up_dip, double link);
 
 // The main fault of a cluster of broken-bond midpoints: the principal axis through their
 // centroid, clipped to their extent along it (a from the lowest projection to b the highest, b
 // above a). Invalid with fewer than 3 points or no spread.
-FaultSegment principal_segment(const Eigen::Matrix2Xd& points, std::span<const Eigen::Index> members);
+FaultSegment principal_segment(const Eigen::Matrix2Xd& points,
+                               std::span<const Eigen::Index> members);
 // Angle [deg] from +x, in (0, 180), of the segment's upward direction; NaN if invalid.
 double segment_angle_deg(const FaultSegment&);
 // Localisation index: the fraction of the points within `distance` of the segment (of its
@@ -275,26 +295,26 @@ struct FrameView {
 struct FrontSample {
   long step = 0;
   double slip = NAN, x = NAN, y = NAN;
-  double up_dip_distance = NAN;   // (front - initial basement tip) . (cos d, sin d)
-  int bonds = 0;                  // broken bonds in the cluster
-  bool in_cover = false;          // below that frame's surface by breach_margin
-  int broken = 0;                 // bonds broken by the frame's step
-  FaultSegment main_fault;        // principal_segment of the cluster
-  double localisation = NAN;      // localisation_index of every broken bond about main_fault
+  double up_dip_distance = NAN;  // (front - initial basement tip) . (cos d, sin d)
+  int bonds = 0;                 // broken bonds in the cluster
+  bool in_cover = false;         // below that frame's surface by breach_margin
+  int broken = 0;                // bonds broken by the frame's step
+  FaultSegment main_fault;       // principal_segment of the cluster
+  double localisation = NAN;     // localisation_index of every broken bond about main_fault
 };
 
 // Post-hoc fault front at every frame with slip != 0 (docs/sweep.md): the bonds broken by the
 // frame's step, at their midpoints in that frame, single-linkage clustered from the basement
-// corner (Geometry::fault_corner) (link = front_link_factor x mean rest length); the front is the cluster's farthest point
-// up-dip. A frame's front is in the cover while below its own surface by breach_margin (without
-// one, below both the initial and the final surface, as for the tip). ps: least-squares slope
-// of the front's up-dip distance from the initial tip against |slip| over the frames whose cluster
-// is not empty and whose front lies in the cover; NaN with < 3. The last frame's front gives
-// height_fraction (as TipPropagation's), breached and depth (surface y above the front - front y).
-// The tracker (FaultTipTracker) only admits broken bonds within tip_band of the straight
-// basement-dip line and chains them one-dimensionally along it, so it stops where the zone bends
-// out of the band and jumps when one late break closes a gap to a zone that formed higher up;
-// the front instead follows the broken bonds wherever they connect in two dimensions.
+// corner (Geometry::fault_corner) (link = front_link_factor x mean rest length); the front is the
+// cluster's farthest point up-dip. A frame's front is in the cover while below its own surface by
+// breach_margin (without one, below both the initial and the final surface, as for the tip). ps:
+// least-squares slope of the front's up-dip distance from the initial tip against |slip| over the
+// frames whose cluster is not empty and whose front lies in the cover; NaN with < 3. The last
+// frame's front gives height_fraction (as TipPropagation's), breached and depth (surface y above
+// the front - front y). The tracker (FaultTipTracker) only admits broken bonds within tip_band of
+// the straight basement-dip line and chains them one-dimensionally along it, so it stops where the
+// zone bends out of the band and jumps when one late break closes a gap to a zone that formed
+// higher up; the front instead follows the broken bonds wherever they connect in two dimensions.
 // Each frame's main fault is the principal segment of its cluster and its localisation the
 // fraction of that frame's broken bonds within localisation_factor mean rest lengths of it.
 // Empty (link NaN) without frames or without a positive mean rest length.
@@ -305,35 +325,43 @@ struct FrontPropagation {
   int samples = 0;
   double height_fraction = NAN;
   bool breached = false;
-  double depth = NAN;   // [length]
+  double depth = NAN;  // [length]
 };
-FrontPropagation front_propagation(const std::vector<FrameView>& frames, const Bonds&, const Geometry&,
-                                   const SurfaceProfile& initial_surface, const SurfaceProfile& final_surface,
-                                   const MeasureOptions&);
+FrontPropagation front_propagation(const std::vector<FrameView>& frames, const Bonds&,
+                                   const Geometry&, const SurfaceProfile& initial_surface,
+                                   const SurfaceProfile& final_surface, const MeasureOptions&);
 
 // ---- velocity field (velocity.cpp) -------------------------------------------------------------
 
-struct GriddedField { double x0, y0, dx; int nx, ny; Eigen::MatrixXd ux, uy; Eigen::MatrixXi count; };
+struct GriddedField {
+  double x0, y0, dx;
+  int nx, ny;
+  Eigen::MatrixXd ux, uy;
+  Eigen::MatrixXi count;
+};
 // Mean displacement of the particles whose position falls in each dx x dx cell (ny rows, nx
 // columns; cell (r, c) spans [x0 + c dx, x0 + (c+1) dx) x [y0 + r dx, ...)); empty cells 0.
-GriddedField grid_displacement(const Eigen::Matrix2Xd& pos, const Eigen::Matrix2Xd& disp, double dx);
+GriddedField grid_displacement(const Eigen::Matrix2Xd& pos, const Eigen::Matrix2Xd& disp,
+                               double dx);
 
 // The hanging-wall boundary of the deforming zone measured on the DEM's incremental
 // displacement field of a window: in each transition_cell row of the cover above the basement
 // corner at the window start (Geometry::fault_corner), the first cell (from the hanging wall,
 // left) whose mean fault-parallel displacement of free discs drops below transition_fraction of
-// the signed slip increment (< 0 for a normal run: the fraction is of the hanging wall's motion), with footwall-like cells (< 1 - transition_fraction) further right; a least-squares
-// line x(y) through those points gives the dip [deg] and its sense (antithetic: dipping against
-// the fault). `start_position` and `start_slip`: the frame at the window start; `kind` per disc
-// (Kind values, 0 free). NaN dip with fewer than 3 rows, fewer than 10 free discs, a slip
-// increment of 0 or arrays of different lengths.
+// the signed slip increment (< 0 for a normal run: the fraction is of the hanging wall's motion),
+// with footwall-like cells (< 1 - transition_fraction) further right; a least-squares line x(y)
+// through those points gives the dip [deg] and its sense (antithetic: dipping against the fault).
+// `start_position` and `start_slip`: the frame at the window start; `kind` per disc (Kind values, 0
+// free). NaN dip with fewer than 3 rows, fewer than 10 free discs, a slip increment of 0 or arrays
+// of different lengths.
 struct HangingWallBoundary {
   double dip_deg = NAN;
   bool antithetic = false;
   int rows = 0;
 };
 HangingWallBoundary hanging_wall_boundary(const Eigen::Matrix2Xd& start_position, double start_slip,
-                                          const Eigen::Matrix2Xd& displacement, double slip_increment,
+                                          const Eigen::Matrix2Xd& displacement,
+                                          double slip_increment,
                                           const std::vector<std::int8_t>& kind, const Geometry&,
                                           const MeasureOptions&);
 
@@ -349,10 +377,11 @@ HangingWallBoundary hanging_wall_boundary(const Eigen::Matrix2Xd& start_position
 // than monotonic_tolerance. The rigid hanging wall: in every row above the corner, the cells with
 // fraction >= transition_fraction at least 5 cells (10 units) and at least the row's transition
 // width left of the row's boundary (all of a row without one; nearer cells may hold discs of the
-// zone: the 0.85 contour lies inside it, and its edge crosses a row obliquely). hanging_wall_angle_deg: direction from +x of the mean displacement of its free
-// discs, in (-180, 180] (about dip - 180 in a normal run); NaN without any. hanging_wall_scatter:
-// the rms over those discs of |displacement - their mean| over |slip increment|: the field's own noise in a block that moves rigidly (the floor
-// any model's misfit sits on).
+// zone: the 0.85 contour lies inside it, and its edge crosses a row obliquely).
+// hanging_wall_angle_deg: direction from +x of the mean displacement of its free discs, in (-180,
+// 180] (about dip - 180 in a normal run); NaN without any. hanging_wall_scatter: the rms over those
+// discs of |displacement - their mean| over |slip increment|: the field's own noise in a block that
+// moves rigidly (the floor any model's misfit sits on).
 struct TransitionZone {
   int rows = 0;
   double width_height_slope = NAN;
@@ -363,7 +392,8 @@ struct TransitionZone {
 };
 TransitionZone transition_zone(const Eigen::Matrix2Xd& start_position, double start_slip,
                                const Eigen::Matrix2Xd& displacement, double slip_increment,
-                               const std::vector<std::int8_t>& kind, const Geometry&, const MeasureOptions&);
+                               const std::vector<std::int8_t>& kind, const Geometry&,
+                               const MeasureOptions&);
 
 // ---- gravitational compaction (compaction.cpp) ------------------------------------------------
 
@@ -374,16 +404,16 @@ TransitionZone transition_zone(const Eigen::Matrix2Xd& start_position, double st
 // one. The top settles by the mean drop of the discs initially within `layer` of the top
 // (initial y > thickness - layer); column strain = that drop / their mean initial height.
 struct CompactionLayer {
-  double y_bottom = 0, y_top = 0;   // [length]
-  double strain = NAN;              // [-], negative = shortened
+  double y_bottom = 0, y_top = 0;  // [length]
+  double strain = NAN;             // [-], negative = shortened
   int bonds = 0;
 };
 struct Compaction {
   std::vector<CompactionLayer> layers;
-  double top_settlement = NAN;      // [length]
-  double column_strain = NAN;       // [-], positive = shortened
+  double top_settlement = NAN;  // [length]
+  double column_strain = NAN;   // [-], positive = shortened
 };
-Compaction compaction(const Eigen::Matrix2Xd& initial_position, const Eigen::Matrix2Xd& position, const Bonds&,
-                      double thickness, double layer = 5.0);
+Compaction compaction(const Eigen::Matrix2Xd& initial_position, const Eigen::Matrix2Xd& position,
+                      const Bonds&, double thickness, double layer = 5.0);
 
 }  // namespace tridem::dem

@@ -9,7 +9,10 @@
 
 namespace tridem::dem {
 
-struct TipSample { long step; double slip, x, y; };
+struct TipSample {
+  long step;
+  double slip, x, y;
+};
 
 // Upper end of the localised broken-bond zone rooted at the basement tip (docs/dem.md): broken
 // bonds whose midpoint lies within Params::tip_band of the fault line extended from the moved
@@ -22,6 +25,7 @@ class FaultTipTracker {
  public:
   explicit FaultTipTracker(const Simulation&);
   TipSample sample(const Simulation&);
+
  private:
   double band_, link_;
 };

@@ -8,16 +8,19 @@
 
 namespace tridem::dem {
 
-struct RunSink {                       // implemented in apps (HDF5, progress line, checkpoints)
+struct RunSink {  // implemented in apps (HDF5, progress line, checkpoints)
   virtual ~RunSink() = default;
-  virtual void on_frame(const Simulation&) {}                            // at each frame step
+  virtual void on_frame(const Simulation&) {}                           // at each frame step
   virtual void on_displacement(long, long, const Eigen::Matrix2Xd&) {}  // window a_b done (b - a)
   virtual void on_tip(const TipSample&) {}
-  virtual void on_progress(const Simulation&) {}                         // every progress_every
-  virtual void on_checkpoint(const Simulation&) {}                       // every checkpoint_every
+  virtual void on_progress(const Simulation&) {}    // every progress_every
+  virtual void on_checkpoint(const Simulation&) {}  // every checkpoint_every
 };
 
-struct RunSchedule { long checkpoint_every = 0; long progress_every = 10000; };
+struct RunSchedule {
+  long checkpoint_every = 0;
+  long progress_every = 10000;
+};
 
 // Resumable: the state at entry may be a loaded checkpoint. Window-start positions live in the
 // Simulation (and its checkpoint), so windows spanning a resume point come out right. Events at

@@ -1,9 +1,9 @@
 #pragma once
 // The bonded-disc DEM (Finch, Hardy & Gawthorpe 2003, section 2): pair force law eq. 1
 // (dem/force_law.hpp), total force eq. 3 with damping -nu v and gravity, velocity Verlet eq. 4,
-// rigid basement blocks with a fault of dip delta through the tip at the basement top (DESIGN
-// section 3 conventions: X right, Y up, fault rising to the right, hanging wall on the left
-// moving up-dip, or down-dip with Params::sense = normal).
+// rigid basement blocks with a fault of dip delta through the tip at the basement top (the
+// conventions of docs/ARCHITECTURE.md: X right, Y up, fault rising to the right, hanging wall on
+// the left moving up-dip, or down-dip with Params::sense = normal).
 #include <Eigen/Core>
 #include <cmath>
 #include <cstddef>
@@ -19,21 +19,24 @@
 
 namespace tridem::dem {
 
-struct Bonds {                        // i < j, ORIGINAL particle ids
+struct Bonds {  // i < j, ORIGINAL particle ids
   std::vector<int> i, j;
-  std::vector<double> rest_length;    // R_ij [length]
-  std::vector<long> break_step;       // -1 while intact
-  std::vector<double> breaking_strain;  // eps_b of each bond (Params' or its layers', setup.cpp) [-]
+  std::vector<double> rest_length;  // R_ij [length]
+  std::vector<long> break_step;     // -1 while intact
+  std::vector<double>
+      breaking_strain;  // eps_b of each bond (Params' or its layers', setup.cpp) [-]
   std::vector<double> spring_constant;  // K of each bond [mass/time^2]
 };
 
 struct Geometry {
-  double width = 0;                   // [length]
-  double basement_top_y = 0;          // initial basement top (0)
-  double tip_x = 0, tip_y = 0;        // initial fault tip, on the basement top mid-model
+  double width = 0;             // [length]
+  double basement_top_y = 0;    // initial basement top (0)
+  double tip_x = 0, tip_y = 0;  // initial fault tip, on the basement top mid-model
   double fault_dip_rad = 0;
   // Hanging-wall motion per unit (signed) slip: up-dip, (cos dip, sin dip).
-  Eigen::Vector2d up_dip() const { return Eigen::Vector2d(std::cos(fault_dip_rad), std::sin(fault_dip_rad)); }
+  Eigen::Vector2d up_dip() const {
+    return Eigen::Vector2d(std::cos(fault_dip_rad), std::sin(fault_dip_rad));
+  }
   // The basement's convex corner on the fault after a signed slip s (> 0 reverse, < 0 normal):
   // the upper end of the exposed fault face, where the cover's fault roots. Reverse: the
   // hanging-wall corner, moved up-dip to tip + s (cos d, sin d); normal: the footwall corner at
@@ -45,9 +48,9 @@ struct Geometry {
 
 // What the constructor sets up (tests switch parts off; runs use the defaults).
 struct SetupOptions {
-  bool bond = true;                   // bond settled neighbours
-  bool weld = true;                   // weld discs near the basement top and the side walls
-  bool walls = true;                  // basement surfaces and side walls repel discs
+  bool bond = true;   // bond settled neighbours
+  bool weld = true;   // weld discs near the basement top and the side walls
+  bool walls = true;  // basement surfaces and side walls repel discs
 };
 
 class Simulation {
@@ -63,30 +66,31 @@ class Simulation {
   const Params& params() const;
   const Geometry& geometry() const;
   long step() const;
-  double slip() const;                 // hanging-wall displacement along the fault, up-dip
-                                       // positive: > 0 reverse, < 0 normal [length]
-  double time() const;                 // step * dt
+  double slip() const;  // hanging-wall displacement along the fault, up-dip
+                        // positive: > 0 reverse, < 0 normal [length]
+  double time() const;  // step * dt
   int particle_count() const;
 
   // All per-particle accessors use ORIGINAL ids (internal spatial renumbering undone).
   Eigen::Matrix2Xd positions() const;
   Eigen::Matrix2Xd velocities() const;
-  Eigen::Matrix2Xd forces() const;     // total force incl. gravity, excl. damping, at step()
+  Eigen::Matrix2Xd forces() const;  // total force incl. gravity, excl. damping, at step()
   Eigen::Matrix2Xd initial_positions() const;
   Eigen::VectorXd radii() const;
   Eigen::VectorXd masses() const;
   std::vector<Kind> kinds() const;
   std::vector<int> beds() const;
-  std::vector<int> layers() const;     // Params::layers index by initial centre height (0: homogeneous)
-  double cover_top() const;            // the cover's top at set-up, above the basement top: where
-                                       // the top layer ends [length]
-  Bonds bonds() const;                 // with current break steps
-  Eigen::Vector2d position(int id) const;   // of one disc (ORIGINAL id), no copy of the rest
-  std::vector<int> broken_bonds() const;    // ids of the broken bonds, in id order
-  std::pair<int, int> bond(int b) const;    // ORIGINAL ids of bond b's discs, i < j
+  std::vector<int> layers()
+      const;                 // Params::layers index by initial centre height (0: homogeneous)
+  double cover_top() const;  // the cover's top at set-up, above the basement top: where
+                             // the top layer ends [length]
+  Bonds bonds() const;       // with current break steps
+  Eigen::Vector2d position(int id) const;  // of one disc (ORIGINAL id), no copy of the rest
+  std::vector<int> broken_bonds() const;   // ids of the broken bonds, in id order
+  std::pair<int, int> bond(int b) const;   // ORIGINAL ids of bond b's discs, i < j
   std::size_t broken_bond_count() const;
   std::size_t bond_count() const;
-  double mean_bonds_per_particle() const;   // 2 * bonds / particles
+  double mean_bonds_per_particle() const;  // 2 * bonds / particles
   // Overburden against bond strength, G = (M g / W) / (K eps_b): the cover's weight per unit
   // width at its base (M the total disc mass, W the width; force per unit length in 2D) over the
   // tensile force per unit length at which bonds break, K eps_b (eq. 1: a bond of rest length R
@@ -94,24 +98,24 @@ class Simulation {
   // cliffs against gravity; G >> 1: gravity dominates. [-] A layered cover (Params::layers):
   // the largest over its layers of (mass of the layer and those above it) g / W / (K_l eps_l).
   double gravity_number() const;
-  int max_coordination() const;             // most bonds on one disc
-  double critical_dt() const;               // 2 / sqrt(z_max K_max / m_min) for this assembly [time]
-  double kinetic_energy() const;            // sum m v^2 / 2 (free discs)
-  double potential_energy() const;          // springs + contacts + walls + gravity (free discs)
+  int max_coordination() const;     // most bonds on one disc
+  double critical_dt() const;       // 2 / sqrt(z_max K_max / m_min) for this assembly [time]
+  double kinetic_energy() const;    // sum m v^2 / 2 (free discs)
+  double potential_energy() const;  // springs + contacts + walls + gravity (free discs)
   double max_free_speed() const;
   long neighbour_rebuilds() const;
 
   // Growth strata (dem/growth.hpp; none unless Params::growth_rate > 0). Discs and bonds of a
   // growth bed are appended at its event: ids n, n+1, ... and bond ids after the last.
-  std::vector<long> deposited_steps() const;     // per disc: -1 pre-growth, else its deposition step
-  std::vector<long> bond_formed_steps() const;   // per bond: -1 initial, else the step it formed
-  std::vector<GrowthBed> growth_beds() const;    // the events so far, in order
+  std::vector<long> deposited_steps() const;    // per disc: -1 pre-growth, else its deposition step
+  std::vector<long> bond_formed_steps() const;  // per bond: -1 initial, else the step it formed
+  std::vector<GrowthBed> growth_beds() const;   // the events so far, in order
 
   // Tests: set velocities of free discs (original ids); welded ones keep their block velocity.
   void set_velocities(const Eigen::Matrix2Xd&);
-  void set_threads(int threads);       // results do not depend on it (bitwise)
+  void set_threads(int threads);  // results do not depend on it (bitwise)
 
-  void advance(long n);                // n velocity-Verlet steps, breaking checked every step
+  void advance(long n);  // n velocity-Verlet steps, breaking checked every step
 
   // Rigid blocks at the current slip, as closed polygons (counter-clockwise), for plots/tests.
   // The basement is drawn down to y = -basement_depth.
@@ -123,21 +127,22 @@ class Simulation {
 
   // Observer state kept with the simulation so that a resumed run reproduces windows that
   // started before the resume point (see run()).
-  void record_window_start(long start_step);           // stores positions() under start_step
-  const Eigen::Matrix2Xd* window_start(long start_step) const;   // nullptr if absent
+  void record_window_start(long start_step);  // stores positions() under start_step
+  const Eigen::Matrix2Xd* window_start(long start_step) const;  // nullptr if absent
   void forget_window_start(long start_step);
 
   // Checkpoint: bitwise-exact resume.
   void save_checkpoint(std::ostream&) const;
-  static Simulation load_checkpoint(std::istream&, const Params&);  // std::invalid_argument if
-                                       // truncated, foreign, or written with other Params
+  static Simulation load_checkpoint(
+      std::istream&, const Params&);  // std::invalid_argument if
+                                      // truncated, foreign, or written with other Params
 
   // Reference all-pairs contact search (tests): ORIGINAL-id pairs (i<j) of discs that are
   // unbonded and overlap (r < r_i + r_j), computed by brute force / from the Verlet list.
   std::vector<std::pair<int, int>> overlapping_contacts_all_pairs() const;
   std::vector<std::pair<int, int>> overlapping_contacts_verlet() const;
 
-  struct State;                        // internal (dem/src)
+  struct State;  // internal (dem/src)
  private:
   Simulation();
   std::unique_ptr<State> s_;

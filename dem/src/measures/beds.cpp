@@ -13,14 +13,16 @@ namespace tridem::dem {
 
 namespace {
 
-constexpr double kSearchThicknesses = 3.0;  // the base is searched within 3 reference thicknesses in x
-constexpr int kCrossingHalfWindow = 2;      // 5-bin smoothing of a bed top before it meets the fault
+constexpr double kSearchThicknesses =
+    3.0;                                // the base is searched within 3 reference thicknesses in x
+constexpr int kCrossingHalfWindow = 2;  // 5-bin smoothing of a bed top before it meets the fault
 
 // Index range [first, last) of the entries of x (ascending) with lo <= x <= hi.
 std::pair<std::size_t, std::size_t> range_of(const std::vector<double>& x, double lo, double hi) {
   const auto first = std::lower_bound(x.begin(), x.end(), lo);
   const auto last = std::upper_bound(x.begin(), x.end(), hi);
-  return {static_cast<std::size_t>(first - x.begin()), static_cast<std::size_t>(std::max(first, last) - x.begin())};
+  return {static_cast<std::size_t>(first - x.begin()),
+          static_cast<std::size_t>(std::max(first, last) - x.begin())};
 }
 
 double mean_of(const std::vector<double>& v) {
@@ -32,7 +34,9 @@ double mean_of(const std::vector<double>& v) {
 
 // Mean and coefficient of variation of the layer's ratios with lo <= x <= hi (at least 2); the
 // logs of the positive ones are appended to `logs`.
-struct LimbStats { double mean = NAN, cv = NAN; };
+struct LimbStats {
+  double mean = NAN, cv = NAN;
+};
 LimbStats limb_stats(const LayerThickness& t, double lo, double hi, std::vector<double>& logs) {
   std::vector<double> r;
   for (std::size_t k = 0; k < t.x.size(); ++k)
@@ -52,7 +56,8 @@ LimbStats limb_stats(const LayerThickness& t, double lo, double hi, std::vector<
 // Broken-bond midpoints inside the layer (between base and top at their x) with lo <= x <= hi,
 // and the layer's area there (sum of vertical thickness x bin width over its entries).
 std::pair<int, double> broken_in_window(const Eigen::Matrix2Xd& mid, const SurfaceProfile& base,
-                                        const SurfaceProfile& top, double lo, double hi, double dx) {
+                                        const SurfaceProfile& top, double lo, double hi,
+                                        double dx) {
   int count = 0;
   for (Eigen::Index k = 0; k < mid.cols(); ++k) {
     const double x = mid(0, k), y = mid(1, k);
@@ -61,14 +66,18 @@ std::pair<int, double> broken_in_window(const Eigen::Matrix2Xd& mid, const Surfa
   }
   double area = 0;
   const auto [first, last] = range_of(top.x, lo, hi);
-  for (std::size_t k = first; k < last; ++k) area += std::max(0.0, top.y[k] - profile_at(base.x, base.y, top.x[k])) * dx;
+  for (std::size_t k = first; k < last; ++k)
+    area += std::max(0.0, top.y[k] - profile_at(base.x, base.y, top.x[k])) * dx;
   return {count, area};
 }
 
 }  // namespace
 
-LayerThickness layer_thickness_ratio(const SurfaceProfile& base, const SurfaceProfile& top, double reference) {
-  if (!(reference > 0)) throw std::invalid_argument("reference thickness = " + std::to_string(reference) + ": must be > 0");
+LayerThickness layer_thickness_ratio(const SurfaceProfile& base, const SurfaceProfile& top,
+                                     double reference) {
+  if (!(reference > 0))
+    throw std::invalid_argument("reference thickness = " + std::to_string(reference) +
+                                ": must be > 0");
   LayerThickness out;
   if (base.x.size() < 2) return out;
   // The base as a polyline: segments between neighbouring entries, not across a gap in the bins.
@@ -97,7 +106,8 @@ LayerThickness layer_thickness_ratio(const SurfaceProfile& base, const SurfacePr
 double window_mean(const LayerThickness& t, double lo, double hi) {
   if (!std::isfinite(lo) || !std::isfinite(hi)) return NAN;
   const auto [first, last] = range_of(t.x, lo, hi);
-  std::vector<double> v(t.ratio.begin() + static_cast<std::ptrdiff_t>(first), t.ratio.begin() + static_cast<std::ptrdiff_t>(last));
+  std::vector<double> v(t.ratio.begin() + static_cast<std::ptrdiff_t>(first),
+                        t.ratio.begin() + static_cast<std::ptrdiff_t>(last));
   return mean_of(v);
 }
 
@@ -118,14 +128,17 @@ double profile_curvature(const SurfaceProfile& p, double lo, double hi) {
   return 2 * c[2];
 }
 
-FaultSideCurvature fault_side_curvature(const SurfaceProfile& top, const FaultSegment& fault, double window, double gap) {
+FaultSideCurvature fault_side_curvature(const SurfaceProfile& top, const FaultSegment& fault,
+                                        double window, double gap) {
   FaultSideCurvature f;
   if (!fault.valid() || top.x.size() < 5) return f;
   const Eigen::Vector2d d = fault.b - fault.a;
   if (std::abs(d.x()) < 1e-12) return f;  // a vertical segment: no line y(x)
   const std::vector<double> smooth = moving_average(top.y, kCrossingHalfWindow);
   auto line_y = [&](double x) { return fault.a.y() + (x - fault.a.x()) * d.y() / d.x(); };
-  auto within = [&](double y) { return y >= std::min(fault.a.y(), fault.b.y()) && y <= std::max(fault.a.y(), fault.b.y()); };
+  auto within = [&](double y) {
+    return y >= std::min(fault.a.y(), fault.b.y()) && y <= std::max(fault.a.y(), fault.b.y());
+  };
   std::vector<double> crossings;
   for (std::size_t k = 1; k < top.x.size(); ++k) {
     const double r0 = smooth[k - 1] - line_y(top.x[k - 1]), r1 = smooth[k] - line_y(top.x[k]);
@@ -140,9 +153,10 @@ FaultSideCurvature fault_side_curvature(const SurfaceProfile& top, const FaultSe
   return f;
 }
 
-BedMeasures measure_beds(const std::vector<SurfaceProfile>& initial_tops, const std::vector<SurfaceProfile>& tops,
-                         const Eigen::Matrix2Xd& broken_midpoints, const FaultSegment& fault, double width,
-                         double cover_base, const MeasureOptions& o) {
+BedMeasures measure_beds(const std::vector<SurfaceProfile>& initial_tops,
+                         const std::vector<SurfaceProfile>& tops,
+                         const Eigen::Matrix2Xd& broken_midpoints, const FaultSegment& fault,
+                         double width, double cover_base, const MeasureOptions& o) {
   if (initial_tops.size() != tops.size())
     throw std::invalid_argument("bed tops = " + std::to_string(tops.size()) + " at the frame vs " +
                                 std::to_string(initial_tops.size()) + " initially: must match");
@@ -155,8 +169,10 @@ BedMeasures measure_beds(const std::vector<SurfaceProfile>& initial_tops, const 
   // The fold with height: widening and dips of the bed tops.
   std::vector<double> wh, w, dh, dip;
   for (std::size_t k = 0; k < beds; ++k) {
-    if (std::isfinite(m.top[k].zone_width) && std::isfinite(m.height[k])) wh.push_back(m.height[k]), w.push_back(m.top[k].zone_width);
-    if (std::isfinite(m.top[k].limb.dip_deg) && std::isfinite(m.height[k])) dh.push_back(m.height[k]), dip.push_back(m.top[k].limb.dip_deg);
+    if (std::isfinite(m.top[k].zone_width) && std::isfinite(m.height[k]))
+      wh.push_back(m.height[k]), w.push_back(m.top[k].zone_width);
+    if (std::isfinite(m.top[k].limb.dip_deg) && std::isfinite(m.height[k]))
+      dh.push_back(m.height[k]), dip.push_back(m.top[k].limb.dip_deg);
   }
   if (wh.size() >= 3) {
     m.width_height_slope = least_squares_slope(wh, w);
@@ -171,13 +187,16 @@ BedMeasures measure_beds(const std::vector<SurfaceProfile>& initial_tops, const 
     const SurfaceMeasures& hinge = m.top[k];
     if (!(hinge.hinge_right > hinge.hinge_left)) continue;
     // The bed's initial orthogonal thickness (the beds start flat: its vertical thickness).
-    const double reference = median(layer_thickness_ratio(initial_tops[k - 1], initial_tops[k], 1.0).ratio);
+    const double reference =
+        median(layer_thickness_ratio(initial_tops[k - 1], initial_tops[k], 1.0).ratio);
     if (!(reference > 0)) continue;
     const LayerThickness t = layer_thickness_ratio(tops[k - 1], tops[k], reference);
     // Hinge windows, each kept on its side of the zone's middle (narrow zones would share them).
     const double middle = 0.5 * (hinge.hinge_left + hinge.hinge_right);
-    const double a_lo = hinge.hinge_left - o.hinge_window, a_hi = std::min(hinge.hinge_left + o.hinge_window, middle);
-    const double s_lo = std::max(hinge.hinge_right - o.hinge_window, middle), s_hi = hinge.hinge_right + o.hinge_window;
+    const double a_lo = hinge.hinge_left - o.hinge_window,
+                 a_hi = std::min(hinge.hinge_left + o.hinge_window, middle);
+    const double s_lo = std::max(hinge.hinge_right - o.hinge_window, middle),
+                 s_hi = hinge.hinge_right + o.hinge_window;
     const double a = window_mean(t, a_lo, a_hi), s = window_mean(t, s_lo, s_hi);
     if (!std::isfinite(a) || !std::isfinite(s)) continue;
     ++m.hinge_beds;
@@ -205,13 +224,15 @@ BedMeasures measure_beds(const std::vector<SurfaceProfile>& initial_tops, const 
   int pairs = 0;
   std::vector<double> amplitude;
   for (std::size_t k = 0; k < beds; ++k) {
-    const FaultSideCurvature c = fault_side_curvature(tops[k], fault, o.fault_side_window, o.fault_side_gap);
+    const FaultSideCurvature c =
+        fault_side_curvature(tops[k], fault, o.fault_side_window, o.fault_side_gap);
     if (!std::isfinite(c.hanging_wall) || !std::isfinite(c.footwall)) continue;
     ++m.fault_cut_beds;
     pairs += c.hanging_wall < 0 && c.footwall > 0;
     amplitude.push_back(0.5 * (c.footwall - c.hanging_wall));
   }
-  if (m.fault_cut_beds > 0) m.fault_fold_pair_fraction = static_cast<double>(pairs) / m.fault_cut_beds;
+  if (m.fault_cut_beds > 0)
+    m.fault_fold_pair_fraction = static_cast<double>(pairs) / m.fault_cut_beds;
   m.fault_fold_curvature = mean_of(amplitude);
   return m;
 }

@@ -6,12 +6,14 @@
 
 namespace tridem::dem {
 
-Compaction compaction(const Eigen::Matrix2Xd& initial_position, const Eigen::Matrix2Xd& position, const Bonds& bonds,
-                      double thickness, double layer) {
-  if (!(layer > 0)) throw std::invalid_argument("layer = " + std::to_string(layer) + ": must be > 0");
+Compaction compaction(const Eigen::Matrix2Xd& initial_position, const Eigen::Matrix2Xd& position,
+                      const Bonds& bonds, double thickness, double layer) {
+  if (!(layer > 0))
+    throw std::invalid_argument("layer = " + std::to_string(layer) + ": must be > 0");
   if (initial_position.cols() != position.cols())
-    throw std::invalid_argument("compaction = " + std::to_string(initial_position.cols()) + " initial vs " +
-                                std::to_string(position.cols()) + " positions: must match");
+    throw std::invalid_argument("compaction = " + std::to_string(initial_position.cols()) +
+                                " initial vs " + std::to_string(position.cols()) +
+                                " positions: must match");
   Compaction out;
   for (double y0 = 0; y0 < thickness; y0 += layer) {
     CompactionLayer l;

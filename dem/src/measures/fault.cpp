@@ -21,8 +21,8 @@ double lower_surface_at(const SurfaceProfile& initial, const SurfaceProfile& fin
 }
 
 // Angle [deg] of the localised fault in the cover: see TipPropagation::fault_angle_deg.
-double fault_angle_deg(const Eigen::Matrix2Xd& position, const Bonds& bonds, const Eigen::Vector2d& corner,
-                       double reach, double dip_rad) {
+double fault_angle_deg(const Eigen::Matrix2Xd& position, const Bonds& bonds,
+                       const Eigen::Vector2d& corner, double reach, double dip_rad) {
   Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
   int used = 0;
   for (std::size_t k = 0; k < bonds.break_step.size(); ++k) {
@@ -45,9 +45,11 @@ double fault_angle_deg(const Eigen::Matrix2Xd& position, const Bonds& bonds, con
 
 }  // namespace
 
-TipPropagation tip_propagation(const TipTrackView& tip, const Geometry& g, const SurfaceProfile& initial_surface,
-                               const SurfaceProfile& final_surface, const Eigen::Matrix2Xd* final_position,
-                               const Bonds& bonds, const MeasureOptions& o) {
+TipPropagation tip_propagation(const TipTrackView& tip, const Geometry& g,
+                               const SurfaceProfile& initial_surface,
+                               const SurfaceProfile& final_surface,
+                               const Eigen::Matrix2Xd* final_position, const Bonds& bonds,
+                               const MeasureOptions& o) {
   TipPropagation m;
   const Eigen::Vector2d up = g.up_dip();
   const Eigen::Vector2d tip0(g.tip_x, g.tip_y);
@@ -67,7 +69,8 @@ TipPropagation tip_propagation(const TipTrackView& tip, const Geometry& g, const
   m.final_y = tip.y.back();
   const Eigen::Vector2d corner = g.fault_corner(tip.slip.back());
   const double surface_above = profile_at(final_surface.x, final_surface.y, m.final_x);
-  if (surface_above - corner.y() > 0) m.height_fraction = (m.final_y - corner.y()) / (surface_above - corner.y());
+  if (surface_above - corner.y() > 0)
+    m.height_fraction = (m.final_y - corner.y()) / (surface_above - corner.y());
   m.breached = m.final_y >= surface_above - o.breach_margin;
   const double reach = (Eigen::Vector2d(m.final_x, m.final_y) - corner).norm();
   if (reach < 1.0 || final_position == nullptr) return m;
@@ -75,15 +78,17 @@ TipPropagation tip_propagation(const TipTrackView& tip, const Geometry& g, const
   return m;
 }
 
-FaultFront fault_front(const Eigen::Matrix2Xd& midpoints, const Eigen::Vector2d& corner, const Eigen::Vector2d& up_dip,
-                       double link) {
-  if (!(link > 0)) throw std::invalid_argument("front link = " + std::to_string(link) + ": must be > 0");
+FaultFront fault_front(const Eigen::Matrix2Xd& midpoints, const Eigen::Vector2d& corner,
+                       const Eigen::Vector2d& up_dip, double link) {
+  if (!(link > 0))
+    throw std::invalid_argument("front link = " + std::to_string(link) + ": must be > 0");
   const Eigen::Index n = midpoints.cols();
   const double link2 = link * link;
   std::vector<char> member(static_cast<std::size_t>(n), 0);
   std::vector<Eigen::Index> queue;
   for (Eigen::Index k = 0; k < n; ++k)
-    if ((midpoints.col(k) - corner).squaredNorm() <= link2) member[static_cast<std::size_t>(k)] = 1, queue.push_back(k);
+    if ((midpoints.col(k) - corner).squaredNorm() <= link2)
+      member[static_cast<std::size_t>(k)] = 1, queue.push_back(k);
   // Breadth-first single linkage: every midpoint within the link of a member joins.
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const Eigen::Vector2d p = midpoints.col(queue[head]);
@@ -103,14 +108,16 @@ FaultFront fault_front(const Eigen::Matrix2Xd& midpoints, const Eigen::Vector2d&
   return front;
 }
 
-FaultSegment principal_segment(const Eigen::Matrix2Xd& points, std::span<const Eigen::Index> members) {
+FaultSegment principal_segment(const Eigen::Matrix2Xd& points,
+                               std::span<const Eigen::Index> members) {
   FaultSegment seg;
   if (members.size() < 3) return seg;
   Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
   for (Eigen::Index k : members) centroid += points.col(k);
   centroid /= static_cast<double>(members.size());
   Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
-  for (Eigen::Index k : members) scatter += (points.col(k) - centroid) * (points.col(k) - centroid).transpose();
+  for (Eigen::Index k : members)
+    scatter += (points.col(k) - centroid) * (points.col(k) - centroid).transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(scatter);
   if (!(eig.eigenvalues()[1] > 0)) return seg;
   Eigen::Vector2d axis = eig.eigenvectors().col(1);
@@ -143,7 +150,8 @@ double localisation_index(const Eigen::Matrix2Xd& points, const FaultSegment& s,
   return static_cast<double>(near) / static_cast<double>(points.cols());
 }
 
-Eigen::Matrix2Xd broken_bond_midpoints(const Eigen::Matrix2Xd& position, long step, const Bonds& bonds) {
+Eigen::Matrix2Xd broken_bond_midpoints(const Eigen::Matrix2Xd& position, long step,
+                                       const Bonds& bonds) {
   const Eigen::Index n = position.cols();
   std::vector<std::size_t> broken;
   for (std::size_t k = 0; k < bonds.break_step.size(); ++k)
@@ -152,20 +160,22 @@ Eigen::Matrix2Xd broken_bond_midpoints(const Eigen::Matrix2Xd& position, long st
   for (std::size_t c = 0; c < broken.size(); ++c) {
     const std::size_t k = broken[c];
     if (k >= bonds.i.size() || k >= bonds.j.size())
-      throw std::invalid_argument("bonds = " + std::to_string(bonds.i.size()) + " pairs: fewer than the " +
+      throw std::invalid_argument("bonds = " + std::to_string(bonds.i.size()) +
+                                  " pairs: fewer than the " +
                                   std::to_string(bonds.break_step.size()) + " break steps");
     const int i = bonds.i[k], j = bonds.j[k];
     if (i < 0 || j < 0 || i >= n || j >= n)
-      throw std::invalid_argument("bond " + std::to_string(k) + " = (" + std::to_string(i) + ", " + std::to_string(j) +
-                                  "): particle index outside the frame's " + std::to_string(n) + " positions");
+      throw std::invalid_argument("bond " + std::to_string(k) + " = (" + std::to_string(i) + ", " +
+                                  std::to_string(j) + "): particle index outside the frame's " +
+                                  std::to_string(n) + " positions");
     mid.col(static_cast<Eigen::Index>(c)) = 0.5 * (position.col(i) + position.col(j));
   }
   return mid;
 }
 
-FrontPropagation front_propagation(const std::vector<FrameView>& frames, const Bonds& bonds, const Geometry& g,
-                                   const SurfaceProfile& initial_surface, const SurfaceProfile& final_surface,
-                                   const MeasureOptions& o) {
+FrontPropagation front_propagation(const std::vector<FrameView>& frames, const Bonds& bonds,
+                                   const Geometry& g, const SurfaceProfile& initial_surface,
+                                   const SurfaceProfile& final_surface, const MeasureOptions& o) {
   FrontPropagation m;
   if (frames.empty()) return m;
   double rest_sum = 0;
@@ -190,9 +200,11 @@ FrontPropagation front_propagation(const std::vector<FrameView>& frames, const B
     sample.bonds = f.bonds;
     sample.broken = static_cast<int>(midpoints.cols());
     sample.main_fault = principal_segment(midpoints, f.members);
-    sample.localisation = localisation_index(midpoints, sample.main_fault, o.localisation_factor * mean_rest);
-    const double top = frame.surface != nullptr ? profile_at(frame.surface->x, frame.surface->y, sample.x)
-                                                : lower_surface_at(initial_surface, final_surface, sample.x);
+    sample.localisation =
+        localisation_index(midpoints, sample.main_fault, o.localisation_factor * mean_rest);
+    const double top = frame.surface != nullptr
+                           ? profile_at(frame.surface->x, frame.surface->y, sample.x)
+                           : lower_surface_at(initial_surface, final_surface, sample.x);
     sample.in_cover = sample.y < top - o.breach_margin;
     // A front that is only the corner says nothing about propagation (its distance grows as the
     // slip by construction), so such frames stay out of the slope.
@@ -208,7 +220,8 @@ FrontPropagation front_propagation(const std::vector<FrameView>& frames, const B
   const FrontSample& last = m.fronts.back();
   const double corner_y = g.fault_corner(last.slip).y();
   const double surface_above = profile_at(final_surface.x, final_surface.y, last.x);
-  if (surface_above - corner_y > 0) m.height_fraction = (last.y - corner_y) / (surface_above - corner_y);
+  if (surface_above - corner_y > 0)
+    m.height_fraction = (last.y - corner_y) / (surface_above - corner_y);
   m.breached = last.y >= surface_above - o.breach_margin;
   m.depth = surface_above - last.y;
   return m;

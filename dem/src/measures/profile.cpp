@@ -15,7 +15,8 @@ std::vector<double> moving_average(const std::vector<double>& y, int half_window
   for (int k = 0; k < n; ++k) {
     double s = 0;
     int c = 0;
-    for (int q = std::max(0, k - half_window); q <= std::min(n - 1, k + half_window); ++q, ++c) s += y[q];
+    for (int q = std::max(0, k - half_window); q <= std::min(n - 1, k + half_window); ++q, ++c)
+      s += y[q];
     out[k] = s / c;
   }
   return out;
@@ -44,7 +45,8 @@ double least_squares_slope(std::span<const double> x, std::span<const double> y)
   for (std::size_t k = 0; k < x.size(); ++k) mx += x[k], my += y[k];
   mx /= n, my /= n;
   double sxx = 0, sxy = 0;
-  for (std::size_t k = 0; k < x.size(); ++k) sxx += (x[k] - mx) * (x[k] - mx), sxy += (x[k] - mx) * (y[k] - my);
+  for (std::size_t k = 0; k < x.size(); ++k)
+    sxx += (x[k] - mx) * (x[k] - mx), sxy += (x[k] - mx) * (y[k] - my);
   return sxx > 0 ? sxy / sxx : NAN;
 }
 

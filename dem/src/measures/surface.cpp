@@ -14,11 +14,13 @@ namespace tridem::dem {
 namespace {
 // The envelope of the discs of each group (group[i] in [0, groups); an empty span: one group).
 std::vector<SurfaceProfile> envelopes(const Eigen::Matrix2Xd& pos, const Eigen::VectorXd& radius,
-                                      std::span<const std::int32_t> group, int groups, double width, double dx) {
+                                      std::span<const std::int32_t> group, int groups, double width,
+                                      double dx) {
   if (!(dx > 0)) throw std::invalid_argument("dx = " + std::to_string(dx) + ": must be > 0");
   const int nb = std::max(1, static_cast<int>(std::ceil(width / dx)));
-  std::vector<std::vector<double>> top(static_cast<std::size_t>(groups),
-                                       std::vector<double>(nb, -std::numeric_limits<double>::infinity()));
+  std::vector<std::vector<double>> top(
+      static_cast<std::size_t>(groups),
+      std::vector<double>(nb, -std::numeric_limits<double>::infinity()));
   // Height of the disc envelope above each bin centre xc: y + sqrt(r^2 - (xc - x)^2) over the
   // discs that span xc (a disc whose centre lies in a neighbouring bin may still form the top).
   for (Eigen::Index i = 0; i < pos.cols(); ++i) {
@@ -26,7 +28,7 @@ std::vector<SurfaceProfile> envelopes(const Eigen::Matrix2Xd& pos, const Eigen::
     if (g < 0 || g >= groups) continue;
     std::vector<double>& t = top[static_cast<std::size_t>(g)];
     const double xi = pos(0, i), yi = pos(1, i), ri = radius[i];
-    if (!std::isfinite(xi) || !std::isfinite(yi)) continue;   // a growth disc not yet deposited
+    if (!std::isfinite(xi) || !std::isfinite(yi)) continue;  // a growth disc not yet deposited
     const int lo = std::max(0, static_cast<int>(std::ceil((xi - ri) / dx - 0.5)));
     const int hi = std::min(nb - 1, static_cast<int>(std::floor((xi + ri) / dx - 0.5)));
     for (int b = lo; b <= hi; ++b) {
@@ -55,11 +57,13 @@ double cover_level(const Eigen::Matrix2Xd& pos, const Eigen::VectorXd& radius, d
 }
 
 std::vector<SurfaceProfile> bed_tops(const Eigen::Matrix2Xd& pos, const Eigen::VectorXd& radius,
-                                     std::span<const std::int32_t> bed, int beds, double width, double dx) {
+                                     std::span<const std::int32_t> bed, int beds, double width,
+                                     double dx) {
   if (beds < 1) throw std::invalid_argument("beds = " + std::to_string(beds) + ": must be >= 1");
   if (static_cast<Eigen::Index>(bed.size()) != pos.cols())
-    throw std::invalid_argument("bed = " + std::to_string(bed.size()) + " entries: must match the " +
-                                std::to_string(pos.cols()) + " positions");
+    throw std::invalid_argument("bed = " + std::to_string(bed.size()) +
+                                " entries: must match the " + std::to_string(pos.cols()) +
+                                " positions");
   return envelopes(pos, radius, bed, beds, width, dx);
 }
 
@@ -69,15 +73,17 @@ constexpr int kSlopeHalfBase = 2;      // local slope over +-2 bins of the smoot
 constexpr int kLevelHalfWindow = 2;    // undeformed levels and zone edges: 5-bin moving average
 
 double local_slope(const SurfaceProfile& p, const std::vector<double>& smooth, int k) {
-  return (smooth[k + kSlopeHalfBase] - smooth[k - kSlopeHalfBase]) / (p.x[k + kSlopeHalfBase] - p.x[k - kSlopeHalfBase]);
+  return (smooth[k + kSlopeHalfBase] - smooth[k - kSlopeHalfBase]) /
+         (p.x[k + kSlopeHalfBase] - p.x[k - kSlopeHalfBase]);
 }
 
 // Scanning inward from the inner edge of each reference band, the first bin of the smoothed
 // surface y that departs from its side's level by more than `threshold`: (left, right) edges, NaN
-// where the surface never departs. The hanging wall is on the left (DESIGN section 3).
-std::pair<double, double> zone_edges(const std::vector<double>& x, const std::vector<double>& y, double left_band,
-                                     double right_band, double hanging_wall_level, double footwall_level,
-                                     double threshold) {
+// where the surface never departs. The hanging wall is on the left (docs/ARCHITECTURE.md,
+// Conventions).
+std::pair<double, double> zone_edges(const std::vector<double>& x, const std::vector<double>& y,
+                                     double left_band, double right_band, double hanging_wall_level,
+                                     double footwall_level, double threshold) {
   double zone_left = NAN, zone_right = NAN;
   for (std::size_t k = 0; k < x.size(); ++k) {
     if (x[k] <= left_band) continue;
@@ -109,22 +115,27 @@ double forelimb_dip_deg(const SurfaceProfile& p) {
   if (n < 2 * kSlopeHalfBase + 1) return 0.0;
   const std::vector<double> smooth = moving_average(p.y, kSurfaceHalfWindow);
   double steepest = 0;
-  for (int k = kSlopeHalfBase; k + kSlopeHalfBase < n; ++k) steepest = std::max(steepest, std::abs(local_slope(p, smooth, k)));
+  for (int k = kSlopeHalfBase; k + kSlopeHalfBase < n; ++k)
+    steepest = std::max(steepest, std::abs(local_slope(p, smooth, k)));
   return std::atan(steepest) * kDegPerRad;
 }
 
-double forelimb_mean_dip_deg(const SurfaceProfile& p, double footwall_level, double hanging_wall_level) {
+double forelimb_mean_dip_deg(const SurfaceProfile& p, double footwall_level,
+                             double hanging_wall_level) {
   return forelimb_limb(p, footwall_level, hanging_wall_level).dip_deg;
 }
 
 LimbDip forelimb_limb(const SurfaceProfile& p, double footwall_level, double hanging_wall_level) {
   if (!std::isfinite(footwall_level))
-    throw std::invalid_argument("footwall_level = " + std::to_string(footwall_level) + ": must be finite");
+    throw std::invalid_argument("footwall_level = " + std::to_string(footwall_level) +
+                                ": must be finite");
   if (!std::isfinite(hanging_wall_level))
-    throw std::invalid_argument("hanging_wall_level = " + std::to_string(hanging_wall_level) + ": must be finite");
+    throw std::invalid_argument("hanging_wall_level = " + std::to_string(hanging_wall_level) +
+                                ": must be finite");
   const double relief = hanging_wall_level - footwall_level;
   if (relief == 0)
-    throw std::invalid_argument("hanging_wall_level - footwall_level = 0: the structural relief must be non-zero");
+    throw std::invalid_argument(
+        "hanging_wall_level - footwall_level = 0: the structural relief must be non-zero");
   if (p.x.size() != p.y.size())
     throw std::invalid_argument("surface profile = " + std::to_string(p.x.size()) + " x vs " +
                                 std::to_string(p.y.size()) + " y values: must match");
@@ -154,7 +165,8 @@ LimbDip forelimb_limb(const SurfaceProfile& p, double footwall_level, double han
   return LimbDip{std::atan(std::abs(slope)) * kDegPerRad, p.x[first], p.x[last], bins};
 }
 
-SurfaceMeasures measure_surface(const SurfaceProfile& surface, double width, const MeasureOptions& o) {
+SurfaceMeasures measure_surface(const SurfaceProfile& surface, double width,
+                                const MeasureOptions& o) {
   SurfaceMeasures m;
   const std::vector<double>& x = surface.x;
   if (x.size() < 10) return m;
@@ -173,13 +185,13 @@ SurfaceMeasures measure_surface(const SurfaceProfile& surface, double width, con
   m.hanging_wall_level = median(left);
   m.footwall_level = median(right);
   if (!std::isfinite(m.hanging_wall_level) || !std::isfinite(m.footwall_level)) return m;
-  m.zone_width_threshold =
-      edge_width(zone_edges(x, y, left_band, right_band, m.hanging_wall_level, m.footwall_level, o.zone_threshold));
+  m.zone_width_threshold = edge_width(zone_edges(x, y, left_band, right_band, m.hanging_wall_level,
+                                                 m.footwall_level, o.zone_threshold));
   // Relief-relative measures need a relief above the roughness of the smoothed surface.
   const double relief = std::abs(m.hanging_wall_level - m.footwall_level);
   if (!(relief > o.zone_threshold)) return m;
-  const auto edges =
-      zone_edges(x, y, left_band, right_band, m.hanging_wall_level, m.footwall_level, o.zone_relief_fraction * relief);
+  const auto edges = zone_edges(x, y, left_band, right_band, m.hanging_wall_level, m.footwall_level,
+                                o.zone_relief_fraction * relief);
   m.zone_width = edge_width(edges);
   if (edges.second > edges.first) {
     m.hinge_left = edges.first;
@@ -191,9 +203,10 @@ SurfaceMeasures measure_surface(const SurfaceProfile& surface, double width, con
   return m;
 }
 
-double hanging_wall_fraction(double hinge_left, double hinge_right, const Eigen::Vector2d& corner, double dip_rad,
-                             double height) {
-  if (!(hinge_right > hinge_left) || !corner.allFinite() || !std::isfinite(dip_rad) || !std::isfinite(height))
+double hanging_wall_fraction(double hinge_left, double hinge_right, const Eigen::Vector2d& corner,
+                             double dip_rad, double height) {
+  if (!(hinge_right > hinge_left) || !corner.allFinite() || !std::isfinite(dip_rad) ||
+      !std::isfinite(height))
     return NAN;
   const double fault_x = corner.x() + (height - corner.y()) / std::tan(dip_rad);
   return std::clamp((fault_x - hinge_left) / (hinge_right - hinge_left), 0.0, 1.0);

@@ -9,11 +9,13 @@
 
 namespace tridem::dem {
 
-GriddedField grid_displacement(const Eigen::Matrix2Xd& pos, const Eigen::Matrix2Xd& disp, double dx) {
+GriddedField grid_displacement(const Eigen::Matrix2Xd& pos, const Eigen::Matrix2Xd& disp,
+                               double dx) {
   if (!(dx > 0)) throw std::invalid_argument("dx = " + std::to_string(dx) + ": must be > 0");
   if (pos.cols() != disp.cols() || pos.cols() == 0)
-    throw std::invalid_argument("grid_displacement = " + std::to_string(pos.cols()) + " positions / " +
-                                std::to_string(disp.cols()) + " displacements: need equal, > 0");
+    throw std::invalid_argument("grid_displacement = " + std::to_string(pos.cols()) +
+                                " positions / " + std::to_string(disp.cols()) +
+                                " displacements: need equal, > 0");
   GriddedField f;
   f.dx = dx;
   f.x0 = std::floor(pos.row(0).minCoeff() / dx) * dx;
@@ -47,11 +49,13 @@ namespace {
 struct TransitionGrid {
   GriddedField fraction, vector;
   Eigen::Matrix2Xd position, displacement;  // the free discs
-  Eigen::Vector2d corner = Eigen::Vector2d::Constant(NAN);  // Geometry::fault_corner at the window start
+  Eigen::Vector2d corner =
+      Eigen::Vector2d::Constant(NAN);  // Geometry::fault_corner at the window start
 };
 
-TransitionGrid transition_grid(const Eigen::Matrix2Xd& start_position, double start_slip, const Eigen::Matrix2Xd& disp,
-                               double increment, const std::vector<std::int8_t>& kind, const Geometry& geo,
+TransitionGrid transition_grid(const Eigen::Matrix2Xd& start_position, double start_slip,
+                               const Eigen::Matrix2Xd& disp, double increment,
+                               const std::vector<std::int8_t>& kind, const Geometry& geo,
                                const MeasureOptions& o) {
   TransitionGrid t;
   t.fraction.nx = 0;
@@ -60,7 +64,8 @@ TransitionGrid transition_grid(const Eigen::Matrix2Xd& start_position, double st
   t.corner = geo.fault_corner(start_slip);
   std::vector<Eigen::Index> free;
   for (Eigen::Index i = 0; i < disp.cols(); ++i)
-    if (static_cast<std::size_t>(i) < kind.size() && kind[static_cast<std::size_t>(i)] == 0) free.push_back(i);
+    if (static_cast<std::size_t>(i) < kind.size() && kind[static_cast<std::size_t>(i)] == 0)
+      free.push_back(i);
   if (free.size() < 10) return t;
   const auto n = static_cast<Eigen::Index>(free.size());
   Eigen::Matrix2Xd pos(2, n), frac(2, n), vec(2, n);
@@ -80,8 +85,8 @@ TransitionGrid transition_grid(const Eigen::Matrix2Xd& start_position, double st
 // drops below transition_fraction after cells at or above it (`boundary`), and the first
 // footwall-like cell (< 1 - transition_fraction) further right (`footwall`); -1 where absent.
 struct TransitionRow {
-  int r = 0;      // row index in the grid
-  double y = 0;   // row centre
+  int r = 0;     // row index in the grid
+  double y = 0;  // row centre
   int boundary = -1, footwall = -1;
 };
 
@@ -98,8 +103,10 @@ std::vector<TransitionRow> transition_rows(const TransitionGrid& t, const Measur
       if (g.count(r, c) == 0) continue;
       const double f = g.ux(r, c);
       if (row.boundary < 0) {
-        if (f >= o.transition_fraction) seen_hanging_wall = true;
-        else if (seen_hanging_wall) row.boundary = c;
+        if (f >= o.transition_fraction)
+          seen_hanging_wall = true;
+        else if (seen_hanging_wall)
+          row.boundary = c;
       } else if (f < 1.0 - o.transition_fraction) {
         row.footwall = c;
         break;
@@ -122,17 +129,20 @@ HangingWallBoundary hanging_wall_boundary(const Eigen::Matrix2Xd& start_position
                                           const std::vector<std::int8_t>& kind, const Geometry& geo,
                                           const MeasureOptions& o) {
   HangingWallBoundary v;
-  const TransitionGrid t = transition_grid(start_position, start_slip, disp, increment, kind, geo, o);
+  const TransitionGrid t =
+      transition_grid(start_position, start_slip, disp, increment, kind, geo, o);
   if (t.fraction.nx == 0) return v;
   std::vector<double> xs, ys;
   for (const TransitionRow& row : transition_rows(t, o))
     if (row.boundary >= 0 && row.footwall >= 0) {
-      xs.push_back(t.fraction.x0 + row.boundary * t.fraction.dx);  // left edge of the first transition cell
+      xs.push_back(t.fraction.x0 +
+                   row.boundary * t.fraction.dx);  // left edge of the first transition cell
       ys.push_back(row.y);
     }
   v.rows = static_cast<int>(xs.size());
   if (xs.size() < 3) return v;
-  const double dxdy = least_squares_slope(ys, xs);  // the boundary moves dxdy to the right per unit of height
+  const double dxdy =
+      least_squares_slope(ys, xs);  // the boundary moves dxdy to the right per unit of height
   if (!std::isfinite(dxdy)) return v;
   v.dip_deg = std::atan2(1.0, std::abs(dxdy)) * kDegPerRad;
   // Rising to the left means dipping to the right: against the fault, which dips left.
@@ -140,11 +150,13 @@ HangingWallBoundary hanging_wall_boundary(const Eigen::Matrix2Xd& start_position
   return v;
 }
 
-TransitionZone transition_zone(const Eigen::Matrix2Xd& start_position, double start_slip, const Eigen::Matrix2Xd& disp,
-                               double increment, const std::vector<std::int8_t>& kind, const Geometry& geo,
+TransitionZone transition_zone(const Eigen::Matrix2Xd& start_position, double start_slip,
+                               const Eigen::Matrix2Xd& disp, double increment,
+                               const std::vector<std::int8_t>& kind, const Geometry& geo,
                                const MeasureOptions& o) {
   TransitionZone z;
-  const TransitionGrid t = transition_grid(start_position, start_slip, disp, increment, kind, geo, o);
+  const TransitionGrid t =
+      transition_grid(start_position, start_slip, disp, increment, kind, geo, o);
   if (t.fraction.nx == 0) return z;
   const GriddedField& g = t.fraction;
   std::vector<double> ys, widths, centres;
@@ -153,7 +165,8 @@ TransitionZone transition_zone(const Eigen::Matrix2Xd& start_position, double st
   Eigen::MatrixXi hanging_wall_cell = Eigen::MatrixXi::Zero(g.ny, g.nx);
   for (const TransitionRow& row : transition_rows(t, o)) {
     const int r = row.r;
-    const int margin = row.footwall >= 0 ? std::max(kRigidMargin, row.footwall - row.boundary) : kRigidMargin;
+    const int margin =
+        row.footwall >= 0 ? std::max(kRigidMargin, row.footwall - row.boundary) : kRigidMargin;
     const int hanging_wall_end = row.boundary >= 0 ? row.boundary - margin + 1 : g.nx;
     for (int c = 0; c < hanging_wall_end; ++c)
       if (g.count(r, c) > 0 && g.ux(r, c) >= o.transition_fraction) {
@@ -176,7 +189,8 @@ TransitionZone transition_zone(const Eigen::Matrix2Xd& start_position, double st
       if (g.count(r, c) > 0) f.push_back(g.ux(r, c));
     const std::vector<double> smooth = moving_average(f, 1);
     bool rises = false;
-    for (std::size_t k = 1; k < smooth.size(); ++k) rises = rises || smooth[k] - smooth[k - 1] > o.monotonic_tolerance;
+    for (std::size_t k = 1; k < smooth.size(); ++k)
+      rises = rises || smooth[k] - smooth[k - 1] > o.monotonic_tolerance;
     monotonic += !rises;
   }
   if (hanging_wall_sum.squaredNorm() > 0) {

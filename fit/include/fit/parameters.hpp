@@ -27,11 +27,13 @@ enum Param : int {
 // Inverse of param_name; throws std::invalid_argument naming `field` for an unknown name.
 [[nodiscard]] Param param_from_name(std::string_view name, const std::string& field);
 // True for the two angles (reported in degrees at interfaces).
-[[nodiscard]] constexpr bool is_angle(Param p) { return p == kApex || p == kFaultAngle; }
+[[nodiscard]] constexpr bool is_angle(Param p) {
+  return p == kApex || p == kFaultAngle;
+}
 
 struct ParamSpec {
-  double value = 0;   // fixed value, or the reference value of a free parameter [physical]
-  double lower = 0;   // bounds of a free parameter [physical]; lower < upper
+  double value = 0;  // fixed value, or the reference value of a free parameter [physical]
+  double lower = 0;  // bounds of a free parameter [physical]; lower < upper
   double upper = 0;
   bool free = false;
 };

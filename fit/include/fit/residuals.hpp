@@ -37,7 +37,8 @@ struct ParameterBlock {
   [[nodiscard]] std::array<T, kParamCount> expand(const T* block) const {
     std::array<T, kParamCount> u;
     for (std::size_t i = 0; i < kParamCount; ++i) u[i] = T(held[i]);
-    for (int k = 0; k < size; ++k) u[static_cast<std::size_t>(index[static_cast<std::size_t>(k)])] = block[k];
+    for (int k = 0; k < size; ++k)
+      u[static_cast<std::size_t>(index[static_cast<std::size_t>(k)])] = block[k];
     return u;
   }
 };
@@ -47,17 +48,26 @@ struct ParameterBlock {
 template <class Functor, int kResiduals, int... Extra>
 ceres::CostFunction* autodiff_cost(Functor* functor, int block_size) {
   switch (block_size) {
-    case 1: return new ceres::AutoDiffCostFunction<Functor, kResiduals, 1, Extra...>(functor);
-    case 2: return new ceres::AutoDiffCostFunction<Functor, kResiduals, 2, Extra...>(functor);
-    case 3: return new ceres::AutoDiffCostFunction<Functor, kResiduals, 3, Extra...>(functor);
-    case 4: return new ceres::AutoDiffCostFunction<Functor, kResiduals, 4, Extra...>(functor);
-    case 5: return new ceres::AutoDiffCostFunction<Functor, kResiduals, 5, Extra...>(functor);
-    case 6: return new ceres::AutoDiffCostFunction<Functor, kResiduals, 6, Extra...>(functor);
-    case 7: return new ceres::AutoDiffCostFunction<Functor, kResiduals, 7, Extra...>(functor);
-    default: break;
+    case 1:
+      return new ceres::AutoDiffCostFunction<Functor, kResiduals, 1, Extra...>(functor);
+    case 2:
+      return new ceres::AutoDiffCostFunction<Functor, kResiduals, 2, Extra...>(functor);
+    case 3:
+      return new ceres::AutoDiffCostFunction<Functor, kResiduals, 3, Extra...>(functor);
+    case 4:
+      return new ceres::AutoDiffCostFunction<Functor, kResiduals, 4, Extra...>(functor);
+    case 5:
+      return new ceres::AutoDiffCostFunction<Functor, kResiduals, 5, Extra...>(functor);
+    case 6:
+      return new ceres::AutoDiffCostFunction<Functor, kResiduals, 6, Extra...>(functor);
+    case 7:
+      return new ceres::AutoDiffCostFunction<Functor, kResiduals, 7, Extra...>(functor);
+    default:
+      break;
   }
   delete functor;
-  throw std::invalid_argument("parameter block size = " + std::to_string(block_size) + ": must be 1 to 7");
+  throw std::invalid_argument("parameter block size = " + std::to_string(block_size) +
+                              ": must be 1 to 7");
 }
 
 // Pairs mode: the misfit vector of a modelled point near the modelled fault. The trishear map
@@ -76,9 +86,11 @@ ceres::CostFunction* autodiff_cost(Functor* functor, int block_size) {
 // better side. The vector keeps the direction of the plain misfit r = modelled - observed.
 // blend = 0: plain least squares.
 template <class T>
-[[nodiscard]] Eigen::Matrix<T, 2, 1> fault_blended_misfit(const trishear::Params<T>& p, const T& slip,
+[[nodiscard]] Eigen::Matrix<T, 2, 1> fault_blended_misfit(const trishear::Params<T>& p,
+                                                          const T& slip,
                                                           const Eigen::Matrix<T, 2, 1>& modelled,
-                                                          const Eigen::Vector2d& observed, double blend) {
+                                                          const Eigen::Vector2d& observed,
+                                                          double blend) {
   using std::abs;
   using std::cos;
   using std::sin;
@@ -94,7 +106,8 @@ template <class T>
   const T drift = footwall ? T(-p.ps) : T(v0 - p.ps);
   T behind = total;
   if (drift < T(0) && P(0) / drift < total) behind = P(0) / drift;
-  const Eigen::Matrix<T, 2, 1> shift(behind * v0 * cos(p.fault_angle), behind * v0 * sin(p.fault_angle));
+  const Eigen::Matrix<T, 2, 1> shift(behind * v0 * cos(p.fault_angle),
+                                     behind * v0 * sin(p.fault_angle));
   const Eigen::Matrix<T, 2, 1> other = footwall ? Eigen::Matrix<T, 2, 1>(modelled + shift)
                                                 : Eigen::Matrix<T, 2, 1>(modelled - shift);
   const Eigen::Matrix<T, 2, 1> r_other(other(0) - T(observed.x()), other(1) - T(observed.y()));
@@ -125,10 +138,15 @@ template <class T>
 class PairResidual {
  public:
   PairResidual(const Eigen::Vector2d& initial, const Eigen::Vector2d& observed,
-               const Scaling& scaling, const trishear::Integration& integration, double slip_fraction,
-               double fault_blend, const ParameterBlock& block)
-      : initial_(initial), observed_(observed), scaling_(scaling), integration_(integration),
-        slip_fraction_(slip_fraction), fault_blend_(fault_blend), block_(block) {}
+               const Scaling& scaling, const trishear::Integration& integration,
+               double slip_fraction, double fault_blend, const ParameterBlock& block)
+      : initial_(initial),
+        observed_(observed),
+        scaling_(scaling),
+        integration_(integration),
+        slip_fraction_(slip_fraction),
+        fault_blend_(fault_blend),
+        block_(block) {}
 
   template <class T>
   bool operator()(const T* b, T* residual) const {
@@ -145,12 +163,14 @@ class PairResidual {
 
   // slip_fraction: the observation saw this fraction of the slip parameter (multi-frame fits);
   // fault_blend: see fault_blended_misfit (0: plain misfit).
-  static ceres::CostFunction* Create(const Eigen::Vector2d& initial, const Eigen::Vector2d& observed,
-                                     const Scaling& scaling, const trishear::Integration& integration,
+  static ceres::CostFunction* Create(const Eigen::Vector2d& initial,
+                                     const Eigen::Vector2d& observed, const Scaling& scaling,
+                                     const trishear::Integration& integration,
                                      double slip_fraction = 1.0, double fault_blend = 0.0,
                                      const ParameterBlock& block = ParameterBlock::all()) {
-    return autodiff_cost<PairResidual, 2>(
-        new PairResidual(initial, observed, scaling, integration, slip_fraction, fault_blend, block), block.size);
+    return autodiff_cost<PairResidual, 2>(new PairResidual(initial, observed, scaling, integration,
+                                                           slip_fraction, fault_blend, block),
+                                          block.size);
   }
 
  private:
@@ -171,7 +191,11 @@ class TraceLineResidual {
  public:
   TraceLineResidual(const Eigen::Vector2d& deformed, double x_ref, const Scaling& scaling,
                     const trishear::Integration& integration, const ParameterBlock& block)
-      : deformed_(deformed), x_ref_(x_ref), scaling_(scaling), integration_(integration), block_(block) {}
+      : deformed_(deformed),
+        x_ref_(x_ref),
+        scaling_(scaling),
+        integration_(integration),
+        block_(block) {}
 
   template <class T>
   bool operator()(const T* b, const T* line, T* residual) const {
@@ -185,7 +209,8 @@ class TraceLineResidual {
   }
 
   static ceres::CostFunction* Create(const Eigen::Vector2d& deformed, double x_ref,
-                                     const Scaling& scaling, const trishear::Integration& integration,
+                                     const Scaling& scaling,
+                                     const trishear::Integration& integration,
                                      const ParameterBlock& block = ParameterBlock::all()) {
     return autodiff_cost<TraceLineResidual, 1, 2>(
         new TraceLineResidual(deformed, x_ref, scaling, integration, block), block.size);
@@ -204,7 +229,11 @@ class TraceElevationResidual {
  public:
   TraceElevationResidual(const Eigen::Vector2d& deformed, double elevation, const Scaling& scaling,
                          const trishear::Integration& integration, const ParameterBlock& block)
-      : deformed_(deformed), elevation_(elevation), scaling_(scaling), integration_(integration), block_(block) {}
+      : deformed_(deformed),
+        elevation_(elevation),
+        scaling_(scaling),
+        integration_(integration),
+        block_(block) {}
 
   template <class T>
   bool operator()(const T* b, T* residual) const {
@@ -218,7 +247,8 @@ class TraceElevationResidual {
   }
 
   static ceres::CostFunction* Create(const Eigen::Vector2d& deformed, double elevation,
-                                     const Scaling& scaling, const trishear::Integration& integration,
+                                     const Scaling& scaling,
+                                     const trishear::Integration& integration,
                                      const ParameterBlock& block = ParameterBlock::all()) {
     return autodiff_cost<TraceElevationResidual, 1>(
         new TraceElevationResidual(deformed, elevation, scaling, integration, block), block.size);
@@ -246,12 +276,13 @@ class TraceElevationResidual {
 //  - their Ceres cost functions (a growth bed's restored point must lie at its known elevation,
 //    or at an unknown level, a 1-value block; residual = restored y - level [length]) are added
 //    by detail::add_growth_residuals (fit/src/polish.hpp).
-[[nodiscard]] Eigen::Vector2d growth_pair_misfit(const trishear::Params<double>& p, double slip_parameter,
-                                                 double start_fraction, double end_fraction,
-                                                 const Eigen::Vector2d& initial, const Eigen::Vector2d& observed,
-                                                 const trishear::Integration& integration, double blend);
+[[nodiscard]] Eigen::Vector2d growth_pair_misfit(
+    const trishear::Params<double>& p, double slip_parameter, double start_fraction,
+    double end_fraction, const Eigen::Vector2d& initial, const Eigen::Vector2d& observed,
+    const trishear::Integration& integration, double blend);
 [[nodiscard]] Eigen::Vector2d restored_growth_point(const trishear::Params<double>& p, double slip,
-                                                    double deposition_slip, const Eigen::Vector2d& deformed,
+                                                    double deposition_slip,
+                                                    const Eigen::Vector2d& deformed,
                                                     const trishear::Integration& integration);
 
 // Velocity mode (paper fig. 11): the incremental displacement over a window is the
@@ -279,8 +310,8 @@ class VelocityResidual {
   static ceres::CostFunction* Create(const Eigen::Vector2d& position,
                                      const Eigen::Vector2d& displacement, const Scaling& scaling,
                                      const ParameterBlock& block = ParameterBlock::all()) {
-    return autodiff_cost<VelocityResidual, 2>(new VelocityResidual(position, displacement, scaling, block),
-                                              block.size);
+    return autodiff_cost<VelocityResidual, 2>(
+        new VelocityResidual(position, displacement, scaling, block), block.size);
   }
 
  private:

@@ -52,7 +52,7 @@ T pow_abs(const T& u, const T& e) {
 }  // namespace detail
 
 // Tip-frame coordinates: x along the fault (up-dip) measured from the current tip, y normal to
-// it toward the hanging wall. DESIGN section 3: FX = (X-xt) cos r + (Y-yt) sin r,
+// it toward the hanging wall. docs/ARCHITECTURE.md, Conventions: FX = (X-xt) cos r + (Y-yt) sin r,
 // FY = -(X-xt) sin r + (Y-yt) cos r, x = FX - (p/s) S, y = FY, S = |slip| accumulated.
 template <class T>
 Vec2<T> to_tip_frame(const Params<T>& p, const T& slip_magnitude, const Vec2<T>& X) {
@@ -101,7 +101,8 @@ Region region(const Vec2<T>& P, const T& m) {
 // Defined for any u (|u| > 1 is its smooth continuation, used by the integrator's stages).
 // Inlined into the integrator's RK4 stages, its hottest path.
 template <class T>
-[[gnu::always_inline]] inline Vec2<T> zone_velocity(const T& u, const T& m, const T& s, const T& v0) {
+[[gnu::always_inline]] inline Vec2<T> zone_velocity(const T& u, const T& m, const T& s,
+                                                    const T& v0) {
   if (detail::is_fixed_one(s)) return Vec2<T>(0.5 * v0 * (u + 1.0), 0.25 * v0 * m * (u * u - 1.0));
   const T vx = v0 / T(2) * (detail::sign0(u) * detail::pow_abs(u, T(1) / s) + T(1));
   const T vy = v0 / T(2) * m / (T(1) + s) * (detail::pow_abs(u, (T(1) + s) / s) - T(1));

@@ -68,7 +68,8 @@ template <class T>
 }
 
 template <class T>
-[[gnu::always_inline]] inline Vec2<T> rk4_zone_step(const Vec2<T>& P, const T& h, const Motion<T>& k) {
+[[gnu::always_inline]] inline Vec2<T> rk4_zone_step(const Vec2<T>& P, const T& h,
+                                                    const Motion<T>& k) {
   const Vec2<T> k1 = zone_drift(P, k);
   const Vec2<T> k2 = zone_drift(Vec2<T>(P + (h / T(2)) * k1), k);
   const Vec2<T> k3 = zone_drift(Vec2<T>(P + (h / T(2)) * k2), k);
@@ -84,10 +85,10 @@ T rigid_drift(Region r, const Motion<T>& k) {
 
 constexpr int kEventNewtonIterations = 8;
 constexpr int kMaxRegionChanges = 16;
-constexpr double kRelativeStep = 0.02;  // substep <= 0.02 x (x = distance from the tip)
-constexpr int kMaxSubsteps = 4096;      // per increment; then the rest in one step
+constexpr double kRelativeStep = 0.02;     // substep <= 0.02 x (x = distance from the tip)
+constexpr int kMaxSubsteps = 4096;         // per increment; then the rest in one step
 constexpr double kCuspRelativeStep = 0.2;  // step <= 0.2 * (time to reach y = 0), for s != 1
-constexpr double kCuspFloor = 1e-7;                      // ... but >= 1e-7 x (its own scale)
+constexpr double kCuspFloor = 1e-7;        // ... but >= 1e-7 x (its own scale)
 
 // Time theta in [0, dt] at which the RK4 step from P reaches the line b(Q) = grad_x Q.x + Q.y
 // - (its value at the line) = 0, i.e. y - m x = 0, y + m x = 0 or y = 0 (grad_x = -m, m, 0).
@@ -177,8 +178,8 @@ Vec2<T> advect_tip_frame(Vec2<T> P, const T& total, const Motion<T>& k, int n) {
           break;
         }
         // For s != 1 the field has a cusp on the fault line y = 0 (|u|^(1/s)); stop on it.
-        const bool crosses_fault_line = k.s != T(1) && ((P(1) > T(0) && P_end(1) < T(0)) ||
-                                                         (P(1) < T(0) && P_end(1) > T(0)));
+        const bool crosses_fault_line =
+            k.s != T(1) && ((P(1) > T(0) && P_end(1) < T(0)) || (P(1) < T(0) && P_end(1) > T(0)));
         if (crosses_fault_line) {
           const T theta = locate_event(P, P_end, dt, T(0), k);
           P = rk4_zone_step(P, theta, k);
@@ -205,8 +206,15 @@ Motion<T> motion(const Params<T>& p, const T& slip, double dir) {
   using std::tan;
   const T m = tan(p.apex_angle / T(2));
   const T v0 = detail::sign0(slip);
-  return Motion<T>{m, p.s, p.ps, v0, T(dir), detail::is_fixed_one(p.s), T(dir * v0 / T(2)),
-                   T(dir * (v0 / T(2) - p.ps)), T(dir * v0 * m / T(4))};
+  return Motion<T>{m,
+                   p.s,
+                   p.ps,
+                   v0,
+                   T(dir),
+                   detail::is_fixed_one(p.s),
+                   T(dir * v0 / T(2)),
+                   T(dir * (v0 / T(2) - p.ps)),
+                   T(dir * v0 * m / T(4))};
 }
 
 inline void check_increments(const Integration& in) {
@@ -219,8 +227,7 @@ inline void check_increments(const Integration& in) {
 
 // Position after `slip` of slip (> 0 reverse, < 0 normal) of the point initially at X0.
 template <class T>
-Vec2<T> forward(const Params<T>& p, const T& slip, const Vec2<T>& X0,
-                const Integration& in = {}) {
+Vec2<T> forward(const Params<T>& p, const T& slip, const Vec2<T>& X0, const Integration& in = {}) {
   using std::abs;
   detail::check_increments(in);
   const T total = abs(slip);
@@ -235,14 +242,14 @@ Vec2<T> forward(const Params<T>& p, const T& slip, const Vec2<T>& X0,
 
 // Restored (pre-slip) position of a point found at X after `slip` of slip.
 template <class T>
-Vec2<T> backward(const Params<T>& p, const T& slip, const Vec2<T>& X,
-                 const Integration& in = {}) {
+Vec2<T> backward(const Params<T>& p, const T& slip, const Vec2<T>& X, const Integration& in = {}) {
   using std::abs;
   detail::check_increments(in);
   const T total = abs(slip);
   if (!(total > T(0))) return X;
   const Vec2<T> P0 = to_tip_frame(p, total, X);
-  const Vec2<T> P = detail::advect_tip_frame(P0, total, detail::motion(p, slip, -1.0), in.increments);
+  const Vec2<T> P =
+      detail::advect_tip_frame(P0, total, detail::motion(p, slip, -1.0), in.increments);
   return from_tip_frame(p, T(0), P);
 }
 
@@ -266,8 +273,8 @@ Params<T> after_slip(const Params<T>& p, const T& slip_done) {
 // fit's trial slip below a bed's deposition) the remaining slip s - s_d changes sign and the
 // bed moves by the opposite sense: continuous through s = s_d, the model's extrapolation.
 template <class T>
-Vec2<T> forward_from(const Params<T>& p, const T& deposition_slip, const T& slip, const Vec2<T>& X_d,
-                     const Integration& in = {}) {
+Vec2<T> forward_from(const Params<T>& p, const T& deposition_slip, const T& slip,
+                     const Vec2<T>& X_d, const Integration& in = {}) {
   return forward(after_slip(p, deposition_slip), T(slip - deposition_slip), X_d, in);
 }
 

@@ -1,6 +1,6 @@
 #pragma once
-// Parameters of one trishear fault-propagation fold (DESIGN section 3 conventions): X right,
-// Y up, the fault rises to the right through the initial tip, hanging wall on the left.
+// Parameters of one trishear fault-propagation fold (the conventions of docs/ARCHITECTURE.md): X
+// right, Y up, the fault rises to the right through the initial tip, hanging wall on the left.
 // Angles are radians here; every interface outside the library (CLI, files) uses degrees.
 #include <vector>
 
