@@ -8,7 +8,7 @@ configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.hpp @ONLY)
 add_library(tridem_app STATIC
   commands/trishear.cpp commands/simulate.cpp commands/bench.cpp commands/fit.cpp commands/plot.cpp
   commands/sweep.cpp commands/report.cpp commands/export.cpp commands/import.cpp
-  common/atomic_file.cpp common/progress.cpp
+  common/atomic_file.cpp common/progress.cpp common/format.cpp
   config/dem_params.cpp config/toml_file.cpp config/config_file.cpp config/simulate_config.cpp
   io/hdf5.cpp io/csv.cpp io/run_file.cpp io/run_recorder.cpp io/assembly_cache.cpp io/fit_record.cpp
   io/fit_input.cpp io/lammps_model.cpp io/lammps_dumps.cpp

@@ -3,6 +3,7 @@ tridem_add_test(test_apps_simulate SOURCES test_simulate.cpp LIBS tridem_app)
 tridem_add_test(test_apps_hdf5 SOURCES test_hdf5.cpp LIBS tridem_app)
 tridem_add_test(test_apps_simulate_plot SOURCES test_simulate_plot.cpp LIBS tridem_app)
 tridem_add_test(test_apps_canvas SOURCES test_canvas.cpp LIBS tridem_app)
+tridem_add_test(test_apps_format SOURCES test_format.cpp LIBS tridem_app)
 tridem_add_test(test_apps_plot_fit SOURCES test_plot_fit.cpp LIBS tridem_app)
 tridem_add_test(test_apps_fit_record SOURCES test_fit_record.cpp LIBS tridem_app)
 tridem_add_test(test_apps_damaged_files SOURCES test_damaged_files.cpp LIBS tridem_app)  # corrupted run files
