@@ -15,6 +15,7 @@ packages=(
   catch2               # Catch2 2.13
   libcairo2-dev        # cairo (PNG/SVG/PDF figures)
   nlohmann-json3-dev   # nlohmann-json 3.11
+  clang-format         # scripts/check-format.sh (clang-format 14)
   libopenmpi-dev openmpi-bin  # optional: `tridem sweep` over MPI ranks (Open MPI)
 )
 # Optional test tools: the programs users read tridem's files with (tests labelled "readers";
