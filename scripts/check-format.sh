@@ -18,8 +18,9 @@ mapfile -t files < <(git ls-files '*.cpp' '*.hpp')
 report=$(mktemp)
 trap 'rm -f "$report"' EXIT
 if ! clang-format --dry-run -Werror "${files[@]}" 2> "$report"; then
-  grep -o '^[^:]*:[0-9]*' "$report" | sort -u | head -40 >&2
-  echo "check-format: $(grep -c 'error:' "$report") places in $(grep -o '^[^:]*' "$report" | sort -u | wc -l) files differ from clang-format (above, first 40)" >&2
+  places=$(grep 'error:' "$report" | grep -o '^[^:]*:[0-9]*' | sort -u)
+  head -40 <<<"$places" >&2
+  echo "check-format: $(wc -l <<<"$places") places in $(cut -d: -f1 <<<"$places" | sort -u | wc -l) files differ from clang-format (above, first 40)" >&2
   exit 1
 fi
 echo "check-format: ${#files[@]} files formatted"
