@@ -9,7 +9,7 @@ tridem_add_test(test_apps_fit_record SOURCES test_fit_record.cpp LIBS tridem_app
 tridem_add_test(test_apps_damaged_files SOURCES test_damaged_files.cpp LIBS tridem_app)  # corrupted run files
 tridem_add_test(test_apps_bad_input SOURCES test_bad_input.cpp LIBS tridem_app)  # every subcommand
 # tridem sweep (helper "sweep"); the 2-rank test needs MPI at configure time, else it is skipped.
-tridem_add_test(test_apps_sweep SOURCES test_sweep.cpp LIBS tridem_app)
+tridem_add_test(test_apps_sweep SOURCES test_sweep.cpp test_sweep_cases.cpp test_sweep_measures.cpp LIBS tridem_app)
 tridem_add_test(test_apps_measures SOURCES test_measures.cpp LIBS tridem_app)  # helper "measures"
 find_package(MPI COMPONENTS CXX QUIET)
 if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
