@@ -3,6 +3,32 @@ CLI11 ${CLI11_VERSION}, toml++ ${tomlplusplus_VERSION}, nlohmann-json ${nlohmann
 OpenMP ${OpenMP_CXX_VERSION}, ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.hpp @ONLY)
 
+# The commit of the source tree, read at configure time (the report shows it); "unknown" without
+# git or outside a work tree. HEAD and the branch's ref are configure dependencies, so a commit or
+# a checkout re-runs this before the next build. "-dirty" says the tree had changes when CMake ran.
+set(TRIDEM_GIT_COMMIT "unknown")
+find_package(Git QUIET)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty --abbrev=12
+                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} RESULT_VARIABLE git_status
+                  OUTPUT_VARIABLE git_describe OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(git_status EQUAL 0 AND NOT git_describe STREQUAL "")
+    set(TRIDEM_GIT_COMMIT ${git_describe})
+    execute_process(COMMAND ${GIT_EXECUTABLE} symbolic-ref -q HEAD
+                    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                    OUTPUT_VARIABLE git_ref OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    foreach(git_file HEAD ${git_ref} packed-refs)
+      execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --path-format=absolute --git-path ${git_file}
+                      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                      OUTPUT_VARIABLE git_path OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+      if(EXISTS "${git_path}")
+        set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${git_path}")
+      endif()
+    endforeach()
+  endif()
+endif()
+configure_file(version_commit.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/version_commit.hpp @ONLY)
+
 # Everything but main(): the CLI, config (toml++), HDF5/CSV I/O and cairo figures. Kept as a library so
 # tests can call the I/O code directly.
 add_library(tridem_app STATIC

@@ -3,7 +3,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -16,6 +15,7 @@
 #include "study/folder.hpp"
 #include "study/runner.hpp"
 #include "version.hpp"
+#include "version_commit.hpp"
 
 namespace tridem::app::report {
 
@@ -75,20 +75,6 @@ std::vector<fs::path> files_with(const fs::path& folder, const std::string& exte
   for (const fs::directory_entry& e : fs::directory_iterator(folder))
     if (e.is_regular_file() && e.path().extension() == extension) out.push_back(e.path());
   std::sort(out.begin(), out.end());
-  return out;
-}
-
-// The short commit of the source tree the executable was built from, "" when unknown.
-std::string git_commit() {
-  const fs::path source = fs::path(TRIDEM_DATA_DIR).parent_path();
-  const std::string cmd =
-      "git -C '" + source.string() + "' describe --always --dirty --abbrev=12 2>/dev/null";
-  std::FILE* p = ::popen(cmd.c_str(), "r");
-  if (p == nullptr) return {};
-  char buf[128] = {};
-  std::string out = std::fgets(buf, sizeof buf, p) != nullptr ? std::string(buf) : std::string();
-  ::pclose(p);
-  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
   return out;
 }
 
@@ -183,9 +169,8 @@ std::string study_report_html(const fs::path& folder, const std::string& field) 
                            : std::string("<p class=\"note\">no case.toml</p>\n"));
   }
 
-  const std::string commit = git_commit();
   h << "<h2>Versions</h2>\n<ul>\n<li>tridem " << escape(kVersion)
-    << "</li>\n<li>git commit: " << escape(commit.empty() ? "unknown" : commit)
+    << "</li>\n<li>git commit: " << escape(kGitCommit)
     << "</li>\n<li>built with: " << escape(kLibraryVersions)
     << "</li>\n<li>HDF5 library at run time: " << escape(h5::library_version()) << "</li>\n</ul>\n";
   h << "<p>" << figures.drawn() << " figures.</p>\n</body>\n</html>\n";
