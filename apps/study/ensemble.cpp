@@ -1,7 +1,7 @@
 #include "study/ensemble.hpp"
 
 #include <algorithm>
-#include <cstdio>
+#include <cmath>
 #include <sstream>
 
 #include "config/dem_params.hpp"
@@ -341,12 +341,9 @@ bool measure(Format f) {
 std::string number_cell(Format format, const Stats& s) {
   if (s.n == 0) return "n/a";
   if ((format == Format::integer || format == Format::setting_integer) &&
-      s.mean == std::floor(s.mean) && std::abs(s.mean) < 9e15) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%lld", static_cast<long long>(s.mean));
-    return buf;
-  }
-  return num(s.mean);
+      s.mean == std::floor(s.mean) && std::abs(s.mean) < 9e15)
+    return fmt::integer(s.mean);
+  return fmt::general(s.mean, 6);
 }
 
 template <class Row>
@@ -414,13 +411,6 @@ Stats stats_of(std::span<const double> values) {
     if (std::isfinite(v)) ss += (v - s.mean) * (v - s.mean);
   s.sd = std::sqrt(ss / (s.n - 1));
   return s;
-}
-
-std::string num(double v, int digits) {
-  if (!std::isfinite(v)) return "n/a";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
 }
 
 std::string csv_field(const std::string& s) {
@@ -503,7 +493,7 @@ std::string ensemble_csv(const std::vector<Column<Row>>& columns,
     for (const auto& c : columns)
       if (measure(c.format)) {
         const Stats s = column_stats(c, rows);
-        line += "," + num(s.sd) + "," + std::to_string(s.n);
+        line += "," + fmt::general(s.sd, 6) + "," + std::to_string(s.n);
       }
     out << line << '\n';
   }

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "common/format.hpp"
 #include "study/measure.hpp"
 
 namespace tridem::app::study {
@@ -68,8 +69,11 @@ const VelocityWindowFit* first_window(const CaseMeasures& m);
 std::string fit_sense(const VelocityWindowFit& v);
 std::string dem_sense(const VelocityWindowFit& v);
 
-// CSV numbers: 6 significant digits, "n/a" for NaN (never an invented value).
-std::string num(double v, int digits = 6);
+// CSV numbers: 6 significant digits, "n/a" for NaN (never an invented value). The study's code
+// calls fmt::general itself; this name stays for apps/plot/study_figures.cpp.
+inline std::string num(double v, int digits = 6) {
+  return fmt::general(v, digits);
+}
 std::string csv_field(const std::string& s);
 
 // CSV of ensemble rows: each group (the rows of the packings of one output row) is written as the

@@ -1,10 +1,11 @@
 #include "study/tables.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <functional>
 #include <map>
 #include <sstream>
+
+#include "common/format.hpp"
 
 namespace tridem::app::study {
 
@@ -16,20 +17,6 @@ constexpr const char* kFirstStatementColumn =
 
 using Get = std::function<double(const CaseMeasures&)>;
 
-// Markdown numbers: fixed decimals.
-std::string fixed(double v, int decimals) {
-  if (!std::isfinite(v)) return "n/a";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
-
-std::string pm(double v, double sigma, int decimals) {
-  if (!std::isfinite(v)) return "n/a";
-  if (!std::isfinite(sigma)) return fixed(v, decimals);
-  return fixed(v, decimals) + " ± " + fixed(sigma, decimals);
-}
-
 Stats stats(const CaseEnsemble& e, const Get& get) {
   std::vector<double> v;
   for (const CaseMeasures& m : e.runs) v.push_back(get(m));
@@ -40,10 +27,10 @@ Stats stats(const CaseEnsemble& e, const Get& get) {
 // single-run tables always showed; with several, mean ± sd (n) over the runs that measured it.
 std::string ens(const CaseEnsemble& e, const Get& get, int decimals, const Get& sigma = {}) {
   if (e.runs.size() == 1)
-    return pm(get(e.runs.front()), sigma ? sigma(e.runs.front()) : NAN, decimals);
+    return fmt::plus_minus(get(e.runs.front()), sigma ? sigma(e.runs.front()) : NAN, decimals);
   const Stats s = stats(e, get);
   if (s.n == 0) return "n/a";
-  return pm(s.mean, s.sd, decimals) + " (" + std::to_string(s.n) + ")";
+  return fmt::plus_minus(s.mean, s.sd, decimals) + " (" + std::to_string(s.n) + ")";
 }
 
 // A text cell: the runs' texts when they agree, else joined by '/'.
@@ -67,7 +54,7 @@ bool any_finite(const CaseEnsemble& e, const Get& get) {
 std::string range_text(const FitRecord& f) {
   const auto [lo, hi] = ps_profile_range(f);
   if (!std::isfinite(lo)) return "n/a";
-  return fixed(lo, 1) + "-" + fixed(hi, 1);
+  return fmt::fixed(lo, 1) + "-" + fmt::fixed(hi, 1);
 }
 
 Get fit_value(FitRecord CaseMeasures::*record, fit::Param p) {
@@ -88,13 +75,6 @@ std::string pair_cell(const CaseEnsemble& e, const Get& x, const Get& y, int dec
                       const Get& sx = {}, const Get& sy = {}) {
   if (!any_finite(e, x)) return "n/a";
   return ens(e, x, decimals, sx) + ", " + ens(e, y, decimals, sy);
-}
-
-std::string significant(double v) {
-  if (!std::isfinite(v)) return "n/a";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
 }
 
 }  // namespace
@@ -146,8 +126,9 @@ std::string table_markdown(const std::vector<CaseEnsemble>& cases) {
   for (const CaseEnsemble& e : cases) {
     if (e.runs.empty()) continue;
     const M& first = e.runs.front();
-    out << "| " << e.name << " | " << num(first.breaking_strain) << " | " << num(first.dip_deg)
-        << " | " << ens(e, fit_value(&M::fit, fit::kPs), 2, fit_sigma(&M::fit, fit::kPs)) << " | "
+    out << "| " << e.name << " | " << fmt::general(first.breaking_strain, 6) << " | "
+        << fmt::general(first.dip_deg, 6) << " | "
+        << ens(e, fit_value(&M::fit, fit::kPs), 2, fit_sigma(&M::fit, fit::kPs)) << " | "
         << ens(e, fit_value(&M::fit, fit::kApex), 1, fit_sigma(&M::fit, fit::kApex)) << " | "
         << pair_cell(e, fit_value(&M::fit, fit::kTipX), fit_value(&M::fit, fit::kTipY), 2,
                      fit_sigma(&M::fit, fit::kTipX), fit_sigma(&M::fit, fit::kTipY))
@@ -266,10 +247,11 @@ std::string table_markdown(const std::vector<CaseEnsemble>& cases) {
       if (e.runs.empty()) continue;
       const Stats s = stats(e, columns[k].number);
       out << ' '
-          << (e.runs.size() == 1 ? significant(s.mean)
-              : s.n == 0         ? std::string("n/a")
-                         : significant(s.mean) + (s.n >= 2 ? " ± " + significant(s.sd) : "") +
-                               " (" + std::to_string(s.n) + ")")
+          << (e.runs.size() == 1 ? fmt::general(s.mean, 3)
+              : s.n == 0
+                  ? std::string("n/a")
+                  : fmt::general(s.mean, 3) + (s.n >= 2 ? " ± " + fmt::general(s.sd, 3) : "") +
+                        " (" + std::to_string(s.n) + ")")
           << " |";
     }
     out << '\n';
