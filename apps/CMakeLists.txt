@@ -29,6 +29,11 @@ if(GIT_FOUND)
 endif()
 configure_file(version_commit.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/version_commit.hpp @ONLY)
 
+# The statements' statistics and rules (apps/study/verdicts): plain values in, a result model out;
+# no file, stream or HDF5, so its tests feed it numbers alone.
+add_library(tridem_verdicts STATIC study/verdicts/stats.cpp study/verdicts/rules.cpp study/verdicts/model.cpp)
+target_include_directories(tridem_verdicts PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
 # Everything but main(): the CLI, config (toml++), HDF5/CSV I/O and cairo figures. Kept as a library so
 # tests can call the I/O code directly.
 add_library(tridem_app STATIC
@@ -39,15 +44,17 @@ add_library(tridem_app STATIC
   io/hdf5.cpp io/csv.cpp io/run_file.cpp io/run_recorder.cpp io/assembly_cache.cpp io/fit_record.cpp
   io/fit_input.cpp io/lammps_model.cpp io/lammps_dumps.cpp
   plot/canvas.cpp plot/trishear_figure.cpp plot/dem_frame.cpp plot/fit_figures.cpp plot/study_figures.cpp plot/chart.cpp plot/calibration_figure.cpp
-  study/cases.cpp study/measure.cpp study/ensemble.cpp study/tables.cpp study/statements.cpp study/runner.cpp
+  study/cases.cpp study/measure.cpp study/ensemble.cpp study/tables.cpp study/runner.cpp
   study/folder.cpp study/mpi.cpp
+  study/statements/declarations.cpp study/statements/selection.cpp study/statements/evaluate.cpp
+  study/statements/text.cpp study/statements/markdown.cpp study/statements/csv.cpp
   report/html.cpp report/study_report.cpp
 )
 # Shipped data (cached assemblies, scenarios) in the source tree.
 target_compile_definitions(tridem_app PRIVATE TRIDEM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_include_directories(tridem_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(tridem_app PUBLIC
-  tridem_trishear tridem_dem tridem_fit
+  tridem_verdicts tridem_trishear tridem_dem tridem_fit
   CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json hdf5::hdf5 PkgConfig::CAIRO OpenMP::OpenMP_CXX)
 
 # `tridem sweep` over MPI ranks is optional (helper "sweep"): without MPI the sweep runs locally.

@@ -398,21 +398,6 @@ std::string dem_sense(const VelocityWindowFit& v) {
   return v.dem_hw_boundary_antithetic ? "antithetic" : "synthetic";
 }
 
-Stats stats_of(std::span<const double> values) {
-  Stats s;
-  double sum = 0;
-  for (double v : values)
-    if (std::isfinite(v)) sum += v, ++s.n;
-  if (s.n == 0) return s;
-  s.mean = sum / s.n;
-  if (s.n < 2) return s;
-  double ss = 0;
-  for (double v : values)
-    if (std::isfinite(v)) ss += (v - s.mean) * (v - s.mean);
-  s.sd = std::sqrt(ss / (s.n - 1));
-  return s;
-}
-
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
   std::string out = "\"";

@@ -11,15 +11,13 @@
 
 #include "common/format.hpp"
 #include "study/measure.hpp"
+#include "study/verdicts/stats.hpp"
 
 namespace tridem::app::study {
 
-// Mean, sample standard deviation (n - 1; NaN for n < 2) and count of the finite values.
-struct Stats {
-  double mean = NAN, sd = NAN;
-  int n = 0;
-};
-Stats stats_of(std::span<const double> values);
+// Mean, sample standard deviation and count of the finite values (apps/study/verdicts).
+using verdicts::Stats;
+using verdicts::stats_of;
 
 // One case's finished runs, in packing order (name = the case).
 struct CaseEnsemble {

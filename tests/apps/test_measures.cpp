@@ -420,34 +420,6 @@ TEST_CASE("ensemble statistics and columns: mean, sample sd, n over finite value
   CHECK(field("packings") == "2");
 }
 
-TEST_CASE("statement rules: thresholds by two standard errors, the trend rule, n = 1 undetermined",
-          "[sweep][statements]") {
-  using namespace tridem::app::study;
-  const Stats tight{25.0, 1.0, 4};  // SE 0.5
-  CHECK(within(tight, 20, 30) == Verdict::agrees);
-  CHECK(within(tight, 25.5, 30) == Verdict::undetermined);  // 24 ... 26 straddles the band's edge
-  CHECK(within(tight, 27.5, 30) == Verdict::differs);
-  CHECK(above(tight, 23.9) == Verdict::agrees);
-  CHECK(above(tight, 24.5) == Verdict::undetermined);
-  CHECK(above(tight, 26.1) == Verdict::differs);
-  CHECK(below(tight, 26.1) == Verdict::agrees);
-  CHECK(below(tight, 23.9) == Verdict::differs);
-  CHECK(above(Stats{25.0, NAN, 1}, 0) == Verdict::undetermined);  // one packing: no scatter
-  CHECK(above(Stats{25.0, 0.0, 3}, 24.99) == Verdict::agrees);    // identical packings: no margin
-  // Trend: margin 2 sqrt(1/4 + 1/4) = 1.41 per pair.
-  const std::vector<Stats> rising = {{1, 1, 4}, {3, 1, 4}, {5, 1, 4}};
-  CHECK(trend(rising, true) == Verdict::agrees);
-  CHECK(trend(rising, false) == Verdict::differs);
-  std::vector<int> open;
-  const std::vector<Stats> mixed = {{1, 1, 4}, {2, 1, 4}, {5, 1, 4}};  // first pair not separated
-  CHECK(trend(mixed, true, &open) == Verdict::agrees);                 // the extremes decide
-  CHECK(open == std::vector<int>{0});
-  const std::vector<Stats> flat = {{1, 1, 4}, {5, 1, 4}, {1.5, 1, 4}};
-  CHECK(trend(flat, true) == Verdict::undetermined);
-  CHECK(trend({{1, NAN, 1}, {9, NAN, 1}}, true) == Verdict::undetermined);
-  CHECK(trend({{1, 1, 4}}, true) == Verdict::undetermined);
-}
-
 TEST_CASE("statements.md: every statement S1-S35 is a row, its verdict following the ensembles",
           "[sweep][statements]") {
   using namespace tridem::app::study;
