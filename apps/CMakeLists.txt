@@ -48,7 +48,7 @@ add_library(tridem_app STATIC
   study/folder.cpp study/mpi.cpp
   study/statements/declarations.cpp study/statements/selection.cpp study/statements/evaluate.cpp
   study/statements/text.cpp study/statements/markdown.cpp study/statements/csv.cpp
-  report/html.cpp report/study_report.cpp
+  report/html.cpp report/statements_html.cpp report/study_report.cpp
 )
 # Shipped data (cached assemblies, scenarios) in the source tree.
 target_compile_definitions(tridem_app PRIVATE TRIDEM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

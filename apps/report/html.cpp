@@ -56,7 +56,8 @@ bool is_separator(const std::string& line) {
   return true;
 }
 
-// **bold** and `code` inside escaped text.
+}  // namespace
+
 std::string inline_html(const std::string& text) {
   std::string out;
   bool bold = false, code = false;
@@ -76,8 +77,6 @@ std::string inline_html(const std::string& text) {
   if (bold) out += "</strong>";
   return out;
 }
-
-}  // namespace
 
 std::string escape(const std::string& text) {
   std::string out;

@@ -10,6 +10,10 @@ namespace tridem::app::report {
 // Text with &, <, >, " escaped.
 std::string escape(const std::string& text);
 
+// Text escaped, with **bold** and `code` spans as <strong> and <code> (the only markup of the
+// study's prose and cells).
+std::string inline_html(const std::string& text);
+
 // A markdown pipe table: a header row, a separator row (|---|), body rows. Cells are trimmed,
 // "\|" is a literal bar; rows shorter than the header are padded with empty cells.
 struct PipeTable {

@@ -9,11 +9,12 @@
 
 #include "common/errors.hpp"
 #include "io/hdf5.hpp"
-#include "io/run_file.hpp"
 #include "plot/study_figures.hpp"
 #include "report/html.hpp"
+#include "report/statements_html.hpp"
 #include "study/folder.hpp"
 #include "study/runner.hpp"
+#include "study/statements/evaluate.hpp"
 #include "version.hpp"
 #include "version_commit.hpp"
 
@@ -99,14 +100,15 @@ std::string study_report_html(const fs::path& folder, const std::string& field) 
   if (cases.empty())
     throw input_error(field, folder.string(),
                       "holds no case (no cases.csv, no case directory with a case.toml)");
-  // Every complete run file is read once here, so that a damaged one fails the report (exit 2)
-  // instead of turning into a note.
   std::vector<bool> complete;
-  for (const std::string& name : cases) {
-    const fs::path run = folder / name / "run.h5";
-    complete.push_back(study::run_file_complete(run));
-    if (complete.back()) (void)read_run_file(run, "case " + name);
-  }
+  for (const std::string& name : cases)
+    complete.push_back(study::run_file_complete(folder / name / "run.h5"));
+  // The statements' model, from the measures of every complete run file as the sweep takes them
+  // (seeds grouped as packings; the default measure options). Each run file is read here, so a
+  // damaged one fails the report (exit 2) instead of turning into a note.
+  std::vector<study::CaseEnsemble> ensembles = study::measure_ensembles(
+      folder, study::group_seeds(folder, study::folder_case_runs(folder)), study::MeasureOptions{});
+  std::erase_if(ensembles, [](const study::CaseEnsemble& e) { return e.runs.empty(); });
 
   Figures figures;
   std::ostringstream h;
@@ -129,11 +131,7 @@ std::string study_report_html(const fs::path& folder, const std::string& field) 
     h << "<details><summary>" << escape(csv.filename().string()) << "</summary>\n"
       << table_html(parse_csv(read_text(csv))) << "</details>\n";
 
-  h << "<h2>Statements</h2>\n";
-  const fs::path statements = folder / "statements.md";
-  h << (fs::exists(statements)
-            ? markdown_html(read_text(statements), 2)
-            : std::string("<p class=\"note\">no statements.md in the folder</p>\n"));
+  h << "<h2>Statements</h2>\n" << statements_html(study::evaluate_statements(ensembles), 2);
 
   h << "<h2>Figures</h2>\n";
   h << figures.draw(StudyPlotOptions{}, folder,

@@ -1,6 +1,7 @@
 // The statements as data (apps/study/statements): every column a declaration names is a column of
 // table.csv (frames.csv for a selection of stored frames), the declarations are complete, and one
-// result model renders as statements.md and statements.csv.
+// result model renders as statements.md, statements.csv and the report's HTML (cells of several
+// lines as real <br> elements, never escaped markup).
 #include <catch2/catch.hpp>
 
 #include <set>
@@ -8,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "report/statements_html.hpp"
 #include "study/statements.hpp"
 #include "study/statements/declarations.hpp"
 #include "study/statements/selection.hpp"
@@ -210,4 +212,50 @@ TEST_CASE("statements: normal faults and layered covers in the model", "[stateme
   const std::string csv = statements_csv(model);
   CHECK(csv.find("\nL1,") != std::string::npos);
   CHECK(csv.find(",normal faults: strength series (dip 60),") != std::string::npos);
+}
+
+TEST_CASE("report: the statements' HTML holds real line breaks, no markup as text",
+          "[statements][report]") {
+  const verdicts::StatementsModel model = evaluate_statements(paper_models());
+  const std::string md = statements_markdown(model);
+  const std::string html = tridem::app::report::statements_html(model, 2);
+  CHECK(html.rfind("<h3>The paper's statements against this study</h3>\n", 0) == 0);
+  // S4's numbers cell: its check, then each reported column on a line of its own.
+  const auto s4 = html.find("<tr id=\"S4\" data-figure=\"4d\">");
+  REQUIRE(s4 != std::string::npos);
+  const std::string row = html.substr(s4, html.find("</tr>", s4) - s4);
+  CHECK(row.find("<td><code>forelimb_dip_deg</code>: standard: 25 ± 0.5 (3)<br>also "
+                 "<code>surface_chord_dip_deg</code>: standard: n/a<br>") != std::string::npos);
+  CHECK(row.find("<td class=\"agrees\">agrees</td>") != std::string::npos);
+  // Every line break of the markdown cells is a <br> element; none is text.
+  CHECK(html.find("&lt;br") == std::string::npos);
+  CHECK(html.find('`') == std::string::npos);
+  std::size_t breaks = 0, md_breaks = 0;
+  for (auto at = html.find("<br>"); at != std::string::npos; at = html.find("<br>", at + 1))
+    ++breaks;
+  for (auto at = md.find("<br>"); at != std::string::npos; at = md.find("<br>", at + 1))
+    ++md_breaks;
+  CHECK(md_breaks > 50);
+  CHECK(breaks == md_breaks);
+  // Text that reads as markup is escaped: the rule "< 1 (2 SE)", "&".
+  CHECK(html.find("<code>anticline_thickness_ratio</code> &lt; 1 (2 SE)") != std::string::npos);
+  CHECK(html.find("Finch, Hardy &amp; Gawthorpe (2003)") != std::string::npos);
+  for (int k = 1; k <= 35; ++k)
+    CHECK(html.find("<tr id=\"S" + std::to_string(k) + "\"") != std::string::npos);
+  const verdicts::Tally t = verdicts::tally(model.sections.front().statements);
+  CHECK(html.find("<p>" + std::to_string(t.agree) + " agree, " + std::to_string(t.differ) +
+                  " differ, ") != std::string::npos);
+}
+
+TEST_CASE("report: normal-fault and layered rows in the statements' HTML", "[statements][report]") {
+  const std::string html =
+      tridem::app::report::statements_html(evaluate_statements(mixed_study()), 2);
+  CHECK(html.find("<h4>Normal-fault cases</h4>") != std::string::npos);
+  CHECK(html.find("<tr id=\"normal-S4\" data-figure=\"4d\">") != std::string::npos);
+  CHECK(html.find("<td class=\"na\">not applicable (normal fault)</td>") != std::string::npos);
+  CHECK(html.find("<h4>Beyond the paper: layered covers and growth strata</h4>") !=
+        std::string::npos);
+  CHECK(html.find("<tr id=\"L1-layered\">") != std::string::npos);
+  CHECK(html.find("homogeneous -&gt; layered") != std::string::npos);
+  CHECK(html.find("&lt;br") == std::string::npos);
 }

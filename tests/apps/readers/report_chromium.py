@@ -1,6 +1,7 @@
 """`tridem report` opened in headless Chromium: the page is self-contained (no reference outside
-it), every figure renders as an SVG of real size, and the browser logs no console message; the
-screenshot (OUT_DIR/report.png) is kept for a person to look at.
+it), every figure renders as an SVG of real size, no markup reads as text (an escaped <br>, a
+`code` span left in backticks, an entity escaped twice), and the browser logs no console message;
+the screenshot (OUT_DIR/report.png) is kept for a person to look at.
 
     /usr/bin/python3 report_chromium.py TRIDEM STUDY_FOLDER OUT_DIR
 Exit 77 (ctest: skipped) when chromium is missing.
@@ -39,6 +40,12 @@ if figures < 3:  # the study's p/s figure, and each case's frames figure at leas
 for section in ("Tables", "Statements", "Figures", "Configs", "Versions"):
     if f"<h2>{section}</h2>" not in page:
         failures.append(f"no {section} section")
+# Markup escaped into the page shows as text ("&lt;br&gt;" reads "<br>" in the browser).
+escaped = re.findall(r"&lt;/?[A-Za-z][^&\n]{0,40}&gt;", page)
+if escaped:
+    failures.append(f"{len(escaped)} escaped tags in the page, e.g. {escaped[:3]}")
+if "<tr id=\"S1\"" not in page:
+    failures.append("no statement S1 in the page")
 
 base = [chromium, "--headless", "--no-sandbox", "--disable-gpu", "--enable-logging=stderr", "--v=0",
         "--virtual-time-budget=10000"]
@@ -55,23 +62,30 @@ with open(probe, "w", encoding="utf-8") as f:
     f.write(f"""<!DOCTYPE html><html><body><iframe id="r" src="{os.path.basename(report)}" width="1300" height="2000"></iframe>
 <script>
 window.addEventListener("load", () => {{
-  const svgs = [...document.getElementById("r").contentDocument.querySelectorAll("figure svg")];
+  const doc = document.getElementById("r").contentDocument;
+  const svgs = [...doc.querySelectorAll("figure svg")];
   const drawn = svgs.filter(s => {{ const b = s.getBoundingClientRect(); return b.width > 100 && b.height > 100; }});
+  // The page's text as the reader gets it: markup in it (a tag, a backtick, an entity) was
+  // escaped into the page instead of rendered.
+  const text = doc.body.textContent;
+  const marks = (text.match(/<\/?[A-Za-z][^>]{{0,40}}>|`|&(lt|gt|amp|quot);/g) || []);
   const p = document.createElement("pre");
   p.id = "probe";
-  p.textContent = `svgs=${{svgs.length}} drawn=${{drawn.length}}`;
+  p.textContent = `svgs=${{svgs.length}} drawn=${{drawn.length}} marks=${{marks.length}} ${{JSON.stringify(marks.slice(0, 3))}}`;
   document.body.appendChild(p);
 }});
 </script></body></html>""")
 dom = subprocess.run(base + ["--allow-file-access-from-files", "--dump-dom", "file://" + os.path.abspath(probe)],
                      capture_output=True, text=True, timeout=120)
-found = re.search(r'<pre id="probe">svgs=(\d+) drawn=(\d+)</pre>', dom.stdout)
+found = re.search(r'<pre id="probe">svgs=(\d+) drawn=(\d+) marks=(\d+) (.*)</pre>', dom.stdout)
 if found is None:
     failures.append("the probe page found no figures (Chromium did not load the report)")
 else:
-    svgs, drawn = int(found.group(1)), int(found.group(2))
+    svgs, drawn, marks = int(found.group(1)), int(found.group(2)), int(found.group(3))
     if svgs != figures or drawn != figures:
         failures.append(f"{svgs} figure SVGs in the DOM, {drawn} laid out at > 100 px, expected {figures}")
+    if marks:
+        failures.append(f"{marks} pieces of markup read as text in the rendered page, e.g. {found.group(4)}")
 failures += [f"console (probe): {m}" for m in console_messages(dom.stderr)]
 
 shot = subprocess.run(base + ["--hide-scrollbars", "--window-size=1300,12000", f"--screenshot={screenshot}",
