@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "common/errors.hpp"
+#include "common/format.hpp"
 #include "io/hdf5.hpp"
 #include "io/run_file.hpp"
 #include "study/measure.hpp"
@@ -223,9 +224,9 @@ class Runner {
     out.finished = ok;
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (out.ran_simulate || out.ran_fits > 0 || !ok) {
-      char buf[64];
-      std::snprintf(buf, sizeof buf, " (%.0f s)", out.seconds);
-      say(position, total, c.name, (ok ? std::string("done") : "FAILED: " + out.note) + buf);
+      say(position, total, c.name,
+          (ok ? std::string("done") : "FAILED: " + out.note) + " (" + fmt::fixed(out.seconds, 0) +
+              " s)");
     }
     return out;
   }
