@@ -3,19 +3,20 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <vector>
 
 #include "common/errors.hpp"
 #include "io/hdf5.hpp"
-#include "io/run_file.hpp"
 #include "plot/study_figures.hpp"
 #include "report/html.hpp"
+#include "report/statements_html.hpp"
 #include "study/folder.hpp"
 #include "study/runner.hpp"
+#include "study/statements/evaluate.hpp"
 #include "version.hpp"
+#include "version_commit.hpp"
 
 namespace tridem::app::report {
 
@@ -78,20 +79,6 @@ std::vector<fs::path> files_with(const fs::path& folder, const std::string& exte
   return out;
 }
 
-// The short commit of the source tree the executable was built from, "" when unknown.
-std::string git_commit() {
-  const fs::path source = fs::path(TRIDEM_DATA_DIR).parent_path();
-  const std::string cmd =
-      "git -C '" + source.string() + "' describe --always --dirty --abbrev=12 2>/dev/null";
-  std::FILE* p = ::popen(cmd.c_str(), "r");
-  if (p == nullptr) return {};
-  char buf[128] = {};
-  std::string out = std::fgets(buf, sizeof buf, p) != nullptr ? std::string(buf) : std::string();
-  ::pclose(p);
-  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
-  return out;
-}
-
 constexpr const char* kStyle = R"(
 body { font-family: sans-serif; margin: 1.5em auto; max-width: 1300px; color: #222; line-height: 1.4; }
 h1 { font-size: 1.6em; } h2 { border-bottom: 1px solid #ccc; margin-top: 2em; }
@@ -113,14 +100,15 @@ std::string study_report_html(const fs::path& folder, const std::string& field) 
   if (cases.empty())
     throw input_error(field, folder.string(),
                       "holds no case (no cases.csv, no case directory with a case.toml)");
-  // Every complete run file is read once here, so that a damaged one fails the report (exit 2)
-  // instead of turning into a note.
   std::vector<bool> complete;
-  for (const std::string& name : cases) {
-    const fs::path run = folder / name / "run.h5";
-    complete.push_back(study::run_file_complete(run));
-    if (complete.back()) (void)read_run_file(run, "case " + name);
-  }
+  for (const std::string& name : cases)
+    complete.push_back(study::run_file_complete(folder / name / "run.h5"));
+  // The statements' model, from the measures of every complete run file as the sweep takes them
+  // (seeds grouped as packings; the default measure options). Each run file is read here, so a
+  // damaged one fails the report (exit 2) instead of turning into a note.
+  std::vector<study::CaseEnsemble> ensembles = study::measure_ensembles(
+      folder, study::group_seeds(folder, study::folder_case_runs(folder)), study::MeasureOptions{});
+  std::erase_if(ensembles, [](const study::CaseEnsemble& e) { return e.runs.empty(); });
 
   Figures figures;
   std::ostringstream h;
@@ -143,11 +131,7 @@ std::string study_report_html(const fs::path& folder, const std::string& field) 
     h << "<details><summary>" << escape(csv.filename().string()) << "</summary>\n"
       << table_html(parse_csv(read_text(csv))) << "</details>\n";
 
-  h << "<h2>Statements</h2>\n";
-  const fs::path statements = folder / "statements.md";
-  h << (fs::exists(statements)
-            ? markdown_html(read_text(statements), 2)
-            : std::string("<p class=\"note\">no statements.md in the folder</p>\n"));
+  h << "<h2>Statements</h2>\n" << statements_html(study::evaluate_statements(ensembles), 2);
 
   h << "<h2>Figures</h2>\n";
   h << figures.draw(StudyPlotOptions{}, folder,
@@ -183,9 +167,8 @@ std::string study_report_html(const fs::path& folder, const std::string& field) 
                            : std::string("<p class=\"note\">no case.toml</p>\n"));
   }
 
-  const std::string commit = git_commit();
   h << "<h2>Versions</h2>\n<ul>\n<li>tridem " << escape(kVersion)
-    << "</li>\n<li>git commit: " << escape(commit.empty() ? "unknown" : commit)
+    << "</li>\n<li>git commit: " << escape(kGitCommit)
     << "</li>\n<li>built with: " << escape(kLibraryVersions)
     << "</li>\n<li>HDF5 library at run time: " << escape(h5::library_version()) << "</li>\n</ul>\n";
   h << "<p>" << figures.drawn() << " figures.</p>\n</body>\n</html>\n";
