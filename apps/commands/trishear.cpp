@@ -2,7 +2,6 @@
 // CSV (bed,x0,y0,x,y; with growth beds also growth,deposition_slip) or HDF5, optionally with a
 // figure. Angles in degrees at this interface.
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -16,6 +15,7 @@
 #include "commands/commands.hpp"
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
+#include "common/format.hpp"
 #include "common/limits.hpp"
 #include "config/dem_params.hpp"
 #include "io/csv.hpp"
@@ -56,13 +56,10 @@ struct Model {
   trishear::GrowthStrata growth;  // growth beds: deposited and deformed positions
 };
 
+// The values as a flag list (printf's %g each), as messages and the HDF5 file quote them.
 std::string join(const std::vector<double>& v) {
   std::string s;
-  for (double x : v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", x);
-    s += (s.empty() ? "" : ",") + std::string(buf);
-  }
+  for (double x : v) s += (s.empty() ? "" : ",") + fmt::general(x, 6);
   return s;
 }
 
@@ -231,28 +228,21 @@ OutKind output_kind(const std::string& out) {
   throw input_error("-o", out, "the output must end in .csv, .h5 or .hdf5");
 }
 
-// Shortest text that reads back to the same double (so CSV round trips are exact).
-std::string number(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 // With growth beds two more columns: growth (0 pre-growth, 1 growth) and deposition_slip (empty
 // for a pre-growth bed), so that the file is a `tridem fit --traces` input as it stands.
 void write_csv(const std::filesystem::path& file, const Model& m, bool growth) {
   std::ofstream f(file);
   f << (growth ? "bed,x0,y0,x,y,growth,deposition_slip\n" : "bed,x0,y0,x,y\n");
   for (Eigen::Index i = 0; i < m.in.xy.cols(); ++i)
-    f << m.in.bed[static_cast<std::size_t>(i)] << ',' << number(m.in.xy(0, i)) << ','
-      << number(m.in.xy(1, i)) << ',' << number(m.out(0, i)) << ',' << number(m.out(1, i))
+    f << m.in.bed[static_cast<std::size_t>(i)] << ',' << fmt::shortest(m.in.xy(0, i)) << ','
+      << fmt::shortest(m.in.xy(1, i)) << ',' << fmt::shortest(m.out(0, i)) << ',' << fmt::shortest(m.out(1, i))
       << (growth ? ",0,\n" : "\n");
   const trishear::GrowthStrata& g = m.growth;
   for (Eigen::Index i = 0; i < g.deposited.cols(); ++i) {
     const auto k = static_cast<std::size_t>(i);
-    f << g.bed[k] << ',' << number(g.deposited(0, i)) << ',' << number(g.deposited(1, i)) << ','
-      << number(g.deformed(0, i)) << ',' << number(g.deformed(1, i)) << ",1,"
-      << number(g.deposition_slip[k]) << '\n';
+    f << g.bed[k] << ',' << fmt::shortest(g.deposited(0, i)) << ',' << fmt::shortest(g.deposited(1, i)) << ','
+      << fmt::shortest(g.deformed(0, i)) << ',' << fmt::shortest(g.deformed(1, i)) << ",1,"
+      << fmt::shortest(g.deposition_slip[k]) << '\n';
   }
   f.flush();
   if (!f) throw std::runtime_error("cannot write " + file.string());

@@ -1,7 +1,6 @@
 #include "config/dem_params.hpp"
 
 #include <algorithm>
-#include <array>
 #include <charconv>
 #include <cmath>
 #include <sstream>
@@ -9,6 +8,7 @@
 #include <utility>
 
 #include "common/errors.hpp"
+#include "common/format.hpp"
 
 namespace tridem::app {
 
@@ -108,7 +108,7 @@ std::string toml_value(const Spec& spec, const ParamInput& in) {
     // CLI11 cannot read an empty TOML array back: "none" stands for no windows.
     t << (windows.empty() ? std::string("\"none\"") : list(windows));
   } else if constexpr (std::is_floating_point_v<T>) {
-    t << toml_number(spec.in_degrees() ? in.degrees.at(std::string(spec.key)) : v);
+    t << fmt::shortest(spec.in_degrees() ? in.degrees.at(std::string(spec.key)) : v);
   } else {
     t << v;
   }
@@ -124,12 +124,6 @@ ParamInput::ParamInput(const dem::Params& defaults) : params(defaults) {
         degrees[std::string(spec.key)] = dem::degrees_from_radians(params.*spec.member);
     }
   });
-}
-
-std::string toml_number(double v) {
-  std::array<char, 64> buf{};
-  auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return std::string(buf.data(), end);
 }
 
 std::string toml_quoted(const std::string& text) {
@@ -293,7 +287,7 @@ std::string assembly_key_text(const dem::Params& p) {
       const auto v = p.*spec.member;
       std::ostringstream t;
       if constexpr (std::is_floating_point_v<decltype(v)>)
-        t << name << '=' << toml_number(v);
+        t << name << '=' << fmt::shortest(v);
       else
         t << name << '=' << v;
       entries.emplace_back(spec.assembly_key, t.str());

@@ -64,9 +64,6 @@ std::string sense_name(dem::Sense sense);
 // reverse or normal" (main.cpp's validator convention, kValueTag).
 CLI::Validator sense_names();
 
-// Shortest text that reads back to the same double (std::to_chars round-trip guarantee).
-std::string toml_number(double v);
-
 // A TOML basic string: text in double quotes, with " and backslash escaped.
 std::string toml_quoted(const std::string& text);
 

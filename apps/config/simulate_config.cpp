@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "common/errors.hpp"
+#include "common/format.hpp"
 #include "config/config_file.hpp"
 #include "config/toml_file.hpp"
 
@@ -230,7 +231,7 @@ std::string resolved_config_toml(const SimulateOptions& o, bool physics_only) {
   t += params_toml(o.input, physics_only);
   const dem::Params& p = o.input.params;
   if (p.interface_breaking_strain > 0)
-    t += "interface-breaking-strain = " + toml_number(p.interface_breaking_strain) + '\n';
+    t += "interface-breaking-strain = " + fmt::shortest(p.interface_breaking_strain) + '\n';
   if (!physics_only) {
     t += "checkpoint-every = " + std::to_string(o.checkpoint_every) + '\n';
     t += "progress-every = " + std::to_string(o.progress_every) + '\n';
@@ -238,9 +239,9 @@ std::string resolved_config_toml(const SimulateOptions& o, bool physics_only) {
     t += "output = " + toml_quoted(o.output.string()) + '\n';
   }
   for (const dem::Layer& l : p.layers)
-    t += "\n[[layer]]\nthickness = " + toml_number(l.thickness) +
-         "\nbreaking_strain = " + toml_number(l.breaking_strain) +
-         "\nK = " + toml_number(l.spring_constant) + '\n';
+    t += "\n[[layer]]\nthickness = " + fmt::shortest(l.thickness) +
+         "\nbreaking_strain = " + fmt::shortest(l.breaking_strain) +
+         "\nK = " + fmt::shortest(l.spring_constant) + '\n';
   return t;
 }
 

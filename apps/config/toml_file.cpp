@@ -1,10 +1,9 @@
 #include "config/toml_file.hpp"
 
 #include <algorithm>
-#include <array>
-#include <charconv>
 #include <tuple>
 
+#include "common/format.hpp"
 #include "config/dem_params.hpp"
 
 namespace tridem::app {
@@ -56,11 +55,7 @@ InputError toml_error(const toml::source_region& region, const std::string& fiel
 
 std::string toml_text(const toml::node& node) {
   if (const auto* v = node.as_integer()) return std::to_string(v->get());
-  if (const auto* v = node.as_floating_point()) {
-    std::array<char, 64> buf{};
-    const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v->get());
-    return std::string(buf.data(), res.ptr);
-  }
+  if (const auto* v = node.as_floating_point()) return fmt::shortest(v->get());
   if (const auto* v = node.as_boolean()) return v->get() ? "true" : "false";
   if (const auto* v = node.as_string()) return toml_quoted(v->get());
   if (const auto* a = node.as_array()) {

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <map>
 #include <set>
@@ -10,22 +9,13 @@
 #include <stdexcept>
 
 #include "common/errors.hpp"
+#include "common/format.hpp"
 
 namespace tridem::app {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-// Shortest text that reads back to the same double (every coefficient of the model).
-std::string num(double v) {
-  char buf[32];
-  for (int digits = 15; digits <= 17; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
-}
 
 void write_text(const fs::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
@@ -50,7 +40,7 @@ AtomTypes atom_types(const Eigen::VectorXd& radius, const Eigen::VectorXd& mass)
     if (std::isnan(t.mass[k])) t.mass[k] = mass[i];
     if (t.mass[k] != mass[i])  // LAMMPS's atom_style bond holds one mass per type
       throw input_error("mass", mass[i],
-                        "discs of radius " + num(radius[i]) + " must share one mass");
+                        "discs of radius " + fmt::shortest(radius[i]) + " must share one mass");
     t.type_of_disc.push_back(k + 1);
   }
   return t;
@@ -72,17 +62,17 @@ std::string data_file(const dem::Simulation& sim, const AtomTypes& types,
     << bonds.i.size() << " bonds\n"
     << types.radius.size() << " atom types\n"
     << classes.rest_length.size() << " bond types\n\n"
-    << num(lo_x) << ' ' << num(hi_x) << " xlo xhi\n"
-    << num(lo_y) << ' ' << num(hi_y) << " ylo yhi\n"
+    << fmt::shortest(lo_x) << ' ' << fmt::shortest(hi_x) << " xlo xhi\n"
+    << fmt::shortest(lo_y) << ' ' << fmt::shortest(hi_y) << " ylo yhi\n"
     << "-0.5 0.5 zlo zhi\n\nMasses\n\n";
   for (std::size_t k = 0; k < types.mass.size(); ++k)
-    d << k + 1 << ' ' << num(types.mass[k]) << '\n';
+    d << k + 1 << ' ' << fmt::shortest(types.mass[k]) << '\n';
   // atom-ID molecule-ID atom-type x y z; the molecule ID is the run file's kind (0 free, 1 welded
   // footwall, 2 welded hanging wall), the atom ID the tridem id + 1.
   d << "\nAtoms # bond\n\n";
   for (Eigen::Index i = 0; i < x.cols(); ++i)
     d << i + 1 << ' ' << static_cast<int>(kind[i]) << ' ' << types.type_of_disc[i] << ' '
-      << num(x(0, i)) << ' ' << num(x(1, i)) << " 0\n";
+      << fmt::shortest(x(0, i)) << ' ' << fmt::shortest(x(1, i)) << " 0\n";
   d << "\nBonds\n\n";
   for (std::size_t b = 0; b < bonds.i.size(); ++b)
     d << b + 1 << ' ' << classes.type_of_bond[b] << ' ' << bonds.i[b] + 1 << ' ' << bonds.j[b] + 1
@@ -99,17 +89,17 @@ std::string table_name(int a, int b) {
 
 std::string contact_table(const AtomTypes& types, double K) {
   std::ostringstream t;
-  t << "# tridem export lammps: contact law K (d - r), d = r_i + r_j, K = " << num(K) << "\n";
+  t << "# tridem export lammps: contact law K (d - r), d = r_i + r_j, K = " << fmt::shortest(K) << "\n";
   for (std::size_t a = 0; a < types.radius.size(); ++a)
     for (std::size_t b = a; b < types.radius.size(); ++b) {
       const double d = types.radius[a] + types.radius[b];
       t << '\n'
         << table_name(static_cast<int>(a + 1), static_cast<int>(b + 1)) << "\nN " << kTablePoints
-        << " R " << num(0.3 * d) << ' ' << num(d) << "\n\n";
+        << " R " << fmt::shortest(0.3 * d) << ' ' << fmt::shortest(d) << "\n\n";
       for (int k = 0; k < kTablePoints; ++k) {
         const double r = k == kTablePoints - 1 ? d : 0.3 * d + 0.7 * d * k / (kTablePoints - 1);
-        t << k + 1 << ' ' << num(r) << ' ' << num(0.5 * K * (d - r) * (d - r)) << ' '
-          << num(K * (d - r)) << '\n';
+        t << k + 1 << ' ' << fmt::shortest(r) << ' ' << fmt::shortest(0.5 * K * (d - r) * (d - r)) << ' '
+          << fmt::shortest(K * (d - r)) << '\n';
       }
     }
   return t.str();
@@ -137,15 +127,15 @@ std::string input_file(const dem::Simulation& sim, const AtomTypes& types,
     for (std::size_t b = a; b < types.radius.size(); ++b)
       in << "pair_coeff " << a + 1 << ' ' << b + 1 << " contact.table "
          << table_name(static_cast<int>(a + 1), static_cast<int>(b + 1)) << ' '
-         << num(types.radius[a] + types.radius[b]) << '\n';
+         << fmt::shortest(types.radius[a] + types.radius[b]) << '\n';
   in << "\n# bonds: E = (K/2) (r - R)^2, F = K (R - r) (eq. 1; LAMMPS's coefficient is K/2), one "
         "type per\n"
         "# rest-length class (largest rest-length error "
-     << num(classes.max_relative_error) << " of R)\nbond_style harmonic\n";
+     << fmt::shortest(classes.max_relative_error) << " of R)\nbond_style harmonic\n";
   for (std::size_t k = 0; k < classes.rest_length.size(); ++k)
-    in << "bond_coeff " << k + 1 << ' ' << num(0.5 * p.spring_constant) << ' '
-       << num(classes.rest_length[k]) << '\n';
-  in << "\nneighbor " << num(p.skin)
+    in << "bond_coeff " << k + 1 << ' ' << fmt::shortest(0.5 * p.spring_constant) << ' '
+       << fmt::shortest(classes.rest_length[k]) << '\n';
+  in << "\nneighbor " << fmt::shortest(p.skin)
      << " bin\nneigh_modify every 1 delay 0 check yes\n"
         "comm_modify cutoff 6.5                # ghosts out to 1-4 bond partners (fix "
         "bond/break)\n\n"
@@ -155,36 +145,36 @@ std::string input_file(const dem::Simulation& sim, const AtomTypes& types,
        << " intersect free radius" << k + 1 << '\n';
   in << "\n# eq. 3: F = pair forces - nu v + m g; velocity Verlet (eq. 4) for the free discs\n"
         "fix integrate free nve\n"
-     << "fix damping free viscous " << num(p.viscosity) << '\n'
-     << "fix weight free gravity " << num(p.gravity) << " vector 0 -1 0\n"
+     << "fix damping free viscous " << fmt::shortest(p.viscosity) << '\n'
+     << "fix weight free gravity " << fmt::shortest(p.gravity) << " vector 0 -1 0\n"
      << "# welded discs: the hanging wall moves up-dip at the slip rate, the footwall stays (not "
         "integrated)\n"
-     << "fix hanging_wall hanging_wall move linear " << num(speed * c) << ' ' << num(speed * s)
+     << "fix hanging_wall hanging_wall move linear " << fmt::shortest(speed * c) << ' ' << fmt::shortest(speed * s)
      << " 0\n"
      << "fix plane all enforce2d\n\n"
      << "# the hanging-wall block (its top and its fault face, moving with it) repels free discs "
         "as a\n"
         "# contact with R = r_i: F = K (r_i - d), d the distance to the block (tridem's basement "
         "wall)\n"
-     << "variable hw_dx equal step*" << num(p.slip_per_step * c) << '\n'
-     << "variable hw_dy equal step*" << num(p.slip_per_step * s) << '\n'
-     << "region hw_top plane 0 " << num(g.basement_top_y)
+     << "variable hw_dx equal step*" << fmt::shortest(p.slip_per_step * c) << '\n'
+     << "variable hw_dy equal step*" << fmt::shortest(p.slip_per_step * s) << '\n'
+     << "region hw_top plane 0 " << fmt::shortest(g.basement_top_y)
      << " 0 0 1 0 move v_hw_dx v_hw_dy NULL units box\n"
-     << "region hw_face plane " << num(g.tip_x) << ' ' << num(g.tip_y) << " 0 " << num(s) << ' '
-     << num(-c) << " 0 move v_hw_dx v_hw_dy NULL units box\n"
+     << "region hw_face plane " << fmt::shortest(g.tip_x) << ' ' << fmt::shortest(g.tip_y) << " 0 " << fmt::shortest(s) << ' '
+     << fmt::shortest(-c) << " 0 move v_hw_dx v_hw_dy NULL units box\n"
      << "region outside_hanging_wall union 2 hw_top hw_face\n";
   for (std::size_t k = 0; k < types.radius.size(); ++k)
     in << "fix wall" << k + 1 << " free" << k + 1 << " wall/region outside_hanging_wall harmonic "
-       << num(0.5 * p.spring_constant) << " 1.0 " << num(types.radius[k]) << '\n';
+       << fmt::shortest(0.5 * p.spring_constant) << " 1.0 " << fmt::shortest(types.radius[k]) << '\n';
   in << "\n# bonds break for good when r > (1 + eps_b) R (eq. 1), eps_b = "
-     << num(p.breaking_strain)
+     << fmt::shortest(p.breaking_strain)
      << "; types whose R is a contact sum every step,\n# the others every " << o.grouped_check_every
      << " steps\n";
   for (std::size_t k = 0; k < classes.rest_length.size(); ++k)
     in << "fix break" << k + 1 << " all bond/break "
        << (classes.anchored[k] ? 1 : o.grouped_check_every) << ' ' << k + 1 << ' '
-       << num((1 + p.breaking_strain) * classes.rest_length[k]) << '\n';
-  in << "\ntimestep " << num(p.dt)
+       << fmt::shortest((1 + p.breaking_strain) * classes.rest_length[k]) << '\n';
+  in << "\ntimestep " << fmt::shortest(p.dt)
      << "\nthermo 10000\nthermo_style custom step atoms bonds ke pe cpu\nthermo_modify flush yes\n"
         "compute bond_list all property/local batom1 batom2 btype\n"
         "shell mkdir dumps\n"

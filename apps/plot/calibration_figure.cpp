@@ -2,8 +2,6 @@
 // against a swept key's value, drawn as plot/chart x-y panels.
 #include "plot/calibration_figure.hpp"
 
-#include <cairo.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -27,6 +25,7 @@ using plot::ChartFrame;
 using plot::Color;
 using plot::LegendItem;
 using plot::Marker;
+using plot::Page;
 using plot::Series;
 using plot::SeriesStyle;
 
@@ -263,7 +262,7 @@ void plot_calibration(const Calibration& c, const std::string& input, const fs::
   const auto legend_rows =
       static_cast<double>((legend.size() + legend_columns - 1) / legend_columns);
   const double height = legend_top + legend_rows * 12 + 6;
-  plot::write_chart(output, width, height, [&](cairo_t* cr) {
+  plot::write_chart(output, width, height, [&](Page& page) {
     for (std::size_t p = 0; p < panels.size(); ++p) {
       const CalibrationPanel& panel = panels[p];
       // One Series per (column, series value); m-th of them offset (m - (count - 1) / 2) x 4.5 pt.
@@ -302,22 +301,18 @@ void plot_calibration(const Calibration& c, const std::string& input, const fs::
       const double left = ml + static_cast<double>(p % columns) * (pw + col_gap);
       const double top = mt + static_cast<double>(p / columns) * (ph + row_gap);
       const ChartFrame f{left, top, pw, ph, x_min, x_max, y_min, y_max, log_x};
-      cairo_save(cr);
-      cairo_rectangle(cr, left, top, pw, ph);
-      cairo_clip(cr);
-      if (std::isfinite(panel.band_lo)) {
-        set_colour(cr, kTargetBand);
-        cairo_rectangle(cr, left, f.Y(panel.band_hi), pw, f.Y(panel.band_lo) - f.Y(panel.band_hi));
-        cairo_fill(cr);
+      {
+        const Page::Clip clip = page.clip(f.area());
+        if (std::isfinite(panel.band_lo))
+          plot::draw_band(page, f, panel.band_lo, panel.band_hi, kTargetBand);
+        if (std::isfinite(panel.target)) plot::draw_target_line(page, f, panel.target, kTargetLine);
+        for (const auto& [series, style] : drawn) draw_series(page, f, series, style);
       }
-      if (std::isfinite(panel.target)) plot::draw_target_line(cr, f, panel.target, kTargetLine);
-      for (const auto& [series, style] : drawn) draw_series(cr, f, series, style);
-      cairo_restore(cr);
-      draw_frame(cr, f, panel.title, x_label, panel.y_label);
+      draw_frame(page, f, panel.title, x_label, panel.y_label);
     }
     const double column_width = (width - ml - mr) / static_cast<double>(legend_columns);
     for (std::size_t i = 0; i < legend.size(); ++i)
-      plot::draw_legend_item(cr, ml + static_cast<double>(i % legend_columns) * column_width,
+      plot::draw_legend_item(page, ml + static_cast<double>(i % legend_columns) * column_width,
                              legend_top + static_cast<double>(i / legend_columns) * 12, legend[i]);
   });
 }

@@ -1,13 +1,12 @@
 #pragma once
-// A cairo figure in world (model length) coordinates with equal aspect: one world unit is the
-// same length along x and y, so folds are drawn without vertical exaggeration. The plot area
-// sits inside margins that hold the axes, labels and title. Defaults are sized for a journal
-// column (about 12 cm wide, 7-9 pt text, 0.75 pt lines).
+// A figure in world (model length) coordinates with equal aspect, drawn on a plot::Page
+// (plot/page.hpp): one world unit is the same length along x and y, so folds are drawn without
+// vertical exaggeration. The plot area sits inside margins that hold the axes, labels and title.
+// Defaults are sized for a journal column (about 12 cm wide, 7-9 pt text, 0.75 pt lines).
 //
 // Usage: Canvas c(temp_path, Canvas::format_for(target, "--plot"), box); draw...; c.finish();
 // then commit the AtomicOutput. Nothing is written before finish().
 #include <filesystem>
-#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -15,31 +14,9 @@
 
 #include <Eigen/Core>
 
-struct _cairo;
-struct _cairo_surface;
+#include "plot/page.hpp"
 
 namespace tridem::app::plot {
-
-struct Color {
-  double r = 0, g = 0, b = 0, a = 1;
-};
-
-namespace colors {
-inline constexpr Color black{0, 0, 0, 1};
-inline constexpr Color grey{0.55, 0.55, 0.55, 1};
-inline constexpr Color light_grey{0.82, 0.82, 0.82, 1};
-inline constexpr Color red{0.80, 0.10, 0.10, 1};
-inline constexpr Color blue{0.12, 0.30, 0.70, 1};
-inline constexpr Color orange{0.95, 0.60, 0.15, 1};
-inline constexpr Color sand{0.93, 0.84, 0.60, 1};
-inline constexpr Color green{0.20, 0.55, 0.25, 1};
-}  // namespace colors
-
-struct Stroke {
-  Color color = colors::black;
-  double width_pt = 0.75;
-  std::vector<double> dash_pt = {};  // empty = solid
-};
 
 struct Box {
   double x_min, x_max, y_min, y_max;
@@ -69,20 +46,16 @@ struct Layout {
   double max_plot_height_pt = 900;  // refuse absurd aspect ratios
 };
 
-enum class Format { png, svg, pdf };
-
 class Canvas {
  public:
-  // Format from the extension of `target` (.png, .svg, .pdf, case-insensitive); anything else
-  // is an InputError naming `field`.
-  static Format format_for(const std::filesystem::path& target, const std::string& field);
+  // plot::format_for (page.hpp).
+  static Format format_for(const std::filesystem::path& target, const std::string& field) {
+    return plot::format_for(target, field);
+  }
 
   // Draws `world` (grown by nothing: pick the box you want shown) to `file` in `format`.
   // Throws std::invalid_argument for an empty or non-finite box.
   Canvas(std::filesystem::path file, Format format, const Box& world, const Layout& layout = {});
-  ~Canvas();
-  Canvas(const Canvas&) = delete;
-  Canvas& operator=(const Canvas&) = delete;
 
   // Data (clipped to the plot area). Points are columns of a 2 x N matrix, world units.
   void polyline(const Eigen::Matrix2Xd& points, const Stroke& stroke);
@@ -96,9 +69,10 @@ class Canvas {
   // Arrow from `from` to `to` (world); head length in points.
   void arrow(const Eigen::Vector2d& from, const Eigen::Vector2d& to, const Stroke& stroke,
              double head_pt = 4);
-  // Text at a world point; anchor_x/anchor_y in [0,1] (0 = left/bottom, 0.5 = centre).
-  void text(const Eigen::Vector2d& at, const std::string& label, double size_pt = 0,
-            double anchor_x = 0, double anchor_y = 0, const Color& color = colors::black);
+  // Text at a world point, placed by its ink box (TextAnchor); the layout's font when none.
+  void text(const Eigen::Vector2d& at, const std::string& label,
+            const TextAnchor& anchor = anchors::bottom_left,
+            const std::optional<Font>& font = std::nullopt, const Color& color = colors::black);
 
   // Furniture (not clipped).
   void axes(const std::string& x_label, const std::string& y_label,  // frame, ticks, labels
@@ -128,29 +102,31 @@ class Canvas {
   [[nodiscard]] static double legend_height_below(const std::vector<LegendEntry>& entries,
                                                   double plot_width_pt, const Layout& layout = {});
 
-  // World -> figure points (for tests and custom drawing).
+  // World -> figure points (for tests and custom drawing on page()).
   [[nodiscard]] Eigen::Vector2d to_page(const Eigen::Vector2d& world) const;
-  [[nodiscard]] double page_width_pt() const { return page_w_; }
-  [[nodiscard]] double page_height_pt() const { return page_h_; }
+  [[nodiscard]] double page_width_pt() const { return page_.width_pt(); }
+  [[nodiscard]] double page_height_pt() const { return page_.height_pt(); }
+  // The plot area on the page [points].
+  [[nodiscard]] Rect plot_area() const;
+  [[nodiscard]] Page& page() { return page_; }
 
   // Writes the file; throws std::runtime_error naming the file on failure.
-  void finish();
+  void finish() { page_.finish(); }
 
  private:
-  void begin_clip();
-  void end_clip();
-  void set_stroke(const Stroke& stroke);
-  void path(const Eigen::Matrix2Xd& points, bool close);
+  // The page's size and the scale, from the world box and the layout.
+  struct Fit {
+    double scale = 1;  // points per world unit
+    double plot_h = 0, page_w = 0, page_h = 0;
+  };
+  static Fit fit(const Box& world, const Layout& layout);
+  [[nodiscard]] Path path(const Eigen::Matrix2Xd& points, bool close) const;
+  [[nodiscard]] Font font() const { return Font{layout_.font_pt}; }
 
-  std::filesystem::path file_;
-  Format format_;
   Box world_;
   Layout layout_;
-  double scale_ = 1;  // points per world unit
-  double page_w_ = 0, page_h_ = 0, plot_h_ = 0;
-  _cairo_surface* surface_ = nullptr;
-  _cairo* cr_ = nullptr;
-  bool finished_ = false;
+  Fit fit_;
+  Page page_;
 };
 
 }  // namespace tridem::app::plot

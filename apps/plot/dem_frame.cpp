@@ -3,11 +3,10 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
-#include <sstream>
 
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
+#include "common/format.hpp"
 #include "plot/canvas.hpp"
 
 namespace tridem::app {
@@ -23,13 +22,6 @@ double nice_floor(double v) {
   for (double m : {5.0, 2.0, 1.0})
     if (m * p <= v) return m * p;
   return p;
-}
-
-std::string number(double v) {
-  std::ostringstream s;
-  s.precision(4);
-  s << v;
-  return s.str();
 }
 
 }  // namespace
@@ -87,13 +79,13 @@ std::vector<plot::Canvas::LegendEntry> layer_legend(const RunData& run) {
   if (run.layers.empty()) return {};
   const std::vector<double> s = layer_strengths(run);
   const auto [weak, strong] = std::minmax_element(s.begin(), s.end());
-  char text[2][64];
-  std::snprintf(text[0], sizeof text[0], "weak layer, eps_b %.3g",
-                run.layers[weak - s.begin()].breaking_strain);
-  std::snprintf(text[1], sizeof text[1], "strong layer, eps_b %.3g",
-                run.layers[strong - s.begin()].breaking_strain);
-  return {{text[0], plot::Stroke{}, true, layer_shade(dem_palette::bed_light, *weak)},
-          {text[1], plot::Stroke{}, true, layer_shade(dem_palette::bed_light, *strong)}};
+  const auto eps_b = [&](auto layer) {
+    return fmt::general(run.layers[static_cast<std::size_t>(layer - s.begin())].breaking_strain, 3);
+  };
+  return {{"weak layer, eps_b " + eps_b(weak), plot::Stroke{}, true,
+           layer_shade(dem_palette::bed_light, *weak)},
+          {"strong layer, eps_b " + eps_b(strong), plot::Stroke{}, true,
+           layer_shade(dem_palette::bed_light, *strong)}};
 }
 
 void draw_dem_discs(plot::Canvas& canvas, const RunData& run, const RunFrame& f) {
@@ -180,17 +172,14 @@ void plot_dem_frame(const RunData& run, const DemFramePlot& options,
 
   canvas.axes("x [length units; 1 unit = 250 m]", "y [length units]");
   const double bar_km = nice_floor(run.width * kMetresPerUnit / 1000.0 / 10.0);
-  canvas.scale_bar(bar_km * 1000.0 / kMetresPerUnit, number(bar_km) + " km");
-  std::ostringstream title;
-  title.precision(4);
-  title << "step " << step << "   slip " << f.slip << " units (" << f.slip * kMetresPerUnit / 1000.0
-        << " km)   fault dip " << run.fault_dip_deg << "\u00b0   ";
-  if (run.layers.empty())
-    title << "breaking strain " << run.breaking_strain;
-  else
-    title << run.layers.size() << " layers";
-  title << "   " << f.broken_bonds << " broken bonds (red)";
-  canvas.title(title.str());
+  canvas.scale_bar(bar_km * 1000.0 / kMetresPerUnit, fmt::general(bar_km, 4) + " km");
+  // Numbers to 4 significant digits.
+  canvas.title("step " + std::to_string(step) + "   slip " + fmt::general(f.slip, 4) + " units (" +
+               fmt::general(f.slip * kMetresPerUnit / 1000.0, 4) + " km)   fault dip " +
+               fmt::general(run.fault_dip_deg, 4) + "\u00b0   " +
+               (run.layers.empty() ? "breaking strain " + fmt::general(run.breaking_strain, 4)
+                                   : std::to_string(run.layers.size()) + " layers") +
+               "   " + std::to_string(f.broken_bonds) + " broken bonds (red)");
   canvas.finish();
   out.commit();
 }

@@ -6,12 +6,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <map>
 #include <numbers>
 
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
+#include "common/format.hpp"
 #include "dem/measures.hpp"
 #include "io/fit_input.hpp"
 #include "plot/canvas.hpp"
@@ -44,12 +44,6 @@ constexpr Color kWhite{1, 1, 1, 1};
 trishear::Params<double> params_of(const fit::Vector& v) {
   return {v[fit::kFaultAngle],    v[fit::kApex], v[fit::kPs],
           v[fit::kConcentration], v[fit::kTipX], v[fit::kTipY]};
-}
-
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
 }
 
 // Text sizes and margins scaled from the figure width (as apps/plot/dem_frame does).
@@ -237,16 +231,17 @@ void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms,
     if (!d.note.empty()) {
       const double pad =
           3.0 / ((layout.plot_width_pt) / (box.x_max - box.x_min));  // 3 pt in world units
-      c.text({box.x_min + pad, box.y_max - pad}, d.note, layout.font_pt * 0.9, 0, 1);
+      c.text({box.x_min + pad, box.y_max - pad}, d.note, plot::anchors::top_left,
+             plot::Font{layout.font_pt * 0.9});
     }
 
     c.axes("x [length units; 1 unit = 250 m]", "y [length units]");
     c.scale_bar(1000.0 / kMetresPerUnit, "1 km");
-    std::string title = "best fit: p/s " + fmt("%.2f", best[fit::kPs]) + ", apex " +
-                        fmt("%.1f", best[fit::kApex] * kDegPerRad) + "\u00b0, slip " +
-                        fmt("%.1f", slip) + " (" + fmt("%.2f", slip * kMetresPerUnit / 1000) +
+    std::string title = "best fit: p/s " + fmt::fixed(best[fit::kPs], 2) + ", apex " +
+                        fmt::fixed(best[fit::kApex] * kDegPerRad, 1) + "\u00b0, slip " +
+                        fmt::fixed(slip, 1) + " (" + fmt::fixed(slip * kMetresPerUnit / 1000, 2) +
                         " km)";
-    if (std::isfinite(rms)) title += ", rms " + fmt("%.3f", rms);
+    if (std::isfinite(rms)) title += ", rms " + fmt::fixed(rms, 3);
     c.title(title);
     c.legend(legend, Canvas::Place::below);
     c.finish();
@@ -417,11 +412,9 @@ void plot_run_fit_overlay(const RunData& run, long step, const fit::Vector& best
       d.growth.push_back({s_d, level0 + run.growth_rate * std::abs(s_d)});
     }
   }
-  char note[160];
-  std::snprintf(note, sizeof note,
-                "DEM step %ld, slip %.1f; fault dip %.0f\u00b0, breaking strain %.3g", step,
-                frame->second.slip, run.fault_dip_deg, run.breaking_strain);
-  d.note = note;
+  d.note = "DEM step " + std::to_string(step) + ", slip " + fmt::fixed(frame->second.slip, 1) +
+           "; fault dip " + fmt::fixed(run.fault_dip_deg, 0) + "\u00b0, breaking strain " +
+           fmt::general(run.breaking_strain, 3);
   draw_overlay(d, best, rms, options, output, field);
 }
 
@@ -525,18 +518,18 @@ void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const f
   std::vector<Canvas::LegendEntry> legend;
   if (has_minimum)
     legend.push_back({std::string(map.minimum_converged ? "map minimum" : "map min., unconverged") +
-                          " (p/s " + fmt("%.2f", map.minimum_ps) + ", " +
-                          fmt("%.1f", map.minimum_apex * kDegPerRad) + "\u00b0)",
+                          " (p/s " + fmt::fixed(map.minimum_ps, 2) + ", " +
+                          fmt::fixed(map.minimum_apex * kDegPerRad, 1) + "\u00b0)",
                       {},
                       true,
                       kFault});
   legend.push_back({std::string(has_minimum ? "fit, all data" : "best fit") + " (p/s " +
-                        fmt("%.2f", best[fit::kPs]) + (has_minimum ? ", " : ", apex ") +
-                        fmt("%.1f", best[fit::kApex] * kDegPerRad) + "\u00b0)",
+                        fmt::fixed(best[fit::kPs], 2) + (has_minimum ? ", " : ", apex ") +
+                        fmt::fixed(best[fit::kApex] * kDegPerRad, 1) + "\u00b0)",
                     {},
                     true,
                     best_fit_colour});
-  legend.push_back({"rms = 1.01 x minimum (" + fmt("%.4g", best_rms) + ")", levels[0].second});
+  legend.push_back({"rms = 1.01 x minimum (" + fmt::general(best_rms, 4) + ")", levels[0].second});
   legend.push_back({"rms = 1.05 x minimum", levels[1].second});
   legend.push_back({"rms = 1.2 x minimum", levels[2].second});
   layout.margin_bottom_pt += Canvas::legend_height_below(legend, layout.plot_width_pt, layout);
@@ -580,10 +573,10 @@ void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const f
       for (double m : {1.0, 2.0, 5.0}) {
         const double t = std::log10(m) + e;
         if (t >= lo - 1e-9 && t <= hi + 1e-9)
-          bar.ticks.emplace_back((t - lo) / (hi - lo), fmt("%g", m * std::pow(10.0, e)));
+          bar.ticks.emplace_back((t - lo) / (hi - lo), fmt::general(m * std::pow(10.0, e), 6));
       }
     if (bar.ticks.size() < 2)
-      bar.ticks = {{0.0, fmt("%.3g", std::pow(10.0, lo))}, {1.0, fmt("%.3g", std::pow(10.0, hi))}};
+      bar.ticks = {{0.0, fmt::general(std::pow(10.0, lo), 3)}, {1.0, fmt::general(std::pow(10.0, hi), 3)}};
     bar.label = "rms misfit [length units], log scale";
     c.color_bar(bar);
     c.title("rms misfit" + misfit_map_observations(map) + ", others at the best fit");

@@ -2,8 +2,6 @@
 // scales, no vertical exaggeration); the p/s charts are plot/chart x-y charts.
 #include "plot/study_figures.hpp"
 
-#include <cairo.h>
-
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -12,6 +10,7 @@
 
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
+#include "common/format.hpp"
 #include "dem/observers.hpp"
 #include "io/run_file.hpp"
 #include "plot/calibration_figure.hpp"
@@ -32,6 +31,7 @@ using plot::ChartFrame;
 using plot::Color;
 using plot::LegendItem;
 using plot::Marker;
+using plot::Page;
 using plot::Series;
 using plot::SeriesStyle;
 using plot::Stroke;
@@ -122,19 +122,17 @@ void plot_frames(const RunData& run, const fs::path& output) {
       seg.col(1) = f.position.col(run.bond_j[b]);
       c.polyline(shifted(seg, dy), Stroke{dem_palette::crack, 0.5, {}});
     }
-    char label[160];
-    std::snprintf(label, sizeof label, "(%c) step %ld, slip %.1f (%.2f km), %ld bonds broken",
-                  static_cast<char>('a' + k), f.step, f.slip, f.slip * 0.25, f.broken_bonds);
-    c.text({1.0, dy + height - 0.5}, label, 0, 0, 1);
+    const std::string label = std::string("(") + static_cast<char>('a' + k) + ") step " +
+                              std::to_string(f.step) + ", slip " + fmt::fixed(f.slip, 1) + " (" +
+                              fmt::fixed(f.slip * 0.25, 2) + " km), " +
+                              std::to_string(f.broken_bonds) + " bonds broken";
+    c.text({1.0, dy + height - 0.5}, label, plot::anchors::top_left);
   }
-  char title[160];
-  if (run.layers.empty())
-    std::snprintf(title, sizeof title, "dip %.0f deg, breaking strain %.3g, %ld discs",
-                  run.fault_dip_deg, run.breaking_strain, static_cast<long>(run.particles));
-  else
-    std::snprintf(title, sizeof title, "dip %.0f deg, %zu layers, %ld discs", run.fault_dip_deg,
-                  run.layers.size(), static_cast<long>(run.particles));
-  c.title(title);
+  const std::string strength = run.layers.empty()
+                                   ? "breaking strain " + fmt::general(run.breaking_strain, 3)
+                                   : std::to_string(run.layers.size()) + " layers";
+  c.title("dip " + fmt::fixed(run.fault_dip_deg, 0) + " deg, " + strength + ", " +
+          std::to_string(static_cast<long>(run.particles)) + " discs");
   c.axes("x [length units; 1 = 250 m]", "y [length units], panels offset");
   c.scale_bar(4.0, "1 km");
   c.legend(legend, Canvas::Place::below);
@@ -202,17 +200,13 @@ void plot_vectors(const RunData& run, const fs::path& input, const StudyPlotOpti
       dem::grid_displacement(free_pos, free_disp, measure.transition_cell);
   const Color shade{0.95, 0.60, 0.15, 0.35};
   std::vector<Canvas::LegendEntry> legend = {
-      {"displacement x " + std::to_string(static_cast<int>(o.exaggeration)), Stroke{}, false, {}}};
+      {"displacement x " + fmt::integer(o.exaggeration), Stroke{}, false, {}}};
   if (std::abs(increment) > 0) {
     // Labels of at most ~20 characters: the legend's columns are 120 pt wide.
-    legend.push_back(
-        {"transition " +
-             std::to_string(
-                 static_cast<int>(std::lround(100 * (1 - measure.transition_fraction)))) +
-             "-" +
-             std::to_string(static_cast<int>(std::lround(100 * measure.transition_fraction))) +
-             " %",
-         Stroke{}, true, shade});
+    legend.push_back({"transition " +
+                          fmt::integer(std::lround(100 * (1 - measure.transition_fraction))) + "-" +
+                          fmt::integer(std::lround(100 * measure.transition_fraction)) + " %",
+                      Stroke{}, true, shade});
   }
   plot::Layout layout;
   layout.plot_width_pt = 330;
@@ -271,19 +265,13 @@ void plot_vectors(const RunData& run, const fs::path& input, const StudyPlotOpti
     ray(fault + half, zone);
     ray(fault, Stroke{plot::colors::red, 0.75, {3, 2}});
     c.markers(tip.replicate(1, 1), 2.5, plot::colors::red);
-    legend.push_back(
-        {"trishear, apex " + std::to_string(static_cast<int>(std::lround(apex_deg))) + " deg",
-         zone,
-         false,
-         {}});
+    legend.push_back({"trishear, apex " + fmt::integer(std::lround(apex_deg)) + " deg", zone});
   }
-  char title[200];
   // The shaded cells: displacement along the fault between 15 and 85 % of the window's slip.
-  std::snprintf(title, sizeof title,
-                "steps %ld-%ld, dip %.0f deg, eps_b %.3g; shaded: %.0f-%.0f %% of slip", a, b,
-                run.fault_dip_deg, run.breaking_strain, 100 * (1 - measure.transition_fraction),
-                100 * measure.transition_fraction);
-  c.title(title);
+  c.title("steps " + std::to_string(a) + "-" + std::to_string(b) + ", dip " +
+          fmt::fixed(run.fault_dip_deg, 0) + " deg, eps_b " + fmt::general(run.breaking_strain, 3) +
+          "; shaded: " + fmt::fixed(100 * (1 - measure.transition_fraction), 0) + "-" +
+          fmt::fixed(100 * measure.transition_fraction, 0) + " % of slip");
   c.axes("x [length units; 1 = 250 m]", "y [length units]");
   c.scale_bar(4.0, "1 km");
   c.legend(legend, Canvas::Place::below);
@@ -304,18 +292,15 @@ const SeriesStyle kFittedStyle{Marker::disc, true, plot::colors::black, 0};
 const SeriesStyle kTrackedStyle{Marker::square, false, plot::colors::blue, -5};
 const SeriesStyle kFrontStyle{Marker::triangle, false, Color{0.80, 0.20, 0.10, 1}, 5};
 
-void draw_ps_panel(cairo_t* cr, const PsPanel& p, double left, double top, double w, double h,
+void draw_ps_panel(Page& page, const PsPanel& p, double left, double top, double w, double h,
                    double y_max) {
   const ChartFrame f{left, top, w, h, p.x_min, p.x_max, 0, y_max};
-  draw_frame(cr, f, p.title, p.x_label, "p/s");
+  draw_frame(page, f, p.title, p.x_label, "p/s");
   // Clipped to the panel (a bar may reach below p/s = 0).
-  cairo_save(cr);
-  cairo_rectangle(cr, left, top, w, h);
-  cairo_clip(cr);
-  draw_series(cr, f, p.fitted, kFittedStyle);
-  draw_series(cr, f, p.tracked, kTrackedStyle);
-  draw_series(cr, f, p.front, kFrontStyle);
-  cairo_restore(cr);
+  const Page::Clip clip = page.clip(f.area());
+  draw_series(page, f, p.fitted, kFittedStyle);
+  draw_series(page, f, p.tracked, kTrackedStyle);
+  draw_series(page, f, p.front, kFrontStyle);
 }
 
 // p/s against breaking strain (cases at 45 deg) and against dip (cases at 0.05), for a sweep
@@ -351,7 +336,7 @@ void plot_sweep_folder(const fs::path& dir, const fs::path& output) {
                    })->first;
   }
   const std::string normal_note = sense == dem::Sense::normal ? ", normal fault" : "";
-  PsPanel strength{"dip " + study::num(strength_dip) + " deg" + normal_note,
+  PsPanel strength{"dip " + fmt::general(strength_dip, 6) + " deg" + normal_note,
                    "breaking strain",
                    0,
                    0.11,
@@ -411,22 +396,22 @@ void plot_sweep_folder(const fs::path& dir, const fs::path& output) {
   }
   y_max = std::min(y_max, 20.0);
   const double pw = 200, ph = 150, ml = 40, mt = 22, gap = 40, mb = 70;
-  plot::write_chart(output, ml + pw + gap + pw + 12, mt + ph + mb, [&](cairo_t* cr) {
-    draw_ps_panel(cr, strength, ml, mt, pw, ph, y_max);
-    draw_ps_panel(cr, dip, ml + pw + gap, mt, pw, ph, y_max);
+  plot::write_chart(output, ml + pw + gap + pw + 12, mt + ph + mb, [&](Page& page) {
+    draw_ps_panel(page, strength, ml, mt, pw, ph, y_max);
+    draw_ps_panel(page, dip, ml + pw + gap, mt, pw, ph, y_max);
     // Legend under the panels.
     const double ly = mt + ph + 44;
     SeriesStyle open_fit = kFittedStyle;
     open_fit.filled = false;
-    plot::draw_legend_item(cr, ml, ly,
+    plot::draw_legend_item(page, ml, ly,
                            {LegendItem::Kind::marker, kFittedStyle,
                             "trishear fit, all frames; bars: +-1 sd over packings"});
-    plot::draw_legend_item(cr, ml, ly + 12,
+    plot::draw_legend_item(page, ml, ly + 12,
                            {LegendItem::Kind::marker, open_fit,
                             "(1 packing: p/s profile within 1 %); open: on a bound"});
-    plot::draw_legend_item(cr, ml + pw + gap, ly,
+    plot::draw_legend_item(page, ml + pw + gap, ly,
                            {LegendItem::Kind::marker, kTrackedStyle, "tracked DEM fault tip"});
-    plot::draw_legend_item(cr, ml + pw + gap, ly + 12,
+    plot::draw_legend_item(page, ml + pw + gap, ly + 12,
                            {LegendItem::Kind::marker, kFrontStyle, "broken-bond fault front"});
   });
 }

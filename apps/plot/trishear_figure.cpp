@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <map>
 #include <numbers>
 
+#include "common/format.hpp"
 #include "plot/canvas.hpp"
 
 namespace tridem::app {
@@ -113,13 +113,11 @@ void draw_trishear_figure(const TrishearFigure& fig, const std::filesystem::path
   c.markers(tips, 2.0, colors::black);
 
   c.axes("x [length]", "y [length]");
-  char title[256];
   const double deg = 180.0 / std::numbers::pi;
-  std::snprintf(title, sizeof title,
-                "trishear %s: dip %g\u00b0, apex %g\u00b0, p/s %g, s %g, slip %g",
-                fig.backward ? "restoration" : "forward", p.fault_angle * deg, p.apex_angle * deg,
-                p.ps, p.s, fig.slip);
-  c.title(title);
+  auto g = [](double v) { return fmt::general(v, 6); };  // printf's %g
+  c.title(std::string("trishear ") + (fig.backward ? "restoration" : "forward") + ": dip " +
+          g(p.fault_angle * deg) + "\u00b0, apex " + g(p.apex_angle * deg) + "\u00b0, p/s " +
+          g(p.ps) + ", s " + g(p.s) + ", slip " + g(fig.slip));
   c.legend(legend, Canvas::Place::below);
   c.finish();
 }

@@ -1,7 +1,6 @@
 #include "study/cases.hpp"
 
 #include <algorithm>
-#include <array>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -9,6 +8,7 @@
 #include <sstream>
 
 #include "common/errors.hpp"
+#include "common/format.hpp"
 #include "config/simulate_config.hpp"
 #include "config/toml_file.hpp"
 
@@ -82,10 +82,8 @@ std::string canonical_value(const std::string& raw, const std::string& field) {
   if (*first == '+') ++first;
   const auto [ptr, ec] = std::from_chars(first, last, v);
   if (ec == std::errc{} && ptr == last && std::isfinite(v)) {
-    if (v == std::floor(v) && std::fabs(v) < 1e15) return std::to_string(static_cast<long long>(v));
-    std::array<char, 64> buf{};
-    const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-    return std::string(buf.data(), res.ptr);
+    if (v == std::floor(v) && std::fabs(v) < 1e15) return fmt::integer(v);
+    return fmt::shortest(v);
   }
   return toml_quoted(text);
 }
