@@ -59,7 +59,10 @@ struct Model {
 // The values as a flag list (printf's %g each), as messages and the HDF5 file quote them.
 std::string join(const std::vector<double>& v) {
   std::string s;
-  for (double x : v) s += (s.empty() ? "" : ",") + fmt::general(x, 6);
+  for (double x : v) {
+    if (!s.empty()) s += ',';
+    s += fmt::general(x, 6);
+  }
   return s;
 }
 
@@ -235,14 +238,14 @@ void write_csv(const std::filesystem::path& file, const Model& m, bool growth) {
   f << (growth ? "bed,x0,y0,x,y,growth,deposition_slip\n" : "bed,x0,y0,x,y\n");
   for (Eigen::Index i = 0; i < m.in.xy.cols(); ++i)
     f << m.in.bed[static_cast<std::size_t>(i)] << ',' << fmt::shortest(m.in.xy(0, i)) << ','
-      << fmt::shortest(m.in.xy(1, i)) << ',' << fmt::shortest(m.out(0, i)) << ',' << fmt::shortest(m.out(1, i))
-      << (growth ? ",0,\n" : "\n");
+      << fmt::shortest(m.in.xy(1, i)) << ',' << fmt::shortest(m.out(0, i)) << ','
+      << fmt::shortest(m.out(1, i)) << (growth ? ",0,\n" : "\n");
   const trishear::GrowthStrata& g = m.growth;
   for (Eigen::Index i = 0; i < g.deposited.cols(); ++i) {
     const auto k = static_cast<std::size_t>(i);
-    f << g.bed[k] << ',' << fmt::shortest(g.deposited(0, i)) << ',' << fmt::shortest(g.deposited(1, i)) << ','
-      << fmt::shortest(g.deformed(0, i)) << ',' << fmt::shortest(g.deformed(1, i)) << ",1,"
-      << fmt::shortest(g.deposition_slip[k]) << '\n';
+    f << g.bed[k] << ',' << fmt::shortest(g.deposited(0, i)) << ','
+      << fmt::shortest(g.deposited(1, i)) << ',' << fmt::shortest(g.deformed(0, i)) << ','
+      << fmt::shortest(g.deformed(1, i)) << ",1," << fmt::shortest(g.deposition_slip[k]) << '\n';
   }
   f.flush();
   if (!f) throw std::runtime_error("cannot write " + file.string());

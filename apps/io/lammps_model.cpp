@@ -89,7 +89,8 @@ std::string table_name(int a, int b) {
 
 std::string contact_table(const AtomTypes& types, double K) {
   std::ostringstream t;
-  t << "# tridem export lammps: contact law K (d - r), d = r_i + r_j, K = " << fmt::shortest(K) << "\n";
+  t << "# tridem export lammps: contact law K (d - r), d = r_i + r_j, K = " << fmt::shortest(K)
+    << "\n";
   for (std::size_t a = 0; a < types.radius.size(); ++a)
     for (std::size_t b = a; b < types.radius.size(); ++b) {
       const double d = types.radius[a] + types.radius[b];
@@ -98,8 +99,8 @@ std::string contact_table(const AtomTypes& types, double K) {
         << " R " << fmt::shortest(0.3 * d) << ' ' << fmt::shortest(d) << "\n\n";
       for (int k = 0; k < kTablePoints; ++k) {
         const double r = k == kTablePoints - 1 ? d : 0.3 * d + 0.7 * d * k / (kTablePoints - 1);
-        t << k + 1 << ' ' << fmt::shortest(r) << ' ' << fmt::shortest(0.5 * K * (d - r) * (d - r)) << ' '
-          << fmt::shortest(K * (d - r)) << '\n';
+        t << k + 1 << ' ' << fmt::shortest(r) << ' ' << fmt::shortest(0.5 * K * (d - r) * (d - r))
+          << ' ' << fmt::shortest(K * (d - r)) << '\n';
       }
     }
   return t.str();
@@ -149,8 +150,8 @@ std::string input_file(const dem::Simulation& sim, const AtomTypes& types,
      << "fix weight free gravity " << fmt::shortest(p.gravity) << " vector 0 -1 0\n"
      << "# welded discs: the hanging wall moves up-dip at the slip rate, the footwall stays (not "
         "integrated)\n"
-     << "fix hanging_wall hanging_wall move linear " << fmt::shortest(speed * c) << ' ' << fmt::shortest(speed * s)
-     << " 0\n"
+     << "fix hanging_wall hanging_wall move linear " << fmt::shortest(speed * c) << ' '
+     << fmt::shortest(speed * s) << " 0\n"
      << "fix plane all enforce2d\n\n"
      << "# the hanging-wall block (its top and its fault face, moving with it) repels free discs "
         "as a\n"
@@ -160,12 +161,13 @@ std::string input_file(const dem::Simulation& sim, const AtomTypes& types,
      << "variable hw_dy equal step*" << fmt::shortest(p.slip_per_step * s) << '\n'
      << "region hw_top plane 0 " << fmt::shortest(g.basement_top_y)
      << " 0 0 1 0 move v_hw_dx v_hw_dy NULL units box\n"
-     << "region hw_face plane " << fmt::shortest(g.tip_x) << ' ' << fmt::shortest(g.tip_y) << " 0 " << fmt::shortest(s) << ' '
-     << fmt::shortest(-c) << " 0 move v_hw_dx v_hw_dy NULL units box\n"
+     << "region hw_face plane " << fmt::shortest(g.tip_x) << ' ' << fmt::shortest(g.tip_y) << " 0 "
+     << fmt::shortest(s) << ' ' << fmt::shortest(-c) << " 0 move v_hw_dx v_hw_dy NULL units box\n"
      << "region outside_hanging_wall union 2 hw_top hw_face\n";
   for (std::size_t k = 0; k < types.radius.size(); ++k)
     in << "fix wall" << k + 1 << " free" << k + 1 << " wall/region outside_hanging_wall harmonic "
-       << fmt::shortest(0.5 * p.spring_constant) << " 1.0 " << fmt::shortest(types.radius[k]) << '\n';
+       << fmt::shortest(0.5 * p.spring_constant) << " 1.0 " << fmt::shortest(types.radius[k])
+       << '\n';
   in << "\n# bonds break for good when r > (1 + eps_b) R (eq. 1), eps_b = "
      << fmt::shortest(p.breaking_strain)
      << "; types whose R is a contact sum every step,\n# the others every " << o.grouped_check_every

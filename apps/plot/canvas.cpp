@@ -116,7 +116,8 @@ void Canvas::circles(const Eigen::Matrix2Xd& centres, const std::vector<double>&
 void Canvas::markers(const Eigen::Matrix2Xd& centres, double radius_pt, const Color& fill) {
   const Page::Clip clip = page_.clip(plot_area());
   Path discs;
-  for (Eigen::Index i = 0; i < centres.cols(); ++i) discs.circle(to_page(centres.col(i)), radius_pt);
+  for (Eigen::Index i = 0; i < centres.cols(); ++i)
+    discs.circle(to_page(centres.col(i)), radius_pt);
   page_.fill(discs, fill);
 }
 
@@ -183,8 +184,7 @@ void Canvas::axes(const std::string& x_label, const std::string& y_label, const 
 }
 
 void Canvas::title(const std::string& label) {
-  page_.text({layout_.margin_left_pt, layout_.margin_top_pt - 7}, label,
-             Font{layout_.font_pt + 1});
+  page_.text({layout_.margin_left_pt, layout_.margin_top_pt - 7}, label, Font{layout_.font_pt + 1});
 }
 
 void Canvas::scale_bar(double length_world, const std::string& label) {
@@ -194,8 +194,8 @@ void Canvas::scale_bar(double length_world, const std::string& label) {
   // A pale backing keeps bar and label legible over discs or basement.
   const TextExtents e = page_.measure(label, font());
   const double back_w = std::max(len, e.width) + 6;
-  page_.fill(Path().rectangle({x1 - len / 2 - back_w / 2, y - 5 - layout_.font_pt, back_w,
-                               layout_.font_pt + 8}),
+  page_.fill(Path().rectangle(
+                 {x1 - len / 2 - back_w / 2, y - 5 - layout_.font_pt, back_w, layout_.font_pt + 8}),
              Color{1, 1, 1, 0.75});
   page_.stroke(segment({x1 - len, y}, {x1, y}), Stroke{colors::black, 1.5, {}, LineCap::butt});
   page_.text({x1 - len / 2 - e.width / 2 - e.x_bearing, y - 3}, label, font());
@@ -216,8 +216,8 @@ void Canvas::color_bar(const ColorBar& bar) {
   const double top = area.y, h = area.h, size = layout_.font_pt;
   const double band = h / static_cast<double>(bar.ramp.size());
   for (std::size_t k = 0; k < bar.ramp.size(); ++k)  // overlap a hair so no seams show
-    page_.fill(Path().rectangle({x0, top + h - band * static_cast<double>(k + 1), kColorBarWidth,
-                                 band + 0.3}),
+    page_.fill(Path().rectangle(
+                   {x0, top + h - band * static_cast<double>(k + 1), kColorBarWidth, band + 0.3}),
                bar.ramp[k]);
   const Stroke line{colors::black, 0.5, {}};
   page_.stroke(Path().rectangle({x0, top, kColorBarWidth, h}), line);
@@ -259,9 +259,11 @@ double Canvas::legend_height_below(std::size_t entries, double plot_width_pt,
 
 double Canvas::legend_height_below(const std::vector<LegendEntry>& entries, double plot_width_pt,
                                    const Layout& layout) {
+  std::vector<std::string> labels;
+  for (const LegendEntry& e : entries) labels.push_back(e.label);
   double widest = 0;
-  for (const LegendEntry& e : entries)
-    widest = std::max(widest, measure_text(e.label, Font{layout.font_pt}).advance);
+  for (const TextExtents& e : measure_texts(labels, Font{layout.font_pt}))
+    widest = std::max(widest, e.advance);
   return legend_rows_height(entries.size(),
                             legend_per_row(plot_width_pt, legend_column_width(widest)), layout);
 }

@@ -109,7 +109,8 @@ void draw_series(Page& page, const ChartFrame& f, const Series& s, const SeriesS
     const double x = f.X(s.x[k]) + style.offset_pt;
     if (std::isfinite(s.lo[k]) && std::isfinite(s.hi[k])) {
       Path bar = segment(x, f.Y(s.lo[k]), x, f.Y(s.hi[k]));
-      for (double end : {s.lo[k], s.hi[k]}) bar.move_to({x - 2, f.Y(end)}).line_to({x + 2, f.Y(end)});
+      for (double end : {s.lo[k], s.hi[k]})
+        bar.move_to({x - 2, f.Y(end)}).line_to({x + 2, f.Y(end)});
       page.stroke(bar, chart_stroke(style.colour, 0.75));
     }
     draw_marker(page, x, f.Y(s.y[k]), style, k < s.open.size() && s.open[k]);

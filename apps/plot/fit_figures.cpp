@@ -576,7 +576,8 @@ void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const f
           bar.ticks.emplace_back((t - lo) / (hi - lo), fmt::general(m * std::pow(10.0, e), 6));
       }
     if (bar.ticks.size() < 2)
-      bar.ticks = {{0.0, fmt::general(std::pow(10.0, lo), 3)}, {1.0, fmt::general(std::pow(10.0, hi), 3)}};
+      bar.ticks = {{0.0, fmt::general(std::pow(10.0, lo), 3)},
+                   {1.0, fmt::general(std::pow(10.0, hi), 3)}};
     bar.label = "rms misfit [length units], log scale";
     c.color_bar(bar);
     c.title("rms misfit" + misfit_map_observations(map) + ", others at the best fit");

@@ -36,6 +36,17 @@ TextExtents extents_of(cairo_t* cr, const std::string& text) {
 
 }  // namespace
 
+struct Page::Context {
+  cairo_surface_t* surface = nullptr;
+  cairo_t* cr = nullptr;
+  ~Context() {
+    if (cr != nullptr) cairo_destroy(cr);
+    // An unfinished SVG/PDF surface flushes a partial file on destruction; that file is the
+    // caller's temporary, removed by AtomicOutput.
+    if (surface != nullptr) cairo_surface_destroy(surface);
+  }
+};
+
 // ---- paths -----------------------------------------------------------------------------------
 
 Path& Path::move_to(const Eigen::Vector2d& p) {
@@ -75,77 +86,77 @@ Format format_for(const std::filesystem::path& target, const std::string& field)
 
 Page::Page(std::filesystem::path file, Format format, double width_pt, double height_pt,
            double png_dpi)
-    : file_(std::move(file)), format_(format), width_pt_(width_pt), height_pt_(height_pt) {
+    : file_(std::move(file)),
+      format_(format),
+      width_pt_(width_pt),
+      height_pt_(height_pt),
+      context_(std::make_unique<Context>()) {
   if (!(std::isfinite(width_pt) && std::isfinite(height_pt) && width_pt > 0 && height_pt > 0))
     throw std::invalid_argument("page size = " + fmt::shortest(width_pt) + " x " +
                                 fmt::shortest(height_pt) + " pt: must be positive and finite");
   const double px_per_pt = png_dpi / 72.0;
   switch (format_) {
     case Format::png:
-      surface_ = cairo_image_surface_create(CAIRO_FORMAT_ARGB32,
-                                            static_cast<int>(std::ceil(width_pt * px_per_pt)),
-                                            static_cast<int>(std::ceil(height_pt * px_per_pt)));
+      context_->surface = cairo_image_surface_create(
+          CAIRO_FORMAT_ARGB32, static_cast<int>(std::ceil(width_pt * px_per_pt)),
+          static_cast<int>(std::ceil(height_pt * px_per_pt)));
       break;
     case Format::svg:
-      surface_ = cairo_svg_surface_create(file_.c_str(), width_pt, height_pt);
+      context_->surface = cairo_svg_surface_create(file_.c_str(), width_pt, height_pt);
       break;
     case Format::pdf:
-      surface_ = cairo_pdf_surface_create(file_.c_str(), width_pt, height_pt);
+      context_->surface = cairo_pdf_surface_create(file_.c_str(), width_pt, height_pt);
       break;
   }
-  if (cairo_surface_status(surface_) != CAIRO_STATUS_SUCCESS) {
-    const std::string why = cairo_status_to_string(cairo_surface_status(surface_));
-    cairo_surface_destroy(surface_);
-    surface_ = nullptr;
+  if (cairo_surface_status(context_->surface) != CAIRO_STATUS_SUCCESS) {
+    const std::string why = cairo_status_to_string(cairo_surface_status(context_->surface));
+    cairo_surface_destroy(context_->surface);
+    context_->surface = nullptr;
     throw std::runtime_error("cairo: cannot create figure " + file_.string() + ": " + why);
   }
-  cr_ = cairo_create(surface_);
-  if (format_ == Format::png) cairo_scale(cr_, px_per_pt, px_per_pt);
-  cairo_set_source_rgb(cr_, 1, 1, 1);  // opaque white page
-  cairo_paint(cr_);
-  select_font(cr_, Font{});
+  context_->cr = cairo_create(context_->surface);
+  if (format_ == Format::png) cairo_scale(context_->cr, px_per_pt, px_per_pt);
+  cairo_set_source_rgb(context_->cr, 1, 1, 1);  // opaque white page
+  cairo_paint(context_->cr);
+  select_font(context_->cr, Font{});
 }
 
-Page::~Page() {
-  if (cr_ != nullptr) cairo_destroy(cr_);
-  // An unfinished SVG/PDF surface flushes a partial file on destruction; that file is the
-  // caller's temporary, removed by AtomicOutput.
-  if (surface_ != nullptr) cairo_surface_destroy(surface_);
-}
+Page::~Page() = default;
 
 void Page::add_path(const Path& path) {
-  cairo_new_path(cr_);
+  cairo_new_path(context_->cr);
   for (const Path::Op& op : path.ops_) switch (op.kind) {
       case Path::Kind::move:
-        cairo_move_to(cr_, op.a, op.b);
+        cairo_move_to(context_->cr, op.a, op.b);
         break;
       case Path::Kind::line:
-        cairo_line_to(cr_, op.a, op.b);
+        cairo_line_to(context_->cr, op.a, op.b);
         break;
       case Path::Kind::close:
-        cairo_close_path(cr_);
+        cairo_close_path(context_->cr);
         break;
       case Path::Kind::rectangle:
-        cairo_rectangle(cr_, op.a, op.b, op.c, op.d);
+        cairo_rectangle(context_->cr, op.a, op.b, op.c, op.d);
         break;
       case Path::Kind::circle:
-        cairo_new_sub_path(cr_);
-        cairo_arc(cr_, op.a, op.b, op.c, 0, 2 * std::numbers::pi);
+        cairo_new_sub_path(context_->cr);
+        cairo_arc(context_->cr, op.a, op.b, op.c, 0, 2 * std::numbers::pi);
         break;
     }
 }
 
 void Page::set_color(const Color& c) {
-  cairo_set_source_rgba(cr_, c.r, c.g, c.b, c.a);
+  cairo_set_source_rgba(context_->cr, c.r, c.g, c.b, c.a);
 }
 
 void Page::set_stroke(const Stroke& s) {
   set_color(s.color);
-  cairo_set_line_width(cr_, s.width_pt);
-  cairo_set_dash(cr_, s.dash_pt.empty() ? nullptr : s.dash_pt.data(),
+  cairo_set_line_width(context_->cr, s.width_pt);
+  cairo_set_dash(context_->cr, s.dash_pt.empty() ? nullptr : s.dash_pt.data(),
                  static_cast<int>(s.dash_pt.size()), 0);
-  cairo_set_line_cap(cr_, s.cap == LineCap::round ? CAIRO_LINE_CAP_ROUND : CAIRO_LINE_CAP_BUTT);
-  cairo_set_line_join(cr_,
+  cairo_set_line_cap(context_->cr,
+                     s.cap == LineCap::round ? CAIRO_LINE_CAP_ROUND : CAIRO_LINE_CAP_BUTT);
+  cairo_set_line_join(context_->cr,
                       s.join == LineJoin::round ? CAIRO_LINE_JOIN_ROUND : CAIRO_LINE_JOIN_MITER);
 }
 
@@ -153,44 +164,44 @@ void Page::fill(const Path& path, const Color& color) {
   if (path.empty()) return;
   add_path(path);
   set_color(color);
-  cairo_fill(cr_);
+  cairo_fill(context_->cr);
 }
 
 void Page::stroke(const Path& path, const Stroke& stroke) {
   if (path.empty()) return;
   add_path(path);
   set_stroke(stroke);
-  cairo_stroke(cr_);
+  cairo_stroke(context_->cr);
 }
 
 void Page::fill_and_stroke(const Path& path, const Color& fill, const Stroke& outline) {
   if (path.empty()) return;
   add_path(path);
   set_color(fill);
-  cairo_fill_preserve(cr_);
+  cairo_fill_preserve(context_->cr);
   set_stroke(outline);
-  cairo_stroke(cr_);
+  cairo_stroke(context_->cr);
 }
 
 TextExtents Page::measure(const std::string& text, const Font& font) {
-  cairo_set_font_size(cr_, font.size_pt);
-  return extents_of(cr_, text);
+  cairo_set_font_size(context_->cr, font.size_pt);
+  return extents_of(context_->cr, text);
 }
 
 void Page::text(const Eigen::Vector2d& origin, const std::string& text, const Font& font,
                 const Color& color, TextDirection direction) {
-  cairo_set_font_size(cr_, font.size_pt);
+  cairo_set_font_size(context_->cr, font.size_pt);
   set_color(color);
-  cairo_new_path(cr_);
-  cairo_move_to(cr_, origin.x(), origin.y());
+  cairo_new_path(context_->cr);
+  cairo_move_to(context_->cr, origin.x(), origin.y());
   if (direction == TextDirection::right) {
-    cairo_show_text(cr_, text.c_str());
+    cairo_show_text(context_->cr, text.c_str());
     return;
   }
-  cairo_save(cr_);
-  cairo_rotate(cr_, -std::numbers::pi / 2);
-  cairo_show_text(cr_, text.c_str());
-  cairo_restore(cr_);
+  cairo_save(context_->cr);
+  cairo_rotate(context_->cr, -std::numbers::pi / 2);
+  cairo_show_text(context_->cr, text.c_str());
+  cairo_restore(context_->cr);
 }
 
 void Page::text(const Eigen::Vector2d& at, const std::string& text, const Font& font,
@@ -202,27 +213,27 @@ void Page::text(const Eigen::Vector2d& at, const std::string& text, const Font& 
 }
 
 Page::Clip::Clip(Page& page, const Rect& area) : page_(page) {
-  cairo_save(page_.cr_);
-  cairo_new_path(page_.cr_);
-  cairo_rectangle(page_.cr_, area.x, area.y, area.w, area.h);
-  cairo_clip(page_.cr_);
+  cairo_save(page_.context_->cr);
+  cairo_new_path(page_.context_->cr);
+  cairo_rectangle(page_.context_->cr, area.x, area.y, area.w, area.h);
+  cairo_clip(page_.context_->cr);
 }
 
 Page::Clip::~Clip() {
-  cairo_restore(page_.cr_);
+  cairo_restore(page_.context_->cr);
 }
 
 void Page::finish() {
   if (finished_) return;
-  cairo_status_t status = cairo_status(cr_);
+  cairo_status_t status = cairo_status(context_->cr);
   if (status == CAIRO_STATUS_SUCCESS) {
     if (format_ == Format::png) {
-      cairo_surface_flush(surface_);
-      status = cairo_surface_write_to_png(surface_, file_.c_str());
+      cairo_surface_flush(context_->surface);
+      status = cairo_surface_write_to_png(context_->surface, file_.c_str());
     } else {
-      cairo_show_page(cr_);
-      cairo_surface_finish(surface_);
-      status = cairo_surface_status(surface_);
+      cairo_show_page(context_->cr);
+      cairo_surface_finish(context_->surface);
+      status = cairo_surface_status(context_->surface);
     }
   }
   if (status != CAIRO_STATUS_SUCCESS)
@@ -231,14 +242,15 @@ void Page::finish() {
   finished_ = true;
 }
 
-TextExtents measure_text(const std::string& text, const Font& font) {
+std::vector<TextExtents> measure_texts(const std::vector<std::string>& texts, const Font& font) {
   cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 1, 1);
   cairo_t* cr = cairo_create(scratch);
   select_font(cr, font);
-  const TextExtents e = extents_of(cr, text);
+  std::vector<TextExtents> out;
+  for (const std::string& text : texts) out.push_back(extents_of(cr, text));
   cairo_destroy(cr);
   cairo_surface_destroy(scratch);
-  return e;
+  return out;
 }
 
 // ---- PNG read back ---------------------------------------------------------------------------

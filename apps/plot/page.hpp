@@ -9,13 +9,11 @@
 // then commit the AtomicOutput. Nothing is written before finish().
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
-
-struct _cairo;
-struct _cairo_surface;
 
 namespace tridem::app::plot {
 
@@ -157,14 +155,15 @@ class Page {
   std::filesystem::path file_;
   Format format_;
   double width_pt_ = 0, height_pt_ = 0;
-  _cairo_surface* surface_ = nullptr;
-  _cairo* cr_ = nullptr;
+  struct Context;  // the cairo surface and its drawing context (page.cpp)
+  std::unique_ptr<Context> context_;
   bool finished_ = false;
 };
 
-// A text's extents measured before any page exists (layout: how much room a legend needs), on an
+// Texts' extents measured before any page exists (layout: how much room a legend needs), on one
 // unscaled scratch surface.
-[[nodiscard]] TextExtents measure_text(const std::string& text, const Font& font);
+[[nodiscard]] std::vector<TextExtents> measure_texts(const std::vector<std::string>& texts,
+                                                     const Font& font);
 
 // A PNG read back (tests): pixel (x, y) from the top left.
 struct Raster {

@@ -1,6 +1,5 @@
 // `tridem plot` on DEM run files: formats by extension, the paper's colours where they belong,
 // frame selection, and bad input (exit 2, no figure left behind).
-#include <cairo.h>
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -10,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "plot/page.hpp"
 #include "simulate_test_util.hpp"
 
 namespace fs = std::filesystem;
@@ -49,17 +49,14 @@ struct PixelCounts {
 
 // Classifies the PNG's pixels by the plot's palette (apps/plot/dem_frame.cpp).
 PixelCounts count_pixels(const fs::path& png) {
-  cairo_surface_t* s = cairo_image_surface_create_from_png(png.c_str());
-  REQUIRE(cairo_surface_status(s) == CAIRO_STATUS_SUCCESS);
+  const tridem::app::plot::Raster image = tridem::app::plot::read_png(png);
   PixelCounts c;
-  c.width = cairo_image_surface_get_width(s);
-  c.height = cairo_image_surface_get_height(s);
-  const int stride = cairo_image_surface_get_stride(s);
-  const unsigned char* data = cairo_image_surface_get_data(s);
+  c.width = image.width;
+  c.height = image.height;
   for (int y = 0; y < c.height; ++y) {
     for (int x = 0; x < c.width; ++x) {
-      const auto* p = reinterpret_cast<const std::uint32_t*>(data + y * stride) + x;
-      const int r = (*p >> 16) & 0xff, g = (*p >> 8) & 0xff, b = *p & 0xff;
+      const std::uint32_t p = image.argb[static_cast<std::size_t>(y * c.width + x)];
+      const int r = (p >> 16) & 0xff, g = (p >> 8) & 0xff, b = p & 0xff;
       auto near = [&](double rr, double gg, double bb) {
         return std::abs(r - rr * 255) < 6 && std::abs(g - gg * 255) < 6 &&
                std::abs(b - bb * 255) < 6;
@@ -70,7 +67,6 @@ PixelCounts count_pixels(const fs::path& png) {
       if (near(0.75, 0.05, 0.05)) ++c.crack;
     }
   }
-  cairo_surface_destroy(s);
   return c;
 }
 
