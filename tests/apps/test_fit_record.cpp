@@ -5,10 +5,14 @@
 
 #include <unistd.h>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <numbers>
 #include <string>
 
+#include "fit_record_sample.hpp"
 #include "io/fit_record.hpp"
 #include "io/hdf5.hpp"
 
@@ -169,4 +173,28 @@ TEST_CASE("fit record: HDF5 group round trip, and a stored group is replaced",
   REQUIRE(frame.has_value());
   CHECK(frame->value(tridem::fit::kPs) == 3.0);
   fs::remove(path);
+}
+
+TEST_CASE(
+    "fit record: the JSON of a full and of a sparse record is the golden files', byte for byte",
+    "[apps][fit][record]") {
+  // tests/apps/data/fit_record_{full,sparse}.json were written by the code before the field table
+  // (apps/io/fit_schema.hpp): the JSON is a user interface and does not change.
+  auto slurp = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  for (const auto& [name, record] : {std::pair{"full", tridem::test::full_fit_record()},
+                                     std::pair{"sparse", tridem::test::sparse_fit_record()}}) {
+    INFO(name);
+    const fs::path path = temp_file(std::string(name) + ".json");
+    tridem::app::write_fit_file(path, record);
+    if (const char* out = std::getenv("TRIDEM_WRITE_GOLDEN"))
+      fs::copy_file(path, std::string(out) + "_" + name + ".json");
+    const std::string golden = slurp(fs::path(TRIDEM_SOURCE_DIR) / "tests/apps/data" /
+                                     ("fit_record_" + std::string(name) + ".json"));
+    REQUIRE_FALSE(golden.empty());
+    CHECK(slurp(path) == golden);
+    fs::remove(path);
+  }
 }
