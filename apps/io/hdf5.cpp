@@ -664,4 +664,76 @@ void File::flush() {
   check(H5Fflush(id(), H5F_SCOPE_LOCAL), "cannot flush file", where(""));
 }
 
+// ---- strings and attribute names (the fit record, apps/io/fit_hdf5) ---------------------------
+
+namespace {
+
+herr_t collect_attr_name(hid_t, const char* name, const H5A_info_t*, void* out) {
+  static_cast<std::vector<std::string>*>(out)->emplace_back(name);
+  return 0;
+}
+
+}  // namespace
+
+void Group::write(const std::string& name, const std::vector<std::string>& v) {
+  const std::string w = where(name);
+  std::size_t width = 1;  // HDF5 has no zero-length string type
+  for (const std::string& s : v) width = std::max(width, s.size());
+  std::string flat(v.size() * width, '\0');
+  for (std::size_t k = 0; k < v.size(); ++k) std::copy(v[k].begin(), v[k].end(), &flat[k * width]);
+  Handle type(check_id(H5Tcopy(H5T_C_S1), "cannot create string type", w));
+  check(H5Tset_size(type.get(), width), "cannot size string type", w);
+  check(H5Tset_strpad(type.get(), H5T_STR_NULLPAD), "cannot set string padding", w);
+  check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "cannot set string charset", w);
+  create_parents(id(), name, times_, w);
+  const std::vector<hsize_t> extent = {v.size()};
+  Handle space(check_id(H5Screate_simple(1, extent.data(), nullptr), "cannot create dataspace", w));
+  Handle dcpl = creation_props(H5P_DATASET_CREATE, times_, w);
+  if (!v.empty()) {
+    if (!dcpl.valid())
+      dcpl = Handle(check_id(H5Pcreate(H5P_DATASET_CREATE), "cannot create property list", w));
+    checksummed_chunks(dcpl.get(), extent, width, w);
+  }
+  Handle ds(check_id(H5Dcreate2(id(), name.c_str(), type.get(), space.get(), H5P_DEFAULT,
+                                or_default(dcpl), H5P_DEFAULT),
+                     "cannot create dataset (does it already exist?)", w));
+  if (!v.empty())
+    check(H5Dwrite(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, flat.data()),
+          "cannot write dataset", w);
+}
+
+std::vector<std::string> Group::read_strings(const std::string& name) const {
+  const std::string w = where(name);
+  Handle ds(check_id(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), "no such dataset", w));
+  Handle space(check_id(H5Dget_space(ds.get()), "cannot read dataspace", w));
+  if (H5Sget_simple_extent_ndims(space.get()) != 1) fail("expected a 1-D dataset", w);
+  hsize_t n = 0;
+  H5Sget_simple_extent_dims(space.get(), &n, nullptr);
+  Handle type(check_id(H5Dget_type(ds.get()), "cannot read datatype", w));
+  if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) > 0)
+    fail("expected a dataset of fixed-length strings", w);
+  std::vector<std::string> out;
+  if (n == 0) return out;
+  const std::size_t width = H5Tget_size(type.get());
+  Handle mem(check_id(H5Tcopy(type.get()), "cannot copy string type", w));
+  std::string flat(n * width, '\0');
+  check(H5Dread(ds.get(), mem.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, flat.data()),
+        "cannot read dataset", w);
+  for (std::size_t k = 0; k < n; ++k) {
+    std::string s = flat.substr(k * width, width);
+    out.push_back(s.substr(0, s.find('\0')));
+  }
+  return out;
+}
+
+std::vector<std::string> Group::attr_names(const std::string& object) const {
+  const std::string w = where(object);
+  Handle obj = open_object(id(), object, w);
+  std::vector<std::string> names;
+  hsize_t index = 0;
+  check(H5Aiterate2(obj.get(), H5_INDEX_NAME, H5_ITER_INC, &index, collect_attr_name, &names),
+        "cannot list attributes", w);
+  return names;
+}
+
 }  // namespace tridem::app::h5

@@ -119,6 +119,12 @@ class Group {
   [[nodiscard]] Eigen::Matrix2Xi read_pairs(const std::string& name) const;   // N x 2 -> 2 x N
   [[nodiscard]] Eigen::MatrixXd read_matrix(const std::string& name) const;   // any 2-D
   [[nodiscard]] std::vector<std::size_t> shape(const std::string& name) const;
+  // Strings (the fit record's lists, apps/io/fit_hdf5): a 1-D dataset of fixed-length UTF-8
+  // strings, null-padded to the longest.
+  void write(const std::string& name, const std::vector<std::string>& v);
+  [[nodiscard]] std::vector<std::string> read_strings(const std::string& name) const;
+  // The attributes of this group (object == "") or of a child object, in name order.
+  [[nodiscard]] std::vector<std::string> attr_names(const std::string& object = "") const;
 
   // Scalar attributes on this group (object == "") or on a child object (dataset or group),
   // stored with exactly the type given; an existing attribute is replaced.
