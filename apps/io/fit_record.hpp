@@ -1,10 +1,11 @@
 #pragma once
 // One trishear fit as `tridem fit` stores it (docs/fit.md "Output"): the JSON of --json and
-// -o fit.json, and the HDF5 group of -o fit.h5 (/fit) and of a run file (/fit/<name>). The one
-// JSON writer and reader and the one HDF5 writer and reader below are the only code that knows
-// the keys: `tridem fit` writes records, `tridem plot --figure fit|misfit` and the sweep read
-// them. Values are in interface units: angles in degrees, lengths in model units. A new field is
-// one line in FitRecord plus one in each writer and reader.
+// -o fit.json, and the HDF5 group of -o fit.h5 (/fit) and of a run file (/fit/<name>). Both
+// forms hold the same keys in the same shapes: the field table io/fit_schema.hpp declares every
+// stored field once and drives the JSON writer and reader (io/fit_json.cpp) and the HDF5 writer
+// and reader (io/fit_hdf5.cpp); `tridem fit` writes records, `tridem plot --figure fit|misfit`
+// and the sweep read them. Values are in interface units: angles in degrees, lengths in model
+// units. A new field is one member here plus one row in the table.
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -95,14 +96,17 @@ fit::MisfitMap model_map(const FitRecord& record);
 // JSON text (indent 2), as printed by --json.
 std::string fit_json(const FitRecord& record);
 // Reads a fit JSON; InputError naming `field` when the file is missing, not JSON, not an object,
-// or lacks one of ps, apex_deg, tip_x, tip_y, slip, fault_deg (s defaults to 1, rms to NaN,
-// everything else to empty).
+// lacks one of ps, apex_deg, tip_x, tip_y, slip, fault_deg (s defaults to 1, numbers to NaN,
+// everything else to empty), holds a key of the wrong shape, or a map or profile whose sizes
+// disagree.
 FitRecord read_fit_json(const std::filesystem::path& path, const std::string& field);
 
 // The file's fit group `group` (e.g. "fit/1056000", or "fit" of -o fit.h5: the groups that
 // write_fit_file and store_fit_in_run_file write); nullopt when there is no such group.
 // InputError naming `field` when the file is missing, not HDF5 or damaged (checksums), or the
-// group lacks a parameter or holds a malformed frames list or misfit map.
+// group lacks a parameter, holds a field of the wrong shape or a map or profile whose sizes
+// disagree, or is in the layout written before the field table (the message says to rerun
+// tridem fit).
 std::optional<FitRecord> read_fit_group(const std::filesystem::path& file, const std::string& group,
                                         const std::string& field = "run file");
 // The run file's fit of frame `step`: /fit/<step>, else a multi-frame /fit/frames_<a>_..._<b>

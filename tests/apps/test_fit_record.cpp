@@ -1,17 +1,19 @@
-// The fit record (apps/io/fit_record): what tridem fit writes reads back unchanged, from JSON
-// (every field) and from an HDF5 group (the fields the group stores), and storing it in a run
-// file again replaces the group.
+// The fit record (apps/io/fit_record, fit_schema, fit_json, fit_hdf5): what tridem fit writes
+// reads back unchanged from JSON and from an HDF5 group, storing it in a run file again replaces
+// the group, the JSON text is what it was before the field table, and malformed records and
+// groups of the layout before the table are refused with a message. test_fit_forms.cpp compares
+// the two forms key by key.
 #include <catch2/catch.hpp>
 
 #include <unistd.h>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <numbers>
 #include <string>
 
+#include "common/errors.hpp"
 #include "fit_record_sample.hpp"
 #include "io/fit_record.hpp"
 #include "io/hdf5.hpp"
@@ -21,10 +23,7 @@ using tridem::app::FitRecord;
 
 namespace {
 
-fs::path temp_file(const std::string& name) {
-  return fs::temp_directory_path() /
-         ("tridem_fit_record_" + std::to_string(::getpid()) + "_" + name);
-}
+using tridem::test::fit_temp_file;
 
 // A finished multi-frame fit with ps, apex, tip and slip free, a map and a profile.
 FitRecord sample_record() {
@@ -81,88 +80,36 @@ FitRecord sample_record() {
                                       {400, 800});
 }
 
-void check_stored_fields(const FitRecord& a, const FitRecord& b) {
-  for (int i = 0; i < tridem::fit::kParamCount; ++i) {
-    INFO("parameter " << i);
-    CHECK(a.param[i].value == b.param[i].value);
-    CHECK(a.param[i].free == b.param[i].free);
-    CHECK((a.param[i].lower == b.param[i].lower ||
-           (std::isnan(a.param[i].lower) && std::isnan(b.param[i].lower))));
-    CHECK((a.param[i].upper == b.param[i].upper ||
-           (std::isnan(a.param[i].upper) && std::isnan(b.param[i].upper))));
-    CHECK((a.param[i].sigma == b.param[i].sigma ||
-           (std::isnan(a.param[i].sigma) && std::isnan(b.param[i].sigma))));
-  }
-  CHECK(a.at_bound == b.at_bound);
-  CHECK(a.mode == b.mode);
-  CHECK(a.input == b.input);
-  CHECK(a.robust == b.robust);
-  CHECK(a.rms == b.rms);
-  CHECK(a.n_obs == b.n_obs);
-  CHECK(a.evaluations == b.evaluations);
-  CHECK(a.covariance_ok == b.covariance_ok);
-  CHECK(a.seconds == b.seconds);
-  CHECK(a.frame == b.frame);
-  CHECK(a.frames == b.frames);
-  CHECK(a.map.ps == b.map.ps);
-  CHECK(a.map.apex_deg == b.map.apex_deg);
-  CHECK(a.map.rms == b.map.rms);
-  CHECK(a.map.points == b.map.points);
-  CHECK(a.map.stride == b.map.stride);
-  CHECK(a.map.minimum_ps == b.map.minimum_ps);
-  CHECK(a.map.minimum_apex_deg == Approx(b.map.minimum_apex_deg));
-  CHECK(a.map.minimum_rms == b.map.minimum_rms);
-  CHECK(a.map.minimum_converged == b.map.minimum_converged);
-  CHECK(a.map.best_fit_rms == b.map.best_fit_rms);
-  CHECK(a.converged == b.converged);
-  CHECK(a.termination == b.termination);
-  CHECK(a.iterations == b.iterations);
-  CHECK(a.rms_plain == b.rms_plain);
-  CHECK(a.profile.converged == b.profile.converged);
-  CHECK(a.profile.iterations == b.profile.iterations);
-  CHECK(a.profile.stride == b.profile.stride);
-  CHECK(a.profile.ps == b.profile.ps);
-  CHECK(a.profile.rms == b.profile.rms);
-  CHECK(a.profile.cost == b.profile.cost);
-  CHECK(a.profile.points == b.profile.points);
-  CHECK(a.version == b.version);
-}
-
 }  // namespace
 
 TEST_CASE("fit record: JSON round trip keeps every field", "[apps][fit][record]") {
   const FitRecord r = sample_record();
   REQUIRE(r.at_bound == std::vector<std::string>{"tip_y"});
   REQUIRE(r.param[tridem::fit::kApex].value == Approx(61.5));
-  const fs::path path = temp_file("fit.json");
+  const fs::path path = fit_temp_file("fit.json");
   tridem::app::write_fit_file(path, r);
   const FitRecord back = tridem::app::read_fit_json(path, "--fit");
   CHECK(back.present);
   CHECK(back.source == path.string());
-  check_stored_fields(r, back);
-  CHECK(back.robust_cost == r.robust_cost);
-  CHECK(back.starts_polished == r.starts_polished);
-  CHECK(back.termination == r.termination);
-  CHECK(back.global_seconds == r.global_seconds);
-  CHECK(back.polish_seconds == r.polish_seconds);
-  CHECK(back.map_seconds == r.map_seconds);
-  CHECK(back.profile.seconds == r.profile.seconds);
-  CHECK(back.profile.restarted == r.profile.restarted);
-  CHECK(back.profile.improved == r.profile.improved);
   REQUIRE(back.profile.refitted.size() == 2);
-  CHECK(back.profile.refitted[1][tridem::fit::kTipX] == r.profile.refitted[1][tridem::fit::kTipX]);
   CHECK(std::isnan(back.profile.refitted[1][tridem::fit::kPs]));  // p/s is the profile's own axis
+  FitRecord expected = r;
+  for (auto& node : expected.profile.refitted) node[tridem::fit::kPs] = NAN;
+  tridem::test::check_same_record(expected, back);
   fs::remove(path);
 }
 
-TEST_CASE("fit record: HDF5 group round trip, and a stored group is replaced",
+TEST_CASE("fit record: HDF5 group round trip keeps every field, and a stored group is replaced",
           "[apps][fit][record]") {
   const FitRecord r = sample_record();
-  const fs::path path = temp_file("fit.h5");
+  const fs::path path = fit_temp_file("fit.h5");
   tridem::app::write_fit_file(path, r);
   const auto back = tridem::app::read_fit_group(path, "fit");
   REQUIRE(back.has_value());
-  check_stored_fields(r, *back);
+  CHECK(back->source == path.string() + ":/fit");
+  FitRecord expected = r;
+  for (auto& node : expected.profile.refitted) node[tridem::fit::kPs] = NAN;
+  tridem::test::check_same_record(expected, *back);
   CHECK_FALSE(tridem::app::read_fit_group(path, "fit/none").has_value());
 
   FitRecord second = r;
@@ -187,14 +134,128 @@ TEST_CASE(
   for (const auto& [name, record] : {std::pair{"full", tridem::test::full_fit_record()},
                                      std::pair{"sparse", tridem::test::sparse_fit_record()}}) {
     INFO(name);
-    const fs::path path = temp_file(std::string(name) + ".json");
+    const fs::path path = fit_temp_file(std::string(name) + ".json");
     tridem::app::write_fit_file(path, record);
-    if (const char* out = std::getenv("TRIDEM_WRITE_GOLDEN"))
-      fs::copy_file(path, std::string(out) + "_" + name + ".json");
     const std::string golden = slurp(fs::path(TRIDEM_SOURCE_DIR) / "tests/apps/data" /
                                      ("fit_record_" + std::string(name) + ".json"));
     REQUIRE_FALSE(golden.empty());
     CHECK(slurp(path) == golden);
     fs::remove(path);
   }
+}
+
+namespace {
+
+// The InputError message of read(), "" when it reads.
+template <class Read>
+std::string refusal(Read read) {
+  try {
+    read();
+  } catch (const tridem::app::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream(path) << text;
+}
+
+}  // namespace
+
+TEST_CASE("fit record: a malformed fit JSON is refused naming the key", "[apps][fit][record]") {
+  const fs::path path = fit_temp_file("bad.json");
+  const std::string params =
+      R"("ps": 2, "apex_deg": 60, "tip_x": 0, "tip_y": 0, "slip": 5, "fault_deg": 45)";
+  auto message = [&](const std::string& text) {
+    write_text(path, text);
+    return refusal([&] { (void)tridem::app::read_fit_json(path, "--fit"); });
+  };
+  // The six parameters are needed, s defaults to 1 and every other field to its default.
+  write_text(path, "{" + params + "}");
+  const FitRecord least = tridem::app::read_fit_json(path, "--fit");
+  CHECK(least.value(tridem::fit::kConcentration) == 1.0);
+  CHECK(least.value(tridem::fit::kPs) == 2.0);
+  CHECK(std::isnan(least.rms));
+  CHECK(least.map.ps.empty());
+  CHECK(message(R"({"apex_deg": 60, "tip_x": 0, "tip_y": 0, "slip": 5, "fault_deg": 45})") ==
+        "--fit = " + path.string() + ": fit JSON has no \"ps\" (a number (or null))");
+  CHECK(message("{" + params + R"(, "n_obs": "many"})") ==
+        "--fit = " + path.string() + ": fit JSON \"n_obs\" must be an integer");
+  CHECK(message("{" + params + R"(, "misfit_map": 3})").find("\"misfit_map\" must be an object") !=
+        std::string::npos);
+  CHECK(message("{" + params + R"(, "misfit_map": {"apex_deg": [50], "rms": [[1]]}})")
+            .find("has no \"misfit_map.ps\"") != std::string::npos);
+  CHECK(message("{" + params +
+                R"(, "misfit_map": {"ps": [1, 2], "apex_deg": [50], "rms": [[1], [2, 3]]}})")
+            .find("\"misfit_map.rms\" must be an array of equal rows of numbers") !=
+        std::string::npos);
+  CHECK(message("{" + params + R"(, "misfit_map": {"ps": [1, 2], "apex_deg": [50], "rms": [[1]]}})")
+            .find("misfit_map.rms must be 2 rows (misfit_map.ps) of 1 numbers "
+                  "(misfit_map.apex_deg), not 1 x 1") != std::string::npos);
+  CHECK(message("{" + params + R"(, "ps_profile": {"ps": [1, 2], "rms": [1], "cost": [1, 2]}})")
+            .find("ps_profile.rms must hold 2 values") != std::string::npos);
+  CHECK(message("{" + params + R"(, "sigma": {"ps": "small"}})")
+            .find("\"sigma.ps\" must be a number (or null)") != std::string::npos);
+  fs::remove(path);
+}
+
+TEST_CASE("fit record: a malformed HDF5 fit group is refused naming the key",
+          "[apps][fit][record]") {
+  namespace h5 = tridem::app::h5;
+  const fs::path path = fit_temp_file("bad.h5");
+  const std::string where = path.string() + ":/fit";
+  auto message = [&](auto damage) {
+    tridem::app::write_fit_file(path, tridem::test::full_fit_record());
+    {
+      h5::File f(path.string(), h5::File::Mode::read_write);
+      h5::Group g = f.open_group("fit");
+      damage(g);
+    }
+    return refusal([&] { (void)tridem::app::read_fit_group(path, "fit", "--fit"); });
+  };
+  CHECK(message([](h5::Group& g) { g.set_attr("n_obs", "many"); }) ==
+        "--fit = " + where + ": fit group n_obs must be an integer attribute");
+  CHECK(message([](h5::Group& g) { g.remove("misfit_map/ps"); }) ==
+        "--fit = " + where + ": fit group has no misfit_map/ps (a 1-D double dataset)");
+  CHECK(message([](h5::Group& g) {
+          g.remove("misfit_map/rms");
+          g.write("misfit_map/rms", Eigen::MatrixXd::Zero(2, 2).eval());
+        }).find("misfit_map/rms must be 3 rows (misfit_map/ps) of 2 numbers") != std::string::npos);
+  CHECK(message([](h5::Group& g) { g.set_attr("ps", "two"); }) ==
+        "--fit = " + where + ": fit group ps must be a double attribute");
+  CHECK(message([](h5::Group& g) { g.set_attr("converged", std::int64_t{2}); }) ==
+        "--fit = " + where + ": fit group converged must be an integer attribute 0 or 1");
+  CHECK(message([](h5::Group& g) {
+          g.remove("misfit_map/ps");
+          g.set_attr("ps", 1.0, "misfit_map");
+        }) == "--fit = " + where + ": fit group misfit_map/ps must be a 1-D double dataset");
+  fs::remove(path);
+}
+
+TEST_CASE(
+    "fit record: a fit group of the layout before the field table is refused: rerun tridem fit",
+    "[apps][fit][record]") {
+  namespace h5 = tridem::app::h5;
+  const fs::path path = fit_temp_file("old.h5");
+  {
+    // What a tridem before the field table wrote into a run file: the lists as comma strings.
+    h5::File f(path.string(), h5::File::Mode::truncate);
+    h5::Group g = f.create_group("fit/frames_400_800");
+    for (const char* key : {"ps", "apex_deg", "tip_x", "tip_y", "slip", "fault_deg", "s", "rms"})
+      g.set_attr(key, 1.0);
+    g.set_attr("free", "ps,apex,slip");
+    g.set_attr("at_bound", "");
+    g.set_attr("frame", std::int64_t{800});
+    g.set_attr("frames", "400,800");
+    g.write("misfit_rms", Eigen::MatrixXd::Zero(2, 2).eval());
+  }
+  const std::string group = path.string() + ":/fit/frames_400_800";
+  for (const std::string& m :
+       {refusal([&] { (void)tridem::app::read_fit_group(path, "fit/frames_400_800"); }),
+        refusal([&] { (void)tridem::app::read_frame_fit(path, 400); })}) {
+    CHECK(m.rfind("run file = " + group + ": fit group in the layout before", 0) == 0);
+    CHECK(m.find("rerun tridem fit") != std::string::npos);
+  }
+  fs::remove(path);
 }

@@ -157,7 +157,7 @@ TEST_CASE("plot --figure fit finds a multi-frame fit group for any of its frames
                                                                                 {"rms", 0.3}})
       g.set_attr(key, value);
     g.set_attr("frame", std::int64_t{4000});
-    g.set_attr("frames", "1000,4000");
+    g.write("frames", std::vector<std::int64_t>{1000, 4000});
   }
   const auto found = tridem::app::read_frame_fit(run, 1000);
   REQUIRE(found.has_value());

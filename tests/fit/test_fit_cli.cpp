@@ -164,7 +164,7 @@ TEST_CASE("tridem fit --pairs recovers the parameters and writes JSON", "[fit][c
   tridem::app::h5::File f(s.path("fit.h5"), tridem::app::h5::File::Mode::read);
   const auto g = f.open_group("fit");
   CHECK(g.attr_double("ps") == Approx(2.0).epsilon(0.02));
-  CHECK(g.shape("misfit_rms") == std::vector<std::size_t>{4, 3});
+  CHECK(g.shape("misfit_map/rms") == std::vector<std::size_t>{4, 3});
   // Figures: data with the best-fit model, and the misfit map.
   const Run p = run_fit("--pairs " + s.path("pairs.csv") + " --map 4x4 --plot " +
                             s.path("fit.png") + " --plot-map " + s.path("map.svg"),
@@ -225,7 +225,7 @@ TEST_CASE("tridem fit RUN.h5 --frame all: the frames fitted together, with a p/s
   REQUIRE(f.exists("fit/frames_400_800"));
   const auto g = f.open_group("fit/frames_400_800");
   CHECK(g.attr_double("ps") == Approx(2.0).epsilon(0.02));
-  CHECK(g.shape("profile_rms") == std::vector<std::size_t>{6});
+  CHECK(g.shape("ps_profile/rms") == std::vector<std::size_t>{6});
   // A comma list selects the same frames.
   const Run list = run_fit(run + " --frame 400,last --json --map 0 --no-store", s);
   REQUIRE(list.status == 0);
