@@ -121,7 +121,7 @@ bool from_value(const json& j, Object&) {
 template <class T>
 constexpr const char* shape_text() {
   if constexpr (std::is_same_v<T, double>)
-    return "a number (or null)";
+    return "a number";
   else if constexpr (std::is_same_v<T, long>)
     return "an integer";
   else if constexpr (std::is_same_v<T, bool>)

@@ -179,7 +179,7 @@ TEST_CASE("fit record: a malformed fit JSON is refused naming the key", "[apps][
   CHECK(std::isnan(least.rms));
   CHECK(least.map.ps.empty());
   CHECK(message(R"({"apex_deg": 60, "tip_x": 0, "tip_y": 0, "slip": 5, "fault_deg": 45})") ==
-        "--fit = " + path.string() + ": fit JSON has no \"ps\" (a number (or null))");
+        "--fit = " + path.string() + ": fit JSON has no \"ps\" (a number)");
   CHECK(message("{" + params + R"(, "n_obs": "many"})") ==
         "--fit = " + path.string() + ": fit JSON \"n_obs\" must be an integer");
   CHECK(message("{" + params + R"(, "misfit_map": 3})").find("\"misfit_map\" must be an object") !=
@@ -196,7 +196,7 @@ TEST_CASE("fit record: a malformed fit JSON is refused naming the key", "[apps][
   CHECK(message("{" + params + R"(, "ps_profile": {"ps": [1, 2], "rms": [1], "cost": [1, 2]}})")
             .find("ps_profile.rms must hold 2 values") != std::string::npos);
   CHECK(message("{" + params + R"(, "sigma": {"ps": "small"}})")
-            .find("\"sigma.ps\" must be a number (or null)") != std::string::npos);
+            .find("\"sigma.ps\" must be a number") != std::string::npos);
   fs::remove(path);
 }
 
