@@ -5,25 +5,24 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 #include <string>
 
 #include <ceres/jet.h>
 #include <fit/fit.hpp>
+#include <trishear/angles.hpp>
 #include <trishear/trishear.hpp>
 
 namespace {
 
 using namespace tridem;
 using Clock = std::chrono::steady_clock;
-double deg(double d) {
-  return d * std::numbers::pi / 180.0;
-}
+using trishear::radians_from_degrees;  // of 10, 45, 60, 150 the same double as x * pi / 180
 double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-const trishear::Params<double> kTruth{deg(45), deg(60), 2.0, 1.0, 0.0, 0.0};
+const trishear::Params<double> kTruth{
+    radians_from_degrees(45), radians_from_degrees(60), 2.0, 1.0, 0.0, 0.0};
 constexpr double kSlip = 20.0;
 
 // A cover of `rows` flat beds, `per_row` points each, over x in [-40, 40].
@@ -42,7 +41,7 @@ fit::ParameterSet parameters(bool traces) {
     set.spec[p] = {0.5 * (lo + hi), lo, hi, true};
   };
   free(fit::kPs, 0.0, 5.0);
-  free(fit::kApex, deg(10), deg(150));
+  free(fit::kApex, radians_from_degrees(10), radians_from_degrees(150));
   free(fit::kTipX, -20, 20);
   free(fit::kTipY, -10, 10);
   if (!traces) free(fit::kSlip, 0.0, 40.0);
@@ -55,7 +54,7 @@ void report(const char* name, const fit::FitResult& r) {
       " rms %.2e  ps %.4f  apex %.3f deg  "
       "tip %.3f,%.3f  slip %.3f\n",
       name, r.n_obs, r.seconds, r.global_seconds, r.polish_seconds, r.map_seconds, r.evaluations,
-      r.rms, r.values[fit::kPs], r.values[fit::kApex] * 180 / std::numbers::pi,
+      r.rms, r.values[fit::kPs], trishear::degrees_from_radians(r.values[fit::kApex]),
       r.values[fit::kTipX], r.values[fit::kTipY], r.values[fit::kSlip]);
   std::printf("  polished %d starts; final polish %s after %d iterations: %s\n", r.starts_polished,
               r.converged ? "converged" : "NOT converged", r.iterations, r.termination.c_str());

@@ -11,8 +11,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <numbers>
 
+#include "trishear/angles.hpp"
 #include "trishear/trishear.hpp"
 
 int main(int argc, char** argv) {
@@ -21,10 +21,9 @@ int main(int argc, char** argv) {
   const bool accuracy = argc > 2 && std::strcmp(argv[2], "accuracy") == 0;
   omp_set_num_threads(1);
 
-  const double deg = std::numbers::pi / 180;
   // The case of docs/trishear.md "Speed": dip 45, p/s 2, apex 60, slip 26.4; ten beds through a
   // 40-unit cover, 1,000 points each over 100 units.
-  const Params<double> p{45 * deg, 60 * deg, 2.0, 1.0, 0.0, 0.0};
+  const Params<double> p{radians_from_degrees(45), radians_from_degrees(60), 2.0, 1.0, 0.0, 0.0};
   const double slip = 26.4;
   std::vector<double> elevations;
   for (int b = 0; b < 10; ++b) elevations.push_back(2.0 + 4.0 * b);

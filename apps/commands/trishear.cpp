@@ -7,7 +7,6 @@
 #include <fstream>
 #include <limits>
 #include <memory>
-#include <numbers>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -23,14 +22,13 @@
 #include "io/hdf5.hpp"
 #include "plot/canvas.hpp"
 #include "plot/trishear_figure.hpp"
+#include "trishear/angles.hpp"
 #include "trishear/trishear.hpp"
 #include "version.hpp"
 
 namespace tridem::app {
 
 namespace {
-
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
 struct TrishearOptions {
   double dip_deg = 0, ps = 0, apex_deg = 0, slip = 0, s = 1;
@@ -106,8 +104,12 @@ trishear::Params<double> validated_params(const TrishearOptions& o) {
                       "p/s x |--slip| (the tip's propagation) must lie within 1e6 length units");
   if (o.s > kMaxCoordinate)
     throw input_error("--s", o.s, "the concentration factor must be <= 1e6");
-  trishear::Params<double> p{
-      o.dip_deg * kRadPerDeg, o.apex_deg * kRadPerDeg, o.ps, o.s, o.tip[0], o.tip[1]};
+  trishear::Params<double> p{trishear::radians_from_degrees(o.dip_deg),
+                             trishear::radians_from_degrees(o.apex_deg),
+                             o.ps,
+                             o.s,
+                             o.tip[0],
+                             o.tip[1]};
   trishear::validate(p);  // the library's own check, a backstop
   return p;
 }

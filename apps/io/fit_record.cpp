@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
-#include <numbers>
 #include <type_traits>
 
 #include <nlohmann/json.hpp>
@@ -11,6 +10,7 @@
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
 #include "io/hdf5.hpp"
+#include "trishear/angles.hpp"
 #include "version.hpp"
 
 namespace tridem::app {
@@ -20,8 +20,9 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+// The one pair of constants (trishear/angles.hpp); the record divides by them, its form.
+constexpr double kRadPerDeg = trishear::kRadiansPerDegree;
+constexpr double kDegPerRad = trishear::kDegreesPerRadian;
 
 // Key of a parameter in the files: the CLI name, with the unit for the angles.
 std::string reported_name(fit::Param p) {

@@ -8,7 +8,6 @@
 #include <cmath>
 #include <functional>
 #include <map>
-#include <numbers>
 
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
@@ -21,6 +20,7 @@
 #include "study/cases.hpp"
 #include "study/folder.hpp"
 #include "study/measure.hpp"
+#include "trishear/angles.hpp"
 
 namespace tridem::app {
 
@@ -36,7 +36,7 @@ using plot::Series;
 using plot::SeriesStyle;
 using plot::Stroke;
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
+constexpr double kDeg = trishear::kDegreesPerRadian;  // x / it: to radians, its form
 
 Eigen::Matrix2Xd shifted(const Eigen::Matrix2Xd& points, double dy) {
   Eigen::Matrix2Xd out = points;

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <numbers>
 
 #include "plot/canvas.hpp"
+#include "trishear/angles.hpp"
 
 namespace tridem::app {
 
@@ -114,7 +114,7 @@ void draw_trishear_figure(const TrishearFigure& fig, const std::filesystem::path
 
   c.axes("x [length]", "y [length]");
   char title[256];
-  const double deg = 180.0 / std::numbers::pi;
+  const double deg = trishear::kDegreesPerRadian;
   std::snprintf(title, sizeof title,
                 "trishear %s: dip %g\u00b0, apex %g\u00b0, p/s %g, s %g, slip %g",
                 fig.backward ? "restoration" : "forward", p.fault_angle * deg, p.apex_angle * deg,

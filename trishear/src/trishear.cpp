@@ -4,13 +4,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "trishear/angles.hpp"
 #include "trishear/trishear.hpp"
 
 namespace tridem::trishear {
 
 namespace {
-
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 [[noreturn]] void fail(const std::string& field, double value, const std::string& rule) {
   std::ostringstream msg;
@@ -25,16 +24,16 @@ void require_finite(const std::string& field, double value) {
 }  // namespace
 
 void validate(const Params<double>& p) {
-  require_finite("fault_angle [deg]", p.fault_angle * kDegPerRad);
-  require_finite("apex_angle [deg]", p.apex_angle * kDegPerRad);
+  require_finite("fault_angle [deg]", degrees_from_radians(p.fault_angle));
+  require_finite("apex_angle [deg]", degrees_from_radians(p.apex_angle));
   require_finite("ps", p.ps);
   require_finite("s", p.s);
   require_finite("tip_x", p.tip_x);
   require_finite("tip_y", p.tip_y);
   if (!(p.fault_angle > 0.0 && p.fault_angle <= std::numbers::pi / 2))
-    fail("fault_angle [deg]", p.fault_angle * kDegPerRad, "must lie in (0, 90] degrees");
+    fail("fault_angle [deg]", degrees_from_radians(p.fault_angle), "must lie in (0, 90] degrees");
   if (!(p.apex_angle > 0.0 && p.apex_angle < std::numbers::pi))
-    fail("apex_angle [deg]", p.apex_angle * kDegPerRad, "must lie in (0, 180) degrees");
+    fail("apex_angle [deg]", degrees_from_radians(p.apex_angle), "must lie in (0, 180) degrees");
   if (!(p.ps >= 0.0)) fail("ps", p.ps, "the propagation-to-slip ratio must be >= 0");
   if (!(p.s > 0.0)) fail("s", p.s, "the concentration factor must be > 0");
 }
