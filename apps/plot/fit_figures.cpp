@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <numbers>
 
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
@@ -16,6 +15,7 @@
 #include "io/fit_input.hpp"
 #include "plot/canvas.hpp"
 #include "plot/dem_frame.hpp"
+#include "trishear/angles.hpp"
 #include "trishear/trishear.hpp"
 
 namespace tridem::app {
@@ -27,8 +27,8 @@ using plot::Canvas;
 using plot::Color;
 using plot::Stroke;
 
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
-constexpr double kMetresPerUnit = 250.0;  // Finch et al. (2003)
+constexpr double kDegPerRad = trishear::kDegreesPerRadian;  // x * it: degrees_from_radians(x)
+constexpr double kMetresPerUnit = 250.0;                    // Finch et al. (2003)
 constexpr double kPngDpi = 300.0;
 constexpr double kBedSpacing = 0.5;           // model-bed polyline point spacing [length]
 constexpr double kBedGap = 10 * kBedSpacing;  // wider jumps along a model bed are fault cutoffs
@@ -40,11 +40,6 @@ constexpr Color kModelGrowthBed{0.10, 0.45, 0.15,
 constexpr Color kHalo{1, 1, 1, 0.9};
 constexpr Color kFault{0.80, 0.08, 0.08, 1};
 constexpr Color kWhite{1, 1, 1, 1};
-
-trishear::Params<double> params_of(const fit::Vector& v) {
-  return {v[fit::kFaultAngle],    v[fit::kApex], v[fit::kPs],
-          v[fit::kConcentration], v[fit::kTipX], v[fit::kTipY]};
-}
 
 std::string fmt(const char* f, double v) {
   char b[64];
@@ -121,7 +116,7 @@ struct OverlayData {
 void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms,
                   const FitFigureOptions& o, const fs::path& output, const std::string& field) {
   const plot::Format format = Canvas::format_for(output, field);
-  const trishear::Params<double> p = params_of(best);
+  const trishear::Params<double> p = fit::trishear_params(best);
   trishear::validate(p);
   const double slip = best[fit::kSlip];
   const Eigen::Vector2d tip0(best[fit::kTipX], best[fit::kTipY]);
@@ -438,7 +433,7 @@ void plot_fit_overlay(const Eigen::Matrix2Xd& initial, const Eigen::Matrix2Xd& o
   Eigen::Matrix2Xd start = initial;
   if (traces) {
     // The restored beds: each bed's mean restored height is its initial elevation.
-    start = trishear::backward(params_of(best), best[fit::kSlip], observed);
+    start = trishear::backward(fit::trishear_params(best), best[fit::kSlip], observed);
     std::map<int, std::pair<double, int>> sum;
     for (std::size_t k = 0; k < d.bed.size(); ++k) {
       auto& [s, c] = sum[d.bed[k]];

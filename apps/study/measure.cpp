@@ -318,8 +318,7 @@ void measure_fits(const RunData& run, CaseMeasures& m) {
   // The history fit forward-models every free disc to the last frame (trishear, the fit's own
   // integration; docs/fit.md): residual = |model - DEM| per disc, rms per bed.
   const fit::Vector v = model_values(m.history);
-  const trishear::Params<double> p{v[fit::kFaultAngle],    v[fit::kApex], v[fit::kPs],
-                                   v[fit::kConcentration], v[fit::kTipX], v[fit::kTipY]};
+  const trishear::Params<double> p = fit::trishear_params(v);
   const Eigen::Matrix2Xd& last = run.frames.rbegin()->second.position;
   const std::vector<Eigen::Index> free = free_discs(run);
   if (free.empty() || !std::isfinite(v[fit::kSlip])) return;

@@ -12,17 +12,6 @@
 namespace tridem::fit::detail {
 namespace {
 
-trishear::Params<double> trishear_params(const Vector& v) {
-  trishear::Params<double> p;
-  p.fault_angle = v[kFaultAngle];
-  p.apex_angle = v[kApex];
-  p.ps = v[kPs];
-  p.s = v[kConcentration];
-  p.tip_x = v[kTipX];
-  p.tip_y = v[kTipY];
-  return p;
-}
-
 Line fit_line(const Eigen::Matrix2Xd& restored, const std::vector<int>& cols, double x_ref) {
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   const double n = static_cast<double>(cols.size());

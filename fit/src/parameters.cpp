@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "trishear/angles.hpp"
+
 namespace tridem::fit {
 namespace {
 
@@ -18,7 +20,7 @@ constexpr std::array<std::string_view, kParamCount> kNames = {"ps",   "apex",  "
 }
 
 double to_reported(Param p, double v) {
-  return is_angle(p) ? v * 180.0 / std::numbers::pi : v;
+  return is_angle(p) ? trishear::degrees_from_radians(v) : v;
 }
 
 // Domain of each parameter, checked on fixed values and on both bounds of free ones.
@@ -94,6 +96,17 @@ void ParameterSet::validate() const {
   }
   if (free_count() == 0)
     throw std::invalid_argument("free parameters = none: at least one parameter must be free");
+}
+
+trishear::Params<double> trishear_params(const Vector& v) {
+  trishear::Params<double> p;
+  p.fault_angle = v[kFaultAngle];
+  p.apex_angle = v[kApex];
+  p.ps = v[kPs];
+  p.s = v[kConcentration];
+  p.tip_x = v[kTipX];
+  p.tip_y = v[kTipY];
+  return p;
 }
 
 Scaling::Scaling(const ParameterSet& set) {

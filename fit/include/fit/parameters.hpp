@@ -7,6 +7,8 @@
 #include <string>
 #include <string_view>
 
+#include "trishear/params.hpp"
+
 namespace tridem::fit {
 
 // Index of every parameter in a parameter vector (physical or scaled).
@@ -39,6 +41,10 @@ struct ParamSpec {
 };
 
 using Vector = std::array<double, kParamCount>;
+
+// The trishear fold of physical values `v` (angles in radians); the slip, v[kSlip], is not part
+// of it. The one conversion from a fit vector (the fit's evaluator, its figures, the sweep).
+[[nodiscard]] trishear::Params<double> trishear_params(const Vector& v);
 
 struct ParameterSet {
   std::array<ParamSpec, kParamCount> spec{};
