@@ -2,7 +2,9 @@
 # Takes plain data (Eigen arrays, FitProblem); never reads or writes files.
 add_library(tridem_fit STATIC
   src/parameters.cpp
+  src/defaults.cpp
   src/problem.cpp
+  src/observations.cpp
   src/evaluator.cpp
   src/global.cpp
   src/polish.cpp

@@ -4,24 +4,33 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
-#include <numbers>
 #include <set>
 #include <sstream>
 
 #include "common/errors.hpp"
 #include "common/limits.hpp"
+#include "common/steps.hpp"
 #include "dem/measures.hpp"
+#include "fit/defaults.hpp"
+#include "fit/observations.hpp"
 #include "io/csv.hpp"
+#include "trishear/angles.hpp"
 
 namespace tridem::app {
 
 namespace {
 
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+// ---- flags ------------------------------------------------------------------------------------
 
 // A flag's value in the library's units (radians for angles).
 double internal(fit::Param p, double v) {
-  return fit::is_angle(p) ? v * kRadPerDeg : v;
+  return fit::is_angle(p) ? trishear::radians_from_degrees(v) : v;
+}
+
+// A step of --frame or --velocity.
+long step_flag(const std::string& text, const std::string& field) {
+  if (const std::optional<long> step = step_number(text)) return *step;
+  throw input_error(field, text, "must be a step number >= 0");
 }
 
 // A length flag value (an elevation, a tip coordinate, a slip): a finite number within
@@ -49,60 +58,23 @@ std::vector<fit::Param> params_named(const std::string& name, const std::string&
   return {fit::param_from_name(name, field)};
 }
 
-// A FitInput while it is read: with the mode's reference values and bounds, before the user's
-// --fix/--bounds/--free.
+// A FitInput while it is read: with the mode's default parameters (fit/defaults.hpp: values,
+// bounds and the free set), before the user's --fix/--bounds/--free.
 struct Input : FitInput {
   fit::ParameterSet defaults;
-  std::set<fit::Param> default_free;
 };
-
-struct Extent {
-  double x_min = 0, x_max = 0, y_min = 0, y_max = 0;
-};
-Extent extent_of(const Eigen::Matrix2Xd& xy) {
-  return {xy.row(0).minCoeff(), xy.row(0).maxCoeff(), xy.row(1).minCoeff(), xy.row(1).maxCoeff()};
-}
 
 // The default tip search spans the points' x range, which must not be empty.
 void require_width(const Eigen::Matrix2Xd& xy, const std::string& field, const std::string& file,
                    const std::string& column) {
-  const Extent e = extent_of(xy);
-  if (!(e.x_max > e.x_min))
+  const double x_min = xy.row(0).minCoeff(), x_max = xy.row(0).maxCoeff();
+  if (!(x_max > x_min))
     throw input_error(field, file,
-                      "every point has the same " + column + " (" + std::to_string(e.x_min) +
+                      "every point has the same " + column + " (" + std::to_string(x_min) +
                           "): the points must span a width in x");
 }
 
-void set_spec(fit::ParameterSet& set, fit::Param p, double value, double lower, double upper) {
-  set.spec[p] = {value, lower, upper, false};
-}
-
-// Common defaults: p/s 0:5, apex 10:150 deg, s and the fault angle held at --s / the dip.
-fit::ParameterSet common_defaults(double dip_deg, double s) {
-  fit::ParameterSet set;
-  set_spec(set, fit::kPs, 1.0, 0.0, 5.0);
-  set_spec(set, fit::kApex, 60 * kRadPerDeg, 10 * kRadPerDeg, 150 * kRadPerDeg);
-  const double lo = std::max(5.0, dip_deg - 30.0), hi = std::min(90.0, dip_deg + 30.0);
-  set_spec(set, fit::kFaultAngle, dip_deg * kRadPerDeg, lo * kRadPerDeg, hi * kRadPerDeg);
-  set_spec(set, fit::kConcentration, s, std::min(0.3, s), std::max(5.0, s));
-  return set;
-}
-
-// Correspondences: tip within the points' x range and from half their height below to their top;
-// slip up to 1.5 x the largest displacement, signed by the mean horizontal motion.
-void pairs_defaults(Input& in, double dip_deg, double s) {
-  in.defaults = common_defaults(dip_deg, s);
-  const Extent e = extent_of(in.problem.pairs.initial);
-  const double h = std::max(1.0, e.y_max - e.y_min);
-  set_spec(in.defaults, fit::kTipX, 0.5 * (e.x_min + e.x_max), e.x_min, e.x_max);
-  set_spec(in.defaults, fit::kTipY, e.y_min, e.y_min - 0.5 * h, e.y_max);
-  const Eigen::Matrix2Xd d = in.problem.pairs.observed - in.problem.pairs.initial;
-  const double reach = std::max(1e-6, 1.5 * d.colwise().norm().maxCoeff());
-  const bool normal = d.row(0).mean() < 0;
-  set_spec(in.defaults, fit::kSlip, normal ? -reach / 3 : reach / 3, normal ? -reach : 0.0,
-           normal ? 0.0 : reach);
-  in.default_free = {fit::kPs, fit::kApex, fit::kTipX, fit::kTipY, fit::kSlip};
-}
+// ---- CSV modes --------------------------------------------------------------------------------
 
 Input read_pairs_csv(const FitInputOptions& o) {
   const CsvTable t = read_csv(o.pairs, {"x0", "y0", "x", "y"}, "--pairs");
@@ -121,7 +93,7 @@ Input read_pairs_csv(const FitInputOptions& o) {
   }
   in.description = "pairs " + o.pairs;
   require_width(in.problem.pairs.initial, "--pairs", o.pairs, "x0");
-  pairs_defaults(in, o.dip_deg.value_or(45.0), o.s);
+  in.defaults = fit::pairs_defaults(in.problem.pairs, o.dip_deg.value_or(45.0), o.s);
   return in;
 }
 
@@ -207,73 +179,6 @@ fit::Traces traces_from_csv(const std::string& file, const std::string& field, b
   return traces;
 }
 
-// Growth beds must be deposited within the slip: a traces fit's default slip search starts at the
-// largest deposition slip (its sign: a normal fault's growth beds carry negative slips).
-void growth_slip_defaults(Input& in) {
-  double reach = 0;
-  for (const auto& [bed, d] : in.problem.traces.deposition_slip)
-    if (std::abs(d) > std::abs(reach)) reach = d;
-  if (reach == 0) return;
-  const fit::ParamSpec& slip = in.defaults.spec[fit::kSlip];
-  const double width = std::max(std::abs(slip.upper - slip.lower), 0.5 * std::abs(reach));
-  if (reach > 0)
-    set_spec(in.defaults, fit::kSlip, reach + 0.5 * width, reach, reach + width);
-  else
-    set_spec(in.defaults, fit::kSlip, reach - 0.5 * width, reach - width, reach);
-}
-
-// --growth-traces run: the growth-bed tops of the fitted frame (as `tridem export growth-traces`).
-fit::Traces run_growth_traces(const RunData& run, const Input& in, const FitInputOptions& o) {
-  if (in.frames.size() != 1)
-    throw input_error(
-        "--growth-traces", o.growth_traces,
-        "takes the run file's growth beds in a fit of one frame (--frame last or a step), not of " +
-            std::to_string(in.frames.size()) + " frames");
-  if (!has_growth(run))
-    throw input_error("--growth-traces", o.growth_traces,
-                      o.run + " has no growth strata (/particles/deposited_step)");
-  fit::Traces t;
-  const GrowthObservations g = growth_observations(run, in.frames.back());
-  if (g.traces.empty())
-    throw input_error("--growth-traces", o.growth_traces,
-                      "no growth bed of " + o.run + " was deposited by frame " +
-                          std::to_string(in.frames.back()));
-  t.xy.resize(2, static_cast<Eigen::Index>(g.traces.size()));
-  for (std::size_t k = 0; k < g.traces.size(); ++k) {
-    t.xy.col(static_cast<Eigen::Index>(k)) = Eigen::Vector2d(g.traces[k].x, g.traces[k].y);
-    t.bed.push_back(g.traces[k].bed);
-    t.deposition_slip[g.traces[k].bed] = g.traces[k].deposition_slip;
-  }
-  return t;
-}
-
-// --growth-traces: growth beds added to a --traces fit or a pairs (run-file or --pairs) fit.
-void add_growth_traces(Input& in, const FitInputOptions& o, const std::optional<RunData>& run) {
-  const bool from_run = o.growth_traces == "run";
-  if (from_run && (!run || !o.pairs.empty() || !o.traces.empty()))
-    throw input_error("--growth-traces", o.growth_traces,
-                      "`run` takes the growth beds of a run-file fit (RUN.h5)");
-  const fit::Traces growth = from_run ? run_growth_traces(*run, in, o)
-                                      : traces_from_csv(o.growth_traces, "--growth-traces", true);
-  fit::Traces& traces = in.problem.traces;
-  for (int bed : growth.bed)
-    if (std::find(traces.bed.begin(), traces.bed.end(), bed) != traces.bed.end())
-      throw input_error("--growth-traces", o.growth_traces,
-                        "bed " + std::to_string(bed) +
-                            " is also a bed of --traces (growth beds need their own ids)");
-  const Eigen::Index n0 = traces.xy.cols();
-  traces.xy.conservativeResize(2, n0 + growth.xy.cols());
-  traces.xy.rightCols(growth.xy.cols()) = growth.xy;
-  traces.bed.insert(traces.bed.end(), growth.bed.begin(), growth.bed.end());
-  traces.deposition_slip.insert(growth.deposition_slip.begin(), growth.deposition_slip.end());
-  if (in.problem.mode == fit::Mode::traces) {
-    in.bed = traces.bed;
-    growth_slip_defaults(in);
-  }
-  in.description +=
-      from_run ? " + the run's growth-bed tops" : " + growth traces " + o.growth_traces;
-}
-
 Input read_traces_csv(const FitInputOptions& o) {
   Input in;
   in.problem.mode = fit::Mode::traces;
@@ -286,30 +191,13 @@ Input read_traces_csv(const FitInputOptions& o) {
       throw input_error("--bed-elevations", bed, "no trace in " + o.traces + " has this bed id");
   in.description = "traces " + o.traces;
   require_width(in.problem.traces.xy, "--traces", o.traces, "x");
-  const double dip = o.dip_deg.value_or(45.0);
-  in.defaults = common_defaults(dip, o.s);
-  const Extent e = extent_of(in.problem.traces.xy);
-  const double h = std::max(1.0, e.y_max - e.y_min);
-  set_spec(in.defaults, fit::kTipX, 0.5 * (e.x_min + e.x_max), e.x_min, e.x_max);
-  set_spec(in.defaults, fit::kTipY, e.y_min, e.y_min - 0.5 * h, e.y_max);
-  set_spec(in.defaults, fit::kSlip, 0.5 * h, 0.0, h);
-  in.default_free = {fit::kPs, fit::kApex, fit::kTipX, fit::kTipY, fit::kSlip};
-  growth_slip_defaults(in);
+  in.defaults = fit::traces_defaults(in.problem.traces, o.dip_deg.value_or(45.0), o.s);
   return in;
 }
 
-long parse_step(const std::string& text, const std::string& field) {
-  std::size_t used = 0;
-  long v = -1;
-  try {
-    v = std::stol(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || v < 0)
-    throw input_error(field, text, "must be a step number >= 0");
-  return v;
-}
+// ---- the run file: its frames as the fit's arrays ----------------------------------------------
+// The one place that reads a run's frames for a fit: positions stay in the run's image, the fit
+// library (fit/observations.hpp) gets views of them.
 
 std::string available_frames(const RunData& run) {
   std::string s;
@@ -317,11 +205,40 @@ std::string available_frames(const RunData& run) {
   return s;
 }
 
-// Cover thickness of the run: top of the free discs above the basement top.
-double cover_thickness(const RunData& run) {
-  double top = run.basement_top_y;
-  for (Eigen::Index k : free_discs(run)) top = std::max(top, run.initial_position(1, k));
-  return std::max(1.0, top - run.basement_top_y);
+std::vector<long> frame_steps(const RunData& run) {
+  std::vector<long> steps;
+  for (const auto& [step, f] : run.frames) steps.push_back(step);
+  return steps;
+}
+
+// The fitted frames of `run` at `steps` (ascending).
+std::vector<fit::FrameView> frame_views(const RunData& run, const std::vector<long>& steps) {
+  std::vector<fit::FrameView> frames;
+  for (long step : steps) {
+    const RunFrame& f = run.frames.at(step);
+    frames.push_back({step, f.slip, &f.position});
+  }
+  return frames;
+}
+
+// A stored state's positions: a frame's, else (step 0) the initial ones.
+fit::StatePositions state_positions(const RunData& run) {
+  return [&run](long step) -> const Eigen::Matrix2Xd& {
+    if (const auto it = run.frames.find(step); it != run.frames.end()) return it->second.position;
+    return run.initial_position;
+  };
+}
+
+// The free growth discs of a growth run, in id order, with the step and slip of their bonding
+// (deposited_step + growth_settle_steps; /particles/initial_position holds them then).
+std::vector<fit::BondedDisc> bonded_discs(const RunData& run) {
+  std::vector<fit::BondedDisc> discs;
+  for (std::size_t k = 0; k < run.deposited_step.size(); ++k) {
+    if (run.deposited_step[k] < 0 || run.kind[k] != 0) continue;
+    const long bonded = run.deposited_step[k] + run.growth_settle_steps;
+    discs.push_back({static_cast<Eigen::Index>(k), bonded, slip_between(run, 0, bonded)});
+  }
+  return discs;
 }
 
 // Whether a frame has slipped in the run's sense (slip > 0 reverse, < 0 normal).
@@ -342,7 +259,7 @@ std::vector<long> selected_frames(const FitInputOptions& o, const RunData& run) 
       for (const auto& [step, f] : run.frames)
         if (slipped(run, f)) steps.insert(step);
     } else {
-      const long step = parse_step(item, "--frame");
+      const long step = step_flag(item, "--frame");
       if (!run.frames.count(step))
         throw input_error("--frame", item,
                           "no such frame in " + o.run + " (frames: " + available_frames(run) + ")");
@@ -355,57 +272,69 @@ std::vector<long> selected_frames(const FitInputOptions& o, const RunData& run) 
   return {steps.begin(), steps.end()};
 }
 
+// ---- run-file modes ---------------------------------------------------------------------------
+
+// --growth-traces run: the growth-bed tops of the fitted frame (as `tridem export growth-traces`).
+fit::Traces run_growth_traces(const RunData& run, const Input& in, const FitInputOptions& o) {
+  if (in.frames.size() != 1)
+    throw input_error(
+        "--growth-traces", o.growth_traces,
+        "takes the run file's growth beds in a fit of one frame (--frame last or a step), not of " +
+            std::to_string(in.frames.size()) + " frames");
+  if (!has_growth(run))
+    throw input_error("--growth-traces", o.growth_traces,
+                      o.run + " has no growth strata (/particles/deposited_step)");
+  const GrowthObservations g = growth_observations(run, in.frames.back());
+  if (g.traces.empty())
+    throw input_error("--growth-traces", o.growth_traces,
+                      "no growth bed of " + o.run + " was deposited by frame " +
+                          std::to_string(in.frames.back()));
+  return fit::traces_of(g.traces);
+}
+
+// --growth-traces: growth beds added to a --traces fit or a pairs (run-file or --pairs) fit.
+void add_growth_traces(Input& in, const FitInputOptions& o, const std::optional<RunData>& run) {
+  const bool from_run = o.growth_traces == "run";
+  if (from_run && (!run || !o.pairs.empty() || !o.traces.empty()))
+    throw input_error("--growth-traces", o.growth_traces,
+                      "`run` takes the growth beds of a run-file fit (RUN.h5)");
+  const fit::Traces growth = from_run ? run_growth_traces(*run, in, o)
+                                      : traces_from_csv(o.growth_traces, "--growth-traces", true);
+  fit::Traces& traces = in.problem.traces;
+  for (int bed : growth.bed)
+    if (std::find(traces.bed.begin(), traces.bed.end(), bed) != traces.bed.end())
+      throw input_error("--growth-traces", o.growth_traces,
+                        "bed " + std::to_string(bed) +
+                            " is also a bed of --traces (growth beds need their own ids)");
+  fit::append_traces(traces, growth);
+  if (in.problem.mode == fit::Mode::traces) {
+    in.bed = traces.bed;
+    fit::growth_slip_defaults(in.defaults, traces);
+  }
+  in.description +=
+      from_run ? " + the run's growth-bed tops" : " + growth traces " + o.growth_traces;
+}
+
 // --growth-discs: every free growth disc bonded by a fitted frame joins the pairs, from where it
-// was bonded (/particles/initial_position) at the slip of its bonding step (deposited_step +
-// growth_settle_steps) to its frame position: Pairs::slip_start_fraction = that slip / the last
-// frame's slip (docs/fit.md "Growth strata"). Appended after the pre-growth discs, frame by frame.
+// was bonded at the slip of its bonding step (fit::add_growth_pairs, docs/fit.md "Growth
+// strata"). Appended after the pre-growth discs, frame by frame.
 void add_growth_discs(Input& in, const FitInputOptions& o, const RunData& run,
-                      const std::vector<long>& steps) {
+                      const std::vector<fit::FrameView>& frames) {
   if (!has_growth(run))
     throw input_error("--growth-discs", o.run,
                       "the run has no growth strata (/particles/deposited_step)");
-  const double last_slip = run.frames.at(steps.back()).slip;
-  if (last_slip == 0)
+  if (frames.back().slip == 0)
     throw input_error("--growth-discs", o.frame, "the last fitted frame has no slip");
-  fit::Pairs& pairs = in.problem.pairs;
-  const Eigen::Index n0 = pairs.initial.cols();
-  std::vector<Eigen::Vector2d> initial, observed;
-  std::vector<double> start, end;
-  for (long step : steps) {
-    const double frame_fraction = run.frames.at(step).slip / last_slip;
-    for (const GrowthDisc& d : growth_observations(run, step).discs) {
-      const long bonded =
-          run.deposited_step[static_cast<std::size_t>(d.id)] + run.growth_settle_steps;
-      initial.push_back(d.deposition_position);
-      observed.push_back(d.position);
-      start.push_back(slip_between(run, 0, bonded) / last_slip);
-      end.push_back(frame_fraction);
-    }
-  }
-  if (initial.empty())
+  const Eigen::Index added =
+      fit::add_growth_pairs(in.problem.pairs, run.initial_position, frames, bonded_discs(run));
+  if (added == 0)
     throw input_error("--growth-discs", o.frame,
                       "no growth disc of " + o.run + " was bonded by the fitted frame(s)");
-  const auto n = n0 + static_cast<Eigen::Index>(initial.size());
-  pairs.initial.conservativeResize(2, n);
-  pairs.observed.conservativeResize(2, n);
-  if (pairs.slip_fraction.size() == 0) pairs.slip_fraction = Eigen::VectorXd::Ones(n0);
-  pairs.slip_fraction.conservativeResize(n);
-  pairs.slip_start_fraction = Eigen::VectorXd::Zero(n);
-  for (std::size_t k = 0; k < initial.size(); ++k) {
-    const auto col = n0 + static_cast<Eigen::Index>(k);
-    pairs.initial.col(col) = initial[k];
-    pairs.observed.col(col) = observed[k];
-    pairs.slip_fraction(col) = end[k];
-    pairs.slip_start_fraction(col) = start[k];
-  }
-  in.description += " + " + std::to_string(initial.size()) + " growth-disc observations";
+  in.description += " + " + std::to_string(added) + " growth-disc observations";
 }
 
-// Run-file mode: every free cover disc, initial position -> its position at each selected frame.
-// Several frames are fitted together (one p/s, apex and tip for the whole history): each frame's
-// observations carry slip fraction frame slip / last frame slip, and the fitted slip is the last
-// frame's. A single frame's p/s trades off against the tip along the fault almost exactly; the
-// history separates them (docs/fit.md).
+// Run-file mode: every free cover disc, initial position -> its position at each selected frame
+// (fit::frame_pairs: several frames are fitted together with their slip fractions).
 Input read_run_frame(const FitInputOptions& o, const RunData& run) {
   if (run.frames.empty())
     throw input_error("RUN", o.run, "the run file has no frames (/frames is empty)");
@@ -423,22 +352,10 @@ Input read_run_frame(const FitInputOptions& o, const RunData& run) {
   if (ids.empty())
     throw input_error("RUN", o.run,
                       "the run file has no free cover discs (/particles/kind all welded)");
+  const std::vector<fit::FrameView> frames = frame_views(run, steps);
   Input in;
   in.problem.mode = fit::Mode::pairs;
-  const auto per_frame = static_cast<Eigen::Index>(ids.size());
-  const auto n = per_frame * static_cast<Eigen::Index>(steps.size());
-  in.problem.pairs.initial.resize(2, n);
-  in.problem.pairs.observed.resize(2, n);
-  if (steps.size() > 1) in.problem.pairs.slip_fraction.resize(n);
-  Eigen::Index col = 0;
-  for (long step : steps) {
-    const RunFrame& frame = run.frames.at(step);
-    for (std::size_t k = 0; k < ids.size(); ++k, ++col) {
-      in.problem.pairs.initial.col(col) = run.initial_position.col(ids[k]);
-      in.problem.pairs.observed.col(col) = frame.position.col(ids[k]);
-      if (steps.size() > 1) in.problem.pairs.slip_fraction(col) = frame.slip / last.slip;
-    }
-  }
+  in.problem.pairs = fit::frame_pairs(run.initial_position, frames, ids);
   if (run.bed.size() == run.kind.size())
     for (std::size_t k = 0; k < ids.size(); ++k)
       in.bed.push_back(run.bed[static_cast<std::size_t>(ids[k])]);
@@ -456,50 +373,23 @@ Input read_run_frame(const FitInputOptions& o, const RunData& run) {
     }
     in.description += " (slip " + std::to_string(last.slip) + " at the last)";
   }
-  if (o.growth_discs) add_growth_discs(in, o, run, steps);
-  // The run's own dip, tip and slip are the reference values (and the fixed values unless freed).
-  // The initial tip is held at the basement corner at the cover base, as in the paper (Finch et
-  // al. 2003, section 2): freed (--free ...,tip), a DEM fold's best fit can put it deep in the
-  // rigid basement, where p/s trades against it; the free tip is the sensitivity test.
-  const double dip = o.dip_deg.value_or(run.fault_dip_deg);
-  in.defaults = common_defaults(dip, o.s);
-  const double t = cover_thickness(run);
-  set_spec(in.defaults, fit::kTipX, run.tip_x, run.tip_x - t, run.tip_x + t);
-  // The effective trishear tip of a DEM fold can lie well below the cover base (a zone already
-  // wide there): down to one cover thickness.
-  set_spec(in.defaults, fit::kTipY, run.tip_y, run.tip_y - t, run.tip_y + 0.5 * t);
-  const double slip = last.slip;
-  set_spec(in.defaults, fit::kSlip, slip, std::min(0.5 * slip, 1.5 * slip),
-           std::max(0.5 * slip, 1.5 * slip));
-  in.default_free = {fit::kPs, fit::kApex, fit::kSlip};
+  if (o.growth_discs) add_growth_discs(in, o, run, frames);
+  fit::RunReference reference;
+  reference.dip_deg = o.dip_deg.value_or(run.fault_dip_deg);
+  reference.tip_x = run.tip_x;
+  reference.tip_y = run.tip_y;
+  reference.cover_thickness = fit::cover_thickness(run.initial_position, ids, run.basement_top_y);
+  reference.slip = last.slip;
+  in.defaults = fit::frames_defaults(reference, o.s);
   return in;
-}
-
-// Positions at `step`: a stored frame, else frame b minus the window's displacement, else a
-// linear interpolation in step between the bracketing stored states (step 0 = initial).
-Eigen::Matrix2Xd positions_at(const RunData& run, long a, long b, const Eigen::Matrix2Xd& d) {
-  if (auto it = run.frames.find(a); it != run.frames.end()) return it->second.position;
-  if (auto it = run.frames.find(b); it != run.frames.end()) return it->second.position - d;
-  long lo_step = 0;
-  const Eigen::Matrix2Xd* lo = &run.initial_position;
-  for (const auto& [s, f] : run.frames) {
-    if (s < a) {
-      lo_step = s;
-      lo = &f.position;
-    } else {
-      const double w = static_cast<double>(a - lo_step) / static_cast<double>(s - lo_step);
-      return (1 - w) * *lo + w * f.position;
-    }
-  }
-  return *lo;  // after the last frame: the closest state there is
 }
 
 Input read_run_velocity(const FitInputOptions& o, const RunData& run) {
   const auto us = o.velocity.find('_');
   if (us == std::string::npos)
     throw input_error("--velocity", o.velocity, "expected a window a_b, e.g. 132000_165000");
-  const long a = parse_step(o.velocity.substr(0, us), "--velocity");
-  const long b = parse_step(o.velocity.substr(us + 1), "--velocity");
+  const long a = step_flag(o.velocity.substr(0, us), "--velocity");
+  const long b = step_flag(o.velocity.substr(us + 1), "--velocity");
   const auto it = run.displacement.find({a, b});
   if (it == run.displacement.end()) {
     std::string have;
@@ -509,46 +399,27 @@ Input read_run_velocity(const FitInputOptions& o, const RunData& run) {
                       "no such displacement window in " + o.run +
                           " (windows: " + (have.empty() ? "none" : have) + ")");
   }
-  const Eigen::Matrix2Xd& d = it->second;
-  const Eigen::Matrix2Xd start = positions_at(run, a, b, d);
   const std::vector<Eigen::Index> ids = free_discs(run);
   if (ids.empty())
     throw input_error("RUN", o.run,
                       "the run file has no free cover discs (/particles/kind all welded)");
   Input in;
   in.problem.mode = fit::Mode::velocity;
-  in.problem.velocity.position.resize(2, static_cast<Eigen::Index>(ids.size()));
-  in.problem.velocity.displacement.resize(2, static_cast<Eigen::Index>(ids.size()));
-  for (std::size_t k = 0; k < ids.size(); ++k) {
-    in.problem.velocity.position.col(static_cast<Eigen::Index>(k)) = start.col(ids[k]);
-    in.problem.velocity.displacement.col(static_cast<Eigen::Index>(k)) = d.col(ids[k]);
-  }
+  in.problem.velocity =
+      fit::window_observations(a, b, it->second, frame_steps(run), state_positions(run), ids);
   in.description = o.run + " displacement " + o.velocity;
   in.store_name = "velocity_" + o.velocity;
-  const double dip = o.dip_deg.value_or(run.fault_dip_deg);
-  in.defaults = common_defaults(dip, o.s);
-  // Reference tip: the tracked tip nearest the window's middle, else the basement tip.
-  double tx = run.tip_x, ty = run.tip_y;
-  const double mid = 0.5 * static_cast<double>(a + b);
-  double best = 1e300;
-  for (std::size_t k = 0; k < run.tip.step.size(); ++k) {
-    const double dist = std::abs(static_cast<double>(run.tip.step[k]) - mid);
-    if (dist < best) {
-      best = dist;
-      tx = run.tip.x[k];
-      ty = run.tip.y[k];
-    }
-  }
-  const Extent e = extent_of(in.problem.velocity.position);
-  set_spec(in.defaults, fit::kTipX, std::clamp(tx, e.x_min, e.x_max), e.x_min, e.x_max);
-  set_spec(in.defaults, fit::kTipY, std::clamp(ty, run.basement_top_y, e.y_max), run.basement_top_y,
-           e.y_max);
-  // Signed: a normal run's hanging wall moves down-dip (trishear slip < 0).
-  const double increment = slip_between(run, a, b);
-  set_spec(in.defaults, fit::kSlip, increment, std::min(0.5 * increment, 1.5 * increment),
-           std::max(0.5 * increment, 1.5 * increment));
-  if (increment == 0) set_spec(in.defaults, fit::kSlip, 0, 0, 1);
-  in.default_free = {fit::kTipX, fit::kTipY, fit::kApex};
+  fit::WindowReference window;
+  window.dip_deg = o.dip_deg.value_or(run.fault_dip_deg);
+  window.start = a;
+  window.end = b;
+  window.tip_x = run.tip_x;
+  window.tip_y = run.tip_y;
+  for (std::size_t k = 0; k < run.tip.step.size(); ++k)
+    window.tip_track.push_back({static_cast<long>(run.tip.step[k]), run.tip.x[k], run.tip.y[k]});
+  window.basement_top_y = run.basement_top_y;
+  window.slip_increment = slip_between(run, a, b);
+  in.defaults = fit::window_defaults(in.problem.velocity, window, o.s);
   return in;
 }
 
@@ -556,7 +427,9 @@ Input read_run_velocity(const FitInputOptions& o, const RunData& run) {
 
 fit::ParameterSet resolve_parameters(const Input& in, const FitInputOptions& o) {
   fit::ParameterSet set = in.defaults;
-  std::set<fit::Param> free = in.default_free;
+  std::set<fit::Param> free;
+  for (int i = 0; i < fit::kParamCount; ++i)
+    if (set.spec[static_cast<std::size_t>(i)].free) free.insert(static_cast<fit::Param>(i));
   if (!o.free.empty()) {
     free.clear();
     for (const auto& name : o.free)
@@ -674,11 +547,14 @@ GrowthObservations growth_observations(const RunData& run, long step, const std:
                          f.position.col(id)});
   }
   // Bed tops as dem::surface_profile of a simulation trims them: not within one disc diameter
-  // of a side wall (the left one moved with the hanging wall).
+  // of a side wall (the left one moved with the hanging wall). The run's dip goes through the
+  // x * (pi / 180) of trishear/angles.hpp, this trim's form from the start, not through
+  // dem::radians_from_degrees (x * pi / 180, which can differ in the last bit).
   const int beds = static_cast<int>(run.bed_deposited_step.size());
   const std::vector<dem::SurfaceProfile> tops =
       dem::bed_tops(f.position, run.radius, run.bed, beds, run.width);
-  const double left = f.slip * std::cos(run.fault_dip_deg * kRadPerDeg) + 2 * dem::kMaxRadius;
+  const double left =
+      f.slip * std::cos(trishear::radians_from_degrees(run.fault_dip_deg)) + 2 * dem::kMaxRadius;
   const double right = run.width - 2 * dem::kMaxRadius;
   for (int bed = 0; bed < beds; ++bed) {
     const long deposited = static_cast<long>(run.bed_deposited_step[static_cast<std::size_t>(bed)]);

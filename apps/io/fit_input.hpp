@@ -1,9 +1,11 @@
 #pragma once
 // The inputs of `tridem fit` as a fit::FitProblem (docs/fit.md "Modes"): correspondences or
 // deformed traces from CSV, the free cover discs of a DEM run file (one frame, or several fitted
-// together), or one of its displacement windows. Each mode brings its default parameter values
-// and bounds (from the data: extent, the run's dip, tip and slip), which --free/--fix/--bounds
-// edit. Angles are degrees in the flags, radians in the problem.
+// together), or one of its displacement windows. This file reads the files and the flags; the
+// fit library builds the observations from the run's arrays (fit/observations.hpp) and gives
+// each mode's default parameter values, bounds and free set (fit/defaults.hpp: from the data's
+// extent, the run's dip, basement corner and slip), which --free/--fix/--bounds edit here.
+// Angles are degrees in the flags, radians in the problem.
 #include <optional>
 #include <string>
 #include <vector>
@@ -11,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "fit/fit.hpp"
+#include "fit/observations.hpp"
 #include "io/run_file.hpp"
 
 namespace tridem::app {
@@ -52,10 +55,7 @@ struct GrowthDisc {
   Eigen::Vector2d deposition_position;  // where it was bonded (/particles/initial_position)
   Eigen::Vector2d position;             // at the frame
 };
-struct GrowthTracePoint {  // a point of a growth bed's top at the frame
-  int bed;
-  double deposition_slip, x, y;
-};
+using GrowthTracePoint = fit::TracePoint;  // a point of a growth bed's top at the frame
 struct GrowthObservations {
   std::vector<GrowthDisc> discs;         // free growth discs bonded by the frame, in id order
   std::vector<GrowthTracePoint> traces;  // bed-top traces of the beds deposited by the frame

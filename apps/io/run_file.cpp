@@ -1,13 +1,14 @@
 #include "io/run_file.hpp"
 
-#include <charconv>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
 
 #include "common/errors.hpp"
 #include "common/limits.hpp"
+#include "common/steps.hpp"
 #include "io/hdf5.hpp"
 
 namespace tridem::app {
@@ -192,11 +193,8 @@ void check_range(const std::vector<Int>& values, const h5::Group& g, const std::
 }
 
 long parse_step(const std::string& text, const std::string& where) {
-  long v = 0;
-  auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc{} || end != text.data() + text.size() || v < 0)
-    throw ReadFailure(where + "/" + text + " is not named by a step number");
-  return v;
+  if (const std::optional<long> step = step_number(text)) return *step;
+  throw ReadFailure(where + "/" + text + " is not named by a step number");
 }
 
 h5::File open_file_for_reading(const std::filesystem::path& path, const std::string& field) {
