@@ -196,8 +196,9 @@ Input read_traces_csv(const FitInputOptions& o) {
 }
 
 // ---- the run file: its frames as the fit's arrays ----------------------------------------------
-// The one place that reads a run's frames for a fit: positions stay in the run's image, the fit
-// library (fit/observations.hpp) gets views of them.
+// Where a fit reads a run's frames (with growth_observations below, which reads the growth beds'
+// tops of one): positions stay in the run's image, the fit library (fit/observations.hpp) gets
+// views of them, and a window's start states through state_positions, only those it uses.
 
 std::string available_frames(const RunData& run) {
   std::string s;
