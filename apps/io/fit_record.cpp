@@ -8,6 +8,7 @@
 #include "common/errors.hpp"
 #include "io/fit_hdf5.hpp"
 #include "io/hdf5.hpp"
+#include "trishear/angles.hpp"
 #include "version.hpp"
 
 namespace tridem::app {
@@ -16,8 +17,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+// The one pair of constants (trishear/angles.hpp); the record divides by them, its form.
+constexpr double kRadPerDeg = trishear::kRadiansPerDegree;
+constexpr double kDegPerRad = trishear::kDegreesPerRadian;
 
 // Physical value as reported at this interface (degrees for angles).
 double shown(fit::Param p, double v) {

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <numbers>
 
 #include "common/format.hpp"
 #include "plot/canvas.hpp"
+#include "trishear/angles.hpp"
 
 namespace tridem::app {
 
@@ -113,7 +113,7 @@ void draw_trishear_figure(const TrishearFigure& fig, const std::filesystem::path
   c.markers(tips, 2.0, colors::black);
 
   c.axes("x [length]", "y [length]");
-  const double deg = 180.0 / std::numbers::pi;
+  const double deg = trishear::kDegreesPerRadian;
   auto g = [](double v) { return fmt::general(v, 6); };  // printf's %g
   c.title(std::string("trishear ") + (fig.backward ? "restoration" : "forward") + ": dip " +
           g(p.fault_angle * deg) + "\u00b0, apex " + g(p.apex_angle * deg) + "\u00b0, p/s " +
