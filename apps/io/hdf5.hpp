@@ -2,13 +2,16 @@
 // The one HDF5 layer of tridem: a small RAII wrapper over the HDF5 C API, used by run files,
 // checkpoints, assembly files, fit records and trishear output (no other code includes hdf5.h).
 // Every failure becomes an h5::Error naming the file and the object path (HDF5's own error stack
-// printing is switched off). Data layout: vectors are 1-D datasets; Eigen::Matrix2Xd (one column
+// printing is switched off). The code: io/hdf5.cpp (errors, groups, files), io/hdf5_data.cpp
+// (datasets, attributes). Data layout: vectors are 1-D datasets; Eigen::Matrix2Xd (one column
 // per point) is stored as an N x 2 dataset, one row per point, in row-major file order, so h5py
 // reads it as an (N, 2) array; an Eigen::MatrixXd is stored row-major, rows x cols. File types
 // are the standard little-endian ones, so a file reads the same on any machine. Files are
 // written in the HDF5 1.10 format (checksummed metadata) and every non-empty dataset in chunks
-// with a Fletcher32 checksum, so a damaged file fails to read (Error::damaged) instead of giving
-// altered numbers.
+// with a Fletcher32 checksum, and strings with a fixed length (in the checksummed object headers;
+// no global heap), so a damaged file fails to read (Error::damaged) instead of giving altered
+// numbers or text. Variable-length strings (files of other programs, and of tridem before it
+// wrote fixed lengths) are read too, through the HDF5 API.
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -25,9 +28,13 @@ using Hid = std::int64_t;  // hid_t without including hdf5.h here
 // file shorter than its superblock says.
 inline constexpr const char* kDamagedChecksum = "checksum mismatch";
 inline constexpr const char* kDamagedTruncated = "file truncated";
-// The storage of variable-length strings, which HDF5 does not checksum, is inconsistent
-// (checked by tridem before HDF5 reads it: HDF5 1.10 would crash).
-inline constexpr const char* kDamagedHeap = "damaged string storage";
+// Not damage: the causes of a refused open that a user can act on. HDF5 1.10 marks a file open
+// for writing in its superblock until it is closed; a program that stopped while writing leaves
+// the mark (HDF5's `h5clear -s FILE` clears it). A file open for writing elsewhere is locked.
+inline constexpr const char* kOpenForWrite =
+    "HDF5 marks the file as open for writing (a program writing it has not closed it, or stopped "
+    "before it did: `h5clear -s` clears the mark)";
+inline constexpr const char* kLocked = "another program holds the file open (HDF5 file lock)";
 
 // what() = "HDF5: <problem> (<file>:<object path>)[: <cause>]".
 struct Error : std::runtime_error {
@@ -37,12 +44,11 @@ struct Error : std::runtime_error {
         object(std::move(object_)),
         cause(std::move(cause_)) {}
   std::string object;  // "<file>:<object path>" (the file alone when opening it failed)
-  std::string cause;   // HDF5's reason, or kDamagedChecksum / kDamagedTruncated / kDamagedHeap...;
-                       // may be empty
+  std::string cause;   // HDF5's reason, or kDamagedChecksum / kDamagedTruncated / kOpenForWrite /
+                       // kLocked; may be empty
   // The file is damaged, as opposed to lacking what was asked for.
   [[nodiscard]] bool damaged() const {
-    return cause == kDamagedChecksum || cause == kDamagedTruncated ||
-           cause.rfind(kDamagedHeap, 0) == 0;
+    return cause == kDamagedChecksum || cause == kDamagedTruncated;
   }
 };
 
@@ -98,6 +104,9 @@ class Group {
   [[nodiscard]] Group open_group(const std::string& path) const;
   [[nodiscard]] std::vector<std::string> children() const;  // names, in name order
   void remove(const std::string& name);                     // unlinks a child (group or dataset)
+  // Renames the link `from` to `to` (H5Lmove; the object itself is not copied); an error if `to`
+  // exists.
+  void rename(const std::string& from, const std::string& to);
 
   // Datasets (error if `name` already exists).
   void write(const std::string& name, const std::vector<double>& v);
@@ -121,7 +130,9 @@ class Group {
   [[nodiscard]] std::vector<std::size_t> shape(const std::string& name) const;
 
   // Scalar attributes on this group (object == "") or on a child object (dataset or group),
-  // stored with exactly the type given; an existing attribute is replaced.
+  // stored with exactly the type given (a string: fixed-length UTF-8 of its bytes and a NUL;
+  // one holding a NUL byte is refused); an existing attribute is replaced. attr_string reads
+  // fixed- and variable-length strings.
   void set_attr(const std::string& key, double value, const std::string& object = "");
   void set_attr(const std::string& key, std::int64_t value, const std::string& object = "");
   void set_attr(const std::string& key, std::int32_t value, const std::string& object = "");
