@@ -16,8 +16,8 @@
 #include "io/assembly_cache.hpp"
 #include "io/fit_input.hpp"
 #include "io/lammps_model.hpp"
+#include "io/run_reader.hpp"
 #include "io/run_recorder.hpp"
-#include "plot/dem_frame.hpp"
 
 namespace tridem::app {
 
@@ -62,11 +62,11 @@ struct GrowthTraceOptions {
 
 void run_export_growth_traces(const GrowthTraceOptions& o) {
   AtomicOutput out(o.output, "-o");
-  const RunData run = read_run_file(o.run, "RUN");
-  if (!has_growth(run))
+  const RunReader reader(o.run, "RUN");
+  if (!has_growth(reader.header()))
     throw input_error("RUN", o.run, "the run has no growth strata (no /particles/deposited_step)");
-  const long step = resolve_frame(run, o.frame);
-  const GrowthObservations g = growth_observations(run, step);
+  const long step = reader.resolve_frame(o.frame);
+  const GrowthObservations g = growth_observations(reader.load({step}, kPositionsOnly), step);
   {
     std::ofstream csv(out.temp_path());
     csv << "bed,deposition_slip,x,y\n" << std::setprecision(17);

@@ -18,6 +18,7 @@
 #include "io/fit_input.hpp"
 #include "io/fit_record.hpp"
 #include "io/run_file.hpp"
+#include "io/run_reader.hpp"
 #include "plot/canvas.hpp"
 #include "plot/fit_figures.hpp"
 
@@ -78,7 +79,7 @@ void check_flags(const FitCliOptions& o) {
   if (!o.output.empty()) AtomicOutput::check_target(o.output, "-o");
   if (!o.plot.empty()) AtomicOutput::check_target(o.plot, "--plot");
   if (!o.plot_map.empty()) AtomicOutput::check_target(o.plot_map, "--plot-map");
-  if (!in.run.empty() && o.store) AtomicOutput::check_target(in.run, "RUN");
+  if (!in.run.empty() && o.store) check_fit_store_target(in.run, "RUN");
 }
 
 // Budgets beyond these only cost time (or memory): 400 increments already leave an rms of 2e-8
@@ -130,7 +131,7 @@ fit::FitOptions solver_options(const FitCliOptions& o) {
 }
 
 // --plot: a run file's frame as `tridem plot --figure fit` draws it (basement, welded discs,
-// radii) at the fitted (last) frame; otherwise the fitted points.
+// radii) at the fitted (last) frame (`run` holds it); otherwise the fitted points.
 void plot_fitted_data(const std::string& output, const FitInput& in,
                       const std::optional<RunData>& run, const fit::FitResult& r) {
   FitFigureOptions figure;
@@ -148,9 +149,17 @@ void plot_fitted_data(const std::string& output, const FitInput& in,
 void run_fit(const FitCliOptions& o) {
   check_flags(o);
   const fit::FitOptions opt = solver_options(o);
-  std::optional<RunData> run;  // run-file modes: kept for the figure
-  if (!o.input.run.empty()) run = read_run_file(o.input.run, "RUN");
-  const FitInput in = read_fit_input(o.input, run);
+  // Run-file modes open the run file once, read what the fit (and --plot's figure) uses and close
+  // it before the fit: the fit may take minutes, and the record is then stored into the file.
+  std::optional<RunData> run;  // --plot of a frame fit: the fitted frame as the figure draws it
+  const FitInput in = [&] {
+    if (o.input.run.empty()) return read_fit_input(o.input, nullptr);
+    const RunReader reader(o.input.run, "RUN");
+    FitInput read = read_fit_input(o.input, &reader);
+    if (!o.plot.empty() && !read.frames.empty())
+      run = reader.load({read.frames.back()}, kDrawnFrameParts);
+    return read;
+  }();
 
   const fit::FitResult r = fit::fit(in.problem, opt);
 
@@ -164,7 +173,7 @@ void run_fit(const FitCliOptions& o) {
     else
       plot_misfit_map(r.map, r.values, o.plot_map);
   }
-  if (run && o.store) store_fit_in_run_file(o.input.run, in.store_name, record);
+  if (!o.input.run.empty() && o.store) store_fit_in_run_file(o.input.run, in.store_name, record);
   if (o.json)
     std::cout << fit_json(record) << '\n';
   else

@@ -13,6 +13,7 @@
 #include "common/errors.hpp"
 #include "io/fit_record.hpp"
 #include "io/run_file.hpp"
+#include "io/run_reader.hpp"
 #include "plot/canvas.hpp"
 #include "plot/dem_frame.hpp"
 #include "plot/fit_figures.hpp"
@@ -38,7 +39,7 @@ struct PlotOptions {
 // the /fit group of `tridem fit -o fit.h5`), the run file's /fit/<step> (or a multi-frame fit
 // including that step), fit.json beside the run file. The fit's own `frame` is drawn unless
 // --frame is given.
-std::pair<FitRecord, long> find_fit(const PlotOptions& o, const RunData& run) {
+std::pair<FitRecord, long> find_fit(const PlotOptions& o, const RunReader& run) {
   std::optional<FitRecord> fit;
   std::string looked;
   const std::string& file = o.study.fit_file;
@@ -53,8 +54,8 @@ std::pair<FitRecord, long> find_fit(const PlotOptions& o, const RunData& run) {
     }
   }
   auto frame_of = [&](const std::optional<FitRecord>& f) {
-    if (o.frame_given || !f || !f->frame) return resolve_frame(run, o.dem.frame);
-    if (run.frames.count(*f->frame) == 0)
+    if (o.frame_given || !f || !f->frame) return run.resolve_frame(o.dem.frame);
+    if (!run.has_frame(*f->frame))
       throw input_error("--fit", f->source,
                         "fitted frame " + std::to_string(*f->frame) + " is not stored in " +
                             o.input.string() + " (choose one with --frame)");
@@ -62,7 +63,7 @@ std::pair<FitRecord, long> find_fit(const PlotOptions& o, const RunData& run) {
   };
   long step = frame_of(fit);
   if (!fit) {
-    fit = read_frame_fit(o.input, step, "input");
+    fit = read_frame_fit(run.file(), step, "input");
     looked = "/fit/" + std::to_string(step) + " or /fit/frames_..._" + std::to_string(step) +
              " in the run file";
   }
@@ -89,15 +90,16 @@ void plot_fit_figure(const PlotOptions& o) {
   if (!is_run_file(o.input))
     throw input_error("input", o.input.string(),
                       "--figure " + o.study.figure + " needs a DEM run file");
-  const RunData run = read_run_file(o.input, "input");
-  const auto [record, step] = find_fit(o, run);
+  const RunReader reader(o.input, "input");
+  const auto [record, step] = find_fit(o, reader);
   fit::Vector best = model_values(record);
   // A fit drawn at another frame than its own (--frame; or a frame of a multi-frame fit) gets the
   // slip of that frame: slip x (DEM slip of the frame / DEM slip of the fitted frame), as the
   // multi-frame fit itself models earlier frames (docs/fit.md).
-  if (record.frame && *record.frame != step && run.frames.count(*record.frame) != 0 &&
-      run.frames.at(*record.frame).slip > 0)
-    best[fit::kSlip] *= run.frames.at(step).slip / run.frames.at(*record.frame).slip;
+  const auto& frames = reader.frames();
+  if (record.frame && *record.frame != step && frames.count(*record.frame) != 0 &&
+      frames.at(*record.frame).slip > 0)
+    best[fit::kSlip] *= frames.at(step).slip / frames.at(*record.frame).slip;
   FitFigureOptions figure;
   figure.full = o.full;
   if (o.width_given) figure.width_px = o.dem.width_px;
@@ -106,7 +108,8 @@ void plot_fit_figure(const PlotOptions& o) {
     if (record.mode == "velocity")
       throw input_error("--fit", record.source,
                         "is a velocity-mode fit (no bed model to draw; try --figure vectors)");
-    plot_run_fit_overlay(run, step, best, record.rms, figure, o.output);
+    plot_run_fit_overlay(reader.load({step}, kDrawnFrameParts), step, best, record.rms, figure,
+                         o.output);
   } else {
     if (record.map.ps.empty())
       throw input_error("--figure", "misfit",
@@ -117,9 +120,11 @@ void plot_fit_figure(const PlotOptions& o) {
   }
 }
 
+// The one frame drawn is the one read.
 void plot_run_file(const PlotOptions& o) {
-  const RunData run = read_run_file(o.input, "input");
-  plot_dem_frame(run, o.dem, o.output);
+  const RunReader reader(o.input, "input");
+  plot_dem_frame(reader.load({reader.resolve_frame(o.dem.frame)}, kDrawnFrameParts), o.dem,
+                 o.output);
 }
 
 struct Plotter {
@@ -161,7 +166,7 @@ void run_plot(const PlotOptions& o) {
   // Say why it is not a run file (damaged, truncated, not HDF5, a path of the layout missing).
   std::string why;
   try {
-    (void)read_run_file(o.input, "input");
+    (void)RunReader(o.input, "input");
   } catch (const InputError& e) {
     const std::string prefix = "input = " + o.input.string() + ": ";
     why = std::string(e.what()).substr(std::string(e.what()).rfind(prefix, 0) == 0 ? prefix.size()

@@ -12,6 +12,7 @@
 #include "common/limits.hpp"
 #include "dem/measures.hpp"
 #include "io/csv.hpp"
+#include "io/run_reader.hpp"
 
 namespace tridem::app {
 
@@ -325,27 +326,28 @@ double cover_thickness(const RunData& run) {
 }
 
 // Whether a frame has slipped in the run's sense (slip > 0 reverse, < 0 normal).
-bool slipped(const RunData& run, const RunFrame& f) {
+bool slipped(const RunData& run, const RunFrameInfo& f) {
   return f.slip * dem::slip_sign(run.sense) > 0;
 }
 
-// --frame: "last", "all", a step, or a comma list of steps and "last"; sorted, unique.
-std::vector<long> selected_frames(const FitInputOptions& o, const RunData& run) {
+// --frame: "last", "all", a step, or a comma list of steps and "last"; sorted, unique. From the
+// frames' attributes: the fit reads the arrays of these frames only.
+std::vector<long> selected_frames(const FitInputOptions& o, const RunReader& run) {
   std::set<long> steps;
   std::stringstream ss(o.frame);
   std::string item;
   while (std::getline(ss, item, ',')) {
     if (item.empty()) continue;
     if (item == "last") {
-      steps.insert(run.frames.rbegin()->first);
+      steps.insert(run.frames().rbegin()->first);
     } else if (item == "all") {
-      for (const auto& [step, f] : run.frames)
-        if (slipped(run, f)) steps.insert(step);
+      for (const auto& [step, f] : run.frames())
+        if (slipped(run.header(), f)) steps.insert(step);
     } else {
       const long step = parse_step(item, "--frame");
-      if (!run.frames.count(step))
+      if (!run.has_frame(step))
         throw input_error("--frame", item,
-                          "no such frame in " + o.run + " (frames: " + available_frames(run) + ")");
+                          "no such frame in " + o.run + " (frames: " + run.frame_list() + ")");
       steps.insert(step);
     }
   }
@@ -405,11 +407,10 @@ void add_growth_discs(Input& in, const FitInputOptions& o, const RunData& run,
 // Several frames are fitted together (one p/s, apex and tip for the whole history): each frame's
 // observations carry slip fraction frame slip / last frame slip, and the fitted slip is the last
 // frame's. A single frame's p/s trades off against the tip along the fault almost exactly; the
-// history separates them (docs/fit.md).
-Input read_run_frame(const FitInputOptions& o, const RunData& run) {
+// history separates them (docs/fit.md). `run` holds the frames `steps` (selected_frames).
+Input read_run_frame(const FitInputOptions& o, const RunData& run, const std::vector<long>& steps) {
   if (run.frames.empty())
     throw input_error("RUN", o.run, "the run file has no frames (/frames is empty)");
-  const std::vector<long> steps = selected_frames(o, run);
   const RunFrame& last = run.frames.at(steps.back());
   if (steps.size() > 1 && !slipped(run, last))
     throw input_error("--frame", o.frame,
@@ -494,22 +495,35 @@ Eigen::Matrix2Xd positions_at(const RunData& run, long a, long b, const Eigen::M
   return *lo;  // after the last frame: the closest state there is
 }
 
-Input read_run_velocity(const FitInputOptions& o, const RunData& run) {
+// The frames positions_at(run, a, b, ...) takes: frame a, else frame b, else the stored frames
+// bracketing step a.
+std::vector<long> start_frames(const RunReader& reader, long a, long b) {
+  if (reader.has_frame(a)) return {a};
+  if (reader.has_frame(b)) return {b};
+  std::vector<long> steps;
+  const auto after = reader.frames().lower_bound(a);
+  if (after != reader.frames().begin()) steps.push_back(std::prev(after)->first);
+  if (after != reader.frames().end()) steps.push_back(after->first);
+  return steps;
+}
+
+Input read_run_velocity(const FitInputOptions& o, const RunReader& reader) {
   const auto us = o.velocity.find('_');
   if (us == std::string::npos)
     throw input_error("--velocity", o.velocity, "expected a window a_b, e.g. 132000_165000");
   const long a = parse_step(o.velocity.substr(0, us), "--velocity");
   const long b = parse_step(o.velocity.substr(us + 1), "--velocity");
-  const auto it = run.displacement.find({a, b});
-  if (it == run.displacement.end()) {
+  if (!reader.has_window({a, b})) {
     std::string have;
-    for (const auto& [w, d] : run.displacement)
-      have += (have.empty() ? "" : ", ") + std::to_string(w.first) + "_" + std::to_string(w.second);
+    for (const auto& [wa, wb] : reader.windows())
+      have += (have.empty() ? "" : ", ") + std::to_string(wa) + "_" + std::to_string(wb);
     throw input_error("--velocity", o.velocity,
                       "no such displacement window in " + o.run +
                           " (windows: " + (have.empty() ? "none" : have) + ")");
   }
-  const Eigen::Matrix2Xd& d = it->second;
+  // The window and the positions of the frames its start is taken from: nothing else is read.
+  const RunData run = reader.load(start_frames(reader, a, b), kPositionsOnly, {{a, b}});
+  const Eigen::Matrix2Xd& d = run.displacement.at({a, b});
   const Eigen::Matrix2Xd start = positions_at(run, a, b, d);
   const std::vector<Eigen::Index> ids = free_discs(run);
   if (ids.empty())
@@ -691,14 +705,20 @@ GrowthObservations growth_observations(const RunData& run, long step, const std:
   return out;
 }
 
-FitInput read_fit_input(const FitInputOptions& o, const std::optional<RunData>& run) {
+FitInput read_fit_input(const FitInputOptions& o, const RunReader* reader) {
   Input in;
+  std::optional<RunData> run;  // a frame fit's: the run's header and its fitted frames' positions
   if (!o.pairs.empty()) {
     in = read_pairs_csv(o);
   } else if (!o.traces.empty()) {
     in = read_traces_csv(o);
+  } else if (o.velocity.empty()) {
+    const std::vector<long> steps =
+        reader->frames().empty() ? std::vector<long>{} : selected_frames(o, *reader);
+    run = reader->load(steps, kPositionsOnly);
+    in = read_run_frame(o, *run, steps);
   } else {
-    in = o.velocity.empty() ? read_run_frame(o, run.value()) : read_run_velocity(o, run.value());
+    in = read_run_velocity(o, *reader);
   }
   if (!o.growth_traces.empty()) add_growth_traces(in, o, run);
   in.problem.parameters = resolve_parameters(in, o);

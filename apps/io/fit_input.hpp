@@ -15,6 +15,8 @@
 
 namespace tridem::app {
 
+class RunReader;
+
 // The flags that choose and shape the problem.
 struct FitInputOptions {
   std::string run;             // positional RUN.h5
@@ -39,10 +41,11 @@ struct FitInput {
   std::vector<long> frames;  // run-file frame mode: the frames fitted (ascending)
 };
 
-// Reads the input `o` names: --pairs or --traces CSV, else the run file `run` (read from o.run
-// by the caller). Throws InputError naming the flag for bad files, frames, windows and
+// Reads the input `o` names: --pairs or --traces CSV, else the run file `run` (o.run, opened by
+// the caller), of which it reads the fitted frames' positions or the fitted window and its
+// start positions. Throws InputError naming the flag for bad files, frames, windows and
 // parameter flags, std::invalid_argument for a problem the library refuses.
-FitInput read_fit_input(const FitInputOptions& o, const std::optional<RunData>& run);
+FitInput read_fit_input(const FitInputOptions& o, const RunReader* run);
 
 // The growth observations of a run's frame (docs/run-file.md "Growth strata"; none without growth).
 struct GrowthDisc {

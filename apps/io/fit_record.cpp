@@ -8,8 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/atomic_file.hpp"
 #include "common/errors.hpp"
+#include "io/fit_group.hpp"
 #include "io/hdf5.hpp"
 #include "version.hpp"
 
@@ -249,7 +249,11 @@ FitProfileRecord profile_from_json(const json& p) {
   return profile;
 }
 
+}  // namespace
+
 // ---- HDF5 ------------------------------------------------------------------------------------
+// The group's writer and reader, also used by io/fit_files.cpp (io/fit_group.hpp).
+namespace fit_group {
 
 void write_fit_group(h5::Group& g, const FitRecord& r) {
   for (int i = 0; i < fit::kParamCount; ++i) {
@@ -400,7 +404,7 @@ FitRecord read_group(const h5::Group& g, const std::string& where, const std::st
   return r;
 }
 
-}  // namespace
+}  // namespace fit_group
 
 FitRecord make_fit_record(const fit::FitProblem& problem, const fit::FitOptions& options,
                           const fit::FitResult& result, const std::string& input,
@@ -563,80 +567,6 @@ FitRecord read_fit_json(const fs::path& path, const std::string& field) {
     read_if(j, "profile_improved", r.profile.improved);
   }
   return r;
-}
-
-namespace {
-
-// Runs `read` on `file` opened for reading; HDF5 errors (not HDF5, damaged, a group or attribute
-// of the wrong kind) become an InputError naming `field` and the file.
-template <class Read>
-auto read_fit_hdf5(const fs::path& file, const std::string& field, Read read) {
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec))
-    throw input_error(field, file.string(), "file does not exist");
-  try {
-    const h5::File f(file.string(), h5::File::Mode::read);
-    return read(f);
-  } catch (const h5::Error& e) {
-    if (e.damaged()) throw input_error(field, file.string(), h5::damage_text(e, file.string()));
-    throw input_error(field, file.string(),
-                      std::string("cannot read its fit records: ") + e.what());
-  }
-}
-
-}  // namespace
-
-std::optional<FitRecord> read_fit_group(const fs::path& file, const std::string& group,
-                                        const std::string& field) {
-  return read_fit_hdf5(file, field, [&](const h5::File& f) -> std::optional<FitRecord> {
-    if (!f.exists(group)) return std::nullopt;
-    return read_group(f.open_group(group), file.string() + ":/" + group, field);
-  });
-}
-
-std::optional<FitRecord> read_frame_fit(const fs::path& run_file, long step,
-                                        const std::string& field) {
-  if (auto single = read_fit_group(run_file, "fit/" + std::to_string(step), field)) return single;
-  const std::vector<std::string> names = read_fit_hdf5(run_file, field, [](const h5::File& f) {
-    return f.exists("fit") ? f.open_group("fit").children() : std::vector<std::string>{};
-  });
-  for (const std::string& name : names) {
-    if (name.rfind("frames_", 0) != 0) continue;
-    std::optional<FitRecord> multi = read_fit_group(run_file, "fit/" + name, field);
-    if (multi && (multi->frame == step || std::find(multi->frames.begin(), multi->frames.end(),
-                                                    step) != multi->frames.end()))
-      return multi;
-  }
-  return std::nullopt;
-}
-
-void write_fit_file(const fs::path& path, const FitRecord& record) {
-  AtomicOutput out(path, "-o");
-  if (path.extension() == ".json") {
-    std::ofstream f(out.temp_path());
-    f << fit_json(record) << '\n';
-    f.close();
-    if (!f) throw std::runtime_error("-o " + path.string() + ": write failed");
-  } else {
-    h5::File file(out.temp_path().string(), h5::File::Mode::truncate);
-    h5::Group g = file.create_group("fit");
-    write_fit_group(g, record);
-  }
-  out.commit();
-}
-
-void store_fit_in_run_file(const fs::path& run_file, const std::string& name,
-                           const FitRecord& record) {
-  AtomicOutput out(run_file, "RUN");
-  fs::copy_file(run_file, out.temp_path(), fs::copy_options::overwrite_existing);
-  {
-    h5::File file(out.temp_path().string(), h5::File::Mode::read_write);
-    h5::Group fits = file.require_group("fit");
-    if (fits.exists(name)) fits.remove(name);
-    h5::Group g = fits.create_group(name);
-    write_fit_group(g, record);
-  }
-  out.commit();
 }
 
 void print_fit_summary(std::ostream& out, const FitRecord& r) {

@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -18,6 +19,10 @@
 #include "fit/fit.hpp"
 
 namespace tridem::app {
+
+namespace h5 {
+class Group;
+}
 
 // One parameter (fit::Param order). Bounds and sigma belong to free parameters only.
 struct FitParameter {
@@ -99,6 +104,7 @@ std::string fit_json(const FitRecord& record);
 // everything else to empty).
 FitRecord read_fit_json(const std::filesystem::path& path, const std::string& field);
 
+// ---- files (io/fit_files.cpp) -----------------------------------------------------------------
 // The file's fit group `group` (e.g. "fit/1056000", or "fit" of -o fit.h5: the groups that
 // write_fit_file and store_fit_in_run_file write); nullopt when there is no such group.
 // InputError naming `field` when the file is missing, not HDF5 or damaged (checksums), or the
@@ -106,16 +112,27 @@ FitRecord read_fit_json(const std::filesystem::path& path, const std::string& fi
 std::optional<FitRecord> read_fit_group(const std::filesystem::path& file, const std::string& group,
                                         const std::string& field = "run file");
 // The run file's fit of frame `step`: /fit/<step>, else a multi-frame /fit/frames_<a>_..._<b>
-// that includes `step`; nullopt when there is neither.
+// that includes `step`; nullopt when there is neither. Opens the file once.
 std::optional<FitRecord> read_frame_fit(const std::filesystem::path& run_file, long step,
+                                        const std::string& field = "run file");
+// The same in a run file already open (RunReader::file()).
+std::optional<FitRecord> read_frame_fit(const h5::Group& run_file, long step,
                                         const std::string& field = "run file");
 
 // -o fit.json | fit.h5 (group /fit), written through AtomicOutput.
 void write_fit_file(const std::filesystem::path& path, const FitRecord& record);
-// /fit/<name> in the run file (replaced if present). The run file is copied, the copy gets the
-// group and replaces the original by rename, so an interrupted write never touches the run's data.
+// Before a fit that stores its record: the run file, if it exists, must be writable (InputError
+// naming `field`), since the record is written into it in place.
+void check_fit_store_target(const std::filesystem::path& run_file, const std::string& field);
+// /fit/<name> in the run file (replaced if present), written in place: the file is opened for
+// writing once and never copied. The record is written complete under the staging name
+// /fit/.incomplete-<name> and flushed, and only then renamed to /fit/<name> (an old record of
+// that name unlinked just before), so /fit/<name> never names a half-written record; no dataset
+// of the run is rewritten (docs/fit.md "Output" says what a crash can leave).
+// `before_rename` runs between the two steps (a test stops a store there).
 void store_fit_in_run_file(const std::filesystem::path& run_file, const std::string& name,
-                           const FitRecord& record);
+                           const FitRecord& record,
+                           const std::function<void()>& before_rename = {});
 
 // The terminal summary of `tridem fit`: one line per parameter, rms, evaluations, timings, the
 // warnings (not converged, parameters on a bound, one frame's p/s-tip trade-off) and the p/s

@@ -11,6 +11,7 @@
 #include "config/simulate_config.hpp"
 #include "dem/measures.hpp"
 #include "io/lammps_model.hpp"
+#include "io/run_reader.hpp"
 
 namespace tridem::app {
 
@@ -167,14 +168,15 @@ Eigen::Matrix2Xd moved_hanging_wall(Eigen::Matrix2Xd outline, const Eigen::Vecto
 }  // namespace
 
 RunData import_lammps_run(const fs::path& dir) {
-  RunData run = read_run_file(dir / kLammpsModel, "DIR");
+  // The model's header and its step-0 frame (positions, basement outlines): the importer's start.
+  const RunReader model(dir / kLammpsModel, "DIR");
+  RunData run = model.header();
   const SimulateOptions o = resolve_simulate_config(run.config, (dir / kLammpsModel).string());
   const dem::Params& p = o.input.params;
-  if (run.frames.count(0) == 0)
+  if (!model.has_frame(0))
     throw input_error("DIR", (dir / kLammpsModel).string(),
                       "no step-0 frame: not written by tridem export lammps");
-  const RunFrame start = run.frames.at(0);
-  run.frames.clear();
+  const RunFrame start = model.frame(0, FrameParts{true, false, false, true});
   run.surface.clear();
   std::map<std::pair<long, long>, std::size_t> bond_of;
   for (std::size_t b = 0; b < run.bond_i.size(); ++b) bond_of[{run.bond_i[b], run.bond_j[b]}] = b;

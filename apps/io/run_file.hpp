@@ -2,8 +2,11 @@
 // The DEM run file: one HDF5 file per `tridem simulate` run, in the layout of docs/run-file.md
 // (binding for readers such as `tridem fit`). RunData is the plain in-memory image of that file:
 // the simulate sink fills it as the run goes, checkpoints carry it, the writer stores it, the
-// reader gives it back bit for bit. A checkpoint is a run file (complete = 0) with one more
-// group, /checkpoint, holding the DEM state bytes and the config hash.
+// reader gives it back bit for bit. Readers that need only part of a run (one frame, the
+// positions) open it with io/run_reader.hpp's RunReader, which reads frames on demand. A
+// checkpoint is a run file (complete = 0) with one more group, /checkpoint, holding the DEM
+// state bytes and the config hash. The code: io/run_file.cpp (writing, checkpoints, assembly
+// files, XDMF), io/run_reader.cpp (reading), io/run_checks.* (what a reader checks).
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -22,10 +25,13 @@ inline constexpr const char* kRunFileVersion = "tridem-run 1";
 inline constexpr const char* kRunUnits = "1 length unit = 250 m (Finch et al. 2003)";
 inline constexpr const char* kCheckpointMagic = "tridem-checkpoint 1";
 
-struct RunFrame {  // /frames/<step>
+struct RunFrameInfo {  // the attributes of /frames/<step>
   long step = 0;
-  double slip = 0, time = 0;            // attributes
-  long broken_bonds = 0;                // attribute
+  double slip = 0, time = 0;
+  long broken_bonds = 0;
+};
+
+struct RunFrame : RunFrameInfo {        // /frames/<step>
   Eigen::Matrix2Xd position, velocity;  // N x 2 on disk (Matrix2Xd's memory is row-major N x 2)
   Eigen::Matrix2Xd hanging_wall_outline, footwall_outline;  // basement polygons, P x 2
   std::vector<std::uint8_t> bond_intact;  // M, 1 while the bond is intact at this step
@@ -87,7 +93,8 @@ struct RunData {
   std::vector<std::int64_t> bond_formed_step;    // /bonds/formed_step: -1 initial bonds
   std::vector<std::int64_t> bed_deposited_step;  // /beds/deposited_step (B beds): -1 pre-growth
   std::vector<double> bed_deposited_slip;  // /beds/deposited_slip: signed slip, NaN pre-growth
-  // observers
+  // observers. A RunReader's RunData (RunReader::load) holds the frames and windows asked for,
+  // with the parts asked for (FrameParts): the others are not in the maps.
   std::map<long, RunFrame> frames;
   std::map<std::pair<long, long>, Eigen::Matrix2Xd> displacement;  // /displacement/<a>_<b>
   TipTrack tip;
@@ -113,8 +120,10 @@ inline double slip_between(const RunData& run, long a, long b) {
 // temporary path and commit.
 void write_run_file(const std::filesystem::path& path, const RunData& data);
 
-// Reads a run file. Throws InputError ("<field> = <path>: <rule>") if the file is missing, not
-// HDF5, truncated, or lacks a path of the layout. `field` names the flag the path came from.
+// Reads a whole run file, every frame and window (RunReader(path, field).load_all()). Throws
+// InputError ("<field> = <path>: <rule>") if the file is missing, not HDF5, truncated, damaged,
+// or lacks a path of the layout. `field` names the flag the path came from. Readers that use a
+// frame or two take a RunReader instead.
 RunData read_run_file(const std::filesystem::path& path, const std::string& field = "run file");
 
 // True if `path` is an HDF5 file with the DEM run-file layout (root attribute version

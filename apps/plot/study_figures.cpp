@@ -14,6 +14,7 @@
 #include "common/errors.hpp"
 #include "dem/observers.hpp"
 #include "io/run_file.hpp"
+#include "io/run_reader.hpp"
 #include "plot/calibration_figure.hpp"
 #include "plot/canvas.hpp"
 #include "plot/chart.hpp"
@@ -477,11 +478,15 @@ bool plot_study(const StudyPlotOptions& o, const fs::path& input, const fs::path
     throw input_error("-o", "\"\"", "an output figure (.png, .svg or .pdf) is required");
   if (!is_run_file(input))
     throw input_error("input", input.string(), "--figure " + o.figure + " needs a DEM run file");
-  const RunData run = read_run_file(input, "input");
+  // Both figures span every frame (paper_frames, cover_top) and read no velocity; the vectors
+  // read the windows and no bond.
+  const RunReader reader(input, "input");
   if (o.figure == "frames")
-    plot_frames(run, output);
+    plot_frames(reader.load(reader.frame_steps(), kDrawnFrameParts), output);
   else
-    plot_vectors(run, input, o, output);
+    plot_vectors(
+        reader.load(reader.frame_steps(), FrameParts{true, false, false, true}, reader.windows()),
+        input, o, output);
   return true;
 }
 

@@ -11,6 +11,7 @@
 #include "common/errors.hpp"
 #include "io/hdf5.hpp"
 #include "io/run_file.hpp"
+#include "io/run_reader.hpp"
 #include "plot/study_figures.hpp"
 #include "report/html.hpp"
 #include "study/folder.hpp"
@@ -47,7 +48,7 @@ struct ScratchDir {
 };
 
 // Draws one figure with the plot code into an SVG file and returns it inline, or a note saying
-// why it could not be drawn (missing data is not an error of the report).
+// why it could not be drawn (missing data is not an error of the report; damaged data is).
 class Figures {
  public:
   std::string draw(const StudyPlotOptions& options, const fs::path& input,
@@ -59,6 +60,8 @@ class Figures {
       body = inline_svg(read_text(file), "f" + std::to_string(count_) + "-");
       ++drawn_;
     } catch (const std::invalid_argument& e) {
+      // (the InputError of damaged data: the caller names the case)
+      if (std::string(e.what()).find("damaged file: ") != std::string::npos) throw;
       body = "<p class=\"note\">not drawn: " + escape(e.what()) + "</p>";
     }
     return "<figure>" + body + "<figcaption>" + escape(caption) + "</figcaption></figure>\n";
@@ -113,13 +116,14 @@ std::string study_report_html(const fs::path& folder, const std::string& field) 
   if (cases.empty())
     throw input_error(field, folder.string(),
                       "holds no case (no cases.csv, no case directory with a case.toml)");
-  // Every complete run file is read once here, so that a damaged one fails the report (exit 2)
-  // instead of turning into a note.
+  // Every complete run file is opened here, its header read and checked (RunReader: no frame), so
+  // that a damaged one fails the report (exit 2) instead of turning into a note; the figures
+  // read the frames, and fail the report on damage there.
   std::vector<bool> complete;
   for (const std::string& name : cases) {
     const fs::path run = folder / name / "run.h5";
     complete.push_back(study::run_file_complete(run));
-    if (complete.back()) (void)read_run_file(run, "case " + name);
+    if (complete.back()) (void)RunReader(run, "case " + name);
   }
 
   Figures figures;
@@ -164,15 +168,21 @@ std::string study_report_html(const fs::path& folder, const std::string& field) 
     }
     StudyPlotOptions frames;
     frames.figure = "frames";
-    h << figures.draw(frames, dir / "run.h5",
-                      name + ": the stored frames (tridem plot run.h5 --figure frames)");
     StudyPlotOptions vectors;
     vectors.figure = "vectors";
-    h << figures.draw(
-        vectors, dir / "run.h5",
-        name +
-            ": incremental displacement of the first window with the best-fit trishear zone "
-            "(tridem plot run.h5 --figure vectors)");
+    try {  // the figures read the frames: damage there fails the report, naming the case
+      h << figures.draw(frames, dir / "run.h5",
+                        name + ": the stored frames (tridem plot run.h5 --figure frames)");
+      h << figures.draw(
+          vectors, dir / "run.h5",
+          name +
+              ": incremental displacement of the first window with the best-fit trishear zone "
+              "(tridem plot run.h5 --figure vectors)");
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      throw input_error("case " + name, (dir / "run.h5").string(),
+                        what.substr(what.find("damaged file: ")));
+    }
   }
 
   h << "<h2>Configs</h2>\n";

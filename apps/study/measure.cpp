@@ -14,6 +14,7 @@
 #include "dem/measures.hpp"
 #include "fit/problem.hpp"
 #include "io/fit_input.hpp"
+#include "io/run_reader.hpp"
 #include "trishear/kinematics.hpp"
 
 namespace tridem::app::study {
@@ -111,6 +112,12 @@ void measure_bed_tops(const RunData& run, const dem::SurfaceProfile& initial_sur
 }
 
 }  // namespace
+
+RunData read_measured_run(const fs::path& run_file, const std::string& field, bool windows) {
+  const RunReader reader(run_file, field);
+  return reader.load(reader.frame_steps(), kPositionsOnly,
+                     windows ? reader.windows() : std::vector<Window>{});
+}
 
 dem::Geometry run_geometry(const RunData& run) {
   dem::Geometry g;
@@ -355,7 +362,8 @@ double determined_history_ps(const CaseMeasures& m) {
 
 CaseMeasures measure_case(const fs::path& case_dir, const std::string& name,
                           const MeasureOptions& o) {
-  const RunData run = read_run_file(case_dir / "run.h5", "case " + name);
+  // The measures read every frame's positions and every window, and nothing else of the frames.
+  const RunData run = read_measured_run(case_dir / "run.h5", "case " + name, true);
   CaseMeasures m = measure_run(run, o);
   m.name = name;
   m.fit = read_case_fit(fit_path(case_dir));

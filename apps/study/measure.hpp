@@ -176,6 +176,11 @@ std::pair<double, double> ps_profile_range(const FitRecord& f,
 // The run's geometry as the dem measures take it.
 dem::Geometry run_geometry(const RunData& run);
 
+// What measure_run (and, with `windows`, measure_case) reads of a run file: the header, every
+// frame's positions and (with `windows`) every displacement window. InputError naming `field`.
+RunData read_measured_run(const std::filesystem::path& run_file, const std::string& field,
+                          bool windows);
+
 // The frames of the history fit (docs/sweep.md "Fits"): where the broken-bond front breaches
 // the cover (a front frame with broken bonds not below its surface by breach_margin), the
 // frames with slip > 0 before the first such frame, ascending; nullopt where it never breaches

@@ -173,7 +173,7 @@ class Runner {
         {
           std::lock_guard<std::mutex> guard(shared_.hdf5);
           before = frames_before_breach(
-              measure_run(read_run_file(run, "case " + c.name), MeasureOptions{}));
+              measure_run(read_measured_run(run, "case " + c.name, false), MeasureOptions{}));
         }
         if (before && !before->empty()) {
           history_frames.clear();

@@ -7,6 +7,7 @@ tridem_add_test(test_apps_format SOURCES test_format.cpp LIBS tridem_app)
 tridem_add_test(test_apps_plot_fit SOURCES test_plot_fit.cpp LIBS tridem_app)
 tridem_add_test(test_apps_fit_record SOURCES test_fit_record.cpp LIBS tridem_app)
 tridem_add_test(test_apps_damaged_files SOURCES test_damaged_files.cpp LIBS tridem_app)  # corrupted run files
+tridem_add_test(test_apps_run_reader SOURCES test_run_reader.cpp LIBS tridem_app)  # lazy reader, fit store
 tridem_add_test(test_apps_bad_input SOURCES test_bad_input.cpp LIBS tridem_app)  # every subcommand
 # tridem sweep (helper "sweep"); the 2-rank test needs MPI at configure time, else it is skipped.
 tridem_add_test(test_apps_sweep SOURCES test_sweep.cpp LIBS tridem_app)

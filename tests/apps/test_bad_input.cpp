@@ -19,6 +19,7 @@
 
 #include "common/errors.hpp"
 #include "io/run_file.hpp"
+#include "io/run_reader.hpp"
 #include "simulate_test_util.hpp"
 
 namespace fs = std::filesystem;
@@ -343,8 +344,9 @@ TEST_CASE("bad input to sweep and report: a busy folder, a damaged run file",
   fs::remove(dir.path / "busy.status");
   CHECK(listing(dir.path) == finished);
 
-  // A damaged run file in a finished case (a byte flipped in its datasets, found by reading):
-  // the report refuses it, naming the dataset, and writes no page.
+  // A damaged run file in a finished case (a byte flipped in a dataset the report reads: the
+  // header or a frame it draws, found by reading them as it does): the report refuses it, naming
+  // the case and the dataset, and writes no page.
   const fs::path case_run = dir.path / "study/dip=45/run.h5";
   const std::string good = slurp(case_run);
   std::string where;
@@ -353,7 +355,8 @@ TEST_CASE("bad input to sweep and report: a busy folder, a damaged run file",
     bad[at] = static_cast<char>(bad[at] ^ 0x5a);
     write(case_run, bad);
     try {
-      (void)tridem::app::read_run_file(case_run);
+      const tridem::app::RunReader reader(case_run);
+      (void)reader.load(reader.frame_steps(), tridem::app::kDrawnFrameParts, reader.windows());
     } catch (const tridem::app::InputError& e) {
       const std::string what = e.what();
       if (const auto d = what.find("damaged file: /"); d != std::string::npos)

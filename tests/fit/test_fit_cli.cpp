@@ -192,9 +192,12 @@ TEST_CASE("tridem fit RUN.h5: free discs of the last frame, /fit/<frame> added s
   const RunData orig = synthetic_run(true);
   CHECK(back.initial_position == orig.initial_position);
   CHECK(back.frames.at(800).position == orig.frames.at(800).position);
-  tridem::app::h5::File f(run, tridem::app::h5::File::Mode::read);
-  REQUIRE(f.exists("fit/800"));
-  CHECK(f.open_group("fit/800").attr_double("ps") == Approx(2.0).epsilon(0.02));
+  {  // closed before the next fit: the record is stored in the run file in place, and HDF5
+     // locks a file another program holds open
+    tridem::app::h5::File f(run, tridem::app::h5::File::Mode::read);
+    REQUIRE(f.exists("fit/800"));
+    CHECK(f.open_group("fit/800").attr_double("ps") == Approx(2.0).epsilon(0.02));
+  }
   // Fitting again replaces the group.
   REQUIRE(run_fit(run + " --frame 800 --map 0 --fix slip=20", s).status == 0);
 }
