@@ -79,7 +79,6 @@ void check_flags(const FitCliOptions& o) {
   if (!o.output.empty()) AtomicOutput::check_target(o.output, "-o");
   if (!o.plot.empty()) AtomicOutput::check_target(o.plot, "--plot");
   if (!o.plot_map.empty()) AtomicOutput::check_target(o.plot_map, "--plot-map");
-  if (!in.run.empty() && o.store) check_fit_store_target(in.run, "RUN");
 }
 
 // Budgets beyond these only cost time (or memory): 400 increments already leave an rms of 2e-8
@@ -160,6 +159,9 @@ void run_fit(const FitCliOptions& o) {
       run = reader.load({read.frames.back()}, kDrawnFrameParts);
     return read;
   }();
+  // The record goes into the run file in place: writable, and not held open by another program
+  // (checked once the input is read and the file closed, before the fit).
+  if (!o.input.run.empty() && o.store) check_fit_store_target(o.input.run, "RUN");
 
   const fit::FitResult r = fit::fit(in.problem, opt);
 
