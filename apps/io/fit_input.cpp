@@ -14,6 +14,7 @@
 #include "fit/defaults.hpp"
 #include "fit/observations.hpp"
 #include "io/csv.hpp"
+#include "io/run_reader.hpp"
 #include "trishear/angles.hpp"
 
 namespace tridem::app {
@@ -243,27 +244,28 @@ std::vector<fit::BondedDisc> bonded_discs(const RunData& run) {
 }
 
 // Whether a frame has slipped in the run's sense (slip > 0 reverse, < 0 normal).
-bool slipped(const RunData& run, const RunFrame& f) {
+bool slipped(const RunData& run, const RunFrameInfo& f) {
   return f.slip * dem::slip_sign(run.sense) > 0;
 }
 
-// --frame: "last", "all", a step, or a comma list of steps and "last"; sorted, unique.
-std::vector<long> selected_frames(const FitInputOptions& o, const RunData& run) {
+// --frame: "last", "all", a step, or a comma list of steps and "last"; sorted, unique. From the
+// frames' attributes: the fit reads the arrays of these frames only.
+std::vector<long> selected_frames(const FitInputOptions& o, const RunReader& run) {
   std::set<long> steps;
   std::stringstream ss(o.frame);
   std::string item;
   while (std::getline(ss, item, ',')) {
     if (item.empty()) continue;
     if (item == "last") {
-      steps.insert(run.frames.rbegin()->first);
+      steps.insert(run.frames().rbegin()->first);
     } else if (item == "all") {
-      for (const auto& [step, f] : run.frames)
-        if (slipped(run, f)) steps.insert(step);
+      for (const auto& [step, f] : run.frames())
+        if (slipped(run.header(), f)) steps.insert(step);
     } else {
       const long step = step_flag(item, "--frame");
-      if (!run.frames.count(step))
+      if (!run.has_frame(step))
         throw input_error("--frame", item,
-                          "no such frame in " + o.run + " (frames: " + available_frames(run) + ")");
+                          "no such frame in " + o.run + " (frames: " + run.frame_list() + ")");
       steps.insert(step);
     }
   }
@@ -335,11 +337,11 @@ void add_growth_discs(Input& in, const FitInputOptions& o, const RunData& run,
 }
 
 // Run-file mode: every free cover disc, initial position -> its position at each selected frame
-// (fit::frame_pairs: several frames are fitted together with their slip fractions).
-Input read_run_frame(const FitInputOptions& o, const RunData& run) {
+// (fit::frame_pairs: several frames are fitted together with their slip fractions). `run` holds
+// the frames `steps` (selected_frames).
+Input read_run_frame(const FitInputOptions& o, const RunData& run, const std::vector<long>& steps) {
   if (run.frames.empty())
     throw input_error("RUN", o.run, "the run file has no frames (/frames is empty)");
-  const std::vector<long> steps = selected_frames(o, run);
   const RunFrame& last = run.frames.at(steps.back());
   if (steps.size() > 1 && !slipped(run, last))
     throw input_error("--frame", o.frame,
@@ -385,21 +387,35 @@ Input read_run_frame(const FitInputOptions& o, const RunData& run) {
   return in;
 }
 
-Input read_run_velocity(const FitInputOptions& o, const RunData& run) {
+// The stored states fit::window_observations takes the window's start from: frame a, else frame
+// b, else the stored frames bracketing step a (step 0 = the initial positions, always read).
+std::vector<long> start_frames(const RunReader& reader, long a, long b) {
+  if (reader.has_frame(a)) return {a};
+  if (reader.has_frame(b)) return {b};
+  std::vector<long> steps;
+  const auto after = reader.frames().lower_bound(a);
+  if (after != reader.frames().begin()) steps.push_back(std::prev(after)->first);
+  if (after != reader.frames().end()) steps.push_back(after->first);
+  return steps;
+}
+
+Input read_run_velocity(const FitInputOptions& o, const RunReader& reader) {
   const auto us = o.velocity.find('_');
   if (us == std::string::npos)
     throw input_error("--velocity", o.velocity, "expected a window a_b, e.g. 132000_165000");
   const long a = step_flag(o.velocity.substr(0, us), "--velocity");
   const long b = step_flag(o.velocity.substr(us + 1), "--velocity");
-  const auto it = run.displacement.find({a, b});
-  if (it == run.displacement.end()) {
+  if (!reader.has_window({a, b})) {
     std::string have;
-    for (const auto& [w, d] : run.displacement)
-      have += (have.empty() ? "" : ", ") + std::to_string(w.first) + "_" + std::to_string(w.second);
+    for (const auto& [wa, wb] : reader.windows())
+      have += (have.empty() ? "" : ", ") + std::to_string(wa) + "_" + std::to_string(wb);
     throw input_error("--velocity", o.velocity,
                       "no such displacement window in " + o.run +
                           " (windows: " + (have.empty() ? "none" : have) + ")");
   }
+  // The window and the positions of the frames its start is taken from: nothing else is read.
+  const RunData run = reader.load(start_frames(reader, a, b), kPositionsOnly, {{a, b}});
+  const auto it = run.displacement.find({a, b});
   const std::vector<Eigen::Index> ids = free_discs(run);
   if (ids.empty())
     throw input_error("RUN", o.run,
@@ -568,14 +584,20 @@ GrowthObservations growth_observations(const RunData& run, long step, const std:
   return out;
 }
 
-FitInput read_fit_input(const FitInputOptions& o, const std::optional<RunData>& run) {
+FitInput read_fit_input(const FitInputOptions& o, const RunReader* reader) {
   Input in;
+  std::optional<RunData> run;  // a frame fit's: the run's header and its fitted frames' positions
   if (!o.pairs.empty()) {
     in = read_pairs_csv(o);
   } else if (!o.traces.empty()) {
     in = read_traces_csv(o);
+  } else if (o.velocity.empty()) {
+    const std::vector<long> steps =
+        reader->frames().empty() ? std::vector<long>{} : selected_frames(o, *reader);
+    run = reader->load(steps, kPositionsOnly);
+    in = read_run_frame(o, *run, steps);
   } else {
-    in = o.velocity.empty() ? read_run_frame(o, run.value()) : read_run_velocity(o, run.value());
+    in = read_run_velocity(o, *reader);
   }
   if (!o.growth_traces.empty()) add_growth_traces(in, o, run);
   in.problem.parameters = resolve_parameters(in, o);

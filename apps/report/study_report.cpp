@@ -48,7 +48,7 @@ struct ScratchDir {
 };
 
 // Draws one figure with the plot code into an SVG file and returns it inline, or a note saying
-// why it could not be drawn (missing data is not an error of the report).
+// why it could not be drawn (missing data is not an error of the report; damaged data is).
 class Figures {
  public:
   std::string draw(const StudyPlotOptions& options, const fs::path& input,
@@ -60,6 +60,8 @@ class Figures {
       body = inline_svg(read_text(file), "f" + std::to_string(count_) + "-");
       ++drawn_;
     } catch (const std::invalid_argument& e) {
+      // (the InputError of damaged data: the caller names the case)
+      if (std::string(e.what()).find("damaged file: ") != std::string::npos) throw;
       body = "<p class=\"note\">not drawn: " + escape(e.what()) + "</p>";
     }
     return "<figure>" + body + "<figcaption>" + escape(caption) + "</figcaption></figure>\n";
@@ -148,15 +150,21 @@ std::string study_report_html(const fs::path& folder, const std::string& field) 
     }
     StudyPlotOptions frames;
     frames.figure = "frames";
-    h << figures.draw(frames, dir / "run.h5",
-                      name + ": the stored frames (tridem plot run.h5 --figure frames)");
     StudyPlotOptions vectors;
     vectors.figure = "vectors";
-    h << figures.draw(
-        vectors, dir / "run.h5",
-        name +
-            ": incremental displacement of the first window with the best-fit trishear zone "
-            "(tridem plot run.h5 --figure vectors)");
+    try {  // the figures read the frames: damage there fails the report, naming the case
+      h << figures.draw(frames, dir / "run.h5",
+                        name + ": the stored frames (tridem plot run.h5 --figure frames)");
+      h << figures.draw(
+          vectors, dir / "run.h5",
+          name +
+              ": incremental displacement of the first window with the best-fit trishear zone "
+              "(tridem plot run.h5 --figure vectors)");
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      throw input_error("case " + name, (dir / "run.h5").string(),
+                        what.substr(what.find("damaged file: ")));
+    }
   }
 
   h << "<h2>Configs</h2>\n";
