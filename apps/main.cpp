@@ -105,6 +105,9 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     std::cerr << "tridem: error: " << e.what() << '\n';
     return tridem::app::kExitBadInput;
+  } catch (const tridem::app::RunFailed& e) {
+    std::cerr << "tridem: run failed: " << e.what() << '\n';
+    return tridem::app::kExitRunFailed;
   } catch (const std::exception& e) {
     std::cerr << "tridem: failed: " << e.what() << '\n';
     return 1;

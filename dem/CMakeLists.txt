@@ -10,6 +10,7 @@ add_library(tridem_dem STATIC
   src/integrator.cpp
   src/simulation.cpp
   src/checkpoint.cpp
+  src/finite.cpp
   src/growth.cpp
   src/observers.cpp
   src/run.cpp

@@ -1,7 +1,7 @@
 // `tridem simulate`: options resolved (config/simulate_config), assembly (cached) or checkpoint,
 // dem::run with a sink that gathers the observers into a RunData, checkpoints, progress line; the
 // run file and its XDMF sidecar are written under temporary names and renamed only when the run
-// is complete.
+// is complete, or, after a blow-up, with the frames before it (exit status 3).
 #include <unistd.h>
 
 #include <cstdio>
@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <string>
 
 #include "commands/commands.hpp"
 #include "common/atomic_file.hpp"
@@ -16,6 +17,7 @@
 #include "common/progress.hpp"
 #include "config/dem_params.hpp"
 #include "config/simulate_config.hpp"
+#include "dem/errors.hpp"
 #include "dem/run.hpp"
 #include "dem/simulation.hpp"
 #include "io/assembly_cache.hpp"
@@ -66,6 +68,14 @@ void write_xdmf(const fs::path& path, const RunData& data, const fs::path& outpu
   if (std::fclose(f) != 0 || !ok) throw std::runtime_error("cannot write " + path.string());
 }
 
+// "no frame", "1 frame (step 1000)", "3 frames (the last at step 3000)".
+std::string frames_kept(const RunData& data) {
+  if (data.frames.empty()) return "no frame";
+  const std::string last = std::to_string(data.frames.rbegin()->first);
+  if (data.frames.size() == 1) return "1 frame (step " + last + ")";
+  return std::to_string(data.frames.size()) + " frames (the last at step " + last + ")";
+}
+
 void run_simulate(CLI::App& cmd, SimulateOptions& o) {
   resolve_simulate_options(cmd, o);
   if (o.print_config) {
@@ -84,7 +94,14 @@ void run_simulate(CLI::App& cmd, SimulateOptions& o) {
   if (o.checkpoint_every > 0) AtomicOutput probe(checkpoint_path, "--checkpoint");
 
   RunData data;
-  dem::Simulation sim = start_simulation(o, checkpoint_path, config_hash, data);
+  dem::Simulation sim = [&] {
+    try {
+      return start_simulation(o, checkpoint_path, config_hash, data);
+    } catch (const dem::NonFiniteState& blow_up) {  // the assembly's deposition or relaxation
+      throw RunFailed(std::string("building the assembly: ") + blow_up.what() +
+                      "; no run file written");
+    }
+  }();
   sim.set_threads(p.threads);
   ProgressLine progress(!o.quiet && ::isatty(STDERR_FILENO) == 1, sim.step(), p.steps);
   RunRecorder sink(data, progress, checkpoint_path, label, config_hash, o.stop_after);
@@ -99,6 +116,17 @@ void run_simulate(CLI::App& cmd, SimulateOptions& o) {
       std::cerr << "tridem: stopped at step " << sim.step() << " (--stop-after); resume from "
                 << checkpoint_path.string() << " with --resume\n";
     return;  // no run file: the temporaries are removed
+  } catch (const dem::NonFiniteState& blow_up) {
+    // The frames before the blow-up are kept, in a run file that says where and why it stops;
+    // the checkpoint, if any, stays (the last good state). Exit status 3 (main.cpp).
+    progress.finish();
+    write_stopped_run_file(out.temp_path(), data, sim, label, blow_up);
+    write_xdmf(xdmf_out.temp_path(), data, o.output);
+    out.commit();
+    xdmf_out.commit();
+    throw RunFailed(std::string(blow_up.what()) + "; wrote " + o.output.string() + " with " +
+                    frames_kept(data) + " before it (complete = 0, stopped_at_step = " +
+                    std::to_string(blow_up.step) + ")");
   }
   progress.finish();
 

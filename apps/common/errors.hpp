@@ -10,6 +10,13 @@
 namespace tridem::app {
 
 constexpr int kExitBadInput = 2;
+// A run that failed physically (a blow-up: dem::NonFiniteState), its input being valid; main()
+// prints RunFailed's message and returns it (docs/run-file.md "A run that blows up").
+constexpr int kExitRunFailed = 3;
+
+struct RunFailed : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 // What our CLI validators say, "value <value>: <rule>", rewritten by main.cpp into
 // "<option> = <value>: <rule>".

@@ -5,6 +5,7 @@
 
 #include "common/atomic_file.hpp"
 #include "dem/observers.hpp"
+#include "io/hdf5.hpp"
 
 namespace tridem::app {
 
@@ -94,6 +95,19 @@ void fill_static(RunData& d, const dem::Simulation& sim, const RunLabel& label) 
   d.layer.assign(layer.begin(), layer.end());
   d.bond_breaking_strain = bonds.breaking_strain;
   d.bond_K = bonds.spring_constant;
+}
+
+void write_stopped_run_file(const std::filesystem::path& path, RunData& data,
+                            const dem::Simulation& sim, const RunLabel& label,
+                            const dem::NonFiniteState& stop) {
+  fill_static(data, sim, label);
+  data.complete = false;
+  write_run_file(path, data);
+  // Two attributes beside RunData's, the only writer of a run file that knows them (readers
+  // ignore attributes they do not read; the file stays a run file that plot and fit read).
+  h5::File file(path.string(), h5::File::Mode::read_write, h5::Times::omitted);
+  file.set_attr("stopped_at_step", static_cast<std::int64_t>(stop.step));
+  file.set_attr("stop_reason", std::string(stop.what()));
 }
 
 void RunRecorder::on_frame(const dem::Simulation& sim) {

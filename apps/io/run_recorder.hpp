@@ -8,6 +8,7 @@
 #include <string>
 
 #include "common/progress.hpp"
+#include "dem/errors.hpp"
 #include "dem/run.hpp"
 #include "io/run_file.hpp"
 
@@ -25,6 +26,14 @@ struct RunLabel {
 
 // Everything the file holds that is not an observer: root attributes, particles, bonds.
 void fill_static(RunData& d, const dem::Simulation& sim, const RunLabel& label);
+
+// The run file of a run that stopped on a blow-up (docs/run-file.md "A run that blows up"), at
+// `path` (an AtomicOutput's temporary): what `data` gathered, every frame before the step
+// `stop` names (complete = 0), and the root attributes stopped_at_step and stop_reason
+// (stop.what()). `sim` is the simulation at that step: its static arrays are the run's.
+void write_stopped_run_file(const std::filesystem::path& path, RunData& data,
+                            const dem::Simulation& sim, const RunLabel& label,
+                            const dem::NonFiniteState& stop);
 
 // Gathers every observer into `data` (which a checkpoint carries, so a resumed run writes the
 // same file) and writes checkpoints.

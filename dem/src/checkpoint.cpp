@@ -232,6 +232,11 @@ Simulation Simulation::load_checkpoint(std::istream& is, const Params& p) {
   for (std::size_t b = 0; b < s.bi.size(); ++b)
     if (s.bi[b] < 0 || s.bj[b] < 0 || s.bi[b] >= s.n || s.bj[b] >= s.n)
       bad_checkpoint("corrupt bond");
+  // tridem checkpoints only finite states (dem::run checks before every event): anything else is
+  // damaged or foreign, and the list build below would take cell indices from it
+  if (!(s.x.allFinite() && s.v.allFinite() && s.a.allFinite() && s.x0.allFinite() &&
+        s.xref.allFinite() && s.r.allFinite() && s.m.allFinite()))
+    bad_checkpoint("positions, velocities or masses not finite");
   s.inv_m = s.m.cwiseInverse();
   set_damping(s);
   index_kinds(s);

@@ -118,7 +118,10 @@ void deposit(Simulation::State& s, long k) {
   for (int i = 0; i < s.n; ++i) {
     const double xi = s.x(0, i), ti = s.x(1, i) + s.r[i];
     const double span = s.r[i] + kMaxRadius + kJitter;  // columns whose discs it could touch
-    for (int c = std::max(0, static_cast<int>(std::ceil((xi - span - left) / w)));
+    // clamped before the conversion: a disc thrown far out (a blow-up on its way to overflow)
+    // would be beyond the int range; the same first column for every other
+    for (int c =
+             static_cast<int>(std::clamp(std::ceil((xi - span - left) / w), 0.0, 1.0 * columns));
          c < columns && left + c * w < xi + span; ++c) {
       reach[c] = std::max(reach[c], ti);
       if (std::abs(left + c * w - xi) <= 0.5 * w) top[c] = std::max(top[c], ti);

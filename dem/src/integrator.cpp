@@ -8,6 +8,8 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <exception>
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -116,11 +118,15 @@ StepArrays step_arrays(Simulation::State& s, const double* xc, double* xn) {
 }
 
 // Squared displacement (px, py) - (rx, ry): the one expression of the list's displacement test,
-// whether it runs in the step's pass or after it (exact_displacement2).
+// whether it runs in the step's pass or after it (exact_displacement2). NaN (a position that is
+// not a number) counts as infinitely far: the largest displacement, which max() would take a NaN
+// out of, is then infinite and the list is rebuilt, where the state check stops the run
+// (docs/dem.md "Blow-up"). An infinite position gives inf or NaN, so it rebuilds too.
 [[gnu::always_inline]] inline Lanes::Real displacement2(Lanes::Real px, Lanes::Real py,
                                                         Lanes::Real rx, Lanes::Real ry) {
-  const Lanes::Real dx = px - rx, dy = py - ry;
-  return dx * dx + dy * dy;
+  const Lanes::Real dx = px - rx, dy = py - ry, d2 = dx * dx + dy * dy;
+  return Lanes::select(Lanes::is_nan(d2), Lanes::broadcast(std::numeric_limits<double>::infinity()),
+                       d2);
 }
 
 // The numbers of one step, broadcast to the lanes: dt, dt/2, g, and the hanging wall's offset at
@@ -325,6 +331,9 @@ void advance_steps(Simulation::State& s, long n) {
   std::vector<double> max_disp(2 * kPad * static_cast<std::size_t>(threads), 0.0);
   const long first = s.step;
   bool in_next = false;  // whether the current positions are in s.x_next (swapped at the end)
+  // what a rebuild threw (NonFiniteState), rethrown after the parallel region: an exception must
+  // not leave an OpenMP region
+  std::exception_ptr failure;
 #pragma omp parallel num_threads(threads)
   {
     const int nt = omp_get_num_threads(), t = omp_get_thread_num();
@@ -346,12 +355,23 @@ void advance_steps(Simulation::State& s, long n) {
       double moved2 = 0;
       for (int u = 0; u < nt; ++u) moved2 = std::max(moved2, max_disp[kPad * (2 * u + parity)]);
       const double wall_move = slip_at(s, step) - slip_ref;
-      if (moved2 > half_skin2 || wall_move * wall_move > half_skin2) {
+      // written so that a NaN would rebuild too (displacement2 already makes it +inf)
+      if (!(moved2 <= half_skin2) || wall_move * wall_move > half_skin2) {
 #pragma omp single
         {
           if (swapped) s.x.swap(s.x_next);
           s.step = step;
-          rebuild(s);
+          try {
+            rebuild(s);
+          } catch (...) {
+            failure = std::current_exception();
+          }
+        }
+        // after the single's barrier every thread sees the failure and leaves the loop, with s.x
+        // holding this step's positions and s.step this step
+        if (failure) {
+          swapped = false;
+          break;
         }
         xc = s.x.data();
         xn = s.x_next.data();
@@ -395,6 +415,7 @@ void advance_steps(Simulation::State& s, long n) {
 #pragma omp single
     in_next = swapped;
   }
+  if (failure) std::rethrow_exception(failure);
   if (in_next) s.x.swap(s.x_next);
   s.step = first + n;
 }

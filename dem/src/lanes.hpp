@@ -54,6 +54,7 @@ struct ScalarLanes : ScalarMath {
   }
   static Mask kind_is(const std::int8_t* kind, std::int8_t k, Mask m) { return m && *kind == k; }
   static Mask not_equal(Real a, Real b) { return a != b; }
+  static Mask is_nan(Real a) { return std::isnan(a); }
   static bool any(Mask m) { return m; }
   static Real sqrt(Real a) { return std::sqrt(a); }
   static Real max(Real a, Real b) { return std::max(a, b); }
@@ -127,6 +128,7 @@ struct VectorLanes {
   static Mask greater(Real a, Real b) { return _mm512_cmp_pd_mask(a, b, _CMP_GT_OQ); }
   static Mask less(Real a, Real b) { return _mm512_cmp_pd_mask(a, b, _CMP_LT_OQ); }
   static Mask not_equal(Real a, Real b) { return _mm512_cmp_pd_mask(a, b, _CMP_NEQ_UQ); }
+  static Mask is_nan(Real a) { return _mm512_cmp_pd_mask(a, a, _CMP_UNORD_Q); }
   static Real select(Mask m, Real a, Real b) { return _mm512_mask_blend_pd(m, b, a); }
   static bool any(Mask m) { return m != 0; }
   // maskz forms: the plain ones pass _mm512_undefined_pd(), which GCC 12 -Wmaybe-uninitialized

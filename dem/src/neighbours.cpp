@@ -3,21 +3,43 @@
 // all-pairs twin for tests").
 #include "neighbours.hpp"
 
+#include <cmath>
 #include <limits>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 
 #include "basement.hpp"
+#include "finite.hpp"
 
 namespace tridem::dem {
 
 CellGrid make_grid(const Eigen::Matrix2Xd& x, double size) {
+  if (!x.allFinite()) [[unlikely]] {
+    Eigen::Index k = 0;
+    while (x.col(k).allFinite()) ++k;
+    throw std::invalid_argument("cell grid position[" + std::to_string(k) + "] = (" +
+                                std::to_string(x(0, k)) + ", " + std::to_string(x(1, k)) +
+                                "): must be finite");
+  }
   CellGrid g;
   g.size = size;
   const Eigen::Vector2d lo = x.rowwise().minCoeff(), hi = x.rowwise().maxCoeff();
   g.x0 = lo.x();
   g.y0 = lo.y();
-  g.nx = std::max(1, static_cast<int>((hi.x() - lo.x()) / size) + 1);
-  g.ny = std::max(1, static_cast<int>((hi.y() - lo.y()) / size) + 1);
+  // counted in double: the extent of far points (or their difference, which may overflow to
+  // inf) would not fit an int
+  double nx = std::floor((hi.x() - lo.x()) / size) + 1,
+         ny = std::floor((hi.y() - lo.y()) / size) + 1;
+  const double most = std::max(kMaxCellsFloor, kMaxCellsPerPoint * static_cast<double>(x.cols()));
+  if (nx * ny > most) [[unlikely]] {
+    double& longer = nx >= ny ? nx : ny;
+    double& shorter = nx >= ny ? ny : nx;
+    shorter = std::min(shorter, std::floor(std::sqrt(most)));
+    longer = std::max(1.0, std::floor(most / shorter));
+  }
+  g.nx = static_cast<int>(nx);
+  g.ny = static_cast<int>(ny);
   return g;
 }
 
@@ -227,6 +249,7 @@ void build_list(Simulation::State& s) {
 }
 
 void rebuild(Simulation::State& s) {
+  require_finite(s);
   renumber(s);
   s.xref = s.x;
   s.slip_ref = slip_at(s, s.step);

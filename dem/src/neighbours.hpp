@@ -16,15 +16,23 @@ struct CellGrid {
   double x0 = 0, y0 = 0, size = 1;
   int nx = 1, ny = 1;
   int index(int cx, int cy) const { return cx * ny + cy; }
+  // The cell of a finite point; points beyond a capped grid (make_grid) go to its edge cells.
+  // Clamped before the integer conversion, which a coordinate beyond the int range would make
+  // undefined; the same cell as truncating first for every finite point.
   int cell_of(double x, double y) const {
-    int cx = static_cast<int>((x - x0) / size), cy = static_cast<int>((y - y0) / size);
-    cx = std::clamp(cx, 0, nx - 1);
-    cy = std::clamp(cy, 0, ny - 1);
-    return index(cx, cy);
+    const double cx = std::clamp((x - x0) / size, 0.0, nx - 1.0),
+                 cy = std::clamp((y - y0) / size, 0.0, ny - 1.0);
+    return index(static_cast<int>(cx), static_cast<int>(cy));
   }
 };
 
-// Square cells of `size` covering the points x.
+// Square cells of `size` covering the points x, at most max(kMaxCellsFloor, kMaxCellsPerPoint
+// x.cols()) of them: beyond (only a disc thrown far away by a blow-up on its way to overflow;
+// a healthy model has under one cell a disc) the longer axis is cut short and the far points
+// share its edge cells, which keeps every pair within `size` in neighbouring cells. Throws
+// std::invalid_argument for a point that is not finite (Simulation checks its state first and
+// throws NonFiniteState instead: rebuild).
+inline constexpr double kMaxCellsFloor = 1 << 16, kMaxCellsPerPoint = 16;
 CellGrid make_grid(const Eigen::Matrix2Xd& x, double size);
 
 // Counting sort of discs into the cells of g: members[start[c] .. start[c+1]) are the discs of
@@ -58,7 +66,9 @@ inline bool owns_pair(const Simulation::State& s, int i, int j) {
   return i < j || s.kind[j] != static_cast<std::int8_t>(Kind::free);
 }
 
-// Renumbers the discs by cell, then builds the list at the current positions and slip.
+// Renumbers the discs by cell, then builds the list at the current positions and slip. First
+// require_finite (finite.hpp): a position or velocity that is not finite stops the run here,
+// with NonFiniteState, before any cell index is computed from it.
 void rebuild(Simulation::State& s);
 
 }  // namespace tridem::dem

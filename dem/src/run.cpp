@@ -62,6 +62,10 @@ void run(Simulation& sim, const RunSchedule& sched, RunSink& sink) {
       sink.on_checkpoint(sim);
   };
 
+  // Every event step's observers see a finite state (a frame is never a blown-up one): the
+  // integrator's own test catches a position that is not finite at its step, this one also a
+  // velocity at an event step.
+  sim.check_finite();
   if (sim.step() == 0) handle(0, false);
   while (sim.step() < end) {
     const long st = sim.step();
@@ -78,6 +82,7 @@ void run(Simulation& sim, const RunSchedule& sched, RunSink& sink) {
     consider(next_multiple_after(st, sched.progress_every));
     consider(next_multiple_after(st, sched.checkpoint_every));
     sim.advance(next - st);
+    sim.check_finite();
     handle(next, true);
   }
 }

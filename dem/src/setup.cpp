@@ -151,6 +151,12 @@ Simulation::Simulation(const Params& p, const Assembly& asmb, const SetupOptions
                                 " radii: needs the same number (> 0) of each");
   if (!(asmb.width > 0))
     throw std::invalid_argument("assembly.width = " + std::to_string(asmb.width) + ": must be > 0");
+  for (int i = 0; i < n; ++i)
+    if (!asmb.position.col(i).allFinite() || !std::isfinite(asmb.radius[i]))
+      throw std::invalid_argument("assembly.position[" + std::to_string(i) + "] = (" +
+                                  std::to_string(asmb.position(0, i)) + ", " +
+                                  std::to_string(asmb.position(1, i)) + "), radius " +
+                                  std::to_string(asmb.radius[i]) + ": must be finite");
   State& s = *s_;
   s.p = p;
   s.opt = opt;

@@ -11,6 +11,7 @@
 
 #include "dem/force_law.hpp"
 #include "dem/simulation.hpp"
+#include "finite.hpp"
 #include "state.hpp"
 
 namespace tridem::dem {
@@ -146,6 +147,9 @@ double Simulation::critical_dt() const {
 }
 long Simulation::neighbour_rebuilds() const {
   return s_->rebuilds;
+}
+void Simulation::check_finite() const {
+  require_finite(*s_);
 }
 void Simulation::set_threads(int threads) {
   if (threads < 1)

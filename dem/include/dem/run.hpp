@@ -25,7 +25,9 @@ struct RunSchedule {
 // Resumable: the state at entry may be a loaded checkpoint. Window-start positions live in the
 // Simulation (and its checkpoint), so windows spanning a resume point come out right. Events at
 // the entry step are emitted only when the simulation is at step 0 (a resumed run has emitted
-// them already). on_checkpoint is called after all other events of that step.
+// them already). on_checkpoint is called after all other events of that step. A blow-up throws
+// NonFiniteState (dem/errors.hpp; Simulation::advance, check_finite): the sink has then had every
+// event of the steps before the one it names, and none of that step.
 void run(Simulation&, const RunSchedule&, RunSink&);
 
 }  // namespace tridem::dem

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "dem/assembly.hpp"
+#include "dem/errors.hpp"
 #include "dem/growth.hpp"
 #include "dem/params.hpp"
 
@@ -115,7 +116,14 @@ class Simulation {
   void set_velocities(const Eigen::Matrix2Xd&);
   void set_threads(int threads);  // results do not depend on it (bitwise)
 
-  void advance(long n);  // n velocity-Verlet steps, breaking checked every step
+  // n velocity-Verlet steps, breaking checked every step. A position or velocity that becomes
+  // NaN or infinite stops it with NonFiniteState (dem/errors.hpp) within a step: at the first
+  // step whose positions are not finite (docs/dem.md "Blow-up"); the simulation stays at that
+  // step.
+  void advance(long n);
+  // Throws NonFiniteState if a position or velocity is not finite now (dem::run calls it before
+  // the observers of every event step, so that no frame records a blown-up state).
+  void check_finite() const;
 
   // Rigid blocks at the current slip, as closed polygons (counter-clockwise), for plots/tests.
   // The basement is drawn down to y = -basement_depth.

@@ -29,8 +29,10 @@ std::vector<SurfaceProfile> envelopes(const Eigen::Matrix2Xd& pos, const Eigen::
     std::vector<double>& t = top[static_cast<std::size_t>(g)];
     const double xi = pos(0, i), yi = pos(1, i), ri = radius[i];
     if (!std::isfinite(xi) || !std::isfinite(yi)) continue;  // a growth disc not yet deposited
-    const int lo = std::max(0, static_cast<int>(std::ceil((xi - ri) / dx - 0.5)));
-    const int hi = std::min(nb - 1, static_cast<int>(std::floor((xi + ri) / dx - 0.5)));
+    // the bins it spans, clamped before the conversion (a disc thrown far out by a blow-up lies
+    // beyond the int range); the same bins as clamping after it, for every other disc
+    const int lo = static_cast<int>(std::clamp(std::ceil((xi - ri) / dx - 0.5), 0.0, 1.0 * nb));
+    const int hi = static_cast<int>(std::clamp(std::floor((xi + ri) / dx - 0.5), -1.0, nb - 1.0));
     for (int b = lo; b <= hi; ++b) {
       const double u = (b + 0.5) * dx - xi;
       t[b] = std::max(t[b], yi + std::sqrt(std::max(0.0, ri * ri - u * u)));
