@@ -297,6 +297,18 @@ double first_kick_drift(Simulation::State& s, int b0, int b1, const StepConstant
   return L::max_of(max_d2);
 }
 
+// rebuild(s), whose exception (NonFiniteState) goes to `failure` instead: an exception must not
+// leave an OpenMP region. Out of line and noexcept, so that the step loop holds no handler and
+// compiles as it did before the guard.
+[[gnu::noinline]] void rebuild_keeping_failure(Simulation::State& s,
+                                               std::exception_ptr& failure) noexcept {
+  try {
+    rebuild(s);
+  } catch (...) {
+    failure = std::current_exception();
+  }
+}
+
 int segments_at(const Simulation::State& s, long step, Segment seg[kWallSegments]) {
   return s.opt.walls ? wall_segments(s.geo, slip_at(s, step), wall_height(s), seg) : 0;
 }
@@ -330,10 +342,8 @@ void advance_steps(Simulation::State& s, long n) {
   constexpr int kPad = 8;
   std::vector<double> max_disp(2 * kPad * static_cast<std::size_t>(threads), 0.0);
   const long first = s.step;
-  bool in_next = false;  // whether the current positions are in s.x_next (swapped at the end)
-  // what a rebuild threw (NonFiniteState), rethrown after the parallel region: an exception must
-  // not leave an OpenMP region
-  std::exception_ptr failure;
+  bool in_next = false;        // whether the current positions are in s.x_next (swapped at the end)
+  std::exception_ptr failure;  // what a rebuild threw (NonFiniteState), rethrown after the region
 #pragma omp parallel num_threads(threads)
   {
     const int nt = omp_get_num_threads(), t = omp_get_thread_num();
@@ -361,11 +371,7 @@ void advance_steps(Simulation::State& s, long n) {
         {
           if (swapped) s.x.swap(s.x_next);
           s.step = step;
-          try {
-            rebuild(s);
-          } catch (...) {
-            failure = std::current_exception();
-          }
+          rebuild_keeping_failure(s, failure);
         }
         // after the single's barrier every thread sees the failure and leaves the loop, with s.x
         // holding this step's positions and s.step this step
