@@ -7,6 +7,7 @@
 
 #include "commands/commands.hpp"
 #include "common/errors.hpp"
+#include "dem/errors.hpp"
 #include "version.hpp"
 
 namespace {
@@ -106,6 +107,9 @@ int main(int argc, char** argv) {
     std::cerr << "tridem: error: " << e.what() << '\n';
     return tridem::app::kExitBadInput;
   } catch (const tridem::app::RunFailed& e) {
+    std::cerr << "tridem: run failed: " << e.what() << '\n';
+    return tridem::app::kExitRunFailed;
+  } catch (const tridem::dem::NonFiniteState& e) {  // a blow-up outside simulate (bench)
     std::cerr << "tridem: run failed: " << e.what() << '\n';
     return tridem::app::kExitRunFailed;
   } catch (const std::exception& e) {

@@ -10,8 +10,9 @@
 namespace tridem::app {
 
 constexpr int kExitBadInput = 2;
-// A run that failed physically (a blow-up: dem::NonFiniteState), its input being valid; main()
-// prints RunFailed's message and returns it (docs/run-file.md "A run that blows up").
+// A run that failed physically (a blow-up: dem::NonFiniteState), its input being valid: main()
+// prints the message of a RunFailed (simulate's, which says what it wrote) or of a NonFiniteState
+// and returns it (docs/run-file.md "A run that blows up").
 constexpr int kExitRunFailed = 3;
 
 struct RunFailed : std::runtime_error {

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdint>
 #include <exception>
-#include <limits>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -118,15 +117,15 @@ StepArrays step_arrays(Simulation::State& s, const double* xc, double* xn) {
 }
 
 // Squared displacement (px, py) - (rx, ry): the one expression of the list's displacement test,
-// whether it runs in the step's pass or after it (exact_displacement2). NaN (a position that is
-// not a number) counts as infinitely far: the largest displacement, which max() would take a NaN
-// out of, is then infinite and the list is rebuilt, where the state check stops the run
-// (docs/dem.md "Blow-up"). An infinite position gives inf or NaN, so it rebuilds too.
+// whether it runs in the step's pass or after it (exact_displacement2). Its largest value is
+// taken with Lanes::max_nonnegative, in which a NaN (a position that is not a number) is larger
+// than any number and stays, and Lanes::largest reports it as +inf: the list is then rebuilt,
+// and the rebuild's state check stops the run (docs/dem.md "Blow-up"). An infinite position gives
+// +inf or NaN, so it rebuilds too.
 [[gnu::always_inline]] inline Lanes::Real displacement2(Lanes::Real px, Lanes::Real py,
                                                         Lanes::Real rx, Lanes::Real ry) {
-  const Lanes::Real dx = px - rx, dy = py - ry, d2 = dx * dx + dy * dy;
-  return Lanes::select(Lanes::is_nan(d2), Lanes::broadcast(std::numeric_limits<double>::infinity()),
-                       d2);
+  const Lanes::Real dx = px - rx, dy = py - ry;
+  return dx * dx + dy * dy;
 }
 
 // The numbers of one step, broadcast to the lanes: dt, dt/2, g, and the hanging wall's offset at
@@ -179,7 +178,7 @@ template <bool kExact>
     rx = px0;
     ry = py0;
   }
-  max_d2 = L::max(max_d2, L::select(valid, displacement2(px, py, rx, ry), L::zero()));
+  max_d2 = L::max_nonnegative(max_d2, L::select(valid, displacement2(px, py, rx, ry), L::zero()));
 }
 
 // One step of block b (eq. 4): forces at q.xc, the final half kick (implicit damping) to v(t);
@@ -274,9 +273,10 @@ double exact_displacement2(const Simulation::State& s, const StepArrays& q, int 
       L::Real px, py, rx, ry;
       L::load_xy(q.xn + 2 * i0, valid, px, py);
       L::load_xy(q.xref + 2 * i0, valid, rx, ry);
-      max_d2 = L::max(max_d2, L::select(valid, displacement2(px, py, rx, ry), L::zero()));
+      max_d2 =
+          L::max_nonnegative(max_d2, L::select(valid, displacement2(px, py, rx, ry), L::zero()));
     });
-  return L::max_of(max_d2);
+  return L::largest(max_d2);
 }
 
 // The first half kick and drift of advance(), in place, over blocks [b0, b1); returns the largest
@@ -294,7 +294,7 @@ double first_kick_drift(Simulation::State& s, int b0, int b1, const StepConstant
       kick_drift<true>(q, c, i0, valid, free, ax, ay, vx, vy, max_d2);
       L::store_xy(q.v + 2 * i0, vx, vy, free);
     });
-  return L::max_of(max_d2);
+  return L::largest(max_d2);
 }
 
 // rebuild(s), whose exception (NonFiniteState) goes to `failure` instead: an exception must not
@@ -398,7 +398,7 @@ void advance_steps(Simulation::State& s, long n) {
         step_blocks<true>(s, q, c, b0, b1, step, seg, nseg, last, exact, d2);
       else
         step_blocks<false>(s, q, c, b0, b1, step, seg, nseg, last, exact, d2);
-      double reported = Lanes::max_of(d2);
+      double reported = Lanes::largest(d2);
       if (!last && exact) {
         bound = std::sqrt(reported);
       } else if (!last) {

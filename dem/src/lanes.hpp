@@ -8,8 +8,10 @@
 // Both run the same IEEE operations in the same order (whether a*b + c becomes one FMA is the
 // compiler's choice, per build); `Lanes` is the one in use.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "dem/force_law.hpp"
 
@@ -54,12 +56,20 @@ struct ScalarLanes : ScalarMath {
   }
   static Mask kind_is(const std::int8_t* kind, std::int8_t k, Mask m) { return m && *kind == k; }
   static Mask not_equal(Real a, Real b) { return a != b; }
-  static Mask is_nan(Real a) { return std::isnan(a); }
   static bool any(Mask m) { return m; }
   static Real sqrt(Real a) { return std::sqrt(a); }
   static Real max(Real a, Real b) { return std::max(a, b); }
   static Real abs(Real a) { return std::abs(a); }
-  static double max_of(Real a) { return a; }
+  // The larger of two values >= +0 or NaN, compared as unsigned bit patterns: the order of the
+  // doubles for those >= +0, and every NaN, whatever its sign bit, above +inf, so that a NaN is
+  // never dropped (max() drops one; the displacement test, docs/dem.md "Blow-up").
+  static Real max_nonnegative(Real a, Real b) {
+    return std::bit_cast<std::uint64_t>(a) >= std::bit_cast<std::uint64_t>(b) ? a : b;
+  }
+  // The largest lane by max_nonnegative's order, +inf if it is a NaN.
+  static double largest(Real a) {
+    return std::isnan(a) ? std::numeric_limits<double>::infinity() : a;
+  }
 };
 
 #ifdef TRIDEM_VECTOR_LANES
@@ -128,7 +138,6 @@ struct VectorLanes {
   static Mask greater(Real a, Real b) { return _mm512_cmp_pd_mask(a, b, _CMP_GT_OQ); }
   static Mask less(Real a, Real b) { return _mm512_cmp_pd_mask(a, b, _CMP_LT_OQ); }
   static Mask not_equal(Real a, Real b) { return _mm512_cmp_pd_mask(a, b, _CMP_NEQ_UQ); }
-  static Mask is_nan(Real a) { return _mm512_cmp_pd_mask(a, a, _CMP_UNORD_Q); }
   static Real select(Mask m, Real a, Real b) { return _mm512_mask_blend_pd(m, b, a); }
   static bool any(Mask m) { return m != 0; }
   // maskz forms: the plain ones pass _mm512_undefined_pd(), which GCC 12 -Wmaybe-uninitialized
@@ -136,10 +145,14 @@ struct VectorLanes {
   static Real sqrt(Real a) { return _mm512_maskz_sqrt_pd(0xFF, a); }
   static Real max(Real a, Real b) { return _mm512_maskz_max_pd(0xFF, a, b); }
   static Real abs(Real a) { return _mm512_abs_pd(a); }
-  static double max_of(Real a) {
-    double v[kWidth];
-    _mm512_storeu_pd(v, a);
-    return *std::max_element(v, v + kWidth);
+  // ScalarLanes::max_nonnegative lane by lane: one unsigned 64-bit max, as cheap as max().
+  static Real max_nonnegative(Real a, Real b) {
+    return _mm512_castsi512_pd(_mm512_max_epu64(_mm512_castpd_si512(a), _mm512_castpd_si512(b)));
+  }
+  static double largest(Real a) {
+    std::uint64_t v[kWidth];
+    _mm512_storeu_si512(v, _mm512_castpd_si512(a));
+    return ScalarLanes::largest(std::bit_cast<double>(*std::max_element(v, v + kWidth)));
   }
 };
 using Lanes = VectorLanes;
