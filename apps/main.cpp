@@ -7,6 +7,7 @@
 
 #include "commands/commands.hpp"
 #include "common/errors.hpp"
+#include "dem/errors.hpp"
 #include "version.hpp"
 
 namespace {
@@ -105,6 +106,12 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     std::cerr << "tridem: error: " << e.what() << '\n';
     return tridem::app::kExitBadInput;
+  } catch (const tridem::app::RunFailed& e) {
+    std::cerr << "tridem: run failed: " << e.what() << '\n';
+    return tridem::app::kExitRunFailed;
+  } catch (const tridem::dem::NonFiniteState& e) {  // a blow-up outside simulate (bench)
+    std::cerr << "tridem: run failed: " << e.what() << '\n';
+    return tridem::app::kExitRunFailed;
   } catch (const std::exception& e) {
     std::cerr << "tridem: failed: " << e.what() << '\n';
     return 1;

@@ -8,6 +8,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -116,7 +117,11 @@ StepArrays step_arrays(Simulation::State& s, const double* xc, double* xn) {
 }
 
 // Squared displacement (px, py) - (rx, ry): the one expression of the list's displacement test,
-// whether it runs in the step's pass or after it (exact_displacement2).
+// whether it runs in the step's pass or after it (exact_displacement2). Its largest value is
+// taken with Lanes::max_nonnegative, in which a NaN (a position that is not a number) is larger
+// than any number and stays, and Lanes::largest reports it as +inf: the list is then rebuilt,
+// and the rebuild's state check stops the run (docs/dem.md "Blow-up"). An infinite position gives
+// +inf or NaN, so it rebuilds too.
 [[gnu::always_inline]] inline Lanes::Real displacement2(Lanes::Real px, Lanes::Real py,
                                                         Lanes::Real rx, Lanes::Real ry) {
   const Lanes::Real dx = px - rx, dy = py - ry;
@@ -173,7 +178,7 @@ template <bool kExact>
     rx = px0;
     ry = py0;
   }
-  max_d2 = L::max(max_d2, L::select(valid, displacement2(px, py, rx, ry), L::zero()));
+  max_d2 = L::max_nonnegative(max_d2, L::select(valid, displacement2(px, py, rx, ry), L::zero()));
 }
 
 // One step of block b (eq. 4): forces at q.xc, the final half kick (implicit damping) to v(t);
@@ -268,9 +273,10 @@ double exact_displacement2(const Simulation::State& s, const StepArrays& q, int 
       L::Real px, py, rx, ry;
       L::load_xy(q.xn + 2 * i0, valid, px, py);
       L::load_xy(q.xref + 2 * i0, valid, rx, ry);
-      max_d2 = L::max(max_d2, L::select(valid, displacement2(px, py, rx, ry), L::zero()));
+      max_d2 =
+          L::max_nonnegative(max_d2, L::select(valid, displacement2(px, py, rx, ry), L::zero()));
     });
-  return L::max_of(max_d2);
+  return L::largest(max_d2);
 }
 
 // The first half kick and drift of advance(), in place, over blocks [b0, b1); returns the largest
@@ -288,7 +294,19 @@ double first_kick_drift(Simulation::State& s, int b0, int b1, const StepConstant
       kick_drift<true>(q, c, i0, valid, free, ax, ay, vx, vy, max_d2);
       L::store_xy(q.v + 2 * i0, vx, vy, free);
     });
-  return L::max_of(max_d2);
+  return L::largest(max_d2);
+}
+
+// rebuild(s), whose exception (NonFiniteState) goes to `failure` instead: an exception must not
+// leave an OpenMP region. Out of line and noexcept, so that the step loop holds no handler and
+// compiles as it did before the guard.
+[[gnu::noinline]] void rebuild_keeping_failure(Simulation::State& s,
+                                               std::exception_ptr& failure) noexcept {
+  try {
+    rebuild(s);
+  } catch (...) {
+    failure = std::current_exception();
+  }
 }
 
 int segments_at(const Simulation::State& s, long step, Segment seg[kWallSegments]) {
@@ -324,7 +342,8 @@ void advance_steps(Simulation::State& s, long n) {
   constexpr int kPad = 8;
   std::vector<double> max_disp(2 * kPad * static_cast<std::size_t>(threads), 0.0);
   const long first = s.step;
-  bool in_next = false;  // whether the current positions are in s.x_next (swapped at the end)
+  bool in_next = false;        // whether the current positions are in s.x_next (swapped at the end)
+  std::exception_ptr failure;  // what a rebuild threw (NonFiniteState), rethrown after the region
 #pragma omp parallel num_threads(threads)
   {
     const int nt = omp_get_num_threads(), t = omp_get_thread_num();
@@ -346,12 +365,19 @@ void advance_steps(Simulation::State& s, long n) {
       double moved2 = 0;
       for (int u = 0; u < nt; ++u) moved2 = std::max(moved2, max_disp[kPad * (2 * u + parity)]);
       const double wall_move = slip_at(s, step) - slip_ref;
-      if (moved2 > half_skin2 || wall_move * wall_move > half_skin2) {
+      // written so that a NaN would rebuild too (displacement2 already makes it +inf)
+      if (!(moved2 <= half_skin2) || wall_move * wall_move > half_skin2) {
 #pragma omp single
         {
           if (swapped) s.x.swap(s.x_next);
           s.step = step;
-          rebuild(s);
+          rebuild_keeping_failure(s, failure);
+        }
+        // after the single's barrier every thread sees the failure and leaves the loop, with s.x
+        // holding this step's positions and s.step this step
+        if (failure) {
+          swapped = false;
+          break;
         }
         xc = s.x.data();
         xn = s.x_next.data();
@@ -372,7 +398,7 @@ void advance_steps(Simulation::State& s, long n) {
         step_blocks<true>(s, q, c, b0, b1, step, seg, nseg, last, exact, d2);
       else
         step_blocks<false>(s, q, c, b0, b1, step, seg, nseg, last, exact, d2);
-      double reported = Lanes::max_of(d2);
+      double reported = Lanes::largest(d2);
       if (!last && exact) {
         bound = std::sqrt(reported);
       } else if (!last) {
@@ -395,6 +421,7 @@ void advance_steps(Simulation::State& s, long n) {
 #pragma omp single
     in_next = swapped;
   }
+  if (failure) std::rethrow_exception(failure);
   if (in_next) s.x.swap(s.x_next);
   s.step = first + n;
 }
