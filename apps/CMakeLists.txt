@@ -44,7 +44,7 @@ add_library(tridem_app STATIC
   io/hdf5.cpp io/hdf5_data.cpp io/csv.cpp io/run_file.cpp io/run_checks.cpp io/run_reader.cpp
   io/run_recorder.cpp io/assembly_cache.cpp io/fit_record.cpp io/fit_files.cpp
   io/fit_schema.cpp io/fit_json.cpp io/fit_hdf5.cpp io/fit_summary.cpp
-  io/fit_input.cpp io/lammps_model.cpp io/lammps_dumps.cpp
+  io/fit_input.cpp io/run_growth.cpp io/lammps_model.cpp io/lammps_dumps.cpp
   plot/page.cpp plot/canvas.cpp plot/trishear_figure.cpp plot/dem_frame.cpp plot/fit_figures.cpp plot/study_figures.cpp plot/chart.cpp plot/calibration_figure.cpp
   study/cases.cpp study/measure.cpp study/ensemble.cpp study/tables.cpp study/runner.cpp
   study/folder.cpp study/mpi.cpp

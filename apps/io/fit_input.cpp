@@ -536,54 +536,6 @@ double parse_number(const std::string& text, const std::string& field) {
   return v;
 }
 
-std::vector<Eigen::Index> free_discs(const RunData& run) {
-  std::vector<Eigen::Index> ids;
-  for (Eigen::Index k = 0; k < run.initial_position.cols(); ++k)
-    if (run.kind[static_cast<std::size_t>(k)] == 0 &&
-        deposited_by(run, static_cast<std::size_t>(k), -1))
-      ids.push_back(k);
-  return ids;
-}
-
-GrowthObservations growth_observations(const RunData& run, long step, const std::string& field) {
-  GrowthObservations out;
-  if (!has_growth(run)) return out;
-  const auto frame = run.frames.find(step);
-  if (frame == run.frames.end())
-    throw input_error(field, std::to_string(step),
-                      "no such frame (frames: " + available_frames(run) + ")");
-  const RunFrame& f = frame->second;
-  const auto slip_of_bed = [&](int bed) {
-    return run.bed_deposited_slip[static_cast<std::size_t>(bed)];
-  };
-  for (std::size_t k = 0; k < run.deposited_step.size(); ++k) {
-    const long deposited = static_cast<long>(run.deposited_step[k]);
-    if (deposited < 0 || run.kind[k] != 0 || deposited + run.growth_settle_steps > step) continue;
-    const auto id = static_cast<Eigen::Index>(k);
-    out.discs.push_back({id, run.bed[k], slip_of_bed(run.bed[k]), run.initial_position.col(id),
-                         f.position.col(id)});
-  }
-  // Bed tops as dem::surface_profile of a simulation trims them: not within one disc diameter
-  // of a side wall (the left one moved with the hanging wall). The run's dip goes through the
-  // x * (pi / 180) of trishear/angles.hpp, this trim's form from the start, not through
-  // dem::radians_from_degrees (x * pi / 180, which can differ in the last bit).
-  const int beds = static_cast<int>(run.bed_deposited_step.size());
-  const std::vector<dem::SurfaceProfile> tops =
-      dem::bed_tops(f.position, run.radius, run.bed, beds, run.width);
-  const double left =
-      f.slip * std::cos(trishear::radians_from_degrees(run.fault_dip_deg)) + 2 * dem::kMaxRadius;
-  const double right = run.width - 2 * dem::kMaxRadius;
-  for (int bed = 0; bed < beds; ++bed) {
-    const long deposited = static_cast<long>(run.bed_deposited_step[static_cast<std::size_t>(bed)]);
-    if (deposited < 0 || deposited > step) continue;
-    const dem::SurfaceProfile& top = tops[static_cast<std::size_t>(bed)];
-    for (std::size_t q = 0; q < top.x.size(); ++q)
-      if (top.x[q] >= left && top.x[q] <= right)
-        out.traces.push_back({bed, slip_of_bed(bed), top.x[q], top.y[q]});
-  }
-  return out;
-}
-
 FitInput read_fit_input(const FitInputOptions& o, const RunReader* reader) {
   Input in;
   std::optional<RunData> run;  // a frame fit's: the run's header and its fitted frames' positions
