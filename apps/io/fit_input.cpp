@@ -201,12 +201,6 @@ Input read_traces_csv(const FitInputOptions& o) {
 // tops of one): positions stay in the run's image, the fit library (fit/observations.hpp) gets
 // views of them, and a window's start states through state_positions, only those it uses.
 
-std::string available_frames(const RunData& run) {
-  std::string s;
-  for (const auto& [step, f] : run.frames) s += (s.empty() ? "" : ", ") + std::to_string(step);
-  return s;
-}
-
 std::vector<long> frame_steps(const RunData& run) {
   std::vector<long> steps;
   for (const auto& [step, f] : run.frames) steps.push_back(step);
