@@ -3,13 +3,13 @@
 // docs/lammps.md). `tridem export growth-traces RUN -o CSV`: a growth run's bed-top traces at a
 // frame (bed,deposition_slip,x,y), the input of `tridem fit --growth-traces`.
 #include <fstream>
-#include <iomanip>
 #include <iostream>
 #include <memory>
 
 #include "commands/commands.hpp"
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
+#include "common/format.hpp"
 #include "common/progress.hpp"
 #include "config/simulate_config.hpp"
 #include "dem/simulation.hpp"
@@ -69,9 +69,10 @@ void run_export_growth_traces(const GrowthTraceOptions& o) {
   const GrowthObservations g = growth_observations(reader.load({step}, kPositionsOnly), step);
   {
     std::ofstream csv(out.temp_path());
-    csv << "bed,deposition_slip,x,y\n" << std::setprecision(17);
-    for (const GrowthTracePoint& t : g.traces)
-      csv << t.bed << ',' << t.deposition_slip << ',' << t.x << ',' << t.y << '\n';
+    csv << "bed,deposition_slip,x,y\n";
+    for (const GrowthTracePoint& t : g.traces)  // %.17g, as the stream's precision 17 wrote them
+      csv << t.bed << ',' << fmt::general(t.deposition_slip, 17) << ',' << fmt::general(t.x, 17)
+          << ',' << fmt::general(t.y, 17) << '\n';
     if (!csv) throw input_error("-o", o.output.string(), "write failed");
   }
   out.commit();

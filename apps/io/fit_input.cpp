@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "common/errors.hpp"
+#include "common/format.hpp"
 #include "common/limits.hpp"
 #include "common/steps.hpp"
 #include "dem/measures.hpp"
@@ -359,7 +360,7 @@ Input read_run_frame(const FitInputOptions& o, const RunData& run, const std::ve
   in.frames = steps;
   if (steps.size() == 1) {
     in.description = o.run + " frame " + std::to_string(steps.back()) + " (slip " +
-                     std::to_string(last.slip) + ")";
+                     fmt::fixed(last.slip, 6) + ")";
     in.store_name = std::to_string(steps.back());
   } else {
     in.description = o.run + " frames";
@@ -368,7 +369,7 @@ Input read_run_frame(const FitInputOptions& o, const RunData& run, const std::ve
       in.description += " " + std::to_string(step);
       in.store_name += "_" + std::to_string(step);
     }
-    in.description += " (slip " + std::to_string(last.slip) + " at the last)";
+    in.description += " (slip " + fmt::fixed(last.slip, 6) + " at the last)";
   }
   if (o.growth_discs) add_growth_discs(in, o, run, frames);
   fit::RunReference reference;
