@@ -365,7 +365,7 @@ void advance_steps(Simulation::State& s, long n) {
       double moved2 = 0;
       for (int u = 0; u < nt; ++u) moved2 = std::max(moved2, max_disp[kPad * (2 * u + parity)]);
       const double wall_move = slip_at(s, step) - slip_ref;
-      // written so that a NaN would rebuild too (displacement2 already makes it +inf)
+      // written so that a NaN would rebuild too (Lanes::largest already reports one as +inf)
       if (!(moved2 <= half_skin2) || wall_move * wall_move > half_skin2) {
 #pragma omp single
         {
