@@ -40,6 +40,7 @@ struct SweepOptions {
   long checkpoint_every = 100000;
   bool no_fit = false;
   std::vector<std::string> fit_args;
+  std::string estimators = "all";  // study/estimators.hpp: `ls` always, then these
   MeasureOptions measure;
   bool list = false;
   bool tables_only = false;
@@ -66,6 +67,7 @@ void run_sweep(SweepOptions& o) {
     throw input_error("--checkpoint-every", o.checkpoint_every, "must be >= 0");
   if (!(o.measure.zone_threshold > 0))
     throw input_error("--zone-threshold", o.measure.zone_threshold, "must be > 0");
+  const std::vector<Estimator> estimators = select_estimators(o.estimators, "--estimators");
   const auto start = std::chrono::steady_clock::now();
 
   const bool have_spec =
@@ -116,6 +118,7 @@ void run_sweep(SweepOptions& o) {
     if (!o.no_fit && !r.fit && world.rank() == 0 && !o.quiet)
       std::cerr << "sweep: note: this tridem has no `fit` command; fit columns will say n/a\n";
     r.fit_args = o.fit_args;
+    r.estimators = estimators;
     r.quiet = o.quiet;
     for (const CaseOutcome& c : run_cases(runs, mine, r)) failed += c.finished ? 0 : 1;
   }
@@ -152,7 +155,8 @@ void add_sweep_command(CLI::App& root) {
   cmd->add_option("--set", o->set, "a simulate key fixed for every case: key=value (repeatable)");
   cmd->add_option("--study", o->study_file, "study file (TOML, see docs/sweep.md)");
   cmd->add_flag("--paper", o->paper,
-                "the paper's seven models, 5 packings each (data/studies/paper.toml)");
+                "the paper's seven models, 10 packings each on assembly seeds 4-13 "
+                "(data/studies/paper.toml)");
   cmd->add_option("--packings", o->packings,
                   "independent packings per case (assembly seeds: the case's seed + 0 ... N-1; "
                   "default: the study "
@@ -171,6 +175,10 @@ void add_sweep_command(CLI::App& root) {
          "--fit-arg", o->fit_args,
          "extra argument for every `tridem fit` (repeatable, e.g. --fit-arg=--robust=cauchy:0.5)")
       ->allow_extra_args(false);
+  cmd->add_option("--estimators", o->estimators,
+                  "p/s estimators fitted per run, comma list of ls, robust, horizons, ls-every, "
+                  "ls-early, or all (ls always runs; docs/sweep.md \"Estimators\")")
+      ->capture_default_str();
   cmd->add_option("--zone-threshold", o->measure.zone_threshold,
                   "deformed-zone width threshold [length]")
       ->capture_default_str();

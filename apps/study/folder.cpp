@@ -1,11 +1,14 @@
 #include "study/folder.hpp"
 
+#include "study/estimators.hpp"
+
 #include <algorithm>
 #include <fstream>
 #include <sstream>
 
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
+#include "study/estimators.hpp"
 #include "study/runner.hpp"
 #include "study/statements.hpp"
 #include "study/tables.hpp"
@@ -92,7 +95,8 @@ std::vector<std::string> folder_cases(const fs::path& dir, const std::string& fi
 
 std::string case_status(const fs::path& case_dir) {
   if (!run_file_complete(case_dir / "run.h5")) return "pending";
-  for (const fs::path& f : required_fit_files(case_dir))
+  // A folder's tables read whichever estimators' fits are there; `ls` is always required.
+  for (const fs::path& f : required_fit_files(case_dir, {estimators().front()}))
     if (!fs::exists(f)) return "fits missing";
   return "finished";
 }

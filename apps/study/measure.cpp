@@ -15,6 +15,7 @@
 #include "fit/problem.hpp"
 #include "io/fit_input.hpp"
 #include "io/run_reader.hpp"
+#include "study/estimators.hpp"
 #include "trishear/kinematics.hpp"
 
 namespace tridem::app::study {
@@ -369,6 +370,9 @@ CaseMeasures measure_case(const fs::path& case_dir, const std::string& name,
   m.history = read_case_fit(history_fit_path(case_dir));
   m.fit_converged = fit_converged(fit_path(case_dir));
   m.hist_converged = fit_converged(history_fit_path(case_dir));
+  for (const Estimator& e : estimators())
+    m.estimates.push_back(
+        {e.name, read_case_fit(case_dir / e.file), fit_converged(case_dir / e.file)});
   m.growth_fit = read_case_fit(case_dir / "fit-growth.json");
   m.growth_fit_converged = fit_converged(case_dir / "fit-growth.json");
   for (const auto& [window, field] : run.displacement) {

@@ -64,6 +64,14 @@ struct FrameMeasures {
   double localisation_index = NAN;
 };
 
+// One estimator's fit of a run (study/estimators.hpp): its record (present = false when its file
+// is missing) and fit_converged() of its file.
+struct EstimatorFit {
+  std::string estimator;
+  FitRecord fit;
+  double converged = NAN;
+};
+
 struct CaseMeasures {
   std::string name;
   int packing = 1;         // packing k of the case (assembly seed = the case's seed + k - 1)
@@ -147,6 +155,14 @@ struct CaseMeasures {
   double fit_converged = NAN, hist_converged = NAN;  // fit_converged() of each
   FitRecord growth_fit;  // growth runs: the last frame with its growth-bed tops (fit-growth.json)
   double growth_fit_converged = NAN;
+  // The p/s estimators' fits (study/estimators.hpp), in the estimators' order: each present when
+  // its file exists (`ls` is `history` again).
+  std::vector<EstimatorFit> estimates;
+  [[nodiscard]] const EstimatorFit* estimate(const std::string& estimator) const {
+    for (const EstimatorFit& e : estimates)
+      if (e.estimator == estimator) return &e;
+    return nullptr;
+  }
   std::vector<VelocityWindowFit> velocity;  // one per stored displacement window, in step order
 };
 

@@ -18,6 +18,7 @@
 #include "common/format.hpp"
 #include "io/hdf5.hpp"
 #include "io/run_file.hpp"
+#include "study/estimators.hpp"
 #include "study/measure.hpp"
 
 extern char** environ;
@@ -167,34 +168,29 @@ class Runner {
         windows = stored_windows(run);
         growth = stored_growth(run);
       }
-      std::string history_frames = "all";
-      std::error_code exists_ec;
-      if (!fs::exists(dir / "fit-history.json", exists_ec)) {
-        std::optional<std::vector<long>> before;
-        {
-          std::lock_guard<std::mutex> guard(shared_.hdf5);
-          before = frames_before_breach(
-              measure_run(read_measured_run(run, "case " + c.name, false), MeasureOptions{}));
-        }
-        if (before && !before->empty()) {
-          history_frames.clear();
-          for (long step : *before)
-            history_frames += (history_frames.empty() ? "" : ",") + std::to_string(step);
-        }
-        if (before)
-          append_log(
-              log,
-              before->empty()
-                  ? std::string("the fault front breaches the cover by the first stored frame: "
-                                "every frame is fitted")
-                  : "the fault front breaches the cover: history fit of the frames before it: " +
-                        history_frames);
-      }
       std::vector<std::pair<fs::path, std::vector<std::string>>> fits;
       fits.push_back({dir / "fit.json", {"--frame", "last"}});
-      // Every frame together: one frame's p/s trades off against the tip (docs/fit.md); where the
-      // fault breaches the cover, only the frames before the breach (frames_before_breach).
-      fits.push_back({dir / "fit-history.json", {"--frame", history_frames, "--profile-ps", "11"}});
+      // The estimators (study/estimators.hpp): the frames each fits depend on the run's measured
+      // breach, which is measured once, and only when one of their files is missing.
+      std::optional<CaseMeasures> measured;
+      for (const Estimator& e : o_.estimators) {
+        std::error_code exists_ec;
+        if (fs::exists(dir / e.file, exists_ec)) continue;
+        if (!measured) {
+          std::lock_guard<std::mutex> guard(shared_.hdf5);
+          measured = measure_run(read_measured_run(run, "case " + c.name, false), MeasureOptions{});
+          const std::optional<std::vector<long>> before = frames_before_breach(*measured);
+          if (before)
+            append_log(log, before->empty()
+                                ? std::string("the fault front breaches the cover by the first "
+                                              "stored frame: every frame is fitted")
+                                : "the fault front breaches the cover: the frames before it: " +
+                                      frame_argument(FrameRule::before_breach, *measured));
+        }
+        std::vector<std::string> args = {"--frame", frame_argument(e.frames, *measured)};
+        args.insert(args.end(), e.fit_args.begin(), e.fit_args.end());
+        fits.push_back({dir / e.file, args});
+      }
       for (const std::string& w : windows)
         fits.push_back({dir / ("fit-velocity-" + w + ".json"), {"--velocity", w}});
       // A growth run: the last frame again with its growth-bed tops, which date the fold's growth
@@ -277,8 +273,10 @@ bool run_file_complete(const fs::path& run_file) {
   }
 }
 
-std::vector<fs::path> required_fit_files(const fs::path& case_dir) {
-  std::vector<fs::path> files = {case_dir / "fit.json", case_dir / "fit-history.json"};
+std::vector<fs::path> required_fit_files(const fs::path& case_dir,
+                                         const std::vector<Estimator>& chosen) {
+  std::vector<fs::path> files = {case_dir / "fit.json"};
+  for (const Estimator& e : chosen) files.push_back(case_dir / e.file);
   for (const std::string& w : stored_windows(case_dir / "run.h5"))
     files.push_back(case_dir / ("fit-velocity-" + w + ".json"));
   if (stored_growth(case_dir / "run.h5")) files.push_back(case_dir / "fit-growth.json");

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "study/cases.hpp"
+#include "study/estimators.hpp"
 
 namespace tridem::app::study {
 
@@ -20,7 +21,8 @@ struct RunnerOptions {
   long checkpoint_every = 100000;     // simulate --checkpoint-every (0: none)
   bool fit = true;                    // run the fits (false: DEM only)
   std::vector<std::string> fit_args;  // extra arguments for every `tridem fit`
-  bool quiet = false;                 // no per-case progress lines on stderr
+  std::vector<Estimator> estimators = study::estimators();  // the p/s estimators fitted per run
+  bool quiet = false;                                       // no per-case progress lines on stderr
 };
 
 struct CaseOutcome {
@@ -39,9 +41,10 @@ void refuse_busy_folder(const std::filesystem::path& output, const std::vector<C
 // True if <dir>/run.h5 is a complete run file (root attribute complete = 1).
 bool run_file_complete(const std::filesystem::path& run_file);
 
-// The fit files a finished case needs: fit.json and fit-velocity-<a>_<b>.json per window stored
-// in its run file.
-std::vector<std::filesystem::path> required_fit_files(const std::filesystem::path& case_dir);
+// The fit files a finished case needs: fit.json, one per estimator of `chosen`, and
+// fit-velocity-<a>_<b>.json per window stored in its run file (fit-growth.json for growth).
+std::vector<std::filesystem::path> required_fit_files(const std::filesystem::path& case_dir,
+                                                      const std::vector<Estimator>& chosen);
 
 // True if `fit` is a subcommand of `executable` (it may not be built yet).
 bool fit_available(const std::filesystem::path& executable);
