@@ -66,7 +66,8 @@ void section(std::ostringstream& h, const verdicts::StatementsSection& s, int sh
     h << row_open((s.normal_faults ? "normal-" : "") + r.id, r.figure) << td(escape(r.id))
       << td(inline_html(r.words)) << td(inline_html(text::cases(r)))
       << td(inline_html(r.definition)) << td(lines_html(text::number_lines(r)))
-      << td(lines_html(text::rule_lines(r))) << verdict_td(r.verdict) << "</tr>\n";
+      << td(lines_html(text::rule_lines(r))) << verdict_td(r.verdict)
+      << td(lines_html(text::p_lines(r))) << td(lines_html(text::holm_lines(r))) << "</tr>\n";
   table_close(h);
   paragraph(h, text::tally_line(s));
   for (const std::string& p : text::section_closing(s)) paragraph(h, p);
@@ -87,7 +88,8 @@ std::string statements_html(const verdicts::StatementsModel& model, int heading_
     h << row_open(l.result.id + "-" + l.layered, "") << td(escape(l.result.id))
       << td(inline_html(l.layered)) << td(inline_html(text::layering_reference(l)))
       << td(lines_html(text::number_lines(l.result))) << td(lines_html(text::rule_lines(l.result)))
-      << verdict_td(l.result.verdict) << "</tr>\n";
+      << verdict_td(l.result.verdict) << td(lines_html(text::p_lines(l.result)))
+      << td(lines_html(text::holm_lines(l.result))) << "</tr>\n";
   table_close(h);
   return h.str();
 }

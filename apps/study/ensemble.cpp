@@ -204,6 +204,16 @@ std::vector<C> make_table_columns() {
       real("front_cluster_fraction", [](const M& m) { return m.front_cluster_fraction; }),
       window_real("dem_hw_boundary_antithetic_deg",
                   [](const VelocityWindowFit& v) { return v.dem_hw_boundary_antithetic_deg(); }),
+      // The angle between the DEM boundary line and the basement fault line, 0-90 deg.
+      real("dem_hw_boundary_fault_angle_deg",
+           [](const M& m) {
+             const auto* v = first_window(m);
+             if (!v) return NAN;
+             const double d = v->dem_hw_boundary_dip_deg,
+                          line = v->dem_hw_boundary_antithetic ? 180.0 - d : d;
+             const double a = std::fmod(std::abs(line - m.dip_deg), 180.0);
+             return std::min(a, 180.0 - a);
+           }),
       integer("transition_rows",
               [](const M& m) {
                 const auto* v = first_window(m);

@@ -322,18 +322,29 @@ void measure_fits(const RunData& run, CaseMeasures& m) {
     if (fa && fb) m.front_window_advance = fb->up_dip_distance - fa->up_dip_distance;
   }
   if (!m.history.present || run.frames.empty() || run.bed.size() != run.kind.size()) return;
-  // The history fit forward-models every free disc to the last frame (trishear, the fit's own
-  // integration; docs/fit.md): residual = |model - DEM| per disc, rms per bed.
+  // The history fit forward-models every free disc to the last frame's slip (trishear, the
+  // fit's own integration; docs/fit.md): residual = |model - DEM| per disc, rms per bed. Its
+  // fitted slip is its last fitted frame's; the observations of frame k carry slip_k / slip_last
+  // (docs/fit.md), so at the last stored frame the model slip is slip_fit x slip_final /
+  // slip_last_fitted: model and DEM compared at the same slip, whichever frames were fitted.
   const fit::Vector v = model_values(m.history);
   const trishear::Params<double> p = fit::trishear_params(v);
-  const Eigen::Matrix2Xd& last = run.frames.rbegin()->second.position;
+  const auto& final_frame = run.frames.rbegin()->second;
+  const Eigen::Matrix2Xd& last = final_frame.position;
   const std::vector<Eigen::Index> free = free_discs(run);
   if (free.empty() || !std::isfinite(v[fit::kSlip])) return;
+  double slip_ratio = 1;
+  if (m.history.frame) {
+    const auto fitted = run.frames.find(*m.history.frame);
+    if (fitted == run.frames.end() || !(fitted->second.slip != 0)) return;
+    slip_ratio = final_frame.slip / fitted->second.slip;
+  }
+  m.hist_model_slip = v[fit::kSlip] * slip_ratio;
   Eigen::Matrix2Xd initial(2, static_cast<Eigen::Index>(free.size()));
   for (std::size_t k = 0; k < free.size(); ++k)
     initial.col(static_cast<Eigen::Index>(k)) = run.initial_position.col(free[k]);
   const Eigen::Matrix2Xd model = trishear::forward(
-      p, v[fit::kSlip], initial, trishear::Integration{fit::FitOptions{}.increments});
+      p, m.hist_model_slip, initial, trishear::Integration{fit::FitOptions{}.increments});
   const int beds = *std::max_element(run.bed.begin(), run.bed.end()) + 1;
   std::vector<double> residual(free.size());
   std::vector<std::int32_t> bed(free.size());

@@ -139,7 +139,10 @@ struct CaseMeasures {
   // fault, the front's advance between the windows' start frames, and their ratio.
   double vel_tip_advance = NAN, front_window_advance = NAN;
   // History fit per bed (last frame, free discs): rms of |trishear forward(initial) - position|
-  // per bed, and its least-squares slope against the bed's mean initial height.
+  // per bed, the model run to the last frame's slip (hist_model_slip: the fitted slip scaled by
+  // the DEM's slip ratio of the last frame to the last fitted frame), and its least-squares
+  // slope against the bed's mean initial height.
+  double hist_model_slip = NAN;
   std::vector<double> hist_bed_rms;
   double hist_bed_rms_slope = NAN;
   FitRecord fit;                                     // run-file mode, last frame

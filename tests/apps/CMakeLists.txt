@@ -18,6 +18,7 @@ tridem_add_test(test_apps_measures SOURCES test_measures.cpp LIBS tridem_app)  #
 # The statements: the statistics and rules library alone (no I/O), and the declarations, the result
 # model and its renderers (statements.md, statements.csv, the report's HTML).
 tridem_add_test(test_apps_verdicts SOURCES test_verdicts.cpp LIBS tridem_verdicts)
+tridem_add_test(test_apps_verdict_stats SOURCES test_verdict_stats.cpp LIBS tridem_verdicts)
 tridem_add_test(test_apps_statements SOURCES test_statements.cpp LIBS tridem_app)
 find_package(MPI COMPONENTS CXX QUIET)
 if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)

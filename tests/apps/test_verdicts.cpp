@@ -1,6 +1,7 @@
-// The statements' statistics and rules (apps/study/verdicts), fed hand-made numbers whose
-// verdicts follow by hand: SE = sd / sqrt(n); a threshold compares mean -+ 2 SE; a pair is
-// separated by 2 sqrt(sd_a^2 / n_a + sd_b^2 / n_b).
+// The statements' rules (apps/study/verdicts), fed hand-made numbers whose verdicts follow by
+// hand: SE = sd / sqrt(n); a threshold's t test T = (mean - t) / SE with n - 1 df against the
+// table's t_{0.975,3} = 3.182446; Welch's T = diff / sqrt(sd_a^2/n_a + sd_b^2/n_b), here with
+// equal sd and n (df 2 (n - 1) = 6, t_{0.975,6} = 2.446912); Holm over the family.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -33,68 +34,107 @@ TEST_CASE("verdicts: mean, sample sd and n over the finite values, SE and the 2 
 
   const Stats tight{25.0, 1.0, 4};
   CHECK(standard_error(tight) == 0.5);
-  CHECK(two_se_interval(tight).lo == 24);
-  CHECK(two_se_interval(tight).hi == 26);
   CHECK(std::isnan(standard_error(Stats{25.0, NAN, 1})));
-  CHECK(std::isnan(two_se_interval(Stats{25.0, NAN, 1}).lo));
   CHECK(std::isnan(standard_error(Stats{25.0, 1.0, 1})));  // an sd without n >= 2 is not scatter
 }
 
-TEST_CASE("verdicts: the pair margin and separation", "[verdicts]") {
-  const Stats a{1, 1, 4}, b{3, 1, 4}, c{2, 1, 4};
-  CHECK(pair_margin(a, b) == Approx(std::sqrt(2.0)));  // 2 sqrt(1/4 + 1/4)
-  CHECK(pair_margin(Stats{0, 3, 9}, Stats{0, 4, 4}) == Approx(2 * std::sqrt(1 + 4.0)));
-  CHECK(separated(a, b) == 1);                 // 3 - 1 = 2 > 1.41
-  CHECK(separated(b, a) == -1);                // the mirror
-  CHECK(separated(a, c) == 0);                 // 1 < 1.41
-  CHECK(separated(a, Stats{9, NAN, 1}) == 0);  // no scatter: no margin
-  CHECK(std::isnan(pair_margin(a, Stats{9, NAN, 1})));
-  CHECK(separated(a, Stats{NAN, 1, 4}) == 0);
+namespace {
+
+std::vector<Sample> samples(const std::vector<Stats>& stats) {
+  std::vector<Sample> out;
+  for (const Stats& s : stats) out.push_back({s, {}, NAN});
+  return out;
 }
 
-TEST_CASE("verdicts: thresholds by two standard errors, n = 1 undetermined", "[verdicts]") {
-  const Stats tight{25.0, 1.0, 4};  // 24 ... 26
-  CHECK(within(tight, 20, 30) == Verdict::agrees);
-  CHECK(within(tight, 25.5, 30) == Verdict::undetermined);  // straddles the band's edge
-  CHECK(within(tight, 27.5, 30) == Verdict::differs);
-  CHECK(within(tight, 10, 23.5) == Verdict::differs);
-  CHECK(above(tight, 23.9) == Verdict::agrees);
-  CHECK(above(tight, 24.5) == Verdict::undetermined);
-  CHECK(above(tight, 26.1) == Verdict::differs);
-  CHECK(below(tight, 26.1) == Verdict::agrees);
-  CHECK(below(tight, 25.5) == Verdict::undetermined);
-  CHECK(below(tight, 23.9) == Verdict::differs);
-  CHECK(above(Stats{25.0, NAN, 1}, 0) == Verdict::undetermined);  // one packing: no scatter
-  CHECK(above(Stats{25.0, 0.0, 3}, 24.99) == Verdict::agrees);    // identical packings: no margin
-  CHECK(below(Stats{}, 1) == Verdict::undetermined);              // not measured
+// A rule alone in its family (Holm p = raw p).
+Verdict alone(const Rule& r, const std::vector<Stats>& stats) {
+  Judgement j = judge(r, samples(stats));
+  for (Test& t : j.tests) t.holm = t.p;
+  return verdict_of(r, j.tests);
 }
 
-TEST_CASE("verdicts: the trend rule, its unseparated pairs, and highest at the last",
+}  // namespace
+
+TEST_CASE("verdicts: threshold rules by the one-sample t test (n - 1 df)", "[verdicts]") {
+  const std::vector<Stats> tight = {{25.0, 1.0, 4}};  // SE 0.5, df 3: decides beyond 1.59
+  CHECK(alone(greater_than(23), tight) == Verdict::agrees);        // T = 4
+  CHECK(alone(greater_than(24), tight) == Verdict::undetermined);  // T = 2 < 3.18
+  CHECK(alone(greater_than(27), tight) == Verdict::differs);       // T = -4
+  CHECK(alone(less_than(27), tight) == Verdict::agrees);
+  CHECK(alone(less_than(23), tight) == Verdict::differs);
+  CHECK(alone(between(20, 30), tight) == Verdict::agrees);        // T = 10 and -10
+  CHECK(alone(between(24, 30), tight) == Verdict::undetermined);  // T = 2 against 24
+  CHECK(alone(between(27, 30), tight) == Verdict::differs);       // below 27 by T = -4
+  CHECK(alone(between(10, 23), tight) == Verdict::differs);
+  // The 2 SE rule called T = 2.2 (n 4) a decision; with 3 df it is not.
+  CHECK(alone(greater_than(25 - 2.2 * 0.5), tight) == Verdict::undetermined);
+  CHECK(alone(greater_than(25 - 3.2 * 0.5), tight) == Verdict::agrees);
+  CHECK(alone(greater_than(0), {{25.0, NAN, 1}}) == Verdict::undetermined);  // one packing
+  CHECK(alone(greater_than(24.99), {{25.0, 0.0, 3}}) == Verdict::agrees);   // identical packings
+  CHECK(alone(less_than(1), {Stats{}}) == Verdict::undetermined);            // not measured
+  CHECK(alone(greater_than(0), {}) == Verdict::undetermined);
+  // Every point must agree; one differing point makes the check differ.
+  CHECK(alone(greater_than(23), {{25, 1, 4}, {28, 1, 4}}) == Verdict::agrees);
+  CHECK(alone(less_than(26.5), {{24, 0.1, 4}, {28, 1, 4}}) == Verdict::differs);
+}
+
+TEST_CASE("verdicts: a bound (p/s >= 1) is consistent unless shown below", "[verdicts]") {
+  // n = 2 at 0.55 +- 0.155: T = -4.1 with 1 df, p = 2 (1/2 - atan(4.1) / pi) = 0.152: consistent.
+  const Judgement j = judge(at_least(1), samples({{0.55, 0.155, 2}}));
+  REQUIRE(j.tests.size() == 1);
+  const double t = 0.45 / (0.155 / std::sqrt(2.0));
+  CHECK(j.tests[0].p == Approx(2 * (0.5 - std::atan(t) / std::acos(-1.0))).epsilon(1e-9));
+  CHECK(j.tests[0].side == -1);
+  CHECK(alone(at_least(1), {{0.55, 0.155, 2}}) == Verdict::agrees);
+  CHECK(alone(at_least(1), {{0.5, 0.1, 5}}) == Verdict::differs);  // T = -11.2, 4 df
+  CHECK(alone(at_least(1), {{1.5, 1, 5}, {0.9, 0.5, 5}}) == Verdict::agrees);
+  CHECK(alone(at_least(1), {{1.5, NAN, 1}}) == Verdict::undetermined);
+}
+
+TEST_CASE("verdicts: trends by Welch's test, unseparated pairs, highest at the last",
           "[verdicts]") {
-  // Margin 2 sqrt(1/4 + 1/4) = 1.41 per pair.
+  // Welch between {m, 1, 4} points: SE of the difference sqrt(1/2), df 6.
   const std::vector<Stats> rising = {{1, 1, 4}, {3, 1, 4}, {5, 1, 4}};
-  CHECK(trend(rising, true) == Verdict::agrees);
-  CHECK(trend(rising, false) == Verdict::differs);
-  std::vector<int> open;
-  const std::vector<Stats> mixed = {{1, 1, 4}, {2, 1, 4}, {5, 1, 4}};  // first pair not separated
-  CHECK(trend(mixed, true, &open) == Verdict::agrees);                 // the extremes decide
-  CHECK(open == std::vector<int>{0});
-  open.clear();
+  CHECK(alone(kIncreasing, rising) == Verdict::agrees);  // 4 / 0.707 = 5.7
+  CHECK(alone(kDecreasing, rising) == Verdict::differs);
+  const Judgement r = judge(kIncreasing, samples(rising));
+  CHECK(r.unseparated.empty());  // each neighbour: T = 2.83 > 2.447
+  const std::vector<Stats> mixed = {{1, 1, 4}, {2, 1, 4}, {5, 1, 4}};
+  const Judgement m = judge(kIncreasing, samples(mixed));
+  CHECK(m.unseparated == std::vector<int>{0});  // T = 1.41
+  CHECK(alone(kIncreasing, mixed) == Verdict::agrees);  // first vs last decides
   const std::vector<Stats> flat = {{1, 1, 4}, {5, 1, 4}, {1.5, 1, 4}};
-  CHECK(trend(flat, true, &open) == Verdict::undetermined);  // up, down, extremes 0.5 apart
-  CHECK(open == std::vector<int>{1});
-  CHECK(trend(std::vector<Stats>{{1, NAN, 1}, {9, NAN, 1}}, true) == Verdict::undetermined);
-  CHECK(trend(std::vector<Stats>{{1, 1, 4}}, true) == Verdict::undetermined);
+  CHECK(alone(kIncreasing, flat) == Verdict::undetermined);  // first vs last: T = 0.71
+  CHECK(judge(kIncreasing, samples(flat)).unseparated == std::vector<int>{1});
+  CHECK(alone(kIncreasing, {{1, NAN, 1}, {9, NAN, 1}}) == Verdict::undetermined);
+  CHECK(alone(kIncreasing, {{1, 1, 4}}) == Verdict::undetermined);
 
-  CHECK(highest_last(mixed) == Verdict::agrees);  // 5 exceeds 1 and 2 by more than 1.41
-  const std::vector<Stats> middle = {{1, 1, 4}, {5, 1, 4}, {3, 1, 4}};
-  CHECK(highest_last(middle) == Verdict::differs);  // 5 exceeds the last (3) by 2
-  const std::vector<Stats> close = {{1, 1, 4}, {3, 1, 4}, {3.5, 1, 4}};
-  CHECK(highest_last(close) == Verdict::undetermined);  // 3.5 - 3 = 0.5
-  CHECK(highest_last(std::vector<Stats>{{1, 1, 4}}) == Verdict::undetermined);
+  CHECK(alone(kHighestLast, mixed) == Verdict::agrees);  // 5 vs 1 (T 5.7) and vs 2 (T 4.2)
+  // 5 exceeds the last (3): T = -2.83, beyond 2.447 (raw p 0.03).
+  CHECK(alone(kHighestLast, {{1, 1, 4}, {5, 1, 4}, {3, 1, 4}}) == Verdict::differs);
+  CHECK(alone(kHighestLast, {{1, 1, 4}, {3, 1, 4}, {3.5, 1, 4}}) == Verdict::undetermined);
 }
 
-TEST_CASE("verdicts: several verdicts combined, every rule kind in the rule table", "[verdicts]") {
+TEST_CASE("verdicts: the slope rule over every packing against log10 x", "[verdicts]") {
+  // x = 0.01, 0.1, 1 (log10 -2, -1, 0), two packings each at mean -1, 0, 1 +- 0.5: slope 1,
+  // SSE = 6 x 0.25, Sxx = 4: se = sqrt(1.5 / 4 / 4), T = 3.27 with 4 df (t_{0.975,4} = 2.776).
+  std::vector<Sample> p = {{{}, {-1.5, -0.5}, 0.01}, {{}, {-0.5, 0.5}, 0.1}, {{}, {0.5, 1.5}, 1}};
+  for (Sample& s : p) s.stats = stats_of(s.values);
+  const Judgement j = judge(slope(true, true), p);
+  CHECK(j.trend.slope.slope == Approx(1).epsilon(1e-12));
+  CHECK(j.trend.slope.se == Approx(std::sqrt(1.5 / 16)).epsilon(1e-12));
+  CHECK(j.trend.slope.lo == Approx(1 - 2.776445 * std::sqrt(1.5 / 16)).margin(1e-6));
+  REQUIRE(j.tests.size() == 1);
+  CHECK(j.tests[0].side == 1);
+  CHECK(j.tests[0].p < 0.05);
+  CHECK(j.trend.jt_p < 0.05);
+  CHECK(judge(slope(false, true), p).tests[0].side == -1);
+  Judgement d = judge(slope(false, true), p);
+  for (Test& t : d.tests) t.holm = t.p;
+  CHECK(verdict_of(slope(false, true), d.tests) == Verdict::differs);
+}
+
+TEST_CASE("verdicts: combine, the rule table, Holm across the family", "[verdicts]") {
   using V = Verdict;
   CHECK(combine(std::vector<V>{}) == V::undetermined);
   CHECK(combine(std::vector<V>{V::agrees, V::agrees}) == V::agrees);
@@ -107,44 +147,61 @@ TEST_CASE("verdicts: several verdicts combined, every rule kind in the rule tabl
     CHECK(&rule_row(r.kind) == &r);
     CHECK(!r.name.empty());
   }
-  CHECK(kinds.size() == 6);
+  CHECK(kinds.size() == 9);
   CHECK(rule_row(RuleKind::above).thresholds == 1);
   CHECK(rule_row(RuleKind::within).thresholds == 2);
+  CHECK(rule_row(RuleKind::at_least).thresholds == 1);
   CHECK(rule_row(RuleKind::increasing).thresholds == 0);
 
-  // judge: a threshold holds at every point; a trend reports its pairs; no point: undetermined.
-  const std::vector<Stats> two = {{25, 1, 4}, {28, 1, 4}};  // 24 ... 26 and 27 ... 29
-  CHECK(judge(greater_than(23), two).verdict == V::agrees);
-  CHECK(judge(greater_than(25), two).verdict == V::undetermined);
-  CHECK(judge(less_than(26.5), two).verdict == V::differs);  // the second lies above
-  CHECK(judge(between(20, 30), two).verdict == V::agrees);
-  CHECK(judge(kIncreasing, two).verdict == V::agrees);
-  CHECK(judge(kDecreasing, two).verdict == V::differs);
-  CHECK(judge(kHighestLast, two).verdict == V::agrees);
-  CHECK(judge(greater_than(0), std::vector<Stats>{}).verdict == V::undetermined);
-  const Judgement j = judge(kIncreasing, std::vector<Stats>{{1, 1, 4}, {2, 1, 4}, {5, 1, 4}});
-  CHECK(j.verdict == V::agrees);
-  CHECK(j.unseparated == std::vector<int>{0});
+  // 25 +- 1 (4) against 25 - 3.5 x 0.5: T = 3.5 with 3 df, p from the df-3 closed form
+  // F(t) = 1/2 + (u / (1 + u^2) + atan u) / pi, u = t / sqrt 3: 0.0394. Alone it agrees; two such
+  // checks in one family: Holm doubles the smaller p (0.079), both undetermined.
+  const CheckResult c = judge_check("x", "standard", greater_than(25 - 3.5 * 0.5), "",
+                                    {{"standard", {25, 1, 4}}});
+  REQUIRE(c.tests.size() == 1);
+  const double u = 3.5 / std::sqrt(3.0);
+  CHECK(c.tests[0].p ==
+        Approx(2 * (0.5 - (u / (1 + u * u) + std::atan(u)) / std::acos(-1.0))).epsilon(1e-9));
+  StatementResult one;
+  one.checks = {c};
+  adjust_family({&one});
+  CHECK(one.verdict == V::agrees);
+  CHECK(one.checks[0].p_holm == Approx(one.checks[0].p));
+  StatementResult a, b;
+  a.checks = {c}, b.checks = {c};
+  adjust_family({&a, &b});
+  CHECK(a.checks[0].p_holm == Approx(2 * a.checks[0].p));
+  CHECK(a.verdict == V::undetermined);
+  CHECK(b.verdict == V::undetermined);
+  StatementResult na;
+  na.verdict = V::not_applicable;
+  adjust_family({&na});
+  CHECK(na.verdict == V::not_applicable);
 }
 
 TEST_CASE("verdicts: a check judged by labels, a statement's verdict and the tally", "[verdicts]") {
-  const CheckResult three = judge_check(
+  CheckResult three = judge_check(
       "zone_width", "strength series (dip 45)", kDecreasing, "decreasing",
       {{"eps_b 0.01", {40, 1, 4}}, {"eps_b 0.05", {39, 1, 4}}, {"eps_b 0.1", {20, 1, 4}}});
-  CHECK(three.verdict == Verdict::agrees);
   REQUIRE(three.unseparated.size() == 1);
   CHECK(three.unseparated[0].first == "eps_b 0.01");
   CHECK(three.unseparated[0].second == "eps_b 0.05");
   // Over two points the verdict says it all: no pairs listed.
-  const CheckResult pair = judge_check("zone_width", "standard vs strongest", kDecreasing, "",
-                                       {{"standard", {40, 1, 4}}, {"strong", {39, 1, 4}}});
-  CHECK(pair.verdict == Verdict::undetermined);
+  CheckResult pair = judge_check("zone_width", "standard vs strongest", kDecreasing, "",
+                                 {{"standard", {40, 1, 4}}, {"strong", {39, 1, 4}}});
   CHECK(pair.unseparated.empty());
-  const CheckResult missing = judge_check("zone_width", "dip 30", greater_than(0), "", {});
-  CHECK(missing.verdict == Verdict::undetermined);
+  StatementResult s3, sp, sm;
+  s3.checks = {three};
+  sp.checks = {pair};
+  sm.checks = {judge_check("zone_width", "dip 30", greater_than(0), "", {})};
+  adjust_family({&s3, &sp, &sm});  // Welch 40 vs 20: T = 28, p ~ 1e-7: decides after Holm
+  CHECK(s3.checks[0].verdict == Verdict::agrees);
+  CHECK(sp.checks[0].verdict == Verdict::undetermined);
+  CHECK(sm.checks[0].verdict == Verdict::undetermined);
+  CHECK(std::isnan(sm.checks[0].p));
 
-  CHECK(statement_verdict({three, three}) == Verdict::agrees);
-  CHECK(statement_verdict({three, pair}) == Verdict::undetermined);
+  CHECK(statement_verdict({s3.checks[0], s3.checks[0]}) == Verdict::agrees);
+  CHECK(statement_verdict({s3.checks[0], sp.checks[0]}) == Verdict::undetermined);
   CHECK(statement_verdict({}) == Verdict::undetermined);
 
   std::vector<StatementResult> s(5);

@@ -218,9 +218,10 @@ std::vector<StatementDecl> make_statement_table() {
        "strong: the transition zone's hanging-wall boundary dips antithetically at approximately "
        "25 deg (Fig. 11b)",
        "first window, DEM field boundary counted against the fault (antithetic d: d; synthetic d: "
-       "180 - d)",
+       "180 - d); beside it the angle between the boundary and the fault line (0-90; the paper's "
+       "25 deg antithetic dip on its 45 deg fault is 70)",
        {{"dem_hw_boundary_antithetic_deg", Cases::strong, in(15, 35)}},
-       {"dem_hw_boundary_dip_deg", "vel_hw_boundary_dip_deg"},
+       {"dem_hw_boundary_fault_angle_deg", "dem_hw_boundary_dip_deg", "vel_hw_boundary_dip_deg"},
        /*normal_faults=*/false,
        /*figure=*/"11b"},
       {"S30",
@@ -243,8 +244,11 @@ std::vector<StatementDecl> make_statement_table() {
        {"front_window_advance", "vel_converged"}},
       {"S33",
        "p/s >= 1 by definition for a rigid basement",
-       "history-fit p/s; front p/s, in every model",
-       {{"hist_ps_determined", Cases::every, gt(1)}, {"front_ps", Cases::every, gt(1)}},
+       "history-fit p/s; front p/s, in every model: p/s >= 1 is a bound, judged consistent "
+       "unless a case's mean is shown below 1; the 95 % t intervals say whether the data "
+       "constrain p/s below 1 at all",
+       {{"hist_ps_determined", Cases::every, verdicts::at_least(1)},
+        {"front_ps", Cases::every, verdicts::at_least(1)}},
        {"hist_converged"}},
       {"S34",
        "p/s is a gross reflection of the strength of the cover",
@@ -257,6 +261,13 @@ std::vector<StatementDecl> make_statement_table() {
        "(least-squares slope)",
        {{"hist_bed_rms_slope", Cases::every, gt(0)}},
        {"hist_bed_rms_bottom", "hist_bed_rms_top", "hist_converged"}},
+      // Trend tests (T*): one row per p/s measure, every packing a point against log10 eps_b.
+      {"T1",
+       "p/s is a gross reflection of the strength of the cover (S34): the trend test",
+       "history-fit p/s of every packing against log10 breaking strain: OLS slope, its t test "
+       "(n - 2 df) and 95 % interval; Jonckheere-Terpstra test over the cases beside it",
+       {{"hist_ps_determined", Cases::strengths, verdicts::slope(true, true)}},
+       {"hist_converged"}},
   };
 }
 

@@ -50,7 +50,7 @@ struct StatementDecl {
   std::string_view figure = {};  // the paper's figure the words cite
 };
 
-// S1-S35, in order.
+// S1-S35, in order, then the trend tests T1, ... (a slope rule on a p/s measure each).
 [[nodiscard]] const std::vector<StatementDecl>& statement_table();
 
 // L1 (section 5): each layered case against the homogeneous case without growth of the same

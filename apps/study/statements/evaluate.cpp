@@ -22,7 +22,7 @@ std::string threshold(double t) {
 // L1's rules read along the pair reference -> layered.
 std::string layering_rule_text(const verdicts::Rule& r) {
   return std::string(r.kind == RuleKind::increasing ? "higher" : "lower") +
-         " in the layered case (trend rule over the pair)";
+         " in the layered case (Welch over the pair)";
 }
 
 StatementResult judge_statement(const StatementDecl& d, const Study& s) {
@@ -45,7 +45,6 @@ StatementResult judge_statement(const StatementDecl& d, const Study& s) {
   const Cases first = d.checks.front().cases;
   for (std::string_view a : d.also)
     r.also.push_back({std::string(a), cases_text(s, first), points_of(s, std::string(a), first)});
-  r.verdict = verdicts::statement_verdict(r.checks);
   return r;
 }
 
@@ -64,6 +63,10 @@ verdicts::StatementsSection judge_section(const Study& s, bool opens_file) {
   }
   for (const StatementDecl& d : statement_table())
     section.statements.push_back(judge_statement(d, s));
+  // One family per section: its checks' tests (docs/sweep.md "Rules").
+  std::vector<StatementResult*> family;
+  for (StatementResult& r : section.statements) family.push_back(&r);
+  verdicts::adjust_family(family);
   return section;
 }
 
@@ -79,8 +82,8 @@ verdicts::LayeringResult judge_layering(const CaseEnsemble& e,
   auto points = [&](const std::string& column) {
     std::vector<verdicts::Point> p;
     if (reference)
-      p = {{"homogeneous " + reference->name, case_stats(column, *reference)},
-           {"layered " + e.name, case_stats(column, e)}};
+      p = {case_point("homogeneous " + reference->name, column, *reference),
+           case_point("layered " + e.name, column, e)};
     return p;
   };
   StatementResult& r = l.result;
@@ -92,7 +95,6 @@ verdicts::LayeringResult judge_layering(const CaseEnsemble& e,
   }
   for (std::string_view a : d.also)
     r.also.push_back({std::string(a), pair, points(std::string(a))});
-  r.verdict = verdicts::statement_verdict(r.checks);
   return l;
 }
 
@@ -105,17 +107,24 @@ std::string rule_text(const verdicts::Rule& r, Cases c) {
                                                     : "";
   switch (r.kind) {
     case RuleKind::above:
-      return "> " + threshold(r.lo) + " (2 SE)";
+      return "> " + threshold(r.lo) + " (t test)";
     case RuleKind::below:
-      return "< " + threshold(r.hi) + " (2 SE)";
+      return "< " + threshold(r.hi) + " (t test)";
     case RuleKind::within:
-      return "within " + threshold(r.lo) + " to " + threshold(r.hi) + " (2 SE)";
+      return "within " + threshold(r.lo) + " to " + threshold(r.hi) + " (t tests at both ends)";
     case RuleKind::increasing:
-      return "increasing" + along + " (trend rule)";
+      return "increasing" + along + " (Welch, first vs last)";
     case RuleKind::decreasing:
-      return "decreasing" + along + " (trend rule)";
+      return "decreasing" + along + " (Welch, first vs last)";
     case RuleKind::highest_last:
-      return "highest at the strongest (2 SE of each pair)";
+      return "highest at the strongest (Welch, each vs the last)";
+    case RuleKind::at_least:
+      return ">= " + threshold(r.lo) + " is a bound: consistent unless shown below (t test)";
+    case RuleKind::slope_increasing:
+    case RuleKind::slope_decreasing:
+      return std::string(r.kind == RuleKind::slope_increasing ? "increasing" : "decreasing") +
+             (r.log_x && c == Cases::strengths ? " with log10 eps_b" : along) +
+             " (OLS slope over every packing, t test; Jonckheere-Terpstra beside)";
   }
   return "";
 }
@@ -136,6 +145,9 @@ verdicts::StatementsModel evaluate_statements(const std::vector<CaseEnsemble>& a
   for (const CaseEnsemble& e : all)
     if (!e.runs.empty() && e.runs.front().layers > 0)
       model.layering.push_back(judge_layering(e, all));
+  std::vector<StatementResult*> family;  // L1 on every layered case: a family of its own
+  for (verdicts::LayeringResult& l : model.layering) family.push_back(&l.result);
+  verdicts::adjust_family(family);
   return model;
 }
 

@@ -37,7 +37,8 @@ void section(std::ostringstream& out, const verdicts::StatementsSection& s) {
     out << "| " << r.id << " | " << r.words << " | " << text::cases(r) << " | " << r.definition
         << " | " << joined(text::number_lines(r), "<br>") << " | "
         << joined(text::rule_lines(r), "<br>") << " | " << verdicts::verdict_text(r.verdict)
-        << " |\n";
+        << " | " << joined(text::p_lines(r), "<br>") << " | "
+        << joined(text::holm_lines(r), "<br>") << " |\n";
   out << '\n' << text::tally_line(s) << '\n';
   for (const std::string& p : text::section_closing(s)) out << '\n' << p << '\n';
 }
@@ -54,7 +55,9 @@ void beyond(std::ostringstream& out, const verdicts::StatementsModel& m) {
     out << "| " << l.result.id << " | " << l.layered << " | " << text::layering_reference(l)
         << " | " << joined(text::number_lines(l.result), "<br>") << " | "
         << joined(text::rule_lines(l.result), "<br>") << " | "
-        << verdicts::verdict_text(l.result.verdict) << " |\n";
+        << verdicts::verdict_text(l.result.verdict) << " | "
+        << joined(text::p_lines(l.result), "<br>") << " | "
+        << joined(text::holm_lines(l.result), "<br>") << " |\n";
 }
 
 }  // namespace

@@ -116,6 +116,12 @@ std::string selection_name(Cases c, double strength_dip) {
   return "";
 }
 
+std::vector<double> finite(const std::vector<double>& v) {
+  std::vector<double> f;
+  std::copy_if(v.begin(), v.end(), std::back_inserter(f), [](double x) { return std::isfinite(x); });
+  return f;
+}
+
 // The points of a frames.csv column: the ensemble at each stored frame, by step.
 std::vector<Point> frame_points(const std::string& column, const CaseEnsemble& e) {
   const Column<FrameRow>* col = nullptr;
@@ -141,8 +147,10 @@ std::vector<Point> frame_points(const std::string& column, const CaseEnsemble& e
       slips[f.step].push_back(f.slip);
     }
   std::vector<Point> points;
-  for (const auto& [step, values] : by_step)
-    points.push_back({"slip " + fmt::general(stats_of(slips[step]).mean, 3), stats_of(values)});
+  for (const auto& [step, values] : by_step) {
+    const double slip = stats_of(slips[step]).mean;
+    points.push_back({"slip " + fmt::general(slip, 3), stats_of(values), finite(values), slip});
+  }
   return points;
 }
 
@@ -208,14 +216,27 @@ std::string cases_text(const Study& s, Cases c) {
   return selection_name(for_sense(s, c), s.strength_dip);
 }
 
-verdicts::Stats case_stats(const std::string& column, const CaseEnsemble& e) {
+namespace {
+std::vector<double> case_values(const std::string& column, const CaseEnsemble& e) {
   for (const auto& c : table_columns())
     if (c.name == column) {
       std::vector<double> v;
       for (const CaseMeasures& m : e.runs) v.push_back(c.number(m));
-      return stats_of(v);
+      return v;
     }
   throw std::logic_error("statement column " + column + " is not a table column");
+}
+}  // namespace
+
+verdicts::Stats case_stats(const std::string& column, const CaseEnsemble& e) {
+  return stats_of(case_values(column, e));
+}
+
+verdicts::Point case_point(std::string label, const std::string& column, const CaseEnsemble& e,
+                           bool by_dip) {
+  const std::vector<double> v = case_values(column, e);
+  const CaseMeasures& m = e.runs.front();
+  return {std::move(label), stats_of(v), finite(v), by_dip ? m.dip_deg : m.breaking_strain};
 }
 
 std::vector<Point> points_of(const Study& s, const std::string& column, Cases c) {
@@ -223,7 +244,8 @@ std::vector<Point> points_of(const Study& s, const std::string& column, Cases c)
   const auto selected = select(s, c);
   if (reads_frames(c))
     return selected.empty() ? points : frame_points(column, *selected.front().second);
-  for (const auto& [label, e] : selected) points.push_back({label, case_stats(column, *e)});
+  for (const auto& [label, e] : selected)
+    points.push_back(case_point(label, column, *e, for_sense(s, c) == Cases::dips));
   return points;
 }
 

@@ -54,6 +54,10 @@ struct Study {
 
 // The ensemble of a table.csv column over one case's runs.
 [[nodiscard]] verdicts::Stats case_stats(const std::string& column, const CaseEnsemble& e);
+// A case's point: its label, the column's ensemble and finite values, at x = its breaking strain
+// (its dip when by_dip).
+[[nodiscard]] verdicts::Point case_point(std::string label, const std::string& column,
+                                         const CaseEnsemble& e, bool by_dip = false);
 
 // L1's reference of a layered case: the homogeneous case without growth of the same sense and
 // dip whose breaking strain is the layered cover's thickness-weighted mean (within

@@ -1,5 +1,7 @@
 #include "study/statements/text.hpp"
 
+#include <cmath>
+
 #include "common/format.hpp"
 
 namespace tridem::app::study::statement_text {
@@ -10,15 +12,22 @@ using verdicts::StatementsSection;
 
 constexpr const char* kRules =
     "Numbers are mean ± sd (n) over the packings of a case (n: the packings that measured it). "
-    "Rules (docs/sweep.md): a threshold holds when mean ± 2 standard errors (sd / sqrt(n)) lies "
-    "on its side (agrees), the opposite side (differs), else undetermined; a trend holds when "
-    "every neighbouring pair differs in the stated direction by more than 2 sqrt(sd_a^2/n_a + "
-    "sd_b^2/n_b), else the extremes decide with that margin. Every verdict needs n >= 2 (one "
-    "packing has no scatter: undetermined). A statement with several checks agrees when all "
-    "agree and differs when one differs. Column names are those of table.csv / frames.csv. A "
-    "statement resting on a fit reports `*_converged` beside it: the fraction of packings whose "
-    "fit file says the fit converged (n: the packings whose fit file says either; n/a: none "
-    "does); a history fit known not to have converged gives no `hist_ps_determined`.";
+    "Rules (docs/sweep.md): every check makes t tests. A threshold: the one-sample t test (n - 1 "
+    "df, two-sided) of the mean against it, per case (within a band: against both ends); a trend: "
+    "Welch's test of the first against the last point (neighbouring pairs that Welch's test does "
+    "not separate at p < 0.05 are listed); highest at the last: Welch's test of each other point "
+    "against the last; a bound (>= b): consistent unless a case's mean is shown below b; a slope: "
+    "the t test (n - 2 df) of the OLS slope over every packing's value, the Jonckheere-Terpstra "
+    "test (normal approximation, tie-corrected variance, one-sided) beside it. Holm's step-down "
+    "correction runs over every test of this table; a test decides at a Holm-adjusted p < 0.05. "
+    "A check agrees when all its tests decide on the statement's side, differs when one decides "
+    "on the other, else undetermined; one packing (n < 2) has no scatter: undetermined. The p "
+    "and Holm p columns give each check's deciding test (the one against the statement, else the "
+    "weakest). A statement with several checks agrees when all agree and differs when one "
+    "differs. Column names are those of table.csv / frames.csv. A statement resting on a fit "
+    "reports `*_converged` beside it: the fraction of packings whose fit file says the fit "
+    "converged (n: the packings whose fit file says either; n/a: none does); a history fit known "
+    "not to have converged gives no `hist_ps_determined`.";
 
 std::string strain(double v) {
   return fmt::general(v, 6);
@@ -36,7 +45,52 @@ std::string unseparated(const verdicts::CheckResult& c) {
   return pairs.empty() ? pairs : "pairs not separated: " + pairs;
 }
 
+std::string p_value(double p) {
+  if (std::isnan(p)) return "n/a";
+  return p < 1e-4 ? "< 0.0001" : fmt::general(p, 2);
+}
+
+// A bound: each case's 95 % t interval and whether the data put the value below the bound; a
+// slope: its 95 % interval, p and the Jonckheere-Terpstra p.
+std::string check_note(const verdicts::CheckResult& c) {
+  using verdicts::RuleKind;
+  if (c.rule.kind == RuleKind::at_least) {
+    std::string intervals, below;
+    for (std::size_t k = 0; k < c.points.size() && k < c.intervals.size(); ++k) {
+      const verdicts::Interval& i = c.intervals[k];
+      intervals += (intervals.empty() ? "" : "; ") + c.points[k].label + " " +
+                   (std::isnan(i.lo) ? std::string("n/a") : fmt::general(i.lo, 3) + " to " +
+                                                                fmt::general(i.hi, 3)) +
+                   " (" + std::to_string(c.points[k].stats.n) + ")";
+      if (i.hi < c.rule.lo) below += (below.empty() ? "" : ", ") + c.points[k].label;
+    }
+    if (intervals.empty()) return "";
+    return "95 % t intervals: " + intervals + "; upper end below " + fmt::general(c.rule.lo, 3) +
+           " (the data constrain it below the bound): " + (below.empty() ? "none" : below);
+  }
+  if (c.rule.kind == RuleKind::slope_increasing || c.rule.kind == RuleKind::slope_decreasing) {
+    const verdicts::SlopeTest& s = c.trend.slope;
+    if (std::isnan(s.slope)) return "";
+    return "slope " + fmt::general(s.slope, 3) + " (95 % " + fmt::general(s.lo, 3) + " to " +
+           fmt::general(s.hi, 3) + ", n " + std::to_string(s.n) + "), p " + p_value(s.p) +
+           "; Jonckheere-Terpstra p " + p_value(c.trend.jt_p) + " (one-sided)";
+  }
+  return "";
+}
+
 }  // namespace
+
+std::vector<std::string> p_lines(const verdicts::StatementResult& r) {
+  std::vector<std::string> lines;
+  for (const verdicts::CheckResult& c : r.checks) lines.push_back(p_value(c.p));
+  return lines;
+}
+
+std::vector<std::string> holm_lines(const verdicts::StatementResult& r) {
+  std::vector<std::string> lines;
+  for (const verdicts::CheckResult& c : r.checks) lines.push_back(p_value(c.p_holm));
+  return lines;
+}
 
 std::string stats(const verdicts::Stats& s) {
   if (s.n == 0) return "n/a";
@@ -55,7 +109,9 @@ std::string points(const std::vector<verdicts::Point>& points) {
 std::vector<std::string> number_lines(const verdicts::StatementResult& r) {
   std::vector<std::string> lines;
   for (const verdicts::CheckResult& c : r.checks) {
-    const std::string note = unseparated(c);
+    std::string note = unseparated(c);
+    const std::string more = check_note(c);
+    if (!more.empty()) note += (note.empty() ? "" : "; ") + more;
     lines.push_back("`" + c.column + "`: " + points(c.points) +
                     (note.empty() ? "" : " (" + note + ")") +
                     (r.checks.size() > 1 ? " [" + verdicts::verdict_text(c.verdict) + "]" : ""));
@@ -105,8 +161,8 @@ std::vector<std::string> section_intro(const StatementsSection& s) {
 }
 
 std::vector<std::string> statement_columns() {
-  return {"id",     "statement (paper)", "case(s)", "measure", "ensemble: mean ± sd (n)", "rule",
-          "verdict"};
+  return {"id",   "statement (paper)", "case(s)", "measure", "ensemble: mean ± sd (n)", "rule",
+          "verdict", "p", "Holm p"};
 }
 
 std::string tally_line(const StatementsSection& s) {
@@ -152,11 +208,12 @@ std::string layering_intro(const verdicts::StatementsModel& m) {
          "\": each layered case against the homogeneous case of the same fault sense and dip "
          "whose breaking strain is the layered cover's thickness-weighted mean breaking strain "
          "(within 1 %). Kink-like: a steeper steepest forelimb dip on a narrower fold zone. Rules "
-         "as above (a trend over the pair homogeneous -> layered).";
+         "as above (Welch's test over the pair homogeneous -> layered; Holm over L1's tests).";
 }
 
 std::vector<std::string> layering_columns() {
-  return {"id", "layered case", "reference", "ensemble: mean ± sd (n)", "rule", "verdict"};
+  return {"id", "layered case", "reference", "ensemble: mean ± sd (n)", "rule", "verdict", "p",
+          "Holm p"};
 }
 
 std::string layering_reference(const verdicts::LayeringResult& l) {

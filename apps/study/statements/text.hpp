@@ -19,6 +19,10 @@ namespace tridem::app::study::statement_text {
 // [verdict]", the verdict when it has several checks), then one per column reported beside
 // ("also `col`: points").
 [[nodiscard]] std::vector<std::string> number_lines(const verdicts::StatementResult& r);
+// The p and Holm p cells: one line per check, the deciding test's ("n/a" without a test,
+// "< 0.0001" below that).
+[[nodiscard]] std::vector<std::string> p_lines(const verdicts::StatementResult& r);
+[[nodiscard]] std::vector<std::string> holm_lines(const verdicts::StatementResult& r);
 // The rule cell: one line per check ("`col` rule").
 [[nodiscard]] std::vector<std::string> rule_lines(const verdicts::StatementResult& r);
 // The case(s) cell: every check's selection, each once, "; "-separated.

@@ -13,9 +13,13 @@
 namespace tridem::verdicts {
 
 // One point of a check: a case (its label in the selection) or a stored frame ("slip <s>").
+// values: every finite value (one per packing); x: the point's place along its series (breaking
+// strain, dip or slip; NaN none), read by the slope rules.
 struct Point {
   std::string label;
   Stats stats;
+  std::vector<double> values = {};
+  double x = NAN;
 };
 
 // One check: a column on the points of a selection, judged by a rule.
@@ -23,11 +27,18 @@ struct CheckResult {
   std::string column;
   std::string cases;  // the selection, as the tables name it ("strength series (dip 45)")
   Rule rule;
-  std::string rule_text;      // the rule as the tables state it ("> 0 (2 SE)")
+  std::string rule_text;      // the rule as the tables state it ("> 0 (t test)")
   std::vector<Point> points;  // empty: the case(s) are not in the study
   // The labels of the pairs of a trend over more than two points that are not separated in the
   // stated direction (the tables note them); empty otherwise.
   std::vector<std::pair<std::string, std::string>> unseparated;
+  std::vector<Test> tests;  // the rule's tests; Holm p set by adjust_family
+  TrendNumbers trend;       // slope rules
+  // Each point's 95 % t interval (n - 1 df; NaN bounds for n < 2), for the bound rule's note.
+  std::vector<Interval> intervals;
+  // The check's p-value and its Holm-adjusted value: the deciding test's (deciding_test); NaN
+  // without a test.
+  double p = NAN, p_holm = NAN;
   Verdict verdict = Verdict::undetermined;
 };
 
@@ -47,9 +58,15 @@ struct StatementResult {
   Verdict verdict = Verdict::undetermined;
 };
 
-// A check judged: its rule on its points' Stats, the unseparated pairs by label.
+// A check's rule applied to its points: the raw tests and the unseparated pairs by label. Its
+// verdict, p and Holm p come with its family (adjust_family).
 [[nodiscard]] CheckResult judge_check(std::string column, std::string cases, const Rule& rule,
                                       std::string rule_text, std::vector<Point> points);
+
+// The family of every test of these statements' checks: Holm's step-down adjustment across all
+// of them, then each check's verdict (verdict_of), p and Holm p (deciding_test) and each
+// statement's verdict (statement_verdict; not_applicable stays).
+void adjust_family(std::vector<StatementResult*> statements);
 
 // The verdict of a statement: its checks' verdicts combined (combine).
 [[nodiscard]] Verdict statement_verdict(const std::vector<CheckResult>& checks);
