@@ -206,7 +206,7 @@ std::vector<C> make_table_columns() {
                   [](const VelocityWindowFit& v) { return v.dem_hw_boundary_antithetic_deg(); }),
       // The angle between the DEM boundary line and the basement fault line, 0-90 deg.
       real("dem_hw_boundary_fault_angle_deg",
-           [](const M& m) {
+           [](const M& m) -> double {
              const auto* v = first_window(m);
              if (!v) return NAN;
              const double d = v->dem_hw_boundary_dip_deg,

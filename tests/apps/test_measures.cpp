@@ -454,8 +454,11 @@ TEST_CASE("statements.md: every statement S1-S35 is a row, its verdict following
   auto verdict = [&](const std::string& id) {
     const auto at = md.find("\n| " + id + " | ");
     const std::string row = md.substr(at + 1, md.find('\n', at + 1) - at - 1);
-    return row.substr(row.rfind("| ", row.size() - 3) + 2,
-                      row.size() - row.rfind("| ", row.size() - 3) - 4);
+    std::vector<std::string> cells;  // ..., verdict, p, Holm p
+    std::stringstream in(row);
+    for (std::string c; std::getline(in, c, '|');) cells.push_back(c);
+    const std::string v = cells[cells.size() - 3];
+    return v.substr(1, v.size() - 2);
   };
   CHECK(verdict("S4") == "agrees");
   CHECK(verdict("S15") == "agrees");
@@ -494,13 +497,19 @@ TEST_CASE("statements.md: every statement S1-S35 is a row, its verdict following
 
   // statements.csv: one row per point of each check; S4's single check on the standard case.
   const std::string csv = statements_csv(cases);
-  CHECK(csv.rfind("id,verdict,check,column,cases,rule,check_verdict,point,mean,sd,n\n", 0) == 0);
-  CHECK(csv.find("\nS4,agrees,1,forelimb_dip_deg,standard,within 20 to 30 (2 "
-                 "SE),agrees,standard,25,0.5,3\n") != std::string::npos);
-  CHECK(csv.find("\nS15,agrees,1,zone_width,strength series (dip 45),decreasing with eps_b (trend "
-                 "rule),agrees,eps_b 0.01,41,1,3\n") != std::string::npos);
+  CHECK(csv.rfind("id,verdict,check,column,cases,rule,check_verdict,point,mean,sd,n,p,p_holm\n",
+                  0) == 0);
+  // S4: 25 +- 0.5 (3) against 20 and 30, T = 17.3 with 2 df: p = 1 - t / sqrt(2 + t^2).
+  const double t4 = 5 / (0.5 / std::sqrt(3.0));
+  CHECK(csv.find("\nS4,agrees,1,forelimb_dip_deg,standard,within 20 to 30 (t tests at both "
+                 "ends),agrees,standard,25,0.5,3," +
+                 tridem::app::fmt::general(1 - t4 / std::sqrt(2 + t4 * t4), 6) + ",") !=
+        std::string::npos);
+  CHECK(csv.find("\nS15,agrees,1,zone_width,strength series (dip 45),\"decreasing with eps_b "
+                 "(Welch, first vs last)\",agrees,eps_b 0.01,41,1,3,") != std::string::npos);
   CHECK(csv.find("\nS29,undetermined,1,dem_hw_boundary_antithetic_deg,strongest at dip 45,within "
-                 "15 to 35 (2 SE),undetermined,eps_b 0.1,n/a,n/a,0\n") != std::string::npos);
+                 "15 to 35 (t tests at both ends),undetermined,eps_b 0.1,n/a,n/a,0," +
+                 tridem::app::fmt::general(NAN, 6) + ",") != std::string::npos);
 }
 
 TEST_CASE("a fit file's converged key: 1, 0, or NaN when absent", "[sweep][statements]") {

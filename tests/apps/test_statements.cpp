@@ -4,6 +4,8 @@
 // lines as real <br> elements, never escaped markup).
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 #include <set>
 #include <sstream>
 #include <string>
@@ -75,12 +77,12 @@ TEST_CASE("statements: every column a declaration names is a table.csv or frames
   CHECK(known("surface_zone_width", Cases::frames_standard));
 
   const std::vector<StatementDecl>& decls = statement_table();
-  REQUIRE(decls.size() == 35);
+  REQUIRE(decls.size() == 36);  // S1-S35 and T1
   int names = 0, contractional = 0;
   for (std::size_t k = 0; k < decls.size(); ++k) {
     const StatementDecl& d = decls[k];
     INFO(d.id);
-    CHECK(d.id == "S" + std::to_string(k + 1));
+    CHECK(d.id == (k < 35 ? "S" + std::to_string(k + 1) : "T" + std::to_string(k - 34)));
     CHECK(!d.words.empty());
     CHECK(!d.definition.empty());
     REQUIRE(!d.checks.empty());
@@ -99,7 +101,7 @@ TEST_CASE("statements: every column a declaration names is a table.csv or frames
     }
     contractional += !d.normal_faults;
   }
-  CHECK(names == 109);        // every check and reported column of S1-S35 was looked up
+  CHECK(names == 112);        // every check and reported column of S1-S35 and T1 was looked up
   CHECK(contractional == 9);  // S4, S6, S7, S8, S11, S13, S14, S25, S29 (docs/sweep.md)
   const LayeringDecl& l1 = layering_statement();
   CHECK(l1.id == "L1");
@@ -122,19 +124,26 @@ TEST_CASE("statements: the result model holds the numbers, the verdicts and the 
   CHECK(s.strongest == 0.1);
   CHECK(s.fewest_packings == 3);
   CHECK(s.most_packings == 3);
-  REQUIRE(s.statements.size() == 35);
+  REQUIRE(s.statements.size() == 36);  // S1-S35 and the trend test T1
   CHECK(model.beyond.empty());
   const verdicts::StatementResult& s4 = s.statements[3];
   CHECK(s4.id == "S4");
   CHECK(s4.figure == "4d");
   CHECK(s4.cases == std::vector<std::string>{"standard"});
   REQUIRE(s4.checks.size() == 1);
-  CHECK(s4.checks[0].rule_text == "within 20 to 30 (2 SE)");
+  CHECK(s4.checks[0].rule_text == "within 20 to 30 (t tests at both ends)");
   REQUIRE(s4.checks[0].points.size() == 1);
   CHECK(s4.checks[0].points[0].label == "standard");
   CHECK(s4.checks[0].points[0].stats.mean == Approx(25));
   CHECK(s4.checks[0].points[0].stats.n == 3);
   CHECK(s4.verdict == verdicts::Verdict::agrees);
+  // 25 +- 0.5 (3) against 20 and 30: T = +-17.3 with 2 df, p = 0.0033 (df-2 closed form
+  // p = 1 - |t| / sqrt(2 + t^2)); Holm over the family's finite tests multiplies it by at most
+  // their count.
+  const double t4 = 5 / (0.5 / std::sqrt(3.0));
+  CHECK(s4.checks[0].p == Approx(1 - t4 / std::sqrt(2 + t4 * t4)).epsilon(1e-9));
+  CHECK(s4.checks[0].p_holm >= s4.checks[0].p);
+  CHECK(s4.checks[0].p_holm < 0.05);
   CHECK(s4.also.size() == 4);
   // S15, the zone over the strength series 0.01, 0.025, 0.05, 0.1: 41, 31, 21, 11 (sd 1, n 3):
   // every pair separated, so no pair is noted.
@@ -167,7 +176,7 @@ TEST_CASE("statements: one model renders as statements.md and statements.csv", "
   const verdicts::Tally t = verdicts::tally(model.sections.front().statements);
   CHECK(md.find("\n" + std::to_string(t.agree) + " agree, " + std::to_string(t.differ) +
                 " differ, " + std::to_string(t.undetermined) +
-                " undetermined of 35 statements.\n") != std::string::npos);
+                " undetermined of 36 statements.\n") != std::string::npos);
 }
 
 namespace {
@@ -237,9 +246,10 @@ TEST_CASE("report: the statements' HTML holds real line breaks, no markup as tex
     ++md_breaks;
   CHECK(md_breaks > 50);
   CHECK(breaks == md_breaks);
-  // Text that reads as markup is escaped: the rule "< 1 (2 SE)", "&".
-  CHECK(html.find("<code>anticline_thickness_ratio</code> &lt; 1 (2 SE)") != std::string::npos);
+  // Text that reads as markup is escaped: the rule "< 1 (t test)", "&".
+  CHECK(html.find("<code>anticline_thickness_ratio</code> &lt; 1 (t test)") != std::string::npos);
   CHECK(html.find("Finch, Hardy &amp; Gawthorpe (2003)") != std::string::npos);
+  CHECK(html.find("<th>Holm p</th>") != std::string::npos);
   for (int k = 1; k <= 35; ++k)
     CHECK(html.find("<tr id=\"S" + std::to_string(k) + "\"") != std::string::npos);
   const verdicts::Tally t = verdicts::tally(model.sections.front().statements);

@@ -35,7 +35,7 @@ TEST_CASE("verdict stats: Student t quantiles against the table and the df 1, 2 
     double p, df, t;
   };
   // Two-sided 95 % and one-sided 95 % / 99.5 % points (A&S table 26.10, 6 decimals).
-  const Row table[] = {{0.975, 4, 2.776445}, {0.975, 9, 2.262157}, {0.975, 8, 2.306004},
+  const Row table[] = {{0.975, 4, 2.776445}, {0.975, 9, 2.262157},  {0.975, 8, 2.306004},
                        {0.95, 10, 1.812461}, {0.975, 30, 2.042272}, {0.995, 1, 63.656741},
                        {0.975, 3, 3.182446}, {0.995, 4, 4.604095}};
   for (const Row& r : table) {
@@ -126,9 +126,10 @@ TEST_CASE("verdict stats: OLS slope, its t interval with n - 2 df and its p", "[
   CHECK(std::isnan(ols_slope(two, two).slope));
 }
 
-TEST_CASE("verdict stats: Jonckheere-Terpstra mean and tie-corrected variance are the exact "
-          "permutation moments",
-          "[verdicts][stats]") {
+TEST_CASE(
+    "verdict stats: Jonckheere-Terpstra mean and tie-corrected variance are the exact "
+    "permutation moments",
+    "[verdicts][stats]") {
   // Groups of sizes 2, 3, 2 over pooled values with ties; every assignment of the 7 values to
   // the 7 places equally likely (the null): J's mean and variance over all 5040 orders.
   const std::vector<double> pooled = {1, 1, 2, 3, 3, 3, 5};

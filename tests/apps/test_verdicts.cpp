@@ -56,8 +56,8 @@ Verdict alone(const Rule& r, const std::vector<Stats>& stats) {
 }  // namespace
 
 TEST_CASE("verdicts: threshold rules by the one-sample t test (n - 1 df)", "[verdicts]") {
-  const std::vector<Stats> tight = {{25.0, 1.0, 4}};  // SE 0.5, df 3: decides beyond 1.59
-  CHECK(alone(greater_than(23), tight) == Verdict::agrees);        // T = 4
+  const std::vector<Stats> tight = {{25.0, 1.0, 4}};         // SE 0.5, df 3: decides beyond 1.59
+  CHECK(alone(greater_than(23), tight) == Verdict::agrees);  // T = 4
   CHECK(alone(greater_than(24), tight) == Verdict::undetermined);  // T = 2 < 3.18
   CHECK(alone(greater_than(27), tight) == Verdict::differs);       // T = -4
   CHECK(alone(less_than(27), tight) == Verdict::agrees);
@@ -70,12 +70,12 @@ TEST_CASE("verdicts: threshold rules by the one-sample t test (n - 1 df)", "[ver
   CHECK(alone(greater_than(25 - 2.2 * 0.5), tight) == Verdict::undetermined);
   CHECK(alone(greater_than(25 - 3.2 * 0.5), tight) == Verdict::agrees);
   CHECK(alone(greater_than(0), {{25.0, NAN, 1}}) == Verdict::undetermined);  // one packing
-  CHECK(alone(greater_than(24.99), {{25.0, 0.0, 3}}) == Verdict::agrees);   // identical packings
+  CHECK(alone(greater_than(24.99), {{25.0, 0.0, 3}}) == Verdict::agrees);    // identical packings
   CHECK(alone(less_than(1), {Stats{}}) == Verdict::undetermined);            // not measured
   CHECK(alone(greater_than(0), {}) == Verdict::undetermined);
   // Every point must agree; one differing point makes the check differ.
   CHECK(alone(greater_than(23), {{25, 1, 4}, {28, 1, 4}}) == Verdict::agrees);
-  CHECK(alone(less_than(26.5), {{24, 0.1, 4}, {28, 1, 4}}) == Verdict::differs);
+  CHECK(alone(less_than(26.5), {{24, 0.1, 4}, {29, 1, 4}}) == Verdict::differs);  // T = 5
 }
 
 TEST_CASE("verdicts: a bound (p/s >= 1) is consistent unless shown below", "[verdicts]") {
@@ -101,7 +101,7 @@ TEST_CASE("verdicts: trends by Welch's test, unseparated pairs, highest at the l
   CHECK(r.unseparated.empty());  // each neighbour: T = 2.83 > 2.447
   const std::vector<Stats> mixed = {{1, 1, 4}, {2, 1, 4}, {5, 1, 4}};
   const Judgement m = judge(kIncreasing, samples(mixed));
-  CHECK(m.unseparated == std::vector<int>{0});  // T = 1.41
+  CHECK(m.unseparated == std::vector<int>{0});          // T = 1.41
   CHECK(alone(kIncreasing, mixed) == Verdict::agrees);  // first vs last decides
   const std::vector<Stats> flat = {{1, 1, 4}, {5, 1, 4}, {1.5, 1, 4}};
   CHECK(alone(kIncreasing, flat) == Verdict::undetermined);  // first vs last: T = 0.71
@@ -156,8 +156,8 @@ TEST_CASE("verdicts: combine, the rule table, Holm across the family", "[verdict
   // 25 +- 1 (4) against 25 - 3.5 x 0.5: T = 3.5 with 3 df, p from the df-3 closed form
   // F(t) = 1/2 + (u / (1 + u^2) + atan u) / pi, u = t / sqrt 3: 0.0394. Alone it agrees; two such
   // checks in one family: Holm doubles the smaller p (0.079), both undetermined.
-  const CheckResult c = judge_check("x", "standard", greater_than(25 - 3.5 * 0.5), "",
-                                    {{"standard", {25, 1, 4}}});
+  const CheckResult c =
+      judge_check("x", "standard", greater_than(25 - 3.5 * 0.5), "", {{"standard", {25, 1, 4}}});
   REQUIRE(c.tests.size() == 1);
   const double u = 3.5 / std::sqrt(3.0);
   CHECK(c.tests[0].p ==

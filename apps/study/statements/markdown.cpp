@@ -37,8 +37,8 @@ void section(std::ostringstream& out, const verdicts::StatementsSection& s) {
     out << "| " << r.id << " | " << r.words << " | " << text::cases(r) << " | " << r.definition
         << " | " << joined(text::number_lines(r), "<br>") << " | "
         << joined(text::rule_lines(r), "<br>") << " | " << verdicts::verdict_text(r.verdict)
-        << " | " << joined(text::p_lines(r), "<br>") << " | "
-        << joined(text::holm_lines(r), "<br>") << " |\n";
+        << " | " << joined(text::p_lines(r), "<br>") << " | " << joined(text::holm_lines(r), "<br>")
+        << " |\n";
   out << '\n' << text::tally_line(s) << '\n';
   for (const std::string& p : text::section_closing(s)) out << '\n' << p << '\n';
 }

@@ -118,7 +118,8 @@ std::string selection_name(Cases c, double strength_dip) {
 
 std::vector<double> finite(const std::vector<double>& v) {
   std::vector<double> f;
-  std::copy_if(v.begin(), v.end(), std::back_inserter(f), [](double x) { return std::isfinite(x); });
+  std::copy_if(v.begin(), v.end(), std::back_inserter(f),
+               [](double x) { return std::isfinite(x); });
   return f;
 }
 

@@ -59,8 +59,8 @@ std::string check_note(const verdicts::CheckResult& c) {
     for (std::size_t k = 0; k < c.points.size() && k < c.intervals.size(); ++k) {
       const verdicts::Interval& i = c.intervals[k];
       intervals += (intervals.empty() ? "" : "; ") + c.points[k].label + " " +
-                   (std::isnan(i.lo) ? std::string("n/a") : fmt::general(i.lo, 3) + " to " +
-                                                                fmt::general(i.hi, 3)) +
+                   (std::isnan(i.lo) ? std::string("n/a")
+                                     : fmt::general(i.lo, 3) + " to " + fmt::general(i.hi, 3)) +
                    " (" + std::to_string(c.points[k].stats.n) + ")";
       if (i.hi < c.rule.lo) below += (below.empty() ? "" : ", ") + c.points[k].label;
     }
@@ -161,8 +161,8 @@ std::vector<std::string> section_intro(const StatementsSection& s) {
 }
 
 std::vector<std::string> statement_columns() {
-  return {"id",   "statement (paper)", "case(s)", "measure", "ensemble: mean ± sd (n)", "rule",
-          "verdict", "p", "Holm p"};
+  return {"id",   "statement (paper)", "case(s)", "measure", "ensemble: mean ± sd (n)",
+          "rule", "verdict",           "p",       "Holm p"};
 }
 
 std::string tally_line(const StatementsSection& s) {
@@ -212,8 +212,8 @@ std::string layering_intro(const verdicts::StatementsModel& m) {
 }
 
 std::vector<std::string> layering_columns() {
-  return {"id", "layered case", "reference", "ensemble: mean ± sd (n)", "rule", "verdict", "p",
-          "Holm p"};
+  return {"id",   "layered case", "reference", "ensemble: mean ± sd (n)",
+          "rule", "verdict",      "p",         "Holm p"};
 }
 
 std::string layering_reference(const verdicts::LayeringResult& l) {

@@ -132,10 +132,8 @@ Verdict verdict_of(const Rule& rule, std::span<const Test> tests) {
                   [](const Test& t) { return t.side < 0 && decides(t); }))
     return Verdict::differs;
   if (rule.kind == RuleKind::at_least)
-    // Consistent with the bound unless shown below it; every point needs a test (n >= 2), or a
-    // mean on the bound's side without scatter.
-    return std::all_of(tests.begin(), tests.end(),
-                       [](const Test& t) { return std::isfinite(t.p) || t.side > 0; })
+    // Consistent with the bound unless shown below it; every point needs a test (n >= 2).
+    return std::all_of(tests.begin(), tests.end(), [](const Test& t) { return std::isfinite(t.p); })
                ? Verdict::agrees
                : Verdict::undetermined;
   if (std::all_of(tests.begin(), tests.end(),

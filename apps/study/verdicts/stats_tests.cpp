@@ -86,7 +86,8 @@ SlopeTest ols_slope(std::span<const double> x, std::span<const double> y, double
   const double mx = std::accumulate(xs.begin(), xs.end(), 0.0) / r.n,
                my = std::accumulate(ys.begin(), ys.end(), 0.0) / r.n;
   double sxx = 0, sxy = 0;
-  for (int i = 0; i < r.n; ++i) sxx += (xs[i] - mx) * (xs[i] - mx), sxy += (xs[i] - mx) * (ys[i] - my);
+  for (int i = 0; i < r.n; ++i)
+    sxx += (xs[i] - mx) * (xs[i] - mx), sxy += (xs[i] - mx) * (ys[i] - my);
   if (!(sxx > 0)) return r;
   r.slope = sxy / sxx;
   double sse = 0;
