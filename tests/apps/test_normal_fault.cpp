@@ -186,10 +186,10 @@ TEST_CASE("study tables: a sense column with normal cases, and the statements of
   CHECK(row(md, "S15").find("strength series (dip 60)") != std::string::npos);
   CHECK(row(md, "S15").find("| agrees |") != std::string::npos);  // weaker: broader
   CHECK(row(md, "S16").find("| agrees |") != std::string::npos);  // weaker: shallower
-  CHECK(md.find("9 not applicable of 35 statements") != std::string::npos);
+  CHECK(md.find("9 not applicable of 36 statements") != std::string::npos);
   const std::string csv = statements_csv(normal);
   CHECK(csv.find(
-            "\nS4,not applicable (normal fault),,,normal faults: every case,,,n/a,n/a,n/a,0\n") !=
+            "\nS4,not applicable (normal fault),,,normal faults: every case,,,n/a,n/a,n/a,0,,\n") !=
         std::string::npos);
   CHECK(csv.find("\nS15,agrees,1,zone_width,normal faults: strength series (dip 60),") !=
         std::string::npos);

@@ -21,7 +21,7 @@ void rows(std::ostringstream& out, const verdicts::StatementResult& r, const std
                            verdict + ",";
   // The check's p and Holm p on each of its rows; empty for the columns reported beside.
   const std::string tail =
-      verdict.empty() ? "," : "," + fmt::general(p, 6) + "," + fmt::general(p_holm, 6);
+      verdict.empty() ? ",," : "," + fmt::general(p, 6) + "," + fmt::general(p_holm, 6);
   if (points.empty()) out << head << "n/a,n/a,n/a,0" << tail << '\n';
   for (const verdicts::Point& q : points)
     out << head << csv_field(q.label) << ',' << fmt::general(q.stats.mean, 6) << ','
