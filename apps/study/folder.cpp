@@ -1,5 +1,6 @@
 #include "study/folder.hpp"
 
+#include "study/estimator_tables.hpp"
 #include "study/estimators.hpp"
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
+#include "study/estimator_tables.hpp"
 #include "study/estimators.hpp"
 #include "study/runner.hpp"
 #include "study/statements.hpp"
@@ -236,6 +238,9 @@ FolderSummary write_folder_tables(const fs::path& dir, std::vector<CaseRuns> cas
   write_text_file(dir / "packings.csv", packings_csv(ensembles));
   write_text_file(dir / "velocity.csv", velocity_csv(ensembles));
   write_text_file(dir / "frames.csv", frames_csv(ensembles));
+  write_text_file(dir / "estimators.csv", estimators_csv(ensembles));
+  write_text_file(dir / "estimator-runs.csv", estimator_runs_csv(ensembles));
+  write_text_file(dir / "estimators.md", estimators_markdown(ensembles));
   write_text_file(dir / "statements.md", statements_markdown(ensembles));
   write_text_file(dir / "statements.csv", statements_csv(ensembles));
   return summary;
