@@ -9,6 +9,8 @@ add_library(tridem_fit STATIC
   src/global.cpp
   src/polish.cpp
   src/uncertainty.cpp
+  src/minima.cpp
+  src/bootstrap.cpp
   src/growth.cpp
   src/fit.cpp
 )

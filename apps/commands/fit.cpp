@@ -40,6 +40,9 @@ struct FitCliOptions {
   int increments = fit::FitOptions{}.increments;
   int profile_ps = 0;
   long seed = 1;
+  int bootstrap = 0;  // resamples; 0: none
+  long bootstrap_seed = 1;
+  std::string bootstrap_method = "linearized";
   std::string map = "21x21";
   std::string plot, plot_map;  // figures: data with the best-fit model; the misfit map
 };
@@ -97,7 +100,9 @@ fit::FitOptions solver_options(const FitCliOptions& o) {
   if (o.global_points < 1) throw input_error("--global-points", o.global_points, "must be >= 1");
   if (o.map_points < 0)
     throw input_error("--map-points", o.map_points, "must be >= 0 (0: all the fit's observations)");
-  if (o.profile_points < 1) throw input_error("--profile-points", o.profile_points, "must be >= 1");
+  if (o.profile_points < 0)
+    throw input_error("--profile-points", o.profile_points,
+                      "must be >= 0 (0: all the fit's observations)");
   if (o.increments < 1 || o.increments > kMaxIncrements)
     throw input_error("--increments", o.increments, "must lie in [1, 10000]");
   if (o.seed < 0) throw input_error("--seed", o.seed, "must be >= 0");
@@ -145,9 +150,27 @@ void plot_fitted_data(const std::string& output, const FitInput& in,
                      output, r.rms);
 }
 
+// Resamples beyond this only cost time: the percentiles of 10,000 resamples are already good to
+// about 1 % of the interval's width.
+constexpr int kMaxResamples = 100'000;
+
+fit::BootstrapOptions bootstrap_options(const FitCliOptions& o) {
+  if (o.bootstrap < 0 || o.bootstrap > kMaxResamples)
+    throw input_error("--bootstrap", o.bootstrap, "must lie in [0, 100000] (0: none)");
+  if (o.bootstrap_seed < 0) throw input_error("--bootstrap-seed", o.bootstrap_seed, "must be >= 0");
+  fit::BootstrapOptions b;
+  b.resamples = std::max(1, o.bootstrap);
+  b.seed = static_cast<std::uint64_t>(o.bootstrap_seed);
+  if (o.bootstrap_method != "linearized" && o.bootstrap_method != "polish")
+    throw input_error("--bootstrap-method", o.bootstrap_method, "must be linearized or polish");
+  b.method = fit::parse_bootstrap_method(o.bootstrap_method, "--bootstrap-method");
+  return b;
+}
+
 void run_fit(const FitCliOptions& o) {
   check_flags(o);
   const fit::FitOptions opt = solver_options(o);
+  const fit::BootstrapOptions boot = bootstrap_options(o);
   // Run-file modes open the run file once, read what the fit (and --plot's figure) uses and close
   // it before the fit: the fit may take minutes, and the record is then stored into the file.
   std::optional<RunData> run;  // --plot of a frame fit: the fitted frame as the figure draws it
@@ -165,7 +188,8 @@ void run_fit(const FitCliOptions& o) {
 
   const fit::FitResult r = fit::fit(in.problem, opt);
 
-  const FitRecord record = make_fit_record(in.problem, opt, r, in.description, in.frames);
+  FitRecord record = make_fit_record(in.problem, opt, r, in.description, in.frames);
+  if (o.bootstrap > 0) add_bootstrap(record, fit::bootstrap(in.problem, opt, r, boot));
   if (!o.output.empty()) write_fit_file(o.output, record);
   if (!o.plot.empty()) plot_fitted_data(o.plot, in, run, r);
   if (!o.plot_map.empty()) {
@@ -247,13 +271,22 @@ void add_fit_command(CLI::App& root) {
                   "observations used per misfit-map node (evenly strided; 0: all the fit's own)")
       ->capture_default_str();
   cmd->add_option("--profile-points", o->profile_points,
-                  "observations used by the p/s profile (evenly strided)")
+                  "observations used by the p/s profile (evenly strided; 0: all the fit's own)")
       ->capture_default_str();
   cmd->add_option("--increments", o->increments, "trishear slip increments of the forward model")
       ->capture_default_str();
   cmd->add_option("--seed", o->seed, "global-stage random seed")->capture_default_str();
   cmd->add_option("--profile-ps", o->profile_ps,
                   "p/s profile: nodes over the p/s bounds, others re-fitted at each (0: none)")
+      ->capture_default_str();
+  cmd->add_option("--bootstrap", o->bootstrap,
+                  "bootstrap resamples over discs (traces: beds), re-fitted from each distinct "
+                  "minimum (0: none; the study uses 200)")
+      ->capture_default_str();
+  cmd->add_option("--bootstrap-seed", o->bootstrap_seed, "the bootstrap's random seed")
+      ->capture_default_str();
+  cmd->add_option("--bootstrap-method", o->bootstrap_method,
+                  "linearized (Gauss-Newton model of each basin) or polish (Ceres per resample)")
       ->capture_default_str();
   cmd->add_option("--map", o->map, "misfit map grid over (ps, apex): NPSxNAPEX, or 0 for none")
       ->capture_default_str();

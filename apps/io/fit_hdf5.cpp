@@ -35,7 +35,7 @@ constexpr const char* shape_text() {
     return "a 1-D string dataset";
   else if constexpr (std::is_same_v<T, Eigen::MatrixXd>)
     return "a 2-D double dataset";
-  else if constexpr (std::is_same_v<T, ParamNodes>)
+  else if constexpr (std::is_same_v<T, ParamNodes> || std::is_same_v<T, Minima>)
     return "a group of groups 0, 1, ...";
   else
     return "a group";
@@ -76,6 +76,18 @@ void put(h5::Group& g, const std::string& name, const ParamNodes& n) {
     h5::Group node = nodes.create_group(std::to_string(k));
     for (int i = 0; i < fit::kParamCount; ++i)
       if (i != fit::kPs) node.set_attr(std::string(kParamKey[i]), n.nodes[k][i]);
+  }
+}
+void put(h5::Group& g, const std::string& name, const Minima& m) {
+  h5::Group list = g.create_group(name);
+  for (std::size_t k = 0; k < m.list.size(); ++k) {
+    h5::Group e = list.create_group(std::to_string(k));
+    const FitMinimumRecord& x = m.list[k];
+    for (auto [key, v] :
+         {std::pair{"ps", x.ps}, std::pair{"apex_deg", x.apex_deg}, std::pair{"tip_x", x.tip_x},
+          std::pair{"tip_y", x.tip_y}, std::pair{"slip", x.slip}, std::pair{"rms", x.rms}})
+      e.set_attr(key, v);
+    e.set_attr("converged", std::int64_t{x.converged ? 1 : 0});
   }
 }
 void put(h5::Group& g, const std::string& name, Object) {
@@ -145,6 +157,22 @@ bool get(const h5::Group& g, const std::string& name, ParamNodes& n) {
       if (i != fit::kPs && node.has_attr(key) && !get(node, key, v[i])) return false;
     }
     n.nodes.push_back(v);
+  }
+  return true;
+}
+bool get(const h5::Group& g, const std::string& name, Minima& m) {
+  const h5::Group list = g.open_group(name);
+  const std::size_t count = list.children().size();
+  for (std::size_t k = 0; k < count; ++k) {
+    if (!list.exists(std::to_string(k))) return false;
+    const h5::Group e = list.open_group(std::to_string(k));
+    FitMinimumRecord x;
+    for (auto [key, slot] :
+         {std::pair{"ps", &x.ps}, std::pair{"apex_deg", &x.apex_deg}, std::pair{"tip_x", &x.tip_x},
+          std::pair{"tip_y", &x.tip_y}, std::pair{"slip", &x.slip}, std::pair{"rms", &x.rms}})
+      if (e.has_attr(key) && !get(e, key, *slot)) return false;
+    if (e.has_attr("converged") && !get(e, "converged", x.converged)) return false;
+    m.list.push_back(x);
   }
   return true;
 }

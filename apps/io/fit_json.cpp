@@ -45,6 +45,19 @@ json to_value(const ParamNodes& n) {
   return nodes;
 }
 
+json to_value(const Minima& m) {
+  json list = json::array();
+  for (const FitMinimumRecord& x : m.list)
+    list.push_back({{"ps", x.ps},
+                    {"apex_deg", x.apex_deg},
+                    {"tip_x", x.tip_x},
+                    {"tip_y", x.tip_y},
+                    {"slip", x.slip},
+                    {"rms", x.rms},
+                    {"converged", x.converged}});
+  return list;
+}
+
 // A number, NaN for null.
 bool number(const json& j, double& out) {
   if (!j.is_null() && !j.is_number()) return false;
@@ -114,6 +127,21 @@ bool from_value(const json& j, ParamNodes& out) {
   }
   return true;
 }
+bool from_value(const json& j, Minima& out) {
+  if (!j.is_array()) return false;
+  for (const json& e : j) {
+    if (!e.is_object()) return false;
+    FitMinimumRecord x;
+    for (auto [key, slot] :
+         {std::pair{"ps", &x.ps}, std::pair{"apex_deg", &x.apex_deg}, std::pair{"tip_x", &x.tip_x},
+          std::pair{"tip_y", &x.tip_y}, std::pair{"slip", &x.slip}, std::pair{"rms", &x.rms}})
+      if (const auto it = e.find(key); it != e.end() && !number(*it, *slot)) return false;
+    if (const auto it = e.find("converged"); it != e.end() && !from_value(*it, x.converged))
+      return false;
+    out.list.push_back(x);
+  }
+  return true;
+}
 bool from_value(const json& j, Object&) {
   return j.is_object();
 }
@@ -140,6 +168,8 @@ constexpr const char* shape_text() {
     return "an array of equal rows of numbers";
   else if constexpr (std::is_same_v<T, ParamNodes>)
     return "an array of objects of numbers";
+  else if constexpr (std::is_same_v<T, Minima>)
+    return "an array of objects {ps, apex_deg, tip_x, tip_y, slip, rms, converged}";
   else
     return "an object";
 }

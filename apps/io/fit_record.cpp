@@ -105,8 +105,38 @@ FitRecord make_fit_record(const fit::FitProblem& problem, const fit::FitOptions&
     r.profile.restarted = result.profile_restarted;
     r.profile.improved = result.profile_improved;
   }
+  r.map_restarted = result.map_restarted;
+  r.map_improved = result.map_improved;
+  for (const fit::Minimum& m : result.minima)
+    r.minima.push_back({m.values[fit::kPs], shown(fit::kApex, m.values[fit::kApex]),
+                        m.values[fit::kTipX], m.values[fit::kTipY], m.values[fit::kSlip], m.rms,
+                        m.converged});
+  r.ambiguous = result.ambiguous;
+  r.second_minimum_rms_ratio = result.second_minimum_rms_ratio;
   r.version = kVersion;
   return r;
+}
+
+void add_bootstrap(FitRecord& record, const fit::BootstrapResult& b) {
+  FitBootstrapRecord& out = record.bootstrap;
+  out.resamples = b.resamples;
+  out.method = std::string(fit::method_name(b.method));
+  out.groups = b.groups;
+  out.seed = static_cast<long>(b.seed);
+  auto interval = [&](fit::Param p, FitIntervalRecord& i) {
+    if (!record.param[p].free) return;
+    const fit::BootstrapInterval& v = b.interval[p];
+    i.median = shown(p, v.median);
+    i.ci68 = {shown(p, v.ci68[0]), shown(p, v.ci68[1])};
+    i.ci95 = {shown(p, v.ci95[0]), shown(p, v.ci95[1])};
+  };
+  interval(fit::kPs, out.ps);
+  interval(fit::kApex, out.apex_deg);
+  interval(fit::kSlip, out.slip);
+  out.ps_samples.clear();
+  for (const fit::Vector& v : b.samples) out.ps_samples.push_back(v[fit::kPs]);
+  out.basin_fraction = b.basin_fraction;
+  out.seconds = b.seconds;
 }
 
 fit::Vector model_values(const FitRecord& record) {

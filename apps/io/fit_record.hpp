@@ -58,6 +58,31 @@ struct FitProfileRecord {
   bool restarted = false, improved = false;
 };
 
+// One distinct local minimum of the fit (fit::Minimum), angles in degrees.
+struct FitMinimumRecord {
+  double ps = NAN, apex_deg = NAN, tip_x = NAN, tip_y = NAN, slip = NAN;
+  double rms = NAN;  // [length], all observations
+  bool converged = false;
+};
+
+// Percentile summary of one parameter over the bootstrap's resamples (fit::BootstrapInterval).
+struct FitIntervalRecord {
+  double median = NAN;
+  std::vector<double> ci68, ci95;  // [lo, hi]
+};
+
+// fit::BootstrapResult; resamples 0: no bootstrap was run (nothing stored).
+struct FitBootstrapRecord {
+  long resamples = 0;
+  std::string method;
+  long groups = 0;
+  long seed = 0;
+  FitIntervalRecord ps, apex_deg, slip;  // free ones only
+  std::vector<double> ps_samples;        // each resample's p/s
+  std::vector<double> basin_fraction;    // per entry of `minima`
+  double seconds = NAN;
+};
+
 struct FitRecord {
   bool present = false;  // not stored: false for no fit (e.g. a case's missing fit file)
   std::array<FitParameter, fit::kParamCount> param{};
@@ -80,6 +105,11 @@ struct FitRecord {
   std::vector<long> frames;   // run-file mode: every fitted frame, ascending
   FitMapRecord map;
   FitProfileRecord profile;
+  bool map_restarted = false, map_improved = false;  // fit::FitResult
+  std::vector<FitMinimumRecord> minima;              // sorted by cost, first the fit's own
+  bool ambiguous = false;
+  double second_minimum_rms_ratio = NAN;
+  FitBootstrapRecord bootstrap;
   std::string version;
   std::string source;  // not stored: the file (and group) it was read from
 
@@ -92,6 +122,9 @@ struct FitRecord {
 FitRecord make_fit_record(const fit::FitProblem& problem, const fit::FitOptions& options,
                           const fit::FitResult& result, const std::string& input,
                           const std::vector<long>& frames);
+
+// The bootstrap's summary (fit::bootstrap of the fit the record holds) into the record.
+void add_bootstrap(FitRecord& record, const fit::BootstrapResult& bootstrap);
 
 // Physical values as the library takes them (angles in radians), for drawing a stored fit.
 fit::Vector model_values(const FitRecord& record);

@@ -47,12 +47,14 @@ Pairs frame_pairs(const Eigen::Matrix2Xd& initial, const std::vector<FrameView>&
   pairs.initial.resize(2, n);
   pairs.observed.resize(2, n);
   if (several) pairs.slip_fraction.resize(n);
+  pairs.group.reserve(static_cast<std::size_t>(n));  // a disc is one bootstrap group
   Eigen::Index col = 0;
   for (const FrameView& frame : frames) {
     for (Eigen::Index id : discs) {
       pairs.initial.col(col) = initial.col(id);
       pairs.observed.col(col) = frame.position->col(id);
       if (several) pairs.slip_fraction(col) = frame.slip / last_slip;
+      pairs.group.push_back(static_cast<int>(id));
       ++col;
     }
   }
@@ -86,6 +88,7 @@ Eigen::Index add_growth_pairs(Pairs& pairs, const Eigen::Matrix2Xd& initial,
       pairs.observed.col(col) = frame.position->col(d.id);
       pairs.slip_fraction(col) = frame_fraction;
       pairs.slip_start_fraction(col) = d.bonded_slip / last_slip;
+      if (!pairs.group.empty()) pairs.group.push_back(static_cast<int>(d.id));
       ++col;
     }
   }

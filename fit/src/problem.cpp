@@ -109,6 +109,10 @@ void FitProblem::validate() const {
                 "must be a finite number in [0, the observation's slip_fraction " + str(end) + "]");
         }
       }
+      if (!pairs.group.empty() &&
+          static_cast<Eigen::Index>(pairs.group.size()) != pairs.initial.cols())
+        fail("pairs group", std::to_string(pairs.group.size()) + " ids",
+             "must be empty or match the " + std::to_string(pairs.initial.cols()) + " points");
       if (traces.xy.cols() != 0 || !traces.bed.empty()) validate_traces(traces);
       break;
     case Mode::velocity:
@@ -206,11 +210,15 @@ void FitOptions::validate() const {
   non_negative("map_apex", map_apex);
   non_negative("map_points", map_points);
   non_negative("profile_ps", profile_ps);
-  positive("profile_points", profile_points);
+  non_negative("profile_points", profile_points);
   positive("profile_iterations", profile_iterations);
   if (profile_ps == 1) fail("profile_ps", "1", "a profile needs at least 2 nodes (or 0 for none)");
   if (!(fault_blend >= 0) || !std::isfinite(fault_blend))
     fail("fault_blend", str(fault_blend), "must be a finite number >= 0");
+  if (!(minimum_separation > 0) || !std::isfinite(minimum_separation))
+    fail("minimum_separation", str(minimum_separation), "must be a finite number > 0");
+  if (!(ambiguous_rms_ratio >= 1) || !std::isfinite(ambiguous_rms_ratio))
+    fail("ambiguous_rms_ratio", str(ambiguous_rms_ratio), "must be a finite number >= 1");
   if (!(loss.scale > 0) || !std::isfinite(loss.scale))
     fail("robust loss scale", str(loss.scale), "must be a finite number > 0");
 }

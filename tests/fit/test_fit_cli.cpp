@@ -175,6 +175,44 @@ TEST_CASE("tridem fit --pairs recovers the parameters and writes JSON", "[fit][c
   CHECK(fs::file_size(s.path("map.svg")) > 1000);
 }
 
+TEST_CASE("tridem fit --bootstrap 20 --json writes minima, ambiguous and the bootstrap",
+          "[fit][cli][bootstrap]") {
+  Scratch s;
+  write_pairs_csv(s.path("pairs.csv"));
+  const Run r = run_fit("--pairs " + s.path("pairs.csv") +
+                            " --map 5x5 --profile-ps 5 --bootstrap 20 --bootstrap-seed 3 --json",
+                        s);
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j["minima"].size() >= 1);
+  for (const char* key : {"ps", "apex_deg", "tip_x", "tip_y", "slip", "rms", "converged"})
+    CHECK(j["minima"][0].contains(key));
+  CHECK(j["minima"][0]["ps"] == j["ps"]);
+  CHECK(j["ambiguous"].is_boolean());
+  CHECK(j.contains("second_minimum_rms_ratio"));
+  CHECK(j["map_restarted"].is_boolean());
+  CHECK(j["map_improved"].is_boolean());
+  const auto& b = j["bootstrap"];
+  CHECK(b["resamples"] == 20);
+  CHECK(b["method"] == "linearized");
+  CHECK(b["seed"] == 3);
+  CHECK(b["groups"].get<int>() > 0);
+  CHECK(b["ps_samples"].size() == 20);
+  CHECK(b["basin_fraction"].size() == j["minima"].size());
+  for (const char* p : {"ps", "apex_deg", "slip"}) {
+    INFO(p);
+    CHECK(b[p]["ci68"].size() == 2);
+    CHECK(b[p]["ci95"].size() == 2);
+    CHECK(b[p]["ci95"][0].get<double>() <= b[p]["median"].get<double>());
+    CHECK(b[p]["median"].get<double>() <= b[p]["ci95"][1].get<double>());
+  }
+  // Without --bootstrap there is no bootstrap object.
+  const Run plain = run_fit("--pairs " + s.path("pairs.csv") + " --map 0 --json", s);
+  REQUIRE(plain.status == 0);
+  CHECK(!nlohmann::json::parse(plain.out).contains("bootstrap"));
+}
+
 TEST_CASE("tridem fit RUN.h5: free discs of the last frame, /fit/<frame> added safely",
           "[fit][cli][run]") {
   Scratch s;
@@ -318,6 +356,10 @@ TEST_CASE("tridem fit: bad input gives one message, exit 2, nothing written",
   expect_error("--pairs " + s.path("pairs.csv") + " --fix ps=1 --free ps,apex",
                "also given to --fix");
   expect_error("", "give exactly one of");
+  expect_error("--pairs " + s.path("pairs.csv") + " --bootstrap -1", "--bootstrap = -1");
+  expect_error("--pairs " + s.path("pairs.csv") + " --bootstrap 5 --bootstrap-method newton",
+               "--bootstrap-method = newton");
+  expect_error("--pairs " + s.path("pairs.csv") + " --bootstrap-seed -2", "--bootstrap-seed");
   expect_error("--pairs " + s.path("pairs.csv") + " --plot fig.bmp", "--plot");
   { std::ofstream(s.path("traces.csv")) << "bed,x,y\n0.5,1,2\n"; }
   expect_error("--traces " + s.path("traces.csv"), "integers");

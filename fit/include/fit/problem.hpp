@@ -2,6 +2,7 @@
 // What a fit is given: observations as plain Eigen arrays (never files; apps/ reads CSV and
 // HDF5), the parameter set, and the solver options.
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -31,6 +32,10 @@ struct Pairs {
   // parameter and is modelled by the kinematics from there to slip_fraction x the slip
   // (trishear::forward_from). Empty: every observation starts at slip 0.
   Eigen::VectorXd slip_start_fraction;
+  // Optional, one per column: the observation's group for a bootstrap over groups
+  // (fit/bootstrap.hpp: a DEM disc, every frame of it together). Empty: each observation its own
+  // group.
+  std::vector<int> group;
 };
 
 struct Traces {
@@ -108,21 +113,25 @@ struct FitOptions {
   // Misfit map over (ps, apex), other parameters at the best fit; 0 x 0 skips it.
   int map_ps = 21;
   int map_apex = 21;
-  int map_points = 6000;  // observations used per map node (evenly strided); 0 = all.
-                          // One DEM frame (~5,600 discs) is mapped on all of them, the
-                          // fit's own: a strided subset's misfit can put its minimum far
-                          // from the fit's (standard run's last frame: every 6th disc,
-                          // minimum at p/s 1.3 against the fit's 1.9), which is why the
-                          // map also reports its own minimum
+  int map_points = 0;  // observations used per map node (evenly strided); 0 = all (was
+                       // 6000: a strided subset's misfit can put its minimum far from the
+                       // fit's; standard run's packing-4 history: map minimum at p/s 2.84 on
+                       // 5,636 of 22,544 observations against the fit's 0.94, docs/fit.md)
   // Profile of the misfit over p/s: at each of profile_ps evenly spaced p/s values over its
   // bounds, p/s is held and every other free parameter re-fitted (Ceres, warm-started from the
   // neighbouring node) on profile_points observations; 0 skips it. Shows trade-offs (p/s against
   // the tip) that the covariance at one point cannot.
   int profile_ps = 0;
-  int profile_points = 3000;
+  int profile_points = 0;       // 0 = all the fit's observations (was 3000, see map_points)
   int profile_iterations = 50;  // iteration cap of each node's re-fit (a node that reaches it
                                 // is reported as not converged: on a subset the misfit's
                                 // residual roughness can make a node creep for hundreds)
+
+  // Distinct local minima (FitResult::minima): two polished points are one minimum when their
+  // scaled coordinates (u in [-1, 1] over the bounds) differ by at most this in every parameter.
+  double minimum_separation = 0.02;
+  // A fit is ambiguous when its second minimum's rms is within this factor of the best's.
+  double ambiguous_rms_ratio = 1.05;
 
   void validate() const;  // throws std::invalid_argument naming the field
 };
@@ -166,6 +175,16 @@ struct PsProfile {
   long evaluations = 0;  // Ceres residual and Jacobian evaluations of all nodes
 };
 
+// One distinct local minimum of the full-data misfit (p/s free): polished on all the
+// observations from a global-stage start, a local minimum of the p/s profile or a landscape
+// restart.
+struct Minimum {
+  Vector values{};  // physical
+  double rms = 0;   // [length], all observations
+  double cost = 0;  // Ceres cost 0.5 sum rho, all observations
+  bool converged = false;
+};
+
 struct FitResult {
   Vector values{};  // best-fit physical values (fixed ones as given)
   Vector sigma{};   // one-sigma of free parameters; NaN for fixed or unavailable
@@ -197,6 +216,16 @@ struct FitResult {
   bool profile_restarted = false;  // a profile node beat the best fit on the profile's subset, so
                                    // the fit was polished again on all data from that node
   bool profile_improved = false;   // ... and that restart gave the lower cost (values are its)
+  bool map_restarted = false;      // a map cell or the map's minimum beat the fit on all the data,
+                                   // so the fit was polished again from there (p/s free)
+  bool map_improved = false;       // ... and that restart gave the lower cost (values are its)
+  // Every distinct local minimum found, sorted by cost (first: the fit's own best).
+  std::vector<Minimum> minima;
+  double minima_seconds = 0;
+  // sqrt(cost of the second minimum / cost of the best): for least squares the rms ratio; NaN
+  // with one minimum. ambiguous: it is below FitOptions::ambiguous_rms_ratio.
+  double second_minimum_rms_ratio = std::numeric_limits<double>::quiet_NaN();
+  bool ambiguous = false;
 };
 
 [[nodiscard]] FitResult fit(const FitProblem& problem, const FitOptions& options);
