@@ -71,6 +71,22 @@ void print_fit_summary(std::ostream& out, const FitRecord& r) {
       out << "  the profile found a lower misfit than the first best fit: the fit was restarted "
              "there\n";
   }
+  if (!r.map.ps.empty())
+    out << "  misfit map on " << r.map.points << " observations"
+        << (r.map_improved ? "; it found a lower misfit: the fit was restarted there" : "") << '\n';
+  if (r.minima.size() > 1) {
+    out << "  " << r.minima.size() << " distinct minima (p/s:rms):";
+    for (const FitMinimumRecord& m : r.minima)
+      out << " " << fmt::general(m.ps, 3) << ":" << fmt::general(m.rms, 5);
+    out << (r.ambiguous ? " AMBIGUOUS (second within 5 % of the best rms)" : "") << '\n';
+  }
+  if (r.bootstrap.resamples > 0 && !r.bootstrap.ps.ci68.empty()) {
+    const FitBootstrapRecord& b = r.bootstrap;
+    out << "  bootstrap (" << b.resamples << " " << b.method << " resamples of " << b.groups
+        << " groups): p/s median " << fmt::general(b.ps.median, 4) << ", 68 % ["
+        << fmt::general(b.ps.ci68[0], 4) << ", " << fmt::general(b.ps.ci68[1], 4) << "], 95 % ["
+        << fmt::general(b.ps.ci95[0], 4) << ", " << fmt::general(b.ps.ci95[1], 4) << "]\n";
+  }
 }
 
 }  // namespace tridem::app
