@@ -126,7 +126,9 @@ TEST_CASE(
     "fit record: the JSON of a full and of a sparse record is the golden files', byte for byte",
     "[apps][fit][record]") {
   // tests/apps/data/fit_record_{full,sparse}.json were written by the code before the field table
-  // (apps/io/fit_schema.hpp): the JSON is a user interface and does not change.
+  // (apps/io/fit_schema.hpp): the JSON is a user interface and does not change; keys are only
+  // added (issue 23: map_restarted and map_improved beside a map; minima, ambiguous and
+  // bootstrap only when the fit has them, so neither sample shows them).
   auto slurp = [](const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
     return std::string(std::istreambuf_iterator<char>(in), {});
