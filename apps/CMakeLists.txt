@@ -37,14 +37,14 @@ target_include_directories(tridem_verdicts PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Everything but main(): the CLI, config (toml++), HDF5/CSV I/O and cairo figures. Kept as a library so
 # tests can call the I/O code directly.
 add_library(tridem_app STATIC
-  commands/trishear.cpp commands/simulate.cpp commands/bench.cpp commands/fit.cpp commands/plot.cpp
+  commands/trishear.cpp commands/simulate.cpp commands/bench.cpp commands/fit.cpp commands/fit_benchmark.cpp commands/plot.cpp
   commands/sweep.cpp commands/report.cpp commands/export.cpp commands/import.cpp
   common/atomic_file.cpp common/progress.cpp common/format.cpp
   config/dem_params.cpp config/toml_file.cpp config/config_file.cpp config/simulate_config.cpp
   io/hdf5.cpp io/hdf5_data.cpp io/csv.cpp io/run_file.cpp io/run_checks.cpp io/run_reader.cpp
   io/run_recorder.cpp io/assembly_cache.cpp io/fit_record.cpp io/fit_files.cpp
   io/fit_schema.cpp io/fit_json.cpp io/fit_hdf5.cpp io/fit_summary.cpp
-  io/fit_input.cpp io/run_growth.cpp io/lammps_model.cpp io/lammps_dumps.cpp
+  io/fit_input.cpp io/run_growth.cpp io/run_observe.cpp io/synthetic_run.cpp io/lammps_model.cpp io/lammps_dumps.cpp
   plot/page.cpp plot/canvas.cpp plot/trishear_figure.cpp plot/dem_frame.cpp plot/fit_figures.cpp plot/study_figures.cpp plot/chart.cpp plot/calibration_figure.cpp
   study/cases.cpp study/measure.cpp study/ensemble.cpp study/tables.cpp study/runner.cpp
   study/folder.cpp study/mpi.cpp

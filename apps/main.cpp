@@ -91,6 +91,7 @@ int main(int argc, char** argv) {
   tridem::app::add_plot_command(root);
   tridem::app::add_sweep_command(root);
   tridem::app::add_fit_command(root);
+  tridem::app::add_fit_benchmark_command(root);
   tridem::app::add_report_command(root);
   tridem::app::add_export_command(root);
   tridem::app::add_import_command(root);

@@ -11,6 +11,7 @@ add_library(tridem_fit STATIC
   src/uncertainty.cpp
   src/growth.cpp
   src/fit.cpp
+  src/noise_floor.cpp
 )
 target_include_directories(tridem_fit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # No errno from sqrt/pow/log: they inline into the Jet arithmetic (values unchanged).

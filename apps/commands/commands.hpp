@@ -12,6 +12,7 @@ void add_bench_command(CLI::App& root);
 void add_plot_command(CLI::App& root);
 void add_sweep_command(CLI::App& root);
 void add_fit_command(CLI::App& root);
+void add_fit_benchmark_command(CLI::App& root);
 void add_report_command(CLI::App& root);
 void add_export_command(CLI::App& root);
 void add_import_command(CLI::App& root);

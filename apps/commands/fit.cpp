@@ -88,7 +88,7 @@ constexpr int kMaxIncrements = 10'000;
 
 fit::FitOptions solver_options(const FitCliOptions& o) {
   fit::FitOptions opt;
-  opt.loss = fit::parse_robust_loss(o.robust, "--robust");
+  opt.loss = fit::parse_robust_loss(robust_with_placeholder_scale(o.robust), "--robust");
   if (opt.loss.scale > kMaxCoordinate)
     throw input_error("--robust", o.robust, "the scale must be <= 1e6 length units");
   if (o.evaluations < 0 || o.evaluations > kMaxEvaluations)
@@ -147,14 +147,16 @@ void plot_fitted_data(const std::string& output, const FitInput& in,
 
 void run_fit(const FitCliOptions& o) {
   check_flags(o);
-  const fit::FitOptions opt = solver_options(o);
+  fit::FitOptions opt = solver_options(o);
   // Run-file modes open the run file once, read what the fit (and --plot's figure) uses and close
   // it before the fit: the fit may take minutes, and the record is then stored into the file.
   std::optional<RunData> run;  // --plot of a frame fit: the fitted frame as the figure draws it
+  FitInputOptions input = o.input;
+  input.noise_floor = robust_wants_noise_floor(o.robust);
   const FitInput in = [&] {
-    if (o.input.run.empty()) return read_fit_input(o.input, nullptr);
-    const RunReader reader(o.input.run, "RUN");
-    FitInput read = read_fit_input(o.input, &reader);
+    if (input.run.empty()) return read_fit_input(input, nullptr);
+    const RunReader reader(input.run, "RUN");
+    FitInput read = read_fit_input(input, &reader);
     if (!o.plot.empty() && !read.frames.empty())
       run = reader.load({read.frames.back()}, kDrawnFrameParts);
     return read;
@@ -163,9 +165,11 @@ void run_fit(const FitCliOptions& o) {
   // (checked once the input is read and the file closed, before the fit).
   if (!o.input.run.empty() && o.store) check_fit_store_target(o.input.run, "RUN");
 
+  apply_noise_floor(opt.loss, in);
   const fit::FitResult r = fit::fit(in.problem, opt);
 
-  const FitRecord record = make_fit_record(in.problem, opt, r, in.description, in.frames);
+  FitRecord record = make_fit_record(in.problem, opt, r, in.description, in.frames);
+  record_observation(record, in);
   if (!o.output.empty()) write_fit_file(o.output, record);
   if (!o.plot.empty()) plot_fitted_data(o.plot, in, run, r);
   if (!o.plot_map.empty()) {
@@ -195,6 +199,10 @@ void add_fit_command(CLI::App& root) {
                   "run-file mode: frame step to fit, last, all (every frame with slip > 0, fitted "
                   "together) or a "
                   "comma list")
+      ->capture_default_str();
+  cmd->add_option("--observe", o->input.observe,
+                  "run-file frame fit: discs (their pairs) or horizons (the frame's pre-growth "
+                  "bed tops, traces mode, one frame)")
       ->capture_default_str();
   cmd->add_option("--pairs", o->input.pairs, "correspondences CSV, columns x0,y0,x,y");
   cmd->add_option("--traces", o->input.traces,
@@ -230,8 +238,10 @@ void add_fit_command(CLI::App& root) {
   cmd->add_option(
       "--ps-min", o->input.ps_min,
       "lower bound of p/s (e.g. 1, the paper's p/s >= 1); overrides the --bounds ps lower bound");
-  cmd->add_option("--robust", o->robust,
-                  "robust loss none | huber|soft_l1|cauchy|arctan|tukey:<scale>")
+  cmd->add_option(
+         "--robust", o->robust,
+         "robust loss none | huber|soft_l1|cauchy|arctan|tukey:<scale> (<scale> noise-floor: "
+         "2.146 x the run's rigid-block scatter)")
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "print the result as JSON instead of the summary table");
   cmd->add_option("-o,--output", o->output, "also write the result to fit.json or fit.h5");

@@ -291,7 +291,7 @@ fit::Traces run_growth_traces(const RunData& run, const Input& in, const FitInpu
 }
 
 // --growth-traces: growth beds added to a --traces fit or a pairs (run-file or --pairs) fit.
-void add_growth_traces(Input& in, const FitInputOptions& o, const std::optional<RunData>& run) {
+void add_growth_traces(Input& in, const FitInputOptions& o, const RunData* run) {
   const bool from_run = o.growth_traces == "run";
   if (from_run && (!run || !o.pairs.empty() || !o.traces.empty()))
     throw input_error("--growth-traces", o.growth_traces,
@@ -531,25 +531,47 @@ double parse_number(const std::string& text, const std::string& field) {
   return v;
 }
 
-FitInput read_fit_input(const FitInputOptions& o, const RunReader* reader) {
-  Input in;
-  std::optional<RunData> run;  // a frame fit's: the run's header and its fitted frames' positions
-  if (!o.pairs.empty()) {
-    in = read_pairs_csv(o);
-  } else if (!o.traces.empty()) {
-    in = read_traces_csv(o);
-  } else if (o.velocity.empty()) {
-    const std::vector<long> steps =
-        reader->frames().empty() ? std::vector<long>{} : selected_frames(o, *reader);
-    run = reader->load(steps, kPositionsOnly);
-    in = read_run_frame(o, *run, steps);
-  } else {
-    in = read_run_velocity(o, *reader);
-  }
+namespace {
+
+FitInput finish(Input& in, const FitInputOptions& o, const RunData* run) {
   if (!o.growth_traces.empty()) add_growth_traces(in, o, run);
   in.problem.parameters = resolve_parameters(in, o);
   in.problem.validate();
   return FitInput(std::move(in));
+}
+
+}  // namespace
+
+FitInput fit_input_from_run(const FitInputOptions& o, const RunData& run,
+                            const std::vector<long>& steps) {
+  Input in = read_run_frame(o, run, steps);
+  observe_run(in, o, run);
+  return finish(in, o, &run);
+}
+
+FitInput read_fit_input(const FitInputOptions& o, const RunReader* reader) {
+  if (o.observe != "discs" && o.observe != "horizons")
+    throw input_error("--observe", o.observe, "expected discs or horizons");
+  const bool frame_fit = o.pairs.empty() && o.traces.empty() && o.velocity.empty();
+  if (!frame_fit && o.observe != "discs")
+    throw input_error("--observe", o.observe, "applies to run-file frame fits (RUN.h5)");
+  if (!frame_fit && o.noise_floor)
+    throw input_error("--robust", "noise-floor",
+                      "the noise floor is measured on a run-file frame fit (RUN.h5)");
+  if (frame_fit) {
+    const std::vector<long> steps =
+        reader->frames().empty() ? std::vector<long>{} : selected_frames(o, *reader);
+    const RunData run = reader->load(steps, kPositionsOnly);
+    return fit_input_from_run(o, run, steps);
+  }
+  Input in;
+  if (!o.pairs.empty())
+    in = read_pairs_csv(o);
+  else if (!o.traces.empty())
+    in = read_traces_csv(o);
+  else
+    in = read_run_velocity(o, *reader);
+  return finish(in, o, nullptr);
 }
 
 }  // namespace tridem::app

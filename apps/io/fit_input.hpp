@@ -15,6 +15,7 @@
 #include "fit/fit.hpp"
 #include "fit/observations.hpp"
 #include "io/run_file.hpp"
+#include "io/run_observe.hpp"
 
 namespace tridem::app {
 
@@ -32,7 +33,9 @@ struct FitInputOptions {
   std::optional<double> dip_deg;
   double s = 1.0;
   std::vector<std::string> free, fix, bounds;
-  std::optional<double> ps_min;  // --ps-min: lower p/s bound (after --bounds)
+  std::optional<double> ps_min;   // --ps-min: lower p/s bound (after --bounds)
+  std::string observe = "discs";  // --observe: discs (pairs) | horizons (bed tops, traces mode)
+  bool noise_floor = false;       // --robust <kind>:noise-floor: measure the run's noise floor
 };
 
 struct FitInput {
@@ -42,6 +45,9 @@ struct FitInput {
   std::vector<int> bed;      // bed of each observation, for the figure (may be empty;
                              // multi-frame: of each disc of one frame)
   std::vector<long> frames;  // run-file frame mode: the frames fitted (ascending)
+  std::string observe;       // run-file frame mode: discs | horizons (empty otherwise)
+  Horizons horizons;         // --observe horizons: the fitted bed tops (traces: the problem's)
+  std::optional<RunNoiseFloor> noise_floor;  // --robust <kind>:noise-floor
 };
 
 // Reads the input `o` names: --pairs or --traces CSV, else the run file `run` (o.run, opened by
@@ -49,6 +55,17 @@ struct FitInput {
 // start positions. Throws InputError naming the flag for bad files, frames, windows and
 // parameter flags, std::invalid_argument for a problem the library refuses.
 FitInput read_fit_input(const FitInputOptions& o, const RunReader* run);
+
+// The run-file frame fit of `steps` (ascending, held by `run` with their positions) as
+// read_fit_input makes it from a run file (discs or horizons, the noise floor, --growth-traces
+// run, the parameter flags): `tridem fit RUN.h5` and `tridem fit-benchmark`'s synthetic runs.
+FitInput fit_input_from_run(const FitInputOptions& o, const RunData& run,
+                            const std::vector<long>& steps);
+
+// --observe and the noise floor of a run-file frame fit (io/run_observe.cpp): with horizons, the
+// pairs of `in` become the last frame's bed tops in traces mode (the defaults, the tip held at
+// the basement corner, stay); with o.noise_floor, in.noise_floor is measured at the last frame.
+void observe_run(FitInput& in, const FitInputOptions& o, const RunData& run);
 
 // The growth observations of a run's frame (docs/run-file.md "Growth strata"; none without growth).
 struct GrowthDisc {

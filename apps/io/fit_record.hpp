@@ -58,6 +58,19 @@ struct FitProfileRecord {
   bool restarted = false, improved = false;
 };
 
+// `--observe horizons`: the pre-growth bed tops fitted (io/run_observe.hpp).
+struct FitHorizonsRecord {
+  int beds = 0, points = 0;
+};
+
+// `--robust <kind>:noise-floor`: the hanging wall's rigid-block scatter that set the loss scale
+// (robust = <kind>:<kNoiseFloorScaleFactor x sigma>); sigma NaN when none was measured.
+struct FitNoiseFloorRecord {
+  double sigma = NAN, sigma_x = NAN, sigma_y = NAN;  // [length]
+  long discs = 0;
+  std::string region;  // the block's rule
+};
+
 struct FitRecord {
   bool present = false;  // not stored: false for no fit (e.g. a case's missing fit file)
   std::array<FitParameter, fit::kParamCount> param{};
@@ -80,6 +93,9 @@ struct FitRecord {
   std::vector<long> frames;   // run-file mode: every fitted frame, ascending
   FitMapRecord map;
   FitProfileRecord profile;
+  std::string observe;  // run-file frame fits: discs | horizons (empty for other inputs)
+  FitHorizonsRecord horizons;
+  FitNoiseFloorRecord noise_floor;
   std::string version;
   std::string source;  // not stored: the file (and group) it was read from
 

@@ -125,6 +125,12 @@ inline bool has_map(const FitRecord& r) {
 inline bool has_profile(const FitRecord& r) {
   return !r.profile.ps.empty();
 }
+inline bool has_horizons(const FitRecord& r) {
+  return r.observe == "horizons";
+}
+inline bool has_noise_floor(const FitRecord& r) {
+  return std::isfinite(r.noise_floor.sigma);
+}
 template <fit::Param P>
 bool is_free(const FitRecord& r) {
   return r.param[P].free;
@@ -321,6 +327,26 @@ inline constexpr std::tuple kFitFields{
         member<&Rec::profile, &ProfRec::restarted>(), detail::has_profile),
     row({{"profile_improved"}}, "", "... and the restart gave the lower cost",
         member<&Rec::profile, &ProfRec::improved>(), detail::has_profile),
+    row({{"observe"}}, "", "run-file frame fits: discs | horizons", member<&Rec::observe>(),
+        [](const Rec& r) { return !r.observe.empty(); }),
+    object({{"horizons"}}, "the pre-growth bed tops fitted (--observe horizons)",
+           detail::has_horizons),
+    row({{"horizons", "beds"}}, "", "beds with a fitted top",
+        member<&Rec::horizons, &FitHorizonsRecord::beds>(), detail::has_horizons),
+    row({{"horizons", "points"}}, "", "bed-top points fitted",
+        member<&Rec::horizons, &FitHorizonsRecord::points>(), detail::has_horizons),
+    object({{"noise_floor"}}, "the rigid block's scatter that scaled the robust loss",
+           detail::has_noise_floor),
+    row({{"noise_floor", "sigma"}}, "length", "per-component noise, rms of sigma_x and sigma_y",
+        member<&Rec::noise_floor, &FitNoiseFloorRecord::sigma>(), detail::has_noise_floor),
+    row({{"noise_floor", "sigma_x"}}, "length", "1.4826 MAD of the x displacements",
+        member<&Rec::noise_floor, &FitNoiseFloorRecord::sigma_x>(), detail::has_noise_floor),
+    row({{"noise_floor", "sigma_y"}}, "length", "1.4826 MAD of the y displacements",
+        member<&Rec::noise_floor, &FitNoiseFloorRecord::sigma_y>(), detail::has_noise_floor),
+    row({{"noise_floor", "discs"}}, "", "discs of the block",
+        member<&Rec::noise_floor, &FitNoiseFloorRecord::discs>(), detail::has_noise_floor),
+    row({{"noise_floor", "region"}}, "", "the block's rule",
+        member<&Rec::noise_floor, &FitNoiseFloorRecord::region>(), detail::has_noise_floor),
     row({{"version"}}, "", "tridem version that wrote the record", member<&Rec::version>()),
 };
 
