@@ -54,13 +54,14 @@ TEST_CASE("synthetic run: the paper's frames, the basement corner mid-width, 10 
   CHECK(run.tip_x == Approx(0.5 * run.width));
   CHECK(run.fault_dip_deg == Approx(45.0));
   CHECK(*std::max_element(run.bed.begin(), run.bed.end()) == 9);
-  // A footwall disc far right of the fault does not move; the rigid hanging wall moves by the
-  // slip up the fault.
+  // A footwall disc far right of the fault and below the zone's footwall boundary (15 degrees
+  // from the corner: dip 45 - apex / 2) does not move; the rigid hanging wall moves by the slip
+  // up the fault.
   const RunFrame& last = run.frames.rbegin()->second;
   for (Eigen::Index k = 0; k < run.initial_position.cols(); ++k) {
     const double x = run.initial_position(0, k);
     if (run.kind[static_cast<std::size_t>(k)] != 0) continue;
-    if (x > run.tip_x + 80 && x < run.width - 10)
+    if (x > run.tip_x + 80 && x < run.width - 10 && run.initial_position(1, k) < 15)
       CHECK((last.position.col(k) - run.initial_position.col(k)).norm() == Approx(0).margin(1e-12));
     if (x < run.tip_x - 60 && x > 30)
       CHECK((last.position.col(k) - run.initial_position.col(k)).norm() ==
@@ -129,6 +130,7 @@ TEST_CASE("noise-floor robust loss: scale 2.146 sigma, recorded", "[apps][fit][e
   CHECK(record.noise_floor.discs == in.noise_floor->floor.discs);
   // JSON round trip of the new keys.
   record.present = true;
+  for (int i = 0; i < fit::kParamCount; ++i) record.param[i].value = 1.0 + i;
   record.observe = "horizons";
   record.horizons = {10, 3210};
   const fs::path path = fs::temp_directory_path() / "tridem_estimators_record.json";
