@@ -103,9 +103,9 @@ SyntheticRun synthetic_run(const dem::Params& params, const dem::Assembly& assem
     if (along >= 0 && along <= length && std::abs(normal) <= o.carry_band) near.push_back(k);
   }
   std::shuffle(near.begin(), near.end(), rng);
+  out.candidates = static_cast<long>(near.size());
   const auto wanted = static_cast<std::size_t>(std::lround(o.carried * free_count));
   near.resize(std::min(near.size(), wanted));
-  out.candidates = static_cast<long>(near.size());
   out.carried = static_cast<long>(near.size());
   std::uniform_real_distribution<double> about_one(0.75, 1.25);
   std::vector<double> carry(static_cast<std::size_t>(n), 0.0);  // signed multiple of the slip
