@@ -117,6 +117,7 @@ std::vector<BenchmarkFit> run_fit_benchmark(const FitBenchmarkOptions& o, std::o
       so.ps = o.truths[t];
       so.apex_deg = o.apex_deg;
       so.noise = o.noise;
+      so.fold_noise = o.fold_noise;
       so.carried = o.carried;
       so.stride = o.stride;
       so.seed = o.seed + 1000 * t + static_cast<std::uint64_t>(r);
@@ -215,9 +216,10 @@ void write_tables(const FitBenchmarkCli& o, const std::vector<BenchmarkFit>& fit
     std::ofstream md(markdown.temp_path());
     md << "# tridem fit-benchmark\n\n"
        << b.realisations << " realisations per truth; apex " << fmt::shortest(b.apex_deg)
-       << " deg, noise sd " << fmt::shortest(b.noise) << ", carried fraction "
-       << fmt::shortest(b.carried) << ", disc stride " << b.stride << ", seed " << b.seed
-       << "; wall time " << fmt::fixed(seconds, 0) << " s.\n\n"
+       << " deg, noise sd " << fmt::shortest(b.noise) << ", fold noise sd "
+       << fmt::shortest(b.fold_noise) << ", carried fraction " << fmt::shortest(b.carried)
+       << ", disc stride " << b.stride << ", seed " << b.seed << "; wall time "
+       << fmt::fixed(seconds, 0) << " s.\n\n"
        << "| truth p/s | estimator | n | mean error | sd | rms error | max abs error | "
           "within 0.25 | s per fit |\n"
        << "|---|---|---|---|---|---|---|---|---|\n";
@@ -276,6 +278,9 @@ void add_fit_benchmark_command(CLI::App& root) {
   cmd->add_option("--realisations", o->bench.realisations, "realisations per truth")
       ->capture_default_str();
   cmd->add_option("--noise", o->bench.noise, "per-component Gaussian noise sd [length]")
+      ->capture_default_str();
+  cmd->add_option("--fold-noise", o->bench.fold_noise,
+                  "further noise sd on the discs the fold deformed [length]")
       ->capture_default_str();
   cmd->add_option("--carried", o->bench.carried,
                   "fraction of the free discs carried across the fault by about the slip")

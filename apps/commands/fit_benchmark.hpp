@@ -15,11 +15,12 @@ struct FitBenchmarkOptions {
   std::vector<double> truths = {1.0, 2.5};  // p/s of the synthetic folds
   double apex_deg = 60.0;
   int realisations = 20;
-  double noise = 0.076;    // per-component sd [length]: the median rigid-block noise floor of
-                           // the 7 study cases (packing 1, last frame; docs/fit.md)
-  double carried = 0.03;   // fraction of the free discs carried across the fault
-  int stride = 1;          // every stride-th assembly disc (tests: small runs)
-  std::uint64_t seed = 1;  // realisation r of truth t draws with seed + 1000 t + r
+  double noise = 0.076;     // per-component sd [length]: the median rigid-block noise floor of
+                            // the 7 study cases (packing 1, last frame; docs/fit.md)
+  double fold_noise = 0.0;  // further sd on the discs the fold deformed (SyntheticRunOptions)
+  double carried = 0.03;    // fraction of the free discs carried across the fault
+  int stride = 1;           // every stride-th assembly disc (tests: small runs)
+  std::uint64_t seed = 1;   // realisation r of truth t draws with seed + 1000 t + r
   std::string robust_kind = "huber";    // the noise-floor estimator's loss
   int evaluations = 800;                // each fit's global stage (tridem fit's default)
   std::vector<std::string> estimators;  // names to run (empty: all of kBenchmarkEstimators)

@@ -40,6 +40,8 @@ void check(const SyntheticRunOptions& o) {
   }
   if (o.fractions.empty()) refuse("fractions", 0, "at least one frame");
   if (!(o.noise >= 0) || !std::isfinite(o.noise)) refuse("noise", o.noise, "must be >= 0");
+  if (!(o.fold_noise >= 0) || !std::isfinite(o.fold_noise))
+    refuse("fold_noise", o.fold_noise, "must be >= 0");
   if (!(o.carried >= 0 && o.carried <= 1)) refuse("carried", o.carried, "must lie in [0, 1]");
   if (!(o.carry_band > 0)) refuse("carry_band", o.carry_band, "must be > 0");
   if (o.stride < 1) refuse("stride", o.stride, "must be >= 1");
@@ -128,8 +130,11 @@ SyntheticRun synthetic_run(const dem::Params& params, const dem::Assembly& assem
       const Eigen::Vector2d x0 = run.initial_position.col(k);
       Eigen::Vector2d x = trishear::forward(truth, slip, x0, integration);
       if (run.kind[static_cast<std::size_t>(k)] == 0) {
+        const Eigen::Vector2d moved = x - x0;
+        const bool folded = moved.norm() > 1e-6 && (moved - slip * up_dip).norm() > 1e-6;
         x += carry[static_cast<std::size_t>(k)] * slip * up_dip;
         if (o.noise > 0) x += o.noise * Eigen::Vector2d(noise(rng), noise(rng));
+        if (folded && o.fold_noise > 0) x += o.fold_noise * Eigen::Vector2d(noise(rng), noise(rng));
       }
       f.position.col(k) = x;
     }

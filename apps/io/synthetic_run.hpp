@@ -21,6 +21,10 @@ struct SyntheticRunOptions {
   // 2.5e-5 slip per step).
   std::vector<double> fractions = {0.125, 0.3125, 0.625, 0.8125, 1.0};
   double noise = 0.0;  // per-component Gaussian sd added to every free disc at every frame
+  // Further per-component Gaussian sd on the free discs the fold has deformed by the frame (its
+  // model displacement neither 0 nor the rigid slip vector, beyond 1e-6): the DEM fold's own
+  // departure from trishear, far above the rigid block's noise (docs/fit.md).
+  double fold_noise = 0.0;
   // Fraction of the free discs carried across the fault (the DEM's failure mode), drawn from
   // the free discs whose initial centre lies within carry_band of the fault segment between the
   // corner and the cover top (capped at that many): a footwall disc moves up-dip with the
@@ -41,7 +45,8 @@ struct SyntheticRun {
 // The synthetic run of `assembly` (set up with `params`: fault dip, beds, welding; its
 // dem::Simulation geometry puts the basement corner, the trishear tip, mid-width at y = 0).
 // Frames at steps fraction x final_slip / slip_per_step (slip_per_step 2.5e-5, the paper's).
-// Throws std::invalid_argument for fractions outside (0, 1] or not ascending, noise < 0,
+// Throws std::invalid_argument for fractions outside (0, 1] or not ascending, noise or
+// fold_noise < 0,
 // carried outside [0, 1], stride < 1.
 SyntheticRun synthetic_run(const dem::Params& params, const dem::Assembly& assembly,
                            const SyntheticRunOptions& options);
