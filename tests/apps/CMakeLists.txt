@@ -10,6 +10,7 @@ tridem_add_test(test_apps_plot_fit SOURCES test_plot_fit.cpp LIBS tridem_app)
 tridem_add_test(test_apps_fit_record SOURCES test_fit_record.cpp LIBS tridem_app)
 tridem_add_test(test_apps_fit_forms SOURCES test_fit_forms.cpp LIBS tridem_app)  # JSON vs HDF5, key by key
 tridem_add_test(test_apps_fit_estimators SOURCES test_fit_estimators.cpp LIBS tridem_app)  # horizons, noise floor, fit-benchmark
+tridem_add_test(test_apps_fit_estimators_cli SOURCES test_fit_estimators_cli.cpp LIBS tridem_app)
 tridem_add_test(test_apps_damaged_files SOURCES test_damaged_files.cpp LIBS tridem_app)  # corrupted run files
 tridem_add_test(test_apps_run_reader SOURCES test_run_reader.cpp LIBS tridem_app)  # lazy reader, fit store
 tridem_add_test(test_apps_bad_input SOURCES test_bad_input.cpp LIBS tridem_app)  # every subcommand
