@@ -15,7 +15,7 @@ struct FitBenchmarkOptions {
   std::vector<double> truths = {1.0, 2.5};  // p/s of the synthetic folds
   double apex_deg = 60.0;
   int realisations = 20;
-  double noise = 0.076;     // per-component sd [length]: the median rigid-block noise floor of
+  double noise = 0.035;     // per-component sd [length]: the median rigid-block noise floor of
                             // the 7 study cases (packing 1, last frame; docs/fit.md)
   double fold_noise = 0.0;  // further sd on the discs the fold deformed (SyntheticRunOptions)
   double carried = 0.03;    // fraction of the free discs carried across the fault

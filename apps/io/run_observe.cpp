@@ -84,7 +84,7 @@ RunNoiseFloor run_noise_floor(const RunData& run, long step, const std::string& 
   const double h = fit::cover_thickness(run.initial_position, ids, run.basement_top_y);
   RunNoiseFloor out;
   out.x_min = h;
-  out.x_max = run.tip_x - h;
+  out.x_max = run.tip_x - 2 * h;
   std::vector<Eigen::Index> block;
   for (Eigen::Index k : ids) {
     const double x = run.initial_position(0, k);
@@ -92,7 +92,7 @@ RunNoiseFloor run_noise_floor(const RunData& run, long step, const std::string& 
   }
   out.region = "free cover discs with initial x in [" + fmt::fixed(out.x_min, 3) + ", " +
                fmt::fixed(out.x_max, 3) +
-               "]: one cover thickness from the left wall and behind the basement corner";
+               "]: one cover thickness from the left wall, two behind the basement corner";
   if (block.size() < 10)
     throw input_error(field, "noise-floor",
                       "the hanging wall's rigid block (" + out.region + ") holds " +

@@ -36,9 +36,11 @@ struct RunNoiseFloor {
   std::string region;           // that rule in words, for the record
 };
 // The block: initial x at least one cover thickness H (fit::cover_thickness) from the left side
-// wall (which the run drives with the hanging wall, dragging the discs next to it) and at least H
-// behind the basement corner (tip_x - H): a trishear zone rooted at the corner with
-// dip + apex / 2 <= 135 degrees never reaches it, so the block only translates with the slip.
+// wall (which the run drives with the hanging wall, dragging the discs next to it) and at least
+// 2 H behind the basement corner (tip_x - 2 H). A trishear zone rooted at the corner with
+// dip + apex / 2 <= 135 degrees stays clear of tip_x - H already, but the DEM's hanging wall
+// still deforms between 1 and 2 H behind the corner (docs/fit.md: its scatter halves there), and
+// the block should only translate with the slip.
 // Throws InputError naming `field` when the run has no frame `step`, the block is empty (a model
 // narrower than 2 H left of the corner) or fit::noise_floor refuses it.
 RunNoiseFloor run_noise_floor(const RunData& run, long step, const std::string& field = "--robust");

@@ -74,12 +74,12 @@ TEST_CASE("noise floor of a synthetic run: the injected noise, from the hanging 
           "[apps][fit][estimators]") {
   const SyntheticRun s = small_run(2.5, 0.2, 0.03);
   const RunNoiseFloor f = run_noise_floor(s.run, s.run.frames.rbegin()->first);
-  // Some 420 block discs: MAD's relative standard error 1 / sqrt(2 n 0.37) = 5.3 % per
-  // component, 3.8 % combined: within 15 %.
-  CHECK(f.floor.discs > 300);
-  CHECK(f.floor.sigma == Approx(0.2).epsilon(0.15));
+  // Some 200 block discs: MAD's relative standard error 1 / sqrt(2 n 0.37) = 8 % per
+  // component, 6 % combined: within 20 %.
+  CHECK(f.floor.discs > 150);
+  CHECK(f.floor.sigma == Approx(0.2).epsilon(0.2));
   CHECK(f.floor.median_displacement.norm() == Approx(26.4).epsilon(0.01));
-  CHECK(f.x_max == Approx(s.run.tip_x - f.x_min));
+  CHECK(f.x_max == Approx(s.run.tip_x - 2 * f.x_min));
 }
 
 TEST_CASE("horizons: the last frame's bed tops with their initial elevations, traces mode",

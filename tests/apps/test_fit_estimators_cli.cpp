@@ -91,7 +91,7 @@ TEST_CASE("tridem fit --observe horizons and --robust huber:noise-floor on a run
   const auto rj = nlohmann::json::parse(r.out);
   CHECK(rj["observe"] == "discs");
   const double sigma = rj["noise_floor"]["sigma"].get<double>();
-  CHECK(sigma == Approx(0.05).epsilon(0.15));  // ~370 block discs: MAD's sd ~4 %
+  CHECK(sigma == Approx(0.05).epsilon(0.2));  // ~200 block discs: MAD's sd ~6 %
   const std::string robust = rj["robust"].get<std::string>();
   REQUIRE(robust.rfind("huber:", 0) == 0);
   CHECK(std::stod(robust.substr(6)) ==
