@@ -137,6 +137,12 @@ inline bool has_minima(const FitRecord& r) {
 inline bool has_bootstrap(const FitRecord& r) {
   return r.bootstrap.resamples > 0;
 }
+inline bool has_horizons(const FitRecord& r) {
+  return r.observe == "horizons";
+}
+inline bool has_noise_floor(const FitRecord& r) {
+  return std::isfinite(r.noise_floor.sigma);
+}
 template <fit::Param P>
 bool is_free(const FitRecord& r) {
   return r.param[P].free;
@@ -385,6 +391,26 @@ inline constexpr auto kFitFields = std::tuple_cat(
             member<&Rec::bootstrap, &FitBootstrapRecord::basin_fraction>(), detail::has_bootstrap),
         row({{"bootstrap", "seconds"}}, "s", "wall time of the bootstrap",
             member<&Rec::bootstrap, &FitBootstrapRecord::seconds>(), detail::has_bootstrap),
+        row({{"observe"}}, "", "run-file frame fits: discs | horizons", member<&Rec::observe>(),
+            [](const Rec& r) { return !r.observe.empty(); }),
+        object({{"horizons"}}, "the pre-growth bed tops fitted (--observe horizons)",
+               detail::has_horizons),
+        row({{"horizons", "beds"}}, "", "beds with a fitted top",
+            member<&Rec::horizons, &FitHorizonsRecord::beds>(), detail::has_horizons),
+        row({{"horizons", "points"}}, "", "bed-top points fitted",
+            member<&Rec::horizons, &FitHorizonsRecord::points>(), detail::has_horizons),
+        object({{"noise_floor"}}, "the rigid block's scatter that scaled the robust loss",
+               detail::has_noise_floor),
+        row({{"noise_floor", "sigma"}}, "length", "per-component noise, rms of sigma_x and sigma_y",
+            member<&Rec::noise_floor, &FitNoiseFloorRecord::sigma>(), detail::has_noise_floor),
+        row({{"noise_floor", "sigma_x"}}, "length", "1.4826 MAD of the x displacements",
+            member<&Rec::noise_floor, &FitNoiseFloorRecord::sigma_x>(), detail::has_noise_floor),
+        row({{"noise_floor", "sigma_y"}}, "length", "1.4826 MAD of the y displacements",
+            member<&Rec::noise_floor, &FitNoiseFloorRecord::sigma_y>(), detail::has_noise_floor),
+        row({{"noise_floor", "discs"}}, "", "discs of the block",
+            member<&Rec::noise_floor, &FitNoiseFloorRecord::discs>(), detail::has_noise_floor),
+        row({{"noise_floor", "region"}}, "", "the block's rule",
+            member<&Rec::noise_floor, &FitNoiseFloorRecord::region>(), detail::has_noise_floor),
         row({{"version"}}, "", "tridem version that wrote the record", member<&Rec::version>())));
 
 // Calls f(field) for every row of kFitFields, in order.
