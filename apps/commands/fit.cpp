@@ -304,6 +304,14 @@ void add_fit_command(CLI::App& root) {
                   "figure (.png/.svg/.pdf): the data with the best-fit trishear model overlaid");
   cmd->add_option("--plot-map", o->plot_map,
                   "figure (.png/.svg/.pdf) of the (ps, apex) misfit map");
+  // A solver or landscape setting given twice takes its last value, so `tridem sweep
+  // --fit-arg=--map=0` overrides an estimator's own --map (docs/sweep.md "Estimators").
+  for (const char* name :
+       {"--robust", "--evaluations", "--starts", "--global-points", "--map-points",
+        "--profile-points", "--increments", "--seed", "--profile-ps", "--map", "--bootstrap",
+        "--bootstrap-seed", "--bootstrap-method", "--frame", "--observe"})
+    if (CLI::Option* option = cmd->get_option_no_throw(name))
+      option->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   cmd->callback([o] { run_fit(*o); });
 }
 

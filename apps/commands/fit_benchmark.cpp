@@ -17,6 +17,7 @@
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
 #include "common/format.hpp"
+#include "fit/bootstrap.hpp"
 #include "fit/fit.hpp"
 #include "io/assembly_cache.hpp"
 #include "io/fit_input.hpp"
@@ -82,8 +83,18 @@ BenchmarkFit fit_one(const std::string& name, const FitBenchmarkOptions& o,
   opt.global_evaluations = o.evaluations;
   opt.map_ps = opt.map_apex = 0;
   const fit::FitResult r = fit::fit(in.problem, opt);
-  // Where fit::bootstrap lands, its intervals go here: coverage of the truth per estimator.
   BenchmarkFit out;
+  if (o.bootstrap > 0) {
+    fit::BootstrapOptions b;
+    b.resamples = o.bootstrap;
+    const fit::BootstrapResult boot = fit::bootstrap(in.problem, opt, r, b);
+    const fit::BootstrapInterval& ps = boot.interval[fit::kPs];
+    out.ci68_lo = ps.ci68[0];
+    out.ci68_hi = ps.ci68[1];
+    out.ci95_lo = ps.ci95[0];
+    out.ci95_hi = ps.ci95[1];
+  }
+  out.ambiguous = r.ambiguous;
   out.estimator = name;
   out.ps = r.values[fit::kPs];
   out.apex_deg = trishear::degrees_from_radians(r.values[fit::kApex]);
@@ -105,6 +116,8 @@ std::vector<BenchmarkFit> run_fit_benchmark(const FitBenchmarkOptions& o, std::o
     if (!(t >= 0 && t <= 10)) throw input_error("--truths", t, "p/s must lie in [0, 10]");
   if (o.realisations < 1) throw input_error("--realisations", o.realisations, "must be >= 1");
   if (o.evaluations < 0) throw input_error("--evaluations", o.evaluations, "must be >= 0");
+  if (o.bootstrap < 0 || o.bootstrap > 100000)
+    throw input_error("--bootstrap", o.bootstrap, "must be 0 (none) or 1 ... 100000");
   const std::vector<std::string> names = o.estimators.empty() ? kBenchmarkEstimators : o.estimators;
   dem::Params params;  // the study's geometry: 45-degree fault, the paper's 5,925 discs
   AssemblyCacheOptions cache;
@@ -154,7 +167,8 @@ std::vector<BenchmarkSummary> summarise(const std::vector<BenchmarkFit>& fits) {
     s.truth = f.truth;
     s.estimator = f.estimator;
     double sum = 0, sum2 = 0, seconds = 0;
-    int within = 0;
+    int within = 0, covered68 = 0, covered95 = 0, intervals = 0, ambiguous = 0;
+    std::vector<double> widths;
     for (const BenchmarkFit& g : fits) {
       if (g.truth != f.truth || g.estimator != f.estimator) continue;
       ++s.n;
@@ -163,6 +177,21 @@ std::vector<BenchmarkSummary> summarise(const std::vector<BenchmarkFit>& fits) {
       seconds += g.seconds;
       s.max_abs_error = std::max(s.max_abs_error, std::abs(g.error()));
       within += std::abs(g.error()) <= 0.25;
+      ambiguous += g.ambiguous ? 1 : 0;
+      if (std::isfinite(g.ci95_lo)) {
+        ++intervals;
+        covered68 += g.ci68_lo <= g.truth && g.truth <= g.ci68_hi;
+        covered95 += g.ci95_lo <= g.truth && g.truth <= g.ci95_hi;
+        widths.push_back(g.ci95_hi - g.ci95_lo);
+      }
+    }
+    s.ambiguous = static_cast<double>(ambiguous) / s.n;
+    if (intervals > 0) {
+      s.coverage68 = static_cast<double>(covered68) / intervals;
+      s.coverage95 = static_cast<double>(covered95) / intervals;
+      std::sort(widths.begin(), widths.end());
+      const std::size_t m = widths.size();
+      s.width95 = m % 2 ? widths[m / 2] : 0.5 * (widths[m / 2 - 1] + widths[m / 2]);
     }
     s.mean_error = sum / s.n;
     s.rms_error = std::sqrt(sum2 / s.n);
@@ -192,24 +221,28 @@ void write_tables(const FitBenchmarkCli& o, const std::vector<BenchmarkFit>& fit
   {
     std::ofstream csv(fits_csv.temp_path());
     csv << "truth,realisation,estimator,ps,error,apex_deg,slip,rms,loss_scale,converged,n_obs,"
-           "carried,seconds\n";
+           "carried,seconds,ps_ci68_lo,ps_ci68_hi,ps_ci95_lo,ps_ci95_hi,ambiguous\n";
     for (const BenchmarkFit& f : fits)
       csv << fmt::shortest(f.truth) << ',' << f.realisation << ',' << f.estimator << ','
           << fmt::general(f.ps, 9) << ',' << fmt::general(f.error(), 9) << ','
           << fmt::general(f.apex_deg, 9) << ',' << fmt::general(f.slip, 9) << ','
           << fmt::general(f.rms, 9) << ',' << fmt::general(f.loss_scale, 9) << ','
           << (f.converged ? 1 : 0) << ',' << f.n_obs << ',' << f.carried << ','
-          << fmt::fixed(f.seconds, 3) << '\n';
+          << fmt::fixed(f.seconds, 3) << ',' << fmt::general(f.ci68_lo, 9) << ','
+          << fmt::general(f.ci68_hi, 9) << ',' << fmt::general(f.ci95_lo, 9) << ','
+          << fmt::general(f.ci95_hi, 9) << ',' << (f.ambiguous ? 1 : 0) << '\n';
   }
   {
     std::ofstream csv(summary_csv.temp_path());
     csv << "truth,estimator,n,mean_error,sd_error,rms_error,max_abs_error,within_0.25,"
-           "mean_seconds\n";
+           "mean_seconds,coverage68,coverage95,ps_width95_median,ambiguous\n";
     for (const BenchmarkSummary& s : summary)
       csv << fmt::shortest(s.truth) << ',' << s.estimator << ',' << s.n << ','
           << fmt::general(s.mean_error, 6) << ',' << fmt::general(s.sd_error, 6) << ','
           << fmt::general(s.rms_error, 6) << ',' << fmt::general(s.max_abs_error, 6) << ','
-          << fmt::general(s.within, 6) << ',' << fmt::fixed(s.mean_seconds, 2) << '\n';
+          << fmt::general(s.within, 6) << ',' << fmt::fixed(s.mean_seconds, 2) << ','
+          << fmt::general(s.coverage68, 6) << ',' << fmt::general(s.coverage95, 6) << ','
+          << fmt::general(s.width95, 6) << ',' << fmt::general(s.ambiguous, 6) << '\n';
   }
   {
     const FitBenchmarkOptions& b = o.bench;
@@ -221,13 +254,16 @@ void write_tables(const FitBenchmarkCli& o, const std::vector<BenchmarkFit>& fit
        << ", disc stride " << b.stride << ", seed " << b.seed << "; wall time "
        << fmt::fixed(seconds, 0) << " s.\n\n"
        << "| truth p/s | estimator | n | mean error | sd | rms error | max abs error | "
-          "within 0.25 | s per fit |\n"
-       << "|---|---|---|---|---|---|---|---|---|\n";
+          "within 0.25 | bootstrap 68 % covers | 95 % covers | 95 % width (median) | ambiguous "
+          "| s per fit |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const BenchmarkSummary& s : summary)
       md << "| " << fmt::shortest(s.truth) << " | " << s.estimator << " | " << s.n << " | "
          << fmt::fixed(s.mean_error, 3) << " | " << fmt::fixed(s.sd_error, 3) << " | "
          << fmt::fixed(s.rms_error, 3) << " | " << fmt::fixed(s.max_abs_error, 3) << " | "
-         << fmt::fixed(s.within, 2) << " | " << fmt::fixed(s.mean_seconds, 1) << " |\n";
+         << fmt::fixed(s.within, 2) << " | " << fmt::fixed(s.coverage68, 2) << " | "
+         << fmt::fixed(s.coverage95, 2) << " | " << fmt::fixed(s.width95, 3) << " | "
+         << fmt::fixed(s.ambiguous, 2) << " | " << fmt::fixed(s.mean_seconds, 1) << " |\n";
     md << "\n## Every fit\n\n| truth | realisation | estimator | p/s | apex [deg] | slip | rms | "
           "converged |\n|---|---|---|---|---|---|---|---|\n";
     for (const BenchmarkFit& f : fits)
@@ -292,6 +328,9 @@ void add_fit_benchmark_command(CLI::App& root) {
                   "loss of the noise-floor estimator (huber, soft_l1, cauchy, arctan, tukey)")
       ->capture_default_str();
   cmd->add_option("--evaluations", o->bench.evaluations, "global-stage evaluations of each fit")
+      ->capture_default_str();
+  cmd->add_option("--bootstrap", o->bench.bootstrap,
+                  "bootstrap resamples of each fit (linearized; 0: none): interval coverage")
       ->capture_default_str();
   cmd->add_option("--estimators", o->bench.estimators,
                   "estimators to run (default all: ls-all-frames, ls-first-two, "

@@ -2,6 +2,7 @@
 // `tridem fit-benchmark` (docs/fit.md "Synthetic benchmark"): synthetic runs with a known
 // trishear truth (io/synthetic_run.hpp), each fitted by the study's estimators through `tridem
 // fit`'s own run-file path (io/fit_input.hpp fit_input_from_run), and the p/s errors tabulated.
+#include <cmath>
 #include <cstdint>
 #include <ostream>
 #include <string>
@@ -21,8 +22,10 @@ struct FitBenchmarkOptions {
   double carried = 0.03;    // fraction of the free discs carried across the fault
   int stride = 1;           // every stride-th assembly disc (tests: small runs)
   std::uint64_t seed = 1;   // realisation r of truth t draws with seed + 1000 t + r
-  std::string robust_kind = "huber";    // the noise-floor estimator's loss
-  int evaluations = 800;                // each fit's global stage (tridem fit's default)
+  std::string robust_kind = "huber";  // the noise-floor estimator's loss
+  int evaluations = 800;              // each fit's global stage (tridem fit's default)
+  int bootstrap = 200;  // resamples of each fit's bootstrap (fit/bootstrap.hpp, linearized, from
+                        // the fit's minima); 0: none (no interval columns)
   std::vector<std::string> estimators;  // names to run (empty: all of kBenchmarkEstimators)
 };
 
@@ -40,6 +43,10 @@ struct BenchmarkFit {
   bool converged = false;
   long n_obs = 0, carried = 0;
   double seconds = 0;
+  // The bootstrap's percentile intervals of p/s (NaN without a bootstrap) and whether a second
+  // minimum lies within 5 % of the best rms (fit::FitResult::ambiguous).
+  double ci68_lo = NAN, ci68_hi = NAN, ci95_lo = NAN, ci95_hi = NAN;
+  bool ambiguous = false;
   [[nodiscard]] double error() const { return ps - truth; }
 };
 
@@ -50,6 +57,9 @@ struct BenchmarkSummary {
   double mean_error = 0, sd_error = 0, rms_error = 0, max_abs_error = 0;
   double within = 0;  // fraction with |error| <= 0.25
   double mean_seconds = 0;
+  // Fractions of the realisations whose bootstrap interval holds the truth (NaN without one),
+  // the median 95 % width, and the fraction of ambiguous fits.
+  double coverage68 = NAN, coverage95 = NAN, width95 = NAN, ambiguous = 0;
 };
 
 // Every fit of the benchmark; `progress` (may be null) gets one line per fit.

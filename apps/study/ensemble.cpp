@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "config/dem_params.hpp"
+#include "study/estimators.hpp"
 
 namespace tridem::app::study {
 
@@ -250,6 +251,36 @@ std::vector<C> make_table_columns() {
       window_real("vel_converged", [](const VelocityWindowFit& v) { return v.fit_converged; }),
       real("hist_fault_deg", [](const M& m) { return m.history.value(fit::kFaultAngle); }),
   };
+  // Per estimator (study/estimators.hpp; `ls` is the history fit above, prefix `hist`): its p/s
+  // where determined (converged, not on a bound: as hist_ps_determined), the run's bootstrap 95 %
+  // interval of p/s, and 1 when a second minimum lies within 5 % of the best rms (ambiguous).
+  for (const Estimator& e : estimators()) {
+    std::string prefix = e.name == "ls" ? "hist" : e.name;
+    std::replace(prefix.begin(), prefix.end(), '-', '_');
+    const std::string name = e.name;
+    auto record = [name](const M& m) -> const FitRecord* {
+      const EstimatorFit* f = m.estimate(name);
+      return f && f->fit.present ? &f->fit : nullptr;
+    };
+    if (e.name != "ls")
+      c.push_back(real(prefix + "_ps_determined", [name](const M& m) -> double {
+        const EstimatorFit* f = m.estimate(name);
+        if (!f || !f->fit.present || f->converged == 0.0) return NAN;
+        const auto& bound = f->fit.at_bound;
+        return std::find(bound.begin(), bound.end(), "ps") != bound.end() ? NAN
+                                                                          : f->fit.value(fit::kPs);
+      }));
+    for (std::size_t end : {0u, 1u})
+      c.push_back(
+          real(prefix + (end == 0 ? "_ps_boot95_lo" : "_ps_boot95_hi"), [record, end](const M& m) {
+            const FitRecord* f = record(m);
+            return f && f->bootstrap.ps.ci95.size() == 2 ? f->bootstrap.ps.ci95[end] : NAN;
+          }));
+    c.push_back(integer(prefix + "_ambiguous", [record](const M& m) {
+      const FitRecord* f = record(m);
+      return f && !f->minima.empty() ? (f->ambiguous ? 1.0 : 0.0) : NAN;
+    }));
+  }
   return c;
 }
 

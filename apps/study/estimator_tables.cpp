@@ -135,8 +135,8 @@ TrendResult trend(const StrengthSeries& series, const std::string& estimator) {
 std::string interval_text(const verdicts::Stats& s, const verdicts::Interval& ci) {
   if (s.n == 0) return "n/a";
   if (s.n == 1) return fmt::fixed(s.mean, 2) + " (1)";
-  return fmt::fixed(s.mean, 2) + " [" + fmt::fixed(ci.lo, 2) + ", " + fmt::fixed(ci.hi, 2) +
-         "] (" + std::to_string(s.n) + ")";
+  return fmt::fixed(s.mean, 2) + " [" + fmt::fixed(ci.lo, 2) + ", " + fmt::fixed(ci.hi, 2) + "] (" +
+         std::to_string(s.n) + ")";
 }
 
 std::string p_text(double p) {
@@ -186,14 +186,13 @@ std::string estimator_runs_csv(const std::vector<CaseEnsemble>& cases) {
         out << csv_field(c.name) << ',' << m.packing << ',' << m.seed << ',' << e.estimator << ','
             << csv_field(frames) << ',' << f.n_obs << ',' << num(f.value(fit::kPs)) << ','
             << num(f.value(fit::kApex)) << ',' << num(f.value(fit::kSlip)) << ',' << num(f.rms)
-            << ',' << num(e.converged) << ',' << (on_bound ? 1 : 0) << ',' << f.minima.size()
-            << ',' << (f.ambiguous ? 1 : 0) << ',' << num(f.second_minimum_rms_ratio) << ','
+            << ',' << num(e.converged) << ',' << (on_bound ? 1 : 0) << ',' << f.minima.size() << ','
+            << (f.ambiguous ? 1 : 0) << ',' << num(f.second_minimum_rms_ratio) << ','
             << f.bootstrap.resamples << ',' << num(f.bootstrap.ps.median) << ','
             << num(end_of(f.bootstrap.ps.ci68, 0)) << ',' << num(end_of(f.bootstrap.ps.ci68, 1))
             << ',' << num(end_of(f.bootstrap.ps.ci95, 0)) << ','
             << num(end_of(f.bootstrap.ps.ci95, 1)) << ','
-            << csv_field(basins.empty() ? "n/a" : basins) << ',' << num(landscape_below(f))
-            << '\n';
+            << csv_field(basins.empty() ? "n/a" : basins) << ',' << num(landscape_below(f)) << '\n';
       }
   return out.str();
 }
@@ -236,9 +235,9 @@ std::string estimators_markdown(const std::vector<CaseEnsemble>& cases) {
       const EstimatorSummary s = summarise(c, e->name);
       if (s.fitted == 0) continue;
       out << "| " << c.name << " | `" << e->name << "` | " << fmt::fixed(s.bootstrap_width95, 2)
-          << " | " << s.ambiguous << " of " << s.fitted << " | " << s.on_bound << " of "
-          << s.fitted << " | " << s.landscape_below << " of " << s.fitted << " | "
-          << fmt::fixed(s.rms, 3) << " |\n";
+          << " | " << s.ambiguous << " of " << s.fitted << " | " << s.on_bound << " of " << s.fitted
+          << " | " << s.landscape_below << " of " << s.fitted << " | " << fmt::fixed(s.rms, 3)
+          << " |\n";
     }
   const std::vector<StrengthSeries> series = strength_series(cases);
   if (!series.empty()) {
@@ -252,9 +251,9 @@ std::string estimators_markdown(const std::vector<CaseEnsemble>& cases) {
     for (const StrengthSeries& s : series)
       for (const Estimator* e : shown) {
         const TrendResult t = trend(s, e->name);
-        out << "| " << fmt::shortest(s.dip_deg) << " | `" << e->name << "` | " << t.slope.n
-            << " | " << fmt::fixed(t.slope.slope, 2) << " | [" << fmt::fixed(t.slope.lo, 2)
-            << ", " << fmt::fixed(t.slope.hi, 2) << "] | " << p_text(t.slope.p) << " | "
+        out << "| " << fmt::shortest(s.dip_deg) << " | `" << e->name << "` | " << t.slope.n << " | "
+            << fmt::fixed(t.slope.slope, 2) << " | [" << fmt::fixed(t.slope.lo, 2) << ", "
+            << fmt::fixed(t.slope.hi, 2) << "] | " << p_text(t.slope.p) << " | "
             << p_text(t.jt.p_increasing) << " |\n";
       }
   }

@@ -186,7 +186,7 @@ TEST_CASE("study tables: a sense column with normal cases, and the statements of
   CHECK(row(md, "S15").find("strength series (dip 60)") != std::string::npos);
   CHECK(row(md, "S15").find("| agrees |") != std::string::npos);  // weaker: broader
   CHECK(row(md, "S16").find("| agrees |") != std::string::npos);  // weaker: shallower
-  CHECK(md.find("9 not applicable of 36 statements") != std::string::npos);
+  CHECK(md.find("9 not applicable of 40 statements") != std::string::npos);
   const std::string csv = statements_csv(normal);
   CHECK(csv.find(
             "\nS4,not applicable (normal fault),,,normal faults: every case,,,n/a,n/a,n/a,0,,\n") !=

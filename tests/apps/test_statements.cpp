@@ -77,7 +77,7 @@ TEST_CASE("statements: every column a declaration names is a table.csv or frames
   CHECK(known("surface_zone_width", Cases::frames_standard));
 
   const std::vector<StatementDecl>& decls = statement_table();
-  REQUIRE(decls.size() == 36);  // S1-S35 and T1
+  REQUIRE(decls.size() == 40);  // S1-S35 and T1-T5
   int names = 0, contractional = 0;
   for (std::size_t k = 0; k < decls.size(); ++k) {
     const StatementDecl& d = decls[k];
@@ -101,7 +101,7 @@ TEST_CASE("statements: every column a declaration names is a table.csv or frames
     }
     contractional += !d.normal_faults;
   }
-  CHECK(names == 112);        // every check and reported column of S1-S35 and T1 was looked up
+  CHECK(names == 120);        // every check and reported column of S1-S35 and T1-T5 was looked up
   CHECK(contractional == 9);  // S4, S6, S7, S8, S11, S13, S14, S25, S29 (docs/sweep.md)
   const LayeringDecl& l1 = layering_statement();
   CHECK(l1.id == "L1");
@@ -124,7 +124,7 @@ TEST_CASE("statements: the result model holds the numbers, the verdicts and the 
   CHECK(s.strongest == 0.1);
   CHECK(s.fewest_packings == 3);
   CHECK(s.most_packings == 3);
-  REQUIRE(s.statements.size() == 36);  // S1-S35 and the trend test T1
+  REQUIRE(s.statements.size() == 40);  // S1-S35 and the trend tests T1-T5
   CHECK(model.beyond.empty());
   const verdicts::StatementResult& s4 = s.statements[3];
   CHECK(s4.id == "S4");
@@ -176,7 +176,7 @@ TEST_CASE("statements: one model renders as statements.md and statements.csv", "
   const verdicts::Tally t = verdicts::tally(model.sections.front().statements);
   CHECK(md.find("\n" + std::to_string(t.agree) + " agree, " + std::to_string(t.differ) +
                 " differ, " + std::to_string(t.undetermined) +
-                " undetermined of 36 statements.\n") != std::string::npos);
+                " undetermined of 40 statements.\n") != std::string::npos);
 }
 
 namespace {

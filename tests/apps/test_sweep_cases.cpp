@@ -166,7 +166,13 @@ TEST_CASE("packings: every case runs on N seeds, packing k >= 2 in <case>/packin
   CHECK(read_study_file(dir.path / "s.toml").packings == 4);
   CHECK(build_study(StudyRequest{dir.path / "s.toml", {}, {}, {}, 2}).packings == 2);
   CHECK(build_study(StudyRequest{dir.path / "s.toml", {}, {}, {}, 0}).packings == 4);
-  CHECK(read_study_file(fs::path(TRIDEM_SOURCE_DIR) / "data/studies/paper.toml").packings == 5);
+  // The paper study: 10 packings on seeds 4-13 (the calibration used 1-3, docs/sweep.md).
+  const StudySpec paper = read_study_file(fs::path(TRIDEM_SOURCE_DIR) / "data/studies/paper.toml");
+  CHECK(paper.packings == 10);
+  const std::vector<Case> paper_runs = packing_runs(expand(paper), paper.packings);
+  CHECK(paper_runs.size() == 70);
+  CHECK(paper_runs[0].settings.at("seed") == "4");
+  CHECK(paper_runs[9].settings.at("seed") == "13");
   for (const char* bad : {"packings = 0\n[a]\ndip = [30]\n", "packings = 1.5\n[a]\ndip = [30]\n"}) {
     std::ofstream(dir.path / "bad.toml") << bad;
     CHECK_THROWS_WITH(read_study_file(dir.path / "bad.toml"),

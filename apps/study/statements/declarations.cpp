@@ -268,6 +268,28 @@ std::vector<StatementDecl> make_statement_table() {
        "(n - 2 df) and 95 % interval; Jonckheere-Terpstra test over the cases beside it",
        {{"hist_ps_determined", Cases::strengths, verdicts::slope(true, true)}},
        {"hist_converged"}},
+      // The same trend by the other estimators (apps/study/estimators.cpp; docs/sweep.md
+      // "Estimators"): the loss, the observations and the frames are part of the answer.
+      {"T2",
+       "the trend of T1 by the noise-floor robust pairs fit (estimator robust)",
+       "robust-fit p/s of every packing against log10 breaking strain, as T1",
+       {{"robust_ps_determined", Cases::strengths, verdicts::slope(true, true)}},
+       {"robust_ambiguous"}},
+      {"T3",
+       "the trend of T1 from the bed tops of the last frame alone (estimator horizons)",
+       "horizons-fit p/s of every packing against log10 breaking strain, as T1",
+       {{"horizons_ps_determined", Cases::strengths, verdicts::slope(true, true)}},
+       {"horizons_ambiguous"}},
+      {"T4",
+       "the trend of T1 with every frame fitted (estimator ls-every)",
+       "ls-every p/s of every packing against log10 breaking strain, as T1",
+       {{"ls_every_ps_determined", Cases::strengths, verdicts::slope(true, true)}},
+       {"ls_every_ambiguous"}},
+      {"T5",
+       "the trend of T1 on the early frames common to every packing (estimator ls-early)",
+       "ls-early p/s of every packing against log10 breaking strain, as T1",
+       {{"ls_early_ps_determined", Cases::strengths, verdicts::slope(true, true)}},
+       {"ls_early_ambiguous"}},
   };
 }
 
