@@ -177,7 +177,7 @@ void add_sweep_command(CLI::App& root) {
       ->allow_extra_args(false);
   cmd->add_option("--estimators", o->estimators,
                   "p/s estimators fitted per run, comma list of ls, robust, horizons, ls-every, "
-                  "ls-early, or all (ls always runs; docs/sweep.md \"Estimators\")")
+                  "ls-early, or all (ls and robust always run; docs/sweep.md \"Estimators\")")
       ->capture_default_str();
   cmd->add_option("--zone-threshold", o->measure.zone_threshold,
                   "deformed-zone width threshold [length]")

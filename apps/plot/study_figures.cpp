@@ -18,6 +18,7 @@
 #include "plot/chart.hpp"
 #include "plot/dem_frame.hpp"
 #include "study/cases.hpp"
+#include "study/estimators.hpp"
 #include "study/folder.hpp"
 #include "study/measure.hpp"
 #include "trishear/angles.hpp"
@@ -283,12 +284,14 @@ void plot_vectors(const RunData& run, const fs::path& input, const StudyPlotOpti
 struct PsPanel {
   std::string title, x_label;
   double x_min, x_max;
-  Series fitted, tracked, front;
+  Series estimator, fitted, tracked, front;
 };
 
 // The p/s styles: fitted p/s as circles (filled; open when a packing's fit sits on a bound),
 // tracked-tip p/s as open squares, front p/s as open triangles, side by side (page offsets) so
 // their bars stay apart.
+// The study's estimator (apps/study/estimators.hpp) as filled diamonds beside them.
+const SeriesStyle kEstimatorStyle{Marker::diamond, true, Color{0.10, 0.50, 0.20, 1}, -10};
 const SeriesStyle kFittedStyle{Marker::disc, true, plot::colors::black, 0};
 const SeriesStyle kTrackedStyle{Marker::square, false, plot::colors::blue, -5};
 const SeriesStyle kFrontStyle{Marker::triangle, false, Color{0.80, 0.20, 0.10, 1}, 5};
@@ -299,6 +302,7 @@ void draw_ps_panel(Page& page, const PsPanel& p, double left, double top, double
   draw_frame(page, f, p.title, p.x_label, "p/s");
   // Clipped to the panel (a bar may reach below p/s = 0).
   const Page::Clip clip = page.clip(f.area());
+  draw_series(page, f, p.estimator, kEstimatorStyle);
   draw_series(page, f, p.fitted, kFittedStyle);
   draw_series(page, f, p.tracked, kTrackedStyle);
   draw_series(page, f, p.front, kFrontStyle);
@@ -309,8 +313,9 @@ void draw_ps_panel(Page& page, const PsPanel& p, double left, double top, double
 // reverse-fault cases; a study of normal faults alone, its cases, the strength panel at their
 // most frequent dip. Each case is the
 // ensemble of its packings (study::measure_ensembles, seeds grouped as packings): a point is the
-// mean over the packings, its bar +- one sd; with one packing the history fit's p/s-profile range
-// (the fitted p/s) and no bar (tracked tip, front).
+// mean over the packings, its bar the 95 % t interval of the mean (n - 1 df); with one packing
+// the history fit's p/s-profile range (the fitted p/s), the study estimator's bootstrap 95 %
+// interval, and no bar (tracked tip, front).
 void plot_sweep_folder(const fs::path& dir, const fs::path& output) {
   const std::vector<study::CaseEnsemble> cases = study::measure_ensembles(
       dir, study::group_seeds(dir, study::folder_case_runs(dir)), study::MeasureOptions{});
@@ -343,8 +348,10 @@ void plot_sweep_folder(const fs::path& dir, const fs::path& output) {
                    0.11,
                    {},
                    {},
+                   {},
                    {}};
-  PsPanel dip{"breaking strain 0.05" + normal_note, "basement fault dip [deg]", 20, 90, {}, {}, {}};
+  PsPanel dip{
+      "breaking strain 0.05" + normal_note, "basement fault dip [deg]", 20, 90, {}, {}, {}, {}};
   double y_max = 3.5;
   // Appends the ensemble of `value` over the runs at x; false when no run measured it.
   auto add = [&y_max](Series& series, double x, const study::CaseEnsemble& e,
@@ -355,10 +362,11 @@ void plot_sweep_folder(const fs::path& dir, const fs::path& output) {
     const study::Stats st = study::stats_of(v);
     if (st.n == 0) return false;
     const bool spread = st.n >= 2;
+    const verdicts::Interval ci = verdicts::t_interval(st, 0.95);
     series.x.push_back(x);
     series.y.push_back(st.mean);
-    series.lo.push_back(spread ? st.mean - st.sd : std::min(single_range.first, st.mean));
-    series.hi.push_back(spread ? st.mean + st.sd : std::max(single_range.second, st.mean));
+    series.lo.push_back(spread ? ci.lo : std::min(single_range.first, st.mean));
+    series.hi.push_back(spread ? ci.hi : std::max(single_range.second, st.mean));
     y_max = std::max(
         y_max, 1.1 * std::max(st.mean, std::isfinite(series.hi.back()) ? series.hi.back() : 0.0));
     return true;
@@ -390,13 +398,33 @@ void plot_sweep_folder(const fs::path& dir, const fs::path& output) {
         panel->fitted.open.push_back(
             std::any_of(e.runs.begin(), e.runs.end(),
                         [&](const study::CaseMeasures& m) { return !record(m).at_bound.empty(); }));
+      // The study's estimator: converged fits (an unconverged fit's values are no minimum).
+      const auto estimate = [](const study::CaseMeasures& m) -> const study::EstimatorFit* {
+        const study::EstimatorFit* f = m.estimate(study::kStudyEstimator);
+        return f && f->fit.present && f->converged != 0.0 ? f : nullptr;
+      };
+      std::pair<double, double> boot{NAN, NAN};
+      if (const study::EstimatorFit* f = estimate(first); f && f->fit.bootstrap.ps.ci95.size() == 2)
+        boot = {f->fit.bootstrap.ps.ci95[0], f->fit.bootstrap.ps.ci95[1]};
+      if (add(
+              panel->estimator, x, e,
+              [&](const study::CaseMeasures& m) {
+                const study::EstimatorFit* f = estimate(m);
+                return f ? f->fit.value(fit::kPs) : NAN;
+              },
+              boot))
+        panel->estimator.open.push_back(
+            std::any_of(e.runs.begin(), e.runs.end(), [&](const study::CaseMeasures& m) {
+              const study::EstimatorFit* f = estimate(m);
+              return f && !f->fit.at_bound.empty();
+            }));
       add(panel->tracked, x, e, [](const study::CaseMeasures& m) { return m.measured_ps; },
           {NAN, NAN});
       add(panel->front, x, e, [](const study::CaseMeasures& m) { return m.front_ps; }, {NAN, NAN});
     }
   }
   y_max = std::min(y_max, 20.0);
-  const double pw = 200, ph = 150, ml = 40, mt = 22, gap = 40, mb = 70;
+  const double pw = 200, ph = 150, ml = 40, mt = 22, gap = 40, mb = 82;
   plot::write_chart(output, ml + pw + gap + pw + 12, mt + ph + mb, [&](Page& page) {
     draw_ps_panel(page, strength, ml, mt, pw, ph, y_max);
     draw_ps_panel(page, dip, ml + pw + gap, mt, pw, ph, y_max);
@@ -404,12 +432,16 @@ void plot_sweep_folder(const fs::path& dir, const fs::path& output) {
     const double ly = mt + ph + 44;
     SeriesStyle open_fit = kFittedStyle;
     open_fit.filled = false;
-    plot::draw_legend_item(page, ml, ly,
-                           {LegendItem::Kind::marker, kFittedStyle,
-                            "trishear fit, all frames; bars: +-1 sd over packings"});
+    plot::draw_legend_item(
+        page, ml, ly,
+        {LegendItem::Kind::marker, kEstimatorStyle,
+         std::string("study estimator (") + study::kStudyEstimator + ", docs/sweep.md)"});
     plot::draw_legend_item(page, ml, ly + 12,
-                           {LegendItem::Kind::marker, open_fit,
-                            "(1 packing: p/s profile within 1 %); open: on a bound"});
+                           {LegendItem::Kind::marker, kFittedStyle,
+                            "least-squares history fit; bars: 95 % t interval"});
+    plot::draw_legend_item(
+        page, ml, ly + 24,
+        {LegendItem::Kind::marker, open_fit, "(1 packing: profile / bootstrap); open: on a bound"});
     plot::draw_legend_item(page, ml + pw + gap, ly,
                            {LegendItem::Kind::marker, kTrackedStyle, "tracked DEM fault tip"});
     plot::draw_legend_item(page, ml + pw + gap, ly + 12,

@@ -149,7 +149,8 @@ std::string p_text(double p) {
 std::string estimators_csv(const std::vector<CaseEnsemble>& cases) {
   std::ostringstream out;
   out << "case,breaking_strain,dip_deg,estimator,packings,fitted,ps_mean,ps_sd,ps_n,ps_ci95_lo,"
-         "ps_ci95_hi,bootstrap_ps_width95_median,ambiguous,ps_on_bound,rms_mean\n";
+         "ps_ci95_hi,bootstrap_ps_width95_median,ambiguous,ps_on_bound,landscape_below_fit,rms_"
+         "mean\n";
   for (const CaseEnsemble& c : cases) {
     if (c.runs.empty()) continue;
     const CaseMeasures& m = c.runs.front();
@@ -211,7 +212,9 @@ std::string estimators_markdown(const std::vector<CaseEnsemble>& cases) {
          "fits); below, the median width of the runs' own bootstrap 95 % intervals and how many "
          "runs are ambiguous (a second basin within 5 % of the best rms). Estimators "
          "(docs/sweep.md \"Estimators\"):\n\n";
-  for (const Estimator* e : shown) out << "- `" << e->name << "`: " << e->title << "\n";
+  for (const Estimator* e : shown)
+    out << "- `" << e->name << "`: " << e->title
+        << (e->name == kStudyEstimator ? " (the study's estimator: docs/fit.md)" : "") << "\n";
   out << "\n| case | eps_b | dip [deg] |";
   for (const Estimator* e : shown) out << " `" << e->name << "` |";
   out << "\n|---|---|---|";

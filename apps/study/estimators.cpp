@@ -53,9 +53,9 @@ const Estimator& estimator(const std::string& name, const std::string& field) {
 
 std::vector<Estimator> select_estimators(const std::string& list, const std::string& field) {
   if (list == "all") return estimators();
-  // `ls` is the study's history fit, which the statements rest on: always fitted, first.
-  std::vector<Estimator> out = {estimators().front()};
-  if (list == "ls") return out;
+  // `ls` (the history fit) and the study's estimator: the statements rest on them, so they are
+  // always fitted, first.
+  std::vector<Estimator> out = {estimators().front(), estimator(kStudyEstimator, field)};
   std::size_t start = 0;
   while (start <= list.size()) {
     const std::size_t comma = list.find(',', start);

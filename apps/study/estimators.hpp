@@ -39,9 +39,16 @@ struct Estimator {
 const std::vector<Estimator>& estimators();
 // The estimator named `name`; InputError naming `field` for an unknown name.
 const Estimator& estimator(const std::string& name, const std::string& field);
-// "robust,horizons,..." -> `ls` (always: the statements rest on it) and then those, in that
-// order, each once (InputError naming `field` for an unknown name); "all": every one.
+// "horizons,..." -> `ls` and the study's estimator (always: the statements rest on them) and
+// then those, in that order, each once (InputError naming `field` for an unknown name); "all":
+// every one.
 std::vector<Estimator> select_estimators(const std::string& list, const std::string& field);
+
+// The study's estimator: the one the p/s statements (S20, S24, S33, S34) rest on and
+// estimators.md leads with. `robust` recovers the truth of the synthetic benchmark in every
+// setting and has the narrowest bootstrap intervals (docs/fit.md "Choosing the study's
+// estimator"); before issue 23 the statements used `ls`.
+inline constexpr const char* kStudyEstimator = "robust";
 
 // Bootstrap resamples per estimator fit (docs/fit.md "Bootstrap").
 inline constexpr int kStudyBootstrapResamples = 200;

@@ -97,8 +97,10 @@ std::vector<std::string> folder_cases(const fs::path& dir, const std::string& fi
 
 std::string case_status(const fs::path& case_dir) {
   if (!run_file_complete(case_dir / "run.h5")) return "pending";
-  // A folder's tables read whichever estimators' fits are there; `ls` is always required.
-  for (const fs::path& f : required_fit_files(case_dir, {estimators().front()}))
+  // A folder's tables read whichever estimators' fits are there; `ls` and the study's estimator
+  // are always required.
+  for (const fs::path& f :
+       required_fit_files(case_dir, {estimators().front(), estimator(kStudyEstimator, "case")}))
     if (!fs::exists(f)) return "fits missing";
   return "finished";
 }

@@ -22,6 +22,7 @@ tridem_add_test(test_apps_measures SOURCES test_measures.cpp LIBS tridem_app)  #
 tridem_add_test(test_apps_verdicts SOURCES test_verdicts.cpp LIBS tridem_verdicts)
 tridem_add_test(test_apps_verdict_stats SOURCES test_verdict_stats.cpp LIBS tridem_verdicts)
 tridem_add_test(test_apps_statements SOURCES test_statements.cpp LIBS tridem_app)
+tridem_add_test(test_apps_estimators SOURCES test_estimators.cpp LIBS tridem_app)
 find_package(MPI COMPONENTS CXX QUIET)
 if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
   target_compile_definitions(test_apps_sweep PRIVATE TRIDEM_HAVE_MPI=1 TRIDEM_MPIEXEC="${MPIEXEC_EXECUTABLE}")

@@ -440,6 +440,9 @@ TEST_CASE("statements.md: every statement S1-S35 is a row, its verdict following
       m.zone_width = width + k;
       m.history.present = true;
       m.history.param[tridem::fit::kPs].value = 3 + 0.1 * k;
+      // The study's estimator (robust), which S20, S24, S33 and S34 rest on: the same p/s.
+      EstimatorFit robust{"robust", m.history, 1.0};
+      m.estimates.push_back(robust);
       e.runs.push_back(m);
     }
     cases.push_back(e);
@@ -484,14 +487,18 @@ TEST_CASE("statements.md: every statement S1-S35 is a row, its verdict following
   const std::string s3_row = with_frames.substr(s3, with_frames.find('\n', s3 + 1) - s3);
   CHECK(s3_row.find("| agrees |") != std::string::npos);
   CHECK(s3_row.find("slip 3.3") == std::string::npos);  // 132,000 x 2.5e-5
-  // A history fit known not to have converged gives no determined p/s; unknown keeps it.
-  for (CaseMeasures& m : cases[4].runs) m.hist_converged = 0;
+  // A history fit known not to have converged gives no determined p/s; unknown keeps it. The
+  // same for the study's estimator, which S20 rests on.
+  for (CaseMeasures& m : cases[4].runs) {
+    m.hist_converged = 0;
+    m.estimates.front().converged = 0;
+  }
   CHECK(std::isnan(determined_history_ps(cases[4].runs[0])));
   CHECK(determined_history_ps(cases[5].runs[0]) == Approx(3));
   const std::string md2 = statements_markdown(cases);
   const auto s20 = md2.find("\n| S20 | ");
   CHECK(md2.substr(s20, md2.find('\n', s20 + 1) - s20)
-            .find("also `hist_converged`: eps_b 0.01: 0 ± 0 (3)") != std::string::npos);
+            .find("`robust_ps_determined`: eps_b 0.01: n/a") != std::string::npos);
   CHECK(md2.substr(s20, md2.find('\n', s20 + 1) - s20).find("| undetermined |") !=
         std::string::npos);
 

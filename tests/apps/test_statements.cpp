@@ -101,7 +101,7 @@ TEST_CASE("statements: every column a declaration names is a table.csv or frames
     }
     contractional += !d.normal_faults;
   }
-  CHECK(names == 120);        // every check and reported column of S1-S35 and T1-T5 was looked up
+  CHECK(names == 124);        // every check and reported column of S1-S35 and T1-T5 was looked up
   CHECK(contractional == 9);  // S4, S6, S7, S8, S11, S13, S14, S25, S29 (docs/sweep.md)
   const LayeringDecl& l1 = layering_statement();
   CHECK(l1.id == "L1");

@@ -161,9 +161,10 @@ std::vector<StatementDecl> make_statement_table() {
        {}},
       {"S20",
        "ultra-weak cover: fold like trishear with low p/s (~1)",
-       "history-fit p/s (n/a for a packing whose history fit sits on a bound)",
-       {{"hist_ps_determined", Cases::weak, in(0.5, 1.5)}},
-       {"fit_ps", "measured_ps", "front_ps", "hist_converged"}},
+       "p/s of the study's estimator, the noise-floor robust pairs fit (n/a for a packing whose "
+       "fit sits on a bound); the least-squares history fit beside",
+       {{"robust_ps_determined", Cases::weak, in(0.5, 1.5)}},
+       {"hist_ps_determined", "fit_ps", "measured_ps", "front_ps", "robust_ambiguous"}},
       {"S21",
        "strong cover: a narrower zone with steeper surface dips",
        "surface zone width; forelimb mean dip",
@@ -184,9 +185,10 @@ std::vector<StatementDecl> make_statement_table() {
        {}},
       {"S24",
        "strong cover: more rapid fault propagation, p/s ~2-3",
-       "history-fit p/s (n/a for a packing whose history fit sits on a bound)",
-       {{"hist_ps_determined", Cases::strong, in(1.5, 3.5)}},
-       {"fit_ps", "measured_ps", "front_ps", "hist_converged"}},
+       "p/s of the study's estimator, the noise-floor robust pairs fit (n/a for a packing whose "
+       "fit sits on a bound); the least-squares history fit beside",
+       {{"robust_ps_determined", Cases::strong, in(1.5, 3.5)}},
+       {"hist_ps_determined", "fit_ps", "measured_ps", "front_ps", "robust_ambiguous"}},
       {"S25",
        "strong cover: only minor footwall synclines and hanging-wall anticlines",
        "S8's curvature amplitude (footwall - hanging-wall side) / 2",
@@ -244,17 +246,18 @@ std::vector<StatementDecl> make_statement_table() {
        {"front_window_advance", "vel_converged"}},
       {"S33",
        "p/s >= 1 by definition for a rigid basement",
-       "history-fit p/s; front p/s, in every model: p/s >= 1 is a bound, judged consistent "
+       "p/s of the study's estimator (robust); front p/s, in every model: p/s >= 1 is a bound, "
+       "judged consistent "
        "unless a case's mean is shown below 1; the 95 % t intervals say whether the data "
        "constrain p/s below 1 at all",
-       {{"hist_ps_determined", Cases::every, verdicts::at_least(1)},
+       {{"robust_ps_determined", Cases::every, verdicts::at_least(1)},
         {"front_ps", Cases::every, verdicts::at_least(1)}},
-       {"hist_converged"}},
+       {"hist_ps_determined", "hist_converged"}},
       {"S34",
        "p/s is a gross reflection of the strength of the cover",
-       "history-fit p/s",
-       {{"hist_ps_determined", Cases::strengths, kIncreasing}},
-       {"front_ps", "hist_converged"}},
+       "p/s of the study's estimator (robust); the least-squares history fit beside",
+       {{"robust_ps_determined", Cases::strengths, kIncreasing}},
+       {"hist_ps_determined", "front_ps", "robust_ambiguous"}},
       {"S35",
        "the kinematic model reproduces the deeper geometry",
        "history fit, last frame: rms of each bed's discs against the bed's initial height "
