@@ -16,41 +16,22 @@
 #include "io/assembly_cache.hpp"
 #include "io/run_file.hpp"
 #include "io/synthetic_run.hpp"
+#include "simulate_test_util.hpp"
 
 namespace fs = std::filesystem;
 using namespace tridem::app;
 
 namespace {
 
-struct Scratch {
-  fs::path dir =
-      fs::temp_directory_path() / ("tridem_estimators_cli_" + std::to_string(::getpid()));
-  Scratch() { fs::create_directories(dir); }
-  ~Scratch() { fs::remove_all(dir); }
-  [[nodiscard]] std::string path(const std::string& name) const { return (dir / name).string(); }
-};
+using tridem_test::Result;
 
-struct Result {
-  int status;
-  std::string out, err;
-};
-
-Result run_tridem(const std::string& args, const Scratch& s) {
-  const std::string out = s.path("stdout.txt"), err = s.path("stderr.txt");
-  const std::string cmd =
-      std::string("OMP_NUM_THREADS=1 ") + TRIDEM_EXE + " " + args + " >" + out + " 2>" + err;
-  const int raw = std::system(cmd.c_str());
-  auto slurp = [](const std::string& p) {
-    std::ifstream f(p);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-  };
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
+// A file in the test's directory.
+std::string file_in(const tridem_test::TempDir& dir, const std::string& name) {
+  return (dir.path / name).string();
 }
 
 // Every 4th disc of the shipped assembly, p/s 1.5, noise 0.05, nothing carried, as a run file.
-std::string write_synthetic_run(const Scratch& s) {
+std::string write_synthetic_run(const tridem_test::TempDir& s) {
   AssemblyCacheOptions cache;
   cache.quiet = true;
   const tridem::dem::Params params;
@@ -62,7 +43,7 @@ std::string write_synthetic_run(const Scratch& s) {
   run.config = "# synthetic run for tests/apps/test_fit_estimators_cli";
   run.mass = Eigen::VectorXd::Ones(run.radius.size());
   for (auto& [step, f] : run.frames) f.velocity = Eigen::Matrix2Xd::Zero(2, f.position.cols());
-  const std::string path = s.path("run.h5");
+  const std::string path = file_in(s, "run.h5");
   write_run_file(path, run);
   return path;
 }
@@ -71,10 +52,11 @@ std::string write_synthetic_run(const Scratch& s) {
 
 TEST_CASE("tridem fit --observe horizons and --robust huber:noise-floor on a run file",
           "[apps][fit][estimators][cli]") {
-  Scratch s;
+  const tridem_test::TempDir s("estimators-cli");
   const std::string run = write_synthetic_run(s);
 
-  const Result h = run_tridem("fit " + run + " --observe horizons --map 0 --no-store --json", s);
+  const Result h = tridem_test::run_tridem(
+      s.path, "fit " + run + " --observe horizons --map 0 --no-store --json");
   INFO(h.err);
   REQUIRE(h.status == 0);
   const auto hj = nlohmann::json::parse(h.out);
@@ -84,8 +66,8 @@ TEST_CASE("tridem fit --observe horizons and --robust huber:noise-floor on a run
   CHECK(hj["horizons"]["points"] == hj["n_obs"]);
   CHECK(std::abs(hj["ps"].get<double>() - 1.5) < 0.25);
 
-  const Result r = run_tridem(
-      "fit " + run + " --frame all --robust huber:noise-floor --map 0 --no-store --json", s);
+  const Result r = tridem_test::run_tridem(
+      s.path, "fit " + run + " --frame all --robust huber:noise-floor --map 0 --no-store --json");
   INFO(r.err);
   REQUIRE(r.status == 0);
   const auto rj = nlohmann::json::parse(r.out);
@@ -99,12 +81,15 @@ TEST_CASE("tridem fit --observe horizons and --robust huber:noise-floor on a run
   CHECK(std::abs(rj["ps"].get<double>() - 1.5) < 0.02);
 
   // Refusals, exit status 2 with the flag named.
-  const Result several = run_tridem("fit " + run + " --observe horizons --frame all --no-store", s);
+  const Result several =
+      tridem_test::run_tridem(s.path, "fit " + run + " --observe horizons --frame all --no-store");
   CHECK(several.status == 2);
   CHECK(several.err.find("--observe") != std::string::npos);
-  const Result csv = run_tridem("fit --pairs " + s.path("none.csv") + " --observe horizons", s);
+  const Result csv = tridem_test::run_tridem(
+      s.path, "fit --pairs " + file_in(s, "none.csv") + " --observe horizons");
   CHECK(csv.status == 2);
-  const Result bench = run_tridem("fit-benchmark -o " + s.path("missing-dir"), s);
+  const Result bench =
+      tridem_test::run_tridem(s.path, "fit-benchmark -o " + file_in(s, "missing-dir"));
   CHECK(bench.status == 2);
   CHECK(bench.err.find("-o") != std::string::npos);
 }
