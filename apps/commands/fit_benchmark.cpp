@@ -21,6 +21,7 @@
 #include "fit/fit.hpp"
 #include "io/assembly_cache.hpp"
 #include "io/fit_input.hpp"
+#include "study/verdicts/stats.hpp"
 #include "trishear/angles.hpp"
 
 namespace tridem::app {
@@ -189,9 +190,7 @@ std::vector<BenchmarkSummary> summarise(const std::vector<BenchmarkFit>& fits) {
     if (intervals > 0) {
       s.coverage68 = static_cast<double>(covered68) / intervals;
       s.coverage95 = static_cast<double>(covered95) / intervals;
-      std::sort(widths.begin(), widths.end());
-      const std::size_t m = widths.size();
-      s.width95 = m % 2 ? widths[m / 2] : 0.5 * (widths[m / 2 - 1] + widths[m / 2]);
+      s.width95 = verdicts::median_of(widths);
     }
     s.mean_error = sum / s.n;
     s.rms_error = std::sqrt(sum2 / s.n);

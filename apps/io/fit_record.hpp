@@ -6,6 +6,7 @@
 // and reader (io/fit_hdf5.cpp); `tridem fit` writes records, `tridem plot --figure fit|misfit`
 // and the sweep read them. Values are in interface units: angles in degrees, lengths in model
 // units. A new field is one member here plus one row in the table.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -130,6 +131,10 @@ struct FitRecord {
   std::string source;  // not stored: the file (and group) it was read from
 
   [[nodiscard]] double value(fit::Param p) const { return param[p].value; }
+  // Whether the free parameter p sits on a bound (its name is in at_bound).
+  [[nodiscard]] bool on_bound(fit::Param p) const {
+    return std::find(at_bound.begin(), at_bound.end(), fit::param_name(p)) != at_bound.end();
+  }
   [[nodiscard]] double sigma(fit::Param p) const { return param[p].sigma; }
 };
 

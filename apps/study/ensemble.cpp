@@ -266,9 +266,7 @@ std::vector<C> make_table_columns() {
       c.push_back(real(prefix + "_ps_determined", [name](const M& m) -> double {
         const EstimatorFit* f = m.estimate(name);
         if (!f || !f->fit.present || f->converged == 0.0) return NAN;
-        const auto& bound = f->fit.at_bound;
-        return std::find(bound.begin(), bound.end(), "ps") != bound.end() ? NAN
-                                                                          : f->fit.value(fit::kPs);
+        return f->fit.on_bound(fit::kPs) ? NAN : f->fit.value(fit::kPs);
       }));
     for (std::size_t end : {0u, 1u})
       c.push_back(

@@ -68,19 +68,14 @@ EstimatorSummary summarise(const CaseEnsemble& c, const std::string& estimator) 
     rms.push_back(e->fit.rms);
     if (e->fit.ambiguous) ++s.ambiguous;
     if (landscape_below(e->fit) == 1.0) ++s.landscape_below;
-    if (std::find(e->fit.at_bound.begin(), e->fit.at_bound.end(), "ps") != e->fit.at_bound.end())
-      ++s.on_bound;
+    if (e->fit.on_bound(fit::kPs)) ++s.on_bound;
     const auto& b = e->fit.bootstrap;
     if (b.resamples > 0) widths.push_back(end_of(b.ps.ci95, 1) - end_of(b.ps.ci95, 0));
   }
   s.ps = verdicts::stats_of(ps);
   s.ci95 = verdicts::t_interval(s.ps, 0.95);
   s.rms = verdicts::stats_of(rms).mean;
-  if (!widths.empty()) {
-    std::sort(widths.begin(), widths.end());
-    const std::size_t n = widths.size();
-    s.bootstrap_width95 = n % 2 ? widths[n / 2] : 0.5 * (widths[n / 2 - 1] + widths[n / 2]);
-  }
+  s.bootstrap_width95 = verdicts::median_of(widths);
   return s;
 }
 
@@ -182,8 +177,7 @@ std::string estimator_runs_csv(const std::vector<CaseEnsemble>& cases) {
         for (long step : f.frames) frames += (frames.empty() ? "" : " ") + std::to_string(step);
         for (double share : f.bootstrap.basin_fraction)
           basins += (basins.empty() ? "" : "/") + fmt::fixed(share, 3);
-        const bool on_bound =
-            std::find(f.at_bound.begin(), f.at_bound.end(), "ps") != f.at_bound.end();
+        const bool on_bound = f.on_bound(fit::kPs);
         out << csv_field(c.name) << ',' << m.packing << ',' << m.seed << ',' << e.estimator << ','
             << csv_field(frames) << ',' << f.n_obs << ',' << num(f.value(fit::kPs)) << ','
             << num(f.value(fit::kApex)) << ',' << num(f.value(fit::kSlip)) << ',' << num(f.rms)

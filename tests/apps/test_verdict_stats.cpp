@@ -158,3 +158,10 @@ TEST_CASE(
   CHECK(t.p_increasing == Approx(normal_cdf(-1.5 / std::sqrt(66.0 / 72.0))).epsilon(1e-12));
   CHECK(std::isnan(jonckheere_terpstra({{1, NAN}}).p_increasing));
 }
+
+TEST_CASE("verdicts: the median of the finite values, the middle pair's mean of an even count",
+          "[apps][verdicts][stats]") {
+  CHECK(tridem::verdicts::median_of({3.0, 1.0, NAN, 2.0}) == 2.0);
+  CHECK(tridem::verdicts::median_of({4.0, 1.0, 3.0, 2.0}) == 2.5);
+  CHECK(std::isnan(tridem::verdicts::median_of({NAN})));
+}

@@ -1,5 +1,7 @@
 #include "study/verdicts/stats.hpp"
 
+#include <algorithm>
+
 namespace tridem::verdicts {
 
 Stats stats_of(std::span<const double> values) {
@@ -20,6 +22,14 @@ Stats stats_of(std::span<const double> values) {
 double standard_error(const Stats& s) {
   if (s.n < 2 || !std::isfinite(s.sd)) return NAN;
   return s.sd / std::sqrt(static_cast<double>(s.n));
+}
+
+double median_of(std::vector<double> values) {
+  std::erase_if(values, [](double v) { return !std::isfinite(v); });
+  if (values.empty()) return NAN;
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
 }  // namespace tridem::verdicts

@@ -18,6 +18,10 @@ struct Stats {
 // sd / sqrt(n); NaN without scatter (n < 2 or a non-finite sd).
 [[nodiscard]] double standard_error(const Stats& s);
 
+// The median of the finite values (the mean of the two middle ones of an even count); NaN
+// without one.
+[[nodiscard]] double median_of(std::vector<double> values);
+
 struct Interval {
   double lo = NAN, hi = NAN;
 };
