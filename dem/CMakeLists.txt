@@ -2,6 +2,7 @@
 # (docs/dem.md): the force law is the header dem/force_law.hpp.
 add_library(tridem_dem STATIC
   src/params.cpp
+  src/resolution.cpp
   src/assembly.cpp
   src/setup.cpp
   src/basement.cpp

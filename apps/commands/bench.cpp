@@ -120,7 +120,10 @@ void run_bench(CLI::App& cmd, BenchOptions& o) {
     throw input_error("--threads", o.input.params.threads, "must be > 0");
   check_param_input(o.input);
   resolve_layers(cmd, o.input, o.layers);
-  dem::Params p = o.input.params;
+  // --steps and the model are given at resolution 1, like simulate's (docs/dem.md "Resolution").
+  dem::Params standard = o.input.params;
+  standard.resolution = 1.0;
+  dem::Params p = refined_params(standard, o.input.params.resolution);
   if (o.repeats <= 0) throw input_error("--repeats", o.repeats, "must be > 0");
   if (o.compaction_steps < 0) throw input_error("--compaction", o.compaction_steps, "must be >= 0");
   if (o.tile < 1 || o.tile > 1024) throw input_error("--tile", o.tile, "must be in [1, 1024]");

@@ -9,6 +9,7 @@
 
 #include "common/errors.hpp"
 #include "common/format.hpp"
+#include "dem/resolution.hpp"
 
 namespace tridem::app {
 
@@ -91,7 +92,7 @@ std::pair<long, long> parse_window(const std::string& text) {
 template <class Spec>
 std::string toml_value(const Spec& spec, const ParamInput& in) {
   using T = FieldType<Spec>;
-  const T& v = in.params.*spec.member;
+  const T& v = (in.as_given ? *in.as_given : in.params).*spec.member;
   std::ostringstream t;
   if constexpr (std::is_same_v<T, bool>) {
     t << (v ? "true" : "false");
@@ -243,7 +244,24 @@ void resolve_schedule(ParamInput& in) {
       if (w.second <= p.steps) windows.push_back(w);
   }
   p.displacement_windows = windows;
+  if (p.resolution == 1.0 || in.as_given) {
+    validate_params(p);
+    return;
+  }
+  dem::Params standard = p;  // the model as given, checked at k = 1 (its dt, its slip per step)
+  standard.resolution = 1.0;
+  validate_params(standard);
+  in.as_given = p;
+  p = refined_params(standard, in.as_given->resolution);
   validate_params(p);
+}
+
+dem::Params refined_params(const dem::Params& standard, double k) {
+  try {
+    return dem::refined(standard, k);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("--" + std::string(e.what()) + " [dem::refined]");
+  }
 }
 
 void validate_params(const dem::Params& p) {
@@ -263,13 +281,15 @@ void validate_params(const dem::Params& p) {
 
 std::string params_toml(const ParamInput& in, bool physics_only) {
   std::string t;
+  const dem::Params& shown = in.as_given ? *in.as_given : in.params;
   dem::for_each_param([&](const auto& spec) {
     if (spec.key.empty() || (physics_only && spec.effect == dem::Effect::none)) return;
-    if (!dem::listed(in.params, spec.field)) return;  // growth keys in growth runs only
+    // growth keys in growth runs only, resolution in refined runs only
+    if (!dem::listed(shown, spec.field)) return;
     // A reverse run lists no sense, so that its resolved config and config hash are those of the
     // runs made before the sense existed (the default, like theirs, is reverse).
     if constexpr (std::is_same_v<FieldType<decltype(spec)>, dem::Sense>) {
-      if (in.params.*spec.member == dem::Sense::reverse) return;
+      if (shown.*spec.member == dem::Sense::reverse) return;
     }
     t += std::string(spec.key) + " = " + toml_value(spec, in) + '\n';
   });
@@ -280,7 +300,7 @@ std::string assembly_key_text(const dem::Params& p) {
   std::vector<std::pair<int, std::string>> entries;
   dem::for_each_param([&](const auto& spec) {
     if constexpr (std::is_arithmetic_v<FieldType<decltype(spec)>>) {
-      if (spec.assembly_key == 0) return;
+      if (spec.assembly_key == 0 || !dem::listed(p, spec.field)) return;
       // Named by the key with '_' (the field where there is no key).
       std::string name(spec.key.empty() ? spec.field : spec.key);
       std::replace(name.begin(), name.end(), '-', '_');

@@ -5,6 +5,7 @@
 // ("a_b" or "none") until resolved.
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -25,6 +26,10 @@ struct ParamInput {
   std::vector<std::string> windows;       // --windows text
   bool frames_given = false;              // false: paper frames clipped to --steps
   bool windows_given = false;             // false: paper windows clipped to --steps
+  // The model as given at resolution 1 plus its `resolution` k, once resolve_schedule has refined
+  // `params` (dem::refined, k != 1): what the resolved config lists, so that it reads back to the
+  // same run.
+  std::optional<dem::Params> as_given;
 };
 
 // One flag per keyed table row, its default the value in `input` (call before parsing). With
@@ -40,8 +45,13 @@ std::string param_help(std::string_view key);
 void check_param_input(ParamInput& input);
 
 // Frames and windows: given ones checked against --steps, defaults clipped to it, the last step
-// always a frame; then dem::Params::validate. Throws InputError naming flag and field.
+// always a frame; then dem::Params::validate; then, for --resolution k != 1, the model refined
+// (dem::refined: particles, steps, frames, dt, ... scaled; `as_given` keeps the model as given).
+// Throws InputError naming flag and field.
 void resolve_schedule(ParamInput& input);
+
+// dem::refined(params, k) with its message turned into the flag's ("--resolution = ...").
+dem::Params refined_params(const dem::Params& standard, double k);
 
 // dem::Params::validate with the message's field turned into the flag:
 // "--dip = 95: must lie in (0, 90) degrees [dem::Params::fault_dip_deg]".

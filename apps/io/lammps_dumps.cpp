@@ -210,8 +210,8 @@ RunData import_lammps_run(const fs::path& dir) {
     const dem::SurfaceProfile full = dem::surface_profile(f.position, run.radius, run.width);
     SurfaceSample s;
     for (std::size_t k = 0; k < full.x.size(); ++k)
-      if (full.x[k] >= f.slip * c + 2 * dem::kMaxRadius &&
-          full.x[k] <= run.width - 2 * dem::kMaxRadius) {
+      if (full.x[k] >= f.slip * c + 2 * run.radius.maxCoeff() &&
+          full.x[k] <= run.width - 2 * run.radius.maxCoeff()) {
         s.x.push_back(full.x[k]);
         s.y.push_back(full.y[k]);
       }

@@ -53,9 +53,10 @@ GrowthObservations growth_observations(const RunData& run, long step, const std:
   const int beds = static_cast<int>(run.bed_deposited_step.size());
   const std::vector<dem::SurfaceProfile> tops =
       dem::bed_tops(f.position, run.radius, run.bed, beds, run.width);
+  const double diameter = 2 * run.radius.maxCoeff();  // the largest disc's, at any resolution
   const double left =
-      f.slip * std::cos(trishear::radians_from_degrees(run.fault_dip_deg)) + 2 * dem::kMaxRadius;
-  const double right = run.width - 2 * dem::kMaxRadius;
+      f.slip * std::cos(trishear::radians_from_degrees(run.fault_dip_deg)) + diameter;
+  const double right = run.width - diameter;
   for (int bed = 0; bed < beds; ++bed) {
     const long deposited = static_cast<long>(run.bed_deposited_step[static_cast<std::size_t>(bed)]);
     if (deposited < 0 || deposited > step) continue;

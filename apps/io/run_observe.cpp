@@ -41,7 +41,7 @@ Horizons run_horizons(const RunData& run, long step, const std::string& field) {
   const RunFrame& f = frame_at(run, step, field);
   const int beds = pre_growth_beds(run);
   if (beds < 1) throw input_error(field, "horizons", "the run file has no marker beds");
-  const double margin = 2 * dem::kMaxRadius;  // one disc diameter
+  const double margin = 2 * run.radius.maxCoeff();  // one disc diameter (any resolution)
   const double right = run.width - margin;
   // The left wall moves with the hanging wall: by slip cos(dip) at the frame (io/run_growth.cpp).
   const double left = f.slip * std::cos(trishear::radians_from_degrees(run.fault_dip_deg)) + margin;

@@ -52,16 +52,16 @@ long settle_until_rest(Simulation& sim, double v_tol, long max_steps) {
 
 Assembly random_placement(const Params& p, double width, double height, int count) {
   if (count <= 0) throw std::invalid_argument("count = " + std::to_string(count) + ": must be > 0");
-  if (!(width > 2 * kMaxRadius) || !(height > 2 * kMaxRadius))
+  if (!(width > 2 * p.max_radius()) || !(height > 2 * p.max_radius()))
     throw std::invalid_argument("placement box = " + std::to_string(width) + " x " +
                                 std::to_string(height) + ": must exceed one disc diameter");
   Rng rng(p.seed);
   // Equal numbers of the four sizes, in random order (Fisher-Yates).
   std::vector<double> radius(count);
-  for (int i = 0; i < count; ++i) radius[i] = kRadii[i % 4];
+  for (int i = 0; i < count; ++i) radius[i] = p.disc_radius(i % 4);
   for (int i = count - 1; i > 0; --i) std::swap(radius[i], radius[rng.below(i + 1)]);
 
-  const double cell = 2.0 * kMaxRadius;
+  const double cell = 2.0 * p.max_radius();
   const int nx = static_cast<int>(width / cell) + 1;
   std::vector<std::vector<int>> grid;
   int ny = static_cast<int>(height / cell) + 1;
@@ -112,14 +112,16 @@ namespace {
 Assembly deposit(const Params& p, double width, AssemblyStats* stats) {
   const int n = p.particles;
   const int extra = n + std::max(8, n / 15);  // deposit a little more, then trim
-  const double loose_height = extra * mean_disc_area() / (0.45 * width);
+  const double loose_height = extra * p.mean_disc_area() / (0.45 * width);
   Assembly loose = random_placement(p, width, loose_height, extra);
 
   const SetupOptions bare{false, false, true};
   // 1. Deposit under a stronger gravity with light damping (fast), until at rest.
   Simulation settle(deposition_params(p, p.settle_gravity, p.settle_viscosity), loose, bare);
+  // The rest criteria are speeds in length/time and the step budgets physical times, both held at
+  // any resolution (kMaxRadius, not the refined radius; dt scales as 1/k, so steps as k).
   const double v_settle = 1e-3 * std::sqrt(std::max(p.settle_gravity, 1e-12) * kMaxRadius);
-  const long settle_steps = settle_until_rest(settle, v_settle, 400000);
+  const long settle_steps = settle_until_rest(settle, v_settle, std::lround(400000 * p.resolution));
 
   // 2. Trim: keep the n lowest disc centres (ties by id), in their original order. One common
   // cut keeps the top flat; the sizes, drawn in equal numbers, stay equal to within a few %.
@@ -145,7 +147,7 @@ Assembly deposit(const Params& p, double width, AssemblyStats* stats) {
                    trimmed, bare);
   const double v_relax =
       1e-2 * std::sqrt(std::max(p.gravity, p.settle_gravity * 1e-2) * kMaxRadius);
-  const long relax_steps = settle_until_rest(relax, v_relax, 30000);
+  const long relax_steps = settle_until_rest(relax, v_relax, std::lround(30000 * p.resolution));
 
   Assembly out;
   out.position = relax.positions();
@@ -198,10 +200,10 @@ Assembly build_assembly(const Params& p) {
 Assembly build_assembly(const Params& p, AssemblyStats* stats) {
   p.validate();
   // Width from the count: n discs of mean area A fill width * thickness at packing fraction phi.
-  const double min_width = kMinCoverWidth;
+  const double min_width = p.min_cover_width();
   const double first_width =
-      std::max(min_width,
-               p.particles * mean_disc_area() / (p.packing_fraction_estimate * p.cover_thickness));
+      std::max(min_width, p.particles * p.mean_disc_area() /
+                              (p.packing_fraction_estimate * p.cover_thickness));
   if (stats) *stats = AssemblyStats{};
   const Assembly first = deposit(p, first_width, stats);
   // The packing fraction depends on the run's gravity (the contacts' overlap under the

@@ -40,7 +40,8 @@ long first_event_after(const Params& p, long step, bool bonding) {
 }
 
 // Grid of the deposition: columns 2 r_max + kGap apart, discs stacked kGap apart in a column,
-// each moved by up to kJitter in x and y (kGap >= 2 kJitter: new discs never overlap).
+// each moved by up to kJitter in x and y (kGap >= 2 kJitter: new discs never overlap); both at
+// k = 1, divided by the resolution k like the radii.
 constexpr double kGap = 0.2, kJitter = 0.1;
 
 // The event's random numbers from the assembly seed and the event index only (thread counts and
@@ -53,7 +54,7 @@ struct EventRandom {
     rng.seed(seq);
   }
   double uniform() { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-  double jitter() { return kJitter * (2.0 * uniform() - 1.0); }
+  double jitter(double resolution) { return kJitter / resolution * (2.0 * uniform() - 1.0); }
 };
 
 // The initial cover level: the median height of the pre-growth discs' envelope at set-up.
@@ -108,16 +109,16 @@ void append_discs(Simulation::State& s, const std::vector<double>& r,
 void deposit(Simulation::State& s, long k) {
   const Params& p = s.p;
   const double level = initial_level(s) + static_cast<double>(k) * p.growth_layer;
-  const double w = 2.0 * kMaxRadius + kGap;
+  const double r_max = p.max_radius(), jitter = kJitter / p.resolution;
+  const double w = 2.0 * r_max + kGap / p.resolution;
   Segment seg[kWallSegments];
   const int nseg = wall_segments(s.geo, slip_at(s, s.step), wall_height(s), seg);
-  const double left = seg[nseg - 2].a.x() + kMaxRadius + kJitter,
-               right = s.geo.width - kMaxRadius - kJitter;
+  const double left = seg[nseg - 2].a.x() + r_max + jitter, right = s.geo.width - r_max - jitter;
   const int columns = std::max(0, static_cast<int>(std::floor((right - left) / w)) + 1);
   std::vector<double> top(columns, s.geo.basement_top_y), reach(columns, s.geo.basement_top_y);
   for (int i = 0; i < s.n; ++i) {
     const double xi = s.x(0, i), ti = s.x(1, i) + s.r[i];
-    const double span = s.r[i] + kMaxRadius + kJitter;  // columns whose discs it could touch
+    const double span = s.r[i] + r_max + jitter;  // columns whose discs it could touch
     // clamped before the conversion: a disc thrown far out (a blow-up on its way to overflow)
     // would be beyond the int range; the same first column for every other
     for (int c =
@@ -130,11 +131,11 @@ void deposit(Simulation::State& s, long k) {
   std::vector<double> cumulative(columns + 1, 0.0);
   for (int c = 0; c < columns; ++c)
     cumulative[c + 1] = cumulative[c] + std::max(0.0, level - top[c]) * w;
-  const double wanted = p.packing_fraction_estimate * cumulative[columns] / mean_disc_area();
+  const double wanted = p.packing_fraction_estimate * cumulative[columns] / p.mean_disc_area();
   const int m = 4 * static_cast<int>(std::lround(wanted / 4));
   EventRandom rnd(p.seed, k);
   std::vector<double> radii;
-  for (int q = 0; q < m; ++q) radii.push_back(kRadii[q % 4]);
+  for (int q = 0; q < m; ++q) radii.push_back(p.disc_radius(q % 4));
   for (int q = m - 1; q > 0; --q)
     std::swap(radii[q], radii[static_cast<int>(rnd.uniform() * (q + 1))]);  // Fisher-Yates
   std::vector<Eigen::Vector2d> at;
@@ -143,8 +144,8 @@ void deposit(Simulation::State& s, long k) {
       return static_cast<int>(std::lround(m * cumulative[cc] / cumulative[columns]));
     };
     for (int q = 0, count = share(c + 1) - share(c); q < count; ++q) {
-      const double y = reach[c] + kMaxRadius + kJitter + q * w;
-      at.emplace_back(left + c * w + rnd.jitter(), y + rnd.jitter());
+      const double y = reach[c] + r_max + jitter + q * w;
+      at.emplace_back(left + c * w + rnd.jitter(p.resolution), y + rnd.jitter(p.resolution));
     }
   }
   s.growth_beds.push_back({p.beds + static_cast<int>(k) - 1, s.step, slip_at(s, s.step), level, m});
@@ -165,7 +166,7 @@ void bond_event(Simulation::State& s, long k) {
   const long deposited = growth_event_step(p, k);
   const auto deposited_at = [&](int i) { return s.deposited_step[s.orig[i]]; };
   const auto is_new = [&](int i) { return deposited_at(i) == deposited; };
-  const double reach = 2.0 * kMaxRadius * (1.0 + p.bond_gap);
+  const double reach = 2.0 * p.max_radius() * (1.0 + p.bond_gap);
   const CellGrid g = make_grid(s.x, reach);
   const CellBins bins = bin_discs(g, s.x);
   std::vector<std::pair<int, int>> pairs;  // original ids, i < j

@@ -87,7 +87,7 @@ void permute(Eigen::VectorXd& m, const std::vector<int>& new_to_old) {
 // this one is a function of the state only (the counts come from the last build, which a
 // checkpoint's list restores), so a resumed run renumbers as the uninterrupted one.
 void renumber(Simulation::State& s) {
-  const CellGrid g = make_grid(s.x, 2.0 * kMaxRadius + s.p.skin);
+  const CellGrid g = make_grid(s.x, 2.0 * s.p.max_radius() + s.p.skin);
   const CellBins bins = bin_discs(g, s.x);
   std::vector<int> new_to_old = bins.members;
   for (int cx = 0; cx < g.nx; ++cx)  // a column's discs are one run of the cell order
@@ -162,7 +162,7 @@ void build_list(Simulation::State& s) {
   for (int b = 0; b < nb; ++b)
     add_pair(s.cur[s.bi[b]], s.cur[s.bj[b]], s.bbreak[b] < 0 ? s.brest[b] : -s.brest[b], b);
 
-  const CellGrid g = make_grid(s.xref, 2.0 * kMaxRadius + skin);
+  const CellGrid g = make_grid(s.xref, 2.0 * s.p.max_radius() + skin);
   const CellBins bins = bin_discs(g, s.xref);
   const double* xr = s.xref.data();
   const double* rad = s.r.data();

@@ -43,8 +43,8 @@ SurfaceProfile surface_profile(const Simulation& sim, double dx) {
   // Next to a side wall the top is ill-defined (the left wall moves right with the hanging wall
   // and uncovers bins spanned only by deeper discs): drop bins within one disc diameter.
   const Geometry& g = sim.geometry();
-  const double left = sim.slip() * std::cos(g.fault_dip_rad) + 2 * kMaxRadius;
-  const double right = g.width - 2 * kMaxRadius;
+  const double left = sim.slip() * std::cos(g.fault_dip_rad) + 2 * sim.params().max_radius();
+  const double right = g.width - 2 * sim.params().max_radius();
   SurfaceProfile out;
   for (std::size_t k = 0; k < full.x.size(); ++k)
     if (full.x[k] >= left && full.x[k] <= right) {

@@ -72,13 +72,25 @@ double Params::disc_mass(double r) const {
 }
 
 double Params::min_mass() const {
-  return disc_mass(kRadii[0]);
+  return disc_mass(disc_radius(0));
 }
 
-double mean_disc_area() {
+double Params::disc_radius(int size_class) const {
+  return kRadii[size_class] / resolution;
+}
+
+double Params::max_radius() const {
+  return kMaxRadius / resolution;
+}
+
+double Params::mean_disc_area() const {
   double s = 0;
-  for (double r : kRadii) s += r * r;
+  for (int c = 0; c < 4; ++c) s += disc_radius(c) * disc_radius(c);
   return std::numbers::pi * s / 4.0;
+}
+
+double Params::min_cover_width() const {
+  return 8.0 * max_radius();
 }
 
 double Params::stiffest_spring_constant() const {
@@ -111,10 +123,11 @@ void check_stable_dt(const Params& p) {
 // the 25 % allowed: 49 % (g = 1, H = 10) settles into a heap with discs thrown 1,000 units away,
 // 490 % (g = 10) does not settle in minutes.
 void check_gravity_load(const Params& p) {
-  const double mean_area = mean_disc_area();
-  // n discs of mean area A fill the narrowest cover (kMinCoverWidth = 8 r_max) at packing fraction
-  // phi to a thickness of at most n A / (phi 8 r_max).
-  const double thickest = p.particles * mean_area / (p.packing_fraction_estimate * kMinCoverWidth);
+  const double mean_area = p.mean_disc_area();
+  // n discs of mean area A fill the narrowest cover (8 r_max) at packing fraction phi to a
+  // thickness of at most n A / (phi 8 r_max).
+  const double thickest =
+      p.particles * mean_area / (p.packing_fraction_estimate * p.min_cover_width());
   if (!(p.cover_thickness <= thickest)) {
     std::ostringstream rule;
     rule.precision(4);

@@ -65,7 +65,7 @@ void weld_and_mark_beds(Simulation::State& s, double width) {
 void bond_neighbours(Simulation::State& s) {
   const Params& p = s.p;
   const int n = s.n;
-  const double reach = 2.0 * kMaxRadius * (1.0 + p.bond_gap);
+  const double reach = 2.0 * p.max_radius() * (1.0 + p.bond_gap);
   const CellGrid g = make_grid(s.x, reach);
   const CellBins bins = bin_discs(g, s.x);
   std::vector<int> nbonds(n, 0);

@@ -76,6 +76,9 @@ struct Params {
   double settle_gravity = 0.05;   // gravity while the assembly is deposited [length/time^2]
   double settle_viscosity = 0.5;  // mass-proportional damping while depositing [1/time]
   double packing_fraction_estimate = 0.835;  // used to choose the width from the particle count
+  // Disc refinement k: the radii are kRadii / k [-]. Set by dem::refined() (resolution.hpp), which
+  // scales the other numerical parameters so that the continuum material stays the same.
+  double resolution = 1.0;
 
   // ---- force law, paper eq. 1 and 3 ---------------------------------------------------------
   double spring_constant = 20.0;  // K [mass/time^2]
@@ -135,8 +138,15 @@ struct Params {
 
   // Mass of a disc of radius r: density pi r^2, or 1 with unit_mass [mass].
   double disc_mass(double r) const;
-  // Mass of the lightest possible disc (r = 0.5) [mass].
+  // Mass of the lightest possible disc (r = 0.5 / resolution) [mass].
   double min_mass() const;
+  // Radius of size class c (0..3): kRadii[c] / resolution [length].
+  double disc_radius(int size_class) const;
+  double max_radius() const;  // kMaxRadius / resolution [length]
+  // Mean area of the four radii drawn in equal numbers, pi sum r^2 / 4 [length^2].
+  double mean_disc_area() const;
+  // The narrowest cover a deposition makes: 8 r_max wide [length] (dem/src/assembly.cpp).
+  double min_cover_width() const;
   // Critical Verlet step 2/omega_max, omega_max = sqrt(z K / m_min), for coordination z and the
   // stiffest K (spring_constant, or the stiffest layer's) [time].
   double critical_dt(int max_coordination) const;
@@ -146,11 +156,7 @@ struct Params {
 
 // Radii of the four disc sizes (paper, section 2.1) [length].
 inline constexpr double kRadii[4] = {0.5, 0.7, 0.9, 1.0};
-// Mean area of the four radii drawn in equal numbers, pi sum r^2 / 4 [length^2].
-double mean_disc_area();
 inline constexpr double kMaxRadius = 1.0;
-// The narrowest cover a deposition makes: 8 r_max wide [length] (dem/src/assembly.cpp).
-inline constexpr double kMinCoverWidth = 8.0 * kMaxRadius;
 // Coordination assumed by Params::validate() before an assembly exists (dense 2D packing).
 inline constexpr int kAssumedMaxCoordination = 7;
 
@@ -271,6 +277,11 @@ inline constexpr std::tuple kParamTable{
     param(&Params::packing_fraction_estimate, "packing_fraction_estimate", "", "",
           within('(', 0.3, 0.95, ')'), Effect::trajectory, 10,
           "packing fraction that chooses the width from the particle count"),
+    param(&Params::resolution, "resolution", "resolution", "", within('[', 1, 8, ']'),
+          Effect::trajectory, 12,
+          "disc refinement k: radii divided by k in the same geometry, every other parameter "
+          "scaled so that the material stays the same (docs/dem.md \"Resolution\"); the other "
+          "keys are given at k = 1"),
     param(&Params::breaking_strain, "breaking_strain", "breaking-strain", "", positive(),
           Effect::trajectory, 0, "bond breaking strain eps_b (paper eq. 1)"),
     param(&Params::viscosity, "viscosity", "viscosity", "mass/time", non_negative(),
@@ -352,8 +363,11 @@ inline double growth_bond_strain(const Params& p) {
 }
 // Whether a table row is listed (resolved config, config hash, fingerprint) for these Params: the
 // growth rows only in a growth run, so that runs without growth keep the hashes and checkpoints
-// of the runs made before growth existed.
+// of the runs made before growth existed;
+// `resolution` only when refined (k != 1), so the standard model keeps its hashes and cached
+// assemblies.
 inline bool listed(const Params& p, std::string_view field) {
+  if (field == "resolution") return p.resolution != 1.0;
   return grows(p) || !field.starts_with("growth_");
 }
 
