@@ -149,6 +149,7 @@ std::vector<Case> expand(const StudySpec& spec) {
       c.settings = spec.fixed;
       for (const auto& [k, v] : c.axes) c.settings[k] = v;
       c.name = case_name(c.axes);
+      c.packings = product.packings;
       if (seen.insert(c.settings).second) {
         const auto [it, fresh] = by_name.emplace(c.name, c.settings);
         if (!fresh && it->second != c.settings)
@@ -247,6 +248,14 @@ StudySpec read_study_file(const std::filesystem::path& path) {
     Product product{name, {}};
     for (const auto& [axis_key, axis_value] : entries_in_file_order(*section)) {
       const std::string field = "[" + name + "] " + std::string(axis_key->str());
+      if (axis_key->str() == "packings") {
+        const auto n = axis_value->value<std::int64_t>();
+        if (!axis_value->is_integer() || !n || *n < 1)
+          throw toml_error(axis_value->source(), field, toml_text(*axis_value),
+                           "must be an integer >= 1");
+        product.packings = static_cast<int>(*n);
+        continue;
+      }
       check_study_key(*axis_key, "[" + name + "] key");
       if (axis_value->is_table() || axis_value->is_array_of_tables())
         throw toml_error(axis_key->source(), field, "a table",
@@ -273,7 +282,10 @@ StudySpec build_study(const StudyRequest& request) {
   StudySpec spec;
   if (!request.study_file.empty()) spec = read_study_file(request.study_file);
   if (request.packings < 0) throw input_error("--packings", request.packings, "must be >= 1");
-  if (request.packings > 0) spec.packings = request.packings;
+  if (request.packings > 0) {  // the command line's count, for every section
+    spec.packings = request.packings;
+    for (Product& p : spec.products) p.packings = 0;
+  }
 
   Product cli;
   auto add_axis = [&](const std::string& key, const std::string& list, const std::string& field) {
@@ -416,7 +428,7 @@ std::vector<Case> packing_runs(const std::vector<Case>& cases, int packings) {
   std::vector<Case> runs;
   for (const Case& c : cases) {
     const std::uint64_t seed = resolve_case(c).input.params.seed;
-    for (int k = 1; k <= packings; ++k) {
+    for (int k = 1; k <= (c.packings > 0 ? c.packings : packings); ++k) {
       Case run = c;
       run.name = packing_run_name(c.name, k);
       if (k > 1) run.settings["seed"] = std::to_string(seed + static_cast<std::uint64_t>(k - 1));

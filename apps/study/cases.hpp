@@ -18,6 +18,7 @@ struct Axis {
 struct Product {
   std::string name;  // study-file section name ("" for the command line)
   std::vector<Axis> axes;
+  int packings = 0;  // the section's `packings`; 0: the study's
 };
 
 struct StudySpec {
@@ -30,6 +31,7 @@ struct Case {
   std::string name;                         // directory name, e.g. "breaking_strain=0.05,dip=45"
   std::map<std::string, std::string> axes;  // the swept keys of this case -> value text
   std::map<std::string, std::string> settings;  // every key set for the case (axes + fixed)
+  int packings = 0;  // its product's packings; 0: the study's
 };
 
 // Canonical TOML value text of a value typed by a user: numbers in shortest round-trip form
@@ -56,7 +58,8 @@ std::string case_config_toml(const Case& c);
 
 // Reads a study file (TOML, docs/sweep.md): top-level keys are fixed settings, except
 // `packings` (the number of packings per case, an integer >= 1); every [section] is one product
-// whose keys are axes (a scalar or an array of values), in file order. Throws InputError naming
+// whose keys are axes (a scalar or an array of values), in file order, except its own `packings`
+// (the number for its cases; a case in two sections takes the first's). Throws InputError naming
 // file, line and column (syntax, duplicate key, nested table, bad key).
 StudySpec read_study_file(const std::filesystem::path& path);
 

@@ -109,7 +109,8 @@ std::vector<CaseRuns> case_runs(const std::vector<Case>& cases, int packings) {
   std::vector<CaseRuns> out;
   for (const Case& c : cases) {
     CaseRuns r{c.name, {}};
-    for (int k = 1; k <= packings; ++k) r.runs.push_back(packing_run_name(c.name, k));
+    for (int k = 1; k <= (c.packings > 0 ? c.packings : packings); ++k)
+      r.runs.push_back(packing_run_name(c.name, k));
     out.push_back(std::move(r));
   }
   return out;
