@@ -20,6 +20,7 @@ add_library(tridem_dem STATIC
   src/measures/fault.cpp
   src/measures/velocity.cpp
   src/measures/compaction.cpp
+  src/measures/voids.cpp
 )
 target_include_directories(tridem_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tridem_dem PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)

@@ -6,6 +6,8 @@ tridem_add_test(test_dem
 tridem_add_test(test_dem_measures SOURCES test_measures.cpp LIBS tridem_dem)
 tridem_add_test(test_dem_bed_measures SOURCES test_bed_measures.cpp LIBS tridem_dem)
 tridem_add_test(test_dem_zone_measures SOURCES test_zone_measures.cpp LIBS tridem_dem)
+# Cavities, overhangs and scarps (dem::surface_voids) on assemblies with known answers.
+tridem_add_test(test_dem_void_measures SOURCES test_void_measures.cpp LIBS tridem_dem)
 # Normal faults (Params::sense): kinematics of the dropped hanging wall, checkpoints.
 tridem_add_test(test_dem_normal SOURCES test_normal_fault.cpp LIBS tridem_dem)
 # Growth strata (dem/growth.hpp): deposition, tags, determinism across threads and checkpoints.

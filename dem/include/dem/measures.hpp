@@ -97,6 +97,16 @@ struct MeasureOptions {
   // while no step rises by more than this fraction of the slip increment (the cell-mean noise of
   // 2 x 2 cells holding ~2 discs each).
   double monotonic_tolerance = 0.1;
+  // Cavities, overhangs and scarps (surface_voids): vertical lines every void_column_fraction x
+  // the smallest radius (much finer than any grain); a void counts as a cavity where an empty disc
+  // of overhang_clearance x the largest radius fits in it, centred on the line; lines within
+  // void_wall_margin x the largest radius of a side wall are left out; the scarp is the steepest
+  // chord over scarp_window length units (6 units = 1.5 km). Grain-relative settings, so the
+  // measures follow the discs when they are refined; the scarp window is geometry.
+  double void_column_fraction = 0.1;
+  double overhang_clearance = 1.0;
+  double void_wall_margin = 2.0;
+  double scarp_window = 6.0;  // [length]
 };
 
 // The final surface's undeformed levels (median of the 5-bin-smoothed heights over the
@@ -132,6 +142,54 @@ SurfaceMeasures measure_surface(const SurfaceProfile& final_surface, double widt
 // hinge_right > hinge_left and every input is finite.
 double hanging_wall_fraction(double hinge_left, double hinge_right, const Eigen::Vector2d& corner,
                              double dip_rad, double height);
+
+// ---- cavities, overhangs and scarps (voids.cpp) ------------------------------------------------
+
+// The basement's top at x after a signed slip s (> 0 reverse, < 0 normal): the highest point of
+// the rigid blocks in that vertical line (dem/src/basement.cpp): the hanging-wall top,
+// basement_top_y + s sin(dip), left of the moved tip; the footwall's exposed fault face between the
+// moved tip and the tip of a normal run; the footwall top right of both. In a reverse run the
+// hanging wall's fault face overhangs a wedge of the footwall; that wedge lies below this top.
+double basement_top_at(const Geometry&, double slip, double x);
+
+// Voids of the cover seen along vertical lines (docs/sweep.md "Overhangs and scarps"). Lines at x
+// = x_0 + (j + 1/2) h, h = void_column_fraction r_min (r_min, r_max: the smallest and largest
+// radius of the discs with finite positions), from the left side wall (which moves with the
+// hanging wall: x_0 = min(0, slip cos dip)) to `width`; lines within void_wall_margin r_max of a
+// side wall are left out (there a line grazes the sides of the grains stacked against the wall).
+// On each line, the union of the discs' chords [y - sqrt(r^2 - u^2), y + sqrt(...)] that reach
+// above the basement top (basement_top_at): the cover's top is its highest point, a void is a gap
+// between two of its consecutive chords (so the basement and its hanging-wall block, and the space
+// between them and the lowest disc, are never voids of the cover).
+// - max_void_height: the tallest such gap [length] (0 without one; the pores of a packing give up
+//   to ~3 r_max, where a line passes next to the contact of two grains).
+// - a line is an overhang line where a gap holds a point whose clearance (distance to the nearest
+//   disc, side wall or basement surface) is >= overhang_clearance r_max: a disc of the largest
+//   radius fits there under the cover, so the void is not a pore of the packing (a pore is
+//   bounded by grains in contact and holds no grain as large as its neighbours); the line then
+//   crosses the top surface of the cover more than once. overhang_width = the lines' count x h.
+// - max_void_clearance: the largest clearance of a gap point [length], capped at 2 r_max (the
+//   neighbour search's reach).
+// - scarp: the top heights of the lines, each averaged over the lines within r_max of it (one
+//   grain diameter: the grain roughness; a step's chord is unchanged by it as long as the window is
+//   narrower than the chord), and the steepest chord between two lines scarp_window apart, both
+//   covered and inside the wall margins: scarp_dip_deg = atan(|rise| / scarp_window), scarp_x
+//   the chord's middle, scarp_rise its rise (signed: > 0 rising to the right).
+// NaN (lines 0) without discs or with no line inside the margins; scarp NaN where no chord fits.
+struct SurfaceVoids {
+  double spacing = NAN, grain_radius = NAN;  // h and r_max [length]
+  int lines = 0;                             // lines inside the margins with cover
+  int overhang_lines = 0;
+  double overhang_width = NAN;                           // [length]
+  double max_void_height = NAN;                          // [length]
+  double max_void_x = NAN, max_void_y = NAN;             // the tallest gap's line and middle
+  double max_void_clearance = NAN;                       // [length]
+  double overhang_x_first = NAN, overhang_x_last = NAN;  // the outermost overhang lines
+  double scarp_dip_deg = NAN, scarp_x = NAN, scarp_rise = NAN;
+  [[nodiscard]] bool overhang() const { return overhang_lines > 0; }
+};
+SurfaceVoids surface_voids(const Eigen::Matrix2Xd& pos, const Eigen::VectorXd& radius,
+                           const Geometry&, double slip, const MeasureOptions&);
 
 // ---- marker beds (bed_tops: surface.cpp; the rest: beds.cpp) -----------------------------------
 
