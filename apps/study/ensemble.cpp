@@ -31,6 +31,11 @@ double bed_chord(const CaseMeasures& m, int k) {
   return bed_top(m, k) ? bed_top(m, k)->chord_dip_deg : NAN;
 }
 
+// 1 / 0: the frame has an overhang line; NaN: not measured (no frame, no line inside the walls).
+double overhang_flag(const dem::SurfaceVoids& v) {
+  return v.lines > 0 ? (v.overhang() ? 1.0 : 0.0) : NAN;
+}
+
 double first_finite(const std::vector<double>& v, bool from_end) {
   for (std::size_t k = 0; k < v.size(); ++k) {
     const double x = v[from_end ? v.size() - 1 - k : k];
@@ -163,6 +168,13 @@ std::vector<C> make_table_columns() {
       integer("final_front_bonds", [](const M& m) { return m.final_front_bonds; }),
       real("front_link", [](const M& m) { return m.front_link; }),
       real("front_depth", [](const M& m) { return m.front_depth; }),
+      // Cavities, overhangs and the scarp of the last frame (docs/sweep.md "Overhangs and scarps")
+      integer("overhang", [](const M& m) { return overhang_flag(m.voids); }),
+      real("overhang_width", [](const M& m) { return m.voids.overhang_width; }),
+      real("max_void_height", [](const M& m) { return m.voids.max_void_height; }),
+      real("max_void_clearance", [](const M& m) { return m.voids.max_void_clearance; }),
+      real("scarp_dip_deg", [](const M& m) { return m.voids.scarp_dip_deg; }),
+      real("scarp_x", [](const M& m) { return m.voids.scarp_x; }),
       // ---- measures of the paper's statements (issue 9; docs/sweep.md "Statement measures")
       real("zone_hinge_left", [](const M& m) { return m.zone_hinge_left; }),
       real("zone_hinge_right", [](const M& m) { return m.zone_hinge_right; }),
@@ -369,6 +381,10 @@ std::vector<Column<FrameRow>> make_frame_columns() {
       i("front_bonds", [](const FrameMeasures& f) { return f.front_bonds; }),
       i("broken_bonds", [](const FrameMeasures& f) { return f.broken_bonds; }),
       r("localisation_index", [](const FrameMeasures& f) { return f.localisation_index; }),
+      i("overhang", [](const FrameMeasures& f) { return overhang_flag(f.voids); }),
+      r("overhang_width", [](const FrameMeasures& f) { return f.voids.overhang_width; }),
+      r("max_void_height", [](const FrameMeasures& f) { return f.voids.max_void_height; }),
+      r("scarp_dip_deg", [](const FrameMeasures& f) { return f.voids.scarp_dip_deg; }),
   };
 }
 

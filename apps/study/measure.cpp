@@ -208,6 +208,11 @@ CaseMeasures measure_run(const RunData& run, const MeasureOptions& o) {
   m.bonds = static_cast<long>(run.break_step.size());
   m.broken_bonds = static_cast<long>(std::count_if(run.break_step.begin(), run.break_step.end(),
                                                    [](std::int64_t s) { return s >= 0; }));
+  if (!run.frames.empty()) {
+    const auto& last_frame = run.frames.rbegin()->second;
+    m.voids =
+        dem::surface_voids(last_frame.position, run.radius, run_geometry(run), last_frame.slip, o);
+  }
   if (run.surface.empty()) return m;
   const dem::Geometry g = run_geometry(run);
   const dem::Bonds bonds{
@@ -271,6 +276,8 @@ CaseMeasures measure_run(const RunData& run, const MeasureOptions& o) {
     fm.front_bonds = f.bonds;
     fm.broken_bonds = f.broken;
     fm.localisation_index = f.localisation;
+    if (const auto frame = run.frames.find(f.step); frame != run.frames.end())
+      fm.voids = dem::surface_voids(frame->second.position, run.radius, g, frame->second.slip, o);
     m.frame_measures.push_back(fm);
   }
   if (m.fronts.empty()) return m;

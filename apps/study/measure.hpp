@@ -62,6 +62,7 @@ struct FrameMeasures {
   double front_up_dip_distance = NAN;
   int front_bonds = 0, broken_bonds = 0;
   double localisation_index = NAN;
+  dem::SurfaceVoids voids;  // cavities, overhangs and the scarp of the frame's positions
 };
 
 // One estimator's fit of a run (study/estimators.hpp): its record (present = false when its file
@@ -142,6 +143,9 @@ struct CaseMeasures {
   // broken bonds in the cluster.
   double front_cluster_angle_deg = NAN, front_line_angle_deg = NAN;
   double localisation_index = NAN, front_cluster_fraction = NAN;
+  // Cavities, overhangs and the scarp of the last stored frame (dem::surface_voids; lines 0, values
+  // NaN without a frame).
+  dem::SurfaceVoids voids;
   std::vector<FrameMeasures> frame_measures;  // every stored frame with slip > 0, in step order
   // Between the first and the last displacement window: the velocity-fit tip's advance along the
   // fault, the front's advance between the windows' start frames, and their ratio.

@@ -256,6 +256,7 @@ std::string table_markdown(const std::vector<CaseEnsemble>& cases) {
     }
     out << '\n';
   }
+  out << overhang_markdown(cases);
   return out.str();
 }
 

@@ -14,5 +14,7 @@ std::string table_csv(const std::vector<CaseEnsemble>& cases);
 std::string table_markdown(const std::vector<CaseEnsemble>& cases);
 std::string velocity_csv(const std::vector<CaseEnsemble>& cases);
 std::string frames_csv(const std::vector<CaseEnsemble>& cases);
+// table.md's section on cavities, overhangs and scarps (surface_tables.cpp).
+std::string overhang_markdown(const std::vector<CaseEnsemble>& cases);
 
 }  // namespace tridem::app::study
