@@ -50,6 +50,11 @@ void check_param_input(ParamInput& input);
 // Throws InputError naming flag and field.
 void resolve_schedule(ParamInput& input);
 
+// The model as given: `as_given` once refined, else `params`.
+inline const dem::Params& given_params(const ParamInput& input) {
+  return input.as_given ? *input.as_given : input.params;
+}
+
 // dem::refined(params, k) with its message turned into the flag's ("--resolution = ...").
 dem::Params refined_params(const dem::Params& standard, double k);
 

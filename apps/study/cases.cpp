@@ -380,10 +380,11 @@ void scale_schedule(Case& c, const dem::Params& p) {
 std::string complete_case(Case& c) {
   SimulateOptions o = resolve_case(c);
   const bool frames_set = c.settings.count("frames") != 0;
-  scale_schedule(c, o.input.params);
+  // The case's keys are the model as given (a refined case's schedule is scaled when it runs).
+  scale_schedule(c, given_params(o.input));
   o = resolve_case(c);
   if (!frames_set) {
-    const dem::Params& p = o.input.params;
+    const dem::Params& p = given_params(o.input);
     std::set<long> frames(p.frame_steps.begin(), p.frame_steps.end());
     const std::size_t before = frames.size();
     for (const auto& [a, b] : p.displacement_windows)
