@@ -195,7 +195,7 @@ void add_plot_command(CLI::App& root) {
   // The fit figures join the study's --figure choices (plot/study_figures owns the option).
   CLI::Option* figure = cmd->get_option("--figure");
   if (CLI::Validator* v = figure->get_validator(); v != nullptr)
-    *v = CLI::IsMember({"auto", "frames", "vectors", "fit", "misfit", "calibration"});
+    *v = CLI::IsMember({"auto", "frames", "vectors", "fit", "misfit", "calibration", "ps"});
   figure->description(
       "run file: frames (four frames stacked), vectors (a displacement window), fit (DEM beds with "
       "the "

@@ -29,8 +29,8 @@ using plot::Page;
 using plot::Series;
 using plot::SeriesStyle;
 
-// The physics settings of a run (key -> TOML value text) as `tridem simulate --config case.toml`
-// resolves them (every key, defaults included), without its seed.
+}  // namespace
+
 std::map<std::string, std::string> run_settings(const fs::path& run_dir) {
   const fs::path file = run_dir / "case.toml";
   std::ifstream in(file);
@@ -44,8 +44,14 @@ std::map<std::string, std::string> run_settings(const fs::path& run_dir) {
   std::map<std::string, std::string> settings;
   for (const auto& [key, value] : resolved) settings[std::string(key.str())] = toml_text(value);
   settings.erase("seed");
+  // Listed only when not the default (the hashes of the runs made before they existed): every
+  // case has a value, so that cases compare key by key.
+  settings.emplace("resolution", "1");
+  settings.emplace("sense", "\"reverse\"");
   return settings;
 }
+
+namespace {
 
 std::string joined(const std::vector<std::string>& items) {
   std::string out;

@@ -4,6 +4,7 @@
 // KEY, one series per value of one more key that differs.
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,11 @@ struct Calibration {
   double cover_thickness = NAN;  // the cover thickness shared by every case (NaN when it differs)
   std::vector<CalibrationCase> cases;  // series in order of first appearance, x ascending within
 };
+
+// The physics settings of a run (key -> TOML value text) as `tridem simulate --config case.toml`
+// resolves them (every key listed, defaults included; `resolution` only when refined), without
+// its seed.
+std::map<std::string, std::string> run_settings(const std::filesystem::path& run_dir);
 
 // Throws InputError naming --x (value and rule) when x_key is empty, not a simulate key that
 // changes results, not a number in every case, the same in every case, or when more than one

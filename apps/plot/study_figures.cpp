@@ -17,6 +17,7 @@
 #include "plot/canvas.hpp"
 #include "plot/chart.hpp"
 #include "plot/dem_frame.hpp"
+#include "plot/ps_figure.hpp"
 #include "study/cases.hpp"
 #include "study/estimators.hpp"
 #include "study/folder.hpp"
@@ -454,12 +455,17 @@ void plot_sweep_folder(const fs::path& dir, const fs::path& output) {
 void add_study_plot_options(CLI::App& cmd, StudyPlotOptions& o) {
   cmd.add_option("--figure", o.figure,
                  "run file: frames (four frames stacked) or vectors (a displacement window); "
-                 "a sweep folder: p/s charts, or calibration (measures against --x)")
-      ->check(CLI::IsMember({"auto", "frames", "vectors", "calibration"}))
+                 "a sweep folder: p/s charts, calibration (measures against --x), or ps (the study "
+                 "estimator's p/s against --x, one series per --series)")
+      ->check(CLI::IsMember({"auto", "frames", "vectors", "calibration", "ps"}))
       ->capture_default_str();
   cmd.add_option("--x", o.x_key,
                  "calibration: the simulate key on the x axis (e.g. gravity); the cases may differ "
                  "in one more key, drawn as one series per value");
+  cmd.add_option("--series", o.series_keys,
+                 "ps: simulate keys naming the series, comma list (default: every key that differs "
+                 "besides --x)")
+      ->delimiter(',');
   cmd.add_option("--window", o.window,
                  "vectors: displacement window a_b (default: the first stored)");
   cmd.add_option("--exaggeration", o.exaggeration,
@@ -472,6 +478,17 @@ void add_study_plot_options(CLI::App& cmd, StudyPlotOptions& o) {
 
 bool plot_study(const StudyPlotOptions& o, const fs::path& input, const fs::path& output) {
   std::error_code ec;
+  if (o.figure == "ps") {
+    if (!fs::is_directory(input, ec))
+      throw input_error("input", input.string(), "--figure ps needs a sweep folder");
+    if (output.empty())
+      throw input_error("-o", "\"\"", "an output figure (.png, .svg or .pdf) is required");
+    (void)Canvas::format_for(output, "-o");
+    plot_ps_figure(input, o.x_key, o.series_keys, output);
+    return true;
+  }
+  if (!o.series_keys.empty())
+    throw input_error("--series", o.series_keys.front(), "only with --figure ps");
   if (o.figure == "calibration") {
     if (!fs::is_directory(input, ec))
       throw input_error("input", input.string(), "--figure calibration needs a sweep folder");
@@ -483,7 +500,7 @@ bool plot_study(const StudyPlotOptions& o, const fs::path& input, const fs::path
     plot_calibration(calibration, input.string(), output);
     return true;
   }
-  if (!o.x_key.empty()) throw input_error("--x", o.x_key, "only with --figure calibration");
+  if (!o.x_key.empty()) throw input_error("--x", o.x_key, "only with --figure calibration or ps");
   if (fs::is_directory(input, ec)) {
     if (output.empty())
       throw input_error("-o", "\"\"", "an output figure (.png, .svg or .pdf) is required");

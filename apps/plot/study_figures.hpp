@@ -15,9 +15,10 @@ namespace tridem::app {
 struct StudyPlotOptions {
   std::string figure = "auto";  // auto | frames | vectors | calibration
   std::string x_key;            // calibration: the simulate key on the x axis (e.g. gravity)
-  std::string window;           // vectors: displacement window a_b (default: the first stored)
-  double exaggeration = 10;     // vectors: drawn length = displacement * exaggeration (paper: 10)
-  double grid = 2.0;            // vectors: averaging cell [length]
+  std::vector<std::string> series_keys;  // ps: the keys naming the series (empty: all that differ)
+  std::string window;        // vectors: displacement window a_b (default: the first stored)
+  double exaggeration = 10;  // vectors: drawn length = displacement * exaggeration (paper: 10)
+  double grid = 2.0;         // vectors: averaging cell [length]
   std::string
       fit_file;  // vectors: velocity fit JSON (default: fit-velocity-<a_b>.json beside the run)
 };

@@ -31,7 +31,7 @@ struct Case {
   std::string name;                         // directory name, e.g. "breaking_strain=0.05,dip=45"
   std::map<std::string, std::string> axes;  // the swept keys of this case -> value text
   std::map<std::string, std::string> settings;  // every key set for the case (axes + fixed)
-  int packings = 0;  // its product's packings; 0: the study's
+  int packings = 0;                             // its product's packings; 0: the study's
 };
 
 // Canonical TOML value text of a value typed by a user: numbers in shortest round-trip form

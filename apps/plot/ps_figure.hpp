@@ -1,0 +1,21 @@
+#pragma once
+// The p/s figure of `tridem plot SWEEP_FOLDER --figure ps --x X [--series KEYS]` (docs/sweep.md
+// "Figures"): the study estimator's p/s of every case (mean over its packings, 95 % t interval)
+// against X, one series per value of the other keys that differ (the resolution ladder: p/s
+// against breaking strain, one series per k; the calibrations: p/s against the gravity number G,
+// one series per calibration). Also writes <output without extension>.csv, the points drawn.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace tridem::app {
+
+// X: a simulate key that differs between the cases (its value), or a table column
+// (docs/sweep.md, e.g. gravity_number: the mean over the case's packings). series_keys: the keys
+// naming the series (empty: every key that differs, X aside). InputError naming --x / --series
+// for a key or column that is not there, and naming the input when no case is finished.
+void plot_ps_figure(const std::filesystem::path& dir, const std::string& x,
+                    const std::vector<std::string>& series_keys,
+                    const std::filesystem::path& output);
+
+}  // namespace tridem::app
