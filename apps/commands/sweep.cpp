@@ -130,8 +130,12 @@ void run_sweep(SweepOptions& o) {
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!o.quiet)
-      std::cout << "sweep: " << s.cases << " cases x " << packings << " packing(s), "
-                << s.finished_runs << " runs with a complete run file, " << failed
+      std::cout << "sweep: " << s.cases << " cases, " << runs.size() << " runs ("
+                << (std::all_of(cases.begin(), cases.end(),
+                                [](const Case& c) { return c.packings == 0; })
+                        ? std::to_string(packings) + " packing(s) each"
+                        : std::string("packings per section"))
+                << "), " << s.finished_runs << " runs with a complete run file, " << failed
                 << " not finished; "
                 << "tables in " << o.output.string() << " (" << static_cast<long>(wall + 0.5)
                 << " s wall"

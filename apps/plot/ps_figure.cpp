@@ -55,7 +55,33 @@ struct PsPoint {
   verdicts::Stats ps;
   verdicts::Interval ci{NAN, NAN};
   int on_bound = 0;
+  std::vector<double> run_x, run_ps;  // every packing's x and p/s (the trend tests)
 };
+
+// The trend of p/s against x (log10 x on a log axis) over the runs of `points`: the OLS slope
+// with its 95 % t interval and the one-sided Jonckheere-Terpstra p of p/s increasing with x (the
+// points as ordered groups), as in the paper study's trend rows (docs/sweep.md).
+std::string trend_row(const std::string& name, const std::vector<const PsPoint*>& points,
+                      bool log_x) {
+  std::vector<double> x, y;
+  std::vector<const PsPoint*> sorted = points;
+  std::sort(sorted.begin(), sorted.end(), [](auto* a, auto* b) { return a->x < b->x; });
+  std::vector<std::vector<double>> groups;
+  for (const PsPoint* p : sorted) {
+    for (std::size_t r = 0; r < p->run_ps.size(); ++r) {
+      x.push_back(log_x ? std::log10(p->run_x[r]) : p->run_x[r]);
+      y.push_back(p->run_ps[r]);
+    }
+    groups.push_back(p->run_ps);
+  }
+  const verdicts::SlopeTest t = verdicts::ols_slope(x, y);
+  const verdicts::JTTest jt = verdicts::jonckheere_terpstra(groups);
+  std::ostringstream row;
+  row << '"' << name << "\"," << t.n << ',' << (log_x ? "log10" : "linear") << ','
+      << fmt::shortest(t.slope) << ',' << fmt::shortest(t.lo) << ',' << fmt::shortest(t.hi) << ','
+      << fmt::shortest(t.p) << ',' << fmt::shortest(jt.p_increasing) << '\n';
+  return row.str();
+}
 
 // The study estimator's converged p/s of a run (NaN without one).
 double study_ps(const study::CaseMeasures& m, bool& on_bound) {
@@ -117,6 +143,8 @@ void plot_ps_figure(const fs::path& dir, const std::string& x_name,
       ps.push_back(v);
       p.on_bound += bound;
       if (x_column) xs.push_back(x_column->number(m));
+      p.run_ps.push_back(v);
+      p.run_x.push_back(x_column ? xs.back() : number(settings[g].at(x_key)));
     }
     if (ps.empty()) continue;
     p.x = x_is_key ? number(settings[g].at(x_key)) : verdicts::stats_of(xs).mean;
@@ -153,6 +181,21 @@ void plot_ps_figure(const fs::path& dir, const std::string& x_name,
   fs::path table = output;
   table.replace_extension(".csv");
   study::write_text_file(table, csv.str());
+  std::string trends =
+      "series,runs,x_scale,slope,slope_t95_lo,slope_t95_hi,p_slope,jt_p_increasing\n";
+  std::vector<const PsPoint*> all;
+  for (const std::string& name : series) {
+    std::vector<const PsPoint*> of;
+    for (const PsPoint& p : points)
+      if (p.series == name) of.push_back(&p);
+    all.insert(all.end(), of.begin(), of.end());
+    trends += trend_row(name.empty() ? "every case" : name, of, log_x);
+  }
+  if (series.size() > 1) trends += trend_row("pooled", all, log_x);
+  fs::path trend_table = output;
+  trend_table.replace_extension();
+  trend_table += "-trend.csv";
+  study::write_text_file(trend_table, trends);
 
   const double pw = 300, ph = 190, ml = 46, mt = 22, mr = 14;
   const double legend_top = mt + ph + 46;

@@ -3,7 +3,10 @@
 // "Figures"): the study estimator's p/s of every case (mean over its packings, 95 % t interval)
 // against X, one series per value of the other keys that differ (the resolution ladder: p/s
 // against breaking strain, one series per k; the calibrations: p/s against the gravity number G,
-// one series per calibration). Also writes <output without extension>.csv, the points drawn.
+// one series per calibration). Also writes <output without extension>.csv, the points drawn, and
+// <output without extension>-trend.csv: per series (and pooled), the OLS slope of the packings'
+// p/s against x (log10 x on a log axis) with its 95 % t interval and p, and the one-sided
+// Jonckheere-Terpstra p of p/s increasing with x.
 #include <filesystem>
 #include <string>
 #include <vector>
