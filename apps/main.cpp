@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands/commands.hpp"
+#include "common/activity.hpp"
 #include "common/errors.hpp"
 #include "dem/errors.hpp"
 #include "version.hpp"
@@ -107,6 +108,16 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     std::cerr << "tridem: error: " << e.what() << '\n';
     return tridem::app::kExitBadInput;
+  } catch (const tridem::app::WriteFailed& e) {  // a full file system, a file size limit
+    std::cerr << "tridem: error: " << e.what() << '\n';
+    return tridem::app::kExitWriteFailed;
+  } catch (const tridem::app::Interrupted& e) {
+    std::cerr << "tridem: " << e.what() << '\n';
+    return e.exit_status();
+  } catch (const std::bad_alloc&) {
+    std::cerr << "tridem: error: out of memory while " << tridem::app::current_activity()
+              << " (a larger address-space limit, ulimit -v, or a smaller model)\n";
+    return tridem::app::kExitOutOfMemory;
   } catch (const tridem::app::RunFailed& e) {
     std::cerr << "tridem: run failed: " << e.what() << '\n';
     return tridem::app::kExitRunFailed;

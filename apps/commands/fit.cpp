@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "commands/commands.hpp"
+#include "common/activity.hpp"
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
 #include "common/limits.hpp"
@@ -174,6 +175,7 @@ void run_fit(const FitCliOptions& o) {
   // Run-file modes open the run file once, read what the fit (and --plot's figure) uses and close
   // it before the fit: the fit may take minutes, and the record is then stored into the file.
   std::optional<RunData> run;  // --plot of a frame fit: the fitted frame as the figure draws it
+  std::optional<Activity> reading(std::in_place, "reading the fit's input");
   FitInputOptions input = o.input;
   input.noise_floor = robust_wants_noise_floor(o.robust);
   const FitInput in = [&] {
@@ -189,6 +191,9 @@ void run_fit(const FitCliOptions& o) {
   if (!o.input.run.empty() && o.store) check_fit_store_target(o.input.run, "RUN");
 
   apply_noise_floor(opt.loss, in);
+  reading.reset();
+  const Activity fitting("fitting " + in.description + " (" +
+                         std::to_string(in.problem.observation_count()) + " observations)");
   const fit::FitResult r = fit::fit(in.problem, opt);
 
   FitRecord record = make_fit_record(in.problem, opt, r, in.description, in.frames);

@@ -26,14 +26,7 @@ void run_report(const ReportOptions& o) {
   if (ext != ".html" && ext != ".htm")
     throw input_error("-o", o.output.string(), "the report must end in .html or .htm");
   AtomicOutput out(o.output, "-o");
-  const std::string page = report::study_report_html(o.folder, "STUDY_FOLDER");
-  {
-    std::ofstream f(out.temp_path(), std::ios::binary);
-    f << page;
-    f.close();
-    if (!f) throw std::runtime_error("cannot write " + out.temp_path().string());
-  }
-  out.commit();
+  out.write_bytes(report::study_report_html(o.folder, "STUDY_FOLDER"));
 }
 
 }  // namespace

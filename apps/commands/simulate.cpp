@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -12,9 +13,11 @@
 #include <string>
 
 #include "commands/commands.hpp"
+#include "common/activity.hpp"
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
 #include "common/progress.hpp"
+#include "common/signals.hpp"
 #include "config/dem_params.hpp"
 #include "config/simulate_config.hpp"
 #include "dem/errors.hpp"
@@ -60,12 +63,16 @@ dem::Simulation start_simulation(const SimulateOptions& o, const fs::path& check
   return std::move(*sim);
 }
 
-void write_xdmf(const fs::path& path, const RunData& data, const fs::path& output) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (f == nullptr) throw std::runtime_error("cannot write " + path.string());
-  const std::string text = xdmf_text(data, output.filename().string());
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  if (std::fclose(f) != 0 || !ok) throw std::runtime_error("cannot write " + path.string());
+// The run file (written by `write_run`) and its XDMF sidecar, both written before either is
+// committed: a full file system leaves neither (WriteFailed naming the one refused, exit 2).
+void write_outputs(AtomicOutput& run, AtomicOutput& xdmf, const RunData& data,
+                   const fs::path& output, const std::function<void(const fs::path&)>& write_run) {
+  run.write_uncommitted(write_run);
+  xdmf.write_uncommitted([&](const fs::path& temp) {
+    write_whole_file(temp, xdmf_text(data, output.filename().string()));
+  });
+  run.commit();
+  xdmf.commit();
 }
 
 // "no frame", "1 frame (step 1000)", "3 frames (the last at step 3000)".
@@ -94,6 +101,10 @@ void run_simulate(CLI::App& cmd, SimulateOptions& o) {
   if (o.checkpoint_every > 0) AtomicOutput probe(checkpoint_path, "--checkpoint");
 
   RunData data;
+  std::optional<Activity> activity(
+      std::in_place, o.resume
+                         ? "reading the checkpoint " + checkpoint_path.string()
+                         : "building the assembly (" + std::to_string(p.particles) + " discs)");
   dem::Simulation sim = [&] {
     try {
       return start_simulation(o, checkpoint_path, config_hash, data);
@@ -103,13 +114,26 @@ void run_simulate(CLI::App& cmd, SimulateOptions& o) {
     }
   }();
   sim.set_threads(p.threads);
+  activity.emplace("simulating " + o.output.string() + " (" + std::to_string(sim.particle_count()) +
+                   " discs, step " + std::to_string(sim.step()) + " to " + std::to_string(p.steps) +
+                   ")");
   ProgressLine progress(!o.quiet && ::isatty(STDERR_FILENO) == 1, sim.step(), p.steps);
   RunRecorder sink(data, progress, checkpoint_path, label, config_hash, o.stop_after);
   dem::RunSchedule schedule;
   schedule.checkpoint_every = o.checkpoint_every;
   schedule.progress_every = o.progress_every;
+  const StopSignals signals;  // SIGINT, SIGTERM: checkpoint at the next step boundary, exit
+  schedule.stop_requested = [] { return stop_signal() != 0; };
   try {
     dem::run(sim, schedule, sink);
+    if (const int signal = stop_signal(); signal != 0 && sim.step() < p.steps) {
+      progress.finish();
+      sink.write_checkpoint(sim);
+      throw Interrupted(signal, "interrupted by " + signal_name(signal) + " at step " +
+                                    std::to_string(sim.step()) + " of " + std::to_string(p.steps) +
+                                    "; wrote the checkpoint " + checkpoint_path.string() +
+                                    " (no run file); the same command with --resume goes on");
+    }
   } catch (const StopRequested&) {
     progress.finish();
     if (!o.quiet)
@@ -120,22 +144,20 @@ void run_simulate(CLI::App& cmd, SimulateOptions& o) {
     // The frames before the blow-up are kept, in a run file that says where and why it stops;
     // the checkpoint, if any, stays (the last good state). Exit status 3 (main.cpp).
     progress.finish();
-    write_stopped_run_file(out.temp_path(), data, sim, label, blow_up);
-    write_xdmf(xdmf_out.temp_path(), data, o.output);
-    out.commit();
-    xdmf_out.commit();
+    write_outputs(out, xdmf_out, data, o.output, [&](const fs::path& temp) {
+      write_stopped_run_file(temp, data, sim, label, blow_up);
+    });
     throw RunFailed(std::string(blow_up.what()) + "; wrote " + o.output.string() + " with " +
                     frames_kept(data) + " before it (complete = 0, stopped_at_step = " +
                     std::to_string(blow_up.step) + ")");
   }
   progress.finish();
 
+  activity.emplace("writing " + o.output.string());
   fill_static(data, sim, label);
   data.complete = true;
-  write_run_file(out.temp_path(), data);
-  write_xdmf(xdmf_out.temp_path(), data, o.output);
-  out.commit();
-  xdmf_out.commit();
+  write_outputs(out, xdmf_out, data, o.output,
+                [&](const fs::path& temp) { write_run_file(temp, data); });
   if (!o.keep_checkpoint) {
     std::error_code ignored;
     fs::remove(checkpoint_path, ignored);

@@ -8,7 +8,9 @@
 #include <thread>
 
 #include "commands/commands.hpp"
+#include "common/activity.hpp"
 #include "common/errors.hpp"
+#include "common/signals.hpp"
 #include "config/dem_params.hpp"
 #include "study/cases.hpp"
 #include "study/folder.hpp"
@@ -99,8 +101,12 @@ void run_sweep(SweepOptions& o) {
   }
   world.barrier();
 
-  long failed = 0;
+  long failed = 0, finished = 0;
+  // SIGINT, SIGTERM: the running cases' simulations checkpoint (their children have the signal
+  // passed on), no case or fit starts; the finished cases stay; exit 130 or 143 before the tables.
+  const StopSignals signals;
   if (!o.tables_only) {
+    const Activity activity("running the sweep's cases in " + o.output.string());
     const int cores = std::max(1u, std::thread::hardware_concurrency());
     std::vector<std::size_t> mine;
     for (std::size_t i = 0; i < runs.size(); ++i)
@@ -120,10 +126,19 @@ void run_sweep(SweepOptions& o) {
     r.fit_args = o.fit_args;
     r.estimators = estimators;
     r.quiet = o.quiet;
-    for (const CaseOutcome& c : run_cases(runs, mine, r)) failed += c.finished ? 0 : 1;
+    for (const CaseOutcome& c : run_cases(runs, mine, r)) {
+      failed += c.finished ? 0 : 1;
+      finished += c.finished ? 1 : 0;
+    }
   }
+  if (const int signal = stop_signal(); signal != 0 && !world.active())
+    throw Interrupted(signal, "sweep interrupted by " + signal_name(signal) + ": " +
+                                  std::to_string(finished) + " of " + std::to_string(runs.size()) +
+                                  " runs finished and kept, the running simulations "
+                                  "checkpointed, no tables written; the same command resumes");
   failed = world.sum(failed);
   world.barrier();
+  const Activity activity("writing the tables of " + o.output.string());
 
   if (world.rank() == 0) {
     const FolderSummary s = write_folder_tables(o.output, case_runs(cases, packings), o.measure);

@@ -19,6 +19,27 @@ struct RunFailed : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// An output the operating system refused to take (a full file system, a file size limit, an I/O
+// error): main() prints "cannot write <file>: <cause>" and returns kExitWriteFailed. Nothing is
+// left under the file's name (common/atomic_file.hpp); a checkpoint keeps the previous one.
+constexpr int kExitWriteFailed = 2;
+struct WriteFailed : std::runtime_error {
+  WriteFailed(const std::string& file_, const std::string& cause_)
+      : std::runtime_error("cannot write " + file_ + ": " + cause_), file(file_), cause(cause_) {}
+  std::string file;   // the file as the user named it (not its temporary)
+  std::string cause;  // the OS's words ("No space left on device"), with the writer's context
+};
+
+// A run stopped by SIGINT or SIGTERM (common/signals.hpp) after saving what resumes it: main()
+// prints the message and returns 128 + signal (130 for SIGINT, 143 for SIGTERM), the status of
+// a process killed by that signal, which shells and schedulers read as "interrupted".
+struct Interrupted : std::runtime_error {
+  Interrupted(int signal_, const std::string& message)
+      : std::runtime_error(message), signal(signal_) {}
+  int signal;
+  [[nodiscard]] int exit_status() const { return 128 + signal; }
+};
+
 // What our CLI validators say, "value <value>: <rule>", rewritten by main.cpp into
 // "<option> = <value>: <rule>".
 constexpr const char* kValueTag = "value ";

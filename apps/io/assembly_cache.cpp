@@ -63,10 +63,10 @@ std::string assembly_file_name(const dem::Params& p) {
 }
 
 void store_assembly(const fs::path& path, const dem::Params& p, const dem::Assembly& a) {
-  AtomicOutput out(path, "--assembly-cache");
-  write_assembly_file(out.temp_path(), AssemblyFile{assembly_cache_key(p), a.position, a.radius,
-                                                    a.width, a.thickness, a.seed});
-  out.commit();
+  AtomicOutput(path, "--assembly-cache").write([&](const fs::path& temp) {
+    write_assembly_file(temp, AssemblyFile{assembly_cache_key(p), a.position, a.radius, a.width,
+                                           a.thickness, a.seed});
+  });
 }
 
 namespace {

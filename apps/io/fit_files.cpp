@@ -110,16 +110,17 @@ std::optional<FitRecord> read_frame_fit(const fs::path& run_file, long step,
 void write_fit_file(const fs::path& path, const FitRecord& record) {
   AtomicOutput out(path, "-o");
   if (path.extension() == ".json") {
-    std::ofstream f(out.temp_path());
-    f << fit_json(record) << '\n';
-    f.close();
-    if (!f) throw std::runtime_error("-o " + path.string() + ": write failed");
-  } else {
-    h5::File file(out.temp_path().string(), h5::File::Mode::truncate);
-    h5::Group g = file.create_group("fit");
-    write_fit_group(g, record);
+    out.write_bytes(fit_json(record) + '\n');
+    return;
   }
-  out.commit();
+  out.write([&](const fs::path& temp) {
+    h5::File file(temp.string(), h5::File::Mode::truncate);
+    {
+      h5::Group g = file.create_group("fit");
+      write_fit_group(g, record);
+    }
+    file.close();  // a full file system shows here, when HDF5 writes what it cached
+  });
 }
 
 void check_fit_store_target(const fs::path& run_file, const std::string& field) {

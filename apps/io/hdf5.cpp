@@ -3,7 +3,10 @@
 #include "io/hdf5.hpp"
 
 #include <algorithm>
+#include <cstdlib>
+#include <cstring>
 
+#include "common/errors.hpp"
 #include "io/hdf5_internal.hpp"
 
 namespace tridem::app::h5 {
@@ -36,7 +39,33 @@ std::string hdf5_cause() {
   return messages.empty() ? std::string() : messages.front();
 }
 
+// The operating system's refusal behind a failed write, from HDF5's error stack: the sec2
+// driver reports "file write failed: ..., errno = 28, error message = 'No space left on
+// device', ..." (ENOSPC: a full file system; EFBIG: a file size limit). "" if the failure was
+// not the OS's.
+std::string os_write_error() {
+  std::vector<std::string> messages;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, collect_error, &messages);
+  for (const std::string& m : messages) {
+    if (m.find("write failed") == std::string::npos) continue;
+    const auto at = m.find("errno = ");
+    if (at == std::string::npos) continue;
+    const int error = std::atoi(m.c_str() + at + 8);
+    if (error > 0) return std::strerror(error);
+  }
+  return {};
+}
+
+// The file of a "<file>:<object path>" (or of a file name alone).
+std::string file_of(const std::string& where) {
+  const auto at = where.rfind(":/");
+  return at == std::string::npos ? where : where.substr(0, at);
+}
+
 [[noreturn]] void fail(const std::string& what, const std::string& where) {
+  // A write the OS refused is no HDF5 problem of the file's: the user's remedy is space.
+  if (const std::string os = os_write_error(); !os.empty())
+    throw WriteFailed(file_of(where), os + " (HDF5: " + what + ")");
   throw Error(what, where, hdf5_cause());
 }
 
@@ -110,6 +139,14 @@ Handle open_object(hid_t loc, const std::string& object, const std::string& wher
 using namespace detail;
 
 namespace {
+
+// No HDF5 clean-up at exit. After a write the OS refused (a full file system), H5Fclose fails
+// half-way: it frees the file's structure but leaves its identifier registered, and the
+// library's atexit handler (H5_term_library) would close that identifier again and crash
+// (SIGSEGV in H5F__close_cb, HDF5 1.10.8). Every file tridem opens is closed by its Handle, so
+// the handler has nothing else to do. H5dont_atexit must precede every other HDF5 call: a static
+// initialiser of this file, which any use of the layer links in.
+[[maybe_unused]] const bool kNoHdf5AtExit = H5dont_atexit() >= 0;
 
 // HDF5's automatic error-stack printing would write to stderr on every failed call (including
 // the expected ones in exists()); errors are reported through exceptions instead.
@@ -292,6 +329,14 @@ File::File(const std::string& file_name, Mode mode, Times times)
 
 void File::flush() {
   check(H5Fflush(id(), H5F_SCOPE_LOCAL), "cannot flush file", where(""));
+}
+
+void File::close() {
+  const std::string w = where("");
+  // Flushed first, while the file is still open and whole: HDF5 writes most of what it caches
+  // (metadata, the last chunk of each dataset) only now, so a full file system shows here.
+  flush();
+  check(H5Fclose(static_cast<hid_t>(release())), "cannot close file", w);
 }
 
 }  // namespace tridem::app::h5

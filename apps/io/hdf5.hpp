@@ -2,16 +2,16 @@
 // The one HDF5 layer of tridem: a small RAII wrapper over the HDF5 C API, used by run files,
 // checkpoints, assembly files, fit records and trishear output (no other code includes hdf5.h).
 // Every failure becomes an h5::Error naming the file and the object path (HDF5's own error stack
-// printing is switched off). The code: io/hdf5.cpp (errors, groups, files), io/hdf5_data.cpp
-// (datasets, attributes). Data layout: vectors are 1-D datasets; Eigen::Matrix2Xd (one column
-// per point) is stored as an N x 2 dataset, one row per point, in row-major file order, so h5py
-// reads it as an (N, 2) array; an Eigen::MatrixXd is stored row-major, rows x cols. File types
-// are the standard little-endian ones, so a file reads the same on any machine. Files are
-// written in the HDF5 1.10 format (checksummed metadata) and every non-empty dataset in chunks
-// with a Fletcher32 checksum, and strings with a fixed length (in the checksummed object headers;
-// no global heap), so a damaged file fails to read (Error::damaged) instead of giving altered
-// numbers or text. Variable-length strings (files of other programs, and of tridem before it
-// wrote fixed lengths) are read too, through the HDF5 API.
+// printing is switched off), but a write the OS refused, which is an app::WriteFailed. The code:
+// io/hdf5.cpp (errors, groups, files), io/hdf5_data.cpp (datasets, attributes). Data layout:
+// vectors are 1-D datasets; Eigen::Matrix2Xd (one column per point) is stored as an N x 2 dataset,
+// one row per point, in row-major file order, so h5py reads it as an (N, 2) array; an
+// Eigen::MatrixXd is stored row-major, rows x cols. File types are the standard little-endian ones,
+// so a file reads the same on any machine. Files are written in the HDF5 1.10 format (checksummed
+// metadata) and every non-empty dataset in chunks with a Fletcher32 checksum, and strings with a
+// fixed length (in the checksummed object headers; no global heap), so a damaged file fails to read
+// (Error::damaged) instead of giving altered numbers or text. Variable-length strings (files of
+// other programs, and of tridem before it wrote fixed lengths) are read too, through the HDF5 API.
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -75,6 +75,12 @@ class Handle {
   Handle& operator=(const Handle&) = delete;
   [[nodiscard]] Hid get() const { return id_; }
   [[nodiscard]] bool valid() const { return id_ >= 0; }
+  // Gives the identifier up without closing it (its owner closes it, checking the result).
+  Hid release() {
+    const Hid id = id_;
+    id_ = -1;
+    return id;
+  }
 
  private:
   Hid id_ = -1;
@@ -161,6 +167,7 @@ class Group {
 
  protected:
   [[nodiscard]] Hid id() const { return h_.get(); }
+  Hid release() { return h_.release(); }
   [[nodiscard]] std::string where(const std::string& child) const;  // "file:/path/child"
 
  private:
@@ -187,6 +194,11 @@ class File : public Group {
   // applies to the objects this File creates.
   File(const std::string& file_name, Mode mode, Times times = Times::recorded);
   void flush();
+  // Flushes and closes the file, checking both: a writer calls it before it commits the file
+  // (the destructor closes silently). A write the OS refused (a full file system, a file size
+  // limit) is an app::WriteFailed naming the file and the OS's error (common/errors.hpp), as it
+  // is from any other call; nothing may be called on the File afterwards.
+  void close();
 };
 
 }  // namespace tridem::app::h5

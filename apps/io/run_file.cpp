@@ -39,6 +39,10 @@ void write_layout(h5::Group& file, const RunData& d) {
   file.set_attr("mean_bonds_per_particle", d.mean_bonds_per_particle);
   file.set_attr("gravity_number", d.gravity_number);
   file.set_attr("complete", std::int32_t{d.complete ? 1 : 0});
+  if (d.stopped_at_step >= 0) {  // a run stopped by a blow-up
+    file.set_attr("stopped_at_step", d.stopped_at_step);
+    file.set_attr("stop_reason", d.stop_reason);
+  }
   if (has_growth(d)) {
     file.set_attr("growth_rate", d.growth_rate);
     file.set_attr("growth_settle_steps", d.growth_settle_steps);
@@ -136,7 +140,15 @@ void write_layout(h5::Group& file, const RunData& d) {
 void write_run_file(const std::filesystem::path& path, const RunData& data) {
   h5::File file = create_file(path);
   write_layout(file, data);
-  file.flush();
+  file.close();
+}
+
+std::string incomplete_note(const RunData& run, const std::string& file) {
+  if (run.complete) return {};
+  if (run.stopped_at_step < 0)
+    return file + " is incomplete (complete = 0): its frames are those of the steps it reached";
+  return file + " is incomplete: it stopped at step " + std::to_string(run.stopped_at_step) + " (" +
+         run.stop_reason + "); its frames are those before that step";
 }
 
 RunData read_run_file(const std::filesystem::path& path, const std::string& field) {
@@ -158,12 +170,14 @@ bool is_run_file(const std::filesystem::path& path) {
 void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
   h5::File file = create_file(path);
   write_layout(file, c.data);
-  h5::Group g = file.create_group("checkpoint");
-  g.set_attr("magic", kCheckpointMagic);
-  g.set_attr("config_hash", c.config_hash);
-  g.set_attr("step", static_cast<std::int64_t>(c.step));
-  g.write("state", std::vector<std::uint8_t>(c.state.begin(), c.state.end()));
-  file.flush();
+  {
+    h5::Group g = file.create_group("checkpoint");
+    g.set_attr("magic", kCheckpointMagic);
+    g.set_attr("config_hash", c.config_hash);
+    g.set_attr("step", static_cast<std::int64_t>(c.step));
+    g.write("state", std::vector<std::uint8_t>(c.state.begin(), c.state.end()));
+  }
+  file.close();
 }
 
 Checkpoint read_checkpoint(const std::filesystem::path& path, std::uint64_t expected_config_hash,
@@ -209,7 +223,7 @@ void write_assembly_file(const std::filesystem::path& path, const AssemblyFile& 
   file.set_attr("thickness", a.thickness);
   file.write("position", a.position);
   file.write("radius", a.radius);
-  file.flush();
+  file.close();
 }
 
 AssemblyFile read_assembly_file(const std::filesystem::path& path, const std::string& field) {

@@ -69,6 +69,11 @@ struct RunData {
   double mean_bonds_per_particle = 0;  // of the intact network at step 0
   double gravity_number = NAN;  // dem::Simulation::gravity_number (NaN: written before it existed)
   bool complete = false;
+  // A run that stopped on a blow-up (docs/run-file.md "A run that blows up"; complete = 0): the
+  // root attributes stopped_at_step (the step whose state was not finite) and stop_reason (the
+  // guard's message). -1 and "" in every other file (no attributes).
+  std::int64_t stopped_at_step = -1;
+  std::string stop_reason;
   // /particles
   Eigen::VectorXd radius, mass;
   std::vector<std::int8_t> kind;  // 0 free, 1 welded footwall, 2 welded hanging wall
@@ -100,6 +105,11 @@ struct RunData {
   TipTrack tip;
   std::map<long, SurfaceSample> surface;
 };
+
+// "" for a complete run; else what a reader tells the user: "run.h5 is incomplete: it stopped at
+// step 2001 (non-finite state at step 2001: disc ...); it holds the frames before it, the last at
+// step 2000" (a blow-up), or "run.h5 is incomplete (complete = 0): ..." (a checkpoint, say).
+std::string incomplete_note(const RunData& run, const std::string& file);
 
 // Whether a run deposited growth strata (the file has /particles/deposited_step).
 inline bool has_growth(const RunData& run) {

@@ -88,6 +88,13 @@ void read_attributes(const h5::Group& file, RunData& d) {
   d.gravity_number =
       file.has_attr("gravity_number") ? attribute<double>(file, "gravity_number") : NAN;
   d.complete = attribute<std::int32_t>(file, "complete") == 1;
+  if (file.has_attr("stopped_at_step")) {
+    d.stopped_at_step = attribute<std::int64_t>(file, "stopped_at_step");
+    if (d.complete || d.stopped_at_step < 0 || d.stopped_at_step > d.steps)
+      throw ReadFailure("attribute stopped_at_step of / = " + std::to_string(d.stopped_at_step) +
+                        ": must lie in [0, steps] and come with complete = 0");
+    d.stop_reason = attribute<std::string>(file, "stop_reason");
+  }
 }
 
 // /particles, /bonds, /beds and /layers; returns the bond count.

@@ -102,12 +102,9 @@ void write_stopped_run_file(const std::filesystem::path& path, RunData& data,
                             const dem::NonFiniteState& stop) {
   fill_static(data, sim, label);
   data.complete = false;
+  data.stopped_at_step = stop.step;
+  data.stop_reason = stop.what();
   write_run_file(path, data);
-  // Two attributes beside RunData's, the only writer of a run file that knows them (readers
-  // ignore attributes they do not read; the file stays a run file that plot and fit read).
-  h5::File file(path.string(), h5::File::Mode::read_write, h5::Times::omitted);
-  file.set_attr("stopped_at_step", static_cast<std::int64_t>(stop.step));
-  file.set_attr("stop_reason", std::string(stop.what()));
 }
 
 void RunRecorder::on_frame(const dem::Simulation& sim) {
@@ -140,6 +137,11 @@ void RunRecorder::on_tip(const dem::TipSample& t) {
 }
 
 void RunRecorder::on_checkpoint(const dem::Simulation& sim) {
+  write_checkpoint(sim);
+  if (stop_after_ > 0 && sim.step() >= stop_after_) throw StopRequested{};
+}
+
+void RunRecorder::write_checkpoint(const dem::Simulation& sim) {
   Checkpoint c;
   c.data = data_;
   fill_static(c.data, sim, label_);  // a checkpoint is a readable partial run file
@@ -149,10 +151,11 @@ void RunRecorder::on_checkpoint(const dem::Simulation& sim) {
   std::ostringstream state;
   sim.save_checkpoint(state);
   c.state = std::move(state).str();
-  AtomicOutput out(checkpoint_path_, "--checkpoint");
-  write_checkpoint(out.temp_path(), c);
-  out.commit();
-  if (stop_after_ > 0 && sim.step() >= stop_after_) throw StopRequested{};
+  // A checkpoint that cannot be written leaves the previous one in place (only the temporary
+  // is lost), and the run stops: WriteFailed, exit status 2.
+  AtomicOutput(checkpoint_path_, "--checkpoint").write([&](const std::filesystem::path& temp) {
+    app::write_checkpoint(temp, c);
+  });
 }
 
 }  // namespace tridem::app

@@ -55,6 +55,9 @@ class RunRecorder final : public dem::RunSink {
   void on_tip(const dem::TipSample& t) override;
   void on_progress(const dem::Simulation& sim) override { progress_.update(sim); }
   void on_checkpoint(const dem::Simulation& sim) override;
+  // The checkpoint of `sim` now, whatever its step (a signal's stop); WriteFailed, exit 2, if it
+  // cannot be written (the previous one stays).
+  void write_checkpoint(const dem::Simulation& sim);
 
  private:
   RunData& data_;

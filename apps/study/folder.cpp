@@ -20,13 +20,7 @@ namespace tridem::app::study {
 namespace fs = std::filesystem;
 
 void write_text_file(const fs::path& path, const std::string& text) {
-  AtomicOutput out(path, "-o");
-  {
-    std::ofstream f(out.temp_path());
-    f << text;
-    if (!f) throw std::runtime_error("cannot write " + out.temp_path().string());
-  }
-  out.commit();
+  AtomicOutput(path, "-o").write_bytes(text);
 }
 
 namespace {

@@ -16,6 +16,7 @@
 
 #include "common/errors.hpp"
 #include "common/format.hpp"
+#include "common/signals.hpp"
 #include "io/hdf5.hpp"
 #include "io/run_file.hpp"
 #include "study/estimators.hpp"
@@ -36,15 +37,47 @@ struct Shared {
   std::mutex log;
 };
 
-// Exit status of a child: its exit code, or 128 + signal number if it was killed.
+// Exit status of a child: its exit code, or 128 + signal number if it was killed. A SIGINT or
+// SIGTERM the sweep receives (common/signals.hpp) is passed on to the child once (a simulate
+// checkpoints and exits 130 or 143; a fit stops), whether or not it had it from the terminal or
+// `timeout` already: a second one changes nothing there.
 int wait_child(pid_t pid) {
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return 127;
+  bool passed_on = false;
+  for (;;) {
+    const pid_t done = ::waitpid(pid, &status, WNOHANG);
+    if (done == pid) break;
+    if (done < 0 && errno != EINTR) return 127;
+    if (const int signal = stop_signal(); signal != 0 && !passed_on) {
+      ::kill(pid, signal);
+      passed_on = true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
   return 127;
+}
+
+// The temporaries (common/atomic_file.hpp: ".<name>.tmp.<pid>") a child killed by a signal left
+// in `dir`: it had no chance to remove them.
+void remove_temporaries(const fs::path& dir, pid_t pid) {
+  const std::string tail = ".tmp." + std::to_string(pid);
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() > tail.size() && name.front() == '.' && name.ends_with(tail))
+      fs::remove(e.path(), ec);
+  }
+}
+
+// The last line the child wrote to the case's log, "" if none.
+std::string last_line(const fs::path& log) {
+  std::ifstream in(log);
+  std::string last;
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) last = line;
+  return last;
 }
 
 // Runs `argv` with stdin from /dev/null and stdout + stderr appended to `log`. `lock_fd` is
@@ -65,7 +98,9 @@ int run_child(const std::vector<std::string>& argv, const fs::path& log, int loc
   const int rc = ::posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) return 127;
-  return wait_child(pid);
+  const int status = wait_child(pid);
+  if (status > 128) remove_temporaries(log.parent_path(), pid);
+  return status;
 }
 
 void append_log(const fs::path& log, const std::string& line) {
@@ -118,6 +153,12 @@ class Runner {
       return out;
     }
 
+    if (const int signal = stop_signal(); signal != 0) {
+      ::close(lock_fd);
+      out.note = "not started: the sweep was interrupted by " + signal_name(signal);
+      return out;
+    }
+
     bool ok = true;
     if (!complete(run)) {
       say(position, total, c.name, "simulate");
@@ -135,12 +176,15 @@ class Runner {
                                        std::to_string(o_.checkpoint_every)};
       std::error_code ec;
       int status = 0;
-      if (o_.checkpoint_every > 0 && fs::exists(checkpoint, ec)) {
+      // The checkpoint of an interrupted or killed sweep (periodic, or written on a signal).
+      if (fs::exists(checkpoint, ec)) {
         std::vector<std::string> resume = argv;
         resume.push_back("--resume");
         append_log(log, "resuming: " + join(resume));
         status = run_child(resume, log, lock_fd);
-        if (status == 2) {  // unusable checkpoint (truncated, other config): start afresh
+        // Unusable checkpoint (truncated, other config): start afresh. Exit 2 for another reason
+        // (a full file system) keeps it.
+        if (status == 2 && last_line(log).rfind("tridem: error: --resume = ", 0) == 0) {
           append_log(log, "checkpoint refused (exit 2); starting the case afresh");
           fs::remove(checkpoint, ec);
           status = -1;
@@ -155,12 +199,11 @@ class Runner {
       out.ran_simulate = true;
       if (status != 0 || !complete(run)) {
         ok = false;
-        out.note =
-            "simulate failed (exit " + std::to_string(status) + "; see " + log.string() + ")";
+        out.note = simulate_failure(status, log);
       }
     }
 
-    if (ok && o_.fit) {
+    if (ok && o_.fit && stop_signal() == 0) {
       std::vector<std::string> windows;
       bool growth = false;
       {
@@ -200,6 +243,11 @@ class Runner {
       for (const auto& [target, mode] : fits) {
         std::error_code ec;
         if (fs::exists(target, ec)) continue;
+        if (stop_signal() != 0) {
+          ok = false;
+          out.note += std::string(out.note.empty() ? "" : "; ") + "fits not run (interrupted)";
+          break;
+        }
         say(position, total, c.name, "fit " + target.filename().string());
         std::vector<std::string> argv = {o_.executable.string(), "fit", run.string()};
         argv.insert(argv.end(), mode.begin(), mode.end());
@@ -228,6 +276,16 @@ class Runner {
   }
 
  private:
+  // Why simulate did not leave a complete run file, for the outcome's note.
+  static std::string simulate_failure(int status, const fs::path& log) {
+    if (status == kExitRunFailed)  // a blow-up: the run file keeps the frames before it
+      return "simulate blew up (" + last_line(log) + ")";
+    if (status == 128 + SIGINT || status == 128 + SIGTERM)
+      return "simulate interrupted (exit " + std::to_string(status) +
+             "; the rerun resumes it from its checkpoint)";
+    return "simulate failed (exit " + std::to_string(status) + "; see " + log.string() + ")";
+  }
+
   bool complete(const fs::path& run) {
     std::lock_guard<std::mutex> guard(shared_.hdf5);
     return run_file_complete(run);

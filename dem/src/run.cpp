@@ -81,9 +81,20 @@ void run(Simulation& sim, const RunSchedule& sched, RunSink& sink) {
     consider(next_multiple_after(st, p.tip_every));
     consider(next_multiple_after(st, sched.progress_every));
     consider(next_multiple_after(st, sched.checkpoint_every));
-    sim.advance(next - st);
+    if (sched.stop_requested) {
+      const long chunk = std::max(1L, sched.stop_check_every);
+      while (next - sim.step() > chunk) {
+        sim.advance(chunk);
+        if (sched.stop_requested()) {
+          sim.check_finite();  // the caller saves this state
+          return;
+        }
+      }
+    }
+    sim.advance(next - sim.step());
     sim.check_finite();
     handle(next, true);
+    if (sched.stop_requested && sched.stop_requested()) return;
   }
 }
 
