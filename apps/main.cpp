@@ -80,9 +80,14 @@ std::string parse_error_text(const CLI::App& root, const CLI::ParseError& e) {
   return text;
 }
 
-}  // namespace
+// std::bad_alloc: one line saying what ran out (common/activity.hpp), exit status 4.
+int out_of_memory() {
+  std::cerr << "tridem: error: out of memory while " << tridem::app::current_activity()
+            << " (a larger address-space limit, ulimit -v, or a smaller model)\n";
+  return tridem::app::kExitOutOfMemory;
+}
 
-int main(int argc, char** argv) {
+int run_tridem(int argc, char** argv) {
   CLI::App root{"tridem: DEM fault-propagation folds, trishear kinematics and their inversion"};
   root.set_version_flag("--version", std::string(tridem::kVersion));
   root.require_subcommand(1);
@@ -115,9 +120,7 @@ int main(int argc, char** argv) {
     std::cerr << "tridem: " << e.what() << '\n';
     return e.exit_status();
   } catch (const std::bad_alloc&) {
-    std::cerr << "tridem: error: out of memory while " << tridem::app::current_activity()
-              << " (a larger address-space limit, ulimit -v, or a smaller model)\n";
-    return tridem::app::kExitOutOfMemory;
+    return out_of_memory();
   } catch (const tridem::app::RunFailed& e) {
     std::cerr << "tridem: run failed: " << e.what() << '\n';
     return tridem::app::kExitRunFailed;
@@ -129,4 +132,15 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+// Memory may run out before a command runs (building the command line's options).
+int main(int argc, char** argv) {
+  try {
+    return run_tridem(argc, argv);
+  } catch (const std::bad_alloc&) {
+    return out_of_memory();
+  }
 }

@@ -181,6 +181,8 @@ void run_fit(const FitCliOptions& o) {
   const FitInput in = [&] {
     if (input.run.empty()) return read_fit_input(input, nullptr);
     const RunReader reader(input.run, "RUN");
+    if (const std::string note = incomplete_note(reader.header(), input.run); !note.empty())
+      std::cerr << "tridem fit: note: " << note << '\n';
     FitInput read = read_fit_input(input, &reader);
     if (!o.plot.empty() && !read.frames.empty())
       run = reader.load({read.frames.back()}, kDrawnFrameParts);

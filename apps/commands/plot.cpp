@@ -4,6 +4,7 @@
 // `--figure fit|misfit` draws a run file's trishear fit (apps/plot/fit_figures, docs/fit.md
 // "Figures").
 #include <filesystem>
+#include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -123,6 +124,8 @@ void plot_fit_figure(const PlotOptions& o) {
 // The one frame drawn is the one read.
 void plot_run_file(const PlotOptions& o) {
   const RunReader reader(o.input, "input");
+  if (const std::string note = incomplete_note(reader.header(), o.input.string()); !note.empty())
+    std::cerr << "tridem plot: note: " << note << '\n';
   plot_dem_frame(reader.load({reader.resolve_frame(o.dem.frame)}, kDrawnFrameParts), o.dem,
                  o.output);
 }

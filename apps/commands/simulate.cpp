@@ -102,9 +102,9 @@ void run_simulate(CLI::App& cmd, SimulateOptions& o) {
 
   RunData data;
   std::optional<Activity> activity(
-      std::in_place, o.resume
-                         ? "reading the checkpoint " + checkpoint_path.string()
-                         : "building the assembly (" + std::to_string(p.particles) + " discs)");
+      std::in_place,
+      o.resume ? "reading the checkpoint " + checkpoint_path.string()
+               : "loading or building the assembly (" + std::to_string(p.particles) + " discs)");
   dem::Simulation sim = [&] {
     try {
       return start_simulation(o, checkpoint_path, config_hash, data);

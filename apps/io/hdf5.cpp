@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <new>
 
 #include "common/errors.hpp"
 #include "io/hdf5_internal.hpp"
@@ -18,6 +19,21 @@ namespace {
 herr_t collect_error(unsigned, const H5E_error2_t* e, void* out) {
   if (e->desc != nullptr) static_cast<std::vector<std::string>*>(out)->emplace_back(e->desc);
   return 0;
+}
+
+herr_t find_out_of_memory(unsigned, const H5E_error2_t* e, void* found) {
+  if (e->maj_num == H5E_RESOURCE && (e->min_num == H5E_NOSPACE || e->min_num == H5E_CANTALLOC))
+    *static_cast<bool*>(found) = true;
+  return 0;
+}
+
+// HDF5 reports a failed malloc as an error of its call ("Resource unavailable: No space
+// available for allocation"): it is the program's memory running out, not the file's fault (a
+// read would otherwise say "dataset ... is missing").
+void throw_if_out_of_memory() {
+  bool found = false;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, find_out_of_memory, &found);
+  if (found) throw std::bad_alloc();
 }
 
 }  // namespace
@@ -63,6 +79,7 @@ std::string file_of(const std::string& where) {
 }
 
 [[noreturn]] void fail(const std::string& what, const std::string& where) {
+  throw_if_out_of_memory();
   // A write the OS refused is no HDF5 problem of the file's: the user's remedy is space.
   if (const std::string os = os_write_error(); !os.empty())
     throw WriteFailed(file_of(where), os + " (HDF5: " + what + ")");
@@ -71,6 +88,7 @@ std::string file_of(const std::string& where) {
 
 bool exists_answer(htri_t status, const std::string& what, const std::string& where) {
   if (status >= 0) return status > 0;
+  throw_if_out_of_memory();
   Error e(what, where, hdf5_cause());
   if (e.damaged()) throw e;
   return false;
@@ -298,7 +316,19 @@ Handle writer_access_props(const std::string& name) {
   return fapl;
 }
 
+// HDF5 1.10.8 does not survive every failed allocation while it opens a file (a SIGSEGV in
+// H5AC_create, called by H5F_open, under `ulimit -v` with a few hundred KiB left): a file is
+// opened only with this much address space free, else std::bad_alloc (main: exit status 4).
+constexpr std::size_t kOpenHeadroomBytes = std::size_t{4} << 20;
+
+void require_headroom() {
+  void* probe = std::malloc(kOpenHeadroomBytes);
+  if (probe == nullptr) throw std::bad_alloc();
+  std::free(probe);
+}
+
 Handle open_file(const std::string& name, File::Mode mode, Times times) {
+  require_headroom();
   silence_hdf5_errors();
   hid_t id = -1;
   switch (mode) {

@@ -145,7 +145,12 @@ std::string study_report_html(const fs::path& folder, const std::string& field) 
     h << "<h3>" << escape(name) << "</h3>\n<p>status: " << escape(study::case_status(dir))
       << "</p>\n";
     if (!complete[k]) {
-      h << "<p class=\"note\">no complete run file: no figures</p>\n";
+      const std::string stop = study::run_file_stop_reason(dir / "run.h5");
+      h << "<p class=\"note\">"
+        << (stop.empty() ? std::string("no complete run file")
+                         : "the run blew up: " + escape(stop) +
+                               " (run.h5 keeps the frames before it, complete = 0)")
+        << ": no figures</p>\n";
       continue;
     }
     StudyPlotOptions frames;

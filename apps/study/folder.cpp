@@ -90,7 +90,8 @@ std::vector<std::string> folder_cases(const fs::path& dir, const std::string& fi
 }
 
 std::string case_status(const fs::path& case_dir) {
-  if (!run_file_complete(case_dir / "run.h5")) return "pending";
+  if (!run_file_complete(case_dir / "run.h5"))
+    return run_file_stop_reason(case_dir / "run.h5").empty() ? "pending" : "failed";
   // A folder's tables read whichever estimators' fits are there; `ls` and the study's estimator
   // are always required.
   for (const fs::path& f :
@@ -205,14 +206,17 @@ FolderSummary write_folder_tables(const fs::path& dir, std::vector<CaseRuns> cas
   std::ostringstream list;
   list << "case,status,packings,packings_finished\n";
   for (const CaseRuns& c : cases) {
-    int finished = 0, complete = 0;
+    int finished = 0, complete = 0, failed = 0;
     for (const std::string& run : c.runs) {
       const std::string status = case_status(dir / run);
       finished += status == "finished";
-      complete += status != "pending";
+      failed += status == "failed";
+      complete += status == "finished" || status == "fits missing";
     }
     const int n = static_cast<int>(c.runs.size());
-    const std::string status = finished == n   ? "finished"
+    // A packing that blew up fails its case: rerunning gives the same blow-up.
+    const std::string status = failed > 0      ? "failed"
+                               : finished == n ? "finished"
                                : complete == n ? "fits missing"
                                                : "pending";
     list << '"' << c.name << "\"," << status << ',' << n << ',' << finished << '\n';

@@ -26,7 +26,8 @@ void prepare_folder(const std::filesystem::path& dir, const std::vector<Case>& c
 std::vector<std::string> folder_cases(const std::filesystem::path& dir,
                                       const std::string& field = "-o");
 
-// "finished" (run file complete, every fit file present), "fits missing" (run only), "pending".
+// "finished" (run file complete, every fit file present), "fits missing" (run only), "failed"
+// (the run blew up: its run file says where, run_file_stop_reason), "pending".
 std::string case_status(const std::filesystem::path& case_dir);
 
 // A case and the directories of its packings (relative to the sweep folder, packing order:

@@ -331,6 +331,20 @@ bool run_file_complete(const fs::path& run_file) {
   }
 }
 
+std::string run_file_stop_reason(const fs::path& run_file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(run_file, ec)) return {};
+  try {
+    h5::File f(run_file.string(), h5::File::Mode::read);
+    if (!f.has_attr("stopped_at_step")) return {};
+    return f.has_attr("stop_reason")
+               ? f.attr_string("stop_reason")
+               : "stopped at step " + std::to_string(f.attr_int64("stopped_at_step"));
+  } catch (const std::exception&) {
+    return {};
+  }
+}
+
 std::vector<fs::path> required_fit_files(const fs::path& case_dir,
                                          const std::vector<Estimator>& chosen) {
   std::vector<fs::path> files = {case_dir / "fit.json"};

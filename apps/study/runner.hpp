@@ -40,6 +40,9 @@ void refuse_busy_folder(const std::filesystem::path& output, const std::vector<C
 
 // True if <dir>/run.h5 is a complete run file (root attribute complete = 1).
 bool run_file_complete(const std::filesystem::path& run_file);
+// The stop_reason of a run file that stopped on a blow-up (root attribute stopped_at_step,
+// docs/run-file.md "A run that blows up"); "" for any other file, or none.
+std::string run_file_stop_reason(const std::filesystem::path& run_file);
 
 // The fit files a finished case needs: fit.json, one per estimator of `chosen`, and
 // fit-velocity-<a>_<b>.json per window stored in its run file (fit-growth.json for growth).
