@@ -331,18 +331,22 @@ Handle open_file(const std::string& name, File::Mode mode, Times times) {
   require_headroom();
   silence_hdf5_errors();
   hid_t id = -1;
+  // The property lists outlive the call: closing them (a successful HDF5 call) would clear the
+  // error stack that says why the call failed.
+  Handle create, access;
   switch (mode) {
     case File::Mode::truncate:
       // The file creation properties are the root group's creation properties (its times).
-      id = H5Fcreate(name.c_str(), H5F_ACC_TRUNC,
-                     or_default(creation_props(H5P_FILE_CREATE, times, name)),
-                     writer_access_props(name).get());
+      create = creation_props(H5P_FILE_CREATE, times, name);
+      access = writer_access_props(name);
+      id = H5Fcreate(name.c_str(), H5F_ACC_TRUNC, or_default(create), access.get());
       break;
     case File::Mode::read:
       id = H5Fopen(name.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
       break;
     case File::Mode::read_write:
-      id = H5Fopen(name.c_str(), H5F_ACC_RDWR, writer_access_props(name).get());
+      access = writer_access_props(name);
+      id = H5Fopen(name.c_str(), H5F_ACC_RDWR, access.get());
       break;
   }
   if (id < 0)

@@ -1,6 +1,8 @@
 # apps: run files, checkpoints, the simulate CLI (helper dem-app). Other apps tests: add a line.
 tridem_add_test(test_apps_simulate SOURCES test_simulate.cpp LIBS tridem_app)
 tridem_add_test(test_apps_blowup SOURCES test_blowup.cpp LIBS tridem_app)  # a blow-up stops cleanly
+# issue 27: a full disk, a file size limit, signals, memory limits; the sweep and the report
+tridem_add_test(test_apps_failures SOURCES test_failures.cpp test_failures_sweep.cpp LIBS tridem_app)
 tridem_add_test(test_apps_hdf5 SOURCES test_hdf5.cpp LIBS tridem_app)
 tridem_add_test(test_apps_simulate_plot SOURCES test_simulate_plot.cpp LIBS tridem_app)
 tridem_add_test(test_apps_canvas SOURCES test_canvas.cpp LIBS tridem_app)

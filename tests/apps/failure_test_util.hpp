@@ -21,20 +21,21 @@ using tridem_test::Result;
 using tridem_test::slurp;
 
 // `tridem <args>` in `dir` through bash after `limits` (e.g. "ulimit -f 400; trap '' XFSZ"):
-// the limits apply to tridem alone. stdout and stderr captured.
+// the limits apply to tridem alone, in a subshell. Its stderr is captured through a pipe (a file
+// size limit would refuse tridem's own writes to a file); stdout goes to /dev/null.
 inline Result run_limited(const fs::path& dir, const std::string& limits, const std::string& args) {
-  const fs::path script = dir / ".limited.sh", out = dir / ".stdout.txt", err = dir / ".stderr.txt";
+  const fs::path script = dir / ".limited.sh", err = dir / ".stderr.txt";
   {
     std::ofstream s(script);
     s << "cd '" << dir.string() << "' || exit 99\n"
-      << limits << "\n"
-      << "exec '" TRIDEM_EXE "' " << args << " > '" << out.string() << "' 2> '" << err.string()
-      << "' < /dev/null\n";
+      << "err=$( (" << limits << "\n exec '" TRIDEM_EXE "' " << args
+      << " > /dev/null < /dev/null) 2>&1; printf '\\n%d' $?)\n"
+      << "printf '%s' \"${err%$'\\n'*}\" > '" << err.string() << "'\n"
+      << "exit \"${err##*$'\\n'}\"\n";
   }
   const int raw = std::system(("bash '" + script.string() + "'").c_str());
-  Result r{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
+  Result r{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, "", slurp(err)};
   fs::remove(script);
-  fs::remove(out);
   fs::remove(err);
   return r;
 }
