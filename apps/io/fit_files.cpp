@@ -2,11 +2,13 @@
 // stored in place. What a record's group holds is io/fit_record.cpp's.
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <fstream>
 #include <thread>
 
@@ -142,8 +144,48 @@ void check_fit_store_target(const fs::path& run_file, const std::string& field) 
         std::string(h5::kLocked) + ", and the fit is stored in it (close it there, or --no-store)");
 }
 
+namespace {
+
+// A store writes into the finished run file in place, and HDF5 marks a file open for writing
+// until it closes it: a write the OS refuses half-way (a full file system, a file size limit)
+// would leave the run file marked, unreadable until `h5clear -s`. So the room is made sure of
+// first: 4 MiB (HDF5's metadata, the group's object headers) and four times the record's JSON
+// text, written once beside the run file and removed, and within any file size limit.
+void require_room_for_store(const fs::path& run_file, const FitRecord& record) {
+  const std::size_t room = (std::size_t{4} << 20) + 4 * fit_json(record).size();
+  const std::string why =
+      " (storing the fit needs " + std::to_string(room >> 10) +
+      " KiB; the run file is unchanged; --no-store fits without storing, -o keeps the result)";
+  rlimit limit{};
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(run_file, ec);
+  if (!ec && ::getrlimit(RLIMIT_FSIZE, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY &&
+      size + room > limit.rlim_cur)
+    throw WriteFailed(run_file.string(), std::strerror(EFBIG) + why);
+  const fs::path dir = run_file.parent_path().empty() ? fs::path(".") : run_file.parent_path();
+  const fs::path probe =
+      dir / ("." + run_file.filename().string() + ".room." + std::to_string(::getpid()));
+  // A directory that takes no new file (the run file alone writable) is not probed; a full one
+  // refuses the store.
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd < 0 && (errno == ENOSPC || errno == EDQUOT))
+    throw WriteFailed(run_file.string(), std::strerror(errno) + why);
+  if (fd < 0) return;
+  ::close(fd);
+  try {
+    write_whole_file(probe, std::string(room, '\0'));
+  } catch (const WriteFailed& e) {
+    fs::remove(probe, ec);
+    throw WriteFailed(run_file.string(), e.cause + why);
+  }
+  fs::remove(probe, ec);
+}
+
+}  // namespace
+
 void store_fit_in_run_file(const fs::path& run_file, const std::string& name,
                            const FitRecord& record, const std::function<void()>& before_rename) {
+  require_room_for_store(run_file, record);
   h5::File file = open_for_store(run_file);
   h5::Group fits = file.require_group("fit");
   for (const std::string& child : fits.children())
@@ -157,7 +199,7 @@ void store_fit_in_run_file(const fs::path& run_file, const std::string& name,
   if (before_rename) before_rename();
   if (fits.exists(name)) fits.remove(name);
   fits.rename(staging, name);
-  file.flush();
+  file.close();
 }
 
 }  // namespace tridem::app

@@ -89,8 +89,25 @@ TEST_CASE("a full file system: simulate and fit exit 2 naming the file, nothing 
         "file)\n");
   CHECK(entries(dir.path / "full").empty());
 
-  // A fit's JSON and HDF5 records onto the file system filled to the last block.
+  // A small run (~90 kB) fits; then the file system is filled to the last block.
+  REQUIRE(run_tridem(dir.path, tridem_test::small_run() + " -q -o full/small.h5").status == 0);
+  const std::string small = slurp(dir.path / "full/small.h5");
   full.fill();
+  const std::vector<std::string> kept{"filler", "small.h5", "small.xdmf"};
+
+  // Storing a fit in that run file (the default) is refused before the file is opened for
+  // writing: a write refused half-way would leave it marked open, unreadable.
+  const Result store =
+      run_tridem(dir.path, "fit full/small.h5 --frame last --evaluations 100 --starts 1 --map 0");
+  CHECK(store.status == 2);
+  CHECK(starts_with(store.err,
+                    "tridem: error: cannot write full/small.h5: No space left on "
+                    "device (storing the fit needs "));
+  CHECK(slurp(dir.path / "full/small.h5") == small);
+  CHECK(run_tridem(dir.path, "plot full/small.h5 -o small.png").status == 0);
+  CHECK(entries(dir.path / "full") == kept);
+
+  // A fit's JSON and HDF5 records.
   for (const char* out : {"full/fit.json", "full/fit.h5"}) {
     const Result fit =
         run_tridem(dir.path, std::string("fit warm.h5 --frame last --evaluations 100 --starts 1 "
@@ -101,7 +118,7 @@ TEST_CASE("a full file system: simulate and fit exit 2 naming the file, nothing 
     CHECK(fit.status == 2);
     CHECK(starts_with(
         fit.err, std::string("tridem: error: cannot write ") + out + ": No space left on device"));
-    CHECK(entries(dir.path / "full") == std::vector<std::string>{"filler"});
+    CHECK(entries(dir.path / "full") == kept);
   }
 }
 
@@ -133,7 +150,18 @@ TEST_CASE("a file size limit: exit 2 naming the file, the previous checkpoint ke
   REQUIRE(resumed.status == 0);
   check_same_run(dir.path / "whole.h5", dir.path / "b/r.h5");
 
-  // No byte at all: a fit's JSON and HDF5 records, and the sweep's tables, are refused whole.
+  // A fit stored in the run file (the default) is refused before the file is opened for
+  // writing, and the run file stays as it was.
+  const std::string before = slurp(dir.path / "whole.h5");
+  const Result store = run_limited(
+      dir.path, limit + "0", "fit whole.h5 --frame last --evaluations 100 --starts 1 --map 0");
+  CHECK(store.status == 2);
+  CHECK(starts_with(store.err,
+                    "tridem: error: cannot write whole.h5: File too large (storing "
+                    "the fit needs "));
+  CHECK(slurp(dir.path / "whole.h5") == before);
+
+  // No byte at all: a fit's JSON and HDF5 records are refused whole.
   for (const char* out : {"a/fit.json", "a/fit.h5"}) {
     const Result fit = run_limited(dir.path, limit + "0",
                                    std::string("fit whole.h5 --frame last --evaluations 100 "
