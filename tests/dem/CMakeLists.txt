@@ -11,5 +11,5 @@ tridem_add_test(test_dem_normal SOURCES test_normal_fault.cpp LIBS tridem_dem)
 # Growth strata (dem/growth.hpp): deposition, tags, determinism across threads and checkpoints.
 tridem_add_test(test_dem_growth SOURCES test_growth.cpp LIBS tridem_dem)
 # A blow-up stops cleanly (docs/dem.md "Blow-up"); the cell grid's guard is internal (dem/src).
-tridem_add_test(test_dem_blowup SOURCES test_blowup.cpp test_cell_grid.cpp LIBS tridem_dem)
+tridem_add_test(test_dem_blowup SOURCES test_blowup.cpp test_cell_grid.cpp test_run_stop.cpp LIBS tridem_dem)
 target_include_directories(test_dem_blowup PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
