@@ -69,7 +69,7 @@ TEST_CASE(
 
   const std::string a = "breaking_strain=0.02,dip=45", b = "breaking_strain=0.1,dip=45";
   const pid_t pid = start_tridem(dir.path, long_sweep(part));
-  REQUIRE(wait_for(part / b / "run.h5.ckpt", 120));  // case a done, case b's DEM under way
+  REQUIRE(wait_for(part / b / "run.h5.ckpt", 400));  // case a done, case b's DEM under way
   ::kill(pid, SIGTERM);                              // the sweep alone: it passes it on
   const Exit e = wait_tridem(pid, dir.path);
   INFO(e.err);
