@@ -3,7 +3,11 @@
 #include "io/hdf5.hpp"
 
 #include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <new>
 
+#include "common/errors.hpp"
 #include "io/hdf5_internal.hpp"
 
 namespace tridem::app::h5 {
@@ -15,6 +19,21 @@ namespace {
 herr_t collect_error(unsigned, const H5E_error2_t* e, void* out) {
   if (e->desc != nullptr) static_cast<std::vector<std::string>*>(out)->emplace_back(e->desc);
   return 0;
+}
+
+herr_t find_out_of_memory(unsigned, const H5E_error2_t* e, void* found) {
+  if (e->maj_num == H5E_RESOURCE && (e->min_num == H5E_NOSPACE || e->min_num == H5E_CANTALLOC))
+    *static_cast<bool*>(found) = true;
+  return 0;
+}
+
+// HDF5 reports a failed malloc as an error of its call ("Resource unavailable: No space
+// available for allocation"): it is the program's memory running out, not the file's fault (a
+// read would otherwise say "dataset ... is missing").
+void throw_if_out_of_memory() {
+  bool found = false;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, find_out_of_memory, &found);
+  if (found) throw std::bad_alloc();
 }
 
 }  // namespace
@@ -36,12 +55,40 @@ std::string hdf5_cause() {
   return messages.empty() ? std::string() : messages.front();
 }
 
+// The operating system's refusal behind a failed write, from HDF5's error stack: the sec2
+// driver reports "file write failed: ..., errno = 28, error message = 'No space left on
+// device', ..." (ENOSPC: a full file system; EFBIG: a file size limit). "" if the failure was
+// not the OS's.
+std::string os_write_error() {
+  std::vector<std::string> messages;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, collect_error, &messages);
+  for (const std::string& m : messages) {
+    if (m.find("write failed") == std::string::npos) continue;
+    const auto at = m.find("errno = ");
+    if (at == std::string::npos) continue;
+    const int error = std::atoi(m.c_str() + at + 8);
+    if (error > 0) return std::strerror(error);
+  }
+  return {};
+}
+
+// The file of a "<file>:<object path>" (or of a file name alone).
+std::string file_of(const std::string& where) {
+  const auto at = where.rfind(":/");
+  return at == std::string::npos ? where : where.substr(0, at);
+}
+
 [[noreturn]] void fail(const std::string& what, const std::string& where) {
+  throw_if_out_of_memory();
+  // A write the OS refused is no HDF5 problem of the file's: the user's remedy is space.
+  if (const std::string os = os_write_error(); !os.empty())
+    throw WriteFailed(file_of(where), os + " (HDF5: " + what + ")");
   throw Error(what, where, hdf5_cause());
 }
 
 bool exists_answer(htri_t status, const std::string& what, const std::string& where) {
   if (status >= 0) return status > 0;
+  throw_if_out_of_memory();
   Error e(what, where, hdf5_cause());
   if (e.damaged()) throw e;
   return false;
@@ -110,6 +157,14 @@ Handle open_object(hid_t loc, const std::string& object, const std::string& wher
 using namespace detail;
 
 namespace {
+
+// No HDF5 clean-up at exit. After a write the OS refused (a full file system), H5Fclose fails
+// half-way: it frees the file's structure but leaves its identifier registered, and the
+// library's atexit handler (H5_term_library) would close that identifier again and crash
+// (SIGSEGV in H5F__close_cb, HDF5 1.10.8). Every file tridem opens is closed by its Handle, so
+// the handler has nothing else to do. H5dont_atexit must precede every other HDF5 call: a static
+// initialiser of this file, which any use of the layer links in.
+[[maybe_unused]] const bool kNoHdf5AtExit = H5dont_atexit() >= 0;
 
 // HDF5's automatic error-stack printing would write to stderr on every failed call (including
 // the expected ones in exists()); errors are reported through exceptions instead.
@@ -261,21 +316,37 @@ Handle writer_access_props(const std::string& name) {
   return fapl;
 }
 
+// HDF5 1.10.8 does not survive every failed allocation while it opens a file (a SIGSEGV in
+// H5AC_create, called by H5F_open, under `ulimit -v` with a few hundred KiB left): a file is
+// opened only with this much address space free, else std::bad_alloc (main: exit status 4).
+constexpr std::size_t kOpenHeadroomBytes = std::size_t{4} << 20;
+
+void require_headroom() {
+  void* probe = std::malloc(kOpenHeadroomBytes);
+  if (probe == nullptr) throw std::bad_alloc();
+  std::free(probe);
+}
+
 Handle open_file(const std::string& name, File::Mode mode, Times times) {
+  require_headroom();
   silence_hdf5_errors();
   hid_t id = -1;
+  // The property lists outlive the call: closing them (a successful HDF5 call) would clear the
+  // error stack that says why the call failed.
+  Handle create, access;
   switch (mode) {
     case File::Mode::truncate:
       // The file creation properties are the root group's creation properties (its times).
-      id = H5Fcreate(name.c_str(), H5F_ACC_TRUNC,
-                     or_default(creation_props(H5P_FILE_CREATE, times, name)),
-                     writer_access_props(name).get());
+      create = creation_props(H5P_FILE_CREATE, times, name);
+      access = writer_access_props(name);
+      id = H5Fcreate(name.c_str(), H5F_ACC_TRUNC, or_default(create), access.get());
       break;
     case File::Mode::read:
       id = H5Fopen(name.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
       break;
     case File::Mode::read_write:
-      id = H5Fopen(name.c_str(), H5F_ACC_RDWR, writer_access_props(name).get());
+      access = writer_access_props(name);
+      id = H5Fopen(name.c_str(), H5F_ACC_RDWR, access.get());
       break;
   }
   if (id < 0)
@@ -292,6 +363,14 @@ File::File(const std::string& file_name, Mode mode, Times times)
 
 void File::flush() {
   check(H5Fflush(id(), H5F_SCOPE_LOCAL), "cannot flush file", where(""));
+}
+
+void File::close() {
+  const std::string w = where("");
+  // Flushed first, while the file is still open and whole: HDF5 writes most of what it caches
+  // (metadata, the last chunk of each dataset) only now, so a full file system shows here.
+  flush();
+  check(H5Fclose(static_cast<hid_t>(release())), "cannot close file", w);
 }
 
 }  // namespace tridem::app::h5
