@@ -476,25 +476,31 @@ void add_study_plot_options(CLI::App& cmd, StudyPlotOptions& o) {
                  "vectors: velocity fit JSON (default: fit-velocity-<a_b>.json beside the run)");
 }
 
+namespace {
+
+// A figure of a sweep folder (--figure calibration or ps): the folder and an output figure file.
+void check_folder_figure(const std::string& figure, const fs::path& input, const fs::path& output) {
+  std::error_code ec;
+  if (!fs::is_directory(input, ec))
+    throw input_error("input", input.string(), "--figure " + figure + " needs a sweep folder");
+  if (output.empty())
+    throw input_error("-o", "\"\"", "an output figure (.png, .svg or .pdf) is required");
+  (void)Canvas::format_for(output, "-o");
+}
+
+}  // namespace
+
 bool plot_study(const StudyPlotOptions& o, const fs::path& input, const fs::path& output) {
   std::error_code ec;
   if (o.figure == "ps") {
-    if (!fs::is_directory(input, ec))
-      throw input_error("input", input.string(), "--figure ps needs a sweep folder");
-    if (output.empty())
-      throw input_error("-o", "\"\"", "an output figure (.png, .svg or .pdf) is required");
-    (void)Canvas::format_for(output, "-o");
+    check_folder_figure(o.figure, input, output);
     plot_ps_figure(input, o.x_key, o.series_keys, output);
     return true;
   }
   if (!o.series_keys.empty())
     throw input_error("--series", o.series_keys.front(), "only with --figure ps");
   if (o.figure == "calibration") {
-    if (!fs::is_directory(input, ec))
-      throw input_error("input", input.string(), "--figure calibration needs a sweep folder");
-    if (output.empty())
-      throw input_error("-o", "\"\"", "an output figure (.png, .svg or .pdf) is required");
-    (void)Canvas::format_for(output, "-o");
+    check_folder_figure(o.figure, input, output);
     Calibration calibration = calibration_cases(input, o.x_key);
     measure_calibration(input, calibration);
     plot_calibration(calibration, input.string(), output);
