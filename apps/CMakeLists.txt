@@ -38,7 +38,7 @@ target_include_directories(tridem_verdicts PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # tests can call the I/O code directly.
 add_library(tridem_app STATIC
   commands/trishear.cpp commands/simulate.cpp commands/bench.cpp commands/fit.cpp commands/fit_benchmark.cpp commands/plot.cpp
-  commands/sweep.cpp commands/report.cpp commands/export.cpp commands/import.cpp
+  commands/sweep.cpp commands/report.cpp commands/export.cpp commands/import.cpp commands/lab.cpp
   common/atomic_file.cpp common/progress.cpp common/format.cpp
   config/dem_params.cpp config/toml_file.cpp config/config_file.cpp config/simulate_config.cpp
   io/hdf5.cpp io/hdf5_data.cpp io/csv.cpp io/run_file.cpp io/run_checks.cpp io/run_reader.cpp

@@ -95,6 +95,7 @@ int main(int argc, char** argv) {
   tridem::app::add_report_command(root);
   tridem::app::add_export_command(root);
   tridem::app::add_import_command(root);
+  tridem::app::add_lab_command(root);
   refuse_empty_and_negative(root);
 
   try {

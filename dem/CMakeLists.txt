@@ -15,6 +15,9 @@ add_library(tridem_dem STATIC
   src/growth.cpp
   src/observers.cpp
   src/run.cpp
+  src/lab.cpp
+  src/lab_fits.cpp
+  src/lab_boundaries.cpp
   src/measures/profile.cpp
   src/measures/surface.cpp
   src/measures/beds.cpp

@@ -16,5 +16,6 @@ void add_fit_benchmark_command(CLI::App& root);
 void add_report_command(CLI::App& root);
 void add_export_command(CLI::App& root);
 void add_import_command(CLI::App& root);
+void add_lab_command(CLI::App& root);
 
 }  // namespace tridem::app

@@ -102,6 +102,18 @@ template <bool kPerPair>
     fx = L::load(ax, valid);
     fy = L::load(ay, valid);
   }
+  if (s.has_external) [[unlikely]] {  // laboratory loading only (dem/lab.hpp)
+    double ax[L::kWidth], ay[L::kWidth];
+    L::store(ax, fx, valid);
+    L::store(ay, fy, valid);
+    for (int l = 0; l < L::kWidth && i0 + l < s.n; ++l) {
+      const int o = s.orig[i0 + l];
+      ax[l] += s.external(0, o);
+      ay[l] += s.external(1, o);
+    }
+    fx = L::load(ax, valid);
+    fy = L::load(ay, valid);
+  }
   return {fx, fy, broke};
 }
 

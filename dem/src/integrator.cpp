@@ -53,7 +53,7 @@ void index_mass_classes(Simulation::State& s) {
 }
 
 void place_welded(Simulation::State& s) {
-  const Eigen::Vector2d dir = s.geo.up_dip();
+  const Eigen::Vector2d dir = block_direction(s);
   const Eigen::Vector2d hw_offset = slip_at(s, s.step) * dir,
                         hw_velocity = slip_sign(s.p.sense) * s.p.slip_per_step / s.p.dt * dir;
   for (int i : s.welded_idx) {
@@ -93,7 +93,7 @@ void thread_blocks(const Simulation::State& s, int t, int nt, int& b0, int& b1) 
 struct WeldedMotion {
   double offx, offy;
   WeldedMotion(const Simulation::State& s, long step) {
-    const Eigen::Vector2d off = slip_at(s, step) * s.geo.up_dip();
+    const Eigen::Vector2d off = slip_at(s, step) * block_direction(s);
     offx = off.x();
     offy = off.y();
   }

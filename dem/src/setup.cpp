@@ -36,11 +36,19 @@ void check_dt(const Simulation::State& s, double critical) {
 // to the block on their side of the fault line. Also sets the marker beds (by initial height).
 void weld_and_mark_beds(Simulation::State& s, double width) {
   const Params& p = s.p;
+  const double grip = s.opt.grip_height;
+  const double y_low = grip > 0 ? s.x.row(1).minCoeff() : 0.0;
+  const double y_high = grip > 0 ? s.x.row(1).maxCoeff() : 0.0;
   const double c = std::cos(s.geo.fault_dip_rad), sn = std::sin(s.geo.fault_dip_rad);
   for (int i = 0; i < s.n; ++i) {
     const double xi = s.x(0, i), yi = s.x(1, i);
     const double layer = s.thickness / p.beds;
     s.bed[i] = std::clamp(static_cast<int>(std::floor(yi / layer)), 0, p.beds - 1);
+    if (grip > 0) {  // laboratory grips (dem/lab.hpp)
+      if (yi - y_low < grip) s.kind[i] = static_cast<std::int8_t>(Kind::welded_footwall);
+      if (y_high - yi < grip) s.kind[i] = static_cast<std::int8_t>(Kind::welded_hanging_wall);
+      continue;
+    }
     if (!s.opt.weld) continue;
     const bool near_base = yi - s.geo.basement_top_y < p.weld_distance;
     const bool near_left = xi<p.weld_distance, near_right = xi> width - p.weld_distance;

@@ -80,6 +80,10 @@ struct Simulation::State {
 
   std::map<long, Eigen::Matrix2Xd> window_starts;  // original order
 
+  // Laboratory loading (Simulation::set_external_forces), original order; runs leave it empty.
+  Eigen::Matrix2Xd external;
+  bool has_external = false;
+
   // Growth strata (growth.cpp), empty in a run without growth: per disc (original id) and bond.
   std::vector<long> deposited_step;    // -1 pre-growth
   std::vector<long> bond_formed_step;  // -1 initial
@@ -91,6 +95,12 @@ struct Simulation::State {
 // when a == b, so a homogeneous cover keeps its K to the bit.
 inline double pair_K(double a, double b) {
   return a == b ? a : 2.0 * a * b / (a + b);
+}
+
+// Motion of the hanging-wall block per unit signed slip: up-dip, or straight up for the top grip
+// of a laboratory sample (SetupOptions::grip_height > 0, dem/lab.hpp).
+inline Eigen::Vector2d block_direction(const Simulation::State& s) {
+  return s.opt.grip_height > 0 ? Eigen::Vector2d(0.0, 1.0) : s.geo.up_dip();
 }
 
 // Signed slip at a step: step x slip_per_step up-dip (reverse) or down-dip (normal) [length].

@@ -5,6 +5,8 @@ tridem_add_test(test_dem
 # Measures of DEM runs (dem/measures.hpp).
 tridem_add_test(test_dem_measures SOURCES test_measures.cpp LIBS tridem_dem)
 tridem_add_test(test_dem_resolution SOURCES test_resolution.cpp LIBS tridem_dem)
+# Laboratory tests of the bonded cover (dem/lab.hpp).
+tridem_add_test(test_dem_lab SOURCES test_lab.cpp LIBS tridem_dem)
 tridem_add_test(test_dem_bed_measures SOURCES test_bed_measures.cpp LIBS tridem_dem)
 tridem_add_test(test_dem_zone_measures SOURCES test_zone_measures.cpp LIBS tridem_dem)
 # Normal faults (Params::sense): kinematics of the dropped hanging wall, checkpoints.

@@ -52,6 +52,11 @@ struct SetupOptions {
   bool bond = true;   // bond settled neighbours
   bool weld = true;   // weld discs near the basement top and the side walls
   bool walls = true;  // basement surfaces and side walls repel discs
+  // Laboratory grips (dem/lab.hpp) when > 0 [length]: instead of the basement welding (`weld` is
+  // then ignored), discs whose centre lies within grip_height of the lowest centre are welded to
+  // a fixed bottom grip (Kind::welded_footwall), those within grip_height of the highest centre to
+  // the top grip (Kind::welded_hanging_wall), which moves along +y by the signed slip.
+  double grip_height = 0;
 };
 
 class Simulation {
@@ -111,6 +116,14 @@ class Simulation {
   std::vector<long> deposited_steps() const;    // per disc: -1 pre-growth, else its deposition step
   std::vector<long> bond_formed_steps() const;  // per bond: -1 initial, else the step it formed
   std::vector<GrowthBed> growth_beds() const;   // the events so far, in order
+
+  // Laboratory loading (dem/lab.hpp): a constant external force on each disc (original ids,
+  // [mass length/time^2]), added to its pair forces from the next step on; a 0-column matrix
+  // removes it. Not checkpointed; runs never set it.
+  void set_external_forces(const Eigen::Matrix2Xd&);
+  // The force the free discs exert on the welded discs of `block` through their bonds and
+  // contacts at the current positions (the reaction a grip or block feels) [mass length/time^2].
+  Eigen::Vector2d block_reaction(Kind block) const;
 
   // Tests: set velocities of free discs (original ids); welded ones keep their block velocity.
   void set_velocities(const Eigen::Matrix2Xd&);
