@@ -203,7 +203,8 @@ void run_lab(const LabOptions& o) {
   std::string csv =
       "breaking_strain,resolution,seed,test,confining,peak_stress,strain_at_peak,youngs_modulus,"
       "elastic_r2,peak_stress_mpa,youngs_modulus_mpa,confining_mpa,velocity,steps,particles,"
-      "grip_particles,bonds,broken_at_peak,width,height,packing_fraction\n";
+      "grip_particles,bonds,broken_at_peak,width,height,packing_fraction,gauge_length,"
+      "bonds_per_free_disc\n";
   for (const Row& w : rows) {
     const dem::LabResult& r = w.r;
     csv += fmt::shortest(w.eps_b) + "," + fmt::shortest(w.k) + "," + std::to_string(w.seed) + "," +
@@ -217,7 +218,8 @@ void run_lab(const LabOptions& o) {
            std::to_string(r.particles) + "," + std::to_string(r.grip_particles) + "," +
            std::to_string(r.bonds) + "," + std::to_string(r.broken_at_peak) + "," +
            fmt::shortest(w.width) + "," + fmt::shortest(w.height) + "," +
-           fmt::shortest(w.packing_fraction) + "\n";
+           fmt::shortest(w.packing_fraction) + "," + fmt::shortest(r.gauge_length) + "," +
+           fmt::shortest(r.bonds_per_free_disc) + "\n";
     std::string curve = "strain,stress,stress_mpa,broken_bonds\n";
     for (std::size_t i = 0; i < r.curve.strain.size(); ++i)
       curve += fmt::shortest(r.curve.strain[i]) + "," + fmt::shortest(r.curve.stress[i]) + "," +

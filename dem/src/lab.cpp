@@ -78,18 +78,37 @@ LabResult run_test(const LabSample& sample, LabTest test, double s3, const LabLo
   out.velocity = load.velocity;
   out.particles = sim.particle_count();
   out.bonds = static_cast<long>(sim.bond_count());
-  for (Kind kd : sim.kinds()) out.grip_particles += kd != Kind::free;
+  // The gauge: the grips are rigid, so the sample strains between the innermost grip centres,
+  // where the bonds to the free discs are anchored: L0 = lowest top-grip centre - highest
+  // bottom-grip centre (about H - 2 (grip_height + r), 86 % of H at k = 1, 93 % at k = 2).
+  {
+    const std::vector<Kind> kinds = sim.kinds();
+    const Eigen::Matrix2Xd x = sim.positions();
+    double top = std::numeric_limits<double>::infinity(), bottom = -top;
+    long free_discs = 0;
+    for (int i = 0; i < sim.particle_count(); ++i) {
+      if (kinds[i] == Kind::welded_hanging_wall) top = std::min(top, x(1, i));
+      if (kinds[i] == Kind::welded_footwall) bottom = std::max(bottom, x(1, i));
+      out.grip_particles += kinds[i] != Kind::free;
+      free_discs += kinds[i] == Kind::free;
+    }
+    out.gauge_length = top - bottom;
+    out.bonds_per_free_disc = free_discs > 0 ? 2.0 * out.bonds / free_discs : 0.0;
+  }
+  if (!(out.gauge_length > 0))
+    throw std::invalid_argument("height = " + std::to_string(sample.height) +
+                                ": the sample leaves no gauge between its grips");
   const double eps_b = p.breaking_strain;
   const double max_strain =
       load.max_strain > 0 ? load.max_strain : (test == LabTest::tension ? 4.0 : 8.0) * eps_b;
   const double window = load.peak_window > 0 ? load.peak_window : 2.0 * eps_b;
   const double d_strain = load.strain_step > 0 ? load.strain_step : eps_b / 50.0;
-  const long every = std::max(1L, std::lround(d_strain * sample.height / p.slip_per_step));
+  const long every = std::max(1L, std::lround(d_strain * out.gauge_length / p.slip_per_step));
   const double sign = test == LabTest::tension ? -1.0 : 1.0;
 
   auto record = [&] {
     const Eigen::Vector2d F = sim.block_reaction(Kind::welded_hanging_wall);
-    out.curve.strain.push_back(std::abs(sim.slip()) / sample.height);
+    out.curve.strain.push_back(std::abs(sim.slip()) / out.gauge_length);
     out.curve.stress.push_back(sign * F.y() / sample.width);
     out.curve.broken.push_back(static_cast<long>(sim.broken_bond_count()));
   };

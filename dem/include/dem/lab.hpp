@@ -46,7 +46,7 @@ struct LabLoading {
 };
 
 struct StressStrain {
-  std::vector<double> strain;  // grip separation change / initial height [-]
+  std::vector<double> strain;  // grip separation change / initial grip separation [-]
   std::vector<double> stress;  // grip reaction / width, tension or compression positive
   std::vector<long> broken;    // broken bonds
 };
@@ -64,6 +64,8 @@ struct LabResult {
   LineFit elastic;  // youngs modulus = elastic.slope
   double velocity = 0;
   long steps = 0;
+  double gauge_length = 0;         // initial grip separation: the strain's length [length]
+  double bonds_per_free_disc = 0;  // 2 bonds / free discs (bonds to grips included) [-]
   int particles = 0, grip_particles = 0;
   long bonds = 0, broken_at_peak = 0;
 };
