@@ -156,7 +156,7 @@ void run_lab(const LabOptions& o) {
   std::map<std::pair<double, double>, Cell> cells;
   for (double eps : o.breaking_strains)
     for (double k : o.resolutions) {
-      std::vector<double> E, T, UCS, phi, E_mpa, T_mpa, UCS_mpa;
+      std::vector<double> E, T, UCS, phi, E_mpa, T_mpa, UCS_mpa, all_s3, all_s1;
       for (int seed = 1; seed <= o.seeds; ++seed) {
         const dem::Params model = model_params(o, eps, seed);
         const dem::LabSample sample = dem::make_lab_sample(model, k, o.width, o.height);
@@ -191,12 +191,18 @@ void run_lab(const LabOptions& o) {
         T.push_back(t.peak_stress);
         UCS.push_back(s1.front());
         if (s3.size() >= 2) phi.push_back(dem::fit_mohr_coulomb(s3, s1).phi_deg);
+        all_s3.insert(all_s3.end(), s3.begin(), s3.end());
+        all_s1.insert(all_s1.end(), s1.begin(), s1.end());
         E_mpa.push_back(to_mpa(o, t.elastic.slope, sample.packing_fraction));
         T_mpa.push_back(to_mpa(o, t.peak_stress, sample.packing_fraction));
         UCS_mpa.push_back(to_mpa(o, s1.front(), sample.packing_fraction));
       }
-      cells[{eps, k}] = {stat_of(E),     stat_of(T),     stat_of(UCS),    stat_of(phi),
-                         stat_of(E_mpa), stat_of(T_mpa), stat_of(UCS_mpa)};
+      Cell cell{stat_of(E),     stat_of(T),     stat_of(UCS),    stat_of(phi),
+                stat_of(E_mpa), stat_of(T_mpa), stat_of(UCS_mpa)};
+      // phi: the envelope through every seed's peaks at once (the seeds' own envelopes scatter
+      // by more than phi itself on small samples); its sd is the seeds' envelopes' spread
+      if (o.confining.size() >= 1) cell.phi.mean = dem::fit_mohr_coulomb(all_s3, all_s1).phi_deg;
+      cells[{eps, k}] = cell;
     }
 
   // lab.csv and the curves
@@ -258,19 +264,19 @@ void run_lab(const LabOptions& o) {
           " | " + fmt::general(c.E_mpa.mean, 3) + " | " + fmt::general(c.T_mpa.mean, 3) + " | " +
           fmt::general(c.UCS_mpa.mean, 3) + " |\n";
   }
-  const std::string head = "# tridem lab summary\n\nMean ± sd over " + std::to_string(o.seeds) +
-                           " seeds; stresses in model units (force per length) and in MPa at " +
-                           fmt::shortest(o.metres_per_unit) + " m per unit, rock density " +
-                           fmt::shortest(o.rock_density) + " kg/m^3, g_model " +
-                           fmt::shortest(o.gravity) + "; confining s3 = {0, " +
-                           [&] {
-                             std::string s;
-                             for (double c : o.confining)
-                               s += (s.empty() ? "" : ", ") + fmt::shortest(c);
-                             return s;
-                           }() +
-                           "} x K eps_b; ratios to k = " + fmt::shortest(o.resolutions.front()) +
-                           ".\n\n";
+  const std::string head =
+      "# tridem lab summary\n\nMean ± sd over " + std::to_string(o.seeds) +
+      " seeds (phi: the envelope through all seeds' peaks at once, ± the sd of the seeds' own "
+      "envelopes); stresses in model units (force per length) and in MPa at " +
+      fmt::shortest(o.metres_per_unit) + " m per unit, rock density " +
+      fmt::shortest(o.rock_density) + " kg/m^3, g_model " + fmt::shortest(o.gravity) +
+      "; confining s3 = {0, " +
+      [&] {
+        std::string s;
+        for (double c : o.confining) s += (s.empty() ? "" : ", ") + fmt::shortest(c);
+        return s;
+      }() +
+      "} x K eps_b; ratios to k = " + fmt::shortest(o.resolutions.front()) + ".\n\n";
   write_file(o.output / "lab-summary.csv", sum);
   write_file(o.output / "lab-summary.md", head + md);
   if (!o.quiet) std::cout << head << md;
