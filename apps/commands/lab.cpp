@@ -17,6 +17,7 @@
 #include "common/format.hpp"
 #include "config/dem_params.hpp"
 #include "dem/lab.hpp"
+#include "plot/lab_figure.hpp"
 
 namespace tridem::app {
 
@@ -235,6 +236,17 @@ void run_lab(const LabOptions& o) {
     write_file(o.output / "curves" / curve_name(w), curve);
   }
   write_file(o.output / "lab.csv", csv);
+  std::vector<plot::LabCurve> figure;
+  for (const Row& w : rows) {
+    if (w.seed != 1 || w.r.confining != 0) continue;
+    plot::LabCurve c{w.eps_b, w.k, w.r.test == dem::LabTest::tension, {}, {}};
+    for (std::size_t i = 0; i < w.r.curve.strain.size(); ++i) {
+      c.strain.push_back(w.r.curve.strain[i] / w.eps_b);
+      c.stress.push_back(w.r.curve.stress[i] / (o.K * w.eps_b));
+    }
+    figure.push_back(std::move(c));
+  }
+  plot::write_lab_figure(o.output / "lab-curves.png", figure, o.resolutions);
 
   // summaries
   std::string sum =
