@@ -175,8 +175,8 @@ void plot_ps_figure(const fs::path& dir, const std::string& x_name,
   std::ostringstream csv;
   csv << "series,x,n,ps_mean,ps_sd,ps_t95_lo,ps_t95_hi,on_bound\n";
   for (const PsPoint& p : points)
-    csv << '"' << p.series << "\"," << fmt::shortest(p.x) << ',' << p.ps.n << ','
-        << fmt::shortest(p.ps.mean) << ',' << fmt::shortest(p.ps.sd) << ','
+    csv << '"' << (p.series.empty() ? "every case" : p.series) << "\"," << fmt::shortest(p.x) << ','
+        << p.ps.n << ',' << fmt::shortest(p.ps.mean) << ',' << fmt::shortest(p.ps.sd) << ','
         << fmt::shortest(p.ci.lo) << ',' << fmt::shortest(p.ci.hi) << ',' << p.on_bound << '\n';
   fs::path table = output;
   table.replace_extension(".csv");

@@ -21,6 +21,7 @@ tridem_add_test(test_apps_lab SOURCES test_lab_cli.cpp LIBS tridem_app)  # tride
 tridem_add_test(test_apps_sweep SOURCES test_sweep.cpp test_sweep_cases.cpp test_sweep_measures.cpp LIBS tridem_app)
 tridem_add_test(test_apps_measures SOURCES test_measures.cpp test_sweep_voids.cpp LIBS tridem_app)  # helper "measures"
 tridem_add_test(test_apps_resolution SOURCES test_resolution_cli.cpp LIBS tridem_app)
+tridem_add_test(test_apps_plot_ps SOURCES test_plot_ps.cpp LIBS tridem_app)
 # The statements: the statistics and rules library alone (no I/O), and the declarations, the result
 # model and its renderers (statements.md, statements.csv, the report's HTML).
 tridem_add_test(test_apps_verdicts SOURCES test_verdicts.cpp LIBS tridem_verdicts)
