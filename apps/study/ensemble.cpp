@@ -84,6 +84,7 @@ std::vector<C> make_table_columns() {
       setting_int("particles", [](const M& m) { return static_cast<double>(m.particles); }),
       setting_int("steps", [](const M& m) { return static_cast<double>(m.steps); }),
       real("slip", [](const M& m) { return m.final_slip; }),
+      real("gravity_number", [](const M& m) { return m.gravity_number; }),
       fit_value("fit_ps", &M::fit, fit::kPs),
       fit_sigma("fit_ps_sigma", &M::fit, fit::kPs),
       fit_value("fit_apex_deg", &M::fit, fit::kApex),

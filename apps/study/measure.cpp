@@ -187,6 +187,7 @@ CaseMeasures measure_run(const RunData& run, const MeasureOptions& o) {
   CaseMeasures m;
   m.breaking_strain = run.breaking_strain;
   m.dip_deg = run.fault_dip_deg;
+  m.gravity_number = run.gravity_number;
   m.sense = run.sense;
   m.layers = static_cast<int>(run.layers.size());
   m.mean_breaking_strain = run.breaking_strain;

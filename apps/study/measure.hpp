@@ -87,6 +87,9 @@ struct CaseMeasures {
   double growth_rate = 0;
   long particles = 0, steps = 0;
   double final_slip = NAN;
+  // The run's gravity number G = (M g / W) / (K eps_b) (docs/calibration.md; NaN: a run file
+  // written before it was stored).
+  double gravity_number = NAN;
   // Tip propagation: slope of the tracked tip's distance from the initial basement tip, along the
   // fault (up-dip unit vector (cos d, sin d)), against slip, least squares over the samples with
   // the tip inside the cover (below the surface by breach_margin). NaN with < 3 such samples.
