@@ -16,19 +16,9 @@ using tridem_test::TempDir;
 
 namespace {
 
-struct Result {
-  int status;
-  std::string err;
-};
-
-Result lab(const fs::path& dir, const std::string& args) {
-  const fs::path err = dir / "stderr.txt";
-  const std::string cmd = "timeout 120 '" TRIDEM_EXE "' lab " + args + " -o '" +
-                          (dir / "out").string() + "' > /dev/null 2> '" + err.string() + "'";
-  const int raw = std::system(cmd.c_str());
-  Result r{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(err)};
-  fs::remove(err);
-  return r;
+// `tridem lab <args> -o out` in `dir` (the shared runner of simulate_test_util.hpp).
+tridem_test::Result lab(const fs::path& dir, const std::string& args) {
+  return tridem_test::run_tridem(dir, "lab " + args + " -o out");
 }
 
 }  // namespace
@@ -47,7 +37,7 @@ TEST_CASE("tridem lab refuses bad input with exit 2 naming the flag") {
   };
   for (const auto& [args, message] : cases) {
     INFO(args);
-    const Result r = lab(dir.path, args);
+    const tridem_test::Result r = lab(dir.path, args);
     CHECK(r.status == 2);
     CHECK(r.err.find(message) != std::string::npos);
     CHECK(!fs::exists(dir.path / "out" / "lab.csv"));
@@ -56,9 +46,10 @@ TEST_CASE("tridem lab refuses bad input with exit 2 naming the flag") {
 
 TEST_CASE("tridem lab writes its tables") {
   const TempDir dir("lab-run");
-  const Result r = lab(dir.path,
-                       "--breaking-strain 0.05 --resolution 1 --seeds 1 --confining 0.2 --width 10 "
-                       "--height 12 --quiet");
+  const tridem_test::Result r =
+      lab(dir.path,
+          "--breaking-strain 0.05 --resolution 1 --seeds 1 --confining 0.2 --width 10 "
+          "--height 12 --quiet");
   REQUIRE(r.status == 0);
   for (const char* f : {"lab.csv", "lab-summary.csv", "lab-summary.md"})
     CHECK(fs::exists(dir.path / "out" / f));
