@@ -24,7 +24,7 @@ void record_breaks(Simulation::State& s, int b, long step) {
 
 namespace {
 
-template <bool kPerPair>
+template <bool kPerPair, bool kExternal>
 void compute_forces_of(Simulation::State& s) {
   Segment seg[kWallSegments];
   const int nseg = segments_now(s, seg);
@@ -32,7 +32,8 @@ void compute_forces_of(Simulation::State& s) {
   for (int b = 0; b < nblocks; ++b) {
     bool broke = false;
     for_lane_groups(s, b, [&](int i0, int slot0, Lanes::Mask valid) {
-      const LaneForces f = lane_forces<kPerPair>(s, s.x.data(), i0, slot0, valid, seg, nseg);
+      const LaneForces f =
+          lane_forces<kPerPair, kExternal>(s, s.x.data(), i0, slot0, valid, seg, nseg);
       broke |= f.broke;
       double fx[Lanes::kWidth], fy[Lanes::kWidth];
       Lanes::store(fx, f.fx, valid);
@@ -50,10 +51,14 @@ void compute_forces_of(Simulation::State& s) {
 }  // namespace
 
 void compute_forces(Simulation::State& s) {
-  if (s.per_pair)
-    compute_forces_of<true>(s);
+  if (s.has_external && s.per_pair)
+    compute_forces_of<true, true>(s);
+  else if (s.has_external)
+    compute_forces_of<false, true>(s);
+  else if (s.per_pair)
+    compute_forces_of<true, false>(s);
   else
-    compute_forces_of<false>(s);
+    compute_forces_of<false, false>(s);
 }
 
 double Simulation::potential_energy() const {

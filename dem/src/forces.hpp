@@ -42,8 +42,9 @@ struct LaneForces {
 // becomes -R; its partner's slot breaks in the same step, as it sees the same distance.
 // kPerPair (State::per_pair, a layered cover): each slot's K and eps_b R come from slot_K /
 // slot_break, the walls use the disc's K; otherwise Params' K and eps_b are broadcast (the
-// homogeneous loop, two loads per slot fewer).
-template <bool kPerPair>
+// homogeneous loop, two loads per slot fewer). kExternal (State::has_external, laboratory loading
+// only): adds each disc's external force; a template flag, as a per-block test cost the runs 3 %.
+template <bool kPerPair, bool kExternal = false>
 [[gnu::always_inline]] inline LaneForces lane_forces(Simulation::State& s,
                                                      const double* __restrict x, int i0, int slot0,
                                                      Lanes::Mask valid, const Segment* seg,
@@ -102,7 +103,7 @@ template <bool kPerPair>
     fx = L::load(ax, valid);
     fy = L::load(ay, valid);
   }
-  if (s.has_external) [[unlikely]] {  // laboratory loading only (dem/lab.hpp)
+  if constexpr (kExternal) {  // laboratory loading only (dem/lab.hpp)
     double ax[L::kWidth], ay[L::kWidth];
     L::store(ax, fx, valid);
     L::store(ay, fy, valid);

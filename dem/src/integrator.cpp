@@ -183,14 +183,14 @@ template <bool kExact>
 
 // One step of block b (eq. 4): forces at q.xc, the final half kick (implicit damping) to v(t);
 // with kDrift also the next step's half kick and drift into q.xn (kick_drift<kExact>).
-// kPerPair: lane_forces' per-pair K and eps_b (State::per_pair).
-template <bool kDrift, bool kPerPair, bool kExact>
+// kPerPair, kExternal: lane_forces' per-pair K and eps_b (State::per_pair) and external forces.
+template <bool kDrift, bool kPerPair, bool kExact, bool kExternal>
 void step_block(Simulation::State& s, const StepArrays& q, const StepConstants& c, int b, long step,
                 const Segment* seg, int nseg, Lanes::Real& max_d2) {
   using L = Lanes;
   bool broke = false;
   for_lane_groups(s, b, [&](int i0, int slot0, L::Mask valid) {
-    const LaneForces f = lane_forces<kPerPair>(s, q.xc, i0, slot0, valid, seg, nseg);
+    const LaneForces f = lane_forces<kPerPair, kExternal>(s, q.xc, i0, slot0, valid, seg, nseg);
     broke |= f.broke;
     const L::Mask free = L::kind_is(q.kind + i0, static_cast<std::int8_t>(Kind::free), valid);
     const L::Real inv_m = L::lookup(c.inv_m, q.mass_class + i0, valid),
@@ -247,7 +247,7 @@ constexpr int kPrefetchMinDiscs = 50000;
 
 // Step of blocks [b0, b1); the last step of advance() leaves the next drift to the next call.
 // exact: the displacement test of this step's drift reads the reference positions (kick_drift).
-template <bool kPerPair>
+template <bool kPerPair, bool kExternal>
 void step_blocks(Simulation::State& s, const StepArrays& q, const StepConstants& c, int b0, int b1,
                  long step, const Segment* seg, int nseg, bool last, bool exact,
                  Lanes::Real& max_d2) {
@@ -255,11 +255,11 @@ void step_blocks(Simulation::State& s, const StepArrays& q, const StepConstants&
   for (int b = b0; b < b1; ++b) {
     if (prefetch && b + kPrefetchBlocks < b1) prefetch_block(s, q, b + kPrefetchBlocks, exact);
     if (last)
-      step_block<false, kPerPair, true>(s, q, c, b, step, seg, nseg, max_d2);
+      step_block<false, kPerPair, true, kExternal>(s, q, c, b, step, seg, nseg, max_d2);
     else if (exact)
-      step_block<true, kPerPair, true>(s, q, c, b, step, seg, nseg, max_d2);
+      step_block<true, kPerPair, true, kExternal>(s, q, c, b, step, seg, nseg, max_d2);
     else
-      step_block<true, kPerPair, false>(s, q, c, b, step, seg, nseg, max_d2);
+      step_block<true, kPerPair, false, kExternal>(s, q, c, b, step, seg, nseg, max_d2);
   }
 }
 
@@ -394,10 +394,14 @@ void advance_steps(Simulation::State& s, long n) {
       const bool exact =
           bound + 2 * last_drift >= exact_from;  // likely to reach the margin: measure
       Lanes::Real d2 = Lanes::zero();
-      if (s.per_pair)
-        step_blocks<true>(s, q, c, b0, b1, step, seg, nseg, last, exact, d2);
+      if (s.has_external && s.per_pair)
+        step_blocks<true, true>(s, q, c, b0, b1, step, seg, nseg, last, exact, d2);
+      else if (s.has_external)
+        step_blocks<false, true>(s, q, c, b0, b1, step, seg, nseg, last, exact, d2);
+      else if (s.per_pair)
+        step_blocks<true, false>(s, q, c, b0, b1, step, seg, nseg, last, exact, d2);
       else
-        step_blocks<false>(s, q, c, b0, b1, step, seg, nseg, last, exact, d2);
+        step_blocks<false, false>(s, q, c, b0, b1, step, seg, nseg, last, exact, d2);
       double reported = Lanes::largest(d2);
       if (!last && exact) {
         bound = std::sqrt(reported);
