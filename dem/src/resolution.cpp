@@ -29,7 +29,9 @@ void refuse(double k, const std::string& rule) {
 //  - areal density held (mass = density pi r^2 falls by k^2) and gravity held: the cover's weight
 //    per width, and so G = (M g / W) / (K eps_b) (docs/calibration.md), is unchanged.
 //  - viscosity nu / k^2: the damping force -nu v acts per disc (eq. 3); k^2 more discs per area
-//    with nu / k^2 each keep the damping per unit area and the rate nu / m of every disc.
+//    with nu / k^2 each keep the damping per unit area and the rate nu / m of every disc. The
+//    deposition's settle_viscosity is the same kind of coefficient (the integrator damps at
+//    nu / m), so it scales alike: held, it damped a k = 2 deposition 4 x harder than k = 1's.
 //  - dt / k: the critical step 2 / sqrt(z K / m_min) falls as sqrt(m) ~ 1 / k; dt keeps its
 //    fraction of it. slip_per_step / k: the loading velocity slip_per_step / dt is held, and
 //    with it the ratio of the slip rate to the wave speed sqrt(E / density).
@@ -52,6 +54,7 @@ Params refined(const Params& standard, double k) {
   p.resolution = k;
   p.particles = static_cast<int>(std::lround(standard.particles * k * k));
   p.viscosity = standard.viscosity / (k * k);
+  p.settle_viscosity = standard.settle_viscosity / (k * k);
   p.dt = standard.dt / k;
   p.slip_per_step = standard.slip_per_step / k;
   p.skin = standard.skin / k;

@@ -36,6 +36,7 @@ TEST_CASE("refined scales the numerical parameters and holds the material") {
   CHECK(q.slip_per_step / q.dt == Approx(p.slip_per_step / p.dt));
   CHECK(q.steps * q.slip_per_step == Approx(p.steps * p.slip_per_step));
   CHECK(q.viscosity / q.min_mass() == Approx(p.viscosity / p.min_mass()));
+  CHECK(q.settle_viscosity / q.min_mass() == Approx(p.settle_viscosity / p.min_mass()));
   CHECK(q.dt / q.critical_dt(7) == Approx(p.dt / p.critical_dt(7)));
   CHECK(q.frame_steps.back() == 2 * p.frame_steps.back());
   CHECK(q.displacement_windows.front().first == 2 * p.displacement_windows.front().first);

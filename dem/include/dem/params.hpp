@@ -74,7 +74,7 @@ struct Params {
   // gives no fractions; documented in docs/dem.md); trimming the deposit to `particles` discs
   // with one flat cut leaves the four counts equal to within a few per cent.
   double settle_gravity = 0.05;   // gravity while the assembly is deposited [length/time^2]
-  double settle_viscosity = 0.5;  // mass-proportional damping while depositing [1/time]
+  double settle_viscosity = 0.5;  // nu while depositing: damping force -nu v [mass/time]
   double packing_fraction_estimate = 0.835;  // used to choose the width from the particle count
   // Disc refinement k: the radii are kRadii / k [-]. Set by dem::refined() (resolution.hpp), which
   // scales the other numerical parameters so that the continuum material stays the same.
@@ -272,8 +272,8 @@ inline constexpr std::tuple kParamTable{
           Effect::trajectory, 7, "spring constant K (paper eq. 1)"),
     param(&Params::settle_gravity, "settle_gravity", "", "length/time^2", non_negative(),
           Effect::trajectory, 8, "gravity while the assembly is deposited"),
-    param(&Params::settle_viscosity, "settle_viscosity", "", "1/time", positive(),
-          Effect::trajectory, 9, "mass-proportional damping while depositing"),
+    param(&Params::settle_viscosity, "settle_viscosity", "", "mass/time", positive(),
+          Effect::trajectory, 9, "damping coefficient nu while depositing (rate nu/m)"),
     param(&Params::packing_fraction_estimate, "packing_fraction_estimate", "", "",
           within('(', 0.3, 0.95, ')'), Effect::trajectory, 10,
           "packing fraction that chooses the width from the particle count"),
