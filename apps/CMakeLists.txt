@@ -31,8 +31,9 @@ configure_file(version_commit.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/version_commit.
 
 # The statements' statistics and rules (apps/study/verdicts): plain values in, a result model out;
 # no file, stream or HDF5, so its tests feed it numbers alone.
-add_library(tridem_verdicts STATIC study/verdicts/stats.cpp study/verdicts/stats_dist.cpp study/verdicts/stats_tests.cpp study/verdicts/rules.cpp study/verdicts/model.cpp)
+add_library(tridem_verdicts STATIC study/verdicts/stats.cpp study/verdicts/stats_dist.cpp study/verdicts/stats_tests.cpp study/verdicts/ancova.cpp study/verdicts/rules.cpp study/verdicts/model.cpp)
 target_include_directories(tridem_verdicts PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tridem_verdicts PUBLIC Eigen3::Eigen)  # ancova.cpp: least squares
 
 # Everything but main(): the CLI, config (toml++), HDF5/CSV I/O and cairo figures. Kept as a library so
 # tests can call the I/O code directly.

@@ -13,6 +13,7 @@
 #include "study/ensemble.hpp"
 #include "study/estimators.hpp"
 #include "study/folder.hpp"
+#include "study/verdicts/ancova.hpp"
 #include "study/verdicts/stats.hpp"
 
 namespace tridem::app {
@@ -81,6 +82,41 @@ std::string trend_row(const std::string& name, const std::vector<const PsPoint*>
       << fmt::shortest(t.slope) << ',' << fmt::shortest(t.lo) << ',' << fmt::shortest(t.hi) << ','
       << fmt::shortest(t.p) << ',' << fmt::shortest(jt.p_increasing) << '\n';
   return row.str();
+}
+
+// Do the series collapse onto one line of p/s against x (log10 x on a log axis)? The analysis of
+// covariance of the packings' p/s (verdicts/ancova.hpp): the common slope, each series' offset
+// from the first, and the F tests of the offsets and of a line per series against one line.
+std::string collapse_rows(const std::vector<PsPoint>& points,
+                          const std::vector<std::string>& series, bool log_x) {
+  std::vector<double> x, y;
+  std::vector<int> group;
+  for (const PsPoint& p : points) {
+    const auto g = std::find(series.begin(), series.end(), p.series) - series.begin();
+    for (std::size_t r = 0; r < p.run_ps.size(); ++r) {
+      x.push_back(log_x ? std::log10(p.run_x[r]) : p.run_x[r]);
+      y.push_back(p.run_ps[r]);
+      group.push_back(static_cast<int>(g));
+    }
+  }
+  const verdicts::CollapseTest t = verdicts::collapse_test(x, y, group);
+  auto name = [](const std::string& s) { return s.empty() ? std::string("every case") : s; };
+  std::ostringstream csv;
+  csv << "quantity,series,value,t95_lo,t95_hi,df1,df2,p,runs,x_scale\n";
+  const std::string tail = "," + std::to_string(t.n) + (log_x ? ",log10" : ",linear") + "\n";
+  csv << "common slope,all," << fmt::shortest(t.slope) << ',' << fmt::shortest(t.slope_ci.lo) << ','
+      << fmt::shortest(t.slope_ci.hi) << ",,,," << tail;
+  for (std::size_t g = 0; g < t.offset.size(); ++g)
+    csv << "offset,\"" << name(series[g + 1]) << " - " << name(series[0]) << "\","
+        << fmt::shortest(t.offset[g]) << ',' << fmt::shortest(t.offset_ci[g].lo) << ','
+        << fmt::shortest(t.offset_ci[g].hi) << ",,,," << tail;
+  csv << "F offsets per series,all," << fmt::shortest(t.offsets.statistic) << ",,,"
+      << fmt::shortest(t.offsets.df) << ',' << fmt::shortest(t.offsets_df2) << ','
+      << fmt::shortest(t.offsets.p) << tail;
+  csv << "F a line per series,all," << fmt::shortest(t.lines.statistic) << ",,,"
+      << fmt::shortest(t.lines.df) << ',' << fmt::shortest(t.lines_df2) << ','
+      << fmt::shortest(t.lines.p) << tail;
+  return csv.str();
 }
 
 // The study estimator's converged p/s of a run (NaN without one).
@@ -196,6 +232,12 @@ void plot_ps_figure(const fs::path& dir, const std::string& x_name,
   trend_table.replace_extension();
   trend_table += "-trend.csv";
   study::write_text_file(trend_table, trends);
+  if (series.size() > 1) {
+    fs::path collapse_table = output;
+    collapse_table.replace_extension();
+    collapse_table += "-collapse.csv";
+    study::write_text_file(collapse_table, collapse_rows(points, series, log_x));
+  }
 
   const double pw = 300, ph = 190, ml = 46, mt = 22, mr = 14;
   const double legend_top = mt + ph + 46;

@@ -6,7 +6,10 @@
 // one series per calibration). Also writes <output without extension>.csv, the points drawn, and
 // <output without extension>-trend.csv: per series (and pooled), the OLS slope of the packings'
 // p/s against x (log10 x on a log axis) with its 95 % t interval and p, and the one-sided
-// Jonckheere-Terpstra p of p/s increasing with x.
+// Jonckheere-Terpstra p of p/s increasing with x; with two series or more also
+// <output without extension>-collapse.csv: do the series collapse onto one line of p/s against x
+// (the analysis of covariance of verdicts/ancova.hpp: the common slope, each series' offset from
+// the first with its 95 % t interval, and the F tests of the offsets and of a line per series).
 #include <filesystem>
 #include <string>
 #include <vector>

@@ -26,6 +26,7 @@ tridem_add_test(test_apps_plot_ps SOURCES test_plot_ps.cpp LIBS tridem_app)
 # model and its renderers (statements.md, statements.csv, the report's HTML).
 tridem_add_test(test_apps_verdicts SOURCES test_verdicts.cpp LIBS tridem_verdicts)
 tridem_add_test(test_apps_verdict_stats SOURCES test_verdict_stats.cpp LIBS tridem_verdicts)
+tridem_add_test(test_apps_ancova SOURCES test_ancova.cpp LIBS tridem_verdicts)
 tridem_add_test(test_apps_statements SOURCES test_statements.cpp LIBS tridem_app)
 tridem_add_test(test_apps_estimators SOURCES test_estimators.cpp LIBS tridem_app)
 find_package(MPI COMPONENTS CXX QUIET)
