@@ -36,6 +36,31 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
+# The Python module tridem (apps/python, docs/python.md): optional, skipped with a message without
+# pybind11 (pybind11-dev) or Python 3's development files (python3-dev); TRIDEM_PYTHON=OFF skips
+# it too. The module links the static libraries into a shared object, so every target is then
+# position-independent; -fno-semantic-interposition keeps GCC's inlining what it is without -fPIC.
+option(TRIDEM_PYTHON "Build the Python module tridem (pybind11)" ON)
+set(TRIDEM_HAVE_PYTHON OFF)
+if(TRIDEM_PYTHON)
+  # Debian's interpreter (python3-numpy, python3-pytest), not a pyenv or venv python3 on PATH.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(TRIDEM_HAVE_PYTHON ON)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    add_compile_options(-fno-semantic-interposition)
+    message(STATUS "Python module tridem: Python ${Python3_VERSION} (${Python3_EXECUTABLE}), pybind11 ${pybind11_VERSION}")
+  else()
+    message(STATUS "Python module tridem skipped: needs pybind11 (Debian pybind11-dev) and Python 3 with its development files (python3-dev)")
+  endif()
+endif()
+
 add_subdirectory(trishear)
 add_subdirectory(dem)
 add_subdirectory(fit)

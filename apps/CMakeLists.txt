@@ -76,3 +76,8 @@ target_link_libraries(bench_fit PRIVATE tridem_fit)
 # Trishear benchmark (helper "trishear"): bench_trishear [repeats] [accuracy] [increments]
 add_executable(bench_trishear bench/bench_trishear.cpp)
 target_link_libraries(bench_trishear PRIVATE tridem_trishear)
+
+# The Python module tridem (apps/python, docs/python.md), when pybind11 and Python were found.
+if(TRIDEM_HAVE_PYTHON)
+  add_subdirectory(python)
+endif()

@@ -17,6 +17,9 @@ packages=(
   nlohmann-json3-dev   # nlohmann-json 3.11
   clang-format         # scripts/check-format.sh (clang-format 14)
   libopenmpi-dev openmpi-bin  # optional: `tridem sweep` over MPI ranks (Open MPI)
+  pybind11-dev python3-dev python3-numpy  # the Python module tridem (docs/python.md)
+  python3-pytest                          # its tests (tests/python)
+  jupyter-nbconvert python3-ipykernel     # docs/examples/field-workflow.ipynb run headless
 )
 # Optional test tools: the programs users read tridem's files with (tests labelled "readers";
 # each is skipped with a message where its program is absent). Not installed when

@@ -15,8 +15,10 @@ flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-fr
 # before exit, whose frames no suppression can name (measured: the 2-rank sweep test's ranks
 # reported 121 kB in 3351 allocations from libmpi.so and "<unknown module>"). The sweep then runs
 # its cases locally, the path every other sweep test takes.
+# Without the Python module: an instrumented extension loads into an uninstrumented python3 only
+# with libasan preloaded, and its code is the CLI's, which this suite already runs instrumented.
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" \
-  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" -DCMAKE_DISABLE_FIND_PACKAGE_MPI=TRUE \
+  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" -DCMAKE_DISABLE_FIND_PACKAGE_MPI=TRUE -DTRIDEM_PYTHON=OFF \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" "$@"
 cmake --build "$build_dir" -j "$(nproc)"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:exitcode=99:strict_string_checks=1:detect_stack_use_after_return=1"

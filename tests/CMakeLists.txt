@@ -31,3 +31,10 @@ foreach(module trishear dem fit apps)
     add_subdirectory(${module})
   endif()
 endforeach()
+
+# The Python module's pytest files and the notebook (tests/python), when the module is built.
+if(TRIDEM_HAVE_PYTHON)
+  add_subdirectory(python)
+else()
+  message(STATUS "Python tests skipped: the Python module tridem is not built")
+endif()

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "commands/commands.hpp"
+#include "commands/fit_command.hpp"
 #include "common/activity.hpp"
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
@@ -26,27 +27,6 @@
 namespace tridem::app {
 
 namespace {
-
-struct FitCliOptions {
-  FitInputOptions input;  // what to fit (io/fit_input.hpp)
-  std::string robust = "none";
-  bool json = false;
-  std::string output;
-  bool store = true;  // run-file modes: also write /fit/<name> into the run file
-  int evaluations = fit::FitOptions{}.global_evaluations;
-  int starts = fit::FitOptions{}.starts;
-  int global_points = fit::FitOptions{}.global_points;
-  int map_points = fit::FitOptions{}.map_points;
-  int profile_points = fit::FitOptions{}.profile_points;
-  int increments = fit::FitOptions{}.increments;
-  int profile_ps = 0;
-  long seed = 1;
-  int bootstrap = 0;  // resamples; 0: none
-  long bootstrap_seed = 1;
-  std::string bootstrap_method = "linearized";
-  std::string map = "21x21";
-  std::string plot, plot_map;  // figures: data with the best-fit model; the misfit map
-};
 
 void check_flags(const FitCliOptions& o) {
   const FitInputOptions& in = o.input;
@@ -168,7 +148,9 @@ fit::BootstrapOptions bootstrap_options(const FitCliOptions& o) {
   return b;
 }
 
-void run_fit(const FitCliOptions& o) {
+}  // namespace
+
+FitRecord run_fit(const FitCliOptions& o) {
   check_flags(o);
   fit::FitOptions opt = solver_options(o);
   const fit::BootstrapOptions boot = bootstrap_options(o);
@@ -211,13 +193,8 @@ void run_fit(const FitCliOptions& o) {
       plot_misfit_map(r.map, r.values, o.plot_map);
   }
   if (!o.input.run.empty() && o.store) store_fit_in_run_file(o.input.run, in.store_name, record);
-  if (o.json)
-    std::cout << fit_json(record) << '\n';
-  else
-    print_fit_summary(std::cout, record);
+  return record;
 }
-
-}  // namespace
 
 void add_fit_command(CLI::App& root) {
   auto o = std::make_shared<FitCliOptions>();
@@ -319,7 +296,13 @@ void add_fit_command(CLI::App& root) {
         "--bootstrap-seed", "--bootstrap-method", "--frame", "--observe"})
     if (CLI::Option* option = cmd->get_option_no_throw(name))
       option->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
-  cmd->callback([o] { run_fit(*o); });
+  cmd->callback([o] {
+    const FitRecord record = run_fit(*o);
+    if (o->json)
+      std::cout << fit_json(record) << '\n';
+    else
+      print_fit_summary(std::cout, record);
+  });
 }
 
 }  // namespace tridem::app

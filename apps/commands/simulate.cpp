@@ -13,6 +13,7 @@
 #include <string>
 
 #include "commands/commands.hpp"
+#include "commands/simulate_command.hpp"
 #include "common/activity.hpp"
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
@@ -83,7 +84,9 @@ std::string frames_kept(const RunData& data) {
   return std::to_string(data.frames.size()) + " frames (the last at step " + last + ")";
 }
 
-void run_simulate(CLI::App& cmd, SimulateOptions& o) {
+}  // namespace
+
+void run_simulate(CLI::App& cmd, SimulateOptions& o, const SimulateProgress& on_progress) {
   resolve_simulate_options(cmd, o);
   if (o.print_config) {
     std::cout << resolved_config_toml(o);
@@ -118,6 +121,7 @@ void run_simulate(CLI::App& cmd, SimulateOptions& o) {
                    " discs, step " + std::to_string(sim.step()) + " to " + std::to_string(p.steps) +
                    ")");
   ProgressLine progress(!o.quiet && ::isatty(STDERR_FILENO) == 1, sim.step(), p.steps);
+  if (on_progress) progress.set_listener(on_progress);
   RunRecorder sink(data, progress, checkpoint_path, label, config_hash, o.stop_after);
   dem::RunSchedule schedule;
   schedule.checkpoint_every = o.checkpoint_every;
@@ -169,8 +173,6 @@ void run_simulate(CLI::App& cmd, SimulateOptions& o) {
               << data.frames.size() << " frames, gravity number " << sim.gravity_number() << "\n";
   }
 }
-
-}  // namespace
 
 void add_simulate_command(CLI::App& root) {
   auto options = std::make_shared<SimulateOptions>();

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "commands/commands.hpp"
+#include "commands/trishear_model.hpp"
 #include "common/atomic_file.hpp"
 #include "common/errors.hpp"
 #include "common/format.hpp"
@@ -29,30 +30,6 @@
 namespace tridem::app {
 
 namespace {
-
-struct TrishearOptions {
-  double dip_deg = 0, ps = 0, apex_deg = 0, slip = 0, s = 1;
-  std::vector<double> tip = {0.0, 0.0};
-  int increments = trishear::Integration{}.increments;
-  std::string points;
-  std::vector<double> beds;
-  std::vector<double> x_range = {-50.0, 50.0};
-  double dx = 1.0;
-  bool backward = false;
-  std::string output;
-  std::string plot;
-  std::optional<dem::Sense> sense;  // --sense: --slip is the magnitude, the sense its sign
-  std::string growth_beds;          // --growth-beds S1:Y1,S2:Y2,... (deposition slip:level)
-  std::optional<double> growth_rate, growth_every;  // --growth-rate R --growth-every DS
-  [[nodiscard]] bool growth() const { return !growth_beds.empty() || growth_rate || growth_every; }
-};
-
-// The pre-growth points and the growth strata (empty without --growth-*), in output order.
-struct Model {
-  trishear::PointSet in;          // pre-growth input points
-  Eigen::Matrix2Xd out;           // ... moved
-  trishear::GrowthStrata growth;  // growth beds: deposited and deformed positions
-};
 
 // The values as a flag list (printf's %g each), as messages and the HDF5 file quote them.
 std::string join(const std::vector<double>& v) {
@@ -235,7 +212,7 @@ OutKind output_kind(const std::string& out) {
 
 // With growth beds two more columns: growth (0 pre-growth, 1 growth) and deposition_slip (empty
 // for a pre-growth bed), so that the file is a `tridem fit --traces` input as it stands.
-void write_csv(const std::filesystem::path& file, const Model& m, bool growth) {
+void write_csv(const std::filesystem::path& file, const TrishearModel& m, bool growth) {
   std::ofstream f(file);
   f << (growth ? "bed,x0,y0,x,y,growth,deposition_slip\n" : "bed,x0,y0,x,y\n");
   for (Eigen::Index i = 0; i < m.in.xy.cols(); ++i)
@@ -254,7 +231,7 @@ void write_csv(const std::filesystem::path& file, const Model& m, bool growth) {
 }
 
 void write_hdf5(const std::filesystem::path& file, const TrishearOptions& o,
-                const trishear::Params<double>& p, const Model& m) {
+                const trishear::Params<double>& p, const TrishearModel& m) {
   h5::File h(file.string(), h5::File::Mode::truncate);
   const trishear::GrowthStrata& g = m.growth;
   // Row r of the pre-growth points followed by the growth beds' (none without growth).
@@ -300,14 +277,8 @@ void write_hdf5(const std::filesystem::path& file, const TrishearOptions& o,
 }
 
 void run_trishear(TrishearOptions& o) {
-  if (o.sense) {
-    if (o.slip < 0)
-      throw input_error("--slip", o.slip,
-                        "with --sense, give the slip's magnitude (>= 0); the sense sets its sign");
-    o.slip *= dem::slip_sign(*o.sense);
-  }
   // Everything that can be wrong with the input is checked before any output is opened.
-  const trishear::Params<double> params = validated_params(o);
+  const trishear::Params<double> params = trishear_params(o);
   if (o.output.empty()) throw input_error("-o", "\"\"", "an output file is required");
   const OutKind kind = output_kind(o.output);
   std::unique_ptr<AtomicOutput> figure;
@@ -316,17 +287,8 @@ void run_trishear(TrishearOptions& o) {
     figure = std::make_unique<AtomicOutput>(o.plot, "--plot");
   }
   AtomicOutput data(o.output, "-o");
-  Model m;
-  m.in = input_points(o);
-  const std::vector<trishear::GrowthBed> growth = growth_beds(o, m.in);
-
-  const trishear::Integration integration{o.increments};
-  m.out = o.backward ? trishear::backward(params, o.slip, m.in.xy, integration)
-                     : trishear::forward(params, o.slip, m.in.xy, integration);
-  const int first_growth_bed = *std::max_element(m.in.bed.begin(), m.in.bed.end()) + 1;
-  if (!growth.empty())
-    m.growth = trishear::growth_strata(params, o.slip, m.in, growth, o.x_range[0], o.x_range[1],
-                                       o.dx, integration, first_growth_bed);
+  const TrishearModel m = trishear_model(o, params);
+  const int first_growth_bed = m.first_growth_bed;
 
   if (kind == OutKind::csv)
     write_csv(data.temp_path(), m, o.growth());
@@ -349,6 +311,44 @@ void run_trishear(TrishearOptions& o) {
 }
 
 }  // namespace
+
+trishear::Params<double> trishear_params(TrishearOptions& o) {
+  if (o.sense) {
+    if (o.slip < 0)
+      throw input_error("--slip", o.slip,
+                        "with --sense, give the slip's magnitude (>= 0); the sense sets its sign");
+    o.slip *= dem::slip_sign(*o.sense);
+  }
+  return validated_params(o);
+}
+
+TrishearModel trishear_model(const TrishearOptions& o, const trishear::Params<double>& params,
+                             const trishear::PointSet* given) {
+  TrishearModel m;
+  if (given != nullptr) {
+    if (given->xy.cols() == 0) throw input_error("points", "(0 points)", "needs at least 1 point");
+    for (Eigen::Index i = 0; i < given->xy.cols(); ++i)
+      for (int r = 0; r < 2; ++r)
+        if (!std::isfinite(given->xy(r, i)) || std::abs(given->xy(r, i)) > kMaxCoordinate)
+          throw input_error("points", fmt::shortest(given->xy(r, i)),
+                            "point " + std::to_string(i) + (r == 0 ? ", x" : ", y") +
+                                ": must be finite and within +-1e6 length units");
+    if (given->bed.size() != static_cast<std::size_t>(given->xy.cols()))
+      throw input_error("bed", given->bed.size(), "needs one bed per point");
+    m.in = *given;
+  } else {
+    m.in = input_points(o);
+  }
+  const std::vector<trishear::GrowthBed> growth = growth_beds(o, m.in);
+  const trishear::Integration integration{o.increments};
+  m.out = o.backward ? trishear::backward(params, o.slip, m.in.xy, integration)
+                     : trishear::forward(params, o.slip, m.in.xy, integration);
+  m.first_growth_bed = *std::max_element(m.in.bed.begin(), m.in.bed.end()) + 1;
+  if (!growth.empty())
+    m.growth = trishear::growth_strata(params, o.slip, m.in, growth, o.x_range[0], o.x_range[1],
+                                       o.dx, integration, m.first_growth_bed);
+  return m;
+}
 
 void add_trishear_command(CLI::App& root) {
   auto o = std::make_shared<TrishearOptions>();

@@ -22,6 +22,7 @@ std::string format_duration(double seconds) {
 }  // namespace
 
 void ProgressLine::update(const dem::Simulation& sim) {
+  if (listener_) listener_(sim);
   if (!enabled_) return;
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
