@@ -47,8 +47,8 @@ def test_noisy_pairs_recover_ps_and_apex_within_the_bootstrap_interval():
     # And within 3 sigma of the covariance's one-sigma.
     assert abs(r.ps - 1.5) < 3 * r.sigmas["ps"]
     assert abs(r.apex_deg - 60) < 3 * r.sigmas["apex_deg"]
-    # The rms of a good fit is the noise's: sqrt(2) sigma per point over x and y components?
-    # rms is per coordinate pair distance; sigma 0.05 in x and y gives E|d| ~ 0.05 sqrt(2).
+    # rms = sqrt(sum of squared residual components / n_obs) over n_obs points (fit/fit.hpp): for
+    # noise of sigma per coordinate, sqrt(2) sigma (less 4 fitted parameters of ~2n components).
     assert r.rms == pytest.approx(0.05 * math.sqrt(2), rel=0.15)
     assert len(r.bootstrap["ps_samples"]) == 200
 
