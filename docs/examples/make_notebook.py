@@ -24,7 +24,8 @@ read as a geologist would digitise it: the tops of the marker beds of the paper'
         runs/standard-45-half.h5 data/sections/standard-45-half
 
 (the bed tops are those `tridem fit --observe horizons` fits; `...-elevations.csv` holds each
-bed's restored level). Lengths are the DEM's unit (1 unit = 250 m). Run from `docs/examples/` with
+bed's restored level, `...-fault.csv` where the fault leaves the basement and its dip, what the
+section shows of the fault). Lengths are the DEM's unit (1 unit = 250 m). Run from `docs/examples/` with
 `PYTHONPATH=build/apps/python` (ctest does: `ctest -R notebook`)."""),
     new_code_cell("""import os, time
 import numpy as np
@@ -35,26 +36,37 @@ import tridem
 data = os.path.join(os.environ.get("TRIDEM_SOURCE_DIR", "../.."), "data", "sections")
 section_csv = os.path.join(data, "standard-45-half-horizons.csv")
 elevations_csv = os.path.join(data, "standard-45-half-elevations.csv")
-section = np.genfromtxt(section_csv, delimiter=",", names=True, comments="#")
-elev = np.genfromtxt(elevations_csv, delimiter=",", names=True, comments="#")
+def read_csv(path):  # tridem's CSV: a header line, '#' lines are comments
+    lines = [l for l in open(path) if l.strip() and not l.startswith("#")]
+    names = lines[0].strip().split(",")
+    values = np.array([[float(v) for v in l.split(",")] for l in lines[1:]])
+    return np.rec.fromarrays(values.T, names=names)  # columns by name, rows by mask
+
+section = read_csv(section_csv)
+elev = read_csv(elevations_csv)
 elevation = {int(b): float(z) for b, z in zip(elev["bed"], elev["elevation"])}
+fault = read_csv(os.path.join(data, "standard-45-half-fault.csv"))[0]
 beds = np.unique(section["bed"]).astype(int)
 print(f"tridem {tridem.__version__}: {len(section)} points on {len(beds)} beds")"""),
     new_code_cell("""fig, ax = plt.subplots(figsize=(10, 3.6))
 for b in beds:
     s = section[section["bed"] == b]
-    ax.plot(s["x"], s["y"], ".", ms=2, label=f"bed {b}")
+    ax.plot(s["x"], s["y"], ".", ms=3, label=f"bed {b}")
 ax.set_aspect("equal"); ax.set_xlabel("x [unit = 250 m]"); ax.set_ylabel("y")
 ax.set_title("The digitised section: bed tops")
-ax.legend(ncol=len(beds), fontsize=7, loc="lower right", markerscale=4)
+ax.plot(fault["x"], fault["y"], "k^", ms=8, label="fault at the basement")
+ax.legend(ncol=6, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.3))
 plt.show()"""),
     new_markdown_cell("""## Fit
 
-Traces mode with the beds' known restored elevations (`bed_elevations`), the fault dip of the
-section (45 deg) held, p/s, apex, tip and slip free (the CLI's traces defaults), a p/s profile
-and a bootstrap over the beds for the p/s interval."""),
+Traces mode with the beds' known restored elevations (`bed_elevations`), the fault's dip and
+its tip where the section shows it leaving the basement held (`dip`, `fix`), p/s, apex and slip
+free, a p/s profile and a bootstrap over the beds (200 resamples) for the p/s interval. With the
+tip free as well, horizons alone do not pin it: the fit then slides the tip and trades it
+against p/s (two minima, `ambiguous`), as docs/fit.md says of horizon-only fits."""),
     new_code_cell("""t0 = time.perf_counter()
-fit = tridem.fit.traces(section_csv, dip=45, bed_elevations=elevations_csv,
+fit = tridem.fit.traces(section_csv, dip=fault["dip_deg"], bed_elevations=elevations_csv,
+                        fix={"tip_x": fault["x"], "tip_y": fault["y"]},
                         profile_ps=13, bootstrap=200, map="25x25")
 print(f"fitted in {time.perf_counter() - t0:.1f} s:", fit)
 for p, v in fit.values.items():
@@ -63,7 +75,11 @@ print("converged:", fit.converged, "-", fit.termination)
 print("free:", fit.free, " at a bound:", fit.at_bound, " minima:", len(fit.minima),
       " ambiguous:", fit.ambiguous)
 ps_ci = fit.intervals["ps"]
-print("p/s median {median:.3g}, 68 % {ci68}, 95 % {ci95}".format(**ps_ci))"""),
+print("p/s: median {:.3g}, 68 % [{:.3g}, {:.3g}], 95 % [{:.3g}, {:.3g}] (bootstrap over beds)".format(
+    ps_ci["median"], *ps_ci["ci68"], *ps_ci["ci95"]))"""),
+    new_markdown_cell("""This is the fit `tridem fit runs/standard-45-half.h5 --observe horizons` makes of the
+run itself (the same bed tops and elevations, the tip held at the basement corner): the values
+agree to the last digit. The model's beds drawn with the fitted parameters:"""),
     new_code_cell("""v = fit.values
 model = dict(dip=v["fault_deg"], ps=v["ps"], apex=v["apex_deg"], slip=v["slip"], s=v["s"],
              tip=(v["tip_x"], v["tip_y"]))
@@ -76,8 +92,11 @@ for k in range(len(beds)):
     b = flat.final[flat.bed == k]
     ax.plot(b[:, 0], b[:, 1], "-", lw=1, color="tab:orange", label="trishear fit" if k == 0 else None)
 tip1 = flat.final_tip
-ax.plot([v["tip_x"], tip1[0]], [v["tip_y"], tip1[1]], "k-", lw=2, label="fault (propagated)")
-ax.set_xlim(x0, x1); ax.set_aspect("equal"); ax.legend(loc="lower right", fontsize=8)
+d = np.radians(v["fault_deg"])
+ax.plot([v["tip_x"] - 12 * np.cos(d), tip1[0]], [v["tip_y"] - 12 * np.sin(d), tip1[1]], "k-",
+        lw=2, label="fault, propagated to its final tip")
+ax.set_xlim(x0, x1); ax.set_ylim(-12, None); ax.set_aspect("equal")
+ax.legend(ncol=3, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.3))
 ax.set_title(f"Best fit: p/s {v['ps']:.2f}, apex {v['apex_deg']:.0f} deg, slip {v['slip']:.2f}, "
              f"rms {fit.rms:.3f}")
 plt.show()"""),
@@ -110,7 +129,8 @@ ax.plot(pts[:, 0], pts[:, 1], ".", ms=2, color="0.75", label="deformed")
 ax.plot(restored.final[:, 0], restored.final[:, 1], ".", ms=2, color="tab:green", label="restored")
 for b in beds:
     ax.axhline(elevation[b], color="k", lw=0.5)
-ax.set_aspect("equal"); ax.legend(loc="lower right", fontsize=8, markerscale=4)
+ax.set_aspect("equal")
+ax.legend(ncol=2, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.3), markerscale=4)
 ax.set_title("Restored with the fitted trishear model (lines: the beds' known elevations)")
 plt.show()
 for b in beds:

@@ -7,8 +7,10 @@
         runs/standard-45-half.h5 data/sections/standard-45-half
 
 writes <prefix>-horizons.csv (bed,x,y: the frame's pre-growth bed tops, as `tridem fit
---observe horizons` reads them, apps/io/run_observe.cpp) and <prefix>-elevations.csv
-(bed,elevation: each bed's restored level), each with '#' lines saying where it came from.
+--observe horizons` reads them, apps/io/run_observe.cpp), <prefix>-elevations.csv
+(bed,elevation: each bed's restored level) and <prefix>-fault.csv (x,y,dip_deg: where the fault
+leaves the basement, the initial tip, and its dip: what a section shows of the fault), each with
+'#' lines saying where it came from.
 """
 import sys
 
@@ -34,6 +36,10 @@ def main(run_file, prefix, frame="last"):
         f.write("bed,elevation\n")
         for b, z in sorted(h["elevation"].items()):
             f.write(f"{int(b)},{z!r}\n")
+    with open(prefix + "-fault.csv", "w") as f:
+        f.write(source + "# the basement fault's corner (the initial trishear tip) and dip\n")
+        f.write("x,y,dip_deg\n")
+        f.write(f"{a['tip_x']!r},{a['tip_y']!r},{a['fault_dip_deg']!r}\n")
     print(f"{prefix}-horizons.csv: {len(h['bed'])} points of {len(h['elevation'])} beds")
 
 

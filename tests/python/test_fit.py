@@ -20,8 +20,10 @@ def noisy_pairs(sigma=0.05, seed=7):
 
 def test_traces_of_an_exact_forward_model_give_back_its_parameters():
     m = tridem.trishear.forward(beds=[2, 4, 6], x_range=(-20, 30), dx=0.5, **TRUTH)
+    # The CLI's default global budget: with 200 evaluations and 2 starts this problem stops in a
+    # local minimum (measured: p/s 0.84, rms 0.08), which the default 800 avoid.
     r = tridem.fit.traces(m.traces(), dip=30, fix={"slip": 10},
-                          bed_elevations={0: 2, 1: 4, 2: 6}, **FAST)
+                          bed_elevations={0: 2, 1: 4, 2: 6}, map="11x11")
     assert r.converged
     assert r.mode == "traces"
     # Exact data: the fit's own tolerance, far inside any physical uncertainty.

@@ -41,7 +41,7 @@ def test_simulate_reports_progress_and_a_toml_file_gives_the_same_run(tmp_path, 
     seen = []
     a = tridem.simulate(TINY, tmp_path / "a.h5", progress=lambda *p: seen.append(p),
                         progress_every=1000)
-    assert [s[0] for s in seen] == [1000, 2000, 3000, 4000]
+    assert [s[0] for s in seen] == [0, 1000, 2000, 3000, 4000]  # dem::run reports step 0 too
     assert all(s[1] == 4000 for s in seen)
     assert seen[-1][2] == pytest.approx(4.0)  # slip = steps x slip-per-step
     toml = tmp_path / "tiny.toml"

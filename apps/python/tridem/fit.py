@@ -134,6 +134,8 @@ def _options(keywords):
             value = ",".join(f"{int(b)}={float(e)!r}" for b, e in value.items())
         elif key in ("free", "fix", "bounds"):
             value = list(value)
+        elif isinstance(value, os.PathLike):  # output, plot, plot_map, run, pairs, ...
+            value = os.fspath(value)
         out[key] = value
     return out
 
