@@ -45,12 +45,12 @@ add_library(tridem_app STATIC
   io/run_recorder.cpp io/assembly_cache.cpp io/fit_record.cpp io/fit_files.cpp
   io/fit_schema.cpp io/fit_json.cpp io/fit_hdf5.cpp io/fit_summary.cpp
   io/fit_input.cpp io/run_growth.cpp io/run_observe.cpp io/synthetic_run.cpp io/lammps_model.cpp io/lammps_dumps.cpp
-  plot/page.cpp plot/canvas.cpp plot/trishear_figure.cpp plot/dem_frame.cpp plot/fit_figures.cpp plot/study_figures.cpp plot/chart.cpp plot/calibration_figure.cpp plot/ps_figure.cpp plot/lab_figure.cpp
+  plot/page.cpp plot/canvas.cpp plot/trishear_figure.cpp plot/dem_frame.cpp plot/fit_figures.cpp plot/study_figures.cpp plot/sweep_ps.cpp plot/chart.cpp plot/calibration_figure.cpp plot/ps_figure.cpp plot/lab_figure.cpp
   study/cases.cpp study/measure.cpp study/ensemble.cpp study/tables.cpp study/surface_tables.cpp study/runner.cpp
   study/folder.cpp study/mpi.cpp study/estimators.cpp study/estimator_tables.cpp
   study/statements/declarations.cpp study/statements/selection.cpp study/statements/evaluate.cpp
   study/statements/text.cpp study/statements/markdown.cpp study/statements/csv.cpp
-  report/html.cpp report/statements_html.cpp report/study_report.cpp
+  report/html.cpp report/statements_html.cpp report/study_report.cpp report/figures.cpp report/answer.cpp
 )
 # Shipped data (cached assemblies, scenarios) in the source tree.
 target_compile_definitions(tridem_app PRIVATE TRIDEM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -18,13 +18,15 @@ packages=(
   clang-format         # scripts/check-format.sh (clang-format 14)
   libopenmpi-dev openmpi-bin  # optional: `tridem sweep` over MPI ranks (Open MPI)
 )
-# Optional test tools: the programs users read tridem's files with (tests labelled "readers";
-# each is skipped with a message where its program is absent). Not installed when
+# Optional test tools: the programs users read tridem's files with (tests labelled "readers"),
+# and LAMMPS (tests labelled "lammps"); each test is skipped with a message where its program is
+# absent. Not installed when
 # TRIDEM_NO_READERS=1; a failure to install them is a warning, not an error.
 optional=(
   python3-h5py python3-matplotlib python3-pil  # docs/examples/read_run.py; the screenshot check
   paraview python3-paraview xvfb                # run.xdmf opened by `xvfb-run pvbatch`
   chromium                                      # `tridem report` rendered headless
+  lammps openmpi-bin                            # tests/apps/lammps: lmp under mpirun -n 2
 )
 
 missing=()

@@ -113,12 +113,28 @@ void Canvas::circles(const Eigen::Matrix2Xd& centres, const std::vector<double>&
   }
 }
 
-void Canvas::markers(const Eigen::Matrix2Xd& centres, double radius_pt, const Color& fill) {
-  const Page::Clip clip = page_.clip(plot_area());
+void Canvas::markers(const Eigen::Matrix2Xd& centres, double radius_pt, const Color& fill,
+                     bool clip) {
   Path discs;
   for (Eigen::Index i = 0; i < centres.cols(); ++i)
     discs.circle(to_page(centres.col(i)), radius_pt);
+  if (!clip) return page_.fill(discs, fill);
+  const Page::Clip cut = page_.clip(plot_area());
   page_.fill(discs, fill);
+}
+
+void Canvas::rings(const Eigen::Matrix2Xd& centres, double radius_pt, const Color& colour,
+                   bool clip) {
+  Path circles;
+  for (Eigen::Index i = 0; i < centres.cols(); ++i)
+    circles.circle(to_page(centres.col(i)), radius_pt);
+  auto draw = [&] {
+    page_.stroke(circles, Stroke{colors::white, 2.5, {}});
+    page_.stroke(circles, Stroke{colour, 1.3, {}});
+  };
+  if (!clip) return draw();
+  const Page::Clip cut = page_.clip(plot_area());
+  draw();
 }
 
 void Canvas::arrow(const Eigen::Vector2d& from, const Eigen::Vector2d& to, const Stroke& stroke,
@@ -184,7 +200,17 @@ void Canvas::axes(const std::string& x_label, const std::string& y_label, const 
 }
 
 void Canvas::title(const std::string& label) {
-  page_.text({layout_.margin_left_pt, layout_.margin_top_pt - 7}, label, Font{layout_.font_pt + 1});
+  // Left-aligned over the plot area; a title longer than the room to the page's right edge is set
+  // smaller (down to the tick labels' size) and then starts further left, so none is cut.
+  const double room = page_.width_pt() - layout_.margin_left_pt - 4;
+  Font f{layout_.font_pt + 1};
+  double width = page_.measure(label, f).advance;
+  if (width > room) {
+    f.size_pt = std::max(layout_.font_pt, f.size_pt * room / width);
+    width = page_.measure(label, f).advance;
+  }
+  const double x = std::max(2.0, std::min(layout_.margin_left_pt, page_.width_pt() - 4 - width));
+  page_.text({x, layout_.margin_top_pt - 7}, label, f);
 }
 
 void Canvas::scale_bar(double length_world, const std::string& label) {
@@ -297,7 +323,14 @@ void Canvas::legend(const std::vector<LegendEntry>& entries, Place place) {
     const auto& e = entries[i];
     const double ex = x + pad + column_w * static_cast<double>(i % per_row);
     const double cy = y + pad + row * (static_cast<double>(i / per_row) + 0.5);
-    if (e.filled) {
+    if (e.marker_pt > 0 && e.ring) {
+      const Path circle = Path().circle({ex + swatch / 2, cy}, e.marker_pt);
+      page_.stroke(circle, Stroke{colors::white, 2.5, {}});
+      page_.stroke(circle, Stroke{e.fill, 1.3, {}});
+    } else if (e.marker_pt > 0) {
+      page_.fill(Path().circle({ex + swatch / 2, cy}, e.marker_pt + 0.8), colors::white);
+      page_.fill(Path().circle({ex + swatch / 2, cy}, e.marker_pt), e.fill);
+    } else if (e.filled) {
       page_.fill(Path().rectangle({ex, cy - size * 0.35, swatch, size * 0.7}), e.fill);
     } else {
       const double split = e.alternate ? ex + swatch / 2 : ex + swatch;

@@ -65,7 +65,13 @@ class Canvas {
   // radius in world units (one per disc, or a single value for all).
   void circles(const Eigen::Matrix2Xd& centres, const std::vector<double>& radius,
                const std::vector<int>& colour_index, const std::vector<Color>& palette);
-  void markers(const Eigen::Matrix2Xd& centres, double radius_pt, const Color& fill);
+  // Markers are clipped to the plot area unless `clip` is false (a point on the area's edge, e.g.
+  // a fit on its bound, is then drawn whole).
+  void markers(const Eigen::Matrix2Xd& centres, double radius_pt, const Color& fill,
+               bool clip = true);
+  // Open circles of `colour` (1.3 pt, on a white halo), so a marker under them stays visible.
+  void rings(const Eigen::Matrix2Xd& centres, double radius_pt, const Color& colour,
+             bool clip = true);
   // Arrow from `from` to `to` (world); head length in points.
   void arrow(const Eigen::Vector2d& from, const Eigen::Vector2d& to, const Stroke& stroke,
              double head_pt = 4);
@@ -89,6 +95,10 @@ class Canvas {
     Color fill = colors::black;
     // Beds drawn in two alternating colours: the line's second half in this one.
     std::optional<Color> alternate = std::nullopt;
+    // A point marker as the figure draws it, instead of a line or swatch: a disc of this
+    // radius [points] filled with `fill` on a white rim, or (ring) an open circle of `fill`.
+    double marker_pt = 0;
+    bool ring = false;
   };
   enum class Place { top_left, top_right, bottom_left, bottom_right, below };
   // Boxed, inside the plot area at a corner, or `below` the x-axis label in rows that wrap at

@@ -85,10 +85,11 @@ void haloed(Canvas& c, const Eigen::Matrix2Xd& line, const Stroke& stroke) {
   c.polyline(line, stroke);
 }
 
-void ringed_marker(Canvas& c, const Eigen::Vector2d& at, double radius_pt, const Color& fill) {
+void ringed_marker(Canvas& c, const Eigen::Vector2d& at, double radius_pt, const Color& fill,
+                   bool clip = true) {
   const Eigen::Matrix2Xd p = at;
-  c.markers(p, radius_pt + 0.8, kWhite);
-  c.markers(p, radius_pt, fill);
+  c.markers(p, radius_pt + 0.8, kWhite, clip);
+  c.markers(p, radius_pt, fill, clip);
 }
 
 // What the overlay draws under the model: a DEM frame or a bare point set.
@@ -158,6 +159,7 @@ void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms,
       for (Eigen::Index k = 0; k < b.cols(); ++k)
         if (b(0, k) >= x0 && b(0, k) <= x1 && std::isfinite(b(1, k))) top = std::max(top, b(1, k));
   plot::Layout layout = layout_for(o.width_px);
+  layout.png_dpi = o.png_dpi;
   const double depth = std::max(3.0, 0.1 * cover);
   // Headroom for the note line above the highest bed (text height in world units).
   const double headroom =
@@ -177,8 +179,10 @@ void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms,
   legend.push_back({"best-fit trishear beds", bed_stroke});
   if (!growth_beds.empty())
     legend.push_back({"best-fit growth beds (laid flat at deposition)", growth_stroke});
-  legend.push_back({"fitted fault; tip: initial \u2022 black, final \u2022 red", fault_stroke});
+  legend.push_back({"fitted fault", fault_stroke});
   legend.push_back({"trishear zone at final tip", zone_stroke});
+  legend.push_back({"initial tip", {}, true, plot::colors::black, std::nullopt, 1.8, false});
+  legend.push_back({"final tip", {}, true, kFault, std::nullopt, 2.2, false});
   layout.margin_bottom_pt += Canvas::legend_height_below(legend, layout.plot_width_pt, layout);
   layout.max_plot_height_pt = 3 * layout.plot_width_pt;
 
@@ -493,6 +497,7 @@ void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const f
   auto shade = [&](double rms) { return viridis((std::log10(rms) - lo) / (hi - lo)); };
 
   plot::Layout layout = layout_for(options.width_px);
+  layout.png_dpi = options.png_dpi;
   layout.margin_right_pt = Canvas::color_bar_margin_pt(layout);
   layout.plot_width_pt =
       options.width_px * 72.0 / kPngDpi - layout.margin_left_pt - layout.margin_right_pt;
@@ -511,19 +516,27 @@ void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const f
        {1.2, Stroke{plot::colors::black, 0.8, {0.8, 1.8}}}}};
   const Color best_fit_colour = has_minimum ? plot::colors::orange : kFault;
   std::vector<Canvas::LegendEntry> legend;
+  // The legend draws the markers as the map does: the map's minimum a red disc, the full-data
+  // fit an orange ring drawn over it (both stay visible where they coincide).
   if (has_minimum)
     legend.push_back({std::string(map.minimum_converged ? "map minimum" : "map min., unconverged") +
                           " (p/s " + fmt::fixed(map.minimum_ps, 2) + ", " +
                           fmt::fixed(map.minimum_apex * kDegPerRad, 1) + "\u00b0)",
                       {},
                       true,
-                      kFault});
+                      kFault,
+                      std::nullopt,
+                      2.4,
+                      false});
   legend.push_back({std::string(has_minimum ? "fit, all data" : "best fit") + " (p/s " +
                         fmt::fixed(best[fit::kPs], 2) + (has_minimum ? ", " : ", apex ") +
                         fmt::fixed(best[fit::kApex] * kDegPerRad, 1) + "\u00b0)",
                     {},
                     true,
-                    best_fit_colour});
+                    best_fit_colour,
+                    std::nullopt,
+                    has_minimum ? 3.6 : 2.4,
+                    has_minimum});
   legend.push_back({"rms = 1.01 x minimum (" + fmt::general(best_rms, 4) + ")", levels[0].second});
   legend.push_back({"rms = 1.05 x minimum", levels[1].second});
   legend.push_back({"rms = 1.2 x minimum", levels[2].second});
@@ -556,11 +569,16 @@ void plot_misfit_map(const fit::MisfitMap& map, const fit::Vector& best, const f
     for (const auto& [line, stroke] : contours)
       c.polyline(line, Stroke{Color{1, 1, 1, 0.8}, stroke.width_pt + 0.8, {}});
     for (const auto& [line, stroke] : contours) c.polyline(line, stroke);
-    ringed_marker(c, world(best[fit::kApex] * kDegPerRad, best[fit::kPs]), 2.4, best_fit_colour);
-    if (has_minimum)
-      ringed_marker(c, world(map.minimum_apex * kDegPerRad, map.minimum_ps), 2.4, kFault);
-
     c.axes("apex angle [deg]", "p/s", plot::AxisScale{}, plot::AxisScale{p0, 1.0 / stretch});
+    // After the axes and unclipped: a fit on a bound of the map (p/s = 0) is drawn whole.
+    const Eigen::Vector2d fit_at = world(best[fit::kApex] * kDegPerRad, best[fit::kPs]);
+    if (has_minimum) {
+      ringed_marker(c, world(map.minimum_apex * kDegPerRad, map.minimum_ps), 2.4, kFault, false);
+      c.rings(fit_at, 3.6, best_fit_colour, false);
+    } else {
+      ringed_marker(c, fit_at, 2.4, best_fit_colour, false);
+    }
+
     plot::ColorBar bar;
     for (int k = 0; k < 48; ++k) bar.ramp.push_back(viridis((k + 0.5) / 48.0));
     // Ticks at 1, 2, 5 x 10^n inside the range; the ends when fewer than two fall inside.

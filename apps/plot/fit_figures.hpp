@@ -31,10 +31,11 @@ std::vector<Eigen::Matrix2Xd> join_segments(const std::vector<Eigen::Matrix2d>& 
                                             double tolerance);
 
 struct FitFigureOptions {
-  bool full = false;    // overlay: the whole model width (default: zoomed on the fold)
-  int width_px = 1500;  // figure width at 300 dpi [pixels] (1500 = 12.7 cm, a journal column)
-  std::string rms_on;   // overlay: the observations the fit's rms is over (fitted_observations),
-                        // stated in the legend
+  bool full = false;     // overlay: the whole model width (default: zoomed on the fold)
+  int width_px = 1500;   // figure width at 300 dpi [pixels] (1500 = 12.7 cm, a journal column)
+  std::string rms_on;    // overlay: the observations the fit's rms is over (fitted_observations),
+                         // stated in the legend
+  double png_dpi = 300;  // pixels per inch of a PNG (the page keeps width_px / 300 inches)
 };
 
 // "all N observations", or "N obs., frames a-b" when several frames were fitted together (the

@@ -34,7 +34,18 @@ TextExtents extents_of(cairo_t* cr, const std::string& text) {
   return {e.x_bearing, e.y_bearing, e.width, e.height, e.x_advance};
 }
 
+thread_local TextLog* current_log = nullptr;
+
 }  // namespace
+
+TextLog::TextLog() {
+  if (current_log != nullptr) throw std::logic_error("plot::TextLog: one log at a time");
+  current_log = this;
+}
+
+TextLog::~TextLog() {
+  current_log = nullptr;
+}
 
 struct Page::Context {
   cairo_surface_t* surface = nullptr;
@@ -97,8 +108,9 @@ Page::Page(std::filesystem::path file, Format format, double width_pt, double he
   const double px_per_pt = png_dpi / 72.0;
   switch (format_) {
     case Format::png:
+      // The page is opaque (painted white below): RGB24, so the PNG has no alpha channel.
       context_->surface = cairo_image_surface_create(
-          CAIRO_FORMAT_ARGB32, static_cast<int>(std::ceil(width_pt * px_per_pt)),
+          CAIRO_FORMAT_RGB24, static_cast<int>(std::ceil(width_pt * px_per_pt)),
           static_cast<int>(std::ceil(height_pt * px_per_pt)));
       break;
     case Format::svg:
@@ -191,6 +203,15 @@ TextExtents Page::measure(const std::string& text, const Font& font) {
 void Page::text(const Eigen::Vector2d& origin, const std::string& text, const Font& font,
                 const Color& color, TextDirection direction) {
   cairo_set_font_size(context_->cr, font.size_pt);
+  if (current_log != nullptr) {
+    // The ink box (TextExtents) on the page; a text turned up maps its (u, v) to (v, -u).
+    const TextExtents e = extents_of(context_->cr, text);
+    const Rect ink =
+        direction == TextDirection::right
+            ? Rect{origin.x() + e.x_bearing, origin.y() + e.y_bearing, e.width, e.height}
+            : Rect{origin.x() + e.y_bearing, origin.y() - e.x_bearing - e.width, e.height, e.width};
+    current_log->texts_.push_back({text, ink, width_pt_, height_pt_});
+  }
   set_color(color);
   cairo_new_path(context_->cr);
   cairo_move_to(context_->cr, origin.x(), origin.y());

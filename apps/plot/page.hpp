@@ -160,6 +160,28 @@ class Page {
   bool finished_ = false;
 };
 
+// Every text drawn on any page while a TextLog lives (on this thread), with its ink box on the
+// page [points] and the page's size: tests check that no figure's text leaves its canvas. One
+// log at a time; nothing is recorded without one.
+struct PlacedText {
+  std::string text;
+  Rect ink;
+  double page_width_pt = 0, page_height_pt = 0;
+};
+class TextLog {
+ public:
+  TextLog();
+  ~TextLog();
+  TextLog(const TextLog&) = delete;
+  TextLog& operator=(const TextLog&) = delete;
+  [[nodiscard]] const std::vector<PlacedText>& texts() const { return texts_; }
+  void clear() { texts_.clear(); }
+
+ private:
+  friend class Page;
+  std::vector<PlacedText> texts_;
+};
+
 // Texts' extents measured before any page exists (layout: how much room a legend needs), on one
 // unscaled scratch surface.
 [[nodiscard]] std::vector<TextExtents> measure_texts(const std::vector<std::string>& texts,

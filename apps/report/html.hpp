@@ -41,4 +41,7 @@ PipeTable parse_csv(const std::string& text);
 // share glyph and clip ids.
 std::string inline_svg(const std::string& svg_file_text, const std::string& prefix);
 
+// Bytes as base64 (RFC 4648, with padding), for data: URLs.
+std::string base64(const std::string& bytes);
+
 }  // namespace tridem::app::report

@@ -9,6 +9,7 @@ tridem_add_test(test_apps_canvas SOURCES test_canvas.cpp LIBS tridem_app)
 tridem_add_test(test_apps_chart SOURCES test_chart.cpp LIBS tridem_app)
 tridem_add_test(test_apps_format SOURCES test_format.cpp LIBS tridem_app)
 tridem_add_test(test_apps_plot_fit SOURCES test_plot_fit.cpp LIBS tridem_app)
+tridem_add_test(test_apps_figure_text SOURCES test_figure_text.cpp LIBS tridem_app)  # no text leaves a figure
 tridem_add_test(test_apps_fit_record SOURCES test_fit_record.cpp LIBS tridem_app)
 tridem_add_test(test_apps_fit_forms SOURCES test_fit_forms.cpp LIBS tridem_app)  # JSON vs HDF5, key by key
 tridem_add_test(test_apps_fit_estimators SOURCES test_fit_estimators.cpp LIBS tridem_app)  # horizons, noise floor, fit-benchmark
@@ -50,15 +51,15 @@ add_test(NAME "readers: the h5py example docs/examples/read_run.py draws a frame
          COMMAND /usr/bin/python3 ${readers_src}/h5py_example.py ${PROJECT_SOURCE_DIR} ${readers_dir}/run.h5 ${readers_dir})
 add_test(NAME "readers: ParaView opens run.xdmf (points, arrays, time steps)"
          COMMAND bash ${readers_src}/paraview_xdmf.sh ${readers_dir}/run.xdmf 300 3)
-add_test(NAME "readers: tridem report renders in headless Chromium (figures, no console messages)"
+add_test(NAME "readers: tridem report in headless Chromium at 1400 and 390 px (first screen, images, no overflow, no console message)"
          COMMAND /usr/bin/python3 ${readers_src}/report_chromium.py $<TARGET_FILE:tridem> ${readers_dir}/study ${readers_dir})
 set_tests_properties("readers: the h5py example docs/examples/read_run.py draws a frame" PROPERTIES LABELS "readers;h5py")
 set_tests_properties("readers: ParaView opens run.xdmf (points, arrays, time steps)" PROPERTIES LABELS "readers;paraview")
-set_tests_properties("readers: tridem report renders in headless Chromium (figures, no console messages)"
+set_tests_properties("readers: tridem report in headless Chromium at 1400 and 390 px (first screen, images, no overflow, no console message)"
                      PROPERTIES LABELS "readers;chromium")
 set_tests_properties("readers: the h5py example docs/examples/read_run.py draws a frame"
                      "readers: ParaView opens run.xdmf (points, arrays, time steps)"
-                     "readers: tridem report renders in headless Chromium (figures, no console messages)"
+                     "readers: tridem report in headless Chromium at 1400 and 390 px (first screen, images, no overflow, no console message)"
                      PROPERTIES FIXTURES_REQUIRED readers SKIP_RETURN_CODE 77 TIMEOUT 300)
 tridem_add_test(test_apps_normal SOURCES test_normal_fault.cpp LIBS tridem_app)  # normal faults (issue 13 part 3)
 tridem_add_test(test_apps_layers SOURCES test_layers.cpp LIBS tridem_app)  # layered covers (issue 13 part 2)
