@@ -98,6 +98,14 @@ void Canvas::circles(const Eigen::Matrix2Xd& centres, const std::vector<double>&
     throw std::invalid_argument("circles: colour_index has " + std::to_string(colour_index.size()) +
                                 " entries for " + std::to_string(n) + " centres");
   const Page::Clip clip = page_.clip(plot_area());
+  // Discs under 3 pixels across in a PNG (a whole model at a screen's dpi) are drawn without
+  // antialiasing: their edges would be most of their pixels, blends of neighbouring colours that
+  // read no better and compress several times worse than whole pixels of the bed colours.
+  double mean_radius = 0;
+  for (std::size_t i = 0; i < radius.size(); ++i) mean_radius += radius[i];
+  mean_radius = radius.empty() ? 0 : mean_radius / static_cast<double>(radius.size());
+  const bool antialias =
+      mean_radius * fit_.scale * page_.pixels_per_pt() * 2 >= 3.0 || page_.pixels_per_pt() == 0;
   // One path per colour, filled once: tens of thousands of discs stay fast.
   for (std::size_t c = 0; c < palette.size(); ++c) {
     Path discs;
@@ -109,7 +117,7 @@ void Canvas::circles(const Eigen::Matrix2Xd& centres, const std::vector<double>&
       discs.circle(to_page(centres.col(static_cast<Eigen::Index>(i))),
                    (radius.size() == 1 ? radius[0] : radius[i]) * fit_.scale);
     }
-    page_.fill(discs, palette[c]);
+    page_.fill(discs, palette[c], antialias);
   }
 }
 

@@ -181,7 +181,7 @@ void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms,
     legend.push_back({"best-fit growth beds (laid flat at deposition)", growth_stroke});
   legend.push_back({"fitted fault", fault_stroke});
   legend.push_back({"trishear zone at final tip", zone_stroke});
-  legend.push_back({"initial tip", {}, true, plot::colors::black, std::nullopt, 1.8, false});
+  legend.push_back({"initial tip", {}, true, plot::colors::black, std::nullopt, 3.4, true});
   legend.push_back({"final tip", {}, true, kFault, std::nullopt, 2.2, false});
   layout.margin_bottom_pt += Canvas::legend_height_below(legend, layout.plot_width_pt, layout);
   layout.max_plot_height_pt = 3 * layout.plot_width_pt;
@@ -225,8 +225,9 @@ void draw_overlay(const OverlayData& d, const fit::Vector& best, double rms,
       ray.col(1) = tip1 + reach * Eigen::Vector2d(std::cos(a), std::sin(a));
       haloed(c, ray, zone_stroke);
     }
-    ringed_marker(c, tip0, 1.8, plot::colors::black);
+    // The initial tip as a ring over the final one: both stay visible when the tip has not moved.
     ringed_marker(c, tip1, 2.2, kFault);
+    c.rings(tip0.replicate(1, 1), 3.4, plot::colors::black);
     if (!d.note.empty()) {
       const double pad =
           3.0 / ((layout.plot_width_pt) / (box.x_max - box.x_min));  // 3 pt in world units

@@ -106,6 +106,7 @@ Page::Page(std::filesystem::path file, Format format, double width_pt, double he
     throw std::invalid_argument("page size = " + fmt::shortest(width_pt) + " x " +
                                 fmt::shortest(height_pt) + " pt: must be positive and finite");
   const double px_per_pt = png_dpi / 72.0;
+  px_per_pt_ = px_per_pt;
   switch (format_) {
     case Format::png:
       // The page is opaque (painted white below): RGB24, so the PNG has no alpha channel.
@@ -172,11 +173,13 @@ void Page::set_stroke(const Stroke& s) {
                       s.join == LineJoin::round ? CAIRO_LINE_JOIN_ROUND : CAIRO_LINE_JOIN_MITER);
 }
 
-void Page::fill(const Path& path, const Color& color) {
+void Page::fill(const Path& path, const Color& color, bool antialias) {
   if (path.empty()) return;
   add_path(path);
   set_color(color);
+  if (!antialias) cairo_set_antialias(context_->cr, CAIRO_ANTIALIAS_NONE);
   cairo_fill(context_->cr);
+  if (!antialias) cairo_set_antialias(context_->cr, CAIRO_ANTIALIAS_DEFAULT);
 }
 
 void Page::stroke(const Path& path, const Stroke& stroke) {

@@ -118,7 +118,10 @@ class Page {
   [[nodiscard]] double width_pt() const { return width_pt_; }
   [[nodiscard]] double height_pt() const { return height_pt_; }
 
-  void fill(const Path& path, const Color& color);
+  // A fill without antialiasing (antialias false) covers whole pixels of a PNG in one colour.
+  void fill(const Path& path, const Color& color, bool antialias = true);
+  // PNG pixels per point; 0 for the vector formats.
+  [[nodiscard]] double pixels_per_pt() const { return format_ == Format::png ? px_per_pt_ : 0; }
   void stroke(const Path& path, const Stroke& stroke);
   void fill_and_stroke(const Path& path, const Color& fill, const Stroke& outline);
 
@@ -154,7 +157,7 @@ class Page {
 
   std::filesystem::path file_;
   Format format_;
-  double width_pt_ = 0, height_pt_ = 0;
+  double width_pt_ = 0, height_pt_ = 0, px_per_pt_ = 1;
   struct Context;  // the cairo surface and its drawing context (page.cpp)
   std::unique_ptr<Context> context_;
   bool finished_ = false;

@@ -21,7 +21,7 @@ struct StudyPlotOptions {
   double grid = 2.0;         // vectors: averaging cell [length]
   std::string
       fit_file;  // vectors: velocity fit JSON (default: fit-velocity-<a_b>.json beside the run)
-  double png_dpi = 300;  // frames, vectors: pixels per inch of a PNG (the report draws at 150)
+  double png_dpi = 300;  // frames, vectors: pixels per inch of a PNG (the report draws at 120)
 };
 
 void add_study_plot_options(CLI::App& cmd, StudyPlotOptions& options);

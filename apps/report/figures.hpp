@@ -10,7 +10,7 @@
 
 namespace tridem::app::report {
 
-inline constexpr double kReportDpi = 150;  // PNG pixels per inch of the report's raster figures
+inline constexpr double kReportDpi = 120;  // PNG pixels per inch of the report's raster figures
 inline constexpr std::size_t kMaxInlineSvgBytes = 200'000;
 
 class ReportFigures {
