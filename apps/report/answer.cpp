@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
@@ -37,14 +38,16 @@ std::string point_text(const plot::Series& s, double x) {
   return "-";
 }
 
-void panel_rows(std::ostringstream& h, const SweepPsPanel& p) {
+// `label(x)` names the case of a row ("breaking strain 0.01", "dip 30 deg").
+void panel_rows(std::ostringstream& h, const SweepPsPanel& p,
+                const std::function<std::string(double)>& label) {
   std::set<double> xs;
   for (const plot::Series* s : {&p.estimator, &p.fitted, &p.tracked, &p.front})
     xs.insert(s->x.begin(), s->x.end());
   for (double x : xs)
-    h << "<tr><td>" << escape(p.title) << "</td><td>" << escape(p.x_label) << " "
-      << escape(fmt::general(x, 4)) << "</td><td>" << point_text(p.estimator, x) << "</td><td>"
-      << point_text(p.fitted, x) << "</td><td>" << point_text(p.tracked, x) << "</td><td>"
+    h << "<tr><td class=\"num\">" << escape(label(x)) << "</td><td class=\"num\">"
+      << point_text(p.estimator, x) << "</td><td class=\"num\">" << point_text(p.fitted, x)
+      << "</td><td class=\"num\">" << point_text(p.tracked, x) << "</td><td class=\"num\">"
       << point_text(p.front, x) << "</td></tr>\n";
 }
 
@@ -109,12 +112,14 @@ std::string study_question(const std::vector<std::string>& cases) {
 
 std::string ps_table_html(const SweepPs& ps) {
   std::ostringstream h;
-  h << "<div class=\"table\"><table>\n<thead><tr><th>series</th><th>case</th>"
-       "<th>study estimator p/s [95 %]</th><th>least-squares history fit p/s [95 %]</th>"
-       "<th>tracked tip p/s [95 %]</th><th>broken-bond front p/s [95 %]</th></tr></thead>\n"
-       "<tbody>\n";
-  panel_rows(h, ps.strength);
-  panel_rows(h, ps.dip);
+  h << "<div class=\"table\"><table>\n<thead><tr><th>case</th><th>study estimator</th>"
+       "<th>least-squares history fit</th><th>tracked tip</th><th>broken-bond front</th></tr>"
+       "</thead>\n<tbody>\n";
+  panel_rows(h, ps.strength, [&](double x) {
+    return "breaking strain " + fmt::general(x, 4) + " (" + ps.strength.title + ")";
+  });
+  panel_rows(h, ps.dip,
+             [&](double x) { return "dip " + fmt::general(x, 4) + " deg (" + ps.dip.title + ")"; });
   h << "</tbody></table></div>\n";
   return h.str();
 }

@@ -54,6 +54,8 @@ h1 { font-size: 1.6em; } h2 { border-bottom: 1px solid #ccc; margin-top: 2em; }
 table { border-collapse: collapse; font-size: 0.85em; overflow-wrap: normal; }
 th, td { border: 1px solid #ccc; padding: 0.25em 0.5em; text-align: left; vertical-align: top; }
 th { background: #eee; }
+td.num { white-space: nowrap; }
+.answer h2 { margin-top: 0.6em; font-size: 1.25em; }
 td.agrees { background: #d8f0d8; } td.differs { background: #f6d6d6; } td.na { background: #eee; color: #666; }
 .badge { display: inline-block; padding: 0 0.4em; border-radius: 0.3em; font-weight: bold; }
 .badge.agrees { background: #d8f0d8; } .badge.differs { background: #f6d6d6; }
@@ -198,12 +200,15 @@ std::string study_report_html(const fs::path& folder, const std::string& field) 
                       "p/s against breaking strain and dip: each case the mean over its packings "
                       "with its 95 % t interval (tridem plot FOLDER)",
                       [&](const fs::path& file, double) { write_sweep_ps_figure(ps, file); });
-    h << "</div>\n<div>\n<h2 id=\"ps\">p/s, mean [95 % interval]</h2>\n" << ps_table_html(ps);
   }
   h << "<h2 id=\"verdicts\">The paper's statements</h2>\n"
     << verdict_counts_html(statements)
     << "<p>Each link leads to the statement's row in <a href=\"#statements\">Statements</a>.</p>\n"
-    << "</div>\n</section>\n";
+    << "</div>\n<div>\n";
+  if (!ensembles.empty())
+    h << "<h2 id=\"ps\">p/s: mean over the packings [95 % t interval]</h2>\n"
+      << ps_table_html(sweep_ps(ensembles, folder.string()));
+  h << "</div>\n</section>\n";
 
   h << "<nav><h2>Contents</h2>\n<ol>\n<li><a href=\"#cases\">Cases</a><ol>\n";
   for (std::size_t k = 0; k < cases.size(); ++k)
