@@ -118,7 +118,10 @@ class Page {
   [[nodiscard]] double width_pt() const { return width_pt_; }
   [[nodiscard]] double height_pt() const { return height_pt_; }
 
-  void fill(const Path& path, const Color& color);
+  // A fill without antialiasing (antialias false) covers whole pixels of a PNG in one colour.
+  void fill(const Path& path, const Color& color, bool antialias = true);
+  // PNG pixels per point; 0 for the vector formats.
+  [[nodiscard]] double pixels_per_pt() const { return format_ == Format::png ? px_per_pt_ : 0; }
   void stroke(const Path& path, const Stroke& stroke);
   void fill_and_stroke(const Path& path, const Color& fill, const Stroke& outline);
 
@@ -154,10 +157,32 @@ class Page {
 
   std::filesystem::path file_;
   Format format_;
-  double width_pt_ = 0, height_pt_ = 0;
+  double width_pt_ = 0, height_pt_ = 0, px_per_pt_ = 1;
   struct Context;  // the cairo surface and its drawing context (page.cpp)
   std::unique_ptr<Context> context_;
   bool finished_ = false;
+};
+
+// Every text drawn on any page while a TextLog lives (on this thread), with its ink box on the
+// page [points] and the page's size: tests check that no figure's text leaves its canvas. One
+// log at a time; nothing is recorded without one.
+struct PlacedText {
+  std::string text;
+  Rect ink;
+  double page_width_pt = 0, page_height_pt = 0;
+};
+class TextLog {
+ public:
+  TextLog();
+  ~TextLog();
+  TextLog(const TextLog&) = delete;
+  TextLog& operator=(const TextLog&) = delete;
+  [[nodiscard]] const std::vector<PlacedText>& texts() const { return texts_; }
+  void clear() { texts_.clear(); }
+
+ private:
+  friend class Page;
+  std::vector<PlacedText> texts_;
 };
 
 // Texts' extents measured before any page exists (layout: how much room a legend needs), on one
