@@ -312,8 +312,11 @@ void plot_calibration(const Calibration& c, const std::string& input, const fs::
         if (std::isfinite(panel.band_lo))
           plot::draw_band(page, f, panel.band_lo, panel.band_hi, kTargetBand);
         if (std::isfinite(panel.target)) plot::draw_target_line(page, f, panel.target, kTargetLine);
-        for (const auto& [series, style] : drawn) draw_series(page, f, series, style);
+        for (const auto& [series, style] : drawn)
+          draw_series(page, f, series, style, SeriesPart::bars);
       }
+      for (const auto& [series, style] : drawn)
+        draw_series(page, f, series, style, SeriesPart::markers);
       draw_frame(page, f, panel.title, x_label, panel.y_label);
     }
     const double column_width = (width - ml - mr) / static_cast<double>(legend_columns);

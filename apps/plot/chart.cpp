@@ -104,15 +104,18 @@ void draw_frame(Page& page, const ChartFrame& f, const std::string& title,
             colors::black, TextDirection::up);
 }
 
-void draw_series(Page& page, const ChartFrame& f, const Series& s, const SeriesStyle& style) {
+void draw_series(Page& page, const ChartFrame& f, const Series& s, const SeriesStyle& style,
+                 SeriesPart part) {
   for (std::size_t k = 0; k < s.x.size(); ++k) {
     const double x = f.X(s.x[k]) + style.offset_pt;
-    if (std::isfinite(s.lo[k]) && std::isfinite(s.hi[k])) {
+    if (part != SeriesPart::markers && std::isfinite(s.lo[k]) && std::isfinite(s.hi[k])) {
       Path bar = segment(x, f.Y(s.lo[k]), x, f.Y(s.hi[k]));
       for (double end : {s.lo[k], s.hi[k]})
         bar.move_to({x - 2, f.Y(end)}).line_to({x + 2, f.Y(end)});
       page.stroke(bar, chart_stroke(style.colour, 0.75));
     }
+    if (part == SeriesPart::bars) continue;
+    if (part == SeriesPart::markers && !(s.y[k] >= f.y_min && s.y[k] <= f.y_max)) continue;
     draw_marker(page, x, f.Y(s.y[k]), style, k < s.open.size() && s.open[k]);
   }
 }

@@ -56,8 +56,12 @@ void draw_frame(Page& page, const ChartFrame& f, const std::string& title,
                 const std::string& x_label, const std::string& y_label);
 
 // The points of a series with their bars (lo to hi, none where either end is NaN); the caller
-// clips to the frame (page.clip(f.area())).
-void draw_series(Page& page, const ChartFrame& f, const Series& s, const SeriesStyle& style);
+// clips the bars to the frame (page.clip(f.area())). A marker on the frame's edge (p/s = 0 on a
+// bound) would be cut in half there, so callers draw the bars clipped and then the markers
+// unclipped: SeriesPart::markers draws only the points inside the frame's y range.
+enum class SeriesPart { all, bars, markers };
+void draw_series(Page& page, const ChartFrame& f, const Series& s, const SeriesStyle& style,
+                 SeriesPart part = SeriesPart::all);
 
 // One legend entry: its symbol centred 3 points above the text's baseline at x + 4, the text
 // from x + 12.

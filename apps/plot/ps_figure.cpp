@@ -246,8 +246,9 @@ void plot_ps_figure(const fs::path& dir, const std::string& x_name,
       (x_is_key ? x_key : x_name) + (log_x ? " (log scale)" : "") + (x_is_key ? "" : ", measured");
   plot::write_chart(output, ml + pw + mr, height, [&](Page& page) {
     const ChartFrame f{ml, mt, pw, ph, x_min, x_max, 0, std::min(y_hi, 20.0), log_x};
+    std::vector<std::pair<Series, SeriesStyle>> drawn;
     {
-      const Page::Clip clip = page.clip(f.area());
+      const Page::Clip clip = page.clip(f.area());  // the bars; the markers after, unclipped
       for (std::size_t s = 0; s < series.size(); ++s) {
         Series line;
         for (const PsPoint& p : points) {
@@ -261,9 +262,11 @@ void plot_ps_figure(const fs::path& dir, const std::string& x_name,
         SeriesStyle style = styles()[s % styles().size()];
         style.offset_pt =
             (static_cast<double>(s) - 0.5 * static_cast<double>(series.size() - 1)) * 5;
-        draw_series(page, f, line, style);
+        draw_series(page, f, line, style, SeriesPart::bars);
+        drawn.emplace_back(std::move(line), style);
       }
     }
+    for (const auto& [line, style] : drawn) draw_series(page, f, line, style, SeriesPart::markers);
     draw_frame(page, f, std::string("p/s, study estimator (") + study::kStudyEstimator + ")",
                x_label, "p/s");
     for (std::size_t s = 0; s < series.size(); ++s)

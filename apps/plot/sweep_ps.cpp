@@ -40,12 +40,18 @@ void draw_ps_panel(Page& page, const SweepPsPanel& p, double left, double top, d
                    double y_max) {
   const ChartFrame f{left, top, w, h, p.x_min, p.x_max, 0, y_max};
   draw_frame(page, f, p.title, p.x_label, "p/s");
-  // Clipped to the panel (a bar may reach below p/s = 0).
-  const Page::Clip clip = page.clip(f.area());
-  draw_series(page, f, p.estimator, kEstimatorStyle);
-  draw_series(page, f, p.fitted, kFittedStyle);
-  draw_series(page, f, p.tracked, kTrackedStyle);
-  draw_series(page, f, p.front, kFrontStyle);
+  // Bars clipped to the panel (a bar may reach below p/s = 0), markers not (one at p/s = 0).
+  const std::pair<const Series*, const SeriesStyle*> drawn[] = {{&p.estimator, &kEstimatorStyle},
+                                                                {&p.fitted, &kFittedStyle},
+                                                                {&p.tracked, &kTrackedStyle},
+                                                                {&p.front, &kFrontStyle}};
+  {
+    const Page::Clip clip = page.clip(f.area());
+    for (const auto& [series, style] : drawn)
+      draw_series(page, f, *series, *style, SeriesPart::bars);
+  }
+  for (const auto& [series, style] : drawn)
+    draw_series(page, f, *series, *style, SeriesPart::markers);
 }
 
 }  // namespace
