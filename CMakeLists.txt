@@ -13,6 +13,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(TRIDEM_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
 option(TRIDEM_BUILD_TESTS "Build the Catch2 test suite" ON)
+# libFuzzer targets of every reader of user input (tests/fuzz, docs/fuzzing.md; scripts/fuzz.sh).
+option(TRIDEM_FUZZ "Build the libFuzzer targets (clang, -fsanitize=fuzzer,address,undefined)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(TRIDEM_NATIVE)
@@ -23,6 +25,16 @@ endif()
 # Eigen object allocated on one side of the Ceres ABI and freed on the other corrupts the heap.
 # Pin the bound for every target; vector code still uses AVX, with unaligned loads.
 add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=16)
+if(TRIDEM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TRIDEM_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  # Every library is instrumented for coverage and the sanitizers; only the fuzz targets link
+  # libFuzzer's main (-fsanitize=fuzzer, tests/fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Dependencies: all Debian 12 packages, installed by scripts/install-deps.sh.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -40,6 +52,9 @@ add_subdirectory(trishear)
 add_subdirectory(dem)
 add_subdirectory(fit)
 add_subdirectory(apps)
+if(TRIDEM_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(TRIDEM_BUILD_TESTS)
   find_package(Catch2 2.13 REQUIRED)

@@ -16,6 +16,7 @@ packages=(
   libcairo2-dev        # cairo (PNG/SVG/PDF figures)
   nlohmann-json3-dev   # nlohmann-json 3.11
   clang-format         # scripts/check-format.sh (clang-format 14)
+  clang-14 libfuzzer-14-dev libomp-14-dev  # scripts/fuzz.sh, sanitize.sh: libFuzzer, clang's OpenMP
   libopenmpi-dev openmpi-bin  # optional: `tridem sweep` over MPI ranks (Open MPI)
 )
 # Optional test tools: the programs users read tridem's files with (tests labelled "readers";

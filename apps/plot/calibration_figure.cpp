@@ -129,10 +129,12 @@ Calibration calibration_cases(const fs::path& dir, const std::string& x_key) {
         "--x", x_key,
         "not a tridem simulate key that changes results (tridem simulate --help lists them)");
   std::vector<std::string> differing;
-  for (const auto& [k, value] : settings.front())
+  // (a named pair, not a structured binding: clang 14, the fuzz build's compiler, cannot capture
+  // a binding in a lambda)
+  for (const auto& setting : settings.front())
     if (std::any_of(settings.begin(), settings.end(),
-                    [&](const auto& s) { return s.at(k) != value; }))
-      differing.push_back(k);
+                    [&](const auto& s) { return s.at(setting.first) != setting.second; }))
+      differing.push_back(setting.first);
   if (std::find(differing.begin(), differing.end(), key) == differing.end())
     throw input_error(
         "--x", x_key,

@@ -47,7 +47,10 @@ void run(Simulation& sim, const RunSchedule& sched, RunSink& sink) {
             a, b, displacement(with_new_discs(*start, sim.particle_count()), sim.positions()));
       }
     // drop window starts no longer needed
-    for (const auto& [a, b] : p.displacement_windows) {
+    // (a named pair, not a structured binding: clang 14, the fuzz build's compiler, cannot
+    // capture a binding in a lambda)
+    for (const auto& window : p.displacement_windows) {
+      const long a = window.first;
       const bool still_needed =
           std::any_of(p.displacement_windows.begin(), p.displacement_windows.end(),
                       [&](const auto& w) { return w.first == a && w.second > st; });
