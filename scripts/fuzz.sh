@@ -30,13 +30,13 @@ export OMP_NUM_THREADS=1
 out="$build_dir/fuzz"
 mkdir -p "$out"
 # One target: its new inputs in $out/<target>/corpus (first corpus folder: libFuzzer writes there),
-# the seeds read from the committed folder; -timeout for a hang (an input taking 20 s: the slowest
-# seed takes well under one), -rss_limit_mb and -malloc_limit_mb for an allocation sized by a
-# damaged file.
+# the seeds read from the committed folder; -timeout for a hang (an input taking 30 s; the slowest
+# legitimate one, a study of the 1000 cases allowed, takes 7-12 s here), -rss_limit_mb and
+# -malloc_limit_mb for an allocation sized by a damaged file.
 fuzz_one() {
   local target="$1" dir="$out/$1"
   mkdir -p "$dir/corpus"
-  if "$build_dir/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -timeout=20 \
+  if "$build_dir/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -timeout=30 \
     -rss_limit_mb=2048 -malloc_limit_mb=1024 -print_final_stats=1 -artifact_prefix="$dir/" \
     "$dir/corpus" "tests/fuzz/corpus/$target" >"$dir/log" 2>&1; then
     echo "$target: ok"

@@ -127,6 +127,7 @@ std::vector<Case> expand(const StudySpec& spec) {
   std::vector<Case> cases;
   std::set<std::map<std::string, std::string>> seen;
   std::map<std::string, std::map<std::string, std::string>> by_name;
+  std::size_t expanded = 0;  // cases of the products so far, duplicates included
   for (const Product& product : spec.products) {
     const std::string where =
         product.name.empty() ? std::string("sweep") : "[" + product.name + "]";
@@ -140,6 +141,22 @@ std::vector<Case> expand(const StudySpec& spec) {
         throw input_error(where + " " + axis.key, "swept and fixed",
                           "a key is either swept or set (--set), not both");
     }
+    // The product's size before the odometer runs: a study of millions of cases would spend
+    // minutes and gigabytes listing them (found by the fuzzer, docs/fuzzing.md).
+    std::size_t size = 1;
+    for (const Axis& axis : product.axes) {
+      if (axis.values.size() > kMaxStudyCases / size) {
+        size = kMaxStudyCases + 1;
+        break;
+      }
+      size *= axis.values.size();
+    }
+    expanded += size;
+    if (expanded > kMaxStudyCases)
+      throw input_error(
+          where, (size > kMaxStudyCases ? "more than " : "") + std::to_string(size) + " cases",
+          "a study expands to at most " + std::to_string(kMaxStudyCases) +
+              " cases (duplicates included); split it");
     // Odometer over the axes: the last axis varies fastest.
     std::vector<std::size_t> index(product.axes.size(), 0);
     while (true) {
@@ -235,8 +252,9 @@ StudySpec read_study_file(const std::filesystem::path& path) {
     const toml::table* section = value->as_table();
     if (name == "packings") {
       const auto n = value->value<std::int64_t>();
-      if (!value->is_integer() || !n || *n < 1)
-        throw toml_error(value->source(), "packings", toml_text(*value), "must be an integer >= 1");
+      if (!value->is_integer() || !n || *n < 1 || *n > kMaxPackings)
+        throw toml_error(value->source(), "packings", toml_text(*value),
+                         "must be an integer in [1, " + std::to_string(kMaxPackings) + "]");
       spec.packings = static_cast<int>(*n);
       continue;
     }
@@ -250,9 +268,9 @@ StudySpec read_study_file(const std::filesystem::path& path) {
       const std::string field = "[" + name + "] " + std::string(axis_key->str());
       if (axis_key->str() == "packings") {
         const auto n = axis_value->value<std::int64_t>();
-        if (!axis_value->is_integer() || !n || *n < 1)
+        if (!axis_value->is_integer() || !n || *n < 1 || *n > kMaxPackings)
           throw toml_error(axis_value->source(), field, toml_text(*axis_value),
-                           "must be an integer >= 1");
+                           "must be an integer in [1, " + std::to_string(kMaxPackings) + "]");
         product.packings = static_cast<int>(*n);
         continue;
       }
@@ -281,7 +299,9 @@ StudySpec read_study_file(const std::filesystem::path& path) {
 StudySpec build_study(const StudyRequest& request) {
   StudySpec spec;
   if (!request.study_file.empty()) spec = read_study_file(request.study_file);
-  if (request.packings < 0) throw input_error("--packings", request.packings, "must be >= 1");
+  if (request.packings < 0 || request.packings > kMaxPackings)
+    throw input_error("--packings", request.packings,
+                      "must lie in [1, " + std::to_string(kMaxPackings) + "]");
   if (request.packings > 0) {  // the command line's count, for every section
     spec.packings = request.packings;
     for (Product& p : spec.products) p.packings = 0;

@@ -2,6 +2,7 @@
 // A study is a list of products of config-key values ("axes") plus settings shared by every
 // case; expanding it gives the distinct cases, each a set of `tridem simulate` config keys
 // (docs/sweep.md). Values are kept as TOML value text so any simulate key can be swept.
+#include <cstddef>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -47,9 +48,16 @@ std::pair<std::string, std::string> parse_assignment(const std::string& text,
 // Splits a comma list of values (brackets keep their commas: "[1,2],[3]" is two values).
 std::vector<std::string> split_values(const std::string& text);
 
+// Bounds of a study: its products expand to at most kMaxStudyCases cases (duplicates included;
+// 140 times the paper study's 7), each run on at most kMaxPackings packings. Beyond them a study
+// is a product gone wrong, which would spend minutes and gigabytes being listed (docs/sweep.md).
+inline constexpr std::size_t kMaxStudyCases = 1000;
+inline constexpr int kMaxPackings = 1000;
+
 // The product of each Product's axes, in order, with duplicates (identical settings) removed;
 // the first occurrence keeps its place. Throws InputError if there is no case, an axis is empty,
-// a key is set twice in one product, or a key is both swept and fixed.
+// a key is set twice in one product, a key is both swept and fixed, or the products expand to
+// more than kMaxStudyCases cases.
 std::vector<Case> expand(const StudySpec& spec);
 
 // TOML text of the case's settings (one `key = value` line each, sorted by key), i.e. the

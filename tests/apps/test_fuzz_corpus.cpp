@@ -20,7 +20,11 @@ namespace {
 const fs::path kCorpus = fs::path(TRIDEM_SOURCE_DIR) / "tests" / "fuzz" / "corpus";
 
 // Each finding's input (corpus file name) -> words its refusal must hold (docs/fuzzing.md).
-const std::map<std::string, std::string> kFindings = {};
+const std::map<std::string, std::string> kFindings = {
+    // 4 axes of 10 values: listed in minutes (10^4 cases resolved), millions with 2 axes more
+    {"finding-10000-cases.toml",
+     "[big] = 10000 cases: a study expands to at most 1000 cases (duplicates included); split it"},
+};
 
 // Copies `input` into `dir` (the readers may write beside their input) and reads it; "" when it
 // is read, the refusal's message otherwise. Another exception or a crash fails the test.

@@ -1,4 +1,5 @@
-// libFuzzer target: tridem::fuzz::read_growth_traces_csv (fuzz_readers.hpp says what the CLI reads there).
+// libFuzzer target: tridem::fuzz::read_growth_traces_csv (fuzz_readers.hpp says what the CLI reads
+// there).
 #include "fuzz_input.hpp"
 #include "fuzz_readers.hpp"
 

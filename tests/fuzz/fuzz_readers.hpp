@@ -33,7 +33,8 @@ namespace fs = std::filesystem;
 // (apps/commands/simulate.cpp run_simulate): the options registered, the command line parsed,
 // the config read and resolved (resolve_simulate_options: the TOML, [[layer]] tables, base
 // configs, every range), the gravity load checked and the resolved config made. The resolved
-// text must read back to the same text (docs/run-file.md): a difference aborts (a finding).
+// text must read back to the same run (docs/run-file.md): the same physics text (what the
+// checkpoint's hash covers); a difference aborts (a finding). The output is the command line's.
 inline void read_simulate_toml(const fs::path& path) {
   CLI::App cmd;
   app::SimulateOptions o;
@@ -42,11 +43,12 @@ inline void read_simulate_toml(const fs::path& path) {
   app::resolve_simulate_options(cmd, o);
   app::as_flag_error([&] { dem::check_gravity_load(o.input.params); });
   const std::string resolved = app::resolved_config_toml(o);
-  (void)app::fnv1a64(app::resolved_config_toml(o, true));
+  const std::string physics = app::resolved_config_toml(o, true);
+  (void)app::fnv1a64(physics);
   const std::string again =
-      app::resolved_config_toml(app::resolve_simulate_config(resolved, "resolved.toml"));
-  if (again != resolved) {
-    std::cerr << "the resolved config does not read back:\n" << resolved << "---\n" << again;
+      app::resolved_config_toml(app::resolve_simulate_config(resolved, "resolved.toml"), true);
+  if (again != physics) {
+    std::cerr << "the resolved config does not read back:\n" << physics << "---\n" << again;
     std::abort();
   }
 }
@@ -72,7 +74,9 @@ inline fs::path valid_traces_file(const fs::path& beside) {
 
 // `tridem fit` without a run file (apps/commands/fit.cpp run_fit: read_fit_input(o, nullptr)):
 // the problem is built and validated; no fit runs.
-inline void read_fit_csv(const app::FitInputOptions& o) { (void)app::read_fit_input(o, nullptr); }
+inline void read_fit_csv(const app::FitInputOptions& o) {
+  (void)app::read_fit_input(o, nullptr);
+}
 inline void read_pairs_csv(const fs::path& path) {  // --pairs FILE (x0,y0,x,y)
   app::FitInputOptions o;
   o.pairs = path.string();
