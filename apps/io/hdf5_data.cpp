@@ -103,6 +103,22 @@ void Group::write_array(const std::string& name, const T* data,
           "cannot write dataset", w);
 }
 
+namespace {
+
+// A dimension read from the file sizes no allocation unchecked (issue 27, docs/fuzzing.md): a
+// dataset must store every byte its extent claims. tridem writes its datasets whole and without
+// compression (Fletcher32 adds 4 bytes per chunk), so an extent damaged or made up (400 million
+// rows over chunks never written: a 4 kB file asking for 6.4 GB) is refused before the vector
+// that would hold it is allocated.
+void check_stored(hid_t ds, hsize_t elements, std::size_t element_bytes, const std::string& w) {
+  hsize_t bytes = 0;
+  if (__builtin_mul_overflow(elements, static_cast<hsize_t>(element_bytes), &bytes) ||
+      H5Dget_storage_size(ds) < bytes)
+    fail("the dataset stores fewer bytes than its extent holds (damaged or made up)", w);
+}
+
+}  // namespace
+
 // A dataset of rank `rank` (rank 2: `columns` columns, any number if 0) as a flat row-major
 // vector; its dimensions into *dims.
 template <class T>
@@ -124,7 +140,11 @@ std::vector<T> Group::read_array(const std::string& name, int rank, std::size_t 
     fail(std::is_floating_point_v<T> ? "expected a floating-point dataset"
                                      : "expected an integer dataset",
          w);
-  std::vector<T> out(static_cast<std::size_t>(extent[0] * (rank == 2 ? extent[1] : 1)));
+  hsize_t elements = 0;
+  if (__builtin_mul_overflow(extent[0], rank == 2 ? extent[1] : 1, &elements))
+    fail("the dataset's extent overflows", w);
+  check_stored(ds.get(), elements, H5Tget_size(type.get()), w);
+  std::vector<T> out(static_cast<std::size_t>(elements));
   if (!out.empty())
     check(H5Dread(ds.get(), TypeOf<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()),
           "cannot read dataset", w);
@@ -360,6 +380,7 @@ std::vector<std::string> Group::read_strings(const std::string& name) const {
   std::vector<std::string> out;
   if (n == 0) return out;
   const std::size_t width = H5Tget_size(type.get());
+  check_stored(ds.get(), n, width, w);
   Handle mem(check_id(H5Tcopy(type.get()), "cannot copy string type", w));
   std::string flat(n * width, '\0');
   check(H5Dread(ds.get(), mem.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, flat.data()),

@@ -17,7 +17,7 @@ tridem_add_test(test_apps_damaged_files SOURCES test_damaged_files.cpp LIBS trid
 tridem_add_test(test_apps_run_reader SOURCES test_run_reader.cpp LIBS tridem_app)  # lazy reader, fit store
 tridem_add_test(test_apps_bad_input SOURCES test_bad_input.cpp LIBS tridem_app)  # every subcommand
 # issue 27 part 1: the fuzz corpus (seeds and findings) through the fuzz targets' readers
-tridem_add_test(test_apps_fuzz_corpus SOURCES test_fuzz_corpus.cpp LIBS tridem_app)
+tridem_add_test(test_apps_fuzz_corpus SOURCES test_fuzz_corpus.cpp ../fuzz/fuzz_readers.cpp LIBS tridem_app)
 target_include_directories(test_apps_fuzz_corpus PRIVATE ${PROJECT_SOURCE_DIR}/tests/fuzz)
 tridem_add_test(test_apps_lab SOURCES test_lab_cli.cpp LIBS tridem_app)  # tridem lab
 # tridem sweep (helper "sweep"); the 2-rank test needs MPI at configure time, else it is skipped.

@@ -1,6 +1,6 @@
 // The fuzz corpus as a regression test (issue 27 part 1, docs/fuzzing.md): every committed input
 // of every fuzz target (tests/fuzz/corpus/<target>/: the seeds and each finding's input) fed to
-// the reader the target calls (tests/fuzz/fuzz_readers.hpp, the CLI's own calls), in the default
+// the reader the target calls (tests/fuzz/fuzz_readers.cpp, the CLI's own calls), in the default
 // build. Each must be read or refused as the CLI refuses bad input (std::invalid_argument: exit
 // status 2); the findings' inputs, named finding-*, must be refused with their rule's words.
 #include <catch2/catch.hpp>
@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <map>
 #include <string>
+
+#include <CLI/CLI.hpp>
 
 #include "fuzz_readers.hpp"
 #include "simulate_test_util.hpp"
@@ -24,6 +26,10 @@ const std::map<std::string, std::string> kFindings = {
     // 4 axes of 10 values: listed in minutes (10^4 cases resolved), millions with 2 axes more
     {"finding-10000-cases.toml",
      "[big] = 10000 cases: a study expands to at most 1000 cases (duplicates included); split it"},
+    // /position of 400 million rows (and /radius) over chunks never written, in a 4 kB file: read
+    // as it was, a 6.4 GB allocation (libFuzzer's malloc limit), refused before it now
+    {"finding-unstored-extent.h5",
+     "the dataset stores fewer bytes than its extent holds (damaged or made up)"},
 };
 
 // Copies `input` into `dir` (the readers may write beside their input) and reads it; "" when it
@@ -35,6 +41,8 @@ std::string read_or_refusal(const tridem::fuzz::Reader& reader, const fs::path& 
   try {
     reader.read(copy);
   } catch (const std::invalid_argument& e) {
+    return e.what();
+  } catch (const CLI::ParseError& e) {
     return e.what();
   }
   return "";

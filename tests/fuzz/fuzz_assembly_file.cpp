@@ -1,11 +1,12 @@
-// libFuzzer target: tridem::fuzz::read_assembly_file (fuzz_readers.hpp says what the CLI reads
+// libFuzzer target: tridem::fuzz::read_assembly_file (fuzz_readers.cpp says what the CLI reads
 // there).
 #include "fuzz_input.hpp"
 #include "fuzz_readers.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static tridem::fuzz::InputFile input("assembly_file", ".h5");
-  const std::filesystem::path& path = input.write(data, size);
-  tridem::fuzz::refused_or_read([&] { tridem::fuzz::read_assembly_file(path); });
+  static const tridem::fuzz::Reader reader{"assembly_file", tridem::fuzz::read_assembly_file,
+                                           ".h5"};
+  static tridem::fuzz::InputFile input(reader.name, reader.extension);
+  (void)tridem::fuzz::read_or_refuse(reader, input.write(data, size));
   return 0;
 }

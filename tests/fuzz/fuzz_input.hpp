@@ -1,10 +1,10 @@
 #pragma once
 // What every fuzz target shares (docs/fuzzing.md): the input as a file on disk, since each reader
-// takes a path as the CLI hands it one, and the line between a refusal and a finding. A refusal
-// is what main() turns into exit status 2 (apps/main.cpp): std::invalid_argument (app::InputError
-// among them) and CLI11's ParseError. Everything else escapes the target, and libFuzzer reports
-// it as a finding with the input: another exception (uncaught: abort), a crash, a sanitizer
-// report, a leak, a hang (-timeout) or an allocation over -rss_limit_mb / -malloc_limit_mb.
+// takes a path as the CLI hands it one. A refusal (fuzz_readers.hpp read_or_refuse: what main()
+// turns into exit status 2) returns to libFuzzer; everything else escapes the target, and
+// libFuzzer reports it as a finding with the input: another exception (uncaught: abort), a
+// crash, a sanitizer report, a leak, a hang (-timeout) or an allocation over -rss_limit_mb /
+// -malloc_limit_mb.
 #include <unistd.h>
 
 #include <cstddef>
@@ -14,8 +14,6 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 namespace tridem::fuzz {
 
@@ -48,16 +46,5 @@ class InputFile {
  private:
   std::filesystem::path path_;
 };
-
-// Runs `read`; a refusal the CLI turns into exit status 2 returns normally, anything else
-// propagates to libFuzzer.
-template <class Read>
-void refused_or_read(Read read) {
-  try {
-    read();
-  } catch (const std::invalid_argument&) {
-  } catch (const CLI::ParseError&) {
-  }
-}
 
 }  // namespace tridem::fuzz

@@ -1,11 +1,12 @@
-// libFuzzer target: tridem::fuzz::read_simulate_toml (fuzz_readers.hpp says what the CLI reads
+// libFuzzer target: tridem::fuzz::read_simulate_toml (fuzz_readers.cpp says what the CLI reads
 // there).
 #include "fuzz_input.hpp"
 #include "fuzz_readers.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static tridem::fuzz::InputFile input("simulate_toml", ".toml");
-  const std::filesystem::path& path = input.write(data, size);
-  tridem::fuzz::refused_or_read([&] { tridem::fuzz::read_simulate_toml(path); });
+  static const tridem::fuzz::Reader reader{"simulate_toml", tridem::fuzz::read_simulate_toml,
+                                           ".toml"};
+  static tridem::fuzz::InputFile input(reader.name, reader.extension);
+  (void)tridem::fuzz::read_or_refuse(reader, input.write(data, size));
   return 0;
 }
