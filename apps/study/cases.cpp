@@ -144,17 +144,13 @@ std::vector<Case> expand(const StudySpec& spec) {
     // The product's size before the odometer runs: a study of millions of cases would spend
     // minutes and gigabytes listing them (found by the fuzzer, docs/fuzzing.md).
     std::size_t size = 1;
-    for (const Axis& axis : product.axes) {
-      if (axis.values.size() > kMaxStudyCases / size) {
-        size = kMaxStudyCases + 1;
-        break;
-      }
-      size *= axis.values.size();
-    }
-    expanded += size;
-    if (expanded > kMaxStudyCases)
+    bool overflow = false;
+    for (const Axis& axis : product.axes)
+      overflow = overflow || __builtin_mul_overflow(size, axis.values.size(), &size);
+    overflow = overflow || __builtin_add_overflow(expanded, size, &expanded);
+    if (overflow || expanded > kMaxStudyCases)
       throw input_error(
-          where, (size > kMaxStudyCases ? "more than " : "") + std::to_string(size) + " cases",
+          where, overflow ? std::string("more than 2^64 cases") : std::to_string(size) + " cases",
           "a study expands to at most " + std::to_string(kMaxStudyCases) +
               " cases (duplicates included); split it");
     // Odometer over the axes: the last axis varies fastest.

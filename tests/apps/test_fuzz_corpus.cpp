@@ -27,9 +27,9 @@ const std::map<std::string, std::string> kFindings = {
     {"finding-10000-cases.toml",
      "[big] = 10000 cases: a study expands to at most 1000 cases (duplicates included); split it"},
     // /position of 400 million rows (and /radius) over chunks never written, in a 4 kB file: read
-    // as it was, a 6.4 GB allocation (libFuzzer's malloc limit), refused before it now
-    {"finding-unstored-extent.h5",
-     "the dataset stores fewer bytes than its extent holds (damaged or made up)"},
+    // as it was, a 6.4 GB allocation, refused before it now (h5: "the dataset stores fewer
+    // bytes than its extent holds", which the assembly reader words as below)
+    {"finding-unstored-extent.h5", "not a tridem assembly file: dataset /position is unreadable"},
 };
 
 // Copies `input` into `dir` (the readers may write beside their input) and reads it; "" when it
