@@ -16,11 +16,14 @@ targets=(simulate_toml study_toml pairs_csv traces_csv bed_elevations_csv growth
   fit_json run_file assembly_file)
 [ $# -gt 0 ] && targets=("$@")
 # The libraries at -O1 -g1 as in scripts/sanitize.sh (dem/ keeps its -O3), without MPI and
-# without the test suite: only the libraries the targets link are built.
-cmake -S . -B "$build_dir" -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
-  -DTRIDEM_FUZZ=ON -DTRIDEM_BUILD_TESTS=OFF -DCMAKE_BUILD_TYPE=Release \
-  -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" \
-  -DCMAKE_DISABLE_FIND_PACKAGE_MPI=TRUE >/dev/null
+# without the test suite: only the libraries the targets link are built. A folder already
+# configured with TRIDEM_FUZZ=ON (CI: scripts/sanitize.sh's build-sanitize/) is used as it is.
+if ! grep -qs '^TRIDEM_FUZZ:BOOL=ON$' "$build_dir/CMakeCache.txt"; then
+  cmake -S . -B "$build_dir" -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
+    -DTRIDEM_FUZZ=ON -DTRIDEM_BUILD_TESTS=OFF -DCMAKE_BUILD_TYPE=Release \
+    -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" \
+    -DCMAKE_DISABLE_FIND_PACKAGE_MPI=TRUE >/dev/null
+fi
 cmake --build "$build_dir" -j "$(nproc)" --target "${targets[@]/#/fuzz_}"
 
 export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1"
