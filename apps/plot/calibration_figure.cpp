@@ -27,6 +27,7 @@ using plot::LegendItem;
 using plot::Marker;
 using plot::Page;
 using plot::Series;
+using plot::SeriesPart;
 using plot::SeriesStyle;
 
 }  // namespace

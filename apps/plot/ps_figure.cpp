@@ -26,6 +26,7 @@ using plot::LegendItem;
 using plot::Marker;
 using plot::Page;
 using plot::Series;
+using plot::SeriesPart;
 using plot::SeriesStyle;
 
 const std::vector<SeriesStyle>& styles() {

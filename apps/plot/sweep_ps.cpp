@@ -25,6 +25,7 @@ using plot::LegendItem;
 using plot::Marker;
 using plot::Page;
 using plot::Series;
+using plot::SeriesPart;
 using plot::SeriesStyle;
 
 // The p/s styles: fitted p/s as circles (filled; open when a packing's fit sits on a bound),
