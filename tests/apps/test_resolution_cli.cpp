@@ -74,7 +74,7 @@ TEST_CASE("a study section sets its own packings, --packings every case", "[swee
             .size() == 6);
   std::ofstream(dir.path / "bad.toml") << "[a]\npackings = 0\ndip = 30\n";
   CHECK_THROWS_WITH(read_study_file(dir.path / "bad.toml"),
-                    Catch::Contains("bad.toml:2:12") && Catch::Contains("integer >= 1"));
+                    Catch::Contains("bad.toml:2:12") && Catch::Contains("integer in [1, 1000]"));
   // The shipped ladder: 4 strengths x k = 1, 1.41 (5 packings) and k = 2 (3 packings); a refined
   // case's frames are those of the model as given (k = 1 steps).
   const StudySpec ladder =

@@ -176,7 +176,7 @@ TEST_CASE("packings: every case runs on N seeds, packing k >= 2 in <case>/packin
   for (const char* bad : {"packings = 0\n[a]\ndip = [30]\n", "packings = 1.5\n[a]\ndip = [30]\n"}) {
     std::ofstream(dir.path / "bad.toml") << bad;
     CHECK_THROWS_WITH(read_study_file(dir.path / "bad.toml"),
-                      Catch::Contains("bad.toml:1:12") && Catch::Contains("integer >= 1"));
+                      Catch::Contains("bad.toml:1:12") && Catch::Contains("integer in [1, 1000]"));
   }
   const auto flag = run_tridem(dir.path, "sweep --dip 30 --packings -1 -o out");
   CHECK(flag.status == 2);
