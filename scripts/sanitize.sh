@@ -6,12 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir="${TRIDEM_SANITIZE_DIR:-build-sanitize}"
-# clang-14 with -DTRIDEM_FUZZ=ON (the top-level CMakeLists.txt): every target is compiled with
-# -fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined
-# -fno-omit-frame-pointer and linked with -fsanitize=address,undefined, so that this folder is
-# also the fuzz build (scripts/fuzz.sh links its targets here; one clang build instead of two in
-# CI). Not yet run over the whole suite under clang (issue 27 part 1: only test_apps_fuzz_corpus
-# was; the lead's CI run decides); to go back to gcc, drop the compilers and TRIDEM_FUZZ here.
+flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
 # -O1, the sanitizers' usual level: instrumented at -O3 a translation unit compiled 2.3x slower
 # (fit/src/evaluator.cpp: 64 s against 28 s). dem/ keeps its own -O3 (dem/CMakeLists.txt), so the
 # deposition, whose bits the assembly cache key fingerprints, computes the numbers of the Release
@@ -22,9 +17,9 @@ build_dir="${TRIDEM_SANITIZE_DIR:-build-sanitize}"
 # its cases locally, the path every other sweep test takes.
 # Without the Python module: an instrumented extension loads into an uninstrumented python3 only
 # with libasan preloaded, and its code is the CLI's, which this suite already runs instrumented.
-cmake -S . -B "$build_dir" -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
-  -DTRIDEM_FUZZ=ON -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" \
-  -DCMAKE_C_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" -DCMAKE_DISABLE_FIND_PACKAGE_MPI=TRUE -DTRIDEM_PYTHON=OFF "$@"
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" \
+  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" -DCMAKE_DISABLE_FIND_PACKAGE_MPI=TRUE -DTRIDEM_PYTHON=OFF \
+  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" "$@"
 cmake --build "$build_dir" -j "$(nproc)"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:exitcode=99:strict_string_checks=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:exitcode=98"
