@@ -16,7 +16,6 @@ packages=(
   libcairo2-dev        # cairo (PNG/SVG/PDF figures)
   nlohmann-json3-dev   # nlohmann-json 3.11
   clang-format         # scripts/check-format.sh (clang-format 14)
-  clang-14 libfuzzer-14-dev libomp-14-dev  # scripts/fuzz.sh, sanitize.sh: libFuzzer, clang's OpenMP
   libopenmpi-dev openmpi-bin  # optional: `tridem sweep` over MPI ranks (Open MPI)
   pybind11-dev python3-dev python3-numpy  # the Python module tridem (docs/python.md)
   python3-pytest                          # its tests (tests/python)
@@ -31,6 +30,7 @@ optional=(
   paraview python3-paraview xvfb                # run.xdmf opened by `xvfb-run pvbatch`
   chromium                                      # `tridem report` rendered headless
   lammps openmpi-bin                            # tests/apps/lammps: lmp under mpirun -n 2
+  clang-14 libfuzzer-14-dev libomp-14-dev       # scripts/fuzz.sh (by hand, docs/fuzzing.md)
 )
 
 missing=()
