@@ -14,6 +14,7 @@
 #include "dem/measures.hpp"
 #include "io/fit_input.hpp"
 #include "plot/canvas.hpp"
+#include "plot/colormap.hpp"
 #include "plot/dem_frame.hpp"
 #include "trishear/angles.hpp"
 #include "trishear/trishear.hpp"
@@ -26,6 +27,7 @@ namespace fs = std::filesystem;
 using plot::Canvas;
 using plot::Color;
 using plot::Stroke;
+using plot::viridis;
 
 constexpr double kDegPerRad = trishear::kDegreesPerRadian;  // x * it: degrees_from_radians(x)
 constexpr double kMetresPerUnit = 250.0;                    // Finch et al. (2003)
@@ -55,25 +57,6 @@ plot::Layout layout_for(int width_px, double right_margin_fonts = 1.5) {
   layout.margin_bottom_pt = 4.4 * layout.font_pt;
   layout.plot_width_pt = page_pt - layout.margin_left_pt - layout.margin_right_pt;
   return layout;
-}
-
-// Eight stops of matplotlib's viridis (perceptually uniform, colour-blind safe), dark = low.
-constexpr std::array<Color, 8> kViridis = {{{0.267, 0.005, 0.329, 1},
-                                            {0.275, 0.194, 0.497, 1},
-                                            {0.213, 0.359, 0.552, 1},
-                                            {0.153, 0.498, 0.558, 1},
-                                            {0.122, 0.632, 0.530, 1},
-                                            {0.290, 0.762, 0.429, 1},
-                                            {0.626, 0.854, 0.224, 1},
-                                            {0.993, 0.906, 0.144, 1}}};
-
-Color viridis(double t) {
-  t = std::clamp(t, 0.0, 1.0) * static_cast<double>(kViridis.size() - 1);
-  const auto k = std::min(static_cast<std::size_t>(t), kViridis.size() - 2);
-  const double f = t - static_cast<double>(k);
-  const Color& a = kViridis[k];
-  const Color& b = kViridis[k + 1];
-  return {a.r + f * (b.r - a.r), a.g + f * (b.g - a.g), a.b + f * (b.b - a.b), 1};
 }
 
 // A line drawn dark over a pale halo, so it reads over both bed colours.
