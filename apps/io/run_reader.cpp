@@ -122,8 +122,11 @@ long read_model(const h5::Group& file, RunData& d) {
     const h5::Group g = group(file, "bonds");
     const Eigen::Matrix2Xi pairs = dataset(g, "pairs", -1, 2, &h5::Group::read_pairs);
     m = static_cast<long>(pairs.cols());
-    d.bond_i.assign(pairs.row(0).begin(), pairs.row(0).end());
-    d.bond_j.assign(pairs.row(1).begin(), pairs.row(1).end());
+    // Column by column: row(1) of an empty matrix offsets its null data pointer (undefined;
+    // clang's UBSan pointer-overflow check reports it).
+    d.bond_i.resize(m);
+    d.bond_j.resize(m);
+    for (long k = 0; k < m; ++k) d.bond_i[k] = pairs(0, k), d.bond_j[k] = pairs(1, k);
     check_range(d.bond_i, g, "pairs", 0, n - 1);
     check_range(d.bond_j, g, "pairs", 0, n - 1);
     d.rest_length = dataset(g, "rest_length", m, 0, &h5::Group::read_doubles);
