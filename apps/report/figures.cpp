@@ -2,25 +2,17 @@
 
 #include <unistd.h>
 
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "common/format.hpp"
 #include "report/html.hpp"
+#include "study/folder.hpp"
 
 namespace tridem::app::report {
 
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string read_bytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // A PNG's pixel size from its IHDR chunk (bytes 16-23, big-endian); 0 x 0 when it is not one.
 std::pair<unsigned, unsigned> png_size(const std::string& png) {
@@ -54,14 +46,14 @@ std::string ReportFigures::draw(Kind kind, const std::string& caption, const Dra
     if (kind == Kind::vector) {
       const fs::path file = scratch_ / (stem + ".svg");
       drawer(file, kReportDpi);
-      svg = read_bytes(file);
+      svg = study::read_text_file(file);
     }
     if (kind == Kind::vector && svg.size() <= kMaxInlineSvgBytes) {
       body = inline_svg(svg, "f" + std::to_string(count_) + "-");
     } else {
       const fs::path file = scratch_ / (stem + ".png");
       drawer(file, kReportDpi);
-      const std::string png = read_bytes(file);
+      const std::string png = study::read_text_file(file);
       const auto [w, h] = png_size(png);
       body = "<img src=\"data:image/png;base64," + base64(png) + "\" width=\"" + std::to_string(w) +
              "\" height=\"" + std::to_string(h) + "\" alt=\"" + escape(caption) + "\">";

@@ -1,7 +1,6 @@
 #include "report/study_report.hpp"
 
 #include <algorithm>
-#include <fstream>
 #include <sstream>
 #include <vector>
 
@@ -27,13 +26,6 @@ namespace tridem::app::report {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::vector<fs::path> files_with(const fs::path& folder, const std::string& extension) {
   std::vector<fs::path> out;
@@ -78,7 +70,7 @@ PipeTable case_measures(const fs::path& folder, const std::string& name) {
   const fs::path md = folder / "table.md";
   if (!fs::exists(md)) return out;
   std::vector<std::string> lines;
-  std::istringstream in(read_text(md));
+  std::istringstream in(study::read_text_file(md));
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   for (std::size_t k = 0; k < lines.size();) {
     PipeTable t;
@@ -255,18 +247,18 @@ std::string study_report_html(const fs::path& folder, const std::string& field) 
   for (const fs::path& md : files_with(folder, ".md")) {
     if (md.filename() == "statements.md") continue;
     h << "<h3>" << escape(md.filename().string()) << "</h3>\n<div class=\"scroll\">\n"
-      << markdown_html(read_text(md), 3) << "</div>\n";
+      << markdown_html(study::read_text_file(md), 3) << "</div>\n";
   }
   for (const fs::path& csv : files_with(folder, ".csv"))
     h << "<details><summary>" << escape(csv.filename().string()) << "</summary>\n"
       << "<div class=\"scroll\">\n"
-      << table_html(parse_csv(read_text(csv))) << "</div></details>\n";
+      << table_html(parse_csv(study::read_text_file(csv))) << "</div></details>\n";
 
   h << "<h2 id=\"configs\">Configs</h2>\n";
   for (const std::string& name : cases) {
     const fs::path toml = folder / name / "case.toml";
     h << "<details><summary>" << escape(name) << "</summary>\n"
-      << (fs::exists(toml) ? "<pre>" + escape(read_text(toml)) + "</pre>\n"
+      << (fs::exists(toml) ? "<pre>" + escape(study::read_text_file(toml)) + "</pre>\n"
                            : std::string("<p class=\"note\">no case.toml</p>\n"))
       << "</details>\n";
   }

@@ -23,16 +23,12 @@ void write_text_file(const fs::path& path, const std::string& text) {
   AtomicOutput(path, "-o").write_bytes(text);
 }
 
-namespace {
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
+std::string read_text_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
   s << in.rdbuf();
   return s.str();
 }
-
-}  // namespace
 
 void prepare_folder(const fs::path& output, const std::vector<Case>& cases) {
   std::error_code ec;
@@ -50,7 +46,7 @@ void prepare_folder(const fs::path& output, const std::vector<Case>& cases) {
     const fs::path toml = dir / "case.toml";
     const std::string text = case_config_toml(c);
     if (fs::exists(toml)) {
-      if (read_text(toml) != text)
+      if (read_text_file(toml) != text)
         throw input_error("-o", dir.string(),
                           "this case directory was made with other settings (" + toml.string() +
                               "); use a new output folder or remove the case");
@@ -155,7 +151,7 @@ namespace {
 // A run's case.toml settings without its first line (the comment naming the case), and without
 // its `seed` line when `drop_seed`.
 std::string run_settings(const fs::path& run_dir, bool drop_seed) {
-  std::istringstream in(read_text(run_dir / "case.toml"));
+  std::istringstream in(read_text_file(run_dir / "case.toml"));
   std::string line, text;
   std::getline(in, line);
   while (std::getline(in, line))

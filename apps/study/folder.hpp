@@ -16,6 +16,8 @@ namespace tridem::app::study {
 // Writes `text` to `path` atomically (temporary name, then rename). InputError naming -o if the
 // directory is missing or not writable.
 void write_text_file(const std::filesystem::path& path, const std::string& text);
+// The whole file's bytes ("" when it cannot be opened).
+[[nodiscard]] std::string read_text_file(const std::filesystem::path& path);
 
 // Creates the folder and every case directory with its case.toml. InputError naming -o (before
 // any run) if a case directory's case.toml says other settings than `cases`.
