@@ -51,14 +51,8 @@ void compute_forces_of(Simulation::State& s) {
 }  // namespace
 
 void compute_forces(Simulation::State& s) {
-  if (s.has_external && s.per_pair)
-    compute_forces_of<true, true>(s);
-  else if (s.has_external)
-    compute_forces_of<false, true>(s);
-  else if (s.per_pair)
-    compute_forces_of<true, false>(s);
-  else
-    compute_forces_of<false, false>(s);
+  with_force_flags(
+      s, [&]<bool kPerPair, bool kExternal>() { compute_forces_of<kPerPair, kExternal>(s); });
 }
 
 double Simulation::potential_energy() const {

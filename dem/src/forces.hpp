@@ -44,7 +44,7 @@ struct LaneForces {
 // slot_break, the walls use the disc's K; otherwise Params' K and eps_b are broadcast (the
 // homogeneous loop, two loads per slot fewer). kExternal (State::has_external, laboratory loading
 // only): adds each disc's external force; a template flag, as a per-block test cost the runs 3 %.
-template <bool kPerPair, bool kExternal = false>
+template <bool kPerPair, bool kExternal>
 [[gnu::always_inline]] inline LaneForces lane_forces(Simulation::State& s,
                                                      const double* __restrict x, int i0, int slot0,
                                                      Lanes::Mask valid, const Segment* seg,
@@ -116,6 +116,21 @@ template <bool kPerPair, bool kExternal = false>
     fy = L::load(ay, valid);
   }
   return {fx, fy, broke};
+}
+
+// Calls f.template operator()<kPerPair, kExternal>() with the State's flags (per_pair,
+// has_external) as template arguments: the loops over blocks are instantiated per combination so
+// that neither flag is tested inside them.
+template <class F>
+void with_force_flags(const Simulation::State& s, F&& f) {
+  if (s.has_external && s.per_pair)
+    f.template operator()<true, true>();
+  else if (s.has_external)
+    f.template operator()<false, true>();
+  else if (s.per_pair)
+    f.template operator()<true, false>();
+  else
+    f.template operator()<false, false>();
 }
 
 // Records the break step of the bonds of block b's slots that broke this step (on the slot that

@@ -394,14 +394,9 @@ void advance_steps(Simulation::State& s, long n) {
       const bool exact =
           bound + 2 * last_drift >= exact_from;  // likely to reach the margin: measure
       Lanes::Real d2 = Lanes::zero();
-      if (s.has_external && s.per_pair)
-        step_blocks<true, true>(s, q, c, b0, b1, step, seg, nseg, last, exact, d2);
-      else if (s.has_external)
-        step_blocks<false, true>(s, q, c, b0, b1, step, seg, nseg, last, exact, d2);
-      else if (s.per_pair)
-        step_blocks<true, false>(s, q, c, b0, b1, step, seg, nseg, last, exact, d2);
-      else
-        step_blocks<false, false>(s, q, c, b0, b1, step, seg, nseg, last, exact, d2);
+      with_force_flags(s, [&]<bool kPerPair, bool kExternal>() {
+        step_blocks<kPerPair, kExternal>(s, q, c, b0, b1, step, seg, nseg, last, exact, d2);
+      });
       double reported = Lanes::largest(d2);
       if (!last && exact) {
         bound = std::sqrt(reported);
