@@ -30,7 +30,7 @@ optional=(
   paraview python3-paraview xvfb                # run.xdmf opened by `xvfb-run pvbatch`
   chromium                                      # `tridem report` rendered headless
   lammps openmpi-bin                            # tests/apps/lammps: lmp under mpirun -n 2
-  clang-14 libfuzzer-14-dev libomp-14-dev       # scripts/fuzz.sh (by hand, docs/fuzzing.md)
+  clang-14 libfuzzer-14-dev libomp-14-dev       # scripts/sanitize.sh, scripts/fuzz.sh (.ci/run)
 )
 
 missing=()

@@ -22,6 +22,19 @@ using tridem_test::TempDir;
 
 namespace {
 
+// gcc names AddressSanitizer by a macro, clang 14 by __has_feature.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool address_sanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool address_sanitizer = true;
+#else
+constexpr bool address_sanitizer = false;
+#endif
+#else
+constexpr bool address_sanitizer = false;
+#endif
+
 bool same_bits(const Eigen::Matrix2Xd& a, const Eigen::Matrix2Xd& b) {
   return a.cols() == b.cols() &&
          std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
@@ -151,19 +164,21 @@ TEST_CASE("a file size limit: exit 2 naming the file, the previous checkpoint ke
   check_same_run(dir.path / "whole.h5", dir.path / "b/r.h5");
 
   // A fit stored in the run file (the default) is refused before the file is opened for
-  // writing, and the run file stays as it was.
+  // writing, and the run file stays as it was. 1 KiB, not 0: LLVM's OpenMP runtime (a clang
+  // build) sizes a 1 KiB registration file in /dev/shm at start-up and, refused, crashes in its
+  // own error message (libomp 14: "OMP: Error #179: Function Can't set size of SHM failed").
   const std::string before = slurp(dir.path / "whole.h5");
   const Result store = run_limited(
-      dir.path, limit + "0", "fit whole.h5 --frame last --evaluations 100 --starts 1 --map 0");
+      dir.path, limit + "1", "fit whole.h5 --frame last --evaluations 100 --starts 1 --map 0");
   CHECK(store.status == 2);
   CHECK(starts_with(store.err,
                     "tridem: error: cannot write whole.h5: File too large (storing "
                     "the fit needs "));
   CHECK(slurp(dir.path / "whole.h5") == before);
 
-  // No byte at all: a fit's JSON and HDF5 records are refused whole.
+  // 1 KiB, less than either record (JSON 1.4 kB, HDF5 8.4 kB): both are refused whole.
   for (const char* out : {"a/fit.json", "a/fit.h5"}) {
-    const Result fit = run_limited(dir.path, limit + "0",
+    const Result fit = run_limited(dir.path, limit + "1",
                                    std::string("fit whole.h5 --frame last --evaluations 100 "
                                                "--starts 1 --map 0 --no-store -o ") +
                                        out);
@@ -211,10 +226,10 @@ TEST_CASE("SIGTERM and SIGINT during simulate: a checkpoint, exit 143 and 130, t
 
 TEST_CASE("an address-space limit: simulate and fit exit 4 saying what ran out of memory",
           "[apps][failures][memory]") {
-#if defined(__SANITIZE_ADDRESS__)
-  WARN("skipped: AddressSanitizer reserves terabytes of address space, so no ulimit -v applies");
-  return;
-#endif
+  if (address_sanitizer) {
+    WARN("skipped: AddressSanitizer reserves terabytes of address space, so no ulimit -v applies");
+    return;
+  }
   TempDir dir("memory");
   REQUIRE(run_tridem(dir.path, big_run() + " -o run.h5").status == 0);
   // 5 million discs need ~1 GB; 150 MB is refused at the first arrays (measured: 0.25 s).

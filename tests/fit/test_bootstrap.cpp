@@ -36,35 +36,58 @@ FitOptions quiet_options() {
 
 }  // namespace
 
+// One realization's percentile half-width is a noisy estimate of the sigma (measured on noise
+// seed 7: tip_x 1.53 sigma under clang-14, 1.1 under gcc, the same code), so the law is checked
+// over ten noise realizations: the coverage of the 95 % intervals and the median ratio of the
+// 68 % half-width to the linearized sigma.
 TEST_CASE("bootstrap: the 95 % interval covers the truth, the 68 % width matches the sigma",
           "[fit][bootstrap]") {
   const Truth t{1.5, 70};
-  const FitProblem fp = noisy_problem(6, 1.5, 0.05, 7);
   const FitOptions opt = quiet_options();
-  const FitResult r = fit(fp, opt);
-  REQUIRE(r.covariance_ok);
   BootstrapOptions b;
   b.resamples = 300;
-  const BootstrapResult boot = bootstrap(fp, opt, r, b);
-  CHECK(boot.groups == fp.observation_count());  // no groups given: one per pair
-  CHECK(boot.samples.size() == 300);
-  double fractions = 0;
-  for (double f : boot.basin_fraction) fractions += f;
-  CHECK(fractions == Approx(1.0));
-  for (Param p : {kPs, kApex, kSlip, kTipX}) {
-    const BootstrapInterval& i = boot.interval[p];
-    const double half68 = 0.5 * (i.ci68[1] - i.ci68[0]);
-    INFO(param_name(p) << ": median " << i.median << " ci95 [" << i.ci95[0] << ", " << i.ci95[1]
-                       << "] half-width 68 " << half68 << " sigma " << r.sigma[p]);
-    CHECK(i.ci95[0] <= t.vector()[p]);
-    CHECK(t.vector()[p] <= i.ci95[1]);
-    // 300 resamples estimate a percentile half-width to ~10 %; the factor 1.35 is ~3 of that.
-    CHECK(half68 > r.sigma[p] / 1.35);
-    CHECK(half68 < r.sigma[p] * 1.35);
+  constexpr int realizations = 10;
+  int covered = 0, intervals = 0;
+  std::vector<std::vector<double>> ratio(kParamCount);
+  for (unsigned seed = 1; seed <= realizations; ++seed) {
+    const FitProblem fp = noisy_problem(6, 1.5, 0.05, seed);
+    const FitResult r = fit(fp, opt);
+    REQUIRE(r.covariance_ok);
+    const BootstrapResult boot = bootstrap(fp, opt, r, b);
+    CHECK(boot.groups == fp.observation_count());  // no groups given: one per pair
+    CHECK(boot.samples.size() == 300);
+    double fractions = 0;
+    for (double f : boot.basin_fraction) fractions += f;
+    CHECK(fractions == Approx(1.0));
+    for (Param p : {kPs, kApex, kSlip, kTipX}) {
+      const BootstrapInterval& i = boot.interval[p];
+      const double half68 = 0.5 * (i.ci68[1] - i.ci68[0]);
+      UNSCOPED_INFO("seed " << seed << " " << param_name(p) << ": median " << i.median << " ci95 ["
+                            << i.ci95[0] << ", " << i.ci95[1] << "] half-width 68 " << half68
+                            << " sigma " << r.sigma[p]);
+      ++intervals;
+      if (i.ci95[0] <= t.vector()[p] && t.vector()[p] <= i.ci95[1]) ++covered;
+      ratio[p].push_back(half68 / r.sigma[p]);
+    }
+    if (seed == 1) {  // reproducible: the same seed gives the same resamples
+      const BootstrapResult again = bootstrap(fp, opt, r, b);
+      CHECK(again.samples == boot.samples);
+    }
   }
-  // Reproducible: the same seed gives the same resamples.
-  const BootstrapResult again = bootstrap(fp, opt, r, b);
-  CHECK(again.samples == boot.samples);
+  // 40 intervals at 95 %: 38 expected; 33 or fewer has binomial probability 0.34 % (the four
+  // parameters of one realization are correlated, which widens the spread a little).
+  CAPTURE(covered, intervals);
+  CHECK(covered >= 34);
+  for (Param p : {kPs, kApex, kSlip, kTipX}) {
+    std::vector<double>& r = ratio[p];
+    std::sort(r.begin(), r.end());
+    const double median = 0.5 * (r[realizations / 2 - 1] + r[realizations / 2]);
+    CAPTURE(param_name(p), median, r.front(), r.back());
+    // 300 resamples estimate one percentile half-width to ~10 %; the median of ten is within
+    // ~5 % of its expectation, so 1.2 is ~4 of that.
+    CHECK(median > 1 / 1.2);
+    CHECK(median < 1.2);
+  }
 }
 
 TEST_CASE("bootstrap: linearized and polish agree on a small unimodal problem",
