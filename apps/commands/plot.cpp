@@ -152,7 +152,9 @@ void run_plot(const PlotOptions& o) {
     plot_fit_figure(o);
     return;
   }
-  if (plot_study(o.study, o.input, o.output)) return;
+  StudyPlotOptions study = o.study;
+  if (o.width_given) study.width_px = o.dem.width_px;  // frames, vectors: the PNG's width
+  if (plot_study(study, o.input, o.output)) return;
   if (o.output.empty())
     throw input_error("-o", "\"\"", "an output figure (.png, .svg or .pdf) is required");
   std::error_code ec;
@@ -192,7 +194,8 @@ void add_plot_command(CLI::App& root) {
       ->capture_default_str();
   cmd->add_option("--width-px", options->dem.width_px,
                   "figure width in pixels at 300 dpi (SVG/PDF: width-px * 72 / 300 points); "
-                  "--figure fit|misfit default 1500 (a journal column)")
+                  "--figure fit|misfit default 1500 (a journal column); --figure frames|vectors: "
+                  "the PNG's width, default 1600 (SVG/PDF stay 384 points wide)")
       ->capture_default_str();
   add_study_plot_options(*cmd, options->study);
   // The fit figures join the study's --figure choices (plot/study_figures owns the option).

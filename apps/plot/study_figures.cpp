@@ -69,8 +69,17 @@ std::vector<const RunFrame*> paper_frames(const RunData& run) {
   return frames;
 }
 
+// The PNG resolution of a figure: png_dpi, or the one that makes it width_px wide.
+double png_dpi_for(const StudyPlotOptions& o, const plot::Layout& layout) {
+  if (o.width_px == 0) return o.png_dpi;
+  if (o.width_px < 200 || o.width_px > 20000)
+    throw input_error("--width-px", o.width_px, "must lie in [200, 20000]");
+  return o.width_px * 72.0 /
+         (layout.plot_width_pt + layout.margin_left_pt + layout.margin_right_pt);
+}
+
 // Paper figs 4-10: four frames (paper_frames), stacked top to bottom in step order.
-void plot_frames(const RunData& run, double png_dpi, const fs::path& output) {
+void plot_frames(const RunData& run, const StudyPlotOptions& o, const fs::path& output) {
   if (run.frames.empty()) throw input_error("input", "run file", "has no frames to draw");
   const std::vector<const RunFrame*> frames = paper_frames(run);
   // Basement shown below the cover [length]: 6 units, and below a normal fault's hanging wall,
@@ -92,8 +101,8 @@ void plot_frames(const RunData& run, double png_dpi, const fs::path& output) {
   for (const Canvas::LegendEntry& e : layer_legend(run)) legend.push_back(e);
   AtomicOutput out(output, "-o");
   plot::Layout layout;
-  layout.png_dpi = png_dpi;
   layout.plot_width_pt = 330;
+  layout.png_dpi = png_dpi_for(o, layout);
   layout.max_plot_height_pt = 2000;
   layout.margin_bottom_pt +=
       Canvas::legend_height_below(legend.size(), layout.plot_width_pt, layout) + 4;
@@ -208,8 +217,8 @@ void plot_vectors(const RunData& run, const fs::path& input, const StudyPlotOpti
                       Stroke{}, true, shade});
   }
   plot::Layout layout;
-  layout.png_dpi = o.png_dpi;
   layout.plot_width_pt = 330;
+  layout.png_dpi = png_dpi_for(o, layout);
   layout.margin_bottom_pt +=
       Canvas::legend_height_below(legend.size() + 1, layout.plot_width_pt, layout) + 4;
   AtomicOutput out(output, "-o");
@@ -360,7 +369,7 @@ bool plot_study(const StudyPlotOptions& o, const fs::path& input, const fs::path
   // read the windows and no bond.
   const RunReader reader(input, "input");
   if (o.figure == "frames")
-    plot_frames(reader.load(reader.frame_steps(), kDrawnFrameParts), o.png_dpi, output);
+    plot_frames(reader.load(reader.frame_steps(), kDrawnFrameParts), o, output);
   else
     plot_vectors(
         reader.load(reader.frame_steps(), FrameParts{true, false, false, true}, reader.windows()),

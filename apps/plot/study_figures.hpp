@@ -22,6 +22,7 @@ struct StudyPlotOptions {
   std::string
       fit_file;  // vectors: velocity fit JSON (default: fit-velocity-<a_b>.json beside the run)
   double png_dpi = 300;  // frames, vectors: pixels per inch of a PNG (the report draws at 120)
+  int width_px = 0;      // frames, vectors: a PNG this many pixels wide (0: png_dpi decides)
 };
 
 void add_study_plot_options(CLI::App& cmd, StudyPlotOptions& options);

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "io/run_file.hpp"
+#include "plot/page.hpp"
 #include "simulate_test_util.hpp"
 #include "study/cases.hpp"
 #include "study/folder.hpp"
@@ -212,6 +213,22 @@ TEST_CASE("sweep end to end: tables, resume, checkpoints", "[sweep]") {
     CHECK(fs::file_size(dir.path / ("frames" + e)) > 1000);
     CHECK(fs::file_size(dir.path / ("vec" + e)) > 1000);
   }
+  // --width-px sets the PNG's width of the frames and vectors figures (default 1600 px: 384 pt
+  // at 300 dpi).
+  using tridem::app::plot::read_png;
+  CHECK(read_png(dir.path / "frames.png").width == 1600);
+  CHECK(read_png(dir.path / "vec.png").width == 1600);
+  for (const std::string figure : {"frames", "vectors"}) {
+    CAPTURE(figure);
+    REQUIRE(run_tridem(dir.path, "plot '" + (out / a / "run.h5").string() + "' --figure " + figure +
+                                     " --width-px 800 -o " + figure + "-800.png")
+                .status == 0);
+    CHECK(std::abs(read_png(dir.path / (figure + "-800.png")).width - 800) <= 1);
+  }
+  const auto narrow = run_tridem(dir.path, "plot '" + (out / a / "run.h5").string() +
+                                               "' --figure frames --width-px 50 -o f.png");
+  CHECK(narrow.status == 2);
+  CHECK(narrow.err.find("--width-px = 50: must lie in [200, 20000]") != std::string::npos);
   const auto window = run_tridem(dir.path, "plot '" + (out / a / "run.h5").string() +
                                                "' --figure vectors --window 1_2 -o v.png");
   CHECK(window.status == 2);
