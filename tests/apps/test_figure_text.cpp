@@ -5,8 +5,6 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
-#include <fstream>
-#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -18,7 +16,7 @@
 #include "plot/page.hpp"
 #include "simulate_test_util.hpp"
 #include "sweep_test_util.hpp"
-#include "trishear/trishear.hpp"
+#include "traces_test_util.hpp"
 
 namespace fs = std::filesystem;
 using tridem::app::plot::PlacedText;
@@ -110,18 +108,7 @@ TEST_CASE("figures: no text of any figure type leaves its canvas", "[apps][plot]
   }
 
   SECTION("fit --traces --plot") {
-    constexpr double rad = std::numbers::pi / 180;
-    const tridem::trishear::Params<double> truth{40 * rad, 50 * rad, 1.5, 1.0, 0.0, 0.0};
-    const tridem::trishear::PointSet beds =
-        tridem::trishear::flat_beds({2, 4, 6, 8, 10}, -40, 40, 1.0);
-    const Eigen::Matrix2Xd folded = tridem::trishear::forward(truth, 8.0, beds.xy);
-    {
-      std::ofstream csv(out / "traces.csv");
-      csv << "bed,x,y\n";
-      csv.precision(17);
-      for (Eigen::Index k = 0; k < folded.cols(); ++k)
-        csv << beds.bed[k] << ',' << folded(0, k) << ',' << folded(1, k) << '\n';
-    }
+    tridem_test::write_folded_traces(out / "traces.csv");
     TextLog log;
     REQUIRE_NOTHROW(run_cli("fit --traces '" + (out / "traces.csv").string() +
                             "' --dip 40 --evaluations 150 --map 6x5 -o '" +

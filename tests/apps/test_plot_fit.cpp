@@ -15,7 +15,7 @@
 #include "io/run_file.hpp"
 #include "plot/fit_figures.hpp"
 #include "simulate_test_util.hpp"
-#include "trishear/trishear.hpp"
+#include "traces_test_util.hpp"
 
 namespace fs = std::filesystem;
 using tridem_test::Result;
@@ -199,17 +199,7 @@ TEST_CASE("tridem fit --plot and --plot-map use the same renderers", "[apps][plo
 TEST_CASE("tridem fit --traces --plot draws one model line per trace bed", "[apps][plot][fit]") {
   const fs::path& dir = run_dir();
   // Five flat beds folded by a known trishear model, written as traces (bed,x,y).
-  const tridem::trishear::Params<double> truth{40 * kRad, 50 * kRad, 1.5, 1.0, 0.0, 0.0};
-  const tridem::trishear::PointSet beds =
-      tridem::trishear::flat_beds({2, 4, 6, 8, 10}, -40, 40, 1.0);
-  const Eigen::Matrix2Xd folded = tridem::trishear::forward(truth, 8.0, beds.xy);
-  {
-    std::ofstream csv(dir / "traces.csv");
-    csv << "bed,x,y\n";
-    csv.precision(17);
-    for (Eigen::Index k = 0; k < folded.cols(); ++k)
-      csv << beds.bed[k] << ',' << folded(0, k) << ',' << folded(1, k) << '\n';
-  }
+  tridem_test::write_folded_traces(dir / "traces.csv");
   const Result r = run_tridem(
       dir, "fit --traces traces.csv --dip 40 --evaluations 150 --map 0 --plot traces.svg");
   REQUIRE(r.status == 0);
