@@ -119,8 +119,7 @@ long resolve_frame(const RunData& run, const std::string& frame) {
 void plot_dem_frame(const RunData& run, const DemFramePlot& options,
                     const std::filesystem::path& output) {
   const plot::Format format = plot::Canvas::format_for(output, "-o");
-  if (options.width_px < 200 || options.width_px > 20000)
-    throw input_error("--width-px", options.width_px, "must lie in [200, 20000]");
+  plot::check_width_px(options.width_px);
   const long step = resolve_frame(run, options.frame);
   const RunFrame& f = run.frames.at(step);
   const Eigen::Matrix2Xd& pos = f.position;

@@ -45,8 +45,7 @@ constexpr Color kWhite{1, 1, 1, 1};
 
 // Text sizes and margins scaled from the figure width (as apps/plot/dem_frame does).
 plot::Layout layout_for(int width_px, double right_margin_fonts = 1.5) {
-  if (width_px < 200 || width_px > 20000)
-    throw input_error("--width-px", width_px, "must lie in [200, 20000]");
+  plot::check_width_px(width_px);
   plot::Layout layout;
   layout.png_dpi = kPngDpi;
   const double page_pt = width_px * 72.0 / kPngDpi;

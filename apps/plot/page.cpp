@@ -313,4 +313,9 @@ Raster read_png(const std::filesystem::path& file) {
   return r;
 }
 
+void check_width_px(int width_px) {
+  if (width_px < 200 || width_px > 20000)
+    throw input_error("--width-px", width_px, "must lie in [200, 20000]");
+}
+
 }  // namespace tridem::app::plot

@@ -199,4 +199,7 @@ struct Raster {
 // Throws std::runtime_error naming the file when it is not a readable PNG.
 [[nodiscard]] Raster read_png(const std::filesystem::path& file);
 
+// `--width-px` of every figure: refused outside [200, 20000] pixels (an InputError naming it).
+void check_width_px(int width_px);
+
 }  // namespace tridem::app::plot

@@ -72,8 +72,7 @@ std::vector<const RunFrame*> paper_frames(const RunData& run) {
 // The PNG resolution of a figure: png_dpi, or the one that makes it width_px wide.
 double png_dpi_for(const StudyPlotOptions& o, const plot::Layout& layout) {
   if (o.width_px == 0) return o.png_dpi;
-  if (o.width_px < 200 || o.width_px > 20000)
-    throw input_error("--width-px", o.width_px, "must lie in [200, 20000]");
+  plot::check_width_px(o.width_px);
   return o.width_px * 72.0 /
          (layout.plot_width_pt + layout.margin_left_pt + layout.margin_right_pt);
 }
